@@ -1,0 +1,54 @@
+// millsim theory SCENE --fill 0,5,10,15 [--rounding paper] --out DIR
+#include <iostream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "report/theory_report.h"
+#include "scene/scene_loader.h"
+#include "scene/static_bed.h"
+#include "util/error.h"
+#include "util/output.h"
+
+namespace millsim::app {
+
+int cmd_theory(int argc, char** argv) {
+  cxxopts::Options opts(argv[0], "The paper's theory (Sect. 2): the detachment point G, the flight parabola, the collision\n"
+                                 "point D on the static bed, the nearest shell point B and its angle theta, per fill level.");
+  opts.add_options()
+      ("scene", "scene file (its mill, speed and ball load are used)", cxxopts::value<std::string>()->default_value("paper/mill.toml"))
+      ("fill", "fill levels to tabulate, percent per Eq. (1)", cxxopts::value<std::string>()->default_value("0,5,10,15"))
+      ("rounding", "cos(alpha) evaluation: exact, or paper (rounded to 0.01 as the paper did)", cxxopts::value<std::string>()->default_value("exact"))
+      ("set", "override a scene key, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
+      ("out", "output directory for theory.csv and fig3_theta_theory.png", cxxopts::value<std::string>()->default_value("out/theory"))
+      ("h,help", "print this help");
+  opts.parse_positional({"scene"});
+  opts.positional_help("SCENE");
+  auto r = parse_or_throw(opts, argc, argv);
+  if (handle_help(opts, r)) return 0;
+
+  const std::string rounding_text = r["rounding"].as<std::string>();
+  if (rounding_text != "exact" && rounding_text != "paper")
+    throw InputError("--rounding: '" + rounding_text + "' is not allowed; allowed: exact, paper");
+  const CosAlphaRounding rounding = rounding_text == "paper" ? CosAlphaRounding::Paper : CosAlphaRounding::Exact;
+  const std::vector<double> fills = parse_number_list(r["fill"].as<std::string>(), "--fill");
+  std::vector<std::string> sets;
+  if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
+  const Scene scene = load_scene(resolve_scene_path(r["scene"].as<std::string>()), sets);
+  const double fmax = 100 * max_fill_below_axis(scene);
+  for (double f : fills)
+    if (f < 0 || f > fmax)
+      throw InputError("--fill: " + std::to_string(f) + " % is out of range; allowed: 0 <= fill <= " + std::to_string(fmax) +
+                       " % (bed surface below the mill axis)");
+
+  const auto rows = theory_table(scene, fills, rounding);
+  const std::string dir = r["out"].as<std::string>();
+  make_output_dir(dir);
+  std::cout << "millsim theory: scene " << scene.source_path << ", R = " << scene.mill.radius_m << " m, omega = "
+            << scene.mill.speed_rad_s << " rad/s (" << 100 * scene.speed_fraction_critical() << " % of critical)\n";
+  print_theory_table(std::cout, rows, rounding);
+  write_theory_outputs(scene, rows, rounding, dir, "theory.csv");
+  std::cout << "wrote " << join_path(dir, "theory.csv") << ", " << join_path(dir, "fig3_theta_theory.png") << "\n";
+  return 0;
+}
+
+}  // namespace millsim::app

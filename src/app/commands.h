@@ -1,0 +1,23 @@
+// The millsim program's commands. Each takes the arguments after its name (argv[0] = "millsim <cmd>")
+// and returns the exit status; InputError and RunError propagate to main(), which prints them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace millsim::app {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(int argc, char** argv);
+};
+
+/// All commands, in the order `millsim --help` lists them.
+const std::vector<Command>& commands();
+
+int cmd_theory(int argc, char** argv);
+int cmd_charge(int argc, char** argv);
+int cmd_check(int argc, char** argv);
+
+}  // namespace millsim::app

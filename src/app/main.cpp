@@ -1,0 +1,61 @@
+// millsim: a DEM simulator of the charge of a tumbling ball mill. See README.md.
+#include <cstring>
+#include <iostream>
+
+#include "app/commands.h"
+#include "util/error.h"
+
+namespace millsim::app {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> list = {
+      {"theory", "the paper's theory: detachment, collision point D, max-vibration point B, theta (Table 1, Fig. 3)", cmd_theory},
+      {"charge", "build a scene's charge and report counts, masses, bulk volumes and the static bed", cmd_charge},
+      {"check", "parse and validate a scene, print it resolved", cmd_check},
+  };
+  return list;
+}
+
+}  // namespace millsim::app
+
+namespace {
+
+void print_usage() {
+  std::cout << "millsim " MILLSIM_VERSION " - DEM simulator of the charge in a tumbling ball mill\n\n"
+               "usage: millsim <command> [options]     (millsim <command> --help for its options)\n\ncommands:\n";
+  for (const auto& c : millsim::app::commands()) std::cout << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
+  std::cout << "\nUnits are SI; angles are in degrees, theta measured on the shell from the bottom point C\n"
+               "in the direction of the shell's rotation (README, 'Angle convention').\n"
+               "Exit status: 0 ok, 2 bad input, 3 numerical trouble in a run, 130 interrupted.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    print_usage();
+    return argc < 2 ? millsim::kExitInput : millsim::kExitOk;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::cout << "millsim " MILLSIM_VERSION " (" MILLSIM_BUILD_TYPE ", Bullet " MILLSIM_BULLET_PRECISION ")\n";
+    return 0;
+  }
+  for (const auto& c : millsim::app::commands()) {
+    if (std::strcmp(argv[1], c.name) != 0) continue;
+    std::string prog = std::string("millsim ") + c.name;
+    argv[1] = prog.data();
+    try {
+      return c.run(argc - 1, argv + 1);
+    } catch (const millsim::InputError& e) {
+      std::cerr << "millsim: error: " << e.what() << std::endl;
+      return millsim::kExitInput;
+    } catch (const millsim::RunError& e) {
+      std::cerr << "millsim: run failed: " << e.what() << std::endl;
+      return millsim::kExitRun;
+    }
+  }
+  std::cerr << "millsim: error: unknown command '" << argv[1] << "'; allowed:";
+  for (const auto& c : millsim::app::commands()) std::cerr << " " << c.name;
+  std::cerr << " (see millsim --help)" << std::endl;
+  return millsim::kExitInput;
+}

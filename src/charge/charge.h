@@ -1,0 +1,49 @@
+// Charge builder: the particle list of one slice of the mill, built from the scene and its seed.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "scene/scene.h"
+#include "scene/static_bed.h"
+
+namespace millsim {
+
+/// One particle as built (initial state: at rest).
+struct Particle {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< centre, mill frame. m
+  double radius_m = 0;                                   ///< m
+  double mass_kg = 0;                                    ///< kg
+  Species species = Species::Ball;
+};
+
+/// What the builder made, for reports.
+struct ChargeReport {
+  int balls = 0;                    ///< number of steel balls in the slice
+  int coal = 0;                     ///< number of coal particles in the slice
+  double ball_mass_kg = 0;          ///< built ball mass. kg
+  double ball_target_kg = 0;        ///< ball load x slice / length. kg
+  double coal_mass_kg = 0;          ///< built coal mass. kg
+  double coal_target_kg = 0;        ///< coal mass of the slice from Eq. (1). kg
+  double ball_bulk_m3 = 0;          ///< bulk volume of the slice's balls. m^3
+  double coal_bulk_m3 = 0;          ///< bulk volume of the slice's coal. m^3
+  double ball_diameter_mean_m = 0;  ///< number-mean ball diameter. m
+  double initial_top_z_m = 0;       ///< highest particle top of the loose initial packing. m
+  StaticBed bed;                    ///< static bed of the full mill at the scene's fill level
+};
+
+struct Charge {
+  std::vector<Particle> particles;  ///< balls first, then coal
+  ChargeReport report;
+};
+
+/// Builds the slice's particles: ball count from the load x slice / length, sizes sampled with the
+/// scene's seed, coal count from Eq. (1), then a loose non-overlapping packing (FCC lattice sites filled
+/// from the bottom, balls first, coal on top) inside the shell, clear of lifters and end walls.
+/// Same scene and seed -> the same list. Throws InputError when the charge does not fit.
+Charge build_charge(const Scene& scene);
+
+/// Radius of the circle that particles may occupy initially: inside the shell and below lifter tips. m
+double free_radius(const MillSpec& mill);
+
+}  // namespace millsim

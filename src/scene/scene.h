@@ -1,0 +1,195 @@
+// Scene: everything that defines one simulation, parsed and validated once, then immutable.
+//
+// Frame of reference for all of millsim (the paper's Fig. 2): x is the mill axis, O the mill centre,
+// z points up, gravity is (0, 0, -g). The lowest shell point is C = (0, 0, -R). The drum turns so that
+// the shell at C moves towards -y: the charge is lifted on the -y side and falls towards +y. Its angular
+// velocity vector is therefore (-omega, 0, 0).
+//
+// Angles on the shell (theta) are measured from C in the direction of the shell's rotation, 0-360 deg:
+// a point (y, z) has theta = atan2(-y, -z) mapped to [0, 360). The paper's B = (0, 0.83, -1.54) m is at
+// theta = 331.7 deg.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace millsim {
+
+/// Particle species. Walls are not species; see WallKind.
+enum class Species : std::uint8_t { Ball = 0, Coal = 1 };
+inline constexpr int kSpeciesCount = 2;
+
+/// Wall kinds of the drum.
+enum class WallKind : std::uint8_t { Shell = 0, EndWall = 1 };
+
+/// Liner: rectangular lifter bars on the shell. lifters == 0 is a bare (faceted) shell.
+struct LinerSpec {
+  int lifters = 0;               ///< number of lifter bars, equally spaced round the shell
+  double lifter_height_m = 0.0;  ///< radial height of a bar above the shell surface. m
+  double lifter_width_m = 0.0;   ///< tangential width of a bar. m
+};
+
+struct MillSpec {
+  double radius_m = 1.75;          ///< inner shell radius R. m
+  double length_m = 6.0;           ///< full mill length L (the slice stands for part of it). m
+  double speed_rad_s = 1.8399;     ///< drum angular speed omega (magnitude). rad/s
+  int shell_staves = 72;           ///< flat staves approximating the cylinder (inner faces at radius R)
+  double stave_thickness_m = 0.1;  ///< radial thickness of a stave. m
+  LinerSpec liner;
+
+  /// Critical speed sqrt(g/R). rad/s
+  double critical_speed_rad_s(double gravity_m_s2) const;
+  /// Effective mill volume pi R^2 L. m^3
+  double volume_m3() const;
+};
+
+/// One discrete ball size class.
+struct BallClass {
+  double diameter_m = 0.05;   ///< ball diameter. m
+  double mass_fraction = 1.0; ///< share of the ball load's mass (classes are normalised to sum 1)
+};
+
+struct BallSpec {
+  double load_kg = 38000.0;          ///< steel ball load of the full mill. kg
+  double density_kg_m3 = 7800.0;     ///< steel density. kg/m^3
+  double bed_porosity = 0.40;        ///< void fraction of the static ball bed (bulk volume = solid / (1 - porosity))
+  bool use_classes = false;          ///< false: diameters uniform (by number) in [min, max]
+  double diameter_min_m = 0.04;      ///< smallest diameter of the uniform distribution. m
+  double diameter_max_m = 0.06;      ///< largest diameter of the uniform distribution. m
+  std::vector<BallClass> classes;    ///< discrete classes when use_classes
+
+  /// Largest ball diameter of the distribution. m
+  double largest_diameter_m() const;
+  /// Smallest ball diameter of the distribution. m
+  double smallest_diameter_m() const;
+  /// Bulk (voids included) volume of the full mill's load. m^3
+  double bulk_volume_m3() const;
+};
+
+struct CoalSpec {
+  bool present = false;          ///< false: no [charge.coal] section, no coal particles
+  double fill_fraction = 0.0;    ///< fill level per the paper's Eq. (1): V_coal / (V_mill - V_ball). 1
+  double radius_m = 0.01;        ///< coal particle radius. m
+  double density_kg_m3 = 1300.0; ///< coal particle density. kg/m^3
+  double bed_porosity = 0.40;    ///< void fraction of the coal bed. 1
+};
+
+/// Contact coefficients of one pair type.
+struct PairCoefficients {
+  double friction = 0.5;           ///< Coulomb sliding friction coefficient. 1
+  double restitution = 0.5;        ///< normal coefficient of restitution. 1
+  double rolling_friction_m = 0.0; ///< rolling resistance lever arm (torque = mu_r_len * F_n). m
+};
+
+/// Pair types between particles and walls.
+enum class PairType : std::uint8_t { BallBall = 0, BallCoal, CoalCoal, BallWall, CoalWall, BallEnd, CoalEnd };
+inline constexpr int kPairTypeCount = 7;
+const char* pair_type_name(PairType t);
+PairType particle_pair(Species a, Species b);
+PairType wall_pair(Species s, WallKind w);
+
+struct ContactSpec {
+  /// Coefficients indexed by PairType.
+  std::array<PairCoefficients, kPairTypeCount> pairs{};
+  const PairCoefficients& operator[](PairType t) const { return pairs[static_cast<int>(t)]; }
+  PairCoefficients& operator[](PairType t) { return pairs[static_cast<int>(t)]; }
+};
+
+enum class EngineKind : std::uint8_t { Bullet = 0, Dem = 1 };
+const char* engine_kind_name(EngineKind k);
+
+struct BulletSettings {
+  int solver_iterations = 10;                     ///< sequential-impulse iterations per step
+  double split_penetration_threshold_m = -0.002;  ///< split impulse below this (negative) penetration. m
+  double restitution_velocity_threshold_m_s = 0.0;///< below this approach speed Bullet zeroes restitution. m/s
+  double contact_breaking_threshold_m = 0.001;    ///< gContactBreakingThreshold. m
+  double dbvt_margin_m = 0.005;                   ///< gDbvtMargin. m
+  double erp = 0.2;                               ///< Baumgarte error reduction for penetration. 1
+  int shell_segments = 12;                        ///< kinematic bodies the shell is split into
+};
+
+struct DemSettings {
+  double contact_time_s = 1e-3;     ///< duration of a ball-ball collision (sets the normal stiffness). s
+  double stiffness_N_m = 0.0;       ///< alternative to contact_time_s: ball-ball normal stiffness (0 = unused). N/m
+  double tangential_ratio = 2.0 / 7.0; ///< k_t / k_n. 1
+  double dt_fraction = 0.05;        ///< safe time step as a fraction of the shortest contact time. 1
+  bool allow_unstable_dt = false;   ///< run even when dt exceeds the safe fraction (stability studies only)
+  int threads = 0;                  ///< OpenMP threads (0 = all cores)
+  double skin_m = 0.0;              ///< Verlet-list skin (0 = automatic: 0.25 x smallest radius). m
+};
+
+struct EngineSpec {
+  EngineKind kind = EngineKind::Bullet;
+  double dt_s = 0.0;                ///< time step; 0 = the engine's automatic rule (see README). s
+  BulletSettings bullet;
+  DemSettings dem;
+};
+
+enum class HealthAction : std::uint8_t { Stop = 0, Warn = 1 };
+
+struct RunSpec {
+  double slice_length_m = 0.25;   ///< axial length of the simulated slice. m
+  double settle_s = 1.0;          ///< settling time with the drum at rest (t < 0). s
+  double startup_s = 1.0;         ///< rotation time before averages and statistics start. s
+  double duration_s = 5.0;        ///< rotation time (t from 0 to duration_s). s
+  std::uint64_t seed = 1;         ///< random seed of the charge builder
+  double gravity_m_s2 = 9.81;     ///< gravitational acceleration. m/s^2
+  HealthAction on_health = HealthAction::Stop; ///< what a failed health check does
+  double max_overlap_rel = 0.25;  ///< health: largest allowed overlap / smaller radius. 1
+};
+
+struct SnapshotSpec {
+  bool enabled = false;     ///< false: no [outputs.snapshots] section, no renderer
+  double every_s = 0.1;     ///< simulated time between snapshots. s
+  int width_px = 1280;      ///< image width. px
+  int height_px = 720;      ///< image height. px
+  std::string color = "species"; ///< "species" or "speed"
+  double slab_m = 0.0;      ///< draw only particles with |x| < slab_m / 2 (0 = all). m
+  bool caption = true;      ///< caption line with scene, fill, engine and time
+};
+
+struct OutputSpec {
+  double timeseries_every_s = 0.01; ///< interval of timeseries.csv rows and torque-balance checks. s
+  double frames_every_s = 0.0;      ///< particle frames (binary + VTK) interval; 0 = none. s
+  bool vtk = true;                  ///< also write legacy VTK for every particle frame
+  bool tracker = false;             ///< outermost-ball tracker (flights.csv, ball_C.csv)
+  bool profile = false;             ///< charge profile (profile.csv, shoulder/toe)
+  bool shell_impacts = false;       ///< shell impact map (shell_impacts.csv)
+  SnapshotSpec snapshots;
+};
+
+/// The complete, validated scene. Build with load_scene(); never modified afterwards.
+struct Scene {
+  std::string name;          ///< file stem of the top scene file
+  std::string source_path;   ///< path of the top scene file ("" for scenes built in code)
+  std::string resolved_toml; ///< the merged, resolved scene as TOML (for manifests)
+  std::string title;         ///< free text for captions and reports
+
+  MillSpec mill;
+  BallSpec balls;
+  CoalSpec coal;
+  ContactSpec contact;
+  EngineSpec engine;
+  RunSpec run;
+  OutputSpec outputs;
+
+  /// Fraction of critical speed omega / sqrt(g/R).
+  double speed_fraction_critical() const;
+};
+
+/// A scene with the documented defaults of every section and no coal (for tests and code-built scenes).
+Scene default_scene();
+
+/// Maps a dotted scene key ("mill.radius_m") to where it was set ("scenes/x.toml:12"), for messages.
+using KeyLocator = std::function<std::string(const std::string& key)>;
+
+/// Checks every value of a scene against its allowed range and the cross-checks between them
+/// (bed below the axis, slice thicker than the largest ball, ...). Throws millsim::InputError with
+/// "where: key: what is wrong; allowed: ..." on the first violation. load_scene() calls it; code that
+/// builds a Scene by hand calls it too. Without a locator, keys are reported at "<scene>".
+void validate_scene(const Scene& s, const KeyLocator& where = {});
+
+}  // namespace millsim

@@ -1,0 +1,30 @@
+// Error types. Three tiers, as in Jolt: assert() for programmer mistakes, InputError for bad input
+// (scene files, command-line values; exit status 2), RunError for numerical trouble met while simulating
+// (exit status 3). Messages name the file, key and what is allowed.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace millsim {
+
+/// Bad input: a scene key, a command-line option or a file. The message is complete
+/// ("file:line: key: what is wrong; allowed: ..."), ready to print.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// Numerical or physical trouble during a run (non-finite values, escaped particles, energy blow-up).
+class RunError : public std::runtime_error {
+ public:
+  explicit RunError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// Exit statuses of the millsim program.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInput = 2;
+inline constexpr int kExitRun = 3;
+inline constexpr int kExitInterrupted = 130;
+
+}  // namespace millsim

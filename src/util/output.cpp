@@ -1,0 +1,56 @@
+#include "util/output.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <unistd.h>
+
+#include "util/error.h"
+
+namespace fs = std::filesystem;
+
+namespace millsim {
+
+AtomicFile::AtomicFile(std::string path)
+    : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())), out_(tmp_, std::ios::binary) {
+  if (!out_) throw RunError("cannot write '" + tmp_ + "': " + std::strerror(errno));
+  out_.precision(10);
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    out_.close();
+    std::error_code ec;
+    fs::remove(tmp_, ec);
+  }
+}
+
+void AtomicFile::commit() {
+  if (committed_) return;
+  out_.flush();
+  const bool ok = static_cast<bool>(out_);
+  out_.close();
+  if (!ok) throw RunError("writing '" + path_ + "' failed");
+  std::error_code ec;
+  fs::rename(tmp_, path_, ec);
+  if (ec) throw RunError("cannot rename '" + tmp_ + "' to '" + path_ + "': " + ec.message());
+  committed_ = true;
+}
+
+void make_output_dir(const std::string& dir, const std::string& option) {
+  if (dir.empty()) throw InputError(option + ": no output directory given; allowed: a directory path");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw InputError(option + ": cannot create directory '" + dir + "': " + (ec ? ec.message() : "not a directory"));
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  AtomicFile f(path);
+  f << content;
+  f.commit();
+}
+
+std::string join_path(const std::string& dir, const std::string& name) { return (fs::path(dir) / name).string(); }
+
+}  // namespace millsim

@@ -1,0 +1,39 @@
+#include "util/plot.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "util/error.h"
+#include "util/output.h"
+
+namespace fs = std::filesystem;
+
+namespace millsim {
+
+bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+std::string gnuplot_png_terminal(int w, int h) {
+  return "set terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) + " font 'Sans,11'\n";
+}
+
+void run_gnuplot(const std::string& dir, const std::string& png_name, const std::string& script) {
+  if (!gnuplot_available())
+    throw RunError("gnuplot not found: install the Debian package gnuplot-nox to make " + png_name);
+  const std::string stem = fs::path(png_name).stem().string();
+  const std::string tmp_png = png_name + ".tmp.png";
+  // The kept script makes the figure by itself (`gnuplot fig.gp`); millsim points it at a temporary
+  // name first so that a failed plot never leaves a figure that looks whole.
+  write_file_atomic(join_path(dir, stem + ".gp"),
+                    "if (!exists(\"outfile\")) outfile = '" + png_name + "'\n" + script);
+  const std::string log = stem + ".gp.log";
+  const std::string cmd = "cd '" + dir + "' && gnuplot -e \"outfile='" + tmp_png + "'\" '" + stem + ".gp' 2> '" + log + "'";
+  const int rc = std::system(cmd.c_str());
+  std::error_code ec;
+  if (rc != 0 || !fs::exists(join_path(dir, tmp_png)))
+    throw RunError("gnuplot failed making " + join_path(dir, png_name) + " (see " + join_path(dir, log) + ")");
+  fs::remove(join_path(dir, log), ec);
+  fs::rename(join_path(dir, tmp_png), join_path(dir, png_name), ec);
+  if (ec) throw RunError("cannot rename plot to " + png_name + ": " + ec.message());
+}
+
+}  // namespace millsim

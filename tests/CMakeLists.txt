@@ -1,0 +1,27 @@
+# One doctest binary; ctest runs each suite as its own test. Suites labelled `validation` are slow
+# and left out of the default run (ctest -LE validation); run them with ctest -L validation.
+file(GLOB MILLSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(millsim_tests ${MILLSIM_TEST_SOURCES})
+target_link_libraries(millsim_tests PRIVATE millsim_core)
+target_compile_definitions(millsim_tests PRIVATE
+  MILLSIM_BINARY="$<TARGET_FILE:millsim>"
+  MILLSIM_SCENES_DIR="${CMAKE_SOURCE_DIR}/scenes")
+if(MILLSIM_HAVE_RENDER)
+  target_link_libraries(millsim_tests PRIVATE millsim_render)
+  target_compile_definitions(millsim_tests PRIVATE MILLSIM_HAVE_RENDER=1)
+endif()
+add_dependencies(millsim_tests millsim)
+
+# Fast suites (default run).
+set(MILLSIM_FAST_SUITES scene theory charge cli)
+# Slow suites (ctest -L validation).
+set(MILLSIM_VALIDATION_SUITES)
+
+foreach(suite ${MILLSIM_FAST_SUITES})
+  add_test(NAME ${suite} COMMAND millsim_tests --test-suite=${suite} --no-version)
+  set_tests_properties(${suite} PROPERTIES LABELS "unit" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endforeach()
+foreach(suite ${MILLSIM_VALIDATION_SUITES})
+  add_test(NAME ${suite} COMMAND millsim_tests --test-suite=${suite} --no-version)
+  set_tests_properties(${suite} PROPERTIES LABELS "validation" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endforeach()

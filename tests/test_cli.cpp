@@ -1,0 +1,99 @@
+// The millsim program: exit statuses, messages, and that bad input writes nothing.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(MILLSIM_BINARY) + " " + args + " 2>&1";
+  Result r{-1, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string temp_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("millsim_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d.string();
+}
+
+}  // namespace
+
+TEST_SUITE("cli") {
+  TEST_CASE("--help lists the commands; each command's --help lists its options with defaults") {
+    Result r = run("--help");
+    CHECK(r.status == 0);
+    CHECK(r.output.find("theory") != std::string::npos);
+    Result t = run("theory --help");
+    CHECK(t.status == 0);
+    CHECK(t.output.find("--fill") != std::string::npos);
+    CHECK(t.output.find("(default: 0,5,10,15)") != std::string::npos);
+  }
+
+  TEST_CASE("theory writes the table and the figure") {
+    const std::string dir = temp_dir("theory");
+    Result r = run("theory " MILLSIM_SCENES_DIR "/paper/mill.toml --fill 0,5,10,15 --rounding paper --out " + dir);
+    CHECK(r.status == 0);
+    CHECK(r.output.find("331.7") != std::string::npos);
+    CHECK(r.output.find("rounded to 0.01 as in the paper") != std::string::npos);
+    std::ifstream f(dir + "/theory.csv");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    CHECK(ss.str().find("fill_pct,bed_height_m,G_y,G_z,vG_y,vG_z,D_y,D_z,B_y,B_z,theta_deg,flight_time_s,impact_speed_m_s") !=
+          std::string::npos);
+    CHECK(fs::file_size(dir + "/fig3_theta_theory.png") > 1000);
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("bad input: exit status 2, the message names the key, nothing written") {
+    const std::string dir = temp_dir("bad");
+    Result r = run("theory " MILLSIM_SCENES_DIR "/paper/mill.toml --set mill.speed_rpm=-3 --out " + dir);
+    CHECK(r.status == 2);
+    CHECK(r.output.find("mill.speed_rpm") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir));
+    Result r2 = run("theory " MILLSIM_SCENES_DIR "/paper/mill.toml --fill 0,abc --out " + dir);
+    CHECK(r2.status == 2);
+    CHECK(r2.output.find("--fill") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir));
+    Result r3 = run("theory /no/such/scene.toml --out " + dir);
+    CHECK(r3.status == 2);
+    CHECK_FALSE(fs::exists(dir));
+    Result r4 = run("nosuchcommand");
+    CHECK(r4.status == 2);
+  }
+}
+
+TEST_CASE("the README's test command is the one .ci/run runs" * doctest::test_suite("cli")) {
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  const std::string root = std::string(MILLSIM_SCENES_DIR) + "/..";
+  const std::string ci = slurp(root + "/.ci/run");
+  const std::string readme = slurp(root + "/README.md");
+  const auto pos = ci.find(".ci/install-deps &&");
+  REQUIRE(pos != std::string::npos);
+  const std::string cmd = ci.substr(pos, ci.find('\n', pos) - pos);
+  CHECK(readme.find(cmd) != std::string::npos);
+}

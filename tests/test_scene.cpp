@@ -1,0 +1,153 @@
+// Scene files: defaults, includes, overrides, and one test per kind of bad input.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+#include "scene/scene_loader.h"
+#include "util/error.h"
+
+using namespace millsim;
+
+namespace {
+
+/// The error message load_scene_text gives for a scene, or "" when it loads.
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    load_scene_text(text, "bad.toml", sets, MILLSIM_SCENES_DIR "/paper");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool has(const std::string& msg, const std::string& part) { return msg.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST_SUITE("scene") {
+  TEST_CASE("an empty scene takes the documented defaults and has no coal, no renderer, no tracker") {
+    const Scene s = load_scene_text("", "empty.toml");
+    CHECK(s.mill.radius_m == 1.75);
+    CHECK(s.run.slice_length_m == 0.25);
+    CHECK_FALSE(s.coal.present);
+    CHECK_FALSE(s.outputs.snapshots.enabled);
+    CHECK_FALSE(s.outputs.tracker);
+    CHECK(s.engine.kind == EngineKind::Bullet);
+  }
+
+  TEST_CASE("the paper mill: 3.5 m x 6 m, 17.57 r/min = 77 % of critical") {
+    const Scene s = load_scene(MILLSIM_SCENES_DIR "/paper/mill.toml");
+    CHECK(s.mill.radius_m == 1.75);
+    CHECK(s.mill.length_m == 6.0);
+    CHECK(s.mill.speed_rad_s == doctest::Approx(17.57 * 2 * M_PI / 60));
+    CHECK(s.speed_fraction_critical() == doctest::Approx(0.777).epsilon(0.002));
+    CHECK(s.balls.load_kg == 38000);
+    CHECK(s.balls.bulk_volume_m3() == doctest::Approx(8.12).epsilon(0.001));
+  }
+
+  TEST_CASE("a fill file includes the base mill and adds coal") {
+    const Scene s = load_scene(MILLSIM_SCENES_DIR "/paper/fill15.toml");
+    CHECK(s.coal.present);
+    CHECK(s.coal.fill_fraction == doctest::Approx(0.15));
+    CHECK(s.coal.radius_m == 0.01);
+    CHECK(s.mill.liner.lifters > 0);
+    CHECK(s.name == "fill15");
+  }
+
+  TEST_CASE("an include is overridden by the including file, --set overrides both") {
+    const Scene s = load_scene_text("include = \"mill.toml\"\n[mill]\nspeed_frac_critical = 0.5\n", "over.toml",
+                                    {"run.slice_length_m=0.3", "engine.kind=dem", "outputs.tracker=false"},
+                                    MILLSIM_SCENES_DIR "/paper");
+    CHECK(s.mill.speed_rad_s == doctest::Approx(0.5 * std::sqrt(9.81 / 1.75)));
+    CHECK(s.mill.length_m == 6.0);
+    CHECK(s.run.slice_length_m == 0.3);
+    CHECK(s.engine.kind == EngineKind::Dem);
+    CHECK_FALSE(s.outputs.tracker);
+  }
+
+  TEST_CASE("speed given both ways is refused") {
+    const std::string m = error_of("include = \"mill.toml\"\n[mill]\nspeed_frac_critical = 0.5\nspeed_rpm = 3.0\n");
+    CHECK(has(m, "mill.speed"));
+    CHECK(has(m, "one of them"));
+  }
+
+  TEST_CASE("bad input: unknown key names the file, line, key and the allowed keys") {
+    const std::string m = error_of("[mill]\ndiameter_m = 3.5\nlenght_m = 6.0\n");
+    CHECK(has(m, "bad.toml:3: mill.lenght_m: unknown key"));
+    CHECK(has(m, "length_m"));
+  }
+
+  TEST_CASE("bad input: unknown section") {
+    const std::string m = error_of("[mil]\ndiameter_m = 3.5\n");
+    CHECK(has(m, "bad.toml:1: mil: unknown key"));
+    CHECK(has(m, "mill"));
+  }
+
+  TEST_CASE("bad input: wrong type") {
+    const std::string m = error_of("[mill]\ndiameter_m = \"big\"\n");
+    CHECK(has(m, "bad.toml:2: mill.diameter_m: wrong type"));
+    CHECK(has(m, "a number (m)"));
+    const std::string m2 = error_of("[mill]\nshell_staves = 72.5\n");
+    CHECK(has(m2, "mill.shell_staves: wrong type"));
+  }
+
+  TEST_CASE("bad input: negative or zero sizes") {
+    CHECK(has(error_of("[mill]\ndiameter_m = -3.5\n"), "bad.toml:2: mill.radius_m: -1.75 m is not allowed"));
+    CHECK(has(error_of("[mill]\nlength_m = 0\n"), "bad.toml:2: mill.length_m"));
+    CHECK(has(error_of("[charge]\nball_diameter_min_m = 0.0\n"), "charge.ball_diameter_min_m"));
+    CHECK(has(error_of("[charge]\nball_load_kg = -1\n"), "charge.ball_load_kg"));
+    CHECK(has(error_of("[charge.coal]\nfill_pct = 5\nradius_m = 0\n"), "charge.coal.radius_m"));
+  }
+
+  TEST_CASE("bad input: a fill level that puts the bed above the mill axis") {
+    const std::string m = error_of("include = \"mill.toml\"\n[charge.coal]\nfill_pct = 60\n");
+    CHECK(has(m, "bad.toml:3: charge.coal.fill_pct: 60 % puts the static bed surface"));
+    CHECK(has(m, "above the mill axis"));
+    CHECK(has(m, "41.8"));  // the largest allowed fill for this mill and load
+    CHECK(error_of("include = \"mill.toml\"\n[charge.coal]\nfill_pct = 41\n").empty());
+  }
+
+  TEST_CASE("bad input: speed <= 0") {
+    CHECK(has(error_of("[mill]\nspeed_rpm = 0\n"), "bad.toml:2: mill.speed_rpm: 0 r/min is not allowed"));
+    CHECK(has(error_of("[mill]\nspeed_frac_critical = -0.5\n"), "bad.toml:2: mill.speed_rpm"));
+  }
+
+  TEST_CASE("bad input: a slice too thin for the largest ball") {
+    const std::string m = error_of("[run]\nslice_length_m = 0.05\n");
+    CHECK(has(m, "bad.toml:2: run.slice_length_m: 0.05 m is too thin"));
+    CHECK(has(m, ">= 1.5 x its diameter = 0.09 m"));
+  }
+
+  TEST_CASE("bad input: a missing file, a missing include, an include cycle") {
+    std::string m;
+    try {
+      load_scene("/nonexistent/scene.toml");
+    } catch (const InputError& e) {
+      m = e.what();
+    }
+    CHECK(has(m, "/nonexistent/scene.toml"));
+    CHECK(has(m, "cannot open"));
+    const std::string m2 = error_of("include = \"nope.toml\"\n");
+    CHECK(has(m2, "bad.toml:1: include: cannot open"));
+    CHECK(has(m2, "nope.toml"));
+  }
+
+  TEST_CASE("bad input: --set with an unknown key or a bad value names --set") {
+    CHECK(has(error_of("", {"mill.colour=red"}), "--set: mill.colour: unknown key"));
+    CHECK(has(error_of("", {"mill.diameter_m=-1"}), "--set: mill.radius_m"));
+    CHECK(has(error_of("", {"engine.kind=ode"}), "--set: engine.kind: 'ode' is not allowed; allowed: \"bullet\", \"dem\""));
+    CHECK(has(error_of("", {"nokey"}), "--set"));
+  }
+
+  TEST_CASE("bad input: TOML syntax errors give the line") {
+    CHECK(has(error_of("[mill]\ndiameter_m = = 3\n"), "bad.toml:2: TOML syntax error"));
+  }
+
+  TEST_CASE("bad input: out-of-range coefficients and enumerations") {
+    CHECK(has(error_of("[contact.ball_ball]\nrestitution = 1.5\n"), "bad.toml:2: contact.ball_ball.restitution"));
+    CHECK(has(error_of("[contact.ball_wall]\nfriction = -0.1\n"), "contact.ball_wall.friction"));
+    CHECK(has(error_of("[outputs.snapshots]\ncolor = \"plaid\"\n"), "outputs.snapshots.color"));
+    CHECK(has(error_of("[run]\nstartup_s = 9\nduration_s = 2\n"), "run.startup_s"));
+  }
+}
