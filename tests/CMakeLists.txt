@@ -13,7 +13,7 @@ endif()
 add_dependencies(millsim_tests millsim)
 
 # Fast suites (default run).
-set(MILLSIM_FAST_SUITES scene theory charge cli)
+set(MILLSIM_FAST_SUITES scene theory charge cli bullet)
 # Slow suites (ctest -L validation).
 set(MILLSIM_VALIDATION_SUITES)
 

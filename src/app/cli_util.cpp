@@ -41,6 +41,14 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   return out;
 }
 
+std::vector<std::string> parse_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
 std::string scenes_dir() {
   if (const char* env = std::getenv("MILLSIM_SCENES")) return env;
   if (fs::is_directory("scenes/paper")) return "scenes";

@@ -18,6 +18,9 @@ bool handle_help(const cxxopts::Options& opts, const cxxopts::ParseResult& r);
 /// Parses "0,5,10,15" into numbers; throws InputError naming the option.
 std::vector<double> parse_number_list(const std::string& text, const std::string& option);
 
+/// Splits "a,b,c" into its items (empty items dropped).
+std::vector<std::string> parse_list(const std::string& text);
+
 /// Finds a scene by path: as given, then under the scenes/ folder of the source tree.
 std::string resolve_scene_path(const std::string& path);
 

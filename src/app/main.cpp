@@ -12,6 +12,8 @@ const std::vector<Command>& commands() {
       {"theory", "the paper's theory: detachment, collision point D, max-vibration point B, theta (Table 1, Fig. 3)", cmd_theory},
       {"charge", "build a scene's charge and report counts, masses, bulk volumes and the static bed", cmd_charge},
       {"check", "parse and validate a scene, print it resolved", cmd_check},
+      {"run", "run one scene (settle, rotate, measure power, track, record)", cmd_run},
+      {"bench", "benchmark table: wall time per simulated second, particle-steps/s, memory", cmd_bench},
   };
   return list;
 }

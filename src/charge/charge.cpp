@@ -142,7 +142,7 @@ Charge build_charge(const Scene& s) {
     const double play = 0.5 * spacing - r - 1e-5;
     Eigen::Vector3d p = sites[i];
     for (int d = 0; d < 3; ++d) p[d] += play > 0 ? rng.uniform(-play, play) / std::sqrt(3.0) : 0.0;
-    ch.particles.push_back({p, r, sphere_mass(r, s.balls.density_kg_m3), Species::Ball});
+    ch.particles.push_back({p, r, sphere_mass(r, s.balls.density_kg_m3), Species::Ball, Eigen::Vector3d::Zero()});
     grid.add(p, r);
     top = std::max(top, p.z() + r);
     rep.ball_mass_kg += ch.particles.back().mass_kg;
@@ -169,7 +169,7 @@ Charge build_charge(const Scene& s) {
       if (placed == n) break;
       if (p.z() < z_from) continue;
       if (!grid.clear(p, rc + 1e-5)) continue;
-      ch.particles.push_back({p, rc, mc, Species::Coal});
+      ch.particles.push_back({p, rc, mc, Species::Coal, Eigen::Vector3d::Zero()});
       top = std::max(top, p.z() + rc);
       ++placed;
     }

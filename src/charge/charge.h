@@ -15,6 +15,7 @@ struct Particle {
   double radius_m = 0;                                   ///< m
   double mass_kg = 0;                                    ///< kg
   Species species = Species::Ball;
+  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  ///< initial velocity (the builder leaves 0). m/s
 };
 
 /// What the builder made, for reports.

@@ -184,6 +184,9 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
   c.range("engine.bullet.contact_breaking_threshold_m", e.bullet.contact_breaking_threshold_m, 0.0, 0.1, "m");
   c.range("engine.bullet.dbvt_margin_m", e.bullet.dbvt_margin_m, 0.0, 0.1, "m");
   c.range("engine.bullet.erp", e.bullet.erp, 0.0, 1.0, "");
+  c.range("engine.bullet.split_turn_erp", e.bullet.split_turn_erp, 0.0, 1.0, "");
+  c.range("engine.bullet.linear_slop_m", e.bullet.linear_slop_m, 0.0, 0.01, "m");
+  c.range("engine.bullet.friction_directions", e.bullet.friction_directions, 1, 2, "");
   c.range("engine.bullet.shell_segments", e.bullet.shell_segments, 1, std::max(1, m.shell_staves), "");
   c.positive("engine.dem.contact_time_s", e.dem.contact_time_s, "s");
   c.at_least("engine.dem.stiffness_N_m", e.dem.stiffness_N_m, 0.0, "N/m (0 = from contact_time_s)");
@@ -203,7 +206,8 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
                                      " m); allowed: <= mill.length_m");
   c.at_least("run.settle_s", r.settle_s, 0.0, "s");
   c.at_least("run.duration_s", r.duration_s, 0.0, "s");
-  c.range("run.startup_s", r.startup_s, 0.0, r.duration_s, "s (at most run.duration_s)");
+  c.range("run.startup_s", r.startup_s, 0.0, r.duration_s, "s");
+  c.range("run.spinup_s", r.spinup_s, 0.0, r.startup_s, "s");
   c.range("run.gravity_m_s2", r.gravity_m_s2, 0.0, 1000.0, "m/s^2");
   c.range("run.max_overlap_rel", r.max_overlap_rel, 1e-3, 1.0, "");
 

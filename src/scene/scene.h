@@ -104,10 +104,14 @@ const char* engine_kind_name(EngineKind k);
 struct BulletSettings {
   int solver_iterations = 10;                     ///< sequential-impulse iterations per step
   double split_penetration_threshold_m = -0.002;  ///< split impulse below this (negative) penetration. m
-  double restitution_velocity_threshold_m_s = 0.0;///< below this approach speed Bullet zeroes restitution. m/s
+  double restitution_velocity_threshold_m_s = 0.05;///< impact speed: faster contacts get restitution and no Baumgarte. m/s
   double contact_breaking_threshold_m = 0.001;    ///< gContactBreakingThreshold. m
   double dbvt_margin_m = 0.005;                   ///< gDbvtMargin. m
-  double erp = 0.2;                               ///< Baumgarte error reduction for penetration. 1
+  double erp = 0.2;                               ///< penetration correction rate per step (m_erp2): Baumgarte above the split threshold, split impulse below. 1
+  double split_turn_erp = 0.1;                    ///< rotational part of the split-impulse correction. 1
+  double linear_slop_m = 0.0;                     ///< penetration left uncorrected (m_linearSlop). m
+  int friction_directions = 2;                    ///< 1 (Bullet's default, along the slip) or 2 (the whole tangent plane)
+  bool wall_speculative = false;                  ///< solve wall contacts before they touch (Bullet's default; eats the bounce)
   int shell_segments = 12;                        ///< kinematic bodies the shell is split into
 };
 
@@ -133,12 +137,13 @@ enum class HealthAction : std::uint8_t { Stop = 0, Warn = 1 };
 struct RunSpec {
   double slice_length_m = 0.25;   ///< axial length of the simulated slice. m
   double settle_s = 1.0;          ///< settling time with the drum at rest (t < 0). s
-  double startup_s = 1.0;         ///< rotation time before averages and statistics start. s
+  double spinup_s = 0.5;          ///< the drum speed ramps linearly from 0 to full over this time after t = 0. s
+  double startup_s = 1.0;         ///< rotation time before averages and statistics start (>= spinup_s). s
   double duration_s = 5.0;        ///< rotation time (t from 0 to duration_s). s
   std::uint64_t seed = 1;         ///< random seed of the charge builder
   double gravity_m_s2 = 9.81;     ///< gravitational acceleration. m/s^2
   HealthAction on_health = HealthAction::Stop; ///< what a failed health check does
-  double max_overlap_rel = 0.25;  ///< health: largest allowed overlap / smaller radius. 1
+  double max_overlap_rel = 0.5;   ///< health: largest allowed overlap / smaller radius (Bullet finds contacts only on overlap, ~v dt deep). 1
 };
 
 struct SnapshotSpec {

@@ -287,6 +287,7 @@ Scene read_scene(const toml::table& root, Context& ctx) {
   Reader run = top.table("run");
   s.run.slice_length_m = run.number("slice_length_m", s.run.slice_length_m, "m");
   s.run.settle_s = run.number("settle_s", s.run.settle_s, "s");
+  s.run.spinup_s = run.number("spinup_s", s.run.spinup_s, "s");
   s.run.startup_s = run.number("startup_s", s.run.startup_s, "s");
   s.run.duration_s = run.number("duration_s", s.run.duration_s, "s");
   {
@@ -390,6 +391,10 @@ Scene read_scene(const toml::table& root, Context& ctx) {
     bs.contact_breaking_threshold_m = b.number("contact_breaking_threshold_m", bs.contact_breaking_threshold_m, "m");
     bs.dbvt_margin_m = b.number("dbvt_margin_m", bs.dbvt_margin_m, "m");
     bs.erp = b.number("erp", bs.erp, "1");
+    bs.split_turn_erp = b.number("split_turn_erp", bs.split_turn_erp, "1");
+    bs.linear_slop_m = b.number("linear_slop_m", bs.linear_slop_m, "m");
+    bs.wall_speculative = b.boolean("wall_speculative", bs.wall_speculative);
+    bs.friction_directions = static_cast<int>(b.integer("friction_directions", bs.friction_directions));
     bs.shell_segments = static_cast<int>(b.integer("shell_segments", bs.shell_segments));
     b.finish();
     Reader d = engine.table("dem");

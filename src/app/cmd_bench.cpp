@@ -1,0 +1,206 @@
+// millsim bench: the benchmark table. Each case runs in its own process (so peak memory is per case):
+// build the charge, settle, spin up, then time a fixed stretch of rotation at full speed.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "engine/drum_geometry.h"
+#include "observe/health_monitor.h"
+#include "observe/power_meter.h"
+#include "run/runner.h"
+#include "scene/scene_loader.h"
+#include "util/error.h"
+#include "util/output.h"
+
+namespace millsim::app {
+namespace {
+
+struct BenchCase {
+  const char* name;
+  const char* scene;
+  std::vector<std::string> sets;
+  const char* what;
+};
+
+const std::vector<BenchCase>& bench_cases() {
+  static const std::vector<BenchCase> cases = {
+      {"paper-balls", "paper/fill0.toml", {}, "paper mill, 0.25 m ball-only slice"},
+      {"paper-coal15", "paper/fill15.toml", {}, "paper mill, 0.25 m slice at 15 % fill (coal r = 0.01 m)"},
+      {"paper-balls-long", "paper/fill0.toml", {"run.slice_length_m=1.0"}, "paper mill, 1.0 m ball-only slice (4x longer)"},
+  };
+  return cases;
+}
+
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/// Runs one case in this process and prints its result as one JSON line.
+int run_child(const BenchCase& c, const std::string& engine, double settle_s, double measure_s, const std::vector<std::string>& extra) {
+  std::vector<std::string> sets = c.sets;
+  sets.push_back("engine.kind=" + engine);
+  sets.push_back("run.settle_s=" + std::to_string(settle_s));
+  sets.push_back("run.spinup_s=0.2");
+  sets.push_back("run.startup_s=0.2");
+  sets.push_back("run.duration_s=" + std::to_string(0.3 + measure_s));
+  sets.push_back("run.on_health=\"warn\"");
+  for (const auto& e : extra) sets.push_back(e);
+  const Scene scene = load_scene(resolve_scene_path(c.scene), sets);
+  const Charge charge = build_charge(scene);
+  auto eng = make_engine(scene, charge);
+  const DrumGeometry geo = make_drum_geometry(scene);
+  RunContext ctx{scene, geo, eng->info(), ""};
+  HealthMonitor health;
+  PowerMeter power;
+  health.begin(ctx, eng->frame());
+  power.begin(ctx, eng->frame());
+  auto advance_to = [&](double t) {
+    while (eng->frame().time_s < t - 0.5 * ctx.engine.dt_s) {
+      eng->step();
+      health.observe(eng->frame());
+      power.observe(eng->frame());
+    }
+  };
+  advance_to(0.3);  // settled, spun up, 0.1 s at full speed
+  const long step0 = eng->frame().step;
+  const auto w0 = std::chrono::steady_clock::now();
+  const double c0 = thread_cpu_s();
+  advance_to(0.3 + measure_s);
+  const double cpu = thread_cpu_s() - c0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  const long steps = eng->frame().step - step0;
+  const double sim = steps * ctx.engine.dt_s;
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  nlohmann::json j;
+  j["case"] = c.name;
+  j["engine"] = ctx.engine.name;
+  j["precision"] = ctx.engine.precision;
+  j["threads"] = ctx.engine.threads;
+  j["particles"] = charge.particles.size();
+  j["balls"] = charge.report.balls;
+  j["coal"] = charge.report.coal;
+  j["dt_s"] = ctx.engine.dt_s;
+  j["steps"] = steps;
+  j["wall_s"] = wall;
+  j["cpu_s"] = cpu;
+  j["wall_s_per_sim_s"] = wall / sim;
+  j["particle_steps_per_s"] = double(steps) * charge.particles.size() / wall;
+  j["peak_rss_MB"] = ru.ru_maxrss / 1024.0;
+  j["state_hash"] = state_hash(eng->frame());
+  j["escaped"] = health.escaped();
+  std::cout << j.dump() << std::endl;
+  return 0;
+}
+
+std::string machine_line() {
+  std::string cpu = "unknown CPU";
+  std::ifstream f("/proc/cpuinfo");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  return cpu + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
+}
+
+}  // namespace
+
+int cmd_bench(int argc, char** argv) {
+  cxxopts::Options opts(argv[0], "Benchmark table: wall seconds per simulated second and particle-steps per second for fixed\n"
+                                 "scenes, each in its own process. Writes DIR/bench.csv and DIR/bench.md.");
+  opts.add_options()
+      ("engine", "engines to run, comma-separated: bullet, dem", cxxopts::value<std::string>()->default_value("bullet"))
+      ("cases", "cases to run, comma-separated (paper-balls, paper-coal15, paper-balls-long) or all", cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))
+      ("settle", "settling time before timing, s", cxxopts::value<double>()->default_value("0.5"))
+      ("measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))
+      ("set", "extra scene override for every case (repeatable)", cxxopts::value<std::vector<std::string>>())
+      ("out", "output directory", cxxopts::value<std::string>()->default_value("out/bench"))
+      ("child", "internal: run one case and print JSON", cxxopts::value<std::string>()->default_value(""))
+      ("h,help", "print this help");
+  auto r = parse_or_throw(opts, argc, argv);
+  if (handle_help(opts, r)) return 0;
+  const double settle = r["settle"].as<double>(), measure = r["measure"].as<double>();
+  if (!(settle >= 0.2)) throw InputError("--settle: must be >= 0.2 s");
+  if (!(measure > 0)) throw InputError("--measure: must be > 0 s");
+  std::vector<std::string> extra;
+  if (r.count("set")) extra = r["set"].as<std::vector<std::string>>();
+  const std::string child = r["child"].as<std::string>();
+  if (!child.empty()) {
+    const auto colon = child.find(':');
+    for (const auto& c : bench_cases())
+      if (child.substr(0, colon) == c.name) return run_child(c, child.substr(colon + 1), settle, measure, extra);
+    throw InputError("--child: unknown case " + child);
+  }
+
+  std::vector<std::string> engines, cases;
+  for (const auto& e : parse_list(r["engine"].as<std::string>())) {
+    if (e != "bullet" && e != "dem") throw InputError("--engine: '" + e + "' is not allowed; allowed: bullet, dem");
+    engines.push_back(e);
+  }
+  std::string case_list = r["cases"].as<std::string>();
+  if (case_list == "all") case_list = "paper-balls,paper-coal15,paper-balls-long";
+  for (const auto& c : parse_list(case_list)) {
+    bool known = false;
+    for (const auto& bc : bench_cases()) known = known || c == bc.name;
+    if (!known) throw InputError("--cases: '" + c + "' is not a case; allowed: paper-balls, paper-coal15, paper-balls-long, all");
+    cases.push_back(c);
+  }
+  const std::string dir = r["out"].as<std::string>();
+  make_output_dir(dir);
+
+  std::vector<nlohmann::json> rows;
+  for (const auto& c : cases)
+    for (const auto& e : engines) {
+      std::string cmd = std::string("/proc/self/exe bench --child ") + c + ":" + e + " --settle " + std::to_string(settle) +
+                        " --measure " + std::to_string(measure);
+      for (const auto& x : extra) cmd += " --set '" + x + "'";
+      std::cerr << "bench: " << c << " (" << e << ") ..." << std::flush;
+      FILE* p = popen(cmd.c_str(), "r");
+      std::string out;
+      char buf[4096];
+      while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+      const int st = pclose(p);
+      if (st != 0) throw RunError("bench case " + c + " (" + e + ") failed: " + out);
+      rows.push_back(nlohmann::json::parse(out.substr(out.rfind('{'))));
+      std::cerr << " " << rows.back()["wall_s_per_sim_s"].get<double>() << " wall s per simulated s" << std::endl;
+    }
+
+  AtomicFile csv(join_path(dir, "bench.csv"));
+  csv << "# millsim " MILLSIM_VERSION " bench, " << machine_line() << "\n";
+  csv << "case,engine,precision,threads,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,peak_rss_MB,state_hash\n";
+  std::ostringstream md;
+  md << "Machine: " << machine_line() << "; millsim " MILLSIM_VERSION " (" MILLSIM_BUILD_TYPE ")\n\n"
+     << "| case | engine | particles | dt s | wall s per simulated s | particle-steps/s | peak memory MB |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& j : rows) {
+    char line[512];
+    std::snprintf(line, sizeof line, "%s,%s,%s,%d,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s\n", j["case"].get<std::string>().c_str(),
+                  j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
+                  j["particles"].get<size_t>(), j["balls"].get<int>(), j["coal"].get<int>(), j["dt_s"].get<double>(), j["steps"].get<long>(),
+                  j["wall_s"].get<double>(), j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(),
+                  j["particle_steps_per_s"].get<double>(), j["peak_rss_MB"].get<double>(), j["state_hash"].get<std::string>().c_str());
+    csv << line;
+    std::snprintf(line, sizeof line, "| %s | %s (%s, %d thr) | %zu | %.3g | %.2f | %.3g | %.0f |\n", j["case"].get<std::string>().c_str(),
+                  j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
+                  j["particles"].get<size_t>(), j["dt_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(),
+                  j["particle_steps_per_s"].get<double>(), j["peak_rss_MB"].get<double>());
+    md << line;
+  }
+  csv.commit();
+  write_file_atomic(join_path(dir, "bench.md"), md.str());
+  std::cout << md.str();
+  return 0;
+}
+
+}  // namespace millsim::app

@@ -1,0 +1,65 @@
+// millsim run SCENE [--engine bullet|dem] [--set k=v ...] --out DIR
+#include <iostream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "run/runner.h"
+#include "scene/scene_loader.h"
+#include "util/error.h"
+#include "util/progress.h"
+
+namespace millsim::app {
+
+int cmd_run(int argc, char** argv) {
+  std::string cmdline;
+  for (int i = 0; i < argc; ++i) cmdline += (i ? " " : "") + std::string(argv[i]);
+  cxxopts::Options opts(argv[0], "Run one scene: settle, rotate, measure. Writes DIR/summary.json, timeseries.csv, manifest.json\n"
+                                 "and what the scene's [outputs] ask for (frames, flights, profile, snapshots).");
+  opts.add_options()
+      ("scene", "scene file", cxxopts::value<std::string>())
+      ("engine", "engine: bullet or dem (default: the scene's engine.kind)", cxxopts::value<std::string>()->default_value(""))
+      ("set", "override a scene key, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
+      ("out", "output directory", cxxopts::value<std::string>())
+      ("quiet", "no progress line even on a terminal")
+      ("h,help", "print this help");
+  opts.parse_positional({"scene"});
+  opts.positional_help("SCENE");
+  auto r = parse_or_throw(opts, argc, argv);
+  if (handle_help(opts, r)) return 0;
+  if (!r.count("scene")) throw InputError("millsim run: no SCENE given; allowed: a scene file such as scenes/paper/fill0.toml");
+  if (!r.count("out")) throw InputError("millsim run: --out: missing; allowed: an output directory");
+  std::vector<std::string> sets;
+  if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
+  const std::string engine = r["engine"].as<std::string>();
+  if (!engine.empty()) {
+    if (engine != "bullet" && engine != "dem") throw InputError("--engine: '" + engine + "' is not allowed; allowed: bullet, dem");
+    sets.push_back("engine.kind=" + engine);
+  }
+  const Scene scene = load_scene(resolve_scene_path(r["scene"].as<std::string>()), sets);
+
+  RunOptions ro;
+  ro.out_dir = r["out"].as<std::string>();
+  ro.progress = !r.count("quiet") && ProgressBar::stderr_is_terminal();
+  ro.command_line = cmdline;
+  install_interrupt_handler();
+  const RunOutcome out = run_scene(scene, ro);
+  const auto& j = out.summary;
+  std::cout << "millsim run: " << scene.name << " (" << j["engine"].get<std::string>() << ", " << j["balls"] << " balls, " << j["coal"]
+            << " coal, dt = " << j["dt_s"] << " s)\n"
+            << "  simulated " << j["simulated_s"] << " s in " << j["wall_s"] << " s wall (" << j["wall_s_per_simulated_s"]
+            << " wall s per simulated s, " << j["particle_steps_per_s"] << " particle-steps/s)\n"
+            << "  power " << j["power_W_per_m"] << " W/m, " << j["power_kW_full_mill"] << " kW for the full mill (Bond: " << j["bond_power_kW"]
+            << " kW); torque balance error " << j["torque_balance_rel_error"] << "\n"
+            << "  escaped " << j["escaped"] << ", max overlap " << j["max_overlap_rel"] << " of the radius; wrote " << ro.out_dir << "\n";
+  if (out.failed) {
+    std::cerr << "millsim run: stopped by a health check: " << out.failure << "\n  (outputs written and marked partial)" << std::endl;
+    return kExitRun;
+  }
+  if (out.interrupted) {
+    std::cerr << "millsim run: interrupted; outputs written and marked partial" << std::endl;
+    return kExitInterrupted;
+  }
+  return 0;
+}
+
+}  // namespace millsim::app

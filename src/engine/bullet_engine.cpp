@@ -1,0 +1,418 @@
+#include "engine/bullet_engine.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+
+#include <algorithm>
+#include <limits>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "engine/drum_geometry.h"
+
+namespace millsim {
+namespace {
+
+// User indices of collision objects: species for particles, these for drum walls.
+constexpr int kShellIndex = 2;
+constexpr int kEndIndex = 3;
+
+/// Pair coefficients looked up by (user index, user index); every body points at its world's table.
+struct MaterialTable {
+  std::array<std::array<PairCoefficients, 4>, 4> pair{};
+};
+
+const PairCoefficients& lookup(const btCollisionObject* a, const btCollisionObject* b) {
+  const auto* t = static_cast<const MaterialTable*>(a->getUserPointer());
+  return t->pair[a->getUserIndex()][b->getUserIndex()];
+}
+// Combine callbacks: a pair gets exactly the scene's value for its pair type (Bullet's default is the product).
+btScalar combined_friction(const btCollisionObject* a, const btCollisionObject* b) { return btScalar(lookup(a, b).friction); }
+btScalar combined_restitution(const btCollisionObject* a, const btCollisionObject* b) { return btScalar(lookup(a, b).restitution); }
+btScalar combined_rolling(const btCollisionObject* a, const btCollisionObject* b) { return btScalar(lookup(a, b).rolling_friction_m); }
+btScalar combined_spinning(const btCollisionObject*, const btCollisionObject*) { return 0; }
+
+// Restitution that means what the scene says. For a contact that approaches faster than the impact
+// threshold, Bullet's target separation speed is e v plus the Baumgarte push erp p / dt of its
+// penetration p (up to v dt on the first contact step) when p is shallower than the split threshold,
+// which made e too large by up to erp (deeper ones go to split impulse, which adds no speed). The push
+// is kept (a deep bed needs it to stay up) and the contact's restitution is lowered by the same amount,
+// e' = e - erp p / (v dt), so that it separates at e v. Process-wide, like the other Bullet globals.
+double g_impact_speed = 0.05;  // m/s
+double g_erp_per_dt = 0;       // erp / dt. 1/s
+btScalar g_split_threshold = btScalar(-0.002);  // Bullet's split threshold: deeper penetrations get no velocity push. m
+btScalar g_linear_slop = 0;
+bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, int, const btCollisionObjectWrapper* w1, int, int) {
+  const btRigidBody* a = btRigidBody::upcast(w0->getCollisionObject());
+  const btRigidBody* b = btRigidBody::upcast(w1->getCollisionObject());
+  btVector3 va(0, 0, 0), vb(0, 0, 0);
+  if (a) va = a->getVelocityInLocalPoint(cp.getPositionWorldOnA() - a->getWorldTransform().getOrigin());
+  if (b) vb = b->getVelocityInLocalPoint(cp.getPositionWorldOnB() - b->getWorldTransform().getOrigin());
+  // normalWorldOnB points from B to A: a negative normal relative velocity of A is an approach.
+  const double approach = -double(cp.m_normalWorldOnB.dot(va - vb));
+  // The same test as Bullet's solver: Baumgarte acts when distance + slop lies between the split threshold and 0.
+  const btScalar penetration = cp.getDistance() + g_linear_slop;
+  const double depth = -double(penetration);
+  if (approach > g_impact_speed && penetration < 0 && penetration > g_split_threshold)
+    cp.m_combinedRestitution = btScalar(std::max(0.0, double(cp.m_combinedRestitution) - g_erp_per_dt * depth / approach));
+  return false;
+}
+
+inline Eigen::Vector3d to_eigen(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
+inline btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
+
+btTransform drum_transform(double phi) {
+  btTransform t;
+  t.setIdentity();
+  t.setRotation(btQuaternion(btVector3(1, 0, 0), btScalar(-phi)));
+  return t;
+}
+
+/// Motion state of a drum body: the pose at the drum angle the engine sets before each step.
+/// Bullet reads it in saveKinematicState() and derives the body's velocity from the change of pose.
+struct DrumMotionState final : btMotionState {
+  double phi = 0;
+  void getWorldTransform(btTransform& t) const override { t = drum_transform(phi); }
+  void setWorldTransform(const btTransform&) override {}
+};
+
+}  // namespace
+
+struct BulletEngine::Impl {
+  const Scene& scene;
+  DrumGeometry geo;
+  double dt = 0;
+  std::string dt_rule;
+  MaterialTable materials;
+
+  btDefaultCollisionConfiguration config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btBroadphaseInterface> broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> particles;
+  std::vector<std::unique_ptr<btRigidBody>> drum;  // shell segments, then the two end walls
+  DrumMotionState drum_state;                      // shared by all drum bodies
+  std::vector<int> body_particle;                  // not used by Bullet: index lookup via user index 2
+  Frame frame;
+
+  Impl(const Scene& s, const Charge& c);
+  ~Impl();
+  void build_drum();
+  void build_particles(const Charge& c);
+  void read_state();
+  void read_contacts();
+  int particle_of(const btCollisionObject* o) const {
+    return o->getUserIndex() < kShellIndex ? o->getUserIndex2() : -1;
+  }
+};
+
+double BulletEngine::auto_dt(const Scene& s, const Charge& c) {
+  double r_min = 1e9;
+  for (const auto& p : c.particles) r_min = std::min(r_min, p.radius_m);
+  if (c.particles.empty()) r_min = 0.5 * s.balls.smallest_diameter_m();
+  const double v_shell = s.mill.speed_rad_s * s.mill.radius_m;
+  const double v_impact = std::sqrt(v_shell * v_shell + 2 * s.run.gravity_m_s2 * s.mill.radius_m);
+  return std::min(1.0 / 400.0, 0.5 * r_min / v_impact);
+}
+
+BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_drum_geometry(s)) {
+  if (s.engine.dt_s > 0) {
+    dt = s.engine.dt_s;
+    dt_rule = "scene engine.dt_s";
+  } else {
+    dt = BulletEngine::auto_dt(s, c);
+    dt_rule = "auto: min(1/400 s, 0.5 r_min / sqrt((omega R)^2 + 2 g R))";
+  }
+  const auto& bs = s.engine.bullet;
+
+  // Speed settings (BULLET-NOTES.md): the defaults (breaking threshold 0.02 m, DBVT margin 0.05 m) make
+  // ~48 pairs per 25 mm ball; small values cut a 500-ball step from 10.2 to 1.4 ms. These are globals of
+  // the Bullet library: every BulletEngine of a process uses the values of the last one built.
+  gContactBreakingThreshold = btScalar(bs.contact_breaking_threshold_m);
+  gDbvtMargin = btScalar(bs.dbvt_margin_m);
+  gCalculateCombinedFrictionCallback = combined_friction;
+  gCalculateCombinedRestitutionCallback = combined_restitution;
+  gCalculateCombinedRollingFrictionCallback = combined_rolling;
+  gCalculateCombinedSpinningFrictionCallback = combined_spinning;
+  g_impact_speed = bs.restitution_velocity_threshold_m_s;
+  g_erp_per_dt = bs.erp / dt;
+  g_split_threshold = btScalar(bs.split_penetration_threshold_m);
+  g_linear_slop = btScalar(bs.linear_slop_m);
+  gContactAddedCallback = on_contact_added;
+
+  dispatcher = std::make_unique<btCollisionDispatcher>(&config);
+  // Sweep-and-prune below ~10 000 bodies, DBVT above (SAP sorting dominates at 32 000 bodies).
+  const double ext = s.mill.radius_m + s.mill.stave_thickness_m + s.run.slice_length_m + 1.0;
+  if (c.particles.size() < 10000)
+    broadphase = std::make_unique<bt32BitAxisSweep3>(btVector3(-ext, -ext, -ext), btVector3(ext, ext, ext),
+                                                     unsigned(c.particles.size() + 64));
+  else
+    broadphase = std::make_unique<btDbvtBroadphase>();
+  world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), &solver, &config);
+  world->setGravity(btVector3(0, 0, btScalar(-s.run.gravity_m_s2)));
+  world->getDispatchInfo().m_useContinuous = false;  // CCD covers neither compounds nor two fast bodies
+
+  auto& si = world->getSolverInfo();
+  si.m_numIterations = bs.solver_iterations;
+  si.m_splitImpulse = 1;
+  // Penetrations deeper than this are corrected by split impulse (no energy added); shallower ones by
+  // Baumgarte (erp), which adds energy. -1...-2 mm keeps restitution right while a resting bed stays still.
+  si.m_splitImpulsePenetrationThreshold = btScalar(bs.split_penetration_threshold_m);
+  // Bullet zeroes restitution below this approach speed (default 0.2 m/s); 0 keeps the set e at any speed.
+  si.m_restitutionVelocityThreshold = btScalar(bs.restitution_velocity_threshold_m_s);
+  // Contacts correct a fraction m_erp2 of their penetration per step: by Baumgarte (in the velocity, which
+  // feeds energy into the bounce) above the split threshold, by split impulse (positions only) below it.
+  si.m_erp2 = btScalar(bs.erp);
+  si.m_splitImpulseTurnErp = btScalar(bs.split_turn_erp);
+  si.m_linearSlop = btScalar(bs.linear_slop_m);
+  // Bullet applies restitution only to contacts younger than 2 steps; a sphere-box contact is found
+  // while still within the breaking threshold and then ages before the impact, which ate the bounce.
+  si.m_restingContactRestitutionThreshold = std::numeric_limits<int>::max();
+  // Two friction directions give static friction in the whole tangent plane (one direction, Bullet's
+  // default, follows the slip velocity and leaves the other free).
+  if (bs.friction_directions == 2) si.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  // The charge is one island anyway; not splitting saves the island bookkeeping.
+  world->getSimulationIslandManager()->setSplitIslands(false);
+
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      const bool pi = i < kShellIndex, pj = j < kShellIndex;
+      PairCoefficients pc{};
+      if (pi && pj) pc = s.contact[particle_pair(Species(i), Species(j))];
+      else if (pi || pj) {
+        const Species sp = Species(pi ? i : j);
+        const int w = pi ? j : i;
+        pc = s.contact[wall_pair(sp, w == kShellIndex ? WallKind::Shell : WallKind::EndWall)];
+      }
+      materials.pair[i][j] = pc;
+    }
+
+  build_drum();
+  build_particles(c);
+
+  frame.props = make_props(c);
+  frame.time_s = -s.run.settle_s;
+  frame.dt_s = dt;
+  read_state();
+}
+
+BulletEngine::Impl::~Impl() {
+  for (auto& b : particles) world->removeRigidBody(b.get());
+  for (auto& b : drum) world->removeRigidBody(b.get());
+}
+
+void BulletEngine::Impl::build_drum() {
+  // The shell is split into angular segments (separate kinematic bodies: -11...-14 % step time), each
+  // a btCompoundShape of its staves and lifters; body origins lie on the axis, so a body's velocity is
+  // exactly the drum's angular velocity.
+  const int nseg = std::max(1, std::min<int>(scene.engine.bullet.shell_segments, int(geo.staves.size())));
+  std::vector<btCompoundShape*> compounds;
+  for (int k = 0; k < nseg; ++k) {
+    auto cs = std::make_unique<btCompoundShape>(true, 0);
+    compounds.push_back(cs.get());
+    shapes.push_back(std::move(cs));
+  }
+  auto add_box = [&](const DrumBox& b) {
+    const double a = std::fmod(b.angle_rad, 2 * std::numbers::pi);
+    const int seg = std::min(nseg - 1, int(a / (2 * std::numbers::pi) * nseg));
+    auto shape = std::make_unique<btBoxShape>(btVector3(btScalar(b.half_axial_m), btScalar(b.half_tangential_m), btScalar(b.half_radial_m)));
+    shape->setMargin(0);  // boxes are exact: no rounded margin
+    const Eigen::Matrix3d m = DrumGeometry::box_rotation(b, 0.0);
+    btMatrix3x3 basis(btScalar(m(0, 0)), btScalar(m(0, 1)), btScalar(m(0, 2)), btScalar(m(1, 0)), btScalar(m(1, 1)), btScalar(m(1, 2)),
+                      btScalar(m(2, 0)), btScalar(m(2, 1)), btScalar(m(2, 2)));
+    btTransform local(basis, to_bt(DrumGeometry::box_center(b, 0.0)));
+    compounds[seg]->addChildShape(local, shape.get());
+    shapes.push_back(std::move(shape));
+  };
+  for (const auto& b : geo.staves) add_box(b);
+  for (const auto& b : geo.lifters) add_box(b);
+
+  auto add_kinematic = [&](btCollisionShape* shape, int user_index, const btTransform& offset) {
+    btRigidBody::btRigidBodyConstructionInfo ci(0, nullptr, shape);
+    auto body = std::make_unique<btRigidBody>(ci);
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    body->setUserIndex(user_index);
+    body->setUserPointer(&materials);
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+    body->setMotionState(nullptr);
+    (void)offset;
+    world->addRigidBody(body.get());
+    drum.push_back(std::move(body));
+  };
+  for (auto* cs : compounds) add_kinematic(cs, kShellIndex, btTransform::getIdentity());
+
+  // End walls: boxes covering the disc at x = +-l/2 (separate kinematic bodies, not children of the
+  // shell compounds). They turn with the drum; frictionless unless the scene says otherwise.
+  const double t = 0.05, half = geo.radius_m + geo.stave_thickness_m + 0.1;
+  for (int side : {-1, 1}) {
+    auto shape = std::make_unique<btBoxShape>(btVector3(btScalar(t), btScalar(half), btScalar(half)));
+    shape->setMargin(0);
+    auto cs = std::make_unique<btCompoundShape>(false, 1);
+    cs->addChildShape(btTransform(btQuaternion::getIdentity(), btVector3(btScalar(side * (geo.half_length_m + t)), 0, 0)), shape.get());
+    shapes.push_back(std::move(shape));
+    btCompoundShape* raw = cs.get();
+    shapes.push_back(std::move(cs));
+    add_kinematic(raw, kEndIndex, btTransform::getIdentity());
+  }
+
+  // Pose and interpolation pose initialised once before the first step (a jump explodes the charge);
+  // afterwards the pose comes from the motion state only (setting the interpolation pose every step
+  // would zero the velocity Bullet derives, and the shell would turn under the charge without carrying it).
+  drum_state.phi = 0;
+  for (auto& b : drum) {
+    b->setWorldTransform(drum_transform(0));
+    b->setInterpolationWorldTransform(drum_transform(0));
+    b->setMotionState(&drum_state);
+  }
+}
+
+void BulletEngine::Impl::build_particles(const Charge& c) {
+  btSphereShape* coal_shape = nullptr;
+  for (size_t i = 0; i < c.particles.size(); ++i) {
+    const Particle& p = c.particles[i];
+    btSphereShape* shape = nullptr;
+    if (p.species == Species::Coal && coal_shape && coal_shape->getRadius() == btScalar(p.radius_m)) {
+      shape = coal_shape;
+    } else {
+      auto sp = std::make_unique<btSphereShape>(btScalar(p.radius_m));
+      shape = sp.get();
+      shapes.push_back(std::move(sp));
+      if (p.species == Species::Coal) coal_shape = shape;
+    }
+    btVector3 inertia;
+    shape->calculateLocalInertia(btScalar(p.mass_kg), inertia);  // 2/5 m r^2
+    btRigidBody::btRigidBodyConstructionInfo ci(btScalar(p.mass_kg), nullptr, shape, inertia);
+    ci.m_linearDamping = 0;   // setDamping is air drag on absolute velocity: it would brake balls riding the shell
+    ci.m_angularDamping = 0;
+    ci.m_startWorldTransform = btTransform(btQuaternion::getIdentity(), to_bt(p.position_m));
+    auto body = std::make_unique<btRigidBody>(ci);
+    body->setActivationState(DISABLE_DEACTIVATION);  // sleeping off
+    // The implicit gyroscopic term costs time and does nothing for a sphere.
+    body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+    body->setUserIndex(static_cast<int>(p.species));
+    body->setUserIndex2(static_cast<int>(i));
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+    body->setUserPointer(&materials);
+    body->setLinearVelocity(to_bt(p.velocity_m_s));
+    world->addRigidBody(body.get());
+    particles.push_back(std::move(body));
+  }
+}
+
+void BulletEngine::Impl::read_state() {
+  const size_t n = particles.size();
+  frame.position_m.resize(n);
+  frame.velocity_m_s.resize(n);
+  frame.omega_rad_s.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const btRigidBody* b = particles[i].get();
+    frame.position_m[i] = to_eigen(b->getWorldTransform().getOrigin());
+    frame.velocity_m_s[i] = to_eigen(b->getLinearVelocity());
+    frame.omega_rad_s[i] = to_eigen(b->getAngularVelocity());
+  }
+}
+
+void BulletEngine::Impl::read_contacts() {
+  const size_t n = particles.size();
+  frame.contacts.assign(n, 0);
+  frame.wall_contacts.clear();
+  frame.max_overlap_m = 0;
+  frame.max_overlap_rel = 0;
+  frame.max_overlap_particle = -1;
+  double torque_impulse = 0;  // x component of sum r x J on the drum. N m s
+  const auto& radius = frame.props->radius_m;
+  const int nm = dispatcher->getNumManifolds();
+  for (int m = 0; m < nm; ++m) {
+    const btPersistentManifold* man = dispatcher->getManifoldByIndexInternal(m);
+    const int np = man->getNumContacts();
+    if (np == 0) continue;
+    const btCollisionObject* a = man->getBody0();
+    const btCollisionObject* b = man->getBody1();
+    const int pa = particle_of(a), pb = particle_of(b);
+    for (int k = 0; k < np; ++k) {
+      const btManifoldPoint& pt = man->getContactPoint(k);
+      const double dist = double(pt.getDistance());
+      const bool touching = dist <= 0 || pt.getAppliedImpulse() > 0;
+      if (!touching) continue;
+      if (pa >= 0) ++frame.contacts[pa];
+      if (pb >= 0) ++frame.contacts[pb];
+      const double overlap = -dist;
+      const double rmin = (pa >= 0 && pb >= 0) ? std::min(radius[pa], radius[pb]) : radius[pa >= 0 ? pa : pb];
+      if (overlap > 0 && overlap / rmin > frame.max_overlap_rel) {
+        frame.max_overlap_rel = overlap / rmin;
+        frame.max_overlap_m = overlap;
+        frame.max_overlap_particle = pa >= 0 ? pa : pb;
+      }
+      if (pa >= 0 && pb >= 0) continue;
+      // A particle-drum contact. Bullet applies +J along normalWorldOnB (B towards A) to body A and -J to B,
+      // and the friction impulses along the lateral directions likewise.
+      const Eigen::Vector3d nB = to_eigen(pt.m_normalWorldOnB);
+      const Eigen::Vector3d jn = nB * double(pt.getAppliedImpulse());
+      const Eigen::Vector3d jt = to_eigen(pt.m_lateralFrictionDir1) * double(pt.m_appliedImpulseLateral1) +
+                                 to_eigen(pt.m_lateralFrictionDir2) * double(pt.m_appliedImpulseLateral2);
+      const bool particle_is_a = pa >= 0;
+      const double sign = particle_is_a ? 1.0 : -1.0;  // impulse on the particle = sign * (jn + jt)
+      const Eigen::Vector3d wall_point = to_eigen(particle_is_a ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA());
+      const Eigen::Vector3d on_drum = -sign * (jn + jt);
+      torque_impulse += wall_point.y() * on_drum.z() - wall_point.z() * on_drum.y();
+      WallContact wc;
+      wc.particle = particle_is_a ? pa : pb;
+      wc.wall = (particle_is_a ? b : a)->getUserIndex() == kEndIndex ? WallKind::EndWall : WallKind::Shell;
+      wc.point_m = wall_point;
+      wc.normal = sign * nB;
+      wc.normal_impulse_Ns = double(pt.getAppliedImpulse());
+      wc.tangential_impulse_Ns = sign * jt;
+      wc.overlap_m = std::max(0.0, overlap);
+      frame.wall_contacts.push_back(wc);
+    }
+  }
+  frame.drum_torque_Nm = torque_impulse / dt;
+}
+
+BulletEngine::BulletEngine(const Scene& s, const Charge& c) : impl_(std::make_unique<Impl>(s, c)) {}
+BulletEngine::~BulletEngine() = default;
+
+void BulletEngine::step() {
+  Impl& m = *impl_;
+  const double t0 = m.frame.time_s;
+  // The drum turns during a step that ends after t = 0 (the first rotating step starts at t = 0).
+  const double w = drum_speed_at(m.scene, t0 + 0.5 * m.dt);
+  m.frame.drum_speed_rad_s = w;
+  m.frame.drum_angle_rad += w * m.dt;
+  m.drum_state.phi = m.frame.drum_angle_rad;
+  // One internal step of exactly dt per call (maxSubSteps = 0: no interpolation, no accumulator).
+  m.world->stepSimulation(btScalar(m.dt), 0, btScalar(m.dt));
+  m.frame.step += 1;
+  m.frame.time_s = t0 + m.dt;
+  m.read_state();
+  m.read_contacts();
+}
+
+const Frame& BulletEngine::frame() const { return impl_->frame; }
+
+EngineInfo BulletEngine::info() const {
+  EngineInfo i;
+  i.name = "bullet";
+  i.precision = sizeof(btScalar) == 8 ? "float64" : "float32";
+  i.threads = 1;
+  i.dt_s = impl_->dt;
+  i.dt_rule = impl_->dt_rule;
+  const auto& bs = impl_->scene.engine.bullet;
+  std::ostringstream o;
+  o << "iterations=" << bs.solver_iterations << " split_threshold_m=" << bs.split_penetration_threshold_m
+    << " restitution_threshold_m_s=" << bs.restitution_velocity_threshold_m_s << " breaking_threshold_m="
+    << bs.contact_breaking_threshold_m << " dbvt_margin_m=" << bs.dbvt_margin_m << " erp=" << bs.erp
+    << " segments=" << bs.shell_segments << " friction_directions=" << bs.friction_directions;
+  i.settings = o.str();
+  return i;
+}
+
+}  // namespace millsim

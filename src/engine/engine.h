@@ -1,0 +1,49 @@
+// Engine: the common interface of the Bullet engine and the spring-dashpot DEM engine.
+// An engine takes the scene and the particle list and steps; after each step it exposes one Frame.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "charge/charge.h"
+#include "engine/frame.h"
+#include "scene/scene.h"
+
+namespace millsim {
+
+/// Facts about an engine instance, for manifests and reports.
+struct EngineInfo {
+  std::string name;        ///< "bullet" or "dem"
+  std::string precision;   ///< "float32" or "float64"
+  int threads = 1;         ///< threads the engine steps with
+  double dt_s = 0;         ///< time step in use. s
+  std::string dt_rule;     ///< how dt was chosen ("scene", or the automatic rule)
+  std::string settings;    ///< one line of the settings that matter for accuracy
+};
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  /// Advances one time step; the drum is at rest while time < 0, then turns at the scene's speed.
+  virtual void step() = 0;
+  /// The state after the last step (before the first step: the initial state).
+  virtual const Frame& frame() const = 0;
+  virtual EngineInfo info() const = 0;
+};
+
+/// Builds the engine the scene asks for (scene.engine.kind). Throws InputError for settings the engine
+/// refuses (e.g. a DEM time step above the stable limit).
+std::unique_ptr<Engine> make_engine(const Scene& scene, const Charge& charge);
+
+/// Particle properties of a built charge.
+std::shared_ptr<const ParticleProps> make_props(const Charge& charge);
+
+/// Drum speed at time t: 0 while settling (t < 0), then a linear ramp over run.spinup_s to the scene's
+/// speed (a sudden start drives lifters into the resting bed at full shell speed). rad/s
+double drum_speed_at(const Scene& scene, double time_s);
+
+/// Highest speed a particle can physically reach in the mill: the shell speed plus a free fall across
+/// the diameter, sqrt((omega R)^2 + 2 g 2R). m/s
+double physical_speed_bound(const Scene& scene);
+
+}  // namespace millsim

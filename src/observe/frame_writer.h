@@ -1,0 +1,23 @@
+// FrameWriter: particle frames on a simulated-time clock (a frame whenever simulated time passes the next
+// multiple of outputs.frames_every_s): DIR/frames/frame_000123.msf and, if outputs.vtk, .vtk.
+#pragma once
+
+#include "observe/observer.h"
+
+namespace millsim {
+
+class FrameWriter final : public Observer {
+ public:
+  void begin(const RunContext& ctx, const Frame& initial) override;
+  void observe(const Frame& f) override;
+  void finish(nlohmann::json& summary, bool partial) override;
+
+ private:
+  void write(const Frame& f);
+  const RunContext* ctx_ = nullptr;
+  std::string dir_;
+  double every_ = 0, next_ = 0;
+  int written_ = 0;
+};
+
+}  // namespace millsim

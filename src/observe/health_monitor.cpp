@@ -1,0 +1,103 @@
+#include "observe/health_monitor.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace millsim {
+
+const char* HealthMonitor::check_name(int c) {
+  static const char* names[] = {"non_finite", "escaped", "overlap", "speed", "energy"};
+  return names[c];
+}
+
+void HealthMonitor::begin(const RunContext& ctx, const Frame& initial) {
+  scene_ = &ctx.scene;
+  shell_r_ = ctx.geometry.shell_corner_radius_m();
+  half_x_ = ctx.geometry.half_length_m;
+  // A particle cannot move faster than the shell plus a free fall across the diameter; 1.5 x that is
+  // numerical trouble. The total kinetic energy cannot exceed every particle at that bound.
+  const double vb = physical_speed_bound(*scene_);
+  speed_limit_ = 1.5 * vb;
+  double m = 0;
+  for (double mi : initial.props->mass_kg) m += mi;
+  energy_limit_ = 0.5 * m * vb * vb;
+}
+
+void HealthMonitor::fail(int check, const Frame& f, int particle, const std::string& what) {
+  ++counts_[check];
+  if (!first_.empty()) return;
+  std::ostringstream o;
+  o << "step " << f.step << " (t = " << f.time_s << " s): check '" << check_name(check) << "'";
+  if (particle >= 0) {
+    const auto& P = *f.props;
+    o << ": particle " << particle << " (" << (P.species[particle] == Species::Ball ? "ball" : "coal") << ", r = " << P.radius_m[particle]
+      << " m, at (" << f.position_m[particle].x() << ", " << f.position_m[particle].y() << ", " << f.position_m[particle].z() << ") m)";
+  }
+  o << " " << what;
+  first_ = o.str();
+  if (scene_->run.on_health == HealthAction::Stop)
+    throw RunError(first_ + ". The run stops here (run.on_health = \"warn\" counts and goes on); a smaller engine.dt_s usually helps.");
+}
+
+void HealthMonitor::observe(const Frame& f) {
+  const auto& P = *f.props;
+  double kinetic = 0;
+  int worst_speed = -1;
+  double worst_v = 0;
+  bool reported[kChecks] = {};
+  for (size_t i = 0; i < f.size(); ++i) {
+    const Eigen::Vector3d& x = f.position_m[i];
+    const Eigen::Vector3d& v = f.velocity_m_s[i];
+    if (!x.allFinite() || !v.allFinite() || !f.omega_rad_s[i].allFinite()) {
+      if (!reported[NonFinite]) fail(NonFinite, f, int(i), "has a non-finite position or velocity");
+      reported[NonFinite] = true;
+      continue;
+    }
+    const double r_yz = std::hypot(x.y(), x.z());
+    if (r_yz > shell_r_ || std::abs(x.x()) > half_x_) {
+      const bool is_new = escaped_.insert(int(i)).second;
+      if (!reported[Escaped] && is_new) {
+        std::ostringstream o;
+        o << "is outside the drum (" << (r_yz > shell_r_ ? "past the shell" : "past an end wall") << ")";
+        fail(Escaped, f, int(i), o.str());
+        reported[Escaped] = true;
+      }
+    }
+    const double v2 = v.squaredNorm();
+    kinetic += 0.5 * P.mass_kg[i] * v2;
+    if (v2 > worst_v * worst_v) {
+      worst_v = std::sqrt(v2);
+      worst_speed = int(i);
+    }
+  }
+  if (worst_v > speed_limit_) {
+    std::ostringstream o;
+    o << "moves at " << worst_v << " m/s, above 1.5 x the physical bound sqrt((omega R)^2 + 4 g R) = " << speed_limit_ << " m/s";
+    fail(Speed, f, worst_speed, o.str());
+  }
+  if (kinetic > energy_limit_) {
+    std::ostringstream o;
+    o << "total kinetic energy " << kinetic << " J exceeds the physical bound " << energy_limit_ << " J (energy blow-up)";
+    fail(Energy, f, -1, o.str());
+  }
+  max_overlap_rel_ = std::max(max_overlap_rel_, f.max_overlap_rel);
+  if (f.max_overlap_rel > scene_->run.max_overlap_rel) {
+    std::ostringstream o;
+    o << "overlaps a neighbour or wall by " << 100 * f.max_overlap_rel << " % of the smaller radius (limit "
+      << 100 * scene_->run.max_overlap_rel << " %, run.max_overlap_rel)";
+    fail(Overlap, f, f.max_overlap_particle, o.str());
+  }
+}
+
+void HealthMonitor::finish(nlohmann::json& j, bool) {
+  nlohmann::json h;
+  for (int c = 0; c < kChecks; ++c) h[check_name(c)] = counts_[c];
+  j["health"] = h;
+  j["escaped"] = escaped_.size();
+  j["max_overlap_rel"] = max_overlap_rel_;
+  if (!first_.empty()) j["health_first_failure"] = first_;
+}
+
+}  // namespace millsim

@@ -1,0 +1,45 @@
+// HealthMonitor: checks every frame for numerical trouble. With run.on_health = "stop" (default) the
+// first failure throws RunError naming the step, time, particle and check; with "warn" it counts and
+// the run goes on. Nothing is ever deleted from the simulation.
+#pragma once
+
+#include <array>
+#include <set>
+#include <string>
+
+#include "observe/observer.h"
+
+namespace millsim {
+
+class HealthMonitor final : public Observer {
+ public:
+  /// The checks, in the order of the summary's `health` object.
+  enum Check { NonFinite = 0, Escaped, Overlap, Speed, Energy, kChecks };
+  static const char* check_name(int c);
+
+  void begin(const RunContext& ctx, const Frame& initial) override;
+  void observe(const Frame& f) override;
+  void finish(nlohmann::json& summary, bool partial) override;
+
+  /// Steps on which each check failed.
+  const std::array<long, kChecks>& counts() const { return counts_; }
+  /// Distinct particles found outside the drum.
+  std::size_t escaped() const { return escaped_.size(); }
+  /// The first failure's message ("" if none).
+  const std::string& first_failure() const { return first_; }
+  /// Largest overlap / radius seen.
+  double max_overlap_rel() const { return max_overlap_rel_; }
+
+ private:
+  void fail(int check, const Frame& f, int particle, const std::string& what);
+
+  const Scene* scene_ = nullptr;
+  double shell_r_ = 0, half_x_ = 0;
+  double speed_limit_ = 0, energy_limit_ = 0;
+  std::array<long, kChecks> counts_{};
+  std::set<int> escaped_;
+  std::string first_;
+  double max_overlap_rel_ = 0;
+};
+
+}  // namespace millsim

@@ -1,0 +1,98 @@
+#include "observe/power_meter.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace millsim {
+
+void PowerMeter::begin(const RunContext& ctx, const Frame& initial) {
+  scene_ = &ctx.scene;
+  const ChargeSums s = charge_sums(initial, scene_->run.gravity_m_s2);
+  prev_gravity_torque_ = s.gravity_torque_x;
+  cur_ = Interval{initial.time_s, 0, 0, 0, s.angular_momentum_x};
+  next_row_t_ = initial.time_s + scene_->outputs.timeseries_every_s;
+  if (!ctx.out_dir.empty()) {
+    csv_ = std::make_unique<AtomicFile>(join_path(ctx.out_dir, "timeseries.csv"));
+    *csv_ << "t_s,drum_angle_deg,torque_Nm,power_W,gravity_torque_Nm,dLdt_Nm,balance_residual_Nm,kinetic_J,potential_J,"
+             "com_y_m,com_z_m,max_overlap_rel\n";
+  }
+}
+
+void PowerMeter::observe(const Frame& f) {
+  const ChargeSums s = charge_sums(f, scene_->run.gravity_m_s2);
+  const double dt = f.dt_s;
+  // The gravity torque acting during the step is that of the positions at its start.
+  const double g_torque = prev_gravity_torque_;
+  prev_gravity_torque_ = s.gravity_torque_x;
+  cur_.time += dt;
+  cur_.torque_int += f.drum_torque_Nm * dt;
+  cur_.gravity_int += g_torque * dt;
+
+  // Statistics window: the step belongs to it when it starts at or after startup_s.
+  if (in_statistics_window(*scene_, f.time_s - dt + 1e-12)) {
+    if (!window_open_) {
+      window_open_ = true;
+      L_window0_ = L_last_;
+    }
+    window_time_ += dt;
+    torque_int_ += f.drum_torque_Nm * dt;
+    gravity_int_ += g_torque * dt;
+    kinetic_sum_ += s.kinetic_J;
+    com_y_sum_ += s.com_m.y();
+    com_z_sum_ += s.com_m.z();
+    ++window_steps_;
+  }
+  L_last_ = s.angular_momentum_x;
+  last_time_ = f.time_s;
+  if (f.time_s >= next_row_t_ - 1e-12) {
+    close_interval(f, s);
+    next_row_t_ += scene_->outputs.timeseries_every_s;
+  }
+}
+
+void PowerMeter::close_interval(const Frame& f, const ChargeSums& s) {
+  if (cur_.time <= 0) return;
+  const double torque = cur_.torque_int / cur_.time;
+  const double gravity = cur_.gravity_int / cur_.time;
+  const double dLdt = (s.angular_momentum_x - cur_.L0) / cur_.time;
+  const double residual = torque - (gravity - dLdt);
+  if (f.time_s > scene_->run.startup_s && std::abs(gravity) > 0)
+    max_interval_error_ = std::max(max_interval_error_, std::abs(residual) / std::abs(gravity));
+  if (csv_) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%.5f,%.3f,%.6g,%.6g,%.6g,%.6g,%.4g,%.6g,%.6g,%.5f,%.5f,%.4f\n", f.time_s,
+                  f.drum_angle_rad * 180 / M_PI, torque, torque * f.drum_speed_rad_s, gravity, dLdt, residual, s.kinetic_J,
+                  s.potential_J, s.com_m.y(), s.com_m.z(), f.max_overlap_rel);
+    *csv_ << buf;
+  }
+  cur_ = Interval{f.time_s, 0, 0, 0, s.angular_momentum_x};
+}
+
+double PowerMeter::balance_rel_error() const {
+  if (window_time_ <= 0) return 0;
+  const double torque = torque_int_ / window_time_;
+  const double gravity = gravity_int_ / window_time_;
+  const double dLdt = (L_last_ - L_window0_) / window_time_;
+  return std::abs(torque - (gravity - dLdt)) / std::max(std::abs(gravity), 1e-300);
+}
+
+void PowerMeter::finish(nlohmann::json& j, bool partial) {
+  const double L_slice = scene_->run.slice_length_m;
+  const double omega = scene_->mill.speed_rad_s;
+  const double torque = mean_torque_Nm();
+  const double power_per_m = torque * omega / L_slice;
+  j["statistics_window_s"] = window_time_;
+  j["torque_Nm"] = torque;
+  j["gravity_torque_Nm"] = window_time_ > 0 ? gravity_int_ / window_time_ : 0.0;
+  j["power_W_per_m"] = power_per_m;
+  j["power_kW_full_mill"] = power_per_m * scene_->mill.length_m / 1000.0;
+  j["torque_balance_rel_error"] = balance_rel_error();
+  j["torque_balance_max_interval_rel_error"] = max_interval_error_;
+  j["kinetic_J_mean"] = window_steps_ ? kinetic_sum_ / window_steps_ : 0.0;
+  j["com_y_m"] = window_steps_ ? com_y_sum_ / window_steps_ : 0.0;
+  j["com_z_m"] = window_steps_ ? com_z_sum_ / window_steps_ : 0.0;
+  (void)partial;
+  if (csv_) csv_->commit();
+}
+
+}  // namespace millsim

@@ -1,0 +1,30 @@
+#include "report/empirical_power.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "scene/static_bed.h"
+
+namespace millsim {
+
+double bond_power_kW(const Scene& s) {
+  const double D = 2 * s.mill.radius_m;
+  const double Vp = s.balls.bulk_volume_m3() / s.mill.volume_m3();
+  const double Cs = s.speed_fraction_critical();
+  const double B_mm = 1000 * s.balls.largest_diameter_m();
+  const double Ss = D > 3.3 ? 1.102 * (B_mm - 12.5 * D) / 50.8 : 0.0;
+  const double kw_per_t = 4.879 * std::pow(D, 0.3) * (3.2 - 3 * Vp) * Cs * (1 - 0.1 / std::pow(2.0, 9 - 10 * Cs)) + Ss;
+  return kw_per_t * s.balls.load_kg / 1000.0;
+}
+
+double hogg_fuerstenau_power_kW(const Scene& s, double charge_kg, double bed_area_fraction, double repose_deg) {
+  const double R = s.mill.radius_m;
+  const double area = bed_area_fraction * std::numbers::pi * R * R;
+  const double h = segment_height(R, area);
+  const double beta = std::acos((R - h) / R);  // half-angle of the segment
+  const double rc = 4 * R * std::pow(std::sin(beta), 3) / (3 * (2 * beta - std::sin(2 * beta)));
+  const double phi = repose_deg * std::numbers::pi / 180;
+  return charge_kg * s.run.gravity_m_s2 * rc * s.mill.speed_rad_s * std::sin(phi) / 1000.0;
+}
+
+}  // namespace millsim

@@ -1,0 +1,144 @@
+#include "run/runner.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <ctime>
+#include <thread>
+
+#include "charge/charge.h"
+#include "engine/drum_geometry.h"
+#include "engine/engine.h"
+#include "observe/frame_writer.h"
+#include "observe/health_monitor.h"
+#include "observe/power_meter.h"
+#include "report/empirical_power.h"
+#include "util/error.h"
+#include "util/hash.h"
+#include "util/output.h"
+#include "util/progress.h"
+
+namespace millsim {
+namespace {
+
+std::atomic<bool> g_interrupt{false};
+extern "C" void on_sigint(int) { g_interrupt.store(true); }
+
+std::string utc_now() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+}  // namespace
+
+void install_interrupt_handler() { std::signal(SIGINT, on_sigint); }
+bool interrupt_requested() { return g_interrupt.load(); }
+
+std::string state_hash(const Frame& f) {
+  Fnv1a h;
+  for (size_t i = 0; i < f.size(); ++i) {
+    h.add(f.position_m[i].data(), 3 * sizeof(double));
+    h.add(f.velocity_m_s[i].data(), 3 * sizeof(double));
+  }
+  return h.hex();
+}
+
+RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
+  // Everything that can refuse the input happens before the output directory is created.
+  const Charge charge = build_charge(scene);
+  std::unique_ptr<Engine> engine = make_engine(scene, charge);
+  const DrumGeometry geometry = make_drum_geometry(scene);
+  if (!opt.out_dir.empty()) make_output_dir(opt.out_dir);
+  RunContext ctx{scene, geometry, engine->info(), opt.out_dir};
+
+  // Observers the scene asks for; the health monitor first, so a bad frame stops the run before others see it.
+  HealthMonitor health;
+  PowerMeter power;
+  std::vector<std::unique_ptr<Observer>> owned;
+  std::vector<Observer*> observers = {&health, &power};
+  if (scene.outputs.frames_every_s > 0 && !opt.out_dir.empty()) {
+    owned.push_back(std::make_unique<FrameWriter>());
+    observers.push_back(owned.back().get());
+  }
+  for (Observer* o : opt.extra_observers) observers.push_back(o);
+
+  const Frame& initial = engine->frame();
+  for (Observer* o : observers) o->begin(ctx, initial);
+
+  RunOutcome out;
+  const double t_end = scene.run.duration_s;
+  const double dt = ctx.engine.dt_s;
+  const auto wall0 = std::chrono::steady_clock::now();
+  ProgressBar bar(initial.time_s, t_end, opt.progress);
+  try {
+    while (engine->frame().time_s < t_end - 0.5 * dt) {
+      if (interrupt_requested()) {
+        out.interrupted = out.partial = true;
+        break;
+      }
+      engine->step();
+      const Frame& f = engine->frame();
+      for (Observer* o : observers) o->observe(f);
+      bar.update(f.time_s);
+    }
+  } catch (const RunError& e) {
+    out.failed = out.partial = true;
+    out.failure = e.what();
+  }
+  bar.done();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  const Frame& last = engine->frame();
+  nlohmann::json& j = out.summary;
+  j["scene"] = scene.name;
+  j["engine"] = ctx.engine.name;
+  j["precision"] = ctx.engine.precision;
+  j["threads"] = ctx.engine.threads;
+  j["balls"] = charge.report.balls;
+  j["coal"] = charge.report.coal;
+  j["particles"] = charge.particles.size();
+  j["slice_length_m"] = scene.run.slice_length_m;
+  j["dt_s"] = dt;
+  j["dt_rule"] = ctx.engine.dt_rule;
+  j["steps"] = last.step;
+  j["simulated_s"] = last.step * dt;
+  j["rotation_s"] = std::max(0.0, last.time_s);
+  j["wall_s"] = wall;
+  j["wall_s_per_simulated_s"] = last.step > 0 ? wall / (last.step * dt) : 0.0;
+  j["particle_steps_per_s"] = wall > 0 ? double(last.step) * double(charge.particles.size()) / wall : 0.0;
+  j["bond_power_kW"] = bond_power_kW(scene);
+  j["fraction_of_critical_speed"] = scene.speed_fraction_critical();
+  j["seed"] = scene.run.seed;
+  j["partial"] = out.partial;
+  j["interrupted"] = out.interrupted;
+  j["failed"] = out.failed;
+  if (out.failed) j["failure"] = out.failure;
+  for (Observer* o : observers) o->finish(j, out.partial);
+  out.state_hash = state_hash(last);
+  j["state_hash"] = out.state_hash;
+
+  if (!opt.out_dir.empty()) {
+    nlohmann::json m;
+    m["millsim_version"] = MILLSIM_VERSION;
+    m["build_type"] = MILLSIM_BUILD_TYPE;
+    m["bullet_precision"] = MILLSIM_BULLET_PRECISION;
+    m["command_line"] = opt.command_line;
+    m["started_utc"] = utc_now();
+    m["hardware_threads"] = std::thread::hardware_concurrency();
+    m["scene_path"] = scene.source_path;
+    m["scene_name"] = scene.name;
+    m["seed"] = scene.run.seed;
+    m["engine"] = {{"name", ctx.engine.name}, {"precision", ctx.engine.precision}, {"threads", ctx.engine.threads},
+                   {"dt_s", ctx.engine.dt_s}, {"dt_rule", ctx.engine.dt_rule}, {"settings", ctx.engine.settings}};
+    m["charge"] = {{"balls", charge.report.balls}, {"coal", charge.report.coal}, {"ball_mass_kg", charge.report.ball_mass_kg},
+                   {"coal_mass_kg", charge.report.coal_mass_kg}};
+    m["resolved_scene_toml"] = scene.resolved_toml;
+    write_file_atomic(join_path(opt.out_dir, "manifest.json"), m.dump(2) + "\n");
+    write_file_atomic(join_path(opt.out_dir, "summary.json"), j.dump(2) + "\n");
+  }
+  return out;
+}
+
+}  // namespace millsim

@@ -1,0 +1,44 @@
+// Runner: one simulation from a scene to its outputs. Builds the charge and the engine, creates the
+// observers the scene asks for, steps through settling and rotation, and writes summary.json and
+// manifest.json. Ctrl-C (SIGINT) ends the run cleanly with what was measured marked as partial.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "observe/observer.h"
+#include "scene/scene.h"
+
+namespace millsim {
+
+struct RunOptions {
+  std::string out_dir;            ///< where the files go; "" = no files (summary only, for tests)
+  bool progress = false;          ///< draw a progress line on stderr
+  std::string command_line;       ///< recorded in manifest.json
+  /// Observers added to the ones the scene asks for (tests use this to look at frames).
+  std::vector<Observer*> extra_observers;
+};
+
+struct RunOutcome {
+  nlohmann::json summary;   ///< what summary.json holds
+  bool partial = false;     ///< the run did not reach its end (interrupted or stopped)
+  bool interrupted = false; ///< stopped by SIGINT
+  bool failed = false;      ///< stopped by a health check
+  std::string failure;      ///< the health check's message
+  std::string state_hash;   ///< FNV-1a of the final positions and velocities
+};
+
+/// Runs a scene. Health failures (with run.on_health = "stop") end the run with outcome.failed set and
+/// the files written as partial; input errors throw InputError before anything is written.
+RunOutcome run_scene(const Scene& scene, const RunOptions& options);
+
+/// Hash of the particle state of a frame (positions and velocities, bit for bit).
+std::string state_hash(const Frame& f);
+
+/// Installs a SIGINT handler that asks running loops to stop; returns true once SIGINT was received.
+void install_interrupt_handler();
+bool interrupt_requested();
+
+}  // namespace millsim

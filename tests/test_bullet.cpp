@@ -1,0 +1,113 @@
+// The Bullet engine: restitution as set, free fall, resting bed, torque balance, determinism.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "engine/bullet_engine.h"
+#include "engine_helpers.h"
+#include "run/runner.h"
+#include "scene/scene_loader.h"
+
+using namespace millsim;
+using namespace millsim::test;
+
+TEST_SUITE("bullet") {
+  TEST_CASE("restitution: two balls of mass ratio 1 and 100, and a ball on a wall, at 0.3-7 m/s, within +-0.03") {
+    for (double dt : {0.0, 1.0 / 1000}) {  // the automatic step and a finer one
+      for (double e_set : {0.3, 0.6, 0.9}) {
+        Scene s = collision_scene(EngineKind::Bullet, e_set);
+        s.engine.dt_s = dt;
+        for (double v : {0.3, 1.0, 3.0, 7.0})
+          for (double gap : {0.0107, 0.0123, 0.0151}) {  // three phases of the first contact within a step
+            for (double ratio : {1.0, 100.0}) {
+              const Collision c = two_ball_collision(s, v, ratio, 0.025, 0.5, gap);
+              INFO("dt = " << dt << ", e_set = " << e_set << ", v = " << v << " m/s, gap " << gap << ", mass ratio " << ratio
+                           << ": e = " << c.restitution);
+              CHECK(std::abs(c.restitution - e_set) <= 0.03);
+            }
+            const Collision w = wall_drop(s, v, 0.025, 0.5, gap);
+            INFO("wall: dt = " << dt << ", e_set = " << e_set << ", v = " << v << " m/s, gap " << gap << ": e = " << w.restitution);
+            CHECK(std::abs(w.restitution - e_set) <= 0.03);
+          }
+      }
+    }
+  }
+
+  TEST_CASE("restitution 0: the bounce stays small (Baumgarte pushes the impact overlap out)") {
+    Scene s = collision_scene(EngineKind::Bullet, 0.0);
+    for (double v : {1.0, 7.0}) {
+      const Collision w = wall_drop(s, v);
+      CHECK(w.restitution < 0.2);
+    }
+  }
+
+  TEST_CASE("free fall: a ball in the drum falls as z0 - g t^2 / 2") {
+    Scene s = collision_scene(EngineKind::Bullet, 0.3, 0.5, 9.81);
+    s.engine.dt_s = 1.0 / 1000;
+    Charge c = charge_of({ball({0, 0, 0.3}, 0.02, 0.3)});
+    auto e = make_engine(s, c);
+    for (int i = 0; i < 200; ++i) e->step();
+    const double t = 200 * 1e-3;
+    // Semi-implicit Euler: z = z0 - g dt^2 n (n + 1) / 2, v = -g t exactly.
+    CHECK(e->frame().velocity_m_s[0].z() == doctest::Approx(-9.81 * t).epsilon(1e-12));
+    CHECK(e->frame().position_m[0].z() == doctest::Approx(0.3 - 9.81 * 1e-6 * 200 * 201 / 2).epsilon(1e-9));
+    CHECK(std::abs(e->frame().position_m[0].z() - (0.3 - 0.5 * 9.81 * t * t)) < 9.81 * 1e-3 * t);  // O(dt) of the exact parabola
+  }
+
+  TEST_CASE("a resting bed stays still: the lab mill settled with the drum at rest") {
+    const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"run.settle_s=2.0"});
+    const Charge c = build_charge(s);
+    auto e = make_engine(s, c);
+    while (e->frame().time_s < -0.3) e->step();
+    const auto p0 = e->frame().position_m;
+    double max_overlap = 0;
+    const double dt = e->info().dt_s;
+    while (e->frame().time_s + dt < 0) {  // stop before the step in which the drum starts
+      e->step();
+      max_overlap = std::max(max_overlap, e->frame().max_overlap_rel);
+    }
+    double disp = 0, speed = 0;
+    for (size_t i = 0; i < p0.size(); ++i) {
+      disp += (e->frame().position_m[i] - p0[i]).norm();
+      speed += e->frame().velocity_m_s[i].norm();
+    }
+    disp /= p0.size();
+    speed /= p0.size();
+    CHECK(disp < 1e-3);   // mean creep over the last 0.3 s below 1 mm
+    CHECK(speed < 0.01);  // mean speed below 1 cm/s
+    CHECK(max_overlap < 0.1);
+  }
+}
+
+namespace {
+Scene lab_short(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> sets = {"run.settle_s=0.4", "run.duration_s=1.0", "run.startup_s=0.5", "outputs.tracker=false",
+                                   "outputs.profile=false"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets);
+}
+}  // namespace
+
+TEST_CASE("torque balance: drum torque = gravity torque - dL/dt on the lab mill" * doctest::test_suite("bullet")) {
+  RunOptions o;
+  const RunOutcome r = run_scene(lab_short(), o);
+  const auto& j = r.summary;
+  CHECK_FALSE(r.failed);
+  CHECK(j["torque_balance_rel_error"].get<double>() < 0.01);
+  CHECK(j["torque_balance_max_interval_rel_error"].get<double>() < 0.05);
+  // The charge is lifted on the -y side: its centre of mass lies at y < 0 and the drive power is positive.
+  CHECK(j["com_y_m"].get<double>() < -0.01);
+  CHECK(j["power_W_per_m"].get<double>() > 0);
+  CHECK(j["escaped"].get<int>() == 0);
+}
+
+TEST_CASE("determinism: the same scene and seed give the same final state, bit for bit" * doctest::test_suite("bullet")) {
+  RunOptions o;
+  const Scene s = lab_short({"run.duration_s=0.3", "run.startup_s=0.1", "run.spinup_s=0.1"});
+  const RunOutcome a = run_scene(s, o);
+  const RunOutcome b = run_scene(s, o);
+  CHECK(a.state_hash == b.state_hash);
+  CHECK(a.summary["power_W_per_m"] == b.summary["power_W_per_m"]);
+  const RunOutcome c = run_scene(lab_short({"run.duration_s=0.3", "run.startup_s=0.1", "run.spinup_s=0.1", "run.seed=8"}), o);
+  CHECK(c.state_hash != a.state_hash);
+}
