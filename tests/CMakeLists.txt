@@ -13,7 +13,10 @@ endif()
 add_dependencies(millsim_tests millsim)
 
 # Fast suites (default run).
-set(MILLSIM_FAST_SUITES scene theory charge cli bullet)
+set(MILLSIM_FAST_SUITES scene theory charge cli bullet tracker dem)
+if(MILLSIM_HAVE_RENDER)
+  list(APPEND MILLSIM_FAST_SUITES render)
+endif()
 # Slow suites (ctest -L validation).
 set(MILLSIM_VALIDATION_SUITES)
 

@@ -2,6 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 
 #include "engine/bullet_engine.h"
 #include "engine_helpers.h"
@@ -48,9 +50,10 @@ TEST_SUITE("bullet") {
     auto e = make_engine(s, c);
     for (int i = 0; i < 200; ++i) e->step();
     const double t = 200 * 1e-3;
-    // Semi-implicit Euler: z = z0 - g dt^2 n (n + 1) / 2, v = -g t exactly.
-    CHECK(e->frame().velocity_m_s[0].z() == doctest::Approx(-9.81 * t).epsilon(1e-12));
-    CHECK(e->frame().position_m[0].z() == doctest::Approx(0.3 - 9.81 * 1e-6 * 200 * 201 / 2).epsilon(1e-9));
+    // Semi-implicit Euler: z = z0 - g dt^2 n (n + 1) / 2, v = -g t, to the round-off of Bullet's precision.
+    const double tol = e->info().precision == "float32" ? 2e-6 : 1e-12;
+    CHECK(e->frame().velocity_m_s[0].z() == doctest::Approx(-9.81 * t).epsilon(tol));
+    CHECK(e->frame().position_m[0].z() == doctest::Approx(0.3 - 9.81 * 1e-6 * 200 * 201 / 2).epsilon(100 * tol));
     CHECK(std::abs(e->frame().position_m[0].z() - (0.3 - 0.5 * 9.81 * t * t)) < 9.81 * 1e-3 * t);  // O(dt) of the exact parabola
   }
 
@@ -110,4 +113,23 @@ TEST_CASE("determinism: the same scene and seed give the same final state, bit f
   CHECK(a.summary["power_W_per_m"] == b.summary["power_W_per_m"]);
   const RunOutcome c = run_scene(lab_short({"run.duration_s=0.3", "run.startup_s=0.1", "run.spinup_s=0.1", "run.seed=8"}), o);
   CHECK(c.state_hash != a.state_hash);
+}
+
+TEST_CASE("golden state hash of a small scene (Box2D-style determinism check)" * doctest::test_suite("bullet")) {
+  // The committed hash pins the whole pipeline (scene defaults, charge builder, engine settings) for this
+  // build's Bullet precision. A deliberate change to any of them updates it:
+  //   MILLSIM_UPDATE_GOLDEN=1 ./build/tests/millsim_tests -ts=bullet -tc="golden*"
+  RunOptions o;
+  const Scene s = lab_short({"run.duration_s=0.3", "run.startup_s=0.1", "run.spinup_s=0.1"});
+  const RunOutcome r = run_scene(s, o);
+  auto e = make_engine(s, build_charge(s));
+  const std::string path = std::string(MILLSIM_SCENES_DIR) + "/../tests/golden/lab_short_bullet_" + e->info().precision + ".txt";
+  if (std::getenv("MILLSIM_UPDATE_GOLDEN")) {
+    std::ofstream(path) << r.state_hash << "\n";
+  }
+  std::ifstream f(path);
+  std::string golden;
+  f >> golden;
+  INFO("golden file " << path << " (regenerate with MILLSIM_UPDATE_GOLDEN=1 after a deliberate change)");
+  CHECK(r.state_hash == golden);
 }

@@ -18,8 +18,8 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(MILLSIM_BINARY) + " " + args + " 2>&1";
+Result run_shell(const std::string& cmd_line) {
+  const std::string cmd = cmd_line + " 2>&1";
   Result r{-1, ""};
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -29,6 +29,8 @@ Result run(const std::string& args) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+Result run(const std::string& args) { return run_shell(std::string(MILLSIM_BINARY) + " " + args); }
 
 std::string temp_dir(const std::string& name) {
   fs::path d = fs::temp_directory_path() / ("millsim_test_" + name + "_" + std::to_string(::getpid()));
@@ -96,4 +98,37 @@ TEST_CASE("the README's test command is the one .ci/run runs" * doctest::test_su
   REQUIRE(pos != std::string::npos);
   const std::string cmd = ci.substr(pos, ci.find('\n', pos) - pos);
   CHECK(readme.find(cmd) != std::string::npos);
+}
+
+TEST_CASE("run: Ctrl-C ends the run cleanly, files written and marked partial (exit 130)" * doctest::test_suite("cli")) {
+  const std::string dir = temp_dir("sigint");
+  const std::string cmd = std::string("sh -c '") + MILLSIM_BINARY + " run " MILLSIM_SCENES_DIR "/lab/lab_mill.toml --quiet --set run.duration_s=60 --out " +
+                          dir + " > /dev/null 2>&1 & pid=$!; sleep 2; kill -INT $pid; wait $pid; echo $?'";
+  Result r = run_shell(cmd);
+  CHECK(r.output.find("130") != std::string::npos);
+  std::ifstream f(dir + "/summary.json");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  CHECK(ss.str().find("\"interrupted\": true") != std::string::npos);
+  CHECK(ss.str().find("\"partial\": true") != std::string::npos);
+  CHECK(fs::exists(dir + "/timeseries.csv"));
+  CHECK(fs::exists(dir + "/manifest.json"));
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp.") == std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("run: a health failure stops the run with exit 3, naming step, particle and check" * doctest::test_suite("cli")) {
+  const std::string dir = temp_dir("health");
+  // A time step far too long for the lab mill: the first impacts overlap beyond the limit.
+  Result r = run(std::string("run ") + MILLSIM_SCENES_DIR "/lab/lab_mill.toml --quiet --set engine.dt_s=0.02 --set run.duration_s=0.5 --out " + dir);
+  CHECK(r.status == 3);
+  CHECK(r.output.find("check '") != std::string::npos);
+  CHECK(r.output.find("step ") != std::string::npos);
+  CHECK(r.output.find("particle ") != std::string::npos);
+  std::ifstream f(dir + "/summary.json");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  CHECK(ss.str().find("\"failed\": true") != std::string::npos);
+  fs::remove_all(dir);
 }

@@ -1,6 +1,7 @@
 // millsim bench: the benchmark table. Each case runs in its own process (so peak memory is per case):
 // build the charge, settle, spin up, then time a fixed stretch of rotation at full speed.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -160,10 +161,13 @@ int cmd_bench(int argc, char** argv) {
   const std::string dir = r["out"].as<std::string>();
   make_output_dir(dir);
 
+  // The children are this same program (popen runs a shell, so /proc/self/exe must be read here).
+  char exe[4096] = {0};
+  if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw RunError("cannot find the millsim executable (/proc/self/exe)");
   std::vector<nlohmann::json> rows;
   for (const auto& c : cases)
     for (const auto& e : engines) {
-      std::string cmd = std::string("/proc/self/exe bench --child ") + c + ":" + e + " --settle " + std::to_string(settle) +
+      std::string cmd = "'" + std::string(exe) + "' bench --child " + c + ":" + e + " --settle " + std::to_string(settle) +
                         " --measure " + std::to_string(measure);
       for (const auto& x : extra) cmd += " --set '" + x + "'";
       std::cerr << "bench: " << c << " (" << e << ") ..." << std::flush;
@@ -172,7 +176,7 @@ int cmd_bench(int argc, char** argv) {
       char buf[4096];
       while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
       const int st = pclose(p);
-      if (st != 0) throw RunError("bench case " + c + " (" + e + ") failed: " + out);
+      if (st != 0 || out.find('{') == std::string::npos) throw RunError("bench case " + c + " (" + e + ") failed: " + out);
       rows.push_back(nlohmann::json::parse(out.substr(out.rfind('{'))));
       std::cerr << " " << rows.back()["wall_s_per_sim_s"].get<double>() << " wall s per simulated s" << std::endl;
     }

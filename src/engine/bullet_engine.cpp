@@ -148,9 +148,11 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   gContactAddedCallback = on_contact_added;
 
   dispatcher = std::make_unique<btCollisionDispatcher>(&config);
-  // Sweep-and-prune below ~10 000 bodies, DBVT above (SAP sorting dominates at 32 000 bodies).
+  // Sweep-and-prune by default: on the 15 % paper slice (47 000 bodies) it took 0.55 s a step against
+  // 1.0 s for DBVT, and a third of the memory (BULLET-NOTES.md found DBVT better above ~10 000 bodies
+  // with larger margins; with a 5 mm margin SAP wins at every size measured here).
   const double ext = s.mill.radius_m + s.mill.stave_thickness_m + s.run.slice_length_m + 1.0;
-  if (c.particles.size() < 10000)
+  if (bs.broadphase == "sap")
     broadphase = std::make_unique<bt32BitAxisSweep3>(btVector3(-ext, -ext, -ext), btVector3(ext, ext, ext),
                                                      unsigned(c.particles.size() + 64));
   else
@@ -204,8 +206,11 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
 }
 
 BulletEngine::Impl::~Impl() {
-  for (auto& b : particles) world->removeRigidBody(b.get());
-  for (auto& b : drum) world->removeRigidBody(b.get());
+  // Removing bodies one by one (or letting ~btCollisionWorld do it) cleans the pair cache per body,
+  // O(bodies x pairs): minutes for 47 000 bodies. The broadphase, dispatcher and configuration own all
+  // proxies, pairs, manifolds and algorithms and free them wholesale, so detach the bodies first.
+  for (int i = world->getNumCollisionObjects() - 1; i >= 0; --i) world->getCollisionObjectArray()[i]->setBroadphaseHandle(nullptr);
+  world.reset();
 }
 
 void BulletEngine::Impl::build_drum() {
@@ -221,7 +226,7 @@ void BulletEngine::Impl::build_drum() {
   }
   auto add_box = [&](const DrumBox& b) {
     const double a = std::fmod(b.angle_rad, 2 * std::numbers::pi);
-    const int seg = std::min(nseg - 1, int(a / (2 * std::numbers::pi) * nseg));
+    const int seg = std::clamp(int(std::floor(a / (2 * std::numbers::pi) * nseg + 1e-9)), 0, nseg - 1);
     auto shape = std::make_unique<btBoxShape>(btVector3(btScalar(b.half_axial_m), btScalar(b.half_tangential_m), btScalar(b.half_radial_m)));
     shape->setMargin(0);  // boxes are exact: no rounded margin
     const Eigen::Matrix3d m = DrumGeometry::box_rotation(b, 0.0);
@@ -247,7 +252,8 @@ void BulletEngine::Impl::build_drum() {
     world->addRigidBody(body.get());
     drum.push_back(std::move(body));
   };
-  for (auto* cs : compounds) add_kinematic(cs, kShellIndex, btTransform::getIdentity());
+  for (auto* cs : compounds)
+    if (cs->getNumChildShapes() > 0) add_kinematic(cs, kShellIndex, btTransform::getIdentity());  // an empty compound has no AABB
 
   // End walls: boxes covering the disc at x = +-l/2 (separate kinematic bodies, not children of the
   // shell compounds). They turn with the drum; frictionless unless the scene says otherwise.

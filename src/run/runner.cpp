@@ -9,9 +9,12 @@
 #include "charge/charge.h"
 #include "engine/drum_geometry.h"
 #include "engine/engine.h"
+#include "observe/charge_motion.h"
+#include "observe/charge_profile.h"
 #include "observe/frame_writer.h"
 #include "observe/health_monitor.h"
 #include "observe/power_meter.h"
+#include "observe/tracker.h"
 #include "report/empirical_power.h"
 #include "util/error.h"
 #include "util/hash.h"
@@ -56,10 +59,19 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   // Observers the scene asks for; the health monitor first, so a bad frame stops the run before others see it.
   HealthMonitor health;
   PowerMeter power;
+  ChargeMotion motion;
   std::vector<std::unique_ptr<Observer>> owned;
-  std::vector<Observer*> observers = {&health, &power};
+  std::vector<Observer*> observers = {&health, &power, &motion};
   if (scene.outputs.frames_every_s > 0 && !opt.out_dir.empty()) {
     owned.push_back(std::make_unique<FrameWriter>());
+    observers.push_back(owned.back().get());
+  }
+  if (scene.outputs.tracker) {
+    owned.push_back(std::make_unique<Tracker>());
+    observers.push_back(owned.back().get());
+  }
+  if (scene.outputs.profile) {
+    owned.push_back(std::make_unique<ChargeProfile>());
     observers.push_back(owned.back().get());
   }
   for (Observer* o : opt.extra_observers) observers.push_back(o);

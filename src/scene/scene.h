@@ -110,9 +110,10 @@ struct BulletSettings {
   double erp = 0.2;                               ///< penetration correction rate per step (m_erp2): Baumgarte above the split threshold, split impulse below. 1
   double split_turn_erp = 0.1;                    ///< rotational part of the split-impulse correction. 1
   double linear_slop_m = 0.0;                     ///< penetration left uncorrected (m_linearSlop). m
+  std::string broadphase = "sap";                 ///< "sap" (sweep and prune) or "dbvt"
   int friction_directions = 2;                    ///< 1 (Bullet's default, along the slip) or 2 (the whole tangent plane)
   bool wall_speculative = false;                  ///< solve wall contacts before they touch (Bullet's default; eats the bounce)
-  int shell_segments = 12;                        ///< kinematic bodies the shell is split into
+  int shell_segments = 24;                        ///< kinematic bodies the shell is split into (12-48 measured best)
 };
 
 struct DemSettings {
@@ -143,7 +144,7 @@ struct RunSpec {
   std::uint64_t seed = 1;         ///< random seed of the charge builder
   double gravity_m_s2 = 9.81;     ///< gravitational acceleration. m/s^2
   HealthAction on_health = HealthAction::Stop; ///< what a failed health check does
-  double max_overlap_rel = 0.5;   ///< health: largest allowed overlap / smaller radius (Bullet finds contacts only on overlap, ~v dt deep). 1
+  double max_overlap_rel = 0.75;  ///< health: largest allowed overlap / smaller radius (Bullet finds contacts only on overlap, ~v dt deep). 1
 };
 
 struct SnapshotSpec {

@@ -395,6 +395,7 @@ Scene read_scene(const toml::table& root, Context& ctx) {
     bs.linear_slop_m = b.number("linear_slop_m", bs.linear_slop_m, "m");
     bs.wall_speculative = b.boolean("wall_speculative", bs.wall_speculative);
     bs.friction_directions = static_cast<int>(b.integer("friction_directions", bs.friction_directions));
+    bs.broadphase = b.string("broadphase", bs.broadphase, {"sap", "dbvt"});
     bs.shell_segments = static_cast<int>(b.integer("shell_segments", bs.shell_segments));
     b.finish();
     Reader d = engine.table("dem");

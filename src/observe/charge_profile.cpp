@@ -1,0 +1,104 @@
+#include "observe/charge_profile.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "observe/charge_motion.h"
+#include "theory/theory.h"
+#include "util/output.h"
+
+namespace millsim {
+
+void analyse_profile(ProfileResult& r) {
+  const int n = int(r.solid_fraction.size());
+  const double bin = 360.0 / n;
+  const auto peak = std::max_element(r.solid_fraction.begin(), r.solid_fraction.end());
+  r.threshold = 0.5 * (*peak);
+  int above = 0;
+  for (double f : r.solid_fraction) above += f >= r.threshold;
+  r.has_footprint = *peak > 0 && above < n;
+  if (!r.has_footprint) return;
+  const int k = int(peak - r.solid_fraction.begin());
+  // Walk from the peak against the rotation to the toe, and with it to the shoulder.
+  int lo = k, hi = k;
+  while (r.solid_fraction[(lo - 1 + n) % n] >= r.threshold) lo = (lo - 1 + n) % n;
+  while (r.solid_fraction[(hi + 1) % n] >= r.threshold) hi = (hi + 1) % n;
+  r.toe_deg = lo * bin;             // the lower edge of the first bin of the footprint
+  r.shoulder_deg = (hi + 1) * bin;  // the upper edge of the last bin
+  r.toe_deg = std::fmod(r.toe_deg + 360.0, 360.0);
+  r.shoulder_deg = std::fmod(r.shoulder_deg + 360.0, 360.0);
+}
+
+void ChargeProfile::begin(const RunContext& ctx, const Frame&) {
+  scene_ = &ctx.scene;
+  dir_ = ctx.out_dir;
+  const double R = ctx.scene.mill.radius_m;
+  const double h = ctx.scene.mill.liner.lifters > 0 ? ctx.scene.mill.liner.lifter_height_m : 0.0;
+  band_ = h + 2 * ctx.scene.balls.largest_diameter_m();
+  r_in_ = R - band_;
+  cell_volume_ = 0.5 * (2 * std::numbers::pi / kBins) * (R * R - r_in_ * r_in_) * ctx.scene.run.slice_length_m;
+  every_ = ctx.scene.outputs.timeseries_every_s;
+  next_t_ = ctx.scene.run.startup_s;
+  solid_.assign(kBins, 0.0);
+}
+
+void ChargeProfile::observe(const Frame& f) {
+  if (f.time_s < next_t_ - 1e-12) return;
+  while (next_t_ <= f.time_s + 1e-12) next_t_ += every_;
+  const auto& P = *f.props;
+  Eigen::Vector3d mr(0, 0, 0);
+  double m = 0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const Eigen::Vector3d& x = f.position_m[i];
+    mr += P.mass_kg[i] * x;
+    m += P.mass_kg[i];
+    if (std::hypot(x.y(), x.z()) < r_in_) continue;
+    const int b = std::min(kBins - 1, int(shell_theta_deg(x.y(), x.z()) / (360.0 / kBins)));
+    solid_[b] += 4.0 / 3.0 * std::numbers::pi * std::pow(P.radius_m[i], 3);
+  }
+  if (m > 0) com_sum_ += mr / m;
+  if (P.balls > 0) cataract_sum_ += double(count_airborne(f).above_axis) / P.balls;
+  ++samples_;
+}
+
+ProfileResult ChargeProfile::result() const {
+  ProfileResult r;
+  for (int b = 0; b < kBins; ++b) {
+    r.theta_deg.push_back((b + 0.5) * 360.0 / kBins);
+    r.solid_fraction.push_back(samples_ ? solid_[b] / samples_ / cell_volume_ : 0.0);
+  }
+  analyse_profile(r);
+  if (samples_) {
+    const Eigen::Vector3d com = com_sum_ / samples_;
+    r.com_angle_deg = shell_theta_deg(com.y(), com.z());
+    r.cataracting_fraction = cataract_sum_ / samples_;
+  }
+  r.regime = !r.has_footprint && samples_ && r.threshold > 0 ? "centrifuging"
+             : r.cataracting_fraction >= 0.01                 ? "cataracting"
+                                                              : "cascading";
+  return r;
+}
+
+void ChargeProfile::finish(nlohmann::json& j, bool) {
+  const ProfileResult r = result();
+  j["profile_samples"] = samples_;
+  j["shoulder_deg"] = r.has_footprint ? nlohmann::json(r.shoulder_deg) : nlohmann::json(nullptr);
+  j["toe_deg"] = r.has_footprint ? nlohmann::json(r.toe_deg) : nlohmann::json(nullptr);
+  j["com_angle_deg"] = r.com_angle_deg;
+  j["regime"] = r.regime;
+  j["profile_band_m"] = band_;
+  if (dir_.empty()) return;
+  AtomicFile csv(join_path(dir_, "profile.csv"));
+  csv << "# near-shell band " << band_ << " m, threshold " << r.threshold << ", theta from C in the rotation direction\n";
+  csv << "theta_deg,solid_fraction\n";
+  for (int b = 0; b < kBins; ++b) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.1f,%.5f\n", r.theta_deg[b], r.solid_fraction[b]);
+    csv << buf;
+  }
+  csv.commit();
+}
+
+}  // namespace millsim
