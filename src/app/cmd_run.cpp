@@ -8,6 +8,10 @@
 #include "util/error.h"
 #include "util/progress.h"
 
+#ifdef MILLSIM_HAVE_RENDER
+#include "render/snapshotter.h"
+#endif
+
 namespace millsim::app {
 
 int cmd_run(int argc, char** argv) {
@@ -38,6 +42,18 @@ int cmd_run(int argc, char** argv) {
   const Scene scene = load_scene(resolve_scene_path(r["scene"].as<std::string>()), sets);
 
   RunOptions ro;
+  // Snapshots only when the scene asks for them: no [outputs.snapshots] section, no renderer.
+#ifdef MILLSIM_HAVE_RENDER
+  std::unique_ptr<render::Snapshotter> snapshotter;
+  if (scene.outputs.snapshots.enabled) {
+    snapshotter = std::make_unique<render::Snapshotter>();
+    ro.extra_observers.push_back(snapshotter.get());
+  }
+#else
+  if (scene.outputs.snapshots.enabled)
+    throw InputError(scene.source_path + ": outputs.snapshots: this millsim was built without the renderer; install libosmesa6-dev "
+                     "and libpng-dev (Debian) and reconfigure with -DMILLSIM_RENDER=ON, or remove [outputs.snapshots]");
+#endif
   ro.out_dir = r["out"].as<std::string>();
   ro.progress = !r.count("quiet") && ProgressBar::stderr_is_terminal();
   ro.command_line = cmdline;

@@ -21,5 +21,7 @@ int cmd_charge(int argc, char** argv);
 int cmd_check(int argc, char** argv);
 int cmd_run(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
+int cmd_render(int argc, char** argv);
+int cmd_study(int argc, char** argv);
 
 }  // namespace millsim::app

@@ -14,6 +14,8 @@ const std::vector<Command>& commands() {
       {"check", "parse and validate a scene, print it resolved", cmd_check},
       {"run", "run one scene (settle, rotate, measure power, track, record)", cmd_run},
       {"bench", "benchmark table: wall time per simulated second, particle-steps/s, memory", cmd_bench},
+      {"render", "render stored particle frames (.msf) to PNG, as the snapshots of a run", cmd_render},
+      {"study", "the paper study: four fill levels, Tables 1-4, Figs. 3 and 5-11, report.md", cmd_study},
   };
   return list;
 }

@@ -16,6 +16,7 @@ struct Particle {
   double mass_kg = 0;                                    ///< kg
   Species species = Species::Ball;
   Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  ///< initial velocity (the builder leaves 0). m/s
+  double inertia_kg_m2 = 0;  ///< moment of inertia; 0 = a solid sphere, 2/5 m r^2 (tests set a huge one to stop rolling). kg m^2
 };
 
 /// What the builder made, for reports.

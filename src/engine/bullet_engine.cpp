@@ -295,6 +295,7 @@ void BulletEngine::Impl::build_particles(const Charge& c) {
     }
     btVector3 inertia;
     shape->calculateLocalInertia(btScalar(p.mass_kg), inertia);  // 2/5 m r^2
+    if (p.inertia_kg_m2 > 0) inertia.setValue(btScalar(p.inertia_kg_m2), btScalar(p.inertia_kg_m2), btScalar(p.inertia_kg_m2));
     btRigidBody::btRigidBodyConstructionInfo ci(btScalar(p.mass_kg), nullptr, shape, inertia);
     ci.m_linearDamping = 0;   // setDamping is air drag on absolute velocity: it would brake balls riding the shell
     ci.m_angularDamping = 0;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/bullet_engine.h"
+#include "engine/dem_engine.h"
 #include "util/error.h"
 
 namespace millsim {
@@ -12,7 +13,7 @@ std::shared_ptr<const ParticleProps> make_props(const Charge& charge) {
   for (const auto& q : charge.particles) {
     p->radius_m.push_back(q.radius_m);
     p->mass_kg.push_back(q.mass_kg);
-    p->inertia_kg_m2.push_back(0.4 * q.mass_kg * q.radius_m * q.radius_m);
+    p->inertia_kg_m2.push_back(q.inertia_kg_m2 > 0 ? q.inertia_kg_m2 : 0.4 * q.mass_kg * q.radius_m * q.radius_m);
     p->species.push_back(q.species);
     if (q.species == Species::Ball) ++p->balls;
   }
@@ -33,7 +34,7 @@ double physical_speed_bound(const Scene& s) {
 std::unique_ptr<Engine> make_engine(const Scene& scene, const Charge& charge) {
   switch (scene.engine.kind) {
     case EngineKind::Bullet: return std::make_unique<BulletEngine>(scene, charge);
-    case EngineKind::Dem: break;
+    case EngineKind::Dem: return std::make_unique<DemEngine>(scene, charge);
   }
   throw InputError("engine.kind: '" + std::string(engine_kind_name(scene.engine.kind)) + "' is not built in this millsim");
 }

@@ -170,9 +170,9 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
   for (int i = 0; i < kPairTypeCount; ++i) {
     const std::string k = std::string("contact.") + pair_type_name(static_cast<PairType>(i));
     const auto& p = s.contact.pairs[i];
-    c.range(k + ".friction", p.friction, 0.0, 10.0, "");
+    c.range(k + ".friction", p.friction, 0.0, 1000.0, "");
     c.range(k + ".restitution", p.restitution, 0.0, 1.0, "");
-    c.range(k + ".rolling_friction_m", p.rolling_friction_m, 0.0, 0.1, "m");
+    c.range(k + ".rolling_friction_m", p.rolling_friction_m, 0.0, 10.0, "m");
   }
 
   const auto& e = s.engine;

@@ -1,0 +1,390 @@
+#include "render/frame_renderer.h"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "render/bitmap_font.h"
+#include "render/color_map.h"
+#include "render/gl_context.h"
+#include "render/palette.h"
+#include "render/view_layout.h"
+#include "util/error.h"
+
+namespace millsim::render {
+namespace {
+
+// Walls and the interior: positions (y, z, x) in metres, flat colour.
+constexpr const char* kFlatVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;    // (y, z, x), m
+layout(location = 1) in vec3 a_color;
+uniform vec2 u_scale;                  // NDC per metre in y and z
+uniform vec2 u_offset;                 // NDC of the mill axis
+uniform float u_depth;                 // NDC depth per metre of x (x towards the viewer is nearer)
+out vec3 v_color;
+void main() {
+  gl_Position = vec4(a_pos.xy * u_scale + u_offset, -a_pos.z * u_depth, 1.0);
+  v_color = a_color;
+}
+)";
+
+constexpr const char* kFlatFragment = R"(#version 330 core
+in vec3 v_color;
+out vec4 o_color;
+void main() { o_color = vec4(v_color, 1.0); }
+)";
+
+// Sphere impostors: one GL point per sphere (or, past the largest point size, an instanced quad). The
+// fragment shader finds the pixel's place on the sphere's disc, lights the normal there and writes the
+// depth of the sphere's surface.
+constexpr const char* kSphereVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;    // centre (y, z, x), m
+layout(location = 1) in float a_radius;// m
+layout(location = 2) in vec3 a_color;
+layout(location = 3) in float a_shine; // specular strength
+uniform vec2 u_scale;
+uniform vec2 u_offset;
+uniform float u_depth;
+uniform vec2 u_viewport;               // px
+uniform float u_px_per_m;
+uniform bool u_quad;                   // false: GL_POINTS; true: instanced 4-vertex strips
+flat out vec2 v_center;                // window position of the centre, px
+flat out float v_rpx;                  // radius, px
+flat out vec3 v_color;
+flat out float v_shine;
+flat out float v_zc;                   // NDC depth of the centre
+flat out float v_zr;                   // NDC depth of one radius
+void main() {
+  vec2 ndc = a_pos.xy * u_scale + u_offset;
+  v_center = (ndc * 0.5 + 0.5) * u_viewport;
+  v_rpx = max(a_radius * u_px_per_m, 0.7);
+  v_zc = -a_pos.z * u_depth;
+  v_zr = a_radius * u_depth;
+  v_color = a_color;
+  v_shine = a_shine;
+  if (u_quad) {
+    vec2 corner = vec2((gl_VertexID & 1) != 0 ? 1.0 : -1.0, (gl_VertexID & 2) != 0 ? 1.0 : -1.0);
+    ndc += corner * (v_rpx + 1.0) * 2.0 / u_viewport;
+    gl_PointSize = 1.0;
+  } else {
+    gl_PointSize = 2.0 * v_rpx + 1.0;  // the disc and half a pixel round it
+  }
+  gl_Position = vec4(ndc, v_zc, 1.0);
+}
+)";
+
+constexpr const char* kSphereFragment = R"(#version 330 core
+flat in vec2 v_center;
+flat in float v_rpx;
+flat in vec3 v_color;
+flat in float v_shine;
+flat in float v_zc;
+flat in float v_zr;
+uniform vec3 u_light;                  // unit direction towards the light (right, up, towards the viewer)
+uniform vec3 u_half;                   // unit half vector between the light and the viewer
+out vec4 o_color;
+void main() {
+  vec2 d = (gl_FragCoord.xy - v_center) / v_rpx;
+  float r2 = dot(d, d);
+  if (r2 > 1.0) discard;
+  vec3 n = vec3(d, sqrt(1.0 - r2));
+  float diffuse = max(dot(n, u_light), 0.0);
+  float specular = v_shine * pow(max(dot(n, u_half), 0.0), 40.0);
+  o_color = vec4(min(v_color * (0.30 + 0.70 * diffuse) + vec3(specular), vec3(1.0)), 1.0);
+  gl_FragDepth = 0.5 * (v_zc - n.z * v_zr) + 0.5;
+}
+)";
+
+// Specular strength of steel, coal and speed-coloured spheres.
+constexpr float kShineBall = 0.35f, kShineCoal = 0.15f, kShineSpeed = 0.20f;
+// Floats per vertex of the wall and sphere buffers.
+constexpr int kFlatFloats = 6, kSphereFloats = 8;
+
+GLuint compile(GLenum kind, const char* src, const char* name) {
+  GLuint s = glCreateShader(kind);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw RunError(std::string("renderer: the ") + name + " shader does not compile: " + log);
+  }
+  return s;
+}
+
+GLuint link_program(const char* vs, const char* fs, const char* name) {
+  const GLuint v = compile(GL_VERTEX_SHADER, vs, name), f = compile(GL_FRAGMENT_SHADER, fs, name);
+  GLuint p = glCreateProgram();
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    throw RunError(std::string("renderer: the ") + name + " program does not link: " + log);
+  }
+  return p;
+}
+
+// Sets up float attributes `sizes` (locations 0, 1, ...) interleaved in the bound buffer.
+void float_attributes(std::initializer_list<int> sizes, int stride_floats, GLuint divisor) {
+  GLuint loc = 0;
+  std::size_t offset = 0;
+  for (int n : sizes) {
+    glEnableVertexAttribArray(loc);
+    glVertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, GLsizei(stride_floats * sizeof(float)),
+                          reinterpret_cast<const void*>(offset * sizeof(float)));
+    glVertexAttribDivisor(loc, divisor);
+    offset += std::size_t(n);
+    ++loc;
+  }
+}
+
+void push_color(std::vector<float>& v, Rgb c) {
+  for (int k = 0; k < 3; ++k) v.push_back(c[k] / 255.0f);
+}
+
+// Two triangles of the quad p0 p1 p2 p3 (in order round it) at axial position x.
+void push_quad(std::vector<float>& v, const Eigen::Vector3d (&p)[4], double x, Rgb c) {
+  for (int i : {0, 1, 2, 0, 2, 3}) {
+    v.insert(v.end(), {float(p[i].y()), float(p[i].z()), float(x)});
+    push_color(v, c);
+  }
+}
+
+// A wall box (a lifter) seen along the axis: the rectangle of its four long edges at the drum angle, at
+// the box's front face (nearest the viewer).
+void push_box(std::vector<float>& v, const DrumBox& b, double phi, Rgb c) {
+  const Eigen::Vector3d ctr = DrumGeometry::box_center(b, phi);
+  const Eigen::Matrix3d rot = DrumGeometry::box_rotation(b, phi);
+  const Eigen::Vector3d t = rot.col(1) * b.half_tangential_m, r = rot.col(2) * b.half_radial_m;
+  const Eigen::Vector3d p[4] = {ctr - t - r, ctr + t - r, ctr + t + r, ctr - t + r};
+  push_quad(v, p, b.half_axial_m, c);
+}
+
+// A stave seen along the axis as its sector of the shell's polygon ring: from the inner face to the outer
+// face, between the angles halfway to its neighbours (the boxes themselves overlap inside and leave
+// wedge gaps outside), at the box's front face.
+void push_stave(std::vector<float>& v, const DrumBox& b, double phi, int staves, Rgb c) {
+  const double half = std::numbers::pi / staves, a = b.angle_rad + phi;
+  const double r_in = b.inner_radius_m() / std::cos(half), r_out = (b.center_radius_m + b.half_radial_m) / std::cos(half);
+  const Eigen::Vector3d p[4] = {r_in * radial_dir(a - half), r_in * radial_dir(a + half), r_out * radial_dir(a + half),
+                                r_out * radial_dir(a - half)};
+  push_quad(v, p, b.half_axial_m, c);
+}
+
+std::string speed_label(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, v == 0 ? "0 m/s" : "%.1f m/s", v);
+  return buf;
+}
+
+// The speed colour bar (fast at the top) with its labels and a title, drawn into the picture.
+void draw_color_bar(Image& im, const ViewLayout& L, double v_max) {
+  const PixelRect& b = L.color_bar;
+  const int h = b.y1 - b.y0, s = L.text_scale;
+  for (int y = b.y0; y < b.y1; ++y) im.fill_rect(b.x0, y, b.x1, y + 1, speed_color(1.0 - (y - b.y0 + 0.5) / h));
+  // A one-pixel frame round the bar.
+  im.fill_rect(b.x0 - 1, b.y0 - 1, b.x1 + 1, b.y0, palette::kText);
+  im.fill_rect(b.x0 - 1, b.y1, b.x1 + 1, b.y1 + 1, palette::kText);
+  im.fill_rect(b.x0 - 1, b.y0, b.x0, b.y1, palette::kText);
+  im.fill_rect(b.x1, b.y0, b.x1 + 1, b.y1, palette::kText);
+  // Labels at the top, middle and bottom, with a tick each; the title above.
+  const int lx = b.x1 + 5 * s, half_text = kGlyphHeight * s / 2;
+  for (int k = 0; k <= 2; ++k) {
+    const int y = b.y1 - (k * h) / 2;
+    im.fill_rect(b.x1, y - 1 + (k == 0), b.x1 + 2 * s, y + (k == 0), palette::kText);
+    draw_text(im, lx, y - half_text, speed_label(v_max * k / 2.0), palette::kText, s);
+  }
+  draw_text(im, b.x0, b.y0 - (kLineHeight + 3) * s, "speed", palette::kText, s);
+}
+
+}  // namespace
+
+struct FrameRenderer::Gl {
+  GLuint flat_prog = 0, sphere_prog = 0;
+  GLuint flat_vao = 0, flat_vbo = 0, point_vao = 0, point_vbo = 0, quad_vao = 0, quad_vbo = 0;
+  float max_point_px = 1;  // largest point size the driver draws. px
+};
+
+FrameRenderer::FrameRenderer(int width_px, int height_px) : width_(width_px), height_(height_px) {
+  if (width_px < 16 || height_px < 16 || width_px > 16384 || height_px > 16384)
+    throw InputError("renderer: picture size " + std::to_string(width_px) + " x " + std::to_string(height_px) +
+                     " px is not allowed; allowed: 16-16384 px each way");
+  context_ = std::make_unique<GlContext>(width_px, height_px);
+  gl_ = std::make_unique<Gl>();
+  Gl& g = *gl_;
+  g.flat_prog = link_program(kFlatVertex, kFlatFragment, "wall");
+  g.sphere_prog = link_program(kSphereVertex, kSphereFragment, "sphere impostor");
+  // Walls: per-vertex (y, z, x, r, g, b).
+  glGenVertexArrays(1, &g.flat_vao);
+  glGenBuffers(1, &g.flat_vbo);
+  glBindVertexArray(g.flat_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.flat_vbo);
+  float_attributes({3, 3}, kFlatFloats, 0);
+  // Spheres drawn as points: per-vertex (y, z, x, radius, r, g, b, shine).
+  glGenVertexArrays(1, &g.point_vao);
+  glGenBuffers(1, &g.point_vbo);
+  glBindVertexArray(g.point_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.point_vbo);
+  float_attributes({3, 1, 3, 1}, kSphereFloats, 0);
+  // Spheres too big for a point: the same data per instance of a 4-vertex strip.
+  glGenVertexArrays(1, &g.quad_vao);
+  glGenBuffers(1, &g.quad_vbo);
+  glBindVertexArray(g.quad_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.quad_vbo);
+  float_attributes({3, 1, 3, 1}, kSphereFloats, 1);
+  glBindVertexArray(0);
+  // Fixed state: depth test (later draws win ties), point size from the shader.
+  float range[2] = {1, 1};
+  glGetFloatv(GL_POINT_SIZE_RANGE, range);
+  g.max_point_px = range[1];
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_DITHER);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw RunError("renderer: OpenGL error " + std::to_string(e) + " while setting up (" + context_->description() + ")");
+}
+
+FrameRenderer::~FrameRenderer() = default;
+
+const std::string& FrameRenderer::gl_description() const { return context_->description(); }
+
+Image FrameRenderer::render(const Frame& f, const DrumGeometry& geom, const RenderOptions& opt) {
+  context_->make_current();
+  Gl& g = *gl_;
+  const ViewLayout L = make_view_layout(geom, width_, height_, opt);
+  const double phi = f.drum_angle_rad;
+  const bool speed = opt.color == ColorMode::Speed;
+  const std::size_t n = f.size();
+  if (n && (!f.props || f.props->size() != n))
+    throw RunError("renderer: frame of " + std::to_string(n) + " particles has properties for " +
+                   std::to_string(f.props ? f.props->size() : 0));
+
+  // Depth range: everything drawn lies within |x| < depth_m.
+  double wall_x = geom.half_length_m;
+  for (const auto* boxes : {&geom.staves, &geom.lifters})
+    for (const DrumBox& b : *boxes) wall_x = std::max(wall_x, b.half_axial_m);
+  double depth_m = wall_x;
+  for (std::size_t i = 0; i < n; ++i) depth_m = std::max(depth_m, std::abs(f.position_m[i].x()) + f.props->radius_m[i]);
+  depth_m = 1.05 * depth_m + 1e-6;
+
+  // Walls: the back end wall (a disc behind everything), then the staves, then the lifters in front.
+  std::vector<float> walls;
+  const int disc_segments = 4 * std::max<int>(int(geom.staves.size()), 32);
+  const double disc_r = geom.shell_corner_radius_m() + 0.5 * geom.stave_thickness_m;
+  for (int k = 0; k < disc_segments; ++k) {
+    const double a0 = 2 * std::numbers::pi * k / disc_segments, a1 = 2 * std::numbers::pi * (k + 1) / disc_segments;
+    const Eigen::Vector3d p[4] = {Eigen::Vector3d::Zero(), disc_r * radial_dir(a0), disc_r * radial_dir(a1), Eigen::Vector3d::Zero()};
+    push_quad(walls, p, -0.99 * depth_m, palette::kInterior);
+  }
+  for (const DrumBox& b : geom.staves) push_stave(walls, b, phi, int(geom.staves.size()), palette::kStave);
+  for (const DrumBox& b : geom.lifters) push_box(walls, b, phi, palette::kLifter);
+
+  // Spheres in the slab, coloured by species or speed; those wider than the largest point go to quads.
+  const double v_max = speed ? (opt.speed_max_m_s > 0 ? opt.speed_max_m_s : [&] {
+    double m = 0;
+    for (const auto& v : f.velocity_m_s) m = std::max(m, v.norm());
+    return std::max(m, 1e-3);
+  }()) : 0.0;
+  std::vector<float> points, quads;
+  points.reserve(n * kSphereFloats);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& x = f.position_m[i];
+    if (opt.slab_m > 0 && std::abs(x.x()) >= 0.5 * opt.slab_m) continue;
+    const double r = f.props->radius_m[i];
+    const bool ball = f.props->species[i] == Species::Ball;
+    Rgb c = ball ? palette::kBall : palette::kCoal;
+    float shine = ball ? kShineBall : kShineCoal;
+    if (speed) {
+      c = speed_color(i < f.velocity_m_s.size() ? f.velocity_m_s[i].norm() / v_max : 0.0);
+      shine = kShineSpeed;
+    }
+    std::vector<float>& dst = 2.0 * r * L.px_per_m + 1.0 > g.max_point_px ? quads : points;
+    dst.insert(dst.end(), {float(x.y()), float(x.z()), float(x.x()), float(r)});
+    push_color(dst, c);
+    dst.push_back(shine);
+  }
+
+  // Clear to the background and draw: walls, then points, then quads.
+  glViewport(0, 0, width_, height_);
+  glClearColor(palette::kBackground[0] / 255.0f, palette::kBackground[1] / 255.0f, palette::kBackground[2] / 255.0f, 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  const float sx = float(2.0 * L.px_per_m / width_), sy = float(2.0 * L.px_per_m / height_);
+  const float ox = float(2.0 * L.axis_col / width_ - 1.0), oy = float(1.0 - 2.0 * L.axis_row / height_);
+  const float dz = float(1.0 / depth_m);
+  // Wall triangles.
+  glUseProgram(g.flat_prog);
+  glUniform2f(glGetUniformLocation(g.flat_prog, "u_scale"), sx, sy);
+  glUniform2f(glGetUniformLocation(g.flat_prog, "u_offset"), ox, oy);
+  glUniform1f(glGetUniformLocation(g.flat_prog, "u_depth"), dz);
+  glBindVertexArray(g.flat_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.flat_vbo);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(walls.size() * sizeof(float)), walls.data(), GL_STREAM_DRAW);
+  glDrawArrays(GL_TRIANGLES, 0, GLsizei(walls.size() / kFlatFloats));
+  // Sphere impostors; light from the upper left, in front.
+  const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.55, 0.76).normalized();
+  const Eigen::Vector3d half = (light + Eigen::Vector3d::UnitZ()).normalized();
+  glUseProgram(g.sphere_prog);
+  auto u = [&](const char* name) { return glGetUniformLocation(g.sphere_prog, name); };
+  glUniform2f(u("u_scale"), sx, sy);
+  glUniform2f(u("u_offset"), ox, oy);
+  glUniform1f(u("u_depth"), dz);
+  glUniform2f(u("u_viewport"), float(width_), float(height_));
+  glUniform1f(u("u_px_per_m"), float(L.px_per_m));
+  glUniform3f(u("u_light"), float(light.x()), float(light.y()), float(light.z()));
+  glUniform3f(u("u_half"), float(half.x()), float(half.y()), float(half.z()));
+  if (!points.empty()) {
+    glUniform1i(u("u_quad"), 0);
+    glBindVertexArray(g.point_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.point_vbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(float)), points.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_POINTS, 0, GLsizei(points.size() / kSphereFloats));
+  }
+  if (!quads.empty()) {
+    glUniform1i(u("u_quad"), 1);
+    glBindVertexArray(g.quad_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.quad_vbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(float)), quads.data(), GL_STREAM_DRAW);
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(quads.size() / kSphereFloats));
+  }
+  glBindVertexArray(0);
+  glFinish();
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw RunError("renderer: OpenGL error " + std::to_string(e) + " while drawing");
+
+  // Copy out: RGBA bottom row first -> RGB top row first.
+  Image im;
+  im.width = width_;
+  im.height = height_;
+  im.rgb.resize(std::size_t(width_) * std::size_t(height_) * 3);
+  const std::uint8_t* src = context_->rgba();
+  for (int y = 0; y < height_; ++y) {
+    const std::uint8_t* row = src + std::size_t(height_ - 1 - y) * std::size_t(width_) * 4;
+    std::uint8_t* dst = &im.rgb[std::size_t(y) * std::size_t(width_) * 3];
+    for (int x = 0; x < width_; ++x) std::memcpy(dst + 3 * x, row + 4 * x, 3);
+  }
+
+  // Overlays: the colour bar and the caption.
+  if (speed) draw_color_bar(im, L, v_max);
+  if (!opt.caption.empty()) draw_text(im, 3 * L.text_scale, 3 * L.text_scale, opt.caption, palette::kText, L.text_scale);
+  return im;
+}
+
+}  // namespace millsim::render

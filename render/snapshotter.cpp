@@ -1,0 +1,48 @@
+#include "render/snapshotter.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "util/error.h"
+#include "util/output.h"
+
+namespace millsim::render {
+
+void Snapshotter::begin(const RunContext& ctx, const Frame& initial) {
+  ctx_ = &ctx;
+  if (ctx.out_dir.empty()) return;
+  const SnapshotSpec& spec = ctx.scene.outputs.snapshots;
+  if (!(spec.every_s > 0)) throw InputError("outputs.snapshots.every_s: must be > 0 s");
+  options_ = options_from_scene(ctx.scene);
+  // The renderer first: a missing OSMesa fails the run before any snapshot directory appears.
+  renderer_ = std::make_unique<FrameRenderer>(spec.width_px, spec.height_px);
+  dir_ = join_path(ctx.out_dir, "snapshots");
+  make_output_dir(dir_, "snapshots directory");
+  // The clock: multiples of every_s from the first one at or after the initial time.
+  every_s_ = spec.every_s;
+  next_s_ = std::ceil(initial.time_s / every_s_ - 1e-9) * every_s_;
+  if (initial.time_s >= next_s_ - 1e-12) {
+    write(initial);
+    next_s_ += every_s_;
+  }
+}
+
+void Snapshotter::write(const Frame& f) {
+  RenderOptions o = options_;
+  if (ctx_->scene.outputs.snapshots.caption) o.caption = caption_text(ctx_->scene, ctx_->engine.name, f.time_s);
+  const Image im = renderer_->render(f, ctx_->geometry, o);
+  char name[64];
+  std::snprintf(name, sizeof name, "frame_%06d.png", written_);
+  write_png(join_path(dir_, name), im);
+  ++written_;
+}
+
+void Snapshotter::observe(const Frame& f) {
+  if (!renderer_ || f.time_s < next_s_ - 1e-12) return;
+  write(f);
+  while (next_s_ <= f.time_s + 1e-12) next_s_ += every_s_;
+}
+
+void Snapshotter::finish(nlohmann::json& summary, bool) { summary["snapshots_written"] = written_; }
+
+}  // namespace millsim::render

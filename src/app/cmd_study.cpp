@@ -1,0 +1,162 @@
+// millsim study [SCENES...] --out DIR [--engine bullet|dem] [--fidelity default|full] [--set k=v ...]
+// Runs the paper's fill levels (in parallel processes), then writes the paper's tables, figures and report.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "report/study_report.h"
+#include "scene/scene_loader.h"
+#include "util/error.h"
+#include "util/output.h"
+
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace millsim::app {
+namespace {
+
+/// The default study's coal resolution: 20 mm spheres hold the paper's fill level (the same bulk volume)
+/// with 8x fewer particles than 10 mm ones, which keeps the four fill levels within ~15 minutes.
+constexpr double kDefaultCoalRadius = 0.02;
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+int cmd_study(int argc, char** argv) {
+  cxxopts::Options opts(argv[0],
+                        "The paper study: runs the fill levels (default: scenes/paper/fill{0,5,10,15}.toml) and writes\n"
+                        "table1_theory.csv, table2_detachment.csv, table3_power.csv, table4_dem.csv, fig3, fig6-fig11 and\n"
+                        "report.md into DIR. --fidelity default uses 20 mm coal (about 15 minutes on 2 cores); full uses\n"
+                        "the scenes as written (10 mm coal, 4 s of rotation after start-up).");
+  opts.add_options()
+      ("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>())
+      ("out", "output directory", cxxopts::value<std::string>()->default_value("out/study"))
+      ("engine", "engine: bullet or dem", cxxopts::value<std::string>()->default_value("bullet"))
+      ("fidelity", "default (20 mm coal) or full (the scenes as written)", cxxopts::value<std::string>()->default_value("default"))
+      ("jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))
+      ("set", "override a scene key in every scene, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
+      ("h,help", "print this help");
+  opts.parse_positional({"scenes"});
+  opts.positional_help("[SCENES...]");
+  auto r = parse_or_throw(opts, argc, argv);
+  if (handle_help(opts, r)) return 0;
+
+  const std::string engine = r["engine"].as<std::string>();
+  if (engine != "bullet" && engine != "dem") throw InputError("--engine: '" + engine + "' is not allowed; allowed: bullet, dem");
+  const std::string fidelity = r["fidelity"].as<std::string>();
+  if (fidelity != "default" && fidelity != "full") throw InputError("--fidelity: '" + fidelity + "' is not allowed; allowed: default, full");
+  std::vector<std::string> scene_paths;
+  if (r.count("scenes")) scene_paths = r["scenes"].as<std::vector<std::string>>();
+  else
+    for (int f : {0, 5, 10, 15}) scene_paths.push_back(scenes_dir() + "/paper/fill" + std::to_string(f) + ".toml");
+  std::vector<std::string> user_sets;
+  if (r.count("set")) user_sets = r["set"].as<std::vector<std::string>>();
+  int jobs = r["jobs"].as<int>();
+  if (jobs < 0) throw InputError("--jobs: must be >= 0");
+  if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
+  jobs = std::min<int>(jobs, int(scene_paths.size()));
+
+  // Load and validate every scene with its overrides before anything is written.
+  struct Job {
+    std::string path, name;
+    std::vector<std::string> sets;
+    Scene scene;
+    int status = -1;
+    double wall_s = 0;
+  };
+  std::vector<Job> list;
+  for (const auto& p : scene_paths) {
+    Job j;
+    j.path = resolve_scene_path(p);
+    j.sets = {"outputs.tracker=true", "outputs.profile=true"};
+    j.sets.insert(j.sets.end(), user_sets.begin(), user_sets.end());
+    j.sets.push_back("engine.kind=" + engine);
+    if (engine == "dem" && jobs > 1) j.sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency()) / jobs));
+    Scene probe = load_scene(j.path, j.sets);
+    if (fidelity == "default" && probe.coal.present) j.sets.push_back("charge.coal.radius_m=" + std::to_string(kDefaultCoalRadius));
+    j.scene = load_scene(j.path, j.sets);
+    j.name = j.scene.name;
+    for (const auto& other : list)
+      if (other.name == j.name) throw InputError(p + ": two study scenes are named '" + j.name + "'; allowed: distinct file names");
+    list.push_back(std::move(j));
+  }
+  const std::string dir = r["out"].as<std::string>();
+  make_output_dir(dir);
+  make_output_dir(join_path(dir, "runs"));
+
+  char exe[4096] = {0};
+  if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw RunError("cannot find the millsim executable (/proc/self/exe)");
+  std::cerr << "millsim study: " << list.size() << " scenes, engine " << engine << ", fidelity " << fidelity << ", " << jobs
+            << " in parallel -> " << dir << std::endl;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::atomic<size_t> next{0};
+  std::mutex io;
+  auto worker = [&]() {
+    for (size_t i; (i = next++) < list.size();) {
+      Job& j = list[i];
+      const std::string out = join_path(join_path(dir, "runs"), j.name);
+      std::string cmd = shell_quote(exe) + " run " + shell_quote(j.path) + " --quiet --out " + shell_quote(out);
+      for (const auto& s : j.sets) cmd += " --set " + shell_quote(s);
+      cmd += " > " + shell_quote(out + ".log") + " 2>&1";
+      {
+        std::lock_guard<std::mutex> lock(io);
+        std::cerr << "  run " << j.name << " ..." << std::endl;
+      }
+      const auto s0 = std::chrono::steady_clock::now();
+      const int st = std::system(cmd.c_str());
+      j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+      j.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+      std::lock_guard<std::mutex> lock(io);
+      std::cerr << "  " << j.name << " finished in " << int(j.wall_s) << " s" << (j.status ? " (exit status " + std::to_string(j.status) + ", see " + out + ".log)" : "")
+                << std::endl;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 0; k < jobs; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  std::vector<StudyCase> cases;
+  bool failed = false;
+  for (const auto& j : list) {
+    const std::string run_dir = "runs/" + j.name;
+    std::ifstream f(join_path(dir, run_dir + "/summary.json"));
+    if (!f) throw RunError("study run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " +
+                           join_path(dir, run_dir + ".log") + ")");
+    StudyCase c;
+    c.scene = j.scene;
+    c.run_dir = run_dir;
+    c.summary = nlohmann::json::parse(f);
+    c.fill_pct = j.scene.coal.present ? 100 * j.scene.coal.fill_fraction : 0.0;
+    c.theory = theory_at_fill(j.scene, c.fill_pct / 100, CosAlphaRounding::Exact);
+    c.wall_s = j.wall_s;
+    c.ball_c_flight = read_first_flight(join_path(dir, run_dir + "/flights.csv"), c.summary.value("ball_C", -1), j.scene.run.startup_s);
+    failed = failed || j.status != 0;
+    cases.push_back(std::move(c));
+  }
+  StudySettings st;
+  st.engine = engine;
+  st.fidelity = fidelity;
+  st.overrides = list.front().sets;
+  st.jobs = jobs;
+  st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto verdicts = write_study_report(dir, cases, st);
+  std::cout << "millsim study: " << list.size() << " runs in " << int(st.wall_s) << " s; wrote " << join_path(dir, "report.md") << "\n";
+  for (const auto& v : verdicts) std::cout << "  " << v << "\n";
+  return failed ? kExitRun : 0;
+}
+
+}  // namespace millsim::app

@@ -1,0 +1,236 @@
+#include "report/study_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "report/empirical_power.h"
+#include "report/theory_report.h"
+#include "scene/static_bed.h"
+#include "util/output.h"
+#include "util/plot.h"
+
+namespace millsim {
+namespace {
+
+double num(const nlohmann::json& j, const char* key, double def = std::nan("")) {
+  if (!j.contains(key) || j[key].is_null()) return def;
+  return j[key].get<double>();
+}
+double num2(const nlohmann::json& j, const char* key, int i) {
+  if (!j.contains(key) || j[key].is_null() || j[key][i].is_null()) return std::nan("");
+  return j[key][i].get<double>();
+}
+
+std::string fmt(const char* f, double v) {
+  if (!std::isfinite(v)) return "nan";
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+/// Splits one CSV line.
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+  return out;
+}
+
+/// A gnuplot script that draws the four ball-C panels of one quantity pair.
+std::string ball_c_script(const std::vector<StudyCase>& cases, const char* col_a, const char* col_b, const char* label_a,
+                          const char* label_b, const char* ylabel, const char* title) {
+  std::ostringstream g;
+  g << gnuplot_png_terminal(1200, 850) << "set output outfile\nset datafile separator ','\n";
+  const int n = int(cases.size());
+  const int cols = n > 1 ? 2 : 1, rows = (n + cols - 1) / cols;
+  g << "set multiplot layout " << rows << "," << cols << " title '" << title << "'\n";
+  g << "set grid\nset xlabel 't (s, from the start of rotation)'\nset ylabel '" << ylabel << "'\nset xrange [0:4]\nset key bottom right\n";
+  for (const auto& c : cases) {
+    g << "set title 'fill " << fmt("%g", c.fill_pct) << " %'\n";
+    g << "plot '" << c.run_dir << "/ball_C.csv' using 1:" << col_a << " with lines lw 2 title '" << label_a << "', '' using 1:" << col_b
+      << " with lines lw 2 title '" << label_b << "'\n";
+  }
+  g << "unset multiplot\n";
+  return g.str();
+}
+
+}  // namespace
+
+nlohmann::json read_first_flight(const std::string& path, int ball, double t_from) {
+  std::ifstream in(path);
+  std::string header;
+  if (!std::getline(in, header)) return nullptr;
+  const std::vector<std::string> cols = split_csv(header);
+  for (std::string line; std::getline(in, line);) {
+    const std::vector<std::string> v = split_csv(line);
+    if (v.size() != cols.size()) continue;
+    if (std::stoi(v[0]) != ball || std::stod(v[2]) < t_from) continue;
+    nlohmann::json j;
+    for (size_t i = 0; i < cols.size(); ++i) {
+      try {
+        j[cols[i]] = std::stod(v[i]);
+      } catch (const std::exception&) {
+        j[cols[i]] = v[i];
+      }
+    }
+    return j;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> write_study_report(const std::string& dir, std::vector<StudyCase>& cases, const StudySettings& st) {
+  std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
+  const Scene& base = cases.front().scene;
+  const double R = base.mill.radius_m;
+
+  // Table 1: the theory (exact cos alpha) at the study's fill levels, and Fig. 3.
+  std::vector<double> fills;
+  for (const auto& c : cases) fills.push_back(c.fill_pct);
+  const auto theory_rows = theory_table(base, fills, CosAlphaRounding::Exact);
+  write_theory_outputs(base, theory_rows, CosAlphaRounding::Exact, dir, "table1_theory.csv");
+
+  // Table 2: the detachment point, theory against simulation (ball C's first flight and all outer flights).
+  {
+    AtomicFile t(join_path(dir, "table2_detachment.csv"));
+    t << "fill_pct,G_y_theory_m,G_z_theory_m,vG_y_theory_m_s,vG_z_theory_m_s,theta_G_theory_deg,ballC_G_y_m,ballC_G_z_m,"
+         "ballC_vG_y_m_s,ballC_vG_z_m_s,ballC_theta_G_deg,G_y_median_m,G_z_median_m,vG_y_median_m_s,vG_z_median_m_s,"
+         "theta_G_median_deg,theta_G_iqr_deg,flights\n";
+    for (const auto& c : cases) {
+      const auto& p = c.theory;
+      const auto& s = c.summary;
+      const auto& bc = c.ball_c_flight;
+      auto bcv = [&](const char* k) { return bc.is_null() ? std::nan("") : bc.value(k, std::nan("")); };
+      t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", p.G.x()) << "," << fmt("%.4f", p.G.y()) << "," << fmt("%.4f", p.vG.x()) << ","
+        << fmt("%.4f", p.vG.y()) << "," << fmt("%.2f", p.detach_theta_deg) << "," << fmt("%.4f", bcv("detach_y_m")) << ","
+        << fmt("%.4f", bcv("detach_z_m")) << "," << fmt("%.4f", bcv("detach_vy_m_s")) << "," << fmt("%.4f", bcv("detach_vz_m_s")) << ","
+        << fmt("%.2f", bcv("detach_theta_deg")) << "," << fmt("%.4f", num2(s, "G_median_m", 0)) << "," << fmt("%.4f", num2(s, "G_median_m", 1))
+        << "," << fmt("%.4f", num2(s, "vG_median_m_s", 0)) << "," << fmt("%.4f", num2(s, "vG_median_m_s", 1)) << ","
+        << fmt("%.2f", num(s, "detach_theta_median_deg")) << "," << fmt("%.2f", num(s, "detach_theta_iqr_deg")) << ","
+        << s.value("flights", 0) << "\n";
+    }
+    t.commit();
+  }
+
+  // Table 3: mill power, simulation against Bond and Hogg & Fuerstenau.
+  constexpr double kRepose = 35.0;  // a typical dynamic angle of repose of a ball charge (Hogg & Fuerstenau)
+  {
+    AtomicFile t(join_path(dir, "table3_power.csv"));
+    t << "# Bond: F. C. Bond (1961), Rowland & Kjos form; Hogg & Fuerstenau (1972) torque-arm model with repose "
+      << kRepose << " deg; full mill of " << base.mill.length_m << " m\n";
+    t << "fill_pct,power_kW_sim,power_W_per_m_sim,bond_kW,hogg_fuerstenau_kW,torque_balance_rel_error,com_angle_deg\n";
+    for (const auto& c : cases) {
+      const StaticBed bed = c.theory.bed;
+      const double coal_kg = c.scene.coal.present ? bed.coal_bulk_m3 * (1 - c.scene.coal.bed_porosity) * c.scene.coal.density_kg_m3 : 0.0;
+      const double hf = hogg_fuerstenau_power_kW(c.scene, c.scene.balls.load_kg + coal_kg, bed.area_fraction, kRepose);
+      t << fmt("%g", c.fill_pct) << "," << fmt("%.1f", num(c.summary, "power_kW_full_mill")) << ","
+        << fmt("%.0f", num(c.summary, "power_W_per_m")) << "," << fmt("%.1f", bond_power_kW(c.scene)) << "," << fmt("%.1f", hf) << ","
+        << fmt("%.2e", num(c.summary, "torque_balance_rel_error")) << "," << fmt("%.2f", num(c.summary, "com_angle_deg")) << "\n";
+    }
+    t.commit();
+  }
+
+  // Table 4: D, B and theta_B from the simulation, with their spread.
+  {
+    AtomicFile t(join_path(dir, "table4_dem.csv"));
+    t << "fill_pct,D_y_median_m,D_z_median_m,D_y_iqr_m,D_z_iqr_m,B_y_median_m,B_z_median_m,theta_B_median_deg,theta_B_iqr_deg,"
+         "theta_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s\n";
+    for (const auto& c : cases) {
+      const auto& s = c.summary;
+      t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", num2(s, "D_median_m", 0)) << "," << fmt("%.4f", num2(s, "D_median_m", 1)) << ","
+        << fmt("%.4f", num2(s, "D_iqr_m", 0)) << "," << fmt("%.4f", num2(s, "D_iqr_m", 1)) << "," << fmt("%.4f", num2(s, "B_median_m", 0)) << ","
+        << fmt("%.4f", num2(s, "B_median_m", 1)) << "," << fmt("%.2f", num(s, "theta_B_median_deg")) << ","
+        << fmt("%.2f", num(s, "theta_B_iqr_deg")) << "," << fmt("%.2f", c.theory.theta_deg) << "," << fmt("%.4f", c.theory.D.x()) << ","
+        << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << ","
+        << s.value("flights", 0) << "," << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "\n";
+    }
+    t.commit();
+  }
+
+  // Figures.
+  const std::string head = gnuplot_png_terminal() + "set output outfile\nset datafile separator ','\nset grid\nset key box opaque\n";
+  run_gnuplot(dir, "fig6_ballC_position.png", ball_c_script(cases, "3", "4", "y", "z", "position (m)", "Ball C: position (Fig. 6)"));
+  run_gnuplot(dir, "fig7_ballC_velocity.png", ball_c_script(cases, "6", "7", "v_y", "v_z", "velocity (m/s)", "Ball C: velocity (Fig. 7)"));
+  run_gnuplot(dir, "fig8_theta_sim.png",
+              head + "set title 'Simulation: angular position of the maximum-vibration point (median, IQR bars)'\n"
+                     "set xlabel 'fill level (%)'\nset ylabel 'theta_B (deg, from C in the rotation direction)'\nset offsets 1,1,1,1\n"
+                     "plot 'table4_dem.csv' using 1:8:($8-$9/2):($8+$9/2) with yerrorlines lw 2 pt 7 title 'simulation'\n");
+  run_gnuplot(dir, "fig9_D_compare.png",
+              head + "set title 'Collision point D: theory and simulation (Fig. 9)'\nset xlabel 'fill level (%)'\nset ylabel 'coordinate (m)'\n"
+                     "set offsets 1,1,0.1,0.1\nplot 'table4_dem.csv' using 1:11 with linespoints lw 2 pt 6 title 'D_y theory', "
+                     "'' using 1:2:($2-$4/2):($2+$4/2) with yerrorlines lw 2 pt 7 title 'D_y simulation', "
+                     "'' using 1:12 with linespoints lw 2 pt 4 title 'D_z theory', '' using 1:3:($3-$5/2):($3+$5/2) with yerrorlines lw 2 pt 5 title 'D_z simulation'\n");
+  run_gnuplot(dir, "fig10_B_compare.png",
+              head + "set title 'Maximum-vibration point B: theory and simulation (Fig. 10)'\nset xlabel 'fill level (%)'\nset ylabel 'coordinate (m)'\n"
+                     "set offsets 1,1,0.1,0.1\nplot 'table4_dem.csv' using 1:13 with linespoints lw 2 pt 6 title 'B_y theory', "
+                     "'' using 1:6 with linespoints lw 2 pt 7 title 'B_y simulation', '' using 1:14 with linespoints lw 2 pt 4 title 'B_z theory', "
+                     "'' using 1:7 with linespoints lw 2 pt 5 title 'B_z simulation'\n");
+  run_gnuplot(dir, "fig11_theta_compare.png",
+              head + "set title 'theta of B: theory and simulation (Fig. 11)'\nset xlabel 'fill level (%)'\nset ylabel 'theta_B (deg)'\n"
+                     "set offsets 1,1,1,1\nplot 'table4_dem.csv' using 1:10 with linespoints lw 2 pt 6 title 'theory (exact cos alpha)', "
+                     "'' using 1:8:($8-$9/2):($8+$9/2) with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'\n");
+
+  // Verdicts on the paper's findings.
+  std::vector<std::string> verdicts;
+  bool theory_falls = true, sim_falls = true, below = true;
+  for (size_t i = 1; i < cases.size(); ++i) {
+    theory_falls = theory_falls && cases[i].theory.theta_deg < cases[i - 1].theory.theta_deg;
+    sim_falls = sim_falls && num(cases[i].summary, "theta_B_median_deg") < num(cases[i - 1].summary, "theta_B_median_deg");
+  }
+  std::ostringstream per_fill;
+  for (const auto& c : cases) {
+    const double sim = num(c.summary, "theta_B_median_deg");
+    const bool b = std::isfinite(sim) && sim < c.theory.theta_deg;
+    below = below && b;
+    per_fill << " " << fmt("%g", c.fill_pct) << " %: " << fmt("%.1f", sim) << " vs " << fmt("%.1f", c.theory.theta_deg) << " deg"
+             << (b ? "" : " (not below)") << ";";
+  }
+  verdicts.push_back(std::string("Theory: theta falls as the fill level rises: ") + (theory_falls ? "holds" : "does NOT hold") + ".");
+  verdicts.push_back(std::string("Simulation: the median theta_B falls as the fill level rises: ") + (sim_falls ? "holds" : "does NOT hold") + ".");
+  verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") + (below ? "holds" : "does NOT hold") +
+                     " (" + per_fill.str().substr(1) + ")");
+
+  // report.md
+  std::ostringstream md;
+  md << "# millsim study: the fill level and the maximum-vibration point\n\n"
+     << "Reproduction of Huang, Jia & Zhong (2010), *New Method to Measure the Fill Level of the Ball Mill I*. "
+     << "theta is measured on the shell from the bottom point C in the direction of the shell's rotation (README, 'Angle convention').\n\n"
+     << "## Findings\n\n";
+  for (const auto& v : verdicts) md << "- " << v << "\n";
+  md << "\n## Settings\n\n"
+     << "- engine: " << st.engine << " (" << cases.front().summary.value("precision", "") << "), fidelity: " << st.fidelity << "\n"
+     << "- mill: R = " << R << " m, L = " << base.mill.length_m << " m, " << fmt("%.3f", base.mill.speed_rad_s) << " rad/s ("
+     << fmt("%.1f", 100 * base.speed_fraction_critical()) << " % of critical), " << base.mill.liner.lifters << " lifters of "
+     << base.mill.liner.lifter_height_m << " m x " << base.mill.liner.lifter_width_m << " m\n"
+     << "- slice " << base.run.slice_length_m << " m; settle " << base.run.settle_s << " s, spin-up " << base.run.spinup_s << " s, rotation "
+     << base.run.duration_s << " s, statistics from t = " << base.run.startup_s << " s ("
+     << fmt("%.1f", (base.run.duration_s - base.run.startup_s) * base.mill.speed_rad_s / (2 * M_PI)) << " revolutions)\n"
+     << "- coal radius " << (cases.back().scene.coal.present ? cases.back().scene.coal.radius_m : 0.0)
+     << " m (the paper: 0.01 m); overrides:";
+  for (const auto& o : st.overrides) md << " `" << o << "`";
+  md << "\n- study wall time " << fmt("%.0f", st.wall_s) << " s with " << st.jobs << " runs in parallel\n\n";
+  md << "| fill % | balls | coal | dt s | wall s | flights | theta_B median deg (IQR) | theory deg | power kW | Bond kW |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : cases) {
+    const auto& s = c.summary;
+    md << "| " << fmt("%g", c.fill_pct) << " | " << s.value("balls", 0) << " | " << s.value("coal", 0) << " | " << fmt("%.3g", num(s, "dt_s"))
+       << " | " << fmt("%.0f", c.wall_s) << " | " << s.value("flights", 0) << " | " << fmt("%.1f", num(s, "theta_B_median_deg")) << " ("
+       << fmt("%.1f", num(s, "theta_B_iqr_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg) << " | "
+       << fmt("%.0f", num(s, "power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
+  }
+  md << "\n## Tables\n\n"
+     << "`table1_theory.csv` (theory, exact cos alpha), `table2_detachment.csv` (detachment point G and its velocity: theory, "
+     << "ball C's first flight after start-up, median of all outermost-ball flights), `table3_power.csv` (power: simulation, Bond, "
+     << "Hogg & Fuerstenau), `table4_dem.csv` (D, B, theta_B: simulation medians and IQR beside the theory).\n\n"
+     << "## Figures\n\n"
+     << "![Fig. 3](fig3_theta_theory.png)\n\n![Fig. 6](fig6_ballC_position.png)\n\n![Fig. 7](fig7_ballC_velocity.png)\n\n"
+     << "![Fig. 8](fig8_theta_sim.png)\n\n![Fig. 9](fig9_D_compare.png)\n\n![Fig. 10](fig10_B_compare.png)\n\n"
+     << "![Fig. 11](fig11_theta_compare.png)\n";
+  if (std::ifstream(join_path(dir, "fig5_charge_motion.png"))) md << "\n![Fig. 5](fig5_charge_motion.png)\n";
+  write_file_atomic(join_path(dir, "report.md"), md.str());
+  return verdicts;
+}
+
+}  // namespace millsim

@@ -1,0 +1,43 @@
+// The paper study's tables, figures and report, from the runs of its fill levels.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+#include "theory/theory.h"
+
+namespace millsim {
+
+/// One fill level of the study: its scene, the run's directory (relative to the study directory) and
+/// summary, and the theory at its fill.
+struct StudyCase {
+  Scene scene;
+  std::string run_dir;      ///< relative to the study directory, e.g. "runs/fill15"
+  nlohmann::json summary;   ///< the run's summary.json
+  double fill_pct = 0;      ///< the scene's fill level (0 without coal). %
+  TheoryPoint theory;       ///< exact theory at this fill
+  double wall_s = 0;        ///< wall time of the run. s
+  /// Ball C's first flight after start-up, from flights.csv (empty when it made none).
+  nlohmann::json ball_c_flight;
+};
+
+/// What the study was run with, for the report.
+struct StudySettings {
+  std::string engine;
+  std::string fidelity;                ///< "default" or "full"
+  std::vector<std::string> overrides;  ///< the --set overrides applied to every scene
+  double wall_s = 0;                   ///< wall time of the whole study. s
+  int jobs = 1;                        ///< runs in parallel
+};
+
+/// Writes table1_theory.csv, table2_detachment.csv, table3_power.csv, table4_dem.csv, the figures
+/// fig3, fig6-fig11 and report.md into `dir`. Returns the report's verdict lines.
+std::vector<std::string> write_study_report(const std::string& dir, std::vector<StudyCase>& cases, const StudySettings& settings);
+
+/// Reads ball C's first flight whose detachment lies at or after `t_from` from a flights.csv
+/// (null json when none). `ball` is the particle index of ball C.
+nlohmann::json read_first_flight(const std::string& flights_csv, int ball, double t_from);
+
+}  // namespace millsim
