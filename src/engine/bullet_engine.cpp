@@ -87,6 +87,7 @@ struct BulletEngine::Impl {
   const Scene& scene;
   DrumGeometry geo;
   double dt = 0;
+  int iterations = 10;
   std::string dt_rule;
   MaterialTable materials;
 
@@ -162,7 +163,10 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   world->getDispatchInfo().m_useContinuous = false;  // CCD covers neither compounds nor two fast bodies
 
   auto& si = world->getSolverInfo();
-  si.m_numIterations = bs.solver_iterations;
+  // Heavy balls on light coal (mass ratio 40-150) need more iterations: on the 5 % paper slice 10
+  // iterations let balls crush coal to 81 % overlaps, 20 kept them below 64 % for 8 % more time.
+  iterations = bs.solver_iterations > 0 ? bs.solver_iterations : (c.report.coal > 0 ? 20 : 10);
+  si.m_numIterations = iterations;
   si.m_splitImpulse = 1;
   // Penetrations deeper than this are corrected by split impulse (no energy added); shallower ones by
   // Baumgarte (erp), which adds energy. -1...-2 mm keeps restitution right while a resting bed stays still.
@@ -414,7 +418,7 @@ EngineInfo BulletEngine::info() const {
   i.dt_rule = impl_->dt_rule;
   const auto& bs = impl_->scene.engine.bullet;
   std::ostringstream o;
-  o << "iterations=" << bs.solver_iterations << " split_threshold_m=" << bs.split_penetration_threshold_m
+  o << "iterations=" << impl_->iterations << " split_threshold_m=" << bs.split_penetration_threshold_m
     << " restitution_threshold_m_s=" << bs.restitution_velocity_threshold_m_s << " breaking_threshold_m="
     << bs.contact_breaking_threshold_m << " dbvt_margin_m=" << bs.dbvt_margin_m << " erp=" << bs.erp
     << " segments=" << bs.shell_segments << " friction_directions=" << bs.friction_directions;

@@ -27,8 +27,9 @@ void FlightTracker::observe(const Frame& f) {
     const bool touching = f.contacts[i] > 0;
     if (b.flying) {
       b.f.apex_z_m = std::max(b.f.apex_z_m, x.z());
-      // The paper's D: the peak of |v_z| at the end of the flight (the first-contact frame included).
-      if (std::abs(v.z()) >= b.peak_vz) {
+      // The paper's D: the peak of |v_z| at the end of the flight, i.e. while falling (the first-contact
+      // frame included). A ball that meets something on its way up never falls: not a flight to D.
+      if (v.z() < 0 && std::abs(v.z()) >= b.peak_vz) {
         b.peak_vz = std::abs(v.z());
         b.f.t_D_s = f.time_s;
         b.f.D_m = x;
@@ -40,7 +41,7 @@ void FlightTracker::observe(const Frame& f) {
       fl.first_contact_m = x;
       fl.first_contact_wall = wall_touch_[i] != 0;
       fl.flight_time_s = fl.t_D_s - fl.t_detach_s;
-      if (f.time_s - fl.t_detach_s >= min_flight_) {
+      if (b.peak_vz >= 0 && f.time_s - fl.t_detach_s >= min_flight_) {
         const Eigen::Vector2d d(fl.D_m.y(), fl.D_m.z());
         fl.B_m = d.norm() > 0 ? Eigen::Vector2d(R * d / d.norm()) : Eigen::Vector2d(0, -R);
         fl.theta_B_deg = shell_theta_deg(fl.B_m.x(), fl.B_m.y());
@@ -62,7 +63,7 @@ void FlightTracker::observe(const Frame& f) {
       // Detachment: an outermost-layer ball touches nothing (its v_y is constant from here on).
       b.riding = false;
       b.flying = true;
-      b.peak_vz = std::abs(v.z());
+      b.peak_vz = v.z() < 0 ? std::abs(v.z()) : -1.0;  // -1: not falling yet
       Flight& fl = b.f;
       fl = Flight{};
       fl.particle = i;

@@ -3,9 +3,10 @@
 // A ball is in the outermost layer while it touches the shell or a lifter, or its surface is within one
 // ball diameter of the shell, on the rising side (0 <= theta < 180 deg). When such a ball next touches
 // nothing at all, it has detached (the paper's sign: v_y becomes constant) and a flight begins; the
-// flight ends at its first contact. D is where |v_z| peaks at the end of the flight (the paper's sign,
-// the frame before or at the first contact), B = R D / |D| the nearest shell point. Flights shorter than
-// a fifth of sqrt(R/g) are rattle within the charge and are dropped.
+// flight ends at its first contact. D is where |v_z| peaks at the end of the flight while the ball falls
+// (the paper's sign, the frame before or at the first contact), B = R D / |D| the nearest shell point.
+// Flights shorter than a fifth of sqrt(R/g) are rattle within the charge, and flights that end before
+// the ball falls (it meets a particle on its way up) reach no D: both are dropped.
 #pragma once
 
 #include <Eigen/Core>
@@ -58,7 +59,7 @@ class FlightTracker {
     bool riding = false;   // outermost layer at the last frame with contacts
     bool flying = false;   // in a flight that began from the outermost layer
     Flight f;              // the flight being recorded
-    double peak_vz = -1;   // largest |v_z| so far in this flight
+    double peak_vz = -1;   // largest |v_z| while falling so far in this flight (-1: not falling yet)
   };
   FlightTrackerSettings s_;
   double min_flight_ = 0;

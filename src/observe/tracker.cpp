@@ -62,9 +62,13 @@ std::vector<Flight> Tracker::window_flights() const {
 void Tracker::finish(nlohmann::json& j, bool) {
   const std::vector<Flight> w = window_flights();
   std::vector<double> theta_B, detach_theta, detach_speed, impact, Dy, Dz, By, Bz, Gy, Gz, vGy, vGz, tf;
+  // Angles are unwrapped before their statistics, so that a spread across the bottom point C (0/360 deg)
+  // is not torn apart: theta_B into [90, 450) (impacts lie on the falling side and just past C),
+  // detachment angles into [-90, 270) (the lifting side and over the top).
+  auto unwrap = [](double a, double lo) { return a < lo ? a + 360.0 : (a >= lo + 360.0 ? a - 360.0 : a); };
   for (const auto& fl : w) {
-    theta_B.push_back(fl.theta_B_deg);
-    detach_theta.push_back(fl.detach_theta_deg);
+    theta_B.push_back(unwrap(fl.theta_B_deg, 90.0));
+    detach_theta.push_back(unwrap(fl.detach_theta_deg, -90.0));
     detach_speed.push_back(Eigen::Vector2d(fl.detach_v_m_s.y(), fl.detach_v_m_s.z()).norm());
     impact.push_back(fl.impact_speed_m_s);
     Dy.push_back(fl.D_m.y());
@@ -81,9 +85,10 @@ void Tracker::finish(nlohmann::json& j, bool) {
   j["flights"] = w.size();
   j["flights_total"] = tracker_->flights().size();
   j["min_flight_s"] = tracker_->min_flight_s();
-  j["theta_B_median_deg"] = num(median(theta_B));
+  auto wrap = [](double a) { return std::fmod(a + 360.0, 360.0); };
+  j["theta_B_median_deg"] = num(wrap(median(theta_B)));
   j["theta_B_iqr_deg"] = num(iqr(theta_B));
-  j["detach_theta_median_deg"] = num(median(detach_theta));
+  j["detach_theta_median_deg"] = num(wrap(median(detach_theta)));
   j["detach_theta_iqr_deg"] = num(iqr(detach_theta));
   j["detach_speed_median_m_s"] = num(median(detach_speed));
   j["impact_speed_median_m_s"] = num(median(impact));

@@ -178,7 +178,7 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
   const auto& e = s.engine;
   c.at_least("engine.dt_s", e.dt_s, 0.0, "s (0 = automatic)");
   if (e.dt_s > 0.05) c.fail("engine.dt_s", Checker::num(e.dt_s) + " s is far too large; allowed: 0 (automatic) or <= 0.05 s");
-  c.range("engine.bullet.solver_iterations", e.bullet.solver_iterations, 1, 10000, "");
+  c.range("engine.bullet.solver_iterations", e.bullet.solver_iterations, 0, 10000, "(0 = automatic)");
   c.range("engine.bullet.split_penetration_threshold_m", e.bullet.split_penetration_threshold_m, -1.0, 0.0, "m");
   c.at_least("engine.bullet.restitution_velocity_threshold_m_s", e.bullet.restitution_velocity_threshold_m_s, 0.0, "m/s");
   c.range("engine.bullet.contact_breaking_threshold_m", e.bullet.contact_breaking_threshold_m, 0.0, 0.1, "m");

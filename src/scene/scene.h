@@ -102,7 +102,7 @@ enum class EngineKind : std::uint8_t { Bullet = 0, Dem = 1 };
 const char* engine_kind_name(EngineKind k);
 
 struct BulletSettings {
-  int solver_iterations = 10;                     ///< sequential-impulse iterations per step
+  int solver_iterations = 0;                      ///< sequential-impulse iterations per step (0 = automatic: 10, or 20 with coal)
   double split_penetration_threshold_m = -0.002;  ///< split impulse below this (negative) penetration. m
   double restitution_velocity_threshold_m_s = 0.05;///< impact speed: faster contacts get restitution and no Baumgarte. m/s
   double contact_breaking_threshold_m = 0.001;    ///< gContactBreakingThreshold. m
