@@ -2,6 +2,7 @@
 // Runs the paper's fill levels (in parallel processes), then writes the paper's tables, figures and report.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -19,6 +20,14 @@
 
 #include <sys/wait.h>
 
+#ifdef MILLSIM_HAVE_RENDER
+#include "engine/drum_geometry.h"
+#include "io/frame_file.h"
+#include "render/frame_renderer.h"
+#include "render/image.h"
+#include "render/render_options.h"
+#endif
+
 namespace fs = std::filesystem;
 
 namespace millsim::app {
@@ -32,6 +41,31 @@ std::string shell_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
+}
+
+/// Fig. 5: the last stored frame of every fill level, rendered and placed side by side. The runs write
+/// frames on the same simulated-time clock and their drums turn alike, so the frames share a drum angle.
+void write_fig5(const std::string& dir, const std::vector<StudyCase>& cases, const std::string& engine) {
+#ifdef MILLSIM_HAVE_RENDER
+  std::vector<render::Image> panels;
+  render::FrameRenderer renderer(960, 720);
+  for (const auto& c : cases) {
+    std::string last;
+    for (const auto& e : fs::directory_iterator(join_path(join_path(dir, c.run_dir), "frames")))
+      if (e.path().extension() == ".msf" && e.path().string() > last) last = e.path().string();
+    if (last.empty()) continue;
+    const StoredFrame sf = read_frame_binary(last);
+    render::RenderOptions o;
+    o.caption = render::caption_text(c.scene, engine, sf.frame.time_s);
+    panels.push_back(renderer.render(sf.frame, make_drum_geometry(c.scene), o));
+  }
+  if (!panels.empty()) render::write_png(join_path(dir, "fig5_charge_motion.png"), render::tile_horizontally(panels, 8));
+#else
+  (void)dir;
+  (void)cases;
+  (void)engine;
+  std::cerr << "millsim study: fig5_charge_motion.png skipped: built without the renderer (install libosmesa6-dev, libpng-dev)\n";
+#endif
 }
 
 }  // namespace
@@ -82,7 +116,8 @@ int cmd_study(int argc, char** argv) {
   for (const auto& p : scene_paths) {
     Job j;
     j.path = resolve_scene_path(p);
-    j.sets = {"outputs.tracker=true", "outputs.profile=true"};
+    // Every study run tracks and profiles; frames every second (no VTK) give Fig. 5 a common drum angle.
+    j.sets = {"outputs.tracker=true", "outputs.profile=true", "outputs.frames_every_s=1.0", "outputs.vtk=false"};
     j.sets.insert(j.sets.end(), user_sets.begin(), user_sets.end());
     j.sets.push_back("engine.kind=" + engine);
     if (engine == "dem" && jobs > 1) j.sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency()) / jobs));
@@ -153,6 +188,8 @@ int cmd_study(int argc, char** argv) {
   st.overrides = list.front().sets;
   st.jobs = jobs;
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
+  write_fig5(dir, cases, engine);
   const auto verdicts = write_study_report(dir, cases, st);
   std::cout << "millsim study: " << list.size() << " runs in " << int(st.wall_s) << " s; wrote " << join_path(dir, "report.md") << "\n";
   for (const auto& v : verdicts) std::cout << "  " << v << "\n";

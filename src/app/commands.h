@@ -23,5 +23,6 @@ int cmd_run(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 int cmd_render(int argc, char** argv);
 int cmd_study(int argc, char** argv);
+int cmd_stability(int argc, char** argv);
 
 }  // namespace millsim::app

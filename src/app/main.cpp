@@ -16,6 +16,7 @@ const std::vector<Command>& commands() {
       {"bench", "benchmark table: wall time per simulated second, particle-steps/s, memory", cmd_bench},
       {"render", "render stored particle frames (.msf) to PNG, as the snapshots of a run", cmd_render},
       {"study", "the paper study: four fill levels, Tables 1-4, Figs. 3 and 5-11, report.md", cmd_study},
+      {"stability", "stiff and extreme cases for each engine: sensible result or clear refusal", cmd_stability},
   };
   return list;
 }

@@ -162,17 +162,20 @@ Charge build_charge(const Scene& s) {
     const long n = std::lround(rep.coal_target_kg / mc);
     const double cspacing = 2 * rc * 1.01 + 1e-4;
     std::vector<Eigen::Vector3d> csites = lattice_sites(cspacing, rc, free_r, half_x);
-    // Coal is stacked on the balls (the paper's Eq. (1) model): sites from the balls' top layer upward.
+    // Coal is stacked on the balls (the paper's Eq. (1) model): sites from the balls' top layer upward
+    // first; only when those run out (a mill filled towards its axis), the free sites among the balls.
     const double z_from = sites[ball_r.size() - 1].z() - 0.5 * spacing;
     long placed = 0;
-    for (const auto& p : csites) {
-      if (placed == n) break;
-      if (p.z() < z_from) continue;
-      if (!grid.clear(p, rc + 1e-5)) continue;
-      ch.particles.push_back({p, rc, mc, Species::Coal, Eigen::Vector3d::Zero()});
-      top = std::max(top, p.z() + rc);
-      ++placed;
-    }
+    for (int pass = 0; pass < 2 && placed < n; ++pass)
+      for (const auto& p : csites) {
+        if (placed == n) break;
+        if ((pass == 0) != (p.z() >= z_from)) continue;
+        if (!grid.clear(p, rc + 1e-5)) continue;
+        ch.particles.push_back({p, rc, mc, Species::Coal, Eigen::Vector3d::Zero()});
+        grid.add(p, rc);
+        top = std::max(top, p.z() + rc);
+        ++placed;
+      }
     if (placed < n)
       throw InputError(where + ": charge.coal.fill_pct: " + std::to_string(n) + " coal particles do not fit in the loose initial packing (" +
                        std::to_string(placed) + " placed); allowed: a lower fill level or larger coal radius");

@@ -59,7 +59,15 @@ void ChargeProfile::observe(const Frame& f) {
     solid_[b] += 4.0 / 3.0 * std::numbers::pi * std::pow(P.radius_m[i], 3);
   }
   if (m > 0) com_sum_ += mr / m;
-  if (P.balls > 0) cataract_sum_ += double(count_airborne(f).above_axis) / P.balls;
+  if (P.balls > 0) {
+    cataract_sum_ += double(count_airborne(f).above_axis) / P.balls;
+    // Balls that turn with the drum: velocity within 10 % of omega R of the drum's own motion there.
+    const Eigen::Vector3d w(-f.drum_speed_rad_s, 0, 0);
+    const double tol = 0.1 * f.drum_speed_rad_s * scene_->mill.radius_m;
+    int with_drum = 0;
+    for (int i = 0; i < P.balls; ++i) with_drum += (f.velocity_m_s[i] - w.cross(f.position_m[i])).norm() < tol;
+    corotate_sum_ += double(with_drum) / P.balls;
+  }
   ++samples_;
 }
 
@@ -74,10 +82,9 @@ ProfileResult ChargeProfile::result() const {
     const Eigen::Vector3d com = com_sum_ / samples_;
     r.com_angle_deg = shell_theta_deg(com.y(), com.z());
     r.cataracting_fraction = cataract_sum_ / samples_;
+    r.corotating_fraction = corotate_sum_ / samples_;
   }
-  r.regime = !r.has_footprint && samples_ && r.threshold > 0 ? "centrifuging"
-             : r.cataracting_fraction >= 0.01                 ? "cataracting"
-                                                              : "cascading";
+  r.regime = r.corotating_fraction >= 0.75 ? "centrifuging" : r.cataracting_fraction >= 0.01 ? "cataracting" : "cascading";
   return r;
 }
 
@@ -88,6 +95,7 @@ void ChargeProfile::finish(nlohmann::json& j, bool) {
   j["toe_deg"] = r.has_footprint ? nlohmann::json(r.toe_deg) : nlohmann::json(nullptr);
   j["com_angle_deg"] = r.com_angle_deg;
   j["regime"] = r.regime;
+  j["corotating_ball_fraction"] = r.corotating_fraction;
   j["profile_band_m"] = band_;
   if (dir_.empty()) return;
   AtomicFile csv(join_path(dir_, "profile.csv"));

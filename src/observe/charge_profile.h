@@ -6,8 +6,9 @@
 // footprint is the contiguous arc round the bin of largest solid fraction where the fraction is at least
 // half that largest value: it starts at the toe (falling side) and ends at the shoulder (lifting side).
 // The angle of the charge's centre of mass from the bottom (the dynamic angle of repose) comes from the
-// time-averaged centre of mass. Regime: centrifuging when the footprint covers the whole shell,
-// cataracting when on average at least 1 % of the balls fly above the mill axis, cascading otherwise.
+// time-averaged centre of mass. Regime: centrifuging when on average at least 75 % of the balls turn with
+// the drum (their velocity within 10 % of omega R of the drum's motion at their place), cataracting when
+// on average at least 1 % of the balls fly above the mill axis, cascading otherwise.
 #pragma once
 
 #include <vector>
@@ -24,6 +25,7 @@ struct ProfileResult {
   double toe_deg = 0, shoulder_deg = 0;///< ends of the footprint. deg
   double com_angle_deg = 0;            ///< shell angle of the time-averaged centre of mass. deg
   double cataracting_fraction = 0;     ///< mean fraction of balls airborne above the axis. 1
+  double corotating_fraction = 0;      ///< mean fraction of balls moving with the drum. 1
   std::string regime;                  ///< "cascading", "cataracting" or "centrifuging"
 };
 
@@ -46,7 +48,7 @@ class ChargeProfile final : public Observer {
   long samples_ = 0;
   std::vector<double> solid_;  // summed solid volume per bin
   Eigen::Vector3d com_sum_{0, 0, 0};
-  double cataract_sum_ = 0;
+  double cataract_sum_ = 0, corotate_sum_ = 0;
 };
 
 }  // namespace millsim

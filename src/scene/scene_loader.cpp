@@ -149,6 +149,13 @@ void apply_override(toml::table& root, const std::string& kv) {
     t = n->as_table();
   }
   toml::node* v = parsed.get("v");
+  // An override of one of two alternative keys replaces the other (--set mill.speed_rpm=... over a file
+  // that gives speed_frac_critical).
+  for (const auto& group : kAlternatives)
+    for (const auto& k : group)
+      if (k == parts.back())
+        for (const auto& other : group)
+          if (other != k) t->erase(other);
   t->insert_or_assign(parts.back(), std::move(*v));
 }
 

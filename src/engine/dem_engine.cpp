@@ -1,0 +1,489 @@
+// Eigen vectorises a Vector3d as one packet of 2 and a scalar; here that costs more than it saves (the
+// contact kernel ran ~20 % faster as plain scalar code, measured on this machine).
+#define EIGEN_UNALIGNED_VECTORIZE 0
+#include "engine/dem_engine.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include "engine/dem_walls.h"
+#include "engine/drum_geometry.h"
+#include "engine/neighbor_list.h"
+#include "util/error.h"
+
+namespace millsim {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+
+using Vec = Eigen::Vector3d;
+
+/// What a listed pair carries from step to step.
+struct PairSlot {
+  Vec spring;      ///< tangential spring. m
+  double damping;  ///< normal damping coefficient 2 gamma sqrt(m* k_n). N s/m
+};
+/// What the owner pass leaves for the partner of a touching pair.
+struct PairOut {
+  Vec force;   ///< force on the partner is minus this. N
+  Vec torque;  ///< torque on the partner. N m
+};
+
+}  // namespace
+
+struct DemEngine::Impl {
+  const Scene& scene;
+  ContactTable table;
+  DrumGeometry geo;
+  double dt = 0;
+  std::string dt_rule;
+  double skin = 0;
+  int threads = 1;  // threads the engine is set to use
+  int team = 1;     // threads the parallel loops run with: 1 for tiny charges (a fork costs more than the work)
+  Frame frame;
+
+  // Particles (index order of the charge). Position, velocity and spin live in the frame; during a step
+  // the frame's velocities hold the half-step values.
+  std::vector<double> radius, inv_radius, mass, inv_mass, inertia, inv_inertia;
+  std::vector<std::uint8_t> species, shell_law, end_law;  // species; pair type of its shell and end-wall contacts
+  std::vector<double> damp_shell, damp_end;  // normal damping of each particle's wall contacts. N s/m
+  std::vector<Vec> force, torque;            // from the last evaluation. N, N m
+  std::vector<Vec> v_pred, w_pred;           // predicted end-of-step velocities. m/s, rad/s
+  std::vector<Vec> x_ref;                    // positions at the last list build. m
+  double phi_ref = 0;                        // drum angle at the last list build. rad
+  // Per-particle results of the owner pass.
+  std::vector<Vec> own_force, own_torque;
+  std::vector<std::uint16_t> own_contacts;
+  std::vector<double> wall_torque_x, overlap_rel, overlap_m;
+
+  // Pairs: list, and per entry the carried state, touching flag and the owner pass's output.
+  NeighborList pairs;
+  std::vector<PairSlot> slot;
+  std::vector<std::uint8_t> touching;
+  std::vector<PairOut> out;
+  // Walls: list, and per entry the spring, flag and what the contact did.
+  DemWalls walls;
+  WallList wall_list;
+  std::vector<Vec> wall_spring, wall_tangential;
+  std::vector<std::uint8_t> wall_touching;
+  std::vector<WallHit> wall_hit;
+  std::vector<double> wall_normal;
+
+  double drum_torque_prev = 0;  // x torque on the drum at the last evaluation. N m
+  double prof[8] = {};
+  ~Impl() { if (std::getenv("DEMPROF")) std::fprintf(stderr, "kick %.3f rebuild %.3f owner %.3f partner %.3f seq %.3f pairs %zu walls %zu\n", prof[0], prof[1], prof[2], prof[3], prof[4], pairs.size(), wall_list.size()); }
+
+  Impl(const Scene& s, const Charge& c);
+  void rebuild();
+  void evaluate(bool initial);
+  void kick_drift();
+  double elastic_energy() const;
+};
+
+double DemEngine::max_stable_dt(const Scene& s, const Charge& c) {
+  return s.engine.dem.dt_fraction * make_contact_table(s, c).shortest_duration_s;
+}
+
+DemEngine::Impl::Impl(const Scene& s, const Charge& c)
+    : scene(s),
+      table(make_contact_table(s, c)),
+      geo(make_drum_geometry(s)),
+      pairs({}, 1, Vec::Zero(), Vec::Zero()),
+      walls(geo, 0) {
+  const DemSettings& d = s.engine.dem;
+  // Time step: the scene's if stable, otherwise refused; 0 = dt_fraction x the shortest contact.
+  const double dt_max = d.dt_fraction * table.shortest_duration_s;
+  const std::string limit = "engine.dem.dt_fraction (" + num(d.dt_fraction) + ") x the shortest contact duration (" +
+                            num(table.shortest_duration_s) + " s, " + pair_type_name(table.shortest_pair) +
+                            " contact of the lightest particles) = " + num(dt_max) + " s";
+  if (s.engine.dt_s > 0) {
+    if (s.engine.dt_s > dt_max && !d.allow_unstable_dt)
+      throw InputError("engine.dt_s: " + num(s.engine.dt_s) + " s is above the stable limit of the DEM engine, " + limit +
+                       "; allowed: 0 (automatic) or a value <= " + num(dt_max) +
+                       " s (engine.dem.allow_unstable_dt = true runs it anyway)");
+    dt = s.engine.dt_s;
+    dt_rule = "scene engine.dt_s (stable limit " + limit + ")";
+  } else {
+    dt = dt_max;
+    dt_rule = "auto: " + limit;
+  }
+  threads = d.threads > 0 ? d.threads : omp_get_max_threads();
+  team = c.particles.size() >= 256 ? threads : 1;
+
+  // Particles.
+  frame.props = make_props(c);
+  const ParticleProps& P = *frame.props;
+  const int n = int(P.size());
+  radius = P.radius_m;
+  mass = P.mass_kg;
+  inertia = P.inertia_kg_m2;
+  inv_mass.resize(n);
+  inv_inertia.resize(n);
+  inv_radius.resize(n);
+  species.resize(n);
+  shell_law.resize(n);
+  end_law.resize(n);
+  damp_shell.resize(n);
+  damp_end.resize(n);
+  double r_min = n ? radius[0] : 0.01, r_max = r_min;
+  for (int i = 0; i < n; ++i) {
+    inv_mass[i] = 1 / mass[i];
+    inv_inertia[i] = 1 / inertia[i];
+    inv_radius[i] = 1 / radius[i];
+    species[i] = static_cast<std::uint8_t>(P.species[i]);
+    shell_law[i] = static_cast<std::uint8_t>(wall_pair(P.species[i], WallKind::Shell));
+    end_law[i] = static_cast<std::uint8_t>(wall_pair(P.species[i], WallKind::EndWall));
+    damp_shell[i] = table[wall_pair(P.species[i], WallKind::Shell)].damping_N_s_m(mass[i]);
+    damp_end[i] = table[wall_pair(P.species[i], WallKind::EndWall)].damping_N_s_m(mass[i]);
+    r_min = std::min(r_min, radius[i]);
+    r_max = std::max(r_max, radius[i]);
+  }
+  frame.position_m.resize(n);
+  frame.velocity_m_s.resize(n);
+  frame.omega_rad_s.assign(n, Vec::Zero());
+  for (int i = 0; i < n; ++i) {
+    frame.position_m[i] = c.particles[i].position_m;
+    frame.velocity_m_s[i] = c.particles[i].velocity_m_s;
+  }
+  frame.contacts.assign(n, 0);
+  frame.time_s = -s.run.settle_s;
+  frame.dt_s = dt;
+  force.assign(n, Vec::Zero());
+  torque.assign(n, Vec::Zero());
+  v_pred = frame.velocity_m_s;
+  w_pred = frame.omega_rad_s;
+  own_force.resize(n);
+  own_torque.resize(n);
+  own_contacts.resize(n);
+  wall_torque_x.resize(n);
+  overlap_rel.resize(n);
+  overlap_m.resize(n);
+
+  // Lists: skin 0.25 x the smallest radius unless set; the grid covers the drum with its staves.
+  skin = d.skin_m > 0 ? d.skin_m : 0.25 * r_min;
+  const double E = geo.shell_corner_radius_m() + geo.stave_thickness_m;
+  pairs = NeighborList(radius, skin, Vec(-geo.half_length_m, -E, -E), Vec(geo.half_length_m, E, E));
+  walls = DemWalls(geo, r_max + skin);
+  walls.set_angle(0);
+  rebuild();
+  evaluate(true);
+}
+
+void DemEngine::Impl::rebuild() {
+  const auto& x = frame.position_m;
+  const int n = int(x.size());
+  x_ref = x;
+  phi_ref = frame.drum_angle_rad;
+  // Pairs: carry springs and touching flags over to the new entries; damping per pair from m*.
+  pairs.build(x, team);
+  {
+    const auto& prev = pairs.previous_entry();
+    const std::int32_t m = std::int32_t(pairs.size());
+    std::vector<PairSlot> s2(m);
+    std::vector<std::uint8_t> t2(m);
+#pragma omp parallel for num_threads(team) schedule(static, 64) if (team > 1)
+    for (int i = 0; i < n; ++i)
+      for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
+        const std::int32_t p = prev[k];
+        const int j = pairs.partner(k);
+        if (p >= 0) {
+          s2[k] = slot[p];
+          t2[k] = touching[p];
+        } else {
+          const double m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
+          s2[k] = PairSlot{Vec::Zero(), table.law[species[i] + species[j]].damping_N_s_m(m_eff)};
+          t2[k] = 0;
+        }
+      }
+    slot.swap(s2);
+    touching.swap(t2);
+    out.resize(m);
+  }
+  // Walls likewise.
+  wall_list.build(walls, x, radius, skin, team);
+  {
+    const auto& prev = wall_list.previous_entry();
+    const size_t m = wall_list.size();
+    std::vector<Vec> s2(m);
+    std::vector<std::uint8_t> t2(m);
+#pragma omp parallel for num_threads(team) schedule(static, 64) if (team > 1)
+    for (int i = 0; i < n; ++i)
+      for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
+        s2[k] = prev[k] >= 0 ? wall_spring[prev[k]] : Vec::Zero();
+        t2[k] = prev[k] >= 0 ? wall_touching[prev[k]] : 0;
+      }
+    wall_spring.swap(s2);
+    wall_touching.swap(t2);
+    wall_hit.resize(m);
+    wall_normal.resize(m);
+    wall_tangential.resize(m);
+  }
+}
+
+void DemEngine::Impl::kick_drift() {
+  auto& x = frame.position_m;
+  auto& v = frame.velocity_m_s;
+  auto& w = frame.omega_rad_s;
+  const int n = int(x.size());
+  const double h = 0.5 * dt;
+  double disp2 = 0;
+  // Half kick with the last forces, drift, predicted end-of-step velocities; largest move since the build.
+#pragma omp parallel for num_threads(team) schedule(static) reduction(max : disp2) if (team > 1)
+  for (int i = 0; i < n; ++i) {
+    const Vec a = force[i] * inv_mass[i], al = torque[i] * inv_inertia[i];
+    v[i] += h * a;
+    w[i] += h * al;
+    x[i] += dt * v[i];
+    v_pred[i] = v[i] + h * a;
+    w_pred[i] = w[i] + h * al;
+    disp2 = std::max(disp2, (x[i] - x_ref[i]).squaredNorm());
+  }
+  // Rebuild when a pair may have closed the skin (each partner moved skin/2) or a particle and a wall
+  // (the particle's move plus the wall's turn reach the skin). A non-finite move also rebuilds.
+  const double disp = std::sqrt(disp2);
+  const double wall_move = walls.max_radius_m() * std::abs(frame.drum_angle_rad - phi_ref);
+  auto T1 = std::chrono::steady_clock::now();
+  if (!(disp <= 0.5 * skin) || !(disp + wall_move <= skin)) rebuild();
+  prof[1] += std::chrono::duration<double>(std::chrono::steady_clock::now() - T1).count();
+}
+
+void DemEngine::Impl::evaluate(bool initial) {
+  const auto& x = frame.position_m;
+  auto& v = frame.velocity_m_s;
+  auto& w = frame.omega_rad_s;
+  const int n = int(x.size());
+  const double spring_dt = initial ? 0.0 : dt;
+  const double h = 0.5 * dt;
+  const double wd = frame.drum_speed_rad_s;
+  const Vec drum_omega(-wd, 0, 0);
+  const Vec gravity(0, 0, -scene.run.gravity_m_s2);
+  const std::int32_t* partner = pairs.partners();
+  auto T0 = std::chrono::steady_clock::now();
+  double t_owner = 0;
+
+#pragma omp parallel num_threads(team) if (team > 1)
+  {
+    // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
+#pragma omp for schedule(static, 32)
+    for (int i = 0; i < n; ++i) {
+      const Vec xi = x[i], vhi = v[i], vpi = v_pred[i], whi = w[i], wpi = w_pred[i];
+      const double ri = radius[i], inv_ri = inv_radius[i];
+      const int si = species[i];
+      Vec fi = Vec::Zero(), ti = Vec::Zero();
+      int count = 0;
+      double ov_rel = 0, ov = 0, tx = 0;
+      ContactKinematics kin;
+      ContactForce cf;
+      for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
+        const int j = partner[k];
+        const Vec d = xi - x[j];
+        const double cut = ri + radius[j];
+        const double d2 = d.squaredNorm();
+        if (!(d2 < cut * cut)) {
+          if (touching[k]) {
+            touching[k] = 0;
+            slot[k].spring.setZero();
+          }
+          continue;
+        }
+        // Contact point in the middle of the overlap: levers r - overlap/2 from both centres.
+        const double dist = std::sqrt(d2);
+        kin.n = d / dist;
+        kin.overlap_m = cut - dist;
+        const double li = ri - 0.5 * kin.overlap_m, lj = radius[j] - 0.5 * kin.overlap_m;
+        kin.v_half = (vhi - v[j]) - (li * whi + lj * w[j]).cross(kin.n);
+        kin.v_pred = (vpi - v_pred[j]) - (li * wpi + lj * w_pred[j]).cross(kin.n);
+        kin.w_pred = wpi - w_pred[j];
+        const ContactLaw& law = table.law[si + species[j]];  // BallBall, BallCoal, CoalCoal = 0, 1, 2
+        const double i_eff = law.rolling_m > 0 ? inertia[i] * inertia[j] / (inertia[i] + inertia[j]) : 0.0;
+        PairSlot& ps = slot[k];
+        contact_force(law, ps.damping, i_eff, dt, spring_dt, !touching[k], kin, ps.spring, cf);
+        touching[k] = 1;
+        const Vec nxt = kin.n.cross(cf.tangential);
+        fi += cf.force;
+        ti += cf.rolling - li * nxt;
+        out[k].force = cf.force;
+        out[k].torque = -lj * nxt - cf.rolling;
+        ++count;
+        const double rel = kin.overlap_m * std::max(inv_ri, inv_radius[j]);
+        if (rel > ov_rel) ov_rel = rel, ov = kin.overlap_m;
+      }
+      WallHit hit;
+      for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
+        const int wall = wall_list.wall(k);
+        if (!walls.touch(wall, xi, ri, hit)) {
+          if (wall_touching[k]) {
+            wall_touching[k] = 0;
+            wall_spring[k].setZero();
+          }
+          continue;
+        }
+        // The wall point moves with the drum: omega x p, omega = (-wd, 0, 0).
+        const Vec& p = hit.point;
+        const Vec a = p - xi;
+        const Vec vw(0, wd * p.z(), -wd * p.y());
+        kin.n = hit.normal;
+        kin.overlap_m = hit.overlap_m;
+        kin.v_half = vhi + whi.cross(a) - vw;
+        kin.v_pred = vpi + wpi.cross(a) - vw;
+        kin.w_pred = wpi - drum_omega;
+        const WallKind kind = walls.kind(wall);
+        const ContactLaw& law = table.law[kind == WallKind::Shell ? shell_law[i] : end_law[i]];
+        const double cn = kind == WallKind::Shell ? damp_shell[i] : damp_end[i];
+        contact_force(law, cn, inertia[i], dt, spring_dt, !wall_touching[k], kin, wall_spring[k], cf);
+        wall_touching[k] = 1;
+        fi += cf.force;
+        ti += a.cross(cf.tangential) + cf.rolling;
+        // Torque on the drum about the axis: p x (-F) and the rolling couple's reaction.
+        tx -= p.y() * cf.force.z() - p.z() * cf.force.y() + cf.rolling.x();
+        wall_hit[k] = hit;
+        wall_normal[k] = cf.normal;
+        wall_tangential[k] = cf.tangential;
+        ++count;
+        const double rel = hit.overlap_m * inv_ri;
+        if (rel > ov_rel) ov_rel = rel, ov = hit.overlap_m;
+      }
+      own_force[i] = fi;
+      own_torque[i] = ti;
+      own_contacts[i] = std::uint16_t(std::min(count, 65535));
+      wall_torque_x[i] = tx;
+      overlap_rel[i] = ov_rel;
+      overlap_m[i] = ov;
+    }
+#pragma omp master
+    t_owner = std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count();
+    // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
+#pragma omp for schedule(static, 32)
+    for (int j = 0; j < n; ++j) {
+      Vec f = own_force[j], t = own_torque[j];
+      int count = own_contacts[j];
+      for (std::int32_t m = pairs.incident_begin(j); m < pairs.incident_end(j); ++m) {
+        const std::int32_t k = pairs.incident(m);
+        if (!touching[k]) continue;
+        f -= out[k].force;
+        t += out[k].torque;
+        ++count;
+      }
+      f += mass[j] * gravity;
+      force[j] = f;
+      torque[j] = t;
+      frame.contacts[j] = std::uint16_t(std::min(count, 65535));
+      if (!initial) {
+        v[j] += h * inv_mass[j] * f;
+        w[j] += h * inv_inertia[j] * t;
+      }
+    }
+  }
+
+  auto T2 = std::chrono::steady_clock::now();
+  prof[2] += t_owner; prof[3] += std::chrono::duration<double>(T2 - T0).count() - t_owner;
+  // Sequential: drum torque (fixed order), wall contacts, deepest overlap.
+  double tx = 0;
+  frame.max_overlap_rel = 0;
+  frame.max_overlap_m = 0;
+  frame.max_overlap_particle = -1;
+  for (int i = 0; i < n; ++i) {
+    tx += wall_torque_x[i];
+    if (overlap_rel[i] > frame.max_overlap_rel) {
+      frame.max_overlap_rel = overlap_rel[i];
+      frame.max_overlap_m = overlap_m[i];
+      frame.max_overlap_particle = i;
+    }
+  }
+  frame.drum_torque_Nm = initial ? tx : 0.5 * (drum_torque_prev + tx);
+  drum_torque_prev = tx;
+  frame.wall_contacts.clear();
+  for (int i = 0; i < n; ++i)
+    for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
+      if (!wall_touching[k]) continue;
+      WallContact c;
+      c.particle = i;
+      c.wall = walls.kind(wall_list.wall(k));
+      c.point_m = wall_hit[k].point;
+      c.normal = wall_hit[k].normal;
+      c.normal_impulse_Ns = wall_normal[k] * dt;
+      c.tangential_impulse_Ns = wall_tangential[k] * dt;
+      c.overlap_m = wall_hit[k].overlap_m;
+      frame.wall_contacts.push_back(c);
+    }
+  prof[4] += std::chrono::duration<double>(std::chrono::steady_clock::now() - T2).count();
+}
+
+double DemEngine::Impl::elastic_energy() const {
+  const auto& x = frame.position_m;
+  double e = 0;
+  for (int i = 0; i < int(x.size()); ++i) {
+    for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
+      const int j = pairs.partner(k);
+      const double overlap = radius[i] + radius[j] - (x[i] - x[j]).norm();
+      if (overlap <= 0) continue;
+      const ContactLaw& law = table.law[species[i] + species[j]];
+      e += 0.5 * law.kn_N_m * overlap * overlap + 0.5 * law.kt_N_m * slot[k].spring.squaredNorm();
+    }
+    WallHit hit;
+    for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
+      const int wall = wall_list.wall(k);
+      if (!walls.touch(wall, x[i], radius[i], hit)) continue;
+      const ContactLaw& law = table[wall_pair(Species(species[i]), walls.kind(wall))];
+      e += 0.5 * law.kn_N_m * hit.overlap_m * hit.overlap_m + 0.5 * law.kt_N_m * wall_spring[k].squaredNorm();
+    }
+  }
+  return e;
+}
+
+DemEngine::DemEngine(const Scene& s, const Charge& c) : impl_(std::make_unique<Impl>(s, c)) {}
+DemEngine::~DemEngine() = default;
+
+void DemEngine::step() {
+  Impl& m = *impl_;
+  const double t0 = m.frame.time_s;
+  // The drum turns at the speed of the step's midpoint (as in the Bullet engine), to the end angle.
+  const double wd = drum_speed_at(m.scene, t0 + 0.5 * m.dt);
+  m.frame.drum_speed_rad_s = wd;
+  m.frame.drum_angle_rad += wd * m.dt;
+  m.walls.set_angle(m.frame.drum_angle_rad);
+  auto T0 = std::chrono::steady_clock::now();
+  m.kick_drift();
+  m.prof[0] += std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count();
+  m.evaluate(false);
+  m.frame.step += 1;
+  m.frame.time_s = t0 + m.dt;
+}
+
+const Frame& DemEngine::frame() const { return impl_->frame; }
+const ContactTable& DemEngine::contact_table() const { return impl_->table; }
+double DemEngine::elastic_energy_J() const { return impl_->elastic_energy(); }
+long DemEngine::list_builds() const { return impl_->pairs.builds(); }
+
+EngineInfo DemEngine::info() const {
+  const Impl& m = *impl_;
+  EngineInfo i;
+  i.name = "dem";
+  i.precision = "float64";
+  i.threads = m.threads;
+  i.dt_s = m.dt;
+  i.dt_rule = m.dt_rule;
+  const DemSettings& d = m.scene.engine.dem;
+  const ContactLaw& bb = m.table[PairType::BallBall];
+  const ContactLaw& bw = m.table[PairType::BallWall];
+  std::ostringstream o;
+  o << "linear spring-dashpot, no attraction; " << m.table.stiffness_rule << "; k_n ball_ball=" << num(bb.kn_N_m)
+    << " N/m ball_wall=" << num(bw.kn_N_m) << " N/m; tangential_ratio=" << d.tangential_ratio << " gamma ball_ball=" << num(bb.gamma)
+    << " ball_wall=" << num(bw.gamma) << "; dt_fraction=" << d.dt_fraction << " skin_m=" << num(m.skin)
+    << " threads=" << m.threads;
+  i.settings = o.str();
+  return i;
+}
+
+}  // namespace millsim

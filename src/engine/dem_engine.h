@@ -1,0 +1,54 @@
+// DemEngine: the spring-dashpot DEM engine (Cundall-Strack, as the paper's PFC3D). Force law and its
+// parameterisation in engine/dem_contact_model.h, the drum's walls in engine/dem_walls.h, the pair search in
+// engine/neighbor_list.h.
+//
+// Integration: velocity Verlet (second order) with predicted velocities for the dashpots:
+//   v+ = v + dt/2 a,  w+ = w + dt/2 alpha,  x <- x + dt v+               (kick, drift)
+//   forces at the new positions; springs advance with v+, dashpots use the predicted v+ + dt/2 a
+//   v <- v+ + dt/2 a_new,  w <- w+ + dt/2 alpha_new                       (kick)
+// The predictor makes the velocity-dependent forces second order too, and a contact's first step is
+// weighted by when in the step it began (see contact_force), so restitution and duration converge as dt^2.
+// The drum turns at the speed of the step's midpoint, to the step's end angle before the forces.
+//
+// Parallel and deterministic: each pair is evaluated once, in its owner's row, into per-pair slots; then
+// every particle sums its own row, its walls and the pairs it is partner in, each in a fixed order. No
+// sum depends on how the work is split, so the state is bit-identical for any number of threads.
+//
+// Frame semantics as the Bullet engine: drum_torque_Nm is the x component of sum (p x F_on_drum) plus the
+// rolling couples on the drum, averaged over the step as the leapfrog applies it (the mean of the start and
+// end evaluations, so that drum torque = gravity torque - dL/dt holds to round-off); wall_contacts carry
+// the end-of-step forces times dt on the particle; contacts counts overlapping neighbours and walls.
+#pragma once
+
+#include <memory>
+
+#include "engine/dem_contact_model.h"
+#include "engine/engine.h"
+
+namespace millsim {
+
+class DemEngine final : public Engine {
+ public:
+  /// Throws InputError when engine.dt_s exceeds max_stable_dt() (unless engine.dem.allow_unstable_dt).
+  DemEngine(const Scene& scene, const Charge& charge);
+  ~DemEngine() override;
+  void step() override;
+  const Frame& frame() const override;
+  EngineInfo info() const override;
+
+  /// Largest time step a scene may set, and the automatic one: engine.dem.dt_fraction times the
+  /// shortest contact duration of any pair the charge can form. s
+  static double max_stable_dt(const Scene& scene, const Charge& charge);
+  /// The contact laws in use.
+  const ContactTable& contact_table() const;
+  /// Energy stored in the normal and tangential springs of all overlapping contacts now. J
+  double elastic_energy_J() const;
+  /// Neighbour-list builds so far.
+  long list_builds() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace millsim

@@ -1,0 +1,131 @@
+#include "engine/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+
+namespace millsim {
+
+NeighborList::NeighborList(const std::vector<double>& radius, double skin, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)
+    : radius_(radius), skin_(skin), lo_(lo) {
+  double r_min = radius.empty() ? 0.01 : radius[0], r_max = r_min;
+  for (double r : radius) {
+    r_min = std::min(r_min, r);
+    r_max = std::max(r_max, r);
+  }
+  // Cells as large as the largest pair cut-off while sizes differ by less than 2x (27 cells scanned);
+  // for wider mixtures (coal and balls) cells of the smallest cut-off, and large particles scan further.
+  cell_ = r_max <= 2 * r_min ? 2 * r_max + skin : 2 * r_min + skin;
+  range_.resize(radius.size());
+  for (size_t i = 0; i < radius.size(); ++i) range_[i] = std::int16_t(std::max(1.0, std::ceil((2 * radius[i] + skin) / cell_ - 1e-12)));
+  auto cells = [&](double a, double b) { return std::max(1, int(std::ceil((b - a) / cell_))); };
+  nx_ = cells(lo.x(), hi.x());
+  ny_ = cells(lo.y(), hi.y());
+  nz_ = cells(lo.z(), hi.z());
+  cell_start_.assign(size_t(nx_) * ny_ * nz_ + 1, 0);
+  row_start_.assign(radius.size() + 1, 0);
+  incident_start_.assign(radius.size() + 1, 0);
+}
+
+int NeighborList::cell_of(const Eigen::Vector3d& x) const {
+  // Clamped to the grid; a non-finite coordinate goes to cell 0 (the run's health check reports it).
+  auto idx = [&](double v, double lo, int n) {
+    const double u = (v - lo) / cell_;
+    if (!(u >= 0)) return 0;
+    return u >= n - 1 ? n - 1 : int(u);
+  };
+  return (idx(x.z(), lo_.z(), nz_) * ny_ + idx(x.y(), lo_.y(), ny_)) * nx_ + idx(x.x(), lo_.x(), nx_);
+}
+
+template <class Visit>
+void NeighborList::scan(int i, const std::vector<Eigen::Vector3d>& x, Visit&& visit) const {
+  const int c = particle_cell_[i];
+  const int cx = c % nx_, cy = (c / nx_) % ny_, cz = c / (nx_ * ny_);
+  const int R = range_[i];
+  const double ri = radius_[i];
+  const Eigen::Vector3d xi = x[i];
+  for (int z = std::max(0, cz - R); z <= std::min(nz_ - 1, cz + R); ++z)
+    for (int y = std::max(0, cy - R); y <= std::min(ny_ - 1, cy + R); ++y) {
+      const int row = (z * ny_ + y) * nx_;
+      const int c0 = cell_start_[row + std::max(0, cx - R)], c1 = cell_start_[row + std::min(nx_ - 1, cx + R) + 1];
+      for (int m = c0; m < c1; ++m) {
+        const int j = cell_particle_[m];
+        const double rj = radius_[j];
+        if (!(rj < ri || (rj == ri && j > i))) continue;
+        const double cut = ri + rj + skin_;
+        if ((x[j] - xi).squaredNorm() < cut * cut) visit(j);
+      }
+    }
+}
+
+void NeighborList::build(const std::vector<Eigen::Vector3d>& x, int threads) {
+  const int n = int(x.size());
+  // Cells: a counting sort of the particles by cell (ascending index within a cell).
+  particle_cell_.resize(n);
+  cell_particle_.resize(n);
+  std::fill(cell_start_.begin(), cell_start_.end(), 0);
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (int i = 0; i < n; ++i) particle_cell_[i] = cell_of(x[i]);
+  for (int i = 0; i < n; ++i) ++cell_start_[particle_cell_[i] + 1];
+  for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  {
+    std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (int i = 0; i < n; ++i) cell_particle_[fill[particle_cell_[i]]++] = i;
+  }
+
+  // Rows in one pass: each thread collects its rows (sorted by partner) in its own buffer; after a prefix
+  // sum the same static schedule copies them into place, so the list does not depend on the thread count.
+  std::swap(row_start_, old_row_start_);
+  std::swap(partner_, old_partner_);
+  row_start_.assign(n + 1, 0);
+  row_local_.resize(n);
+  if (int(buffer_.size()) < threads) buffer_.resize(threads);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    std::vector<std::int32_t>& buf = buffer_[omp_get_thread_num()];
+    buf.clear();
+#pragma omp for schedule(static, 64)
+    for (int i = 0; i < n; ++i) {
+      const std::int32_t begin = std::int32_t(buf.size());
+      scan(i, x, [&](int j) { buf.push_back(j); });
+      std::sort(buf.begin() + begin, buf.end());
+      row_local_[i] = begin;
+      row_start_[i + 1] = std::int32_t(buf.size()) - begin;
+    }
+#pragma omp single
+    {
+      for (int i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
+      partner_.resize(row_start_[n]);
+    }
+#pragma omp for schedule(static, 64)
+    for (int i = 0; i < n; ++i)
+      std::copy(buf.begin() + row_local_[i], buf.begin() + row_local_[i] + (row_start_[i + 1] - row_start_[i]), partner_.begin() + row_start_[i]);
+  }
+
+  // Entry map to the previous build: a merge of the old and the new sorted row of each particle.
+  previous_.assign(partner_.size(), -1);
+  if (old_row_start_.size() == row_start_.size()) {
+#pragma omp parallel for num_threads(threads) schedule(static, 64) if (threads > 1)
+    for (int i = 0; i < n; ++i) {
+      std::int32_t a = old_row_start_[i];
+      const std::int32_t a_end = old_row_start_[i + 1];
+      for (std::int32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
+        while (a < a_end && old_partner_[a] < partner_[k]) ++a;
+        if (a < a_end && old_partner_[a] == partner_[k]) previous_[k] = a;
+      }
+    }
+  }
+
+  // Incidence rows: the entries in which each particle is the partner, in ascending entry order.
+  incident_start_.assign(n + 1, 0);
+  for (std::int32_t j : partner_) ++incident_start_[j + 1];
+  for (int j = 0; j < n; ++j) incident_start_[j + 1] += incident_start_[j];
+  incident_entry_.resize(partner_.size());
+  {
+    std::vector<std::int32_t> fill(incident_start_.begin(), incident_start_.end() - 1);
+    for (std::int32_t k = 0; k < std::int32_t(partner_.size()); ++k) incident_entry_[fill[partner_[k]]++] = k;
+  }
+  ++builds_;
+}
+
+}  // namespace millsim

@@ -1,0 +1,66 @@
+// NeighborList: the Verlet list of the DEM engine. Pairs closer than r_i + r_j + skin are found through a
+// cell grid and listed once each, in compressed rows (one row per owner particle), so that a force pass
+// can compute every pair once and still sum each particle's forces in a fixed order (see DemEngine).
+// The list stays valid until some particle has moved more than skin / 2 since the build.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace millsim {
+
+class NeighborList {
+ public:
+  /// A list for particles of the given radii (m) that stay inside the box [lo, hi] (m; particles outside
+  /// are put into the boundary cells), with a skin (m) > 0.
+  NeighborList(const std::vector<double>& radius_m, double skin_m, const Eigen::Vector3d& lo_m, const Eigen::Vector3d& hi_m);
+
+  /// Rebuilds the list for the centres x (m) with up to `threads` OpenMP threads. The row of particle i
+  /// holds its partners j with r_j < r_i, or r_j == r_i and j > i (the larger particle owns a pair, so a
+  /// small particle searches only the cells within 2 r_i + skin), sorted by j. The result does not
+  /// depend on the thread count.
+  void build(const std::vector<Eigen::Vector3d>& x, int threads);
+
+  /// Number of listed pairs.
+  std::size_t size() const { return partner_.size(); }
+  /// Entries [row_begin(i), row_end(i)) are the pairs owned by particle i.
+  std::int32_t row_begin(int i) const { return row_start_[i]; }
+  std::int32_t row_end(int i) const { return row_start_[i + 1]; }
+  /// Partner particle of entry k.
+  std::int32_t partner(std::int32_t k) const { return partner_[k]; }
+  const std::int32_t* partners() const { return partner_.data(); }
+  /// Entries in which particle j is the partner: incident(m) for m in [incident_begin(j), incident_end(j)), ascending.
+  std::int32_t incident_begin(int j) const { return incident_start_[j]; }
+  std::int32_t incident_end(int j) const { return incident_start_[j + 1]; }
+  std::int32_t incident(std::int32_t m) const { return incident_entry_[m]; }
+  /// For each entry of the last build, the entry of the same pair in the build before (-1 if it is new).
+  const std::vector<std::int32_t>& previous_entry() const { return previous_; }
+  /// Skin. m
+  double skin_m() const { return skin_; }
+  /// Builds so far.
+  long builds() const { return builds_; }
+  /// Edge of a grid cell. m
+  double cell_m() const { return cell_; }
+
+ private:
+  int cell_of(const Eigen::Vector3d& x) const;
+  template <class Visit>
+  void scan(int i, const std::vector<Eigen::Vector3d>& x, Visit&& visit) const;
+
+  std::vector<double> radius_;
+  std::vector<std::int16_t> range_;  // cells searched in each direction per particle
+  double skin_ = 0, cell_ = 0;
+  Eigen::Vector3d lo_;
+  int nx_ = 1, ny_ = 1, nz_ = 1;
+  std::vector<std::int32_t> cell_start_, cell_particle_, particle_cell_;
+  std::vector<std::int32_t> row_start_, partner_;
+  std::vector<std::int32_t> old_row_start_, old_partner_;
+  std::vector<std::int32_t> incident_start_, incident_entry_;
+  std::vector<std::int32_t> previous_;
+  std::vector<std::int32_t> row_local_;                  // start of each row in its thread's buffer
+  std::vector<std::vector<std::int32_t>> buffer_;        // per-thread rows of a build
+  long builds_ = 0;
+};
+
+}  // namespace millsim
