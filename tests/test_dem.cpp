@@ -558,3 +558,29 @@ TEST_CASE("thread-count independence: threads = 1 and 2 give the same final stat
   const RunOutcome c = run_scene(with("engine.dem.threads=2"), o);
   CHECK(c.state_hash == b.state_hash);
 }
+
+TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omega^2 R_c / g (DEM)" * doctest::test_suite("dem")) {
+  // The theory's premise, isolated: one ball carried by the shell without slip or rolling (mu = 100 and a
+  // rolling lever of 1 m lock it to the liner) leaves the shell when gravity's normal component equals the
+  // centripetal force, at alpha from the upward vertical with cos(alpha) = omega^2 R_c / g, R_c = R - r
+  // the radius of its centre; theta_G = 180 - alpha from the bottom point C in the rotation direction.
+  // A 360-stave shell stands for the cylinder (its inner faces lie within R (1 - cos 0.5 deg) = 10 um of it).
+  const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
+                             {"engine.kind=dem", "mill.liner.lifters=0", "mill.shell_staves=360", "charge.ball_diameter_min_m=0.03",
+                              "charge.ball_diameter_max_m=0.03", "charge.ball_load_kg=0.6", "contact.ball_wall.friction=100",
+                              "contact.ball_wall.rolling_friction_m=1.0", "contact.ball_wall.restitution=0.1",
+                              "contact.ball_end.friction=0", "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=4.0"});
+  RunOptions ro;
+  const RunOutcome out = run_scene(s, ro);
+  const auto& j = out.summary;
+  REQUIRE(j["balls"] == 1);
+  REQUIRE_FALSE(out.failed);
+  const double r = 0.015, R = s.mill.radius_m, w = s.mill.speed_rad_s, g = s.run.gravity_m_s2;
+  const double expected = 180.0 - std::acos(w * w * (R - r) / g) * 180.0 / std::numbers::pi;
+  INFO("flights " << j["flights"] << ", detachment median " << j["detach_theta_median_deg"] << " deg (IQR " << j["detach_theta_iqr_deg"]
+                  << "), theory " << expected << " deg");
+  MESSAGE("single ball: detachment " << j["detach_theta_median_deg"] << " deg over " << j["flights"] << " flights; theory " << expected);
+  REQUIRE(j["flights"].get<int>() >= 3);
+  CHECK(std::abs(j["detach_theta_median_deg"].get<double>() - expected) < 2.0);
+  CHECK(j["detach_theta_iqr_deg"].get<double>() < 2.0);
+}

@@ -11,6 +11,7 @@ void PowerMeter::begin(const RunContext& ctx, const Frame& initial) {
   prev_gravity_torque_ = s.gravity_torque_x;
   cur_ = Interval{initial.time_s, 0, 0, 0, s.angular_momentum_x};
   next_row_t_ = initial.time_s + scene_->outputs.timeseries_every_s;
+  block_len_s_ = 0.25 * 2 * M_PI / scene_->mill.speed_rad_s;
   if (!ctx.out_dir.empty()) {
     csv_ = std::make_unique<AtomicFile>(join_path(ctx.out_dir, "timeseries.csv"));
     *csv_ << "t_s,drum_angle_deg,torque_Nm,power_W,gravity_torque_Nm,dLdt_Nm,balance_residual_Nm,kinetic_J,potential_J,"
@@ -41,6 +42,12 @@ void PowerMeter::observe(const Frame& f) {
     com_y_sum_ += s.com_m.y();
     com_z_sum_ += s.com_m.z();
     ++window_steps_;
+    block_time_ += dt;
+    block_torque_int_ += f.drum_torque_Nm * dt;
+    if (block_time_ >= block_len_s_ - 0.5 * dt) {
+      block_torque_.push_back(block_torque_int_ / block_time_);
+      block_time_ = block_torque_int_ = 0;
+    }
   }
   L_last_ = s.angular_momentum_x;
   last_time_ = f.time_s;
@@ -82,6 +89,18 @@ void PowerMeter::finish(nlohmann::json& j, bool partial) {
   const double torque = mean_torque_Nm();
   const double power_per_m = torque * omega / L_slice;
   j["statistics_window_s"] = window_time_;
+  j["revolutions"] = window_time_ * omega / (2 * M_PI);
+  // Sampling spread of the mean power: standard error of quarter-revolution block means (blocks this
+  // long are nearly independent: the torque's autocorrelation decays within a fraction of a turn).
+  {
+    const size_t nb = block_torque_.size();
+    double mean = 0, var = 0;
+    for (double b : block_torque_) mean += b / double(nb);
+    for (double b : block_torque_) var += (b - mean) * (b - mean);
+    const double se = nb >= 2 ? std::sqrt(var / double(nb - 1) / double(nb)) : std::nan("");
+    j["power_blocks"] = nb;
+    j["power_W_per_m_stderr"] = std::isfinite(se) ? nlohmann::json(se * omega / L_slice) : nlohmann::json(nullptr);
+  }
   j["torque_Nm"] = torque;
   j["gravity_torque_Nm"] = window_time_ > 0 ? gravity_int_ / window_time_ : 0.0;
   j["power_W_per_m"] = power_per_m;

@@ -41,6 +41,9 @@ class PowerMeter final : public Observer {
   long window_steps_ = 0;
   double max_interval_error_ = 0;
   double last_time_ = 0;
+  // Block means of the drum torque over the window (blocks of a quarter revolution), for the spread.
+  double block_len_s_ = 0, block_time_ = 0, block_torque_int_ = 0;  // s, s, N m s
+  std::vector<double> block_torque_;                                // N m
 };
 
 }  // namespace millsim

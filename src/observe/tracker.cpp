@@ -92,6 +92,7 @@ void Tracker::finish(nlohmann::json& j, bool) {
   j["detach_theta_iqr_deg"] = num(iqr(detach_theta));
   j["detach_speed_median_m_s"] = num(median(detach_speed));
   j["impact_speed_median_m_s"] = num(median(impact));
+  j["impact_speed_iqr_m_s"] = num(iqr(impact));
   j["flight_time_median_s"] = num(median(tf));
   j["D_median_m"] = {num(median(Dy)), num(median(Dz))};
   j["D_iqr_m"] = {num(iqr(Dy)), num(iqr(Dz))};

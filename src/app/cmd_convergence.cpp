@@ -1,0 +1,76 @@
+// millsim convergence SCENE [--engine bullet,dem] [--duration S] [--quick] --out DIR
+#include <chrono>
+#include <iostream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "run/convergence.h"
+#include "run/runner.h"
+#include "scene/scene_loader.h"
+#include "util/error.h"
+#include "util/output.h"
+
+namespace millsim::app {
+
+int cmd_convergence(int argc, char** argv) {
+  cxxopts::Options opts(argv[0], "Error against run time: sweep each engine's accuracy knobs on one scene (Bullet: time step\n"
+                                 "1/240-1/5000 s, solver iterations 10-100; DEM: time step fraction of the contact time,\n"
+                                 "contact time 4-0.25 ms), compare every run with the engine's finest (reference) run, and write\n"
+                                 "DIR/error_vs_runtime.csv, noise.csv, runs.csv, error_vs_runtime.png and report.md.");
+  opts.add_options()
+      ("scene", "scene file", cxxopts::value<std::string>())
+      ("engine", "engines, comma-separated: bullet, dem", cxxopts::value<std::string>()->default_value("bullet,dem"))
+      ("duration", "rotation time of every run, s (0 = the scene's run.duration_s)", cxxopts::value<double>()->default_value("0"))
+      ("set", "override a scene key in every run, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
+      ("quick", "two values per knob and a coarser reference (for tests)")
+      ("out", "output directory", cxxopts::value<std::string>())
+      ("h,help", "print this help");
+  opts.parse_positional({"scene"});
+  opts.positional_help("SCENE");
+  auto r = parse_or_throw(opts, argc, argv);
+  if (handle_help(opts, r)) return 0;
+  if (!r.count("scene")) throw InputError("millsim convergence: no SCENE given; allowed: a scene file such as scenes/lab/lab_mill.toml");
+  if (!r.count("out")) throw InputError("millsim convergence: --out: missing; allowed: an output directory");
+  std::vector<EngineKind> engines;
+  for (const auto& e : parse_list(r["engine"].as<std::string>())) {
+    if (e != "bullet" && e != "dem") throw InputError("--engine: '" + e + "' is not allowed; allowed: bullet, dem");
+    engines.push_back(e == "dem" ? EngineKind::Dem : EngineKind::Bullet);
+  }
+  const double duration = r["duration"].as<double>();
+  if (!(duration >= 0)) throw InputError("--duration: must be >= 0 s");
+  std::vector<std::string> user;
+  if (r.count("set")) user = r["set"].as<std::vector<std::string>>();
+  user.push_back("outputs.tracker=true");
+  user.push_back("outputs.profile=true");
+  if (duration > 0) user.push_back("run.duration_s=" + std::to_string(duration));
+  const std::string path = resolve_scene_path(r["scene"].as<std::string>());
+
+  // Every scene of the sweep is loaded and validated before the first run.
+  std::vector<std::pair<ConvergenceSetting, Scene>> plan;
+  for (EngineKind e : engines)
+    for (const auto& s : convergence_settings(e, r.count("quick") > 0)) {
+      std::vector<std::string> sets = user;
+      sets.push_back(std::string("engine.kind=") + (e == EngineKind::Dem ? "dem" : "bullet"));
+      for (const auto& x : s.sets) sets.push_back(x);
+      plan.emplace_back(s, load_scene(path, sets));
+    }
+  const std::string dir = r["out"].as<std::string>();
+  make_output_dir(dir);
+  install_interrupt_handler();
+  std::vector<ConvergenceRun> runs;
+  for (const auto& [setting, scene] : plan) {
+    std::cerr << "convergence: " << setting.engine << " " << setting.knob << " = " << setting.value << " ..." << std::flush;
+    RunOptions ro;
+    const auto t0 = std::chrono::steady_clock::now();
+    const RunOutcome out = run_scene(scene, ro);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (out.interrupted) throw RunError("convergence: interrupted; nothing written");
+    runs.push_back({setting, out.summary, wall});
+    std::cerr << " " << wall << " s wall" << (out.failed ? " (stopped by a health check: " + out.failure.substr(0, 80) + ")" : "") << std::endl;
+  }
+  std::cout << write_convergence_outputs(dir, plan.front().second.name, runs);
+  std::cout << "wrote " << dir << "/error_vs_runtime.csv, noise.csv, runs.csv, report.md" << std::endl;
+  return 0;
+}
+
+}  // namespace millsim::app

@@ -1,0 +1,77 @@
+// millsim crosscheck SCENE [--set k=v ...] --out DIR
+// The same scene and seed through Bullet and the spring-dashpot engine, one after the other (so each
+// wall time is measured on a quiet machine), then DIR/crosscheck.csv and a table on stdout.
+#include <iostream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "run/crosscheck.h"
+#include "run/runner.h"
+#include "scene/scene_loader.h"
+#include "util/error.h"
+#include "util/output.h"
+#include "util/progress.h"
+
+namespace millsim::app {
+
+int cmd_crosscheck(int argc, char** argv) {
+  std::string cmdline;
+  for (int i = 0; i < argc; ++i) cmdline += (i ? " " : "") + std::string(argv[i]);
+  cxxopts::Options opts(argv[0], "Run one scene with both engines (same seed, same charge) and compare power, torque balance,\n"
+                                 "shoulder, toe, centre-of-mass angle, detachment angle, theta_B, impact speed and wall time.\n"
+                                 "Writes DIR/crosscheck.csv, DIR/bullet/ and DIR/dem/ (each a full run directory). The exit\n"
+                                 "status is 0 when every judged metric is within its tolerance, 3 otherwise.");
+  opts.add_options()
+      ("scene", "scene file", cxxopts::value<std::string>())
+      ("set", "override a scene key for both engines, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
+      ("out", "output directory", cxxopts::value<std::string>())
+      ("quiet", "no progress line even on a terminal")
+      ("h,help", "print this help");
+  opts.parse_positional({"scene"});
+  opts.positional_help("SCENE");
+  auto r = parse_or_throw(opts, argc, argv);
+  if (handle_help(opts, r)) return 0;
+  if (!r.count("scene")) throw InputError("millsim crosscheck: no SCENE given; allowed: a scene file such as scenes/paper/fill0.toml");
+  if (!r.count("out")) throw InputError("millsim crosscheck: --out: missing; allowed: an output directory");
+  std::vector<std::string> sets;
+  if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
+  sets.push_back("outputs.tracker=true");
+  sets.push_back("outputs.profile=true");
+  const std::string path = resolve_scene_path(r["scene"].as<std::string>());
+  // Both scenes are loaded and validated (including the DEM's time-step limit) before anything runs.
+  auto with = [&](const char* kind) {
+    auto s = sets;
+    s.push_back(std::string("engine.kind=") + kind);
+    return load_scene(path, s);
+  };
+  const Scene bullet_scene = with("bullet"), dem_scene = with("dem");
+  const std::string dir = r["out"].as<std::string>();
+  make_output_dir(dir);
+  install_interrupt_handler();
+
+  nlohmann::json summaries[2];
+  const Scene* scenes[2] = {&bullet_scene, &dem_scene};
+  const char* names[2] = {"bullet", "dem"};
+  for (int k = 0; k < 2; ++k) {
+    RunOptions ro;
+    ro.out_dir = join_path(dir, names[k]);
+    make_output_dir(ro.out_dir);
+    ro.progress = !r.count("quiet") && ProgressBar::stderr_is_terminal();
+    ro.command_line = cmdline;
+    std::cerr << "crosscheck: " << names[k] << " ..." << std::endl;
+    const RunOutcome out = run_scene(*scenes[k], ro);
+    if (out.failed) throw RunError("crosscheck: the " + std::string(names[k]) + " run was stopped by a health check: " + out.failure);
+    if (out.interrupted) throw RunError("crosscheck: interrupted during the " + std::string(names[k]) + " run; no crosscheck.csv written");
+    summaries[k] = out.summary;
+  }
+  const auto rows = compare_summaries(summaries[0], summaries[1]);
+  write_file_atomic(join_path(dir, "crosscheck.csv"), crosscheck_csv(rows));
+  std::cout << "millsim crosscheck: " << bullet_scene.name << " (" << summaries[0]["balls"] << " balls, " << summaries[0]["coal"]
+            << " coal; dt bullet " << summaries[0]["dt_s"] << " s, dem " << summaries[1]["dt_s"] << " s)\n"
+            << crosscheck_table(rows);
+  const int failed = crosscheck_failures(rows);
+  std::cout << "wrote " << join_path(dir, "crosscheck.csv") << "; " << failed << " metric(s) outside tolerance\n";
+  return failed ? kExitRun : 0;
+}
+
+}  // namespace millsim::app

@@ -1,0 +1,292 @@
+#include "run/convergence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "util/output.h"
+#include "util/plot.h"
+
+namespace millsim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+double num(const nlohmann::json& j, const std::string& key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : kNaN;
+}
+
+bool run_ok(const ConvergenceRun& r) { return !r.summary.value("failed", false) && !r.summary.value("partial", false); }
+
+}  // namespace
+
+std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool quick) {
+  std::vector<ConvergenceSetting> s;
+  if (engine == EngineKind::Bullet) {
+    const std::string e = "bullet";
+    s.push_back({e, "default", 0, {}, true});
+    const std::vector<double> dts = quick ? std::vector<double>{1.0 / 240, 1.0 / 1000} : std::vector<double>{1.0 / 240, 1.0 / 480, 1.0 / 1000, 1.0 / 2000};
+    for (double dt : dts) s.push_back({e, "dt_s", dt, {"engine.dt_s=" + fmt("%.9g", dt)}, false});
+    const std::vector<int> its = quick ? std::vector<int>{20} : std::vector<int>{20, 50};
+    for (int it : its) s.push_back({e, "solver_iterations", double(it), {"engine.bullet.solver_iterations=" + std::to_string(it)}, false});
+    // Reference: the finest of both knobs; its check one notch coarser in both.
+    const double ref_dt = quick ? 1.0 / 2000 : 1.0 / 5000, chk_dt = quick ? 1.0 / 1000 : 1.0 / 2000;
+    const int ref_it = quick ? 50 : 100, chk_it = quick ? 20 : 50;
+    s.push_back({e, "reference", ref_dt,
+                 {"engine.dt_s=" + fmt("%.9g", ref_dt), "engine.bullet.solver_iterations=" + std::to_string(ref_it)}, false});
+    s.push_back({e, "reference_check", chk_dt,
+                 {"engine.dt_s=" + fmt("%.9g", chk_dt), "engine.bullet.solver_iterations=" + std::to_string(chk_it)}, false});
+  } else {
+    const std::string e = "dem";
+    s.push_back({e, "default", 0, {}, true});
+    const std::vector<double> fr = quick ? std::vector<double>{0.2, 0.1} : std::vector<double>{0.2, 0.1, 0.025};
+    for (double f : fr) s.push_back({e, "dt_fraction", f, {"engine.dem.dt_fraction=" + fmt("%.9g", f)}, false});
+    const std::vector<double> tc = quick ? std::vector<double>{2e-3} : std::vector<double>{4e-3, 2e-3, 5e-4};
+    for (double t : tc) s.push_back({e, "contact_time_s", t, {"engine.dem.contact_time_s=" + fmt("%.9g", t)}, false});
+    const double ref_f = quick ? 0.025 : 0.0125, chk_f = quick ? 0.05 : 0.025;
+    const double ref_t = quick ? 5e-4 : 2.5e-4, chk_t = quick ? 1e-3 : 5e-4;
+    s.push_back({e, "reference", ref_f,
+                 {"engine.dem.dt_fraction=" + fmt("%.9g", ref_f), "engine.dem.contact_time_s=" + fmt("%.9g", ref_t)}, false});
+    s.push_back({e, "reference_check", chk_f,
+                 {"engine.dem.dt_fraction=" + fmt("%.9g", chk_f), "engine.dem.contact_time_s=" + fmt("%.9g", chk_t)}, false});
+  }
+  return s;
+}
+
+const std::vector<ConvergenceMetric>& convergence_metrics() {
+  static const std::vector<ConvergenceMetric> m = {
+      {"power_W_per_m", true, 0.05},          {"shoulder_deg", false, 3.0},           {"toe_deg", false, 3.0},
+      {"detach_theta_median_deg", false, 3.0}, {"theta_B_median_deg", false, 3.0},    {"impact_speed_median_m_s", true, 0.0},
+  };
+  return m;
+}
+
+double sampling_error(const nlohmann::json& s, const std::string& key) {
+  if (key == "power_W_per_m") return num(s, "power_W_per_m_stderr");
+  const double n = num(s, "flights");
+  if (!(n > 0)) return kNaN;
+  if (key == "detach_theta_median_deg") return 0.93 * num(s, "detach_theta_iqr_deg") / std::sqrt(n);
+  if (key == "theta_B_median_deg") return 0.93 * num(s, "theta_B_iqr_deg") / std::sqrt(n);
+  if (key == "impact_speed_median_m_s") return 0.93 * num(s, "impact_speed_iqr_m_s") / std::sqrt(n);
+  return kNaN;
+}
+
+std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRun>& runs) {
+  std::vector<ConvergenceError> out;
+  for (const auto& r : runs) {
+    const ConvergenceRun* ref = nullptr;
+    for (const auto& q : runs)
+      if (q.setting.engine == r.setting.engine && q.setting.knob == "reference") ref = &q;
+    for (const auto& m : convergence_metrics()) {
+      ConvergenceError e;
+      e.engine = r.setting.engine;
+      e.knob = r.setting.knob;
+      e.value = r.setting.value;
+      e.wall_s = r.wall_s;
+      e.metric = m.key;
+      e.measured = run_ok(r) ? num(r.summary, m.key) : kNaN;
+      const double refv = ref && run_ok(*ref) ? num(ref->summary, m.key) : kNaN;
+      const double se_r = sampling_error(r.summary, m.key), se_ref = ref ? sampling_error(ref->summary, m.key) : kNaN;
+      e.error = std::abs(e.measured - refv);
+      e.noise = std::sqrt(se_r * se_r + se_ref * se_ref);
+      if (m.relative) {
+        e.error /= std::abs(refv);
+        e.noise /= std::abs(refv);
+      }
+      out.push_back(e);
+    }
+  }
+  return out;
+}
+
+double normalised_error(const std::vector<ConvergenceError>& errors, const std::string& engine, const std::string& knob, double value) {
+  double worst = 0;
+  bool any = false;
+  for (const auto& e : errors) {
+    if (e.engine != engine || e.knob != knob || e.value != value) continue;
+    for (const auto& m : convergence_metrics()) {
+      if (m.key != e.metric || m.tolerance <= 0) continue;
+      if (!std::isfinite(e.error)) return kNaN;
+      worst = std::max(worst, e.error / m.tolerance);
+      any = true;
+    }
+  }
+  return any ? worst : kNaN;
+}
+
+bool meets_tolerance(const std::vector<ConvergenceError>& errors, const std::string& engine, const std::string& knob, double value) {
+  const double n = normalised_error(errors, engine, knob, value);
+  return std::isfinite(n) && n <= 1.0;
+}
+
+std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors,
+                                 const std::string& engine) {
+  std::vector<size_t> idx;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const auto& a = runs[i].setting;
+    if (a.engine != engine || a.knob == "reference") continue;
+    const double ea = normalised_error(errors, a.engine, a.knob, a.value);
+    if (!std::isfinite(ea)) continue;
+    bool dominated = false;
+    for (size_t j = 0; j < runs.size() && !dominated; ++j) {
+      const auto& b = runs[j].setting;
+      if (j == i || b.engine != engine || b.knob == "reference") continue;
+      const double eb = normalised_error(errors, b.engine, b.knob, b.value);
+      dominated = std::isfinite(eb) && runs[j].wall_s <= runs[i].wall_s && eb <= ea && (runs[j].wall_s < runs[i].wall_s || eb < ea);
+    }
+    if (!dominated) idx.push_back(i);
+  }
+  std::sort(idx.begin(), idx.end(), [&](size_t x, size_t y) { return runs[x].wall_s < runs[y].wall_s; });
+  return idx;
+}
+
+std::string write_convergence_outputs(const std::string& dir, const std::string& scene_name, const std::vector<ConvergenceRun>& runs) {
+  const auto errors = convergence_errors(runs);
+  std::set<std::string> engines_seen;
+  std::vector<std::string> engines;
+  for (const auto& r : runs)
+    if (engines_seen.insert(r.setting.engine).second) engines.push_back(r.setting.engine);
+
+  // error_vs_runtime.csv: the issue's columns.
+  {
+    std::ostringstream o;
+    o << "engine,setting,value,wall_s,metric,value_measured,error\n";
+    for (const auto& e : errors)
+      o << e.engine << "," << e.knob << "," << fmt("%.9g", e.value) << "," << fmt("%.4g", e.wall_s) << "," << e.metric << ","
+        << fmt("%.6g", e.measured) << "," << fmt("%.4g", e.error) << "\n";
+    write_file_atomic(join_path(dir, "error_vs_runtime.csv"), o.str());
+  }
+  // noise.csv: the sampling error beside each error (same rows), so a difference can be told from noise.
+  {
+    std::ostringstream o;
+    o << "engine,setting,value,metric,error,noise,within_2_noise\n";
+    for (const auto& e : errors)
+      o << e.engine << "," << e.knob << "," << fmt("%.9g", e.value) << "," << e.metric << "," << fmt("%.4g", e.error) << ","
+        << fmt("%.4g", e.noise) << "," << (std::isfinite(e.noise) ? (e.error <= 2 * e.noise ? "yes" : "no") : "unknown") << "\n";
+    write_file_atomic(join_path(dir, "noise.csv"), o.str());
+  }
+  // runs.csv: one row per run, with what each estimate rests on and the normalised error.
+  {
+    std::ostringstream o;
+    o << "engine,setting,value,dt_s,wall_s,steps,revolutions,power_blocks,flights,normalised_error,pareto,failed\n";
+    for (const auto& e : engines) {
+      const auto front = pareto_front(runs, errors, e);
+      for (size_t i = 0; i < runs.size(); ++i) {
+        const auto& r = runs[i];
+        if (r.setting.engine != e) continue;
+        const bool on = std::find(front.begin(), front.end(), i) != front.end();
+        o << e << "," << r.setting.knob << "," << fmt("%.9g", r.setting.value) << "," << fmt("%.6g", num(r.summary, "dt_s")) << ","
+          << fmt("%.4g", r.wall_s) << "," << fmt("%.0f", num(r.summary, "steps")) << "," << fmt("%.3g", num(r.summary, "revolutions")) << ","
+          << fmt("%.0f", num(r.summary, "power_blocks")) << "," << fmt("%.0f", num(r.summary, "flights")) << ","
+          << fmt("%.4g", normalised_error(errors, e, r.setting.knob, r.setting.value)) << "," << (on ? "yes" : "no") << ","
+          << (r.summary.value("failed", false) ? "yes" : "no") << "\n";
+      }
+    }
+    write_file_atomic(join_path(dir, "runs.csv"), o.str());
+  }
+
+  // Report.
+  std::ostringstream md;
+  md << "# Error against run time: " << scene_name << "\n\n"
+     << "Error of each run against its engine's reference run (the finest setting of every knob together). Power and impact "
+        "speed as a fraction of the reference, angles in degrees. Acceptance: power within 5 %, shoulder, toe, detachment and "
+        "theta_B within 3 deg. `noise` is the combined sampling error of the run and the reference (power: standard error of "
+        "quarter-revolution block means; medians: 0.93 IQR / sqrt(flights)); an error below twice the noise is not told apart "
+        "from sampling noise. Shoulder and toe carry no noise estimate.\n\n";
+  for (const auto& e : engines) {
+    const ConvergenceRun *ref = nullptr, *chk = nullptr;
+    for (const auto& r : runs)
+      if (r.setting.engine == e) {
+        if (r.setting.knob == "reference") ref = &r;
+        if (r.setting.knob == "reference_check") chk = &r;
+      }
+    md << "## " << e << "\n\n";
+    if (ref)
+      md << "Reference: " << [&] {
+        std::string t;
+        for (const auto& s : ref->setting.sets) t += (t.empty() ? "" : ", ") + s;
+        return t;
+      }() << " (dt " << fmt("%.4g", num(ref->summary, "dt_s")) << " s, " << fmt("%.3g", num(ref->summary, "revolutions"))
+         << " revolutions, " << fmt("%.0f", num(ref->summary, "flights")) << " flights, " << fmt("%.1f", ref->wall_s) << " s wall)"
+         << (run_ok(*ref) ? "" : " — the reference run FAILED; errors are not defined") << ".\n";
+    if (chk) {
+      const double n = normalised_error(errors, e, "reference_check", chk->setting.value);
+      md << "Converged? The run one notch coarser in every knob differs from it by " << fmt("%.2f", n)
+         << " of the tolerance (worst metric)"
+         << (std::isfinite(n) && n <= 1 ? ": the reference is converged to within the acceptance." : ": NOT converged to within the acceptance.")
+         << "\n";
+    }
+    md << "\n| setting | value | dt s | wall s | power err | shoulder err | toe err | detach err | theta_B err | impact err | worst/tol |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    const ConvergenceRun* cheapest = nullptr;
+    for (const auto& r : runs) {
+      if (r.setting.engine != e) continue;
+      md << "| " << r.setting.knob << " | " << fmt("%.4g", r.setting.value) << " | " << fmt("%.4g", num(r.summary, "dt_s")) << " | "
+         << fmt("%.1f", r.wall_s);
+      for (const auto& m : convergence_metrics())
+        for (const auto& x : errors)
+          if (x.engine == e && x.knob == r.setting.knob && x.value == r.setting.value && x.metric == m.key)
+            md << " | " << (m.relative ? fmt("%.3f", x.error) : fmt("%.2f", x.error)) << (std::isfinite(x.noise) ? " ± " + fmt(m.relative ? "%.3f" : "%.2f", x.noise) : "");
+      const double n = normalised_error(errors, e, r.setting.knob, r.setting.value);
+      md << " | " << (r.summary.value("failed", false) ? "failed: " + r.summary.value("failure", std::string("health check")).substr(0, 60) : fmt("%.2f", n)) << " |\n";
+      if (r.setting.knob != "reference" && meets_tolerance(errors, e, r.setting.knob, r.setting.value) && (!cheapest || r.wall_s < cheapest->wall_s))
+        cheapest = &r;
+    }
+    md << "\nCheapest setting within the acceptance: ";
+    if (cheapest) {
+      std::string t;
+      for (const auto& s : cheapest->setting.sets) t += (t.empty() ? "" : ", ") + s;
+      md << (t.empty() ? "the engine's defaults" : t) << " (" << fmt("%.1f", cheapest->wall_s) << " s wall"
+         << (cheapest->setting.is_default ? ", the default" : "") << ").\n\n";
+    } else {
+      md << "none of the swept settings.\n\n";
+    }
+  }
+  write_file_atomic(join_path(dir, "report.md"), md.str());
+
+  // Plot: worst normalised error against wall time, log-log, with each engine's Pareto front.
+  if (gnuplot_available()) {
+    std::ostringstream data;
+    for (const auto& e : engines) {
+      data << "# " << e << " runs: wall_s normalised_error\n";
+      for (const auto& r : runs)
+        if (r.setting.engine == e && r.setting.knob != "reference") {
+          const double n = normalised_error(errors, e, r.setting.knob, r.setting.value);
+          if (std::isfinite(n))
+            data << fmt("%.6g", r.wall_s) << " " << fmt("%.6g", std::max(n, 1e-3)) << " \"" << r.setting.knob
+                 << (r.setting.knob == "default" || r.setting.knob == "reference_check" ? "" : "=" + fmt("%.4g", r.setting.value)) << "\"\n";
+        }
+      data << "\n\n# " << e << " Pareto front\n";
+      for (size_t i : pareto_front(runs, errors, e))
+        data << fmt("%.6g", runs[i].wall_s) << " " << fmt("%.6g", std::max(normalised_error(errors, e, runs[i].setting.knob, runs[i].setting.value), 1e-3))
+             << " front\n";
+      data << "\n\n";
+    }
+    write_file_atomic(join_path(dir, "error_vs_runtime.dat"), data.str());
+    std::ostringstream gp;
+    gp << gnuplot_png_terminal(1000, 650) << "set output outfile\nset termoption noenhanced\nset logscale xy\nset grid\nset key top right box opaque\n"
+       << "set yrange [0.05:*]\nset offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"
+       << "set title 'Error against run time: " << scene_name << " (worst error / tolerance; 1 = acceptance)'\n"
+       << "set xlabel 'wall time of the run (s)'\nset ylabel 'worst error / tolerance'\nset arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2\n"
+       << "plot ";
+    for (size_t k = 0; k < engines.size(); ++k)
+      gp << (k ? ", " : "") << "'error_vs_runtime.dat' index " << 2 * k << " with points pt " << 7 + 2 * k << " ps 1.5 title '" << engines[k]
+         << " runs', '' index " << 2 * k << " using 1:2:3 with labels offset 0,1 font ',8' notitle, '' index " << 2 * k + 1
+         << " using 1:2 with lines lw 2 title '" << engines[k] << " Pareto front'";
+    gp << "\n";
+    run_gnuplot(dir, "error_vs_runtime.png", gp.str());
+  }
+  return md.str();
+}
+
+}  // namespace millsim

@@ -1,0 +1,110 @@
+#include "run/crosscheck.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+namespace millsim {
+
+const std::vector<CrosscheckMetric>& crosscheck_metrics() {
+  // Tolerances: the engines share the geometry, the charge and the coefficients, but not the contact law
+  // (Bullet: rigid constraints solved by projected Gauss-Seidel; DEM: linear springs and dashpots with a
+  // finite contact time). Their difference is a model difference, so the bounds are those at which a
+  // result would change the paper's conclusions: the fill-level signal in theta_B is about 5 deg from
+  // 0 % to 15 % (Table 1), so angles that carry it agree within 3 deg; profile angles, which the
+  // thresholds of the profile make coarser, within 5 deg; power and speeds within 10 % (the paper's
+  // DEM power and the plant's measured power differ by about that much).
+  static const std::vector<CrosscheckMetric> m = {
+      {"power_W_per_m", "power_W_per_m", CrosscheckRule::Relative, 0.10, "model difference allowed: 10 %"},
+      {"torque_balance_rel_error", "torque_balance_rel_error", CrosscheckRule::EachBelow, 0.02, "each engine's own balance, as the run acceptance"},
+      {"shoulder_deg", "shoulder_deg", CrosscheckRule::Absolute, 5.0, "profile angle: 5 deg"},
+      {"toe_deg", "toe_deg", CrosscheckRule::Absolute, 5.0, "profile angle: 5 deg"},
+      {"com_angle_deg", "com_angle_deg", CrosscheckRule::Absolute, 3.0, "carries the charge's lift: 3 deg"},
+      {"detach_theta_median_deg", "detach_theta_median_deg", CrosscheckRule::Absolute, 5.0, "detachment: 5 deg"},
+      {"theta_B_median_deg", "theta_B_median_deg", CrosscheckRule::Absolute, 3.0, "the paper's signal: 3 deg"},
+      {"impact_speed_median_m_s", "impact_speed_median_m_s", CrosscheckRule::Relative, 0.10, "10 %"},
+      {"cataracting_ball_fraction", "cataracting_ball_fraction", CrosscheckRule::Absolute, 0.05, "share of balls above the axis in flight: 0.05"},
+      {"wall_s", "wall_s", CrosscheckRule::Info, 0.0, "cost, not judged"},
+  };
+  return m;
+}
+
+namespace {
+
+double value_of(const nlohmann::json& s, const char* key) {
+  if (!s.contains(key) || !s[key].is_number()) return std::numeric_limits<double>::quiet_NaN();
+  return s[key].get<double>();
+}
+
+std::string fmt(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+}  // namespace
+
+std::vector<CrosscheckRow> compare_summaries(const nlohmann::json& bullet, const nlohmann::json& dem) {
+  std::vector<CrosscheckRow> rows;
+  for (const auto& m : crosscheck_metrics()) {
+    CrosscheckRow r;
+    r.metric = m.metric;
+    r.bullet = value_of(bullet, m.key);
+    r.dem = value_of(dem, m.key);
+    r.abs_diff = std::abs(r.bullet - r.dem);
+    const double mean = 0.5 * std::abs(r.bullet + r.dem);
+    r.rel_diff = mean > 0 ? r.abs_diff / mean : (r.abs_diff == 0 ? 0.0 : std::numeric_limits<double>::infinity());
+    const bool have = std::isfinite(r.bullet) && std::isfinite(r.dem);
+    switch (m.rule) {
+      case CrosscheckRule::Relative:
+        r.tolerance = "rel " + fmt(m.tolerance);
+        r.pass = !have ? "missing" : (r.rel_diff <= m.tolerance ? "yes" : "NO");
+        break;
+      case CrosscheckRule::Absolute:
+        r.tolerance = "abs " + fmt(m.tolerance);
+        r.pass = !have ? "missing" : (r.abs_diff <= m.tolerance ? "yes" : "NO");
+        break;
+      case CrosscheckRule::EachBelow:
+        r.tolerance = "each <= " + fmt(m.tolerance);
+        r.pass = !have ? "missing" : (std::abs(r.bullet) <= m.tolerance && std::abs(r.dem) <= m.tolerance ? "yes" : "NO");
+        break;
+      case CrosscheckRule::Info:
+        r.tolerance = "-";
+        r.pass = "info";
+        break;
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string crosscheck_csv(const std::vector<CrosscheckRow>& rows) {
+  std::ostringstream o;
+  o << "metric,bullet,dem,abs_diff,rel_diff,tolerance,pass\n";
+  for (const auto& r : rows)
+    o << r.metric << "," << fmt(r.bullet) << "," << fmt(r.dem) << "," << fmt(r.abs_diff) << "," << fmt(r.rel_diff) << "," << r.tolerance
+      << "," << r.pass << "\n";
+  return o.str();
+}
+
+std::string crosscheck_table(const std::vector<CrosscheckRow>& rows) {
+  std::ostringstream o;
+  char b[256];
+  std::snprintf(b, sizeof b, "%-26s %12s %12s %10s %9s %-12s %s\n", "metric", "bullet", "dem", "abs_diff", "rel_diff", "tolerance", "pass");
+  o << b;
+  for (const auto& r : rows) {
+    std::snprintf(b, sizeof b, "%-26s %12.5g %12.5g %10.3g %9.3g %-12s %s\n", r.metric.c_str(), r.bullet, r.dem, r.abs_diff, r.rel_diff,
+                  r.tolerance.c_str(), r.pass.c_str());
+    o << b;
+  }
+  return o.str();
+}
+
+int crosscheck_failures(const std::vector<CrosscheckRow>& rows) {
+  int n = 0;
+  for (const auto& r : rows) n += r.pass == "NO" || r.pass == "missing";
+  return n;
+}
+
+}  // namespace millsim

@@ -1,0 +1,51 @@
+// Crosscheck: the same scene and seed through both engines, compared metric by metric. The tolerances
+// live here, in one table (crosscheck_metrics), and the README quotes them.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace millsim {
+
+/// How a metric is compared.
+enum class CrosscheckRule {
+  Relative,   ///< |bullet - dem| <= tol * |mean of the two|
+  Absolute,   ///< |bullet - dem| <= tol (in the metric's unit)
+  EachBelow,  ///< each engine's own value <= tol (a self-check, such as the torque balance error)
+  Info,       ///< reported, not judged (wall time)
+};
+
+struct CrosscheckMetric {
+  const char* metric;      ///< the CSV's metric name (with its unit)
+  const char* key;         ///< the summary.json key it is read from
+  CrosscheckRule rule;
+  double tolerance;        ///< in the rule's terms (fraction, metric unit or bound)
+  const char* why;         ///< the reason for the tolerance
+};
+
+/// The metrics and their tolerances.
+const std::vector<CrosscheckMetric>& crosscheck_metrics();
+
+struct CrosscheckRow {
+  std::string metric;
+  double bullet = 0, dem = 0;   ///< the two engines' values (NaN when an engine did not produce it)
+  double abs_diff = 0;          ///< |bullet - dem|
+  double rel_diff = 0;          ///< abs_diff / |mean|
+  std::string tolerance;        ///< the rule in words, e.g. "rel 0.1", "abs 3 deg", "each <= 0.02"
+  std::string pass;             ///< "yes", "NO", "info", or "missing" (a value absent: counts as failed)
+};
+
+/// Compares two run summaries (Bullet first, DEM second).
+std::vector<CrosscheckRow> compare_summaries(const nlohmann::json& bullet, const nlohmann::json& dem);
+
+/// The rows as CSV, header `metric,bullet,dem,abs_diff,rel_diff,tolerance,pass`.
+std::string crosscheck_csv(const std::vector<CrosscheckRow>& rows);
+
+/// The rows as a fixed-width text table.
+std::string crosscheck_table(const std::vector<CrosscheckRow>& rows);
+
+/// Rows that failed (pass is "NO" or "missing").
+int crosscheck_failures(const std::vector<CrosscheckRow>& rows);
+
+}  // namespace millsim

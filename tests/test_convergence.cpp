@@ -1,0 +1,92 @@
+// Convergence analysis: errors against the reference, noise, the Pareto front and the acceptance; and a
+// quick real sweep on the lab mill that writes the CSV.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "run/convergence.h"
+#include "run/runner.h"
+#include "scene/scene_loader.h"
+
+using namespace millsim;
+
+namespace {
+ConvergenceRun run(const std::string& knob, double value, double wall, double power, double theta_B, bool failed = false) {
+  ConvergenceRun r;
+  r.setting = {"bullet", knob, value, {}, knob == "default"};
+  r.wall_s = wall;
+  r.summary = {{"power_W_per_m", power},          {"power_W_per_m_stderr", 5.0}, {"shoulder_deg", 120.0}, {"toe_deg", 340.0},
+               {"detach_theta_median_deg", 140.0}, {"theta_B_median_deg", theta_B}, {"theta_B_iqr_deg", 20.0},
+               {"detach_theta_iqr_deg", 10.0},    {"impact_speed_median_m_s", 4.0}, {"impact_speed_iqr_m_s", 1.0},
+               {"flights", 400},                   {"failed", failed}};
+  return r;
+}
+double err(const std::vector<ConvergenceError>& e, const std::string& knob, double v, const std::string& m) {
+  for (const auto& x : e)
+    if (x.knob == knob && x.value == v && x.metric == m) return x.error;
+  return NAN;
+}
+}  // namespace
+
+TEST_SUITE("convergence") {
+  TEST_CASE("errors against the reference: power relative, angles absolute; noise from the block and IQR spreads") {
+    const std::vector<ConvergenceRun> runs = {run("reference", 1e-4, 100, 1000, 330), run("dt_s", 1e-3, 10, 1030, 334),
+                                              run("dt_s", 4e-3, 2, 800, 331, true)};
+    const auto e = convergence_errors(runs);
+    CHECK(err(e, "reference", 1e-4, "power_W_per_m") == 0);
+    CHECK(err(e, "dt_s", 1e-3, "power_W_per_m") == doctest::Approx(0.03));
+    CHECK(err(e, "dt_s", 1e-3, "theta_B_median_deg") == doctest::Approx(4.0));
+    CHECK(std::isnan(err(e, "dt_s", 4e-3, "power_W_per_m")));  // a failed run has no values
+    for (const auto& x : e)
+      if (x.knob == "dt_s" && x.value == 1e-3 && x.metric == "theta_B_median_deg")
+        CHECK(x.noise == doctest::Approx(std::sqrt(2.0) * 0.93 * 20.0 / 20.0));
+    // theta_B 4 deg off: outside the 3 deg acceptance, worst/tol = 4/3.
+    CHECK(normalised_error(e, "bullet", "dt_s", 1e-3) == doctest::Approx(4.0 / 3.0));
+    CHECK_FALSE(meets_tolerance(e, "bullet", "dt_s", 1e-3));
+    CHECK(meets_tolerance(e, "bullet", "reference", 1e-4));
+  }
+
+  TEST_CASE("Pareto front: a run slower and less accurate than another is off it; failed runs are off it") {
+    const std::vector<ConvergenceRun> runs = {run("reference", 1e-4, 100, 1000, 330), run("dt_s", 1e-3, 10, 1010, 331),
+                                              run("dt_s", 2e-3, 20, 1040, 333),  // slower and worse than 1e-3: dominated
+                                              run("dt_s", 5e-3, 3, 1100, 336), run("dt_s", 8e-3, 1, 900, 330, true)};
+    const auto e = convergence_errors(runs);
+    const auto front = pareto_front(runs, e, "bullet");
+    REQUIRE(front.size() == 2);
+    CHECK(runs[front[0]].setting.value == 5e-3);  // sorted by wall time
+    CHECK(runs[front[1]].setting.value == 1e-3);
+  }
+
+  TEST_CASE("a quick Bullet sweep of the lab mill writes error_vs_runtime.csv with the issue's columns") {
+    namespace fs = std::filesystem;
+    const Scene base = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"run.duration_s=1.2", "run.startup_s=0.6"});
+    std::vector<ConvergenceRun> runs;
+    for (const auto& s : convergence_settings(EngineKind::Bullet, true)) {
+      if (s.knob != "default" && s.knob != "reference" && s.knob != "dt_s") continue;
+      std::vector<std::string> sets = s.sets;
+      sets.push_back("run.duration_s=1.2");
+      sets.push_back("run.startup_s=0.6");
+      const Scene sc = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets);
+      const RunOutcome out = run_scene(sc, RunOptions{});
+      runs.push_back({s, out.summary, out.summary["wall_s"].get<double>()});
+    }
+    const std::string dir = (fs::temp_directory_path() / "millsim_test_convergence").string();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    write_convergence_outputs(dir, base.name, runs);
+    std::ifstream f(dir + "/error_vs_runtime.csv");
+    std::string header;
+    std::getline(f, header);
+    CHECK(header == "engine,setting,value,wall_s,metric,value_measured,error");
+    int rows = 0, ref_zero = 0;
+    for (std::string line; std::getline(f, line); ++rows)
+      if (line.rfind("bullet,reference,", 0) == 0 && line.substr(line.rfind(',') + 1) == "0") ++ref_zero;
+    CHECK(rows == int(runs.size() * convergence_metrics().size()));
+    CHECK(ref_zero >= 5);  // the reference's own errors are 0 (all metrics it produced)
+    CHECK(fs::exists(dir + "/report.md"));
+    CHECK(fs::exists(dir + "/runs.csv"));
+  }
+}

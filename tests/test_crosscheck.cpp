@@ -1,0 +1,59 @@
+// Crosscheck table: each rule judges what it says, missing values fail, the CSV has the header.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "run/crosscheck.h"
+
+using namespace millsim;
+
+namespace {
+nlohmann::json summary(double power, double balance, double shoulder, double theta_B, double wall) {
+  return {{"power_W_per_m", power},     {"torque_balance_rel_error", balance}, {"shoulder_deg", shoulder}, {"toe_deg", 340.0},
+          {"com_angle_deg", 50.0},       {"detach_theta_median_deg", 140.0},   {"theta_B_median_deg", theta_B},
+          {"impact_speed_median_m_s", 4.0}, {"cataracting_ball_fraction", 0.1}, {"wall_s", wall}};
+}
+const CrosscheckRow& row(const std::vector<CrosscheckRow>& rows, const std::string& m) {
+  for (const auto& r : rows)
+    if (r.metric == m) return r;
+  FAIL("no row " << m);
+  return rows.front();
+}
+}  // namespace
+
+TEST_SUITE("crosscheck") {
+  TEST_CASE("the CSV header is metric,bullet,dem,abs_diff,rel_diff,tolerance,pass and every required metric has a row") {
+    const auto rows = compare_summaries(summary(1000, 0.001, 100, 330, 10), summary(1000, 0.001, 100, 330, 20));
+    const std::string csv = crosscheck_csv(rows);
+    CHECK(csv.rfind("metric,bullet,dem,abs_diff,rel_diff,tolerance,pass\n", 0) == 0);
+    for (const char* m : {"power_W_per_m", "torque_balance_rel_error", "shoulder_deg", "toe_deg", "com_angle_deg",
+                          "detach_theta_median_deg", "theta_B_median_deg", "impact_speed_median_m_s", "wall_s"})
+      CHECK(csv.find(std::string("\n") + m + ",") != std::string::npos);
+    CHECK(crosscheck_failures(rows) == 0);
+    CHECK(row(rows, "wall_s").pass == "info");
+  }
+
+  TEST_CASE("relative, absolute and each-below rules judge at their tolerance") {
+    // power: 10 % of the mean; theta_B: 3 deg; torque balance: each <= 0.02.
+    auto rows = compare_summaries(summary(1000, 0.001, 100, 330, 1), summary(1090, 0.019, 100, 332.9, 1));
+    CHECK(row(rows, "power_W_per_m").pass == "yes");
+    CHECK(row(rows, "power_W_per_m").rel_diff == doctest::Approx(90.0 / 1045.0));
+    CHECK(row(rows, "theta_B_median_deg").pass == "yes");
+    CHECK(row(rows, "torque_balance_rel_error").pass == "yes");
+    rows = compare_summaries(summary(1000, 0.001, 100, 330, 1), summary(1120, 0.021, 106, 333.1, 1));
+    CHECK(row(rows, "power_W_per_m").pass == "NO");
+    CHECK(row(rows, "theta_B_median_deg").pass == "NO");
+    CHECK(row(rows, "torque_balance_rel_error").pass == "NO");
+    CHECK(row(rows, "shoulder_deg").pass == "NO");
+    CHECK(crosscheck_failures(rows) == 4);
+  }
+
+  TEST_CASE("a metric an engine did not produce (no flights: null) is 'missing' and counts as a failure") {
+    auto dem = summary(1000, 0.001, 100, 330, 1);
+    dem["theta_B_median_deg"] = nullptr;
+    const auto rows = compare_summaries(summary(1000, 0.001, 100, 330, 1), dem);
+    CHECK(row(rows, "theta_B_median_deg").pass == "missing");
+    CHECK(std::isnan(row(rows, "theta_B_median_deg").dem));
+    CHECK(crosscheck_failures(rows) == 1);
+  }
+}
