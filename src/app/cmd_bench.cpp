@@ -37,6 +37,11 @@ const std::vector<BenchCase>& bench_cases() {
       {"paper-balls", "paper/fill0.toml", {}, "paper mill, 0.25 m ball-only slice"},
       {"paper-coal15", "paper/fill15.toml", {}, "paper mill, 0.25 m slice at 15 % fill (coal r = 0.01 m)"},
       {"paper-balls-long", "paper/fill0.toml", {"run.slice_length_m=1.0"}, "paper mill, 1.0 m ball-only slice (4x longer)"},
+      // Cost against particle count: the paper's ball charge (11 900 balls per metre) in slices of 1 000 to 64 000 balls.
+      {"scale-1k", "paper/fill0.toml", {"run.slice_length_m=0.084"}, "paper mill, ~1 000 balls"},
+      {"scale-4k", "paper/fill0.toml", {"run.slice_length_m=0.336"}, "paper mill, ~4 000 balls"},
+      {"scale-16k", "paper/fill0.toml", {"run.slice_length_m=1.344"}, "paper mill, ~16 000 balls"},
+      {"scale-64k", "paper/fill0.toml", {"run.slice_length_m=5.376"}, "paper mill, ~64 000 balls"},
   };
   return cases;
 }
@@ -123,7 +128,7 @@ int cmd_bench(int argc, char** argv) {
                                  "scenes, each in its own process. Writes DIR/bench.csv and DIR/bench.md.");
   opts.add_options()
       ("engine", "engines to run, comma-separated: bullet, dem", cxxopts::value<std::string>()->default_value("bullet"))
-      ("cases", "cases to run, comma-separated (paper-balls, paper-coal15, paper-balls-long) or all", cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))
+      ("cases", "cases to run, comma-separated (paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k), all (the three paper cases) or scaling (the four scale cases)", cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))
       ("settle", "settling time before timing, s", cxxopts::value<double>()->default_value("0.5"))
       ("measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))
       ("set", "extra scene override for every case (repeatable)", cxxopts::value<std::vector<std::string>>())
@@ -152,10 +157,11 @@ int cmd_bench(int argc, char** argv) {
   }
   std::string case_list = r["cases"].as<std::string>();
   if (case_list == "all") case_list = "paper-balls,paper-coal15,paper-balls-long";
+  if (case_list == "scaling") case_list = "scale-1k,scale-4k,scale-16k,scale-64k";
   for (const auto& c : parse_list(case_list)) {
     bool known = false;
     for (const auto& bc : bench_cases()) known = known || c == bc.name;
-    if (!known) throw InputError("--cases: '" + c + "' is not a case; allowed: paper-balls, paper-coal15, paper-balls-long, all");
+    if (!known) throw InputError("--cases: '" + c + "' is not a case; allowed: paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k, all, scaling");
     cases.push_back(c);
   }
   const std::string dir = r["out"].as<std::string>();

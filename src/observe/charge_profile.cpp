@@ -54,7 +54,7 @@ void ChargeProfile::observe(const Frame& f) {
     const Eigen::Vector3d& x = f.position_m[i];
     mr += P.mass_kg[i] * x;
     m += P.mass_kg[i];
-    if (std::hypot(x.y(), x.z()) < r_in_) continue;
+    if (x.y() * x.y() + x.z() * x.z() < r_in_ * r_in_) continue;
     const int b = std::min(kBins - 1, int(shell_theta_deg(x.y(), x.z()) / (360.0 / kBins)));
     solid_[b] += 4.0 / 3.0 * std::numbers::pi * std::pow(P.radius_m[i], 3);
   }

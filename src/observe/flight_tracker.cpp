@@ -53,10 +53,12 @@ void FlightTracker::observe(const Frame& f) {
       // fall through: the ball touches something again; decide whether it rides the shell
     }
     if (touching) {
+      // Near the shell: touching it, or the surface within one diameter of it (|x| + r >= R - 2 r).
+      // The angle is computed only for those (this runs for every ball at every step).
       const double r = P.radius_m[i];
-      const double theta = shell_theta_deg(x.y(), x.z());
-      const bool near_shell = wall_touch_[i] || std::hypot(x.y(), x.z()) + r >= R - 2 * r;
-      b.riding = near_shell && theta < 180.0;
+      const double rho_min = std::max(0.0, R - 3 * r);
+      const bool near_shell = wall_touch_[i] || x.y() * x.y() + x.z() * x.z() >= rho_min * rho_min;
+      b.riding = near_shell && shell_theta_deg(x.y(), x.z()) < 180.0;
       continue;
     }
     if (b.riding) {

@@ -55,8 +55,9 @@ void HealthMonitor::observe(const Frame& f) {
       reported[NonFinite] = true;
       continue;
     }
-    const double r_yz = std::hypot(x.y(), x.z());
-    if (r_yz > shell_r_ || std::abs(x.x()) > half_x_) {
+    const double r2_yz = x.y() * x.y() + x.z() * x.z();  // squared: no root on the every-step path
+    if (r2_yz > shell_r_ * shell_r_ || std::abs(x.x()) > half_x_) {
+      const double r_yz = std::sqrt(r2_yz);
       const bool is_new = escaped_.insert(int(i)).second;
       if (!reported[Escaped] && is_new) {
         std::ostringstream o;
