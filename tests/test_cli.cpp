@@ -82,6 +82,21 @@ TEST_SUITE("cli") {
     Result r4 = run("nosuchcommand");
     CHECK(r4.status == 2);
   }
+
+  TEST_CASE("bad input to crosscheck, convergence and render --animation: exit 2, the option named, nothing written") {
+    const std::string dir = temp_dir("bad2");
+    Result r = run("crosscheck " MILLSIM_SCENES_DIR "/lab/lab_mill.toml --set engine.dt_s=0.01 --out " + dir);
+    CHECK(r.status == 2);  // the DEM refuses a step above its stable limit before either engine runs
+    CHECK(r.output.find("engine.dt_s") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir));
+    Result c = run("convergence " MILLSIM_SCENES_DIR "/lab/lab_mill.toml --engine chrono --out " + dir);
+    CHECK(c.status == 2);
+    CHECK(c.output.find("--engine") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir));
+    Result a = run("render /no/such.msf --animation a.avi --out " + dir);
+    CHECK(a.status == 2);
+    CHECK_FALSE(fs::exists(dir));
+  }
 }
 
 TEST_CASE("the README's test command is the one .ci/run runs" * doctest::test_suite("cli")) {

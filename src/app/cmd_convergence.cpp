@@ -4,6 +4,8 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "charge/charge.h"
+#include "engine/dem_engine.h"
 #include "run/convergence.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
@@ -53,6 +55,7 @@ int cmd_convergence(int argc, char** argv) {
       sets.push_back(std::string("engine.kind=") + (e == EngineKind::Dem ? "dem" : "bullet"));
       for (const auto& x : s.sets) sets.push_back(x);
       plan.emplace_back(s, load_scene(path, sets));
+      if (e == EngineKind::Dem) DemEngine::checked_dt(plan.back().second, build_charge(plan.back().second));
     }
   const std::string dir = r["out"].as<std::string>();
   make_output_dir(dir);

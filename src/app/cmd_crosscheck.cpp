@@ -5,6 +5,8 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "charge/charge.h"
+#include "engine/dem_engine.h"
 #include "run/crosscheck.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
@@ -45,6 +47,7 @@ int cmd_crosscheck(int argc, char** argv) {
     return load_scene(path, s);
   };
   const Scene bullet_scene = with("bullet"), dem_scene = with("dem");
+  DemEngine::checked_dt(dem_scene, build_charge(dem_scene));
   const std::string dir = r["out"].as<std::string>();
   make_output_dir(dir);
   install_interrupt_handler();

@@ -16,6 +16,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "util/animation.h"
 #include "engine/drum_geometry.h"
 #include "io/frame_file.h"
 #include "scene/scene_loader.h"
@@ -168,6 +169,9 @@ int cmd_render(int argc, char** argv) {
        cxxopts::value<std::string>()->default_value("species"))
       ("slab", "draw only particles with |x| < M/2 (0 = all). m", cxxopts::value<double>()->default_value("0"))
       ("no-caption", "no caption line (scene title, fill level, engine, simulated time)")
+      ("animation", "also make DIR/NAME (.gif or .mp4) from the pictures in the order given, with ffmpeg or ImageMagick "
+                    "when installed (skipped with a note otherwise)", cxxopts::value<std::string>()->default_value(""))
+      ("fps", "pictures per second of the animation", cxxopts::value<double>()->default_value("10"))
       ("bench", "time the renderer on a synthetic frame of N spheres in the paper mill (5 draws, 5 PNG writes); "
                 "--out, if given, keeps the picture", cxxopts::value<int>()->default_value("0"))
       ("h,help", "print this help");
@@ -191,6 +195,14 @@ int cmd_render(int argc, char** argv) {
 
   if (!r.count("frames")) throw InputError("millsim render: no FRAMEFILE given; allowed: .msf files from a run's frames/ folder");
   if (out_dir.empty()) throw InputError("millsim render: --out: missing; allowed: an output directory");
+  const std::string animation = r["animation"].as<std::string>();
+  const double fps = r["fps"].as<double>();
+  if (!animation.empty()) {
+    const std::string ext = fs::path(animation).extension().string();
+    if (ext != ".gif" && ext != ".mp4") throw InputError("--animation: '" + animation + "': allowed: a file name ending in .gif or .mp4");
+    if (animation.find('/') != std::string::npos) throw InputError("--animation: '" + animation + "': allowed: a file name (it goes into --out)");
+    if (!(fps > 0 && fps <= 100)) throw InputError("--fps: allowed: 0 < fps <= 100");
+  }
   const auto files = r["frames"].as<std::vector<std::string>>();
   // Every file exists, starts as a frame file and gives a distinct picture name.
   std::set<std::string> names;
@@ -208,6 +220,7 @@ int cmd_render(int argc, char** argv) {
   make_output_dir(out_dir);
   // Frames of one run share their scene: parse it and build its drum once.
   std::map<std::string, std::pair<Scene, DrumGeometry>> scenes;
+  std::vector<std::string> written;
   for (const auto& path : files) {
     const StoredFrame s = read_frame_binary(path);
     if (s.scene_toml.empty()) throw InputError(path + ": the frame holds no scene; allowed: .msf files written by millsim run");
@@ -224,6 +237,12 @@ int cmd_render(int argc, char** argv) {
     const std::string png = join_path(out_dir, fs::path(path).stem().string() + ".png");
     render::write_png(png, renderer.render(s.frame, geom, opt));
     std::cout << "wrote " << png << "\n";
+    written.push_back(png);
+  }
+  if (!animation.empty()) {
+    const AnimationResult a = make_animation(written, join_path(out_dir, animation), fps);
+    if (a.written) std::cout << "wrote " << join_path(out_dir, animation) << " (" << a.tool << ", " << written.size() << " pictures)\n";
+    else std::cerr << "millsim render: " << a.note << "\n";
   }
   return 0;
 #endif

@@ -95,13 +95,9 @@ double DemEngine::max_stable_dt(const Scene& s, const Charge& c) {
   return s.engine.dem.dt_fraction * make_contact_table(s, c).shortest_duration_s;
 }
 
-DemEngine::Impl::Impl(const Scene& s, const Charge& c)
-    : scene(s),
-      table(make_contact_table(s, c)),
-      geo(make_drum_geometry(s)),
-      pairs({}, 1, Vec::Zero(), Vec::Zero()),
-      walls(geo, 0) {
+double DemEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule) {
   const DemSettings& d = s.engine.dem;
+  const ContactTable table = make_contact_table(s, c);
   // Time step: the scene's if stable, otherwise refused; 0 = dt_fraction x the shortest contact.
   const double dt_max = d.dt_fraction * table.shortest_duration_s;
   const std::string limit = "engine.dem.dt_fraction (" + num(d.dt_fraction) + ") x the shortest contact duration (" +
@@ -112,12 +108,21 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
       throw InputError("engine.dt_s: " + num(s.engine.dt_s) + " s is above the stable limit of the DEM engine, " + limit +
                        "; allowed: 0 (automatic) or a value <= " + num(dt_max) +
                        " s (engine.dem.allow_unstable_dt = true runs it anyway)");
-    dt = s.engine.dt_s;
-    dt_rule = "scene engine.dt_s (stable limit " + limit + ")";
-  } else {
-    dt = dt_max;
-    dt_rule = "auto: " + limit;
+    if (rule) *rule = "scene engine.dt_s (stable limit " + limit + ")";
+    return s.engine.dt_s;
   }
+  if (rule) *rule = "auto: " + limit;
+  return dt_max;
+}
+
+DemEngine::Impl::Impl(const Scene& s, const Charge& c)
+    : scene(s),
+      table(make_contact_table(s, c)),
+      geo(make_drum_geometry(s)),
+      pairs({}, 1, Vec::Zero(), Vec::Zero()),
+      walls(geo, 0) {
+  const DemSettings& d = s.engine.dem;
+  dt = DemEngine::checked_dt(s, c, &dt_rule);
   threads = d.threads > 0 ? d.threads : omp_get_max_threads();
   team = c.particles.size() >= 256 ? threads : 1;
 

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "engine/dem_contact_model.h"
 #include "engine/engine.h"
@@ -39,6 +40,10 @@ class DemEngine final : public Engine {
   /// Largest time step a scene may set, and the automatic one: engine.dem.dt_fraction times the
   /// shortest contact duration of any pair the charge can form. s
   static double max_stable_dt(const Scene& scene, const Charge& charge);
+  /// The time step the engine would run with and the rule behind it; throws InputError (naming
+  /// engine.dt_s and the largest allowed value) when the scene's step is above the stable limit. Commands
+  /// that run several engines call it before any of them starts.
+  static double checked_dt(const Scene& scene, const Charge& charge, std::string* rule = nullptr);
   /// The contact laws in use.
   const ContactTable& contact_table() const;
   /// Energy stored in the normal and tangential springs of all overlapping contacts now. J
