@@ -94,9 +94,35 @@ TEST_SUITE("tracker") {
     CHECK(fl.flight_time_s == doctest::Approx((k - 1) * dt));
     CHECK(fl.impact_speed_m_s == doctest::Approx(last_v.norm()));
     CHECK_FALSE(fl.first_contact_wall);
+    CHECK(fl.lands_below_axis);
     const double apex = G.z() + vG.z() * vG.z() / (2 * g);
     CHECK(fl.apex_z_m == doctest::Approx(apex).epsilon(1e-4));
     CHECK(fl.drop_height_m == doctest::Approx(apex - last_x.z()).epsilon(1e-4));
+  }
+
+  TEST_CASE("a flight that meets a ball of the stream above the axis is a flight that does not land below it") {
+    auto props = std::make_shared<ParticleProps>();
+    props->radius_m = {0.025};
+    props->mass_kg = {0.5};
+    props->inertia_kg_m2 = {1e-4};
+    props->species = {Species::Ball};
+    props->balls = 1;
+    FlightTrackerSettings s;
+    s.shell_radius_m = 1.75;
+    FlightTracker tr(s);
+    // Leaves the shell at theta = 140 deg (z = 1.32 m), flies 0.3 s (rising, then falling a little), and
+    // meets another flying ball at z ~ 1.3 m: D is above the axis.
+    const Eigen::Vector3d G(0, -1.725 * std::sin(140 * M_PI / 180), -1.725 * std::cos(140 * M_PI / 180));
+    const Eigen::Vector3d vG(0, 2.0, 1.5);
+    tr.observe(synthetic_frame(props, 0, G, vG, true, true));
+    for (int i = 1; i <= 300; ++i) {
+      const double tau = i * 1e-3;
+      tr.observe(synthetic_frame(props, tau, G + vG * tau + Eigen::Vector3d(0, 0, -4.905 * tau * tau), vG + Eigen::Vector3d(0, 0, -9.81 * tau), false,
+                                 i == 300));
+    }
+    REQUIRE(tr.flights().size() == 1);
+    CHECK(tr.flights()[0].D_m.z() > 1.0);
+    CHECK_FALSE(tr.flights()[0].lands_below_axis);
   }
 
   TEST_CASE("short hops and balls not from the outermost layer are not flights") {

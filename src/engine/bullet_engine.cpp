@@ -334,12 +334,14 @@ void BulletEngine::Impl::read_state() {
 void BulletEngine::Impl::read_contacts() {
   const size_t n = particles.size();
   frame.contacts.assign(n, 0);
+  frame.ball_wall_contacts.assign(n, 0);
   frame.wall_contacts.clear();
   frame.max_overlap_m = 0;
   frame.max_overlap_rel = 0;
   frame.max_overlap_particle = -1;
   double torque_impulse = 0;  // x component of sum r x J on the drum. N m s
   const auto& radius = frame.props->radius_m;
+  const auto& species = frame.props->species;
   const int nm = dispatcher->getNumManifolds();
   for (int m = 0; m < nm; ++m) {
     const btPersistentManifold* man = dispatcher->getManifoldByIndexInternal(m);
@@ -355,6 +357,8 @@ void BulletEngine::Impl::read_contacts() {
       if (!touching) continue;
       if (pa >= 0) ++frame.contacts[pa];
       if (pb >= 0) ++frame.contacts[pb];
+      if (pa >= 0 && (pb < 0 || species[pb] == Species::Ball)) ++frame.ball_wall_contacts[pa];
+      if (pb >= 0 && (pa < 0 || species[pa] == Species::Ball)) ++frame.ball_wall_contacts[pb];
       const double overlap = -dist;
       const double rmin = (pa >= 0 && pb >= 0) ? std::min(radius[pa], radius[pb]) : radius[pa >= 0 ? pa : pb];
       if (overlap > 0 && overlap / rmin > frame.max_overlap_rel) {

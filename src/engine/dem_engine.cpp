@@ -28,6 +28,7 @@ std::string num(double v) {
 }
 
 using Vec = Eigen::Vector3d;
+constexpr std::uint8_t kBall = static_cast<std::uint8_t>(Species::Ball);
 
 /// What a listed pair carries from step to step.
 struct PairSlot {
@@ -38,6 +39,7 @@ struct PairSlot {
 struct PairOut {
   Vec force;   ///< force on the partner is minus this. N
   Vec torque;  ///< torque on the partner. N m
+  std::uint8_t owner_is_ball;  ///< the owner is a ball (for the partner's ball_wall_contacts)
 };
 
 }  // namespace
@@ -64,7 +66,7 @@ struct DemEngine::Impl {
   double phi_ref = 0;                        // drum angle at the last list build. rad
   // Per-particle results of the owner pass.
   std::vector<Vec> own_force, own_torque;
-  std::vector<std::uint16_t> own_contacts;
+  std::vector<std::uint16_t> own_contacts, own_ball_wall;
   std::vector<double> wall_torque_x, overlap_rel, overlap_m;
 
   // Pairs: list, and per entry the carried state, touching flag and the owner pass's output.
@@ -162,6 +164,7 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
     frame.velocity_m_s[i] = c.particles[i].velocity_m_s;
   }
   frame.contacts.assign(n, 0);
+  frame.ball_wall_contacts.assign(n, 0);
   frame.time_s = -s.run.settle_s;
   frame.dt_s = dt;
   force.assign(n, Vec::Zero());
@@ -171,6 +174,7 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   own_force.resize(n);
   own_torque.resize(n);
   own_contacts.resize(n);
+  own_ball_wall.resize(n);
   wall_torque_x.resize(n);
   overlap_rel.resize(n);
   overlap_m.resize(n);
@@ -286,7 +290,8 @@ void DemEngine::Impl::evaluate(bool initial) {
       const double ri = radius[i], inv_ri = inv_radius[i];
       const int si = species[i];
       Vec fi = Vec::Zero(), ti = Vec::Zero();
-      int count = 0;
+      int count = 0, heavy = 0;  // contacts; of them with balls and walls
+      const std::uint8_t i_ball = species[i] == kBall;
       double ov_rel = 0, ov = 0, tx = 0;
       ContactKinematics kin;
       ContactForce cf;
@@ -320,7 +325,9 @@ void DemEngine::Impl::evaluate(bool initial) {
         ti += cf.rolling - li * nxt;
         out[k].force = cf.force;
         out[k].torque = -lj * nxt - cf.rolling;
+        out[k].owner_is_ball = i_ball;
         ++count;
+        heavy += species[j] == kBall;
         const double rel = kin.overlap_m * std::max(inv_ri, inv_radius[j]);
         if (rel > ov_rel) ov_rel = rel, ov = kin.overlap_m;
       }
@@ -356,12 +363,14 @@ void DemEngine::Impl::evaluate(bool initial) {
         wall_normal[k] = cf.normal;
         wall_tangential[k] = cf.tangential;
         ++count;
+        ++heavy;
         const double rel = hit.overlap_m * inv_ri;
         if (rel > ov_rel) ov_rel = rel, ov = hit.overlap_m;
       }
       own_force[i] = fi;
       own_torque[i] = ti;
       own_contacts[i] = std::uint16_t(std::min(count, 65535));
+      own_ball_wall[i] = std::uint16_t(std::min(heavy, 65535));
       wall_torque_x[i] = tx;
       overlap_rel[i] = ov_rel;
       overlap_m[i] = ov;
@@ -372,18 +381,20 @@ void DemEngine::Impl::evaluate(bool initial) {
 #pragma omp for schedule(static, 32)
     for (int j = 0; j < n; ++j) {
       Vec f = own_force[j], t = own_torque[j];
-      int count = own_contacts[j];
+      int count = own_contacts[j], heavy = own_ball_wall[j];
       for (std::int32_t m = pairs.incident_begin(j); m < pairs.incident_end(j); ++m) {
         const std::int32_t k = pairs.incident(m);
         if (!touching[k]) continue;
         f -= out[k].force;
         t += out[k].torque;
         ++count;
+        heavy += out[k].owner_is_ball;
       }
       f += mass[j] * gravity;
       force[j] = f;
       torque[j] = t;
       frame.contacts[j] = std::uint16_t(std::min(count, 65535));
+      frame.ball_wall_contacts[j] = std::uint16_t(std::min(heavy, 65535));
       if (!initial) {
         v[j] += h * inv_mass[j] * f;
         w[j] += h * inv_inertia[j] * t;

@@ -45,6 +45,9 @@ struct Frame {
   std::vector<Eigen::Vector3d> velocity_m_s;   ///< m/s
   std::vector<Eigen::Vector3d> omega_rad_s;    ///< particle angular velocity. rad/s
   std::vector<std::uint16_t> contacts;         ///< number of touching neighbours and walls of each particle
+  /// The same, counting only balls and walls: contacts with coal left out (a coal sphere is ~1/100 of a
+  /// ball's mass, so a ball that touches only coal still flies; the tracker uses this).
+  std::vector<std::uint16_t> ball_wall_contacts;
 
   /// x component of the torque the charge exerts on the drum during the step, from the contact
   /// impulses (normal and friction) about the mill axis. Positive opposes the drum's rotation, so the

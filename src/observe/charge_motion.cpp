@@ -6,8 +6,10 @@ namespace millsim {
 
 AirborneCount count_airborne(const Frame& f) {
   AirborneCount c;
+  // Airborne: touching no ball and no wall (coal does not hold a ball up; see Frame::ball_wall_contacts).
+  const auto& touch = f.ball_wall_contacts.empty() ? f.contacts : f.ball_wall_contacts;
   for (int i = 0; i < f.props->balls; ++i) {
-    if (f.contacts[i] != 0) continue;
+    if (touch[i] != 0) continue;
     ++c.airborne;
     if (f.position_m[i].z() > 0) {
       ++c.above_axis;

@@ -24,7 +24,8 @@ void FlightTracker::observe(const Frame& f) {
     BallState& b = state_[i];
     const Eigen::Vector3d& x = f.position_m[i];
     const Eigen::Vector3d& v = f.velocity_m_s[i];
-    const bool touching = f.contacts[i] > 0;
+    // Touching a ball or the drum: coal (~1/100 of a ball's mass) does not end or prevent a flight.
+    const bool touching = (f.ball_wall_contacts.empty() ? f.contacts[i] : f.ball_wall_contacts[i]) > 0;
     if (b.flying) {
       b.f.apex_z_m = std::max(b.f.apex_z_m, x.z());
       // The paper's D: the peak of |v_z| at the end of the flight, i.e. while falling (the first-contact
@@ -48,6 +49,7 @@ void FlightTracker::observe(const Frame& f) {
         fl.drop_height_m = fl.apex_z_m - fl.D_m.z();
         fl.impact_speed_m_s = fl.vD_m_s.norm();
         fl.impact_energy_J = 0.5 * fl.mass_kg * fl.vD_m_s.squaredNorm();
+        fl.lands_below_axis = fl.D_m.z() < 0;
         flights_.push_back(fl);
       }
       // fall through: the ball touches something again; decide whether it rides the shell

@@ -31,6 +31,10 @@ struct Flight {
   double theta_B_deg = 0;                ///< shell angle of B. deg
   Eigen::Vector3d first_contact_m{0, 0, 0};  ///< position at the first contact after the flight. m
   bool first_contact_wall = false;       ///< that contact was with the shell or a lifter (else with particles)
+  /// D lies below the mill axis (z < 0): the flight ended on the charge or the lower shell, where the
+  /// paper's impacts are. A flight that ends above the axis met another ball of the cataracting stream in
+  /// the air; it says where the ball left the shell but nothing about where the charge is struck.
+  bool lands_below_axis = false;
   double apex_z_m = 0;                   ///< highest point of the flight. m
   double flight_time_s = 0;              ///< t_D - t_detach. s
   double drop_height_m = 0;              ///< apex_z - D_z. m

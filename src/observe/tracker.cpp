@@ -10,7 +10,7 @@ namespace millsim {
 const char* const kFlightsCsvHeader =
     "particle,radius_m,t_detach_s,detach_y_m,detach_z_m,detach_vy_m_s,detach_vz_m_s,detach_theta_deg,t_D_s,D_y_m,D_z_m,"
     "vD_y_m_s,vD_z_m_s,B_y_m,B_z_m,theta_B_deg,first_contact_y_m,first_contact_z_m,first_contact,flight_time_s,"
-    "drop_height_m,impact_speed_m_s,impact_energy_J,in_window";
+    "drop_height_m,impact_speed_m_s,impact_energy_J,lands_below_axis,in_window";
 
 Eigen::Vector2d ball_c_target(double R) { return Eigen::Vector2d(0.36, -1.71) * (R / 1.75); }
 
@@ -66,23 +66,31 @@ void Tracker::finish(nlohmann::json& j, bool) {
   // is not torn apart: theta_B into [90, 450) (impacts lie on the falling side and just past C),
   // detachment angles into [-90, 270) (the lifting side and over the top).
   auto unwrap = [](double a, double lo) { return a < lo ? a + 360.0 : (a >= lo + 360.0 ? a - 360.0 : a); };
+  // Detachment statistics over every flight; where the charge is struck (D, B, theta_B, impact speed,
+  // flight time) over the flights that land below the axis (mid-air collisions with the stream excluded).
+  size_t landing = 0;
   for (const auto& fl : w) {
-    theta_B.push_back(unwrap(fl.theta_B_deg, 90.0));
     detach_theta.push_back(unwrap(fl.detach_theta_deg, -90.0));
     detach_speed.push_back(Eigen::Vector2d(fl.detach_v_m_s.y(), fl.detach_v_m_s.z()).norm());
-    impact.push_back(fl.impact_speed_m_s);
-    Dy.push_back(fl.D_m.y());
-    Dz.push_back(fl.D_m.z());
-    By.push_back(fl.B_m.x());
-    Bz.push_back(fl.B_m.y());
+    if (fl.lands_below_axis) {
+      ++landing;
+      theta_B.push_back(unwrap(fl.theta_B_deg, 90.0));
+      impact.push_back(fl.impact_speed_m_s);
+      Dy.push_back(fl.D_m.y());
+      Dz.push_back(fl.D_m.z());
+      By.push_back(fl.B_m.x());
+      Bz.push_back(fl.B_m.y());
+      tf.push_back(fl.flight_time_s);
+    }
     Gy.push_back(fl.detach_m.y());
     Gz.push_back(fl.detach_m.z());
     vGy.push_back(fl.detach_v_m_s.y());
     vGz.push_back(fl.detach_v_m_s.z());
-    tf.push_back(fl.flight_time_s);
   }
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   j["flights"] = w.size();
+  j["flights_landing"] = landing;
+  j["flights_midair"] = w.size() - landing;
   j["flights_total"] = tracker_->flights().size();
   j["min_flight_s"] = tracker_->min_flight_s();
   auto wrap = [](double a) { return std::fmod(a + 360.0, 360.0); };
@@ -106,11 +114,11 @@ void Tracker::finish(nlohmann::json& j, bool) {
   for (const auto& fl : tracker_->flights()) {
     char buf[768];
     std::snprintf(buf, sizeof buf,
-                  "%d,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.2f,%.5f,%.5f,%.5f,%.4f,%.4f,%.5f,%.5f,%.2f,%.5f,%.5f,%s,%.5f,%.5f,%.4f,%.5g,%d\n",
+                  "%d,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.2f,%.5f,%.5f,%.5f,%.4f,%.4f,%.5f,%.5f,%.2f,%.5f,%.5f,%s,%.5f,%.5f,%.4f,%.5g,%d,%d\n",
                   fl.particle, fl.radius_m, fl.t_detach_s, fl.detach_m.y(), fl.detach_m.z(), fl.detach_v_m_s.y(), fl.detach_v_m_s.z(),
                   fl.detach_theta_deg, fl.t_D_s, fl.D_m.y(), fl.D_m.z(), fl.vD_m_s.y(), fl.vD_m_s.z(), fl.B_m.x(), fl.B_m.y(),
                   fl.theta_B_deg, fl.first_contact_m.y(), fl.first_contact_m.z(), fl.first_contact_wall ? "wall" : "charge",
-                  fl.flight_time_s, fl.drop_height_m, fl.impact_speed_m_s, fl.impact_energy_J,
+                  fl.flight_time_s, fl.drop_height_m, fl.impact_speed_m_s, fl.impact_energy_J, fl.lands_below_axis ? 1 : 0,
                   in_statistics_window(*scene_, fl.t_detach_s) ? 1 : 0);
     csv << buf;
   }

@@ -73,11 +73,12 @@ const std::vector<ConvergenceMetric>& convergence_metrics() {
 
 double sampling_error(const nlohmann::json& s, const std::string& key) {
   if (key == "power_W_per_m") return num(s, "power_W_per_m_stderr");
-  const double n = num(s, "flights");
-  if (!(n > 0)) return kNaN;
-  if (key == "detach_theta_median_deg") return 0.93 * num(s, "detach_theta_iqr_deg") / std::sqrt(n);
-  if (key == "theta_B_median_deg") return 0.93 * num(s, "theta_B_iqr_deg") / std::sqrt(n);
-  if (key == "impact_speed_median_m_s") return 0.93 * num(s, "impact_speed_iqr_m_s") / std::sqrt(n);
+  // Detachment rests on every flight, the landing statistics on the flights that land below the axis.
+  const double n = num(s, "flights"), nl = s.contains("flights_landing") ? num(s, "flights_landing") : n;
+  if (key == "detach_theta_median_deg") return n > 0 ? 0.93 * num(s, "detach_theta_iqr_deg") / std::sqrt(n) : kNaN;
+  if (!(nl > 0)) return kNaN;
+  if (key == "theta_B_median_deg") return 0.93 * num(s, "theta_B_iqr_deg") / std::sqrt(nl);
+  if (key == "impact_speed_median_m_s") return 0.93 * num(s, "impact_speed_iqr_m_s") / std::sqrt(nl);
   return kNaN;
 }
 

@@ -13,8 +13,8 @@ const std::vector<CrosscheckMetric>& crosscheck_metrics() {
   // finite contact time). Their difference is a model difference, so the bounds are those at which a
   // result would change the paper's conclusions: the fill-level signal in theta_B is about 5 deg from
   // 0 % to 15 % (Table 1), so angles that carry it agree within 3 deg; profile angles, which the
-  // thresholds of the profile make coarser, within 5 deg; power and speeds within 10 % (the paper's
-  // DEM power and the plant's measured power differ by about that much).
+  // thresholds of the profile make coarser, within 5 deg; power and speeds within 10 % (a chosen band:
+  // twice the 5 % by which `millsim convergence` lets a setting move the power of one engine).
   static const std::vector<CrosscheckMetric> m = {
       {"power_W_per_m", "power_W_per_m", CrosscheckRule::Relative, 0.10, "model difference allowed: 10 %"},
       {"torque_balance_rel_error", "torque_balance_rel_error", CrosscheckRule::EachBelow, 0.02, "each engine's own balance, as the run acceptance"},
