@@ -38,7 +38,7 @@ const std::vector<BenchCase>& bench_cases() {
       {"paper-coal15", "paper/fill15.toml", {}, "paper mill, 0.25 m slice at 15 % fill (coal r = 0.01 m)"},
       {"paper-balls-long", "paper/fill0.toml", {"run.slice_length_m=1.0"}, "paper mill, 1.0 m ball-only slice (4x longer)"},
       // Cost against particle count: the paper's ball charge (11 900 balls per metre) in slices of 1 000 to 64 000 balls.
-      {"scale-1k", "paper/fill0.toml", {"run.slice_length_m=0.084"}, "paper mill, ~1 000 balls"},
+      {"scale-1k", "paper/fill0.toml", {"run.slice_length_m=0.09"}, "paper mill, ~1 070 balls (the thinnest slice allowed: 1.5 x 0.06 m)"},
       {"scale-4k", "paper/fill0.toml", {"run.slice_length_m=0.336"}, "paper mill, ~4 000 balls"},
       {"scale-16k", "paper/fill0.toml", {"run.slice_length_m=1.344"}, "paper mill, ~16 000 balls"},
       {"scale-64k", "paper/fill0.toml", {"run.slice_length_m=5.376"}, "paper mill, ~64 000 balls"},
@@ -164,6 +164,16 @@ int cmd_bench(int argc, char** argv) {
     if (!known) throw InputError("--cases: '" + c + "' is not a case; allowed: paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k, all, scaling");
     cases.push_back(c);
   }
+  // Every case's scene is loaded and validated before the first child runs.
+  for (const auto& c : cases)
+    for (const auto& bc : bench_cases())
+      if (bc.name == c)
+        for (const auto& e : engines) {
+          std::vector<std::string> sets = bc.sets;
+          sets.push_back("engine.kind=" + e);
+          for (const auto& x : extra) sets.push_back(x);
+          load_scene(resolve_scene_path(bc.scene), sets);
+        }
   const std::string dir = r["out"].as<std::string>();
   make_output_dir(dir);
 
@@ -171,6 +181,34 @@ int cmd_bench(int argc, char** argv) {
   char exe[4096] = {0};
   if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw RunError("cannot find the millsim executable (/proc/self/exe)");
   std::vector<nlohmann::json> rows;
+  // The tables are rewritten (atomically) after every case, so a long bench that is stopped keeps the
+  // cases it finished.
+  auto write_tables = [&]() {
+    AtomicFile csv(join_path(dir, "bench.csv"));
+    csv << "# millsim " MILLSIM_VERSION " bench, " << machine_line() << "\n";
+    csv << "case,engine,precision,threads,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,peak_rss_MB,state_hash\n";
+    std::ostringstream md;
+    md << "Machine: " << machine_line() << "; millsim " MILLSIM_VERSION " (" MILLSIM_BUILD_TYPE ")\n\n"
+       << "| case | engine | particles | dt s | wall s per simulated s | particle-steps/s | peak memory MB |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& j : rows) {
+      char line[512];
+      std::snprintf(line, sizeof line, "%s,%s,%s,%d,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s\n", j["case"].get<std::string>().c_str(),
+                    j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
+                    j["particles"].get<size_t>(), j["balls"].get<int>(), j["coal"].get<int>(), j["dt_s"].get<double>(), j["steps"].get<long>(),
+                    j["wall_s"].get<double>(), j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(),
+                    j["particle_steps_per_s"].get<double>(), j["peak_rss_MB"].get<double>(), j["state_hash"].get<std::string>().c_str());
+      csv << line;
+      std::snprintf(line, sizeof line, "| %s | %s (%s, %d thr) | %zu | %.3g | %.2f | %.3g | %.0f |\n", j["case"].get<std::string>().c_str(),
+                    j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
+                    j["particles"].get<size_t>(), j["dt_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(),
+                    j["particle_steps_per_s"].get<double>(), j["peak_rss_MB"].get<double>());
+      md << line;
+    }
+    csv.commit();
+    write_file_atomic(join_path(dir, "bench.md"), md.str());
+    return md.str();
+  };
+
   for (const auto& c : cases)
     for (const auto& e : engines) {
       std::string cmd = "'" + std::string(exe) + "' bench --child " + c + ":" + e + " --settle " + std::to_string(settle) +
@@ -185,31 +223,10 @@ int cmd_bench(int argc, char** argv) {
       if (st != 0 || out.find('{') == std::string::npos) throw RunError("bench case " + c + " (" + e + ") failed: " + out);
       rows.push_back(nlohmann::json::parse(out.substr(out.rfind('{'))));
       std::cerr << " " << rows.back()["wall_s_per_sim_s"].get<double>() << " wall s per simulated s" << std::endl;
+      write_tables();
     }
 
-  AtomicFile csv(join_path(dir, "bench.csv"));
-  csv << "# millsim " MILLSIM_VERSION " bench, " << machine_line() << "\n";
-  csv << "case,engine,precision,threads,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,peak_rss_MB,state_hash\n";
-  std::ostringstream md;
-  md << "Machine: " << machine_line() << "; millsim " MILLSIM_VERSION " (" MILLSIM_BUILD_TYPE ")\n\n"
-     << "| case | engine | particles | dt s | wall s per simulated s | particle-steps/s | peak memory MB |\n|---|---|---|---|---|---|---|\n";
-  for (const auto& j : rows) {
-    char line[512];
-    std::snprintf(line, sizeof line, "%s,%s,%s,%d,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s\n", j["case"].get<std::string>().c_str(),
-                  j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
-                  j["particles"].get<size_t>(), j["balls"].get<int>(), j["coal"].get<int>(), j["dt_s"].get<double>(), j["steps"].get<long>(),
-                  j["wall_s"].get<double>(), j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(),
-                  j["particle_steps_per_s"].get<double>(), j["peak_rss_MB"].get<double>(), j["state_hash"].get<std::string>().c_str());
-    csv << line;
-    std::snprintf(line, sizeof line, "| %s | %s (%s, %d thr) | %zu | %.3g | %.2f | %.3g | %.0f |\n", j["case"].get<std::string>().c_str(),
-                  j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
-                  j["particles"].get<size_t>(), j["dt_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(),
-                  j["particle_steps_per_s"].get<double>(), j["peak_rss_MB"].get<double>());
-    md << line;
-  }
-  csv.commit();
-  write_file_atomic(join_path(dir, "bench.md"), md.str());
-  std::cout << md.str();
+  std::cout << write_tables();
   return 0;
 }
 

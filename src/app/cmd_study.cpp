@@ -47,17 +47,33 @@ std::string shell_quote(const std::string& s) {
 /// frames on the same simulated-time clock and their drums turn alike, so the frames share a drum angle.
 void write_fig5(const std::string& dir, const std::vector<StudyCase>& cases, const std::string& engine) {
 #ifdef MILLSIM_HAVE_RENDER
+  // The latest frame time that every run has, so that all panels show the same drum angle.
+  std::vector<std::vector<std::pair<double, std::string>>> frames(cases.size());
+  double common = 1e300;
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const fs::path fdir = join_path(join_path(dir, cases[k].run_dir), "frames");
+    if (!fs::is_directory(fdir)) return;
+    double latest = -1e300;
+    for (const auto& e : fs::directory_iterator(fdir))
+      if (e.path().extension() == ".msf") {
+        const double t = read_frame_binary(e.path().string()).frame.time_s;
+        frames[k].emplace_back(t, e.path().string());
+        latest = std::max(latest, t);
+      }
+    common = std::min(common, latest);
+  }
   std::vector<render::Image> panels;
   render::FrameRenderer renderer(960, 720);
-  for (const auto& c : cases) {
-    std::string last;
-    for (const auto& e : fs::directory_iterator(join_path(join_path(dir, c.run_dir), "frames")))
-      if (e.path().extension() == ".msf" && e.path().string() > last) last = e.path().string();
-    if (last.empty()) continue;
-    const StoredFrame sf = read_frame_binary(last);
+  for (size_t k = 0; k < cases.size(); ++k) {
+    std::string best;
+    double best_dt = 1e300;
+    for (const auto& [t, path] : frames[k])
+      if (std::abs(t - common) < best_dt) best_dt = std::abs(t - common), best = path;
+    if (best.empty()) continue;
+    const StoredFrame sf = read_frame_binary(best);
     render::RenderOptions o;
-    o.caption = render::caption_text(c.scene, engine, sf.frame.time_s);
-    panels.push_back(renderer.render(sf.frame, make_drum_geometry(c.scene), o));
+    o.caption = render::caption_text(cases[k].scene, engine, sf.frame.time_s);
+    panels.push_back(renderer.render(sf.frame, make_drum_geometry(cases[k].scene), o));
   }
   if (!panels.empty()) render::write_png(join_path(dir, "fig5_charge_motion.png"), render::tile_horizontally(panels, 8));
 #else
@@ -82,6 +98,7 @@ int cmd_study(int argc, char** argv) {
       ("engine", "engine: bullet or dem", cxxopts::value<std::string>()->default_value("bullet"))
       ("fidelity", "default (20 mm coal) or full (the scenes as written)", cxxopts::value<std::string>()->default_value("default"))
       ("jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))
+      ("report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs")
       ("set", "override a scene key in every scene, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
       ("h,help", "print this help");
   opts.parse_positional({"scenes"});
@@ -160,9 +177,14 @@ int cmd_study(int argc, char** argv) {
                 << std::endl;
     }
   };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < jobs; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  const bool report_only = r.count("report-only") > 0;
+  if (report_only) {
+    for (auto& j : list) j.status = 0;
+  } else {
+    std::vector<std::thread> pool;
+    for (int k = 0; k < jobs; ++k) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
 
   std::vector<StudyCase> cases;
   bool failed = false;
@@ -178,6 +200,7 @@ int cmd_study(int argc, char** argv) {
     c.fill_pct = j.scene.coal.present ? 100 * j.scene.coal.fill_fraction : 0.0;
     c.theory = theory_at_fill(j.scene, c.fill_pct / 100, CosAlphaRounding::Exact);
     c.wall_s = j.wall_s;
+    if (report_only) c.wall_s = c.summary.value("wall_s", 0.0);
     c.ball_c_flight = read_first_flight(join_path(dir, run_dir + "/flights.csv"), c.summary.value("ball_C", -1), j.scene.run.startup_s);
     failed = failed || j.status != 0;
     cases.push_back(std::move(c));
@@ -187,11 +210,12 @@ int cmd_study(int argc, char** argv) {
   st.fidelity = fidelity;
   st.overrides = list.front().sets;
   st.jobs = jobs;
-  st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.wall_s = report_only ? 0.0 : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
   write_fig5(dir, cases, engine);
   const auto verdicts = write_study_report(dir, cases, st);
-  std::cout << "millsim study: " << list.size() << " runs in " << int(st.wall_s) << " s; wrote " << join_path(dir, "report.md") << "\n";
+  if (report_only) std::cout << "millsim study: report rewritten from the " << list.size() << " stored runs; wrote " << join_path(dir, "report.md") << "\n";
+  else std::cout << "millsim study: " << list.size() << " runs in " << int(st.wall_s) << " s; wrote " << join_path(dir, "report.md") << "\n";
   for (const auto& v : verdicts) std::cout << "  " << v << "\n";
   return failed ? kExitRun : 0;
 }

@@ -15,6 +15,15 @@
 namespace millsim {
 namespace {
 
+/// Flights the landing statistics rest on (those whose D is below the axis).
+long landing(const nlohmann::json& s) { return s.value("flights_landing", s.value("flights", 0L)); }
+/// Standard error of the median theta_B: 0.93 IQR / sqrt(n) (normal approximation). deg
+double theta_se(const nlohmann::json& s) {
+  const long n = landing(s);
+  const double iqr = s.contains("theta_B_iqr_deg") && s["theta_B_iqr_deg"].is_number() ? s["theta_B_iqr_deg"].get<double>() : NAN;
+  return n > 0 ? 0.93 * iqr / std::sqrt(double(n)) : NAN;
+}
+
 double num(const nlohmann::json& j, const char* key, double def = std::nan("")) {
   if (!j.contains(key) || j[key].is_null()) return def;
   return j[key].get<double>();
@@ -136,7 +145,7 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
   {
     AtomicFile t(join_path(dir, "table4_dem.csv"));
     t << "fill_pct,D_y_median_m,D_z_median_m,D_y_iqr_m,D_z_iqr_m,B_y_median_m,B_z_median_m,theta_B_median_deg,theta_B_iqr_deg,"
-         "theta_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s\n";
+         "theta_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s,theta_B_se_deg\n";
     for (const auto& c : cases) {
       const auto& s = c.summary;
       t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", num2(s, "D_median_m", 0)) << "," << fmt("%.4f", num2(s, "D_median_m", 1)) << ","
@@ -144,7 +153,7 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
         << fmt("%.4f", num2(s, "B_median_m", 1)) << "," << fmt("%.2f", num(s, "theta_B_median_deg")) << ","
         << fmt("%.2f", num(s, "theta_B_iqr_deg")) << "," << fmt("%.2f", c.theory.theta_deg) << "," << fmt("%.4f", c.theory.D.x()) << ","
         << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << ","
-        << s.value("flights", 0) << "," << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "\n";
+        << landing(s) << "," << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "," << fmt("%.2f", theta_se(s)) << "\n";
     }
     t.commit();
   }
@@ -189,6 +198,28 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
   }
   verdicts.push_back(std::string("Theory: theta falls as the fill level rises: ") + (theory_falls ? "holds" : "does NOT hold") + ".");
   verdicts.push_back(std::string("Simulation: the median theta_B falls as the fill level rises: ") + (sim_falls ? "holds" : "does NOT hold") + ".");
+  {
+    // The trend with its sampling error: weighted least-squares slope of theta_B against fill (weights
+    // 1/se^2), beside the theory's slope over the same fills.
+    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, tx = 0, ty = 0, txx = 0, txy = 0;
+    int n = 0;
+    for (const auto& c : cases) {
+      const double y = num(c.summary, "theta_B_median_deg"), se = theta_se(c.summary), x = c.fill_pct;
+      tx += x, ty += c.theory.theta_deg, txx += x * x, txy += x * c.theory.theta_deg, ++n;
+      if (!std::isfinite(y) || !(se > 0)) continue;
+      const double w = 1 / (se * se);
+      sw += w, sx += w * x, sy += w * y, sxx += w * x * x, sxy += w * x * y;
+    }
+    const double d = sw * sxx - sx * sx;
+    if (cases.size() >= 2 && d > 0) {
+      const double slope = (sw * sxy - sx * sy) / d, slope_se = std::sqrt(sw / d);
+      const double t_slope = (n * txy - tx * ty) / (n * txx - tx * tx);
+      verdicts.push_back("Simulation: theta_B against fill, weighted linear fit: " + fmt("%.2f", slope) + " +- " + fmt("%.2f", slope_se) +
+                         " deg per % fill (theory " + fmt("%.2f", t_slope) + "); " +
+                         (slope + 2 * slope_se < 0 ? "a fall resolved beyond 2 standard errors"
+                                                   : "not resolved from sampling noise at 2 standard errors (longer runs would tell)") + ".");
+    }
+  }
   verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") + (below ? "holds" : "does NOT hold") +
                      " (" + per_fill.str().substr(1) + ")");
 
@@ -210,14 +241,15 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
      << "- coal radius " << (cases.back().scene.coal.present ? cases.back().scene.coal.radius_m : 0.0)
      << " m (the paper: 0.01 m); overrides:";
   for (const auto& o : st.overrides) md << " `" << o << "`";
-  md << "\n- study wall time " << fmt("%.0f", st.wall_s) << " s with " << st.jobs << " runs in parallel\n\n";
-  md << "| fill % | balls | coal | dt s | wall s | flights | theta_B median deg (IQR) | theory deg | power kW | Bond kW |\n"
+  if (st.wall_s > 0) md << "\n- study wall time " << fmt("%.0f", st.wall_s) << " s with " << st.jobs << " runs in parallel\n\n";
+  else md << "\n- report rewritten from stored runs (`--report-only`); the wall times below are each run's own\n\n";
+  md << "| fill % | balls | coal | dt s | wall s | flights (landing below the axis) | theta_B median deg (IQR; standard error) | theory deg | power kW | Bond kW |\n"
      << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases) {
     const auto& s = c.summary;
     md << "| " << fmt("%g", c.fill_pct) << " | " << s.value("balls", 0) << " | " << s.value("coal", 0) << " | " << fmt("%.3g", num(s, "dt_s"))
-       << " | " << fmt("%.0f", c.wall_s) << " | " << s.value("flights", 0) << " | " << fmt("%.1f", num(s, "theta_B_median_deg")) << " ("
-       << fmt("%.1f", num(s, "theta_B_iqr_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg) << " | "
+       << " | " << fmt("%.0f", c.wall_s) << " | " << s.value("flights", 0) << " (" << landing(s) << ") | "
+       << fmt("%.1f", num(s, "theta_B_median_deg")) << " (" << fmt("%.1f", num(s, "theta_B_iqr_deg")) << "; " << fmt("%.1f", theta_se(s)) << ") | " << fmt("%.1f", c.theory.theta_deg) << " | "
        << fmt("%.0f", num(s, "power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
   }
   md << "\n## Tables\n\n"

@@ -28,7 +28,7 @@ struct StudySettings {
   std::string engine;
   std::string fidelity;                ///< "default" or "full"
   std::vector<std::string> overrides;  ///< the --set overrides applied to every scene
-  double wall_s = 0;                   ///< wall time of the whole study. s
+  double wall_s = 0;                   ///< wall time of the whole study (0 = not known: report rewritten from stored runs). s
   int jobs = 1;                        ///< runs in parallel
 };
 
