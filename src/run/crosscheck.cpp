@@ -1,5 +1,7 @@
 #include "run/crosscheck.h"
 
+#include "run/convergence.h"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -56,6 +58,8 @@ std::vector<CrosscheckRow> compare_summaries(const nlohmann::json& bullet, const
     const double mean = 0.5 * std::abs(r.bullet + r.dem);
     r.rel_diff = mean > 0 ? r.abs_diff / mean : (r.abs_diff == 0 ? 0.0 : std::numeric_limits<double>::infinity());
     const bool have = std::isfinite(r.bullet) && std::isfinite(r.dem);
+    const double se_b = sampling_error(bullet, m.key), se_d = sampling_error(dem, m.key);
+    r.noise = std::sqrt(se_b * se_b + se_d * se_d);
     switch (m.rule) {
       case CrosscheckRule::Relative:
         r.tolerance = "rel " + fmt(m.tolerance);
@@ -91,13 +95,18 @@ std::string crosscheck_csv(const std::vector<CrosscheckRow>& rows) {
 std::string crosscheck_table(const std::vector<CrosscheckRow>& rows) {
   std::ostringstream o;
   char b[256];
-  std::snprintf(b, sizeof b, "%-26s %12s %12s %10s %9s %-12s %s\n", "metric", "bullet", "dem", "abs_diff", "rel_diff", "tolerance", "pass");
+  std::snprintf(b, sizeof b, "%-26s %12s %12s %10s %9s %-12s %-7s %s\n", "metric", "bullet", "dem", "abs_diff", "rel_diff", "tolerance", "pass",
+                "sampling noise (combined standard error)");
   o << b;
   for (const auto& r : rows) {
-    std::snprintf(b, sizeof b, "%-26s %12.5g %12.5g %10.3g %9.3g %-12s %s\n", r.metric.c_str(), r.bullet, r.dem, r.abs_diff, r.rel_diff,
-                  r.tolerance.c_str(), r.pass.c_str());
+    char noise[64] = "-";
+    if (std::isfinite(r.noise) && r.noise > 0)
+      std::snprintf(noise, sizeof noise, "%.3g (diff = %.1f of it)", r.noise, r.abs_diff / r.noise);
+    std::snprintf(b, sizeof b, "%-26s %12.5g %12.5g %10.3g %9.3g %-12s %-7s %s\n", r.metric.c_str(), r.bullet, r.dem, r.abs_diff, r.rel_diff,
+                  r.tolerance.c_str(), r.pass.c_str(), noise);
     o << b;
   }
+  o << "(pass is judged on the tolerance alone; a difference under ~2 standard errors is not told apart from sampling noise)\n";
   return o.str();
 }
 

@@ -34,6 +34,7 @@ struct CrosscheckRow {
   double rel_diff = 0;          ///< abs_diff / |mean|
   std::string tolerance;        ///< the rule in words, e.g. "rel 0.1", "abs 3 deg", "each <= 0.02"
   std::string pass;             ///< "yes", "NO", "info", or "missing" (a value absent: counts as failed)
+  double noise = 0;             ///< combined sampling error of the two values (NaN when not known), in abs_diff's unit
 };
 
 /// Compares two run summaries (Bullet first, DEM second).
