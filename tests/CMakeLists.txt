@@ -18,7 +18,7 @@ if(MILLSIM_HAVE_RENDER)
   list(APPEND MILLSIM_FAST_SUITES render)
 endif()
 # Slow suites (ctest -L validation).
-set(MILLSIM_VALIDATION_SUITES)
+set(MILLSIM_VALIDATION_SUITES validation)
 
 foreach(suite ${MILLSIM_FAST_SUITES})
   add_test(NAME ${suite} COMMAND millsim_tests --test-suite=${suite} --no-version)

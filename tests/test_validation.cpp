@@ -1,0 +1,38 @@
+// Validation against the paper's numbers (ctest -L validation; ~2 minutes, not in the default run): the
+// paper's ball-only mill with each engine must cataract, draw a power near Bond's, balance its torque,
+// lose no ball, and put the maximum-vibration point below the theory's angle, as the paper found.
+#include <doctest/doctest.h>
+
+#include "run/runner.h"
+#include "scene/scene_loader.h"
+#include "theory/theory.h"
+
+using namespace millsim;
+
+namespace {
+void check_paper_fill0(const std::string& engine) {
+  const Scene s = load_scene(MILLSIM_SCENES_DIR "/paper/fill0.toml",
+                             {"engine.kind=" + engine, "run.settle_s=1.0", "run.startup_s=1.0", "run.duration_s=3.0"});
+  const RunOutcome out = run_scene(s, RunOptions{});
+  const auto& j = out.summary;
+  const double theory = theory_at_fill(s, 0.0, CosAlphaRounding::Exact).theta_deg;
+  INFO(engine << ": power " << j["power_kW_full_mill"] << " kW (Bond " << j["bond_power_kW"] << "), cataracting fraction "
+              << j["cataracting_ball_fraction"] << ", torque balance " << j["torque_balance_rel_error"] << ", theta_B "
+              << j["theta_B_median_deg"] << " vs theory " << theory);
+  MESSAGE(engine << ": power " << j["power_kW_full_mill"] << " kW, theta_B " << j["theta_B_median_deg"] << " deg (theory " << theory << ")");
+  REQUIRE_FALSE(out.failed);
+  CHECK(j["escaped"] == 0);
+  CHECK(j["power_kW_full_mill"].get<double>() > 450.0);  // issue 3: 450-650 kW; Bond's formula ~560-600 kW
+  CHECK(j["power_kW_full_mill"].get<double>() < 650.0);
+  CHECK(j["torque_balance_rel_error"].get<double>() < 0.02);
+  CHECK(j["regime"] == "cataracting");                       // the outer balls are thrown above the axis
+  CHECK(j["highest_cataract_z_m"].get<double>() > 0.5);
+  CHECK(j["theta_B_median_deg"].get<double>() < theory);      // the paper: DEM theta below the theory's
+  CHECK(j["flights_landing"].get<int>() > 100);
+}
+}  // namespace
+
+TEST_SUITE("validation") {
+  TEST_CASE("the paper's ball-only mill with Bullet: cataracting, 450-650 kW, torque balance, theta_B below theory") { check_paper_fill0("bullet"); }
+  TEST_CASE("the paper's ball-only mill with the DEM: cataracting, 450-650 kW, torque balance, theta_B below theory") { check_paper_fill0("dem"); }
+}
