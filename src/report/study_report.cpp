@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
 
@@ -162,6 +163,10 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
   const std::string head = gnuplot_png_terminal() + "set output outfile\nset datafile separator ','\nset grid\nset key box opaque\n";
   run_gnuplot(dir, "fig6_ballC_position.png", ball_c_script(cases, "3", "4", "y", "z", "position (m)", "Ball C: position (Fig. 6)"));
   run_gnuplot(dir, "fig7_ballC_velocity.png", ball_c_script(cases, "6", "7", "v_y", "v_z", "velocity (m/s)", "Ball C: velocity (Fig. 7)"));
+  // Figs. 8-11 need at least one run with landing flights (a run too short for any has none).
+  bool have_landings = false;
+  for (const auto& c : cases) have_landings = have_landings || std::isfinite(num(c.summary, "theta_B_median_deg"));
+  if (have_landings) {
   run_gnuplot(dir, "fig8_theta_sim.png",
               head + "set title 'Simulation: angular position of the maximum-vibration point (median, IQR bars)'\n"
                      "set xlabel 'fill level (%)'\nset ylabel 'theta_B (deg, from C in the rotation direction)'\nset offsets 1,1,1,1\n"
@@ -180,6 +185,9 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
               head + "set title 'theta of B: theory and simulation (Fig. 11)'\nset xlabel 'fill level (%)'\nset ylabel 'theta_B (deg)'\n"
                      "set offsets 1,1,1,1\nplot 'table4_dem.csv' using 1:10 with linespoints lw 2 pt 6 title 'theory (exact cos alpha)', "
                      "'' using 1:8:($8-$9/2):($8+$9/2) with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'\n");
+  } else {
+    std::cerr << "millsim study: Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?)\n";
+  }
 
   // Verdicts on the paper's findings.
   std::vector<std::string> verdicts;
@@ -258,8 +266,9 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
      << "Hogg & Fuerstenau), `table4_dem.csv` (D, B, theta_B: simulation medians and IQR beside the theory).\n\n"
      << "## Figures\n\n"
      << "![Fig. 3](fig3_theta_theory.png)\n\n![Fig. 6](fig6_ballC_position.png)\n\n![Fig. 7](fig7_ballC_velocity.png)\n\n"
-     << "![Fig. 8](fig8_theta_sim.png)\n\n![Fig. 9](fig9_D_compare.png)\n\n![Fig. 10](fig10_B_compare.png)\n\n"
-     << "![Fig. 11](fig11_theta_compare.png)\n";
+     << (have_landings ? "![Fig. 8](fig8_theta_sim.png)\n\n![Fig. 9](fig9_D_compare.png)\n\n![Fig. 10](fig10_B_compare.png)\n\n"
+                         "![Fig. 11](fig11_theta_compare.png)\n"
+                       : "Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?).\n");
   if (std::ifstream(join_path(dir, "fig5_charge_motion.png"))) md << "\n![Fig. 5](fig5_charge_motion.png)\n";
   write_file_atomic(join_path(dir, "report.md"), md.str());
   return verdicts;
