@@ -110,44 +110,10 @@ void WallList::build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& 
   const int n = int(x.size());
   std::swap(row_start_, old_row_start_);
   std::swap(wall_, old_wall_);
-  row_start_.assign(n + 1, 0);
-  row_local_.resize(n);
-  if (int(buffer_.size()) < threads) buffer_.resize(threads);
-  // Rows in one pass into per-thread buffers (near() lists walls in ascending order), then copied into
-  // place with the same static schedule, as in NeighborList::build.
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    std::vector<std::int32_t>& buf = buffer_[omp_get_thread_num()];
-    buf.clear();
-#pragma omp for schedule(static, 64)
-    for (int i = 0; i < n; ++i) {
-      const std::int32_t begin = std::int32_t(buf.size());
-      walls.near(x[i], radius[i] + skin, [&](int w) { buf.push_back(w); });
-      row_local_[i] = begin;
-      row_start_[i + 1] = std::int32_t(buf.size()) - begin;
-    }
-#pragma omp single
-    {
-      for (int i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-      wall_.resize(row_start_[n]);
-    }
-#pragma omp for schedule(static, 64)
-    for (int i = 0; i < n; ++i)
-      std::copy(buf.begin() + row_local_[i], buf.begin() + row_local_[i] + (row_start_[i + 1] - row_start_[i]), wall_.begin() + row_start_[i]);
-  }
-  // Entry map to the previous build (merge of sorted rows).
-  previous_.assign(wall_.size(), -1);
-  if (old_row_start_.size() == row_start_.size()) {
-#pragma omp parallel for num_threads(threads) schedule(static, 64) if (threads > 1)
-    for (int i = 0; i < n; ++i) {
-      std::int32_t a = old_row_start_[i];
-      const std::int32_t a_end = old_row_start_[i + 1];
-      for (std::int32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
-        while (a < a_end && old_wall_[a] < wall_[k]) ++a;
-        if (a < a_end && old_wall_[a] == wall_[k]) previous_[k] = a;
-      }
-    }
-  }
+  // Rows into per-thread buffers (near() lists walls in ascending order), as in NeighborList::build.
+  build_rows(n, threads, scratch_, row_start_, wall_,
+             [&](int i, std::vector<std::int32_t>& buf) { walls.near(x[i], radius[i] + skin, [&](int w) { buf.push_back(w); }); });
+  map_previous_entries(old_row_start_, old_wall_, row_start_, wall_, threads, previous_);
 }
 
 }  // namespace millsim

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/compressed_rows.h"
+
 #include "engine/drum_geometry.h"
 
 namespace millsim {
@@ -72,8 +74,7 @@ class WallList {
 
  private:
   std::vector<std::int32_t> row_start_, wall_, old_row_start_, old_wall_, previous_;
-  std::vector<std::int32_t> row_local_;            // start of each row in its thread's buffer
-  std::vector<std::vector<std::int32_t>> buffer_;  // per-thread rows of a build
+  RowScratch scratch_;
 };
 
 template <class F>

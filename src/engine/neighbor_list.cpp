@@ -77,44 +77,13 @@ void NeighborList::build(const std::vector<Eigen::Vector3d>& x, int threads) {
   // sum the same static schedule copies them into place, so the list does not depend on the thread count.
   std::swap(row_start_, old_row_start_);
   std::swap(partner_, old_partner_);
-  row_start_.assign(n + 1, 0);
-  row_local_.resize(n);
-  if (int(buffer_.size()) < threads) buffer_.resize(threads);
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    std::vector<std::int32_t>& buf = buffer_[omp_get_thread_num()];
-    buf.clear();
-#pragma omp for schedule(static, 64)
-    for (int i = 0; i < n; ++i) {
-      const std::int32_t begin = std::int32_t(buf.size());
-      scan(i, x, [&](int j) { buf.push_back(j); });
-      std::sort(buf.begin() + begin, buf.end());
-      row_local_[i] = begin;
-      row_start_[i + 1] = std::int32_t(buf.size()) - begin;
-    }
-#pragma omp single
-    {
-      for (int i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-      partner_.resize(row_start_[n]);
-    }
-#pragma omp for schedule(static, 64)
-    for (int i = 0; i < n; ++i)
-      std::copy(buf.begin() + row_local_[i], buf.begin() + row_local_[i] + (row_start_[i + 1] - row_start_[i]), partner_.begin() + row_start_[i]);
-  }
-
-  // Entry map to the previous build: a merge of the old and the new sorted row of each particle.
-  previous_.assign(partner_.size(), -1);
-  if (old_row_start_.size() == row_start_.size()) {
-#pragma omp parallel for num_threads(threads) schedule(static, 64) if (threads > 1)
-    for (int i = 0; i < n; ++i) {
-      std::int32_t a = old_row_start_[i];
-      const std::int32_t a_end = old_row_start_[i + 1];
-      for (std::int32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
-        while (a < a_end && old_partner_[a] < partner_[k]) ++a;
-        if (a < a_end && old_partner_[a] == partner_[k]) previous_[k] = a;
-      }
-    }
-  }
+  build_rows(n, threads, scratch_, row_start_, partner_, [&](int i, std::vector<std::int32_t>& buf) {
+    const std::int32_t begin = std::int32_t(buf.size());
+    scan(i, x, [&](int j) { buf.push_back(j); });
+    std::sort(buf.begin() + begin, buf.end());
+  });
+  // Entry map to the previous build.
+  map_previous_entries(old_row_start_, old_partner_, row_start_, partner_, threads, previous_);
 
   // Incidence rows: the entries in which each particle is the partner, in ascending entry order.
   incident_start_.assign(n + 1, 0);

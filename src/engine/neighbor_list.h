@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/compressed_rows.h"
+
 namespace millsim {
 
 class NeighborList {
@@ -58,8 +60,7 @@ class NeighborList {
   std::vector<std::int32_t> old_row_start_, old_partner_;
   std::vector<std::int32_t> incident_start_, incident_entry_;
   std::vector<std::int32_t> previous_;
-  std::vector<std::int32_t> row_local_;                  // start of each row in its thread's buffer
-  std::vector<std::vector<std::int32_t>> buffer_;        // per-thread rows of a build
+  RowScratch scratch_;
   long builds_ = 0;
 };
 
