@@ -38,16 +38,22 @@ Frame synthetic_frame(std::shared_ptr<const ParticleProps> props, double t, cons
   return f;
 }
 
+/// One steel ball of r = 25 mm, 0.5 kg (a solid sphere's inertia; the tracker does not use it).
+std::shared_ptr<ParticleProps> one_ball_props() {
+  auto props = std::make_shared<ParticleProps>();
+  props->radius_m = {0.025};
+  props->mass_kg = {0.5};
+  props->inertia_kg_m2 = {0.4 * 0.5 * 0.025 * 0.025};
+  props->species = {Species::Ball};
+  props->balls = 1;
+  return props;
+}
+
 }  // namespace
 
 TEST_SUITE("tracker") {
   TEST_CASE("a ball riding the shell, then a parabola from a known G, then a landing: G, D, B, theta_B") {
-    auto props = std::make_shared<ParticleProps>();
-    props->radius_m = {0.025};
-    props->mass_kg = {0.5};
-    props->inertia_kg_m2 = {0.4 * 0.5 * 0.025 * 0.025};
-    props->species = {Species::Ball};
-    props->balls = 1;
+    auto props = one_ball_props();
     const double R = 1.75, Rc = R - 0.025, w = 1.8399, g = 9.81, dt = 1e-3;
     FlightTrackerSettings s;
     s.shell_radius_m = R;
@@ -101,12 +107,7 @@ TEST_SUITE("tracker") {
   }
 
   TEST_CASE("a flight that meets a ball of the stream above the axis is a flight that does not land below it") {
-    auto props = std::make_shared<ParticleProps>();
-    props->radius_m = {0.025};
-    props->mass_kg = {0.5};
-    props->inertia_kg_m2 = {1e-4};
-    props->species = {Species::Ball};
-    props->balls = 1;
+    auto props = one_ball_props();
     FlightTrackerSettings s;
     s.shell_radius_m = 1.75;
     FlightTracker tr(s);
@@ -126,12 +127,7 @@ TEST_SUITE("tracker") {
   }
 
   TEST_CASE("short hops and balls not from the outermost layer are not flights") {
-    auto props = std::make_shared<ParticleProps>();
-    props->radius_m = {0.025};
-    props->mass_kg = {0.5};
-    props->inertia_kg_m2 = {1e-4};
-    props->species = {Species::Ball};
-    props->balls = 1;
+    auto props = one_ball_props();
     FlightTrackerSettings s;
     s.shell_radius_m = 1.75;
     FlightTracker tr(s);
