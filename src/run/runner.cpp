@@ -14,6 +14,8 @@
 #include "observe/frame_writer.h"
 #include "observe/health_monitor.h"
 #include "observe/power_meter.h"
+#include "observe/shell_impact_map.h"
+#include "observe/shell_sensor.h"
 #include "observe/tracker.h"
 #include "report/empirical_power.h"
 #include "util/error.h"
@@ -53,6 +55,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   const Charge charge = build_charge(scene);
   std::unique_ptr<Engine> engine = make_engine(scene, charge);
   const DrumGeometry geometry = make_drum_geometry(scene);
+  if (scene.outputs.shell_sensor) ShellSensor::check_step(ShellSensorSettings{}, engine->info().dt_s);
   if (!opt.out_dir.empty()) make_output_dir(opt.out_dir);
   RunContext ctx{scene, geometry, engine->info(), opt.out_dir};
 
@@ -72,6 +75,14 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   }
   if (scene.outputs.profile) {
     owned.push_back(std::make_unique<ChargeProfile>());
+    observers.push_back(owned.back().get());
+  }
+  if (scene.outputs.shell_impacts) {
+    owned.push_back(std::make_unique<ShellImpactMap>());
+    observers.push_back(owned.back().get());
+  }
+  if (scene.outputs.shell_sensor) {
+    owned.push_back(std::make_unique<ShellSensor>());
     observers.push_back(owned.back().get());
   }
   for (Observer* o : opt.extra_observers) observers.push_back(o);

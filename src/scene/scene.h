@@ -163,7 +163,8 @@ struct OutputSpec {
   bool vtk = true;                  ///< also write legacy VTK for every particle frame
   bool tracker = false;             ///< outermost-ball tracker (flights.csv, ball_C.csv)
   bool profile = false;             ///< charge profile (profile.csv, shoulder/toe)
-  bool shell_impacts = false;       ///< shell impact map (shell_impacts.csv)
+  bool shell_impacts = false;       ///< shell impact map (shell_impacts.csv, theta_peak_shell_deg)
+  bool shell_sensor = false;        ///< synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)
   SnapshotSpec snapshots;
 };
 

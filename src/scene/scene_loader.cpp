@@ -427,6 +427,7 @@ Scene read_scene(const toml::table& root, Context& ctx) {
   o.tracker = out.boolean("tracker", o.tracker);
   o.profile = out.boolean("profile", o.profile);
   o.shell_impacts = out.boolean("shell_impacts", o.shell_impacts);
+  o.shell_sensor = out.boolean("shell_sensor", o.shell_sensor);
   {
     Reader snap = out.table("snapshots");
     if (snap.present()) {

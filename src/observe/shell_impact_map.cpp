@@ -1,0 +1,166 @@
+#include "observe/shell_impact_map.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "theory/theory.h"
+#include "util/output.h"
+#include "util/plot.h"
+
+namespace millsim {
+namespace {
+
+nlohmann::json maybe(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+/// Signed difference a - b wrapped into [-180, 180). deg
+double angle_diff(double a, double b) { return wrap_deg(a - b + 180.0) - 180.0; }
+
+}  // namespace
+
+ShellPeak shell_peak(const AngularHistogram& whole, const std::vector<AngularHistogram>& blocks, double sigma) {
+  ShellPeak r;
+  r.peak = find_angular_peak(whole.smoothed_density(sigma), whole.bin_deg());
+  if (!r.peak.found) return r;
+  double s = 0, ss = 0;
+  for (const auto& b : blocks) {
+    const AngularPeak p = find_angular_peak(b.smoothed_density(sigma), b.bin_deg());
+    if (!p.found) continue;
+    const double d = angle_diff(p.theta_deg, r.peak.theta_deg);
+    s += d, ss += d * d, ++r.blocks;
+  }
+  if (r.blocks >= 3) {
+    const double mean = s / r.blocks, var = (ss - r.blocks * mean * mean) / (r.blocks - 1);
+    r.se_deg = std::sqrt(std::max(0.0, var) / r.blocks);
+  }
+  return r;
+}
+
+void ShellImpactMap::begin(const RunContext& ctx, const Frame& initial) {
+  scene_ = &ctx.scene;
+  dir_ = ctx.out_dir;
+  for (AngularHistogram* h : {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_,
+                              &block_energy_, &block_charge_})
+    *h = AngularHistogram(s_.bin_deg);
+  FlightTrackerSettings fs;
+  fs.shell_radius_m = ctx.scene.mill.radius_m;
+  fs.gravity_m_s2 = ctx.scene.run.gravity_m_s2;
+  flights_ = std::make_unique<FlightTracker>(fs);
+  prev_v_ = initial.velocity_m_s;
+  prev_touch_.assign(initial.size(), 0);
+  touch_.assign(initial.size(), 0);
+  for (const auto& c : initial.wall_contacts)
+    if (c.wall == WallKind::Shell) prev_touch_[size_t(c.particle)] = 1;
+  have_prev_ = true;
+}
+
+void ShellImpactMap::close_block() {
+  blocks_energy_.push_back(block_energy_);
+  blocks_charge_.push_back(block_charge_);
+  block_energy_.clear();
+  block_charge_.clear();
+}
+
+void ShellImpactMap::observe(const Frame& f) {
+  flights_->observe(f);
+  std::fill(touch_.begin(), touch_.end(), 0);
+  const bool window = in_statistics_window(*scene_, f.time_s);
+  const double w = f.drum_speed_rad_s;                        // rad/s; the drum's vector is (-w, 0, 0)
+  const double drum_deg = f.drum_angle_rad * 180.0 / M_PI;    // deg
+  if (window) {
+    if (!std::isfinite(block_t0_)) block_t0_ = f.time_s - f.dt_s;
+    if (f.time_s - block_t0_ >= s_.block_s - 0.5 * f.dt_s) {
+      close_block();
+      block_t0_ += s_.block_s;
+    }
+    window_s_ += f.dt_s;
+  }
+  const auto& mass = f.props->mass_kg;
+  for (const auto& c : f.wall_contacts) {
+    if (c.wall != WallKind::Shell) continue;
+    const size_t i = size_t(c.particle);
+    const bool onset = !prev_touch_[i] && !touch_[i];
+    touch_[i] = 1;
+    if (!window) continue;
+    const double th = shell_theta_deg(c.point_m.y(), c.point_m.z());
+    const double th_rot = wrap_deg(th - drum_deg);
+    impulse_.add(th, c.normal_impulse_Ns);
+    impulse_rot_.add(th_rot, c.normal_impulse_Ns);
+    if (!onset) continue;
+    // Approach speed relative to the shell surface, whose velocity at r is (-w, 0, 0) x r = (0, w z, -w y).
+    const Eigen::Vector3d v_wall(0, w * c.point_m.z(), -w * c.point_m.y());
+    const double vn = -(prev_v_[i] - v_wall).dot(c.normal);
+    if (!(vn >= s_.min_approach_m_s)) continue;
+    const double e = 0.5 * mass[i] * vn * vn;  // J
+    ++impacts_;
+    count_.add(th, 1), energy_.add(th, e), block_energy_.add(th, e);
+    count_rot_.add(th_rot, 1), energy_rot_.add(th_rot, e);
+  }
+  // Flights that ended on the charge below the axis, attributed to B (the paper's construction).
+  const auto& fl = flights_->flights();
+  for (; flights_seen_ < fl.size(); ++flights_seen_) {
+    const Flight& x = fl[flights_seen_];
+    if (!x.lands_below_axis || x.first_contact_wall || !in_statistics_window(*scene_, x.t_D_s)) continue;
+    ++charge_impacts_;
+    charge_count_.add(x.theta_B_deg, 1), charge_energy_.add(x.theta_B_deg, x.impact_energy_J), block_charge_.add(x.theta_B_deg, x.impact_energy_J);
+  }
+  std::swap(prev_touch_, touch_);
+  prev_v_ = f.velocity_m_s;
+  last_t_ = f.time_s;
+}
+
+ShellPeak ShellImpactMap::direct_peak() const { return shell_peak(energy_, blocks_energy_, s_.smoothing_sigma_deg); }
+ShellPeak ShellImpactMap::charge_peak() const { return shell_peak(charge_energy_, blocks_charge_, s_.smoothing_sigma_deg); }
+
+void ShellImpactMap::finish(nlohmann::json& j, bool) {
+  const ShellPeak d = direct_peak(), c = charge_peak();
+  const ShellPeak load{find_angular_peak(impulse_.smoothed_density(s_.smoothing_sigma_deg), s_.bin_deg), NAN, 0};
+  j["shell_impacts"] = impacts_;
+  j["shell_impact_energy_J"] = energy_.total();
+  j["shell_impact_min_approach_m_s"] = s_.min_approach_m_s;
+  j["shell_impact_smoothing_sigma_deg"] = s_.smoothing_sigma_deg;
+  j["theta_peak_shell_deg"] = d.peak.found ? maybe(d.peak.theta_deg) : nlohmann::json(nullptr);
+  j["theta_peak_width_deg"] = d.peak.found ? maybe(d.peak.width_deg) : nlohmann::json(nullptr);
+  j["theta_peak_shell_se_deg"] = maybe(d.se_deg);
+  j["theta_peak_blocks"] = d.blocks;
+  j["charge_impacts"] = charge_impacts_;
+  j["theta_peak_charge_deg"] = c.peak.found ? maybe(c.peak.theta_deg) : nlohmann::json(nullptr);
+  j["theta_peak_charge_width_deg"] = c.peak.found ? maybe(c.peak.width_deg) : nlohmann::json(nullptr);
+  j["theta_peak_charge_se_deg"] = maybe(c.se_deg);
+  j["theta_peak_load_deg"] = load.peak.found ? maybe(load.peak.theta_deg) : nlohmann::json(nullptr);
+  if (dir_.empty()) return;
+
+  // Densities per second of the window and per metre of mill length.
+  const double norm = window_s_ > 0 ? 1.0 / (window_s_ * scene_->run.slice_length_m) : 0.0;
+  const double sg = s_.smoothing_sigma_deg;
+  const auto ed = energy_.smoothed_density(sg), cd = charge_energy_.smoothed_density(sg), er = energy_rot_.smoothed_density(sg),
+             ld = impulse_.smoothed_density(sg);
+  AtomicFile csv(join_path(dir_, "shell_impacts.csv"));
+  csv << "# theta: shell angle from the bottom point C in the rotation direction, deg; *_rot: the shell's rotating frame "
+         "(theta - drum angle); densities smoothed (Gaussian sigma " << sg << " deg), per s of the " << window_s_ << " s window and per m of mill length\n";
+  csv << "theta_deg,impacts,impact_energy_J,impact_energy_density_W_per_deg_m,normal_impulse_Ns,load_density_N_per_deg_m,impacts_rot,"
+         "impact_energy_rot_J,impact_energy_density_rot_W_per_deg_m,normal_impulse_rot_Ns,charge_impacts,charge_impact_energy_J,"
+         "charge_energy_density_W_per_deg_m\n";
+  for (int i = 0; i < energy_.bins(); ++i) {
+    char buf[512];
+    const size_t k = size_t(i);
+    std::snprintf(buf, sizeof buf, "%.2f,%.0f,%.6g,%.6g,%.6g,%.6g,%.0f,%.6g,%.6g,%.6g,%.0f,%.6g,%.6g\n", energy_.center_deg(i), count_.sums()[k],
+                  energy_.sums()[k], ed[k] * norm, impulse_.sums()[k], ld[k] * norm, count_rot_.sums()[k], energy_rot_.sums()[k], er[k] * norm,
+                  impulse_rot_.sums()[k], charge_count_.sums()[k], charge_energy_.sums()[k], cd[k] * norm);
+    csv << buf;
+  }
+  csv.commit();
+  if (!gnuplot_available() || !(energy_.total() > 0 || charge_energy_.total() > 0)) return;
+  std::ostringstream gp;
+  gp << gnuplot_png_terminal() << "set output outfile\nset datafile separator ','\nset grid\nset key box opaque top left\n"
+     << "set title 'Shell impact map, " << scene_->name << " (theta from the bottom, in the rotation direction)'\n"
+     << "set xlabel 'shell angle theta (deg)'\nset ylabel 'impact energy density (W per deg per m)'\nset xrange [0:360]\nset xtics 30\n";
+  if (d.peak.found) gp << "set arrow from " << d.peak.theta_deg << ", graph 0 to " << d.peak.theta_deg << ", graph 1 nohead dt 2 lc rgb '#1f77b4'\n";
+  if (c.peak.found) gp << "set arrow from " << c.peak.theta_deg << ", graph 0 to " << c.peak.theta_deg << ", graph 1 nohead dt 2 lc rgb '#d62728'\n";
+  gp << "plot 'shell_impacts.csv' skip 2 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'direct shell impacts (fixed frame)', "
+     << "'' skip 2 using 1:13 with lines lw 2 lc rgb '#d62728' title 'charge impacts at B (paper construction)', "
+     << "'' skip 2 using 1:9 with lines lc rgb '#7f7f7f' title 'direct, rotating frame'\n";
+  run_gnuplot(dir_, "shell_impacts.png", gp.str());
+}
+
+}  // namespace millsim
