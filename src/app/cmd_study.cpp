@@ -1,24 +1,19 @@
 // millsim study [SCENES...] --out DIR [--engine bullet|dem] [--fidelity default|full] [--set k=v ...]
 // Runs the paper's fill levels (in parallel processes), then writes the paper's tables, figures and report.
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <mutex>
 #include <thread>
 
+#include "app/child_runs.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "report/study_report.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
 #include "util/output.h"
-
-#include <sys/wait.h>
 
 #ifdef MILLSIM_HAVE_RENDER
 #include "engine/drum_geometry.h"
@@ -36,12 +31,6 @@ namespace {
 /// The default study's coal resolution: 20 mm spheres hold the paper's fill level (the same bulk volume)
 /// with 8x fewer particles than 10 mm ones, which keeps the four fill levels within ~15 minutes.
 constexpr double kDefaultCoalRadius = 0.02;
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 /// Fig. 5: the last stored frame of every fill level, rendered and placed side by side. The runs write
 /// frames on the same simulated-time clock and their drums turn alike, so the frames share a drum angle.
@@ -150,40 +139,17 @@ int cmd_study(int argc, char** argv) {
   make_output_dir(dir);
   make_output_dir(join_path(dir, "runs"));
 
-  char exe[4096] = {0};
-  if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw RunError("cannot find the millsim executable (/proc/self/exe)");
   std::cerr << "millsim study: " << list.size() << " scenes, engine " << engine << ", fidelity " << fidelity << ", " << jobs
             << " in parallel -> " << dir << std::endl;
   const auto t0 = std::chrono::steady_clock::now();
-  std::atomic<size_t> next{0};
-  std::mutex io;
-  auto worker = [&]() {
-    for (size_t i; (i = next++) < list.size();) {
-      Job& j = list[i];
-      const std::string out = join_path(join_path(dir, "runs"), j.name);
-      std::string cmd = shell_quote(exe) + " run " + shell_quote(j.path) + " --quiet --out " + shell_quote(out);
-      for (const auto& s : j.sets) cmd += " --set " + shell_quote(s);
-      cmd += " > " + shell_quote(out + ".log") + " 2>&1";
-      {
-        std::lock_guard<std::mutex> lock(io);
-        std::cerr << "  run " << j.name << " ..." << std::endl;
-      }
-      const auto s0 = std::chrono::steady_clock::now();
-      const int st = std::system(cmd.c_str());
-      j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-      j.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-      std::lock_guard<std::mutex> lock(io);
-      std::cerr << "  " << j.name << " finished in " << int(j.wall_s) << " s" << (j.status ? " (exit status " + std::to_string(j.status) + ", see " + out + ".log)" : "")
-                << std::endl;
-    }
-  };
   const bool report_only = r.count("report-only") > 0;
   if (report_only) {
     for (auto& j : list) j.status = 0;
   } else {
-    std::vector<std::thread> pool;
-    for (int k = 0; k < jobs; ++k) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
+    std::vector<ChildRun> runs;
+    for (const auto& j : list) runs.push_back({j.name, j.path, j.sets, join_path(join_path(dir, "runs"), j.name)});
+    run_children(runs, jobs);
+    for (size_t k = 0; k < list.size(); ++k) list[k].status = runs[k].status, list[k].wall_s = runs[k].wall_s;
   }
 
   std::vector<StudyCase> cases;
