@@ -1,6 +1,8 @@
 // The millsim program: exit statuses, messages, and that bad input writes nothing.
 #include <doctest/doctest.h>
 
+#include "cli_helpers.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,34 +13,7 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-
-struct Result {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-Result run_shell(const std::string& cmd_line) {
-  const std::string cmd = cmd_line + " 2>&1";
-  Result r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-Result run(const std::string& args) { return run_shell(std::string(MILLSIM_BINARY) + " " + args); }
-
-std::string temp_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("millsim_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d.string();
-}
-
-}  // namespace
+using namespace millsim::test;
 
 TEST_SUITE("cli") {
   TEST_CASE("--help lists the commands; each command's --help lists its options with defaults") {

@@ -7,6 +7,7 @@
 #include <random>
 #include <unistd.h>
 
+#include "cli_helpers.h"
 #include "engine/drum_geometry.h"
 #include "observe/angular_histogram.h"
 #include "observe/shell_impact_map.h"
@@ -17,6 +18,7 @@
 #include "util/error.h"
 
 using namespace millsim;
+using millsim::test::temp_dir;
 namespace fs = std::filesystem;
 
 namespace {
@@ -111,11 +113,6 @@ Scene synthetic_scene() {
   return s;
 }
 
-std::string temp_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("millsim_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d.string();
-}
 
 }  // namespace
 

@@ -26,5 +26,7 @@ int cmd_study(int argc, char** argv);
 int cmd_stability(int argc, char** argv);
 int cmd_crosscheck(int argc, char** argv);
 int cmd_convergence(int argc, char** argv);
+int cmd_calibrate(int argc, char** argv);
+int cmd_estimate(int argc, char** argv);
 
 }  // namespace millsim::app

@@ -19,6 +19,8 @@ const std::vector<Command>& commands() {
       {"stability", "stiff and extreme cases for each engine: sensible result or clear refusal", cmd_stability},
       {"crosscheck", "one scene through both engines, metric by metric against stated tolerances", cmd_crosscheck},
       {"convergence", "error against run time: each engine's accuracy knobs swept against a converged reference", cmd_convergence},
+      {"calibrate", "the fill-level meter: a fill sweep, calibration curves of the vibration angles and power, robustness", cmd_calibrate},
+      {"estimate", "the fill level from a measured angle (or a run), through a calibration", cmd_estimate},
   };
   return list;
 }

@@ -1,0 +1,174 @@
+// millsim calibrate SCENE --fill 0,5,10,15 --out DIR [--robustness] [--holdout 7.5] [--engine] [--jobs] [--set k=v]
+// The fill-level meter: a fill sweep of one mill (theory and simulation), the calibration curve of every
+// reading with its spread, held-out fill levels estimated back, and the robustness of the estimate to the
+// ball load and the coal's contact coefficients.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "app/child_runs.h"
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "report/calibration_report.h"
+#include "scene/scene_loader.h"
+#include "theory/theory.h"
+#include "util/error.h"
+#include "util/output.h"
+
+namespace millsim::app {
+namespace {
+
+std::string num_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+/// The robustness variants: the paper's claim is that theta does not depend on the ball load or on the
+/// coal's moisture (here: a wet coal's higher friction and lower restitution). The ball loads are the
+/// scene's times 30/38 and 45/38: 30 t and 45 t for the paper's 38 t mill.
+std::vector<CalibrationVariant> robustness_variants(const Scene& scene) {
+  std::vector<CalibrationVariant> v;
+  for (double k : {30.0 / 38.0, 45.0 / 38.0}) {
+    const double kg = scene.balls.load_kg * k;
+    const std::string tag = kg >= 1000 ? num_text(std::round(kg / 100) / 10) + "t" : num_text(std::round(kg)) + "kg";
+    v.push_back({"ball_load_" + tag, "ball load " + num_text(std::round(kg)) + " kg (" + num_text(std::round(k * 1000) / 10) +
+                     " % of the scene's " + num_text(scene.balls.load_kg) + " kg)",
+                 {"charge.ball_load_kg=" + num_text(kg)}});
+  }
+  std::vector<std::string> wet;
+  for (const char* p : {"ball_coal", "coal_coal", "coal_wall"})
+    wet.push_back(std::string("contact.") + p + ".friction=0.8"), wet.push_back(std::string("contact.") + p + ".restitution=0.1");
+  v.push_back({"coal_wet", "coal contacts (coal-ball, coal-coal, coal-wall) with friction 0.8 and restitution 0.1 (a wet, sticky coal)", wet});
+  return v;
+}
+
+}  // namespace
+
+int cmd_calibrate(int argc, char** argv) {
+  cxxopts::Options opts(argv[0],
+                        "Fill-level calibration: runs SCENE at each --fill level (coal added per Eq. (1)), and writes the calibration\n"
+                        "curve of every reading (theta_B, the shell impact-map peaks, the shell sensor's peak, the power) with\n"
+                        "its spread: calibration.csv, calibration.json (for millsim estimate), calibration.png, report.md.\n"
+                        "--holdout runs fill levels outside the fit and estimates them back (holdout.csv); --robustness repeats\n"
+                        "the sweep with a 30 t and a 45 t ball load and a wet coal (robustness.csv, robustness.png).");
+  opts.add_options()
+      ("scene", "scene file of the mill and ball load (its coal, if any, sets the coal's properties)", cxxopts::value<std::string>())
+      ("fill", "fill levels of the calibration, % (comma-separated)", cxxopts::value<std::string>()->default_value("0,5,10,15"))
+      ("holdout", "fill levels to estimate back, % (comma-separated; not used in the fit)", cxxopts::value<std::string>()->default_value(""))
+      ("robustness", "also run the sweep with 30 t and 45 t of balls and a wet coal")
+      ("engine", "engine: bullet or dem", cxxopts::value<std::string>()->default_value("bullet"))
+      ("coal-radius", "coal sphere radius, m (0 = the scene's; default 0.02 as the study's default fidelity)", cxxopts::value<double>()->default_value("0.02"))
+      ("jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))
+      ("report-only", "do not run: rewrite the tables and figures from the runs already in DIR/runs")
+      ("set", "override a scene key in every run, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
+      ("out", "output directory", cxxopts::value<std::string>())
+      ("h,help", "print this help");
+  opts.parse_positional({"scene"});
+  opts.positional_help("SCENE");
+  auto r = parse_or_throw(opts, argc, argv);
+  if (handle_help(opts, r)) return 0;
+  if (!r.count("scene")) throw InputError("millsim calibrate: no SCENE given; allowed: a mill scene such as scenes/paper/mill.toml");
+  if (!r.count("out")) throw InputError("millsim calibrate: --out: missing; allowed: an output directory");
+  const std::string engine = r["engine"].as<std::string>();
+  if (engine != "bullet" && engine != "dem") throw InputError("--engine: '" + engine + "' is not allowed; allowed: bullet, dem");
+  auto fills_of = [](const std::string& opt, const std::string& text) {
+    std::vector<double> v;
+    for (const auto& s : parse_list(text)) {
+      char* end = nullptr;
+      const double f = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end || !(f >= 0 && f <= 40))
+        throw InputError("--" + opt + ": '" + s + "' is not allowed; allowed: fill levels in percent, 0 to 40");
+      v.push_back(f);
+    }
+    return v;
+  };
+  const std::vector<double> fills = fills_of("fill", r["fill"].as<std::string>());
+  const std::vector<double> holdout = fills_of("holdout", r["holdout"].as<std::string>());
+  if (fills.size() < 2) throw InputError("--fill: at least two fill levels are needed for a calibration line");
+  const double coal_r = r["coal-radius"].as<double>();
+  if (!(coal_r >= 0)) throw InputError("--coal-radius: must be >= 0 m");
+  int jobs = r["jobs"].as<int>();
+  if (jobs < 0) throw InputError("--jobs: must be >= 0");
+  if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::string> user;
+  if (r.count("set")) user = r["set"].as<std::vector<std::string>>();
+  const std::string path = resolve_scene_path(r["scene"].as<std::string>());
+
+  std::vector<CalibrationVariant> variants = {{"baseline", "the scene as given", {}}};
+  if (r.count("robustness")) {
+    const auto v = robustness_variants(load_scene(path, user));
+    variants.insert(variants.end(), v.begin(), v.end());
+  }
+  // Every run's scene, loaded and validated before anything runs.
+  struct Planned {
+    CalibrationRun run;
+    ChildRun child;
+  };
+  std::vector<Planned> plan;
+  const std::string dir = r["out"].as<std::string>();
+  auto add = [&](const CalibrationVariant& v, double fill, bool held) {
+    const bool coal_variant = v.name == "coal_wet";
+    if (coal_variant && fill == 0) return;  // no coal: the baseline run stands in
+    std::vector<std::string> sets = {"outputs.tracker=true", "outputs.profile=true", "outputs.shell_impacts=true", "outputs.shell_sensor=true",
+                                     "engine.kind=" + engine};
+    if (fill > 0 || load_scene(path, {}).coal.present) sets.push_back("charge.coal.fill_pct=" + num_text(fill));
+    if (fill > 0 && coal_r > 0) sets.push_back("charge.coal.radius_m=" + num_text(coal_r));
+    sets.insert(sets.end(), user.begin(), user.end());
+    sets.insert(sets.end(), v.sets.begin(), v.sets.end());
+    if (engine == "dem" && jobs > 1) sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency() / unsigned(jobs))));
+    const Scene sc = load_scene(path, sets);
+    Planned p;
+    p.run.variant = v.name;
+    p.run.fill_pct = fill;
+    p.run.holdout = held;
+    p.run.theory_theta_deg = theory_at_fill(sc, fill / 100, CosAlphaRounding::Exact).theta_deg;
+    p.run.run_dir = "runs/" + v.name + (held ? "_holdout" : "") + "_fill" + num_text(fill);
+    p.child = {v.name + (held ? " holdout " : " ") + num_text(fill) + " %", path, sets, join_path(dir, p.run.run_dir)};
+    plan.push_back(std::move(p));
+  };
+  for (const auto& v : variants)
+    for (double f : fills) add(v, f, false);
+  for (double f : holdout) add(variants.front(), f, true);
+
+  make_output_dir(dir);
+  make_output_dir(join_path(dir, "runs"));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::cerr << "millsim calibrate: " << plan.size() << " runs, engine " << engine << ", " << jobs << " in parallel -> " << dir << std::endl;
+  std::vector<ChildRun> children;
+  for (const auto& p : plan) children.push_back(p.child);
+  const bool report_only = r.count("report-only") > 0;
+  if (!report_only) run_children(children, jobs);
+  std::vector<CalibrationRun> runs;
+  bool failed = false;
+  for (size_t k = 0; k < plan.size(); ++k) {
+    CalibrationRun c = plan[k].run;
+    std::ifstream f(join_path(dir, c.run_dir + "/summary.json"));
+    if (!f) throw RunError("calibration run " + plan[k].child.name + " wrote no summary.json (see " + join_path(dir, c.run_dir + ".log") + ")");
+    c.summary = nlohmann::json::parse(f);
+    c.wall_s = report_only ? c.summary.value("wall_s", 0.0) : children[k].wall_s;
+    failed = failed || (!report_only && children[k].status != 0) || c.summary.value("failed", false);
+    runs.push_back(std::move(c));
+  }
+  CalibrationSettings st;
+  st.scene = path;
+  st.engine = engine;
+  st.coal_radius_m = coal_r > 0 ? coal_r : load_scene(path, {}).coal.radius_m;
+  st.overrides = user;
+  st.jobs = jobs;
+  st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report_only) {
+    st.wall_s = 0;
+    for (const auto& c : runs) st.wall_s += c.wall_s;
+  }
+  const auto verdict = write_calibration_report(dir, runs, variants, st);
+  std::cout << "millsim calibrate: " << runs.size() << " runs; wrote " << join_path(dir, "report.md") << "\n";
+  for (const auto& v : verdict) std::cout << "  " << v << "\n";
+  if (failed) std::cerr << "millsim calibrate: a run failed or was stopped by a health check; see its log under " << join_path(dir, "runs") << "\n";
+  return failed ? kExitRun : 0;
+}
+
+}  // namespace millsim::app

@@ -1,0 +1,95 @@
+// millsim estimate --calibration DIR (--theta DEG [--se DEG] [--reading R] | --run RUNDIR)
+// The fill level from an angle of maximum vibration (or a power draw), through a calibration's line.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "run/calibration.h"
+#include "util/error.h"
+#include "util/output.h"
+
+namespace millsim::app {
+namespace {
+
+std::string fmt(const char* f, double v) {
+  if (!std::isfinite(v)) return "n/a";
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+std::string line(const std::string& reading, const Reading& rd, const FillEstimate& e) {
+  std::string s = reading + " = " + fmt("%.2f", rd.value) + " " + reading_unit(reading) + " (se " + fmt("%.2f", rd.se) + "): ";
+  if (!e.ok) return s + "no estimate (the calibration has no line for this reading, or the value is missing)";
+  s += "fill " + fmt("%.1f", e.fill_pct) + " %, 95 % interval [" + fmt("%.1f", e.lo_pct) + ", " + fmt("%.1f", e.hi_pct) + "] %";
+  if (!e.resolved) s += " (the calibration's slope is within 2 standard errors of 0: this reading does not resolve the fill)";
+  return s;
+}
+
+}  // namespace
+
+int cmd_estimate(int argc, char** argv) {
+  cxxopts::Options opts(argv[0],
+                        "Estimate the fill level from a reading, through the calibration line of `millsim calibrate`.\n"
+                        "--theta gives an angle (deg, from C in the rotation direction) for --reading (default theta_B); --run reads\n"
+                        "every reading from a run's summary.json. The interval (95 %) carries the reading's standard error (--se;\n"
+                        "default: the calibration runs' typical one) and the line's uncertainty.");
+  opts.add_options()
+      ("calibration", "calibration directory (with calibration.json)", cxxopts::value<std::string>())
+      ("theta", "the measured angle of maximum vibration, deg (or, with --reading power, the power in kW)", cxxopts::value<double>())
+      ("se", "standard error of the measured value (deg or kW)", cxxopts::value<double>())
+      ("reading", "which calibration line: theta_B, charge_peak, shell_peak, sensor_peak, power", cxxopts::value<std::string>()->default_value("theta_B"))
+      ("run", "a run directory: estimate from every reading of its summary.json", cxxopts::value<std::string>())
+      ("h,help", "print this help");
+  auto r = parse_or_throw(opts, argc, argv);
+  if (handle_help(opts, r)) return 0;
+  if (!r.count("calibration")) throw InputError("millsim estimate: --calibration: missing; allowed: a directory written by millsim calibrate");
+  const std::string cal_path = join_path(r["calibration"].as<std::string>(), "calibration.json");
+  std::ifstream f(cal_path);
+  if (!f) throw InputError(cal_path + ": cannot be read; allowed: the --out directory of millsim calibrate");
+  nlohmann::json cal;
+  try {
+    cal = nlohmann::json::parse(f);
+  } catch (const std::exception& e) {
+    throw InputError(cal_path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  if (!cal.contains("readings")) throw InputError(cal_path + ": readings: missing; allowed: a calibration.json written by millsim calibrate");
+  auto fit_of = [&](const std::string& name) {
+    if (!cal["readings"].contains(name)) throw InputError(cal_path + ": readings." + name + ": missing");
+    return line_fit_from_json(cal["readings"][name]["fit"]);
+  };
+  if (r.count("run") == r.count("theta")) throw InputError("millsim estimate: give exactly one of --theta DEG and --run RUNDIR");
+  std::cout << "calibration: " << cal.value("scene", std::string("?")) << " (" << cal.value("engine", std::string("?")) << "), fills";
+  for (const auto& x : cal["fills_pct"]) std::cout << " " << x.get<double>();
+  std::cout << " %\n";
+  if (r.count("theta")) {
+    const std::string reading = r["reading"].as<std::string>();
+    const auto& all = calibration_readings();
+    if (std::find(all.begin(), all.end(), reading) == all.end())
+      throw InputError("--reading: '" + reading + "' is not allowed; allowed: theta_B, charge_peak, shell_peak, sensor_peak, power");
+    Reading rd;
+    rd.value = r["theta"].as<double>();
+    if (reading != "power" && rd.value < 90) rd.value += 360;  // the calibration's angles lie in [90, 450)
+    const auto& t = cal["readings"][reading]["typical_se"];
+    rd.se = r.count("se") ? r["se"].as<double>() : (t.is_number() ? t.get<double>() : NAN);
+    if (!(rd.se >= 0)) throw InputError("--se: must be >= 0");
+    std::cout << line(reading, rd, estimate_fill(fit_of(reading), rd.value, rd.se)) << "\n";
+    return 0;
+  }
+  const std::string sp = join_path(r["run"].as<std::string>(), "summary.json");
+  std::ifstream sf(sp);
+  if (!sf) throw InputError(sp + ": cannot be read; allowed: the --out directory of millsim run");
+  const nlohmann::json s = nlohmann::json::parse(sf);
+  std::cout << "run: " << r["run"].as<std::string>() << " (scene " << s.value("scene", std::string("?")) << ")\n";
+  for (const auto& name : calibration_readings()) {
+    const Reading rd = read_reading(s, name);
+    std::cout << "  " << line(name, rd, estimate_fill(fit_of(name), rd.value, rd.se)) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace millsim::app

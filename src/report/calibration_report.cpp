@@ -1,0 +1,258 @@
+#include "report/calibration_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "run/calibration.h"
+#include "util/output.h"
+#include "util/plot.h"
+
+namespace millsim {
+namespace {
+
+std::string fmt(const char* f, double v) {
+  if (!std::isfinite(v)) return "n/a";
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+nlohmann::json maybe(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+/// Baseline (non-holdout) runs sorted by fill.
+std::vector<const CalibrationRun*> runs_of(const std::vector<CalibrationRun>& runs, const std::string& variant, bool holdout) {
+  std::vector<const CalibrationRun*> out;
+  for (const auto& r : runs)
+    if (r.variant == variant && r.holdout == holdout) out.push_back(&r);
+  std::sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->fill_pct < b->fill_pct; });
+  return out;
+}
+
+/// A run of `variant` at `fill`; the baseline stands in for a variant that does not change a fill level
+/// (coal variants at 0 %).
+const CalibrationRun* find_run(const std::vector<CalibrationRun>& runs, const std::string& variant, double fill) {
+  for (const auto& r : runs)
+    if (!r.holdout && r.variant == variant && std::abs(r.fill_pct - fill) < 1e-9) return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<std::string> write_calibration_report(const std::string& dir, const std::vector<CalibrationRun>& runs,
+                                                  const std::vector<CalibrationVariant>& variants, const CalibrationSettings& st) {
+  std::vector<std::string> verdict;
+  const auto& names = calibration_readings();
+  const auto base = runs_of(runs, "baseline", false);
+
+  // Calibration curves and their lines.
+  std::map<std::string, LinearFit> fit;
+  std::map<std::string, double> typical_se;
+  nlohmann::json cj;
+  cj["scene"] = st.scene;
+  cj["engine"] = st.engine;
+  cj["coal_radius_m"] = st.coal_radius_m;
+  cj["overrides"] = st.overrides;
+  cj["angle_convention"] = "theta from the bottom point C in the direction of the shell's rotation, deg, unwrapped into [90, 450)";
+  for (const auto* r : base) {
+    cj["fills_pct"].push_back(r->fill_pct);
+    cj["theory"].push_back({{"fill_pct", r->fill_pct}, {"theta_deg", r->theory_theta_deg}});
+  }
+  for (const auto& name : names) {
+    std::vector<double> x, y, se;
+    nlohmann::json pts = nlohmann::json::array();
+    double sum_se = 0;
+    int n_se = 0;
+    for (const auto* r : base) {
+      const Reading rd = read_reading(r->summary, name);
+      x.push_back(r->fill_pct), y.push_back(rd.value), se.push_back(rd.se);
+      pts.push_back({{"fill_pct", r->fill_pct}, {"value", maybe(rd.value)}, {"se", maybe(rd.se)}});
+      if (std::isfinite(rd.se)) sum_se += rd.se, ++n_se;
+    }
+    fit[name] = weighted_line_fit(x, y, se);
+    typical_se[name] = n_se ? sum_se / n_se : NAN;
+    cj["readings"][name] = {{"unit", reading_unit(name)}, {"points", pts}, {"fit", to_json(fit[name])}, {"typical_se", maybe(typical_se[name])}};
+  }
+  write_file_atomic(join_path(dir, "calibration.json"), cj.dump(2) + "\n");
+  {
+    AtomicFile t(join_path(dir, "calibration.csv"));
+    t << "fill_pct,theory_theta_deg";
+    for (const auto& n : names) t << "," << n << "_" << reading_unit(n) << "," << n << "_se";
+    t << ",flights_landing,shell_impacts,run_dir\n";
+    for (const auto* r : base) {
+      t << fmt("%g", r->fill_pct) << "," << fmt("%.3f", r->theory_theta_deg);
+      for (const auto& n : names) {
+        const Reading rd = read_reading(r->summary, n);
+        t << "," << fmt("%.3f", rd.value) << "," << fmt("%.3f", rd.se);
+      }
+      t << "," << r->summary.value("flights_landing", 0) << "," << r->summary.value("shell_impacts", 0L) << "," << r->run_dir << "\n";
+    }
+    t.commit();
+  }
+
+  // Robustness: each variant's readings estimated with the baseline's lines.
+  struct Row {
+    std::string variant, reading;
+    double fill, value, se, base_value, est, lo, hi;
+  };
+  std::vector<Row> rob;
+  for (const auto& v : variants) {
+    if (v.name == "baseline") continue;
+    for (const auto* b : base) {
+      const CalibrationRun* r = find_run(runs, v.name, b->fill_pct);
+      if (!r) r = b;  // the variant does not change this fill level (no coal at 0 %)
+      for (const auto& n : names) {
+        const Reading rd = read_reading(r->summary, n), bd = read_reading(b->summary, n);
+        const FillEstimate e = estimate_fill(fit[n], rd.value, rd.se);
+        rob.push_back({v.name, n, b->fill_pct, rd.value, rd.se, bd.value, e.fill_pct, e.lo_pct, e.hi_pct});
+      }
+    }
+  }
+  if (!rob.empty()) {
+    AtomicFile t(join_path(dir, "robustness.csv"));
+    t << "variant,fill_pct,reading,unit,value,se,baseline_value,shift,fill_estimated_pct,fill_error_pct,fill_lo_pct,fill_hi_pct\n";
+    for (const auto& r : rob)
+      t << r.variant << "," << fmt("%g", r.fill) << "," << r.reading << "," << reading_unit(r.reading) << "," << fmt("%.3f", r.value) << ","
+        << fmt("%.3f", r.se) << "," << fmt("%.3f", r.base_value) << "," << fmt("%.3f", r.value - r.base_value) << "," << fmt("%.2f", r.est) << ","
+        << fmt("%.2f", r.est - r.fill) << "," << fmt("%.2f", r.lo) << "," << fmt("%.2f", r.hi) << "\n";
+    t.commit();
+  }
+
+  // Held-out fill levels, estimated back.
+  const auto held = runs_of(runs, "baseline", true);
+  if (!held.empty()) {
+    AtomicFile t(join_path(dir, "holdout.csv"));
+    t << "fill_pct,reading,unit,value,se,fill_estimated_pct,fill_sd_pct,fill_lo_pct,fill_hi_pct,within_interval\n";
+    for (const auto* r : held)
+      for (const auto& n : names) {
+        const Reading rd = read_reading(r->summary, n);
+        const FillEstimate e = estimate_fill(fit[n], rd.value, rd.se);
+        t << fmt("%g", r->fill_pct) << "," << n << "," << reading_unit(n) << "," << fmt("%.3f", rd.value) << "," << fmt("%.3f", rd.se) << ","
+          << fmt("%.2f", e.fill_pct) << "," << fmt("%.2f", e.sd_pct) << "," << fmt("%.2f", e.lo_pct) << "," << fmt("%.2f", e.hi_pct) << ","
+          << (e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct ? "yes" : "no") << "\n";
+      }
+    t.commit();
+  }
+
+  // Figures.
+  if (gnuplot_available() && !base.empty()) {
+    const std::string head = gnuplot_png_terminal(1000, 650) + "set output outfile\nset datafile separator ','\nset grid\nset key box opaque outside right\n";
+    std::ostringstream gp;
+    gp << head << "set title 'Calibration: angle of maximum vibration against fill level (" << st.engine << ")'\n"
+       << "set xlabel 'fill level (%)'\nset ylabel 'theta from C in the rotation direction (deg)'\nset offsets 1, 1, 0, 0\n";
+    const char* colors[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c"};
+    gp << "plot 'calibration.csv' skip 1 using 1:2 with linespoints lw 2 lc rgb 'black' title 'theory (paper, Sect. 2)'";
+    for (int k = 0; k < 4; ++k) {
+      const std::string& n = names[size_t(k)];
+      const int c = 3 + 2 * k;
+      gp << ", '' skip 1 using 1:" << c << ":" << c + 1 << " with yerrorbars pt 7 lc rgb '" << colors[k] << "' title '" << n << "'";
+      if (fit[n].ok) gp << ", " << fit[n].a << " + " << fit[n].b << "*x with lines dt 2 lc rgb '" << colors[k] << "' notitle";
+    }
+    gp << "\n";
+    run_gnuplot(dir, "calibration.png", gp.str());
+    std::ostringstream pp;
+    pp << head << "set title 'Calibration: drive power against fill level (" << st.engine << ")'\nset xlabel 'fill level (%)'\n"
+       << "set ylabel 'power of the full mill (kW)'\nset offsets 1, 1, 0, 0\nplot 'calibration.csv' skip 1 using 1:11:12 with yerrorbars pt 7 lc rgb '#9467bd' title 'power'";
+    if (fit["power"].ok) pp << ", " << fit["power"].a << " + " << fit["power"].b << "*x with lines dt 2 lc rgb '#9467bd' notitle";
+    pp << "\n";
+    run_gnuplot(dir, "calibration_power.png", pp.str());
+    if (!rob.empty()) {
+      std::ostringstream rp;
+      rp << gnuplot_png_terminal(1500, 520) << "set output outfile\nset datafile separator ','\nset grid\nset key box opaque top left\n"
+         << "set multiplot layout 1,3 title 'Robustness: fill level estimated with the baseline calibration, minus the true fill'\n"
+         << "set xlabel 'true fill level (%)'\nset ylabel 'estimate - true (% fill)'\nset offsets 1, 1, 1, 1\n";
+      for (const char* n : {"theta_B", "shell_peak", "power"}) {
+        rp << "set title '" << n << "'\nplot ";
+        int k = 0;
+        for (const auto& v : variants) {
+          if (v.name == "baseline") continue;
+          rp << (k ? ", " : "") << "'robustness.csv' skip 1 using 2:((strcol(1) eq '" << v.name << "' && strcol(3) eq '" << n
+             << "') ? $10 : 1/0) with linespoints pt " << 5 + 2 * k << " ps 1.5 lw 2 title '" << v.name << "'";
+          ++k;
+        }
+        rp << ", 0 with lines lc rgb 'black' notitle\n";
+      }
+      rp << "unset multiplot\n";
+      run_gnuplot(dir, "robustness.png", rp.str());
+    }
+  }
+
+  // report.md
+  std::ostringstream md;
+  md << "# Fill-level calibration: " << st.scene << "\n\n"
+     << "Engine " << st.engine << ", coal r = " << st.coal_radius_m << " m, " << runs.size() << " runs, " << st.jobs << " in parallel, "
+     << fmt("%.0f", st.wall_s) << " s wall. Angles: theta from the bottom point C in the direction of the shell's rotation (deg). "
+     << "Each reading's standard error is its sampling error within one run (theta_B: the median's, from the IQR and the number of "
+        "landing flights; peaks: from the peaks of 0.5 s blocks; power: from block means).\n\n"
+     << "## Calibration curve (baseline)\n\n| fill % | theory deg |";
+  for (const auto& n : names) md << " " << n << " " << reading_unit(n) << " |";
+  md << "\n|---|---|";
+  for (size_t k = 0; k < names.size(); ++k) md << "---|";
+  md << "\n";
+  for (const auto* r : base) {
+    md << "| " << fmt("%g", r->fill_pct) << " | " << fmt("%.1f", r->theory_theta_deg) << " |";
+    for (const auto& n : names) {
+      const Reading rd = read_reading(r->summary, n);
+      md << " " << fmt(n == "power" ? "%.4g" : "%.1f", rd.value) << " ± " << fmt(n == "power" ? "%.2g" : "%.1f", rd.se) << " |";
+    }
+    md << "\n";
+  }
+  md << "\n## Lines (weighted least squares) and what one run resolves\n\n| reading | slope per % fill | intercept | chi2/dof scale | "
+        "typical se | fill resolution (95 %, one run) |\n|---|---|---|---|---|---|\n";
+  for (const auto& n : names) {
+    const LinearFit& f = fit[n];
+    const double res = f.ok && f.b != 0 ? 1.96 * typical_se[n] / std::abs(f.b) : NAN;
+    if (!f.ok) {
+      md << "| " << n << " | no line (fewer than two points with a standard error) | | | | |\n";
+      continue;
+    }
+    md << "| " << n << " | " << fmt("%.3f", f.b) << " ± " << fmt("%.3f", std::sqrt(f.var_b)) << " | " << fmt("%.2f", f.a) << " | "
+       << fmt("%.2f", f.scale) << " | " << fmt("%.2f", typical_se[n]) << " | ±" << fmt("%.1f", res) << " % |\n";
+    const bool resolved = f.ok && std::abs(f.b) > 2 * std::sqrt(f.var_b);
+    if (!f.ok) {
+      verdict.push_back(n + ": no calibration line (fewer than two fill levels with a value and a standard error; peaks need >= 3 blocks of 0.5 s)");
+      continue;
+    }
+    verdict.push_back(n + ": " + fmt("%.3f", f.b) + " +- " + fmt("%.3f", std::sqrt(f.var_b)) + " " + reading_unit(n) + " per % fill, " +
+                      (resolved ? "resolved" : "NOT resolved") + " at 2 se; one run reads the fill to +-" + fmt("%.1f", res) + " % (95 %)");
+  }
+  if (!held.empty()) {
+    md << "\n## Held-out fill levels estimated back\n\n| true fill % | reading | value | estimate % | 95 % interval | within |\n|---|---|---|---|---|---|\n";
+    for (const auto* r : held)
+      for (const auto& n : names) {
+        const Reading rd = read_reading(r->summary, n);
+        const FillEstimate e = estimate_fill(fit[n], rd.value, rd.se);
+        const bool in = e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct;
+        md << "| " << fmt("%g", r->fill_pct) << " | " << n << " | " << fmt("%.1f", rd.value) << " | " << fmt("%.1f", e.fill_pct) << " | ["
+           << fmt("%.1f", e.lo_pct) << ", " << fmt("%.1f", e.hi_pct) << "] | " << (in ? "yes" : "no") << " |\n";
+        verdict.push_back("held-out " + fmt("%g", r->fill_pct) + " %, " + n + ": estimated " + fmt("%.1f", e.fill_pct) + " % [" + fmt("%.1f", e.lo_pct) +
+                          ", " + fmt("%.1f", e.hi_pct) + "]" + (in ? "" : " (true fill outside)"));
+      }
+  }
+  if (!rob.empty()) {
+    md << "\n## Robustness: fill estimated with the baseline calibration\n\n";
+    for (const auto& v : variants)
+      if (v.name != "baseline") md << "- `" << v.name << "`: " << v.description << "\n";
+    md << "\n| variant | reading | mean shift | mean fill error % | largest |fill error| % |\n|---|---|---|---|---|\n";
+    for (const auto& v : variants) {
+      if (v.name == "baseline") continue;
+      for (const auto& n : names) {
+        double s = 0, e = 0, m = 0;
+        int k = 0;
+        for (const auto& r : rob)
+          if (r.variant == v.name && r.reading == n && std::isfinite(r.est)) s += r.value - r.base_value, e += r.est - r.fill, m = std::max(m, std::abs(r.est - r.fill)), ++k;
+        md << "| " << v.name << " | " << n << " | " << fmt("%.2f", k ? s / k : NAN) << " " << reading_unit(n) << " | " << fmt("%.1f", k ? e / k : NAN)
+           << " | " << fmt("%.1f", k ? m : NAN) << " |\n";
+        if (n == "theta_B" || n == "shell_peak" || n == "power")
+          verdict.push_back(v.name + ", " + n + ": mean fill error " + fmt("%.1f", k ? e / k : NAN) + " %, largest " + fmt("%.1f", k ? m : NAN) + " %");
+      }
+    }
+  }
+  md << "\nFiles: calibration.csv, calibration.json (read by `millsim estimate`), calibration.png, calibration_power.png"
+     << (rob.empty() ? "" : ", robustness.csv, robustness.png") << (held.empty() ? "" : ", holdout.csv") << "; the runs under runs/.\n";
+  write_file_atomic(join_path(dir, "report.md"), md.str());
+  return verdict;
+}
+
+}  // namespace millsim

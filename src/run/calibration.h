@@ -1,0 +1,56 @@
+// Calibration: the fill-level meter the paper proposes, built from simulated runs. A fill sweep gives,
+// for each reading (an angle of maximum vibration, or the power draw), the calibration curve
+// reading(fill) with its spread; a weighted straight line through it is inverted to estimate the fill
+// level of a new reading, with an interval that carries both the reading's own noise and the line's.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace millsim {
+
+/// A reading of one run: value and standard error (NaN when the run does not give it).
+struct Reading {
+  double value = NAN;  ///< deg for the angles (unwrapped into [90, 450)), kW for the power
+  double se = NAN;     ///< standard error of the value, same unit
+};
+
+/// The readings a calibration uses, in report order:
+///   theta_B      median shell angle B of the tracked flights' impacts on the charge (paper, Sect. 2)
+///   charge_peak  peak of the impact-energy map at B (ShellImpactMap, the paper's construction)
+///   shell_peak   peak of the direct shell impact-energy map (ShellImpactMap)
+///   sensor_peak  peak of the synthetic shell accelerometers (ShellSensor, Part II's method)
+///   power        drive power of the full mill (PowerMeter), kW
+const std::vector<std::string>& calibration_readings();
+/// "deg" or "kW".
+const char* reading_unit(const std::string& reading);
+/// The reading from a run's summary.json.
+Reading read_reading(const nlohmann::json& summary, const std::string& reading);
+
+/// Weighted least-squares line y = a + b x (weights 1 / se^2). When the points scatter more than their
+/// standard errors allow (chi^2 / dof > 1), the parameter covariance is scaled up by chi^2 / dof.
+struct LinearFit {
+  bool ok = false;   ///< at least two points with finite values and positive standard errors
+  int n = 0;         ///< points used
+  double a = 0, b = 0;                      ///< intercept (unit of y) and slope (unit of y per unit of x)
+  double var_a = 0, var_b = 0, cov_ab = 0;  ///< covariance of (a, b), scaled as above
+  double chi2 = 0;                          ///< chi^2 of the residuals (unscaled)
+  double scale = 1;                         ///< max(1, chi^2 / dof) (1 for two points)
+};
+LinearFit weighted_line_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se);
+nlohmann::json to_json(const LinearFit& f);
+LinearFit line_fit_from_json(const nlohmann::json& j);
+
+/// A fill level estimated from one reading.
+struct FillEstimate {
+  bool ok = false;           ///< the calibration line exists and has a non-zero slope
+  bool resolved = false;     ///< the line's slope differs from 0 by more than 2 standard errors
+  double fill_pct = NAN;     ///< (value - a) / b. %
+  double sd_pct = NAN;       ///< standard deviation of the estimate (reading noise and line uncertainty). %
+  double lo_pct = NAN, hi_pct = NAN;  ///< 95 % interval, fill_pct -+ 1.96 sd_pct. %
+};
+/// Inverts the line at `value` with the reading's standard error `value_se` (delta method).
+FillEstimate estimate_fill(const LinearFit& fit, double value, double value_se);
+
+}  // namespace millsim
