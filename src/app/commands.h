@@ -28,5 +28,7 @@ int cmd_crosscheck(int argc, char** argv);
 int cmd_convergence(int argc, char** argv);
 int cmd_calibrate(int argc, char** argv);
 int cmd_estimate(int argc, char** argv);
+int cmd_export(int argc, char** argv);
+int cmd_analyse(int argc, char** argv);
 
 }  // namespace millsim::app

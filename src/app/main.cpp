@@ -20,6 +20,8 @@ const std::vector<Command>& commands() {
       {"crosscheck", "one scene through both engines, metric by metric against stated tolerances", cmd_crosscheck},
       {"convergence", "error against run time: each engine's accuracy knobs swept against a converged reference", cmd_convergence},
       {"calibrate", "the fill-level meter: a fill sweep, calibration curves of the vibration angles and power, robustness", cmd_calibrate},
+      {"export", "export liggghts SCENE: the scene as an MPI-ready LIGGGHTS case (script, STL meshes, particles, run.sh)", cmd_export},
+      {"analyse", "analyse liggghts DIR: a LIGGGHTS case's dumps through millsim's observers (summary.json as millsim run)", cmd_analyse},
       {"estimate", "the fill level from a measured angle (or a run), through a calibration", cmd_estimate},
   };
   return list;

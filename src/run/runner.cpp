@@ -53,7 +53,7 @@ std::string state_hash(const Frame& f) {
 RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   // Everything that can refuse the input happens before the output directory is created.
   const Charge charge = build_charge(scene);
-  std::unique_ptr<Engine> engine = make_engine(scene, charge);
+  std::unique_ptr<Engine> engine = opt.engine_factory ? opt.engine_factory(scene, charge) : make_engine(scene, charge);
   const DrumGeometry geometry = make_drum_geometry(scene);
   if (scene.outputs.shell_sensor) ShellSensor::check_step(ShellSensorSettings{}, engine->info().dt_s);
   if (!opt.out_dir.empty()) make_output_dir(opt.out_dir);

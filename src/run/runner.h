@@ -3,11 +3,13 @@
 // manifest.json. Ctrl-C (SIGINT) ends the run cleanly with what was measured marked as partial.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "charge/charge.h"
 #include "observe/observer.h"
 #include "scene/scene.h"
 
@@ -19,6 +21,8 @@ struct RunOptions {
   std::string command_line;       ///< recorded in manifest.json
   /// Observers added to the ones the scene asks for (tests use this to look at frames).
   std::vector<Observer*> extra_observers;
+  /// Builds the engine instead of make_engine (millsim analyse replays a LIGGGHTS run this way).
+  std::function<std::unique_ptr<Engine>(const Scene&, const Charge&)> engine_factory;
 };
 
 struct RunOutcome {

@@ -1,0 +1,60 @@
+// millsim export liggghts SCENE --out DIR [--full-length] [--np N] [--dump-every S] [--set k=v ...]
+// Writes the scene as an MPI-ready LIGGGHTS case (see liggghts/liggghts_case.h).
+#include <iostream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "charge/charge.h"
+#include "liggghts/liggghts_case.h"
+#include "scene/scene_loader.h"
+#include "util/error.h"
+
+namespace millsim::app {
+
+int cmd_export(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") {
+    std::cout << "usage: millsim export liggghts SCENE --out DIR [--full-length] [--np N] [--dump-every S] [--set k=v ...]\n"
+                 "  liggghts: a LIGGGHTS 3.8 case (input script, STL meshes, particles, run.sh) of the scene; see millsim export liggghts --help\n";
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string target = argv[1];
+  if (target != "liggghts") throw InputError("millsim export: '" + target + "' is not allowed; allowed: liggghts");
+  cxxopts::Options opts("millsim export liggghts",
+                        "Writes SCENE as a LIGGGHTS 3.8 case for MPI: in.mill, particles.data (millsim's charge), meshes/*.stl\n"
+                        "(shell staves, lifter bars, end walls), run.sh (mpirun -np N liggghts) and millsim_case.json. The contact\n"
+                        "law is millsim's spring-dashpot engine's (hooke/stiffness, tangential history), its mapping stated in\n"
+                        "in.mill. Read the results back with millsim analyse liggghts DIR --out OUT.");
+  opts.add_options()
+      ("scene", "scene file", cxxopts::value<std::string>())
+      ("out", "case directory", cxxopts::value<std::string>())
+      ("full-length", "the whole mill length instead of the scene's slice")
+      ("np", "MPI ranks run.sh starts by default", cxxopts::value<int>()->default_value("2"))
+      ("dump-every", "particle dump and torque interval, s (0 = the scene's outputs.timeseries_every_s)", cxxopts::value<double>()->default_value("0"))
+      ("set", "override a scene key, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
+      ("h,help", "print this help");
+  opts.parse_positional({"scene"});
+  opts.positional_help("SCENE");
+  auto r = parse_or_throw(opts, argc - 1, argv + 1);
+  if (handle_help(opts, r)) return 0;
+  if (!r.count("scene")) throw InputError("millsim export liggghts: no SCENE given; allowed: a scene file such as scenes/lab/lab_mill.toml");
+  if (!r.count("out")) throw InputError("millsim export liggghts: --out: missing; allowed: a case directory");
+  std::vector<std::string> sets;
+  if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
+  const std::string path = resolve_scene_path(r["scene"].as<std::string>());
+  if (r.count("full-length")) sets.push_back("run.slice_length_m=" + std::to_string(load_scene(path, sets).mill.length_m));
+  sets.push_back("engine.kind=dem");
+  const Scene scene = load_scene(path, sets);
+  const double every = r["dump-every"].as<double>();
+  if (!(every >= 0)) throw InputError("--dump-every: must be >= 0 s");
+  LiggghtsCaseOptions o;
+  o.ranks = r["np"].as<int>();
+  o.dump_every_s = every;
+  const Charge charge = build_charge(scene);
+  const LiggghtsCaseInfo info = write_liggghts_case(scene, charge, r["out"].as<std::string>(), o);
+  std::cout << "millsim export liggghts: " << info.particles << " particles, dt " << info.dt_s << " s, " << info.total_steps << " steps ("
+            << info.settle_steps << " settling), a dump every " << info.dump_every_steps << " steps (" << info.dumps << " dumps); wrote "
+            << r["out"].as<std::string>() << "\n  run it: sh " << r["out"].as<std::string>() << "/run.sh   (NP=4 sh run.sh for 4 ranks)\n";
+  return 0;
+}
+
+}  // namespace millsim::app

@@ -1,0 +1,211 @@
+#include "liggghts/liggghts_case.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "engine/dem_contact_model.h"
+#include "engine/dem_engine.h"
+#include "engine/drum_geometry.h"
+#include "liggghts/drum_mesh.h"
+#include "util/error.h"
+#include "util/output.h"
+
+namespace millsim {
+namespace {
+
+std::string g(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// LIGGGHTS atom types: 1 ball, 2 coal, 3 shell and lifters, 4 end walls.
+constexpr int kTypes = 4;
+int type_of(Species s) { return s == Species::Ball ? 1 : 2; }
+
+/// The pair type of LIGGGHTS types i, j (1-based). Wall-wall pairs never meet; they take the ball's values.
+PairType pair_of_types(int i, int j) {
+  if (i > j) std::swap(i, j);
+  if (j <= 2) return particle_pair(i == 1 ? Species::Ball : Species::Coal, j == 1 ? Species::Ball : Species::Coal);
+  const Species s = i == 2 ? Species::Coal : Species::Ball;
+  return wall_pair(s, j == 3 ? WallKind::Shell : WallKind::EndWall);
+}
+
+/// A peratomtypepair property: the value of every type pair, row by row.
+std::string matrix(const std::string& id, const std::string& name, const ContactTable& t, const std::function<double(const ContactLaw&)>& value) {
+  std::ostringstream o;
+  o << "fix " << id << " all property/global " << name << " peratomtypepair " << kTypes;
+  for (int i = 1; i <= kTypes; ++i) {
+    o << " &\n   ";
+    for (int j = 1; j <= kTypes; ++j) o << " " << g(value(t[pair_of_types(i, j)]));
+  }
+  return o.str() + "\n";
+}
+
+}  // namespace
+
+LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std::string& dir, const LiggghtsCaseOptions& opt) {
+  std::string rule;
+  const double dt = DemEngine::checked_dt(s, c, &rule);
+  const ContactTable table = make_contact_table(s, c);
+  const double every = opt.dump_every_s > 0 ? opt.dump_every_s : s.outputs.timeseries_every_s;
+  LiggghtsCaseInfo info;
+  info.dt_s = dt;
+  info.dump_every_steps = std::max(1L, std::lround(every / dt));
+  // Settling and the run in whole dump intervals, so that every dump and torque row falls on a step.
+  const long settle_dumps = std::lround(s.run.settle_s / (info.dump_every_steps * dt));
+  const long run_dumps = std::lround(s.run.duration_s / (info.dump_every_steps * dt));
+  info.settle_steps = settle_dumps * info.dump_every_steps;
+  info.total_steps = (settle_dumps + run_dumps) * info.dump_every_steps;
+  info.dumps = settle_dumps + run_dumps + 1;
+  info.particles = int(c.particles.size());
+  if (opt.ranks < 1) throw InputError("--np: must be >= 1");
+  const double settle = info.settle_steps * dt;  // LIGGGHTS time at which the drum starts. s
+
+  make_output_dir(dir);
+  make_output_dir(join_path(dir, "meshes"));
+  const DrumGeometry geom = make_drum_geometry(s);
+  const DrumMesh mesh = make_drum_mesh(geom);
+  write_stl(join_path(dir, "meshes/shell.stl"), "shell", mesh.shell);
+  if (!mesh.lifters.empty()) write_stl(join_path(dir, "meshes/liner.stl"), "liner", mesh.lifters);
+  write_stl(join_path(dir, "meshes/end_walls.stl"), "end_walls", mesh.end_walls);
+
+  // The box holds the drum with its end walls at every angle.
+  const double rho = geom.shell_corner_radius_m() + geom.stave_thickness_m + 0.02, hx = geom.half_length_m + 0.02;
+  {
+    AtomicFile f(join_path(dir, "particles.data"));
+    f << "LIGGGHTS data file written by millsim for scene " << s.name << " (atom-ID atom-type diameter density x y z)\n\n"
+      << c.particles.size() << " atoms\n" << kTypes << " atom types\n\n"
+      << g(-hx) << " " << g(hx) << " xlo xhi\n" << g(-rho) << " " << g(rho) << " ylo yhi\n" << g(-rho) << " " << g(rho) << " zlo zhi\n\nAtoms\n\n";
+    char buf[256];
+    for (size_t i = 0; i < c.particles.size(); ++i) {
+      const Particle& p = c.particles[i];
+      const double density = p.mass_kg / (4.0 / 3.0 * M_PI * p.radius_m * p.radius_m * p.radius_m);  // the particle's own mass exactly
+      std::snprintf(buf, sizeof buf, "%zu %d %.12g %.12g %.12g %.12g %.12g\n", i + 1, type_of(p.species), 2 * p.radius_m, density, p.position_m.x(),
+                    p.position_m.y(), p.position_m.z());
+      f << buf;
+    }
+    f.commit();
+  }
+
+  bool rolling = false;
+  for (const auto& L : table.law) rolling = rolling || L.rolling_m > 0;
+  const double r_mean = 0.25 * (s.balls.smallest_diameter_m() + s.balls.largest_diameter_m());
+  const double skin = s.engine.dem.skin_m > 0 ? s.engine.dem.skin_m : 0.25 * [&] {
+    double r = 1e300;
+    for (const auto& p : c.particles) r = std::min(r, p.radius_m);
+    return c.particles.empty() ? r_mean : r;
+  }();
+  const bool long_mill = 2 * geom.half_length_m > 4 * s.mill.radius_m;
+  std::vector<std::string> meshes = {"shell"};
+  if (!mesh.lifters.empty()) meshes.push_back("liner");
+  meshes.push_back("ends");
+
+  std::ostringstream in;
+  in << "# LIGGGHTS 3.8 input written by millsim " << MILLSIM_VERSION << " for scene '" << s.name << "' (" << s.title << ")\n"
+     << "# Run: sh run.sh (mpirun -np N liggghts -in in.mill); then: millsim analyse liggghts <this directory> --out OUT\n#\n"
+     << "# Frame (millsim scene.h): x is the mill axis, z up, gravity -z; the drum turns about -x; t = 0 when it starts.\n"
+     << "# LIGGGHTS time = millsim time + " << g(settle) << " s (settling with the drum at rest first).\n"
+     << "# Charge: millsim's particles (seed " << s.run.seed << "), " << c.report.balls << " balls (type 1) and " << c.report.coal
+     << " coal (type 2); walls: shell and lifters type 3, end walls type 4.\n#\n"
+     << "# Contact law: millsim's spring-dashpot engine (src/engine/dem_contact_model.h) as LIGGGHTS 'hooke/stiffness' with\n"
+     << "# limitForce on (no attraction) and tangential history. Per pair type (millsim: " << table.stiffness_rule << "):\n"
+     << "#   kn = k_n, kt = k_t = engine.dem.tangential_ratio k_n, coefficientFriction = the scene's friction;\n"
+     << "#   damping: LIGGGHTS multiplies gamman by the contact's effective mass m*, millsim uses c_n = 2 gamma sqrt(m* k_n) with the\n"
+     << "#   damping ratio gamma of the pair's restitution (clamped oscillator); gamman = 2 gamma sqrt(k_n / m*_ref) makes both equal\n"
+     << "#   for a contact of mean-mass partners (m*_ref); lighter or heavier pairs get a restitution a little above or below;\n"
+     << "#   gammat = (c_t / c_n) gamman with c_t / c_n = sqrt(2/7 k_t / k_n).\n";
+  for (int i = 0; i < kPairTypeCount; ++i) {
+    const ContactLaw& L = table.law[size_t(i)];
+    in << "#   " << pair_type_name(PairType(i)) << ": k_n " << g(L.kn_N_m) << " N/m, e " << g(L.restitution) << ", gamma " << g(L.gamma) << ", m*_ref "
+       << g(L.ref_mass_kg) << " kg, contact time " << g(L.duration_s(L.ref_mass_kg)) << " s, friction " << g(L.friction) << "\n";
+  }
+  in << "# Time step " << g(dt) << " s (" << rule << ").\n\n"
+     << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n"
+     << (long_mill ? "processors * 1 1\n" : "") << "read_data particles.data\n"
+     << "neighbor " << g(skin) << " bin\nneigh_modify delay 0\n\n";
+  in << matrix("m1", "kn", table, [](const ContactLaw& L) { return L.kn_N_m; })
+     << matrix("m2", "kt", table, [](const ContactLaw& L) { return L.kt_N_m; })
+     << matrix("m3", "gamman", table, [](const ContactLaw& L) { return 2 * L.gamma * std::sqrt(L.kn_N_m / L.ref_mass_kg); })
+     << matrix("m4", "gammat", table, [](const ContactLaw& L) { return L.ct_over_cn * 2 * L.gamma * std::sqrt(L.kn_N_m / L.ref_mass_kg); })
+     << matrix("m5", "coefficientFriction", table, [](const ContactLaw& L) { return L.friction; });
+  // The wall fix takes the model keywords after its mesh list, the pair style after the models.
+  const std::string wall_model = std::string("model hooke/stiffness tangential history") + (rolling ? " rolling_friction cdt" : "");
+  const std::string model = wall_model + " limitForce on";
+  if (rolling) {
+    in << "# rolling friction: millsim's lever arm mu_r (m) as LIGGGHTS' coefficient mu_r / r with r the mean ball radius " << g(r_mean) << " m\n";
+    in << matrix("m6", "coefficientRollingFriction", table, [&](const ContactLaw& L) { return L.rolling_m / r_mean; });
+  }
+  in << "\npair_style gran " << model << "\npair_coeff * *\ntimestep " << g(dt) << "\n"
+     << "fix gravi all gravity " << g(s.run.gravity_m_s2) << " vector 0.0 0.0 -1.0\n\n"
+     << "fix shell all mesh/surface/stress file meshes/shell.stl type 3 reference_point 0. 0. 0.\n";
+  if (!mesh.lifters.empty()) in << "fix liner all mesh/surface/stress file meshes/liner.stl type 3 reference_point 0. 0. 0.\n";
+  in << "fix ends all mesh/surface/stress file meshes/end_walls.stl type 4 reference_point 0. 0. 0.\n"
+     << "fix walls all wall/gran " << wall_model << " mesh n_meshes " << meshes.size() << " meshes";
+  for (const auto& m : meshes) in << " " << m;
+  in << " limitForce on\n\n# Drum speed: 0 while settling, then a linear ramp over run.spinup_s = " << g(s.run.spinup_s) << " s to " << g(s.mill.speed_rad_s) << " rad/s.\n"
+     << "# (min and max through abs: this LIGGGHTS has no min()/max() in equal-style formulas)\n"
+     << "variable ramp equal (step*" << g(dt) << "-" << g(settle) << ")/" << g(std::max(s.run.spinup_s, 1e-12)) << "\n"
+     << "variable ramp1 equal 0.5*(1.0+v_ramp-abs(1.0-v_ramp))\n"
+     << "variable omega equal " << g(s.mill.speed_rad_s) << "*0.5*(v_ramp1+abs(v_ramp1))\n";
+  for (const auto& m : meshes) in << "fix turn_" << m << " all move/mesh mesh " << m << " rotate/variable origin 0. 0. 0. axis -1. 0. 0. omega v_omega\n";
+  in << "fix integr all nve/sphere\n\n"
+     << "# Torque of the charge on the drum about +x (opposing the rotation when positive): mean over each dump interval.\n"
+     << "variable torque equal ";
+  for (size_t k = 0; k < meshes.size(); ++k) in << (k ? "+" : "") << "f_" << meshes[k] << "[4]";
+  in << "\nfix torque all ave/time 1 " << info.dump_every_steps << " " << info.dump_every_steps << " v_torque file torque.txt\n"
+     << "dump frames all custom " << info.dump_every_steps << " dumps/dump.*.txt id type radius mass x y z vx vy vz omegax omegay omegaz\n"
+     << "dump_modify frames sort id\n"
+     << "thermo_style custom step atoms ke v_omega v_torque cpu\nthermo " << info.dump_every_steps * 10 << "\nthermo_modify lost error norm no\n\n"
+     << "run " << info.total_steps << "\n";
+  write_file_atomic(join_path(dir, "in.mill"), in.str());
+
+  std::ostringstream sh;
+  sh << "#!/bin/sh\n# Runs this LIGGGHTS case on NP MPI ranks (default " << opt.ranks << "); then: millsim analyse liggghts <this directory> --out OUT\n"
+     << "set -e\ncd \"$(dirname \"$0\")\"\nmkdir -p dumps\nrm -f dumps/dump.*.txt torque.txt\nNP=${NP:-" << opt.ranks << "}\n"
+     << "FLAGS=\"\"\nif [ \"$(id -u)\" = 0 ]; then FLAGS=--allow-run-as-root; fi\n"
+     << "exec mpirun $FLAGS -np \"$NP\" liggghts -in in.mill -log log.liggghts -echo none \"$@\"\n";
+  write_file_atomic(join_path(dir, "run.sh"), sh.str());
+  std::filesystem::permissions(join_path(dir, "run.sh"), std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec |
+                                                             std::filesystem::perms::others_exec, std::filesystem::perm_options::add);
+
+  nlohmann::json m;
+  m["millsim_version"] = MILLSIM_VERSION;
+  m["scene_name"] = s.name;
+  m["resolved_scene_toml"] = s.resolved_toml;
+  m["dt_s"] = dt;
+  m["dt_rule"] = rule;
+  m["settle_steps"] = info.settle_steps;
+  m["total_steps"] = info.total_steps;
+  m["dump_every_steps"] = info.dump_every_steps;
+  m["dumps"] = info.dumps;
+  m["particles"] = info.particles;
+  m["balls"] = c.report.balls;
+  m["coal"] = c.report.coal;
+  m["ranks"] = opt.ranks;
+  m["meshes"] = meshes;
+  m["stiffness_rule"] = table.stiffness_rule;
+  write_file_atomic(join_path(dir, "millsim_case.json"), m.dump(2) + "\n");
+  info.manifest = m;
+  return info;
+}
+
+nlohmann::json read_liggghts_manifest(const std::string& dir) {
+  const std::string p = join_path(dir, "millsim_case.json");
+  std::ifstream f(p);
+  if (!f) throw InputError(p + ": cannot be read; allowed: a directory written by millsim export liggghts");
+  try {
+    nlohmann::json j = nlohmann::json::parse(f);
+    for (const char* k : {"resolved_scene_toml", "scene_name", "dt_s", "settle_steps", "total_steps", "dump_every_steps", "particles"})
+      if (!j.contains(k)) throw InputError(p + ": " + k + ": missing; allowed: a millsim_case.json written by millsim export liggghts");
+    return j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(p + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+}
+
+}  // namespace millsim

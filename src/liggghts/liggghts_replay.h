@@ -1,0 +1,48 @@
+// LiggghtsReplay: an Engine that replays a finished LIGGGHTS case (liggghts_case.h) from its dumps, so
+// that `millsim analyse liggghts` runs the same observers as `millsim run`. Each step is the next dump:
+// dt = the dump interval. The drum torque of a frame is LIGGGHTS' mean over the interval that ends at
+// the dump (torque.txt); the drum angle and speed follow the scene's spin-up ramp, as the case drives
+// its meshes. Contacts are not in the dumps: a frame's contacts are the overlaps of its positions with
+// each other and with the drum (millsim's own drum geometry), with no impulses (wall_contacts carry
+// points, normals and overlaps, normal_impulse_Ns = 0).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/engine.h"
+
+namespace millsim {
+
+/// One LIGGGHTS `dump custom` snapshot (id type radius mass x y z vx vy vz omegax omegay omegaz).
+struct LiggghtsDump {
+  long step = 0;
+  std::vector<long> id;
+  std::vector<double> radius_m, mass_kg;            ///< m, kg
+  std::vector<Eigen::Vector3d> x_m, v_m_s, omega_rad_s;  ///< m, m/s, rad/s
+};
+/// Reads a dump file; throws RunError naming the file and line when it is not one.
+LiggghtsDump read_liggghts_dump(const std::string& path);
+/// The torque file of fix ave/time (step value): step -> torque. N m
+std::map<long, double> read_liggghts_torque(const std::string& path);
+/// Total "Loop time" of a LIGGGHTS log (wall s; 0 when the log is missing or has none).
+double liggghts_loop_time_s(const std::string& log_path);
+
+class LiggghtsReplay final : public Engine {
+ public:
+  /// Reads the case's manifest and lists its dumps; throws InputError when the directory is not a
+  /// finished case of this scene and charge (dumps missing, particle count or radii differ).
+  LiggghtsReplay(const Scene& scene, const Charge& charge, const std::string& case_dir);
+  ~LiggghtsReplay() override;
+  void step() override;
+  const Frame& frame() const override;
+  EngineInfo info() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace millsim
