@@ -152,7 +152,7 @@ void ShellImpactMap::finish(nlohmann::json& j, bool) {
   csv.commit();
   if (!gnuplot_available() || !(energy_.total() > 0 || charge_energy_.total() > 0)) return;
   std::ostringstream gp;
-  gp << gnuplot_png_terminal() << "set output outfile\nset datafile separator ','\nset grid\nset key box opaque top left\n"
+  gp << gnuplot_png_terminal() << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque top left\n"
      << "set title 'Shell impact map, " << scene_->name << " (theta from the bottom, in the rotation direction)'\n"
      << "set xlabel 'shell angle theta (deg)'\nset ylabel 'impact energy density (W per deg per m)'\nset xrange [0:360]\nset xtics 30\n";
   if (d.peak.found) gp << "set arrow from " << d.peak.theta_deg << ", graph 0 to " << d.peak.theta_deg << ", graph 1 nohead dt 2 lc rgb '#1f77b4'\n";

@@ -137,7 +137,7 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
 
   // Figures.
   if (gnuplot_available() && !base.empty()) {
-    const std::string head = gnuplot_png_terminal(1000, 650) + "set output outfile\nset datafile separator ','\nset grid\nset key box opaque outside right\n";
+    const std::string head = gnuplot_png_terminal(1000, 650) + "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside right\n";
     std::ostringstream gp;
     gp << head << "set title 'Calibration: angle of maximum vibration against fill level (" << st.engine << ")'\n"
        << "set xlabel 'fill level (%)'\nset ylabel 'theta from C in the rotation direction (deg)'\nset offsets 1, 1, 0, 0\n";
@@ -159,7 +159,7 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
     run_gnuplot(dir, "calibration_power.png", pp.str());
     if (!rob.empty()) {
       std::ostringstream rp;
-      rp << gnuplot_png_terminal(1500, 520) << "set output outfile\nset datafile separator ','\nset grid\nset key box opaque top left\n"
+      rp << gnuplot_png_terminal(1500, 520) << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside bottom center horizontal\n"
          << "set multiplot layout 1,3 title 'Robustness: fill level estimated with the baseline calibration, minus the true fill'\n"
          << "set xlabel 'true fill level (%)'\nset ylabel 'estimate - true (% fill)'\nset offsets 1, 1, 1, 1\n";
       for (const char* n : {"theta_B", "shell_peak", "power"}) {
@@ -168,7 +168,7 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
         for (const auto& v : variants) {
           if (v.name == "baseline") continue;
           rp << (k ? ", " : "") << "'robustness.csv' skip 1 using 2:((strcol(1) eq '" << v.name << "' && strcol(3) eq '" << n
-             << "') ? $10 : 1/0) with linespoints pt " << 5 + 2 * k << " ps 1.5 lw 2 title '" << v.name << "'";
+             << "') ? $10 : 1/0) with points pt " << 5 + 2 * k << " ps 1.5 title '" << v.name << "'";
           ++k;
         }
         rp << ", 0 with lines lc rgb 'black' notitle\n";
