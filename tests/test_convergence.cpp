@@ -49,6 +49,18 @@ TEST_SUITE("convergence") {
     CHECK(meets_tolerance(e, "bullet", "reference", 1e-4));
   }
 
+  TEST_CASE("--reference-engine: one engine's runs judged against the other engine's reference") {
+    std::vector<ConvergenceRun> runs = {run("reference", 1e-4, 100, 1000, 330), run("default", 0, 10, 1030, 334)};
+    ConvergenceRun dem_ref = run("reference", 0.0125, 300, 1100, 326);
+    dem_ref.setting.engine = "dem";
+    runs.push_back(dem_ref);
+    const auto own = convergence_errors(runs), cross = convergence_errors(runs, "dem");
+    CHECK(err(own, "default", 0, "power_W_per_m") == doctest::Approx(0.03));
+    CHECK(err(cross, "default", 0, "power_W_per_m") == doctest::Approx(70.0 / 1100.0));
+    CHECK(err(cross, "default", 0, "theta_B_median_deg") == doctest::Approx(8.0));
+    CHECK(err(cross, "reference", 1e-4, "theta_B_median_deg") == doctest::Approx(4.0));  // Bullet's own finest run, judged too
+  }
+
   TEST_CASE("Pareto front: a run slower and less accurate than another is off it; failed runs are off it") {
     const std::vector<ConvergenceRun> runs = {run("reference", 1e-4, 100, 1000, 330), run("dt_s", 1e-3, 10, 1010, 331),
                                               run("dt_s", 2e-3, 20, 1040, 333),  // slower and worse than 1e-3: dominated

@@ -1,4 +1,5 @@
-// millsim convergence SCENE [--engine bullet,dem] [--duration S] [--quick] --out DIR
+// millsim convergence SCENE [--engine bullet,dem] [--duration S] [--quick] [--reference-engine dem] --out DIR
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 
@@ -25,6 +26,8 @@ int cmd_convergence(int argc, char** argv) {
       ("duration", "rotation time of every run, s (0 = the scene's run.duration_s)", cxxopts::value<double>()->default_value("0"))
       ("set", "override a scene key in every run, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
       ("quick", "two values per knob and a coarser reference (for tests)")
+      ("reference-engine", "judge every engine against this engine's reference run (bullet or dem; default: each its own)",
+       cxxopts::value<std::string>()->default_value(""))
       ("out", "output directory", cxxopts::value<std::string>())
       ("h,help", "print this help");
   opts.parse_positional({"scene"});
@@ -37,6 +40,12 @@ int cmd_convergence(int argc, char** argv) {
   for (const auto& e : parse_list(r["engine"].as<std::string>())) {
     if (e != "bullet" && e != "dem") throw InputError("--engine: '" + e + "' is not allowed; allowed: bullet, dem");
     engines.push_back(e == "dem" ? EngineKind::Dem : EngineKind::Bullet);
+  }
+  const std::string ref_engine = r["reference-engine"].as<std::string>();
+  if (!ref_engine.empty()) {
+    if (ref_engine != "bullet" && ref_engine != "dem") throw InputError("--reference-engine: '" + ref_engine + "' is not allowed; allowed: bullet, dem");
+    if (std::find(engines.begin(), engines.end(), ref_engine == "dem" ? EngineKind::Dem : EngineKind::Bullet) == engines.end())
+      throw InputError("--reference-engine: " + ref_engine + " is not in --engine; allowed: one of the swept engines");
   }
   const double duration = r["duration"].as<double>();
   if (!(duration >= 0)) throw InputError("--duration: must be >= 0 s");
@@ -51,6 +60,9 @@ int cmd_convergence(int argc, char** argv) {
   std::vector<std::pair<ConvergenceSetting, Scene>> plan;
   for (EngineKind e : engines)
     for (const auto& s : convergence_settings(e, r.count("quick") > 0)) {
+      // An engine judged against another engine's reference needs no reference of its own.
+      const bool own_ref = ref_engine.empty() || ref_engine == (e == EngineKind::Dem ? "dem" : "bullet");
+      if (!own_ref && (s.knob == "reference" || s.knob == "reference_check")) continue;
       std::vector<std::string> sets = user;
       sets.push_back(std::string("engine.kind=") + (e == EngineKind::Dem ? "dem" : "bullet"));
       for (const auto& x : s.sets) sets.push_back(x);
@@ -59,6 +71,7 @@ int cmd_convergence(int argc, char** argv) {
     }
   const std::string dir = r["out"].as<std::string>();
   make_output_dir(dir);
+  make_output_dir(join_path(dir, "runs"));
   install_interrupt_handler();
   std::vector<ConvergenceRun> runs;
   for (const auto& [setting, scene] : plan) {
@@ -69,9 +82,12 @@ int cmd_convergence(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (out.interrupted) throw RunError("convergence: interrupted; nothing written");
     runs.push_back({setting, out.summary, wall});
+    // Every run's summary is kept, so that a later comparison need not run it again.
+    write_file_atomic(join_path(join_path(dir, "runs"), setting.engine + "_" + setting.knob + "_" + std::to_string(setting.value) + ".json"),
+                      out.summary.dump(2) + "\n");
     std::cerr << " " << wall << " s wall" << (out.failed ? " (stopped by a health check: " + out.failure.substr(0, 80) + ")" : "") << std::endl;
   }
-  std::cout << write_convergence_outputs(dir, plan.front().second.name, runs);
+  std::cout << write_convergence_outputs(dir, plan.front().second.name, runs, ref_engine);
   std::cout << "wrote " << dir << "/error_vs_runtime.csv, noise.csv, runs.csv, report.md" << std::endl;
   return 0;
 }

@@ -82,12 +82,13 @@ double sampling_error(const nlohmann::json& s, const std::string& key) {
   return kNaN;
 }
 
-std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRun>& runs) {
+std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRun>& runs, const std::string& reference_engine) {
   std::vector<ConvergenceError> out;
   for (const auto& r : runs) {
     const ConvergenceRun* ref = nullptr;
+    const std::string& re = reference_engine.empty() ? r.setting.engine : reference_engine;
     for (const auto& q : runs)
-      if (q.setting.engine == r.setting.engine && q.setting.knob == "reference") ref = &q;
+      if (q.setting.engine == re && q.setting.knob == "reference") ref = &q;
     for (const auto& m : convergence_metrics()) {
       ConvergenceError e;
       e.engine = r.setting.engine;
@@ -151,8 +152,9 @@ std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const 
   return idx;
 }
 
-std::string write_convergence_outputs(const std::string& dir, const std::string& scene_name, const std::vector<ConvergenceRun>& runs) {
-  const auto errors = convergence_errors(runs);
+std::string write_convergence_outputs(const std::string& dir, const std::string& scene_name, const std::vector<ConvergenceRun>& runs,
+                                      const std::string& reference_engine) {
+  const auto errors = convergence_errors(runs, reference_engine);
   std::set<std::string> engines_seen;
   std::vector<std::string> engines;
   for (const auto& r : runs)
@@ -206,14 +208,20 @@ std::string write_convergence_outputs(const std::string& dir, const std::string&
         "from sampling noise. Shoulder and toe carry no noise estimate.\n\n";
   for (const auto& e : engines) {
     const ConvergenceRun *ref = nullptr, *chk = nullptr;
+    const std::string& re = reference_engine.empty() ? e : reference_engine;
     for (const auto& r : runs)
-      if (r.setting.engine == e) {
+      if (r.setting.engine == re) {
         if (r.setting.knob == "reference") ref = &r;
         if (r.setting.knob == "reference_check") chk = &r;
       }
     md << "## " << e << "\n\n";
+    if (re != e) {
+      md << "Judged against the " << re << " engine's reference (--reference-engine " << re << "), not against a run of its own: "
+         << "its own finest setting is not a converged reference (see the README, \"Accuracy against run time\").\n";
+      chk = nullptr;
+    }
     if (ref)
-      md << "Reference: " << [&] {
+      md << "Reference: " << (re != e ? re + " " : "") << [&] {
         std::string t;
         for (const auto& s : ref->setting.sets) t += (t.empty() ? "" : ", ") + s;
         return t;

@@ -55,8 +55,10 @@ struct ConvergenceError {
   double noise = 0;     ///< combined sampling error of run and reference, in the error's unit (NaN if unknown)
 };
 
-/// Errors of every run against its engine's reference (the run with knob "reference").
-std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRun>& runs);
+/// Errors of every run against its engine's reference (the run with knob "reference"), or, when
+/// reference_engine is set, against that engine's reference (an engine whose own finest setting is not
+/// converged is judged against one that is: Bullet against the spring-dashpot engine).
+std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRun>& runs, const std::string& reference_engine = "");
 
 /// Whether a run meets the acceptance (power within 5 %, angles within 3 deg of the reference).
 bool meets_tolerance(const std::vector<ConvergenceError>& errors, const std::string& engine, const std::string& knob, double value);
@@ -72,6 +74,7 @@ double normalised_error(const std::vector<ConvergenceError>& errors, const std::
 
 /// Writes error_vs_runtime.csv, runs.csv, error_vs_runtime.png (if gnuplot is present) and report.md into
 /// `dir`. Returns the report's text.
-std::string write_convergence_outputs(const std::string& dir, const std::string& scene_name, const std::vector<ConvergenceRun>& runs);
+std::string write_convergence_outputs(const std::string& dir, const std::string& scene_name, const std::vector<ConvergenceRun>& runs,
+                                      const std::string& reference_engine = "");
 
 }  // namespace millsim
