@@ -60,7 +60,9 @@ int cmd_analyse(int argc, char** argv) {
   const std::string dir = r["case"].as<std::string>();
   const nlohmann::json m = read_liggghts_manifest(dir);
   // The synthetic shell sensor needs contact impulses, which dumps do not hold.
-  const Scene scene = load_scene_text(m["resolved_scene_toml"].get<std::string>(), join_path(dir, "millsim_case.json"), {"outputs.shell_sensor=false"});
+  // The scene as exported (its name is the exported scene's; messages name the manifest it came from).
+  const Scene scene = load_scene_text(m["resolved_scene_toml"].get<std::string>(), m["scene_name"].get<std::string>() + ".toml",
+                                      {"outputs.shell_sensor=false"});
   CaseFacts facts(m, liggghts_loop_time_s(join_path(dir, "log.liggghts")));
   RunOptions ro;
   ro.out_dir = r["out"].as<std::string>();

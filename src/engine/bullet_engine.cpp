@@ -120,7 +120,7 @@ double BulletEngine::auto_dt(const Scene& s, const Charge& c) {
   if (c.particles.empty()) r_min = 0.5 * s.balls.smallest_diameter_m();
   const double v_shell = s.mill.speed_rad_s * s.mill.radius_m;
   const double v_impact = std::sqrt(v_shell * v_shell + 2 * s.run.gravity_m_s2 * s.mill.radius_m);
-  return std::min(1.0 / 400.0, 0.5 * r_min / v_impact);
+  return std::min(kMaxAutoDt, 0.5 * r_min / v_impact);
 }
 
 BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_drum_geometry(s)) {
@@ -129,7 +129,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
     dt_rule = "scene engine.dt_s";
   } else {
     dt = BulletEngine::auto_dt(s, c);
-    dt_rule = "auto: min(1/400 s, 0.5 r_min / sqrt((omega R)^2 + 2 g R))";
+    dt_rule = "auto: min(1/1000 s, 0.5 r_min / sqrt((omega R)^2 + 2 g R))";
   }
   const auto& bs = s.engine.bullet;
 
