@@ -100,7 +100,10 @@ LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std:
     for (const auto& p : c.particles) r = std::min(r, p.radius_m);
     return c.particles.empty() ? r_mean : r;
   }();
-  const bool long_mill = 2 * geom.half_length_m > 4 * s.mill.radius_m;
+  // Ranks along the axis when the slice is at least 20 ball diameters long: the default split of a slice
+  // (across it, 1 x 1 x 2) left one rank under the bed: 16 000 balls ran slower on 2 ranks than on 1
+  // (64.6 s against 58.3 s), while 64 000 balls split along the axis ran 1.87x faster on 2.
+  const bool long_mill = 2 * geom.half_length_m >= 20 * s.balls.largest_diameter_m();
   std::vector<std::string> meshes = {"shell"};
   if (!mesh.lifters.empty()) meshes.push_back("liner");
   meshes.push_back("ends");
