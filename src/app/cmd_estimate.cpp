@@ -10,17 +10,13 @@
 #include "app/commands.h"
 #include "run/calibration.h"
 #include "util/error.h"
+#include "util/format.h"
 #include "util/output.h"
 
 namespace millsim::app {
 namespace {
 
-std::string fmt(const char* f, double v) {
-  if (!std::isfinite(v)) return "n/a";
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string fmt(const char* f, double v) { return format_number(f, v, "n/a"); }
 
 std::string line(const std::string& reading, const Reading& rd, const FillEstimate& e) {
   std::string s = reading + " = " + fmt("%.2f", rd.value) + " " + reading_unit(reading) + " (se " + fmt("%.2f", rd.se) + "): ";

@@ -5,13 +5,12 @@
 #include <sstream>
 
 #include "theory/theory.h"
+#include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
 
 namespace millsim {
 namespace {
-
-nlohmann::json maybe(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 /// Signed difference a - b wrapped into [-180, 180). deg
 double angle_diff(double a, double b) { return wrap_deg(a - b + 180.0) - 180.0; }
@@ -119,15 +118,15 @@ void ShellImpactMap::finish(nlohmann::json& j, bool) {
   j["shell_impact_energy_J"] = energy_.total();
   j["shell_impact_min_approach_m_s"] = s_.min_approach_m_s;
   j["shell_impact_smoothing_sigma_deg"] = s_.smoothing_sigma_deg;
-  j["theta_peak_shell_deg"] = d.peak.found ? maybe(d.peak.theta_deg) : nlohmann::json(nullptr);
-  j["theta_peak_width_deg"] = d.peak.found ? maybe(d.peak.width_deg) : nlohmann::json(nullptr);
-  j["theta_peak_shell_se_deg"] = maybe(d.se_deg);
+  j["theta_peak_shell_deg"] = d.peak.found ? json_number(d.peak.theta_deg) : nlohmann::json(nullptr);
+  j["theta_peak_width_deg"] = d.peak.found ? json_number(d.peak.width_deg) : nlohmann::json(nullptr);
+  j["theta_peak_shell_se_deg"] = json_number(d.se_deg);
   j["theta_peak_blocks"] = d.blocks;
   j["charge_impacts"] = charge_impacts_;
-  j["theta_peak_charge_deg"] = c.peak.found ? maybe(c.peak.theta_deg) : nlohmann::json(nullptr);
-  j["theta_peak_charge_width_deg"] = c.peak.found ? maybe(c.peak.width_deg) : nlohmann::json(nullptr);
-  j["theta_peak_charge_se_deg"] = maybe(c.se_deg);
-  j["theta_peak_load_deg"] = load.peak.found ? maybe(load.peak.theta_deg) : nlohmann::json(nullptr);
+  j["theta_peak_charge_deg"] = c.peak.found ? json_number(c.peak.theta_deg) : nlohmann::json(nullptr);
+  j["theta_peak_charge_width_deg"] = c.peak.found ? json_number(c.peak.width_deg) : nlohmann::json(nullptr);
+  j["theta_peak_charge_se_deg"] = json_number(c.se_deg);
+  j["theta_peak_load_deg"] = load.peak.found ? json_number(load.peak.theta_deg) : nlohmann::json(nullptr);
   if (dir_.empty()) return;
 
   // Densities per second of the window and per metre of mill length.

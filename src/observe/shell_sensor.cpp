@@ -5,11 +5,9 @@
 
 #include "theory/theory.h"
 #include "util/error.h"
+#include "util/format.h"
 
 namespace millsim {
-namespace {
-nlohmann::json maybe(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-}  // namespace
 
 void ShellSensor::check_step(const ShellSensorSettings& s, double dt) {
   if (!(0.5 / dt > s.highpass_hz))
@@ -86,9 +84,9 @@ void ShellSensor::finish(nlohmann::json& j, bool) {
   j["shell_sensors"] = s_.sensors;
   j["shell_sensor_reach_m"] = s_.reach_m;
   j["shell_sensor_highpass_hz"] = s_.highpass_hz;
-  j["theta_peak_sensor_deg"] = p.peak.found ? maybe(p.peak.theta_deg) : nlohmann::json(nullptr);
-  j["theta_peak_sensor_width_deg"] = p.peak.found ? maybe(p.peak.width_deg) : nlohmann::json(nullptr);
-  j["theta_peak_sensor_se_deg"] = maybe(p.se_deg);
+  j["theta_peak_sensor_deg"] = p.peak.found ? json_number(p.peak.theta_deg) : nlohmann::json(nullptr);
+  j["theta_peak_sensor_width_deg"] = p.peak.found ? json_number(p.peak.width_deg) : nlohmann::json(nullptr);
+  j["theta_peak_sensor_se_deg"] = json_number(p.se_deg);
   if (dir_.empty()) return;
   csv_->commit();
   // Mean-square vibration per sensor pass: the sensors spend n dt / 360 * bin of every step in a bin.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "util/format.h"
 #include "util/stats.h"
 
 namespace millsim {
@@ -87,7 +88,7 @@ void Tracker::finish(nlohmann::json& j, bool) {
     vGy.push_back(fl.detach_v_m_s.y());
     vGz.push_back(fl.detach_v_m_s.z());
   }
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const auto num = json_number;
   j["flights"] = w.size();
   j["flights_landing"] = landing;
   j["flights_midair"] = w.size() - landing;

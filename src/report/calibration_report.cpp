@@ -7,19 +7,14 @@
 #include <sstream>
 
 #include "run/calibration.h"
+#include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
 
 namespace millsim {
 namespace {
 
-std::string fmt(const char* f, double v) {
-  if (!std::isfinite(v)) return "n/a";
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-nlohmann::json maybe(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+std::string fmt(const char* f, double v) { return format_number(f, v, "n/a"); }
 
 /// Baseline (non-holdout) runs sorted by fill.
 std::vector<const CalibrationRun*> runs_of(const std::vector<CalibrationRun>& runs, const std::string& variant, bool holdout) {
@@ -67,12 +62,12 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
     for (const auto* r : base) {
       const Reading rd = read_reading(r->summary, name);
       x.push_back(r->fill_pct), y.push_back(rd.value), se.push_back(rd.se);
-      pts.push_back({{"fill_pct", r->fill_pct}, {"value", maybe(rd.value)}, {"se", maybe(rd.se)}});
+      pts.push_back({{"fill_pct", r->fill_pct}, {"value", json_number(rd.value)}, {"se", json_number(rd.se)}});
       if (std::isfinite(rd.se)) sum_se += rd.se, ++n_se;
     }
     fit[name] = weighted_line_fit(x, y, se);
     typical_se[name] = n_se ? sum_se / n_se : NAN;
-    cj["readings"][name] = {{"unit", reading_unit(name)}, {"points", pts}, {"fit", to_json(fit[name])}, {"typical_se", maybe(typical_se[name])}};
+    cj["readings"][name] = {{"unit", reading_unit(name)}, {"points", pts}, {"fit", to_json(fit[name])}, {"typical_se", json_number(typical_se[name])}};
   }
   write_file_atomic(join_path(dir, "calibration.json"), cj.dump(2) + "\n");
   {

@@ -10,6 +10,7 @@
 #include "report/empirical_power.h"
 #include "report/theory_report.h"
 #include "scene/static_bed.h"
+#include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
 
@@ -34,12 +35,7 @@ double num2(const nlohmann::json& j, const char* key, int i) {
   return j[key][i].get<double>();
 }
 
-std::string fmt(const char* f, double v) {
-  if (!std::isfinite(v)) return "nan";
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string fmt(const char* f, double v) { return format_number(f, v, "nan"); }
 
 /// Splits one CSV line.
 std::vector<std::string> split_csv(const std::string& line) {

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
 
@@ -16,11 +17,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string fmt(const char* f, double v) { return format_number(f, v); }
 
 double num(const nlohmann::json& j, const std::string& key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : kNaN;
