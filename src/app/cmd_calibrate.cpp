@@ -98,6 +98,8 @@ int cmd_calibrate(int argc, char** argv) {
   if (r.count("set")) user = r["set"].as<std::vector<std::string>>();
   const std::string path = resolve_scene_path(r["scene"].as<std::string>());
 
+  // The scene as written (without the sweep's overrides): whether it has coal, and the coal's radius.
+  const Scene written = load_scene(path, {});
   std::vector<CalibrationVariant> variants = {{"baseline", "the scene as given", {}}};
   if (r.count("robustness")) {
     const auto v = robustness_variants(load_scene(path, user));
@@ -115,7 +117,7 @@ int cmd_calibrate(int argc, char** argv) {
     if (coal_variant && fill == 0) return;  // no coal: the baseline run stands in
     std::vector<std::string> sets = {"outputs.tracker=true", "outputs.profile=true", "outputs.shell_impacts=true", "outputs.shell_sensor=true",
                                      "engine.kind=" + engine};
-    if (fill > 0 || load_scene(path, {}).coal.present) sets.push_back("charge.coal.fill_pct=" + num_text(fill));
+    if (fill > 0 || written.coal.present) sets.push_back("charge.coal.fill_pct=" + num_text(fill));
     if (fill > 0 && coal_r > 0) sets.push_back("charge.coal.radius_m=" + num_text(coal_r));
     sets.insert(sets.end(), user.begin(), user.end());
     sets.insert(sets.end(), v.sets.begin(), v.sets.end());
@@ -156,7 +158,7 @@ int cmd_calibrate(int argc, char** argv) {
   CalibrationSettings st;
   st.scene = path;
   st.engine = engine;
-  st.coal_radius_m = coal_r > 0 ? coal_r : load_scene(path, {}).coal.radius_m;
+  st.coal_radius_m = coal_r > 0 ? coal_r : written.coal.radius_m;
   st.overrides = user;
   st.jobs = jobs;
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
