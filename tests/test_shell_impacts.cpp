@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <random>
 #include <unistd.h>
@@ -114,6 +115,19 @@ Scene synthetic_scene() {
 }
 
 
+/// Runs frames 0..steps of the stream, each passed through `shape`, through the observer in the synthetic
+/// mill, and returns the summary fields it writes.
+nlohmann::json feed(Observer& o, ImpactStream& st, int steps, const std::function<Frame(Frame)>& shape = [](Frame f) { return f; }) {
+  const Scene scene = synthetic_scene();
+  const DrumGeometry geom = make_drum_geometry(scene);
+  RunContext ctx{scene, geom, EngineInfo{}, ""};
+  o.begin(ctx, shape(st.frame(0)));
+  for (int k = 1; k <= steps; ++k) o.observe(shape(st.frame(k)));
+  nlohmann::json j;
+  o.finish(j, false);
+  return j;
+}
+
 }  // namespace
 
 TEST_SUITE("impacts") {
@@ -144,15 +158,9 @@ TEST_SUITE("impacts") {
 
   TEST_CASE("shell impact map: a synthetic impact stream of known angle gives that angle within 0.5 deg") {
     ImpactStream st;
-    const Scene scene = synthetic_scene();
-    const DrumGeometry geom = make_drum_geometry(scene);
     ShellImpactMap map;
-    RunContext ctx{scene, geom, EngineInfo{}, ""};
-    map.begin(ctx, st.frame(0));
     const int steps = 3000;  // 6 s, ~1.8 revolutions, ~30 000 impacts
-    for (int k = 1; k <= steps; ++k) map.observe(st.frame(k));
-    nlohmann::json j;
-    map.finish(j, false);
+    const nlohmann::json j = feed(map, st, steps);
     // Impacts: one per impactor strike; the resting balls and the chatter are not impacts.
     long strikes = 0;
     for (int k = 1; k <= steps; ++k)
@@ -175,14 +183,8 @@ TEST_SUITE("impacts") {
 
   TEST_CASE("shell sensor: impulses at a fixed angle while the shell turns give that angle within 0.5 deg") {
     ImpactStream st;
-    const Scene scene = synthetic_scene();
-    const DrumGeometry geom = make_drum_geometry(scene);
     ShellSensor sensor;
-    RunContext ctx{scene, geom, EngineInfo{}, ""};
-    sensor.begin(ctx, st.frame(0));
-    for (int k = 1; k <= 3000; ++k) sensor.observe(st.frame(k));
-    nlohmann::json j;
-    sensor.finish(j, false);
+    const nlohmann::json j = feed(sensor, st, 3000);
     REQUIRE(j["theta_peak_sensor_deg"].is_number());
     const double peak = j["theta_peak_sensor_deg"].get<double>();
     INFO("sensor peak ", peak, " width ", j["theta_peak_sensor_width_deg"].get<double>());
@@ -192,29 +194,21 @@ TEST_SUITE("impacts") {
   TEST_CASE("shell sensor: a steady load does not vibrate, a steady load with impacts peaks at the impacts") {
     // A constant, smooth load band (the charge's weight in the fixed frame) and nothing else: the high-pass
     // leaves only the passes' edges, far below an impact stream's energy.
-    const Scene scene = synthetic_scene();
-    const DrumGeometry geom = make_drum_geometry(scene);
-    ImpactStream st;
+    // Two streams of the same seed: the same frames, with and without their impacts.
+    ImpactStream st_quiet, st_loud;
     ShellSensor quiet, loud;
-    RunContext ctx{scene, geom, EngineInfo{}, ""};
-    auto load = [&](Frame f, bool impacts) {
-      if (!impacts) f.wall_contacts.clear();
-      for (int a = 200; a <= 340; a += 2) f.wall_contacts.push_back(shell_contact(0, a, 2e-2 * f.dt_s / 2e-3));
-      return f;
+    auto load = [](bool impacts) {
+      return [impacts](Frame f) {
+        if (!impacts) f.wall_contacts.clear();
+        for (int a = 200; a <= 340; a += 2) f.wall_contacts.push_back(shell_contact(0, a, 2e-2 * f.dt_s / 2e-3));
+        return f;
+      };
     };
-    quiet.begin(ctx, load(st.frame(0), false));
-    loud.begin(ctx, load(st.frame(0), true));
-    for (int k = 1; k <= 3000; ++k) {
-      const Frame f = st.frame(k);
-      quiet.observe(load(f, false));
-      loud.observe(load(f, true));
-    }
-    nlohmann::json jq, jl;
-    quiet.finish(jq, false);
-    loud.finish(jl, false);
+    feed(quiet, st_quiet, 3000, load(false));
+    const nlohmann::json jl = feed(loud, st_loud, 3000, load(true));
     CHECK(quiet.vibration().total() < 0.05 * loud.vibration().total());
     REQUIRE(jl["theta_peak_sensor_deg"].is_number());
-    CHECK(std::abs(jl["theta_peak_sensor_deg"].get<double>() - st.theta0) < 1.0);
+    CHECK(std::abs(jl["theta_peak_sensor_deg"].get<double>() - st_loud.theta0) < 1.0);
   }
 
   TEST_CASE("a lab-mill run with both observers writes the maps and the peak angles") {
