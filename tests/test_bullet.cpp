@@ -14,8 +14,8 @@ using namespace millsim;
 using namespace millsim::test;
 
 TEST_SUITE("bullet") {
-  TEST_CASE("restitution: two balls of mass ratio 1 and 100, and a ball on a wall, at 0.3-7 m/s, within +-0.03") {
-    for (double dt : {0.0, 1.0 / 1000}) {  // the automatic step and a finer one
+  TEST_CASE("restitution: two balls of mass ratio 1 and 100, and a ball on a wall, at 0.3-7 m/s, within +-0.03, at every step from 1/250 to 1/10 000 s") {
+    for (double dt : {0.0, 1.0 / 250, 1.0 / 1000, 1.0 / 10000}) {  // the automatic step and the ladder 1/250 ... 1/10 000 s
       for (double e_set : {0.3, 0.6, 0.9}) {
         Scene s = collision_scene(EngineKind::Bullet, e_set);
         s.engine.dt_s = dt;

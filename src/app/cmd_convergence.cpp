@@ -17,7 +17,7 @@ namespace millsim::app {
 
 int cmd_convergence(int argc, char** argv) {
   cxxopts::Options opts(argv[0], "Error against run time: sweep each engine's accuracy knobs on one scene (Bullet: time step\n"
-                                 "1/240-1/5000 s, solver iterations 10-100; DEM: time step fraction of the contact time,\n"
+                                 "1/250-1/10 000 s, solver iterations 10-50; DEM: time step fraction of the contact time,\n"
                                  "contact time 4-0.25 ms), compare every run with the engine's finest (reference) run, and write\n"
                                  "DIR/error_vs_runtime.csv, noise.csv, runs.csv, error_vs_runtime.png and report.md.");
   opts.add_options()

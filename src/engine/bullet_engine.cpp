@@ -76,7 +76,8 @@ btTransform drum_transform(double phi) {
 /// Motion state of a drum body: the pose at the drum angle the engine sets before each step.
 /// Bullet reads it in saveKinematicState() and derives the body's velocity from the change of pose.
 struct DrumMotionState final : btMotionState {
-  double phi = 0;
+  double phi = 0;    // drum angle at the end of the step. rad
+  double omega = 0;  // drum angular speed over the step (magnitude; the vector is (-omega, 0, 0)). rad/s
   void getWorldTransform(btTransform& t) const override { t = drum_transform(phi); }
   void setWorldTransform(const btTransform&) override {}
 };
@@ -106,6 +107,7 @@ struct BulletEngine::Impl {
   Impl(const Scene& s, const Charge& c);
   ~Impl();
   void build_drum();
+  void set_drum_velocity();
   void build_particles(const Charge& c);
   void read_state();
   void read_contacts();
@@ -154,13 +156,24 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   // with larger margins; with a 5 mm margin SAP wins at every size measured here).
   const double ext = s.mill.radius_m + s.mill.stave_thickness_m + s.run.slice_length_m + 1.0;
   if (bs.broadphase == "sap")
+    // Handles for every body: the particles, the shell segments and the two end walls (a shell of more
+    // than ~60 segments overflowed a particles + 64 capacity and crashed).
     broadphase = std::make_unique<bt32BitAxisSweep3>(btVector3(-ext, -ext, -ext), btVector3(ext, ext, ext),
-                                                     unsigned(c.particles.size() + 64));
+                                                     unsigned(c.particles.size() + s.engine.bullet.shell_segments + 2 + 16));
   else
     broadphase = std::make_unique<btDbvtBroadphase>();
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), &solver, &config);
   world->setGravity(btVector3(0, 0, btScalar(-s.run.gravity_m_s2)));
   world->getDispatchInfo().m_useContinuous = false;  // CCD covers neither compounds nor two fast bodies
+  // Bullet derives a kinematic body's velocity from its change of pose in saveKinematicState(), through
+  // acos of the rotation quaternion's w = cos(omega dt / 2). In single precision w rounds to 1 once
+  // omega dt < ~7e-4 rad: the paper drum (omega = 1.84 rad/s) then moves at 0 m/s in every contact below
+  // ~1/2600 s, and at 1/1000 s its speed scatters from -8 % to -1 % step by step (mean -2.3 %). The
+  // pre-tick callback runs after saveKinematicState() and before the contacts are solved: it sets the
+  // drum's exact angular velocity, so friction and restitution see the shell speed at any step.
+  if (bs.drum_velocity == "exact")
+    world->setInternalTickCallback([](btDynamicsWorld* w, btScalar) { static_cast<Impl*>(w->getWorldUserInfo())->set_drum_velocity(); },
+                                   this, /*isPreTick=*/true);
 
   auto& si = world->getSolverInfo();
   // Heavy balls on light coal (mass ratio 40-150) need more iterations: on the 5 % paper slice 10
@@ -284,6 +297,14 @@ void BulletEngine::Impl::build_drum() {
   }
 }
 
+void BulletEngine::Impl::set_drum_velocity() {
+  const btVector3 w(btScalar(-drum_state.omega), 0, 0);
+  for (auto& b : drum) {
+    b->setLinearVelocity(btVector3(0, 0, 0));  // body origins lie on the axis
+    b->setAngularVelocity(w);
+  }
+}
+
 void BulletEngine::Impl::build_particles(const Charge& c) {
   btSphereShape* coal_shape = nullptr;
   for (size_t i = 0; i < c.particles.size(); ++i) {
@@ -403,6 +424,7 @@ void BulletEngine::step() {
   m.frame.drum_speed_rad_s = w;
   m.frame.drum_angle_rad += w * m.dt;
   m.drum_state.phi = m.frame.drum_angle_rad;
+  m.drum_state.omega = w;
   // One internal step of exactly dt per call (maxSubSteps = 0: no interpolation, no accumulator).
   m.world->stepSimulation(btScalar(m.dt), 0, btScalar(m.dt));
   m.frame.step += 1;
@@ -425,7 +447,8 @@ EngineInfo BulletEngine::info() const {
   o << "iterations=" << impl_->iterations << " split_threshold_m=" << bs.split_penetration_threshold_m
     << " restitution_threshold_m_s=" << bs.restitution_velocity_threshold_m_s << " breaking_threshold_m="
     << bs.contact_breaking_threshold_m << " dbvt_margin_m=" << bs.dbvt_margin_m << " erp=" << bs.erp
-    << " segments=" << bs.shell_segments << " friction_directions=" << bs.friction_directions;
+    << " segments=" << bs.shell_segments << " friction_directions=" << bs.friction_directions
+    << " drum_velocity=" << bs.drum_velocity;
   i.settings = o.str();
   return i;
 }

@@ -32,13 +32,16 @@ std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool qui
   if (engine == EngineKind::Bullet) {
     const std::string e = "bullet";
     s.push_back({e, "default", 0, {}, true});
-    const std::vector<double> dts = quick ? std::vector<double>{1.0 / 240, 1.0 / 1000} : std::vector<double>{1.0 / 240, 1.0 / 480, 1.0 / 1000, 1.0 / 2000};
+    const std::vector<double> dts = quick ? std::vector<double>{1.0 / 240, 1.0 / 1000}
+                                          : std::vector<double>{1.0 / 250, 1.0 / 500, 1.0 / 1000, 1.0 / 2000, 1.0 / 5000};
     for (double dt : dts) s.push_back({e, "dt_s", dt, {"engine.dt_s=" + fmt("%.9g", dt)}, false});
     const std::vector<int> its = quick ? std::vector<int>{20} : std::vector<int>{20, 50};
     for (int it : its) s.push_back({e, "solver_iterations", double(it), {"engine.bullet.solver_iterations=" + std::to_string(it)}, false});
     // Reference: the finest of both knobs; its check one notch coarser in both.
-    const double ref_dt = quick ? 1.0 / 2000 : 1.0 / 5000, chk_dt = quick ? 1.0 / 1000 : 1.0 / 2000;
-    const int ref_it = quick ? 50 : 100, chk_it = quick ? 20 : 50;
+    // Since the drum's velocity is set exactly (bullet_engine.cpp), Bullet converges with the step: the
+    // reference is 1/10 000 s, the finest step of the ladder the issue asked for.
+    const double ref_dt = quick ? 1.0 / 2000 : 1.0 / 10000, chk_dt = quick ? 1.0 / 1000 : 1.0 / 5000;
+    const int ref_it = 50, chk_it = 20;
     s.push_back({e, "reference", ref_dt,
                  {"engine.dt_s=" + fmt("%.9g", ref_dt), "engine.bullet.solver_iterations=" + std::to_string(ref_it)}, false});
     s.push_back({e, "reference_check", chk_dt,

@@ -114,6 +114,9 @@ struct BulletSettings {
   int friction_directions = 2;                    ///< 1 (Bullet's default, along the slip) or 2 (the whole tangent plane)
   bool wall_speculative = false;                  ///< solve wall contacts before they touch (Bullet's default; eats the bounce)
   int shell_segments = 24;                        ///< kinematic bodies the shell is split into (12-48 measured best)
+  /// The drum's velocity in the contacts: "exact" (omega set on every drum body each step) or "derived"
+  /// (Bullet's own: from the change of pose, which single precision quantises to 0 below ~1/3000 s).
+  std::string drum_velocity = "exact";
 };
 
 struct DemSettings {

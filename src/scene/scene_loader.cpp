@@ -404,6 +404,7 @@ Scene read_scene(const toml::table& root, Context& ctx) {
     bs.friction_directions = static_cast<int>(b.integer("friction_directions", bs.friction_directions));
     bs.broadphase = b.string("broadphase", bs.broadphase, {"sap", "dbvt"});
     bs.shell_segments = static_cast<int>(b.integer("shell_segments", bs.shell_segments));
+    bs.drum_velocity = b.string("drum_velocity", bs.drum_velocity, {"exact", "derived"});
     b.finish();
     Reader d = engine.table("dem");
     auto& ds = s.engine.dem;
