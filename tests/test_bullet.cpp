@@ -57,28 +57,32 @@ TEST_SUITE("bullet") {
     CHECK(std::abs(e->frame().position_m[0].z() - (0.3 - 0.5 * 9.81 * t * t)) < 9.81 * 1e-3 * t);  // O(dt) of the exact parabola
   }
 
-  TEST_CASE("a resting bed stays still: the lab mill settled with the drum at rest") {
-    const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"run.settle_s=2.0"});
-    const Charge c = build_charge(s);
-    auto e = make_engine(s, c);
-    while (e->frame().time_s < -0.3) e->step();
-    const auto p0 = e->frame().position_m;
-    double max_overlap = 0;
-    const double dt = e->info().dt_s;
-    while (e->frame().time_s + dt < 0) {  // stop before the step in which the drum starts
-      e->step();
-      max_overlap = std::max(max_overlap, e->frame().max_overlap_rel);
+  TEST_CASE("a resting bed stays still: the lab mill settled with the drum at rest, at the automatic step and at 1/5000 s") {
+    // Measured mean creep over 0.3 s: 0.79 mm (1/250 s), 0.31 mm (1/1000 s), 0.15 mm (1/5000 s), 0.11 mm (1/10 000 s).
+    for (const char* step : {"engine.dt_s=0", "engine.dt_s=0.0002"}) {
+      INFO(step);
+      const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"run.settle_s=2.0", step});
+      const Charge c = build_charge(s);
+      auto e = make_engine(s, c);
+      while (e->frame().time_s < -0.3) e->step();
+      const auto p0 = e->frame().position_m;
+      double max_overlap = 0;
+      const double dt = e->info().dt_s;
+      while (e->frame().time_s + dt < 0) {  // stop before the step in which the drum starts
+        e->step();
+        max_overlap = std::max(max_overlap, e->frame().max_overlap_rel);
+      }
+      double disp = 0, speed = 0;
+      for (size_t i = 0; i < p0.size(); ++i) {
+        disp += (e->frame().position_m[i] - p0[i]).norm();
+        speed += e->frame().velocity_m_s[i].norm();
+      }
+      disp /= p0.size();
+      speed /= p0.size();
+      CHECK(disp < 1e-3);   // mean creep over the last 0.3 s below 1 mm
+      CHECK(speed < 0.01);  // mean speed below 1 cm/s
+      CHECK(max_overlap < 0.1);
     }
-    double disp = 0, speed = 0;
-    for (size_t i = 0; i < p0.size(); ++i) {
-      disp += (e->frame().position_m[i] - p0[i]).norm();
-      speed += e->frame().velocity_m_s[i].norm();
-    }
-    disp /= p0.size();
-    speed /= p0.size();
-    CHECK(disp < 1e-3);   // mean creep over the last 0.3 s below 1 mm
-    CHECK(speed < 0.01);  // mean speed below 1 cm/s
-    CHECK(max_overlap < 0.1);
   }
 }
 

@@ -113,4 +113,26 @@ TEST_SUITE("bullet") {
       CHECK(j["detach_theta_iqr_deg"].get<double>() < 4.0);
     }
   }
+
+  TEST_CASE("a ball carried by a lifter face leaves it at the same angle at 1/1000 and 1/10 000 s, and where the DEM's does") {
+    // One 30 mm ball in the laboratory drum with its 8 lifter bars (friction 0.5, restitution 0.3): the
+    // ball rides in the corner of a bar and the shell. Measured: Bullet 168.96 deg (1/1000 s), 168.26
+    // (1/10 000 s), the DEM 168.83.
+    auto detach = [](const std::vector<std::string>& extra) {
+      std::vector<std::string> sets = {"charge.ball_diameter_min_m=0.03", "charge.ball_diameter_max_m=0.03", "charge.ball_load_kg=0.6",
+                                       "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=6.0"};
+      sets.insert(sets.end(), extra.begin(), extra.end());
+      RunOptions ro;
+      const RunOutcome out = run_scene(load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets), ro);
+      REQUIRE_FALSE(out.failed);
+      REQUIRE(out.summary["flights"].get<int>() >= 3);
+      return out.summary["detach_theta_median_deg"].get<double>();
+    };
+    const double coarse = detach({"engine.kind=bullet", dt_set(1.0 / 1000)});
+    const double fine = detach({"engine.kind=bullet", dt_set(1.0 / 10000)});
+    const double dem = detach({"engine.kind=dem"});
+    INFO("lifter detachment: Bullet " << coarse << " deg (1/1000 s), " << fine << " deg (1/10 000 s); DEM " << dem << " deg");
+    CHECK(std::abs(coarse - fine) < 1.5);
+    CHECK(std::abs(fine - dem) < 1.5);
+  }
 }
