@@ -1,5 +1,5 @@
 // BulletEngine: balls and coal as Bullet rigid spheres in a kinematic rotating drum.
-// See shared/design/BULLET-NOTES.md and README "Bullet engine" for the measured facts behind the settings.
+// See docs/bullet.md and README "The Bullet engine" for the measured facts behind the settings.
 #pragma once
 
 #include <memory>
