@@ -4,6 +4,7 @@
 
 #include "app/commands.h"
 #include "util/error.h"
+#include "util/exit_guard.h"
 
 namespace millsim::app {
 
@@ -37,7 +38,8 @@ void print_usage() {
   for (const auto& c : millsim::app::commands()) std::cout << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
   std::cout << "\nUnits are SI; angles are in degrees, theta measured on the shell from the bottom point C\n"
                "in the direction of the shell's rotation (README, 'Angle convention').\n"
-               "Exit status: 0 ok, 2 bad input, 3 numerical trouble in a run, 130 interrupted.\n";
+               "Exit status: 0 ok, 2 bad input, 3 numerical trouble in a run, 70 internal error (a bug: please report it),\n"
+               "130 interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM).\n";
 }
 
 }  // namespace
@@ -55,15 +57,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[1], c.name) != 0) continue;
     std::string prog = std::string("millsim ") + c.name;
     argv[1] = prog.data();
-    try {
-      return c.run(argc - 1, argv + 1);
-    } catch (const millsim::InputError& e) {
-      std::cerr << "millsim: error: " << e.what() << std::endl;
-      return millsim::kExitInput;
-    } catch (const millsim::RunError& e) {
-      std::cerr << "millsim: run failed: " << e.what() << std::endl;
-      return millsim::kExitRun;
-    }
+    return millsim::run_guarded([&] { return c.run(argc - 1, argv + 1); }, std::cerr);
   }
   std::cerr << "millsim: error: unknown command '" << argv[1] << "'; allowed:";
   for (const auto& c : millsim::app::commands()) std::cerr << " " << c.name;

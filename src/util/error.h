@@ -1,6 +1,7 @@
 // Error types. Three tiers, as in Jolt: assert() for programmer mistakes, InputError for bad input
 // (scene files, command-line values; exit status 2), RunError for numerical trouble met while simulating
-// (exit status 3). Messages name the file, key and what is allowed.
+// (exit status 3). Messages name the file, key and what is allowed. Any other exception reaching main is
+// a bug: exit status 70 with "internal error" (util/exit_guard.h).
 #pragma once
 
 #include <stdexcept>
@@ -25,6 +26,8 @@ class RunError : public std::runtime_error {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInput = 2;
 inline constexpr int kExitRun = 3;
-inline constexpr int kExitInterrupted = 130;
+inline constexpr int kExitInternal = 70;       ///< a bug: an exception millsim did not expect (EX_SOFTWARE)
+inline constexpr int kExitInterrupted = 130;   ///< 128 + SIGINT (Ctrl-C)
+inline constexpr int kExitTerminated = 143;    ///< 128 + SIGTERM (timeout, batch schedulers, docker stop)
 
 }  // namespace millsim

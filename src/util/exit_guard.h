@@ -1,0 +1,17 @@
+// The last line of defence of the millsim program: every exception becomes a message and an exit
+// status, never an abort. Readers convert their own failures (std::filesystem, nlohmann::json,
+// std::bad_alloc) into InputError naming the file; what still arrives here unexpected is a bug.
+#pragma once
+
+#include <functional>
+#include <iosfwd>
+
+namespace millsim {
+
+/// Runs `body` and returns its exit status; an exception becomes a message on `err` and a status:
+///   InputError -> 2 ("millsim: error: ..."), RunError -> 3 ("millsim: run failed: ..."),
+///   std::filesystem::filesystem_error -> 2 (the path and the system's reason: always a file the user named),
+///   anything else (std::bad_alloc, json, logic errors, non-std) -> 70 ("millsim: internal error: ...; please report it").
+int run_guarded(const std::function<int()>& body, std::ostream& err);
+
+}  // namespace millsim
