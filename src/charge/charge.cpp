@@ -119,19 +119,18 @@ Charge build_charge(const Scene& s) {
   const double slice_share = s.run.slice_length_m / s.mill.length_m;
   const double half_x = 0.5 * s.run.slice_length_m - 1e-3;
   const double free_r = free_radius(s.mill);
-  const std::string where = s.source_path.empty() ? s.name : s.source_path;
 
   // Balls.
   rep.ball_target_kg = s.balls.load_kg * slice_share;
   std::vector<double> ball_r = sample_ball_radii(s.balls, rep.ball_target_kg, rng);
   if (ball_r.empty())
-    throw InputError(where + ": charge.ball_load_kg: the slice holds no ball (" + fmt(rep.ball_target_kg) +
+    throw InputError(s.where("charge.ball_load_kg") + ": charge.ball_load_kg: the slice holds no ball (" + fmt(rep.ball_target_kg) +
                      " kg); allowed: a load or slice that gives at least one ball");
   const double r_max = 0.5 * s.balls.largest_diameter_m();
   const double spacing = 2 * r_max * 1.01 + 1e-4;
   std::vector<Eigen::Vector3d> sites = lattice_sites(spacing, r_max, free_r, half_x);
   if (sites.size() < ball_r.size())
-    throw InputError(where + ": charge.ball_load_kg: " + std::to_string(ball_r.size()) +
+    throw InputError(s.where("charge.ball_load_kg") + ": charge.ball_load_kg: " + std::to_string(ball_r.size()) +
                      " balls do not fit in the loose initial packing (" + std::to_string(sites.size()) +
                      " sites); allowed: a smaller load");
   PlacedGrid grid(spacing);
@@ -177,7 +176,7 @@ Charge build_charge(const Scene& s) {
         ++placed;
       }
     if (placed < n)
-      throw InputError(where + ": charge.coal.fill_pct: " + std::to_string(n) + " coal particles do not fit in the loose initial packing (" +
+      throw InputError(s.where("charge.coal.fill_pct") + ": charge.coal.fill_pct: " + std::to_string(n) + " coal particles do not fit in the loose initial packing (" +
                        std::to_string(placed) + " placed); allowed: a lower fill level or larger coal radius");
     rep.coal = static_cast<int>(placed);
     rep.coal_mass_kg = placed * mc;

@@ -107,7 +107,7 @@ double DemEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule)
                             " contact of the lightest particles) = " + num(dt_max) + " s";
   if (s.engine.dt_s > 0) {
     if (s.engine.dt_s > dt_max && !d.allow_unstable_dt)
-      throw InputError("engine.dt_s: " + num(s.engine.dt_s) + " s is above the stable limit of the DEM engine, " + limit +
+      throw InputError(s.where("engine.dt_s") + ": engine.dt_s: " + num(s.engine.dt_s) + " s is above the stable limit of the DEM engine, " + limit +
                        "; allowed: 0 (automatic) or a value <= " + num(dt_max) +
                        " s (engine.dem.allow_unstable_dt = true runs it anyway)");
     if (rule) *rule = "scene engine.dt_s (stable limit " + limit + ")";

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "scene/scene_size.h"
 #include "scene/static_bed.h"
 #include "util/error.h"
 
@@ -31,6 +32,13 @@ double BallSpec::bulk_volume_m3() const { return load_kg / (density_kg_m3 * (1.0
 
 double Scene::speed_fraction_critical() const {
   return mill.speed_rad_s / mill.critical_speed_rad_s(run.gravity_m_s2);
+}
+
+std::string Scene::where(const std::string& key) const {
+  auto it = key_locations.find(key);
+  if (it != key_locations.end()) return it->second;
+  if (source_path.empty() && name.empty()) return "<scene>";
+  return (source_path.empty() ? name : source_path) + " (default value)";
 }
 
 const char* pair_type_name(PairType t) {
@@ -106,14 +114,18 @@ struct Checker {
 void validate_scene(const Scene& s, const KeyLocator& where) {
   Checker c{where};
   const auto& m = s.mill;
+  // Gravity first: a fraction of critical speed is turned into rad/s with it, so a bad g would be blamed
+  // on the mill speed.
+  c.range("run.gravity_m_s2", s.run.gravity_m_s2, 0.0, 1000.0, "m/s^2");
   c.positive("mill.radius_m", m.radius_m, "m");
+  c.range("mill.radius_m", m.radius_m, 1e-3, kMaxMillRadius_m, "m");
   c.positive("mill.length_m", m.length_m, "m");
   if (!(m.speed_rad_s > 0) || !std::isfinite(m.speed_rad_s))
     c.fail("mill.speed_rpm", Checker::num(m.speed_rad_s * 30 / std::numbers::pi) +
                                  " r/min is not allowed; allowed: a mill speed > 0 (speed_rpm or speed_frac_critical)");
-  c.at_least("mill.shell_staves", m.shell_staves, 8, "staves");
+  c.range("mill.shell_staves", m.shell_staves, 8, kMaxStaves, "staves");
   c.positive("mill.stave_thickness_m", m.stave_thickness_m, "m");
-  c.at_least("mill.liner.lifters", m.liner.lifters, 0, "bars");
+  c.range("mill.liner.lifters", m.liner.lifters, 0, kMaxLifters, "bars");
   if (m.liner.lifters > 0) {
     c.range("mill.liner.lifter_height_m", m.liner.lifter_height_m, 1e-4, 0.25 * m.radius_m, "m");
     c.positive("mill.liner.lifter_width_m", m.liner.lifter_width_m, "m");
@@ -135,9 +147,16 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
       c.positive(k + ".diameter_m", b.classes[i].diameter_m, "m");
       c.positive(k + ".mass_fraction", b.classes[i].mass_fraction, "");
     }
+    double sum = 0;
+    for (const auto& bc : b.classes) sum += bc.mass_fraction;
+    if (std::abs(sum - 1.0) > 1e-6)
+      c.fail("charge.ball_classes", "the mass fractions sum to " + Checker::num(sum) + "; allowed: fractions that sum to 1 (within 1e-6)");
   } else {
     c.positive("charge.ball_diameter_min_m", b.diameter_min_m, "m");
-    c.at_least("charge.ball_diameter_max_m", b.diameter_max_m, b.diameter_min_m, "m (the minimum diameter)");
+    if (!(b.diameter_max_m >= b.diameter_min_m) || !std::isfinite(b.diameter_max_m))
+      c.fail("charge.ball_diameter_max_m", Checker::num(b.diameter_max_m) + " m is below ball_diameter_min_m (" +
+                                               Checker::num(b.diameter_min_m) + " m); allowed: a maximum diameter >= the minimum, " +
+                                               Checker::num(b.diameter_min_m) + " m");
   }
   if (b.largest_diameter_m() > 0.25 * m.radius_m)
     c.fail(b.use_classes ? "charge.ball_classes" : "charge.ball_diameter_max_m",
@@ -150,7 +169,8 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
     c.positive("charge.coal.density_kg_m3", s.coal.density_kg_m3, "kg/m^3");
     c.range("charge.coal.bed_porosity", s.coal.bed_porosity, 0.0, 0.9, "");
     if (s.coal.radius_m > 0.25 * m.radius_m)
-      c.fail("charge.coal.radius_m", "coal of radius " + Checker::num(s.coal.radius_m) + " m is too large; allowed: <= R/8");
+      c.fail("charge.coal.radius_m", "coal of radius " + Checker::num(s.coal.radius_m) + " m is too large for a mill of radius " +
+                                         Checker::num(m.radius_m) + " m; allowed: radius <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
   }
 
   // The static bed must stay below the mill axis (the theory and the charge builder assume it).
@@ -207,9 +227,12 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
   c.at_least("run.settle_s", r.settle_s, 0.0, "s");
   c.at_least("run.duration_s", r.duration_s, 0.0, "s");
   c.range("run.startup_s", r.startup_s, 0.0, r.duration_s, "s");
-  c.range("run.spinup_s", r.spinup_s, 0.0, r.startup_s, "s");
-  c.range("run.gravity_m_s2", r.gravity_m_s2, 0.0, 1000.0, "m/s^2");
+  if (!(r.spinup_s >= 0 && r.spinup_s <= r.startup_s))
+    c.fail("run.spinup_s", Checker::num(r.spinup_s) + " s is out of range; allowed: 0 <= value <= run.startup_s = " + Checker::num(r.startup_s) +
+                               " s (statistics start after the spin-up; set run.spinup_s too, e.g. both 0)");
   c.range("run.max_overlap_rel", r.max_overlap_rel, 1e-3, 1.0, "");
+  c.range("run.max_particles", r.max_particles, 1.0, 1e9, "particles");
+  c.range("run.max_steps", r.max_steps, 1.0, 1e13, "steps");
 
   const auto& o = s.outputs;
   c.positive("outputs.timeseries_every_s", o.timeseries_every_s, "s");
@@ -222,6 +245,22 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
       c.fail("outputs.snapshots.color", "'" + o.snapshots.color + "' is not a colouring; allowed: \"species\" or \"speed\"");
     c.at_least("outputs.snapshots.slab_m", o.snapshots.slab_m, 0.0, "m (0 = all particles)");
   }
+
+  // The work the scene implies, before anything is built.
+  const SceneSize size = estimate_scene_size(s);
+  if (!(size.particles() <= r.max_particles)) {
+    const bool coal_most = size.coal > size.balls;
+    c.fail(coal_most ? "charge.coal.radius_m" : b.use_classes ? "charge.ball_classes" : "charge.ball_diameter_min_m",
+           "the scene implies about " + Checker::num(size.particles()) + " particles (" + Checker::num(size.balls) + " balls, " +
+               Checker::num(size.coal) + " coal) and about " + Checker::num(size.memory_bytes(e.kind) / 1e9) + " GB of memory with the " +
+               engine_kind_name(e.kind) + " engine; allowed: at most run.max_particles = " + Checker::num(r.max_particles) +
+               " particles (raise run.max_particles if you mean it)");
+  }
+  if (!(size.lattice_sites <= kLatticeSitesPerParticle * r.max_particles))
+    c.fail("mill.radius_m", "the charge builder's initial packing would scan about " + Checker::num(size.lattice_sites) +
+                                " lattice sites in a mill of radius " + Checker::num(m.radius_m) + " m; allowed: at most " +
+                                Checker::num(kLatticeSitesPerParticle) + " x run.max_particles = " +
+                                Checker::num(kLatticeSitesPerParticle * r.max_particles) + " (a smaller mill or larger particles)");
 }
 
 }  // namespace millsim

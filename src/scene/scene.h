@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -145,6 +146,8 @@ struct RunSpec {
   double gravity_m_s2 = 9.81;     ///< gravitational acceleration. m/s^2
   HealthAction on_health = HealthAction::Stop; ///< what a failed health check does
   double max_overlap_rel = 0.75;  ///< health: largest allowed overlap / smaller radius (Bullet finds contacts only on overlap, ~v dt deep). 1
+  double max_particles = 2e6;     ///< refuse a scene whose charge would hold more particles (checked before building it)
+  double max_steps = 1e8;         ///< refuse a run of more steps (settle + rotation over the step; checked before it starts)
 };
 
 struct SnapshotSpec {
@@ -183,9 +186,21 @@ struct Scene {
   RunSpec run;
   OutputSpec outputs;
 
+  /// Where each key read from the files was set ("scenes/x.toml:12", "--set run.dt_s"), for the checks that
+  /// run after loading (charge builder, engines, runner).
+  std::map<std::string, std::string> key_locations;
+
   /// Fraction of critical speed omega / sqrt(g/R).
   double speed_fraction_critical() const;
+  /// Where `key` was set, or "<top file> (default value)" ("<scene>" for scenes built in code).
+  std::string where(const std::string& key) const;
 };
+
+/// Bounds of validate_scene() on the size of a scene (the work it implies); see README, "Hostile input".
+inline constexpr double kMaxMillRadius_m = 100.0;      ///< the largest tumbling mills are ~6 m in radius
+inline constexpr int kMaxStaves = 3600;                 ///< 0.1 deg per stave
+inline constexpr int kMaxLifters = 720;
+inline constexpr double kLatticeSitesPerParticle = 25;  ///< lattice sites the builder may scan per run.max_particles
 
 /// A scene with the documented defaults of every section and no coal (for tests and code-built scenes).
 Scene default_scene();

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "scene/toml_guard.h"
 #include "util/error.h"
 
 namespace fs = std::filesystem;
@@ -18,7 +20,7 @@ namespace {
 
 std::string location(const toml::source_region& src) {
   std::string path = src.path ? *src.path : std::string("<scene>");
-  if (path == "--set") return "--set";
+  if (path.rfind("--set", 0) == 0) return path;  // "--set mill.radius_m": a value or section made on the command line
   return path + ":" + std::to_string(src.begin.line);
 }
 
@@ -67,18 +69,29 @@ toml::table load_tree(const std::string& text, const std::string& name, const fs
                       std::vector<std::string>& stack);
 
 toml::table load_file_tree(const fs::path& path, std::vector<std::string>& stack, const std::string& from) {
+  // Every filesystem call takes an error_code: a symlink loop or a name too long is a refusal, not a crash.
   std::error_code ec;
-  fs::path canon = fs::weakly_canonical(path, ec);
   const std::string shown = path.string();
-  if (!fs::is_regular_file(path)) {
-    throw InputError((from.empty() ? shown : from) + ": " + (from.empty() ? "scene file" : "include") +
-                     ": cannot open '" + shown + "'; allowed: an existing TOML scene file");
-  }
+  const std::string who = (from.empty() ? shown : from) + ": " + (from.empty() ? "scene file" : "include");
+  const bool regular = fs::is_regular_file(path, ec);
+  if (!regular)
+    throw InputError(who + ": cannot open '" + shown + "'" + (ec ? " (" + ec.message() + ")" : std::string()) +
+                     "; allowed: an existing TOML scene file");
+  fs::path canon = fs::weakly_canonical(path, ec);
+  if (ec) canon = path;
   for (const auto& s : stack)
     if (s == canon.string()) throw InputError(from + ": include: '" + shown + "' includes itself (cycle); allowed: a base scene that does not include this file");
-  std::ifstream in(path);
+  if (stack.size() >= size_t(kMaxIncludeDepth))
+    throw InputError(from + ": include: '" + shown + "' is the " + std::to_string(stack.size() + 1) +
+                     "th file of a chain of includes; allowed: at most " + std::to_string(kMaxIncludeDepth) + " files deep");
+  const auto bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxSceneBytes)
+    throw InputError(who + ": '" + shown + "' is " + std::to_string(bytes) + " bytes; allowed: a scene file of at most " +
+                     std::to_string(kMaxSceneBytes) + " bytes");
+  std::ifstream in(path, std::ios::binary);
   std::stringstream buf;
   buf << in.rdbuf();
+  if (!in.good() && !in.eof()) throw InputError(who + ": cannot read '" + shown + "'; allowed: a readable TOML scene file");
   stack.push_back(canon.string());
   toml::table t = load_tree(buf.str(), shown, path.parent_path(), stack);
   stack.pop_back();
@@ -87,6 +100,7 @@ toml::table load_file_tree(const fs::path& path, std::vector<std::string>& stack
 
 toml::table load_tree(const std::string& text, const std::string& name, const fs::path& dir,
                       std::vector<std::string>& stack) {
+  check_scene_text(text, name);
   toml::table top = parse_text(text, name);
   toml::table merged;
   if (toml::node* inc = top.get("include")) {
@@ -113,15 +127,25 @@ toml::table load_tree(const std::string& text, const std::string& name, const fs
   return merged;
 }
 
+/// A section made by --set: an empty table whose source is "--set KEY", so messages about it say so.
+toml::table set_section(const std::string& origin) {
+  toml::table t = toml::parse("s = {}", origin);
+  return std::move(*t.get("s")->as_table());
+}
+
 /// Applies one "a.b.c=value" override.
 void apply_override(toml::table& root, const std::string& kv) {
   const auto eq = kv.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set: '" + kv + "': expected section.key=value");
+  if (kv.find_first_of("\n\r") != std::string::npos)
+    throw InputError("--set: '" + kv.substr(0, eq) + "': the value holds a line break; allowed: one TOML value on one line");
   const std::string key = kv.substr(0, eq);
   const std::string value = kv.substr(eq + 1);
+  const std::string origin = "--set " + key;
   toml::table parsed;
   try {
+    check_scene_text("v = " + value, origin);
     parsed = toml::parse("v = " + value, std::string("--set"));
   } catch (const toml::parse_error&) {
     // A bare word (engine.kind=dem) is taken as a string; it keeps the "--set" location.
@@ -136,12 +160,16 @@ void apply_override(toml::table& root, const std::string& kv) {
   for (std::string p; std::getline(ss, p, '.');) {
     if (p.empty()) throw InputError("--set: '" + kv + "': empty key part");
     parts.push_back(p);
+    if (parts.size() > size_t(kMaxKeyParts))
+      throw InputError("--set: '" + key.substr(0, 40) + "...': a key of more than " + std::to_string(kMaxKeyParts) +
+                       " parts; allowed: sections nested at most " + std::to_string(kMaxKeyParts) + " deep");
   }
+  if (key.back() == '.') throw InputError("--set: '" + kv + "': empty key part");
   toml::table* t = &root;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* n = t->get(parts[i]);
     if (!n) {
-      t->insert(parts[i], toml::table{});
+      t->insert(parts[i], set_section(origin));
       n = t->get(parts[i]);
     }
     if (!n->is_table())
@@ -193,13 +221,23 @@ class Reader {
   }
   double number(const char* key, double def, const char* unit) { return number(key, unit).value_or(def); }
 
-  std::optional<int64_t> integer(const char* key) {
+  /// An integer of the full TOML range (64 bits).
+  std::optional<int64_t> integer64(const char* key) {
     const toml::node* n = node(key);
     if (!n) return std::nullopt;
     if (auto i = n->value_exact<int64_t>()) return *i;
     type_error(key, "an integer", *n);
   }
-  int64_t integer(const char* key, int64_t def) { return integer(key).value_or(def); }
+  /// An integer that fits an int (every int setting of a scene): 4294967332 is refused, not cut to 36.
+  int integer(const char* key, int def) {
+    const auto v = integer64(key);
+    if (!v) return def;
+    if (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max())
+      fail_at(where(key), dotted(key), std::to_string(*v) + " does not fit an int; allowed: an integer from " +
+                                           std::to_string(std::numeric_limits<int>::min()) + " to " +
+                                           std::to_string(std::numeric_limits<int>::max()) + " (and the key's own range)");
+    return static_cast<int>(*v);
+  }
 
   bool boolean(const char* key, bool def) {
     const toml::node* n = node(key);
@@ -298,13 +336,15 @@ Scene read_scene(const toml::table& root, Context& ctx) {
   s.run.startup_s = run.number("startup_s", s.run.startup_s, "s");
   s.run.duration_s = run.number("duration_s", s.run.duration_s, "s");
   {
-    const int64_t seed = run.integer("seed", static_cast<int64_t>(s.run.seed));
+    const int64_t seed = run.integer64("seed").value_or(static_cast<int64_t>(s.run.seed));
     if (seed < 0) fail_at(run.where("seed"), "run.seed", std::to_string(seed) + " is negative; allowed: an integer >= 0");
     s.run.seed = static_cast<uint64_t>(seed);
   }
   s.run.gravity_m_s2 = run.number("gravity_m_s2", s.run.gravity_m_s2, "m/s^2");
   s.run.on_health = run.string("on_health", "stop", {"stop", "warn"}) == "warn" ? HealthAction::Warn : HealthAction::Stop;
   s.run.max_overlap_rel = run.number("max_overlap_rel", s.run.max_overlap_rel, "1");
+  s.run.max_particles = run.number("max_particles", s.run.max_particles, "particles");
+  s.run.max_steps = run.number("max_steps", s.run.max_steps, "steps");
   run.finish();
 
   // [mill]
@@ -458,6 +498,7 @@ Scene finish_scene(toml::table&& merged, const std::string& name, const std::str
   std::ostringstream o;
   o << toml::toml_formatter(merged, toml::toml_formatter::default_flags | toml::format_flags::relaxed_float_precision);
   s.resolved_toml = o.str();
+  s.key_locations = ctx.located;
   validate_scene(s, [&](const std::string& key) {
     auto it = ctx.located.find(key);
     return it != ctx.located.end() ? it->second : name + " (default value)";
