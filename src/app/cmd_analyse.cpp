@@ -56,7 +56,7 @@ int cmd_analyse(int argc, char** argv) {
   auto r = parse_or_throw(opts, argc - 1, argv + 1);
   if (handle_help(opts, r)) return 0;
   if (!r.count("case")) throw InputError("millsim analyse liggghts: no DIR given; allowed: a case directory written by millsim export liggghts");
-  if (!r.count("out")) throw InputError("millsim analyse liggghts: --out: missing; allowed: an output directory");
+  const std::string out_dir = required_out(r, "millsim analyse liggghts");
   const std::string dir = r["case"].as<std::string>();
   const nlohmann::json m = read_liggghts_manifest(dir);
   // The synthetic shell sensor needs contact impulses, which dumps do not hold.
@@ -65,7 +65,7 @@ int cmd_analyse(int argc, char** argv) {
                                       {"outputs.shell_sensor=false"});
   CaseFacts facts(m, liggghts_loop_time_s(join_path(dir, "log.liggghts")));
   RunOptions ro;
-  ro.out_dir = r["out"].as<std::string>();
+  ro.out_dir = out_dir;
   ro.command_line = "millsim analyse liggghts " + dir;
   ro.extra_observers = {&facts};
   ro.engine_factory = [&](const Scene& s, const Charge& c) { return std::make_unique<LiggghtsReplay>(s, c, dir); };
@@ -76,6 +76,10 @@ int cmd_analyse(int argc, char** argv) {
             << j.value("power_kW_full_mill", 0.0) << " kW for the full mill, torque balance error " << j.value("torque_balance_rel_error", 0.0)
             << "; LIGGGHTS ran " << j.value("liggghts_wall_s", 0.0) << " s on " << j.value("liggghts_ranks", 1) << " ranks; wrote " << ro.out_dir << "\n";
   if (out.failed) std::cerr << "millsim analyse liggghts: stopped: " << out.failure << "\n";
+  if (out.interrupted) {
+    std::cerr << "millsim analyse liggghts: interrupted; outputs written and marked partial" << std::endl;
+    return interrupted_exit_status();
+  }
   return out.failed ? kExitRun : 0;
 }
 

@@ -1,4 +1,5 @@
 // millsim run SCENE [--engine bullet|dem] [--set k=v ...] --out DIR
+#include <csignal>
 #include <iostream>
 
 #include "app/cli_util.h"
@@ -31,7 +32,7 @@ int cmd_run(int argc, char** argv) {
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
   if (!r.count("scene")) throw InputError("millsim run: no SCENE given; allowed: a scene file such as scenes/paper/fill0.toml");
-  if (!r.count("out")) throw InputError("millsim run: --out: missing; allowed: an output directory");
+  const std::string out_dir = required_out(r, "millsim run");
   std::vector<std::string> sets;
   if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
   const std::string engine = r["engine"].as<std::string>();
@@ -54,7 +55,7 @@ int cmd_run(int argc, char** argv) {
     throw InputError(scene.source_path + ": outputs.snapshots: this millsim was built without the renderer; install libosmesa6-dev "
                      "and libpng-dev (Debian) and reconfigure with -DMILLSIM_RENDER=ON, or remove [outputs.snapshots]");
 #endif
-  ro.out_dir = r["out"].as<std::string>();
+  ro.out_dir = out_dir;
   ro.progress = !r.count("quiet") && ProgressBar::stderr_is_terminal();
   ro.command_line = cmdline;
   install_interrupt_handler();
@@ -72,8 +73,9 @@ int cmd_run(int argc, char** argv) {
     return kExitRun;
   }
   if (out.interrupted) {
-    std::cerr << "millsim run: interrupted; outputs written and marked partial" << std::endl;
-    return kExitInterrupted;
+    std::cerr << "millsim run: interrupted (" << (interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT")
+              << "); outputs written and marked partial" << std::endl;
+    return interrupted_exit_status();
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <ctime>
 #include <thread>
 
@@ -26,8 +27,8 @@
 namespace millsim {
 namespace {
 
-std::atomic<bool> g_interrupt{false};
-extern "C" void on_sigint(int) { g_interrupt.store(true); }
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal.store(sig); }
 
 std::string utc_now() {
   std::time_t t = std::time(nullptr);
@@ -38,8 +39,48 @@ std::string utc_now() {
 
 }  // namespace
 
-void install_interrupt_handler() { std::signal(SIGINT, on_sigint); }
-bool interrupt_requested() { return g_interrupt.load(); }
+void install_interrupt_handler() {
+  // SIGTERM (timeout, batch schedulers, docker stop) ends a run as Ctrl-C does. SA_RESETHAND: a second
+  // signal takes its default action and kills at once (its temporary files end in .tmp.<pid>).
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+bool interrupt_requested() { return g_signal.load() != 0; }
+int interrupt_signal() { return g_signal.load(); }
+int interrupted_exit_status() { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); }
+
+void check_run_bounds(const Scene& scene, double dt, double t0, const std::string& dt_rule) {
+  const auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(scene.where(key) + ": " + key + ": " + what);
+  };
+  const auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  const double steps = (scene.run.duration_s - t0) / dt;
+  // Blame the step when the scene set it or the engine's rule made it absurdly short (a stiffness of
+  // 1e308 N/m), the duration otherwise.
+  if (!(dt > 0) || !(steps <= scene.run.max_steps))
+    fail(scene.engine.dt_s > 0 || !(dt >= 1e-6) ? "engine.dt_s" : "run.duration_s",
+         "settling and rotation (" + num(scene.run.duration_s - t0) + " s) at a step of " + num(dt) + " s (" + dt_rule + ") are " + num(steps) +
+             " steps; allowed: at most run.max_steps = " + num(scene.run.max_steps) +
+             " (a shorter run, a longer step, or raise run.max_steps if you mean it)");
+  // Output clocks advance by their interval once per output: an interval below the step would emit at
+  // every step and, far below it, stop advancing (t + every == t). An interval the scene sets must not be
+  // below the step; a default one (timeseries 0.01 s) stands with a longer explicit step (a row per step).
+  const auto interval = [&](const char* key, double every) {
+    if (every < dt && (scene.key_locations.count(key) || every < 0.1 * dt))
+      fail(key, num(every) + " s is below the time step of the run (" + num(dt) + " s); allowed: an interval >= " + num(dt) + " s");
+  };
+  interval("outputs.timeseries_every_s", scene.outputs.timeseries_every_s);
+  if (scene.outputs.frames_every_s > 0) interval("outputs.frames_every_s", scene.outputs.frames_every_s);
+  if (scene.outputs.snapshots.enabled) interval("outputs.snapshots.every_s", scene.outputs.snapshots.every_s);
+}
 
 std::string state_hash(const Frame& f) {
   Fnv1a h;
@@ -55,6 +96,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   const Charge charge = build_charge(scene);
   std::unique_ptr<Engine> engine = opt.engine_factory ? opt.engine_factory(scene, charge) : make_engine(scene, charge);
   const DrumGeometry geometry = make_drum_geometry(scene);
+  check_run_bounds(scene, engine->info().dt_s, engine->frame().time_s, engine->info().dt_rule);
   if (scene.outputs.shell_sensor) ShellSensor::check_step(ShellSensorSettings{}, engine->info().dt_s);
   if (!opt.out_dir.empty()) make_output_dir(opt.out_dir);
   RunContext ctx{scene, geometry, engine->info(), opt.out_dir};
@@ -136,6 +178,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   j["seed"] = scene.run.seed;
   j["partial"] = out.partial;
   j["interrupted"] = out.interrupted;
+  if (out.interrupted) j["signal"] = interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT";
   j["failed"] = out.failed;
   if (out.failed) j["failure"] = out.failure;
   for (Observer* o : observers) o->finish(j, out.partial);

@@ -1,6 +1,6 @@
 // Runner: one simulation from a scene to its outputs. Builds the charge and the engine, creates the
 // observers the scene asks for, steps through settling and rotation, and writes summary.json and
-// manifest.json. Ctrl-C (SIGINT) ends the run cleanly with what was measured marked as partial.
+// manifest.json. Ctrl-C (SIGINT) or SIGTERM ends the run cleanly with what was measured marked as partial.
 #pragma once
 
 #include <functional>
@@ -28,7 +28,7 @@ struct RunOptions {
 struct RunOutcome {
   nlohmann::json summary;   ///< what summary.json holds
   bool partial = false;     ///< the run did not reach its end (interrupted or stopped)
-  bool interrupted = false; ///< stopped by SIGINT
+  bool interrupted = false; ///< stopped by SIGINT or SIGTERM
   bool failed = false;      ///< stopped by a health check
   std::string failure;      ///< the health check's message
   std::string state_hash;   ///< FNV-1a of the final positions and velocities
@@ -41,8 +41,17 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options);
 /// Hash of the particle state of a frame (positions and velocities, bit for bit).
 std::string state_hash(const Frame& f);
 
-/// Installs a SIGINT handler that asks running loops to stop; returns true once SIGINT was received.
+/// Installs a SIGINT and SIGTERM handler that asks running loops to stop; interrupt_requested() is true
+/// once either was received, interrupt_signal() says which (0: none).
 void install_interrupt_handler();
 bool interrupt_requested();
+int interrupt_signal();
+/// 128 + the signal received: 130 for SIGINT (Ctrl-C), 143 for SIGTERM.
+int interrupted_exit_status();
+
+/// Refuses, before a run starts, what would make it endless: more than run.max_steps steps from t0 to
+/// run.duration_s at the step dt (made by `dt_rule`), or an output interval set below dt. Throws InputError
+/// naming the key and where it was set.
+void check_run_bounds(const Scene& scene, double dt, double t0, const std::string& dt_rule);
 
 }  // namespace millsim
