@@ -12,6 +12,7 @@
 #include "app/child_runs.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "io/json_input.h"
 #include "report/calibration_report.h"
 #include "scene/scene_loader.h"
 #include "theory/theory.h"
@@ -72,7 +73,7 @@ int cmd_calibrate(int argc, char** argv) {
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
   if (!r.count("scene")) throw InputError("millsim calibrate: no SCENE given; allowed: a mill scene such as scenes/paper/mill.toml");
-  if (!r.count("out")) throw InputError("millsim calibrate: --out: missing; allowed: an output directory");
+  const std::string out_dir = required_out(r, "millsim calibrate");
   const std::string engine = r["engine"].as<std::string>();
   if (engine != "bullet" && engine != "dem") throw InputError("--engine: '" + engine + "' is not allowed; allowed: bullet, dem");
   auto fills_of = [](const std::string& opt, const std::string& text) {
@@ -111,7 +112,7 @@ int cmd_calibrate(int argc, char** argv) {
     ChildRun child;
   };
   std::vector<Planned> plan;
-  const std::string dir = r["out"].as<std::string>();
+  const std::string& dir = out_dir;
   auto add = [&](const CalibrationVariant& v, double fill, bool held) {
     const bool coal_variant = v.name == "coal_wet";
     if (coal_variant && fill == 0) return;  // no coal: the baseline run stands in
@@ -148,9 +149,9 @@ int cmd_calibrate(int argc, char** argv) {
   bool failed = false;
   for (size_t k = 0; k < plan.size(); ++k) {
     CalibrationRun c = plan[k].run;
-    std::ifstream f(join_path(dir, c.run_dir + "/summary.json"));
-    if (!f) throw RunError("calibration run " + plan[k].child.name + " wrote no summary.json (see " + join_path(dir, c.run_dir + ".log") + ")");
-    c.summary = nlohmann::json::parse(f);
+    const std::string sp = join_path(dir, c.run_dir + "/summary.json");
+    if (!std::ifstream(sp)) throw RunError("calibration run " + plan[k].child.name + " wrote no summary.json (see " + join_path(dir, c.run_dir + ".log") + ")");
+    c.summary = read_json_file(sp, "a summary.json written by millsim run");
     c.wall_s = report_only ? c.summary.value("wall_s", 0.0) : children[k].wall_s;
     failed = failed || (!report_only && children[k].status != 0) || c.summary.value("failed", false);
     runs.push_back(std::move(c));

@@ -8,6 +8,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "io/json_input.h"
 #include "run/calibration.h"
 #include "util/error.h"
 #include "util/format.h"
@@ -45,22 +46,16 @@ int cmd_estimate(int argc, char** argv) {
   if (handle_help(opts, r)) return 0;
   if (!r.count("calibration")) throw InputError("millsim estimate: --calibration: missing; allowed: a directory written by millsim calibrate");
   const std::string cal_path = join_path(r["calibration"].as<std::string>(), "calibration.json");
-  std::ifstream f(cal_path);
-  if (!f) throw InputError(cal_path + ": cannot be read; allowed: the --out directory of millsim calibrate");
-  nlohmann::json cal;
-  try {
-    cal = nlohmann::json::parse(f);
-  } catch (const std::exception& e) {
-    throw InputError(cal_path + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
-  if (!cal.contains("readings")) throw InputError(cal_path + ": readings: missing; allowed: a calibration.json written by millsim calibrate");
-  auto fit_of = [&](const std::string& name) {
-    if (!cal["readings"].contains(name)) throw InputError(cal_path + ": readings." + name + ": missing");
-    return line_fit_from_json(cal["readings"][name]["fit"]);
-  };
+  const nlohmann::json cal = read_json_file(cal_path, "the --out directory of millsim calibrate");
+  const JsonField calf(cal, cal_path);
+  const JsonField readings = calf.at("readings");
+  readings.object();
+  auto fit_of = [&](const std::string& name) { return line_fit_from_json(readings.at(name).at("fit")); };
   if (r.count("run") == r.count("theta")) throw InputError("millsim estimate: give exactly one of --theta DEG and --run RUNDIR");
-  std::cout << "calibration: " << cal.value("scene", std::string("?")) << " (" << cal.value("engine", std::string("?")) << "), fills";
-  for (const auto& x : cal["fills_pct"]) std::cout << " " << x.get<double>();
+  auto text_or = [&](const char* key) { return calf.has(key) ? calf.at(key).string() : std::string("?"); };
+  std::cout << "calibration: " << text_or("scene") << " (" << text_or("engine") << "), fills";
+  const JsonField fills = calf.at("fills_pct");
+  for (size_t i = 0; i < fills.array().size(); ++i) std::cout << " " << JsonField(fills.array()[i], cal_path, "fills_pct[" + std::to_string(i) + "]").number();
   std::cout << " %\n";
   if (r.count("theta")) {
     const std::string reading = r["reading"].as<std::string>();
@@ -69,21 +64,27 @@ int cmd_estimate(int argc, char** argv) {
       throw InputError("--reading: '" + reading + "' is not allowed; allowed: theta_B, charge_peak, shell_peak, sensor_peak, power");
     Reading rd;
     rd.value = r["theta"].as<double>();
+    if (!std::isfinite(rd.value)) throw InputError("--theta: not a finite number; allowed: an angle in deg (or a power in kW)");
     if (reading != "power" && rd.value < 90) rd.value += 360;  // the calibration's angles lie in [90, 450)
-    const auto& t = cal["readings"][reading]["typical_se"];
-    rd.se = r.count("se") ? r["se"].as<double>() : (t.is_number() ? t.get<double>() : NAN);
-    if (!(rd.se >= 0)) throw InputError("--se: must be >= 0");
-    std::cout << line(reading, rd, estimate_fill(fit_of(reading), rd.value, rd.se)) << "\n";
+    const LinearFit fit = fit_of(reading);
+    const JsonField rj = readings.at(reading);
+    rd.se = r.count("se") ? r["se"].as<double>() : (rj.has("typical_se") ? rj.at("typical_se").number_or_nan() : NAN);
+    if (!r.count("se") && !(rd.se >= 0 && std::isfinite(rd.se)) && rj.has("typical_se") && !rj.at("typical_se").json().is_null())
+      rj.at("typical_se").fail("not a standard error", "a finite value >= 0");
+    if (!(rd.se >= 0) || !std::isfinite(rd.se)) throw InputError("--se: must be a finite value >= 0 (the calibration gives no typical one)");
+    std::cout << line(reading, rd, estimate_fill(fit, rd.value, rd.se)) << "\n";
     return 0;
   }
   const std::string sp = join_path(r["run"].as<std::string>(), "summary.json");
-  std::ifstream sf(sp);
-  if (!sf) throw InputError(sp + ": cannot be read; allowed: the --out directory of millsim run");
-  const nlohmann::json s = nlohmann::json::parse(sf);
-  std::cout << "run: " << r["run"].as<std::string>() << " (scene " << s.value("scene", std::string("?")) << ")\n";
-  for (const auto& name : calibration_readings()) {
-    const Reading rd = read_reading(s, name);
-    std::cout << "  " << line(name, rd, estimate_fill(fit_of(name), rd.value, rd.se)) << "\n";
+  const nlohmann::json s = read_json_file(sp, "the --out directory of millsim run");
+  const JsonField sj(s, sp);
+  sj.object();
+  std::cout << "run: " << r["run"].as<std::string>() << " (scene " << (sj.has("scene") ? sj.at("scene").string() : std::string("?")) << ")\n";
+  std::vector<std::pair<std::string, LinearFit>> fits;
+  for (const auto& name : calibration_readings()) fits.emplace_back(name, fit_of(name));
+  for (const auto& [name, fit] : fits) {
+    const Reading rd = read_reading(sj, name);
+    std::cout << "  " << line(name, rd, estimate_fill(fit, rd.value, rd.se)) << "\n";
   }
   return 0;
 }

@@ -10,6 +10,7 @@
 #include "app/child_runs.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "io/json_input.h"
 #include "report/study_report.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
@@ -156,13 +157,13 @@ int cmd_study(int argc, char** argv) {
   bool failed = false;
   for (const auto& j : list) {
     const std::string run_dir = "runs/" + j.name;
-    std::ifstream f(join_path(dir, run_dir + "/summary.json"));
-    if (!f) throw RunError("study run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " +
+    const std::string sp = join_path(dir, run_dir + "/summary.json");
+    if (!std::ifstream(sp)) throw RunError("study run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " +
                            join_path(dir, run_dir + ".log") + ")");
     StudyCase c;
     c.scene = j.scene;
     c.run_dir = run_dir;
-    c.summary = nlohmann::json::parse(f);
+    c.summary = read_json_file(sp, "a summary.json written by millsim run");
     c.fill_pct = j.scene.coal.present ? 100 * j.scene.coal.fill_fraction : 0.0;
     c.theory = theory_at_fill(j.scene, c.fill_pct / 100, CosAlphaRounding::Exact);
     c.wall_s = j.wall_s;

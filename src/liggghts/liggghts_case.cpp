@@ -11,6 +11,7 @@
 #include "engine/dem_engine.h"
 #include "engine/drum_geometry.h"
 #include "liggghts/drum_mesh.h"
+#include "io/json_input.h"
 #include "util/error.h"
 #include "util/output.h"
 
@@ -199,16 +200,21 @@ LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std:
 
 nlohmann::json read_liggghts_manifest(const std::string& dir) {
   const std::string p = join_path(dir, "millsim_case.json");
-  std::ifstream f(p);
-  if (!f) throw InputError(p + ": cannot be read; allowed: a directory written by millsim export liggghts");
-  try {
-    nlohmann::json j = nlohmann::json::parse(f);
-    for (const char* k : {"resolved_scene_toml", "scene_name", "dt_s", "settle_steps", "total_steps", "dump_every_steps", "particles"})
-      if (!j.contains(k)) throw InputError(p + ": " + k + ": missing; allowed: a millsim_case.json written by millsim export liggghts");
-    return j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(p + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
+  nlohmann::json j = read_json_file(p, "a directory written by millsim export liggghts");
+  // Every field the replay and analyse read, with its type, so that none throws later.
+  const JsonField m(j, p);
+  m.object();
+  m.at("resolved_scene_toml").string();
+  m.at("scene_name").string();
+  const double dt = m.at("dt_s").number();
+  if (!(dt > 0 && dt < 1)) m.at("dt_s").fail(std::to_string(dt) + " s is not a LIGGGHTS step", "0 < dt_s < 1 s");
+  m.at("settle_steps").count(std::uint64_t(1) << 40);
+  m.at("total_steps").count(std::uint64_t(1) << 40);
+  if (m.at("dump_every_steps").count(std::uint64_t(1) << 40) == 0) m.at("dump_every_steps").fail("0", "a dump interval >= 1 step");
+  m.at("particles").count(std::uint64_t(1) << 31);
+  if (m.has("ranks")) m.at("ranks").integer(1, 1 << 20);
+  if (m.has("stiffness_rule")) m.at("stiffness_rule").string();
+  return j;
 }
 
 }  // namespace millsim

@@ -1,9 +1,12 @@
 #include "liggghts/liggghts_replay.h"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "engine/dem_walls.h"
@@ -17,24 +20,56 @@ namespace fs = std::filesystem;
 
 namespace millsim {
 
+namespace {
+
+/// A whole decimal integer (optional sign, blanks around it), or nothing.
+std::optional<long> whole_integer(const std::string& text) {
+  const char* b = text.data();
+  const char* e = b + text.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(*b))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(e[-1]))) --e;
+  if (b < e && *b == '+') ++b;
+  long v = 0;
+  const auto [end, ec] = std::from_chars(b, e, v);
+  if (ec != std::errc() || end != e || b == e) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
 LiggghtsDump read_liggghts_dump(const std::string& path) {
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(path, ec);
   std::ifstream f(path);
-  if (!f) throw RunError(path + ": cannot be read");
+  if (ec || !f) throw InputError(path + ": cannot be read" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: a dump of millsim's LIGGGHTS case");
   LiggghtsDump d;
   std::string line;
   long n = -1, lineno = 0;
-  auto bad = [&](const std::string& what) { return RunError(path + ":" + std::to_string(lineno) + ": " + what + "; allowed: a dump of millsim's LIGGGHTS case"); };
+  auto bad = [&](const std::string& what) { return InputError(path + ":" + std::to_string(lineno) + ": " + what + "; allowed: a dump of millsim's LIGGGHTS case"); };
+  auto next_line = [&](const char* after) {
+    if (!std::getline(f, line)) throw bad(std::string("the file ends after ") + after);
+    ++lineno;
+  };
+  bool have_step = false;
   while (std::getline(f, line)) {
     ++lineno;
     if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
-      std::getline(f, line), ++lineno;
-      d.step = std::stol(line);
+      next_line("ITEM: TIMESTEP");
+      const auto v = whole_integer(line);
+      if (!v || *v < 0) throw bad("TIMESTEP '" + line.substr(0, 40) + "' is not a step number");
+      d.step = *v, have_step = true;
     } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
-      std::getline(f, line), ++lineno;
-      n = std::stol(line);
+      next_line("ITEM: NUMBER OF ATOMS");
+      const auto v = whole_integer(line);
+      if (!v || *v < 0) throw bad("NUMBER OF ATOMS '" + line.substr(0, 40) + "' is not a count");
+      // Every atom is a line of 13 numbers, at least 26 bytes: a count the file cannot hold is refused
+      // before anything is allocated for it.
+      if (std::uintmax_t(*v) > file_bytes / 26) throw bad(std::to_string(*v) + " atoms cannot fit in " + std::to_string(file_bytes) + " bytes");
+      n = *v;
     } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
       if (line.find("id type radius mass x y z vx vy vz omegax omegay omegaz") == std::string::npos) throw bad("unexpected columns '" + line + "'");
       if (n < 0) throw bad("ATOMS before NUMBER OF ATOMS");
+      if (!have_step) throw bad("ATOMS before TIMESTEP");
       d.id.resize(size_t(n)), d.radius_m.resize(size_t(n)), d.mass_kg.resize(size_t(n)), d.x_m.resize(size_t(n)), d.v_m_s.resize(size_t(n)),
           d.omega_rad_s.resize(size_t(n));
       for (long i = 0; i < n; ++i) {
@@ -56,16 +91,23 @@ LiggghtsDump read_liggghts_dump(const std::string& path) {
 
 std::map<long, double> read_liggghts_torque(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw RunError(path + ": cannot be read (the LIGGGHTS run writes it: fix ave/time ... file torque.txt)");
+  if (!f) throw InputError(path + ": cannot be read (the LIGGGHTS run writes it: fix ave/time ... file torque.txt)");
   std::map<long, double> m;
   std::string line;
+  long lineno = 0;
   while (std::getline(f, line)) {
-    if (line.empty() || line[0] == '#') continue;
+    ++lineno;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
     std::istringstream s(line);
     long step;
     double t;
-    if (s >> step >> t) m[step] = t;
+    std::string rest;
+    if (!(s >> step >> t) || (s >> rest) || step < 0 || !std::isfinite(t))
+      throw InputError(path + ":" + std::to_string(lineno) + ": '" + line.substr(0, 60) +
+                       "' is not 'step torque'; allowed: the torque file of fix ave/time (a step number and a finite torque in N m per line)");
+    m[step] = t;
   }
+  if (m.empty()) throw InputError(path + ": no torque rows; allowed: the torque file of the finished LIGGGHTS run");
   return m;
 }
 
@@ -116,19 +158,57 @@ struct LiggghtsReplay::Impl {
       throw InputError(join_path(d, "millsim_case.json") + ": particles: " + std::to_string(manifest["particles"].get<long>()) +
                        ", but the scene builds " + std::to_string(c.particles.size()) + "; allowed: the case of this very scene");
     const fs::path dd = fs::path(d) / "dumps";
-    if (!fs::is_directory(dd)) throw InputError(dd.string() + ": missing; allowed: a case that has run (sh run.sh)");
-    for (const auto& e : fs::directory_iterator(dd)) {
+    if (std::error_code ec0; !fs::is_directory(dd, ec0)) throw InputError(dd.string() + ": missing; allowed: a case that has run (sh run.sh)");
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dd, ec)) {
       const std::string n = e.path().filename().string();
-      if (n.rfind("dump.", 0) == 0 && n.size() > 9 && n.substr(n.size() - 4) == ".txt") dumps.emplace_back(std::stol(n.substr(5, n.size() - 9)), e.path().string());
+      if (n.rfind("dump.", 0) != 0 || n.size() <= 9 || n.substr(n.size() - 4) != ".txt") continue;
+      const auto step = whole_integer(n.substr(5, n.size() - 9));
+      if (!step || *step < 0 || n.find(' ') != std::string::npos)
+        throw InputError(e.path().string() + ": unexpected dump file name; allowed: dump.<step>.txt, as the case's dump command writes them");
+      dumps.emplace_back(*step, e.path().string());
     }
     std::sort(dumps.begin(), dumps.end());
     if (dumps.empty() || dumps.front().first != 0) throw InputError(dd.string() + ": no dump of step 0; allowed: a case that has run (sh run.sh)");
     for (size_t k = 0; k < dumps.size(); ++k)
       if (dumps[k].first != long(k) * every)
         throw InputError(dd.string() + ": dump of step " + std::to_string(long(k) * every) + " missing (the run stopped early?)");
+    if (ec) throw InputError(dd.string() + ": cannot be listed (" + ec.message() + ")");
+    const double last_t = double(dumps.back().first - settle_steps) * dt_lig, interval = double(every) * dt_lig;
+    if (last_t < s.run.duration_s - 0.5 * interval)
+      throw InputError(dd.string() + ": the dumps end at t = " + std::to_string(last_t) + " s, before run.duration_s = " +
+                       std::to_string(s.run.duration_s) + " s; allowed: a case that ran to its end (sh run.sh)");
     torque = read_liggghts_torque(join_path(d, "torque.txt"));
     frame.props = make_props(c);
+    // Every dump is read and checked before the run starts, so that a corrupt one is refused (exit 2,
+    // nothing written) instead of ending the analysis half way with a partial result.
+    for (size_t k = 0; k < dumps.size(); ++k) checked_dump(k);
     load(0);
+  }
+
+  /// Reads dump k and checks it against the case: the atom count, every id once, the radii.
+  LiggghtsDump checked_dump(size_t k) const {
+    LiggghtsDump d = read_liggghts_dump(dumps[k].second);
+    const size_t n = radius.size();
+    if (d.step != dumps[k].first)
+      throw InputError(dumps[k].second + ": TIMESTEP " + std::to_string(d.step) + " but the file name says step " + std::to_string(dumps[k].first) +
+                       "; allowed: the dumps as the case wrote them");
+    if (d.id.size() != n)
+      throw InputError(dumps[k].second + ": " + std::to_string(d.id.size()) + " atoms, the case has " + std::to_string(n) +
+                       " (atoms lost by LIGGGHTS?); allowed: a dump of every particle");
+    std::vector<char> seen(n, 0);
+    for (size_t a = 0; a < n; ++a) {
+      const long id = d.id[a];
+      if (id < 1 || id > long(n) || seen[size_t(id - 1)])
+        throw InputError(dumps[k].second + ": atom id " + std::to_string(id) + (id >= 1 && id <= long(n) ? " twice" : " out of range 1.." + std::to_string(n)) +
+                         "; allowed: every atom id of the case once");
+      seen[size_t(id - 1)] = 1;
+      const size_t i = size_t(id - 1);
+      if (!(std::abs(d.radius_m[a] - radius[i]) <= 1e-5 * radius[i] + 1e-9))
+        throw InputError(dumps[k].second + ": atom " + std::to_string(id) + " has radius " + std::to_string(d.radius_m[a]) + " m, the scene's particle " +
+                         std::to_string(i) + " " + std::to_string(radius[i]) + " m; allowed: the dumps of this scene's case");
+    }
+    return d;
   }
 
   /// Drum angle at millsim time t: the integral of the spin-up ramp. rad
@@ -140,20 +220,13 @@ struct LiggghtsReplay::Impl {
   }
 
   void load(size_t k) {
-    const LiggghtsDump d = read_liggghts_dump(dumps[k].second);
+    const LiggghtsDump d = checked_dump(k);
     const size_t n = radius.size();
-    if (d.id.size() != n)
-      throw RunError(dumps[k].second + ": " + std::to_string(d.id.size()) + " atoms, the case has " + std::to_string(n) + " (atoms lost by LIGGGHTS)");
     frame.position_m.assign(n, Eigen::Vector3d::Zero());
     frame.velocity_m_s.assign(n, Eigen::Vector3d::Zero());
     frame.omega_rad_s.assign(n, Eigen::Vector3d::Zero());
     for (size_t a = 0; a < n; ++a) {
-      const long id = d.id[a];
-      if (id < 1 || id > long(n)) throw RunError(dumps[k].second + ": atom id " + std::to_string(id) + " out of range 1.." + std::to_string(n));
-      const size_t i = size_t(id - 1);
-      if (std::abs(d.radius_m[a] - radius[i]) > 1e-5 * radius[i] + 1e-9)
-        throw InputError(dumps[k].second + ": atom " + std::to_string(id) + " has radius " + std::to_string(d.radius_m[a]) + " m, the scene's particle " +
-                         std::to_string(i) + " " + std::to_string(radius[i]) + " m; allowed: the dumps of this scene's case");
+      const size_t i = size_t(d.id[a] - 1);
       frame.position_m[i] = d.x_m[a];
       frame.velocity_m_s[i] = d.v_m_s[a];
       frame.omega_rad_s[i] = d.omega_rad_s[a];

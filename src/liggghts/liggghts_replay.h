@@ -23,9 +23,11 @@ struct LiggghtsDump {
   std::vector<double> radius_m, mass_kg;            ///< m, kg
   std::vector<Eigen::Vector3d> x_m, v_m_s, omega_rad_s;  ///< m, m/s, rad/s
 };
-/// Reads a dump file; throws RunError naming the file and line when it is not one.
+/// Reads a dump file; throws InputError naming the file and line when it is not one (non-numeric step or
+/// count, a count the file cannot hold, truncated, non-finite values).
 LiggghtsDump read_liggghts_dump(const std::string& path);
-/// The torque file of fix ave/time (step value): step -> torque. N m
+/// The torque file of fix ave/time (step value): step -> torque. N m. Throws InputError naming the line
+/// that is not "step torque".
 std::map<long, double> read_liggghts_torque(const std::string& path);
 /// Total "Loop time" of a LIGGGHTS log (wall s; 0 when the log is missing or has none).
 double liggghts_loop_time_s(const std::string& log_path);

@@ -2,12 +2,13 @@
 
 #include <cmath>
 
+#include "util/format.h"
+
 namespace millsim {
 namespace {
 
-double num(const nlohmann::json& j, const char* key) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
-}
+/// A summary field: NaN when absent or null (a run that does not give it); any other type is refused.
+double num(const JsonField& j, const char* key) { return j.has(key) ? j.at(key).number_or_nan() : NAN; }
 /// Angles into [90, 450), as the tracker does: the impacts lie on the falling side and just past C.
 double unwrap(double deg) {
   if (!std::isfinite(deg)) return deg;
@@ -25,7 +26,7 @@ const std::vector<std::string>& calibration_readings() {
 
 const char* reading_unit(const std::string& r) { return r == "power" ? "kW" : "deg"; }
 
-Reading read_reading(const nlohmann::json& s, const std::string& r) {
+Reading read_reading(const JsonField& s, const std::string& r) {
   Reading out;
   if (r == "theta_B") {
     // Standard error of a median from the IQR: 1.2533 sigma / sqrt(n) with sigma = IQR / 1.349.
@@ -48,6 +49,8 @@ Reading read_reading(const nlohmann::json& s, const std::string& r) {
   }
   return out;
 }
+
+Reading read_reading(const nlohmann::json& s, const std::string& r) { return read_reading(JsonField(s, "summary.json"), r); }
 
 LinearFit weighted_line_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se) {
   LinearFit f;
@@ -77,13 +80,22 @@ nlohmann::json to_json(const LinearFit& f) {
   return {{"ok", f.ok}, {"n", f.n}, {"a", f.a}, {"b", f.b}, {"var_a", f.var_a}, {"var_b", f.var_b}, {"cov_ab", f.cov_ab}, {"chi2", f.chi2}, {"scale", f.scale}};
 }
 
-LinearFit line_fit_from_json(const nlohmann::json& j) {
+LinearFit line_fit_from_json(const JsonField& j) {
   LinearFit f;
-  f.ok = j.at("ok").get<bool>();
-  f.n = j.at("n").get<int>();
+  f.ok = j.at("ok").boolean();
+  f.n = int(j.at("n").integer(0, 1000000));
   for (auto [k, v] : {std::pair{"a", &f.a}, {"b", &f.b}, {"var_a", &f.var_a}, {"var_b", &f.var_b}, {"cov_ab", &f.cov_ab}, {"chi2", &f.chi2},
                       {"scale", &f.scale}})
-    *v = j.at(k).get<double>();
+    *v = j.at(k).number_or_nan();
+  if (!f.ok) return f;
+  for (auto [k, v] : {std::pair{"a", f.a}, {"b", f.b}, {"cov_ab", f.cov_ab}})
+    if (!std::isfinite(v)) j.at(k).fail("not a finite number in a line marked ok", "a finite number");
+  for (auto [k, v] : {std::pair{"var_a", f.var_a}, {"var_b", f.var_b}})
+    if (!(v >= 0) || !std::isfinite(v)) j.at(k).fail(format_number("%g", v, "null") + " is not a variance", "a finite value >= 0");
+  if (f.cov_ab * f.cov_ab > f.var_a * f.var_b * (1 + 1e-9) + 1e-300)
+    j.at("cov_ab").fail("|cov_ab| exceeds sqrt(var_a var_b): not a covariance", "cov_ab^2 <= var_a var_b");
+  if (!(f.scale >= 1) || !std::isfinite(f.scale)) j.at("scale").fail("the scale must be >= 1", "max(1, chi2 / dof)");
+  if (f.n < 2) j.at("n").fail("a line through fewer than 2 points marked ok", "n >= 2");
   return f;
 }
 

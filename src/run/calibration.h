@@ -5,6 +5,8 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+
+#include "io/json_input.h"
 #include <string>
 #include <vector>
 
@@ -25,7 +27,9 @@ struct Reading {
 const std::vector<std::string>& calibration_readings();
 /// "deg" or "kW".
 const char* reading_unit(const std::string& reading);
-/// The reading from a run's summary.json.
+/// The reading from a run's summary.json (a field of the wrong type is refused, naming the file and field).
+Reading read_reading(const JsonField& summary, const std::string& reading);
+/// The same for a summary millsim has just written (calibrate's own runs).
 Reading read_reading(const nlohmann::json& summary, const std::string& reading);
 
 /// Weighted least-squares line y = a + b x (weights 1 / se^2). When the points scatter more than their
@@ -40,7 +44,9 @@ struct LinearFit {
 };
 LinearFit weighted_line_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se);
 nlohmann::json to_json(const LinearFit& f);
-LinearFit line_fit_from_json(const nlohmann::json& j);
+/// A line as calibration.json holds it (to_json); refuses missing or mistyped fields, negative variances and
+/// a covariance no variance allows, naming the file and field.
+LinearFit line_fit_from_json(const JsonField& j);
 
 /// A fill level estimated from one reading.
 struct FillEstimate {
