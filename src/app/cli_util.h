@@ -1,6 +1,9 @@
 // Helpers shared by the command implementations.
 #pragma once
 
+// Vector options (--set, positional file lists) take every occurrence whole: cxxopts would otherwise split a
+// value at its commas (--set 'charge.ball_classes=[{...}, {...}]'). argv strings cannot hold a NUL.
+#define CXXOPTS_VECTOR_DELIMITER '\0'
 #include <cxxopts.hpp>
 #include <string>
 
@@ -11,6 +14,9 @@ namespace millsim::app {
 
 /// Parses options; on a parse error throws InputError naming the command and the option.
 cxxopts::ParseResult parse_or_throw(cxxopts::Options& opts, int argc, char** argv);
+
+/// The value of a required --out: refused when missing or empty (an empty --out would write nothing).
+std::string required_out(const cxxopts::ParseResult& r, const std::string& program, const char* what = "an output directory");
 
 /// Prints help and returns true when --help was given.
 bool handle_help(const cxxopts::Options& opts, const cxxopts::ParseResult& r);

@@ -35,7 +35,7 @@ int cmd_convergence(int argc, char** argv) {
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
   if (!r.count("scene")) throw InputError("millsim convergence: no SCENE given; allowed: a scene file such as scenes/lab/lab_mill.toml");
-  if (!r.count("out")) throw InputError("millsim convergence: --out: missing; allowed: an output directory");
+  const std::string out_dir = required_out(r, "millsim convergence");
   std::vector<EngineKind> engines;
   for (const auto& e : parse_list(r["engine"].as<std::string>())) {
     if (e != "bullet" && e != "dem") throw InputError("--engine: '" + e + "' is not allowed; allowed: bullet, dem");
@@ -69,7 +69,7 @@ int cmd_convergence(int argc, char** argv) {
       plan.emplace_back(s, load_scene(path, sets));
       if (e == EngineKind::Dem) DemEngine::checked_dt(plan.back().second, build_charge(plan.back().second));
     }
-  const std::string dir = r["out"].as<std::string>();
+  const std::string& dir = out_dir;
   make_output_dir(dir);
   make_output_dir(join_path(dir, "runs"));
   install_interrupt_handler();

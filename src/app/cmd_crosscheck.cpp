@@ -34,7 +34,7 @@ int cmd_crosscheck(int argc, char** argv) {
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
   if (!r.count("scene")) throw InputError("millsim crosscheck: no SCENE given; allowed: a scene file such as scenes/paper/fill0.toml");
-  if (!r.count("out")) throw InputError("millsim crosscheck: --out: missing; allowed: an output directory");
+  const std::string out_dir = required_out(r, "millsim crosscheck");
   std::vector<std::string> sets;
   if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
   sets.push_back("outputs.tracker=true");
@@ -48,7 +48,7 @@ int cmd_crosscheck(int argc, char** argv) {
   };
   const Scene bullet_scene = with("bullet"), dem_scene = with("dem");
   DemEngine::checked_dt(dem_scene, build_charge(dem_scene));
-  const std::string dir = r["out"].as<std::string>();
+  const std::string& dir = out_dir;
   make_output_dir(dir);
   install_interrupt_handler();
 

@@ -37,7 +37,7 @@ int cmd_export(int argc, char** argv) {
   auto r = parse_or_throw(opts, argc - 1, argv + 1);
   if (handle_help(opts, r)) return 0;
   if (!r.count("scene")) throw InputError("millsim export liggghts: no SCENE given; allowed: a scene file such as scenes/lab/lab_mill.toml");
-  if (!r.count("out")) throw InputError("millsim export liggghts: --out: missing; allowed: a case directory");
+  const std::string out_dir = required_out(r, "millsim export liggghts", "a case directory");
   std::vector<std::string> sets;
   if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
   const std::string path = resolve_scene_path(r["scene"].as<std::string>());
@@ -50,10 +50,10 @@ int cmd_export(int argc, char** argv) {
   o.ranks = r["np"].as<int>();
   o.dump_every_s = every;
   const Charge charge = build_charge(scene);
-  const LiggghtsCaseInfo info = write_liggghts_case(scene, charge, r["out"].as<std::string>(), o);
+  const LiggghtsCaseInfo info = write_liggghts_case(scene, charge, out_dir, o);
   std::cout << "millsim export liggghts: " << info.particles << " particles, dt " << info.dt_s << " s, " << info.total_steps << " steps ("
             << info.settle_steps << " settling), a dump every " << info.dump_every_steps << " steps (" << info.dumps << " dumps); wrote "
-            << r["out"].as<std::string>() << "\n  run it: sh " << r["out"].as<std::string>() << "/run.sh   (NP=4 sh run.sh for 4 ranks)\n";
+            << out_dir << "\n  run it: sh " << out_dir << "/run.sh   (NP=4 sh run.sh for 4 ranks)\n";
   return 0;
 }
 

@@ -207,7 +207,8 @@ int cmd_render(int argc, char** argv) {
   // Every file exists, starts as a frame file and gives a distinct picture name.
   std::set<std::string> names;
   for (const auto& path : files) {
-    if (!fs::is_regular_file(path)) throw InputError(path + ": no such frame file; allowed: .msf files written by millsim run");
+    if (std::error_code ec; !fs::is_regular_file(path, ec))
+      throw InputError(path + ": no such frame file" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: .msf files written by millsim run");
     char magic[8] = {0};
     std::ifstream(path, std::ios::binary).read(magic, 8);
     if (std::string_view(magic, 8) != "MSFRAME1")
@@ -216,11 +217,10 @@ int cmd_render(int argc, char** argv) {
       throw InputError(path + ": a second frame named '" + fs::path(path).stem().string() + "'; the pictures would overwrite each other");
   }
 
-  FrameRenderer renderer(w, h);
-  make_output_dir(out_dir);
-  // Frames of one run share their scene: parse it and build its drum once.
+  // Frames of one run share their scene: parse it and build its drum once. Every frame is read and its
+  // scene parsed before the output directory is made, so a refusal leaves nothing behind.
   std::map<std::string, std::pair<Scene, DrumGeometry>> scenes;
-  std::vector<std::string> written;
+  std::vector<const std::pair<Scene, DrumGeometry>*> scene_of;
   for (const auto& path : files) {
     const StoredFrame s = read_frame_binary(path);
     if (s.scene_toml.empty()) throw InputError(path + ": the frame holds no scene; allowed: .msf files written by millsim run");
@@ -230,7 +230,15 @@ int cmd_render(int argc, char** argv) {
       DrumGeometry geom = make_drum_geometry(scene);
       it = scenes.emplace(s.scene_toml, std::pair{std::move(scene), std::move(geom)}).first;
     }
-    const auto& [scene, geom] = it->second;
+    scene_of.push_back(&it->second);
+  }
+  FrameRenderer renderer(w, h);
+  make_output_dir(out_dir);
+  std::vector<std::string> written;
+  for (size_t k = 0; k < files.size(); ++k) {
+    const std::string& path = files[k];
+    const StoredFrame s = read_frame_binary(path);
+    const auto& [scene, geom] = *scene_of[k];
     RenderOptions opt = base;
     opt.speed_max_m_s = render::speed_scale_m_s(scene);
     if (caption) opt.caption = render::caption_text(scene, s.engine, s.frame.time_s);

@@ -34,9 +34,13 @@ int cmd_theory(int argc, char** argv) {
   std::vector<std::string> sets;
   if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
   const Scene scene = load_scene(resolve_scene_path(r["scene"].as<std::string>()), sets);
+  // The theory's flights are parabolas under gravity: without it there is no detachment, no flight, no figure.
+  if (!(scene.run.gravity_m_s2 > 0))
+    throw InputError(scene.where("run.gravity_m_s2") + ": run.gravity_m_s2: " + std::to_string(scene.run.gravity_m_s2) +
+                     " m/s^2 gives the theory no flight; allowed: a gravity > 0 m/s^2 for millsim theory");
   const double fmax = 100 * max_fill_below_axis(scene);
   for (double f : fills)
-    if (f < 0 || f > fmax)
+    if (!(f >= 0 && f <= fmax))
       throw InputError("--fill: " + std::to_string(f) + " % is out of range; allowed: 0 <= fill <= " + std::to_string(fmax) +
                        " % (bed surface below the mill axis)");
 

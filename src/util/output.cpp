@@ -41,8 +41,13 @@ void make_output_dir(const std::string& dir, const std::string& option) {
   if (dir.empty()) throw InputError(option + ": no output directory given; allowed: a directory path");
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw InputError(option + ": cannot create directory '" + dir + "': " + (ec ? ec.message() : "not a directory"));
+  if (ec || !fs::is_directory(dir, ec))
+    throw InputError(option + ": cannot create directory '" + dir + "': " + (ec ? ec.message() : "not a directory") +
+                     "; allowed: a directory path that can be created");
+  // An existing directory millsim cannot write into is bad input too (not a failure halfway through a run).
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError(option + ": cannot write into directory '" + dir + "': " + std::strerror(errno) +
+                     "; allowed: a directory this user can write");
 }
 
 void write_file_atomic(const std::string& path, const std::string& content) {

@@ -29,8 +29,10 @@ void run_gnuplot(const std::string& dir, const std::string& png_name, const std:
   const std::string cmd = "cd '" + dir + "' && gnuplot -e \"outfile='" + tmp_png + "'\" '" + stem + ".gp' 2> '" + log + "'";
   const int rc = std::system(cmd.c_str());
   std::error_code ec;
-  if (rc != 0 || !fs::exists(join_path(dir, tmp_png)))
+  if (rc != 0 || !fs::exists(join_path(dir, tmp_png), ec)) {
+    fs::remove(join_path(dir, tmp_png), ec);  // gnuplot may leave half a picture
     throw RunError("gnuplot failed making " + join_path(dir, png_name) + " (see " + join_path(dir, log) + ")");
+  }
   fs::remove(join_path(dir, log), ec);
   fs::rename(join_path(dir, tmp_png), join_path(dir, png_name), ec);
   if (ec) throw RunError("cannot rename plot to " + png_name + ": " + ec.message());
