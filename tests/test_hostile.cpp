@@ -158,6 +158,7 @@ TEST_SUITE("hostile") {
       write(D + "/frames/" + name + ".msf", frame_with_header(h, data));
     };
     write(D + "/frames/good.msf", frame);
+    write(D + "/frames/good.msf.tmp.1234", frame);
     write(D + "/frames/empty.msf", "");
     write(D + "/frames/magic.msf", "NOTFRAME" + frame.substr(8));
     {
@@ -203,6 +204,7 @@ TEST_SUITE("hostile") {
     calibration("se", [](auto& c) { c["readings"]["theta_B"]["typical_se"] = -2; });
     write(D + "/cal/notjson/calibration.json", "{\"readings\": [");
     write(D + "/runs/notjson/summary.json", "this is not JSON");
+    for (const char* f : {"0", "5"}) write(D + "/calro/runs/baseline_fill" + std::string(f) + "/summary.json", R"({"wall_s": "slow", "failed": false})");
     write(D + "/runs/wrongtype/summary.json", R"({"scene": "s", "theta_B_median_deg": "west"})");
     // LIGGGHTS cases: an exported case (the real manifest) and variants of its manifest.
     REQUIRE(run("export liggghts " + kLab + " --out " + D + "/case").status == 0);
@@ -308,7 +310,9 @@ TEST_SUITE("hostile") {
         {"summary.json not JSON", "estimate --calibration {D}/cal/good --run {D}/runs/notjson", 2, "summary.json: not valid JSON"},
         {"summary.json field of wrong type", "estimate --calibration {D}/cal/good --run {D}/runs/wrongtype", 2,
          "summary.json: theta_B_median_deg: wrong type: got a string"},
-        {"summary.json missing", "estimate --calibration {D}/cal/good --run {D}/runs/none", 2, "summary.json: cannot be read"},
+        {"calibrate --report-only over a summary of wrong types", "calibrate " + kLab + " --fill 0,5 --report-only --engine dem --out {D}/calro", 2,
+         "calro/runs: a summary.json holds a field of an unexpected type"},
+                {"summary.json missing", "estimate --calibration {D}/cal/good --run {D}/runs/none", 2, "summary.json: cannot be read"},
         // LIGGGHTS cases (millsim analyse liggghts).
         {"case without manifest", "analyse liggghts {D}/nosuchcase --out {D}/out", 2, "millsim_case.json: cannot be read"},
         {"manifest not JSON", "analyse liggghts {D}/cases/notjson --out {D}/out", 2, "millsim_case.json: not valid JSON"},
@@ -329,6 +333,7 @@ TEST_SUITE("hostile") {
         {"render: frame with absurd count", "render {D}/frames/particles_huge.msf --out {D}/out", 2, "header: particles: 1000000000000000 is out of range"},
         {"render: frame whose stored scene includes a long name", "render {D}/frames/scene_long_include.msf --out {D}/out", 2, "File name too long"},
         {"render: a good frame, then a bad one: nothing written", "render {D}/frames/good.msf {D}/frames/nostep.msf --out {D}/out", 2, "header: step: missing"},
+        {"render: an unfinished .tmp.<pid> frame", "render {D}/frames/good.msf.tmp.1234 --out {D}/out", 2, "a temporary file (.tmp.<pid>) of an unfinished write"},
         {"render: snapshots every 1e-300 s", "run " + kLab + " --set outputs.snapshots.every_s=1e-300 --out {D}/out", 2, "outputs.snapshots.every_s: 1e-300 s is below"},
 #endif
     };
@@ -355,6 +360,7 @@ TEST_SUITE("hostile") {
       fs::remove_all(D + "/out");
       ++checked;
     }
+    fs::remove(D + "/frames/good.msf.tmp.1234");
     CHECK(temp_files(D).empty());
 
     // Readers called directly (frames without the renderer, LIGGGHTS dumps and torque files).

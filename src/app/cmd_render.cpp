@@ -209,6 +209,9 @@ int cmd_render(int argc, char** argv) {
   for (const auto& path : files) {
     if (std::error_code ec; !fs::is_regular_file(path, ec))
       throw InputError(path + ": no such frame file" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: .msf files written by millsim run");
+    if (const std::string fn = fs::path(path).filename().string(); fn.find(".tmp.") != std::string::npos &&
+                                                                 fn.find_first_not_of("0123456789", fn.rfind(".tmp.") + 5) == std::string::npos)
+      throw InputError(path + ": a temporary file (.tmp.<pid>) of an unfinished write; allowed: the complete .msf files of a run");
     char magic[8] = {0};
     std::ifstream(path, std::ios::binary).read(magic, 8);
     if (std::string_view(magic, 8) != "MSFRAME1")
