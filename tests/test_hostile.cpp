@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <filesystem>
@@ -220,6 +221,41 @@ TEST_SUITE("hostile") {
     case_variant("toml_number", [](auto& m) { m["resolved_scene_toml"] = 12; });
     case_variant("ranks_string", [](auto& m) { m["ranks"] = "four"; });
     write(D + "/cases/notjson/millsim_case.json", "[1, 2");
+    // A "finished" case: dumps of the exported particles at rest and a torque file, as LIGGGHTS writes them;
+    // then copies with one dump cut short in the middle of the run and with a garbage torque file.
+    {
+      const std::string data = slurp(D + "/case/particles.data");
+      std::istringstream in(data.substr(data.find("Atoms\n\n") + 7));
+      std::ostringstream atoms;
+      atoms.precision(17);
+      long n = 0;
+      for (std::string line; std::getline(in, line) && !line.empty();) {
+        std::istringstream l(line);
+        long id, type;
+        double dia, rho, x, y, z;
+        l >> id >> type >> dia >> rho >> x >> y >> z;
+        const double r = dia / 2;
+        atoms << id << ' ' << type << ' ' << r << ' ' << rho * 4.0 / 3.0 * M_PI * r * r * r << ' ' << x << ' ' << y << ' ' << z << " 0 0 0 0 0 0\n";
+        ++n;
+      }
+      REQUIRE(n == manifest["particles"].get<long>());
+      const long every = manifest["dump_every_steps"].get<long>(), dumps = manifest["dumps"].get<long>();
+      std::string torque_txt = "# Time-averaged data for fix torque\n";
+      for (long k = 0; k < dumps; ++k) {
+        write(D + "/ran/dumps/dump." + std::to_string(k * every) + ".txt",
+              "ITEM: TIMESTEP\n" + std::to_string(k * every) + "\nITEM: NUMBER OF ATOMS\n" + std::to_string(n) +
+                  "\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\nITEM: ATOMS id type radius mass x y z vx vy vz omegax omegay omegaz\n" + atoms.str());
+        if (k > 0) torque_txt += std::to_string(k * every) + " 0.0\n";
+      }
+      write(D + "/ran/torque.txt", torque_txt);
+      fs::copy_file(D + "/case/millsim_case.json", D + "/ran/millsim_case.json");
+      fs::copy(D + "/ran", D + "/corrupt_dump", fs::copy_options::recursive);
+      const std::string mid = D + "/corrupt_dump/dumps/dump." + std::to_string(dumps / 2 * every) + ".txt";
+      const std::string text = slurp(mid);
+      write(mid, text.substr(0, text.size() - 40));
+      fs::copy(D + "/ran", D + "/garbage_torque", fs::copy_options::recursive);
+      write(D + "/garbage_torque/torque.txt", "step torque\nhello\n");
+    }
     fs::copy(D + "/case", D + "/badname", fs::copy_options::recursive);
     write(D + "/badname/dumps/dump.abc.txt", "ITEM: TIMESTEP\n0\n");
     write(D + "/badname/dumps/dump.0.txt", "ITEM: TIMESTEP\n0\n");
@@ -323,6 +359,9 @@ TEST_SUITE("hostile") {
         {"manifest ranks a string", "analyse liggghts {D}/cases/ranks_string --out {D}/out", 2, "ranks: wrong type: got a string"},
         {"exported case never run", "analyse liggghts {D}/case --out {D}/out", 2, "dumps: missing; allowed: a case that has run"},
         {"unexpected dump file name", "analyse liggghts {D}/badname --out {D}/out", 2, "dump.abc.txt: unexpected dump file name; allowed: dump.<step>.txt"},
+        {"a case that ran (the fixture is right)", "analyse liggghts {D}/ran --out {D}/ran_out", 0, "dumps of"},
+        {"a dump cut short in the middle: exit 2, nothing written", "analyse liggghts {D}/corrupt_dump --out {D}/out", 2, "not 13 numbers; allowed: a dump of millsim's LIGGGHTS case"},
+        {"a garbage torque file", "analyse liggghts {D}/garbage_torque --out {D}/out", 2, "torque.txt:1: 'step torque': expected 'step torque'"},
         {"analyse --out empty", "analyse liggghts {D}/case --out ''", 2, "--out: empty"},
         // The command line.
         {"unknown command", "frobnicate", 2, "unknown command 'frobnicate'"},
@@ -403,9 +442,9 @@ TEST_SUITE("hostile") {
         {"dump: atoms before the step", dump("e.txt", "ITEM: NUMBER OF ATOMS\n1\n" + atoms + "1 1 0.01 0.03 0 0 0 0 0 0 0 0 0\n"), "ATOMS before TIMESTEP"},
         {"dump: nan is not a number", dump("f.txt", "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n1\n" + atoms + "1 1 0.01 0.03 nan 0 0 0 0 0 0 0 0\n"), "f.txt:6: not 13 numbers"},
         {"dump: no atoms section", dump("g.txt", "hello\n"), "no ATOMS section"},
-        {"torque: garbage", torque("t1.txt", "# header\nhello world\n"), "t1.txt:2: 'hello world' is not 'step torque'"},
-        {"torque: three columns", torque("t2.txt", "10 1.5 7\n"), "t2.txt:1: '10 1.5 7' is not 'step torque'"},
-        {"torque: NaN", torque("t3.txt", "10 nan\n"), "is not 'step torque'"},
+        {"torque: garbage", torque("t1.txt", "# header\nhello world\n"), "t1.txt:2: 'hello world': expected 'step torque'"},
+        {"torque: three columns", torque("t2.txt", "10 1.5 7\n"), "t2.txt:1: '10 1.5 7': expected 'step torque'"},
+        {"torque: NaN", torque("t3.txt", "10 nan\n"), "': expected 'step torque'"},
         {"torque: empty", torque("t4.txt", "# only a comment\n"), "no torque rows"},
         {"torque: missing", [&] { read_liggghts_torque(D + "/torque/none.txt"); }, "cannot be read"},
         {"calibration line: negative variance", [] {

@@ -104,7 +104,7 @@ std::map<long, double> read_liggghts_torque(const std::string& path) {
     std::string rest;
     if (!(s >> step >> t) || (s >> rest) || step < 0 || !std::isfinite(t))
       throw InputError(path + ":" + std::to_string(lineno) + ": '" + line.substr(0, 60) +
-                       "' is not 'step torque'; allowed: the torque file of fix ave/time (a step number and a finite torque in N m per line)");
+                       "': expected 'step torque'; allowed: the torque file of fix ave/time (a step number and a finite torque in N m per line)");
     m[step] = t;
   }
   if (m.empty()) throw InputError(path + ": no torque rows; allowed: the torque file of the finished LIGGGHTS run");
