@@ -313,6 +313,8 @@ TEST_SUITE("hostile") {
          "a key of more than 64 parts"},
         {"--set through a value", set_lab + "mill.length_m.x=1", 2, "'length_m' is a value, not a section"},
         {"--set section located as --set KEY", set_lab + "charge.coal.radius_m=0.01", 2, "--set charge.coal.radius_m: charge.coal.fill_pct: missing"},
+        {"--set integer beyond 64 bits", set_lab + "run.seed=99999999999999999999", 2, "--set: run.seed: '99999999999999999999' is not a TOML value"},
+        {"--set unclosed list", set_lab + "'charge.ball_classes=[{diameter_m=0.02, mass_fraction=1}'", 2, "charge.ball_classes: '[{diameter_m=0.02, mass_fraction=1}' is not a TOML value"},
         {"--set without =", set_lab + "mill.radius_m", 2, "expected section.key=value"},
         // Runs: bounds checked before anything is written.
         {"step of 1e-9 s", "run " + kLab + " --set engine.dt_s=1e-9 --out {D}/out", 2, "are 2.5e+09 steps; allowed: at most run.max_steps = 1e+08"},

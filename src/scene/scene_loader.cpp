@@ -147,7 +147,13 @@ void apply_override(toml::table& root, const std::string& kv) {
   try {
     check_scene_text("v = " + value, origin);
     parsed = toml::parse("v = " + value, std::string("--set"));
-  } catch (const toml::parse_error&) {
+  } catch (const toml::parse_error& e) {
+    // Something that starts as a number, a list, a table or a quoted string but does not parse is refused:
+    // taken as a string it would be reported as "wrong type: got a string" (99999999999999999999 overflows).
+    const size_t first = value.find_first_not_of(" \t");
+    if (first != std::string::npos && std::string("+-.0123456789[{\"'").find(value[first]) != std::string::npos)
+      throw InputError("--set: " + key + ": '" + value + "' is not a TOML value (" + std::string(e.description()) +
+                       "); allowed: a number (64-bit integers), true/false, a \"string\", a [list] or an {inline table}");
     // A bare word (engine.kind=dem) is taken as a string; it keeps the "--set" location.
     toml::table quoted;
     quoted.insert("v", value);
