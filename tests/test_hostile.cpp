@@ -304,6 +304,8 @@ TEST_SUITE("hostile") {
          0, "valid"},
         {"0.1 mm balls: billions", set_lab + "charge.ball_diameter_min_m=1e-4 --set charge.ball_diameter_max_m=1e-4 --set engine.kind=dem", 2,
          "particles (4.65222e+09 balls, 0 coal) and about 6127.92 GB of memory with the dem engine"},
+        {"charge builder refusal names where the key was set", "charge " + kLab + " --set charge.ball_load_kg=0.001", 2,
+         "--set: charge.ball_load_kg: the slice holds no ball"},
         {"spin-up longer than start-up", set_lab + "run.startup_s=0", 2, "run.spinup_s: 0.5 s is out of range; allowed: 0 <= value <= run.startup_s = 0 s (statistics start after the spin-up; set run.spinup_s too"},
         {"run.max_particles of 1e300", set_lab + "run.max_particles=1e300", 2, "run.max_particles"},
         // --set itself.
