@@ -324,7 +324,7 @@ TEST_SUITE("hostile") {
         {"DEM stiffness 1e308 N/m", "run " + kLab + " --set engine.kind=dem --set engine.dem.stiffness_N_m=1e308 --out {D}/out", 2,
          "engine.dt_s: settling and rotation (2.5 s) at a step of"},
         {"timeseries every 1e-300 s", "run " + kLab + " --set outputs.timeseries_every_s=1e-300 --out {D}/out", 2,
-         "--set: outputs.timeseries_every_s: 1e-300 s is below the time step of the run (0.001 s)"},
+         "--set: outputs.timeseries_every_s: 1e-300 s is below the time step of the run ("},
         {"frames every 1e-300 s", "run " + kLab + " --set outputs.frames_every_s=1e-300 --out {D}/out", 2, "outputs.frames_every_s: 1e-300 s is below"},
         {"--out empty", "run " + kLab + " --out ''", 2, "millsim run: --out: empty"},
         {"--out an existing unwritable directory", "run " + kLab + " --set run.duration_s=1 --out /proc/self", 2, "--out: cannot write into directory '/proc/self'"},

@@ -131,7 +131,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
     dt_rule = "scene engine.dt_s";
   } else {
     dt = BulletEngine::auto_dt(s, c);
-    dt_rule = "auto: min(1/1000 s, 0.5 r_min / sqrt((omega R)^2 + 2 g R))";
+    dt_rule = "auto: min(1/500 s, 0.5 r_min / sqrt((omega R)^2 + 2 g R))";
   }
   const auto& bs = s.engine.bullet;
 

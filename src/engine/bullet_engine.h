@@ -16,11 +16,11 @@ class BulletEngine final : public Engine {
   const Frame& frame() const override;
   EngineInfo info() const override;
 
-  /// Largest automatic step. s. The error-against-run-time sweeps put the median detachment angle and
-  /// theta_B within 3 deg of a converged reference at 1/1000 s and not at the coarser steps the overlap
-  /// rule alone gives: the lab mill (1/500 s: 4.3 and 5.5 deg off its own reference) and the paper's
-  /// fill-0 slice (1/668 s: theta_B 5.3 deg off the spring-dashpot engine's converged reference).
-  static constexpr double kMaxAutoDt = 1.0 / 1000.0;
+  /// Largest automatic step. s. With the drum's exact velocity (bullet_engine.cpp) the paper's fill-0
+  /// slice and the lab mill give the same power, detachment, shoulder and toe from 1/500 to 1/10 000 s and
+  /// theta_B within its sampling noise; 1/500 s is the coarsest step of the ladder within the acceptance
+  /// of the converged 1/10 000 s reference on both (1/250 s is stopped by the overlap check).
+  static constexpr double kMaxAutoDt = 1.0 / 500.0;
   /// The automatic time step: half the smallest radius travelled at the impact speed
   /// sqrt((omega R)^2 + 2 g R) (a fall from the shoulder to the toe), at most kMaxAutoDt: a first-contact
   /// overlap (~ v dt) then stays below half a radius, and 10 mm coal is not pushed through. s
