@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <numbers>
 
 #include "charge/charge.h"
 #include "engine/engine.h"
@@ -121,6 +122,13 @@ inline Collision wall_drop(const Scene& s, double v, double r = 0.025, double m 
   }
   out.contact_time_s = out.contact_steps * e->info().dt_s;
   return out;
+}
+
+/// Where the theory's ball of radius r, locked to the liner, leaves it: theta_G = 180 - alpha from the bottom
+/// point C in the rotation direction, cos(alpha) = omega^2 (R - r) / g. deg
+inline double theory_detachment_deg(const Scene& s, double r) {
+  const double R = s.mill.radius_m, w = s.mill.speed_rad_s, g = s.run.gravity_m_s2;
+  return 180.0 - std::acos(w * w * (R - r) / g) * 180.0 / std::numbers::pi;
 }
 
 }  // namespace millsim::test

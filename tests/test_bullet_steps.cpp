@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "charge/charge.h"
+#include "engine_helpers.h"
 #include "engine/engine.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
@@ -102,8 +103,7 @@ TEST_SUITE("bullet") {
       const auto& j = out.summary;
       REQUIRE(j["balls"] == 1);
       REQUIRE_FALSE(out.failed);
-      const double r = 0.015, R = s.mill.radius_m, w = s.mill.speed_rad_s, g = s.run.gravity_m_s2;
-      const double expected = 180.0 - std::acos(w * w * (R - r) / g) * 180.0 / kPi;
+      const double expected = millsim::test::theory_detachment_deg(s, 0.015);
       INFO("dt = " << dt << " s: flights " << j["flights"] << ", detachment median " << j["detach_theta_median_deg"] << " deg (IQR "
                    << j["detach_theta_iqr_deg"] << "), theory " << expected << " deg");
       MESSAGE("Bullet single ball, dt " << dt << " s: detachment " << j["detach_theta_median_deg"] << " deg over " << j["flights"]

@@ -575,8 +575,7 @@ TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omeg
   const auto& j = out.summary;
   REQUIRE(j["balls"] == 1);
   REQUIRE_FALSE(out.failed);
-  const double r = 0.015, R = s.mill.radius_m, w = s.mill.speed_rad_s, g = s.run.gravity_m_s2;
-  const double expected = 180.0 - std::acos(w * w * (R - r) / g) * 180.0 / std::numbers::pi;
+  const double expected = millsim::test::theory_detachment_deg(s, 0.015);
   INFO("flights " << j["flights"] << ", detachment median " << j["detach_theta_median_deg"] << " deg (IQR " << j["detach_theta_iqr_deg"]
                   << "), theory " << expected << " deg");
   MESSAGE("single ball: detachment " << j["detach_theta_median_deg"] << " deg over " << j["flights"] << " flights; theory " << expected);
