@@ -158,8 +158,11 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   if (bs.broadphase == "sap")
     // Handles for every body: the particles, the shell segments and the two end walls (a shell of more
     // than ~60 segments overflowed a particles + 64 capacity and crashed).
+    // No ray-cast accelerator: millsim casts no rays, and its per-body DBVT proxies are freed only body by
+    // body (the destructor's shortcut below leaked them).
     broadphase = std::make_unique<bt32BitAxisSweep3>(btVector3(-ext, -ext, -ext), btVector3(ext, ext, ext),
-                                                     unsigned(c.particles.size() + s.engine.bullet.shell_segments + 2 + 16));
+                                                     unsigned(c.particles.size() + s.engine.bullet.shell_segments + 2 + 16),
+                                                     nullptr, /*disableRaycastAccelerator=*/true);
   else
     broadphase = std::make_unique<btDbvtBroadphase>();
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), &solver, &config);
@@ -226,6 +229,19 @@ BulletEngine::Impl::~Impl() {
   // Removing bodies one by one (or letting ~btCollisionWorld do it) cleans the pair cache per body,
   // O(bodies x pairs): minutes for 47 000 bodies. The broadphase, dispatcher and configuration own all
   // proxies, pairs, manifolds and algorithms and free them wholesale, so detach the bodies first.
+  // Their pairs' collision algorithms (and the manifolds those own) are freed first, pair by pair: the
+  // pair cache's destructor frees only its arrays, which left them leaking (LeakSanitizer).
+  struct FreeAlgorithms final : btOverlapCallback {
+    btOverlappingPairCache* cache = nullptr;
+    btDispatcher* dispatcher = nullptr;
+    bool processOverlap(btBroadphasePair& pair) override {
+      cache->cleanOverlappingPair(pair, dispatcher);
+      return false;  // keep the pair; only its algorithm goes
+    }
+  } free_algorithms;
+  free_algorithms.cache = broadphase->getOverlappingPairCache();
+  free_algorithms.dispatcher = dispatcher.get();
+  free_algorithms.cache->processAllOverlappingPairs(&free_algorithms, dispatcher.get());
   for (int i = world->getNumCollisionObjects() - 1; i >= 0; --i) world->getCollisionObjectArray()[i]->setBroadphaseHandle(nullptr);
   world.reset();
 }
