@@ -74,7 +74,8 @@ btTransform drum_transform(double phi) {
 }
 
 /// Motion state of a drum body: the pose at the drum angle the engine sets before each step.
-/// Bullet reads it in saveKinematicState() and derives the body's velocity from the change of pose.
+/// Bullet reads it in saveKinematicState() and derives the body's velocity from the change of pose, which
+/// set_drum_velocity() then replaces by the exact omega (drum_velocity = "exact").
 struct DrumMotionState final : btMotionState {
   double phi = 0;    // drum angle at the end of the step. rad
   double omega = 0;  // drum angular speed over the step (magnitude; the vector is (-omega, 0, 0)). rad/s
