@@ -19,12 +19,8 @@ void Snapshotter::begin(const RunContext& ctx, const Frame& initial) {
   dir_ = join_path(ctx.out_dir, "snapshots");
   make_output_dir(dir_, "snapshots directory");
   // The clock: multiples of every_s from the first one at or after the initial time.
-  every_s_ = spec.every_s;
-  next_s_ = std::ceil(initial.time_s / every_s_ - 1e-9) * every_s_;
-  if (initial.time_s >= next_s_ - 1e-12) {
-    write(initial);
-    next_s_ += every_s_;
-  }
+  clock_ = SimClock::multiples(initial.time_s, spec.every_s);
+  if (clock_.tick(initial.time_s)) write(initial);
 }
 
 void Snapshotter::write(const Frame& f) {
@@ -38,11 +34,9 @@ void Snapshotter::write(const Frame& f) {
 }
 
 void Snapshotter::observe(const Frame& f) {
-  if (!renderer_ || f.time_s < next_s_ - 1e-12) return;
-  write(f);
-  while (next_s_ <= f.time_s + 1e-12) next_s_ += every_s_;
+  if (renderer_ && clock_.tick(f.time_s)) write(f);
 }
 
-void Snapshotter::finish(nlohmann::json& summary, bool) { summary["snapshots_written"] = written_; }
+void Snapshotter::finish(Measurements& summary, bool) { summary.put_count("snapshots_written", written_); }
 
 }  // namespace millsim::render

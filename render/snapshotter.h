@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "observe/observer.h"
+#include "observe/sim_clock.h"
 #include "render/frame_renderer.h"
 #include "render/render_options.h"
 
@@ -23,7 +24,7 @@ class Snapshotter final : public Observer {
   /// Renders and writes a picture when the frame's time has passed the next multiple of every_s.
   void observe(const Frame& f) override;
   /// Adds "snapshots_written" (the number of pictures written) to the summary.
-  void finish(nlohmann::json& summary, bool partial) override;
+  void finish(Measurements& summary, bool partial) override;
 
  private:
   void write(const Frame& f);
@@ -31,7 +32,7 @@ class Snapshotter final : public Observer {
   std::unique_ptr<FrameRenderer> renderer_;
   RenderOptions options_;
   std::string dir_;
-  double every_s_ = 0, next_s_ = 0;  // clock interval and next picture time. s
+  SimClock clock_;  // multiples of outputs.snapshots.every_s
   int written_ = 0;
 };
 

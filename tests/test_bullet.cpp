@@ -100,12 +100,12 @@ TEST_CASE("torque balance: drum torque = gravity torque - dL/dt on the lab mill"
   const RunOutcome r = run_scene(lab_short(), o);
   const auto& j = r.summary;
   CHECK_FALSE(r.failed);
-  CHECK(j["torque_balance_rel_error"].get<double>() < 0.01);
-  CHECK(j["torque_balance_max_interval_rel_error"].get<double>() < 0.05);
+  CHECK(j.number("torque_balance_rel_error") < 0.01);
+  CHECK(j.number("torque_balance_max_interval_rel_error") < 0.05);
   // The charge is lifted on the -y side: its centre of mass lies at y < 0 and the drive power is positive.
-  CHECK(j["com_y_m"].get<double>() < -0.01);
-  CHECK(j["power_W_per_m"].get<double>() > 0);
-  CHECK(j["escaped"].get<int>() == 0);
+  CHECK(j.number("com_y_m") < -0.01);
+  CHECK(j.number("power_W_per_m") > 0);
+  CHECK(j.count("escaped") == 0);
 }
 
 TEST_CASE("determinism: the same scene and seed give the same final state, bit for bit" * doctest::test_suite("bullet")) {
@@ -114,7 +114,7 @@ TEST_CASE("determinism: the same scene and seed give the same final state, bit f
   const RunOutcome a = run_scene(s, o);
   const RunOutcome b = run_scene(s, o);
   CHECK(a.state_hash == b.state_hash);
-  CHECK(a.summary["power_W_per_m"] == b.summary["power_W_per_m"]);
+  CHECK(a.summary.number("power_W_per_m") == b.summary.number("power_W_per_m"));
   const RunOutcome c = run_scene(lab_short({"run.duration_s=0.3", "run.startup_s=0.1", "run.spinup_s=0.1", "run.seed=8"}), o);
   CHECK(c.state_hash != a.state_hash);
 }

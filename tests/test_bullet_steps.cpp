@@ -101,16 +101,16 @@ TEST_SUITE("bullet") {
       RunOptions ro;
       const RunOutcome out = run_scene(s, ro);
       const auto& j = out.summary;
-      REQUIRE(j["balls"] == 1);
+      REQUIRE(j.count("balls") == 1);
       REQUIRE_FALSE(out.failed);
       const double expected = millsim::test::theory_detachment_deg(s, 0.015);
-      INFO("dt = " << dt << " s: flights " << j["flights"] << ", detachment median " << j["detach_theta_median_deg"] << " deg (IQR "
-                   << j["detach_theta_iqr_deg"] << "), theory " << expected << " deg");
-      MESSAGE("Bullet single ball, dt " << dt << " s: detachment " << j["detach_theta_median_deg"] << " deg over " << j["flights"]
+      INFO("dt = " << dt << " s: flights " << j.number("flights") << ", detachment median " << j.number("detach_theta_median_deg") << " deg (IQR "
+                   << j.number("detach_theta_iqr_deg") << "), theory " << expected << " deg");
+      MESSAGE("Bullet single ball, dt " << dt << " s: detachment " << j.number("detach_theta_median_deg") << " deg over " << j.number("flights")
                                         << " flights; theory " << expected);
-      REQUIRE(j["flights"].get<int>() >= 3);
-      CHECK(std::abs(j["detach_theta_median_deg"].get<double>() - expected) < 2.0);
-      CHECK(j["detach_theta_iqr_deg"].get<double>() < 4.0);
+      REQUIRE(j.count("flights") >= 3);
+      CHECK(std::abs(j.number("detach_theta_median_deg") - expected) < 2.0);
+      CHECK(j.number("detach_theta_iqr_deg") < 4.0);
     }
   }
 
@@ -125,8 +125,8 @@ TEST_SUITE("bullet") {
       RunOptions ro;
       const RunOutcome out = run_scene(load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets), ro);
       REQUIRE_FALSE(out.failed);
-      REQUIRE(out.summary["flights"].get<int>() >= 3);
-      return out.summary["detach_theta_median_deg"].get<double>();
+      REQUIRE(out.summary.count("flights") >= 3);
+      return out.summary.number("detach_theta_median_deg");
     };
     const double coarse = detach({"engine.kind=bullet", dt_set(1.0 / 1000)});
     const double fine = detach({"engine.kind=bullet", dt_set(1.0 / 10000)});

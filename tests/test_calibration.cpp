@@ -67,12 +67,15 @@ TEST_SUITE("calibration") {
     nlohmann::json s = {{"theta_B_median_deg", 311.5}, {"theta_B_iqr_deg", 37.2}, {"flights_landing", 166}, {"theta_peak_shell_deg", 4.0},
                         {"theta_peak_shell_se_deg", 2.0}, {"theta_peak_sensor_deg", nullptr}, {"power_kW_full_mill", 550.0},
                         {"power_W_per_m", 91666.7}, {"power_W_per_m_stderr", 1000.0}};
-    const Reading t = read_reading(s, "theta_B");
+    // A summary of format 1 (no "measurements" section): the errors come from the fields beside the values.
+    const Measurements m = Measurements::from_json(s, "test summary");
+    const Reading t = read_reading(m, "theta_B");
     CHECK(t.value == 311.5);
-    CHECK(t.se == doctest::Approx(0.929 * 37.2 / std::sqrt(166.0)));
-    CHECK(read_reading(s, "shell_peak").value == 364.0);
-    CHECK(std::isnan(read_reading(s, "sensor_peak").value));
-    CHECK(read_reading(s, "power").se == doctest::Approx(1000.0 * 550.0 / 91666.7));
+    CHECK(t.se == doctest::Approx(kMedianSePerIqr * 37.2 / std::sqrt(166.0)));
+    CHECK(m.samples("theta_B_median_deg") == 166);
+    CHECK(read_reading(m, "shell_peak").value == 364.0);
+    CHECK(std::isnan(read_reading(m, "sensor_peak").value));
+    CHECK(read_reading(m, "power").se == doctest::Approx(1000.0 * 550.0 / 91666.7));
   }
 
   TEST_CASE("millsim calibrate and estimate: a two-level lab sweep, and its refusals") {

@@ -10,6 +10,7 @@
 #include "run/convergence.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
+#include "util/stats.h"
 
 using namespace millsim;
 
@@ -18,10 +19,11 @@ ConvergenceRun run(const std::string& knob, double value, double wall, double po
   ConvergenceRun r;
   r.setting = {"bullet", knob, value, {}, knob == "default"};
   r.wall_s = wall;
-  r.summary = {{"power_W_per_m", power},          {"power_W_per_m_stderr", 5.0}, {"shoulder_deg", 120.0}, {"toe_deg", 340.0},
+  r.summary = Measurements::from_json({{"power_W_per_m", power},          {"power_W_per_m_stderr", 5.0}, {"shoulder_deg", 120.0}, {"toe_deg", 340.0},
                {"detach_theta_median_deg", 140.0}, {"theta_B_median_deg", theta_B}, {"theta_B_iqr_deg", 20.0},
                {"detach_theta_iqr_deg", 10.0},    {"impact_speed_median_m_s", 4.0}, {"impact_speed_iqr_m_s", 1.0},
-               {"flights", 400},                   {"failed", failed}};
+               {"flights", 400},                   {"failed", failed}},
+                                       "test summary");
   return r;
 }
 double err(const std::vector<ConvergenceError>& e, const std::string& knob, double v, const std::string& m) {
@@ -42,7 +44,7 @@ TEST_SUITE("convergence") {
     CHECK(std::isnan(err(e, "dt_s", 4e-3, "power_W_per_m")));  // a failed run has no values
     for (const auto& x : e)
       if (x.knob == "dt_s" && x.value == 1e-3 && x.metric == "theta_B_median_deg")
-        CHECK(x.noise == doctest::Approx(std::sqrt(2.0) * 0.93 * 20.0 / 20.0));
+        CHECK(x.noise == doctest::Approx(std::sqrt(2.0) * kMedianSePerIqr * 20.0 / 20.0));
     // theta_B 4 deg off: outside the 3 deg acceptance, worst/tol = 4/3.
     CHECK(normalised_error(e, "bullet", "dt_s", 1e-3) == doctest::Approx(4.0 / 3.0));
     CHECK_FALSE(meets_tolerance(e, "bullet", "dt_s", 1e-3));
@@ -83,7 +85,7 @@ TEST_SUITE("convergence") {
       sets.push_back("run.startup_s=0.6");
       const Scene sc = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets);
       const RunOutcome out = run_scene(sc, RunOptions{});
-      runs.push_back({s, out.summary, out.summary["wall_s"].get<double>()});
+      runs.push_back({s, out.summary, out.summary.number("wall_s")});
     }
     const std::string dir = (fs::temp_directory_path() / "millsim_test_convergence").string();
     fs::remove_all(dir);

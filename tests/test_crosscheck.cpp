@@ -8,10 +8,13 @@
 using namespace millsim;
 
 namespace {
-nlohmann::json summary(double power, double balance, double shoulder, double theta_B, double wall) {
+nlohmann::json summary_json(double power, double balance, double shoulder, double theta_B, double wall) {
   return {{"power_W_per_m", power},     {"torque_balance_rel_error", balance}, {"shoulder_deg", shoulder}, {"toe_deg", 340.0},
           {"com_angle_deg", 50.0},       {"detach_theta_median_deg", 140.0},   {"theta_B_median_deg", theta_B},
           {"impact_speed_median_m_s", 4.0}, {"cataracting_ball_fraction", 0.1}, {"wall_s", wall}};
+}
+Measurements summary(double power, double balance, double shoulder, double theta_B, double wall) {
+  return Measurements::from_json(summary_json(power, balance, shoulder, theta_B, wall), "test summary");
 }
 const CrosscheckRow& row(const std::vector<CrosscheckRow>& rows, const std::string& m) {
   for (const auto& r : rows)
@@ -49,9 +52,9 @@ TEST_SUITE("crosscheck") {
   }
 
   TEST_CASE("a metric an engine did not produce (no flights: null) is 'missing' and counts as a failure") {
-    auto dem = summary(1000, 0.001, 100, 330, 1);
+    auto dem = summary_json(1000, 0.001, 100, 330, 1);
     dem["theta_B_median_deg"] = nullptr;
-    const auto rows = compare_summaries(summary(1000, 0.001, 100, 330, 1), dem);
+    const auto rows = compare_summaries(summary(1000, 0.001, 100, 330, 1), Measurements::from_json(dem, "test summary"));
     CHECK(row(rows, "theta_B_median_deg").pass == "missing");
     CHECK(std::isnan(row(rows, "theta_B_median_deg").dem));
     CHECK(crosscheck_failures(rows) == 1);

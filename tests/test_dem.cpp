@@ -528,17 +528,17 @@ TEST_CASE("torque balance: drum torque = gravity torque - dL/dt on the lab mill 
   RunOptions o;
   const RunOutcome r = run_scene(lab_short(), o);
   const auto& j = r.summary;
-  INFO(j.dump(1));
+  INFO(j.to_json().dump(1));
   CHECK_FALSE(r.failed);
-  CHECK(j["engine"] == "dem");
-  MESSAGE("DEM lab mill: torque balance error " << j["torque_balance_rel_error"] << " (largest interval "
-                                               << j["torque_balance_max_interval_rel_error"] << "), power " << j["power_W_per_m"]
-                                               << " W/m, max overlap " << j["max_overlap_rel"]);
-  CHECK(j["torque_balance_rel_error"].get<double>() < 0.01);
-  CHECK(j["torque_balance_max_interval_rel_error"].get<double>() < 0.05);
-  CHECK(j["com_y_m"].get<double>() < -0.01);
-  CHECK(j["power_W_per_m"].get<double>() > 0);
-  CHECK(j["escaped"].get<int>() == 0);
+  CHECK(j.text("engine") == "dem");
+  MESSAGE("DEM lab mill: torque balance error " << j.number("torque_balance_rel_error") << " (largest interval "
+                                               << j.number("torque_balance_max_interval_rel_error") << "), power " << j.number("power_W_per_m")
+                                               << " W/m, max overlap " << j.number("max_overlap_rel"));
+  CHECK(j.number("torque_balance_rel_error") < 0.01);
+  CHECK(j.number("torque_balance_max_interval_rel_error") < 0.05);
+  CHECK(j.number("com_y_m") < -0.01);
+  CHECK(j.number("power_W_per_m") > 0);
+  CHECK(j.count("escaped") == 0);
 }
 
 TEST_CASE("thread-count independence: threads = 1 and 2 give the same final state, bit for bit" * doctest::test_suite("dem")) {
@@ -551,10 +551,10 @@ TEST_CASE("thread-count independence: threads = 1 and 2 give the same final stat
   };
   const RunOutcome a = run_scene(with("engine.dem.threads=1"), o);
   const RunOutcome b = run_scene(with("engine.dem.threads=2"), o);
-  CHECK(a.summary["threads"] == 1);
-  CHECK(b.summary["threads"] == 2);
+  CHECK(a.summary.count("threads") == 1);
+  CHECK(b.summary.count("threads") == 2);
   CHECK(a.state_hash == b.state_hash);
-  CHECK(a.summary["power_W_per_m"] == b.summary["power_W_per_m"]);
+  CHECK(a.summary.number("power_W_per_m") == b.summary.number("power_W_per_m"));
   const RunOutcome c = run_scene(with("engine.dem.threads=2"), o);
   CHECK(c.state_hash == b.state_hash);
 }
@@ -573,13 +573,13 @@ TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omeg
   RunOptions ro;
   const RunOutcome out = run_scene(s, ro);
   const auto& j = out.summary;
-  REQUIRE(j["balls"] == 1);
+  REQUIRE(j.count("balls") == 1);
   REQUIRE_FALSE(out.failed);
   const double expected = millsim::test::theory_detachment_deg(s, 0.015);
-  INFO("flights " << j["flights"] << ", detachment median " << j["detach_theta_median_deg"] << " deg (IQR " << j["detach_theta_iqr_deg"]
+  INFO("flights " << j.number("flights") << ", detachment median " << j.number("detach_theta_median_deg") << " deg (IQR " << j.number("detach_theta_iqr_deg")
                   << "), theory " << expected << " deg");
-  MESSAGE("single ball: detachment " << j["detach_theta_median_deg"] << " deg over " << j["flights"] << " flights; theory " << expected);
-  REQUIRE(j["flights"].get<int>() >= 3);
-  CHECK(std::abs(j["detach_theta_median_deg"].get<double>() - expected) < 2.0);
-  CHECK(j["detach_theta_iqr_deg"].get<double>() < 2.0);
+  MESSAGE("single ball: detachment " << j.number("detach_theta_median_deg") << " deg over " << j.number("flights") << " flights; theory " << expected);
+  REQUIRE(j.count("flights") >= 3);
+  CHECK(std::abs(j.number("detach_theta_median_deg") - expected) < 2.0);
+  CHECK(j.number("detach_theta_iqr_deg") < 2.0);
 }

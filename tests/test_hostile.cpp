@@ -351,7 +351,7 @@ TEST_SUITE("hostile") {
         {"summary.json field of wrong type", "estimate --calibration {D}/cal/good --run {D}/runs/wrongtype", 2,
          "summary.json: theta_B_median_deg: wrong type: got a string"},
         {"calibrate --report-only over a summary of wrong types", "calibrate " + kLab + " --fill 0,5 --report-only --engine dem --out {D}/calro", 2,
-         "calro/runs: a summary.json holds a field of an unexpected type"},
+         "calro/runs/baseline_fill0/summary.json: wall_s: wrong type: got a string"},
                 {"summary.json missing", "estimate --calibration {D}/cal/good --run {D}/runs/none", 2, "summary.json: cannot be read"},
         // LIGGGHTS cases (millsim analyse liggghts).
         {"case without manifest", "analyse liggghts {D}/nosuchcase --out {D}/out", 2, "millsim_case.json: cannot be read"},

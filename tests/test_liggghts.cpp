@@ -3,6 +3,8 @@
 // spring-dashpot engine on the same scene. CI installs liggghts and openmpi-bin (.ci/packages.txt).
 #include <doctest/doctest.h>
 
+#include "observe/measurements.h"
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -81,25 +83,23 @@ TEST_SUITE("liggghts") {
     Result a = run("analyse liggghts " + dir + " --out " + out);
     INFO(a.output);
     REQUIRE(a.status == 0);
-    std::ifstream sf(fs::path(out) / "summary.json");
-    const auto j = nlohmann::json::parse(sf);
-    CHECK(j["engine"] == "liggghts");
-    CHECK(j["particles"] == 289);
-    CHECK(j["liggghts_ranks"] == 2);
-    CHECK(j["liggghts_wall_s"].get<double>() > 0);
-    CHECK(j["escaped"] == 0);
-    CHECK(j["torque_balance_rel_error"].get<double>() < 0.05);  // the interval-mean torque against the frames' dL/dt
+    const Measurements j = read_summary((fs::path(out) / "summary.json").string());
+    CHECK(j.text("engine") == "liggghts");
+    CHECK(j.count("particles") == 289);
+    CHECK(j.count("liggghts_ranks") == 2);
+    CHECK(j.number("liggghts_wall_s") > 0);
+    CHECK(j.count("escaped") == 0);
+    CHECK(j.number("torque_balance_rel_error") < 0.05);  // the interval-mean torque against the frames' dL/dt
     // The same scene through millsim's spring-dashpot engine: the same contact law, so the same charge.
     Result d = run("run " + kLab + kShort + " --set engine.kind=dem --quiet --out " + dem);
     REQUIRE(d.status == 0);
-    std::ifstream df(fs::path(dem) / "summary.json");
-    const auto k = nlohmann::json::parse(df);
-    const double p_lig = j["power_W_per_m"].get<double>(), p_dem = k["power_W_per_m"].get<double>();
+    const Measurements k = read_summary((fs::path(dem) / "summary.json").string());
+    const double p_lig = j.number("power_W_per_m"), p_dem = k.number("power_W_per_m");
     INFO("power W/m: LIGGGHTS ", p_lig, ", millsim DEM ", p_dem);
     CHECK(p_lig > 0);
     CHECK(std::abs(p_lig - p_dem) < 0.15 * p_dem);
-    CHECK(std::abs(j["com_y_m"].get<double>() - k["com_y_m"].get<double>()) < 0.02);
-    CHECK(std::abs(j["com_z_m"].get<double>() - k["com_z_m"].get<double>()) < 0.02);
+    CHECK(std::abs(j.number("com_y_m") - k.number("com_y_m")) < 0.02);
+    CHECK(std::abs(j.number("com_z_m") - k.number("com_z_m")) < 0.02);
     fs::remove_all(dir), fs::remove_all(out), fs::remove_all(dem);
   }
 }

@@ -260,9 +260,9 @@ TEST_SUITE("render") {
       snap.observe(f);
       if (k == 20) last_written = f;  // t = 0.04 s: the 7th picture
     }
-    nlohmann::json j;
+    Measurements j;
     snap.finish(j, false);
-    CHECK(j["snapshots_written"] == 7);
+    CHECK(j.count("snapshots_written") == 7);
     CHECK(fs::exists(dir / "snapshots" / "frame_000000.png"));
     CHECK(fs::exists(dir / "snapshots" / "frame_000006.png"));
     CHECK(!fs::exists(dir / "snapshots" / "frame_000007.png"));

@@ -117,13 +117,13 @@ Scene synthetic_scene() {
 
 /// Runs frames 0..steps of the stream, each passed through `shape`, through the observer in the synthetic
 /// mill, and returns the summary fields it writes.
-nlohmann::json feed(Observer& o, ImpactStream& st, int steps, const std::function<Frame(Frame)>& shape = [](Frame f) { return f; }) {
+Measurements feed(Observer& o, ImpactStream& st, int steps, const std::function<Frame(Frame)>& shape = [](Frame f) { return f; }) {
   const Scene scene = synthetic_scene();
   const DrumGeometry geom = make_drum_geometry(scene);
   RunContext ctx{scene, geom, EngineInfo{}, ""};
   o.begin(ctx, shape(st.frame(0)));
   for (int k = 1; k <= steps; ++k) o.observe(shape(st.frame(k)));
-  nlohmann::json j;
+  Measurements j;
   o.finish(j, false);
   return j;
 }
@@ -160,34 +160,34 @@ TEST_SUITE("impacts") {
     ImpactStream st;
     ShellImpactMap map;
     const int steps = 3000;  // 6 s, ~1.8 revolutions, ~30 000 impacts
-    const nlohmann::json j = feed(map, st, steps);
+    const Measurements j = feed(map, st, steps);
     // Impacts: one per impactor strike; the resting balls and the chatter are not impacts.
     long strikes = 0;
     for (int k = 1; k <= steps; ++k)
       for (int i = 60; i < st.balls; ++i) strikes += (i + k) % 34 == 0;
-    CHECK(j["shell_impacts"].get<long>() == strikes);
-    const double peak = j["theta_peak_shell_deg"].get<double>();
-    INFO("peak ", peak, " width ", j["theta_peak_width_deg"].get<double>(), " se ", j["theta_peak_shell_se_deg"].get<double>());
+    CHECK(j.count("shell_impacts") == strikes);
+    const double peak = j.number("theta_peak_shell_deg");
+    INFO("peak ", peak, " width ", j.number("theta_peak_width_deg"), " se ", j.number("theta_peak_shell_se_deg"));
     CHECK(std::abs(peak - st.theta0) < 0.5);
     // The spread is sampled (12 blocks of 0.5 s over the 6 s) and small against the width of the peak.
-    CHECK(j["theta_peak_blocks"].get<int>() == 12);
-    CHECK(j["theta_peak_shell_se_deg"].get<double>() < 1.0);
-    CHECK(j["theta_peak_width_deg"].get<double>() > 10.0);
-    CHECK(j["theta_peak_width_deg"].get<double>() < 25.0);
+    CHECK(j.count("theta_peak_blocks") == 12);
+    CHECK(j.number("theta_peak_shell_se_deg") < 1.0);
+    CHECK(j.number("theta_peak_width_deg") > 10.0);
+    CHECK(j.number("theta_peak_width_deg") < 25.0);
     // The resting contacts carry the load: 40 balls at 5e-3 N s per step dominate the normal impulse.
-    CHECK(map.impact_energy().total() == doctest::Approx(j["shell_impact_energy_J"].get<double>()));
+    CHECK(map.impact_energy().total() == doctest::Approx(j.number("shell_impact_energy_J")));
     // No flights in this stream: the paper-construction map is empty and says so.
-    CHECK(j["charge_impacts"].get<long>() == 0);
-    CHECK(j["theta_peak_charge_deg"].is_null());
+    CHECK(j.count("charge_impacts") == 0);
+    CHECK(std::isnan(j.number("theta_peak_charge_deg")));
   }
 
   TEST_CASE("shell sensor: impulses at a fixed angle while the shell turns give that angle within 0.5 deg") {
     ImpactStream st;
     ShellSensor sensor;
-    const nlohmann::json j = feed(sensor, st, 3000);
-    REQUIRE(j["theta_peak_sensor_deg"].is_number());
-    const double peak = j["theta_peak_sensor_deg"].get<double>();
-    INFO("sensor peak ", peak, " width ", j["theta_peak_sensor_width_deg"].get<double>());
+    const Measurements j = feed(sensor, st, 3000);
+    REQUIRE(std::isfinite(j.number("theta_peak_sensor_deg")));
+    const double peak = j.number("theta_peak_sensor_deg");
+    INFO("sensor peak ", peak, " width ", j.number("theta_peak_sensor_width_deg"));
     CHECK(std::abs(peak - st.theta0) < 0.5);
   }
 
@@ -205,10 +205,10 @@ TEST_SUITE("impacts") {
       };
     };
     feed(quiet, st_quiet, 3000, load(false));
-    const nlohmann::json jl = feed(loud, st_loud, 3000, load(true));
+    const Measurements jl = feed(loud, st_loud, 3000, load(true));
     CHECK(quiet.vibration().total() < 0.05 * loud.vibration().total());
-    REQUIRE(jl["theta_peak_sensor_deg"].is_number());
-    CHECK(std::abs(jl["theta_peak_sensor_deg"].get<double>() - st_loud.theta0) < 1.0);
+    REQUIRE(std::isfinite(jl.number("theta_peak_sensor_deg")));
+    CHECK(std::abs(jl.number("theta_peak_sensor_deg") - st_loud.theta0) < 1.0);
   }
 
   TEST_CASE("a lab-mill run with both observers writes the maps and the peak angles") {
@@ -220,15 +220,15 @@ TEST_SUITE("impacts") {
     const RunOutcome out = run_scene(s, ro);
     REQUIRE_FALSE(out.failed);
     const auto& j = out.summary;
-    CHECK(j["shell_impacts"].get<long>() > 100);
+    CHECK(j.count("shell_impacts") > 100);
     for (const char* k : {"theta_peak_shell_deg", "theta_peak_sensor_deg", "theta_peak_load_deg"}) {
       INFO(k);
-      REQUIRE(j[k].is_number());
-      CHECK(j[k].get<double>() >= 0.0);
-      CHECK(j[k].get<double>() < 360.0);
+      REQUIRE(std::isfinite(j.number(k)));
+      CHECK(j.number(k) >= 0.0);
+      CHECK(j.number(k) < 360.0);
     }
     // The charge rests on the rising side and the toe; the load peak lies in the lower half of the shell.
-    const double load = j["theta_peak_load_deg"].get<double>();
+    const double load = j.number("theta_peak_load_deg");
     CHECK((load < 90.0 || load > 270.0));
     for (const char* f : {"shell_impacts.csv", "shell_sensor.csv", "shell_sensor_map.csv"}) CHECK(fs::exists(fs::path(dir) / f));
     std::ifstream csv(fs::path(dir) / "shell_impacts.csv");

@@ -16,19 +16,19 @@ void check_paper_fill0(const std::string& engine) {
   const RunOutcome out = run_scene(s, RunOptions{});
   const auto& j = out.summary;
   const double theory = theory_at_fill(s, 0.0, CosAlphaRounding::Exact).theta_deg;
-  INFO(engine << ": power " << j["power_kW_full_mill"] << " kW (Bond " << j["bond_power_kW"] << "), cataracting fraction "
-              << j["cataracting_ball_fraction"] << ", torque balance " << j["torque_balance_rel_error"] << ", theta_B "
-              << j["theta_B_median_deg"] << " vs theory " << theory);
-  MESSAGE(engine << ": power " << j["power_kW_full_mill"] << " kW, theta_B " << j["theta_B_median_deg"] << " deg (theory " << theory << ")");
+  INFO(engine << ": power " << j.number("power_kW_full_mill") << " kW (Bond " << j.number("bond_power_kW") << "), cataracting fraction "
+              << j.number("cataracting_ball_fraction") << ", torque balance " << j.number("torque_balance_rel_error") << ", theta_B "
+              << j.number("theta_B_median_deg") << " vs theory " << theory);
+  MESSAGE(engine << ": power " << j.number("power_kW_full_mill") << " kW, theta_B " << j.number("theta_B_median_deg") << " deg (theory " << theory << ")");
   REQUIRE_FALSE(out.failed);
-  CHECK(j["escaped"] == 0);
-  CHECK(j["power_kW_full_mill"].get<double>() > 450.0);  // issue 3: 450-650 kW; Bond's formula ~560-600 kW
-  CHECK(j["power_kW_full_mill"].get<double>() < 650.0);
-  CHECK(j["torque_balance_rel_error"].get<double>() < 0.02);
-  CHECK(j["regime"] == "cataracting");                       // the outer balls are thrown above the axis
-  CHECK(j["highest_cataract_z_m"].get<double>() > 0.5);
-  CHECK(j["theta_B_median_deg"].get<double>() < theory);      // the paper: DEM theta below the theory's
-  CHECK(j["flights_landing"].get<int>() > 100);
+  CHECK(j.count("escaped") == 0);
+  CHECK(j.number("power_kW_full_mill") > 450.0);  // issue 3: 450-650 kW; Bond's formula ~560-600 kW
+  CHECK(j.number("power_kW_full_mill") < 650.0);
+  CHECK(j.number("torque_balance_rel_error") < 0.02);
+  CHECK(j.text("regime") == "cataracting");                       // the outer balls are thrown above the axis
+  CHECK(j.number("highest_cataract_z_m") > 0.5);
+  CHECK(j.number("theta_B_median_deg") < theory);      // the paper: DEM theta below the theory's
+  CHECK(j.count("flights_landing") > 100);
 }
 }  // namespace
 

@@ -20,14 +20,16 @@ class CaseFacts final : public Observer {
  public:
   CaseFacts(nlohmann::json manifest, double loop_s) : m_(std::move(manifest)), loop_s_(loop_s) {}
   void observe(const Frame&) override {}
-  void finish(nlohmann::json& j, bool) override {
-    j["liggghts_dt_s"] = m_["dt_s"];
-    j["liggghts_steps"] = m_["total_steps"];
-    j["liggghts_ranks"] = m_.value("ranks", 1);
-    j["liggghts_wall_s"] = loop_s_;
-    const double sim = m_["total_steps"].get<double>() * m_["dt_s"].get<double>();
-    j["liggghts_wall_s_per_simulated_s"] = sim > 0 ? loop_s_ / sim : 0.0;
-    j["liggghts_particle_steps_per_s"] = loop_s_ > 0 ? m_["total_steps"].get<double>() * m_["particles"].get<double>() / loop_s_ : 0.0;
+  void finish(Measurements& j, bool) override {
+    // read_liggghts_manifest has checked these fields' types.
+    const double dt = m_["dt_s"].get<double>(), steps = m_["total_steps"].get<double>();
+    j.put_number("liggghts_dt_s", dt);
+    j.put_count("liggghts_steps", m_["total_steps"].get<std::int64_t>());
+    j.put_count("liggghts_ranks", m_.value("ranks", 1));
+    j.put_number("liggghts_wall_s", loop_s_);
+    const double sim = steps * dt;
+    j.put_number("liggghts_wall_s_per_simulated_s", sim > 0 ? loop_s_ / sim : 0.0);
+    j.put_number("liggghts_particle_steps_per_s", loop_s_ > 0 ? steps * m_["particles"].get<double>() / loop_s_ : 0.0);
   }
 
  private:
@@ -71,10 +73,10 @@ int cmd_analyse(int argc, char** argv) {
   ro.engine_factory = [&](const Scene& s, const Charge& c) { return std::make_unique<LiggghtsReplay>(s, c, dir); };
   install_interrupt_handler();
   const RunOutcome out = run_scene(scene, ro);
-  const auto& j = out.summary;
-  std::cout << "millsim analyse liggghts: " << j.value("steps", 0L) << " dumps of " << j.value("particles", 0) << " particles; power "
-            << j.value("power_kW_full_mill", 0.0) << " kW for the full mill, torque balance error " << j.value("torque_balance_rel_error", 0.0)
-            << "; LIGGGHTS ran " << j.value("liggghts_wall_s", 0.0) << " s on " << j.value("liggghts_ranks", 1) << " ranks; wrote " << ro.out_dir << "\n";
+  const Measurements& j = out.summary;
+  std::cout << "millsim analyse liggghts: " << j.count("steps") << " dumps of " << j.count("particles") << " particles; power "
+            << j.number("power_kW_full_mill") << " kW for the full mill, torque balance error " << j.number("torque_balance_rel_error")
+            << "; LIGGGHTS ran " << j.number("liggghts_wall_s") << " s on " << j.count("liggghts_ranks", 1) << " ranks; wrote " << ro.out_dir << "\n";
   if (out.failed) std::cerr << "millsim analyse liggghts: stopped: " << out.failure << "\n";
   if (out.interrupted) {
     std::cerr << "millsim analyse liggghts: interrupted; outputs written and marked partial" << std::endl;

@@ -148,34 +148,29 @@ int cmd_calibrate(int argc, char** argv) {
   std::vector<CalibrationRun> runs;
   bool failed = false;
   std::vector<std::string> verdict;
-  // The runs' summary.json files are read back (with --report-only, whatever the folder holds): a field of
-  // an unexpected type is bad input naming the folder, not an internal error.
-  try {
-    for (size_t k = 0; k < plan.size(); ++k) {
-      CalibrationRun c = plan[k].run;
-      const std::string sp = join_path(dir, c.run_dir + "/summary.json");
-      if (!std::ifstream(sp)) throw RunError("calibration run " + plan[k].child.name + " wrote no summary.json (see " + join_path(dir, c.run_dir + ".log") + ")");
-      c.summary = read_json_file(sp, "a summary.json written by millsim run");
-      c.wall_s = report_only ? c.summary.value("wall_s", 0.0) : children[k].wall_s;
-      failed = failed || (!report_only && children[k].status != 0) || c.summary.value("failed", false);
-      runs.push_back(std::move(c));
-    }
-    CalibrationSettings st;
-    st.scene = path;
-    st.engine = engine;
-    st.coal_radius_m = coal_r > 0 ? coal_r : written.coal.radius_m;
-    st.overrides = user;
-    st.jobs = jobs;
-    st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (report_only) {
-      st.wall_s = 0;
-      for (const auto& c : runs) st.wall_s += c.wall_s;
-    }
-    verdict = write_calibration_report(dir, runs, variants, st);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(join_path(dir, "runs") + ": a summary.json holds a field of an unexpected type (" + std::string(e.what()) +
-                     "); allowed: the run folders as millsim run wrote them");
+  // The runs' summary.json files are read back (with --report-only, whatever the folder holds) by the one
+  // summary reader: an entry of an unexpected type is bad input naming the file and the entry.
+  for (size_t k = 0; k < plan.size(); ++k) {
+    CalibrationRun c = plan[k].run;
+    const std::string sp = join_path(dir, c.run_dir + "/summary.json");
+    if (!std::ifstream(sp)) throw RunError("calibration run " + plan[k].child.name + " wrote no summary.json (see " + join_path(dir, c.run_dir + ".log") + ")");
+    c.summary = read_summary(sp);
+    c.wall_s = report_only ? (c.summary.has("wall_s") ? c.summary.number("wall_s") : 0.0) : children[k].wall_s;
+    failed = failed || (!report_only && children[k].status != 0) || c.summary.flag("failed");
+    runs.push_back(std::move(c));
   }
+  CalibrationSettings st;
+  st.scene = path;
+  st.engine = engine;
+  st.coal_radius_m = coal_r > 0 ? coal_r : written.coal.radius_m;
+  st.overrides = user;
+  st.jobs = jobs;
+  st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report_only) {
+    st.wall_s = 0;
+    for (const auto& c : runs) st.wall_s += c.wall_s;
+  }
+  verdict = write_calibration_report(dir, runs, variants, st);
   std::cout << "millsim calibrate: " << runs.size() << " runs; wrote " << join_path(dir, "report.md") << "\n";
   for (const auto& v : verdict) std::cout << "  " << v << "\n";
   if (failed) std::cerr << "millsim calibrate: a run failed or was stopped by a health check; see its log under " << join_path(dir, "runs") << "\n";

@@ -84,7 +84,7 @@ int cmd_convergence(int argc, char** argv) {
     runs.push_back({setting, out.summary, wall});
     // Every run's summary is kept, so that a later comparison need not run it again.
     write_file_atomic(join_path(join_path(dir, "runs"), setting.engine + "_" + setting.knob + "_" + std::to_string(setting.value) + ".json"),
-                      out.summary.dump(2) + "\n");
+                      out.summary.to_json().dump(2) + "\n");
     std::cerr << " " << wall << " s wall" << (out.failed ? " (stopped by a health check: " + out.failure.substr(0, 80) + ")" : "") << std::endl;
   }
   std::cout << write_convergence_outputs(dir, plan.front().second.name, runs, ref_engine);

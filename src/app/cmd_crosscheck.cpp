@@ -52,7 +52,7 @@ int cmd_crosscheck(int argc, char** argv) {
   make_output_dir(dir);
   install_interrupt_handler();
 
-  nlohmann::json summaries[2];
+  Measurements summaries[2];
   const Scene* scenes[2] = {&bullet_scene, &dem_scene};
   const char* names[2] = {"bullet", "dem"};
   for (int k = 0; k < 2; ++k) {
@@ -69,8 +69,8 @@ int cmd_crosscheck(int argc, char** argv) {
   }
   const auto rows = compare_summaries(summaries[0], summaries[1]);
   write_file_atomic(join_path(dir, "crosscheck.csv"), crosscheck_csv(rows));
-  std::cout << "millsim crosscheck: " << bullet_scene.name << " (" << summaries[0]["balls"] << " balls, " << summaries[0]["coal"]
-            << " coal; dt bullet " << summaries[0]["dt_s"] << " s, dem " << summaries[1]["dt_s"] << " s)\n"
+  std::cout << "millsim crosscheck: " << bullet_scene.name << " (" << summaries[0].count("balls") << " balls, " << summaries[0].count("coal")
+            << " coal; dt bullet " << summaries[0].number("dt_s") << " s, dem " << summaries[1].number("dt_s") << " s)\n"
             << crosscheck_table(rows);
   const int failed = crosscheck_failures(rows);
   std::cout << "wrote " << join_path(dir, "crosscheck.csv") << "; " << failed << " metric(s) outside tolerance\n";

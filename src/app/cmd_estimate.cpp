@@ -76,14 +76,12 @@ int cmd_estimate(int argc, char** argv) {
     return 0;
   }
   const std::string sp = join_path(r["run"].as<std::string>(), "summary.json");
-  const nlohmann::json s = read_json_file(sp, "the --out directory of millsim run");
-  const JsonField sj(s, sp);
-  sj.object();
-  std::cout << "run: " << r["run"].as<std::string>() << " (scene " << (sj.has("scene") ? sj.at("scene").string() : std::string("?")) << ")\n";
+  const Measurements s = read_summary(sp);
+  std::cout << "run: " << r["run"].as<std::string>() << " (scene " << s.text("scene", "?") << ")\n";
   std::vector<std::pair<std::string, LinearFit>> fits;
   for (const auto& name : calibration_readings()) fits.emplace_back(name, fit_of(name));
   for (const auto& [name, fit] : fits) {
-    const Reading rd = read_reading(sj, name);
+    const Reading rd = read_reading(s, name);
     std::cout << "  " << line(name, rd, estimate_fill(fit, rd.value, rd.se)) << "\n";
   }
   return 0;

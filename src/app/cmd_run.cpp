@@ -60,14 +60,14 @@ int cmd_run(int argc, char** argv) {
   ro.command_line = cmdline;
   install_interrupt_handler();
   const RunOutcome out = run_scene(scene, ro);
-  const auto& j = out.summary;
-  std::cout << "millsim run: " << scene.name << " (" << j["engine"].get<std::string>() << ", " << j["balls"] << " balls, " << j["coal"]
-            << " coal, dt = " << j["dt_s"] << " s)\n"
-            << "  simulated " << j["simulated_s"] << " s in " << j["wall_s"] << " s wall (" << j["wall_s_per_simulated_s"]
-            << " wall s per simulated s, " << j["particle_steps_per_s"] << " particle-steps/s)\n"
-            << "  power " << j["power_W_per_m"] << " W/m, " << j["power_kW_full_mill"] << " kW for the full mill (Bond: " << j["bond_power_kW"]
-            << " kW); torque balance error " << j["torque_balance_rel_error"] << "\n"
-            << "  escaped " << j["escaped"] << ", max overlap " << j["max_overlap_rel"] << " of the radius; wrote " << ro.out_dir << "\n";
+  const Measurements& j = out.summary;
+  std::cout << "millsim run: " << scene.name << " (" << j.text("engine") << ", " << j.count("balls") << " balls, " << j.count("coal")
+            << " coal, dt = " << j.number("dt_s") << " s)\n"
+            << "  simulated " << j.number("simulated_s") << " s in " << j.number("wall_s") << " s wall (" << j.number("wall_s_per_simulated_s")
+            << " wall s per simulated s, " << j.number("particle_steps_per_s") << " particle-steps/s)\n"
+            << "  power " << j.number("power_W_per_m") << " W/m, " << j.number("power_kW_full_mill") << " kW for the full mill (Bond: "
+            << j.number("bond_power_kW") << " kW); torque balance error " << j.number("torque_balance_rel_error") << "\n"
+            << "  escaped " << j.count("escaped") << ", max overlap " << j.number("max_overlap_rel") << " of the radius; wrote " << ro.out_dir << "\n";
   if (out.failed) {
     std::cerr << "millsim run: stopped by a health check: " << out.failure << "\n  (outputs written and marked partial)" << std::endl;
     return kExitRun;

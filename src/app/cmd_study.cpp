@@ -157,38 +157,33 @@ int cmd_study(int argc, char** argv) {
   bool failed = false;
   std::vector<std::string> verdicts;
   StudySettings st;
-  // The runs' summary.json files are read back (with --report-only, whatever the folder holds): a field of
-  // an unexpected type is bad input naming the folder, not an internal error.
-  try {
-    for (const auto& j : list) {
-      const std::string run_dir = "runs/" + j.name;
-      const std::string sp = join_path(dir, run_dir + "/summary.json");
-      if (!std::ifstream(sp)) throw RunError("study run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " +
-                             join_path(dir, run_dir + ".log") + ")");
-      StudyCase c;
-      c.scene = j.scene;
-      c.run_dir = run_dir;
-      c.summary = read_json_file(sp, "a summary.json written by millsim run");
-      c.fill_pct = j.scene.coal.present ? 100 * j.scene.coal.fill_fraction : 0.0;
-      c.theory = theory_at_fill(j.scene, c.fill_pct / 100, CosAlphaRounding::Exact);
-      c.wall_s = j.wall_s;
-      if (report_only) c.wall_s = c.summary.value("wall_s", 0.0);
-      c.ball_c_flight = read_first_flight(join_path(dir, run_dir + "/flights.csv"), c.summary.value("ball_C", -1), j.scene.run.startup_s);
-      failed = failed || j.status != 0;
-      cases.push_back(std::move(c));
-    }
-    st.engine = engine;
-    st.fidelity = fidelity;
-    st.overrides = list.front().sets;
-    st.jobs = jobs;
-    st.wall_s = report_only ? 0.0 : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
-    write_fig5(dir, cases, engine);
-    verdicts = write_study_report(dir, cases, st);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(join_path(dir, "runs") + ": a summary.json holds a field of an unexpected type (" + std::string(e.what()) +
-                     "); allowed: the run folders as millsim run wrote them");
+  // The runs' summary.json files are read back (with --report-only, whatever the folder holds) by the one
+  // summary reader: an entry of an unexpected type is bad input naming the file and the entry.
+  for (const auto& j : list) {
+    const std::string run_dir = "runs/" + j.name;
+    const std::string sp = join_path(dir, run_dir + "/summary.json");
+    if (!std::ifstream(sp)) throw RunError("study run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " +
+                                           join_path(dir, run_dir + ".log") + ")");
+    StudyCase c;
+    c.scene = j.scene;
+    c.run_dir = run_dir;
+    c.summary = read_summary(sp);
+    c.fill_pct = j.scene.coal.present ? 100 * j.scene.coal.fill_fraction : 0.0;
+    c.theory = theory_at_fill(j.scene, c.fill_pct / 100, CosAlphaRounding::Exact);
+    c.wall_s = j.wall_s;
+    if (report_only) c.wall_s = c.summary.has("wall_s") ? c.summary.number("wall_s") : 0.0;
+    c.ball_c_flight = read_first_flight(join_path(dir, run_dir + "/flights.csv"), int(c.summary.count("ball_C", -1)), j.scene.run.startup_s);
+    failed = failed || j.status != 0;
+    cases.push_back(std::move(c));
   }
+  st.engine = engine;
+  st.fidelity = fidelity;
+  st.overrides = list.front().sets;
+  st.jobs = jobs;
+  st.wall_s = report_only ? 0.0 : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
+  write_fig5(dir, cases, engine);
+  verdicts = write_study_report(dir, cases, st);
   if (report_only) std::cout << "millsim study: report rewritten from the " << list.size() << " stored runs; wrote " << join_path(dir, "report.md") << "\n";
   else std::cout << "millsim study: " << list.size() << " runs in " << int(st.wall_s) << " s; wrote " << join_path(dir, "report.md") << "\n";
   for (const auto& v : verdicts) std::cout << "  " << v << "\n";

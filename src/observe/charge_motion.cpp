@@ -35,11 +35,11 @@ void ChargeMotion::observe(const Frame& f) {
   ++frames_;
 }
 
-void ChargeMotion::finish(nlohmann::json& j, bool) {
-  j["airborne_ball_fraction"] = frames_ ? airborne_sum_ / frames_ : 0.0;
-  j["cataracting_ball_fraction"] = cataracting_fraction();
-  j["highest_cataract_z_m"] = max_airborne_z_ > -1e300 ? max_airborne_z_ : 0.0;
-  j["mean_ball_speed_m_s"] = frames_ ? speed_sum_ / frames_ : 0.0;
+void ChargeMotion::finish(Measurements& j, bool) {
+  j.put_number("airborne_ball_fraction", frames_ ? airborne_sum_ / frames_ : 0.0, NAN, frames_);
+  j.put_number("cataracting_ball_fraction", cataracting_fraction(), NAN, frames_);
+  j.put_number("highest_cataract_z_m", max_airborne_z_ > -1e300 ? max_airborne_z_ : 0.0);
+  j.put_number("mean_ball_speed_m_s", frames_ ? speed_sum_ / frames_ : 0.0, NAN, frames_);
 }
 
 }  // namespace millsim

@@ -19,7 +19,7 @@ class ChargeMotion final : public Observer {
  public:
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  void finish(nlohmann::json& summary, bool partial) override;
+  void finish(Measurements& summary, bool partial) override;
 
   /// Mean fraction of balls airborne above the mill axis.
   double cataracting_fraction() const { return frames_ ? above_sum_ / frames_ : 0.0; }

@@ -39,14 +39,12 @@ void ChargeProfile::begin(const RunContext& ctx, const Frame&) {
   band_ = h + 2 * ctx.scene.balls.largest_diameter_m();
   r_in_ = R - band_;
   cell_volume_ = 0.5 * (2 * std::numbers::pi / kBins) * (R * R - r_in_ * r_in_) * ctx.scene.run.slice_length_m;
-  every_ = ctx.scene.outputs.timeseries_every_s;
-  next_t_ = ctx.scene.run.startup_s;
+  clock_ = SimClock(ctx.scene.run.startup_s, ctx.scene.outputs.timeseries_every_s);
   solid_.assign(kBins, 0.0);
 }
 
 void ChargeProfile::observe(const Frame& f) {
-  if (f.time_s < next_t_ - 1e-12) return;
-  while (next_t_ <= f.time_s + 1e-12) next_t_ += every_;
+  if (!clock_.tick(f.time_s)) return;
   const auto& P = *f.props;
   Eigen::Vector3d mr(0, 0, 0);
   double m = 0;
@@ -88,15 +86,15 @@ ProfileResult ChargeProfile::result() const {
   return r;
 }
 
-void ChargeProfile::finish(nlohmann::json& j, bool) {
+void ChargeProfile::finish(Measurements& j, bool) {
   const ProfileResult r = result();
-  j["profile_samples"] = samples_;
-  j["shoulder_deg"] = r.has_footprint ? nlohmann::json(r.shoulder_deg) : nlohmann::json(nullptr);
-  j["toe_deg"] = r.has_footprint ? nlohmann::json(r.toe_deg) : nlohmann::json(nullptr);
-  j["com_angle_deg"] = r.com_angle_deg;
-  j["regime"] = r.regime;
-  j["corotating_ball_fraction"] = r.corotating_fraction;
-  j["profile_band_m"] = band_;
+  j.put_count("profile_samples", samples_);
+  j.put_number("shoulder_deg", r.has_footprint ? r.shoulder_deg : NAN, NAN, samples_);
+  j.put_number("toe_deg", r.has_footprint ? r.toe_deg : NAN, NAN, samples_);
+  j.put_number("com_angle_deg", r.com_angle_deg, NAN, samples_);
+  j.put_text("regime", r.regime);
+  j.put_number("corotating_ball_fraction", r.corotating_fraction, NAN, samples_);
+  j.put_number("profile_band_m", band_);
   if (dir_.empty()) return;
   AtomicFile csv(join_path(dir_, "profile.csv"));
   csv << "# near-shell band " << band_ << " m, threshold " << r.threshold << ", theta from C in the rotation direction\n";

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "observe/observer.h"
+#include "observe/sim_clock.h"
 
 namespace millsim {
 
@@ -37,14 +38,14 @@ class ChargeProfile final : public Observer {
   static constexpr int kBins = 180;
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  void finish(nlohmann::json& summary, bool partial) override;
+  void finish(Measurements& summary, bool partial) override;
   ProfileResult result() const;
 
  private:
   const Scene* scene_ = nullptr;
   std::string dir_;
   double band_ = 0, r_in_ = 0, cell_volume_ = 0;
-  double next_t_ = 0, every_ = 0.01;
+  SimClock clock_;  // from run.startup_s every outputs.timeseries_every_s
   long samples_ = 0;
   std::vector<double> solid_;  // summed solid volume per bin
   Eigen::Vector3d com_sum_{0, 0, 0};

@@ -12,12 +12,8 @@ void FrameWriter::begin(const RunContext& ctx, const Frame& initial) {
   ctx_ = &ctx;
   dir_ = join_path(ctx.out_dir, "frames");
   make_output_dir(dir_, "frames directory");
-  every_ = ctx.scene.outputs.frames_every_s;
-  next_ = std::ceil(initial.time_s / every_ - 1e-9) * every_;
-  if (initial.time_s >= next_ - 1e-12) {
-    write(initial);
-    next_ += every_;
-  }
+  clock_ = SimClock::multiples(initial.time_s, ctx.scene.outputs.frames_every_s);
+  if (clock_.tick(initial.time_s)) write(initial);
 }
 
 void FrameWriter::write(const Frame& f) {
@@ -28,11 +24,9 @@ void FrameWriter::write(const Frame& f) {
 }
 
 void FrameWriter::observe(const Frame& f) {
-  if (f.time_s < next_ - 1e-12) return;
-  write(f);
-  while (next_ <= f.time_s + 1e-12) next_ += every_;
+  if (clock_.tick(f.time_s)) write(f);
 }
 
-void FrameWriter::finish(nlohmann::json& j, bool) { j["frames_written"] = written_; }
+void FrameWriter::finish(Measurements& j, bool) { j.put_count("frames_written", written_); }
 
 }  // namespace millsim

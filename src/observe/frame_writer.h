@@ -3,6 +3,7 @@
 #pragma once
 
 #include "observe/observer.h"
+#include "observe/sim_clock.h"
 
 namespace millsim {
 
@@ -10,13 +11,13 @@ class FrameWriter final : public Observer {
  public:
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  void finish(nlohmann::json& summary, bool partial) override;
+  void finish(Measurements& summary, bool partial) override;
 
  private:
   void write(const Frame& f);
   const RunContext* ctx_ = nullptr;
   std::string dir_;
-  double every_ = 0, next_ = 0;
+  SimClock clock_;  // multiples of outputs.frames_every_s
   int written_ = 0;
 };
 

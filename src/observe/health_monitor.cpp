@@ -92,13 +92,13 @@ void HealthMonitor::observe(const Frame& f) {
   }
 }
 
-void HealthMonitor::finish(nlohmann::json& j, bool) {
-  nlohmann::json h;
-  for (int c = 0; c < kChecks; ++c) h[check_name(c)] = counts_[c];
-  j["health"] = h;
-  j["escaped"] = escaped_.size();
-  j["max_overlap_rel"] = max_overlap_rel_;
-  if (!first_.empty()) j["health_first_failure"] = first_;
+void HealthMonitor::finish(Measurements& j, bool) {
+  std::map<std::string, std::int64_t> h;
+  for (int c = 0; c < kChecks; ++c) h[check_name(c)] = std::int64_t(counts_[c]);
+  j.put_counts("health", h);
+  j.put_count("escaped", std::int64_t(escaped_.size()));
+  j.put_number("max_overlap_rel", max_overlap_rel_);
+  if (!first_.empty()) j.put_text("health_first_failure", first_);
 }
 
 }  // namespace millsim

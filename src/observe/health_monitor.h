@@ -19,7 +19,7 @@ class HealthMonitor final : public Observer {
 
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  void finish(nlohmann::json& summary, bool partial) override;
+  void finish(Measurements& summary, bool partial) override;
 
   /// Steps on which each check failed.
   const std::array<long, kChecks>& counts() const { return counts_; }

@@ -1,12 +1,13 @@
-// Observer: reads frames, owns only its accumulators, writes its files and summary fields at the end.
+// Observer: reads frames, owns only its accumulators, writes its files and publishes its measurements at the end.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "engine/drum_geometry.h"
 #include "engine/engine.h"
 #include "engine/frame.h"
+#include "observe/flight_tracker.h"
+#include "observe/measurements.h"
 #include "scene/scene.h"
 
 namespace millsim {
@@ -17,7 +18,13 @@ struct RunContext {
   const DrumGeometry& geometry;
   EngineInfo engine;
   std::string out_dir;  ///< "" = write no files (summary fields only)
+  /// The run's one flight tracker, fed every frame before the observers see it (the tracker and the
+  /// impact map read the same flights). nullptr: an observer that needs one keeps its own.
+  const FlightTracker* flights = nullptr;
 };
+
+/// The flight-tracker settings of a scene (shell radius, gravity).
+FlightTrackerSettings flight_tracker_settings(const Scene& scene);
 
 class Observer {
  public:
@@ -29,10 +36,18 @@ class Observer {
   }
   /// Called after every step.
   virtual void observe(const Frame& f) = 0;
-  /// Writes the observer's files (when ctx.out_dir is set) and adds its fields to the summary.
+  /// Writes the observer's files (when ctx.out_dir is set) and publishes its measurements (names from
+  /// measurement_catalogue.h).
   /// `partial` is true when the run ended early (interrupted or stopped by a health check).
-  virtual void finish(nlohmann::json& summary, bool partial) = 0;
+  virtual void finish(Measurements& summary, bool partial) = 0;
 };
+
+inline FlightTrackerSettings flight_tracker_settings(const Scene& scene) {
+  FlightTrackerSettings s;
+  s.shell_radius_m = scene.mill.radius_m;
+  s.gravity_m_s2 = scene.run.gravity_m_s2;
+  return s;
+}
 
 /// Time-window helper: true when t lies in the statistics window (after the scene's start-up interval).
 inline bool in_statistics_window(const Scene& s, double t) { return t >= s.run.startup_s; }

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "util/stats.h"
+
 namespace millsim {
 
 void PowerMeter::begin(const RunContext& ctx, const Frame& initial) {
@@ -10,7 +12,7 @@ void PowerMeter::begin(const RunContext& ctx, const Frame& initial) {
   const ChargeSums s = charge_sums(initial, scene_->run.gravity_m_s2);
   prev_gravity_torque_ = s.gravity_torque_x;
   cur_ = Interval{initial.time_s, 0, 0, 0, s.angular_momentum_x};
-  next_row_t_ = initial.time_s + scene_->outputs.timeseries_every_s;
+  row_clock_ = SimClock(initial.time_s + scene_->outputs.timeseries_every_s, scene_->outputs.timeseries_every_s);
   block_len_s_ = 0.25 * 2 * M_PI / scene_->mill.speed_rad_s;
   if (!ctx.out_dir.empty()) {
     csv_ = std::make_unique<AtomicFile>(join_path(ctx.out_dir, "timeseries.csv"));
@@ -51,10 +53,7 @@ void PowerMeter::observe(const Frame& f) {
   }
   L_last_ = s.angular_momentum_x;
   last_time_ = f.time_s;
-  if (f.time_s >= next_row_t_ - 1e-12) {
-    close_interval(f, s);
-    next_row_t_ += scene_->outputs.timeseries_every_s;
-  }
+  if (row_clock_.tick(f.time_s)) close_interval(f, s);
 }
 
 void PowerMeter::close_interval(const Frame& f, const ChargeSums& s) {
@@ -83,33 +82,30 @@ double PowerMeter::balance_rel_error() const {
   return std::abs(torque - (gravity - dLdt)) / std::max(std::abs(gravity), 1e-300);
 }
 
-void PowerMeter::finish(nlohmann::json& j, bool partial) {
+void PowerMeter::finish(Measurements& j, bool partial) {
   const double L_slice = scene_->run.slice_length_m;
   const double omega = scene_->mill.speed_rad_s;
   const double torque = mean_torque_Nm();
   const double power_per_m = torque * omega / L_slice;
-  j["statistics_window_s"] = window_time_;
-  j["revolutions"] = window_time_ * omega / (2 * M_PI);
+  j.put_number("statistics_window_s", window_time_);
+  j.put_number("revolutions", window_time_ * omega / (2 * M_PI));
   // Sampling spread of the mean power: standard error of quarter-revolution block means (blocks this
   // long are nearly independent: the torque's autocorrelation decays within a fraction of a turn).
-  {
-    const size_t nb = block_torque_.size();
-    double mean = 0, var = 0;
-    for (double b : block_torque_) mean += b / double(nb);
-    for (double b : block_torque_) var += (b - mean) * (b - mean);
-    const double se = nb >= 2 ? std::sqrt(var / double(nb - 1) / double(nb)) : std::nan("");
-    j["power_blocks"] = nb;
-    j["power_W_per_m_stderr"] = std::isfinite(se) ? nlohmann::json(se * omega / L_slice) : nlohmann::json(nullptr);
-  }
-  j["torque_Nm"] = torque;
-  j["gravity_torque_Nm"] = window_time_ > 0 ? gravity_int_ / window_time_ : 0.0;
-  j["power_W_per_m"] = power_per_m;
-  j["power_kW_full_mill"] = power_per_m * scene_->mill.length_m / 1000.0;
-  j["torque_balance_rel_error"] = balance_rel_error();
-  j["torque_balance_max_interval_rel_error"] = max_interval_error_;
-  j["kinetic_J_mean"] = window_steps_ ? kinetic_sum_ / window_steps_ : 0.0;
-  j["com_y_m"] = window_steps_ ? com_y_sum_ / window_steps_ : 0.0;
-  j["com_z_m"] = window_steps_ ? com_z_sum_ / window_steps_ : 0.0;
+  const std::int64_t nb = std::int64_t(block_torque_.size());
+  const double torque_se = block_mean_se(block_torque_);
+  const double power_se = torque_se * omega / L_slice;  // W/m
+  const double kW_per_W_per_m = scene_->mill.length_m / 1000.0;
+  j.put_count("power_blocks", nb);
+  j.put_number("power_W_per_m_stderr", power_se);
+  j.put_number("torque_Nm", torque, torque_se, nb);
+  j.put_number("gravity_torque_Nm", window_time_ > 0 ? gravity_int_ / window_time_ : 0.0);
+  j.put_number("power_W_per_m", power_per_m, power_se, nb);
+  j.put_number("power_kW_full_mill", power_per_m * kW_per_W_per_m, power_se * kW_per_W_per_m, nb);
+  j.put_number("torque_balance_rel_error", balance_rel_error());
+  j.put_number("torque_balance_max_interval_rel_error", max_interval_error_);
+  j.put_number("kinetic_J_mean", window_steps_ ? kinetic_sum_ / window_steps_ : 0.0, NAN, window_steps_);
+  j.put_number("com_y_m", window_steps_ ? com_y_sum_ / window_steps_ : 0.0, NAN, window_steps_);
+  j.put_number("com_z_m", window_steps_ ? com_z_sum_ / window_steps_ : 0.0, NAN, window_steps_);
   (void)partial;
   if (csv_) csv_->commit();
 }

@@ -8,6 +8,7 @@
 
 #include "observe/charge_state.h"
 #include "observe/observer.h"
+#include "observe/sim_clock.h"
 #include "util/output.h"
 
 namespace millsim {
@@ -16,7 +17,7 @@ class PowerMeter final : public Observer {
  public:
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  void finish(nlohmann::json& summary, bool partial) override;
+  void finish(Measurements& summary, bool partial) override;
 
   /// Mean drum torque over the statistics window. N m
   double mean_torque_Nm() const { return window_time_ > 0 ? torque_int_ / window_time_ : 0.0; }
@@ -33,7 +34,7 @@ class PowerMeter final : public Observer {
   std::unique_ptr<AtomicFile> csv_;
   double prev_gravity_torque_ = 0;  // of the previous frame: the step's impulses act at its start
   Interval cur_;
-  double next_row_t_ = 0;
+  SimClock row_clock_;  // timeseries.csv rows: every outputs.timeseries_every_s from the initial time
   // Statistics window (t >= startup_s).
   bool window_open_ = false;
   double window_time_ = 0, torque_int_ = 0, gravity_int_ = 0, L_window0_ = 0, L_last_ = 0;

@@ -41,10 +41,12 @@ void ShellImpactMap::begin(const RunContext& ctx, const Frame& initial) {
   for (AngularHistogram* h : {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_,
                               &block_energy_, &block_charge_})
     *h = AngularHistogram(s_.bin_deg);
-  FlightTrackerSettings fs;
-  fs.shell_radius_m = ctx.scene.mill.radius_m;
-  fs.gravity_m_s2 = ctx.scene.run.gravity_m_s2;
-  flights_ = std::make_unique<FlightTracker>(fs);
+  if (ctx.flights) {
+    flights_ = ctx.flights;
+  } else {
+    own_flights_ = std::make_unique<FlightTracker>(flight_tracker_settings(ctx.scene));
+    flights_ = own_flights_.get();
+  }
   prev_v_ = initial.velocity_m_s;
   prev_touch_.assign(initial.size(), 0);
   touch_.assign(initial.size(), 0);
@@ -61,7 +63,7 @@ void ShellImpactMap::close_block() {
 }
 
 void ShellImpactMap::observe(const Frame& f) {
-  flights_->observe(f);
+  if (own_flights_) own_flights_->observe(f);
   std::fill(touch_.begin(), touch_.end(), 0);
   const bool window = in_statistics_window(*scene_, f.time_s);
   const double w = f.drum_speed_rad_s;                        // rad/s; the drum's vector is (-w, 0, 0)
@@ -111,22 +113,22 @@ void ShellImpactMap::observe(const Frame& f) {
 ShellPeak ShellImpactMap::direct_peak() const { return shell_peak(energy_, blocks_energy_, s_.smoothing_sigma_deg); }
 ShellPeak ShellImpactMap::charge_peak() const { return shell_peak(charge_energy_, blocks_charge_, s_.smoothing_sigma_deg); }
 
-void ShellImpactMap::finish(nlohmann::json& j, bool) {
+void ShellImpactMap::finish(Measurements& j, bool) {
   const ShellPeak d = direct_peak(), c = charge_peak();
   const ShellPeak load{find_angular_peak(impulse_.smoothed_density(s_.smoothing_sigma_deg), s_.bin_deg), NAN, 0};
-  j["shell_impacts"] = impacts_;
-  j["shell_impact_energy_J"] = energy_.total();
-  j["shell_impact_min_approach_m_s"] = s_.min_approach_m_s;
-  j["shell_impact_smoothing_sigma_deg"] = s_.smoothing_sigma_deg;
-  j["theta_peak_shell_deg"] = d.peak.found ? json_number(d.peak.theta_deg) : nlohmann::json(nullptr);
-  j["theta_peak_width_deg"] = d.peak.found ? json_number(d.peak.width_deg) : nlohmann::json(nullptr);
-  j["theta_peak_shell_se_deg"] = json_number(d.se_deg);
-  j["theta_peak_blocks"] = d.blocks;
-  j["charge_impacts"] = charge_impacts_;
-  j["theta_peak_charge_deg"] = c.peak.found ? json_number(c.peak.theta_deg) : nlohmann::json(nullptr);
-  j["theta_peak_charge_width_deg"] = c.peak.found ? json_number(c.peak.width_deg) : nlohmann::json(nullptr);
-  j["theta_peak_charge_se_deg"] = json_number(c.se_deg);
-  j["theta_peak_load_deg"] = load.peak.found ? json_number(load.peak.theta_deg) : nlohmann::json(nullptr);
+  j.put_count("shell_impacts", std::int64_t(impacts_));
+  j.put_number("shell_impact_energy_J", energy_.total(), NAN, std::int64_t(impacts_));
+  j.put_number("shell_impact_min_approach_m_s", s_.min_approach_m_s);
+  j.put_number("shell_impact_smoothing_sigma_deg", s_.smoothing_sigma_deg);
+  j.put_number("theta_peak_shell_deg", d.peak.found ? d.peak.theta_deg : NAN, d.se_deg, d.blocks);
+  j.put_number("theta_peak_width_deg", d.peak.found ? d.peak.width_deg : NAN);
+  j.put_number("theta_peak_shell_se_deg", d.se_deg);
+  j.put_count("theta_peak_blocks", d.blocks);
+  j.put_count("charge_impacts", std::int64_t(charge_impacts_));
+  j.put_number("theta_peak_charge_deg", c.peak.found ? c.peak.theta_deg : NAN, c.se_deg, c.blocks);
+  j.put_number("theta_peak_charge_width_deg", c.peak.found ? c.peak.width_deg : NAN);
+  j.put_number("theta_peak_charge_se_deg", c.se_deg);
+  j.put_number("theta_peak_load_deg", load.peak.found ? load.peak.theta_deg : NAN);
   if (dir_.empty()) return;
 
   // Densities per second of the window and per metre of mill length.

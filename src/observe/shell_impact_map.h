@@ -47,7 +47,7 @@ class ShellImpactMap final : public Observer {
   explicit ShellImpactMap(ShellImpactSettings s = {}) : s_(s) {}
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  void finish(nlohmann::json& summary, bool partial) override;
+  void finish(Measurements& summary, bool partial) override;
 
   /// Direct impacts, fixed frame: impact energy per bin. J
   const AngularHistogram& impact_energy() const { return energy_; }
@@ -63,7 +63,8 @@ class ShellImpactMap final : public Observer {
   ShellImpactSettings s_;
   const Scene* scene_ = nullptr;
   std::string dir_;
-  std::unique_ptr<FlightTracker> flights_;
+  const FlightTracker* flights_ = nullptr;  // the run's (RunContext::flights) or own_flights_
+  std::unique_ptr<FlightTracker> own_flights_;
   size_t flights_seen_ = 0;
   std::vector<Eigen::Vector3d> prev_v_;  // particle velocities of the previous frame. m/s
   std::vector<char> prev_touch_, touch_; // particle touched the shell in the previous / this frame

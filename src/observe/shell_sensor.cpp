@@ -79,14 +79,14 @@ void ShellSensor::observe(const Frame& f) {
 
 ShellPeak ShellSensor::peak() const { return shell_peak(energy_, blocks_, s_.smoothing_sigma_deg); }
 
-void ShellSensor::finish(nlohmann::json& j, bool) {
+void ShellSensor::finish(Measurements& j, bool) {
   const ShellPeak p = peak();
-  j["shell_sensors"] = s_.sensors;
-  j["shell_sensor_reach_m"] = s_.reach_m;
-  j["shell_sensor_highpass_hz"] = s_.highpass_hz;
-  j["theta_peak_sensor_deg"] = p.peak.found ? json_number(p.peak.theta_deg) : nlohmann::json(nullptr);
-  j["theta_peak_sensor_width_deg"] = p.peak.found ? json_number(p.peak.width_deg) : nlohmann::json(nullptr);
-  j["theta_peak_sensor_se_deg"] = json_number(p.se_deg);
+  j.put_count("shell_sensors", s_.sensors);
+  j.put_number("shell_sensor_reach_m", s_.reach_m);
+  j.put_number("shell_sensor_highpass_hz", s_.highpass_hz);
+  j.put_number("theta_peak_sensor_deg", p.peak.found ? p.peak.theta_deg : NAN, p.se_deg, p.blocks);
+  j.put_number("theta_peak_sensor_width_deg", p.peak.found ? p.peak.width_deg : NAN);
+  j.put_number("theta_peak_sensor_se_deg", p.se_deg);
   if (dir_.empty()) return;
   csv_->commit();
   // Mean-square vibration per sensor pass: the sensors spend n dt / 360 * bin of every step in a bin.

@@ -46,7 +46,7 @@ class ShellSensor final : public Observer {
   static void check_step(const ShellSensorSettings& s, double dt_s);
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  void finish(nlohmann::json& summary, bool partial) override;
+  void finish(Measurements& summary, bool partial) override;
 
   /// Vibration energy sum y^2 dt by the sensors' fixed-frame angle. N^2 s
   const AngularHistogram& vibration() const { return energy_; }

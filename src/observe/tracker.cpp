@@ -3,25 +3,22 @@
 #include <cmath>
 #include <cstdio>
 
-#include "util/format.h"
+#include "observe/flights_csv.h"
 #include "util/stats.h"
 
 namespace millsim {
-
-const char* const kFlightsCsvHeader =
-    "particle,radius_m,t_detach_s,detach_y_m,detach_z_m,detach_vy_m_s,detach_vz_m_s,detach_theta_deg,t_D_s,D_y_m,D_z_m,"
-    "vD_y_m_s,vD_z_m_s,B_y_m,B_z_m,theta_B_deg,first_contact_y_m,first_contact_z_m,first_contact,flight_time_s,"
-    "drop_height_m,impact_speed_m_s,impact_energy_J,lands_below_axis,in_window";
 
 Eigen::Vector2d ball_c_target(double R) { return Eigen::Vector2d(0.36, -1.71) * (R / 1.75); }
 
 void Tracker::begin(const RunContext& ctx, const Frame&) {
   scene_ = &ctx.scene;
   dir_ = ctx.out_dir;
-  FlightTrackerSettings s;
-  s.shell_radius_m = ctx.scene.mill.radius_m;
-  s.gravity_m_s2 = ctx.scene.run.gravity_m_s2;
-  tracker_ = std::make_unique<FlightTracker>(s);
+  if (ctx.flights) {
+    tracker_ = ctx.flights;
+  } else {
+    own_ = std::make_unique<FlightTracker>(flight_tracker_settings(ctx.scene));
+    tracker_ = own_.get();
+  }
   if (!dir_.empty()) {
     ball_c_csv_ = std::make_unique<AtomicFile>(join_path(dir_, "ball_C.csv"));
     *ball_c_csv_ << "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,contacts,theta_deg\n";
@@ -29,7 +26,7 @@ void Tracker::begin(const RunContext& ctx, const Frame&) {
 }
 
 void Tracker::observe(const Frame& f) {
-  tracker_->observe(f);
+  if (own_) own_->observe(f);
   if (f.time_s < 0) return;
   if (ball_c_ < 0) {
     // Ball C: the ball nearest the paper's starting point when the drum starts to turn.
@@ -60,7 +57,7 @@ std::vector<Flight> Tracker::window_flights() const {
   return out;
 }
 
-void Tracker::finish(nlohmann::json& j, bool) {
+void Tracker::finish(Measurements& j, bool) {
   const std::vector<Flight> w = window_flights();
   std::vector<double> theta_B, detach_theta, detach_speed, impact, Dy, Dz, By, Bz, Gy, Gz, vGy, vGz, tf;
   // Angles are unwrapped before their statistics, so that a spread across the bottom point C (0/360 deg)
@@ -88,42 +85,33 @@ void Tracker::finish(nlohmann::json& j, bool) {
     vGy.push_back(fl.detach_v_m_s.y());
     vGz.push_back(fl.detach_v_m_s.z());
   }
-  const auto num = json_number;
-  j["flights"] = w.size();
-  j["flights_landing"] = landing;
-  j["flights_midair"] = w.size() - landing;
-  j["flights_total"] = tracker_->flights().size();
-  j["min_flight_s"] = tracker_->min_flight_s();
+  const std::int64_t n_all = std::int64_t(w.size()), n_land = std::int64_t(landing);
+  j.put_count("flights", n_all);
+  j.put_count("flights_landing", n_land);
+  j.put_count("flights_midair", n_all - n_land);
+  j.put_count("flights_total", std::int64_t(tracker_->flights().size()));
+  j.put_number("min_flight_s", tracker_->min_flight_s());
   auto wrap = [](double a) { return std::fmod(a + 360.0, 360.0); };
-  j["theta_B_median_deg"] = num(wrap(median(theta_B)));
-  j["theta_B_iqr_deg"] = num(iqr(theta_B));
-  j["detach_theta_median_deg"] = num(wrap(median(detach_theta)));
-  j["detach_theta_iqr_deg"] = num(iqr(detach_theta));
-  j["detach_speed_median_m_s"] = num(median(detach_speed));
-  j["impact_speed_median_m_s"] = num(median(impact));
-  j["impact_speed_iqr_m_s"] = num(iqr(impact));
-  j["flight_time_median_s"] = num(median(tf));
-  j["D_median_m"] = {num(median(Dy)), num(median(Dz))};
-  j["D_iqr_m"] = {num(iqr(Dy)), num(iqr(Dz))};
-  j["B_median_m"] = {num(median(By)), num(median(Bz))};
-  j["G_median_m"] = {num(median(Gy)), num(median(Gz))};
-  j["vG_median_m_s"] = {num(median(vGy)), num(median(vGz))};
-  j["ball_C"] = ball_c_;
+  // Medians carry the standard error of a median from their IQR (util/stats.h) and their sample count.
+  const auto put_median = [&](const char* name, const std::vector<double>& v, double value) {
+    j.put_number(name, value, median_se(iqr(v), double(v.size())), std::int64_t(v.size()));
+  };
+  put_median("theta_B_median_deg", theta_B, wrap(median(theta_B)));
+  j.put_number("theta_B_iqr_deg", iqr(theta_B), NAN, n_land);
+  put_median("detach_theta_median_deg", detach_theta, wrap(median(detach_theta)));
+  j.put_number("detach_theta_iqr_deg", iqr(detach_theta), NAN, n_all);
+  put_median("detach_speed_median_m_s", detach_speed, median(detach_speed));
+  put_median("impact_speed_median_m_s", impact, median(impact));
+  j.put_number("impact_speed_iqr_m_s", iqr(impact), NAN, n_land);
+  put_median("flight_time_median_s", tf, median(tf));
+  j.put_pair("D_median_m", median(Dy), median(Dz));
+  j.put_pair("D_iqr_m", iqr(Dy), iqr(Dz));
+  j.put_pair("B_median_m", median(By), median(Bz));
+  j.put_pair("G_median_m", median(Gy), median(Gz));
+  j.put_pair("vG_median_m_s", median(vGy), median(vGz));
+  j.put_count("ball_C", ball_c_);
   if (dir_.empty()) return;
-  AtomicFile csv(join_path(dir_, "flights.csv"));
-  csv << kFlightsCsvHeader << "\n";
-  for (const auto& fl : tracker_->flights()) {
-    char buf[768];
-    std::snprintf(buf, sizeof buf,
-                  "%d,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.2f,%.5f,%.5f,%.5f,%.4f,%.4f,%.5f,%.5f,%.2f,%.5f,%.5f,%s,%.5f,%.5f,%.4f,%.5g,%d,%d\n",
-                  fl.particle, fl.radius_m, fl.t_detach_s, fl.detach_m.y(), fl.detach_m.z(), fl.detach_v_m_s.y(), fl.detach_v_m_s.z(),
-                  fl.detach_theta_deg, fl.t_D_s, fl.D_m.y(), fl.D_m.z(), fl.vD_m_s.y(), fl.vD_m_s.z(), fl.B_m.x(), fl.B_m.y(),
-                  fl.theta_B_deg, fl.first_contact_m.y(), fl.first_contact_m.z(), fl.first_contact_wall ? "wall" : "charge",
-                  fl.flight_time_s, fl.drop_height_m, fl.impact_speed_m_s, fl.impact_energy_J, fl.lands_below_axis ? 1 : 0,
-                  in_statistics_window(*scene_, fl.t_detach_s) ? 1 : 0);
-    csv << buf;
-  }
-  csv.commit();
+  write_flights_csv(join_path(dir_, "flights.csv"), tracker_->flights(), [&](const Flight& fl) { return in_statistics_window(*scene_, fl.t_detach_s); });
   if (ball_c_csv_) ball_c_csv_->commit();
 }
 

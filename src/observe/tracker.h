@@ -1,6 +1,6 @@
 // Tracker: the outermost-layer ball tracker of the paper (flights, detachment, D, B, theta) and the
 // paper's ball C. Writes DIR/flights.csv and DIR/ball_C.csv; adds the flight statistics of the
-// statistics window to summary.json.
+// statistics window as measurements.
 #pragma once
 
 #include <memory>
@@ -19,7 +19,7 @@ class Tracker final : public Observer {
  public:
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  void finish(nlohmann::json& summary, bool partial) override;
+  void finish(Measurements& summary, bool partial) override;
 
   const FlightTracker& flights() const { return *tracker_; }
   /// Flights whose detachment lies in the statistics window.
@@ -29,12 +29,10 @@ class Tracker final : public Observer {
  private:
   const Scene* scene_ = nullptr;
   std::string dir_;
-  std::unique_ptr<FlightTracker> tracker_;
+  const FlightTracker* tracker_ = nullptr;  // the run's (RunContext::flights) or own_
+  std::unique_ptr<FlightTracker> own_;
   int ball_c_ = -1;
   std::unique_ptr<AtomicFile> ball_c_csv_;
 };
-
-/// The CSV header of flights.csv.
-extern const char* const kFlightsCsvHeader;
 
 }  // namespace millsim

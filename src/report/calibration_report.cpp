@@ -81,7 +81,7 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
         const Reading rd = read_reading(r->summary, n);
         t << "," << fmt("%.3f", rd.value) << "," << fmt("%.3f", rd.se);
       }
-      t << "," << r->summary.value("flights_landing", 0) << "," << r->summary.value("shell_impacts", 0L) << "," << r->run_dir << "\n";
+      t << "," << r->summary.count("flights_landing") << "," << r->summary.count("shell_impacts") << "," << r->run_dir << "\n";
     }
     t.commit();
   }
@@ -200,15 +200,12 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
     const double res = f.ok && f.b != 0 ? 1.96 * typical_se[n] / std::abs(f.b) : NAN;
     if (!f.ok) {
       md << "| " << n << " | no line (fewer than two points with a standard error) | | | | |\n";
+      verdict.push_back(n + ": no calibration line (fewer than two fill levels with a value and a standard error; peaks need >= 3 blocks of 0.5 s)");
       continue;
     }
     md << "| " << n << " | " << fmt("%.3f", f.b) << " ± " << fmt("%.3f", std::sqrt(f.var_b)) << " | " << fmt("%.2f", f.a) << " | "
        << fmt("%.2f", f.scale) << " | " << fmt("%.2f", typical_se[n]) << " | ±" << fmt("%.1f", res) << " % |\n";
-    const bool resolved = f.ok && std::abs(f.b) > 2 * std::sqrt(f.var_b);
-    if (!f.ok) {
-      verdict.push_back(n + ": no calibration line (fewer than two fill levels with a value and a standard error; peaks need >= 3 blocks of 0.5 s)");
-      continue;
-    }
+    const bool resolved = std::abs(f.b) > 2 * std::sqrt(f.var_b);
     verdict.push_back(n + ": " + fmt("%.3f", f.b) + " +- " + fmt("%.3f", std::sqrt(f.var_b)) + " " + reading_unit(n) + " per % fill, " +
                       (resolved ? "resolved" : "NOT resolved") + " at 2 se; one run reads the fill to +-" + fmt("%.1f", res) + " % (95 %)");
   }

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "observe/measurements.h"
+
 namespace millsim {
 
 /// One finished run of the sweep.
@@ -16,7 +18,7 @@ struct CalibrationRun {
   double fill_pct = 0;        ///< fill level, Eq. (1). %
   bool holdout = false;       ///< a held-out fill level (estimated back, not fitted)
   double theory_theta_deg = NAN;  ///< the paper's theta at this fill for this variant's mill and load. deg
-  nlohmann::json summary;     ///< the run's summary.json
+  Measurements summary;       ///< the run's measurements (summary.json)
   std::string run_dir;        ///< relative to the calibration directory
   double wall_s = 0;          ///< s
 };

@@ -7,43 +7,25 @@
 #include <map>
 #include <sstream>
 
+#include "observe/flights_csv.h"
 #include "report/empirical_power.h"
 #include "report/theory_report.h"
 #include "scene/static_bed.h"
 #include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
+#include "util/stats.h"
 
 namespace millsim {
 namespace {
 
 /// Flights the landing statistics rest on (those whose D is below the axis).
-long landing(const nlohmann::json& s) { return s.value("flights_landing", s.value("flights", 0L)); }
-/// Standard error of the median theta_B: 0.93 IQR / sqrt(n) (normal approximation). deg
-double theta_se(const nlohmann::json& s) {
-  const long n = landing(s);
-  const double iqr = s.contains("theta_B_iqr_deg") && s["theta_B_iqr_deg"].is_number() ? s["theta_B_iqr_deg"].get<double>() : NAN;
-  return n > 0 ? 0.93 * iqr / std::sqrt(double(n)) : NAN;
-}
+long landing(const Measurements& s) { return long(s.has("flights_landing") ? s.count("flights_landing") : s.count("flights")); }
 
-double num(const nlohmann::json& j, const char* key, double def = std::nan("")) {
-  if (!j.contains(key) || j[key].is_null()) return def;
-  return j[key].get<double>();
-}
-double num2(const nlohmann::json& j, const char* key, int i) {
-  if (!j.contains(key) || j[key].is_null() || j[key][i].is_null()) return std::nan("");
-  return j[key][i].get<double>();
-}
+double num(const Measurements& m, const char* key) { return m.number(key); }
+double num2(const Measurements& m, const char* key, int i) { return m.pair(key, i); }
 
 std::string fmt(const char* f, double v) { return format_number(f, v, "nan"); }
-
-/// Splits one CSV line.
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
-  return out;
-}
 
 /// A gnuplot script that draws the four ball-C panels of one quantity pair.
 std::string ball_c_script(const std::vector<StudyCase>& cases, const char* col_a, const char* col_b, const char* label_a,
@@ -65,26 +47,11 @@ std::string ball_c_script(const std::vector<StudyCase>& cases, const char* col_a
 
 }  // namespace
 
-nlohmann::json read_first_flight(const std::string& path, int ball, double t_from) {
-  std::ifstream in(path);
-  std::string header;
-  if (!std::getline(in, header)) return nullptr;
-  const std::vector<std::string> cols = split_csv(header);
-  for (std::string line; std::getline(in, line);) {
-    const std::vector<std::string> v = split_csv(line);
-    if (v.size() != cols.size()) continue;
-    if (std::stoi(v[0]) != ball || std::stod(v[2]) < t_from) continue;
-    nlohmann::json j;
-    for (size_t i = 0; i < cols.size(); ++i) {
-      try {
-        j[cols[i]] = std::stod(v[i]);
-      } catch (const std::exception&) {
-        j[cols[i]] = v[i];
-      }
-    }
-    return j;
-  }
-  return nullptr;
+std::optional<Flight> read_first_flight(const std::string& path, int ball, double t_from) {
+  if (!std::ifstream(path)) return std::nullopt;
+  for (const FlightRow& r : read_flights_csv(path))
+    if (r.flight.particle == ball && r.flight.t_detach_s >= t_from) return r.flight;
+  return std::nullopt;
 }
 
 std::vector<std::string> write_study_report(const std::string& dir, std::vector<StudyCase>& cases, const StudySettings& st) {
@@ -108,14 +75,14 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
       const auto& p = c.theory;
       const auto& s = c.summary;
       const auto& bc = c.ball_c_flight;
-      auto bcv = [&](const char* k) { return bc.is_null() ? std::nan("") : bc.value(k, std::nan("")); };
+      const double nan = std::nan("");
       t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", p.G.x()) << "," << fmt("%.4f", p.G.y()) << "," << fmt("%.4f", p.vG.x()) << ","
-        << fmt("%.4f", p.vG.y()) << "," << fmt("%.2f", p.detach_theta_deg) << "," << fmt("%.4f", bcv("detach_y_m")) << ","
-        << fmt("%.4f", bcv("detach_z_m")) << "," << fmt("%.4f", bcv("detach_vy_m_s")) << "," << fmt("%.4f", bcv("detach_vz_m_s")) << ","
-        << fmt("%.2f", bcv("detach_theta_deg")) << "," << fmt("%.4f", num2(s, "G_median_m", 0)) << "," << fmt("%.4f", num2(s, "G_median_m", 1))
+        << fmt("%.4f", p.vG.y()) << "," << fmt("%.2f", p.detach_theta_deg) << "," << fmt("%.4f", bc ? bc->detach_m.y() : nan) << ","
+        << fmt("%.4f", bc ? bc->detach_m.z() : nan) << "," << fmt("%.4f", bc ? bc->detach_v_m_s.y() : nan) << ","
+        << fmt("%.4f", bc ? bc->detach_v_m_s.z() : nan) << "," << fmt("%.2f", bc ? bc->detach_theta_deg : nan) << "," << fmt("%.4f", num2(s, "G_median_m", 0)) << "," << fmt("%.4f", num2(s, "G_median_m", 1))
         << "," << fmt("%.4f", num2(s, "vG_median_m_s", 0)) << "," << fmt("%.4f", num2(s, "vG_median_m_s", 1)) << ","
         << fmt("%.2f", num(s, "detach_theta_median_deg")) << "," << fmt("%.2f", num(s, "detach_theta_iqr_deg")) << ","
-        << s.value("flights", 0) << "\n";
+        << s.count("flights") << "\n";
     }
     t.commit();
   }
@@ -150,7 +117,7 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
         << fmt("%.4f", num2(s, "B_median_m", 1)) << "," << fmt("%.2f", num(s, "theta_B_median_deg")) << ","
         << fmt("%.2f", num(s, "theta_B_iqr_deg")) << "," << fmt("%.2f", c.theory.theta_deg) << "," << fmt("%.4f", c.theory.D.x()) << ","
         << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << ","
-        << landing(s) << "," << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "," << fmt("%.2f", theta_se(s)) << "\n";
+        << landing(s) << "," << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
     }
     t.commit();
   }
@@ -204,20 +171,19 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
   verdicts.push_back(std::string("Simulation: the median theta_B falls as the fill level rises: ") + (sim_falls ? "holds" : "does NOT hold") + ".");
   {
     // The trend with its sampling error: weighted least-squares slope of theta_B against fill (weights
-    // 1/se^2), beside the theory's slope over the same fills.
-    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, tx = 0, ty = 0, txx = 0, txy = 0;
-    int n = 0;
+    // 1/se^2), beside the theory's slope over the same fills. The slope's error is the one the points'
+    // own standard errors give (not scaled up by the scatter about the line).
+    std::vector<double> x, y, se, theory;
     for (const auto& c : cases) {
-      const double y = num(c.summary, "theta_B_median_deg"), se = theta_se(c.summary), x = c.fill_pct;
-      tx += x, ty += c.theory.theta_deg, txx += x * x, txy += x * c.theory.theta_deg, ++n;
-      if (!std::isfinite(y) || !(se > 0)) continue;
-      const double w = 1 / (se * se);
-      sw += w, sx += w * x, sy += w * y, sxx += w * x * x, sxy += w * x * y;
+      x.push_back(c.fill_pct);
+      y.push_back(num(c.summary, "theta_B_median_deg"));
+      se.push_back(c.summary.se("theta_B_median_deg"));
+      theory.push_back(c.theory.theta_deg);
     }
-    const double d = sw * sxx - sx * sx;
-    if (cases.size() >= 2 && d > 0) {
-      const double slope = (sw * sxy - sx * sy) / d, slope_se = std::sqrt(sw / d);
-      const double t_slope = (n * txy - tx * ty) / (n * txx - tx * tx);
+    const LinearFit fit = weighted_line_fit(x, y, se);
+    if (cases.size() >= 2 && fit.ok) {
+      const double slope = fit.b, slope_se = fit.slope_se_unscaled();
+      const double t_slope = line_slope(x, theory);
       verdicts.push_back("Simulation: theta_B against fill, weighted linear fit: " + fmt("%.2f", slope) + " +- " + fmt("%.2f", slope_se) +
                          " deg per % fill (theory " + fmt("%.2f", t_slope) + "); " +
                          (slope + 2 * slope_se < 0 ? "a fall resolved beyond 2 standard errors"
@@ -235,7 +201,7 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
      << "## Findings\n\n";
   for (const auto& v : verdicts) md << "- " << v << "\n";
   md << "\n## Settings\n\n"
-     << "- engine: " << st.engine << " (" << cases.front().summary.value("precision", "") << "), fidelity: " << st.fidelity << "\n"
+     << "- engine: " << st.engine << " (" << cases.front().summary.text("precision") << "), fidelity: " << st.fidelity << "\n"
      << "- mill: R = " << R << " m, L = " << base.mill.length_m << " m, " << fmt("%.3f", base.mill.speed_rad_s) << " rad/s ("
      << fmt("%.1f", 100 * base.speed_fraction_critical()) << " % of critical), " << base.mill.liner.lifters << " lifters of "
      << base.mill.liner.lifter_height_m << " m x " << base.mill.liner.lifter_width_m << " m\n"
@@ -251,9 +217,9 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
      << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases) {
     const auto& s = c.summary;
-    md << "| " << fmt("%g", c.fill_pct) << " | " << s.value("balls", 0) << " | " << s.value("coal", 0) << " | " << fmt("%.3g", num(s, "dt_s"))
-       << " | " << fmt("%.0f", c.wall_s) << " | " << s.value("flights", 0) << " (" << landing(s) << ") | "
-       << fmt("%.1f", num(s, "theta_B_median_deg")) << " (" << fmt("%.1f", num(s, "theta_B_iqr_deg")) << "; " << fmt("%.1f", theta_se(s)) << ") | " << fmt("%.1f", c.theory.theta_deg) << " | "
+    md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("balls") << " | " << s.count("coal") << " | " << fmt("%.3g", num(s, "dt_s"))
+       << " | " << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | "
+       << fmt("%.1f", num(s, "theta_B_median_deg")) << " (" << fmt("%.1f", num(s, "theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg) << " | "
        << fmt("%.0f", num(s, "power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
   }
   md << "\n## Tables\n\n"

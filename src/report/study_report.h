@@ -1,10 +1,12 @@
 // The paper study's tables, figures and report, from the runs of its fill levels.
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "observe/flight_tracker.h"
+#include "observe/measurements.h"
 #include "scene/scene.h"
 #include "theory/theory.h"
 
@@ -15,12 +17,12 @@ namespace millsim {
 struct StudyCase {
   Scene scene;
   std::string run_dir;      ///< relative to the study directory, e.g. "runs/fill15"
-  nlohmann::json summary;   ///< the run's summary.json
+  Measurements summary;     ///< the run's measurements (summary.json)
   double fill_pct = 0;      ///< the scene's fill level (0 without coal). %
   TheoryPoint theory;       ///< exact theory at this fill
   double wall_s = 0;        ///< wall time of the run. s
   /// Ball C's first flight after start-up, from flights.csv (empty when it made none).
-  nlohmann::json ball_c_flight;
+  std::optional<Flight> ball_c_flight;
 };
 
 /// What the study was run with, for the report.
@@ -36,8 +38,8 @@ struct StudySettings {
 /// fig3, fig6-fig11 and report.md into `dir`. Returns the report's verdict lines.
 std::vector<std::string> write_study_report(const std::string& dir, std::vector<StudyCase>& cases, const StudySettings& settings);
 
-/// Reads ball C's first flight whose detachment lies at or after `t_from` from a flights.csv
-/// (null json when none). `ball` is the particle index of ball C.
-nlohmann::json read_first_flight(const std::string& flights_csv, int ball, double t_from);
+/// Reads ball C's first flight whose detachment lies at or after `t_from` from a flights.csv (none when
+/// the file is absent or holds no such flight; a malformed file is an InputError). `ball` is ball C's index.
+std::optional<Flight> read_first_flight(const std::string& flights_csv, int ball, double t_from);
 
 }  // namespace millsim

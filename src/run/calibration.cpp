@@ -1,14 +1,13 @@
 #include "run/calibration.h"
 
 #include <cmath>
+#include <map>
 
 #include "util/format.h"
 
 namespace millsim {
 namespace {
 
-/// A summary field: NaN when absent or null (a run that does not give it); any other type is refused.
-double num(const JsonField& j, const char* key) { return j.has(key) ? j.at(key).number_or_nan() : NAN; }
 /// Angles into [90, 450), as the tracker does: the impacts lie on the falling side and just past C.
 double unwrap(double deg) {
   if (!std::isfinite(deg)) return deg;
@@ -26,54 +25,19 @@ const std::vector<std::string>& calibration_readings() {
 
 const char* reading_unit(const std::string& r) { return r == "power" ? "kW" : "deg"; }
 
-Reading read_reading(const JsonField& s, const std::string& r) {
+Reading read_reading(const Measurements& s, const std::string& r) {
+  static const std::map<std::string, const char*> kMeasurement = {{"theta_B", "theta_B_median_deg"},
+                                                                  {"charge_peak", "theta_peak_charge_deg"},
+                                                                  {"shell_peak", "theta_peak_shell_deg"},
+                                                                  {"sensor_peak", "theta_peak_sensor_deg"},
+                                                                  {"power", "power_kW_full_mill"}};
   Reading out;
-  if (r == "theta_B") {
-    // Standard error of a median from the IQR: 1.2533 sigma / sqrt(n) with sigma = IQR / 1.349.
-    const double n = num(s, "flights_landing"), iqr = num(s, "theta_B_iqr_deg");
-    out.value = unwrap(num(s, "theta_B_median_deg"));
-    out.se = n > 0 ? 0.929 * iqr / std::sqrt(n) : NAN;
-  } else if (r == "charge_peak") {
-    out.value = unwrap(num(s, "theta_peak_charge_deg"));
-    out.se = num(s, "theta_peak_charge_se_deg");
-  } else if (r == "shell_peak") {
-    out.value = unwrap(num(s, "theta_peak_shell_deg"));
-    out.se = num(s, "theta_peak_shell_se_deg");
-  } else if (r == "sensor_peak") {
-    out.value = unwrap(num(s, "theta_peak_sensor_deg"));
-    out.se = num(s, "theta_peak_sensor_se_deg");
-  } else if (r == "power") {
-    const double kw = num(s, "power_kW_full_mill"), wpm = num(s, "power_W_per_m"), se = num(s, "power_W_per_m_stderr");
-    out.value = kw;
-    out.se = wpm != 0 ? se * kw / wpm : NAN;
-  }
+  const auto it = kMeasurement.find(r);
+  if (it == kMeasurement.end()) return out;
+  out.value = s.number(it->second);
+  out.se = s.se(it->second);
+  if (r != "power") out.value = unwrap(out.value);
   return out;
-}
-
-Reading read_reading(const nlohmann::json& s, const std::string& r) { return read_reading(JsonField(s, "summary.json"), r); }
-
-LinearFit weighted_line_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se) {
-  LinearFit f;
-  double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || !(se[i] > 0) || !std::isfinite(se[i])) continue;
-    const double w = 1 / (se[i] * se[i]);
-    sw += w, sx += w * x[i], sy += w * y[i], sxx += w * x[i] * x[i], sxy += w * x[i] * y[i], ++f.n;
-  }
-  const double d = sw * sxx - sx * sx;
-  if (f.n < 2 || !(d > 0)) return f;
-  f.ok = true;
-  f.b = (sw * sxy - sx * sy) / d;
-  f.a = (sy - f.b * sx) / sw;
-  f.var_a = sxx / d, f.var_b = sw / d, f.cov_ab = -sx / d;
-  for (size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || !(se[i] > 0) || !std::isfinite(se[i])) continue;
-    const double r = (y[i] - f.a - f.b * x[i]) / se[i];
-    f.chi2 += r * r;
-  }
-  if (f.n > 2) f.scale = std::max(1.0, f.chi2 / (f.n - 2));
-  f.var_a *= f.scale, f.var_b *= f.scale, f.cov_ab *= f.scale;
-  return f;
 }
 
 nlohmann::json to_json(const LinearFit& f) {

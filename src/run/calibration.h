@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "io/json_input.h"
+#include "observe/measurements.h"
+#include "util/stats.h"
 #include <string>
 #include <vector>
 
@@ -27,22 +29,10 @@ struct Reading {
 const std::vector<std::string>& calibration_readings();
 /// "deg" or "kW".
 const char* reading_unit(const std::string& reading);
-/// The reading from a run's summary.json (a field of the wrong type is refused, naming the file and field).
-Reading read_reading(const JsonField& summary, const std::string& reading);
-/// The same for a summary millsim has just written (calibrate's own runs).
-Reading read_reading(const nlohmann::json& summary, const std::string& reading);
+/// The reading from a run's measurements, with the standard error the run published with it.
+Reading read_reading(const Measurements& summary, const std::string& reading);
 
-/// Weighted least-squares line y = a + b x (weights 1 / se^2). When the points scatter more than their
-/// standard errors allow (chi^2 / dof > 1), the parameter covariance is scaled up by chi^2 / dof.
-struct LinearFit {
-  bool ok = false;   ///< at least two points with finite values and positive standard errors
-  int n = 0;         ///< points used
-  double a = 0, b = 0;                      ///< intercept (unit of y) and slope (unit of y per unit of x)
-  double var_a = 0, var_b = 0, cov_ab = 0;  ///< covariance of (a, b), scaled as above
-  double chi2 = 0;                          ///< chi^2 of the residuals (unscaled)
-  double scale = 1;                         ///< max(1, chi^2 / dof) (1 for two points)
-};
-LinearFit weighted_line_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se);
+/// The calibration line is a weighted_line_fit (util/stats.h); calibration.json holds it as to_json writes it.
 nlohmann::json to_json(const LinearFit& f);
 /// A line as calibration.json holds it (to_json); refuses missing or mistyped fields, negative variances and
 /// a covariance no variance allows, naming the file and field.

@@ -19,11 +19,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string fmt(const char* f, double v) { return format_number(f, v); }
 
-double num(const nlohmann::json& j, const std::string& key) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : kNaN;
-}
+double num(const Measurements& m, const std::string& key) { return m.number(key); }
 
-bool run_ok(const ConvergenceRun& r) { return !r.summary.value("failed", false) && !r.summary.value("partial", false); }
+bool run_ok(const ConvergenceRun& r) { return !r.summary.flag("failed") && !r.summary.flag("partial"); }
 
 }  // namespace
 
@@ -71,17 +69,6 @@ const std::vector<ConvergenceMetric>& convergence_metrics() {
   return m;
 }
 
-double sampling_error(const nlohmann::json& s, const std::string& key) {
-  if (key == "power_W_per_m") return num(s, "power_W_per_m_stderr");
-  // Detachment rests on every flight, the landing statistics on the flights that land below the axis.
-  const double n = num(s, "flights"), nl = s.contains("flights_landing") ? num(s, "flights_landing") : n;
-  if (key == "detach_theta_median_deg") return n > 0 ? 0.93 * num(s, "detach_theta_iqr_deg") / std::sqrt(n) : kNaN;
-  if (!(nl > 0)) return kNaN;
-  if (key == "theta_B_median_deg") return 0.93 * num(s, "theta_B_iqr_deg") / std::sqrt(nl);
-  if (key == "impact_speed_median_m_s") return 0.93 * num(s, "impact_speed_iqr_m_s") / std::sqrt(nl);
-  return kNaN;
-}
-
 std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRun>& runs, const std::string& reference_engine) {
   std::vector<ConvergenceError> out;
   for (const auto& r : runs) {
@@ -98,7 +85,8 @@ std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRu
       e.metric = m.key;
       e.measured = run_ok(r) ? num(r.summary, m.key) : kNaN;
       const double refv = ref && run_ok(*ref) ? num(ref->summary, m.key) : kNaN;
-      const double se_r = sampling_error(r.summary, m.key), se_ref = ref ? sampling_error(ref->summary, m.key) : kNaN;
+      // The sampling error each run published with the metric (power: block means; medians: from the IQR).
+      const double se_r = r.summary.se(m.key), se_ref = ref ? ref->summary.se(m.key) : kNaN;
       e.error = std::abs(e.measured - refv);
       e.noise = std::sqrt(se_r * se_r + se_ref * se_ref);
       if (m.relative) {
@@ -192,7 +180,7 @@ std::string write_convergence_outputs(const std::string& dir, const std::string&
           << fmt("%.4g", r.wall_s) << "," << fmt("%.0f", num(r.summary, "steps")) << "," << fmt("%.3g", num(r.summary, "revolutions")) << ","
           << fmt("%.0f", num(r.summary, "power_blocks")) << "," << fmt("%.0f", num(r.summary, "flights")) << ","
           << fmt("%.4g", normalised_error(errors, e, r.setting.knob, r.setting.value)) << "," << (on ? "yes" : "no") << ","
-          << (r.summary.value("failed", false) ? "yes" : "no") << "\n";
+          << (r.summary.flag("failed") ? "yes" : "no") << "\n";
       }
     }
     write_file_atomic(join_path(dir, "runs.csv"), o.str());
@@ -204,7 +192,7 @@ std::string write_convergence_outputs(const std::string& dir, const std::string&
      << "Error of each run against its engine's reference run (the finest setting of every knob together). Power and impact "
         "speed as a fraction of the reference, angles in degrees. Acceptance: power within 5 %, shoulder, toe, detachment and "
         "theta_B within 3 deg. `noise` is the combined sampling error of the run and the reference (power: standard error of "
-        "quarter-revolution block means; medians: 0.93 IQR / sqrt(flights)); an error below twice the noise is not told apart "
+        "quarter-revolution block means; medians: 1.2533 sigma / sqrt(flights), sigma = IQR / 1.349); an error below twice the noise is not told apart "
         "from sampling noise. Shoulder and toe carry no noise estimate.\n\n";
   for (const auto& e : engines) {
     const ConvergenceRun *ref = nullptr, *chk = nullptr;
@@ -247,7 +235,7 @@ std::string write_convergence_outputs(const std::string& dir, const std::string&
           if (x.engine == e && x.knob == r.setting.knob && x.value == r.setting.value && x.metric == m.key)
             md << " | " << (m.relative ? fmt("%.3f", x.error) : fmt("%.2f", x.error)) << (std::isfinite(x.noise) ? " ± " + fmt(m.relative ? "%.3f" : "%.2f", x.noise) : "");
       const double n = normalised_error(errors, e, r.setting.knob, r.setting.value);
-      md << " | " << (r.summary.value("failed", false) ? "failed: " + r.summary.value("failure", std::string("health check")).substr(0, 60) : fmt("%.2f", n)) << " |\n";
+      md << " | " << (r.summary.flag("failed") ? "failed: " + r.summary.text("failure", "health check").substr(0, 60) : fmt("%.2f", n)) << " |\n";
       if (r.setting.knob != "reference" && meets_tolerance(errors, e, r.setting.knob, r.setting.value) && (!cheapest || r.wall_s < cheapest->wall_s))
         cheapest = &r;
     }

@@ -5,10 +5,10 @@
 // comparing it with the run one notch coarser in every knob (`reference_check`).
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "observe/measurements.h"
 #include "scene/scene.h"
 
 namespace millsim {
@@ -27,7 +27,7 @@ std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool qui
 
 /// The observables compared, with the unit their error is given in.
 struct ConvergenceMetric {
-  const char* key;       ///< summary.json key
+  const char* key;       ///< the measurement (measurement_catalogue.h)
   bool relative;         ///< error as a fraction of the reference (power, speed) or absolute (angles, deg)
   double tolerance;      ///< acceptance: 0.05 for power, 3 deg for angles; <= 0 = reported, not judged
 };
@@ -36,14 +36,9 @@ const std::vector<ConvergenceMetric>& convergence_metrics();
 /// One measured run.
 struct ConvergenceRun {
   ConvergenceSetting setting;
-  nlohmann::json summary;  ///< the run's summary.json
+  Measurements summary;    ///< the run's measurements (summary.json)
   double wall_s = 0;       ///< wall time of the run. s
 };
-
-/// The sampling spread of a metric in one run: standard error of the mean power from block means; of a
-/// median angle or speed 0.93 IQR / sqrt(flights) (the normal approximation 1.2533 sigma / sqrt(n),
-/// sigma = IQR / 1.349). NaN when the run does not give one (shoulder and toe).
-double sampling_error(const nlohmann::json& summary, const std::string& key);
 
 /// One row of error_vs_runtime.csv.
 struct ConvergenceError {

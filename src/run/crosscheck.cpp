@@ -1,7 +1,5 @@
 #include "run/crosscheck.h"
 
-#include "run/convergence.h"
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -34,11 +32,6 @@ const std::vector<CrosscheckMetric>& crosscheck_metrics() {
 
 namespace {
 
-double value_of(const nlohmann::json& s, const char* key) {
-  if (!s.contains(key) || !s[key].is_number()) return std::numeric_limits<double>::quiet_NaN();
-  return s[key].get<double>();
-}
-
 std::string fmt(double v) {
   char b[64];
   std::snprintf(b, sizeof b, "%.6g", v);
@@ -47,18 +40,18 @@ std::string fmt(double v) {
 
 }  // namespace
 
-std::vector<CrosscheckRow> compare_summaries(const nlohmann::json& bullet, const nlohmann::json& dem) {
+std::vector<CrosscheckRow> compare_summaries(const Measurements& bullet, const Measurements& dem) {
   std::vector<CrosscheckRow> rows;
   for (const auto& m : crosscheck_metrics()) {
     CrosscheckRow r;
     r.metric = m.metric;
-    r.bullet = value_of(bullet, m.key);
-    r.dem = value_of(dem, m.key);
+    r.bullet = bullet.number(m.key);
+    r.dem = dem.number(m.key);
     r.abs_diff = std::abs(r.bullet - r.dem);
     const double mean = 0.5 * std::abs(r.bullet + r.dem);
     r.rel_diff = mean > 0 ? r.abs_diff / mean : (r.abs_diff == 0 ? 0.0 : std::numeric_limits<double>::infinity());
     const bool have = std::isfinite(r.bullet) && std::isfinite(r.dem);
-    const double se_b = sampling_error(bullet, m.key), se_d = sampling_error(dem, m.key);
+    const double se_b = bullet.se(m.key), se_d = dem.se(m.key);
     r.noise = std::sqrt(se_b * se_b + se_d * se_d);
     switch (m.rule) {
       case CrosscheckRule::Relative:

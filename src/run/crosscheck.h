@@ -2,9 +2,10 @@
 // live here, in one table (crosscheck_metrics), and the README quotes them.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "observe/measurements.h"
 
 namespace millsim {
 
@@ -18,7 +19,7 @@ enum class CrosscheckRule {
 
 struct CrosscheckMetric {
   const char* metric;      ///< the CSV's metric name (with its unit)
-  const char* key;         ///< the summary.json key it is read from
+  const char* key;         ///< the measurement it is read from
   CrosscheckRule rule;
   double tolerance;        ///< in the rule's terms (fraction, metric unit or bound)
   const char* why;         ///< the reason for the tolerance
@@ -38,7 +39,7 @@ struct CrosscheckRow {
 };
 
 /// Compares two run summaries (Bullet first, DEM second).
-std::vector<CrosscheckRow> compare_summaries(const nlohmann::json& bullet, const nlohmann::json& dem);
+std::vector<CrosscheckRow> compare_summaries(const Measurements& bullet, const Measurements& dem);
 
 /// The rows as CSV, header `metric,bullet,dem,abs_diff,rel_diff,tolerance,pass`.
 std::string crosscheck_csv(const std::vector<CrosscheckRow>& rows);

@@ -99,7 +99,10 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   check_run_bounds(scene, engine->info().dt_s, engine->frame().time_s, engine->info().dt_rule);
   if (scene.outputs.shell_sensor) ShellSensor::check_step(ShellSensorSettings{}, engine->info().dt_s);
   if (!opt.out_dir.empty()) make_output_dir(opt.out_dir);
-  RunContext ctx{scene, geometry, engine->info(), opt.out_dir};
+  // One flight tracker for the run, shared by the tracker and the impact map.
+  std::unique_ptr<FlightTracker> flights;
+  if (scene.outputs.tracker || scene.outputs.shell_impacts) flights = std::make_unique<FlightTracker>(flight_tracker_settings(scene));
+  RunContext ctx{scene, geometry, engine->info(), opt.out_dir, flights.get()};
 
   // Observers the scene asks for; the health monitor first, so a bad frame stops the run before others see it.
   HealthMonitor health;
@@ -145,6 +148,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
       }
       engine->step();
       const Frame& f = engine->frame();
+      if (flights) flights->observe(f);
       for (Observer* o : observers) o->observe(f);
       bar.update(f.time_s);
     }
@@ -156,34 +160,34 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   const Frame& last = engine->frame();
-  nlohmann::json& j = out.summary;
-  j["scene"] = scene.name;
-  j["engine"] = ctx.engine.name;
-  j["precision"] = ctx.engine.precision;
-  j["threads"] = ctx.engine.threads;
-  j["balls"] = charge.report.balls;
-  j["coal"] = charge.report.coal;
-  j["particles"] = charge.particles.size();
-  j["slice_length_m"] = scene.run.slice_length_m;
-  j["dt_s"] = dt;
-  j["dt_rule"] = ctx.engine.dt_rule;
-  j["steps"] = last.step;
-  j["simulated_s"] = last.step * dt;
-  j["rotation_s"] = std::max(0.0, last.time_s);
-  j["wall_s"] = wall;
-  j["wall_s_per_simulated_s"] = last.step > 0 ? wall / (last.step * dt) : 0.0;
-  j["particle_steps_per_s"] = wall > 0 ? double(last.step) * double(charge.particles.size()) / wall : 0.0;
-  j["bond_power_kW"] = bond_power_kW(scene);
-  j["fraction_of_critical_speed"] = scene.speed_fraction_critical();
-  j["seed"] = scene.run.seed;
-  j["partial"] = out.partial;
-  j["interrupted"] = out.interrupted;
-  if (out.interrupted) j["signal"] = interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT";
-  j["failed"] = out.failed;
-  if (out.failed) j["failure"] = out.failure;
+  Measurements& j = out.summary;
+  j.put_text("scene", scene.name);
+  j.put_text("engine", ctx.engine.name);
+  j.put_text("precision", ctx.engine.precision);
+  j.put_count("threads", ctx.engine.threads);
+  j.put_count("balls", charge.report.balls);
+  j.put_count("coal", charge.report.coal);
+  j.put_count("particles", std::int64_t(charge.particles.size()));
+  j.put_number("slice_length_m", scene.run.slice_length_m);
+  j.put_number("dt_s", dt);
+  j.put_text("dt_rule", ctx.engine.dt_rule);
+  j.put_count("steps", last.step);
+  j.put_number("simulated_s", last.step * dt);
+  j.put_number("rotation_s", std::max(0.0, last.time_s));
+  j.put_number("wall_s", wall);
+  j.put_number("wall_s_per_simulated_s", last.step > 0 ? wall / (last.step * dt) : 0.0);
+  j.put_number("particle_steps_per_s", wall > 0 ? double(last.step) * double(charge.particles.size()) / wall : 0.0);
+  j.put_number("bond_power_kW", bond_power_kW(scene));
+  j.put_number("fraction_of_critical_speed", scene.speed_fraction_critical());
+  j.put_count("seed", std::int64_t(scene.run.seed));
+  j.put_flag("partial", out.partial);
+  j.put_flag("interrupted", out.interrupted);
+  if (out.interrupted) j.put_text("signal", interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT");
+  j.put_flag("failed", out.failed);
+  if (out.failed) j.put_text("failure", out.failure);
   for (Observer* o : observers) o->finish(j, out.partial);
   out.state_hash = state_hash(last);
-  j["state_hash"] = out.state_hash;
+  j.put_text("state_hash", out.state_hash);
 
   if (!opt.out_dir.empty()) {
     nlohmann::json m;
@@ -202,7 +206,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
                    {"coal_mass_kg", charge.report.coal_mass_kg}};
     m["resolved_scene_toml"] = scene.resolved_toml;
     write_file_atomic(join_path(opt.out_dir, "manifest.json"), m.dump(2) + "\n");
-    write_file_atomic(join_path(opt.out_dir, "summary.json"), j.dump(2) + "\n");
+    write_file_atomic(join_path(opt.out_dir, "summary.json"), j.to_json().dump(2) + "\n");
   }
   return out;
 }

@@ -6,6 +6,8 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+
+#include "observe/measurements.h"
 #include <string>
 #include <vector>
 
@@ -26,7 +28,7 @@ struct RunOptions {
 };
 
 struct RunOutcome {
-  nlohmann::json summary;   ///< what summary.json holds
+  Measurements summary;     ///< what summary.json holds
   bool partial = false;     ///< the run did not reach its end (interrupted or stopped)
   bool interrupted = false; ///< stopped by SIGINT or SIGTERM
   bool failed = false;      ///< stopped by a health check

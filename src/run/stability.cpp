@@ -31,7 +31,7 @@ class ConservationProbe final : public Observer {
     kinetic_.push_back(s.kinetic_J);
     max_kinetic_ = std::max(max_kinetic_, s.kinetic_J);
   }
-  void finish(nlohmann::json&, bool) override {}
+  void finish(Measurements&, bool) override {}
   /// Mean kinetic energy of the last third of the statistics window over that of the middle third.
   double energy_creep() const {
     const size_t n = kinetic_.size();
@@ -138,24 +138,27 @@ StabilityResult run_stability_case(const std::string& name, EngineKind engine, c
     RunOptions o;
     o.extra_observers.push_back(&probe);
     const RunOutcome out = run_scene(scene, o);
-    const auto& j = out.summary;
-    obs << "ran " << j["rotation_s"].get<double>() << " s: regime " << j.value("regime", "?") << ", com angle "
-        << j.value("com_angle_deg", 0.0) << " deg, power " << j["power_W_per_m"].get<double>() << " W/m, max overlap "
-        << j["max_overlap_rel"].get<double>() << ", escaped " << j["escaped"].get<int>() << ", health " << j["health"].dump();
+    const Measurements& j = out.summary;
+    std::ostringstream health;
+    for (const auto& [check, n] : j.counts("health")) health << (health.tellp() ? "," : "{") << "\"" << check << "\":" << n;
+    health << "}";
+    obs << "ran " << j.number("rotation_s") << " s: regime " << j.text("regime", "?") << ", com angle "
+        << (j.has("com_angle_deg") ? j.number("com_angle_deg") : 0.0) << " deg, power " << j.number("power_W_per_m") << " W/m, max overlap "
+        << j.number("max_overlap_rel") << ", escaped " << j.count("escaped") << ", health " << health.str();
     if (out.failed) obs << "; stopped: " << shorten(out.failure);
-    const bool healthy = !out.failed && j["escaped"].get<int>() == 0;
+    const bool healthy = !out.failed && j.count("escaped") == 0;
     if (def->expect == Expect::Refusal) {
       // Bullet has no stable-step limit to refuse by; a far too long step must be stopped by a named check.
       r.pass = name == "dt_above_limit" && engine == EngineKind::Bullet && out.failed && out.failure.find("check '") != std::string::npos;
     } else if (name == "speed_30pct") {
-      r.pass = healthy && j.value("regime", "") == "cascading";
+      r.pass = healthy && j.text("regime") == "cascading";
     } else if (name == "speed_150pct") {
-      r.pass = healthy && j.value("regime", "") == "centrifuging";
+      r.pass = healthy && j.text("regime") == "centrifuging";
     } else if (name == "friction_0_smooth") {
-      const double a = j.value("com_angle_deg", 180.0);
+      const double a = j.has("com_angle_deg") ? j.number("com_angle_deg") : 180.0;
       r.pass = healthy && (a < 5.0 || a > 355.0);
     } else if (name == "size_ratio_1_10") {
-      r.pass = healthy || (out.failed && out.failure.find("check '") != std::string::npos && j["escaped"].get<int>() == 0);
+      r.pass = healthy || (out.failed && out.failure.find("check '") != std::string::npos && j.count("escaped") == 0);
     } else if (name == "long_run") {
       const double creep = probe.energy_creep();
       obs << "; particles " << probe.count0_ << " -> " << probe.count1_ << ", mass " << probe.mass0_ << " -> " << probe.mass1_

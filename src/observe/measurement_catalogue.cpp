@@ -1,0 +1,160 @@
+#include "observe/measurement_catalogue.h"
+
+#include <sstream>
+#include <unordered_map>
+
+namespace millsim {
+namespace {
+
+using K = MeasureKind;
+
+}  // namespace
+
+const std::vector<MeasureSpec>& measurement_catalogue() {
+  static const std::vector<MeasureSpec> c = {
+      // Run facts (the runner).
+      {"summary_format", K::Count, "count", "layout version of summary.json (2: values at the top level, units and errors under \"measurements\")"},
+      {"scene", K::Text, "", "the scene's name"},
+      {"engine", K::Text, "", "engine that ran: bullet or dem"},
+      {"precision", K::Text, "", "floating-point precision of the engine (single or double)"},
+      {"threads", K::Count, "count", "threads the engine used"},
+      {"balls", K::Count, "count", "balls in the slice"},
+      {"coal", K::Count, "count", "coal particles in the slice"},
+      {"particles", K::Count, "count", "all particles in the slice"},
+      {"slice_length_m", K::Number, "m", "axial length of the simulated slice"},
+      {"dt_s", K::Number, "s", "time step"},
+      {"dt_rule", K::Text, "", "how the time step was chosen"},
+      {"steps", K::Count, "count", "steps taken (settling and rotation)"},
+      {"simulated_s", K::Number, "s", "simulated time (settling and rotation)"},
+      {"rotation_s", K::Number, "s", "simulated time since the drum started to turn"},
+      {"wall_s", K::Number, "s", "wall-clock time of the stepping loop"},
+      {"wall_s_per_simulated_s", K::Number, "1", "wall seconds per simulated second"},
+      {"particle_steps_per_s", K::Number, "1/s", "particles times steps per wall second"},
+      {"bond_power_kW", K::Number, "kW", "Bond's empirical power of the full mill (Rowland & Kjos form)"},
+      {"fraction_of_critical_speed", K::Number, "1", "drum speed as a fraction of the critical speed"},
+      {"seed", K::Count, "count", "random seed of the charge builder"},
+      {"partial", K::Flag, "", "the run ended early (interrupted or stopped by a health check)"},
+      {"interrupted", K::Flag, "", "the run was interrupted by SIGINT or SIGTERM"},
+      {"signal", K::Text, "", "the signal that interrupted the run (SIGINT or SIGTERM)"},
+      {"failed", K::Flag, "", "a health check stopped the run"},
+      {"failure", K::Text, "", "the health check's message"},
+      {"state_hash", K::Text, "", "FNV-1a hash of the last frame's positions and velocities (determinism check)"},
+      // HealthMonitor.
+      {"health", K::Counts, "count", "frames that failed each health check"},
+      {"escaped", K::Count, "count", "particles that left the mill"},
+      {"max_overlap_rel", K::Number, "1", "largest contact overlap seen, as a fraction of the smaller radius"},
+      {"health_first_failure", K::Text, "", "the first health check that failed, with its frame"},
+      // PowerMeter (statistics window: from run.startup_s to the end).
+      {"statistics_window_s", K::Number, "s", "length of the statistics window"},
+      {"revolutions", K::Number, "1", "drum revolutions in the statistics window"},
+      {"power_blocks", K::Count, "count", "quarter-revolution blocks the power's standard error rests on"},
+      {"power_W_per_m", K::Number, "W/m", "drive power of the slice per metre of mill length (torque x speed / slice length)"},
+      {"power_W_per_m_stderr", K::Number, "W/m", "standard error of power_W_per_m from quarter-revolution block means"},
+      {"power_kW_full_mill", K::Number, "kW", "power_W_per_m times the mill's length"},
+      {"torque_Nm", K::Number, "N m", "mean drive torque on the slice's drum"},
+      {"gravity_torque_Nm", K::Number, "N m", "mean torque of gravity on the charge about the axis"},
+      {"torque_balance_rel_error", K::Number, "1", "|drive torque - (gravity torque - dL/dt)| / |gravity torque| over the window"},
+      {"torque_balance_max_interval_rel_error", K::Number, "1", "the same, worst over the output intervals"},
+      {"kinetic_J_mean", K::Number, "J", "mean kinetic energy of the charge"},
+      {"com_y_m", K::Number, "m", "mean y of the charge's centre of mass"},
+      {"com_z_m", K::Number, "m", "mean z of the charge's centre of mass"},
+      // ChargeMotion.
+      {"airborne_ball_fraction", K::Number, "1", "mean fraction of balls touching nothing"},
+      {"cataracting_ball_fraction", K::Number, "1", "mean fraction of balls touching nothing above the axis"},
+      {"highest_cataract_z_m", K::Number, "m", "highest z of an airborne ball"},
+      {"mean_ball_speed_m_s", K::Number, "m/s", "mean ball speed"},
+      // FrameWriter.
+      {"frames_written", K::Count, "count", "frame files written"},
+      // Snapshotter (render/).
+      {"snapshots_written", K::Count, "count", "charge-motion snapshots (PNG) written"},
+      // Tracker (flights that detach in the statistics window).
+      {"flights", K::Count, "count", "outermost-ball flights in the window"},
+      {"flights_landing", K::Count, "count", "of those, flights whose collision point D lies below the axis"},
+      {"flights_midair", K::Count, "count", "flights that ended above the axis (met another ball in the air)"},
+      {"flights_total", K::Count, "count", "flights of the whole run, window or not"},
+      {"min_flight_s", K::Number, "s", "shortest contact-free spell counted as a flight"},
+      {"theta_B_median_deg", K::Number, "deg", "median shell angle of B, the shell point nearest D (landing flights)"},
+      {"theta_B_iqr_deg", K::Number, "deg", "inter-quartile range of theta_B"},
+      {"detach_theta_median_deg", K::Number, "deg", "median shell angle of the detachment point (all flights)"},
+      {"detach_theta_iqr_deg", K::Number, "deg", "inter-quartile range of the detachment angle"},
+      {"detach_speed_median_m_s", K::Number, "m/s", "median speed at detachment (all flights)"},
+      {"impact_speed_median_m_s", K::Number, "m/s", "median speed at D (landing flights)"},
+      {"impact_speed_iqr_m_s", K::Number, "m/s", "inter-quartile range of the speed at D"},
+      {"flight_time_median_s", K::Number, "s", "median flight time, detachment to D (landing flights)"},
+      {"D_median_m", K::Pair, "m", "median collision point D (landing flights)"},
+      {"D_iqr_m", K::Pair, "m", "inter-quartile range of D"},
+      {"B_median_m", K::Pair, "m", "median shell point B (landing flights)"},
+      {"G_median_m", K::Pair, "m", "median detachment point G (all flights)"},
+      {"vG_median_m_s", K::Pair, "m/s", "median velocity at detachment (all flights)"},
+      {"ball_C", K::Count, "count", "particle index of the paper's ball C (-1: none)"},
+      // ChargeProfile.
+      {"profile_samples", K::Count, "count", "frames the charge profile rests on"},
+      {"shoulder_deg", K::Number, "deg", "shoulder: where the charge leaves the shell on the rising side"},
+      {"toe_deg", K::Number, "deg", "toe: where the falling charge meets the shell"},
+      {"com_angle_deg", K::Number, "deg", "shell angle of the charge's mean centre of mass"},
+      {"regime", K::Text, "", "motion regime: cascading, cataracting or centrifuging"},
+      {"corotating_ball_fraction", K::Number, "1", "mean fraction of balls moving with the drum"},
+      {"profile_band_m", K::Number, "m", "width of the near-shell band the profile is taken in"},
+      // ShellImpactMap.
+      {"shell_impacts", K::Count, "count", "particle impacts on the shell and lifters in the window"},
+      {"shell_impact_energy_J", K::Number, "J", "their summed impact energy 1/2 m v_n^2"},
+      {"shell_impact_min_approach_m_s", K::Number, "m/s", "smallest normal approach speed counted as an impact"},
+      {"shell_impact_smoothing_sigma_deg", K::Number, "deg", "Gaussian smoothing of the impact maps"},
+      {"theta_peak_shell_deg", K::Number, "deg", "peak of the direct shell impact-energy map"},
+      {"theta_peak_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
+      {"theta_peak_shell_se_deg", K::Number, "deg", "standard error of theta_peak_shell_deg from block peaks"},
+      {"theta_peak_blocks", K::Count, "count", "blocks the impact peaks' standard errors rest on"},
+      {"charge_impacts", K::Count, "count", "tracked flights that loaded the shell at B"},
+      {"theta_peak_charge_deg", K::Number, "deg", "peak of the impact-energy map at B (the paper's construction)"},
+      {"theta_peak_charge_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
+      {"theta_peak_charge_se_deg", K::Number, "deg", "standard error of theta_peak_charge_deg from block peaks"},
+      {"theta_peak_load_deg", K::Number, "deg", "peak of the shell's normal load (impulse) map"},
+      // ShellSensor.
+      {"shell_sensors", K::Count, "count", "synthetic accelerometers on the shell"},
+      {"shell_sensor_reach_m", K::Number, "m", "distance within which a contact shakes a sensor"},
+      {"shell_sensor_highpass_hz", K::Number, "Hz", "high-pass corner of the sensor signal"},
+      {"theta_peak_sensor_deg", K::Number, "deg", "peak of the sensors' vibration map"},
+      {"theta_peak_sensor_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
+      {"theta_peak_sensor_se_deg", K::Number, "deg", "standard error of theta_peak_sensor_deg from block peaks"},
+      // millsim analyse liggghts: the LIGGGHTS run's own facts.
+      {"liggghts_dt_s", K::Number, "s", "LIGGGHTS time step"},
+      {"liggghts_steps", K::Count, "count", "LIGGGHTS steps"},
+      {"liggghts_ranks", K::Count, "count", "LIGGGHTS MPI ranks"},
+      {"liggghts_wall_s", K::Number, "s", "LIGGGHTS loop time"},
+      {"liggghts_wall_s_per_simulated_s", K::Number, "1", "LIGGGHTS wall seconds per simulated second"},
+      {"liggghts_particle_steps_per_s", K::Number, "1/s", "LIGGGHTS particles times steps per wall second"},
+  };
+  return c;
+}
+
+const MeasureSpec* find_measurement(const std::string& name) {
+  static const std::unordered_map<std::string, const MeasureSpec*> index = [] {
+    std::unordered_map<std::string, const MeasureSpec*> m;
+    for (const auto& s : measurement_catalogue()) m.emplace(s.name, &s);
+    return m;
+  }();
+  const auto it = index.find(name);
+  return it == index.end() ? nullptr : it->second;
+}
+
+const char* kind_name(MeasureKind k) {
+  switch (k) {
+    case K::Number: return "number";
+    case K::Count: return "count";
+    case K::Pair: return "pair (y, z)";
+    case K::Text: return "text";
+    case K::Flag: return "flag";
+    case K::Counts: return "counts";
+  }
+  return "?";
+}
+
+std::string measurement_catalogue_markdown() {
+  std::ostringstream o;
+  o << "| name | kind | unit | meaning |\n|---|---|---|---|\n";
+  for (const auto& s : measurement_catalogue())
+    o << "| `" << s.name << "` | " << kind_name(s.kind) << " | " << (*s.unit ? s.unit : "-") << " | " << s.meaning << " |\n";
+  return o.str();
+}
+
+}  // namespace millsim
