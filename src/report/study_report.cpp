@@ -45,84 +45,73 @@ std::string ball_c_script(const std::vector<StudyCase>& cases, const char* col_a
   return g.str();
 }
 
-}  // namespace
-
-std::optional<Flight> read_first_flight(const std::string& path, int ball, double t_from) {
-  if (!std::ifstream(path)) return std::nullopt;
-  for (const FlightRow& r : read_flights_csv(path))
-    if (r.flight.particle == ball && r.flight.t_detach_s >= t_from) return r.flight;
-  return std::nullopt;
+/// Table 2: the detachment point, theory against simulation (ball C's first flight and all outer flights).
+void write_table2_detachment(const std::string& dir, const std::vector<StudyCase>& cases) {
+  AtomicFile t(join_path(dir, "table2_detachment.csv"));
+  t << "fill_pct,G_y_theory_m,G_z_theory_m,vG_y_theory_m_s,vG_z_theory_m_s,theta_G_theory_deg,ballC_G_y_m,ballC_G_z_m,"
+       "ballC_vG_y_m_s,ballC_vG_z_m_s,ballC_theta_G_deg,G_y_median_m,G_z_median_m,vG_y_median_m_s,vG_z_median_m_s,"
+       "theta_G_median_deg,theta_G_iqr_deg,flights\n";
+  for (const auto& c : cases) {
+    const auto& p = c.theory;
+    const auto& s = c.summary;
+    const auto& bc = c.ball_c_flight;
+    const double nan = std::nan("");
+    t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", p.G.x()) << "," << fmt("%.4f", p.G.y()) << "," << fmt("%.4f", p.vG.x()) << ","
+      << fmt("%.4f", p.vG.y()) << "," << fmt("%.2f", p.detach_theta_deg) << "," << fmt("%.4f", bc ? bc->detach_m.y() : nan) << ","
+      << fmt("%.4f", bc ? bc->detach_m.z() : nan) << "," << fmt("%.4f", bc ? bc->detach_v_m_s.y() : nan) << ","
+      << fmt("%.4f", bc ? bc->detach_v_m_s.z() : nan) << "," << fmt("%.2f", bc ? bc->detach_theta_deg : nan) << "," << fmt("%.4f", num2(s, "G_median_m", 0)) << "," << fmt("%.4f", num2(s, "G_median_m", 1))
+      << "," << fmt("%.4f", num2(s, "vG_median_m_s", 0)) << "," << fmt("%.4f", num2(s, "vG_median_m_s", 1)) << ","
+      << fmt("%.2f", num(s, "detach_theta_median_deg")) << "," << fmt("%.2f", num(s, "detach_theta_iqr_deg")) << ","
+      << s.count("flights") << "\n";
+  }
+  t.commit();
 }
 
-std::vector<std::string> write_study_report(const std::string& dir, std::vector<StudyCase>& cases, const StudySettings& st) {
-  std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
+/// A typical dynamic angle of repose of a ball charge (Hogg & Fuerstenau). deg
+constexpr double kRepose = 35.0;
+
+/// Hogg & Fuerstenau's power of a study case (its ball load and the coal of its static bed). kW
+double hogg_fuerstenau_kW(const StudyCase& c, double repose_deg) {
+  const StaticBed bed = c.theory.bed;
+  const double coal_kg = c.scene.coal.present ? bed.coal_bulk_m3 * (1 - c.scene.coal.bed_porosity) * c.scene.coal.density_kg_m3 : 0.0;
+  return hogg_fuerstenau_power_kW(c.scene, c.scene.balls.load_kg + coal_kg, bed.area_fraction, repose_deg);
+}
+
+/// Table 3: mill power, simulation against Bond and Hogg & Fuerstenau.
+void write_table3_power(const std::string& dir, const std::vector<StudyCase>& cases) {
   const Scene& base = cases.front().scene;
-  const double R = base.mill.radius_m;
-
-  // Table 1: the theory (exact cos alpha) at the study's fill levels, and Fig. 3.
-  std::vector<double> fills;
-  for (const auto& c : cases) fills.push_back(c.fill_pct);
-  const auto theory_rows = theory_table(base, fills, CosAlphaRounding::Exact);
-  write_theory_outputs(base, theory_rows, CosAlphaRounding::Exact, dir, "table1_theory.csv");
-
-  // Table 2: the detachment point, theory against simulation (ball C's first flight and all outer flights).
-  {
-    AtomicFile t(join_path(dir, "table2_detachment.csv"));
-    t << "fill_pct,G_y_theory_m,G_z_theory_m,vG_y_theory_m_s,vG_z_theory_m_s,theta_G_theory_deg,ballC_G_y_m,ballC_G_z_m,"
-         "ballC_vG_y_m_s,ballC_vG_z_m_s,ballC_theta_G_deg,G_y_median_m,G_z_median_m,vG_y_median_m_s,vG_z_median_m_s,"
-         "theta_G_median_deg,theta_G_iqr_deg,flights\n";
-    for (const auto& c : cases) {
-      const auto& p = c.theory;
-      const auto& s = c.summary;
-      const auto& bc = c.ball_c_flight;
-      const double nan = std::nan("");
-      t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", p.G.x()) << "," << fmt("%.4f", p.G.y()) << "," << fmt("%.4f", p.vG.x()) << ","
-        << fmt("%.4f", p.vG.y()) << "," << fmt("%.2f", p.detach_theta_deg) << "," << fmt("%.4f", bc ? bc->detach_m.y() : nan) << ","
-        << fmt("%.4f", bc ? bc->detach_m.z() : nan) << "," << fmt("%.4f", bc ? bc->detach_v_m_s.y() : nan) << ","
-        << fmt("%.4f", bc ? bc->detach_v_m_s.z() : nan) << "," << fmt("%.2f", bc ? bc->detach_theta_deg : nan) << "," << fmt("%.4f", num2(s, "G_median_m", 0)) << "," << fmt("%.4f", num2(s, "G_median_m", 1))
-        << "," << fmt("%.4f", num2(s, "vG_median_m_s", 0)) << "," << fmt("%.4f", num2(s, "vG_median_m_s", 1)) << ","
-        << fmt("%.2f", num(s, "detach_theta_median_deg")) << "," << fmt("%.2f", num(s, "detach_theta_iqr_deg")) << ","
-        << s.count("flights") << "\n";
-    }
-    t.commit();
+  AtomicFile t(join_path(dir, "table3_power.csv"));
+  t << "# Bond: F. C. Bond (1961), Rowland & Kjos form; Hogg & Fuerstenau (1972) torque-arm model with repose "
+    << kRepose << " deg; full mill of " << base.mill.length_m << " m\n";
+  t << "fill_pct,power_kW_sim,power_W_per_m_sim,bond_kW,hogg_fuerstenau_kW,torque_balance_rel_error,com_angle_deg\n";
+  for (const auto& c : cases) {
+    const double hf = hogg_fuerstenau_kW(c, kRepose);
+    t << fmt("%g", c.fill_pct) << "," << fmt("%.1f", num(c.summary, "power_kW_full_mill")) << ","
+      << fmt("%.0f", num(c.summary, "power_W_per_m")) << "," << fmt("%.1f", bond_power_kW(c.scene)) << "," << fmt("%.1f", hf) << ","
+      << fmt("%.2e", num(c.summary, "torque_balance_rel_error")) << "," << fmt("%.2f", num(c.summary, "com_angle_deg")) << "\n";
   }
+  t.commit();
+}
 
-  // Table 3: mill power, simulation against Bond and Hogg & Fuerstenau.
-  constexpr double kRepose = 35.0;  // a typical dynamic angle of repose of a ball charge (Hogg & Fuerstenau)
-  {
-    AtomicFile t(join_path(dir, "table3_power.csv"));
-    t << "# Bond: F. C. Bond (1961), Rowland & Kjos form; Hogg & Fuerstenau (1972) torque-arm model with repose "
-      << kRepose << " deg; full mill of " << base.mill.length_m << " m\n";
-    t << "fill_pct,power_kW_sim,power_W_per_m_sim,bond_kW,hogg_fuerstenau_kW,torque_balance_rel_error,com_angle_deg\n";
-    for (const auto& c : cases) {
-      const StaticBed bed = c.theory.bed;
-      const double coal_kg = c.scene.coal.present ? bed.coal_bulk_m3 * (1 - c.scene.coal.bed_porosity) * c.scene.coal.density_kg_m3 : 0.0;
-      const double hf = hogg_fuerstenau_power_kW(c.scene, c.scene.balls.load_kg + coal_kg, bed.area_fraction, kRepose);
-      t << fmt("%g", c.fill_pct) << "," << fmt("%.1f", num(c.summary, "power_kW_full_mill")) << ","
-        << fmt("%.0f", num(c.summary, "power_W_per_m")) << "," << fmt("%.1f", bond_power_kW(c.scene)) << "," << fmt("%.1f", hf) << ","
-        << fmt("%.2e", num(c.summary, "torque_balance_rel_error")) << "," << fmt("%.2f", num(c.summary, "com_angle_deg")) << "\n";
-    }
-    t.commit();
+/// Table 4: D, B and theta_B from the simulation, with their spread.
+void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& cases) {
+  AtomicFile t(join_path(dir, "table4_dem.csv"));
+  t << "fill_pct,D_y_median_m,D_z_median_m,D_y_iqr_m,D_z_iqr_m,B_y_median_m,B_z_median_m,theta_B_median_deg,theta_B_iqr_deg,"
+       "theta_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s,theta_B_se_deg\n";
+  for (const auto& c : cases) {
+    const auto& s = c.summary;
+    t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", num2(s, "D_median_m", 0)) << "," << fmt("%.4f", num2(s, "D_median_m", 1)) << ","
+      << fmt("%.4f", num2(s, "D_iqr_m", 0)) << "," << fmt("%.4f", num2(s, "D_iqr_m", 1)) << "," << fmt("%.4f", num2(s, "B_median_m", 0)) << ","
+      << fmt("%.4f", num2(s, "B_median_m", 1)) << "," << fmt("%.2f", num(s, "theta_B_median_deg")) << ","
+      << fmt("%.2f", num(s, "theta_B_iqr_deg")) << "," << fmt("%.2f", c.theory.theta_deg) << "," << fmt("%.4f", c.theory.D.x()) << ","
+      << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << ","
+      << landing(s) << "," << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
   }
+  t.commit();
+}
 
-  // Table 4: D, B and theta_B from the simulation, with their spread.
-  {
-    AtomicFile t(join_path(dir, "table4_dem.csv"));
-    t << "fill_pct,D_y_median_m,D_z_median_m,D_y_iqr_m,D_z_iqr_m,B_y_median_m,B_z_median_m,theta_B_median_deg,theta_B_iqr_deg,"
-         "theta_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s,theta_B_se_deg\n";
-    for (const auto& c : cases) {
-      const auto& s = c.summary;
-      t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", num2(s, "D_median_m", 0)) << "," << fmt("%.4f", num2(s, "D_median_m", 1)) << ","
-        << fmt("%.4f", num2(s, "D_iqr_m", 0)) << "," << fmt("%.4f", num2(s, "D_iqr_m", 1)) << "," << fmt("%.4f", num2(s, "B_median_m", 0)) << ","
-        << fmt("%.4f", num2(s, "B_median_m", 1)) << "," << fmt("%.2f", num(s, "theta_B_median_deg")) << ","
-        << fmt("%.2f", num(s, "theta_B_iqr_deg")) << "," << fmt("%.2f", c.theory.theta_deg) << "," << fmt("%.4f", c.theory.D.x()) << ","
-        << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << ","
-        << landing(s) << "," << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
-    }
-    t.commit();
-  }
-
-  // Figures.
+/// Figs. 6-11 (gnuplot, when present). Returns whether any run has landing flights (Figs. 8-11 need them).
+bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& cases) {
   const std::string head = gnuplot_png_terminal() + "set output outfile\nset datafile separator ','\nset grid\nset key box opaque\n";
   run_gnuplot(dir, "fig6_ballC_position.png", ball_c_script(cases, "3", "4", "y", "z", "position (m)", "Ball C: position (Fig. 6)"));
   run_gnuplot(dir, "fig7_ballC_velocity.png", ball_c_script(cases, "6", "7", "v_y", "v_z", "velocity (m/s)", "Ball C: velocity (Fig. 7)"));
@@ -152,7 +141,12 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
     std::cerr << "millsim study: Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?)\n";
   }
 
-  // Verdicts on the paper's findings.
+  return have_landings;
+}
+
+/// The verdicts on the paper's findings: theta against fill in theory and simulation, its fitted slope, and
+/// the simulated theta against the theory.
+std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
   std::vector<std::string> verdicts;
   bool theory_falls = true, sim_falls = true, below = true;
   for (size_t i = 1; i < cases.size(); ++i) {
@@ -193,7 +187,14 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
   verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") + (below ? "holds" : "does NOT hold") +
                      " (" + per_fill.str().substr(1) + ")");
 
-  // report.md
+  return verdicts;
+}
+
+/// report.md: the findings, the settings, one row per fill level, the tables and the figures.
+void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& cases, const StudySettings& st, const std::vector<std::string>& verdicts,
+                          bool have_landings) {
+  const Scene& base = cases.front().scene;
+  const double R = base.mill.radius_m;
   std::ostringstream md;
   md << "# millsim study: the fill level and the maximum-vibration point\n\n"
      << "Reproduction of Huang, Jia & Zhong (2010), *New Method to Measure the Fill Level of the Ball Mill I*. "
@@ -233,6 +234,31 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
                        : "Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?).\n");
   if (std::ifstream(join_path(dir, "fig5_charge_motion.png"))) md << "\n![Fig. 5](fig5_charge_motion.png)\n";
   write_file_atomic(join_path(dir, "report.md"), md.str());
+}
+
+}  // namespace
+
+std::optional<Flight> read_first_flight(const std::string& path, int ball, double t_from) {
+  if (!std::ifstream(path)) return std::nullopt;
+  for (const FlightRow& r : read_flights_csv(path))
+    if (r.flight.particle == ball && r.flight.t_detach_s >= t_from) return r.flight;
+  return std::nullopt;
+}
+
+std::vector<std::string> write_study_report(const std::string& dir, std::vector<StudyCase>& cases, const StudySettings& st) {
+  std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
+  const Scene& base = cases.front().scene;
+  // Table 1: the theory (exact cos alpha) at the study's fill levels, and Fig. 3.
+  std::vector<double> fills;
+  for (const auto& c : cases) fills.push_back(c.fill_pct);
+  const auto theory_rows = theory_table(base, fills, CosAlphaRounding::Exact);
+  write_theory_outputs(base, theory_rows, CosAlphaRounding::Exact, dir, "table1_theory.csv");
+  write_table2_detachment(dir, cases);
+  write_table3_power(dir, cases);
+  write_table4_dem(dir, cases);
+  const bool have_landings = write_study_figures(dir, cases);
+  const std::vector<std::string> verdicts = study_verdicts(cases);
+  write_study_markdown(dir, cases, st, verdicts, have_landings);
   return verdicts;
 }
 
