@@ -33,43 +33,83 @@ const CalibrationRun* find_run(const std::vector<CalibrationRun>& runs, const st
   return nullptr;
 }
 
-}  // namespace
+/// One robustness row: a variant's reading at a fill level, estimated with the baseline's line.
+struct RobustnessRow {
+  std::string variant, reading;
+  double fill, value, se, base_value, est, lo, hi;  // %, reading unit, reading unit, reading unit, %, %, %
+};
 
-std::vector<std::string> write_calibration_report(const std::string& dir, const std::vector<CalibrationRun>& runs,
-                                                  const std::vector<CalibrationVariant>& variants, const CalibrationSettings& st) {
-  std::vector<std::string> verdict;
-  const auto& names = calibration_readings();
-  const auto base = runs_of(runs, "baseline", false);
+/// Everything the calibration's outputs are written from, computed once.
+struct CalibrationTables {
+  std::vector<const CalibrationRun*> base;  ///< baseline runs (fitted), by fill
+  std::vector<const CalibrationRun*> held;  ///< held-out baseline runs, by fill
+  std::map<std::string, LinearFit> fit;     ///< per reading
+  std::map<std::string, double> typical_se; ///< per reading: mean standard error of the baseline points
+  std::vector<RobustnessRow> rob;
+};
 
-  // Calibration curves and their lines.
-  std::map<std::string, LinearFit> fit;
-  std::map<std::string, double> typical_se;
+CalibrationTables compute_calibration(const std::vector<CalibrationRun>& runs, const std::vector<CalibrationVariant>& variants) {
+  CalibrationTables T;
+  T.base = runs_of(runs, "baseline", false);
+  T.held = runs_of(runs, "baseline", true);
+  for (const auto& name : calibration_readings()) {
+    std::vector<double> x, y, se;
+    double sum_se = 0;
+    int n_se = 0;
+    for (const auto* r : T.base) {
+      const Reading rd = read_reading(r->summary, name);
+      x.push_back(r->fill_pct), y.push_back(rd.value), se.push_back(rd.se);
+      if (std::isfinite(rd.se)) sum_se += rd.se, ++n_se;
+    }
+    T.fit[name] = weighted_line_fit(x, y, se);
+    T.typical_se[name] = n_se ? sum_se / n_se : NAN;
+  }
+  // Robustness: each variant's readings estimated with the baseline's lines.
+  for (const auto& v : variants) {
+    if (v.name == "baseline") continue;
+    for (const auto* b : T.base) {
+      const CalibrationRun* r = find_run(runs, v.name, b->fill_pct);
+      if (!r) r = b;  // the variant does not change this fill level (no coal at 0 %)
+      for (const auto& n : calibration_readings()) {
+        const Reading rd = read_reading(r->summary, n), bd = read_reading(b->summary, n);
+        const FillEstimate e = estimate_fill(T.fit.at(n), rd.value, rd.se);
+        T.rob.push_back({v.name, n, b->fill_pct, rd.value, rd.se, bd.value, e.fill_pct, e.lo_pct, e.hi_pct});
+      }
+    }
+  }
+  return T;
+}
+
+/// calibration.json: what `millsim estimate` reads (the lines, the points and the typical errors).
+void write_calibration_json(const std::string& dir, const CalibrationTables& T, const CalibrationSettings& st) {
   nlohmann::json cj;
   cj["scene"] = st.scene;
   cj["engine"] = st.engine;
   cj["coal_radius_m"] = st.coal_radius_m;
   cj["overrides"] = st.overrides;
   cj["angle_convention"] = "theta from the bottom point C in the direction of the shell's rotation, deg, unwrapped into [90, 450)";
-  for (const auto* r : base) {
+  for (const auto* r : T.base) {
     cj["fills_pct"].push_back(r->fill_pct);
     cj["theory"].push_back({{"fill_pct", r->fill_pct}, {"theta_deg", r->theory_theta_deg}});
   }
-  for (const auto& name : names) {
-    std::vector<double> x, y, se;
+  for (const auto& name : calibration_readings()) {
     nlohmann::json pts = nlohmann::json::array();
-    double sum_se = 0;
-    int n_se = 0;
-    for (const auto* r : base) {
+    for (const auto* r : T.base) {
       const Reading rd = read_reading(r->summary, name);
-      x.push_back(r->fill_pct), y.push_back(rd.value), se.push_back(rd.se);
       pts.push_back({{"fill_pct", r->fill_pct}, {"value", json_number(rd.value)}, {"se", json_number(rd.se)}});
-      if (std::isfinite(rd.se)) sum_se += rd.se, ++n_se;
     }
-    fit[name] = weighted_line_fit(x, y, se);
-    typical_se[name] = n_se ? sum_se / n_se : NAN;
-    cj["readings"][name] = {{"unit", reading_unit(name)}, {"points", pts}, {"fit", to_json(fit[name])}, {"typical_se", json_number(typical_se[name])}};
+    cj["readings"][name] = {{"unit", reading_unit(name)}, {"points", pts}, {"fit", to_json(T.fit.at(name))}, {"typical_se", json_number(T.typical_se.at(name))}};
   }
   write_file_atomic(join_path(dir, "calibration.json"), cj.dump(2) + "\n");
+}
+
+/// calibration.csv, robustness.csv and holdout.csv.
+void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) {
+  const auto& names = calibration_readings();
+  const auto& base = T.base;
+  const auto& held = T.held;
+  const auto& rob = T.rob;
+  const auto& fit = T.fit;
   {
     AtomicFile t(join_path(dir, "calibration.csv"));
     t << "fill_pct,theory_theta_deg";
@@ -85,25 +125,6 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
     }
     t.commit();
   }
-
-  // Robustness: each variant's readings estimated with the baseline's lines.
-  struct Row {
-    std::string variant, reading;
-    double fill, value, se, base_value, est, lo, hi;
-  };
-  std::vector<Row> rob;
-  for (const auto& v : variants) {
-    if (v.name == "baseline") continue;
-    for (const auto* b : base) {
-      const CalibrationRun* r = find_run(runs, v.name, b->fill_pct);
-      if (!r) r = b;  // the variant does not change this fill level (no coal at 0 %)
-      for (const auto& n : names) {
-        const Reading rd = read_reading(r->summary, n), bd = read_reading(b->summary, n);
-        const FillEstimate e = estimate_fill(fit[n], rd.value, rd.se);
-        rob.push_back({v.name, n, b->fill_pct, rd.value, rd.se, bd.value, e.fill_pct, e.lo_pct, e.hi_pct});
-      }
-    }
-  }
   if (!rob.empty()) {
     AtomicFile t(join_path(dir, "robustness.csv"));
     t << "variant,fill_pct,reading,unit,value,se,baseline_value,shift,fill_estimated_pct,fill_error_pct,fill_lo_pct,fill_hi_pct\n";
@@ -113,24 +134,28 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
         << fmt("%.2f", r.est - r.fill) << "," << fmt("%.2f", r.lo) << "," << fmt("%.2f", r.hi) << "\n";
     t.commit();
   }
-
-  // Held-out fill levels, estimated back.
-  const auto held = runs_of(runs, "baseline", true);
   if (!held.empty()) {
     AtomicFile t(join_path(dir, "holdout.csv"));
     t << "fill_pct,reading,unit,value,se,fill_estimated_pct,fill_sd_pct,fill_lo_pct,fill_hi_pct,within_interval\n";
     for (const auto* r : held)
       for (const auto& n : names) {
         const Reading rd = read_reading(r->summary, n);
-        const FillEstimate e = estimate_fill(fit[n], rd.value, rd.se);
+        const FillEstimate e = estimate_fill(fit.at(n), rd.value, rd.se);
         t << fmt("%g", r->fill_pct) << "," << n << "," << reading_unit(n) << "," << fmt("%.3f", rd.value) << "," << fmt("%.3f", rd.se) << ","
           << fmt("%.2f", e.fill_pct) << "," << fmt("%.2f", e.sd_pct) << "," << fmt("%.2f", e.lo_pct) << "," << fmt("%.2f", e.hi_pct) << ","
           << (e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct ? "yes" : "no") << "\n";
       }
     t.commit();
   }
+}
 
-  // Figures.
+/// calibration.png, calibration_power.png and robustness.png (gnuplot, when present).
+void plot_calibration(const std::string& dir, const CalibrationTables& T, const std::vector<CalibrationVariant>& variants,
+                      const CalibrationSettings& st) {
+  const auto& names = calibration_readings();
+  const auto& base = T.base;
+  const auto& rob = T.rob;
+  const auto& fit = T.fit;
   if (gnuplot_available() && !base.empty()) {
     const std::string head = gnuplot_png_terminal(1000, 650) + "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside right\n";
     std::ostringstream gp;
@@ -142,14 +167,14 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
       const std::string& n = names[size_t(k)];
       const int c = 3 + 2 * k;
       gp << ", '' skip 1 using 1:" << c << ":" << c + 1 << " with yerrorbars pt 7 lc rgb '" << colors[k] << "' title '" << n << "'";
-      if (fit[n].ok) gp << ", " << fit[n].a << " + " << fit[n].b << "*x with lines dt 2 lc rgb '" << colors[k] << "' notitle";
+      if (fit.at(n).ok) gp << ", " << fit.at(n).a << " + " << fit.at(n).b << "*x with lines dt 2 lc rgb '" << colors[k] << "' notitle";
     }
     gp << "\n";
     run_gnuplot(dir, "calibration.png", gp.str());
     std::ostringstream pp;
     pp << head << "set title 'Calibration: drive power against fill level (" << st.engine << ")'\nset xlabel 'fill level (%)'\n"
        << "set ylabel 'power of the full mill (kW)'\nset offsets 1, 1, 0, 0\nplot 'calibration.csv' skip 1 using 1:11:12 with yerrorbars pt 7 lc rgb '#9467bd' title 'power'";
-    if (fit["power"].ok) pp << ", " << fit["power"].a << " + " << fit["power"].b << "*x with lines dt 2 lc rgb '#9467bd' notitle";
+    if (fit.at("power").ok) pp << ", " << fit.at("power").a << " + " << fit.at("power").b << "*x with lines dt 2 lc rgb '#9467bd' notitle";
     pp << "\n";
     run_gnuplot(dir, "calibration_power.png", pp.str());
     if (!rob.empty()) {
@@ -172,8 +197,18 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
       run_gnuplot(dir, "robustness.png", rp.str());
     }
   }
+}
 
-  // report.md
+/// report.md; returns the verdict lines.
+std::vector<std::string> write_calibration_markdown(const std::string& dir, const CalibrationTables& T, const std::vector<CalibrationRun>& runs,
+                                                    const std::vector<CalibrationVariant>& variants, const CalibrationSettings& st) {
+  std::vector<std::string> verdict;
+  const auto& names = calibration_readings();
+  const auto& base = T.base;
+  const auto& held = T.held;
+  const auto& rob = T.rob;
+  const auto& fit = T.fit;
+  const auto& typical_se = T.typical_se;
   std::ostringstream md;
   md << "# Fill-level calibration: " << st.scene << "\n\n"
      << "Engine " << st.engine << ", coal r = " << st.coal_radius_m << " m, " << runs.size() << " runs, " << st.jobs << " in parallel, "
@@ -196,15 +231,15 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
   md << "\n## Lines (weighted least squares) and what one run resolves\n\n| reading | slope per % fill | intercept | chi2/dof scale | "
         "typical se | fill resolution (95 %, one run) |\n|---|---|---|---|---|---|\n";
   for (const auto& n : names) {
-    const LinearFit& f = fit[n];
-    const double res = f.ok && f.b != 0 ? 1.96 * typical_se[n] / std::abs(f.b) : NAN;
+    const LinearFit& f = fit.at(n);
+    const double res = f.ok && f.b != 0 ? 1.96 * typical_se.at(n) / std::abs(f.b) : NAN;
     if (!f.ok) {
       md << "| " << n << " | no line (fewer than two points with a standard error) | | | | |\n";
       verdict.push_back(n + ": no calibration line (fewer than two fill levels with a value and a standard error; peaks need >= 3 blocks of 0.5 s)");
       continue;
     }
     md << "| " << n << " | " << fmt("%.3f", f.b) << " ± " << fmt("%.3f", std::sqrt(f.var_b)) << " | " << fmt("%.2f", f.a) << " | "
-       << fmt("%.2f", f.scale) << " | " << fmt("%.2f", typical_se[n]) << " | ±" << fmt("%.1f", res) << " % |\n";
+       << fmt("%.2f", f.scale) << " | " << fmt("%.2f", typical_se.at(n)) << " | ±" << fmt("%.1f", res) << " % |\n";
     const bool resolved = std::abs(f.b) > 2 * std::sqrt(f.var_b);
     verdict.push_back(n + ": " + fmt("%.3f", f.b) + " +- " + fmt("%.3f", std::sqrt(f.var_b)) + " " + reading_unit(n) + " per % fill, " +
                       (resolved ? "resolved" : "NOT resolved") + " at 2 se; one run reads the fill to +-" + fmt("%.1f", res) + " % (95 %)");
@@ -214,7 +249,7 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
     for (const auto* r : held)
       for (const auto& n : names) {
         const Reading rd = read_reading(r->summary, n);
-        const FillEstimate e = estimate_fill(fit[n], rd.value, rd.se);
+        const FillEstimate e = estimate_fill(fit.at(n), rd.value, rd.se);
         const bool in = e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct;
         md << "| " << fmt("%g", r->fill_pct) << " | " << n << " | " << fmt("%.1f", rd.value) << " | " << fmt("%.1f", e.fill_pct) << " | ["
            << fmt("%.1f", e.lo_pct) << ", " << fmt("%.1f", e.hi_pct) << "] | " << (in ? "yes" : "no") << " |\n";
@@ -245,6 +280,17 @@ std::vector<std::string> write_calibration_report(const std::string& dir, const 
      << (rob.empty() ? "" : ", robustness.csv, robustness.png") << (held.empty() ? "" : ", holdout.csv") << "; the runs under runs/.\n";
   write_file_atomic(join_path(dir, "report.md"), md.str());
   return verdict;
+}
+
+}  // namespace
+
+std::vector<std::string> write_calibration_report(const std::string& dir, const std::vector<CalibrationRun>& runs,
+                                                  const std::vector<CalibrationVariant>& variants, const CalibrationSettings& st) {
+  const CalibrationTables T = compute_calibration(runs, variants);
+  write_calibration_json(dir, T, st);
+  write_calibration_csvs(dir, T);
+  plot_calibration(dir, T, variants, st);
+  return write_calibration_markdown(dir, T, runs, variants, st);
 }
 
 }  // namespace millsim
