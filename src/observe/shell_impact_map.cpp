@@ -8,6 +8,7 @@
 #include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
+#include "util/stats.h"
 
 namespace millsim {
 namespace {
@@ -21,17 +22,15 @@ ShellPeak shell_peak(const AngularHistogram& whole, const std::vector<AngularHis
   ShellPeak r;
   r.peak = find_angular_peak(whole.smoothed_density(sigma), whole.bin_deg());
   if (!r.peak.found) return r;
-  double s = 0, ss = 0;
+  // The blocks' peaks as offsets from the whole window's (wrapped, so a peak near C is not torn apart);
+  // their mean's standard error is the peak's.
+  std::vector<double> offsets;
   for (const auto& b : blocks) {
     const AngularPeak p = find_angular_peak(b.smoothed_density(sigma), b.bin_deg());
-    if (!p.found) continue;
-    const double d = angle_diff(p.theta_deg, r.peak.theta_deg);
-    s += d, ss += d * d, ++r.blocks;
+    if (p.found) offsets.push_back(angle_diff(p.theta_deg, r.peak.theta_deg));
   }
-  if (r.blocks >= 3) {
-    const double mean = s / r.blocks, var = (ss - r.blocks * mean * mean) / (r.blocks - 1);
-    r.se_deg = std::sqrt(std::max(0.0, var) / r.blocks);
-  }
+  r.blocks = int(offsets.size());
+  if (r.blocks >= 3) r.se_deg = block_mean_se(offsets);
   return r;
 }
 
