@@ -102,7 +102,6 @@ struct BulletEngine::Impl {
   std::vector<std::unique_ptr<btRigidBody>> particles;
   std::vector<std::unique_ptr<btRigidBody>> drum;  // shell segments, then the two end walls
   DrumMotionState drum_state;                      // shared by all drum bodies
-  std::vector<int> body_particle;                  // not used by Bullet: index lookup via user index 2
   Frame frame;
 
   Impl(const Scene& s, const Charge& c);
