@@ -20,10 +20,11 @@ struct StabilityResult {
   double wall_s = 0;      ///< s
 };
 
-/// The case table. `quick` shortens every run (the test suite uses it; `millsim stability` does not).
+/// The case table: the names of the cases, in the order `millsim stability` runs them.
 std::vector<std::string> stability_case_names();
 
-/// Runs one case with one engine, from the lab mill scene at `lab_scene_path`.
+/// Runs one case with one engine, from the lab mill scene at `lab_scene_path`. `quick` shortens every run
+/// (the test suite uses it, as does `millsim stability --quick`; a plain `millsim stability` does not).
 StabilityResult run_stability_case(const std::string& name, EngineKind engine, const std::string& lab_scene_path, bool quick);
 
 }  // namespace millsim
