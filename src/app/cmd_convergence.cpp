@@ -6,7 +6,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "charge/charge.h"
-#include "engine/dem_engine.h"
+#include "engine/engine.h"
 #include "run/convergence.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
@@ -67,7 +67,7 @@ int cmd_convergence(int argc, char** argv) {
       sets.push_back(std::string("engine.kind=") + (e == EngineKind::Dem ? "dem" : "bullet"));
       for (const auto& x : s.sets) sets.push_back(x);
       plan.emplace_back(s, load_scene(path, sets));
-      if (e == EngineKind::Dem) DemEngine::checked_dt(plan.back().second, build_charge(plan.back().second));
+      check_engine(plan.back().second, build_charge(plan.back().second));
     }
   const std::string& dir = out_dir;
   make_output_dir(dir);

@@ -6,7 +6,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "charge/charge.h"
-#include "engine/dem_engine.h"
+#include "engine/engine.h"
 #include "run/crosscheck.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
@@ -47,7 +47,8 @@ int cmd_crosscheck(int argc, char** argv) {
     return load_scene(path, s);
   };
   const Scene bullet_scene = with("bullet"), dem_scene = with("dem");
-  DemEngine::checked_dt(dem_scene, build_charge(dem_scene));
+  check_engine(bullet_scene, build_charge(bullet_scene));
+  check_engine(dem_scene, build_charge(dem_scene));
   const std::string& dir = out_dir;
   make_output_dir(dir);
   install_interrupt_handler();

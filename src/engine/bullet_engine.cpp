@@ -125,14 +125,17 @@ double BulletEngine::auto_dt(const Scene& s, const Charge& c) {
   return std::min(kMaxAutoDt, 0.5 * r_min / v_impact);
 }
 
-BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_drum_geometry(s)) {
+double BulletEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule) {
   if (s.engine.dt_s > 0) {
-    dt = s.engine.dt_s;
-    dt_rule = "scene engine.dt_s";
-  } else {
-    dt = BulletEngine::auto_dt(s, c);
-    dt_rule = "auto: min(1/500 s, 0.5 r_min / sqrt((omega R)^2 + 2 g R))";
+    if (rule) *rule = "scene engine.dt_s";
+    return s.engine.dt_s;
   }
+  if (rule) *rule = "auto: min(1/500 s, 0.5 r_min / sqrt((omega R)^2 + 2 g R))";
+  return BulletEngine::auto_dt(s, c);
+}
+
+BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_drum_geometry(s)) {
+  dt = BulletEngine::checked_dt(s, c, &dt_rule);
   const auto& bs = s.engine.bullet;
 
   // Speed settings (BULLET-NOTES.md): the defaults (breaking threshold 0.02 m, DBVT margin 0.05 m) make

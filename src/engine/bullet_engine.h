@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "engine/engine.h"
 
@@ -25,6 +26,9 @@ class BulletEngine final : public Engine {
   /// sqrt((omega R)^2 + 2 g R) (a fall from the shoulder to the toe), at most kMaxAutoDt: a first-contact
   /// overlap (~ v dt) then stays below half a radius, and 10 mm coal is not pushed through. s
   static double auto_dt(const Scene& scene, const Charge& charge);
+  /// The time step the engine runs with, and in `rule` how it was chosen: the scene's engine.dt_s, or
+  /// auto_dt when that is 0. Bullet refuses no step. s
+  static double checked_dt(const Scene& scene, const Charge& charge, std::string* rule = nullptr);
 
  private:
   struct Impl;

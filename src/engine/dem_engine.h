@@ -41,8 +41,8 @@ class DemEngine final : public Engine {
   /// shortest contact duration of any pair the charge can form. s
   static double max_stable_dt(const Scene& scene, const Charge& charge);
   /// The time step the engine would run with and the rule behind it; throws InputError (naming
-  /// engine.dt_s and the largest allowed value) when the scene's step is above the stable limit. Commands
-  /// that run several engines call it before any of them starts.
+  /// engine.dt_s and the largest allowed value) when the scene's step is above the stable limit. Callers
+  /// outside the engine layer use check_engine (engine/engine.h).
   static double checked_dt(const Scene& scene, const Charge& charge, std::string* rule = nullptr);
   /// The contact laws in use.
   const ContactTable& contact_table() const;

@@ -39,4 +39,13 @@ std::unique_ptr<Engine> make_engine(const Scene& scene, const Charge& charge) {
   throw InputError("engine.kind: '" + std::string(engine_kind_name(scene.engine.kind)) + "' is not built in this millsim");
 }
 
+EngineStep check_engine(const Scene& scene, const Charge& charge) {
+  EngineStep st;
+  switch (scene.engine.kind) {
+    case EngineKind::Bullet: st.dt_s = BulletEngine::checked_dt(scene, charge, &st.dt_rule); return st;
+    case EngineKind::Dem: st.dt_s = DemEngine::checked_dt(scene, charge, &st.dt_rule); return st;
+  }
+  throw InputError("engine.kind: '" + std::string(engine_kind_name(scene.engine.kind)) + "' is not built in this millsim");
+}
+
 }  // namespace millsim

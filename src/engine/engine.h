@@ -35,6 +35,16 @@ class Engine {
 /// refuses (e.g. a DEM time step above the stable limit).
 std::unique_ptr<Engine> make_engine(const Scene& scene, const Charge& charge);
 
+/// The time step an engine runs with and how it was chosen (EngineInfo::dt_s and dt_rule).
+struct EngineStep {
+  double dt_s = 0;       ///< time step. s
+  std::string dt_rule;   ///< "scene ...", or the automatic rule
+};
+/// Checks, without building it, what make_engine(scene, charge) would refuse: throws the same InputError
+/// (e.g. a DEM time step above the stable limit), else returns the step the engine would run with.
+/// Commands that run several scenes check every one before the first starts.
+EngineStep check_engine(const Scene& scene, const Charge& charge);
+
 /// Particle properties of a built charge.
 std::shared_ptr<const ParticleProps> make_props(const Charge& charge);
 

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "engine/dem_contact_model.h"
-#include "engine/dem_engine.h"
+#include "engine/engine.h"
 #include "engine/drum_geometry.h"
 #include "liggghts/drum_mesh.h"
 #include "io/json_input.h"
@@ -50,8 +50,12 @@ std::string matrix(const std::string& id, const std::string& name, const Contact
 }  // namespace
 
 LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std::string& dir, const LiggghtsCaseOptions& opt) {
-  std::string rule;
-  const double dt = DemEngine::checked_dt(s, c, &rule);
+  if (s.engine.kind != EngineKind::Dem)
+    throw InputError(s.where("engine.kind") + ": engine.kind: '" + engine_kind_name(s.engine.kind) +
+                     "': a LIGGGHTS case is written for the spring-dashpot engine; allowed: dem");
+  const EngineStep step = check_engine(s, c);
+  const std::string& rule = step.dt_rule;
+  const double dt = step.dt_s;
   const ContactTable table = make_contact_table(s, c);
   const double every = opt.dump_every_s > 0 ? opt.dump_every_s : s.outputs.timeseries_every_s;
   LiggghtsCaseInfo info;

@@ -33,8 +33,10 @@ struct LiggghtsCaseInfo {
   nlohmann::json manifest;    ///< the content of millsim_case.json
 };
 
-/// Writes the case into `dir` (created); throws InputError for scenes the export cannot express (a DEM
-/// step above the stable limit, a dump interval that is not a whole number of steps).
+/// Writes the case into `dir` (created). The scene is a DEM scene (engine.kind = dem, as millsim export
+/// sets it): its time step is the one the DEM engine would run with. Throws InputError for scenes the
+/// export cannot express (another engine, a DEM step above the stable limit, a dump interval that is not a
+/// whole number of steps).
 LiggghtsCaseInfo write_liggghts_case(const Scene& scene, const Charge& charge, const std::string& dir, const LiggghtsCaseOptions& options);
 
 /// The case manifest of a case directory (millsim_case.json); throws InputError naming the file when it is missing or bad.
