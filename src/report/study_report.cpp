@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "report/empirical_power.h"
+#include "theory/empirical_power.h"
 #include "report/theory_report.h"
 #include "scene/static_bed.h"
 #include "util/format.h"

@@ -18,7 +18,7 @@
 #include "observe/shell_impact_map.h"
 #include "observe/shell_sensor.h"
 #include "observe/tracker.h"
-#include "report/empirical_power.h"
+#include "theory/empirical_power.h"
 #include "util/error.h"
 #include "util/hash.h"
 #include "util/output.h"

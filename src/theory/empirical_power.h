@@ -1,4 +1,5 @@
-// Empirical ball-mill power models, for comparison with the simulated drum power.
+// Empirical ball-mill power models (Bond; Hogg & Fuerstenau): what the theory of the trade predicts for a
+// mill, for comparison with the simulated drum power. Pure functions of the scene (no simulation).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-#include "report/empirical_power.h"
+#include "theory/empirical_power.h"
 
 #include <cmath>
 #include <numbers>
