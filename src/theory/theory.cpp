@@ -9,13 +9,6 @@ namespace millsim {
 
 const char* rounding_name(CosAlphaRounding r) { return r == CosAlphaRounding::Exact ? "exact" : "paper"; }
 
-double shell_theta_deg(double y, double z) {
-  double t = std::atan2(-y, -z) * 180.0 / std::numbers::pi;
-  if (t < 0) t += 360.0;
-  if (t >= 360.0) t -= 360.0;
-  return t;
-}
-
 double detachment_cos_alpha(double omega, double R, double g, CosAlphaRounding r) {
   double c = omega * omega * R / g;
   if (r == CosAlphaRounding::Paper) c = std::round(c * 100.0) / 100.0;

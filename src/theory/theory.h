@@ -1,7 +1,7 @@
 // The paper's theory (Sect. 2): one outermost ball rides the shell to the detachment point G, flies a
 // parabola, and hits the static bed surface at D; the shell point B nearest to D vibrates most.
 // All points are (y, z) in the mill frame (see scene.h); theta is measured from the bottom point C in
-// the direction of the shell's rotation.
+// the direction of the shell's rotation (scene/shell_angle.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "scene/scene.h"
+#include "scene/shell_angle.h"  // shell_theta_deg: the angle theta of the theory and the observers
 #include "scene/static_bed.h"
 
 namespace millsim {
@@ -37,9 +38,6 @@ struct TheoryPoint {
   double drop_height_m = 0;          ///< height of the parabola's apex above D. m
   bool lands_on_bed = true;          ///< false: the parabola meets the shell before the bed surface
 };
-
-/// Shell angle theta of a point (y, z): from C = (0, -R), in the rotation direction, in [0, 360). deg
-double shell_theta_deg(double y, double z);
 
 /// Detachment condition of the theory (Davis): cos(alpha) = omega^2 R / g, clamped to [-1, 1].
 double detachment_cos_alpha(double omega_rad_s, double radius_m, double gravity_m_s2, CosAlphaRounding r);

@@ -1,0 +1,16 @@
+// Shell angle theta: where on the shell a point of the mill's cross-section lies, in the frame of
+// scene/scene.h (x the mill axis, O the mill centre, z up; the drum turns so that the shell at its lowest
+// point moves towards -y, angular velocity (-omega, 0, 0)).
+//
+// Zero and direction: theta = 0 at the bottom point C = (y, z) = (0, -R), increasing in the direction of
+// the shell's rotation (about -x): 90 deg is the mid-height of the lifting (-y) side, 180 deg the top,
+// 270 deg the mid-height of the falling (+y) side. theta = atan2(-y, -z) mapped to [0, 360); it depends
+// only on the direction from the axis, not on the distance. The paper's B = (0.83, -1.54) m is at 331.7 deg.
+#pragma once
+
+namespace millsim {
+
+/// Shell angle theta of the point (y, z) (m, mill frame): from C, in the rotation direction, in [0, 360). deg
+double shell_theta_deg(double y, double z);
+
+}  // namespace millsim
