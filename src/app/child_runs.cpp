@@ -21,7 +21,7 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-void run_children(std::vector<ChildRun>& runs, int jobs) {
+void run_children(std::vector<ChildRun>& runs, int jobs, bool quiet) {
   char exe[4096] = {0};
   if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw RunError("cannot find the millsim executable (/proc/self/exe)");
   std::atomic<size_t> next{0};
@@ -32,7 +32,7 @@ void run_children(std::vector<ChildRun>& runs, int jobs) {
       std::string cmd = shell_quote(exe) + " run " + shell_quote(j.scene_path) + " --quiet --out " + shell_quote(j.out_dir);
       for (const auto& s : j.sets) cmd += " --set " + shell_quote(s);
       cmd += " > " + shell_quote(j.out_dir + ".log") + " 2>&1";
-      {
+      if (!quiet) {
         std::lock_guard<std::mutex> lock(io);
         std::cerr << "  run " << j.name << " ..." << std::endl;
       }
@@ -40,6 +40,7 @@ void run_children(std::vector<ChildRun>& runs, int jobs) {
       const int st = std::system(cmd.c_str());
       j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
       j.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+      if (quiet) continue;
       std::lock_guard<std::mutex> lock(io);
       std::cerr << "  " << j.name << " finished in " << int(j.wall_s) << " s"
                 << (j.status ? " (exit status " + std::to_string(j.status) + ", see " + j.out_dir + ".log)" : "") << std::endl;

@@ -16,9 +16,9 @@ struct ChildRun {
   double wall_s = 0;               ///< wall time of the run. s
 };
 
-/// Runs every entry with this executable's `run` command, `jobs` at a time; fills status and wall_s and
-/// prints a line on stderr when each run starts and ends.
-void run_children(std::vector<ChildRun>& runs, int jobs);
+/// Runs every entry with this executable's `run` command, `jobs` at a time; fills status and wall_s and,
+/// unless `quiet`, prints a line on stderr when each run starts and ends.
+void run_children(std::vector<ChildRun>& runs, int jobs, bool quiet = false);
 
 /// `s` quoted for a POSIX shell.
 std::string shell_quote(const std::string& s);

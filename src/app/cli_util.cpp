@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "util/error.h"
+#include "util/progress.h"
 
 namespace fs = std::filesystem;
 
@@ -20,21 +21,72 @@ cxxopts::ParseResult parse_or_throw(cxxopts::Options& opts, int argc, char** arg
   }
 }
 
-std::string required_out(const cxxopts::ParseResult& r, const std::string& program, const char* what) {
-  if (!r.count("out")) throw InputError(program + ": --out: missing; allowed: " + what);
-  const std::string dir = r["out"].as<std::string>();
-  if (dir.empty()) throw InputError(program + ": --out: empty; allowed: " + what);
-  return dir;
-}
-
 bool handle_help(const cxxopts::Options& opts, const cxxopts::ParseResult& r) {
   if (!r.count("help")) return false;
   std::cout << opts.help() << std::endl;
   return true;
 }
 
-std::vector<double> parse_number_list(const std::string& text, const std::string& option) {
+void add_scene_option(cxxopts::Options& opts, const std::string& help) {
+  opts.add_options()("scene", help, cxxopts::value<std::string>());
+  opts.parse_positional({"scene"});
+  opts.positional_help("SCENE");
+}
+
+std::string scene_arg(const cxxopts::ParseResult& r, const std::string& program, const std::string& example) {
+  if (!r.count("scene")) throw InputError(program + ": no SCENE given; allowed: a scene file such as " + example);
+  return resolve_scene_path(r["scene"].as<std::string>());
+}
+
+void add_set_option(cxxopts::Options& opts, const std::string& help) {
+  opts.add_options()("set", help, cxxopts::value<std::vector<std::string>>());
+}
+
+std::vector<std::string> set_args(const cxxopts::ParseResult& r) {
+  if (!r.count("set")) return {};
+  return r["set"].as<std::vector<std::string>>();
+}
+
+void add_engine_option(cxxopts::Options& opts, const std::string& help, const std::string& default_value) {
+  opts.add_options()("engine", help, cxxopts::value<std::string>()->default_value(default_value));
+}
+
+void add_out_option(cxxopts::Options& opts, const std::string& help, const std::string& default_dir) {
+  auto v = cxxopts::value<std::string>();
+  if (!default_dir.empty()) v->default_value(default_dir);
+  opts.add_options()("out", help, v);
+}
+
+std::string out_arg(const cxxopts::ParseResult& r, const std::string& program, const char* what) {
+  if (!r.count("out") && !r["out"].has_default()) throw InputError(program + ": --out: missing; allowed: " + what);
+  const std::string dir = r["out"].as<std::string>();
+  if (dir.empty()) throw InputError(program + ": --out: empty; allowed: " + what);
+  return dir;
+}
+
+void add_quiet_option(cxxopts::Options& opts) {
+  opts.add_options()("quiet", "no progress on stderr (progress line, per-run lines), even on a terminal");
+}
+
+bool quiet(const cxxopts::ParseResult& r) { return r.count("quiet") > 0; }
+
+bool progress_line(const cxxopts::ParseResult& r) { return !quiet(r) && ProgressBar::stderr_is_terminal(); }
+
+EngineKind parse_engine(const std::string& name, const std::string& option) {
+  if (name == "bullet") return EngineKind::Bullet;
+  if (name == "dem") return EngineKind::Dem;
+  throw InputError(option + ": '" + name + "' is not allowed; allowed: bullet, dem");
+}
+
+std::vector<EngineKind> parse_engine_list(const std::string& text, const std::string& option) {
+  std::vector<EngineKind> out;
+  for (const auto& e : parse_list(text)) out.push_back(parse_engine(e, option));
+  return out;
+}
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& option, const NumberListRule& rule) {
   std::vector<double> out;
+  if (text.empty() && rule.allow_empty) return out;
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ',');) {
     try {
@@ -42,10 +94,11 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
       out.push_back(std::stod(item, &used));
       if (used != item.size() || !std::isfinite(out.back())) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw InputError(option + ": '" + item + "' is not a finite number; allowed: a comma-separated list such as 0,5,10,15");
+      throw InputError(option + ": '" + item + "' " + rule.refusal + "; allowed: " + rule.allowed);
     }
+    if (!(out.back() >= rule.lo && out.back() <= rule.hi)) throw InputError(option + ": '" + item + "' " + rule.refusal + "; allowed: " + rule.allowed);
   }
-  if (out.empty()) throw InputError(option + ": empty list; allowed: a comma-separated list such as 0,5,10,15");
+  if (out.empty()) throw InputError(option + ": empty list; allowed: " + rule.allowed);
   return out;
 }
 
@@ -55,6 +108,16 @@ std::vector<std::string> parse_list(const std::string& text) {
   for (std::string item; std::getline(ss, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+void require_option(const cxxopts::ParseResult& r, const std::string& name, const std::string& program, const std::string& allowed) {
+  if (!r.count(name)) throw InputError(program + ": --" + name + ": missing; allowed: " + allowed);
+}
+
+std::string command_line(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
 }
 
 std::string scenes_dir() {

@@ -48,15 +48,15 @@ int cmd_analyse(int argc, char** argv) {
                         "runs millsim run's observers on them: summary.json (with liggghts_* run facts), timeseries.csv, flights.csv,\n"
                         "profile.csv, shell_impacts.csv as the case's scene asks. Contacts come from the overlaps in each dump.");
   opts.add_options()
-      ("case", "case directory", cxxopts::value<std::string>())
-      ("out", "output directory", cxxopts::value<std::string>())
-      ("h,help", "print this help");
+      ("case", "case directory", cxxopts::value<std::string>());
+  add_out_option(opts);
+  opts.add_options()("h,help", "print this help");
   opts.parse_positional({"case"});
   opts.positional_help("DIR");
   auto r = parse_or_throw(opts, argc - 1, argv + 1);
   if (handle_help(opts, r)) return 0;
   if (!r.count("case")) throw InputError("millsim analyse liggghts: no DIR given; allowed: a case directory written by millsim export liggghts");
-  const std::string out_dir = required_out(r, "millsim analyse liggghts");
+  const std::string out_dir = out_arg(r, "millsim analyse liggghts");
   const std::string dir = r["case"].as<std::string>();
   const nlohmann::json m = read_liggghts_manifest(dir);
   // The synthetic shell sensor needs contact impulses, which dumps do not hold.

@@ -126,22 +126,22 @@ std::string machine_line() {
 int cmd_bench(int argc, char** argv) {
   cxxopts::Options opts(argv[0], "Benchmark table: wall seconds per simulated second and particle-steps per second for fixed\n"
                                  "scenes, each in its own process. Writes DIR/bench.csv and DIR/bench.md.");
+  add_engine_option(opts, "engines to run, comma-separated: bullet, dem", "bullet");
   opts.add_options()
-      ("engine", "engines to run, comma-separated: bullet, dem", cxxopts::value<std::string>()->default_value("bullet"))
       ("cases", "cases to run, comma-separated (paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k), all (the three paper cases) or scaling (the four scale cases)", cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))
       ("settle", "settling time before timing, s", cxxopts::value<double>()->default_value("0.5"))
       ("measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))
-      ("set", "extra scene override for every case (repeatable)", cxxopts::value<std::vector<std::string>>())
-      ("out", "output directory", cxxopts::value<std::string>()->default_value("out/bench"))
-      ("child", "internal: run one case and print JSON", cxxopts::value<std::string>()->default_value(""))
-      ("h,help", "print this help");
+      ("child", "internal: run one case and print JSON", cxxopts::value<std::string>()->default_value(""));
+  add_set_option(opts, "extra scene override for every case (repeatable)");
+  add_out_option(opts, "output directory", "out/bench");
+  add_quiet_option(opts);
+  opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
   const double settle = r["settle"].as<double>(), measure = r["measure"].as<double>();
   if (!(settle >= 0.2)) throw InputError("--settle: must be >= 0.2 s");
   if (!(measure > 0)) throw InputError("--measure: must be > 0 s");
-  std::vector<std::string> extra;
-  if (r.count("set")) extra = r["set"].as<std::vector<std::string>>();
+  const std::vector<std::string> extra = set_args(r);
   const std::string child = r["child"].as<std::string>();
   if (!child.empty()) {
     const auto colon = child.find(':');
@@ -151,10 +151,7 @@ int cmd_bench(int argc, char** argv) {
   }
 
   std::vector<std::string> engines, cases;
-  for (const auto& e : parse_list(r["engine"].as<std::string>())) {
-    if (e != "bullet" && e != "dem") throw InputError("--engine: '" + e + "' is not allowed; allowed: bullet, dem");
-    engines.push_back(e);
-  }
+  for (EngineKind e : parse_engine_list(r["engine"].as<std::string>())) engines.push_back(engine_kind_name(e));
   std::string case_list = r["cases"].as<std::string>();
   if (case_list == "all") case_list = "paper-balls,paper-coal15,paper-balls-long";
   if (case_list == "scaling") case_list = "scale-1k,scale-4k,scale-16k,scale-64k";
@@ -174,7 +171,7 @@ int cmd_bench(int argc, char** argv) {
           for (const auto& x : extra) sets.push_back(x);
           load_scene(resolve_scene_path(bc.scene), sets);
         }
-  const std::string dir = r["out"].as<std::string>();
+  const std::string dir = out_arg(r, "millsim bench");
   make_output_dir(dir);
 
   // The children are this same program (popen runs a shell, so /proc/self/exe must be read here).
@@ -214,7 +211,7 @@ int cmd_bench(int argc, char** argv) {
       std::string cmd = "'" + std::string(exe) + "' bench --child " + c + ":" + e + " --settle " + std::to_string(settle) +
                         " --measure " + std::to_string(measure);
       for (const auto& x : extra) cmd += " --set '" + x + "'";
-      std::cerr << "bench: " << c << " (" << e << ") ..." << std::flush;
+      if (!quiet(r)) std::cerr << "bench: " << c << " (" << e << ") ..." << std::flush;
       FILE* p = popen(cmd.c_str(), "r");
       std::string out;
       char buf[4096];
@@ -222,7 +219,7 @@ int cmd_bench(int argc, char** argv) {
       const int st = pclose(p);
       if (st != 0 || out.find('{') == std::string::npos) throw RunError("bench case " + c + " (" + e + ") failed: " + out);
       rows.push_back(nlohmann::json::parse(out.substr(out.rfind('{'))));
-      std::cerr << " " << rows.back()["wall_s_per_sim_s"].get<double>() << " wall s per simulated s" << std::endl;
+      if (!quiet(r)) std::cerr << " " << rows.back()["wall_s_per_sim_s"].get<double>() << " wall s per simulated s" << std::endl;
       write_tables();
     }
 

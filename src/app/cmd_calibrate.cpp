@@ -56,48 +56,37 @@ int cmd_calibrate(int argc, char** argv) {
                         "its spread: calibration.csv, calibration.json (for millsim estimate), calibration.png, report.md.\n"
                         "--holdout runs fill levels outside the fit and estimates them back (holdout.csv); --robustness repeats\n"
                         "the sweep with a 30 t and a 45 t ball load and a wet coal (robustness.csv, robustness.png).");
+  add_scene_option(opts, "scene file of the mill and ball load (its coal, if any, sets the coal's properties)");
   opts.add_options()
-      ("scene", "scene file of the mill and ball load (its coal, if any, sets the coal's properties)", cxxopts::value<std::string>())
       ("fill", "fill levels of the calibration, % (comma-separated)", cxxopts::value<std::string>()->default_value("0,5,10,15"))
       ("holdout", "fill levels to estimate back, % (comma-separated; not used in the fit)", cxxopts::value<std::string>()->default_value(""))
-      ("robustness", "also run the sweep with 30 t and 45 t of balls and a wet coal")
-      ("engine", "engine: bullet or dem", cxxopts::value<std::string>()->default_value("bullet"))
+      ("robustness", "also run the sweep with 30 t and 45 t of balls and a wet coal");
+  add_engine_option(opts, "engine: bullet or dem", "bullet");
+  opts.add_options()
       ("coal-radius", "coal sphere radius, m (0 = the scene's; default 0.02 as the study's default fidelity)", cxxopts::value<double>()->default_value("0.02"))
       ("jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))
-      ("report-only", "do not run: rewrite the tables and figures from the runs already in DIR/runs")
-      ("set", "override a scene key in every run, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
-      ("out", "output directory", cxxopts::value<std::string>())
-      ("h,help", "print this help");
-  opts.parse_positional({"scene"});
-  opts.positional_help("SCENE");
+      ("report-only", "do not run: rewrite the tables and figures from the runs already in DIR/runs");
+  add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
+  add_out_option(opts);
+  add_quiet_option(opts);
+  opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
-  if (!r.count("scene")) throw InputError("millsim calibrate: no SCENE given; allowed: a mill scene such as scenes/paper/mill.toml");
-  const std::string out_dir = required_out(r, "millsim calibrate");
-  const std::string engine = r["engine"].as<std::string>();
-  if (engine != "bullet" && engine != "dem") throw InputError("--engine: '" + engine + "' is not allowed; allowed: bullet, dem");
-  auto fills_of = [](const std::string& opt, const std::string& text) {
-    std::vector<double> v;
-    for (const auto& s : parse_list(text)) {
-      char* end = nullptr;
-      const double f = std::strtod(s.c_str(), &end);
-      if (end == s.c_str() || *end || !(f >= 0 && f <= 40))
-        throw InputError("--" + opt + ": '" + s + "' is not allowed; allowed: fill levels in percent, 0 to 40");
-      v.push_back(f);
-    }
-    return v;
-  };
-  const std::vector<double> fills = fills_of("fill", r["fill"].as<std::string>());
-  const std::vector<double> holdout = fills_of("holdout", r["holdout"].as<std::string>());
+  const std::string path = scene_arg(r, "millsim calibrate", "scenes/paper/mill.toml");
+  const std::string out_dir = out_arg(r, "millsim calibrate");
+  const std::string engine = engine_kind_name(parse_engine(r["engine"].as<std::string>()));
+  // Fill levels in percent, 0 to 40; the hold-out list may be empty.
+  NumberListRule fill_rule{0, 40, "fill levels in percent, 0 to 40", false, "is not allowed"};
+  const std::vector<double> fills = parse_number_list(r["fill"].as<std::string>(), "--fill", fill_rule);
+  fill_rule.allow_empty = true;
+  const std::vector<double> holdout = parse_number_list(r["holdout"].as<std::string>(), "--holdout", fill_rule);
   if (fills.size() < 2) throw InputError("--fill: at least two fill levels are needed for a calibration line");
   const double coal_r = r["coal-radius"].as<double>();
   if (!(coal_r >= 0)) throw InputError("--coal-radius: must be >= 0 m");
   int jobs = r["jobs"].as<int>();
   if (jobs < 0) throw InputError("--jobs: must be >= 0");
   if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::string> user;
-  if (r.count("set")) user = r["set"].as<std::vector<std::string>>();
-  const std::string path = resolve_scene_path(r["scene"].as<std::string>());
+  const std::vector<std::string> user = set_args(r);
 
   // The scene as written (without the sweep's overrides): whether it has coal, and the coal's radius.
   const Scene written = load_scene(path, {});
@@ -140,11 +129,11 @@ int cmd_calibrate(int argc, char** argv) {
   make_output_dir(dir);
   make_output_dir(join_path(dir, "runs"));
   const auto t0 = std::chrono::steady_clock::now();
-  std::cerr << "millsim calibrate: " << plan.size() << " runs, engine " << engine << ", " << jobs << " in parallel -> " << dir << std::endl;
+  if (!quiet(r)) std::cerr << "millsim calibrate: " << plan.size() << " runs, engine " << engine << ", " << jobs << " in parallel -> " << dir << std::endl;
   std::vector<ChildRun> children;
   for (const auto& p : plan) children.push_back(p.child);
   const bool report_only = r.count("report-only") > 0;
-  if (!report_only) run_children(children, jobs);
+  if (!report_only) run_children(children, jobs, quiet(r));
   std::vector<CalibrationRun> runs;
   bool failed = false;
   std::vector<std::string> verdict;

@@ -20,51 +20,44 @@ int cmd_convergence(int argc, char** argv) {
                                  "1/250-1/10 000 s, solver iterations 10-50; DEM: time step fraction of the contact time,\n"
                                  "contact time 4-0.25 ms), compare every run with the engine's finest (reference) run, and write\n"
                                  "DIR/error_vs_runtime.csv, noise.csv, runs.csv, error_vs_runtime.png and report.md.");
+  add_scene_option(opts);
+  add_engine_option(opts, "engines, comma-separated: bullet, dem", "bullet,dem");
+  opts.add_options()("duration", "rotation time of every run, s (0 = the scene's run.duration_s)", cxxopts::value<double>()->default_value("0"));
+  add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
   opts.add_options()
-      ("scene", "scene file", cxxopts::value<std::string>())
-      ("engine", "engines, comma-separated: bullet, dem", cxxopts::value<std::string>()->default_value("bullet,dem"))
-      ("duration", "rotation time of every run, s (0 = the scene's run.duration_s)", cxxopts::value<double>()->default_value("0"))
-      ("set", "override a scene key in every run, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
       ("quick", "two values per knob and a coarser reference (for tests)")
       ("reference-engine", "judge every engine against this engine's reference run (bullet or dem; default: each its own)",
-       cxxopts::value<std::string>()->default_value(""))
-      ("out", "output directory", cxxopts::value<std::string>())
-      ("h,help", "print this help");
-  opts.parse_positional({"scene"});
-  opts.positional_help("SCENE");
+       cxxopts::value<std::string>()->default_value(""));
+  add_out_option(opts);
+  add_quiet_option(opts);
+  opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
-  if (!r.count("scene")) throw InputError("millsim convergence: no SCENE given; allowed: a scene file such as scenes/lab/lab_mill.toml");
-  const std::string out_dir = required_out(r, "millsim convergence");
-  std::vector<EngineKind> engines;
-  for (const auto& e : parse_list(r["engine"].as<std::string>())) {
-    if (e != "bullet" && e != "dem") throw InputError("--engine: '" + e + "' is not allowed; allowed: bullet, dem");
-    engines.push_back(e == "dem" ? EngineKind::Dem : EngineKind::Bullet);
-  }
+  const std::string path = scene_arg(r, "millsim convergence", "scenes/lab/lab_mill.toml");
+  const std::string out_dir = out_arg(r, "millsim convergence");
+  const std::vector<EngineKind> engines = parse_engine_list(r["engine"].as<std::string>());
   const std::string ref_engine = r["reference-engine"].as<std::string>();
   if (!ref_engine.empty()) {
-    if (ref_engine != "bullet" && ref_engine != "dem") throw InputError("--reference-engine: '" + ref_engine + "' is not allowed; allowed: bullet, dem");
-    if (std::find(engines.begin(), engines.end(), ref_engine == "dem" ? EngineKind::Dem : EngineKind::Bullet) == engines.end())
+    const EngineKind ref = parse_engine(ref_engine, "--reference-engine");
+    if (std::find(engines.begin(), engines.end(), ref) == engines.end())
       throw InputError("--reference-engine: " + ref_engine + " is not in --engine; allowed: one of the swept engines");
   }
   const double duration = r["duration"].as<double>();
   if (!(duration >= 0)) throw InputError("--duration: must be >= 0 s");
-  std::vector<std::string> user;
-  if (r.count("set")) user = r["set"].as<std::vector<std::string>>();
+  std::vector<std::string> user = set_args(r);
   user.push_back("outputs.tracker=true");
   user.push_back("outputs.profile=true");
   if (duration > 0) user.push_back("run.duration_s=" + std::to_string(duration));
-  const std::string path = resolve_scene_path(r["scene"].as<std::string>());
 
   // Every scene of the sweep is loaded and validated before the first run.
   std::vector<std::pair<ConvergenceSetting, Scene>> plan;
   for (EngineKind e : engines)
     for (const auto& s : convergence_settings(e, r.count("quick") > 0)) {
       // An engine judged against another engine's reference needs no reference of its own.
-      const bool own_ref = ref_engine.empty() || ref_engine == (e == EngineKind::Dem ? "dem" : "bullet");
+      const bool own_ref = ref_engine.empty() || ref_engine == engine_kind_name(e);
       if (!own_ref && (s.knob == "reference" || s.knob == "reference_check")) continue;
       std::vector<std::string> sets = user;
-      sets.push_back(std::string("engine.kind=") + (e == EngineKind::Dem ? "dem" : "bullet"));
+      sets.push_back(std::string("engine.kind=") + engine_kind_name(e));
       for (const auto& x : s.sets) sets.push_back(x);
       plan.emplace_back(s, load_scene(path, sets));
       check_engine(plan.back().second, build_charge(plan.back().second));
@@ -75,7 +68,7 @@ int cmd_convergence(int argc, char** argv) {
   install_interrupt_handler();
   std::vector<ConvergenceRun> runs;
   for (const auto& [setting, scene] : plan) {
-    std::cerr << "convergence: " << setting.engine << " " << setting.knob << " = " << setting.value << " ..." << std::flush;
+    if (!quiet(r)) std::cerr << "convergence: " << setting.engine << " " << setting.knob << " = " << setting.value << " ..." << std::flush;
     RunOptions ro;
     const auto t0 = std::chrono::steady_clock::now();
     const RunOutcome out = run_scene(scene, ro);
@@ -85,7 +78,8 @@ int cmd_convergence(int argc, char** argv) {
     // Every run's summary is kept, so that a later comparison need not run it again.
     write_file_atomic(join_path(join_path(dir, "runs"), setting.engine + "_" + setting.knob + "_" + std::to_string(setting.value) + ".json"),
                       out.summary.dump(2) + "\n");
-    std::cerr << " " << wall << " s wall" << (out.failed ? " (stopped by a health check: " + out.failure.substr(0, 80) + ")" : "") << std::endl;
+    if (!quiet(r))
+      std::cerr << " " << wall << " s wall" << (out.failed ? " (stopped by a health check: " + out.failure.substr(0, 80) + ")" : "") << std::endl;
   }
   std::cout << write_convergence_outputs(dir, plan.front().second.name, runs, ref_engine);
   std::cout << "wrote " << dir << "/error_vs_runtime.csv, noise.csv, runs.csv, report.md" << std::endl;

@@ -12,34 +12,27 @@
 #include "scene/scene_loader.h"
 #include "util/error.h"
 #include "util/output.h"
-#include "util/progress.h"
 
 namespace millsim::app {
 
 int cmd_crosscheck(int argc, char** argv) {
-  std::string cmdline;
-  for (int i = 0; i < argc; ++i) cmdline += (i ? " " : "") + std::string(argv[i]);
+  const std::string cmdline = command_line(argc, argv);
   cxxopts::Options opts(argv[0], "Run one scene with both engines (same seed, same charge) and compare power, torque balance,\n"
                                  "shoulder, toe, centre-of-mass angle, detachment angle, theta_B, impact speed and wall time.\n"
                                  "Writes DIR/crosscheck.csv, DIR/bullet/ and DIR/dem/ (each a full run directory). The exit\n"
                                  "status is 0 when every judged metric is within its tolerance, 3 otherwise.");
-  opts.add_options()
-      ("scene", "scene file", cxxopts::value<std::string>())
-      ("set", "override a scene key for both engines, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
-      ("out", "output directory", cxxopts::value<std::string>())
-      ("quiet", "no progress line even on a terminal")
-      ("h,help", "print this help");
-  opts.parse_positional({"scene"});
-  opts.positional_help("SCENE");
+  add_scene_option(opts);
+  add_set_option(opts, "override a scene key for both engines, section.key=value (repeatable)");
+  add_out_option(opts);
+  add_quiet_option(opts);
+  opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
-  if (!r.count("scene")) throw InputError("millsim crosscheck: no SCENE given; allowed: a scene file such as scenes/paper/fill0.toml");
-  const std::string out_dir = required_out(r, "millsim crosscheck");
-  std::vector<std::string> sets;
-  if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
+  const std::string path = scene_arg(r, "millsim crosscheck");
+  const std::string out_dir = out_arg(r, "millsim crosscheck");
+  std::vector<std::string> sets = set_args(r);
   sets.push_back("outputs.tracker=true");
   sets.push_back("outputs.profile=true");
-  const std::string path = resolve_scene_path(r["scene"].as<std::string>());
   // Both scenes are loaded and validated (including the DEM's time-step limit) before anything runs.
   auto with = [&](const char* kind) {
     auto s = sets;
@@ -60,9 +53,9 @@ int cmd_crosscheck(int argc, char** argv) {
     RunOptions ro;
     ro.out_dir = join_path(dir, names[k]);
     make_output_dir(ro.out_dir);
-    ro.progress = !r.count("quiet") && ProgressBar::stderr_is_terminal();
+    ro.progress = progress_line(r);
     ro.command_line = cmdline;
-    std::cerr << "crosscheck: " << names[k] << " ..." << std::endl;
+    if (!quiet(r)) std::cerr << "crosscheck: " << names[k] << " ..." << std::endl;
     const RunOutcome out = run_scene(*scenes[k], ro);
     if (out.failed) throw RunError("crosscheck: the " + std::string(names[k]) + " run was stopped by a health check: " + out.failure);
     if (out.interrupted) throw RunError("crosscheck: interrupted during the " + std::string(names[k]) + " run; no crosscheck.csv written");

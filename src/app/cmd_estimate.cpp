@@ -44,7 +44,7 @@ int cmd_estimate(int argc, char** argv) {
       ("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
-  if (!r.count("calibration")) throw InputError("millsim estimate: --calibration: missing; allowed: a directory written by millsim calibrate");
+  require_option(r, "calibration", "millsim estimate", "a directory written by millsim calibrate");
   const std::string cal_path = join_path(r["calibration"].as<std::string>(), "calibration.json");
   const nlohmann::json cal = read_json_file(cal_path, "the --out directory of millsim calibrate");
   const JsonField calf(cal, cal_path);

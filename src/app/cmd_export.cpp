@@ -24,23 +24,19 @@ int cmd_export(int argc, char** argv) {
                         "(shell staves, lifter bars, end walls), run.sh (mpirun -np N liggghts) and millsim_case.json. The contact\n"
                         "law is millsim's spring-dashpot engine's (hooke/stiffness, tangential history), its mapping stated in\n"
                         "in.mill. Read the results back with millsim analyse liggghts DIR --out OUT.");
+  add_scene_option(opts);
+  add_out_option(opts, "case directory");
   opts.add_options()
-      ("scene", "scene file", cxxopts::value<std::string>())
-      ("out", "case directory", cxxopts::value<std::string>())
       ("full-length", "the whole mill length instead of the scene's slice")
       ("np", "MPI ranks run.sh starts by default", cxxopts::value<int>()->default_value("2"))
-      ("dump-every", "particle dump and torque interval, s (0 = the scene's outputs.timeseries_every_s)", cxxopts::value<double>()->default_value("0"))
-      ("set", "override a scene key, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
-      ("h,help", "print this help");
-  opts.parse_positional({"scene"});
-  opts.positional_help("SCENE");
+      ("dump-every", "particle dump and torque interval, s (0 = the scene's outputs.timeseries_every_s)", cxxopts::value<double>()->default_value("0"));
+  add_set_option(opts);
+  opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc - 1, argv + 1);
   if (handle_help(opts, r)) return 0;
-  if (!r.count("scene")) throw InputError("millsim export liggghts: no SCENE given; allowed: a scene file such as scenes/lab/lab_mill.toml");
-  const std::string out_dir = required_out(r, "millsim export liggghts", "a case directory");
-  std::vector<std::string> sets;
-  if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
-  const std::string path = resolve_scene_path(r["scene"].as<std::string>());
+  const std::string path = scene_arg(r, "millsim export liggghts", "scenes/lab/lab_mill.toml");
+  const std::string out_dir = out_arg(r, "millsim export liggghts", "a case directory");
+  std::vector<std::string> sets = set_args(r);
   if (r.count("full-length")) sets.push_back("run.slice_length_m=" + std::to_string(load_scene(path, sets).mill.length_m));
   sets.push_back("engine.kind=dem");
   const Scene scene = load_scene(path, sets);

@@ -161,8 +161,9 @@ int cmd_render(int argc, char** argv) {
   cxxopts::Options opts(argv[0], "Render stored particle frames (.msf, from outputs.frames_every_s) to DIR/<frame name>.png: the\n"
                                  "cross-section seen along the mill axis (y to the right, z up), as the snapshots of a run.");
   opts.add_options()
-      ("frames", "frame files (.msf)", cxxopts::value<std::vector<std::string>>())
-      ("out", "output directory", cxxopts::value<std::string>()->default_value(""))
+      ("frames", "frame files (.msf)", cxxopts::value<std::vector<std::string>>());
+  add_out_option(opts);
+  opts.add_options()
       ("width", "picture width. px", cxxopts::value<int>()->default_value("1280"))
       ("height", "picture height. px", cxxopts::value<int>()->default_value("720"))
       ("color", "particle colours: species (steel grey, coal black) or speed (colour scale to sqrt((omega R)^2 + 2 g R))",
@@ -190,11 +191,11 @@ int cmd_render(int argc, char** argv) {
   if (!std::isfinite(base.slab_m) || base.slab_m < 0)
     throw InputError("--slab: " + std::to_string(base.slab_m) + " m is not allowed; allowed: 0 (all) or a thickness > 0 m");
   const bool caption = !r.count("no-caption");
-  const std::string out_dir = r["out"].as<std::string>();
-  if (const int n = r["bench"].as<int>(); n != 0) return run_bench(n, w, h, base, caption, out_dir);
+  // --bench keeps its picture only when --out is given.
+  if (const int n = r["bench"].as<int>(); n != 0) return run_bench(n, w, h, base, caption, r.count("out") ? out_arg(r, "millsim render") : "");
 
   if (!r.count("frames")) throw InputError("millsim render: no FRAMEFILE given; allowed: .msf files from a run's frames/ folder");
-  if (out_dir.empty()) throw InputError("millsim render: --out: missing; allowed: an output directory");
+  const std::string out_dir = out_arg(r, "millsim render");
   const std::string animation = r["animation"].as<std::string>();
   const double fps = r["fps"].as<double>();
   if (!animation.empty()) {

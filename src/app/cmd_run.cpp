@@ -7,7 +7,6 @@
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
-#include "util/progress.h"
 
 #ifdef MILLSIM_HAVE_RENDER
 #include "render/snapshotter.h"
@@ -16,31 +15,23 @@
 namespace millsim::app {
 
 int cmd_run(int argc, char** argv) {
-  std::string cmdline;
-  for (int i = 0; i < argc; ++i) cmdline += (i ? " " : "") + std::string(argv[i]);
+  const std::string cmdline = command_line(argc, argv);
   cxxopts::Options opts(argv[0], "Run one scene: settle, rotate, measure. Writes DIR/summary.json, timeseries.csv, manifest.json\n"
                                  "and what the scene's [outputs] ask for (frames, flights, profile, snapshots).");
-  opts.add_options()
-      ("scene", "scene file", cxxopts::value<std::string>())
-      ("engine", "engine: bullet or dem (default: the scene's engine.kind)", cxxopts::value<std::string>()->default_value(""))
-      ("set", "override a scene key, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
-      ("out", "output directory", cxxopts::value<std::string>())
-      ("quiet", "no progress line even on a terminal")
-      ("h,help", "print this help");
-  opts.parse_positional({"scene"});
-  opts.positional_help("SCENE");
+  add_scene_option(opts);
+  add_engine_option(opts, "engine: bullet or dem (default: the scene's engine.kind)", "");
+  add_set_option(opts);
+  add_out_option(opts);
+  add_quiet_option(opts);
+  opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
-  if (!r.count("scene")) throw InputError("millsim run: no SCENE given; allowed: a scene file such as scenes/paper/fill0.toml");
-  const std::string out_dir = required_out(r, "millsim run");
-  std::vector<std::string> sets;
-  if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
+  const std::string path = scene_arg(r, "millsim run");
+  const std::string out_dir = out_arg(r, "millsim run");
+  std::vector<std::string> sets = set_args(r);
   const std::string engine = r["engine"].as<std::string>();
-  if (!engine.empty()) {
-    if (engine != "bullet" && engine != "dem") throw InputError("--engine: '" + engine + "' is not allowed; allowed: bullet, dem");
-    sets.push_back("engine.kind=" + engine);
-  }
-  const Scene scene = load_scene(resolve_scene_path(r["scene"].as<std::string>()), sets);
+  if (!engine.empty()) sets.push_back(std::string("engine.kind=") + engine_kind_name(parse_engine(engine)));
+  const Scene scene = load_scene(path, sets);
 
   RunOptions ro;
   // Snapshots only when the scene asks for them: no [outputs.snapshots] section, no renderer.
@@ -56,7 +47,7 @@ int cmd_run(int argc, char** argv) {
                      "and libpng-dev (Debian) and reconfigure with -DMILLSIM_RENDER=ON, or remove [outputs.snapshots]");
 #endif
   ro.out_dir = out_dir;
-  ro.progress = !r.count("quiet") && ProgressBar::stderr_is_terminal();
+  ro.progress = progress_line(r);
   ro.command_line = cmdline;
   install_interrupt_handler();
   const RunOutcome out = run_scene(scene, ro);

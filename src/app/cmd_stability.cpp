@@ -13,19 +13,15 @@ namespace millsim::app {
 int cmd_stability(int argc, char** argv) {
   cxxopts::Options opts(argv[0], "Stiff and extreme cases on the lab mill, for each engine: each must end in a physically sensible\n"
                                  "result or a clear refusal. Writes DIR/stability.csv (case,engine,expected,observed,pass).");
+  add_engine_option(opts, "engines, comma-separated: bullet, dem", "bullet,dem");
   opts.add_options()
-      ("engine", "engines, comma-separated: bullet, dem", cxxopts::value<std::string>()->default_value("bullet,dem"))
       ("cases", "cases, comma-separated, or all", cxxopts::value<std::string>()->default_value("all"))
-      ("quick", "the short versions the test suite runs")
-      ("out", "output directory", cxxopts::value<std::string>()->default_value("out/stability"))
-      ("h,help", "print this help");
+      ("quick", "the short versions the test suite runs");
+  add_out_option(opts, "output directory", "out/stability");
+  opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
-  std::vector<EngineKind> engines;
-  for (const auto& e : parse_list(r["engine"].as<std::string>())) {
-    if (e != "bullet" && e != "dem") throw InputError("--engine: '" + e + "' is not allowed; allowed: bullet, dem");
-    engines.push_back(e == "dem" ? EngineKind::Dem : EngineKind::Bullet);
-  }
+  const std::vector<EngineKind> engines = parse_engine_list(r["engine"].as<std::string>());
   std::vector<std::string> names = stability_case_names();
   if (r["cases"].as<std::string>() != "all") {
     names = parse_list(r["cases"].as<std::string>());
@@ -35,7 +31,7 @@ int cmd_stability(int argc, char** argv) {
       if (!known) throw InputError("--cases: '" + n + "' is not a stability case; allowed: all or any of the names in millsim stability --help");
     }
   }
-  const std::string dir = r["out"].as<std::string>();
+  const std::string dir = out_arg(r, "millsim stability");
   const std::string lab = resolve_scene_path("lab/lab_mill.toml");
   make_output_dir(dir);
   AtomicFile csv(join_path(dir, "stability.csv"));

@@ -83,29 +83,30 @@ int cmd_study(int argc, char** argv) {
                         "report.md into DIR. --fidelity default uses 20 mm coal (about 15 minutes on 2 cores); full uses\n"
                         "the scenes as written (10 mm coal, 4 s of rotation after start-up).");
   opts.add_options()
-      ("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>())
-      ("out", "output directory", cxxopts::value<std::string>()->default_value("out/study"))
-      ("engine", "engine: bullet or dem", cxxopts::value<std::string>()->default_value("bullet"))
+      ("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>());
+  add_out_option(opts, "output directory", "out/study");
+  add_engine_option(opts, "engine: bullet or dem", "bullet");
+  opts.add_options()
       ("fidelity", "default (20 mm coal) or full (the scenes as written)", cxxopts::value<std::string>()->default_value("default"))
       ("jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))
-      ("report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs")
-      ("set", "override a scene key in every scene, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
-      ("h,help", "print this help");
+      ("report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs");
+  add_set_option(opts, "override a scene key in every scene, section.key=value (repeatable)");
+  add_quiet_option(opts);
+  opts.add_options()("h,help", "print this help");
   opts.parse_positional({"scenes"});
   opts.positional_help("[SCENES...]");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
 
-  const std::string engine = r["engine"].as<std::string>();
-  if (engine != "bullet" && engine != "dem") throw InputError("--engine: '" + engine + "' is not allowed; allowed: bullet, dem");
+  const std::string engine = engine_kind_name(parse_engine(r["engine"].as<std::string>()));
   const std::string fidelity = r["fidelity"].as<std::string>();
   if (fidelity != "default" && fidelity != "full") throw InputError("--fidelity: '" + fidelity + "' is not allowed; allowed: default, full");
+  const std::string dir = out_arg(r, "millsim study");
   std::vector<std::string> scene_paths;
   if (r.count("scenes")) scene_paths = r["scenes"].as<std::vector<std::string>>();
   else
     for (int f : {0, 5, 10, 15}) scene_paths.push_back(scenes_dir() + "/paper/fill" + std::to_string(f) + ".toml");
-  std::vector<std::string> user_sets;
-  if (r.count("set")) user_sets = r["set"].as<std::vector<std::string>>();
+  const std::vector<std::string> user_sets = set_args(r);
   int jobs = r["jobs"].as<int>();
   if (jobs < 0) throw InputError("--jobs: must be >= 0");
   if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
@@ -136,12 +137,12 @@ int cmd_study(int argc, char** argv) {
       if (other.name == j.name) throw InputError(p + ": two study scenes are named '" + j.name + "'; allowed: distinct file names");
     list.push_back(std::move(j));
   }
-  const std::string dir = r["out"].as<std::string>();
   make_output_dir(dir);
   make_output_dir(join_path(dir, "runs"));
 
-  std::cerr << "millsim study: " << list.size() << " scenes, engine " << engine << ", fidelity " << fidelity << ", " << jobs
-            << " in parallel -> " << dir << std::endl;
+  if (!quiet(r))
+    std::cerr << "millsim study: " << list.size() << " scenes, engine " << engine << ", fidelity " << fidelity << ", " << jobs
+              << " in parallel -> " << dir << std::endl;
   const auto t0 = std::chrono::steady_clock::now();
   const bool report_only = r.count("report-only") > 0;
   if (report_only) {
@@ -149,7 +150,7 @@ int cmd_study(int argc, char** argv) {
   } else {
     std::vector<ChildRun> runs;
     for (const auto& j : list) runs.push_back({j.name, j.path, j.sets, join_path(join_path(dir, "runs"), j.name)});
-    run_children(runs, jobs);
+    run_children(runs, jobs, quiet(r));
     for (size_t k = 0; k < list.size(); ++k) list[k].status = runs[k].status, list[k].wall_s = runs[k].wall_s;
   }
 

@@ -17,10 +17,10 @@ int cmd_theory(int argc, char** argv) {
   opts.add_options()
       ("scene", "scene file (its mill, speed and ball load are used)", cxxopts::value<std::string>()->default_value("paper/mill.toml"))
       ("fill", "fill levels to tabulate, percent per Eq. (1)", cxxopts::value<std::string>()->default_value("0,5,10,15"))
-      ("rounding", "cos(alpha) evaluation: exact, or paper (rounded to 0.01 as the paper did)", cxxopts::value<std::string>()->default_value("exact"))
-      ("set", "override a scene key, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
-      ("out", "output directory for theory.csv and fig3_theta_theory.png", cxxopts::value<std::string>()->default_value("out/theory"))
-      ("h,help", "print this help");
+      ("rounding", "cos(alpha) evaluation: exact, or paper (rounded to 0.01 as the paper did)", cxxopts::value<std::string>()->default_value("exact"));
+  add_set_option(opts);
+  add_out_option(opts, "output directory for theory.csv and fig3_theta_theory.png", "out/theory");
+  opts.add_options()("h,help", "print this help");
   opts.parse_positional({"scene"});
   opts.positional_help("SCENE");
   auto r = parse_or_throw(opts, argc, argv);
@@ -31,9 +31,8 @@ int cmd_theory(int argc, char** argv) {
     throw InputError("--rounding: '" + rounding_text + "' is not allowed; allowed: exact, paper");
   const CosAlphaRounding rounding = rounding_text == "paper" ? CosAlphaRounding::Paper : CosAlphaRounding::Exact;
   const std::vector<double> fills = parse_number_list(r["fill"].as<std::string>(), "--fill");
-  std::vector<std::string> sets;
-  if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
-  const Scene scene = load_scene(resolve_scene_path(r["scene"].as<std::string>()), sets);
+  const std::string dir = out_arg(r, "millsim theory");
+  const Scene scene = load_scene(resolve_scene_path(r["scene"].as<std::string>()), set_args(r));
   // The theory's flights are parabolas under gravity: without it there is no detachment, no flight, no figure.
   if (!(scene.run.gravity_m_s2 > 0))
     throw InputError(scene.where("run.gravity_m_s2") + ": run.gravity_m_s2: " + std::to_string(scene.run.gravity_m_s2) +
@@ -45,7 +44,6 @@ int cmd_theory(int argc, char** argv) {
                        " % (bed surface below the mill axis)");
 
   const auto rows = theory_table(scene, fills, rounding);
-  const std::string dir = r["out"].as<std::string>();
   make_output_dir(dir);
   std::cout << "millsim theory: scene " << scene.source_path << ", R = " << scene.mill.radius_m << " m, omega = "
             << scene.mill.speed_rad_s << " rad/s (" << 100 * scene.speed_fraction_critical() << " % of critical)\n";
