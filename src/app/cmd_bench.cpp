@@ -14,9 +14,6 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "engine/drum_geometry.h"
-#include "observe/health_monitor.h"
-#include "observe/power_meter.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
@@ -52,7 +49,45 @@ double thread_cpu_s() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/// Runs one case in this process and prints its result as one JSON line.
+/// Times the end of a run, from t_start_s to run.duration_s: wall clock, this thread's CPU time and the
+/// steps. As an extra observer it sees each step after the runner's own (health, power, charge motion), so
+/// the timed stretch holds their work on every step as well as the engine's.
+class StretchTimer final : public Observer {
+ public:
+  explicit StretchTimer(double t_start_s) : t_start_(t_start_s) {}
+  void begin(const RunContext& ctx, const Frame&) override {
+    half_dt_ = 0.5 * ctx.engine.dt_s;
+    t_end_ = ctx.scene.run.duration_s;
+  }
+  void observe(const Frame& f) override {
+    // The runner stops at the first step with t >= duration - dt/2; the stretch starts likewise.
+    if (!started_ && f.time_s >= t_start_ - half_dt_) {
+      started_ = true;
+      step0_ = f.step;
+      wall0_ = std::chrono::steady_clock::now();
+      cpu0_ = thread_cpu_s();
+    }
+    if (started_ && f.time_s >= t_end_ - half_dt_) {
+      cpu_s = thread_cpu_s() - cpu0_;
+      wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+      steps = f.step - step0_;
+    }
+  }
+  void finish(nlohmann::json&, bool) override {}
+
+  double wall_s = 0;  ///< s
+  double cpu_s = 0;   ///< s
+  long steps = 0;
+
+ private:
+  double t_start_, t_end_ = 0, half_dt_ = 0;
+  bool started_ = false;
+  long step0_ = 0;
+  std::chrono::steady_clock::time_point wall0_;
+  double cpu0_ = 0;
+};
+
+/// Runs one case in this process (through the runner, no files) and prints its result as one JSON line.
 int run_child(const BenchCase& c, const std::string& engine, double settle_s, double measure_s, const std::vector<std::string>& extra) {
   std::vector<std::string> sets = c.sets;
   sets.push_back("engine.kind=" + engine);
@@ -62,50 +97,38 @@ int run_child(const BenchCase& c, const std::string& engine, double settle_s, do
   sets.push_back("run.duration_s=" + std::to_string(0.3 + measure_s));
   sets.push_back("run.on_health=\"warn\"");
   for (const auto& e : extra) sets.push_back(e);
+  // The engine is timed with the health monitor and the power meter (and the runner's charge-motion
+  // statistics), not with the observers that write outputs.
+  for (const char* off : {"outputs.tracker=false", "outputs.profile=false", "outputs.shell_impacts=false", "outputs.shell_sensor=false"})
+    sets.push_back(off);
   const Scene scene = load_scene(resolve_scene_path(c.scene), sets);
-  const Charge charge = build_charge(scene);
-  auto eng = make_engine(scene, charge);
-  const DrumGeometry geo = make_drum_geometry(scene);
-  RunContext ctx{scene, geo, eng->info(), ""};
-  HealthMonitor health;
-  PowerMeter power;
-  health.begin(ctx, eng->frame());
-  power.begin(ctx, eng->frame());
-  auto advance_to = [&](double t) {
-    while (eng->frame().time_s < t - 0.5 * ctx.engine.dt_s) {
-      eng->step();
-      health.observe(eng->frame());
-      power.observe(eng->frame());
-    }
-  };
-  advance_to(0.3);  // settled, spun up, 0.1 s at full speed
-  const long step0 = eng->frame().step;
-  const auto w0 = std::chrono::steady_clock::now();
-  const double c0 = thread_cpu_s();
-  advance_to(0.3 + measure_s);
-  const double cpu = thread_cpu_s() - c0;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  const long steps = eng->frame().step - step0;
-  const double sim = steps * ctx.engine.dt_s;
+  StretchTimer timer(0.3);  // settled, spun up, 0.1 s at full speed
+  RunOptions ro;
+  ro.extra_observers = {&timer};
+  const RunOutcome out = run_scene(scene, ro);
+  if (out.failed) throw RunError("bench case " + std::string(c.name) + ": " + out.failure);
+  const nlohmann::json& s = out.summary;
+  const double dt = s["dt_s"].get<double>();
+  const double sim = timer.steps * dt;
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   nlohmann::json j;
   j["case"] = c.name;
-  j["engine"] = ctx.engine.name;
-  j["precision"] = ctx.engine.precision;
-  j["threads"] = ctx.engine.threads;
-  j["particles"] = charge.particles.size();
-  j["balls"] = charge.report.balls;
-  j["coal"] = charge.report.coal;
-  j["dt_s"] = ctx.engine.dt_s;
-  j["steps"] = steps;
-  j["wall_s"] = wall;
-  j["cpu_s"] = cpu;
-  j["wall_s_per_sim_s"] = wall / sim;
-  j["particle_steps_per_s"] = double(steps) * charge.particles.size() / wall;
+  j["engine"] = s["engine"];
+  j["precision"] = s["precision"];
+  j["threads"] = s["threads"];
+  j["particles"] = s["particles"];
+  j["balls"] = s["balls"];
+  j["coal"] = s["coal"];
+  j["dt_s"] = dt;
+  j["steps"] = timer.steps;
+  j["wall_s"] = timer.wall_s;
+  j["cpu_s"] = timer.cpu_s;
+  j["wall_s_per_sim_s"] = timer.wall_s / sim;
+  j["particle_steps_per_s"] = double(timer.steps) * s["particles"].get<double>() / timer.wall_s;
   j["peak_rss_MB"] = ru.ru_maxrss / 1024.0;
-  j["state_hash"] = state_hash(eng->frame());
-  j["escaped"] = health.escaped();
+  j["state_hash"] = out.state_hash;
+  j["escaped"] = s["escaped"];
   std::cout << j.dump() << std::endl;
   return 0;
 }
