@@ -8,9 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 
 #include "engine/dem_walls.h"
 #include "engine/drum_geometry.h"
@@ -83,8 +80,6 @@ struct DemEngine::Impl {
   std::vector<double> wall_normal;
 
   double drum_torque_prev = 0;  // x torque on the drum at the last evaluation. N m
-  double prof[8] = {};
-  ~Impl() { if (std::getenv("DEMPROF")) std::fprintf(stderr, "kick %.3f rebuild %.3f owner %.3f partner %.3f seq %.3f pairs %zu walls %zu\n", prof[0], prof[1], prof[2], prof[3], prof[4], pairs.size(), wall_list.size()); }
 
   Impl(const Scene& s, const Charge& c);
   void rebuild();
@@ -262,9 +257,7 @@ void DemEngine::Impl::kick_drift() {
   // (the particle's move plus the wall's turn reach the skin). A non-finite move also rebuilds.
   const double disp = std::sqrt(disp2);
   const double wall_move = walls.max_radius_m() * std::abs(frame.drum_angle_rad - phi_ref);
-  auto T1 = std::chrono::steady_clock::now();
   if (!(disp <= 0.5 * skin) || !(disp + wall_move <= skin)) rebuild();
-  prof[1] += std::chrono::duration<double>(std::chrono::steady_clock::now() - T1).count();
 }
 
 void DemEngine::Impl::evaluate(bool initial) {
@@ -278,8 +271,6 @@ void DemEngine::Impl::evaluate(bool initial) {
   const Vec drum_omega(-wd, 0, 0);
   const Vec gravity(0, 0, -scene.run.gravity_m_s2);
   const std::int32_t* partner = pairs.partners();
-  auto T0 = std::chrono::steady_clock::now();
-  double t_owner = 0;
 
 #pragma omp parallel num_threads(team) if (team > 1)
   {
@@ -375,8 +366,6 @@ void DemEngine::Impl::evaluate(bool initial) {
       overlap_rel[i] = ov_rel;
       overlap_m[i] = ov;
     }
-#pragma omp master
-    t_owner = std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count();
     // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
 #pragma omp for schedule(static, 32)
     for (int j = 0; j < n; ++j) {
@@ -402,8 +391,6 @@ void DemEngine::Impl::evaluate(bool initial) {
     }
   }
 
-  auto T2 = std::chrono::steady_clock::now();
-  prof[2] += t_owner; prof[3] += std::chrono::duration<double>(T2 - T0).count() - t_owner;
   // Sequential: drum torque (fixed order), wall contacts, deepest overlap.
   double tx = 0;
   frame.max_overlap_rel = 0;
@@ -433,7 +420,6 @@ void DemEngine::Impl::evaluate(bool initial) {
       c.overlap_m = wall_hit[k].overlap_m;
       frame.wall_contacts.push_back(c);
     }
-  prof[4] += std::chrono::duration<double>(std::chrono::steady_clock::now() - T2).count();
 }
 
 double DemEngine::Impl::elastic_energy() const {
@@ -469,9 +455,7 @@ void DemEngine::step() {
   m.frame.drum_speed_rad_s = wd;
   m.frame.drum_angle_rad += wd * m.dt;
   m.walls.set_angle(m.frame.drum_angle_rad);
-  auto T0 = std::chrono::steady_clock::now();
   m.kick_drift();
-  m.prof[0] += std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count();
   m.evaluate(false);
   m.frame.step += 1;
   m.frame.time_s = t0 + m.dt;
