@@ -83,7 +83,29 @@ struct DemEngine::Impl {
 
   Impl(const Scene& s, const Charge& c);
   void rebuild();
+  /// Forces at the current positions, the partner pass's half kick (not when `initial`), the frame's
+  /// contacts, drum torque, deepest overlap and wall contacts.
   void evaluate(bool initial);
+  /// What one particle's own contacts (its row of pairs, its walls) add up to in the owner pass.
+  struct RowSum {
+    Vec force = Vec::Zero(), torque = Vec::Zero();  // on the particle. N, N m
+    int contacts = 0, heavy = 0;                    // contacts; of them with balls and walls
+    double overlap_rel = 0, overlap_m = 0;          // deepest overlap: of the smaller radius, 1; and m
+    double drum_torque_x = 0;                       // x torque of its wall contacts on the drum. N m
+  };
+  /// The owner pass of particle i: its row of pairs (pair_row, results into the pair slots) and its walls
+  /// (wall_row), summed into its own_* entries. The spring advances by spring_dt (s).
+  void owner_pass(int i, double spring_dt);
+  /// pair_row sums particle i's row of pairs from zero; wall_row adds its walls to the pairs' sums r. The
+  /// sums travel by value (not as references into the engine) so that they can stay in registers.
+  RowSum pair_row(int i, double spring_dt);
+  RowSum wall_row(int i, double spring_dt, RowSum r);
+  /// The partner pass of particle j: its own sums, the pairs it is partner in, gravity; then the half kick.
+  void partner_pass(int j, bool initial);
+  /// Drum torque (averaged over the step unless `initial`) and the deepest overlap, summed in index order.
+  void drum_torque_and_deepest_overlap(bool initial);
+  /// The frame's wall contacts (end-of-step forces times dt), in index order.
+  void collect_wall_contacts();
   void kick_drift();
   double elastic_energy() const;
 };
@@ -260,138 +282,140 @@ void DemEngine::Impl::kick_drift() {
   if (!(disp <= 0.5 * skin) || !(disp + wall_move <= skin)) rebuild();
 }
 
-void DemEngine::Impl::evaluate(bool initial) {
+DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt) {
+  RowSum r;
   const auto& x = frame.position_m;
-  auto& v = frame.velocity_m_s;
-  auto& w = frame.omega_rad_s;
-  const int n = int(x.size());
-  const double spring_dt = initial ? 0.0 : dt;
-  const double h = 0.5 * dt;
+  const auto& v = frame.velocity_m_s;
+  const auto& w = frame.omega_rad_s;
+  const std::int32_t* partner = pairs.partners();
+  const Vec xi = x[i], vhi = v[i], vpi = v_pred[i], whi = w[i], wpi = w_pred[i];
+  const double ri = radius[i], inv_ri = inv_radius[i];
+  const int si = species[i];
+  const std::uint8_t i_ball = species[i] == kBall;
+  ContactKinematics kin;
+  ContactForce cf;
+  for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
+    const int j = partner[k];
+    const Vec d = xi - x[j];
+    const double cut = ri + radius[j];
+    const double d2 = d.squaredNorm();
+    if (!(d2 < cut * cut)) {
+      if (touching[k]) {
+        touching[k] = 0;
+        slot[k].spring.setZero();
+      }
+      continue;
+    }
+    // Contact point in the middle of the overlap: levers r - overlap/2 from both centres.
+    const double dist = std::sqrt(d2);
+    kin.n = d / dist;
+    kin.overlap_m = cut - dist;
+    const double li = ri - 0.5 * kin.overlap_m, lj = radius[j] - 0.5 * kin.overlap_m;
+    kin.v_half = (vhi - v[j]) - (li * whi + lj * w[j]).cross(kin.n);
+    kin.v_pred = (vpi - v_pred[j]) - (li * wpi + lj * w_pred[j]).cross(kin.n);
+    kin.w_pred = wpi - w_pred[j];
+    const ContactLaw& law = table.law[si + species[j]];  // BallBall, BallCoal, CoalCoal = 0, 1, 2
+    const double i_eff = law.rolling_m > 0 ? inertia[i] * inertia[j] / (inertia[i] + inertia[j]) : 0.0;
+    PairSlot& ps = slot[k];
+    contact_force(law, ps.damping, i_eff, dt, spring_dt, !touching[k], kin, ps.spring, cf);
+    touching[k] = 1;
+    const Vec nxt = kin.n.cross(cf.tangential);
+    r.force += cf.force;
+    r.torque += cf.rolling - li * nxt;
+    out[k].force = cf.force;
+    out[k].torque = -lj * nxt - cf.rolling;
+    out[k].owner_is_ball = i_ball;
+    ++r.contacts;
+    r.heavy += species[j] == kBall;
+    const double rel = kin.overlap_m * std::max(inv_ri, inv_radius[j]);
+    if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = kin.overlap_m;
+  }
+  return r;
+}
+
+DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r) {
+  const Vec xi = frame.position_m[i], vhi = frame.velocity_m_s[i], vpi = v_pred[i], whi = frame.omega_rad_s[i], wpi = w_pred[i];
+  const double ri = radius[i], inv_ri = inv_radius[i];
   const double wd = frame.drum_speed_rad_s;
   const Vec drum_omega(-wd, 0, 0);
-  const Vec gravity(0, 0, -scene.run.gravity_m_s2);
-  const std::int32_t* partner = pairs.partners();
-
-#pragma omp parallel num_threads(team) if (team > 1)
-  {
-    // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
-#pragma omp for schedule(static, 32)
-    for (int i = 0; i < n; ++i) {
-      const Vec xi = x[i], vhi = v[i], vpi = v_pred[i], whi = w[i], wpi = w_pred[i];
-      const double ri = radius[i], inv_ri = inv_radius[i];
-      const int si = species[i];
-      Vec fi = Vec::Zero(), ti = Vec::Zero();
-      int count = 0, heavy = 0;  // contacts; of them with balls and walls
-      const std::uint8_t i_ball = species[i] == kBall;
-      double ov_rel = 0, ov = 0, tx = 0;
-      ContactKinematics kin;
-      ContactForce cf;
-      for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
-        const int j = partner[k];
-        const Vec d = xi - x[j];
-        const double cut = ri + radius[j];
-        const double d2 = d.squaredNorm();
-        if (!(d2 < cut * cut)) {
-          if (touching[k]) {
-            touching[k] = 0;
-            slot[k].spring.setZero();
-          }
-          continue;
-        }
-        // Contact point in the middle of the overlap: levers r - overlap/2 from both centres.
-        const double dist = std::sqrt(d2);
-        kin.n = d / dist;
-        kin.overlap_m = cut - dist;
-        const double li = ri - 0.5 * kin.overlap_m, lj = radius[j] - 0.5 * kin.overlap_m;
-        kin.v_half = (vhi - v[j]) - (li * whi + lj * w[j]).cross(kin.n);
-        kin.v_pred = (vpi - v_pred[j]) - (li * wpi + lj * w_pred[j]).cross(kin.n);
-        kin.w_pred = wpi - w_pred[j];
-        const ContactLaw& law = table.law[si + species[j]];  // BallBall, BallCoal, CoalCoal = 0, 1, 2
-        const double i_eff = law.rolling_m > 0 ? inertia[i] * inertia[j] / (inertia[i] + inertia[j]) : 0.0;
-        PairSlot& ps = slot[k];
-        contact_force(law, ps.damping, i_eff, dt, spring_dt, !touching[k], kin, ps.spring, cf);
-        touching[k] = 1;
-        const Vec nxt = kin.n.cross(cf.tangential);
-        fi += cf.force;
-        ti += cf.rolling - li * nxt;
-        out[k].force = cf.force;
-        out[k].torque = -lj * nxt - cf.rolling;
-        out[k].owner_is_ball = i_ball;
-        ++count;
-        heavy += species[j] == kBall;
-        const double rel = kin.overlap_m * std::max(inv_ri, inv_radius[j]);
-        if (rel > ov_rel) ov_rel = rel, ov = kin.overlap_m;
+  ContactKinematics kin;
+  ContactForce cf;
+  WallHit hit;
+  for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
+    const int wall = wall_list.wall(k);
+    if (!walls.touch(wall, xi, ri, hit)) {
+      if (wall_touching[k]) {
+        wall_touching[k] = 0;
+        wall_spring[k].setZero();
       }
-      WallHit hit;
-      for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
-        const int wall = wall_list.wall(k);
-        if (!walls.touch(wall, xi, ri, hit)) {
-          if (wall_touching[k]) {
-            wall_touching[k] = 0;
-            wall_spring[k].setZero();
-          }
-          continue;
-        }
-        // The wall point moves with the drum: omega x p, omega = (-wd, 0, 0).
-        const Vec& p = hit.point;
-        const Vec a = p - xi;
-        const Vec vw(0, wd * p.z(), -wd * p.y());
-        kin.n = hit.normal;
-        kin.overlap_m = hit.overlap_m;
-        kin.v_half = vhi + whi.cross(a) - vw;
-        kin.v_pred = vpi + wpi.cross(a) - vw;
-        kin.w_pred = wpi - drum_omega;
-        const WallKind kind = walls.kind(wall);
-        const ContactLaw& law = table.law[kind == WallKind::Shell ? shell_law[i] : end_law[i]];
-        const double cn = kind == WallKind::Shell ? damp_shell[i] : damp_end[i];
-        contact_force(law, cn, inertia[i], dt, spring_dt, !wall_touching[k], kin, wall_spring[k], cf);
-        wall_touching[k] = 1;
-        fi += cf.force;
-        ti += a.cross(cf.tangential) + cf.rolling;
-        // Torque on the drum about the axis: p x (-F) and the rolling couple's reaction.
-        tx -= p.y() * cf.force.z() - p.z() * cf.force.y() + cf.rolling.x();
-        wall_hit[k] = hit;
-        wall_normal[k] = cf.normal;
-        wall_tangential[k] = cf.tangential;
-        ++count;
-        ++heavy;
-        const double rel = hit.overlap_m * inv_ri;
-        if (rel > ov_rel) ov_rel = rel, ov = hit.overlap_m;
-      }
-      own_force[i] = fi;
-      own_torque[i] = ti;
-      own_contacts[i] = std::uint16_t(std::min(count, 65535));
-      own_ball_wall[i] = std::uint16_t(std::min(heavy, 65535));
-      wall_torque_x[i] = tx;
-      overlap_rel[i] = ov_rel;
-      overlap_m[i] = ov;
+      continue;
     }
-    // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
-#pragma omp for schedule(static, 32)
-    for (int j = 0; j < n; ++j) {
-      Vec f = own_force[j], t = own_torque[j];
-      int count = own_contacts[j], heavy = own_ball_wall[j];
-      for (std::int32_t m = pairs.incident_begin(j); m < pairs.incident_end(j); ++m) {
-        const std::int32_t k = pairs.incident(m);
-        if (!touching[k]) continue;
-        f -= out[k].force;
-        t += out[k].torque;
-        ++count;
-        heavy += out[k].owner_is_ball;
-      }
-      f += mass[j] * gravity;
-      force[j] = f;
-      torque[j] = t;
-      frame.contacts[j] = std::uint16_t(std::min(count, 65535));
-      frame.ball_wall_contacts[j] = std::uint16_t(std::min(heavy, 65535));
-      if (!initial) {
-        v[j] += h * inv_mass[j] * f;
-        w[j] += h * inv_inertia[j] * t;
-      }
-    }
+    // The wall point moves with the drum: omega x p, omega = (-wd, 0, 0).
+    const Vec& p = hit.point;
+    const Vec a = p - xi;
+    const Vec vw(0, wd * p.z(), -wd * p.y());
+    kin.n = hit.normal;
+    kin.overlap_m = hit.overlap_m;
+    kin.v_half = vhi + whi.cross(a) - vw;
+    kin.v_pred = vpi + wpi.cross(a) - vw;
+    kin.w_pred = wpi - drum_omega;
+    const WallKind kind = walls.kind(wall);
+    const ContactLaw& law = table.law[kind == WallKind::Shell ? shell_law[i] : end_law[i]];
+    const double cn = kind == WallKind::Shell ? damp_shell[i] : damp_end[i];
+    contact_force(law, cn, inertia[i], dt, spring_dt, !wall_touching[k], kin, wall_spring[k], cf);
+    wall_touching[k] = 1;
+    r.force += cf.force;
+    r.torque += a.cross(cf.tangential) + cf.rolling;
+    // Torque on the drum about the axis: p x (-F) and the rolling couple's reaction.
+    r.drum_torque_x -= p.y() * cf.force.z() - p.z() * cf.force.y() + cf.rolling.x();
+    wall_hit[k] = hit;
+    wall_normal[k] = cf.normal;
+    wall_tangential[k] = cf.tangential;
+    ++r.contacts;
+    ++r.heavy;
+    const double rel = hit.overlap_m * inv_ri;
+    if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = hit.overlap_m;
   }
+  return r;
+}
 
-  // Sequential: drum torque (fixed order), wall contacts, deepest overlap.
+void DemEngine::Impl::owner_pass(int i, double spring_dt) {
+  const RowSum r = wall_row(i, spring_dt, pair_row(i, spring_dt));  // pairs first, then walls
+  own_force[i] = r.force;
+  own_torque[i] = r.torque;
+  own_contacts[i] = std::uint16_t(std::min(r.contacts, 65535));
+  own_ball_wall[i] = std::uint16_t(std::min(r.heavy, 65535));
+  wall_torque_x[i] = r.drum_torque_x;
+  overlap_rel[i] = r.overlap_rel;
+  overlap_m[i] = r.overlap_m;
+}
+
+void DemEngine::Impl::partner_pass(int j, bool initial) {
+  const Vec gravity(0, 0, -scene.run.gravity_m_s2);
+  const double h = 0.5 * dt;
+  Vec f = own_force[j], t = own_torque[j];
+  int count = own_contacts[j], heavy = own_ball_wall[j];
+  for (std::int32_t m = pairs.incident_begin(j); m < pairs.incident_end(j); ++m) {
+    const std::int32_t k = pairs.incident(m);
+    if (!touching[k]) continue;
+    f -= out[k].force;
+    t += out[k].torque;
+    ++count;
+    heavy += out[k].owner_is_ball;
+  }
+  f += mass[j] * gravity;
+  force[j] = f;
+  torque[j] = t;
+  frame.contacts[j] = std::uint16_t(std::min(count, 65535));
+  frame.ball_wall_contacts[j] = std::uint16_t(std::min(heavy, 65535));
+  if (!initial) {
+    frame.velocity_m_s[j] += h * inv_mass[j] * f;
+    frame.omega_rad_s[j] += h * inv_inertia[j] * t;
+  }
+}
+
+void DemEngine::Impl::drum_torque_and_deepest_overlap(bool initial) {
+  const int n = int(frame.position_m.size());
   double tx = 0;
   frame.max_overlap_rel = 0;
   frame.max_overlap_m = 0;
@@ -406,6 +430,10 @@ void DemEngine::Impl::evaluate(bool initial) {
   }
   frame.drum_torque_Nm = initial ? tx : 0.5 * (drum_torque_prev + tx);
   drum_torque_prev = tx;
+}
+
+void DemEngine::Impl::collect_wall_contacts() {
+  const int n = int(frame.position_m.size());
   frame.wall_contacts.clear();
   for (int i = 0; i < n; ++i)
     for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
@@ -420,6 +448,23 @@ void DemEngine::Impl::evaluate(bool initial) {
       c.overlap_m = wall_hit[k].overlap_m;
       frame.wall_contacts.push_back(c);
     }
+}
+
+void DemEngine::Impl::evaluate(bool initial) {
+  const int n = int(frame.position_m.size());
+  const double spring_dt = initial ? 0.0 : dt;
+#pragma omp parallel num_threads(team) if (team > 1)
+  {
+    // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
+#pragma omp for schedule(static, 32)
+    for (int i = 0; i < n; ++i) owner_pass(i, spring_dt);
+    // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
+#pragma omp for schedule(static, 32)
+    for (int j = 0; j < n; ++j) partner_pass(j, initial);
+  }
+  // Sequential, in a fixed order: drum torque, deepest overlap, wall contacts.
+  drum_torque_and_deepest_overlap(initial);
+  collect_wall_contacts();
 }
 
 double DemEngine::Impl::elastic_energy() const {
