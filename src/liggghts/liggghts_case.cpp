@@ -47,72 +47,53 @@ std::string matrix(const std::string& id, const std::string& name, const Contact
   return o.str() + "\n";
 }
 
-}  // namespace
-
-LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std::string& dir, const LiggghtsCaseOptions& opt) {
-  if (s.engine.kind != EngineKind::Dem)
-    throw InputError(s.where("engine.kind") + ": engine.kind: '" + engine_kind_name(s.engine.kind) +
-                     "': a LIGGGHTS case is written for the spring-dashpot engine; allowed: dem");
-  const EngineStep step = check_engine(s, c);
-  const std::string& rule = step.dt_rule;
-  const double dt = step.dt_s;
-  const ContactTable table = make_contact_table(s, c);
+/// The case's clock: the DEM engine's step, the dump interval in steps, and settling and rotation in whole
+/// dump intervals (so that every dump and torque row falls on a step).
+LiggghtsCaseInfo case_clock(const Scene& s, const Charge& c, double dt, const LiggghtsCaseOptions& opt) {
   const double every = opt.dump_every_s > 0 ? opt.dump_every_s : s.outputs.timeseries_every_s;
   LiggghtsCaseInfo info;
   info.dt_s = dt;
   info.dump_every_steps = std::max(1L, std::lround(every / dt));
-  // Settling and the run in whole dump intervals, so that every dump and torque row falls on a step.
   const long settle_dumps = std::lround(s.run.settle_s / (info.dump_every_steps * dt));
   const long run_dumps = std::lround(s.run.duration_s / (info.dump_every_steps * dt));
   info.settle_steps = settle_dumps * info.dump_every_steps;
   info.total_steps = (settle_dumps + run_dumps) * info.dump_every_steps;
   info.dumps = settle_dumps + run_dumps + 1;
   info.particles = int(c.particles.size());
-  if (opt.ranks < 1) throw InputError("--np: must be >= 1");
-  const double settle = info.settle_steps * dt;  // LIGGGHTS time at which the drum starts. s
+  return info;
+}
 
-  make_output_dir(dir);
-  make_output_dir(join_path(dir, "meshes"));
-  const DrumGeometry geom = make_drum_geometry(s);
-  const DrumMesh mesh = make_drum_mesh(geom);
-  write_stl(join_path(dir, "meshes/shell.stl"), "shell", mesh.shell);
-  if (!mesh.lifters.empty()) write_stl(join_path(dir, "meshes/liner.stl"), "liner", mesh.lifters);
-  write_stl(join_path(dir, "meshes/end_walls.stl"), "end_walls", mesh.end_walls);
-
-  // The box holds the drum with its end walls at every angle.
-  const double rho = geom.shell_corner_radius_m() + geom.stave_thickness_m + 0.02, hx = geom.half_length_m + 0.02;
-  {
-    AtomicFile f(join_path(dir, "particles.data"));
-    f << "LIGGGHTS data file written by millsim for scene " << s.name << " (atom-ID atom-type diameter density x y z)\n\n"
-      << c.particles.size() << " atoms\n" << kTypes << " atom types\n\n"
-      << g(-hx) << " " << g(hx) << " xlo xhi\n" << g(-rho) << " " << g(rho) << " ylo yhi\n" << g(-rho) << " " << g(rho) << " zlo zhi\n\nAtoms\n\n";
-    char buf[256];
-    for (size_t i = 0; i < c.particles.size(); ++i) {
-      const Particle& p = c.particles[i];
-      const double density = p.mass_kg / (4.0 / 3.0 * M_PI * p.radius_m * p.radius_m * p.radius_m);  // the particle's own mass exactly
-      std::snprintf(buf, sizeof buf, "%zu %d %.12g %.12g %.12g %.12g %.12g\n", i + 1, type_of(p.species), 2 * p.radius_m, density, p.position_m.x(),
-                    p.position_m.y(), p.position_m.z());
-      f << buf;
-    }
-    f.commit();
-  }
-
-  bool rolling = false;
-  for (const auto& L : table.law) rolling = rolling || L.rolling_m > 0;
-  const double r_mean = 0.25 * (s.balls.smallest_diameter_m() + s.balls.largest_diameter_m());
-  const double skin = s.engine.dem.skin_m > 0 ? s.engine.dem.skin_m : 0.25 * [&] {
-    double r = 1e300;
-    for (const auto& p : c.particles) r = std::min(r, p.radius_m);
-    return c.particles.empty() ? r_mean : r;
-  }();
-  // Ranks along the axis when the slice is at least 20 ball diameters long: the default split of a slice
-  // (across it, 1 x 1 x 2) left one rank under the bed: 16 000 balls ran slower on 2 ranks than on 1
-  // (64.6 s against 58.3 s), while 64 000 balls split along the axis ran 1.87x faster on 2.
-  const bool long_mill = 2 * geom.half_length_m >= 20 * s.balls.largest_diameter_m();
+/// The LIGGGHTS names of the drum's meshes: shell, liner (when the drum has lifters), ends.
+std::vector<std::string> mesh_names(const DrumMesh& mesh) {
   std::vector<std::string> meshes = {"shell"};
   if (!mesh.lifters.empty()) meshes.push_back("liner");
   meshes.push_back("ends");
+  return meshes;
+}
 
+/// particles.data: millsim's charge, one atom per particle, in a box that holds the drum with its end walls
+/// at every angle.
+void write_particles_data(const std::string& path, const Scene& s, const Charge& c, const DrumGeometry& geom) {
+  const double rho = geom.shell_corner_radius_m() + geom.stave_thickness_m + 0.02, hx = geom.half_length_m + 0.02;
+  AtomicFile f(path);
+  f << "LIGGGHTS data file written by millsim for scene " << s.name << " (atom-ID atom-type diameter density x y z)\n\n"
+    << c.particles.size() << " atoms\n" << kTypes << " atom types\n\n"
+    << g(-hx) << " " << g(hx) << " xlo xhi\n" << g(-rho) << " " << g(rho) << " ylo yhi\n" << g(-rho) << " " << g(rho) << " zlo zhi\n\nAtoms\n\n";
+  char buf[256];
+  for (size_t i = 0; i < c.particles.size(); ++i) {
+    const Particle& p = c.particles[i];
+    const double density = p.mass_kg / (4.0 / 3.0 * M_PI * p.radius_m * p.radius_m * p.radius_m);  // the particle's own mass exactly
+    std::snprintf(buf, sizeof buf, "%zu %d %.12g %.12g %.12g %.12g %.12g\n", i + 1, type_of(p.species), 2 * p.radius_m, density, p.position_m.x(),
+                  p.position_m.y(), p.position_m.z());
+    f << buf;
+  }
+  f.commit();
+}
+
+/// The comment block at the head of in.mill: the frame, the clock, the charge and how millsim's contact law
+/// maps onto LIGGGHTS' (per pair type).
+std::string script_header(const Scene& s, const Charge& c, const ContactTable& table, const LiggghtsCaseInfo& info, const std::string& rule) {
+  const double settle = info.settle_steps * info.dt_s;  // LIGGGHTS time at which the drum starts. s
   std::ostringstream in;
   in << "# LIGGGHTS 3.8 input written by millsim " << MILLSIM_VERSION << " for scene '" << s.name << "' (" << s.title << ")\n"
      << "# Run: sh run.sh (mpirun -np N liggghts -in in.mill); then: millsim analyse liggghts <this directory> --out OUT\n#\n"
@@ -132,7 +113,32 @@ LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std:
     in << "#   " << pair_type_name(PairType(i)) << ": k_n " << g(L.kn_N_m) << " N/m, e " << g(L.restitution) << ", gamma " << g(L.gamma) << ", m*_ref "
        << g(L.ref_mass_kg) << " kg, contact time " << g(L.duration_s(L.ref_mass_kg)) << " s, friction " << g(L.friction) << "\n";
   }
-  in << "# Time step " << g(dt) << " s (" << rule << ").\n\n"
+  in << "# Time step " << g(info.dt_s) << " s (" << rule << ").\n\n";
+  return in.str();
+}
+
+/// in.mill: the header, then the particles and neighbour settings, the contact matrices, the walls turning
+/// with the spin-up ramp, the torque average, the dumps and the run.
+std::string input_script(const Scene& s, const Charge& c, const ContactTable& table, const DrumGeometry& geom, const DrumMesh& mesh,
+                         const LiggghtsCaseInfo& info, const std::string& rule) {
+  const double dt = info.dt_s;
+  const double settle = info.settle_steps * dt;  // LIGGGHTS time at which the drum starts. s
+  bool rolling = false;
+  for (const auto& L : table.law) rolling = rolling || L.rolling_m > 0;
+  const double r_mean = 0.25 * (s.balls.smallest_diameter_m() + s.balls.largest_diameter_m());
+  const double skin = s.engine.dem.skin_m > 0 ? s.engine.dem.skin_m : 0.25 * [&] {
+    double r = 1e300;
+    for (const auto& p : c.particles) r = std::min(r, p.radius_m);
+    return c.particles.empty() ? r_mean : r;
+  }();
+  // Ranks along the axis when the slice is at least 20 ball diameters long: the default split of a slice
+  // (across it, 1 x 1 x 2) left one rank under the bed: 16 000 balls ran slower on 2 ranks than on 1
+  // (64.6 s against 58.3 s), while 64 000 balls split along the axis ran 1.87x faster on 2.
+  const bool long_mill = 2 * geom.half_length_m >= 20 * s.balls.largest_diameter_m();
+  const std::vector<std::string> meshes = mesh_names(mesh);
+
+  std::ostringstream in;
+  in << script_header(s, c, table, info, rule)
      << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n"
      << (long_mill ? "processors * 1 1\n" : "") << "read_data particles.data\n"
      << "neighbor " << g(skin) << " bin\nneigh_modify delay 0\n\n";
@@ -170,22 +176,27 @@ LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std:
      << "dump_modify frames sort id\n"
      << "thermo_style custom step atoms ke v_omega v_torque cpu\nthermo " << info.dump_every_steps * 10 << "\nthermo_modify lost error norm no\n\n"
      << "run " << info.total_steps << "\n";
-  write_file_atomic(join_path(dir, "in.mill"), in.str());
+  return in.str();
+}
 
+/// run.sh: mpirun on NP ranks (default `ranks`), as root too.
+std::string run_script(int ranks) {
   std::ostringstream sh;
-  sh << "#!/bin/sh\n# Runs this LIGGGHTS case on NP MPI ranks (default " << opt.ranks << "); then: millsim analyse liggghts <this directory> --out OUT\n"
-     << "set -e\ncd \"$(dirname \"$0\")\"\nmkdir -p dumps\nrm -f dumps/dump.*.txt torque.txt\nNP=${NP:-" << opt.ranks << "}\n"
+  sh << "#!/bin/sh\n# Runs this LIGGGHTS case on NP MPI ranks (default " << ranks << "); then: millsim analyse liggghts <this directory> --out OUT\n"
+     << "set -e\ncd \"$(dirname \"$0\")\"\nmkdir -p dumps\nrm -f dumps/dump.*.txt torque.txt\nNP=${NP:-" << ranks << "}\n"
      << "FLAGS=\"\"\nif [ \"$(id -u)\" = 0 ]; then FLAGS=--allow-run-as-root; fi\n"
      << "exec mpirun $FLAGS -np \"$NP\" liggghts -in in.mill -log log.liggghts -echo none \"$@\"\n";
-  write_file_atomic(join_path(dir, "run.sh"), sh.str());
-  std::filesystem::permissions(join_path(dir, "run.sh"), std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec |
-                                                             std::filesystem::perms::others_exec, std::filesystem::perm_options::add);
+  return sh.str();
+}
 
+/// millsim_case.json: what millsim analyse liggghts needs to read the case back.
+nlohmann::json case_manifest(const Scene& s, const Charge& c, const ContactTable& table, const DrumMesh& mesh, const LiggghtsCaseInfo& info,
+                             const std::string& rule, int ranks) {
   nlohmann::json m;
   m["millsim_version"] = MILLSIM_VERSION;
   m["scene_name"] = s.name;
   m["resolved_scene_toml"] = s.resolved_toml;
-  m["dt_s"] = dt;
+  m["dt_s"] = info.dt_s;
   m["dt_rule"] = rule;
   m["settle_steps"] = info.settle_steps;
   m["total_steps"] = info.total_steps;
@@ -194,11 +205,37 @@ LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std:
   m["particles"] = info.particles;
   m["balls"] = c.report.balls;
   m["coal"] = c.report.coal;
-  m["ranks"] = opt.ranks;
-  m["meshes"] = meshes;
+  m["ranks"] = ranks;
+  m["meshes"] = mesh_names(mesh);
   m["stiffness_rule"] = table.stiffness_rule;
-  write_file_atomic(join_path(dir, "millsim_case.json"), m.dump(2) + "\n");
-  info.manifest = m;
+  return m;
+}
+
+}  // namespace
+
+LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std::string& dir, const LiggghtsCaseOptions& opt) {
+  if (s.engine.kind != EngineKind::Dem)
+    throw InputError(s.where("engine.kind") + ": engine.kind: '" + engine_kind_name(s.engine.kind) +
+                     "': a LIGGGHTS case is written for the spring-dashpot engine; allowed: dem");
+  const EngineStep step = check_engine(s, c);
+  const ContactTable table = make_contact_table(s, c);
+  LiggghtsCaseInfo info = case_clock(s, c, step.dt_s, opt);
+  if (opt.ranks < 1) throw InputError("--np: must be >= 1");
+
+  make_output_dir(dir);
+  make_output_dir(join_path(dir, "meshes"));
+  const DrumGeometry geom = make_drum_geometry(s);
+  const DrumMesh mesh = make_drum_mesh(geom);
+  write_stl(join_path(dir, "meshes/shell.stl"), "shell", mesh.shell);
+  if (!mesh.lifters.empty()) write_stl(join_path(dir, "meshes/liner.stl"), "liner", mesh.lifters);
+  write_stl(join_path(dir, "meshes/end_walls.stl"), "end_walls", mesh.end_walls);
+  write_particles_data(join_path(dir, "particles.data"), s, c, geom);
+  write_file_atomic(join_path(dir, "in.mill"), input_script(s, c, table, geom, mesh, info, step.dt_rule));
+  write_file_atomic(join_path(dir, "run.sh"), run_script(opt.ranks));
+  std::filesystem::permissions(join_path(dir, "run.sh"), std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec |
+                                                             std::filesystem::perms::others_exec, std::filesystem::perm_options::add);
+  info.manifest = case_manifest(s, c, table, mesh, info, step.dt_rule, opt.ranks);
+  write_file_atomic(join_path(dir, "millsim_case.json"), info.manifest.dump(2) + "\n");
   return info;
 }
 
