@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "observe/charge_motion.h"
-#include "theory/theory.h"
+#include "scene/shell_angle.h"
 #include "util/output.h"
 
 namespace millsim {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "theory/theory.h"
+#include "scene/shell_angle.h"
 
 namespace millsim {
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "theory/theory.h"
+#include "scene/shell_angle.h"
 #include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "theory/theory.h"
+#include "scene/shell_angle.h"
 #include "util/error.h"
 #include "util/format.h"
 

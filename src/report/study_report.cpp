@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "observe/flights_csv.h"
-#include "report/empirical_power.h"
 #include "report/theory_report.h"
 #include "scene/static_bed.h"
+#include "theory/empirical_power.h"
 #include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
