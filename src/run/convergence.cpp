@@ -140,14 +140,10 @@ std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const 
   return idx;
 }
 
-std::string write_convergence_outputs(const std::string& dir, const std::string& scene_name, const std::vector<ConvergenceRun>& runs,
-                                      const std::string& reference_engine) {
-  const auto errors = convergence_errors(runs, reference_engine);
-  std::set<std::string> engines_seen;
-  std::vector<std::string> engines;
-  for (const auto& r : runs)
-    if (engines_seen.insert(r.setting.engine).second) engines.push_back(r.setting.engine);
+namespace {
 
+/// error_vs_runtime.csv, noise.csv and runs.csv.
+void write_convergence_csvs(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors, const std::vector<std::string>& engines) {
   // error_vs_runtime.csv: the issue's columns.
   {
     std::ostringstream o;
@@ -185,7 +181,11 @@ std::string write_convergence_outputs(const std::string& dir, const std::string&
     }
     write_file_atomic(join_path(dir, "runs.csv"), o.str());
   }
+}
 
+/// report.md: per engine, the reference, whether it is converged, each run's errors and the cheapest setting.
+std::string write_convergence_markdown(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors, const std::vector<std::string>& engines,
+                                      const std::string& scene_name, const std::string& reference_engine) {
   // Report.
   std::ostringstream md;
   md << "# Error against run time: " << scene_name << "\n\n"
@@ -250,40 +250,57 @@ std::string write_convergence_outputs(const std::string& dir, const std::string&
     }
   }
   write_file_atomic(join_path(dir, "report.md"), md.str());
-
-  // Plot: worst normalised error against wall time, log-log, with each engine's Pareto front.
-  if (gnuplot_available()) {
-    std::ostringstream data;
-    for (const auto& e : engines) {
-      data << "# " << e << " runs: wall_s normalised_error\n";
-      for (const auto& r : runs)
-        if (r.setting.engine == e && r.setting.knob != "reference") {
-          const double n = normalised_error(errors, e, r.setting.knob, r.setting.value);
-          if (std::isfinite(n))
-            data << fmt("%.6g", r.wall_s) << " " << fmt("%.6g", std::max(n, 1e-3)) << " \"" << r.setting.knob
-                 << (r.setting.knob == "default" || r.setting.knob == "reference_check" ? "" : "=" + fmt("%.4g", r.setting.value)) << "\"\n";
-        }
-      data << "\n\n# " << e << " Pareto front\n";
-      for (size_t i : pareto_front(runs, errors, e))
-        data << fmt("%.6g", runs[i].wall_s) << " " << fmt("%.6g", std::max(normalised_error(errors, e, runs[i].setting.knob, runs[i].setting.value), 1e-3))
-             << " front\n";
-      data << "\n\n";
-    }
-    write_file_atomic(join_path(dir, "error_vs_runtime.dat"), data.str());
-    std::ostringstream gp;
-    gp << gnuplot_png_terminal(1000, 650) << "set output outfile\nset termoption noenhanced\nset logscale xy\nset grid\nset key top right box opaque\n"
-       << "set yrange [0.05:*]\nset offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"
-       << "set title 'Error against run time: " << scene_name << " (worst error / tolerance; 1 = acceptance)'\n"
-       << "set xlabel 'wall time of the run (s)'\nset ylabel 'worst error / tolerance'\nset arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2\n"
-       << "plot ";
-    for (size_t k = 0; k < engines.size(); ++k)
-      gp << (k ? ", " : "") << "'error_vs_runtime.dat' index " << 2 * k << " with points pt " << 7 + 2 * k << " ps 1.5 title '" << engines[k]
-         << " runs', '' index " << 2 * k << " using 1:2:3 with labels offset 0,1 font ',8' notitle, '' index " << 2 * k + 1
-         << " using 1:2 with lines lw 2 title '" << engines[k] << " Pareto front'";
-    gp << "\n";
-    run_gnuplot(dir, "error_vs_runtime.png", gp.str());
-  }
   return md.str();
+}
+
+/// error_vs_runtime.png: worst normalised error against wall time, log-log, with each engine's Pareto front.
+void plot_convergence(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors, const std::vector<std::string>& engines,
+                      const std::string& scene_name) {
+  std::ostringstream data;
+  for (const auto& e : engines) {
+    data << "# " << e << " runs: wall_s normalised_error\n";
+    for (const auto& r : runs)
+      if (r.setting.engine == e && r.setting.knob != "reference") {
+        const double n = normalised_error(errors, e, r.setting.knob, r.setting.value);
+        if (std::isfinite(n))
+          data << fmt("%.6g", r.wall_s) << " " << fmt("%.6g", std::max(n, 1e-3)) << " \"" << r.setting.knob
+               << (r.setting.knob == "default" || r.setting.knob == "reference_check" ? "" : "=" + fmt("%.4g", r.setting.value)) << "\"\n";
+      }
+    data << "\n\n# " << e << " Pareto front\n";
+    for (size_t i : pareto_front(runs, errors, e))
+      data << fmt("%.6g", runs[i].wall_s) << " " << fmt("%.6g", std::max(normalised_error(errors, e, runs[i].setting.knob, runs[i].setting.value), 1e-3))
+           << " front\n";
+    data << "\n\n";
+  }
+  write_file_atomic(join_path(dir, "error_vs_runtime.dat"), data.str());
+  std::ostringstream gp;
+  gp << gnuplot_png_terminal(1000, 650) << "set output outfile\nset termoption noenhanced\nset logscale xy\nset grid\nset key top right box opaque\n"
+     << "set yrange [0.05:*]\nset offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"
+     << "set title 'Error against run time: " << scene_name << " (worst error / tolerance; 1 = acceptance)'\n"
+     << "set xlabel 'wall time of the run (s)'\nset ylabel 'worst error / tolerance'\nset arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2\n"
+     << "plot ";
+  for (size_t k = 0; k < engines.size(); ++k)
+    gp << (k ? ", " : "") << "'error_vs_runtime.dat' index " << 2 * k << " with points pt " << 7 + 2 * k << " ps 1.5 title '" << engines[k]
+       << " runs', '' index " << 2 * k << " using 1:2:3 with labels offset 0,1 font ',8' notitle, '' index " << 2 * k + 1
+       << " using 1:2 with lines lw 2 title '" << engines[k] << " Pareto front'";
+  gp << "\n";
+  run_gnuplot(dir, "error_vs_runtime.png", gp.str());
+}
+
+}  // namespace
+
+std::string write_convergence_outputs(const std::string& dir, const std::string& scene_name, const std::vector<ConvergenceRun>& runs,
+                                      const std::string& reference_engine) {
+  const auto errors = convergence_errors(runs, reference_engine);
+  std::set<std::string> engines_seen;
+  std::vector<std::string> engines;
+  for (const auto& r : runs)
+    if (engines_seen.insert(r.setting.engine).second) engines.push_back(r.setting.engine);
+
+  write_convergence_csvs(dir, runs, errors, engines);
+  const std::string report = write_convergence_markdown(dir, runs, errors, engines, scene_name, reference_engine);
+  if (gnuplot_available()) plot_convergence(dir, runs, errors, engines, scene_name);
+  return report;
 }
 
 }  // namespace millsim
