@@ -439,9 +439,7 @@ void BulletEngine::step() {
   Impl& m = *impl_;
   const double t0 = m.frame.time_s;
   // The drum turns during a step that ends after t = 0 (the first rotating step starts at t = 0).
-  const double w = drum_speed_at(m.scene, t0 + 0.5 * m.dt);
-  m.frame.drum_speed_rad_s = w;
-  m.frame.drum_angle_rad += w * m.dt;
+  const double w = advance_drum(m.frame, m.scene, m.dt);
   m.drum_state.phi = m.frame.drum_angle_rad;
   m.drum_state.omega = w;
   // One internal step of exactly dt per call (maxSubSteps = 0: no interpolation, no accumulator).

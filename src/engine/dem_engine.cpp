@@ -496,9 +496,7 @@ void DemEngine::step() {
   Impl& m = *impl_;
   const double t0 = m.frame.time_s;
   // The drum turns at the speed of the step's midpoint (as in the Bullet engine), to the end angle.
-  const double wd = drum_speed_at(m.scene, t0 + 0.5 * m.dt);
-  m.frame.drum_speed_rad_s = wd;
-  m.frame.drum_angle_rad += wd * m.dt;
+  advance_drum(m.frame, m.scene, m.dt);
   m.walls.set_angle(m.frame.drum_angle_rad);
   m.kick_drift();
   m.evaluate(false);

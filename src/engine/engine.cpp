@@ -26,6 +26,13 @@ double drum_speed_at(const Scene& s, double t) {
   return s.mill.speed_rad_s;
 }
 
+double advance_drum(Frame& f, const Scene& s, double dt) {
+  const double w = drum_speed_at(s, f.time_s + 0.5 * dt);
+  f.drum_speed_rad_s = w;
+  f.drum_angle_rad += w * dt;
+  return w;
+}
+
 double physical_speed_bound(const Scene& s) {
   const double v_shell = s.mill.speed_rad_s * s.mill.radius_m;
   return std::sqrt(v_shell * v_shell + 4 * s.run.gravity_m_s2 * s.mill.radius_m);

@@ -52,6 +52,11 @@ std::shared_ptr<const ParticleProps> make_props(const Charge& charge);
 /// speed (a sudden start drives lifters into the resting bed at full shell speed). rad/s
 double drum_speed_at(const Scene& scene, double time_s);
 
+/// Turns the frame's drum through one step of dt starting at the frame's time, at the speed of the step's
+/// midpoint (drum_speed_at), and records that speed in the frame. Both engines step the drum with it.
+/// Returns the speed. rad/s
+double advance_drum(Frame& frame, const Scene& scene, double dt_s);
+
 /// Highest speed a particle can physically reach in the mill: the shell speed plus a free fall across
 /// the diameter, sqrt((omega R)^2 + 2 g 2R). m/s
 double physical_speed_bound(const Scene& scene);

@@ -110,26 +110,15 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   ChargeMotion motion;
   std::vector<std::unique_ptr<Observer>> owned;
   std::vector<Observer*> observers = {&health, &power, &motion};
-  if (scene.outputs.frames_every_s > 0 && !opt.out_dir.empty()) {
-    owned.push_back(std::make_unique<FrameWriter>());
-    observers.push_back(owned.back().get());
-  }
-  if (scene.outputs.tracker) {
-    owned.push_back(std::make_unique<Tracker>());
-    observers.push_back(owned.back().get());
-  }
-  if (scene.outputs.profile) {
-    owned.push_back(std::make_unique<ChargeProfile>());
-    observers.push_back(owned.back().get());
-  }
-  if (scene.outputs.shell_impacts) {
-    owned.push_back(std::make_unique<ShellImpactMap>());
-    observers.push_back(owned.back().get());
-  }
-  if (scene.outputs.shell_sensor) {
-    owned.push_back(std::make_unique<ShellSensor>());
-    observers.push_back(owned.back().get());
-  }
+  const auto add = [&](std::unique_ptr<Observer> o) {
+    observers.push_back(o.get());
+    owned.push_back(std::move(o));
+  };
+  if (scene.outputs.frames_every_s > 0 && !opt.out_dir.empty()) add(std::make_unique<FrameWriter>());
+  if (scene.outputs.tracker) add(std::make_unique<Tracker>());
+  if (scene.outputs.profile) add(std::make_unique<ChargeProfile>());
+  if (scene.outputs.shell_impacts) add(std::make_unique<ShellImpactMap>());
+  if (scene.outputs.shell_sensor) add(std::make_unique<ShellSensor>());
   for (Observer* o : opt.extra_observers) observers.push_back(o);
 
   const Frame& initial = engine->frame();
