@@ -70,11 +70,6 @@ const char* engine_kind_name(EngineKind k) { return k == EngineKind::Bullet ? "b
 Scene default_scene() {
   Scene s;
   s.name = "default";
-  // Contact defaults follow common ball-mill DEM practice (Cleary 1998: e = 0.3, mu = 0.5 for
-  // steel on steel and steel on liner); end walls are frictionless because a slice stands for a long mill.
-  for (auto& p : s.contact.pairs) p = PairCoefficients{0.5, 0.3, 0.0};
-  s.contact[PairType::BallEnd] = PairCoefficients{0.0, 0.3, 0.0};
-  s.contact[PairType::CoalEnd] = PairCoefficients{0.0, 0.3, 0.0};
   return s;
 }
 

@@ -78,10 +78,11 @@ struct CoalSpec {
   double bed_porosity = 0.40;    ///< void fraction of the coal bed. 1
 };
 
-/// Contact coefficients of one pair type.
+/// Contact coefficients of one pair type. The defaults follow common ball-mill DEM practice (Cleary 1998:
+/// e = 0.3, mu = 0.5 for steel on steel and steel on liner); they are the scene's documented defaults.
 struct PairCoefficients {
   double friction = 0.5;           ///< Coulomb sliding friction coefficient. 1
-  double restitution = 0.5;        ///< normal coefficient of restitution. 1
+  double restitution = 0.3;        ///< normal coefficient of restitution. 1
   double rolling_friction_m = 0.0; ///< rolling resistance lever arm (torque = mu_r_len * F_n). m
 };
 
@@ -93,8 +94,14 @@ PairType particle_pair(Species a, Species b);
 PairType wall_pair(Species s, WallKind w);
 
 struct ContactSpec {
-  /// Coefficients indexed by PairType.
-  std::array<PairCoefficients, kPairTypeCount> pairs{};
+  /// Coefficients indexed by PairType. End walls are frictionless because a slice stands for a long mill.
+  std::array<PairCoefficients, kPairTypeCount> pairs{{{0.5, 0.3, 0.0},    // ball_ball
+                                                      {0.5, 0.3, 0.0},    // ball_coal
+                                                      {0.5, 0.3, 0.0},    // coal_coal
+                                                      {0.5, 0.3, 0.0},    // ball_wall
+                                                      {0.5, 0.3, 0.0},    // coal_wall
+                                                      {0.0, 0.3, 0.0},    // ball_end
+                                                      {0.0, 0.3, 0.0}}};  // coal_end
   const PairCoefficients& operator[](PairType t) const { return pairs[static_cast<int>(t)]; }
   PairCoefficients& operator[](PairType t) { return pairs[static_cast<int>(t)]; }
 };
