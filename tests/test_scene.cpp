@@ -1,10 +1,14 @@
 // Scene files: defaults, includes, overrides, and one test per kind of bad input.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "scene/scene_loader.h"
+#include "scene/scene_schema.h"
 #include "util/error.h"
 
 using namespace millsim;
@@ -93,7 +97,7 @@ TEST_SUITE("scene") {
   }
 
   TEST_CASE("bad input: negative or zero sizes") {
-    CHECK(has(error_of("[mill]\ndiameter_m = -3.5\n"), "bad.toml:2: mill.radius_m: -1.75 m is not allowed"));
+    CHECK(has(error_of("[mill]\ndiameter_m = -3.5\n"), "bad.toml:2: mill.radius_m: -1.75 m is out of range"));
     CHECK(has(error_of("[mill]\nlength_m = 0\n"), "bad.toml:2: mill.length_m"));
     CHECK(has(error_of("[charge]\nball_diameter_min_m = 0.0\n"), "charge.ball_diameter_min_m"));
     CHECK(has(error_of("[charge]\nball_load_kg = -1\n"), "charge.ball_load_kg"));
@@ -149,5 +153,70 @@ TEST_SUITE("scene") {
     CHECK(has(error_of("[contact.ball_wall]\nfriction = -0.1\n"), "contact.ball_wall.friction"));
     CHECK(has(error_of("[outputs.snapshots]\ncolor = \"plaid\"\n"), "outputs.snapshots.color"));
     CHECK(has(error_of("[run]\nstartup_s = 9\nduration_s = 2\n"), "run.startup_s"));
+  }
+
+  TEST_CASE("the schema: the Scene struct's defaults are the table's, and default_scene() is Scene{}") {
+    const Scene plain{};
+    const Scene def = default_scene();
+    int checked = 0;
+    for (const SceneKey& k : scene_keys()) {
+      if (!k.get || k.required || k.presence) continue;
+      CAPTURE(k.dotted());
+      CHECK(k.get(plain) == k.def);
+      CHECK(k.get(def) == k.def);
+      ++checked;
+    }
+    CHECK(checked > 70);
+    CHECK(plain.contact[PairType::BallBall].restitution == 0.3);  // was 0.5 in the struct, 0.3 everywhere else
+    CHECK_FALSE(plain.outputs.snapshots.enabled);                // presence: no section, no renderer
+  }
+
+  TEST_CASE("the schema: every key is read by the loader, into the field its getter reads") {
+    for (const SceneKey& k : scene_keys()) {
+      if (!k.set || k.presence) continue;
+      CAPTURE(k.dotted());
+      // A value next to the default, inside the key's range.
+      KeyValue v = k.def;
+      if (auto* d = std::get_if<double>(&v)) {
+        if (*d != 0) *d = *d * 1.01 <= k.range.hi ? *d * 1.01 : *d * 0.99;
+        else *d = k.range.lo > 0 ? k.range.lo : std::min(k.range.hi, 1e-3);
+      } else if (auto* i = std::get_if<std::int64_t>(&v)) {
+        *i = *i + 1 <= k.range.hi ? *i + 1 : *i - 1;
+      } else if (auto* b = std::get_if<bool>(&v)) {
+        *b = !*b;
+      } else if (auto* str = std::get_if<std::string>(&v); str && !k.choices.empty()) {
+        *str = k.choices.back();
+      }
+      std::vector<std::string> sets;
+      if (k.section == "charge.coal") sets.push_back("charge.coal.fill_pct=5");
+      if (k.section == "mill.liner")
+        sets.insert(sets.end(), {"mill.liner.lifters=12", "mill.liner.lifter_height_m=0.1", "mill.liner.lifter_width_m=0.1"});
+      sets.push_back(k.dotted() + "=" + format_value(k, v));
+      Scene s;
+      try {
+        s = load_scene_text("", "all.toml", sets);
+      } catch (const InputError& e) {
+        FAIL_CHECK(e.what());
+        continue;
+      }
+      CHECK(s.where(k.dotted()).rfind("--set", 0) == 0);
+      if (const auto* d = std::get_if<double>(&v)) CHECK(std::get<double>(k.get(s)) == doctest::Approx(*d));
+      else CHECK(k.get(s) == v);
+    }
+  }
+
+  TEST_CASE("the schema: millsim check's resolved keys load back as the same scene") {
+    const Scene a = load_scene(MILLSIM_SCENES_DIR "/paper/fill15.toml");
+    const std::string text = resolved_scene_keys(a);
+    CHECK(has(text, "radius_m = 1.75  # m; "));
+    CHECK(has(text, "[charge.coal]\nfill_pct = 15.0  # %; "));
+    const Scene b = load_scene_text(text, "resolved.toml");
+    for (const SceneKey& k : scene_keys()) {
+      if (!k.get || !k.used_by(a)) continue;
+      CAPTURE(k.dotted());
+      const KeyValue va = k.get(a), vb = k.get(b);
+      if (const auto* d = std::get_if<double>(&va)) CHECK(std::get<double>(vb) == doctest::Approx(*d).epsilon(1e-15));
+      else CHECK(va == vb);
+    }
   }
 }

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "scene/scene_schema.h"
 #include "scene/scene_size.h"
 #include "scene/static_bed.h"
 #include "util/error.h"
@@ -75,100 +76,93 @@ Scene default_scene() {
 
 namespace {
 
-/// Collects the first violation with its location and throws it.
+/// Collects the first violation with its location and throws it. Keys are the schema's (scene_schema.h):
+/// their names and units are what the messages say.
 struct Checker {
   const KeyLocator& where;
   void fail(const std::string& key, const std::string& what) const {
     std::string loc = where ? where(key) : std::string("<scene>");
     throw InputError(loc + ": " + key + ": " + what);
   }
-  static std::string num(double v) {
-    std::ostringstream o;
-    o.precision(6);
-    o << v;
-    return o.str();
+  static std::string num(double v) { return format_key_number(v); }
+
+  /// A value against its key's own range.
+  void in_range(const SceneKey& k, double v) const {
+    if (k.range.contains(v)) return;
+    const char* what = k.range.above_hi && v > k.range.hi ? k.range.above_hi
+                       : k.range.bounded()                ? "is out of range"
+                                                          : "is not allowed";
+    fail(k.dotted(), num(v) + k.unit_suffix() + " " + what + "; allowed: " + k.allowed());
   }
-  void positive(const std::string& key, double v, const char* unit) const {
-    if (!(v > 0) || !std::isfinite(v))
-      fail(key, num(v) + " " + unit + " is not allowed; allowed: a finite value > 0 " + unit);
-  }
-  void at_least(const std::string& key, double v, double lo, const char* unit) const {
-    if (!(v >= lo) || !std::isfinite(v))
-      fail(key, num(v) + " " + unit + " is not allowed; allowed: >= " + num(lo) + " " + unit);
-  }
-  void range(const std::string& key, double v, double lo, double hi, const char* unit, bool hi_open = false) const {
-    bool ok = std::isfinite(v) && v >= lo && (hi_open ? v < hi : v <= hi);
-    if (!ok)
-      fail(key, num(v) + " " + unit + " is out of range; allowed: " + num(lo) + " <= value " + (hi_open ? "< " : "<= ") +
-                    num(hi) + " " + unit);
+  /// A value against its key's lower bound and an upper bound set by another key ("run.startup_s = 1").
+  void at_most(const std::string& key, double v, double hi, const std::string& hi_name, const std::string& hint = "") const {
+    if (v <= hi) return;
+    const SceneKey& k = scene_key(key);
+    fail(key, num(v) + k.unit_suffix() + " is out of range; allowed: " + num(k.range.lo) + " <= value <= " + hi_name + " = " +
+                  num(hi) + k.unit_suffix() + hint);
   }
 };
 
-}  // namespace
-
-void validate_scene(const Scene& s, const KeyLocator& where) {
-  Checker c{where};
-  const auto& m = s.mill;
-  // Gravity first: a fraction of critical speed is turned into rad/s with it, so a bad g would be blamed
-  // on the mill speed.
-  c.range("run.gravity_m_s2", s.run.gravity_m_s2, 0.0, 1000.0, "m/s^2");
-  c.positive("mill.radius_m", m.radius_m, "m");
-  c.range("mill.radius_m", m.radius_m, 1e-3, kMaxMillRadius_m, "m");
-  c.positive("mill.length_m", m.length_m, "m");
-  if (!(m.speed_rad_s > 0) || !std::isfinite(m.speed_rad_s))
-    c.fail("mill.speed_rpm", Checker::num(m.speed_rad_s * 30 / std::numbers::pi) +
-                                 " r/min is not allowed; allowed: a mill speed > 0 (speed_rpm or speed_frac_critical)");
-  c.range("mill.shell_staves", m.shell_staves, 8, kMaxStaves, "staves");
-  c.positive("mill.stave_thickness_m", m.stave_thickness_m, "m");
-  c.range("mill.liner.lifters", m.liner.lifters, 0, kMaxLifters, "bars");
-  if (m.liner.lifters > 0) {
-    c.range("mill.liner.lifter_height_m", m.liner.lifter_height_m, 1e-4, 0.25 * m.radius_m, "m");
-    c.positive("mill.liner.lifter_width_m", m.liner.lifter_width_m, "m");
-    const double circumference = 2 * std::numbers::pi * m.radius_m;
-    if (m.liner.lifters * m.liner.lifter_width_m > 0.8 * circumference)
-      c.fail("mill.liner.lifter_width_m", "lifters * width = " + Checker::num(m.liner.lifters * m.liner.lifter_width_m) +
-                                              " m covers more than 80 % of the shell; allowed: width <= " +
-                                              Checker::num(0.8 * circumference / m.liner.lifters) + " m");
+/// Every key the scene uses against its range or choices in the schema, in the schema's order.
+void check_key_ranges(const Scene& s, const Checker& c) {
+  for (const SceneKey& k : scene_keys()) {
+    // A key that replaces another (diameter_m) is checked as that key; BallClasses has its own checks.
+    if (!k.get || !k.alternative_to.empty() || !k.used_by(s)) continue;
+    const KeyValue v = k.get(s);
+    if (const auto* d = std::get_if<double>(&v)) c.in_range(k, *d);
+    else if (const auto* i = std::get_if<std::int64_t>(&v)) c.in_range(k, double(*i));
+    else if (const auto* str = std::get_if<std::string>(&v); str && !k.choices.empty()) {
+      if (std::find(k.choices.begin(), k.choices.end(), *str) == k.choices.end())
+        c.fail(k.dotted(), "'" + *str + "' is not allowed; allowed: " + k.allowed());
+    }
   }
+}
 
+void check_liner(const Scene& s, const Checker& c) {
+  const auto& m = s.mill;
+  if (m.liner.lifters <= 0) return;
+  c.at_most("mill.liner.lifter_height_m", m.liner.lifter_height_m, 0.25 * m.radius_m, "mill.radius_m / 4");
+  const double circumference = 2 * std::numbers::pi * m.radius_m;
+  if (m.liner.lifters * m.liner.lifter_width_m > 0.8 * circumference)
+    c.fail("mill.liner.lifter_width_m", "lifters * width = " + Checker::num(m.liner.lifters * m.liner.lifter_width_m) +
+                                            " m covers more than 80 % of the shell; allowed: width <= " +
+                                            Checker::num(0.8 * circumference / m.liner.lifters) + " m");
+}
+
+void check_balls(const Scene& s, const Checker& c) {
   const auto& b = s.balls;
-  c.positive("charge.ball_load_kg", b.load_kg, "kg");
-  c.positive("charge.ball_density_kg_m3", b.density_kg_m3, "kg/m^3");
-  c.range("charge.ball_bed_porosity", b.bed_porosity, 0.0, 0.9, "", false);
+  const auto& m = s.mill;
   if (b.use_classes) {
     if (b.classes.empty()) c.fail("charge.ball_classes", "no classes given; allowed: one or more {diameter_m, mass_fraction}");
     for (size_t i = 0; i < b.classes.size(); ++i) {
       const std::string k = "charge.ball_classes[" + std::to_string(i) + "]";
-      c.positive(k + ".diameter_m", b.classes[i].diameter_m, "m");
-      c.positive(k + ".mass_fraction", b.classes[i].mass_fraction, "");
+      if (!(b.classes[i].diameter_m > 0) || !std::isfinite(b.classes[i].diameter_m))
+        c.fail(k + ".diameter_m", Checker::num(b.classes[i].diameter_m) + " m is not allowed; allowed: a finite value > 0 m");
+      if (!(b.classes[i].mass_fraction > 0) || !std::isfinite(b.classes[i].mass_fraction))
+        c.fail(k + ".mass_fraction", Checker::num(b.classes[i].mass_fraction) + " is not allowed; allowed: a finite value > 0");
     }
     double sum = 0;
     for (const auto& bc : b.classes) sum += bc.mass_fraction;
     if (std::abs(sum - 1.0) > 1e-6)
       c.fail("charge.ball_classes", "the mass fractions sum to " + Checker::num(sum) + "; allowed: fractions that sum to 1 (within 1e-6)");
-  } else {
-    c.positive("charge.ball_diameter_min_m", b.diameter_min_m, "m");
-    if (!(b.diameter_max_m >= b.diameter_min_m) || !std::isfinite(b.diameter_max_m))
-      c.fail("charge.ball_diameter_max_m", Checker::num(b.diameter_max_m) + " m is below ball_diameter_min_m (" +
-                                               Checker::num(b.diameter_min_m) + " m); allowed: a maximum diameter >= the minimum, " +
-                                               Checker::num(b.diameter_min_m) + " m");
+  } else if (!(b.diameter_max_m >= b.diameter_min_m)) {
+    c.fail("charge.ball_diameter_max_m", Checker::num(b.diameter_max_m) + " m is below ball_diameter_min_m (" +
+                                             Checker::num(b.diameter_min_m) + " m); allowed: a maximum diameter >= the minimum, " +
+                                             Checker::num(b.diameter_min_m) + " m");
   }
   if (b.largest_diameter_m() > 0.25 * m.radius_m)
     c.fail(b.use_classes ? "charge.ball_classes" : "charge.ball_diameter_max_m",
            "a ball of " + Checker::num(b.largest_diameter_m()) + " m is too large for a mill of radius " +
                Checker::num(m.radius_m) + " m; allowed: diameter <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
+  if (s.coal.present && s.coal.radius_m > 0.25 * m.radius_m)
+    c.fail("charge.coal.radius_m", "coal of radius " + Checker::num(s.coal.radius_m) + " m is too large for a mill of radius " +
+                                       Checker::num(m.radius_m) + " m; allowed: radius <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
+}
 
-  if (s.coal.present) {
-    c.at_least("charge.coal.fill_pct", 100 * s.coal.fill_fraction, 0.0, "%");
-    c.positive("charge.coal.radius_m", s.coal.radius_m, "m");
-    c.positive("charge.coal.density_kg_m3", s.coal.density_kg_m3, "kg/m^3");
-    c.range("charge.coal.bed_porosity", s.coal.bed_porosity, 0.0, 0.9, "");
-    if (s.coal.radius_m > 0.25 * m.radius_m)
-      c.fail("charge.coal.radius_m", "coal of radius " + Checker::num(s.coal.radius_m) + " m is too large for a mill of radius " +
-                                         Checker::num(m.radius_m) + " m; allowed: radius <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
-  }
-
-  // The static bed must stay below the mill axis (the theory and the charge builder assume it).
+/// The static bed must stay below the mill axis (the theory and the charge builder assume it).
+void check_bed_below_axis(const Scene& s, const Checker& c) {
+  const auto& b = s.balls;
+  const auto& m = s.mill;
   if (b.bulk_volume_m3() > 0.5 * m.volume_m3())
     c.fail("charge.ball_load_kg", Checker::num(b.load_kg) + " kg of balls fill " +
                                       Checker::num(100 * b.bulk_volume_m3() / m.volume_m3()) +
@@ -181,81 +175,56 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
                                          Checker::num(bed.surface_z_m) + " m, above the mill axis; allowed: 0 <= fill_pct <= " +
                                          Checker::num(100 * max_fill_below_axis(s)) + " %");
   }
+}
 
-  for (int i = 0; i < kPairTypeCount; ++i) {
-    const std::string k = std::string("contact.") + pair_type_name(static_cast<PairType>(i));
-    const auto& p = s.contact.pairs[i];
-    c.range(k + ".friction", p.friction, 0.0, 1000.0, "");
-    c.range(k + ".restitution", p.restitution, 0.0, 1.0, "");
-    c.range(k + ".rolling_friction_m", p.rolling_friction_m, 0.0, 10.0, "m");
-  }
-
-  const auto& e = s.engine;
-  c.at_least("engine.dt_s", e.dt_s, 0.0, "s (0 = automatic)");
-  if (e.dt_s > 0.05) c.fail("engine.dt_s", Checker::num(e.dt_s) + " s is far too large; allowed: 0 (automatic) or <= 0.05 s");
-  c.range("engine.bullet.solver_iterations", e.bullet.solver_iterations, 0, 10000, "(0 = automatic)");
-  c.range("engine.bullet.split_penetration_threshold_m", e.bullet.split_penetration_threshold_m, -1.0, 0.0, "m");
-  c.at_least("engine.bullet.restitution_velocity_threshold_m_s", e.bullet.restitution_velocity_threshold_m_s, 0.0, "m/s");
-  c.range("engine.bullet.contact_breaking_threshold_m", e.bullet.contact_breaking_threshold_m, 0.0, 0.1, "m");
-  c.range("engine.bullet.dbvt_margin_m", e.bullet.dbvt_margin_m, 0.0, 0.1, "m");
-  c.range("engine.bullet.erp", e.bullet.erp, 0.0, 1.0, "");
-  c.range("engine.bullet.split_turn_erp", e.bullet.split_turn_erp, 0.0, 1.0, "");
-  c.range("engine.bullet.linear_slop_m", e.bullet.linear_slop_m, 0.0, 0.01, "m");
-  c.range("engine.bullet.friction_directions", e.bullet.friction_directions, 1, 2, "");
-  c.range("engine.bullet.shell_segments", e.bullet.shell_segments, 1, std::max(1, m.shell_staves), "");
-  c.positive("engine.dem.contact_time_s", e.dem.contact_time_s, "s");
-  c.at_least("engine.dem.stiffness_N_m", e.dem.stiffness_N_m, 0.0, "N/m (0 = from contact_time_s)");
-  c.range("engine.dem.tangential_ratio", e.dem.tangential_ratio, 0.0, 1.0, "");
-  c.range("engine.dem.dt_fraction", e.dem.dt_fraction, 1e-4, 0.5, "");
-  c.range("engine.dem.threads", e.dem.threads, 0, 256, "");
-  c.range("engine.dem.skin_m", e.dem.skin_m, 0.0, 0.5 * m.radius_m, "m");
-
+void check_run(const Scene& s, const Checker& c) {
   const auto& r = s.run;
-  c.positive("run.slice_length_m", r.slice_length_m, "m");
-  const double d_max = std::max(b.largest_diameter_m(), s.coal.present ? 2 * s.coal.radius_m : 0.0);
+  const auto& e = s.engine;
+  c.at_most("engine.bullet.shell_segments", e.bullet.shell_segments, std::max(1, s.mill.shell_staves), "mill.shell_staves");
+  c.at_most("engine.dem.skin_m", e.dem.skin_m, 0.5 * s.mill.radius_m, "mill.radius_m / 2");
+  const double d_max = std::max(s.balls.largest_diameter_m(), s.coal.present ? 2 * s.coal.radius_m : 0.0);
   if (r.slice_length_m < 1.5 * d_max)
     c.fail("run.slice_length_m", Checker::num(r.slice_length_m) + " m is too thin for the largest particle (" +
                                      Checker::num(d_max) + " m); allowed: >= 1.5 x its diameter = " + Checker::num(1.5 * d_max) + " m");
-  if (r.slice_length_m > m.length_m)
-    c.fail("run.slice_length_m", Checker::num(r.slice_length_m) + " m is longer than the mill (" + Checker::num(m.length_m) +
+  if (r.slice_length_m > s.mill.length_m)
+    c.fail("run.slice_length_m", Checker::num(r.slice_length_m) + " m is longer than the mill (" + Checker::num(s.mill.length_m) +
                                      " m); allowed: <= mill.length_m");
-  c.at_least("run.settle_s", r.settle_s, 0.0, "s");
-  c.at_least("run.duration_s", r.duration_s, 0.0, "s");
-  c.range("run.startup_s", r.startup_s, 0.0, r.duration_s, "s");
-  if (!(r.spinup_s >= 0 && r.spinup_s <= r.startup_s))
-    c.fail("run.spinup_s", Checker::num(r.spinup_s) + " s is out of range; allowed: 0 <= value <= run.startup_s = " + Checker::num(r.startup_s) +
-                               " s (statistics start after the spin-up; set run.spinup_s too, e.g. both 0)");
-  c.range("run.max_overlap_rel", r.max_overlap_rel, 1e-3, 1.0, "");
-  c.range("run.max_particles", r.max_particles, 1.0, 1e9, "particles");
-  c.range("run.max_steps", r.max_steps, 1.0, 1e13, "steps");
+  c.at_most("run.startup_s", r.startup_s, r.duration_s, "run.duration_s");
+  c.at_most("run.spinup_s", r.spinup_s, r.startup_s, "run.startup_s",
+            " (statistics start after the spin-up; set run.spinup_s too, e.g. both 0)");
+}
 
-  const auto& o = s.outputs;
-  c.positive("outputs.timeseries_every_s", o.timeseries_every_s, "s");
-  c.at_least("outputs.frames_every_s", o.frames_every_s, 0.0, "s (0 = no frames)");
-  if (o.snapshots.enabled) {
-    c.positive("outputs.snapshots.every_s", o.snapshots.every_s, "s");
-    c.range("outputs.snapshots.width_px", o.snapshots.width_px, 16, 8192, "px");
-    c.range("outputs.snapshots.height_px", o.snapshots.height_px, 16, 8192, "px");
-    if (o.snapshots.color != "species" && o.snapshots.color != "speed")
-      c.fail("outputs.snapshots.color", "'" + o.snapshots.color + "' is not a colouring; allowed: \"species\" or \"speed\"");
-    c.at_least("outputs.snapshots.slab_m", o.snapshots.slab_m, 0.0, "m (0 = all particles)");
-  }
-
-  // The work the scene implies, before anything is built.
+/// The work the scene implies, before anything is built.
+void check_size(const Scene& s, const Checker& c) {
+  const auto& r = s.run;
   const SceneSize size = estimate_scene_size(s);
   if (!(size.particles() <= r.max_particles)) {
     const bool coal_most = size.coal > size.balls;
-    c.fail(coal_most ? "charge.coal.radius_m" : b.use_classes ? "charge.ball_classes" : "charge.ball_diameter_min_m",
+    c.fail(coal_most ? "charge.coal.radius_m" : s.balls.use_classes ? "charge.ball_classes" : "charge.ball_diameter_min_m",
            "the scene implies about " + Checker::num(size.particles()) + " particles (" + Checker::num(size.balls) + " balls, " +
-               Checker::num(size.coal) + " coal) and about " + Checker::num(size.memory_bytes(e.kind) / 1e9) + " GB of memory with the " +
-               engine_kind_name(e.kind) + " engine; allowed: at most run.max_particles = " + Checker::num(r.max_particles) +
+               Checker::num(size.coal) + " coal) and about " + Checker::num(size.memory_bytes(s.engine.kind) / 1e9) + " GB of memory with the " +
+               engine_kind_name(s.engine.kind) + " engine; allowed: at most run.max_particles = " + Checker::num(r.max_particles) +
                " particles (raise run.max_particles if you mean it)");
   }
   if (!(size.lattice_sites <= kLatticeSitesPerParticle * r.max_particles))
     c.fail("mill.radius_m", "the charge builder's initial packing would scan about " + Checker::num(size.lattice_sites) +
-                                " lattice sites in a mill of radius " + Checker::num(m.radius_m) + " m; allowed: at most " +
+                                " lattice sites in a mill of radius " + Checker::num(s.mill.radius_m) + " m; allowed: at most " +
                                 Checker::num(kLatticeSitesPerParticle) + " x run.max_particles = " +
                                 Checker::num(kLatticeSitesPerParticle * r.max_particles) + " (a smaller mill or larger particles)");
+}
+
+}  // namespace
+
+void validate_scene(const Scene& s, const KeyLocator& where) {
+  const Checker c{where};
+  // Each key's own range first ([run] leads the schema: gravity turns a fraction of critical speed into
+  // rad/s, so a bad g must not be blamed on the mill speed), then the checks that relate keys.
+  check_key_ranges(s, c);
+  check_liner(s, c);
+  check_balls(s, c);
+  check_bed_below_axis(s, c);
+  check_run(s, c);
+  check_size(s, c);
 }
 
 }  // namespace millsim

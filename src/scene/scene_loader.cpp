@@ -4,12 +4,13 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <numbers>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "scene/scene_schema.h"
 #include "scene/toml_guard.h"
 #include "util/error.h"
 
@@ -200,7 +201,8 @@ struct Context {
   std::map<std::string, std::string> located;  // dotted key -> "file:line"
 };
 
-/// Reads one table; remembers every key asked for, so that finish() can refuse the others.
+/// Reads one table; remembers every key asked for, so that finish() can refuse the others. Each read
+/// returns nothing when the key is absent and refuses a value of the wrong type.
 class Reader {
  public:
   Reader(const toml::table* t, std::string path, Context& ctx) : t_(t), path_(std::move(path)), ctx_(ctx) {}
@@ -218,14 +220,13 @@ class Reader {
     return ctx_.top_name;
   }
 
-  std::optional<double> number(const char* key, const char* unit) {
+  std::optional<double> number(const char* key, const std::string& expected) {
     const toml::node* n = node(key);
     if (!n) return std::nullopt;
     if (auto d = n->value_exact<double>()) return *d;
     if (auto i = n->value_exact<int64_t>()) return static_cast<double>(*i);
-    type_error(key, std::string("a number (") + unit + ")", *n);
+    type_error(key, expected, *n);
   }
-  double number(const char* key, double def, const char* unit) { return number(key, unit).value_or(def); }
 
   /// An integer of the full TOML range (64 bits).
   std::optional<int64_t> integer64(const char* key) {
@@ -235,9 +236,9 @@ class Reader {
     type_error(key, "an integer", *n);
   }
   /// An integer that fits an int (every int setting of a scene): 4294967332 is refused, not cut to 36.
-  int integer(const char* key, int def) {
+  std::optional<int> integer(const char* key) {
     const auto v = integer64(key);
-    if (!v) return def;
+    if (!v) return std::nullopt;
     if (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max())
       fail_at(where(key), dotted(key), std::to_string(*v) + " does not fit an int; allowed: an integer from " +
                                            std::to_string(std::numeric_limits<int>::min()) + " to " +
@@ -245,31 +246,24 @@ class Reader {
     return static_cast<int>(*v);
   }
 
-  bool boolean(const char* key, bool def) {
+  std::optional<bool> boolean(const char* key) {
     const toml::node* n = node(key);
-    if (!n) return def;
+    if (!n) return std::nullopt;
     if (auto b = n->value_exact<bool>()) return *b;
     type_error(key, "true or false", *n);
   }
 
-  std::string string(const char* key, const std::string& def, std::initializer_list<const char*> allowed) {
+  /// A string; with `choices`, one of them ("'x' is not allowed; allowed: "a", "b"" otherwise).
+  std::optional<std::string> string(const char* key, const std::string& expected, const std::vector<std::string>& choices,
+                                    const std::string& allowed) {
     const toml::node* n = node(key);
-    if (!n) return def;
+    if (!n) return std::nullopt;
     auto s = n->value_exact<std::string>();
-    std::string list;
-    for (const char* a : allowed) list += (list.empty() ? "\"" : ", \"") + std::string(a) + "\"";
-    if (!s) type_error(key, "a string, one of " + list, *n);
-    for (const char* a : allowed)
+    if (!s) type_error(key, expected, *n);
+    if (choices.empty()) return *s;
+    for (const auto& a : choices)
       if (*s == a) return *s;
-    fail_at(where(key), dotted(key), "'" + *s + "' is not allowed; allowed: " + list);
-  }
-
-  std::string any_string(const char* key, const std::string& def) {
-    const toml::node* n = node(key);
-    if (!n) return def;
-    auto v = n->value_exact<std::string>();
-    if (!v) type_error(key, "a string", *n);
-    return *v;
+    fail_at(where(key), dotted(key), "'" + *s + "' is not allowed; allowed: " + allowed);
   }
 
   Reader table(const char* key) {
@@ -321,176 +315,124 @@ class Reader {
   std::set<std::string> known_;
 };
 
-void read_pair(Reader& contact, const char* name, PairCoefficients& p) {
-  Reader r = contact.table(name);
-  p.friction = r.number("friction", p.friction, "1");
-  p.restitution = r.number("restitution", p.restitution, "1");
-  p.rolling_friction_m = r.number("rolling_friction_m", p.rolling_friction_m, "m");
-  r.finish();
+/// The Readers of a scene's sections (scene_schema.h), each made from its parent's on first use.
+class SectionReaders {
+ public:
+  SectionReaders(const toml::table& root, Context& ctx) {
+    readers_.emplace("", std::make_unique<Reader>(&root, "", ctx));
+    order_.push_back("");
+  }
+  Reader& at(const std::string& path) {
+    auto it = readers_.find(path);
+    if (it != readers_.end()) return *it->second;
+    const auto dot = path.rfind('.');
+    Reader& parent = at(dot == std::string::npos ? std::string() : path.substr(0, dot));
+    const std::string name = dot == std::string::npos ? path : path.substr(dot + 1);
+    auto r = std::make_unique<Reader>(parent.table(name.c_str()));
+    Reader& ref = *r;
+    readers_.emplace(path, std::move(r));
+    order_.push_back(path);
+    return ref;
+  }
+  /// Refuses the keys no section asked for, each section's before its parent's.
+  void finish() const {
+    for (auto it = order_.rbegin(); it != order_.rend(); ++it) readers_.at(*it)->finish();
+  }
+
+ private:
+  std::map<std::string, std::unique_ptr<Reader>> readers_;
+  std::vector<std::string> order_;  // creation order: parents before children
+};
+
+/// charge.ball_classes = [{diameter_m = ..., mass_fraction = ...}, ...]: replaces the uniform range.
+void read_ball_classes(Reader& charge, Scene& s, Context& ctx) {
+  const toml::array* classes = charge.array("ball_classes");
+  if (!classes) return;
+  if (charge.has("ball_diameter_min_m") || charge.has("ball_diameter_max_m"))
+    fail_at(charge.where("ball_classes"), "charge.ball_classes",
+            "given together with ball_diameter_min_m/max_m; allowed: either a uniform range or classes");
+  s.balls.use_classes = true;
+  s.balls.classes.clear();
+  for (size_t i = 0; i < classes->size(); ++i) {
+    const toml::node& n = *classes->get(i);
+    const std::string k = "charge.ball_classes[" + std::to_string(i) + "]";
+    if (!n.is_table()) fail_at(location(n.source()), k, "expected {diameter_m = ..., mass_fraction = ...}");
+    Reader c(n.as_table(), k, ctx);
+    auto d = c.number("diameter_m", "a number (m)");
+    auto f = c.number("mass_fraction", "a number (1)");
+    if (!d || !f) fail_at(location(n.source()), k, "needs both diameter_m and mass_fraction");
+    c.finish();
+    s.balls.classes.push_back(BallClass{*d, *f});
+  }
 }
 
+/// run.seed: any integer >= 0 of 64 bits.
+std::optional<KeyValue> read_seed(Reader& r, const SceneKey& k) {
+  const auto seed = r.integer64(k.key.c_str());
+  if (!seed) return std::nullopt;
+  if (*seed < 0) fail_at(r.where(k.key.c_str()), k.dotted(), std::to_string(*seed) + " is negative; allowed: an integer >= 0");
+  return KeyValue(*seed);
+}
+
+/// The value of one key of the table as the file gives it (type checked), or nothing when it is absent.
+std::optional<KeyValue> read_value(Reader& r, const SceneKey& k) {
+  const char* name = k.key.c_str();
+  switch (k.type) {
+    case KeyType::Number:
+      if (auto d = r.number(name, k.expected())) return KeyValue(*d);
+      return std::nullopt;
+    case KeyType::Integer:
+      if (auto i = r.integer(name)) return KeyValue(std::int64_t(*i));
+      return std::nullopt;
+    case KeyType::Seed: return read_seed(r, k);
+    case KeyType::Boolean:
+      if (auto b = r.boolean(name)) return KeyValue(*b);
+      return std::nullopt;
+    case KeyType::Choice:
+    case KeyType::Text:
+      if (auto s = r.string(name, k.expected(), k.choices, k.allowed())) return KeyValue(*s);
+      return std::nullopt;
+    case KeyType::BallClasses:
+    case KeyType::Include: break;
+  }
+  return std::nullopt;
+}
+
+/// Reads one key of the table into the scene; a key that replaces another (diameter_m for radius_m) is
+/// refused next to it and located under that key's name.
+void read_key(Reader& r, const SceneKey& k, Scene& s, Context& ctx) {
+  if (k.type == KeyType::BallClasses) return read_ball_classes(r, s, ctx);
+  if (k.type == KeyType::Include) return;  // resolved by load_tree before the keys are read
+  const char* name = k.key.c_str();
+  if (!k.alternative_to.empty()) {
+    const std::string other = k.alternative_to.substr(k.alternative_to.rfind('.') + 1);
+    if (r.has(other.c_str()) && r.has(name))
+      fail_at(r.where(name), k.dotted(), "both " + other + " and " + k.key + " are given; allowed: one of them");
+  }
+  const auto v = read_value(r, k);
+  if (!v) {
+    if (k.required) fail_at(r.where(name), k.dotted(), "missing; allowed: " + k.allowed() + " (" + k.meaning + ")");
+    return;
+  }
+  k.set(s, *v);
+  if (!k.alternative_to.empty()) r.locate(name, k.alternative_to);
+}
+
+/// The scene the merged tree gives: every key of the table in its order, optional sections only when given,
+/// then any key the table does not know refused.
 Scene read_scene(const toml::table& root, Context& ctx) {
   Scene s = default_scene();
-  Reader top(&root, "", ctx);
-  s.title = top.any_string("title", "");
-
-  // [run] first: gravity is needed to turn a fraction of critical speed into rad/s.
-  Reader run = top.table("run");
-  s.run.slice_length_m = run.number("slice_length_m", s.run.slice_length_m, "m");
-  s.run.settle_s = run.number("settle_s", s.run.settle_s, "s");
-  s.run.spinup_s = run.number("spinup_s", s.run.spinup_s, "s");
-  s.run.startup_s = run.number("startup_s", s.run.startup_s, "s");
-  s.run.duration_s = run.number("duration_s", s.run.duration_s, "s");
-  {
-    const int64_t seed = run.integer64("seed").value_or(static_cast<int64_t>(s.run.seed));
-    if (seed < 0) fail_at(run.where("seed"), "run.seed", std::to_string(seed) + " is negative; allowed: an integer >= 0");
-    s.run.seed = static_cast<uint64_t>(seed);
+  SectionReaders readers(root, ctx);
+  std::set<std::string> absent;  // optional sections the file does not give: their keys are not read
+  for (const SceneSection& sec : scene_sections()) {
+    Reader& r = readers.at(sec.path);  // every section is asked for, so that finish() knows it
+    if (!sec.on_present) continue;
+    if (r.present()) sec.on_present(s);
+    else absent.insert(sec.path);
   }
-  s.run.gravity_m_s2 = run.number("gravity_m_s2", s.run.gravity_m_s2, "m/s^2");
-  s.run.on_health = run.string("on_health", "stop", {"stop", "warn"}) == "warn" ? HealthAction::Warn : HealthAction::Stop;
-  s.run.max_overlap_rel = run.number("max_overlap_rel", s.run.max_overlap_rel, "1");
-  s.run.max_particles = run.number("max_particles", s.run.max_particles, "particles");
-  s.run.max_steps = run.number("max_steps", s.run.max_steps, "steps");
-  run.finish();
-
-  // [mill]
-  Reader mill = top.table("mill");
-  if (mill.has("radius_m") && mill.has("diameter_m"))
-    fail_at(mill.where("diameter_m"), "mill.diameter_m", "both radius_m and diameter_m are given; allowed: one of them");
-  if (auto r = mill.number("radius_m", "m")) s.mill.radius_m = *r;
-  if (auto d = mill.number("diameter_m", "m")) {
-    s.mill.radius_m = 0.5 * *d;
-    mill.locate("diameter_m", "mill.radius_m");
-  }
-  s.mill.length_m = mill.number("length_m", s.mill.length_m, "m");
-  if (mill.has("speed_rpm") && mill.has("speed_frac_critical"))
-    fail_at(mill.where("speed_frac_critical"), "mill.speed_frac_critical",
-            "both speed_rpm and speed_frac_critical are given; allowed: one of them");
-  if (auto rpm = mill.number("speed_rpm", "r/min")) s.mill.speed_rad_s = *rpm * 2 * std::numbers::pi / 60;
-  if (auto f = mill.number("speed_frac_critical", "1")) {
-    s.mill.speed_rad_s = *f * s.mill.critical_speed_rad_s(s.run.gravity_m_s2);
-    mill.locate("speed_frac_critical", "mill.speed_rpm");
-  }
-  s.mill.shell_staves = static_cast<int>(mill.integer("shell_staves", s.mill.shell_staves));
-  s.mill.stave_thickness_m = mill.number("stave_thickness_m", s.mill.stave_thickness_m, "m");
-  {
-    Reader liner = mill.table("liner");
-    s.mill.liner.lifters = static_cast<int>(liner.integer("lifters", s.mill.liner.lifters));
-    s.mill.liner.lifter_height_m = liner.number("lifter_height_m", s.mill.liner.lifter_height_m, "m");
-    s.mill.liner.lifter_width_m = liner.number("lifter_width_m", s.mill.liner.lifter_width_m, "m");
-    liner.finish();
-  }
-  mill.finish();
-
-  // [charge]
-  Reader charge = top.table("charge");
-  s.balls.load_kg = charge.number("ball_load_kg", s.balls.load_kg, "kg");
-  s.balls.density_kg_m3 = charge.number("ball_density_kg_m3", s.balls.density_kg_m3, "kg/m^3");
-  s.balls.bed_porosity = charge.number("ball_bed_porosity", s.balls.bed_porosity, "1");
-  s.balls.diameter_min_m = charge.number("ball_diameter_min_m", s.balls.diameter_min_m, "m");
-  s.balls.diameter_max_m = charge.number("ball_diameter_max_m", s.balls.diameter_max_m, "m");
-  if (const toml::array* classes = charge.array("ball_classes")) {
-    if (charge.has("ball_diameter_min_m") || charge.has("ball_diameter_max_m"))
-      fail_at(charge.where("ball_classes"), "charge.ball_classes",
-              "given together with ball_diameter_min_m/max_m; allowed: either a uniform range or classes");
-    s.balls.use_classes = true;
-    s.balls.classes.clear();
-    for (size_t i = 0; i < classes->size(); ++i) {
-      const toml::node& n = *classes->get(i);
-      const std::string k = "charge.ball_classes[" + std::to_string(i) + "]";
-      if (!n.is_table()) fail_at(location(n.source()), k, "expected {diameter_m = ..., mass_fraction = ...}");
-      Reader c(n.as_table(), k, ctx);
-      BallClass bc;
-      auto d = c.number("diameter_m", "m");
-      auto f = c.number("mass_fraction", "1");
-      if (!d || !f) fail_at(location(n.source()), k, "needs both diameter_m and mass_fraction");
-      bc.diameter_m = *d;
-      bc.mass_fraction = *f;
-      c.finish();
-      s.balls.classes.push_back(bc);
-    }
-  }
-  {
-    Reader coal = charge.table("coal");
-    if (coal.present()) {
-      s.coal.present = true;
-      auto fill = coal.number("fill_pct", "%");
-      if (!fill) fail_at(coal.where("fill_pct"), "charge.coal.fill_pct", "missing; allowed: the fill level in percent, Eq. (1)");
-      s.coal.fill_fraction = *fill / 100.0;
-      s.coal.radius_m = coal.number("radius_m", s.coal.radius_m, "m");
-      s.coal.density_kg_m3 = coal.number("density_kg_m3", s.coal.density_kg_m3, "kg/m^3");
-      s.coal.bed_porosity = coal.number("bed_porosity", s.coal.bed_porosity, "1");
-    }
-    coal.finish();
-  }
-  charge.finish();
-
-  // [contact.<pair>]
-  Reader contact = top.table("contact");
-  for (int i = 0; i < kPairTypeCount; ++i) read_pair(contact, pair_type_name(static_cast<PairType>(i)), s.contact.pairs[i]);
-  contact.finish();
-
-  // [engine]
-  Reader engine = top.table("engine");
-  s.engine.kind = engine.string("kind", "bullet", {"bullet", "dem"}) == "dem" ? EngineKind::Dem : EngineKind::Bullet;
-  s.engine.dt_s = engine.number("dt_s", s.engine.dt_s, "s");
-  {
-    Reader b = engine.table("bullet");
-    auto& bs = s.engine.bullet;
-    bs.solver_iterations = static_cast<int>(b.integer("solver_iterations", bs.solver_iterations));
-    bs.split_penetration_threshold_m = b.number("split_penetration_threshold_m", bs.split_penetration_threshold_m, "m");
-    bs.restitution_velocity_threshold_m_s =
-        b.number("restitution_velocity_threshold_m_s", bs.restitution_velocity_threshold_m_s, "m/s");
-    bs.contact_breaking_threshold_m = b.number("contact_breaking_threshold_m", bs.contact_breaking_threshold_m, "m");
-    bs.dbvt_margin_m = b.number("dbvt_margin_m", bs.dbvt_margin_m, "m");
-    bs.erp = b.number("erp", bs.erp, "1");
-    bs.split_turn_erp = b.number("split_turn_erp", bs.split_turn_erp, "1");
-    bs.linear_slop_m = b.number("linear_slop_m", bs.linear_slop_m, "m");
-    bs.wall_speculative = b.boolean("wall_speculative", bs.wall_speculative);
-    bs.friction_directions = static_cast<int>(b.integer("friction_directions", bs.friction_directions));
-    bs.broadphase = b.string("broadphase", bs.broadphase, {"sap", "dbvt"});
-    bs.shell_segments = static_cast<int>(b.integer("shell_segments", bs.shell_segments));
-    bs.drum_velocity = b.string("drum_velocity", bs.drum_velocity, {"exact", "derived"});
-    b.finish();
-    Reader d = engine.table("dem");
-    auto& ds = s.engine.dem;
-    ds.contact_time_s = d.number("contact_time_s", ds.contact_time_s, "s");
-    ds.stiffness_N_m = d.number("stiffness_N_m", ds.stiffness_N_m, "N/m");
-    ds.tangential_ratio = d.number("tangential_ratio", ds.tangential_ratio, "1");
-    ds.dt_fraction = d.number("dt_fraction", ds.dt_fraction, "1");
-    ds.allow_unstable_dt = d.boolean("allow_unstable_dt", ds.allow_unstable_dt);
-    ds.threads = static_cast<int>(d.integer("threads", ds.threads));
-    ds.skin_m = d.number("skin_m", ds.skin_m, "m");
-    d.finish();
-  }
-  engine.finish();
-
-  // [outputs]
-  Reader out = top.table("outputs");
-  auto& o = s.outputs;
-  o.timeseries_every_s = out.number("timeseries_every_s", o.timeseries_every_s, "s");
-  o.frames_every_s = out.number("frames_every_s", o.frames_every_s, "s");
-  o.vtk = out.boolean("vtk", o.vtk);
-  o.tracker = out.boolean("tracker", o.tracker);
-  o.profile = out.boolean("profile", o.profile);
-  o.shell_impacts = out.boolean("shell_impacts", o.shell_impacts);
-  o.shell_sensor = out.boolean("shell_sensor", o.shell_sensor);
-  {
-    Reader snap = out.table("snapshots");
-    if (snap.present()) {
-      auto& sn = o.snapshots;
-      sn.enabled = snap.boolean("enabled", true);
-      sn.every_s = snap.number("every_s", sn.every_s, "s");
-      sn.width_px = static_cast<int>(snap.integer("width_px", sn.width_px));
-      sn.height_px = static_cast<int>(snap.integer("height_px", sn.height_px));
-      sn.color = snap.string("color", sn.color, {"species", "speed"});
-      sn.slab_m = snap.number("slab_m", sn.slab_m, "m");
-      sn.caption = snap.boolean("caption", sn.caption);
-    }
-    snap.finish();
-  }
-  out.finish();
-  top.finish();
+  for (const SceneKey& k : scene_keys())
+    if (!absent.count(k.section)) read_key(readers.at(k.section), k, s, ctx);
+  readers.finish();
   return s;
 }
 
