@@ -1,4 +1,4 @@
-// millsim charge SCENE [--out DIR]  and  millsim check SCENE
+// millsim charge SCENE [--out DIR], millsim check SCENE and millsim keys [--markdown]
 #include <iostream>
 
 #include "app/cli_util.h"
@@ -6,6 +6,7 @@
 #include "charge/charge.h"
 #include "report/charge_report.h"
 #include "scene/scene_loader.h"
+#include "scene/scene_schema.h"
 #include "util/error.h"
 #include "util/output.h"
 
@@ -62,7 +63,27 @@ int cmd_check(int argc, char** argv) {
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
   const Scene scene = scene_from(r, argv[0]);
-  std::cout << "# " << scene.source_path << ": valid\n" << scene.resolved_toml << "\n";
+  std::cout << "# " << scene.source_path << ": valid\n"
+            << "# every key the scene uses, resolved (includes, defaults and --set applied), with its unit and where it was set\n"
+            << resolved_scene_keys(scene);
+  return 0;
+}
+
+int cmd_keys(int argc, char** argv) {
+  cxxopts::Options opts(argv[0], "Print the reference of every scene key: type, default, unit, allowed values, meaning.");
+  opts.add_options()("markdown", "print it as the markdown table of README.md (\"Scene files\")")("h,help", "print this help");
+  auto r = parse_or_throw(opts, argc, argv);
+  if (handle_help(opts, r)) return 0;
+  if (r.count("markdown")) {
+    std::cout << scene_keys_markdown();
+    return 0;
+  }
+  for (const SceneKey& k : scene_keys()) {
+    std::string def = k.required ? "required" : k.get ? format_value(k, k.def) + (k.unit_suffix()) : k.def_note;
+    if (k.get && !k.def_note.empty()) def += " (" + k.def_note + ")";
+    std::cout << k.dotted() << " = " << def << "\n    " << key_type_name(k.type) << "; allowed: " << k.allowed()
+              << (k.limits.empty() ? "" : "; " + k.limits) << "\n    " << k.meaning << "\n";
+  }
   return 0;
 }
 

@@ -19,6 +19,7 @@ const std::vector<Command>& commands();
 int cmd_theory(int argc, char** argv);
 int cmd_charge(int argc, char** argv);
 int cmd_check(int argc, char** argv);
+int cmd_keys(int argc, char** argv);
 int cmd_run(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 int cmd_render(int argc, char** argv);
