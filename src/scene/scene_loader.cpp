@@ -41,18 +41,24 @@ toml::table parse_text(const std::string& text, const std::string& name) {
 }
 
 /// Keys that say the same thing two ways: a file that sets one replaces the other inherited from its base.
-const std::vector<std::vector<std::string>> kAlternatives = {
-    {"radius_m", "diameter_m"},
-    {"speed_rpm", "speed_frac_critical"},
-    {"ball_classes", "ball_diameter_min_m"},
-    {"ball_classes", "ball_diameter_max_m"},
-};
+/// The schema's alternatives (diameter_m for radius_m, ...), and ball_classes for the uniform range.
+const std::vector<std::vector<std::string>>& alternatives() {
+  static const std::vector<std::vector<std::string>> groups = [] {
+    std::vector<std::vector<std::string>> g;
+    for (const SceneKey& k : scene_keys())
+      if (!k.alternative_to.empty()) g.push_back({k.alternative_to.substr(k.alternative_to.rfind('.') + 1), k.key});
+    g.push_back({"ball_classes", "ball_diameter_min_m"});
+    g.push_back({"ball_classes", "ball_diameter_max_m"});
+    return g;
+  }();
+  return groups;
+}
 
 /// Moves every node of `src` into `dst` (moving keeps each node's source location); tables merge
 /// recursively, anything else replaces.
 void merge_into(toml::table& dst, toml::table&& src) {
   for (auto&& [k, v] : src) {
-    for (const auto& group : kAlternatives)
+    for (const auto& group : alternatives())
       for (const auto& a : group)
         if (a == k.str())
           for (const auto& b : group)
@@ -186,7 +192,7 @@ void apply_override(toml::table& root, const std::string& kv) {
   toml::node* v = parsed.get("v");
   // An override of one of two alternative keys replaces the other (--set mill.speed_rpm=... over a file
   // that gives speed_frac_critical).
-  for (const auto& group : kAlternatives)
+  for (const auto& group : alternatives())
     for (const auto& k : group)
       if (k == parts.back())
         for (const auto& other : group)
