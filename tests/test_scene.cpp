@@ -191,7 +191,7 @@ TEST_SUITE("scene") {
       if (k.section == "charge.coal") sets.push_back("charge.coal.fill_pct=5");
       if (k.section == "mill.liner")
         sets.insert(sets.end(), {"mill.liner.lifters=12", "mill.liner.lifter_height_m=0.1", "mill.liner.lifter_width_m=0.1"});
-      sets.push_back(k.dotted() + "=" + format_value(k, v));
+      sets.push_back(k.dotted() + "=" + format_value(v));
       Scene s;
       try {
         s = load_scene_text("", "all.toml", sets);

@@ -79,7 +79,7 @@ int cmd_keys(int argc, char** argv) {
     return 0;
   }
   for (const SceneKey& k : scene_keys()) {
-    std::string def = k.required ? "required" : k.get ? format_value(k, k.def) + (k.unit_suffix()) : k.def_note;
+    std::string def = k.required ? "required" : k.get ? format_value(k.def) + (k.unit_suffix()) : k.def_note;
     if (k.get && !k.def_note.empty()) def += " (" + k.def_note + ")";
     std::cout << k.dotted() << " = " << def << "\n    " << key_type_name(k.type) << "; allowed: " << k.allowed()
               << (k.limits.empty() ? "" : "; " + k.limits) << "\n    " << k.meaning << "\n";

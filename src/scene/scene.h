@@ -212,14 +212,16 @@ inline constexpr int kMaxStaves = 3600;                 ///< 0.1 deg per stave
 inline constexpr int kMaxLifters = 720;
 inline constexpr double kLatticeSitesPerParticle = 25;  ///< lattice sites the builder may scan per run.max_particles
 
-/// A scene with the documented defaults of every section and no coal (for tests and code-built scenes).
+/// A scene with the documented defaults of every section and no coal (for tests and code-built scenes):
+/// Scene{} named "default". The member initialisers above are the defaults of the key table
+/// (scene_schema.h, README "Scene files"); tests/test_scene.cpp checks that they agree.
 Scene default_scene();
 
 /// Maps a dotted scene key ("mill.radius_m") to where it was set ("scenes/x.toml:12"), for messages.
 using KeyLocator = std::function<std::string(const std::string& key)>;
 
-/// Checks every value of a scene against its allowed range and the cross-checks between them
-/// (bed below the axis, slice thicker than the largest ball, ...). Throws millsim::InputError with
+/// Checks every value of a scene against its allowed range in the key table (scene_schema.h), then the
+/// cross-checks between keys (bed below the axis, slice thicker than the largest ball, ...). Throws millsim::InputError with
 /// "where: key: what is wrong; allowed: ..." on the first violation. load_scene() calls it; code that
 /// builds a Scene by hand calls it too. Without a locator, keys are reported at "<scene>".
 void validate_scene(const Scene& s, const KeyLocator& where = {});

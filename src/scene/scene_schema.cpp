@@ -82,11 +82,10 @@ std::string exact_number(double v) {
 
 }  // namespace
 
-std::string format_value(const SceneKey& k, const KeyValue& v) {
+std::string format_value(const KeyValue& v) {
   if (const auto* d = std::get_if<double>(&v)) return format_key_number(*d);
   if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
   if (const auto* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
-  (void)k;
   return "\"" + std::get<std::string>(v) + "\"";
 }
 
@@ -463,7 +462,7 @@ std::string scene_keys_markdown() {
     if (k.required) def = "required";
     else if (k.type == KeyType::BallClasses || k.type == KeyType::Include) def = k.def_note;
     else {
-      def.append("`").append(format_value(k, k.def)).append("`");  // (not "`" + ...: GCC 12's -Wrestrict false positive)
+      def.append("`").append(format_value(k.def)).append("`");  // (not "`" + ...: GCC 12's -Wrestrict false positive)
       if (!k.def_note.empty()) def += " (" + k.def_note + ")";
     }
     std::string allowed = k.allowed();
@@ -494,7 +493,7 @@ std::string resolved_scene_keys(const Scene& s) {
       const KeyValue v = k.get(s);
       if (const auto* d = std::get_if<double>(&v)) value = exact_number(*d);
       else if (const auto* str = std::get_if<std::string>(&v)) value = toml_string(*str);
-      else value = format_value(k, v);
+      else value = format_value(v);
     }
     o << k.key << " = " << value << "  # ";
     if (!k.unit.empty() && k.unit != "1") o << k.unit << "; ";

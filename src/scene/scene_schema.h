@@ -52,7 +52,7 @@ struct SceneKey {
   KeyType type = KeyType::Number;
   std::string unit;      ///< SI unit ("m", "kg/m^3", "1" for a ratio, a count's noun: "staves"); "" if not numeric
   KeyValue def;          ///< default: the value the Scene struct's initialiser gives
-  std::string def_note;  ///< what the default means ("0 = automatic: 10, or 20 with coal"), or "" 
+  std::string def_note;  ///< what the default means ("automatic: 10, or 20 with coal"), or ""
   KeyRange range;        ///< Number, Integer and Seed keys
   std::vector<std::string> choices;  ///< Choice keys
   std::string meaning;   ///< one line
@@ -95,7 +95,7 @@ const SceneKey& scene_key(const std::string& dotted);
 /// A number as messages write it (6 significant digits: 1e+06, 0.4375).
 std::string format_key_number(double v);
 /// A value as the key table writes it: 1.75, 72, true, "sap".
-std::string format_value(const SceneKey& k, const KeyValue& v);
+std::string format_value(const KeyValue& v);
 
 /// The reference table of all keys as markdown (what `millsim keys` prints and README.md holds).
 std::string scene_keys_markdown();
