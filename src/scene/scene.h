@@ -78,10 +78,11 @@ struct CoalSpec {
   double bed_porosity = 0.40;    ///< void fraction of the coal bed. 1
 };
 
-/// Contact coefficients of one pair type.
+/// Contact coefficients of one pair type. The defaults follow common ball-mill DEM practice (Cleary 1998:
+/// e = 0.3, mu = 0.5 for steel on steel and steel on liner); they are the scene's documented defaults.
 struct PairCoefficients {
   double friction = 0.5;           ///< Coulomb sliding friction coefficient. 1
-  double restitution = 0.5;        ///< normal coefficient of restitution. 1
+  double restitution = 0.3;        ///< normal coefficient of restitution. 1
   double rolling_friction_m = 0.0; ///< rolling resistance lever arm (torque = mu_r_len * F_n). m
 };
 
@@ -93,8 +94,14 @@ PairType particle_pair(Species a, Species b);
 PairType wall_pair(Species s, WallKind w);
 
 struct ContactSpec {
-  /// Coefficients indexed by PairType.
-  std::array<PairCoefficients, kPairTypeCount> pairs{};
+  /// Coefficients indexed by PairType. End walls are frictionless because a slice stands for a long mill.
+  std::array<PairCoefficients, kPairTypeCount> pairs{{{0.5, 0.3, 0.0},    // ball_ball
+                                                      {0.5, 0.3, 0.0},    // ball_coal
+                                                      {0.5, 0.3, 0.0},    // coal_coal
+                                                      {0.5, 0.3, 0.0},    // ball_wall
+                                                      {0.5, 0.3, 0.0},    // coal_wall
+                                                      {0.0, 0.3, 0.0},    // ball_end
+                                                      {0.0, 0.3, 0.0}}};  // coal_end
   const PairCoefficients& operator[](PairType t) const { return pairs[static_cast<int>(t)]; }
   PairCoefficients& operator[](PairType t) { return pairs[static_cast<int>(t)]; }
 };
@@ -205,14 +212,16 @@ inline constexpr int kMaxStaves = 3600;                 ///< 0.1 deg per stave
 inline constexpr int kMaxLifters = 720;
 inline constexpr double kLatticeSitesPerParticle = 25;  ///< lattice sites the builder may scan per run.max_particles
 
-/// A scene with the documented defaults of every section and no coal (for tests and code-built scenes).
+/// A scene with the documented defaults of every section and no coal (for tests and code-built scenes):
+/// Scene{} named "default". The member initialisers above are the defaults of the key table
+/// (scene_schema.h, README "Scene files"); tests/test_scene.cpp checks that they agree.
 Scene default_scene();
 
 /// Maps a dotted scene key ("mill.radius_m") to where it was set ("scenes/x.toml:12"), for messages.
 using KeyLocator = std::function<std::string(const std::string& key)>;
 
-/// Checks every value of a scene against its allowed range and the cross-checks between them
-/// (bed below the axis, slice thicker than the largest ball, ...). Throws millsim::InputError with
+/// Checks every value of a scene against its allowed range in the key table (scene_schema.h), then the
+/// cross-checks between keys (bed below the axis, slice thicker than the largest ball, ...). Throws millsim::InputError with
 /// "where: key: what is wrong; allowed: ..." on the first violation. load_scene() calls it; code that
 /// builds a Scene by hand calls it too. Without a locator, keys are reported at "<scene>".
 void validate_scene(const Scene& s, const KeyLocator& where = {});
