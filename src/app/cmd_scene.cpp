@@ -4,6 +4,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "charge/charge.h"
+#include "observe/measurement_catalogue.h"
 #include "report/charge_report.h"
 #include "scene/scene_loader.h"
 #include "scene/scene_schema.h"
@@ -70,10 +71,16 @@ int cmd_check(int argc, char** argv) {
 }
 
 int cmd_keys(int argc, char** argv) {
-  cxxopts::Options opts(argv[0], "Print the reference of every scene key: type, default, unit, allowed values, meaning.");
-  opts.add_options()("markdown", "print it as the markdown table of README.md (\"Scene files\")")("h,help", "print this help");
+  cxxopts::Options opts(argv[0], "Print the reference of every scene key: type, default, unit, allowed values, meaning.\n"
+                                 "With --summary: every entry of a run's summary.json (kind, unit, meaning) instead.");
+  opts.add_options()("markdown", "print it as the markdown table of README.md (\"Scene files\")")(
+      "summary", "print the catalogue of summary.json entries (the table of docs/summary.md)")("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
+  if (r.count("summary")) {
+    std::cout << measurement_catalogue_markdown();
+    return 0;
+  }
   if (r.count("markdown")) {
     std::cout << scene_keys_markdown();
     return 0;
