@@ -145,8 +145,7 @@ void float_attributes(std::initializer_list<int> sizes, int stride_floats, GLuin
   std::size_t offset = 0;
   for (int n : sizes) {
     glEnableVertexAttribArray(loc);
-    glVertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, GLsizei(stride_floats * sizeof(float)),
-                          reinterpret_cast<const void*>(offset * sizeof(float)));
+    glVertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, GLsizei(stride_floats * sizeof(float)), reinterpret_cast<const void*>(offset * sizeof(float)));
     glVertexAttribDivisor(loc, divisor);
     offset += std::size_t(n);
     ++loc;
@@ -181,8 +180,7 @@ void push_box(std::vector<float>& v, const DrumBox& b, double phi, Rgb c) {
 void push_stave(std::vector<float>& v, const DrumBox& b, double phi, int staves, Rgb c) {
   const double half = std::numbers::pi / staves, a = b.angle_rad + phi;
   const double r_in = b.inner_radius_m() / std::cos(half), r_out = (b.center_radius_m + b.half_radial_m) / std::cos(half);
-  const Eigen::Vector3d p[4] = {r_in * radial_dir(a - half), r_in * radial_dir(a + half), r_out * radial_dir(a + half),
-                                r_out * radial_dir(a - half)};
+  const Eigen::Vector3d p[4] = {r_in * radial_dir(a - half), r_in * radial_dir(a + half), r_out * radial_dir(a + half), r_out * radial_dir(a - half)};
   push_quad(v, p, b.half_axial_m, c);
 }
 
@@ -274,8 +272,7 @@ Image FrameRenderer::render(const Frame& f, const DrumGeometry& geom, const Rend
   const bool speed = opt.color == ColorMode::Speed;
   const std::size_t n = f.size();
   if (n && (!f.props || f.props->size() != n))
-    throw RunError("renderer: frame of " + std::to_string(n) + " particles has properties for " +
-                   std::to_string(f.props ? f.props->size() : 0));
+    throw RunError("renderer: frame of " + std::to_string(n) + " particles has properties for " + std::to_string(f.props ? f.props->size() : 0));
 
   // Depth range: everything drawn lies within |x| < depth_m.
   double wall_x = geom.half_length_m;

@@ -16,13 +16,27 @@ GlContext::GlContext(int width, int height) : width_(width), height_(height) {
     throw RunError(std::string("renderer: GALLIUM_DRIVER=") + d +
                    " is not a driver OSMesa can draw off-screen with; allowed: llvmpipe, softpipe, or unset");
   // A core-profile 3.3 context with depth and no stencil or accumulation buffer.
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
-                         OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!ctx)
-    throw RunError("renderer: OSMesaCreateContextAttribs failed to create an OpenGL 3.3 core off-screen context (Mesa's "
-                   "libOSMesa with the llvmpipe driver is needed; check that libosmesa6 is installed and GALLIUM_DRIVER, "
-                   "if set, names a software driver)");
+    throw RunError(
+        "renderer: OSMesaCreateContextAttribs failed to create an OpenGL 3.3 core off-screen context (Mesa's "
+        "libOSMesa with the llvmpipe driver is needed; check that libosmesa6 is installed and GALLIUM_DRIVER, "
+        "if set, names a software driver)");
   ctx_ = ctx;
   buffer_.assign(std::size_t(width) * std::size_t(height) * 4, 0);
   try {

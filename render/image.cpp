@@ -79,12 +79,11 @@ std::vector<std::uint8_t> encode_png(const Image& im) {
   // little in size and is several times faster than the defaults.
   png_set_compression_level(g.png, 1);
   png_set_filter(g.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-  png_set_IHDR(g.png, g.info, png_uint_32(im.width), png_uint_32(im.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+  png_set_IHDR(g.png, g.info, png_uint_32(im.width), png_uint_32(im.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE,
+               PNG_FILTER_TYPE_BASE);
   png_write_info(g.png, g.info);
   // Rows are written top first, as the Image holds them.
-  for (int y = 0; y < im.height; ++y)
-    png_write_row(g.png, const_cast<png_bytep>(&im.rgb[std::size_t(y) * std::size_t(im.width) * 3]));
+  for (int y = 0; y < im.height; ++y) png_write_row(g.png, const_cast<png_bytep>(&im.rgb[std::size_t(y) * std::size_t(im.width) * 3]));
   png_write_end(g.png, nullptr);
   return out;
 }

@@ -13,9 +13,9 @@ using Rgb = std::array<std::uint8_t, 3>;
 
 /// An RGB8 image, rows top to bottom, pixels left to right, 3 bytes a pixel.
 struct Image {
-  int width = 0;                    ///< px
-  int height = 0;                   ///< px
-  std::vector<std::uint8_t> rgb;    ///< width * height * 3 bytes, row 0 at the top
+  int width = 0;                  ///< px
+  int height = 0;                 ///< px
+  std::vector<std::uint8_t> rgb;  ///< width * height * 3 bytes, row 0 at the top
 
   /// An image of the given size filled with one colour.
   static Image filled(int width, int height, Rgb color);

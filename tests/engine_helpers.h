@@ -69,8 +69,7 @@ struct Collision {
 
 /// `gap` sets where in a step the contact begins (the first-contact overlap); an exact multiple of
 /// v dt would put it exactly on Bullet's split threshold, a phase that real collisions never hit.
-inline Collision two_ball_collision(const Scene& s, double v, double mass_ratio, double r = 0.025, double m1 = 0.5,
-                                    double gap = 0.0107) {
+inline Collision two_ball_collision(const Scene& s, double v, double mass_ratio, double r = 0.025, double m1 = 0.5, double gap = 0.0107) {
   const double m2 = m1 * mass_ratio;
   // Equal and opposite momenta so the pair's centre of mass stays at the drum centre.
   const double v1 = v * m2 / (m1 + m2), v2 = -v * m1 / (m1 + m2);

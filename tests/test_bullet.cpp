@@ -14,7 +14,8 @@ using namespace millsim;
 using namespace millsim::test;
 
 TEST_SUITE("bullet") {
-  TEST_CASE("restitution: two balls of mass ratio 1 and 100, and a ball on a wall, at 0.3-7 m/s, within +-0.03, at every step from 1/250 to 1/10 000 s") {
+  TEST_CASE(
+      "restitution: two balls of mass ratio 1 and 100, and a ball on a wall, at 0.3-7 m/s, within +-0.03, at every step from 1/250 to 1/10 000 s") {
     for (double dt : {0.0, 1.0 / 250, 1.0 / 1000, 1.0 / 10000}) {  // the automatic step and the ladder 1/250 ... 1/10 000 s
       for (double e_set : {0.3, 0.6, 0.9}) {
         Scene s = collision_scene(EngineKind::Bullet, e_set);
@@ -88,8 +89,7 @@ TEST_SUITE("bullet") {
 
 namespace {
 Scene lab_short(const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets = {"run.settle_s=0.4", "run.duration_s=1.0", "run.startup_s=0.5", "outputs.tracker=false",
-                                   "outputs.profile=false"};
+  std::vector<std::string> sets = {"run.settle_s=0.4", "run.duration_s=1.0", "run.startup_s=0.5", "outputs.tracker=false", "outputs.profile=false"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets);
 }

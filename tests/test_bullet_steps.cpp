@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "charge/charge.h"
-#include "engine_helpers.h"
 #include "engine/engine.h"
+#include "engine_helpers.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 
@@ -25,13 +25,20 @@ std::string dt_set(double dt) { return "engine.dt_s=" + std::to_string(dt); }
 /// One 30 mm ball in the laboratory drum (R = 0.25 m, 75 % of critical) on a bare 72-stave shell, locked
 /// to the liner by friction 100 and a rolling-resistance lever of 1 m, as the DEM's detachment test.
 Scene single_ball(double dt, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets = {"mill.liner.lifters=0",         "mill.shell_staves=72",
-                                   "charge.ball_diameter_min_m=0.03", "charge.ball_diameter_max_m=0.03",
-                                   "charge.ball_load_kg=0.6",       "contact.ball_wall.friction=100",
-                                   "contact.ball_wall.rolling_friction_m=1.0", "contact.ball_wall.restitution=0.1",
-                                   "contact.ball_end.friction=0",   "run.settle_s=0.3",
-                                   "run.startup_s=0.6",             "run.duration_s=4.0",
-                                   "engine.kind=bullet",            dt_set(dt)};
+  std::vector<std::string> sets = {"mill.liner.lifters=0",
+                                   "mill.shell_staves=72",
+                                   "charge.ball_diameter_min_m=0.03",
+                                   "charge.ball_diameter_max_m=0.03",
+                                   "charge.ball_load_kg=0.6",
+                                   "contact.ball_wall.friction=100",
+                                   "contact.ball_wall.rolling_friction_m=1.0",
+                                   "contact.ball_wall.restitution=0.1",
+                                   "contact.ball_end.friction=0",
+                                   "run.settle_s=0.3",
+                                   "run.startup_s=0.6",
+                                   "run.duration_s=4.0",
+                                   "engine.kind=bullet",
+                                   dt_set(dt)};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets);
 }
@@ -119,8 +126,12 @@ TEST_SUITE("bullet") {
     // ball rides in the corner of a bar and the shell. Measured: Bullet 168.96 deg (1/1000 s), 168.26
     // (1/10 000 s), the DEM 168.83.
     auto detach = [](const std::vector<std::string>& extra) {
-      std::vector<std::string> sets = {"charge.ball_diameter_min_m=0.03", "charge.ball_diameter_max_m=0.03", "charge.ball_load_kg=0.6",
-                                       "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=6.0"};
+      std::vector<std::string> sets = {"charge.ball_diameter_min_m=0.03",
+                                       "charge.ball_diameter_max_m=0.03",
+                                       "charge.ball_load_kg=0.6",
+                                       "run.settle_s=0.3",
+                                       "run.startup_s=0.6",
+                                       "run.duration_s=6.0"};
       sets.insert(sets.end(), extra.begin(), extra.end());
       RunOptions ro;
       const RunOutcome out = run_scene(load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets), ro);

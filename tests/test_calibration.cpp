@@ -64,9 +64,9 @@ TEST_SUITE("calibration") {
   }
 
   TEST_CASE("readings from a summary: angles unwrapped past C, the median's error from the IQR, power's from W/m") {
-    nlohmann::json s = {{"theta_B_median_deg", 311.5}, {"theta_B_iqr_deg", 37.2}, {"flights_landing", 166}, {"theta_peak_shell_deg", 4.0},
-                        {"theta_peak_shell_se_deg", 2.0}, {"theta_peak_sensor_deg", nullptr}, {"power_kW_full_mill", 550.0},
-                        {"power_W_per_m", 91666.7}, {"power_W_per_m_stderr", 1000.0}};
+    nlohmann::json s = {{"theta_B_median_deg", 311.5}, {"theta_B_iqr_deg", 37.2},        {"flights_landing", 166},
+                        {"theta_peak_shell_deg", 4.0}, {"theta_peak_shell_se_deg", 2.0}, {"theta_peak_sensor_deg", nullptr},
+                        {"power_kW_full_mill", 550.0}, {"power_W_per_m", 91666.7},       {"power_W_per_m_stderr", 1000.0}};
     // A summary of format 1 (no "measurements" section): the errors come from the fields beside the values.
     const Measurements m = Measurements::from_json(s, "test summary");
     const Reading t = read_reading(m, "theta_B");
@@ -91,7 +91,8 @@ TEST_SUITE("calibration") {
     Result r = run("calibrate " + scene + " --fill 0,10 --coal-radius 0.008 --set run.duration_s=2.0 --out " + dir);
     INFO(r.output);
     REQUIRE(r.status == 0);
-    for (const char* f : {"calibration.csv", "calibration.json", "report.md", "runs/baseline_fill0/shell_impacts.csv", "runs/baseline_fill10/summary.json"})
+    for (const char* f :
+         {"calibration.csv", "calibration.json", "report.md", "runs/baseline_fill0/shell_impacts.csv", "runs/baseline_fill10/summary.json"})
       CHECK(fs::exists(fs::path(dir) / f));
     std::ifstream cj(fs::path(dir) / "calibration.json");
     const auto cal = nlohmann::json::parse(cj);

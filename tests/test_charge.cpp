@@ -69,7 +69,8 @@ TEST_SUITE("charge") {
       ball_classes = [ { diameter_m = 0.03, mass_fraction = 0.75 }, { diameter_m = 0.02, mass_fraction = 0.25 } ]
       [run]
       slice_length_m = 0.1
-    )", "classes.toml");
+    )",
+                                    "classes.toml");
     const Charge c = build_charge(s);
     double m30 = 0, m20 = 0;
     for (const auto& p : c.particles) (p.radius_m > 0.012 ? m30 : m20) += p.mass_kg;

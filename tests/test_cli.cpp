@@ -3,13 +3,13 @@
 
 #include "cli_helpers.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -35,8 +35,7 @@ TEST_SUITE("cli") {
     std::ifstream f(dir + "/theory.csv");
     std::stringstream ss;
     ss << f.rdbuf();
-    CHECK(ss.str().find("fill_pct,bed_height_m,G_y,G_z,vG_y,vG_z,D_y,D_z,B_y,B_z,theta_deg,flight_time_s,impact_speed_m_s") !=
-          std::string::npos);
+    CHECK(ss.str().find("fill_pct,bed_height_m,G_y,G_z,vG_y,vG_z,D_y,D_z,B_y,B_z,theta_deg,flight_time_s,impact_speed_m_s") != std::string::npos);
     CHECK(fs::file_size(dir + "/fig3_theta_theory.png") > 1000);
     fs::remove_all(dir);
   }
@@ -92,8 +91,9 @@ TEST_CASE("the README's test command is the one .ci/run runs" * doctest::test_su
 
 TEST_CASE("run: Ctrl-C ends the run cleanly, files written and marked partial (exit 130)" * doctest::test_suite("cli")) {
   const std::string dir = temp_dir("sigint");
-  const std::string cmd = std::string("sh -c '") + MILLSIM_BINARY + " run " MILLSIM_SCENES_DIR "/lab/lab_mill.toml --quiet --set run.duration_s=60 --out " +
-                          dir + " > /dev/null 2>&1 & pid=$!; sleep 2; kill -INT $pid; wait $pid; echo $?'";
+  const std::string cmd = std::string("sh -c '") + MILLSIM_BINARY +
+                          " run " MILLSIM_SCENES_DIR "/lab/lab_mill.toml --quiet --set run.duration_s=60 --out " + dir +
+                          " > /dev/null 2>&1 & pid=$!; sleep 2; kill -INT $pid; wait $pid; echo $?'";
   Result r = run_shell(cmd);
   CHECK(r.output.find("130") != std::string::npos);
   std::ifstream f(dir + "/summary.json");

@@ -19,11 +19,19 @@ ConvergenceRun run(const std::string& knob, double value, double wall, double po
   ConvergenceRun r;
   r.setting = {"bullet", knob, value, {}, knob == "default"};
   r.wall_s = wall;
-  r.summary = Measurements::from_json({{"power_W_per_m", power},          {"power_W_per_m_stderr", 5.0}, {"shoulder_deg", 120.0}, {"toe_deg", 340.0},
-               {"detach_theta_median_deg", 140.0}, {"theta_B_median_deg", theta_B}, {"theta_B_iqr_deg", 20.0},
-               {"detach_theta_iqr_deg", 10.0},    {"impact_speed_median_m_s", 4.0}, {"impact_speed_iqr_m_s", 1.0},
-               {"flights", 400},                   {"failed", failed}},
-                                       "test summary");
+  r.summary = Measurements::from_json({{"power_W_per_m", power},
+                                       {"power_W_per_m_stderr", 5.0},
+                                       {"shoulder_deg", 120.0},
+                                       {"toe_deg", 340.0},
+                                       {"detach_theta_median_deg", 140.0},
+                                       {"theta_B_median_deg", theta_B},
+                                       {"theta_B_iqr_deg", 20.0},
+                                       {"detach_theta_iqr_deg", 10.0},
+                                       {"impact_speed_median_m_s", 4.0},
+                                       {"impact_speed_iqr_m_s", 1.0},
+                                       {"flights", 400},
+                                       {"failed", failed}},
+                                      "test summary");
   return r;
 }
 double err(const std::vector<ConvergenceError>& e, const std::string& knob, double v, const std::string& m) {

@@ -9,9 +9,16 @@ using namespace millsim;
 
 namespace {
 nlohmann::json summary_json(double power, double balance, double shoulder, double theta_B, double wall) {
-  return {{"power_W_per_m", power},     {"torque_balance_rel_error", balance}, {"shoulder_deg", shoulder}, {"toe_deg", 340.0},
-          {"com_angle_deg", 50.0},       {"detach_theta_median_deg", 140.0},   {"theta_B_median_deg", theta_B},
-          {"impact_speed_median_m_s", 4.0}, {"cataracting_ball_fraction", 0.1}, {"wall_s", wall}};
+  return {{"power_W_per_m", power},
+          {"torque_balance_rel_error", balance},
+          {"shoulder_deg", shoulder},
+          {"toe_deg", 340.0},
+          {"com_angle_deg", 50.0},
+          {"detach_theta_median_deg", 140.0},
+          {"theta_B_median_deg", theta_B},
+          {"impact_speed_median_m_s", 4.0},
+          {"cataracting_ball_fraction", 0.1},
+          {"wall_s", wall}};
 }
 Measurements summary(double power, double balance, double shoulder, double theta_B, double wall) {
   return Measurements::from_json(summary_json(power, balance, shoulder, theta_B, wall), "test summary");
@@ -29,8 +36,8 @@ TEST_SUITE("crosscheck") {
     const auto rows = compare_summaries(summary(1000, 0.001, 100, 330, 10), summary(1000, 0.001, 100, 330, 20));
     const std::string csv = crosscheck_csv(rows);
     CHECK(csv.rfind("metric,bullet,dem,abs_diff,rel_diff,tolerance,pass\n", 0) == 0);
-    for (const char* m : {"power_W_per_m", "torque_balance_rel_error", "shoulder_deg", "toe_deg", "com_angle_deg",
-                          "detach_theta_median_deg", "theta_B_median_deg", "impact_speed_median_m_s", "wall_s"})
+    for (const char* m : {"power_W_per_m", "torque_balance_rel_error", "shoulder_deg", "toe_deg", "com_angle_deg", "detach_theta_median_deg",
+                          "theta_B_median_deg", "impact_speed_median_m_s", "wall_s"})
       CHECK(csv.find(std::string("\n") + m + ",") != std::string::npos);
     CHECK(crosscheck_failures(rows) == 0);
     CHECK(row(rows, "wall_s").pass == "info");

@@ -121,8 +121,8 @@ double kinetic(const Frame& f) {
 }
 
 Scene lab_short(const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets = {"engine.kind=dem",        "run.settle_s=0.4",        "run.duration_s=1.0", "run.startup_s=0.5",
-                                   "outputs.tracker=false", "outputs.profile=false"};
+  std::vector<std::string> sets = {"engine.kind=dem",   "run.settle_s=0.4",      "run.duration_s=1.0",
+                                   "run.startup_s=0.5", "outputs.tracker=false", "outputs.profile=false"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets);
 }
@@ -157,8 +157,8 @@ TEST_SUITE("dem") {
         double k = 0, c = 0, m = 0;
         const Measured fine = head_on(s, 1.0, ratio, &k, &c, &m);
         const Analytic a = clamped_oscillator(k, c, m);
-        INFO("e_set = " << e_set << ", mass ratio " << ratio << ": e = " << fine.restitution << " (analytic " << a.restitution
-                        << "), duration " << fine.duration_s << " s (analytic " << a.duration_s << " s)");
+        INFO("e_set = " << e_set << ", mass ratio " << ratio << ": e = " << fine.restitution << " (analytic " << a.restitution << "), duration "
+                        << fine.duration_s << " s (analytic " << a.duration_s << " s)");
         CHECK(std::abs(fine.restitution / a.restitution - 1) < 0.01);
         CHECK(std::abs(fine.duration_s / a.duration_s - 1) < 0.02);
         // The calibration: the set restitution for any mass ratio, contact_time_s for mean-mass partners.
@@ -209,7 +209,7 @@ TEST_SUITE("dem") {
           v);
       INFO("e_set = " << e_set << ": e = " << m.restitution << ", duration " << m.duration_s << " s (analytic " << a.duration_s << ")");
       MESSAGE("wall e_set = " << e_set << ": e error " << m.restitution / a.restitution - 1 << ", duration error "
-                               << m.duration_s / a.duration_s - 1);
+                              << m.duration_s / a.duration_s - 1);
       CHECK(std::abs(m.restitution / a.restitution - 1) < 0.01);
       CHECK(std::abs(m.duration_s / a.duration_s - 1) < 0.02);
       CHECK(a.restitution == doctest::Approx(e_set).epsilon(1e-9));
@@ -260,8 +260,8 @@ TEST_SUITE("dem") {
         k_max = std::max(k_max, kinetic(e.frame()));
       }
       INFO("dt_fraction " << fractions[k] << ": max |E - E0| = " << drift << " J, peak kinetic energy " << k_max << " J");
-      MESSAGE("energy at dt_fraction " << fractions[k] << ": max |E - E0| = " << drift << " J against a peak kinetic energy of "
-                                       << k_max << " J (" << c.particles.size() << " balls)");
+      MESSAGE("energy at dt_fraction " << fractions[k] << ": max |E - E0| = " << drift << " J against a peak kinetic energy of " << k_max << " J ("
+                                       << c.particles.size() << " balls)");
       CHECK(drift < (k == 0 ? 2e-3 : 1e-3) * k_max);
       CHECK(k_max > 1.0);  // the charge did fall and bounce
       drift_at[k] = drift;
@@ -284,8 +284,8 @@ TEST_SUITE("dem") {
         const double vy = f.velocity_m_s[0].y(), wx = f.omega_rad_s[0].x();
         const double u = vy + r * wx;  // contact point (0, 0, -r): v + omega x a
         const double jt = 2.0 / 7 * m * (1 + e_set) * u0;
-        INFO("e = " << e_set << ", psi = " << psi_deg << " deg: u/u0 = " << u / u0 << ", v_y " << vy << " (analytic " << u0 - jt / m
-                    << "), omega_x " << wx << " (analytic " << -jt * r / I << ")");
+        INFO("e = " << e_set << ", psi = " << psi_deg << " deg: u/u0 = " << u / u0 << ", v_y " << vy << " (analytic " << u0 - jt / m << "), omega_x "
+                    << wx << " (analytic " << -jt * r / I << ")");
         CHECK(u / u0 == doctest::Approx(-e_set).epsilon(0.01));
         CHECK(vy == doctest::Approx(u0 - jt / m).epsilon(0.01));
         CHECK(wx == doctest::Approx(-jt * r / I).epsilon(0.01));
@@ -363,9 +363,9 @@ TEST_SUITE("dem") {
             const double tangential = et / (0.5 * m * u0 * u0);
             if (tangential > worst_tangential) worst_tangential = tangential, worst_tangential_deg = deg;
           }
-          INFO("e = " << e_set << ", mu = " << mu << ", dt x " << dt_scale << ": largest energy ratio after/before " << worst_total
-                      << " at " << worst_total_deg << " deg; largest tangential + spin energy ratio " << worst_tangential << " at "
-                      << worst_tangential_deg << " deg");
+          INFO("e = " << e_set << ", mu = " << mu << ", dt x " << dt_scale << ": largest energy ratio after/before " << worst_total << " at "
+                      << worst_total_deg << " deg; largest tangential + spin energy ratio " << worst_tangential << " at " << worst_tangential_deg
+                      << " deg");
           const double tol = dt_scale == 1.0 ? 1e-3 : 1e-5;
           CHECK(worst_total <= 1.0 + tol);
           CHECK(worst_tangential <= 1.0 + tol);
@@ -532,8 +532,8 @@ TEST_CASE("torque balance: drum torque = gravity torque - dL/dt on the lab mill 
   CHECK_FALSE(r.failed);
   CHECK(j.text("engine") == "dem");
   MESSAGE("DEM lab mill: torque balance error " << j.number("torque_balance_rel_error") << " (largest interval "
-                                               << j.number("torque_balance_max_interval_rel_error") << "), power " << j.number("power_W_per_m")
-                                               << " W/m, max overlap " << j.number("max_overlap_rel"));
+                                                << j.number("torque_balance_max_interval_rel_error") << "), power " << j.number("power_W_per_m")
+                                                << " W/m, max overlap " << j.number("max_overlap_rel"));
   CHECK(j.number("torque_balance_rel_error") < 0.01);
   CHECK(j.number("torque_balance_max_interval_rel_error") < 0.05);
   CHECK(j.number("com_y_m") < -0.01);
@@ -565,20 +565,21 @@ TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omeg
   // centripetal force, at alpha from the upward vertical with cos(alpha) = omega^2 R_c / g, R_c = R - r
   // the radius of its centre; theta_G = 180 - alpha from the bottom point C in the rotation direction.
   // A 360-stave shell stands for the cylinder (its inner faces lie within R (1 - cos 0.5 deg) = 10 um of it).
-  const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
-                             {"engine.kind=dem", "mill.liner.lifters=0", "mill.shell_staves=360", "charge.ball_diameter_min_m=0.03",
-                              "charge.ball_diameter_max_m=0.03", "charge.ball_load_kg=0.6", "contact.ball_wall.friction=100",
-                              "contact.ball_wall.rolling_friction_m=1.0", "contact.ball_wall.restitution=0.1",
-                              "contact.ball_end.friction=0", "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=4.0"});
+  const Scene s = load_scene(
+      MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
+      {"engine.kind=dem", "mill.liner.lifters=0", "mill.shell_staves=360", "charge.ball_diameter_min_m=0.03", "charge.ball_diameter_max_m=0.03",
+       "charge.ball_load_kg=0.6", "contact.ball_wall.friction=100", "contact.ball_wall.rolling_friction_m=1.0", "contact.ball_wall.restitution=0.1",
+       "contact.ball_end.friction=0", "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=4.0"});
   RunOptions ro;
   const RunOutcome out = run_scene(s, ro);
   const auto& j = out.summary;
   REQUIRE(j.count("balls") == 1);
   REQUIRE_FALSE(out.failed);
   const double expected = millsim::test::theory_detachment_deg(s, 0.015);
-  INFO("flights " << j.number("flights") << ", detachment median " << j.number("detach_theta_median_deg") << " deg (IQR " << j.number("detach_theta_iqr_deg")
-                  << "), theory " << expected << " deg");
-  MESSAGE("single ball: detachment " << j.number("detach_theta_median_deg") << " deg over " << j.number("flights") << " flights; theory " << expected);
+  INFO("flights " << j.number("flights") << ", detachment median " << j.number("detach_theta_median_deg") << " deg (IQR "
+                  << j.number("detach_theta_iqr_deg") << "), theory " << expected << " deg");
+  MESSAGE("single ball: detachment " << j.number("detach_theta_median_deg") << " deg over " << j.number("flights") << " flights; theory "
+                                     << expected);
   REQUIRE(j.count("flights") >= 3);
   CHECK(std::abs(j.number("detach_theta_median_deg") - expected) < 2.0);
   CHECK(j.number("detach_theta_iqr_deg") < 2.0);

@@ -43,11 +43,43 @@ double env_number(const char* name, double def) {
   return v && *v ? std::atof(v) : def;
 }
 
-const std::vector<std::string> kTokens = {
-    "1e308", "-1", "0", "nan", "inf", "-inf", "4294967332", "9223372036854775807", "-9223372036854775808", "18446744073709551615",
-    "1e-300", "\"", "'", "[", "]", "{", "}", "=", ".", "\n", ",", "#", "true", "null", "\"\"\"", "[]", "{}", "\\u0000", "\xff",
-    "include = \"small_mill.toml\"\n", "include = \"classes_dem.toml\"\n", "[[a]]\n", "a.b.c.d.e.f.g.h = 1\n", "[charge.coal]\n",
-    "ball_classes = [{diameter_m = 0.02, mass_fraction = 1}]\n", "frames_every_s = 1e-300\n", "shell_staves = 4294967332\n"};
+const std::vector<std::string> kTokens = {"1e308",
+                                          "-1",
+                                          "0",
+                                          "nan",
+                                          "inf",
+                                          "-inf",
+                                          "4294967332",
+                                          "9223372036854775807",
+                                          "-9223372036854775808",
+                                          "18446744073709551615",
+                                          "1e-300",
+                                          "\"",
+                                          "'",
+                                          "[",
+                                          "]",
+                                          "{",
+                                          "}",
+                                          "=",
+                                          ".",
+                                          "\n",
+                                          ",",
+                                          "#",
+                                          "true",
+                                          "null",
+                                          "\"\"\"",
+                                          "[]",
+                                          "{}",
+                                          "\\u0000",
+                                          "\xff",
+                                          "include = \"small_mill.toml\"\n",
+                                          "include = \"classes_dem.toml\"\n",
+                                          "[[a]]\n",
+                                          "a.b.c.d.e.f.g.h = 1\n",
+                                          "[charge.coal]\n",
+                                          "ball_classes = [{diameter_m = 0.02, mass_fraction = 1}]\n",
+                                          "frames_every_s = 1e-300\n",
+                                          "shell_staves = 4294967332\n"};
 
 /// One to four random edits of `in`: bit flips, random bytes, tokens, deletions, duplications, splices.
 std::string mutate(const std::string& in, const std::vector<std::string>& corpus, Rng& rng) {
@@ -62,8 +94,12 @@ std::string mutate(const std::string& in, const std::vector<std::string>& corpus
       case 1:
         if (!s.empty()) s[pos] = char(rng.below(256));
         break;
-      case 2: s.insert(pos, kTokens[size_t(rng.below(kTokens.size()))]); break;
-      case 3: s.erase(pos, size_t(1 + rng.below(16))); break;
+      case 2:
+        s.insert(pos, kTokens[size_t(rng.below(kTokens.size()))]);
+        break;
+      case 3:
+        s.erase(pos, size_t(1 + rng.below(16)));
+        break;
       case 4: {
         const size_t len = size_t(1 + rng.below(64));
         if (pos < s.size()) s.insert(pos, s.substr(pos, len));
@@ -120,14 +156,14 @@ FuzzStats fuzz(const char* name, const std::vector<std::string>& seeds, const st
       const std::string keep = (fs::temp_directory_path() / (std::string("millsim_fuzz_") + name + "_failure")).string();
       std::ofstream(keep, std::ios::binary) << input;
       FAIL(std::string(name) << ": iteration " << st.iterations << " (MILLSIM_FUZZ_SEED=" << seed << ") threw a non-input error: " << e.what()
-                << "; input kept in " << keep);
+                             << "; input kept in " << keep);
     }
     previous = input;
     ++st.iterations;
   }
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   MESSAGE(std::string(name) << ": " << st.iterations << " inputs in " << st.seconds << " s (" << long(st.iterations / std::max(st.seconds, 1e-9))
-                << " per s), " << st.accepted << " read, " << st.refused << " refused; MILLSIM_FUZZ_SEED=" << seed);
+                            << " per s), " << st.accepted << " read, " << st.refused << " refused; MILLSIM_FUZZ_SEED=" << seed);
   return st;
 }
 

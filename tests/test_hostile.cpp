@@ -9,10 +9,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -75,8 +75,8 @@ std::string expand(std::string s, const std::string& dir) {
 std::vector<std::string> temp_files(const std::string& dir) {
   std::vector<std::string> out;
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
-       it != fs::recursive_directory_iterator(); it.increment(ec)) {
+  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec); it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
     if (ec) break;
     if (it->path().filename().string().find(".tmp") != std::string::npos) out.push_back(it->path().string());
   }
@@ -91,7 +91,8 @@ TEST_SUITE("hostile") {
     CHECK(run_guarded([] { return 0; }, err) == 0);
     CHECK(run_guarded([]() -> int { throw InputError("x.toml:3: mill.radius_m: bad"); }, err) == 2);
     CHECK(run_guarded([]() -> int { throw RunError("blew up"); }, err) == 3);
-    CHECK(run_guarded([]() -> int { throw fs::filesystem_error("open", fs::path("/a/b"), std::make_error_code(std::errc::filename_too_long)); }, err) == 2);
+    CHECK(run_guarded([]() -> int { throw fs::filesystem_error("open", fs::path("/a/b"), std::make_error_code(std::errc::filename_too_long)); },
+                      err) == 2);
     CHECK(err.str().find("/a/b: File name too long") != std::string::npos);
     err.str("");
     CHECK(run_guarded([]() -> int { throw std::bad_alloc(); }, err) == 70);
@@ -205,7 +206,8 @@ TEST_SUITE("hostile") {
     calibration("se", [](auto& c) { c["readings"]["theta_B"]["typical_se"] = -2; });
     write(D + "/cal/notjson/calibration.json", "{\"readings\": [");
     write(D + "/runs/notjson/summary.json", "this is not JSON");
-    for (const char* f : {"0", "5"}) write(D + "/calro/runs/baseline_fill" + std::string(f) + "/summary.json", R"({"wall_s": "slow", "failed": false})");
+    for (const char* f : {"0", "5"})
+      write(D + "/calro/runs/baseline_fill" + std::string(f) + "/summary.json", R"({"wall_s": "slow", "failed": false})");
     write(D + "/runs/wrongtype/summary.json", R"({"scene": "s", "theta_B_median_deg": "west"})");
     // LIGGGHTS cases: an exported case (the real manifest) and variants of its manifest.
     REQUIRE(run("export liggghts " + kLab + " --out " + D + "/case").status == 0);
@@ -293,30 +295,41 @@ TEST_SUITE("hostile") {
          "charge.ball_diameter_max_m: 0.01 m is below ball_diameter_min_m (0.02 m); allowed: a maximum diameter >= the minimum"},
         {"coal radius above R/4 (the message says R/4)", set_lab + "charge.coal.fill_pct=5 --set charge.coal.radius_m=0.07", 2,
          "allowed: radius <= R/4 = 0.0625 m"},
-        {"ball classes summing to 0.5", set_lab + "'charge.ball_classes=[{diameter_m=0.02, mass_fraction=0.25}, {diameter_m=0.03, mass_fraction=0.25}]'",
-         2, "charge.ball_classes: the mass fractions sum to 0.5"},
-        {"ball classes with commas through --set", set_lab + "'charge.ball_classes=[{diameter_m=0.02, mass_fraction=0.5}, {diameter_m=0.03, mass_fraction=0.5}]'",
-         0, "valid"},
+        {"ball classes summing to 0.5",
+         set_lab + "'charge.ball_classes=[{diameter_m=0.02, mass_fraction=0.25}, {diameter_m=0.03, mass_fraction=0.25}]'", 2,
+         "charge.ball_classes: the mass fractions sum to 0.5"},
+        {"ball classes with commas through --set",
+         set_lab + "'charge.ball_classes=[{diameter_m=0.02, mass_fraction=0.5}, {diameter_m=0.03, mass_fraction=0.5}]'", 0, "valid"},
         {"1 mm balls: 4.6 million particles", set_lab + "charge.ball_diameter_min_m=0.001 --set charge.ball_diameter_max_m=0.001", 2,
-         "the scene implies about 4.65222e+06 particles (4.65222e+06 balls, 0 coal) and about 47.082 GB of memory with the bullet engine; allowed: at most "
+         "the scene implies about 4.65222e+06 particles (4.65222e+06 balls, 0 coal) and about 47.082 GB of memory with the bullet engine; allowed: "
+         "at most "
          "run.max_particles = 2e+06"},
-        {"run.max_particles raises the limit", set_lab + "charge.ball_diameter_min_m=0.001 --set charge.ball_diameter_max_m=0.001 --set run.max_particles=5e6",
-         0, "valid"},
+        {"run.max_particles raises the limit",
+         set_lab + "charge.ball_diameter_min_m=0.001 --set charge.ball_diameter_max_m=0.001 --set run.max_particles=5e6", 0, "valid"},
         {"0.1 mm balls: billions", set_lab + "charge.ball_diameter_min_m=1e-4 --set charge.ball_diameter_max_m=1e-4 --set engine.kind=dem", 2,
          "particles (4.65222e+09 balls, 0 coal) and about 6127.92 GB of memory with the dem engine"},
         {"charge builder refusal names where the key was set", "charge " + kLab + " --set charge.ball_load_kg=0.001", 2,
          "--set: charge.ball_load_kg: the slice holds no ball"},
-        {"spin-up longer than start-up", set_lab + "run.startup_s=0", 2, "run.spinup_s: 0.5 s is out of range; allowed: 0 <= value <= run.startup_s = 0 s (statistics start after the spin-up; set run.spinup_s too"},
+        {"spin-up longer than start-up", set_lab + "run.startup_s=0", 2,
+         "run.spinup_s: 0.5 s is out of range; allowed: 0 <= value <= run.startup_s = 0 s (statistics start after the spin-up; set run.spinup_s too"},
         {"run.max_particles of 1e300", set_lab + "run.max_particles=1e300", 2, "run.max_particles"},
         // --set itself.
         {"--set with a line break", "check " + kLab + " --set $'run.seed=1\\nmill.radius_m=3'", 2, "--set: 'run.seed': the value holds a line break"},
         {"--set empty key part", set_lab + "mill..radius_m=1", 2, "empty key part"},
-        {"--set key of 100 parts", set_lab + std::string("a") + [] { std::string k; for (int i = 0; i < 100; ++i) k += ".a"; return k; }() + "=1", 2,
-         "a key of more than 64 parts"},
+        {"--set key of 100 parts",
+         set_lab + std::string("a") +
+             [] {
+               std::string k;
+               for (int i = 0; i < 100; ++i) k += ".a";
+               return k;
+             }() +
+             "=1",
+         2, "a key of more than 64 parts"},
         {"--set through a value", set_lab + "mill.length_m.x=1", 2, "'length_m' is a value, not a section"},
         {"--set section located as --set KEY", set_lab + "charge.coal.radius_m=0.01", 2, "--set charge.coal.radius_m: charge.coal.fill_pct: missing"},
         {"--set integer beyond 64 bits", set_lab + "run.seed=99999999999999999999", 2, "--set: run.seed: '99999999999999999999' is not a TOML value"},
-        {"--set unclosed list", set_lab + "'charge.ball_classes=[{diameter_m=0.02, mass_fraction=1}'", 2, "charge.ball_classes: '[{diameter_m=0.02, mass_fraction=1}' is not a TOML value"},
+        {"--set unclosed list", set_lab + "'charge.ball_classes=[{diameter_m=0.02, mass_fraction=1}'", 2,
+         "charge.ball_classes: '[{diameter_m=0.02, mass_fraction=1}' is not a TOML value"},
         {"--set without =", set_lab + "mill.radius_m", 2, "expected section.key=value"},
         // Runs: bounds checked before anything is written.
         {"step of 1e-9 s", "run " + kLab + " --set engine.dt_s=1e-9 --out {D}/out", 2, "are 2.5e+09 steps; allowed: at most run.max_steps = 1e+08"},
@@ -325,25 +338,30 @@ TEST_SUITE("hostile") {
          "engine.dt_s: settling and rotation (2.5 s) at a step of"},
         {"timeseries every 1e-300 s", "run " + kLab + " --set outputs.timeseries_every_s=1e-300 --out {D}/out", 2,
          "--set: outputs.timeseries_every_s: 1e-300 s is below the time step of the run ("},
-        {"frames every 1e-300 s", "run " + kLab + " --set outputs.frames_every_s=1e-300 --out {D}/out", 2, "outputs.frames_every_s: 1e-300 s is below"},
+        {"frames every 1e-300 s", "run " + kLab + " --set outputs.frames_every_s=1e-300 --out {D}/out", 2,
+         "outputs.frames_every_s: 1e-300 s is below"},
         {"--out empty", "run " + kLab + " --out ''", 2, "millsim run: --out: empty"},
-        {"--out an existing unwritable directory", "run " + kLab + " --set run.duration_s=1 --out /proc/self", 2, "--out: cannot write into directory '/proc/self'"},
+        {"--out an existing unwritable directory", "run " + kLab + " --set run.duration_s=1 --out /proc/self", 2,
+         "--out: cannot write into directory '/proc/self'"},
         {"--out a file", "run " + kLab + " --out {D}/afile", 2, "--out: cannot create directory '{D}/afile'"},
         {"DEM step above its limit names the file", "run " + kLab + " --set engine.kind=dem --set engine.dt_s=0.01 --out {D}/out", 2,
          "--set: engine.dt_s: 0.01 s is above the stable limit of the DEM engine"},
         // theory.
         {"theory --fill nan", "theory " + kPaper + " --fill nan --out {D}/out", 2, "--fill: 'nan' is not a finite number"},
         {"theory --fill inf", "theory " + kPaper + " --fill 0,inf --out {D}/out", 2, "--fill: 'inf' is not a finite number"},
-        {"theory with g = 0", "theory " + kPaper + " --set run.gravity_m_s2=0 --out {D}/out", 2, "run.gravity_m_s2: 0.000000 m/s^2 gives the theory no flight"},
+        {"theory with g = 0", "theory " + kPaper + " --set run.gravity_m_s2=0 --out {D}/out", 2,
+         "run.gravity_m_s2: 0.000000 m/s^2 gives the theory no flight"},
         // Frame files (read through millsim render when it is built, else through the reader below).
         // Calibrations and summaries (millsim estimate).
         {"calibration missing", "estimate --calibration {D}/cal/none --theta 320", 2, "{D}/cal/none/calibration.json: cannot be read"},
         {"calibration not JSON", "estimate --calibration {D}/cal/notjson --theta 320", 2, "calibration.json: not valid JSON"},
         {"calibration without readings", "estimate --calibration {D}/cal/noreadings --theta 320", 2, "calibration.json: readings: missing"},
-        {"calibration fit without var_b", "estimate --calibration {D}/cal/novar --theta 320", 2, "calibration.json: readings.theta_B.fit.var_b: missing"},
+        {"calibration fit without var_b", "estimate --calibration {D}/cal/novar --theta 320", 2,
+         "calibration.json: readings.theta_B.fit.var_b: missing"},
         {"calibration fit ok of wrong type", "estimate --calibration {D}/cal/oktype --theta 320", 2,
          "readings.theta_B.fit.ok: wrong type: got a string; allowed: true or false"},
-        {"calibration with a negative variance", "estimate --calibration {D}/cal/negvar --theta 320", 2, "readings.theta_B.fit.var_b: -0.5 is not a variance"},
+        {"calibration with a negative variance", "estimate --calibration {D}/cal/negvar --theta 320", 2,
+         "readings.theta_B.fit.var_b: -0.5 is not a variance"},
         {"calibration fills of wrong type", "estimate --calibration {D}/cal/fills --theta 320", 2, "fills_pct: wrong type: got a string"},
         {"calibration typical_se negative", "estimate --calibration {D}/cal/se --theta 320", 2, "readings.theta_B.typical_se: not a standard error"},
         {"calibration good (the fixture is right)", "estimate --calibration {D}/cal/good --theta 320", 0, "theta_B = 320.00 deg"},
@@ -352,19 +370,22 @@ TEST_SUITE("hostile") {
          "summary.json: theta_B_median_deg: wrong type: got a string"},
         {"calibrate --report-only over a summary of wrong types", "calibrate " + kLab + " --fill 0,5 --report-only --engine dem --out {D}/calro", 2,
          "calro/runs/baseline_fill0/summary.json: wall_s: wrong type: got a string"},
-                {"summary.json missing", "estimate --calibration {D}/cal/good --run {D}/runs/none", 2, "summary.json: cannot be read"},
+        {"summary.json missing", "estimate --calibration {D}/cal/good --run {D}/runs/none", 2, "summary.json: cannot be read"},
         // LIGGGHTS cases (millsim analyse liggghts).
         {"case without manifest", "analyse liggghts {D}/nosuchcase --out {D}/out", 2, "millsim_case.json: cannot be read"},
         {"manifest not JSON", "analyse liggghts {D}/cases/notjson --out {D}/out", 2, "millsim_case.json: not valid JSON"},
         {"manifest dt_s a string", "analyse liggghts {D}/cases/dt_string --out {D}/out", 2, "millsim_case.json: dt_s: wrong type: got a string"},
         {"manifest particles negative", "analyse liggghts {D}/cases/particles_negative --out {D}/out", 2, "particles: -5 is negative"},
-        {"manifest dump interval 0", "analyse liggghts {D}/cases/every_zero --out {D}/out", 2, "dump_every_steps: 0; allowed: a dump interval >= 1 step"},
+        {"manifest dump interval 0", "analyse liggghts {D}/cases/every_zero --out {D}/out", 2,
+         "dump_every_steps: 0; allowed: a dump interval >= 1 step"},
         {"manifest scene a number", "analyse liggghts {D}/cases/toml_number --out {D}/out", 2, "resolved_scene_toml: wrong type: got an integer"},
         {"manifest ranks a string", "analyse liggghts {D}/cases/ranks_string --out {D}/out", 2, "ranks: wrong type: got a string"},
         {"exported case never run", "analyse liggghts {D}/case --out {D}/out", 2, "dumps: missing; allowed: a case that has run"},
-        {"unexpected dump file name", "analyse liggghts {D}/badname --out {D}/out", 2, "dump.abc.txt: unexpected dump file name; allowed: dump.<step>.txt"},
+        {"unexpected dump file name", "analyse liggghts {D}/badname --out {D}/out", 2,
+         "dump.abc.txt: unexpected dump file name; allowed: dump.<step>.txt"},
         {"a case that ran (the fixture is right)", "analyse liggghts {D}/ran --out {D}/ran_out", 0, "dumps of"},
-        {"a dump cut short in the middle: exit 2, nothing written", "analyse liggghts {D}/corrupt_dump --out {D}/out", 2, "not 13 numbers; allowed: a dump of millsim's LIGGGHTS case"},
+        {"a dump cut short in the middle: exit 2, nothing written", "analyse liggghts {D}/corrupt_dump --out {D}/out", 2,
+         "not 13 numbers; allowed: a dump of millsim's LIGGGHTS case"},
         {"a garbage torque file", "analyse liggghts {D}/garbage_torque --out {D}/out", 2, "torque.txt:1: 'step torque': expected 'step torque'"},
         {"analyse --out empty", "analyse liggghts {D}/case --out ''", 2, "--out: empty"},
         // The command line.
@@ -373,11 +394,15 @@ TEST_SUITE("hostile") {
         {"unknown option", "check " + kLab + " --frobnicate", 2, "frobnicate"},
 #ifdef MILLSIM_HAVE_RENDER
         {"render: frame without particles", "render {D}/frames/noparticles.msf --out {D}/out", 2, "header: particles: missing"},
-        {"render: frame with absurd count", "render {D}/frames/particles_huge.msf --out {D}/out", 2, "header: particles: 1000000000000000 is out of range"},
+        {"render: frame with absurd count", "render {D}/frames/particles_huge.msf --out {D}/out", 2,
+         "header: particles: 1000000000000000 is out of range"},
         {"render: frame whose stored scene includes a long name", "render {D}/frames/scene_long_include.msf --out {D}/out", 2, "File name too long"},
-        {"render: a good frame, then a bad one: nothing written", "render {D}/frames/good.msf {D}/frames/nostep.msf --out {D}/out", 2, "header: step: missing"},
-        {"render: an unfinished .tmp.<pid> frame", "render {D}/frames/good.msf.tmp.1234 --out {D}/out", 2, "a temporary file (.tmp.<pid>) of an unfinished write"},
-        {"render: snapshots every 1e-300 s", "run " + kLab + " --set outputs.snapshots.every_s=1e-300 --out {D}/out", 2, "outputs.snapshots.every_s: 1e-300 s is below"},
+        {"render: a good frame, then a bad one: nothing written", "render {D}/frames/good.msf {D}/frames/nostep.msf --out {D}/out", 2,
+         "header: step: missing"},
+        {"render: an unfinished .tmp.<pid> frame", "render {D}/frames/good.msf.tmp.1234 --out {D}/out", 2,
+         "a temporary file (.tmp.<pid>) of an unfinished write"},
+        {"render: snapshots every 1e-300 s", "run " + kLab + " --set outputs.snapshots.every_s=1e-300 --out {D}/out", 2,
+         "outputs.snapshots.every_s: 1e-300 s is below"},
 #endif
     };
     int checked = 0;
@@ -440,27 +465,35 @@ TEST_SUITE("hostile") {
         {"frame: NaN radius", frame_file("radius"), "particle 0: radius nan m"},
         {"frame: a directory", [&] { read_frame_binary(D + "/adir.toml"); }, "cannot open frame file"},
         {"dump: non-numeric TIMESTEP", dump("a.txt", "ITEM: TIMESTEP\nten\n"), "a.txt:2: TIMESTEP 'ten' is not a step number"},
-        {"dump: non-numeric atom count", dump("b.txt", "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2x\n"), "b.txt:4: NUMBER OF ATOMS '2x' is not a count"},
-        {"dump: huge atom count", dump("c.txt", "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n100000000000000\n" + atoms), "100000000000000 atoms cannot fit in"},
+        {"dump: non-numeric atom count", dump("b.txt", "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2x\n"),
+         "b.txt:4: NUMBER OF ATOMS '2x' is not a count"},
+        {"dump: huge atom count", dump("c.txt", "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n100000000000000\n" + atoms),
+         "100000000000000 atoms cannot fit in"},
         {"dump: cut after its first line", dump("d.txt", "ITEM: TIMESTEP\n"), "d.txt:1: the file ends after ITEM: TIMESTEP"},
-        {"dump: atoms before the step", dump("e.txt", "ITEM: NUMBER OF ATOMS\n1\n" + atoms + "1 1 0.01 0.03 0 0 0 0 0 0 0 0 0\n"), "ATOMS before TIMESTEP"},
-        {"dump: nan is not a number", dump("f.txt", "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n1\n" + atoms + "1 1 0.01 0.03 nan 0 0 0 0 0 0 0 0\n"), "f.txt:6: not 13 numbers"},
+        {"dump: atoms before the step", dump("e.txt", "ITEM: NUMBER OF ATOMS\n1\n" + atoms + "1 1 0.01 0.03 0 0 0 0 0 0 0 0 0\n"),
+         "ATOMS before TIMESTEP"},
+        {"dump: nan is not a number", dump("f.txt", "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n1\n" + atoms + "1 1 0.01 0.03 nan 0 0 0 0 0 0 0 0\n"),
+         "f.txt:6: not 13 numbers"},
         {"dump: no atoms section", dump("g.txt", "hello\n"), "no ATOMS section"},
         {"torque: garbage", torque("t1.txt", "# header\nhello world\n"), "t1.txt:2: 'hello world': expected 'step torque'"},
         {"torque: three columns", torque("t2.txt", "10 1.5 7\n"), "t2.txt:1: '10 1.5 7': expected 'step torque'"},
         {"torque: NaN", torque("t3.txt", "10 nan\n"), "': expected 'step torque'"},
         {"torque: empty", torque("t4.txt", "# only a comment\n"), "no torque rows"},
         {"torque: missing", [&] { read_liggghts_torque(D + "/torque/none.txt"); }, "cannot be read"},
-        {"calibration line: negative variance", [] {
+        {"calibration line: negative variance",
+         [] {
            nlohmann::json j = to_json(weighted_line_fit({0, 5, 10}, {330, 320, 311}, {1, 1, 1}));
            j["var_a"] = -1;
            line_fit_from_json(JsonField(j, "cal.json", "fit"));
-         }, "cal.json: fit.var_a: -1 is not a variance"},
-        {"calibration line: covariance beyond the variances", [] {
+         },
+         "cal.json: fit.var_a: -1 is not a variance"},
+        {"calibration line: covariance beyond the variances",
+         [] {
            nlohmann::json j = to_json(weighted_line_fit({0, 5, 10}, {330, 320, 311}, {1, 1, 1}));
            j["cov_ab"] = 1e6;
            line_fit_from_json(JsonField(j, "cal.json", "fit"));
-         }, "fit.cov_ab: |cov_ab| exceeds sqrt(var_a var_b)"},
+         },
+         "fit.cov_ab: |cov_ab| exceeds sqrt(var_a var_b)"},
     };
     for (const ReaderRow& row : readers) {
       CAPTURE(row.name);
@@ -486,8 +519,9 @@ TEST_SUITE("hostile") {
 
   TEST_CASE("SIGTERM ends a run like Ctrl-C: partial summary and manifest, interrupted, exit 143, no temporary files") {
     const std::string dir = temp_dir("sigterm");
-    const std::string cmd = std::string("sh -c '") + MILLSIM_BINARY + " run " + kLab + " --quiet --set run.duration_s=60 --set outputs.frames_every_s=0.05 --out " +
-                            dir + " > /dev/null 2>&1 & pid=$!; sleep 2; kill -TERM $pid; wait $pid; echo status=$?'";
+    const std::string cmd = std::string("sh -c '") + MILLSIM_BINARY + " run " + kLab +
+                            " --quiet --set run.duration_s=60 --set outputs.frames_every_s=0.05 --out " + dir +
+                            " > /dev/null 2>&1 & pid=$!; sleep 2; kill -TERM $pid; wait $pid; echo status=$?'";
     const Result r = run_shell(cmd);
     CHECK(r.output.find("status=143") != std::string::npos);
     const std::string summary = slurp(dir + "/summary.json");

@@ -56,7 +56,8 @@ TEST_SUITE("liggghts") {
     CHECK(d.id[0] == 2);
     CHECK(d.x_m[0].z() == 0.3);
     CHECK(d.omega_rad_s[0].z() == 6.0);
-    std::ofstream(dir + "/bad.txt") << "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id type radius mass x y z vx vy vz omegax omegay omegaz\n1 1 0.01\n";
+    std::ofstream(dir + "/bad.txt")
+        << "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id type radius mass x y z vx vy vz omegax omegay omegaz\n1 1 0.01\n";
     CHECK_THROWS_WITH(read_liggghts_dump(dir + "/bad.txt"), doctest::Contains("bad.txt:6: not 13 numbers"));
     fs::remove_all(dir);
   }

@@ -130,7 +130,8 @@ TEST_SUITE("tracker") {
     CHECK(rows[0].in_window);
     {
       std::ofstream f(path);
-      f << kFlightsCsvHeader << "\n" << "7,0.03,x,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,wall,0,0,0,0,1,1\n";
+      f << kFlightsCsvHeader << "\n"
+        << "7,0.03,x,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,wall,0,0,0,0,1,1\n";
     }
     try {
       read_flights_csv(path);

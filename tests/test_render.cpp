@@ -4,11 +4,11 @@
 #ifdef MILLSIM_HAVE_RENDER
 #include <doctest/doctest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <unistd.h>
 
 #include "engine/drum_geometry.h"
 #include "render/bitmap_font.h"
@@ -69,9 +69,8 @@ constexpr double kPhi = 0.3;  // drum angle of the test frame. rad
 /// The test frame: a lone ball (left) and a lone coal particle (right); a ball in front of a coal particle
 /// drawn after it (top), a coal particle in front of a ball drawn after it (left of the axis, lower).
 std::vector<Sphere> test_spheres() {
-  return {{Species::Ball, 0.025, -0.02, -0.08, -0.10},  {Species::Coal, 0.02, 0.0, 0.08, -0.10},
-          {Species::Ball, 0.02, 0.03, 0.0, 0.06},       {Species::Coal, 0.02, -0.03, 0.015, 0.06},
-          {Species::Coal, 0.02, 0.03, -0.10, -0.01},    {Species::Ball, 0.02, -0.03, -0.085, -0.01}};
+  return {{Species::Ball, 0.025, -0.02, -0.08, -0.10}, {Species::Coal, 0.02, 0.0, 0.08, -0.10},   {Species::Ball, 0.02, 0.03, 0.0, 0.06},
+          {Species::Coal, 0.02, -0.03, 0.015, 0.06},   {Species::Coal, 0.02, 0.03, -0.10, -0.01}, {Species::Ball, 0.02, -0.03, -0.085, -0.01}};
 }
 
 /// The pixel that holds the mill-frame point (y, z).
@@ -80,9 +79,7 @@ Rgb pixel_at(const Image& im, const ViewLayout& L, double y, double z) {
   return im.at(int(std::floor(p.x())), int(std::floor(p.y())));
 }
 
-bool is_grey_ball(Rgb c) {
-  return c[0] > 110 && c[0] < 190 && std::abs(int(c[0]) - int(c[2])) < 15 && std::abs(int(c[0]) - int(c[1])) < 15;
-}
+bool is_grey_ball(Rgb c) { return c[0] > 110 && c[0] < 190 && std::abs(int(c[0]) - int(c[2])) < 15 && std::abs(int(c[0]) - int(c[1])) < 15; }
 bool is_coal(Rgb c) { return c[0] < 50 && c[1] < 50 && c[2] < 50; }
 
 /// One renderer for the suite (the first draw compiles the shaders).
@@ -117,7 +114,7 @@ TEST_SUITE("render") {
     CHECK(pixel_at(im, L, -0.08 + 0.022, -0.10)[0] < ball[0]);
     CHECK(pixel_at(im, L, -0.08 - 0.008, -0.10 + 0.012)[0] > ball[0]);
     // Occlusion: where a front sphere overlaps one behind it, the front one shows whatever the drawing order.
-    CHECK(is_grey_ball(pixel_at(im, L, 0.0075, 0.06)));   // ball in front, coal behind drawn later
+    CHECK(is_grey_ball(pixel_at(im, L, 0.0075, 0.06)));  // ball in front, coal behind drawn later
     CHECK(is_coal(pixel_at(im, L, -0.0925, -0.01)));     // coal in front, ball behind drawn later
     CHECK(is_coal(pixel_at(im, L, 0.03, 0.06)));         // the part of the coal behind that is not covered
     // Background outside the drum, the back end wall inside it.

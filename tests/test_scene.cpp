@@ -61,8 +61,7 @@ TEST_SUITE("scene") {
 
   TEST_CASE("an include is overridden by the including file, --set overrides both") {
     const Scene s = load_scene_text("include = \"mill.toml\"\n[mill]\nspeed_frac_critical = 0.5\n", "over.toml",
-                                    {"run.slice_length_m=0.3", "engine.kind=dem", "outputs.tracker=false"},
-                                    MILLSIM_SCENES_DIR "/paper");
+                                    {"run.slice_length_m=0.3", "engine.kind=dem", "outputs.tracker=false"}, MILLSIM_SCENES_DIR "/paper");
     CHECK(s.mill.speed_rad_s == doctest::Approx(0.5 * std::sqrt(9.81 / 1.75)));
     CHECK(s.mill.length_m == 6.0);
     CHECK(s.run.slice_length_m == 0.3);
@@ -144,9 +143,7 @@ TEST_SUITE("scene") {
     CHECK(has(error_of("", {"nokey"}), "--set"));
   }
 
-  TEST_CASE("bad input: TOML syntax errors give the line") {
-    CHECK(has(error_of("[mill]\ndiameter_m = = 3\n"), "bad.toml:2: TOML syntax error"));
-  }
+  TEST_CASE("bad input: TOML syntax errors give the line") { CHECK(has(error_of("[mill]\ndiameter_m = = 3\n"), "bad.toml:2: TOML syntax error")); }
 
   TEST_CASE("bad input: out-of-range coefficients and enumerations") {
     CHECK(has(error_of("[contact.ball_ball]\nrestitution = 1.5\n"), "bad.toml:2: contact.ball_ball.restitution"));
@@ -168,7 +165,7 @@ TEST_SUITE("scene") {
     }
     CHECK(checked > 70);
     CHECK(plain.contact[PairType::BallBall].restitution == 0.3);  // was 0.5 in the struct, 0.3 everywhere else
-    CHECK_FALSE(plain.outputs.snapshots.enabled);                // presence: no section, no renderer
+    CHECK_FALSE(plain.outputs.snapshots.enabled);                 // presence: no section, no renderer
   }
 
   TEST_CASE("the schema: every key is read by the loader, into the field its getter reads") {
@@ -178,8 +175,10 @@ TEST_SUITE("scene") {
       // A value next to the default, inside the key's range.
       KeyValue v = k.def;
       if (auto* d = std::get_if<double>(&v)) {
-        if (*d != 0) *d = *d * 1.01 <= k.range.hi ? *d * 1.01 : *d * 0.99;
-        else *d = k.range.lo > 0 ? k.range.lo : std::min(k.range.hi, 1e-3);
+        if (*d != 0)
+          *d = *d * 1.01 <= k.range.hi ? *d * 1.01 : *d * 0.99;
+        else
+          *d = k.range.lo > 0 ? k.range.lo : std::min(k.range.hi, 1e-3);
       } else if (auto* i = std::get_if<std::int64_t>(&v)) {
         *i = *i + 1 <= k.range.hi ? *i + 1 : *i - 1;
       } else if (auto* b = std::get_if<bool>(&v)) {
@@ -200,8 +199,10 @@ TEST_SUITE("scene") {
         continue;
       }
       CHECK(s.where(k.dotted()).rfind("--set", 0) == 0);
-      if (const auto* d = std::get_if<double>(&v)) CHECK(std::get<double>(k.get(s)) == doctest::Approx(*d));
-      else CHECK(k.get(s) == v);
+      if (const auto* d = std::get_if<double>(&v))
+        CHECK(std::get<double>(k.get(s)) == doctest::Approx(*d));
+      else
+        CHECK(k.get(s) == v);
     }
   }
 
@@ -215,8 +216,10 @@ TEST_SUITE("scene") {
       if (!k.get || !k.used_by(a)) continue;
       CAPTURE(k.dotted());
       const KeyValue va = k.get(a), vb = k.get(b);
-      if (const auto* d = std::get_if<double>(&va)) CHECK(std::get<double>(vb) == doctest::Approx(*d).epsilon(1e-15));
-      else CHECK(va == vb);
+      if (const auto* d = std::get_if<double>(&va))
+        CHECK(std::get<double>(vb) == doctest::Approx(*d).epsilon(1e-15));
+      else
+        CHECK(va == vb);
     }
   }
 

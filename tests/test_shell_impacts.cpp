@@ -2,11 +2,11 @@
 // known angle, and both observers on a short lab-mill run.
 #include <doctest/doctest.h>
 
-#include <filesystem>
-#include <functional>
-#include <fstream>
-#include <random>
 #include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
 
 #include "cli_helpers.h"
 #include "engine/drum_geometry.h"
@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kR = 1.75;     // shell radius of the synthetic mill. m
-constexpr double kOmega = 1.84; // drum speed. rad/s
+constexpr double kR = 1.75;      // shell radius of the synthetic mill. m
+constexpr double kOmega = 1.84;  // drum speed. rad/s
 
 /// Unit vector from the axis to shell angle theta (deg): theta = atan2(-y, -z).
 Eigen::Vector3d radial(double theta_deg) {
@@ -51,7 +51,7 @@ struct ImpactStream {
   int balls = 400;
   double theta0 = 317.3, peak_share = 0.5, dt = 2e-3;
   std::shared_ptr<ParticleProps> props;
-  std::vector<double> angle;   // the angle each impactor will strike at next. deg
+  std::vector<double> angle;  // the angle each impactor will strike at next. deg
   std::mt19937 rng{12345};
 
   ImpactStream() {
@@ -114,10 +114,10 @@ Scene synthetic_scene() {
   return s;
 }
 
-
 /// Runs frames 0..steps of the stream, each passed through `shape`, through the observer in the synthetic
 /// mill, and returns the summary fields it writes.
-Measurements feed(Observer& o, ImpactStream& st, int steps, const std::function<Frame(Frame)>& shape = [](Frame f) { return f; }) {
+Measurements feed(
+    Observer& o, ImpactStream& st, int steps, const std::function<Frame(Frame)>& shape = [](Frame f) { return f; }) {
   const Scene scene = synthetic_scene();
   const DrumGeometry geom = make_drum_geometry(scene);
   RunContext ctx{scene, geom, EngineInfo{}, ""};

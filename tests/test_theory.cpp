@@ -59,8 +59,7 @@ TEST_SUITE("theory") {
       CHECK(p.D.x() == doctest::Approx(p.G.x() + p.vG.x() * t));
       CHECK(p.D.y() == doctest::Approx(p.G.y() + p.vG.y() * t - 0.5 * 9.81 * t * t));
       // Energy: impact speed from the drop.
-      CHECK(p.impact_speed_m_s * p.impact_speed_m_s ==
-            doctest::Approx(p.vG.squaredNorm() + 2 * 9.81 * (p.G.y() - p.D.y())));
+      CHECK(p.impact_speed_m_s * p.impact_speed_m_s == doctest::Approx(p.vG.squaredNorm() + 2 * 9.81 * (p.G.y() - p.D.y())));
     }
   }
 

@@ -19,8 +19,8 @@ using namespace millsim::test;
 namespace {
 
 /// A frame of one ball at x with velocity v, touching the shell or nothing.
-Frame synthetic_frame(std::shared_ptr<const ParticleProps> props, double t, const Eigen::Vector3d& x, const Eigen::Vector3d& v,
-                      bool on_shell, bool touching) {
+Frame synthetic_frame(std::shared_ptr<const ParticleProps> props, double t, const Eigen::Vector3d& x, const Eigen::Vector3d& v, bool on_shell,
+                      bool touching) {
   Frame f;
   f.props = props;
   f.time_s = t;
@@ -144,7 +144,8 @@ TEST_SUITE("tracker") {
     // An outer ball thrown upwards meets a particle 0.2 s later, still rising: no fall, no D.
     tr.observe(synthetic_frame(props, 2.0, outer, Eigen::Vector3d::Zero(), true, true));
     for (int i = 1; i < 200; ++i)
-      tr.observe(synthetic_frame(props, 2.0 + i * 1e-3, outer + Eigen::Vector3d(0, 0, 0.003 * i), Eigen::Vector3d(0, 1, 3 - 9.81 * i * 1e-3), false, false));
+      tr.observe(
+          synthetic_frame(props, 2.0 + i * 1e-3, outer + Eigen::Vector3d(0, 0, 0.003 * i), Eigen::Vector3d(0, 1, 3 - 9.81 * i * 1e-3), false, false));
     tr.observe(synthetic_frame(props, 2.2, outer + Eigen::Vector3d(0, 0, 0.6), Eigen::Vector3d(0, 0.5, 0.2), false, true));
     CHECK(tr.flights().empty());
     CHECK(tr.min_flight_s() == doctest::Approx(0.2 * std::sqrt(1.75 / 9.81)));

@@ -8,12 +8,12 @@
 namespace millsim::app {
 
 struct ChildRun {
-  std::string name;                ///< label in the progress lines
-  std::string scene_path;          ///< scene file
-  std::vector<std::string> sets;   ///< --set overrides, section.key=value
-  std::string out_dir;             ///< the run's output directory; its log is out_dir + ".log"
-  int status = -1;                 ///< exit status of the run (-1: not run or killed)
-  double wall_s = 0;               ///< wall time of the run. s
+  std::string name;               ///< label in the progress lines
+  std::string scene_path;         ///< scene file
+  std::vector<std::string> sets;  ///< --set overrides, section.key=value
+  std::string out_dir;            ///< the run's output directory; its log is out_dir + ".log"
+  int status = -1;                ///< exit status of the run (-1: not run or killed)
+  double wall_s = 0;              ///< wall time of the run. s
 };
 
 /// Runs every entry with this executable's `run` command, `jobs` at a time; fills status and wall_s and,

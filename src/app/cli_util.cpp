@@ -38,9 +38,7 @@ std::string scene_arg(const cxxopts::ParseResult& r, const std::string& program,
   return resolve_scene_path(r["scene"].as<std::string>());
 }
 
-void add_set_option(cxxopts::Options& opts, const std::string& help) {
-  opts.add_options()("set", help, cxxopts::value<std::vector<std::string>>());
-}
+void add_set_option(cxxopts::Options& opts, const std::string& help) { opts.add_options()("set", help, cxxopts::value<std::vector<std::string>>()); }
 
 std::vector<std::string> set_args(const cxxopts::ParseResult& r) {
   if (!r.count("set")) return {};
@@ -96,7 +94,8 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
     } catch (const std::exception&) {
       throw InputError(option + ": '" + item + "' " + rule.refusal + "; allowed: " + rule.allowed);
     }
-    if (!(out.back() >= rule.lo && out.back() <= rule.hi)) throw InputError(option + ": '" + item + "' " + rule.refusal + "; allowed: " + rule.allowed);
+    if (!(out.back() >= rule.lo && out.back() <= rule.hi))
+      throw InputError(option + ": '" + item + "' " + rule.refusal + "; allowed: " + rule.allowed);
   }
   if (out.empty()) throw InputError(option + ": empty list; allowed: " + rule.allowed);
   return out;

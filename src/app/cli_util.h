@@ -26,8 +26,7 @@ bool handle_help(const cxxopts::Options& opts, const cxxopts::ParseResult& r);
 void add_scene_option(cxxopts::Options& opts, const std::string& help = "scene file");
 /// The SCENE given, resolved by resolve_scene_path; refused when missing (`example` is a scene file the
 /// message suggests).
-std::string scene_arg(const cxxopts::ParseResult& r, const std::string& program,
-                      const std::string& example = "scenes/paper/fill0.toml");
+std::string scene_arg(const cxxopts::ParseResult& r, const std::string& program, const std::string& example = "scenes/paper/fill0.toml");
 
 /// --set section.key=value, repeatable, applied in the order given.
 void add_set_option(cxxopts::Options& opts, const std::string& help = "override a scene key, section.key=value (repeatable)");
@@ -61,10 +60,10 @@ std::vector<EngineKind> parse_engine_list(const std::string& text, const std::st
 
 /// What a number list (parse_number_list) accepts.
 struct NumberListRule {
-  double lo = -1e308, hi = 1e308;                                 ///< every item within [lo, hi]
-  std::string allowed = "a comma-separated list such as 0,5,10,15"; ///< for the messages
-  bool allow_empty = false;                                       ///< "" is an empty list, not refused
-  std::string refusal = "is not a finite number";                 ///< "OPTION: 'item' <refusal>; allowed: ..."
+  double lo = -1e308, hi = 1e308;                                    ///< every item within [lo, hi]
+  std::string allowed = "a comma-separated list such as 0,5,10,15";  ///< for the messages
+  bool allow_empty = false;                                          ///< "" is an empty list, not refused
+  std::string refusal = "is not a finite number";                    ///< "OPTION: 'item' <refusal>; allowed: ..."
 };
 /// Parses "0,5,10,15" into finite numbers; throws InputError naming the option and what is allowed.
 std::vector<double> parse_number_list(const std::string& text, const std::string& option, const NumberListRule& rule = {});

@@ -41,7 +41,8 @@ class CaseFacts final : public Observer {
 
 int cmd_analyse(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") {
-    std::cout << "usage: millsim analyse liggghts DIR --out OUT\n  liggghts: the dumps and torque of a case written by millsim export liggghts, after sh DIR/run.sh\n";
+    std::cout << "usage: millsim analyse liggghts DIR --out OUT\n  liggghts: the dumps and torque of a case written by millsim export liggghts, "
+                 "after sh DIR/run.sh\n";
     return argc < 2 ? 2 : 0;
   }
   if (std::string(argv[1]) != "liggghts") throw InputError("millsim analyse: '" + std::string(argv[1]) + "' is not allowed; allowed: liggghts");
@@ -49,8 +50,7 @@ int cmd_analyse(int argc, char** argv) {
                         "Reads a LIGGGHTS case's dumps and torque file (millsim export liggghts, then sh DIR/run.sh) into frames and\n"
                         "runs millsim run's observers on them: summary.json (with liggghts_* run facts), timeseries.csv, flights.csv,\n"
                         "profile.csv, shell_impacts.csv as the case's scene asks. Contacts come from the overlaps in each dump.");
-  opts.add_options()
-      ("case", "case directory", cxxopts::value<std::string>());
+  opts.add_options()("case", "case directory", cxxopts::value<std::string>());
   add_out_option(opts);
   opts.add_options()("h,help", "print this help");
   opts.parse_positional({"case"});
@@ -63,8 +63,8 @@ int cmd_analyse(int argc, char** argv) {
   const nlohmann::json m = read_liggghts_manifest(dir);
   // The synthetic shell sensor needs contact impulses, which dumps do not hold.
   // The scene as exported (its name is the exported scene's; messages name the manifest it came from).
-  const Scene scene = load_scene_text(m["resolved_scene_toml"].get<std::string>(), m["scene_name"].get<std::string>() + ".toml",
-                                      {"outputs.shell_sensor=false"});
+  const Scene scene =
+      load_scene_text(m["resolved_scene_toml"].get<std::string>(), m["scene_name"].get<std::string>() + ".toml", {"outputs.shell_sensor=false"});
   CaseFacts facts(m, liggghts_loop_time_s(join_path(dir, "log.liggghts")));
   RunOptions ro;
   ro.out_dir = out_dir;

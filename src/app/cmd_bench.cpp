@@ -147,14 +147,17 @@ std::string machine_line() {
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
-  cxxopts::Options opts(argv[0], "Benchmark table: wall seconds per simulated second and particle-steps per second for fixed\n"
-                                 "scenes, each in its own process. Writes DIR/bench.csv and DIR/bench.md.");
+  cxxopts::Options opts(argv[0],
+                        "Benchmark table: wall seconds per simulated second and particle-steps per second for fixed\n"
+                        "scenes, each in its own process. Writes DIR/bench.csv and DIR/bench.md.");
   add_engine_option(opts, "engines to run, comma-separated: bullet, dem", "bullet");
-  opts.add_options()
-      ("cases", "cases to run, comma-separated (paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k), all (the three paper cases) or scaling (the four scale cases)", cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))
-      ("settle", "settling time before timing, s", cxxopts::value<double>()->default_value("0.5"))
-      ("measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))
-      ("child", "internal: run one case and print JSON", cxxopts::value<std::string>()->default_value(""));
+  opts.add_options()("cases",
+                     "cases to run, comma-separated (paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k), all "
+                     "(the three paper cases) or scaling (the four scale cases)",
+                     cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))("settle", "settling time before timing, s",
+                                                                                               cxxopts::value<double>()->default_value("0.5"))(
+      "measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))(
+      "child", "internal: run one case and print JSON", cxxopts::value<std::string>()->default_value(""));
   add_set_option(opts, "extra scene override for every case (repeatable)");
   add_out_option(opts, "output directory", "out/bench");
   add_quiet_option(opts);
@@ -181,7 +184,10 @@ int cmd_bench(int argc, char** argv) {
   for (const auto& c : parse_list(case_list)) {
     bool known = false;
     for (const auto& bc : bench_cases()) known = known || c == bc.name;
-    if (!known) throw InputError("--cases: '" + c + "' is not a case; allowed: paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k, all, scaling");
+    if (!known)
+      throw InputError(
+          "--cases: '" + c +
+          "' is not a case; allowed: paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k, all, scaling");
     cases.push_back(c);
   }
   // Every case's scene is loaded and validated before the first child runs.
@@ -206,7 +212,8 @@ int cmd_bench(int argc, char** argv) {
   auto write_tables = [&]() {
     AtomicFile csv(join_path(dir, "bench.csv"));
     csv << "# millsim " MILLSIM_VERSION " bench, " << machine_line() << "\n";
-    csv << "case,engine,precision,threads,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,peak_rss_MB,state_hash\n";
+    csv << "case,engine,precision,threads,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,peak_rss_MB,state_"
+           "hash\n";
     std::ostringstream md;
     md << "Machine: " << machine_line() << "; millsim " MILLSIM_VERSION " (" MILLSIM_BUILD_TYPE ")\n\n"
        << "| case | engine | particles | dt s | wall s per simulated s | particle-steps/s | peak memory MB |\n|---|---|---|---|---|---|---|\n";
@@ -215,8 +222,8 @@ int cmd_bench(int argc, char** argv) {
       std::snprintf(line, sizeof line, "%s,%s,%s,%d,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s\n", j["case"].get<std::string>().c_str(),
                     j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
                     j["particles"].get<size_t>(), j["balls"].get<int>(), j["coal"].get<int>(), j["dt_s"].get<double>(), j["steps"].get<long>(),
-                    j["wall_s"].get<double>(), j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(),
-                    j["particle_steps_per_s"].get<double>(), j["peak_rss_MB"].get<double>(), j["state_hash"].get<std::string>().c_str());
+                    j["wall_s"].get<double>(), j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(), j["particle_steps_per_s"].get<double>(),
+                    j["peak_rss_MB"].get<double>(), j["state_hash"].get<std::string>().c_str());
       csv << line;
       std::snprintf(line, sizeof line, "| %s | %s (%s, %d thr) | %zu | %.3g | %.2f | %.3g | %.0f |\n", j["case"].get<std::string>().c_str(),
                     j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
@@ -231,8 +238,8 @@ int cmd_bench(int argc, char** argv) {
 
   for (const auto& c : cases)
     for (const auto& e : engines) {
-      std::string cmd = "'" + std::string(exe) + "' bench --child " + c + ":" + e + " --settle " + std::to_string(settle) +
-                        " --measure " + std::to_string(measure);
+      std::string cmd =
+          "'" + std::string(exe) + "' bench --child " + c + ":" + e + " --settle " + std::to_string(settle) + " --measure " + std::to_string(measure);
       for (const auto& x : extra) cmd += " --set '" + x + "'";
       if (!quiet(r)) std::cerr << "bench: " << c << " (" << e << ") ..." << std::flush;
       FILE* p = popen(cmd.c_str(), "r");

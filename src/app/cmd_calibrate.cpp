@@ -36,8 +36,9 @@ std::vector<CalibrationVariant> robustness_variants(const Scene& scene) {
   for (double k : {30.0 / 38.0, 45.0 / 38.0}) {
     const double kg = scene.balls.load_kg * k;
     const std::string tag = kg >= 1000 ? num_text(std::round(kg / 100) / 10) + "t" : num_text(std::round(kg)) + "kg";
-    v.push_back({"ball_load_" + tag, "ball load " + num_text(std::round(kg)) + " kg (" + num_text(std::round(k * 1000) / 10) +
-                     " % of the scene's " + num_text(scene.balls.load_kg) + " kg)",
+    v.push_back({"ball_load_" + tag,
+                 "ball load " + num_text(std::round(kg)) + " kg (" + num_text(std::round(k * 1000) / 10) + " % of the scene's " +
+                     num_text(scene.balls.load_kg) + " kg)",
                  {"charge.ball_load_kg=" + num_text(kg)}});
   }
   std::vector<std::string> wet;
@@ -57,15 +58,14 @@ int cmd_calibrate(int argc, char** argv) {
                         "--holdout runs fill levels outside the fit and estimates them back (holdout.csv); --robustness repeats\n"
                         "the sweep with a 30 t and a 45 t ball load and a wet coal (robustness.csv, robustness.png).");
   add_scene_option(opts, "scene file of the mill and ball load (its coal, if any, sets the coal's properties)");
-  opts.add_options()
-      ("fill", "fill levels of the calibration, % (comma-separated)", cxxopts::value<std::string>()->default_value("0,5,10,15"))
-      ("holdout", "fill levels to estimate back, % (comma-separated; not used in the fit)", cxxopts::value<std::string>()->default_value(""))
-      ("robustness", "also run the sweep with 30 t and 45 t of balls and a wet coal");
+  opts.add_options()("fill", "fill levels of the calibration, % (comma-separated)", cxxopts::value<std::string>()->default_value("0,5,10,15"))(
+      "holdout", "fill levels to estimate back, % (comma-separated; not used in the fit)", cxxopts::value<std::string>()->default_value(""))(
+      "robustness", "also run the sweep with 30 t and 45 t of balls and a wet coal");
   add_engine_option(opts, "engine: bullet or dem", "bullet");
-  opts.add_options()
-      ("coal-radius", "coal sphere radius, m (0 = the scene's; default 0.02 as the study's default fidelity)", cxxopts::value<double>()->default_value("0.02"))
-      ("jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))
-      ("report-only", "do not run: rewrite the tables and figures from the runs already in DIR/runs");
+  opts.add_options()("coal-radius", "coal sphere radius, m (0 = the scene's; default 0.02 as the study's default fidelity)",
+                     cxxopts::value<double>()->default_value("0.02"))("jobs", "runs in parallel (0 = one per core)",
+                                                                      cxxopts::value<int>()->default_value("0"))(
+      "report-only", "do not run: rewrite the tables and figures from the runs already in DIR/runs");
   add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
   add_out_option(opts);
   add_quiet_option(opts);
@@ -111,7 +111,8 @@ int cmd_calibrate(int argc, char** argv) {
     if (fill > 0 && coal_r > 0) sets.push_back("charge.coal.radius_m=" + num_text(coal_r));
     sets.insert(sets.end(), user.begin(), user.end());
     sets.insert(sets.end(), v.sets.begin(), v.sets.end());
-    if (engine == "dem" && jobs > 1) sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency() / unsigned(jobs))));
+    if (engine == "dem" && jobs > 1)
+      sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency() / unsigned(jobs))));
     const Scene sc = load_scene(path, sets);
     Planned p;
     p.run.variant = v.name;
@@ -129,7 +130,8 @@ int cmd_calibrate(int argc, char** argv) {
   make_output_dir(dir);
   make_output_dir(join_path(dir, "runs"));
   const auto t0 = std::chrono::steady_clock::now();
-  if (!quiet(r)) std::cerr << "millsim calibrate: " << plan.size() << " runs, engine " << engine << ", " << jobs << " in parallel -> " << dir << std::endl;
+  if (!quiet(r))
+    std::cerr << "millsim calibrate: " << plan.size() << " runs, engine " << engine << ", " << jobs << " in parallel -> " << dir << std::endl;
   std::vector<ChildRun> children;
   for (const auto& p : plan) children.push_back(p.child);
   const bool report_only = r.count("report-only") > 0;
@@ -142,7 +144,8 @@ int cmd_calibrate(int argc, char** argv) {
   for (size_t k = 0; k < plan.size(); ++k) {
     CalibrationRun c = plan[k].run;
     const std::string sp = join_path(dir, c.run_dir + "/summary.json");
-    if (!std::ifstream(sp)) throw RunError("calibration run " + plan[k].child.name + " wrote no summary.json (see " + join_path(dir, c.run_dir + ".log") + ")");
+    if (!std::ifstream(sp))
+      throw RunError("calibration run " + plan[k].child.name + " wrote no summary.json (see " + join_path(dir, c.run_dir + ".log") + ")");
     c.summary = read_summary(sp);
     c.wall_s = report_only ? (c.summary.has("wall_s") ? c.summary.number("wall_s") : 0.0) : children[k].wall_s;
     failed = failed || (!report_only && children[k].status != 0) || c.summary.flag("failed");

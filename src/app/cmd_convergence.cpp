@@ -16,18 +16,18 @@
 namespace millsim::app {
 
 int cmd_convergence(int argc, char** argv) {
-  cxxopts::Options opts(argv[0], "Error against run time: sweep each engine's accuracy knobs on one scene (Bullet: time step\n"
-                                 "1/250-1/10 000 s, solver iterations 10-50; DEM: time step fraction of the contact time,\n"
-                                 "contact time 4-0.25 ms), compare every run with the engine's finest (reference) run, and write\n"
-                                 "DIR/error_vs_runtime.csv, noise.csv, runs.csv, error_vs_runtime.png and report.md.");
+  cxxopts::Options opts(argv[0],
+                        "Error against run time: sweep each engine's accuracy knobs on one scene (Bullet: time step\n"
+                        "1/250-1/10 000 s, solver iterations 10-50; DEM: time step fraction of the contact time,\n"
+                        "contact time 4-0.25 ms), compare every run with the engine's finest (reference) run, and write\n"
+                        "DIR/error_vs_runtime.csv, noise.csv, runs.csv, error_vs_runtime.png and report.md.");
   add_scene_option(opts);
   add_engine_option(opts, "engines, comma-separated: bullet, dem", "bullet,dem");
   opts.add_options()("duration", "rotation time of every run, s (0 = the scene's run.duration_s)", cxxopts::value<double>()->default_value("0"));
   add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
-  opts.add_options()
-      ("quick", "two values per knob and a coarser reference (for tests)")
-      ("reference-engine", "judge every engine against this engine's reference run (bullet or dem; default: each its own)",
-       cxxopts::value<std::string>()->default_value(""));
+  opts.add_options()("quick", "two values per knob and a coarser reference (for tests)")(
+      "reference-engine", "judge every engine against this engine's reference run (bullet or dem; default: each its own)",
+      cxxopts::value<std::string>()->default_value(""));
   add_out_option(opts);
   add_quiet_option(opts);
   opts.add_options()("h,help", "print this help");

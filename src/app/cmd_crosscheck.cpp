@@ -17,10 +17,11 @@ namespace millsim::app {
 
 int cmd_crosscheck(int argc, char** argv) {
   const std::string cmdline = command_line(argc, argv);
-  cxxopts::Options opts(argv[0], "Run one scene with both engines (same seed, same charge) and compare power, torque balance,\n"
-                                 "shoulder, toe, centre-of-mass angle, detachment angle, theta_B, impact speed and wall time.\n"
-                                 "Writes DIR/crosscheck.csv, DIR/bullet/ and DIR/dem/ (each a full run directory). The exit\n"
-                                 "status is 0 when every judged metric is within its tolerance, 3 otherwise.");
+  cxxopts::Options opts(argv[0],
+                        "Run one scene with both engines (same seed, same charge) and compare power, torque balance,\n"
+                        "shoulder, toe, centre-of-mass angle, detachment angle, theta_B, impact speed and wall time.\n"
+                        "Writes DIR/crosscheck.csv, DIR/bullet/ and DIR/dem/ (each a full run directory). The exit\n"
+                        "status is 0 when every judged metric is within its tolerance, 3 otherwise.");
   add_scene_option(opts);
   add_set_option(opts, "override a scene key for both engines, section.key=value (repeatable)");
   add_out_option(opts);

@@ -35,13 +35,12 @@ int cmd_estimate(int argc, char** argv) {
                         "--theta gives an angle (deg, from C in the rotation direction) for --reading (default theta_B); --run reads\n"
                         "every reading from a run's summary.json. The interval (95 %) carries the reading's standard error (--se;\n"
                         "default: the calibration runs' typical one) and the line's uncertainty.");
-  opts.add_options()
-      ("calibration", "calibration directory (with calibration.json)", cxxopts::value<std::string>())
-      ("theta", "the measured angle of maximum vibration, deg (or, with --reading power, the power in kW)", cxxopts::value<double>())
-      ("se", "standard error of the measured value (deg or kW)", cxxopts::value<double>())
-      ("reading", "which calibration line: theta_B, charge_peak, shell_peak, sensor_peak, power", cxxopts::value<std::string>()->default_value("theta_B"))
-      ("run", "a run directory: estimate from every reading of its summary.json", cxxopts::value<std::string>())
-      ("h,help", "print this help");
+  opts.add_options()("calibration", "calibration directory (with calibration.json)", cxxopts::value<std::string>())(
+      "theta", "the measured angle of maximum vibration, deg (or, with --reading power, the power in kW)", cxxopts::value<double>())(
+      "se", "standard error of the measured value (deg or kW)", cxxopts::value<double>())(
+      "reading", "which calibration line: theta_B, charge_peak, shell_peak, sensor_peak, power",
+      cxxopts::value<std::string>()->default_value("theta_B"))("run", "a run directory: estimate from every reading of its summary.json",
+                                                               cxxopts::value<std::string>())("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
   require_option(r, "calibration", "millsim estimate", "a directory written by millsim calibrate");
@@ -55,7 +54,8 @@ int cmd_estimate(int argc, char** argv) {
   auto text_or = [&](const char* key) { return calf.has(key) ? calf.at(key).string() : std::string("?"); };
   std::cout << "calibration: " << text_or("scene") << " (" << text_or("engine") << "), fills";
   const JsonField fills = calf.at("fills_pct");
-  for (size_t i = 0; i < fills.array().size(); ++i) std::cout << " " << JsonField(fills.array()[i], cal_path, "fills_pct[" + std::to_string(i) + "]").number();
+  for (size_t i = 0; i < fills.array().size(); ++i)
+    std::cout << " " << JsonField(fills.array()[i], cal_path, "fills_pct[" + std::to_string(i) + "]").number();
   std::cout << " %\n";
   if (r.count("theta")) {
     const std::string reading = r["reading"].as<std::string>();

@@ -26,10 +26,10 @@ int cmd_export(int argc, char** argv) {
                         "in.mill. Read the results back with millsim analyse liggghts DIR --out OUT.");
   add_scene_option(opts);
   add_out_option(opts, "case directory");
-  opts.add_options()
-      ("full-length", "the whole mill length instead of the scene's slice")
-      ("np", "MPI ranks run.sh starts by default", cxxopts::value<int>()->default_value("2"))
-      ("dump-every", "particle dump and torque interval, s (0 = the scene's outputs.timeseries_every_s)", cxxopts::value<double>()->default_value("0"));
+  opts.add_options()("full-length", "the whole mill length instead of the scene's slice")("np", "MPI ranks run.sh starts by default",
+                                                                                          cxxopts::value<int>()->default_value("2"))(
+      "dump-every", "particle dump and torque interval, s (0 = the scene's outputs.timeseries_every_s)",
+      cxxopts::value<double>()->default_value("0"));
   add_set_option(opts);
   opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc - 1, argv + 1);
@@ -48,8 +48,8 @@ int cmd_export(int argc, char** argv) {
   const Charge charge = build_charge(scene);
   const LiggghtsCaseInfo info = write_liggghts_case(scene, charge, out_dir, o);
   std::cout << "millsim export liggghts: " << info.particles << " particles, dt " << info.dt_s << " s, " << info.total_steps << " steps ("
-            << info.settle_steps << " settling), a dump every " << info.dump_every_steps << " steps (" << info.dumps << " dumps); wrote "
-            << out_dir << "\n  run it: sh " << out_dir << "/run.sh   (NP=4 sh run.sh for 4 ranks)\n";
+            << info.settle_steps << " settling), a dump every " << info.dump_every_steps << " steps (" << info.dumps << " dumps); wrote " << out_dir
+            << "\n  run it: sh " << out_dir << "/run.sh   (NP=4 sh run.sh for 4 ranks)\n";
   return 0;
 }
 

@@ -2,6 +2,7 @@
 //                [--no-caption] [--bench N]
 // Renders stored particle frames (.msf) after the fact, with the look of a run's snapshots, to
 // DIR/<frame name>.png. --bench N times the renderer on a synthetic N-sphere frame in the paper's mill.
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,14 +13,13 @@
 #include <map>
 #include <set>
 #include <string_view>
-#include <unistd.h>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "util/animation.h"
 #include "engine/drum_geometry.h"
 #include "io/frame_file.h"
 #include "scene/scene_loader.h"
+#include "util/animation.h"
 #include "util/error.h"
 #include "util/output.h"
 #include "util/random.h"
@@ -133,8 +133,8 @@ int run_bench(int n, int w, int h, const RenderOptions& base, bool caption, cons
   }
   const auto bytes = fs::file_size(path);
   if (out_dir.empty()) fs::remove(path);
-  std::printf("millsim render --bench: %d spheres (%d balls, %d coal) in the paper mill (R = 1.75 m, 24 lifters), %d x %d px, %s\n",
-              n, frame.props->balls, n - frame.props->balls, w, h, base.color == render::ColorMode::Speed ? "speed colours" : "species colours");
+  std::printf("millsim render --bench: %d spheres (%d balls, %d coal) in the paper mill (R = 1.75 m, 24 lifters), %d x %d px, %s\n", n,
+              frame.props->balls, n - frame.props->balls, w, h, base.color == render::ColorMode::Speed ? "speed colours" : "species colours");
   std::printf("  renderer: %s\n", renderer.gl_description().c_str());
   std::printf("  context and shaders %.1f ms; first draw (shader JIT) %.1f ms\n", 1e3 * setup_s, 1e3 * first_s);
   std::printf("  draw (upload, draw, finish, read-back, overlays), 5 runs:");
@@ -155,27 +155,29 @@ int cmd_render(int argc, char** argv) {
 #ifndef MILLSIM_HAVE_RENDER
   (void)argc;
   (void)argv;
-  throw InputError("millsim was built without the renderer: install libosmesa6-dev and libpng-dev (Debian) and reconfigure with "
-                   "-DMILLSIM_RENDER=ON");
+  throw InputError(
+      "millsim was built without the renderer: install libosmesa6-dev and libpng-dev (Debian) and reconfigure with "
+      "-DMILLSIM_RENDER=ON");
 #else
-  cxxopts::Options opts(argv[0], "Render stored particle frames (.msf, from outputs.frames_every_s) to DIR/<frame name>.png: the\n"
-                                 "cross-section seen along the mill axis (y to the right, z up), as the snapshots of a run.");
-  opts.add_options()
-      ("frames", "frame files (.msf)", cxxopts::value<std::vector<std::string>>());
+  cxxopts::Options opts(argv[0],
+                        "Render stored particle frames (.msf, from outputs.frames_every_s) to DIR/<frame name>.png: the\n"
+                        "cross-section seen along the mill axis (y to the right, z up), as the snapshots of a run.");
+  opts.add_options()("frames", "frame files (.msf)", cxxopts::value<std::vector<std::string> >());
   add_out_option(opts);
-  opts.add_options()
-      ("width", "picture width. px", cxxopts::value<int>()->default_value("1280"))
-      ("height", "picture height. px", cxxopts::value<int>()->default_value("720"))
-      ("color", "particle colours: species (steel grey, coal black) or speed (colour scale to sqrt((omega R)^2 + 2 g R))",
-       cxxopts::value<std::string>()->default_value("species"))
-      ("slab", "draw only particles with |x| < M/2 (0 = all). m", cxxopts::value<double>()->default_value("0"))
-      ("no-caption", "no caption line (scene title, fill level, engine, simulated time)")
-      ("animation", "also make DIR/NAME (.gif or .mp4) from the pictures in the order given, with ffmpeg or ImageMagick "
-                    "when installed (skipped with a note otherwise)", cxxopts::value<std::string>()->default_value(""))
-      ("fps", "pictures per second of the animation", cxxopts::value<double>()->default_value("10"))
-      ("bench", "time the renderer on a synthetic frame of N spheres in the paper mill (5 draws, 5 PNG writes); "
-                "--out, if given, keeps the picture", cxxopts::value<int>()->default_value("0"))
-      ("h,help", "print this help");
+  opts.add_options()("width", "picture width. px", cxxopts::value<int>()->default_value("1280"))("height", "picture height. px",
+                                                                                                 cxxopts::value<int>()->default_value("720"))(
+      "color", "particle colours: species (steel grey, coal black) or speed (colour scale to sqrt((omega R)^2 + 2 g R))",
+      cxxopts::value<std::string>()->default_value("species"))("slab", "draw only particles with |x| < M/2 (0 = all). m",
+                                                               cxxopts::value<double>()->default_value("0"))(
+      "no-caption", "no caption line (scene title, fill level, engine, simulated time)")(
+      "animation",
+      "also make DIR/NAME (.gif or .mp4) from the pictures in the order given, with ffmpeg or ImageMagick "
+      "when installed (skipped with a note otherwise)",
+      cxxopts::value<std::string>()->default_value(""))("fps", "pictures per second of the animation", cxxopts::value<double>()->default_value("10"))(
+      "bench",
+      "time the renderer on a synthetic frame of N spheres in the paper mill (5 draws, 5 PNG writes); "
+      "--out, if given, keeps the picture",
+      cxxopts::value<int>()->default_value("0"))("h,help", "print this help");
   opts.parse_positional({"frames"});
   opts.positional_help("FRAMEFILE...");
   auto r = parse_or_throw(opts, argc, argv);
@@ -204,14 +206,15 @@ int cmd_render(int argc, char** argv) {
     if (animation.find('/') != std::string::npos) throw InputError("--animation: '" + animation + "': allowed: a file name (it goes into --out)");
     if (!(fps > 0 && fps <= 100)) throw InputError("--fps: allowed: 0 < fps <= 100");
   }
-  const auto files = r["frames"].as<std::vector<std::string>>();
+  const auto files = r["frames"].as<std::vector<std::string> >();
   // Every file exists, starts as a frame file and gives a distinct picture name.
   std::set<std::string> names;
   for (const auto& path : files) {
     if (std::error_code ec; !fs::is_regular_file(path, ec))
-      throw InputError(path + ": no such frame file" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: .msf files written by millsim run");
-    if (const std::string fn = fs::path(path).filename().string(); fn.find(".tmp.") != std::string::npos &&
-                                                                 fn.find_first_not_of("0123456789", fn.rfind(".tmp.") + 5) == std::string::npos)
+      throw InputError(path + ": no such frame file" + (ec ? " (" + ec.message() + ")" : std::string()) +
+                       "; allowed: .msf files written by millsim run");
+    if (const std::string fn = fs::path(path).filename().string();
+        fn.find(".tmp.") != std::string::npos && fn.find_first_not_of("0123456789", fn.rfind(".tmp.") + 5) == std::string::npos)
       throw InputError(path + ": a temporary file (.tmp.<pid>) of an unfinished write; allowed: the complete .msf files of a run");
     char magic[8] = {0};
     std::ifstream(path, std::ios::binary).read(magic, 8);
@@ -223,7 +226,7 @@ int cmd_render(int argc, char** argv) {
 
   // Frames of one run share their scene: parse it and build its drum once. Every frame is read and its
   // scene parsed before the output directory is made, so a refusal leaves nothing behind.
-  std::map<std::string, std::pair<Scene, DrumGeometry>> scenes;
+  std::map<std::string, std::pair<Scene, DrumGeometry> > scenes;
   std::vector<const std::pair<Scene, DrumGeometry>*> scene_of;
   for (const auto& path : files) {
     const StoredFrame s = read_frame_binary(path);
@@ -253,8 +256,10 @@ int cmd_render(int argc, char** argv) {
   }
   if (!animation.empty()) {
     const AnimationResult a = make_animation(written, join_path(out_dir, animation), fps);
-    if (a.written) std::cout << "wrote " << join_path(out_dir, animation) << " (" << a.tool << ", " << written.size() << " pictures)\n";
-    else std::cerr << "millsim render: " << a.note << "\n";
+    if (a.written)
+      std::cout << "wrote " << join_path(out_dir, animation) << " (" << a.tool << ", " << written.size() << " pictures)\n";
+    else
+      std::cerr << "millsim render: " << a.note << "\n";
   }
   return 0;
 #endif

@@ -16,8 +16,9 @@ namespace millsim::app {
 
 int cmd_run(int argc, char** argv) {
   const std::string cmdline = command_line(argc, argv);
-  cxxopts::Options opts(argv[0], "Run one scene: settle, rotate, measure. Writes DIR/summary.json, timeseries.csv, manifest.json\n"
-                                 "and what the scene's [outputs] ask for (frames, flights, profile, snapshots).");
+  cxxopts::Options opts(argv[0],
+                        "Run one scene: settle, rotate, measure. Writes DIR/summary.json, timeseries.csv, manifest.json\n"
+                        "and what the scene's [outputs] ask for (frames, flights, profile, snapshots).");
   add_scene_option(opts);
   add_engine_option(opts, "engine: bullet or dem (default: the scene's engine.kind)", "");
   add_set_option(opts);
@@ -43,7 +44,8 @@ int cmd_run(int argc, char** argv) {
   }
 #else
   if (scene.outputs.snapshots.enabled)
-    throw InputError(scene.source_path + ": outputs.snapshots: this millsim was built without the renderer; install libosmesa6-dev "
+    throw InputError(scene.source_path +
+                     ": outputs.snapshots: this millsim was built without the renderer; install libosmesa6-dev "
                      "and libpng-dev (Debian) and reconfigure with -DMILLSIM_RENDER=ON, or remove [outputs.snapshots]");
 #endif
   ro.out_dir = out_dir;
@@ -56,16 +58,18 @@ int cmd_run(int argc, char** argv) {
             << " coal, dt = " << j.number("dt_s") << " s)\n"
             << "  simulated " << j.number("simulated_s") << " s in " << j.number("wall_s") << " s wall (" << j.number("wall_s_per_simulated_s")
             << " wall s per simulated s, " << j.number("particle_steps_per_s") << " particle-steps/s)\n"
-            << "  power " << j.number("power_W_per_m") << " W/m, " << j.number("power_kW_full_mill") << " kW for the full mill (Bond: "
-            << j.number("bond_power_kW") << " kW); torque balance error " << j.number("torque_balance_rel_error") << "\n"
-            << "  escaped " << j.count("escaped") << ", max overlap " << j.number("max_overlap_rel") << " of the radius; wrote " << ro.out_dir << "\n";
+            << "  power " << j.number("power_W_per_m") << " W/m, " << j.number("power_kW_full_mill")
+            << " kW for the full mill (Bond: " << j.number("bond_power_kW") << " kW); torque balance error " << j.number("torque_balance_rel_error")
+            << "\n"
+            << "  escaped " << j.count("escaped") << ", max overlap " << j.number("max_overlap_rel") << " of the radius; wrote " << ro.out_dir
+            << "\n";
   if (out.failed) {
     std::cerr << "millsim run: stopped by a health check: " << out.failure << "\n  (outputs written and marked partial)" << std::endl;
     return kExitRun;
   }
   if (out.interrupted) {
-    std::cerr << "millsim run: interrupted (" << (interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT")
-              << "); outputs written and marked partial" << std::endl;
+    std::cerr << "millsim run: interrupted (" << (interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT") << "); outputs written and marked partial"
+              << std::endl;
     return interrupted_exit_status();
   }
   return 0;

@@ -15,10 +15,8 @@ namespace millsim::app {
 namespace {
 
 void add_scene_options(cxxopts::Options& opts) {
-  opts.add_options()
-      ("scene", "scene file", cxxopts::value<std::string>())
-      ("set", "override a scene key, section.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())
-      ("h,help", "print this help");
+  opts.add_options()("scene", "scene file", cxxopts::value<std::string>())("set", "override a scene key, section.key=value (repeatable)",
+                                                                           cxxopts::value<std::vector<std::string>>())("h,help", "print this help");
   opts.parse_positional({"scene"});
   opts.positional_help("SCENE");
 }
@@ -49,8 +47,8 @@ int cmd_charge(int argc, char** argv) {
     f << "id,species,x_m,y_m,z_m,radius_m,mass_kg\n";
     for (size_t i = 0; i < charge.particles.size(); ++i) {
       const auto& p = charge.particles[i];
-      f << i << "," << (p.species == Species::Ball ? "ball" : "coal") << "," << p.position_m.x() << "," << p.position_m.y()
-        << "," << p.position_m.z() << "," << p.radius_m << "," << p.mass_kg << "\n";
+      f << i << "," << (p.species == Species::Ball ? "ball" : "coal") << "," << p.position_m.x() << "," << p.position_m.y() << "," << p.position_m.z()
+        << "," << p.radius_m << "," << p.mass_kg << "\n";
     }
     f.commit();
     std::cout << "wrote " << join_path(dir, "particles.csv") << "\n";
@@ -71,8 +69,9 @@ int cmd_check(int argc, char** argv) {
 }
 
 int cmd_keys(int argc, char** argv) {
-  cxxopts::Options opts(argv[0], "Print the reference of every scene key: type, default, unit, allowed values, meaning.\n"
-                                 "With --summary: every entry of a run's summary.json (kind, unit, meaning) instead.");
+  cxxopts::Options opts(argv[0],
+                        "Print the reference of every scene key: type, default, unit, allowed values, meaning.\n"
+                        "With --summary: every entry of a run's summary.json (kind, unit, meaning) instead.");
   opts.add_options()("markdown", "print it as the markdown table of README.md (\"Scene files\")")(
       "summary", "print the catalogue of summary.json entries (the table of docs/summary.md)")("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);

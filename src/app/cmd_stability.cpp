@@ -11,12 +11,12 @@
 namespace millsim::app {
 
 int cmd_stability(int argc, char** argv) {
-  cxxopts::Options opts(argv[0], "Stiff and extreme cases on the lab mill, for each engine: each must end in a physically sensible\n"
-                                 "result or a clear refusal. Writes DIR/stability.csv (case,engine,expected,observed,pass).");
+  cxxopts::Options opts(argv[0],
+                        "Stiff and extreme cases on the lab mill, for each engine: each must end in a physically sensible\n"
+                        "result or a clear refusal. Writes DIR/stability.csv (case,engine,expected,observed,pass).");
   add_engine_option(opts, "engines, comma-separated: bullet, dem", "bullet,dem");
-  opts.add_options()
-      ("cases", "cases, comma-separated, or all", cxxopts::value<std::string>()->default_value("all"))
-      ("quick", "the short versions the test suite runs");
+  opts.add_options()("cases", "cases, comma-separated, or all", cxxopts::value<std::string>()->default_value("all"))(
+      "quick", "the short versions the test suite runs");
   add_out_option(opts, "output directory", "out/stability");
   opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);

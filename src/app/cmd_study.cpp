@@ -82,14 +82,12 @@ int cmd_study(int argc, char** argv) {
                         "table1_theory.csv, table2_detachment.csv, table3_power.csv, table4_dem.csv, fig3, fig6-fig11 and\n"
                         "report.md into DIR. --fidelity default uses 20 mm coal (about 15 minutes on 2 cores); full uses\n"
                         "the scenes as written (10 mm coal, 4 s of rotation after start-up).");
-  opts.add_options()
-      ("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>());
+  opts.add_options()("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>());
   add_out_option(opts, "output directory", "out/study");
   add_engine_option(opts, "engine: bullet or dem", "bullet");
-  opts.add_options()
-      ("fidelity", "default (20 mm coal) or full (the scenes as written)", cxxopts::value<std::string>()->default_value("default"))
-      ("jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))
-      ("report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs");
+  opts.add_options()("fidelity", "default (20 mm coal) or full (the scenes as written)", cxxopts::value<std::string>()->default_value("default"))(
+      "jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))(
+      "report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs");
   add_set_option(opts, "override a scene key in every scene, section.key=value (repeatable)");
   add_quiet_option(opts);
   opts.add_options()("h,help", "print this help");
@@ -103,7 +101,8 @@ int cmd_study(int argc, char** argv) {
   if (fidelity != "default" && fidelity != "full") throw InputError("--fidelity: '" + fidelity + "' is not allowed; allowed: default, full");
   const std::string dir = out_arg(r, "millsim study");
   std::vector<std::string> scene_paths;
-  if (r.count("scenes")) scene_paths = r["scenes"].as<std::vector<std::string>>();
+  if (r.count("scenes"))
+    scene_paths = r["scenes"].as<std::vector<std::string>>();
   else
     for (int f : {0, 5, 10, 15}) scene_paths.push_back(scenes_dir() + "/paper/fill" + std::to_string(f) + ".toml");
   const std::vector<std::string> user_sets = set_args(r);
@@ -128,7 +127,8 @@ int cmd_study(int argc, char** argv) {
     j.sets = {"outputs.tracker=true", "outputs.profile=true", "outputs.frames_every_s=1.0", "outputs.vtk=false"};
     j.sets.insert(j.sets.end(), user_sets.begin(), user_sets.end());
     j.sets.push_back("engine.kind=" + engine);
-    if (engine == "dem" && jobs > 1) j.sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency()) / jobs));
+    if (engine == "dem" && jobs > 1)
+      j.sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency()) / jobs));
     Scene probe = load_scene(j.path, j.sets);
     if (fidelity == "default" && probe.coal.present) j.sets.push_back("charge.coal.radius_m=" + std::to_string(kDefaultCoalRadius));
     j.scene = load_scene(j.path, j.sets);
@@ -141,8 +141,8 @@ int cmd_study(int argc, char** argv) {
   make_output_dir(join_path(dir, "runs"));
 
   if (!quiet(r))
-    std::cerr << "millsim study: " << list.size() << " scenes, engine " << engine << ", fidelity " << fidelity << ", " << jobs
-              << " in parallel -> " << dir << std::endl;
+    std::cerr << "millsim study: " << list.size() << " scenes, engine " << engine << ", fidelity " << fidelity << ", " << jobs << " in parallel -> "
+              << dir << std::endl;
   const auto t0 = std::chrono::steady_clock::now();
   const bool report_only = r.count("report-only") > 0;
   if (report_only) {
@@ -163,8 +163,9 @@ int cmd_study(int argc, char** argv) {
   for (const auto& j : list) {
     const std::string run_dir = "runs/" + j.name;
     const std::string sp = join_path(dir, run_dir + "/summary.json");
-    if (!std::ifstream(sp)) throw RunError("study run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " +
-                                           join_path(dir, run_dir + ".log") + ")");
+    if (!std::ifstream(sp))
+      throw RunError("study run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " +
+                     join_path(dir, run_dir + ".log") + ")");
     StudyCase c;
     c.scene = j.scene;
     c.run_dir = run_dir;
@@ -185,8 +186,10 @@ int cmd_study(int argc, char** argv) {
   std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
   write_fig5(dir, cases, engine);
   verdicts = write_study_report(dir, cases, st);
-  if (report_only) std::cout << "millsim study: report rewritten from the " << list.size() << " stored runs; wrote " << join_path(dir, "report.md") << "\n";
-  else std::cout << "millsim study: " << list.size() << " runs in " << int(st.wall_s) << " s; wrote " << join_path(dir, "report.md") << "\n";
+  if (report_only)
+    std::cout << "millsim study: report rewritten from the " << list.size() << " stored runs; wrote " << join_path(dir, "report.md") << "\n";
+  else
+    std::cout << "millsim study: " << list.size() << " runs in " << int(st.wall_s) << " s; wrote " << join_path(dir, "report.md") << "\n";
   for (const auto& v : verdicts) std::cout << "  " << v << "\n";
   return failed ? kExitRun : 0;
 }

@@ -12,12 +12,12 @@
 namespace millsim::app {
 
 int cmd_theory(int argc, char** argv) {
-  cxxopts::Options opts(argv[0], "The paper's theory (Sect. 2): the detachment point G, the flight parabola, the collision\n"
-                                 "point D on the static bed, the nearest shell point B and its angle theta, per fill level.");
-  opts.add_options()
-      ("scene", "scene file (its mill, speed and ball load are used)", cxxopts::value<std::string>()->default_value("paper/mill.toml"))
-      ("fill", "fill levels to tabulate, percent per Eq. (1)", cxxopts::value<std::string>()->default_value("0,5,10,15"))
-      ("rounding", "cos(alpha) evaluation: exact, or paper (rounded to 0.01 as the paper did)", cxxopts::value<std::string>()->default_value("exact"));
+  cxxopts::Options opts(argv[0],
+                        "The paper's theory (Sect. 2): the detachment point G, the flight parabola, the collision\n"
+                        "point D on the static bed, the nearest shell point B and its angle theta, per fill level.");
+  opts.add_options()("scene", "scene file (its mill, speed and ball load are used)", cxxopts::value<std::string>()->default_value("paper/mill.toml"))(
+      "fill", "fill levels to tabulate, percent per Eq. (1)", cxxopts::value<std::string>()->default_value("0,5,10,15"))(
+      "rounding", "cos(alpha) evaluation: exact, or paper (rounded to 0.01 as the paper did)", cxxopts::value<std::string>()->default_value("exact"));
   add_set_option(opts);
   add_out_option(opts, "output directory for theory.csv and fig3_theta_theory.png", "out/theory");
   opts.add_options()("h,help", "print this help");
@@ -45,8 +45,8 @@ int cmd_theory(int argc, char** argv) {
 
   const auto rows = theory_table(scene, fills, rounding);
   make_output_dir(dir);
-  std::cout << "millsim theory: scene " << scene.source_path << ", R = " << scene.mill.radius_m << " m, omega = "
-            << scene.mill.speed_rad_s << " rad/s (" << 100 * scene.speed_fraction_critical() << " % of critical)\n";
+  std::cout << "millsim theory: scene " << scene.source_path << ", R = " << scene.mill.radius_m << " m, omega = " << scene.mill.speed_rad_s
+            << " rad/s (" << 100 * scene.speed_fraction_critical() << " % of critical)\n";
   print_theory_table(std::cout, rows, rounding);
   write_theory_outputs(scene, rows, rounding, dir, "theory.csv");
   std::cout << "wrote " << join_path(dir, "theory.csv") << ", " << join_path(dir, "fig3_theta_theory.png") << "\n";

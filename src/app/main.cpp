@@ -13,7 +13,9 @@ const std::vector<Command>& commands() {
       {"theory", "the paper's theory: detachment, collision point D, max-vibration point B, theta (Table 1, Fig. 3)", cmd_theory},
       {"charge", "build a scene's charge and report counts, masses, bulk volumes and the static bed", cmd_charge},
       {"check", "parse and validate a scene, print every key it uses resolved", cmd_check},
-      {"keys", "the reference of every scene key: type, default, unit, allowed values (--markdown: README's table; --summary: the entries of summary.json)", cmd_keys},
+      {"keys",
+       "the reference of every scene key: type, default, unit, allowed values (--markdown: README's table; --summary: the entries of summary.json)",
+       cmd_keys},
       {"run", "run one scene (settle, rotate, measure power, track, record)", cmd_run},
       {"bench", "benchmark table: wall time per simulated second, particle-steps/s, memory", cmd_bench},
       {"render", "render stored particle frames (.msf) to PNG, as the snapshots of a run", cmd_render},
@@ -34,7 +36,8 @@ const std::vector<Command>& commands() {
 namespace {
 
 void print_usage() {
-  std::cout << "millsim " MILLSIM_VERSION " - DEM simulator of the charge in a tumbling ball mill\n\n"
+  std::cout << "millsim " MILLSIM_VERSION
+               " - DEM simulator of the charge in a tumbling ball mill\n\n"
                "usage: millsim <command> [options]     (millsim <command> --help for its options)\n\ncommands:\n";
   for (const auto& c : millsim::app::commands()) std::cout << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
   std::cout << "\nUnits are SI; angles are in degrees, theta measured on the shell from the bottom point C\n"

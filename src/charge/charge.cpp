@@ -108,9 +108,7 @@ std::string fmt(double v) {
 
 }  // namespace
 
-double free_radius(const MillSpec& mill) {
-  return mill.radius_m - (mill.liner.lifters > 0 ? mill.liner.lifter_height_m : 0.0) - 1e-3;
-}
+double free_radius(const MillSpec& mill) { return mill.radius_m - (mill.liner.lifters > 0 ? mill.liner.lifter_height_m : 0.0) - 1e-3; }
 
 Charge build_charge(const Scene& s) {
   Charge ch;
@@ -131,8 +129,7 @@ Charge build_charge(const Scene& s) {
   std::vector<Eigen::Vector3d> sites = lattice_sites(spacing, r_max, free_r, half_x);
   if (sites.size() < ball_r.size())
     throw InputError(s.where("charge.ball_load_kg") + ": charge.ball_load_kg: " + std::to_string(ball_r.size()) +
-                     " balls do not fit in the loose initial packing (" + std::to_string(sites.size()) +
-                     " sites); allowed: a smaller load");
+                     " balls do not fit in the loose initial packing (" + std::to_string(sites.size()) + " sites); allowed: a smaller load");
   PlacedGrid grid(spacing);
   double top = -s.mill.radius_m;
   for (size_t i = 0; i < ball_r.size(); ++i) {
@@ -176,8 +173,9 @@ Charge build_charge(const Scene& s) {
         ++placed;
       }
     if (placed < n)
-      throw InputError(s.where("charge.coal.fill_pct") + ": charge.coal.fill_pct: " + std::to_string(n) + " coal particles do not fit in the loose initial packing (" +
-                       std::to_string(placed) + " placed); allowed: a lower fill level or larger coal radius");
+      throw InputError(s.where("charge.coal.fill_pct") + ": charge.coal.fill_pct: " + std::to_string(n) +
+                       " coal particles do not fit in the loose initial packing (" + std::to_string(placed) +
+                       " placed); allowed: a lower fill level or larger coal radius");
     rep.coal = static_cast<int>(placed);
     rep.coal_mass_kg = placed * mc;
   }

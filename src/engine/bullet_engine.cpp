@@ -1,15 +1,15 @@
 #include "engine/bullet_engine.h"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
-#include <limits>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -43,8 +43,8 @@ btScalar combined_spinning(const btCollisionObject*, const btCollisionObject*) {
 // which made e too large by up to erp (deeper ones go to split impulse, which adds no speed). The push
 // is kept (a deep bed needs it to stay up) and the contact's restitution is lowered by the same amount,
 // e' = e - erp p / (v dt), so that it separates at e v. Process-wide, like the other Bullet globals.
-double g_impact_speed = 0.05;  // m/s
-double g_erp_per_dt = 0;       // erp / dt. 1/s
+double g_impact_speed = 0.05;                   // m/s
+double g_erp_per_dt = 0;                        // erp / dt. 1/s
 btScalar g_split_threshold = btScalar(-0.002);  // Bullet's split threshold: deeper penetrations get no velocity push. m
 btScalar g_linear_slop = 0;
 bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, int, const btCollisionObjectWrapper* w1, int, int) {
@@ -111,9 +111,7 @@ struct BulletEngine::Impl {
   void build_particles(const Charge& c);
   void read_state();
   void read_contacts();
-  int particle_of(const btCollisionObject* o) const {
-    return o->getUserIndex() < kShellIndex ? o->getUserIndex2() : -1;
-  }
+  int particle_of(const btCollisionObject* o) const { return o->getUserIndex() < kShellIndex ? o->getUserIndex2() : -1; }
 };
 
 double BulletEngine::auto_dt(const Scene& s, const Charge& c) {
@@ -164,8 +162,8 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
     // No ray-cast accelerator: millsim casts no rays, and its per-body DBVT proxies are freed only body by
     // body (the destructor's shortcut below leaked them).
     broadphase = std::make_unique<bt32BitAxisSweep3>(btVector3(-ext, -ext, -ext), btVector3(ext, ext, ext),
-                                                     unsigned(c.particles.size() + s.engine.bullet.shell_segments + 2 + 16),
-                                                     nullptr, /*disableRaycastAccelerator=*/true);
+                                                     unsigned(c.particles.size() + s.engine.bullet.shell_segments + 2 + 16), nullptr,
+                                                     /*disableRaycastAccelerator=*/true);
   else
     broadphase = std::make_unique<btDbvtBroadphase>();
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), &solver, &config);
@@ -178,8 +176,8 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   // pre-tick callback runs after saveKinematicState() and before the contacts are solved: it sets the
   // drum's exact angular velocity, so friction and restitution see the shell speed at any step.
   if (bs.drum_velocity == "exact")
-    world->setInternalTickCallback([](btDynamicsWorld* w, btScalar) { static_cast<Impl*>(w->getWorldUserInfo())->set_drum_velocity(); },
-                                   this, /*isPreTick=*/true);
+    world->setInternalTickCallback([](btDynamicsWorld* w, btScalar) { static_cast<Impl*>(w->getWorldUserInfo())->set_drum_velocity(); }, this,
+                                   /*isPreTick=*/true);
 
   auto& si = world->getSolverInfo();
   // Heavy balls on light coal (mass ratio 40-150) need more iterations: on the 5 % paper slice 10
@@ -210,7 +208,8 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
     for (int j = 0; j < 4; ++j) {
       const bool pi = i < kShellIndex, pj = j < kShellIndex;
       PairCoefficients pc{};
-      if (pi && pj) pc = s.contact[particle_pair(Species(i), Species(j))];
+      if (pi && pj)
+        pc = s.contact[particle_pair(Species(i), Species(j))];
       else if (pi || pj) {
         const Species sp = Species(pi ? i : j);
         const int w = pi ? j : i;
@@ -341,7 +340,7 @@ void BulletEngine::Impl::build_particles(const Charge& c) {
     shape->calculateLocalInertia(btScalar(p.mass_kg), inertia);  // 2/5 m r^2
     if (p.inertia_kg_m2 > 0) inertia.setValue(btScalar(p.inertia_kg_m2), btScalar(p.inertia_kg_m2), btScalar(p.inertia_kg_m2));
     btRigidBody::btRigidBodyConstructionInfo ci(btScalar(p.mass_kg), nullptr, shape, inertia);
-    ci.m_linearDamping = 0;   // setDamping is air drag on absolute velocity: it would brake balls riding the shell
+    ci.m_linearDamping = 0;  // setDamping is air drag on absolute velocity: it would brake balls riding the shell
     ci.m_angularDamping = 0;
     ci.m_startWorldTransform = btTransform(btQuaternion::getIdentity(), to_bt(p.position_m));
     auto body = std::make_unique<btRigidBody>(ci);
@@ -462,10 +461,9 @@ EngineInfo BulletEngine::info() const {
   const auto& bs = impl_->scene.engine.bullet;
   std::ostringstream o;
   o << "iterations=" << impl_->iterations << " split_threshold_m=" << bs.split_penetration_threshold_m
-    << " restitution_threshold_m_s=" << bs.restitution_velocity_threshold_m_s << " breaking_threshold_m="
-    << bs.contact_breaking_threshold_m << " dbvt_margin_m=" << bs.dbvt_margin_m << " erp=" << bs.erp
-    << " segments=" << bs.shell_segments << " friction_directions=" << bs.friction_directions
-    << " drum_velocity=" << bs.drum_velocity;
+    << " restitution_threshold_m_s=" << bs.restitution_velocity_threshold_m_s << " breaking_threshold_m=" << bs.contact_breaking_threshold_m
+    << " dbvt_margin_m=" << bs.dbvt_margin_m << " erp=" << bs.erp << " segments=" << bs.shell_segments
+    << " friction_directions=" << bs.friction_directions << " drum_velocity=" << bs.drum_velocity;
   i.settings = o.str();
   return i;
 }

@@ -21,8 +21,7 @@ struct RowScratch {
 /// Builds rows for n particles: fill(i, buf) appends particle i's entries (in ascending order) to buf.
 /// On return entries[row_start[i] .. row_start[i + 1]) is row i.
 template <class Fill>
-void build_rows(int n, int threads, RowScratch& scratch, std::vector<std::int32_t>& row_start, std::vector<std::int32_t>& entries,
-                Fill&& fill) {
+void build_rows(int n, int threads, RowScratch& scratch, std::vector<std::int32_t>& row_start, std::vector<std::int32_t>& entries, Fill&& fill) {
   row_start.assign(n + 1, 0);
   scratch.row_local.resize(n);
   if (int(scratch.buffer.size()) < threads) scratch.buffer.resize(threads);

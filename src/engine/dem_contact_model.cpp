@@ -77,11 +77,23 @@ ContactTable make_contact_table(const Scene& s, const Charge& c) {
     // The two sides of the pair type: species a and species b, or species a and a wall (b = -1).
     int a = 0, b = -1;
     switch (pt) {
-      case PairType::BallBall: a = 0, b = 0; break;
-      case PairType::BallCoal: a = 0, b = 1; break;
-      case PairType::CoalCoal: a = 1, b = 1; break;
-      case PairType::BallWall: case PairType::BallEnd: a = 0; break;
-      case PairType::CoalWall: case PairType::CoalEnd: a = 1; break;
+      case PairType::BallBall:
+        a = 0, b = 0;
+        break;
+      case PairType::BallCoal:
+        a = 0, b = 1;
+        break;
+      case PairType::CoalCoal:
+        a = 1, b = 1;
+        break;
+      case PairType::BallWall:
+      case PairType::BallEnd:
+        a = 0;
+        break;
+      case PairType::CoalWall:
+      case PairType::CoalEnd:
+        a = 1;
+        break;
     }
     const PairCoefficients& pc = s.contact[pt];
     ContactLaw& L = t.law[i];

@@ -48,15 +48,15 @@ double damping_ratio_for_restitution(double e);
 
 /// Force law of one pair type.
 struct ContactLaw {
-  double kn_N_m = 0;          ///< normal stiffness. N/m
-  double kt_N_m = 0;          ///< tangential stiffness. N/m
-  double gamma = 0;           ///< damping ratio of the normal and the tangential dashpot. 1
-  double ct_over_cn = 0;      ///< c_t / c_n = sqrt(2/7 k_t / k_n). 1
-  double friction = 0;        ///< Coulomb coefficient. 1
-  double rolling_m = 0;       ///< rolling resistance lever arm. m
-  double restitution = 0;     ///< restitution the law gives (the scene's, at least kDemMinRestitution). 1
-  double omega0_tc = 0;       ///< omega0 times the contact duration. 1
-  double ref_mass_kg = 0;     ///< effective mass m*_ref the stiffness was set for. kg
+  double kn_N_m = 0;       ///< normal stiffness. N/m
+  double kt_N_m = 0;       ///< tangential stiffness. N/m
+  double gamma = 0;        ///< damping ratio of the normal and the tangential dashpot. 1
+  double ct_over_cn = 0;   ///< c_t / c_n = sqrt(2/7 k_t / k_n). 1
+  double friction = 0;     ///< Coulomb coefficient. 1
+  double rolling_m = 0;    ///< rolling resistance lever arm. m
+  double restitution = 0;  ///< restitution the law gives (the scene's, at least kDemMinRestitution). 1
+  double omega0_tc = 0;    ///< omega0 times the contact duration. 1
+  double ref_mass_kg = 0;  ///< effective mass m*_ref the stiffness was set for. kg
   /// Contact duration (force > 0) of a contact of effective mass m (m* for a pair, m for a wall). s
   double duration_s(double m_kg) const { return omega0_tc * std::sqrt(m_kg / kn_N_m); }
   /// Normal damping coefficient of a contact of effective mass m: 2 gamma sqrt(m k_n). N s/m
@@ -66,9 +66,9 @@ struct ContactLaw {
 /// The laws of every pair type of a run and the time-step facts derived from them.
 struct ContactTable {
   std::array<ContactLaw, kPairTypeCount> law{};
-  double shortest_duration_s = 0;  ///< shortest contact duration of any pair the charge can form. s
+  double shortest_duration_s = 0;               ///< shortest contact duration of any pair the charge can form. s
   PairType shortest_pair = PairType::BallBall;  ///< pair type of that contact
-  std::string stiffness_rule;      ///< how k_n was chosen
+  std::string stiffness_rule;                   ///< how k_n was chosen
   const ContactLaw& operator[](PairType t) const { return law[static_cast<int>(t)]; }
 };
 
@@ -80,19 +80,19 @@ ContactTable make_contact_table(const Scene& scene, const Charge& charge);
 
 /// Relative kinematics of one contact, i against j (or against a wall).
 struct ContactKinematics {
-  Eigen::Vector3d n;          ///< unit normal from j (or the wall) towards i
-  double overlap_m = 0;       ///< > 0. m
-  Eigen::Vector3d v_half;     ///< velocity of i's contact point relative to j's, half-step velocities (spring increment). m/s
-  Eigen::Vector3d v_pred;     ///< the same at the predicted end-of-step velocities (dashpots). m/s
-  Eigen::Vector3d w_pred;     ///< omega_i - omega_j at the predicted end-of-step velocities. rad/s
+  Eigen::Vector3d n;       ///< unit normal from j (or the wall) towards i
+  double overlap_m = 0;    ///< > 0. m
+  Eigen::Vector3d v_half;  ///< velocity of i's contact point relative to j's, half-step velocities (spring increment). m/s
+  Eigen::Vector3d v_pred;  ///< the same at the predicted end-of-step velocities (dashpots). m/s
+  Eigen::Vector3d w_pred;  ///< omega_i - omega_j at the predicted end-of-step velocities. rad/s
 };
 
 /// What a contact exerts on i (j gets the opposite force and rolling torque).
 struct ContactForce {
-  Eigen::Vector3d force;      ///< normal + tangential force on i. N
-  Eigen::Vector3d tangential; ///< tangential (friction) part. N
-  Eigen::Vector3d rolling;    ///< rolling-resistance torque on i. N m
-  double normal = 0;          ///< normal force (>= 0). N
+  Eigen::Vector3d force;       ///< normal + tangential force on i. N
+  Eigen::Vector3d tangential;  ///< tangential (friction) part. N
+  Eigen::Vector3d rolling;     ///< rolling-resistance torque on i. N m
+  double normal = 0;           ///< normal force (>= 0). N
 };
 
 /// Evaluates one contact and advances its tangential spring `xi` (m, in the tangent plane).
@@ -104,7 +104,7 @@ struct ContactForce {
 /// this evaluation's force over [t - dt/2, t + dt/2], so its dashpots are weighted by 1/2 + tau/dt and
 /// its spring starts at v_t tau: the touch phase within a step then leaves no first-order error.
 [[gnu::always_inline]] inline void contact_force(const ContactLaw& law, double cn, double inertia_eff, double dt, double spring_dt, bool fresh,
-                          const ContactKinematics& k, Eigen::Vector3d& xi, ContactForce& out) {
+                                                 const ContactKinematics& k, Eigen::Vector3d& xi, ContactForce& out) {
   const Eigen::Vector3d& n = k.n;
   // Weight of the dashpots and age of the spring on the first step of a contact.
   double w = 1.0, tau = spring_dt;
@@ -138,8 +138,10 @@ struct ContactForce {
   const double ft2 = ft.squaredNorm();
   if (ft2 > cap * cap) {
     ft *= ft2 > 0 ? cap / std::sqrt(ft2) : 0.0;
-    if (law.kt_N_m > 0) xi = -ft / law.kt_N_m;
-    else xi.setZero();
+    if (law.kt_N_m > 0)
+      xi = -ft / law.kt_N_m;
+    else
+      xi.setZero();
   }
   out.tangential = ft;
   out.force = fn * n + ft;

@@ -34,8 +34,8 @@ struct PairSlot {
 };
 /// What the owner pass leaves for the partner of a touching pair.
 struct PairOut {
-  Vec force;   ///< force on the partner is minus this. N
-  Vec torque;  ///< torque on the partner. N m
+  Vec force;                   ///< force on the partner is minus this. N
+  Vec torque;                  ///< torque on the partner. N m
   std::uint8_t owner_is_ball;  ///< the owner is a ball (for the partner's ball_wall_contacts)
 };
 
@@ -56,11 +56,11 @@ struct DemEngine::Impl {
   // the frame's velocities hold the half-step values.
   std::vector<double> radius, inv_radius, mass, inv_mass, inertia, inv_inertia;
   std::vector<std::uint8_t> species, shell_law, end_law;  // species; pair type of its shell and end-wall contacts
-  std::vector<double> damp_shell, damp_end;  // normal damping of each particle's wall contacts. N s/m
-  std::vector<Vec> force, torque;            // from the last evaluation. N, N m
-  std::vector<Vec> v_pred, w_pred;           // predicted end-of-step velocities. m/s, rad/s
-  std::vector<Vec> x_ref;                    // positions at the last list build. m
-  double phi_ref = 0;                        // drum angle at the last list build. rad
+  std::vector<double> damp_shell, damp_end;               // normal damping of each particle's wall contacts. N s/m
+  std::vector<Vec> force, torque;                         // from the last evaluation. N, N m
+  std::vector<Vec> v_pred, w_pred;                        // predicted end-of-step velocities. m/s, rad/s
+  std::vector<Vec> x_ref;                                 // positions at the last list build. m
+  double phi_ref = 0;                                     // drum angle at the last list build. rad
   // Per-particle results of the owner pass.
   std::vector<Vec> own_force, own_torque;
   std::vector<std::uint16_t> own_contacts, own_ball_wall;
@@ -110,23 +110,19 @@ struct DemEngine::Impl {
   double elastic_energy() const;
 };
 
-double DemEngine::max_stable_dt(const Scene& s, const Charge& c) {
-  return s.engine.dem.dt_fraction * make_contact_table(s, c).shortest_duration_s;
-}
+double DemEngine::max_stable_dt(const Scene& s, const Charge& c) { return s.engine.dem.dt_fraction * make_contact_table(s, c).shortest_duration_s; }
 
 double DemEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule) {
   const DemSettings& d = s.engine.dem;
   const ContactTable table = make_contact_table(s, c);
   // Time step: the scene's if stable, otherwise refused; 0 = dt_fraction x the shortest contact.
   const double dt_max = d.dt_fraction * table.shortest_duration_s;
-  const std::string limit = "engine.dem.dt_fraction (" + num(d.dt_fraction) + ") x the shortest contact duration (" +
-                            num(table.shortest_duration_s) + " s, " + pair_type_name(table.shortest_pair) +
-                            " contact of the lightest particles) = " + num(dt_max) + " s";
+  const std::string limit = "engine.dem.dt_fraction (" + num(d.dt_fraction) + ") x the shortest contact duration (" + num(table.shortest_duration_s) +
+                            " s, " + pair_type_name(table.shortest_pair) + " contact of the lightest particles) = " + num(dt_max) + " s";
   if (s.engine.dt_s > 0) {
     if (s.engine.dt_s > dt_max && !d.allow_unstable_dt)
       throw InputError(s.where("engine.dt_s") + ": engine.dt_s: " + num(s.engine.dt_s) + " s is above the stable limit of the DEM engine, " + limit +
-                       "; allowed: 0 (automatic) or a value <= " + num(dt_max) +
-                       " s (engine.dem.allow_unstable_dt = true runs it anyway)");
+                       "; allowed: 0 (automatic) or a value <= " + num(dt_max) + " s (engine.dem.allow_unstable_dt = true runs it anyway)");
     if (rule) *rule = "scene engine.dt_s (stable limit " + limit + ")";
     return s.engine.dt_s;
   }
@@ -135,11 +131,7 @@ double DemEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule)
 }
 
 DemEngine::Impl::Impl(const Scene& s, const Charge& c)
-    : scene(s),
-      table(make_contact_table(s, c)),
-      geo(make_drum_geometry(s)),
-      pairs({}, 1, Vec::Zero(), Vec::Zero()),
-      walls(geo, 0) {
+    : scene(s), table(make_contact_table(s, c)), geo(make_drum_geometry(s)), pairs({}, 1, Vec::Zero(), Vec::Zero()), walls(geo, 0) {
   const DemSettings& d = s.engine.dem;
   dt = DemEngine::checked_dt(s, c, &dt_rule);
   threads = d.threads > 0 ? d.threads : omp_get_max_threads();
@@ -458,7 +450,7 @@ void DemEngine::Impl::evaluate(bool initial) {
     // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
 #pragma omp for schedule(static, 32)
     for (int i = 0; i < n; ++i) owner_pass(i, spring_dt);
-    // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
+      // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
 #pragma omp for schedule(static, 32)
     for (int j = 0; j < n; ++j) partner_pass(j, initial);
   }
@@ -523,8 +515,7 @@ EngineInfo DemEngine::info() const {
   std::ostringstream o;
   o << "linear spring-dashpot, no attraction; " << m.table.stiffness_rule << "; k_n ball_ball=" << num(bb.kn_N_m)
     << " N/m ball_wall=" << num(bw.kn_N_m) << " N/m; tangential_ratio=" << d.tangential_ratio << " gamma ball_ball=" << num(bb.gamma)
-    << " ball_wall=" << num(bw.gamma) << "; dt_fraction=" << d.dt_fraction << " skin_m=" << num(m.skin)
-    << " threads=" << m.threads;
+    << " ball_wall=" << num(bw.gamma) << "; dt_fraction=" << d.dt_fraction << " skin_m=" << num(m.skin) << " threads=" << m.threads;
   i.settings = o.str();
   return i;
 }

@@ -1,9 +1,9 @@
 #include "engine/dem_walls.h"
 
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <omp.h>
 
 namespace millsim {
 
@@ -105,8 +105,7 @@ bool DemWalls::touch(int w, const Eigen::Vector3d& x, double r, WallHit& hit) co
   return true;
 }
 
-void WallList::build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius, double skin,
-                     int threads) {
+void WallList::build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius, double skin, int threads) {
   const int n = int(x.size());
   std::swap(row_start_, old_row_start_);
   std::swap(wall_, old_wall_);

@@ -51,7 +51,7 @@ class DemWalls {
 
   std::vector<Box> box_;
   double half_length_ = 0;
-  double min_inner_ = 0;   // smallest distance of a box's inner face from the axis. m
+  double min_inner_ = 0;  // smallest distance of a box's inner face from the axis. m
   double max_radius_ = 0;
   double cos_ = 1, sin_ = 0;
   int bins_ = 1;
@@ -62,8 +62,7 @@ class DemWalls {
 class WallList {
  public:
   /// Rebuilds the rows for centres x and radii r (m) with the walls at their current angle.
-  void build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius_m, double skin_m,
-             int threads);
+  void build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius_m, double skin_m, int threads);
   std::size_t size() const { return wall_.size(); }
   std::int32_t row_begin(int i) const { return row_start_[i]; }
   std::int32_t row_end(int i) const { return row_start_[i + 1]; }

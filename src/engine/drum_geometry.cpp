@@ -5,9 +5,7 @@
 
 namespace millsim {
 
-double DrumGeometry::shell_corner_radius_m() const {
-  return staves.empty() ? radius_m : radius_m / std::cos(std::numbers::pi / staves.size());
-}
+double DrumGeometry::shell_corner_radius_m() const { return staves.empty() ? radius_m : radius_m / std::cos(std::numbers::pi / staves.size()); }
 
 Eigen::Matrix3d DrumGeometry::box_rotation(const DrumBox& b, double phi) {
   const double a = b.angle_rad + phi;

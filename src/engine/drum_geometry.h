@@ -16,11 +16,11 @@ namespace millsim {
 struct DrumBox {
   enum Kind : std::uint8_t { Stave = 0, Lifter = 1 };
   Kind kind = Stave;
-  double angle_rad = 0;        ///< shell angle (from C, rotation direction) of the box centre at drum angle 0. rad
-  double center_radius_m = 0;  ///< distance of the box centre from the axis. m
-  double half_radial_m = 0;    ///< half extent along the radial direction. m
-  double half_tangential_m = 0;///< half extent along the shell's direction of motion. m
-  double half_axial_m = 0;     ///< half extent along the mill axis. m
+  double angle_rad = 0;          ///< shell angle (from C, rotation direction) of the box centre at drum angle 0. rad
+  double center_radius_m = 0;    ///< distance of the box centre from the axis. m
+  double half_radial_m = 0;      ///< half extent along the radial direction. m
+  double half_tangential_m = 0;  ///< half extent along the shell's direction of motion. m
+  double half_axial_m = 0;       ///< half extent along the mill axis. m
   double inner_radius_m() const { return center_radius_m - half_radial_m; }
 };
 

@@ -40,8 +40,10 @@ double physical_speed_bound(const Scene& s) {
 
 std::unique_ptr<Engine> make_engine(const Scene& scene, const Charge& charge) {
   switch (scene.engine.kind) {
-    case EngineKind::Bullet: return std::make_unique<BulletEngine>(scene, charge);
-    case EngineKind::Dem: return std::make_unique<DemEngine>(scene, charge);
+    case EngineKind::Bullet:
+      return std::make_unique<BulletEngine>(scene, charge);
+    case EngineKind::Dem:
+      return std::make_unique<DemEngine>(scene, charge);
   }
   throw InputError("engine.kind: '" + std::string(engine_kind_name(scene.engine.kind)) + "' is not built in this millsim");
 }
@@ -49,8 +51,12 @@ std::unique_ptr<Engine> make_engine(const Scene& scene, const Charge& charge) {
 EngineStep check_engine(const Scene& scene, const Charge& charge) {
   EngineStep st;
   switch (scene.engine.kind) {
-    case EngineKind::Bullet: st.dt_s = BulletEngine::checked_dt(scene, charge, &st.dt_rule); return st;
-    case EngineKind::Dem: st.dt_s = DemEngine::checked_dt(scene, charge, &st.dt_rule); return st;
+    case EngineKind::Bullet:
+      st.dt_s = BulletEngine::checked_dt(scene, charge, &st.dt_rule);
+      return st;
+    case EngineKind::Dem:
+      st.dt_s = DemEngine::checked_dt(scene, charge, &st.dt_rule);
+      return st;
   }
   throw InputError("engine.kind: '" + std::string(engine_kind_name(scene.engine.kind)) + "' is not built in this millsim");
 }

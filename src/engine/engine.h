@@ -13,12 +13,12 @@ namespace millsim {
 
 /// Facts about an engine instance, for manifests and reports.
 struct EngineInfo {
-  std::string name;        ///< "bullet" or "dem"
-  std::string precision;   ///< "float32" or "float64"
-  int threads = 1;         ///< threads the engine steps with
-  double dt_s = 0;         ///< time step in use. s
-  std::string dt_rule;     ///< how dt was chosen ("scene", or the automatic rule)
-  std::string settings;    ///< one line of the settings that matter for accuracy
+  std::string name;       ///< "bullet" or "dem"
+  std::string precision;  ///< "float32" or "float64"
+  int threads = 1;        ///< threads the engine steps with
+  double dt_s = 0;        ///< time step in use. s
+  std::string dt_rule;    ///< how dt was chosen ("scene", or the automatic rule)
+  std::string settings;   ///< one line of the settings that matter for accuracy
 };
 
 class Engine {
@@ -37,8 +37,8 @@ std::unique_ptr<Engine> make_engine(const Scene& scene, const Charge& charge);
 
 /// The time step an engine runs with and how it was chosen (EngineInfo::dt_s and dt_rule).
 struct EngineStep {
-  double dt_s = 0;       ///< time step. s
-  std::string dt_rule;   ///< "scene ...", or the automatic rule
+  double dt_s = 0;      ///< time step. s
+  std::string dt_rule;  ///< "scene ...", or the automatic rule
 };
 /// Checks, without building it, what make_engine(scene, charge) would refuse: throws the same InputError
 /// (e.g. a DEM time step above the stable limit), else returns the step the engine would run with.

@@ -1,8 +1,8 @@
 #include "engine/neighbor_list.h"
 
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
-#include <omp.h>
 
 namespace millsim {
 

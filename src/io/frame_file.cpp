@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "io/json_input.h"
@@ -88,9 +88,10 @@ StoredFrame read_frame_binary(const std::string& path) {
   constexpr std::uint64_t kBytesPerParticle = 11 * sizeof(double) + 1;
   const std::uint64_t n = head.at("particles").count(std::uint64_t(1) << 40);
   if (n * kBytesPerParticle != data_bytes)
-    head.at("particles").fail(std::to_string(n) + " particles need " + std::to_string(n * kBytesPerParticle) + " bytes of data, the file holds " +
-                                  std::to_string(data_bytes),
-                              allowed);
+    head.at("particles")
+        .fail(std::to_string(n) + " particles need " + std::to_string(n * kBytesPerParticle) + " bytes of data, the file holds " +
+                  std::to_string(data_bytes),
+              allowed);
   f.step = head.at("step").integer(0, std::numeric_limits<std::int64_t>::max());
   f.time_s = head.at("time_s").number();
   auto optional_number = [&](const char* key) { return head.has(key) ? head.at(key).number_or_nan() : 0.0; };
@@ -99,8 +100,7 @@ StoredFrame read_frame_binary(const std::string& path) {
   f.drum_angle_rad = head.at("drum_angle_rad").number();
   f.drum_speed_rad_s = optional_number("drum_speed_rad_s");
   f.drum_torque_Nm = optional_number("drum_torque_Nm");
-  if (!std::isfinite(f.time_s) || !std::isfinite(f.drum_angle_rad))
-    head.fail("time_s or drum_angle_rad is not finite", "finite numbers");
+  if (!std::isfinite(f.time_s) || !std::isfinite(f.drum_angle_rad)) head.fail("time_s or drum_angle_rad is not finite", "finite numbers");
   s.engine = optional_string("engine");
   s.scene_name = optional_string("scene");
   s.scene_toml = optional_string("scene_toml");

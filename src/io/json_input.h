@@ -24,10 +24,10 @@ class JsonField {
   const nlohmann::json& json() const { return *j_; }
   const std::string& key() const { return key_; }
 
-  double number() const;                                    ///< a number (integer or float; null is refused)
-  double number_or_nan() const;                             ///< a number, or NaN for null (how millsim writes NaN)
+  double number() const;                                         ///< a number (integer or float; null is refused)
+  double number_or_nan() const;                                  ///< a number, or NaN for null (how millsim writes NaN)
   std::int64_t integer(std::int64_t lo, std::int64_t hi) const;  ///< an integer in [lo, hi]
-  std::uint64_t count(std::uint64_t hi) const;              ///< a non-negative integer <= hi
+  std::uint64_t count(std::uint64_t hi) const;                   ///< a non-negative integer <= hi
   bool boolean() const;
   std::string string() const;
   const nlohmann::json& array() const;

@@ -57,10 +57,11 @@ void write_stl(const std::string& path, const std::string& name, const std::vect
   char buf[512];
   for (const auto& t : tris) {
     const Eigen::Vector3d n = t.normal();
-    std::snprintf(buf, sizeof buf,
-                  "  facet normal %.9g %.9g %.9g\n    outer loop\n      vertex %.9g %.9g %.9g\n      vertex %.9g %.9g %.9g\n      vertex %.9g %.9g %.9g\n"
-                  "    endloop\n  endfacet\n",
-                  n.x(), n.y(), n.z(), t.a.x(), t.a.y(), t.a.z(), t.b.x(), t.b.y(), t.b.z(), t.c.x(), t.c.y(), t.c.z());
+    std::snprintf(
+        buf, sizeof buf,
+        "  facet normal %.9g %.9g %.9g\n    outer loop\n      vertex %.9g %.9g %.9g\n      vertex %.9g %.9g %.9g\n      vertex %.9g %.9g %.9g\n"
+        "    endloop\n  endfacet\n",
+        n.x(), n.y(), n.z(), t.a.x(), t.a.y(), t.a.z(), t.b.x(), t.b.y(), t.b.z(), t.c.x(), t.c.y(), t.c.z());
     f << buf;
   }
   f << "endsolid " << name << "\n";

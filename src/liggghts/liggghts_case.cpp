@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "engine/dem_contact_model.h"
-#include "engine/engine.h"
 #include "engine/drum_geometry.h"
-#include "liggghts/drum_mesh.h"
+#include "engine/engine.h"
 #include "io/json_input.h"
+#include "liggghts/drum_mesh.h"
 #include "util/error.h"
 #include "util/output.h"
 
@@ -77,8 +77,11 @@ void write_particles_data(const std::string& path, const Scene& s, const Charge&
   const double rho = geom.shell_corner_radius_m() + geom.stave_thickness_m + 0.02, hx = geom.half_length_m + 0.02;
   AtomicFile f(path);
   f << "LIGGGHTS data file written by millsim for scene " << s.name << " (atom-ID atom-type diameter density x y z)\n\n"
-    << c.particles.size() << " atoms\n" << kTypes << " atom types\n\n"
-    << g(-hx) << " " << g(hx) << " xlo xhi\n" << g(-rho) << " " << g(rho) << " ylo yhi\n" << g(-rho) << " " << g(rho) << " zlo zhi\n\nAtoms\n\n";
+    << c.particles.size() << " atoms\n"
+    << kTypes << " atom types\n\n"
+    << g(-hx) << " " << g(hx) << " xlo xhi\n"
+    << g(-rho) << " " << g(rho) << " ylo yhi\n"
+    << g(-rho) << " " << g(rho) << " zlo zhi\n\nAtoms\n\n";
   char buf[256];
   for (size_t i = 0; i < c.particles.size(); ++i) {
     const Particle& p = c.particles[i];
@@ -110,8 +113,8 @@ std::string script_header(const Scene& s, const Charge& c, const ContactTable& t
      << "#   gammat = (c_t / c_n) gamman with c_t / c_n = sqrt(2/7 k_t / k_n).\n";
   for (int i = 0; i < kPairTypeCount; ++i) {
     const ContactLaw& L = table.law[size_t(i)];
-    in << "#   " << pair_type_name(PairType(i)) << ": k_n " << g(L.kn_N_m) << " N/m, e " << g(L.restitution) << ", gamma " << g(L.gamma) << ", m*_ref "
-       << g(L.ref_mass_kg) << " kg, contact time " << g(L.duration_s(L.ref_mass_kg)) << " s, friction " << g(L.friction) << "\n";
+    in << "#   " << pair_type_name(PairType(i)) << ": k_n " << g(L.kn_N_m) << " N/m, e " << g(L.restitution) << ", gamma " << g(L.gamma)
+       << ", m*_ref " << g(L.ref_mass_kg) << " kg, contact time " << g(L.duration_s(L.ref_mass_kg)) << " s, friction " << g(L.friction) << "\n";
   }
   in << "# Time step " << g(info.dt_s) << " s (" << rule << ").\n\n";
   return in.str();
@@ -161,12 +164,14 @@ std::string input_script(const Scene& s, const Charge& c, const ContactTable& ta
   in << "fix ends all mesh/surface/stress file meshes/end_walls.stl type 4 reference_point 0. 0. 0.\n"
      << "fix walls all wall/gran " << wall_model << " mesh n_meshes " << meshes.size() << " meshes";
   for (const auto& m : meshes) in << " " << m;
-  in << " limitForce on\n\n# Drum speed: 0 while settling, then a linear ramp over run.spinup_s = " << g(s.run.spinup_s) << " s to " << g(s.mill.speed_rad_s) << " rad/s.\n"
+  in << " limitForce on\n\n# Drum speed: 0 while settling, then a linear ramp over run.spinup_s = " << g(s.run.spinup_s) << " s to "
+     << g(s.mill.speed_rad_s) << " rad/s.\n"
      << "# (min and max through abs: this LIGGGHTS has no min()/max() in equal-style formulas)\n"
      << "variable ramp equal (step*" << g(dt) << "-" << g(settle) << ")/" << g(std::max(s.run.spinup_s, 1e-12)) << "\n"
      << "variable ramp1 equal 0.5*(1.0+v_ramp-abs(1.0-v_ramp))\n"
      << "variable omega equal " << g(s.mill.speed_rad_s) << "*0.5*(v_ramp1+abs(v_ramp1))\n";
-  for (const auto& m : meshes) in << "fix turn_" << m << " all move/mesh mesh " << m << " rotate/variable origin 0. 0. 0. axis -1. 0. 0. omega v_omega\n";
+  for (const auto& m : meshes)
+    in << "fix turn_" << m << " all move/mesh mesh " << m << " rotate/variable origin 0. 0. 0. axis -1. 0. 0. omega v_omega\n";
   in << "fix integr all nve/sphere\n\n"
      << "# Torque of the charge on the drum about +x (opposing the rotation when positive): mean over each dump interval.\n"
      << "variable torque equal ";
@@ -232,8 +237,9 @@ LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std:
   write_particles_data(join_path(dir, "particles.data"), s, c, geom);
   write_file_atomic(join_path(dir, "in.mill"), input_script(s, c, table, geom, mesh, info, step.dt_rule));
   write_file_atomic(join_path(dir, "run.sh"), run_script(opt.ranks));
-  std::filesystem::permissions(join_path(dir, "run.sh"), std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec |
-                                                             std::filesystem::perms::others_exec, std::filesystem::perm_options::add);
+  std::filesystem::permissions(join_path(dir, "run.sh"),
+                               std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec | std::filesystem::perms::others_exec,
+                               std::filesystem::perm_options::add);
   info.manifest = case_manifest(s, c, table, mesh, info, step.dt_rule, opt.ranks);
   write_file_atomic(join_path(dir, "millsim_case.json"), info.manifest.dump(2) + "\n");
   return info;

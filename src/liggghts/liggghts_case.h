@@ -18,8 +18,8 @@
 namespace millsim {
 
 struct LiggghtsCaseOptions {
-  int ranks = 2;             ///< MPI ranks run.sh starts (NP in the environment overrides)
-  double dump_every_s = 0;   ///< particle dump and torque interval (0: the scene's outputs.timeseries_every_s). s
+  int ranks = 2;            ///< MPI ranks run.sh starts (NP in the environment overrides)
+  double dump_every_s = 0;  ///< particle dump and torque interval (0: the scene's outputs.timeseries_every_s). s
 };
 
 /// What was written (also stored as millsim_case.json).
@@ -30,7 +30,7 @@ struct LiggghtsCaseInfo {
   long dump_every_steps = 0;  ///< dump and torque interval. steps
   long dumps = 0;             ///< dumps the run writes (step 0 included)
   int particles = 0;
-  nlohmann::json manifest;    ///< the content of millsim_case.json
+  nlohmann::json manifest;  ///< the content of millsim_case.json
 };
 
 /// Writes the case into `dir` (created). The scene is a DEM scene (engine.kind = dem, as millsim export

@@ -41,11 +41,14 @@ LiggghtsDump read_liggghts_dump(const std::string& path) {
   std::error_code ec;
   const auto file_bytes = std::filesystem::file_size(path, ec);
   std::ifstream f(path);
-  if (ec || !f) throw InputError(path + ": cannot be read" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: a dump of millsim's LIGGGHTS case");
+  if (ec || !f)
+    throw InputError(path + ": cannot be read" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: a dump of millsim's LIGGGHTS case");
   LiggghtsDump d;
   std::string line;
   long n = -1, lineno = 0;
-  auto bad = [&](const std::string& what) { return InputError(path + ":" + std::to_string(lineno) + ": " + what + "; allowed: a dump of millsim's LIGGGHTS case"); };
+  auto bad = [&](const std::string& what) {
+    return InputError(path + ":" + std::to_string(lineno) + ": " + what + "; allowed: a dump of millsim's LIGGGHTS case");
+  };
   auto next_line = [&](const char* after) {
     if (!std::getline(f, line)) throw bad(std::string("the file ends after ") + after);
     ++lineno;
@@ -80,7 +83,8 @@ LiggghtsDump read_liggghts_dump(const std::string& path) {
         auto& x = d.x_m[size_t(i)];
         auto& v = d.v_m_s[size_t(i)];
         auto& w = d.omega_rad_s[size_t(i)];
-        if (!(s >> d.id[size_t(i)] >> type >> d.radius_m[size_t(i)] >> d.mass_kg[size_t(i)] >> x.x() >> x.y() >> x.z() >> v.x() >> v.y() >> v.z() >> w.x() >> w.y() >> w.z()))
+        if (!(s >> d.id[size_t(i)] >> type >> d.radius_m[size_t(i)] >> d.mass_kg[size_t(i)] >> x.x() >> x.y() >> x.z() >> v.x() >> v.y() >> v.z() >>
+              w.x() >> w.y() >> w.z()))
           throw bad("not 13 numbers");
       }
       return d;
@@ -124,7 +128,7 @@ struct LiggghtsReplay::Impl {
   const Scene& scene;
   std::string dir;
   nlohmann::json manifest;
-  double dt_lig = 0;          // LIGGGHTS step. s
+  double dt_lig = 0;  // LIGGGHTS step. s
   long every = 1, settle_steps = 0;
   std::vector<std::pair<long, std::string>> dumps;  // step, file
   size_t next = 0;
@@ -148,7 +152,12 @@ struct LiggghtsReplay::Impl {
   double outer() const { return geom.shell_corner_radius_m() + geom.stave_thickness_m; }
 
   Impl(const Scene& s, const Charge& c, const std::string& d)
-      : scene(s), dir(d), manifest(read_liggghts_manifest(d)), geom(make_drum_geometry(s)), radius(radii(c)), skin(0.25 * extreme(radius, false)),
+      : scene(s),
+        dir(d),
+        manifest(read_liggghts_manifest(d)),
+        geom(make_drum_geometry(s)),
+        radius(radii(c)),
+        skin(0.25 * extreme(radius, false)),
         walls(geom, extreme(radius, true) + skin),
         pairs(radius, skin, Eigen::Vector3d(-geom.half_length_m, -outer(), -outer()), Eigen::Vector3d(geom.half_length_m, outer(), outer())) {
     dt_lig = manifest["dt_s"].get<double>();
@@ -176,8 +185,8 @@ struct LiggghtsReplay::Impl {
     if (ec) throw InputError(dd.string() + ": cannot be listed (" + ec.message() + ")");
     const double last_t = double(dumps.back().first - settle_steps) * dt_lig, interval = double(every) * dt_lig;
     if (last_t < s.run.duration_s - 0.5 * interval)
-      throw InputError(dd.string() + ": the dumps end at t = " + std::to_string(last_t) + " s, before run.duration_s = " +
-                       std::to_string(s.run.duration_s) + " s; allowed: a case that ran to its end (sh run.sh)");
+      throw InputError(dd.string() + ": the dumps end at t = " + std::to_string(last_t) +
+                       " s, before run.duration_s = " + std::to_string(s.run.duration_s) + " s; allowed: a case that ran to its end (sh run.sh)");
     torque = read_liggghts_torque(join_path(d, "torque.txt"));
     frame.props = make_props(c);
     // Every dump is read and checked before the run starts, so that a corrupt one is refused (exit 2,
@@ -200,13 +209,15 @@ struct LiggghtsReplay::Impl {
     for (size_t a = 0; a < n; ++a) {
       const long id = d.id[a];
       if (id < 1 || id > long(n) || seen[size_t(id - 1)])
-        throw InputError(dumps[k].second + ": atom id " + std::to_string(id) + (id >= 1 && id <= long(n) ? " twice" : " out of range 1.." + std::to_string(n)) +
+        throw InputError(dumps[k].second + ": atom id " + std::to_string(id) +
+                         (id >= 1 && id <= long(n) ? " twice" : " out of range 1.." + std::to_string(n)) +
                          "; allowed: every atom id of the case once");
       seen[size_t(id - 1)] = 1;
       const size_t i = size_t(id - 1);
       if (!(std::abs(d.radius_m[a] - radius[i]) <= 1e-5 * radius[i] + 1e-9))
-        throw InputError(dumps[k].second + ": atom " + std::to_string(id) + " has radius " + std::to_string(d.radius_m[a]) + " m, the scene's particle " +
-                         std::to_string(i) + " " + std::to_string(radius[i]) + " m; allowed: the dumps of this scene's case");
+        throw InputError(dumps[k].second + ": atom " + std::to_string(id) + " has radius " + std::to_string(d.radius_m[a]) +
+                         " m, the scene's particle " + std::to_string(i) + " " + std::to_string(radius[i]) +
+                         " m; allowed: the dumps of this scene's case");
     }
     return d;
   }
@@ -289,7 +300,8 @@ LiggghtsReplay::~LiggghtsReplay() = default;
 void LiggghtsReplay::step() {
   Impl& m = *impl_;
   if (m.next + 1 >= m.dumps.size())
-    throw RunError(m.dir + "/dumps: the dumps end at t = " + std::to_string(m.frame.time_s) + " s (the case ran " + std::to_string(m.dumps.back().first) + " steps)");
+    throw RunError(m.dir + "/dumps: the dumps end at t = " + std::to_string(m.frame.time_s) + " s (the case ran " +
+                   std::to_string(m.dumps.back().first) + " steps)");
   m.load(++m.next);
 }
 

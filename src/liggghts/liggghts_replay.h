@@ -20,7 +20,7 @@ namespace millsim {
 struct LiggghtsDump {
   long step = 0;
   std::vector<long> id;
-  std::vector<double> radius_m, mass_kg;            ///< m, kg
+  std::vector<double> radius_m, mass_kg;                 ///< m, kg
   std::vector<Eigen::Vector3d> x_m, v_m_s, omega_rad_s;  ///< m, m/s, rad/s
 };
 /// Reads a dump file; throws InputError naming the file and line when it is not one (non-numeric step or

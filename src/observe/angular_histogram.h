@@ -9,10 +9,10 @@ namespace millsim {
 
 /// The peak of a smoothed angular density.
 struct AngularPeak {
-  bool found = false;     ///< false: no weight at all, or the density never falls to half its peak
-  double theta_deg = 0;   ///< angle of the maximum (parabolic interpolation between bins), [0, 360). deg
-  double width_deg = 0;   ///< full width at half maximum of the peak round theta_deg. deg
-  double height = 0;      ///< the density at the peak (units of the weights per degree)
+  bool found = false;    ///< false: no weight at all, or the density never falls to half its peak
+  double theta_deg = 0;  ///< angle of the maximum (parabolic interpolation between bins), [0, 360). deg
+  double width_deg = 0;  ///< full width at half maximum of the peak round theta_deg. deg
+  double height = 0;     ///< the density at the peak (units of the weights per degree)
 };
 
 class AngularHistogram {

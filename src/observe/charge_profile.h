@@ -19,15 +19,15 @@
 namespace millsim {
 
 struct ProfileResult {
-  std::vector<double> theta_deg;       ///< bin centres. deg
-  std::vector<double> solid_fraction;  ///< time-averaged solid fraction of the near-shell band per bin. 1
-  double threshold = 0;                ///< the footprint threshold (half the largest fraction). 1
-  bool has_footprint = false;          ///< false: no charge, or it covers the whole shell
-  double toe_deg = 0, shoulder_deg = 0;///< ends of the footprint. deg
-  double com_angle_deg = 0;            ///< shell angle of the time-averaged centre of mass. deg
-  double cataracting_fraction = 0;     ///< mean fraction of balls airborne above the axis. 1
-  double corotating_fraction = 0;      ///< mean fraction of balls moving with the drum. 1
-  std::string regime;                  ///< "cascading", "cataracting" or "centrifuging"
+  std::vector<double> theta_deg;         ///< bin centres. deg
+  std::vector<double> solid_fraction;    ///< time-averaged solid fraction of the near-shell band per bin. 1
+  double threshold = 0;                  ///< the footprint threshold (half the largest fraction). 1
+  bool has_footprint = false;            ///< false: no charge, or it covers the whole shell
+  double toe_deg = 0, shoulder_deg = 0;  ///< ends of the footprint. deg
+  double com_angle_deg = 0;              ///< shell angle of the time-averaged centre of mass. deg
+  double cataracting_fraction = 0;       ///< mean fraction of balls airborne above the axis. 1
+  double corotating_fraction = 0;        ///< mean fraction of balls moving with the drum. 1
+  std::string regime;                    ///< "cascading", "cataracting" or "centrifuging"
 };
 
 /// Shoulder, toe and regime from a binned profile (exposed for tests).

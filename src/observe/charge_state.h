@@ -6,11 +6,11 @@
 namespace millsim {
 
 struct ChargeSums {
-  double mass_kg = 0;           ///< total mass. kg
-  double kinetic_J = 0;         ///< translational + rotational kinetic energy. J
-  double potential_J = 0;       ///< gravitational potential energy relative to z = 0. J
-  double angular_momentum_x = 0;///< x component of the charge's angular momentum about O (orbital + spin). kg m^2/s
-  double gravity_torque_x = 0;  ///< x component of the torque of gravity about O, -g sum m y. N m
+  double mass_kg = 0;              ///< total mass. kg
+  double kinetic_J = 0;            ///< translational + rotational kinetic energy. J
+  double potential_J = 0;          ///< gravitational potential energy relative to z = 0. J
+  double angular_momentum_x = 0;   ///< x component of the charge's angular momentum about O (orbital + spin). kg m^2/s
+  double gravity_torque_x = 0;     ///< x component of the torque of gravity about O, -g sum m y. N m
   Eigen::Vector3d com_m{0, 0, 0};  ///< centre of mass. m
 };
 

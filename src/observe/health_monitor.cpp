@@ -86,8 +86,8 @@ void HealthMonitor::observe(const Frame& f) {
   max_overlap_rel_ = std::max(max_overlap_rel_, f.max_overlap_rel);
   if (f.max_overlap_rel > scene_->run.max_overlap_rel) {
     std::ostringstream o;
-    o << "overlaps a neighbour or wall by " << 100 * f.max_overlap_rel << " % of the smaller radius (limit "
-      << 100 * scene_->run.max_overlap_rel << " %, run.max_overlap_rel)";
+    o << "overlaps a neighbour or wall by " << 100 * f.max_overlap_rel << " % of the smaller radius (limit " << 100 * scene_->run.max_overlap_rel
+      << " %, run.max_overlap_rel)";
     fail(Overlap, f, f.max_overlap_particle, o.str());
   }
 }

@@ -139,12 +139,18 @@ const MeasureSpec* find_measurement(const std::string& name) {
 
 const char* kind_name(MeasureKind k) {
   switch (k) {
-    case K::Number: return "number";
-    case K::Count: return "count";
-    case K::Pair: return "pair (y, z)";
-    case K::Text: return "text";
-    case K::Flag: return "flag";
-    case K::Counts: return "counts";
+    case K::Number:
+      return "number";
+    case K::Count:
+      return "count";
+    case K::Pair:
+      return "pair (y, z)";
+    case K::Text:
+      return "text";
+    case K::Flag:
+      return "flag";
+    case K::Counts:
+      return "counts";
   }
   return "?";
 }

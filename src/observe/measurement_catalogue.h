@@ -22,7 +22,7 @@ enum class MeasureKind {
 };
 
 struct MeasureSpec {
-  const char* name;     ///< the summary.json key
+  const char* name;  ///< the summary.json key
   MeasureKind kind;
   const char* unit;     ///< SI unit ("1" for dimensionless, "count" for counts, "" for text and flags)
   const char* meaning;  ///< one line

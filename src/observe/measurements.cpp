@@ -47,9 +47,7 @@ void Measurements::put_pair(const std::string& name, double y, double z) { slot(
 void Measurements::put_count(const std::string& name, std::int64_t v) { slot(name, MeasureKind::Count).count = v; }
 void Measurements::put_text(const std::string& name, const std::string& v) { slot(name, MeasureKind::Text).text = v; }
 void Measurements::put_flag(const std::string& name, bool v) { slot(name, MeasureKind::Flag).flag = v; }
-void Measurements::put_counts(const std::string& name, const std::map<std::string, std::int64_t>& v) {
-  slot(name, MeasureKind::Counts).counts = v;
-}
+void Measurements::put_counts(const std::string& name, const std::map<std::string, std::int64_t>& v) { slot(name, MeasureKind::Counts).counts = v; }
 
 bool Measurements::has(const std::string& name) const {
   const MeasureSpec* s = find_measurement(name);
@@ -99,12 +97,24 @@ nlohmann::json Measurements::to_json() const {
   for (const auto& e : entries_) {
     const char* n = e.spec->name;
     switch (e.spec->kind) {
-      case MeasureKind::Number: j[n] = json_number(e.value[0]); break;
-      case MeasureKind::Pair: j[n] = {json_number(e.value[0]), json_number(e.value[1])}; break;
-      case MeasureKind::Count: j[n] = e.count; break;
-      case MeasureKind::Text: j[n] = e.text; break;
-      case MeasureKind::Flag: j[n] = e.flag; break;
-      case MeasureKind::Counts: j[n] = e.counts; break;
+      case MeasureKind::Number:
+        j[n] = json_number(e.value[0]);
+        break;
+      case MeasureKind::Pair:
+        j[n] = {json_number(e.value[0]), json_number(e.value[1])};
+        break;
+      case MeasureKind::Count:
+        j[n] = e.count;
+        break;
+      case MeasureKind::Text:
+        j[n] = e.text;
+        break;
+      case MeasureKind::Flag:
+        j[n] = e.flag;
+        break;
+      case MeasureKind::Counts:
+        j[n] = e.counts;
+        break;
     }
     if (e.spec->kind == MeasureKind::Number || e.spec->kind == MeasureKind::Pair || e.spec->kind == MeasureKind::Count) {
       nlohmann::json m = {{"unit", e.spec->unit}};
@@ -132,16 +142,24 @@ Measurements Measurements::from_json(const nlohmann::json& j, const std::string&
     }
     Measurement& m = out.slot(it.key(), s->kind);
     switch (s->kind) {
-      case MeasureKind::Number: m.value[0] = f.number_or_nan(); break;
+      case MeasureKind::Number:
+        m.value[0] = f.number_or_nan();
+        break;
       case MeasureKind::Pair: {
         const auto& a = f.array();
         if (a.size() != 2) f.fail("a list of " + std::to_string(a.size()) + " numbers", "a list of two numbers (y, z)");
         for (size_t i = 0; i < 2; ++i) m.value[i] = JsonField(a[i], file, it.key() + "[" + std::to_string(i) + "]").number_or_nan();
         break;
       }
-      case MeasureKind::Count: m.count = f.integer(-kMax, kMax); break;
-      case MeasureKind::Text: m.text = f.string(); break;
-      case MeasureKind::Flag: m.flag = f.boolean(); break;
+      case MeasureKind::Count:
+        m.count = f.integer(-kMax, kMax);
+        break;
+      case MeasureKind::Text:
+        m.text = f.string();
+        break;
+      case MeasureKind::Flag:
+        m.flag = f.boolean();
+        break;
       case MeasureKind::Counts:
         for (auto c = f.object().begin(); c != f.object().end(); ++c) m.counts[c.key()] = f.at(c.key()).integer(0, kMax);
         break;

@@ -23,12 +23,12 @@ namespace millsim {
 
 struct Measurement {
   const MeasureSpec* spec = nullptr;
-  std::array<double, 2> value{NAN, NAN};   ///< Number: value[0]; Pair: (y, z). Unit: spec->unit
-  double se = NAN;                          ///< standard error of value[0] (NaN: none stated). Unit: spec->unit
-  std::int64_t samples = 0;                 ///< samples the value rests on (0: not stated)
-  std::int64_t count = 0;                   ///< Count
-  std::string text;                         ///< Text
-  bool flag = false;                        ///< Flag
+  std::array<double, 2> value{NAN, NAN};       ///< Number: value[0]; Pair: (y, z). Unit: spec->unit
+  double se = NAN;                             ///< standard error of value[0] (NaN: none stated). Unit: spec->unit
+  std::int64_t samples = 0;                    ///< samples the value rests on (0: not stated)
+  std::int64_t count = 0;                      ///< Count
+  std::string text;                            ///< Text
+  bool flag = false;                           ///< Flag
   std::map<std::string, std::int64_t> counts;  ///< Counts
 };
 

@@ -66,9 +66,8 @@ void PowerMeter::close_interval(const Frame& f, const ChargeSums& s) {
     max_interval_error_ = std::max(max_interval_error_, std::abs(residual) / std::abs(gravity));
   if (csv_) {
     char buf[512];
-    std::snprintf(buf, sizeof buf, "%.5f,%.3f,%.6g,%.6g,%.6g,%.6g,%.4g,%.6g,%.6g,%.5f,%.5f,%.4f\n", f.time_s,
-                  f.drum_angle_rad * 180 / M_PI, torque, torque * f.drum_speed_rad_s, gravity, dLdt, residual, s.kinetic_J,
-                  s.potential_J, s.com_m.y(), s.com_m.z(), f.max_overlap_rel);
+    std::snprintf(buf, sizeof buf, "%.5f,%.3f,%.6g,%.6g,%.6g,%.6g,%.4g,%.6g,%.6g,%.5f,%.5f,%.4f\n", f.time_s, f.drum_angle_rad * 180 / M_PI, torque,
+                  torque * f.drum_speed_rad_s, gravity, dLdt, residual, s.kinetic_J, s.potential_J, s.com_m.y(), s.com_m.z(), f.max_overlap_rel);
     *csv_ << buf;
   }
   cur_ = Interval{f.time_s, 0, 0, 0, s.angular_momentum_x};

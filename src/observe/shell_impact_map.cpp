@@ -37,8 +37,8 @@ ShellPeak shell_peak(const AngularHistogram& whole, const std::vector<AngularHis
 void ShellImpactMap::begin(const RunContext& ctx, const Frame& initial) {
   scene_ = &ctx.scene;
   dir_ = ctx.out_dir;
-  for (AngularHistogram* h : {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_,
-                              &block_energy_, &block_charge_})
+  for (AngularHistogram* h :
+       {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_, &block_energy_, &block_charge_})
     *h = AngularHistogram(s_.bin_deg);
   if (ctx.flights) {
     flights_ = ctx.flights;
@@ -65,8 +65,8 @@ void ShellImpactMap::observe(const Frame& f) {
   if (own_flights_) own_flights_->observe(f);
   std::fill(touch_.begin(), touch_.end(), 0);
   const bool window = in_statistics_window(*scene_, f.time_s);
-  const double w = f.drum_speed_rad_s;                        // rad/s; the drum's vector is (-w, 0, 0)
-  const double drum_deg = f.drum_angle_rad * 180.0 / M_PI;    // deg
+  const double w = f.drum_speed_rad_s;                      // rad/s; the drum's vector is (-w, 0, 0)
+  const double drum_deg = f.drum_angle_rad * 180.0 / M_PI;  // deg
   if (window) {
     if (!std::isfinite(block_t0_)) block_t0_ = f.time_s - f.dt_s;
     if (f.time_s - block_t0_ >= s_.block_s - 0.5 * f.dt_s) {
@@ -137,7 +137,8 @@ void ShellImpactMap::finish(Measurements& j, bool) {
              ld = impulse_.smoothed_density(sg);
   AtomicFile csv(join_path(dir_, "shell_impacts.csv"));
   csv << "# theta: shell angle from the bottom point C in the rotation direction, deg; *_rot: the shell's rotating frame "
-         "(theta - drum angle); densities smoothed (Gaussian sigma " << sg << " deg), per s of the " << window_s_ << " s window and per m of mill length\n";
+         "(theta - drum angle); densities smoothed (Gaussian sigma "
+      << sg << " deg), per s of the " << window_s_ << " s window and per m of mill length\n";
   csv << "theta_deg,impacts,impact_energy_J,impact_energy_density_W_per_deg_m,normal_impulse_Ns,load_density_N_per_deg_m,impacts_rot,"
          "impact_energy_rot_J,impact_energy_density_rot_W_per_deg_m,normal_impulse_rot_Ns,charge_impacts,charge_impact_energy_J,"
          "charge_energy_density_W_per_deg_m\n";

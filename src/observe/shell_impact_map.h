@@ -34,9 +34,9 @@ struct ShellImpactSettings {
 
 /// A peak with its spread over blocks.
 struct ShellPeak {
-  AngularPeak peak;      ///< of the whole window
-  double se_deg = NAN;   ///< standard error of the peak angle from the block peaks (NaN: < 3 blocks). deg
-  int blocks = 0;        ///< blocks with a peak
+  AngularPeak peak;     ///< of the whole window
+  double se_deg = NAN;  ///< standard error of the peak angle from the block peaks (NaN: < 3 blocks). deg
+  int blocks = 0;       ///< blocks with a peak
 };
 
 /// The peak of an accumulated map and the spread of its block peaks round it.
@@ -66,8 +66,8 @@ class ShellImpactMap final : public Observer {
   const FlightTracker* flights_ = nullptr;  // the run's (RunContext::flights) or own_flights_
   std::unique_ptr<FlightTracker> own_flights_;
   size_t flights_seen_ = 0;
-  std::vector<Eigen::Vector3d> prev_v_;  // particle velocities of the previous frame. m/s
-  std::vector<char> prev_touch_, touch_; // particle touched the shell in the previous / this frame
+  std::vector<Eigen::Vector3d> prev_v_;   // particle velocities of the previous frame. m/s
+  std::vector<char> prev_touch_, touch_;  // particle touched the shell in the previous / this frame
   bool have_prev_ = false;
   // Fixed frame.
   AngularHistogram count_{1}, energy_{1}, impulse_{1};

@@ -25,9 +25,10 @@ void ShellSensor::begin(const RunContext& ctx, const Frame&) {
   prev_force_ = y_ = force_;
   if (!dir_.empty()) {
     csv_ = std::make_unique<AtomicFile>(join_path(dir_, "shell_sensor.csv"));
-    *csv_ << "# sensor 0 of " << s_.sensors << ": theta = its fixed-frame shell angle from C in the rotation direction (deg); force = normal contact "
-             "force within its reach (sigma " << s_.reach_m << " m of shell arc); vibration = force after the " << s_.highpass_hz
-          << " Hz first-order high-pass\n";
+    *csv_ << "# sensor 0 of " << s_.sensors
+          << ": theta = its fixed-frame shell angle from C in the rotation direction (deg); force = normal contact "
+             "force within its reach (sigma "
+          << s_.reach_m << " m of shell arc); vibration = force after the " << s_.highpass_hz << " Hz first-order high-pass\n";
     *csv_ << "t_s,theta_deg,force_N,vibration_N\n";
   }
 }
@@ -45,7 +46,7 @@ void ShellSensor::observe(const Frame& f) {
     for (int k = k0; k <= k1; ++k) {
       const double d = wrap_deg(th_rot - k * spacing + 180.0) - 180.0;  // deg
       if (std::abs(d) > reach_deg) continue;
-      const double s = d * M_PI / 180.0 * R;                            // arc length. m
+      const double s = d * M_PI / 180.0 * R;  // arc length. m
       force_[size_t(((k % n) + n) % n)] += std::exp(-0.5 * s * s / (s_.reach_m * s_.reach_m)) * c.normal_impulse_Ns / f.dt_s;
     }
   }

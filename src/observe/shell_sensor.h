@@ -26,8 +26,8 @@
 namespace millsim {
 
 struct ShellSensorSettings {
-  int sensors = 36;                  ///< sensors equally spaced round the shell
-  double reach_m = 0.10;             ///< standard deviation of a sensor's sensitivity along the shell. m
+  int sensors = 36;       ///< sensors equally spaced round the shell
+  double reach_m = 0.10;  ///< standard deviation of a sensor's sensitivity along the shell. m
   /// Corner of the first-order high-pass response. Hz. 150 Hz keeps the impacts and drops the slowly
   /// varying bed load (with a 20 Hz corner the fill-0 paper slice's map peaked at 3 deg, under the bed where the
   /// lifters enter it; with 150 Hz at 326 deg, beside the direct-impact peak at 326 deg). It must lie below

@@ -111,7 +111,8 @@ void Tracker::finish(Measurements& j, bool) {
   j.put_pair("vG_median_m_s", median(vGy), median(vGz));
   j.put_count("ball_C", ball_c_);
   if (dir_.empty()) return;
-  write_flights_csv(join_path(dir_, "flights.csv"), tracker_->flights(), [&](const Flight& fl) { return in_statistics_window(*scene_, fl.t_detach_s); });
+  write_flights_csv(join_path(dir_, "flights.csv"), tracker_->flights(),
+                    [&](const Flight& fl) { return in_statistics_window(*scene_, fl.t_detach_s); });
   if (ball_c_csv_) ball_c_csv_->commit();
 }
 

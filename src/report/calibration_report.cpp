@@ -41,10 +41,10 @@ struct RobustnessRow {
 
 /// Everything the calibration's outputs are written from, computed once.
 struct CalibrationTables {
-  std::vector<const CalibrationRun*> base;  ///< baseline runs (fitted), by fill
-  std::vector<const CalibrationRun*> held;  ///< held-out baseline runs, by fill
-  std::map<std::string, LinearFit> fit;     ///< per reading
-  std::map<std::string, double> typical_se; ///< per reading: mean standard error of the baseline points
+  std::vector<const CalibrationRun*> base;   ///< baseline runs (fitted), by fill
+  std::vector<const CalibrationRun*> held;   ///< held-out baseline runs, by fill
+  std::map<std::string, LinearFit> fit;      ///< per reading
+  std::map<std::string, double> typical_se;  ///< per reading: mean standard error of the baseline points
   std::vector<RobustnessRow> rob;
 };
 
@@ -98,7 +98,8 @@ void write_calibration_json(const std::string& dir, const CalibrationTables& T, 
       const Reading rd = read_reading(r->summary, name);
       pts.push_back({{"fill_pct", r->fill_pct}, {"value", json_number(rd.value)}, {"se", json_number(rd.se)}});
     }
-    cj["readings"][name] = {{"unit", reading_unit(name)}, {"points", pts}, {"fit", to_json(T.fit.at(name))}, {"typical_se", json_number(T.typical_se.at(name))}};
+    cj["readings"][name] = {
+        {"unit", reading_unit(name)}, {"points", pts}, {"fit", to_json(T.fit.at(name))}, {"typical_se", json_number(T.typical_se.at(name))}};
   }
   write_file_atomic(join_path(dir, "calibration.json"), cj.dump(2) + "\n");
 }
@@ -157,7 +158,9 @@ void plot_calibration(const std::string& dir, const CalibrationTables& T, const 
   const auto& rob = T.rob;
   const auto& fit = T.fit;
   if (gnuplot_available() && !base.empty()) {
-    const std::string head = gnuplot_png_terminal(1000, 650) + "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside right\n";
+    const std::string head =
+        gnuplot_png_terminal(1000, 650) +
+        "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside right\n";
     std::ostringstream gp;
     gp << head << "set title 'Calibration: angle of maximum vibration against fill level (" << st.engine << ")'\n"
        << "set xlabel 'fill level (%)'\nset ylabel 'theta from C in the rotation direction (deg)'\nset offsets 1, 1, 0, 0\n";
@@ -173,13 +176,16 @@ void plot_calibration(const std::string& dir, const CalibrationTables& T, const 
     run_gnuplot(dir, "calibration.png", gp.str());
     std::ostringstream pp;
     pp << head << "set title 'Calibration: drive power against fill level (" << st.engine << ")'\nset xlabel 'fill level (%)'\n"
-       << "set ylabel 'power of the full mill (kW)'\nset offsets 1, 1, 0, 0\nplot 'calibration.csv' skip 1 using 1:11:12 with yerrorbars pt 7 lc rgb '#9467bd' title 'power'";
+       << "set ylabel 'power of the full mill (kW)'\nset offsets 1, 1, 0, 0\nplot 'calibration.csv' skip 1 using 1:11:12 with yerrorbars pt 7 lc rgb "
+          "'#9467bd' title 'power'";
     if (fit.at("power").ok) pp << ", " << fit.at("power").a << " + " << fit.at("power").b << "*x with lines dt 2 lc rgb '#9467bd' notitle";
     pp << "\n";
     run_gnuplot(dir, "calibration_power.png", pp.str());
     if (!rob.empty()) {
       std::ostringstream rp;
-      rp << gnuplot_png_terminal(1500, 520) << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside bottom center horizontal\n"
+      rp << gnuplot_png_terminal(1500, 520)
+         << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside bottom center "
+            "horizontal\n"
          << "set multiplot layout 1,3 title 'Robustness: fill level estimated with the baseline calibration, minus the true fill'\n"
          << "set xlabel 'true fill level (%)'\nset ylabel 'estimate - true (% fill)'\nset offsets 1, 1, 1, 1\n";
       for (const char* n : {"theta_B", "shell_peak", "power"}) {
@@ -245,7 +251,8 @@ std::vector<std::string> write_calibration_markdown(const std::string& dir, cons
                       (resolved ? "resolved" : "NOT resolved") + " at 2 se; one run reads the fill to +-" + fmt("%.1f", res) + " % (95 %)");
   }
   if (!held.empty()) {
-    md << "\n## Held-out fill levels estimated back\n\n| true fill % | reading | value | estimate % | 95 % interval | within |\n|---|---|---|---|---|---|\n";
+    md << "\n## Held-out fill levels estimated back\n\n| true fill % | reading | value | estimate % | 95 % interval | within "
+          "|\n|---|---|---|---|---|---|\n";
     for (const auto* r : held)
       for (const auto& n : names) {
         const Reading rd = read_reading(r->summary, n);
@@ -253,8 +260,8 @@ std::vector<std::string> write_calibration_markdown(const std::string& dir, cons
         const bool in = e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct;
         md << "| " << fmt("%g", r->fill_pct) << " | " << n << " | " << fmt("%.1f", rd.value) << " | " << fmt("%.1f", e.fill_pct) << " | ["
            << fmt("%.1f", e.lo_pct) << ", " << fmt("%.1f", e.hi_pct) << "] | " << (in ? "yes" : "no") << " |\n";
-        verdict.push_back("held-out " + fmt("%g", r->fill_pct) + " %, " + n + ": estimated " + fmt("%.1f", e.fill_pct) + " % [" + fmt("%.1f", e.lo_pct) +
-                          ", " + fmt("%.1f", e.hi_pct) + "]" + (in ? "" : " (true fill outside)"));
+        verdict.push_back("held-out " + fmt("%g", r->fill_pct) + " %, " + n + ": estimated " + fmt("%.1f", e.fill_pct) + " % [" +
+                          fmt("%.1f", e.lo_pct) + ", " + fmt("%.1f", e.hi_pct) + "]" + (in ? "" : " (true fill outside)"));
       }
   }
   if (!rob.empty()) {
@@ -268,11 +275,13 @@ std::vector<std::string> write_calibration_markdown(const std::string& dir, cons
         double s = 0, e = 0, m = 0;
         int k = 0;
         for (const auto& r : rob)
-          if (r.variant == v.name && r.reading == n && std::isfinite(r.est)) s += r.value - r.base_value, e += r.est - r.fill, m = std::max(m, std::abs(r.est - r.fill)), ++k;
+          if (r.variant == v.name && r.reading == n && std::isfinite(r.est))
+            s += r.value - r.base_value, e += r.est - r.fill, m = std::max(m, std::abs(r.est - r.fill)), ++k;
         md << "| " << v.name << " | " << n << " | " << fmt("%.2f", k ? s / k : NAN) << " " << reading_unit(n) << " | " << fmt("%.1f", k ? e / k : NAN)
            << " | " << fmt("%.1f", k ? m : NAN) << " |\n";
         if (n == "theta_B" || n == "shell_peak" || n == "power")
-          verdict.push_back(v.name + ", " + n + ": mean fill error " + fmt("%.1f", k ? e / k : NAN) + " %, largest " + fmt("%.1f", k ? m : NAN) + " %");
+          verdict.push_back(v.name + ", " + n + ": mean fill error " + fmt("%.1f", k ? e / k : NAN) + " %, largest " + fmt("%.1f", k ? m : NAN) +
+                            " %");
       }
     }
   }

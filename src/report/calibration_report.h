@@ -14,28 +14,28 @@ namespace millsim {
 
 /// One finished run of the sweep.
 struct CalibrationRun {
-  std::string variant;        ///< "baseline" or a robustness variant
-  double fill_pct = 0;        ///< fill level, Eq. (1). %
-  bool holdout = false;       ///< a held-out fill level (estimated back, not fitted)
+  std::string variant;            ///< "baseline" or a robustness variant
+  double fill_pct = 0;            ///< fill level, Eq. (1). %
+  bool holdout = false;           ///< a held-out fill level (estimated back, not fitted)
   double theory_theta_deg = NAN;  ///< the paper's theta at this fill for this variant's mill and load. deg
-  Measurements summary;       ///< the run's measurements (summary.json)
-  std::string run_dir;        ///< relative to the calibration directory
-  double wall_s = 0;          ///< s
+  Measurements summary;           ///< the run's measurements (summary.json)
+  std::string run_dir;            ///< relative to the calibration directory
+  double wall_s = 0;              ///< s
 };
 
 /// A variant of the scene (the baseline has no overrides).
 struct CalibrationVariant {
-  std::string name;                ///< e.g. "ball_load_30t"
-  std::string description;         ///< one line for the report
-  std::vector<std::string> sets;   ///< scene overrides
+  std::string name;               ///< e.g. "ball_load_30t"
+  std::string description;        ///< one line for the report
+  std::vector<std::string> sets;  ///< scene overrides
 };
 
 struct CalibrationSettings {
   std::string scene, engine;
-  double coal_radius_m = 0;        ///< m
+  double coal_radius_m = 0;  ///< m
   std::vector<std::string> overrides;
   int jobs = 1;
-  double wall_s = 0;               ///< s
+  double wall_s = 0;  ///< s
 };
 
 /// Writes every output into `dir`; returns the lines of the verdict for stdout.

@@ -28,8 +28,8 @@ double num2(const Measurements& m, const char* key, int i) { return m.pair(key, 
 std::string fmt(const char* f, double v) { return format_number(f, v, "nan"); }
 
 /// A gnuplot script that draws the four ball-C panels of one quantity pair.
-std::string ball_c_script(const std::vector<StudyCase>& cases, const char* col_a, const char* col_b, const char* label_a,
-                          const char* label_b, const char* ylabel, const char* title) {
+std::string ball_c_script(const std::vector<StudyCase>& cases, const char* col_a, const char* col_b, const char* label_a, const char* label_b,
+                          const char* ylabel, const char* title) {
   std::ostringstream g;
   g << gnuplot_png_terminal(1200, 850) << "set output outfile\nset datafile separator ','\n";
   const int n = int(cases.size());
@@ -59,10 +59,10 @@ void write_table2_detachment(const std::string& dir, const std::vector<StudyCase
     t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", p.G.x()) << "," << fmt("%.4f", p.G.y()) << "," << fmt("%.4f", p.vG.x()) << ","
       << fmt("%.4f", p.vG.y()) << "," << fmt("%.2f", p.detach_theta_deg) << "," << fmt("%.4f", bc ? bc->detach_m.y() : nan) << ","
       << fmt("%.4f", bc ? bc->detach_m.z() : nan) << "," << fmt("%.4f", bc ? bc->detach_v_m_s.y() : nan) << ","
-      << fmt("%.4f", bc ? bc->detach_v_m_s.z() : nan) << "," << fmt("%.2f", bc ? bc->detach_theta_deg : nan) << "," << fmt("%.4f", num2(s, "G_median_m", 0)) << "," << fmt("%.4f", num2(s, "G_median_m", 1))
-      << "," << fmt("%.4f", num2(s, "vG_median_m_s", 0)) << "," << fmt("%.4f", num2(s, "vG_median_m_s", 1)) << ","
-      << fmt("%.2f", num(s, "detach_theta_median_deg")) << "," << fmt("%.2f", num(s, "detach_theta_iqr_deg")) << ","
-      << s.count("flights") << "\n";
+      << fmt("%.4f", bc ? bc->detach_v_m_s.z() : nan) << "," << fmt("%.2f", bc ? bc->detach_theta_deg : nan) << ","
+      << fmt("%.4f", num2(s, "G_median_m", 0)) << "," << fmt("%.4f", num2(s, "G_median_m", 1)) << "," << fmt("%.4f", num2(s, "vG_median_m_s", 0))
+      << "," << fmt("%.4f", num2(s, "vG_median_m_s", 1)) << "," << fmt("%.2f", num(s, "detach_theta_median_deg")) << ","
+      << fmt("%.2f", num(s, "detach_theta_iqr_deg")) << "," << s.count("flights") << "\n";
   }
   t.commit();
 }
@@ -81,14 +81,14 @@ double hogg_fuerstenau_kW(const StudyCase& c, double repose_deg) {
 void write_table3_power(const std::string& dir, const std::vector<StudyCase>& cases) {
   const Scene& base = cases.front().scene;
   AtomicFile t(join_path(dir, "table3_power.csv"));
-  t << "# Bond: F. C. Bond (1961), Rowland & Kjos form; Hogg & Fuerstenau (1972) torque-arm model with repose "
-    << kRepose << " deg; full mill of " << base.mill.length_m << " m\n";
+  t << "# Bond: F. C. Bond (1961), Rowland & Kjos form; Hogg & Fuerstenau (1972) torque-arm model with repose " << kRepose << " deg; full mill of "
+    << base.mill.length_m << " m\n";
   t << "fill_pct,power_kW_sim,power_W_per_m_sim,bond_kW,hogg_fuerstenau_kW,torque_balance_rel_error,com_angle_deg\n";
   for (const auto& c : cases) {
     const double hf = hogg_fuerstenau_kW(c, kRepose);
-    t << fmt("%g", c.fill_pct) << "," << fmt("%.1f", num(c.summary, "power_kW_full_mill")) << ","
-      << fmt("%.0f", num(c.summary, "power_W_per_m")) << "," << fmt("%.1f", bond_power_kW(c.scene)) << "," << fmt("%.1f", hf) << ","
-      << fmt("%.2e", num(c.summary, "torque_balance_rel_error")) << "," << fmt("%.2f", num(c.summary, "com_angle_deg")) << "\n";
+    t << fmt("%g", c.fill_pct) << "," << fmt("%.1f", num(c.summary, "power_kW_full_mill")) << "," << fmt("%.0f", num(c.summary, "power_W_per_m"))
+      << "," << fmt("%.1f", bond_power_kW(c.scene)) << "," << fmt("%.1f", hf) << "," << fmt("%.2e", num(c.summary, "torque_balance_rel_error")) << ","
+      << fmt("%.2f", num(c.summary, "com_angle_deg")) << "\n";
   }
   t.commit();
 }
@@ -102,10 +102,10 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
     const auto& s = c.summary;
     t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", num2(s, "D_median_m", 0)) << "," << fmt("%.4f", num2(s, "D_median_m", 1)) << ","
       << fmt("%.4f", num2(s, "D_iqr_m", 0)) << "," << fmt("%.4f", num2(s, "D_iqr_m", 1)) << "," << fmt("%.4f", num2(s, "B_median_m", 0)) << ","
-      << fmt("%.4f", num2(s, "B_median_m", 1)) << "," << fmt("%.2f", num(s, "theta_B_median_deg")) << ","
-      << fmt("%.2f", num(s, "theta_B_iqr_deg")) << "," << fmt("%.2f", c.theory.theta_deg) << "," << fmt("%.4f", c.theory.D.x()) << ","
-      << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << ","
-      << landing(s) << "," << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
+      << fmt("%.4f", num2(s, "B_median_m", 1)) << "," << fmt("%.2f", num(s, "theta_B_median_deg")) << "," << fmt("%.2f", num(s, "theta_B_iqr_deg"))
+      << "," << fmt("%.2f", c.theory.theta_deg) << "," << fmt("%.4f", c.theory.D.x()) << "," << fmt("%.4f", c.theory.D.y()) << ","
+      << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << "," << landing(s) << ","
+      << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
   }
   t.commit();
 }
@@ -119,24 +119,30 @@ bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& c
   bool have_landings = false;
   for (const auto& c : cases) have_landings = have_landings || std::isfinite(num(c.summary, "theta_B_median_deg"));
   if (have_landings) {
-  run_gnuplot(dir, "fig8_theta_sim.png",
-              head + "set title 'Simulation: angular position of the maximum-vibration point (median, IQR bars)'\n"
-                     "set xlabel 'fill level (%)'\nset ylabel 'theta_B (deg, from C in the rotation direction)'\nset offsets 1,1,1,1\n"
-                     "plot 'table4_dem.csv' using 1:8:($8-$9/2):($8+$9/2) with yerrorlines lw 2 pt 7 title 'simulation'\n");
-  run_gnuplot(dir, "fig9_D_compare.png",
-              head + "set title 'Collision point D: theory and simulation (Fig. 9)'\nset xlabel 'fill level (%)'\nset ylabel 'coordinate (m)'\n"
-                     "set offsets 1,1,0.1,0.1\nplot 'table4_dem.csv' using 1:11 with linespoints lw 2 pt 6 title 'D_y theory', "
-                     "'' using 1:2:($2-$4/2):($2+$4/2) with yerrorlines lw 2 pt 7 title 'D_y simulation', "
-                     "'' using 1:12 with linespoints lw 2 pt 4 title 'D_z theory', '' using 1:3:($3-$5/2):($3+$5/2) with yerrorlines lw 2 pt 5 title 'D_z simulation'\n");
-  run_gnuplot(dir, "fig10_B_compare.png",
-              head + "set title 'Maximum-vibration point B: theory and simulation (Fig. 10)'\nset xlabel 'fill level (%)'\nset ylabel 'coordinate (m)'\n"
-                     "set offsets 1,1,0.1,0.1\nplot 'table4_dem.csv' using 1:13 with linespoints lw 2 pt 6 title 'B_y theory', "
-                     "'' using 1:6 with linespoints lw 2 pt 7 title 'B_y simulation', '' using 1:14 with linespoints lw 2 pt 4 title 'B_z theory', "
-                     "'' using 1:7 with linespoints lw 2 pt 5 title 'B_z simulation'\n");
-  run_gnuplot(dir, "fig11_theta_compare.png",
-              head + "set title 'theta of B: theory and simulation (Fig. 11)'\nset xlabel 'fill level (%)'\nset ylabel 'theta_B (deg)'\n"
-                     "set offsets 1,1,1,1\nplot 'table4_dem.csv' using 1:10 with linespoints lw 2 pt 6 title 'theory (exact cos alpha)', "
-                     "'' using 1:8:($8-$9/2):($8+$9/2) with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'\n");
+    run_gnuplot(dir, "fig8_theta_sim.png",
+                head +
+                    "set title 'Simulation: angular position of the maximum-vibration point (median, IQR bars)'\n"
+                    "set xlabel 'fill level (%)'\nset ylabel 'theta_B (deg, from C in the rotation direction)'\nset offsets 1,1,1,1\n"
+                    "plot 'table4_dem.csv' using 1:8:($8-$9/2):($8+$9/2) with yerrorlines lw 2 pt 7 title 'simulation'\n");
+    run_gnuplot(dir, "fig9_D_compare.png",
+                head +
+                    "set title 'Collision point D: theory and simulation (Fig. 9)'\nset xlabel 'fill level (%)'\nset ylabel 'coordinate (m)'\n"
+                    "set offsets 1,1,0.1,0.1\nplot 'table4_dem.csv' using 1:11 with linespoints lw 2 pt 6 title 'D_y theory', "
+                    "'' using 1:2:($2-$4/2):($2+$4/2) with yerrorlines lw 2 pt 7 title 'D_y simulation', "
+                    "'' using 1:12 with linespoints lw 2 pt 4 title 'D_z theory', '' using 1:3:($3-$5/2):($3+$5/2) with yerrorlines lw 2 pt 5 title "
+                    "'D_z simulation'\n");
+    run_gnuplot(
+        dir, "fig10_B_compare.png",
+        head +
+            "set title 'Maximum-vibration point B: theory and simulation (Fig. 10)'\nset xlabel 'fill level (%)'\nset ylabel 'coordinate (m)'\n"
+            "set offsets 1,1,0.1,0.1\nplot 'table4_dem.csv' using 1:13 with linespoints lw 2 pt 6 title 'B_y theory', "
+            "'' using 1:6 with linespoints lw 2 pt 7 title 'B_y simulation', '' using 1:14 with linespoints lw 2 pt 4 title 'B_z theory', "
+            "'' using 1:7 with linespoints lw 2 pt 5 title 'B_z simulation'\n");
+    run_gnuplot(dir, "fig11_theta_compare.png",
+                head +
+                    "set title 'theta of B: theory and simulation (Fig. 11)'\nset xlabel 'fill level (%)'\nset ylabel 'theta_B (deg)'\n"
+                    "set offsets 1,1,1,1\nplot 'table4_dem.csv' using 1:10 with linespoints lw 2 pt 6 title 'theory (exact cos alpha)', "
+                    "'' using 1:8:($8-$9/2):($8+$9/2) with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'\n");
   } else {
     std::cerr << "millsim study: Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?)\n";
   }
@@ -181,18 +187,19 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
       verdicts.push_back("Simulation: theta_B against fill, weighted linear fit: " + fmt("%.2f", slope) + " +- " + fmt("%.2f", slope_se) +
                          " deg per % fill (theory " + fmt("%.2f", t_slope) + "); " +
                          (slope + 2 * slope_se < 0 ? "a fall resolved beyond 2 standard errors"
-                                                   : "not resolved from sampling noise at 2 standard errors (longer runs would tell)") + ".");
+                                                   : "not resolved from sampling noise at 2 standard errors (longer runs would tell)") +
+                         ".");
     }
   }
-  verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") + (below ? "holds" : "does NOT hold") +
-                     " (" + per_fill.str().substr(1) + ")");
+  verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") + (below ? "holds" : "does NOT hold") + " (" +
+                     per_fill.str().substr(1) + ")");
 
   return verdicts;
 }
 
 /// report.md: the findings, the settings, one row per fill level, the tables and the figures.
-void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& cases, const StudySettings& st, const std::vector<std::string>& verdicts,
-                          bool have_landings) {
+void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& cases, const StudySettings& st,
+                          const std::vector<std::string>& verdicts, bool have_landings) {
   const Scene& base = cases.front().scene;
   const double R = base.mill.radius_m;
   std::ostringstream md;
@@ -209,19 +216,21 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
      << "- slice " << base.run.slice_length_m << " m; settle " << base.run.settle_s << " s, spin-up " << base.run.spinup_s << " s, rotation "
      << base.run.duration_s << " s, statistics from t = " << base.run.startup_s << " s ("
      << fmt("%.1f", (base.run.duration_s - base.run.startup_s) * base.mill.speed_rad_s / (2 * M_PI)) << " revolutions)\n"
-     << "- coal radius " << (cases.back().scene.coal.present ? cases.back().scene.coal.radius_m : 0.0)
-     << " m (the paper: 0.01 m); overrides:";
+     << "- coal radius " << (cases.back().scene.coal.present ? cases.back().scene.coal.radius_m : 0.0) << " m (the paper: 0.01 m); overrides:";
   for (const auto& o : st.overrides) md << " `" << o << "`";
-  if (st.wall_s > 0) md << "\n- study wall time " << fmt("%.0f", st.wall_s) << " s with " << st.jobs << " runs in parallel\n\n";
-  else md << "\n- report rewritten from stored runs (`--report-only`); the wall times below are each run's own\n\n";
-  md << "| fill % | balls | coal | dt s | wall s | flights (landing below the axis) | theta_B median deg (IQR; standard error) | theory deg | power kW | Bond kW |\n"
+  if (st.wall_s > 0)
+    md << "\n- study wall time " << fmt("%.0f", st.wall_s) << " s with " << st.jobs << " runs in parallel\n\n";
+  else
+    md << "\n- report rewritten from stored runs (`--report-only`); the wall times below are each run's own\n\n";
+  md << "| fill % | balls | coal | dt s | wall s | flights (landing below the axis) | theta_B median deg (IQR; standard error) | theory deg | power "
+        "kW | Bond kW |\n"
      << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases) {
     const auto& s = c.summary;
-    md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("balls") << " | " << s.count("coal") << " | " << fmt("%.3g", num(s, "dt_s"))
-       << " | " << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | "
-       << fmt("%.1f", num(s, "theta_B_median_deg")) << " (" << fmt("%.1f", num(s, "theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg) << " | "
-       << fmt("%.0f", num(s, "power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
+    md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("balls") << " | " << s.count("coal") << " | " << fmt("%.3g", num(s, "dt_s")) << " | "
+       << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | " << fmt("%.1f", num(s, "theta_B_median_deg")) << " ("
+       << fmt("%.1f", num(s, "theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg)
+       << " | " << fmt("%.0f", num(s, "power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
   }
   md << "\n## Tables\n\n"
      << "`table1_theory.csv` (theory, exact cos alpha), `table2_detachment.csv` (detachment point G and its velocity: theory, "

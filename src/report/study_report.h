@@ -16,11 +16,11 @@ namespace millsim {
 /// summary, and the theory at its fill.
 struct StudyCase {
   Scene scene;
-  std::string run_dir;      ///< relative to the study directory, e.g. "runs/fill15"
-  Measurements summary;     ///< the run's measurements (summary.json)
-  double fill_pct = 0;      ///< the scene's fill level (0 without coal). %
-  TheoryPoint theory;       ///< exact theory at this fill
-  double wall_s = 0;        ///< wall time of the run. s
+  std::string run_dir;   ///< relative to the study directory, e.g. "runs/fill15"
+  Measurements summary;  ///< the run's measurements (summary.json)
+  double fill_pct = 0;   ///< the scene's fill level (0 without coal). %
+  TheoryPoint theory;    ///< exact theory at this fill
+  double wall_s = 0;     ///< wall time of the run. s
   /// Ball C's first flight after start-up, from flights.csv (empty when it made none).
   std::optional<Flight> ball_c_flight;
 };

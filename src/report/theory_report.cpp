@@ -20,16 +20,16 @@ void print_theory_table(std::ostream& os, const std::vector<TheoryPoint>& rows, 
   if (!rows.empty()) {
     const auto& p = rows.front();
     std::snprintf(buf, sizeof buf, "cos(alpha) = %.4f (%s), alpha = %.2f deg from the upward vertical, G = (%.3f, %.3f) m, vG = (%.3f, %.3f) m/s\n",
-                  p.cos_alpha, r == CosAlphaRounding::Exact ? "exact omega^2 R / g" : "rounded to 0.01 as in the paper",
-                  p.alpha_deg, p.G.x(), p.G.y(), p.vG.x(), p.vG.y());
+                  p.cos_alpha, r == CosAlphaRounding::Exact ? "exact omega^2 R / g" : "rounded to 0.01 as in the paper", p.alpha_deg, p.G.x(),
+                  p.G.y(), p.vG.x(), p.vG.y());
     os << buf;
   }
   os << "theta: shell angle of B from the bottom point C, in the direction of rotation (deg)\n";
   os << " fill %  bed CH m  surface z m      D_y      D_z      B_y      B_z  theta deg  flight s  impact m/s\n";
   for (const auto& p : rows) {
-    std::snprintf(buf, sizeof buf, "%7.1f  %8.3f  %11.3f  %7.3f  %7.3f  %7.3f  %7.3f  %9.2f  %8.3f  %10.3f%s\n", p.fill_pct,
-                  p.bed.height_m, p.bed.surface_z_m, p.D.x(), p.D.y(), p.B.x(), p.B.y(), p.theta_deg, p.flight_time_s,
-                  p.impact_speed_m_s, p.lands_on_bed ? "" : "  (lands on the shell)");
+    std::snprintf(buf, sizeof buf, "%7.1f  %8.3f  %11.3f  %7.3f  %7.3f  %7.3f  %7.3f  %9.2f  %8.3f  %10.3f%s\n", p.fill_pct, p.bed.height_m,
+                  p.bed.surface_z_m, p.D.x(), p.D.y(), p.B.x(), p.B.y(), p.theta_deg, p.flight_time_s, p.impact_speed_m_s,
+                  p.lands_on_bed ? "" : "  (lands on the shell)");
     os << buf;
   }
 }
@@ -57,8 +57,10 @@ void write_theory_outputs(const Scene& s, const std::vector<TheoryPoint>& rows, 
   script += "set title 'Theory: angular position of the maximum-vibration point B (cos alpha " + std::string(rounding_name(r)) + ")'\n";
   script += "set xlabel 'fill level (%, Eq. 1)'\nset ylabel 'theta of B (deg, from C in the rotation direction)'\n";
   script += "set grid\nset key top right\n";
-  script += "plot 'theory_curve.csv' using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'theory (bed surface below the axis)', \\\n"
-            "     '" + csv_name + "' using 1:11 with points pt 7 ps 1.5 lc rgb '#d62728' title 'table fill levels'\n";
+  script +=
+      "plot 'theory_curve.csv' using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'theory (bed surface below the axis)', \\\n"
+      "     '" +
+      csv_name + "' using 1:11 with points pt 7 ps 1.5 lc rgb '#d62728' title 'table fill levels'\n";
   run_gnuplot(dir, "fig3_theta_theory.png", script);
 }
 

@@ -17,7 +17,7 @@ void print_theory_table(std::ostream& os, const std::vector<TheoryPoint>& rows, 
 
 /// Writes DIR/<csv_name> (header kTheoryCsvHeader), DIR/theory_curve.csv (theta over 0 .. the largest
 /// fill below the axis, 0.5 % steps) and DIR/fig3_theta_theory.png.
-void write_theory_outputs(const Scene& scene, const std::vector<TheoryPoint>& rows, CosAlphaRounding rounding,
-                          const std::string& dir, const std::string& csv_name);
+void write_theory_outputs(const Scene& scene, const std::vector<TheoryPoint>& rows, CosAlphaRounding rounding, const std::string& dir,
+                          const std::string& csv_name);
 
 }  // namespace millsim

@@ -41,15 +41,16 @@ Reading read_reading(const Measurements& s, const std::string& r) {
 }
 
 nlohmann::json to_json(const LinearFit& f) {
-  return {{"ok", f.ok}, {"n", f.n}, {"a", f.a}, {"b", f.b}, {"var_a", f.var_a}, {"var_b", f.var_b}, {"cov_ab", f.cov_ab}, {"chi2", f.chi2}, {"scale", f.scale}};
+  return {{"ok", f.ok},       {"n", f.n},           {"a", f.a},       {"b", f.b},        {"var_a", f.var_a},
+          {"var_b", f.var_b}, {"cov_ab", f.cov_ab}, {"chi2", f.chi2}, {"scale", f.scale}};
 }
 
 LinearFit line_fit_from_json(const JsonField& j) {
   LinearFit f;
   f.ok = j.at("ok").boolean();
   f.n = int(j.at("n").integer(0, 1000000));
-  for (auto [k, v] : {std::pair{"a", &f.a}, {"b", &f.b}, {"var_a", &f.var_a}, {"var_b", &f.var_b}, {"cov_ab", &f.cov_ab}, {"chi2", &f.chi2},
-                      {"scale", &f.scale}})
+  for (auto [k, v] :
+       {std::pair{"a", &f.a}, {"b", &f.b}, {"var_a", &f.var_a}, {"var_b", &f.var_b}, {"cov_ab", &f.cov_ab}, {"chi2", &f.chi2}, {"scale", &f.scale}})
     *v = j.at(k).number_or_nan();
   if (!f.ok) return f;
   for (auto [k, v] : {std::pair{"a", f.a}, {"b", f.b}, {"cov_ab", f.cov_ab}})

@@ -6,11 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+#include <vector>
 #include "io/json_input.h"
 #include "observe/measurements.h"
 #include "util/stats.h"
-#include <string>
-#include <vector>
 
 namespace millsim {
 
@@ -40,10 +40,10 @@ LinearFit line_fit_from_json(const JsonField& j);
 
 /// A fill level estimated from one reading.
 struct FillEstimate {
-  bool ok = false;           ///< the calibration line exists and has a non-zero slope
-  bool resolved = false;     ///< the line's slope differs from 0 by more than 2 standard errors
-  double fill_pct = NAN;     ///< (value - a) / b. %
-  double sd_pct = NAN;       ///< standard deviation of the estimate (reading noise and line uncertainty). %
+  bool ok = false;                    ///< the calibration line exists and has a non-zero slope
+  bool resolved = false;              ///< the line's slope differs from 0 by more than 2 standard errors
+  double fill_pct = NAN;              ///< (value - a) / b. %
+  double sd_pct = NAN;                ///< standard deviation of the estimate (reading noise and line uncertainty). %
   double lo_pct = NAN, hi_pct = NAN;  ///< 95 % interval, fill_pct -+ 1.96 sd_pct. %
 };
 /// Inverts the line at `value` with the reading's standard error `value_se` (delta method).

@@ -30,8 +30,8 @@ std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool qui
   if (engine == EngineKind::Bullet) {
     const std::string e = "bullet";
     s.push_back({e, "default", 0, {}, true});
-    const std::vector<double> dts = quick ? std::vector<double>{1.0 / 240, 1.0 / 1000}
-                                          : std::vector<double>{1.0 / 250, 1.0 / 500, 1.0 / 1000, 1.0 / 2000, 1.0 / 5000};
+    const std::vector<double> dts =
+        quick ? std::vector<double>{1.0 / 240, 1.0 / 1000} : std::vector<double>{1.0 / 250, 1.0 / 500, 1.0 / 1000, 1.0 / 2000, 1.0 / 5000};
     for (double dt : dts) s.push_back({e, "dt_s", dt, {"engine.dt_s=" + fmt("%.9g", dt)}, false});
     const std::vector<int> its = quick ? std::vector<int>{20} : std::vector<int>{20, 50};
     for (int it : its) s.push_back({e, "solver_iterations", double(it), {"engine.bullet.solver_iterations=" + std::to_string(it)}, false});
@@ -40,10 +40,9 @@ std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool qui
     // reference is 1/10 000 s, the finest step of the ladder the issue asked for.
     const double ref_dt = quick ? 1.0 / 2000 : 1.0 / 10000, chk_dt = quick ? 1.0 / 1000 : 1.0 / 5000;
     const int ref_it = 50, chk_it = 20;
-    s.push_back({e, "reference", ref_dt,
-                 {"engine.dt_s=" + fmt("%.9g", ref_dt), "engine.bullet.solver_iterations=" + std::to_string(ref_it)}, false});
-    s.push_back({e, "reference_check", chk_dt,
-                 {"engine.dt_s=" + fmt("%.9g", chk_dt), "engine.bullet.solver_iterations=" + std::to_string(chk_it)}, false});
+    s.push_back({e, "reference", ref_dt, {"engine.dt_s=" + fmt("%.9g", ref_dt), "engine.bullet.solver_iterations=" + std::to_string(ref_it)}, false});
+    s.push_back(
+        {e, "reference_check", chk_dt, {"engine.dt_s=" + fmt("%.9g", chk_dt), "engine.bullet.solver_iterations=" + std::to_string(chk_it)}, false});
   } else {
     const std::string e = "dem";
     s.push_back({e, "default", 0, {}, true});
@@ -53,18 +52,17 @@ std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool qui
     for (double t : tc) s.push_back({e, "contact_time_s", t, {"engine.dem.contact_time_s=" + fmt("%.9g", t)}, false});
     const double ref_f = quick ? 0.025 : 0.0125, chk_f = quick ? 0.05 : 0.025;
     const double ref_t = quick ? 5e-4 : 2.5e-4, chk_t = quick ? 1e-3 : 5e-4;
-    s.push_back({e, "reference", ref_f,
-                 {"engine.dem.dt_fraction=" + fmt("%.9g", ref_f), "engine.dem.contact_time_s=" + fmt("%.9g", ref_t)}, false});
-    s.push_back({e, "reference_check", chk_f,
-                 {"engine.dem.dt_fraction=" + fmt("%.9g", chk_f), "engine.dem.contact_time_s=" + fmt("%.9g", chk_t)}, false});
+    s.push_back({e, "reference", ref_f, {"engine.dem.dt_fraction=" + fmt("%.9g", ref_f), "engine.dem.contact_time_s=" + fmt("%.9g", ref_t)}, false});
+    s.push_back(
+        {e, "reference_check", chk_f, {"engine.dem.dt_fraction=" + fmt("%.9g", chk_f), "engine.dem.contact_time_s=" + fmt("%.9g", chk_t)}, false});
   }
   return s;
 }
 
 const std::vector<ConvergenceMetric>& convergence_metrics() {
   static const std::vector<ConvergenceMetric> m = {
-      {"power_W_per_m", true, 0.05},          {"shoulder_deg", false, 3.0},           {"toe_deg", false, 3.0},
-      {"detach_theta_median_deg", false, 3.0}, {"theta_B_median_deg", false, 3.0},    {"impact_speed_median_m_s", true, 0.0},
+      {"power_W_per_m", true, 0.05},           {"shoulder_deg", false, 3.0},       {"toe_deg", false, 3.0},
+      {"detach_theta_median_deg", false, 3.0}, {"theta_B_median_deg", false, 3.0}, {"impact_speed_median_m_s", true, 0.0},
   };
   return m;
 }
@@ -119,8 +117,7 @@ bool meets_tolerance(const std::vector<ConvergenceError>& errors, const std::str
   return std::isfinite(n) && n <= 1.0;
 }
 
-std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors,
-                                 const std::string& engine) {
+std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors, const std::string& engine) {
   std::vector<size_t> idx;
   for (size_t i = 0; i < runs.size(); ++i) {
     const auto& a = runs[i].setting;
@@ -143,7 +140,8 @@ std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const 
 namespace {
 
 /// error_vs_runtime.csv, noise.csv and runs.csv.
-void write_convergence_csvs(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors, const std::vector<std::string>& engines) {
+void write_convergence_csvs(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors,
+                            const std::vector<std::string>& engines) {
   // error_vs_runtime.csv: the issue's columns.
   {
     std::ostringstream o;
@@ -158,8 +156,8 @@ void write_convergence_csvs(const std::string& dir, const std::vector<Convergenc
     std::ostringstream o;
     o << "engine,setting,value,metric,error,noise,within_2_noise\n";
     for (const auto& e : errors)
-      o << e.engine << "," << e.knob << "," << fmt("%.9g", e.value) << "," << e.metric << "," << fmt("%.4g", e.error) << ","
-        << fmt("%.4g", e.noise) << "," << (std::isfinite(e.noise) ? (e.error <= 2 * e.noise ? "yes" : "no") : "unknown") << "\n";
+      o << e.engine << "," << e.knob << "," << fmt("%.9g", e.value) << "," << e.metric << "," << fmt("%.4g", e.error) << "," << fmt("%.4g", e.noise)
+        << "," << (std::isfinite(e.noise) ? (e.error <= 2 * e.noise ? "yes" : "no") : "unknown") << "\n";
     write_file_atomic(join_path(dir, "noise.csv"), o.str());
   }
   // runs.csv: one row per run, with what each estimate rests on and the normalised error.
@@ -184,15 +182,16 @@ void write_convergence_csvs(const std::string& dir, const std::vector<Convergenc
 }
 
 /// report.md: per engine, the reference, whether it is converged, each run's errors and the cheapest setting.
-std::string write_convergence_markdown(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors, const std::vector<std::string>& engines,
-                                      const std::string& scene_name, const std::string& reference_engine) {
+std::string write_convergence_markdown(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors,
+                                       const std::vector<std::string>& engines, const std::string& scene_name, const std::string& reference_engine) {
   // Report.
   std::ostringstream md;
   md << "# Error against run time: " << scene_name << "\n\n"
      << "Error of each run against its engine's reference run (the finest setting of every knob together). Power and impact "
         "speed as a fraction of the reference, angles in degrees. Acceptance: power within 5 %, shoulder, toe, detachment and "
         "theta_B within 3 deg. `noise` is the combined sampling error of the run and the reference (power: standard error of "
-        "quarter-revolution block means; medians: 1.2533 sigma / sqrt(flights), sigma = IQR / 1.349); an error below twice the noise is not told apart "
+        "quarter-revolution block means; medians: 1.2533 sigma / sqrt(flights), sigma = IQR / 1.349); an error below twice the noise is not told "
+        "apart "
         "from sampling noise. Shoulder and toe carry no noise estimate.\n\n";
   for (const auto& e : engines) {
     const ConvergenceRun *ref = nullptr, *chk = nullptr;
@@ -209,17 +208,18 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
       chk = nullptr;
     }
     if (ref)
-      md << "Reference: " << (re != e ? re + " " : "") << [&] {
-        std::string t;
-        for (const auto& s : ref->setting.sets) t += (t.empty() ? "" : ", ") + s;
-        return t;
-      }() << " (dt " << fmt("%.4g", num(ref->summary, "dt_s")) << " s, " << fmt("%.3g", num(ref->summary, "revolutions"))
-         << " revolutions, " << fmt("%.0f", num(ref->summary, "flights")) << " flights, " << fmt("%.1f", ref->wall_s) << " s wall)"
+      md << "Reference: " << (re != e ? re + " " : "") <<
+          [&] {
+            std::string t;
+            for (const auto& s : ref->setting.sets) t += (t.empty() ? "" : ", ") + s;
+            return t;
+          }()
+         << " (dt " << fmt("%.4g", num(ref->summary, "dt_s")) << " s, " << fmt("%.3g", num(ref->summary, "revolutions")) << " revolutions, "
+         << fmt("%.0f", num(ref->summary, "flights")) << " flights, " << fmt("%.1f", ref->wall_s) << " s wall)"
          << (run_ok(*ref) ? "" : " — the reference run FAILED; errors are not defined") << ".\n";
     if (chk) {
       const double n = normalised_error(errors, e, "reference_check", chk->setting.value);
-      md << "Converged? The run one notch coarser in every knob differs from it by " << fmt("%.2f", n)
-         << " of the tolerance (worst metric)"
+      md << "Converged? The run one notch coarser in every knob differs from it by " << fmt("%.2f", n) << " of the tolerance (worst metric)"
          << (std::isfinite(n) && n <= 1 ? ": the reference is converged to within the acceptance." : ": NOT converged to within the acceptance.")
          << "\n";
     }
@@ -233,7 +233,8 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
       for (const auto& m : convergence_metrics())
         for (const auto& x : errors)
           if (x.engine == e && x.knob == r.setting.knob && x.value == r.setting.value && x.metric == m.key)
-            md << " | " << (m.relative ? fmt("%.3f", x.error) : fmt("%.2f", x.error)) << (std::isfinite(x.noise) ? " ± " + fmt(m.relative ? "%.3f" : "%.2f", x.noise) : "");
+            md << " | " << (m.relative ? fmt("%.3f", x.error) : fmt("%.2f", x.error))
+               << (std::isfinite(x.noise) ? " ± " + fmt(m.relative ? "%.3f" : "%.2f", x.noise) : "");
       const double n = normalised_error(errors, e, r.setting.knob, r.setting.value);
       md << " | " << (r.summary.flag("failed") ? "failed: " + r.summary.text("failure", "health check").substr(0, 60) : fmt("%.2f", n)) << " |\n";
       if (r.setting.knob != "reference" && meets_tolerance(errors, e, r.setting.knob, r.setting.value) && (!cheapest || r.wall_s < cheapest->wall_s))
@@ -254,8 +255,8 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
 }
 
 /// error_vs_runtime.png: worst normalised error against wall time, log-log, with each engine's Pareto front.
-void plot_convergence(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors, const std::vector<std::string>& engines,
-                      const std::string& scene_name) {
+void plot_convergence(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors,
+                      const std::vector<std::string>& engines, const std::string& scene_name) {
   std::ostringstream data;
   for (const auto& e : engines) {
     data << "# " << e << " runs: wall_s normalised_error\n";
@@ -268,8 +269,8 @@ void plot_convergence(const std::string& dir, const std::vector<ConvergenceRun>&
       }
     data << "\n\n# " << e << " Pareto front\n";
     for (size_t i : pareto_front(runs, errors, e))
-      data << fmt("%.6g", runs[i].wall_s) << " " << fmt("%.6g", std::max(normalised_error(errors, e, runs[i].setting.knob, runs[i].setting.value), 1e-3))
-           << " front\n";
+      data << fmt("%.6g", runs[i].wall_s) << " "
+           << fmt("%.6g", std::max(normalised_error(errors, e, runs[i].setting.knob, runs[i].setting.value), 1e-3)) << " front\n";
     data << "\n\n";
   }
   write_file_atomic(join_path(dir, "error_vs_runtime.dat"), data.str());
@@ -277,7 +278,8 @@ void plot_convergence(const std::string& dir, const std::vector<ConvergenceRun>&
   gp << gnuplot_png_terminal(1000, 650) << "set output outfile\nset termoption noenhanced\nset logscale xy\nset grid\nset key top right box opaque\n"
      << "set yrange [0.05:*]\nset offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"
      << "set title 'Error against run time: " << scene_name << " (worst error / tolerance; 1 = acceptance)'\n"
-     << "set xlabel 'wall time of the run (s)'\nset ylabel 'worst error / tolerance'\nset arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2\n"
+     << "set xlabel 'wall time of the run (s)'\nset ylabel 'worst error / tolerance'\nset arrow from graph 0, first 1 to graph 1, first 1 nohead dt "
+        "2\n"
      << "plot ";
   for (size_t k = 0; k < engines.size(); ++k)
     gp << (k ? ", " : "") << "'error_vs_runtime.dat' index " << 2 * k << " with points pt " << 7 + 2 * k << " ps 1.5 title '" << engines[k]

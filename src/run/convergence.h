@@ -27,17 +27,17 @@ std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool qui
 
 /// The observables compared, with the unit their error is given in.
 struct ConvergenceMetric {
-  const char* key;       ///< the measurement (measurement_catalogue.h)
-  bool relative;         ///< error as a fraction of the reference (power, speed) or absolute (angles, deg)
-  double tolerance;      ///< acceptance: 0.05 for power, 3 deg for angles; <= 0 = reported, not judged
+  const char* key;   ///< the measurement (measurement_catalogue.h)
+  bool relative;     ///< error as a fraction of the reference (power, speed) or absolute (angles, deg)
+  double tolerance;  ///< acceptance: 0.05 for power, 3 deg for angles; <= 0 = reported, not judged
 };
 const std::vector<ConvergenceMetric>& convergence_metrics();
 
 /// One measured run.
 struct ConvergenceRun {
   ConvergenceSetting setting;
-  Measurements summary;    ///< the run's measurements (summary.json)
-  double wall_s = 0;       ///< wall time of the run. s
+  Measurements summary;  ///< the run's measurements (summary.json)
+  double wall_s = 0;     ///< wall time of the run. s
 };
 
 /// One row of error_vs_runtime.csv.
@@ -61,8 +61,7 @@ bool meets_tolerance(const std::vector<ConvergenceError>& errors, const std::str
 /// Indices of the runs of `engine` on the Pareto front of (wall time, worst normalised error): no other
 /// run of that engine is both faster and more accurate. The normalised error of a run is the largest of
 /// error / tolerance over the judged metrics.
-std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors,
-                                 const std::string& engine);
+std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors, const std::string& engine);
 
 /// Worst normalised error of a run (see pareto_front); NaN when a metric is missing.
 double normalised_error(const std::vector<ConvergenceError>& errors, const std::string& engine, const std::string& knob, double value);

@@ -80,8 +80,8 @@ std::string crosscheck_csv(const std::vector<CrosscheckRow>& rows) {
   std::ostringstream o;
   o << "metric,bullet,dem,abs_diff,rel_diff,tolerance,pass\n";
   for (const auto& r : rows)
-    o << r.metric << "," << fmt(r.bullet) << "," << fmt(r.dem) << "," << fmt(r.abs_diff) << "," << fmt(r.rel_diff) << "," << r.tolerance
-      << "," << r.pass << "\n";
+    o << r.metric << "," << fmt(r.bullet) << "," << fmt(r.dem) << "," << fmt(r.abs_diff) << "," << fmt(r.rel_diff) << "," << r.tolerance << ","
+      << r.pass << "\n";
   return o.str();
 }
 
@@ -93,8 +93,7 @@ std::string crosscheck_table(const std::vector<CrosscheckRow>& rows) {
   o << b;
   for (const auto& r : rows) {
     char noise[64] = "-";
-    if (std::isfinite(r.noise) && r.noise > 0)
-      std::snprintf(noise, sizeof noise, "%.3g (diff = %.1f of it)", r.noise, r.abs_diff / r.noise);
+    if (std::isfinite(r.noise) && r.noise > 0) std::snprintf(noise, sizeof noise, "%.3g (diff = %.1f of it)", r.noise, r.abs_diff / r.noise);
     std::snprintf(b, sizeof b, "%-26s %12.5g %12.5g %10.3g %9.3g %-12s %-7s %s\n", r.metric.c_str(), r.bullet, r.dem, r.abs_diff, r.rel_diff,
                   r.tolerance.c_str(), r.pass.c_str(), noise);
     o << b;

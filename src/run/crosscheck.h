@@ -18,11 +18,11 @@ enum class CrosscheckRule {
 };
 
 struct CrosscheckMetric {
-  const char* metric;      ///< the CSV's metric name (with its unit)
-  const char* key;         ///< the measurement it is read from
+  const char* metric;  ///< the CSV's metric name (with its unit)
+  const char* key;     ///< the measurement it is read from
   CrosscheckRule rule;
-  double tolerance;        ///< in the rule's terms (fraction, metric unit or bound)
-  const char* why;         ///< the reason for the tolerance
+  double tolerance;  ///< in the rule's terms (fraction, metric unit or bound)
+  const char* why;   ///< the reason for the tolerance
 };
 
 /// The metrics and their tolerances.
@@ -30,12 +30,12 @@ const std::vector<CrosscheckMetric>& crosscheck_metrics();
 
 struct CrosscheckRow {
   std::string metric;
-  double bullet = 0, dem = 0;   ///< the two engines' values (NaN when an engine did not produce it)
-  double abs_diff = 0;          ///< |bullet - dem|
-  double rel_diff = 0;          ///< abs_diff / |mean|
-  std::string tolerance;        ///< the rule in words, e.g. "rel 0.1", "abs 3 deg", "each <= 0.02"
-  std::string pass;             ///< "yes", "NO", "info", or "missing" (a value absent: counts as failed)
-  double noise = 0;             ///< combined sampling error of the two values (NaN when not known), in abs_diff's unit
+  double bullet = 0, dem = 0;  ///< the two engines' values (NaN when an engine did not produce it)
+  double abs_diff = 0;         ///< |bullet - dem|
+  double rel_diff = 0;         ///< abs_diff / |mean|
+  std::string tolerance;       ///< the rule in words, e.g. "rel 0.1", "abs 3 deg", "each <= 0.02"
+  std::string pass;            ///< "yes", "NO", "info", or "missing" (a value absent: counts as failed)
+  double noise = 0;            ///< combined sampling error of the two values (NaN when not known), in abs_diff's unit
 };
 
 /// Compares two run summaries (Bullet first, DEM second).

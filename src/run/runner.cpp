@@ -54,9 +54,7 @@ int interrupt_signal() { return g_signal.load(); }
 int interrupted_exit_status() { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); }
 
 void check_run_bounds(const Scene& scene, double dt, double t0, const std::string& dt_rule) {
-  const auto fail = [&](const std::string& key, const std::string& what) {
-    throw InputError(scene.where(key) + ": " + key + ": " + what);
-  };
+  const auto fail = [&](const std::string& key, const std::string& what) { throw InputError(scene.where(key) + ": " + key + ": " + what); };
   const auto num = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.6g", v);
@@ -190,8 +188,10 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
     m["scene_name"] = scene.name;
     m["seed"] = scene.run.seed;
     m["engine"] = {{"name", ctx.engine.name}, {"precision", ctx.engine.precision}, {"threads", ctx.engine.threads},
-                   {"dt_s", ctx.engine.dt_s}, {"dt_rule", ctx.engine.dt_rule}, {"settings", ctx.engine.settings}};
-    m["charge"] = {{"balls", charge.report.balls}, {"coal", charge.report.coal}, {"ball_mass_kg", charge.report.ball_mass_kg},
+                   {"dt_s", ctx.engine.dt_s}, {"dt_rule", ctx.engine.dt_rule},     {"settings", ctx.engine.settings}};
+    m["charge"] = {{"balls", charge.report.balls},
+                   {"coal", charge.report.coal},
+                   {"ball_mass_kg", charge.report.ball_mass_kg},
                    {"coal_mass_kg", charge.report.coal_mass_kg}};
     m["resolved_scene_toml"] = scene.resolved_toml;
     write_file_atomic(join_path(opt.out_dir, "manifest.json"), m.dump(2) + "\n");

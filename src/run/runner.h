@@ -7,9 +7,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "observe/measurements.h"
 #include <string>
 #include <vector>
+#include "observe/measurements.h"
 
 #include "charge/charge.h"
 #include "observe/observer.h"
@@ -18,9 +18,9 @@
 namespace millsim {
 
 struct RunOptions {
-  std::string out_dir;            ///< where the files go; "" = no files (summary only, for tests)
-  bool progress = false;          ///< draw a progress line on stderr
-  std::string command_line;       ///< recorded in manifest.json
+  std::string out_dir;       ///< where the files go; "" = no files (summary only, for tests)
+  bool progress = false;     ///< draw a progress line on stderr
+  std::string command_line;  ///< recorded in manifest.json
   /// Observers added to the ones the scene asks for (tests use this to look at frames).
   std::vector<Observer*> extra_observers;
   /// Builds the engine instead of make_engine (millsim analyse replays a LIGGGHTS run this way).
@@ -28,12 +28,12 @@ struct RunOptions {
 };
 
 struct RunOutcome {
-  Measurements summary;     ///< what summary.json holds
-  bool partial = false;     ///< the run did not reach its end (interrupted or stopped)
-  bool interrupted = false; ///< stopped by SIGINT or SIGTERM
-  bool failed = false;      ///< stopped by a health check
-  std::string failure;      ///< the health check's message
-  std::string state_hash;   ///< FNV-1a of the final positions and velocities
+  Measurements summary;      ///< what summary.json holds
+  bool partial = false;      ///< the run did not reach its end (interrupted or stopped)
+  bool interrupted = false;  ///< stopped by SIGINT or SIGTERM
+  bool failed = false;       ///< stopped by a health check
+  std::string failure;       ///< the health check's message
+  std::string state_hash;    ///< FNV-1a of the final positions and velocities
 };
 
 /// Runs a scene. Health failures (with run.on_health = "stop") end the run with outcome.failed set and

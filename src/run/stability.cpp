@@ -58,9 +58,15 @@ struct CaseDef {
 
 const std::vector<CaseDef>& cases() {
   static const std::vector<CaseDef> list = {
-      {"stiff_contacts", Expect::Refusal, "stiffness x1000 at the unchanged time step: refused, naming engine.dt_s and the largest allowed value",
-       {}, "engine.dt_s"},
-      {"dt_above_limit", Expect::Refusal, "a time step above the stable limit: refused (dem) or stopped by a named health check (bullet)", {},
+      {"stiff_contacts",
+       Expect::Refusal,
+       "stiffness x1000 at the unchanged time step: refused, naming engine.dt_s and the largest allowed value",
+       {},
+       "engine.dt_s"},
+      {"dt_above_limit",
+       Expect::Refusal,
+       "a time step above the stable limit: refused (dem) or stopped by a named health check (bullet)",
+       {},
        "engine.dt_s"},
       {"speed_zero", Expect::Refusal, "0 r/min: refused, naming mill.speed_rpm", {"mill.speed_rpm=0"}, "mill.speed_rpm"},
       {"speed_30pct", Expect::Run, "30 % of critical on a bare shell: runs; cascading", {"mill.speed_frac_critical=0.3", "mill.liner.lifters=0"}},
@@ -68,21 +74,32 @@ const std::vector<CaseDef>& cases() {
       {"speed_150pct", Expect::Run, "150 % of critical: runs; detected as centrifuging", {"mill.speed_frac_critical=1.5"}},
       {"empty_mill", Expect::Refusal, "an empty mill: refused, naming charge.ball_load_kg", {"charge.ball_load_kg=0.001"}, "charge.ball_load_kg"},
       {"single_ball", Expect::Run, "a single ball: runs; stays inside, no health failure", {"charge.ball_load_kg=0.35"}},
-      {"filled_to_axis", Expect::Run, "coal up to the axis: runs; no health failure",
+      {"filled_to_axis",
+       Expect::Run,
+       "coal up to the axis: runs; no health failure",
        {"charge.coal.fill_pct=36", "charge.coal.radius_m=0.012", "run.slice_length_m=0.2"}},
-      {"filled_beyond_axis", Expect::Refusal, "coal above the axis: refused, naming charge.coal.fill_pct",
-       {"charge.coal.fill_pct=45", "charge.coal.radius_m=0.006"}, "charge.coal.fill_pct"},
-      {"restitution_0", Expect::Run, "restitution 0: runs; energy bounded",
+      {"filled_beyond_axis",
+       Expect::Refusal,
+       "coal above the axis: refused, naming charge.coal.fill_pct",
+       {"charge.coal.fill_pct=45", "charge.coal.radius_m=0.006"},
+       "charge.coal.fill_pct"},
+      {"restitution_0",
+       Expect::Run,
+       "restitution 0: runs; energy bounded",
        {"contact.ball_ball.restitution=0", "contact.ball_wall.restitution=0", "contact.ball_end.restitution=0"}},
-      {"restitution_1", Expect::Run, "restitution 1: runs; energy bounded, no blow-up",
+      {"restitution_1",
+       Expect::Run,
+       "restitution 1: runs; energy bounded, no blow-up",
        {"contact.ball_ball.restitution=1", "contact.ball_wall.restitution=1", "contact.ball_end.restitution=1"}},
-      {"friction_0_smooth", Expect::Run, "friction 0 on a smooth shell: no lifting (centre of mass within 5 deg of the bottom)",
+      {"friction_0_smooth",
+       Expect::Run,
+       "friction 0 on a smooth shell: no lifting (centre of mass within 5 deg of the bottom)",
        {"mill.liner.lifters=0", "contact.ball_ball.friction=0", "contact.ball_wall.friction=0", "contact.ball_end.friction=0"}},
-      {"size_ratio_1_10", Expect::Run,
+      {"size_ratio_1_10",
+       Expect::Run,
        "particles of 1:10 size ratio (coal r = 1.25 mm with 25 mm balls): runs, or is stopped by a named health check; never silent garbage",
        {"charge.coal.fill_pct=1", "charge.coal.radius_m=0.00125"}},
-      {"long_run", Expect::Run, "a long run: no drift of mass or particle count, no creeping energy gain (last third / middle third < 1.15)",
-       {}},
+      {"long_run", Expect::Run, "a long run: no drift of mass or particle count, no creeping energy gain (last third / middle third < 1.15)", {}},
   };
   return list;
 }
@@ -108,9 +125,9 @@ StabilityResult run_stability_case(const std::string& name, EngineKind engine, c
   r.expected = def->expected;
   const bool long_run = name == "long_run";
   const double duration = long_run ? (quick ? 6.0 : 20.0) : (quick ? 1.2 : 3.0);
-  std::vector<std::string> sets = {"engine.kind=" + std::string(r.engine), "run.settle_s=0.4", "run.spinup_s=0.2", "run.startup_s=0.5",
-                                   "run.duration_s=" + std::to_string(duration), "run.on_health=\"stop\"", "outputs.tracker=false",
-                                   "outputs.profile=true"};
+  std::vector<std::string> sets = {
+      "engine.kind=" + std::string(r.engine),       "run.settle_s=0.4",       "run.spinup_s=0.2",      "run.startup_s=0.5",
+      "run.duration_s=" + std::to_string(duration), "run.on_health=\"stop\"", "outputs.tracker=false", "outputs.profile=true"};
   if (name == "size_ratio_1_10") sets.push_back(std::string("run.duration_s=") + (quick ? "0.7" : "1.5"));
   sets.insert(sets.end(), def->sets.begin(), def->sets.end());
   const auto t0 = std::chrono::steady_clock::now();

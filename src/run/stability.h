@@ -12,12 +12,12 @@ namespace millsim {
 
 /// The outcome of one case for one engine.
 struct StabilityResult {
-  std::string name;       ///< case name
-  std::string engine;     ///< "bullet" or "dem"
-  std::string expected;   ///< what a correct outcome is
-  std::string observed;   ///< what happened (refusal message, or the measured figures)
+  std::string name;      ///< case name
+  std::string engine;    ///< "bullet" or "dem"
+  std::string expected;  ///< what a correct outcome is
+  std::string observed;  ///< what happened (refusal message, or the measured figures)
   bool pass = false;
-  double wall_s = 0;      ///< s
+  double wall_s = 0;  ///< s
 };
 
 /// The case table: the names of the cases, in the order `millsim stability` runs them.

@@ -31,9 +31,7 @@ double BallSpec::smallest_diameter_m() const {
 
 double BallSpec::bulk_volume_m3() const { return load_kg / (density_kg_m3 * (1.0 - bed_porosity)); }
 
-double Scene::speed_fraction_critical() const {
-  return mill.speed_rad_s / mill.critical_speed_rad_s(run.gravity_m_s2);
-}
+double Scene::speed_fraction_critical() const { return mill.speed_rad_s / mill.critical_speed_rad_s(run.gravity_m_s2); }
 
 std::string Scene::where(const std::string& key) const {
   auto it = key_locations.find(key);
@@ -44,13 +42,20 @@ std::string Scene::where(const std::string& key) const {
 
 const char* pair_type_name(PairType t) {
   switch (t) {
-    case PairType::BallBall: return "ball_ball";
-    case PairType::BallCoal: return "ball_coal";
-    case PairType::CoalCoal: return "coal_coal";
-    case PairType::BallWall: return "ball_wall";
-    case PairType::CoalWall: return "coal_wall";
-    case PairType::BallEnd: return "ball_end";
-    case PairType::CoalEnd: return "coal_end";
+    case PairType::BallBall:
+      return "ball_ball";
+    case PairType::BallCoal:
+      return "ball_coal";
+    case PairType::CoalCoal:
+      return "coal_coal";
+    case PairType::BallWall:
+      return "ball_wall";
+    case PairType::CoalWall:
+      return "coal_wall";
+    case PairType::BallEnd:
+      return "ball_end";
+    case PairType::CoalEnd:
+      return "coal_end";
   }
   return "?";
 }
@@ -89,17 +94,15 @@ struct Checker {
   /// A value against its key's own range.
   void in_range(const SceneKey& k, double v) const {
     if (k.range.contains(v)) return;
-    const char* what = k.range.above_hi && v > k.range.hi ? k.range.above_hi
-                       : k.range.bounded()                ? "is out of range"
-                                                          : "is not allowed";
+    const char* what = k.range.above_hi && v > k.range.hi ? k.range.above_hi : k.range.bounded() ? "is out of range" : "is not allowed";
     fail(k.dotted(), num(v) + k.unit_suffix() + " " + what + "; allowed: " + k.allowed());
   }
   /// A value against its key's lower bound and an upper bound set by another key ("run.startup_s = 1").
   void at_most(const std::string& key, double v, double hi, const std::string& hi_name, const std::string& hint = "") const {
     if (v <= hi) return;
     const SceneKey& k = scene_key(key);
-    fail(key, num(v) + k.unit_suffix() + " is out of range; allowed: " + num(k.range.lo) + " <= value <= " + hi_name + " = " +
-                  num(hi) + k.unit_suffix() + hint);
+    fail(key, num(v) + k.unit_suffix() + " is out of range; allowed: " + num(k.range.lo) + " <= value <= " + hi_name + " = " + num(hi) +
+                  k.unit_suffix() + hint);
   }
 };
 
@@ -109,8 +112,10 @@ void check_key_ranges(const Scene& s, const Checker& c) {
     // A key that replaces another (diameter_m) is checked as that key; BallClasses has its own checks.
     if (!k.get || !k.alternative_to.empty() || !k.used_by(s)) continue;
     const KeyValue v = k.get(s);
-    if (const auto* d = std::get_if<double>(&v)) c.in_range(k, *d);
-    else if (const auto* i = std::get_if<std::int64_t>(&v)) c.in_range(k, double(*i));
+    if (const auto* d = std::get_if<double>(&v))
+      c.in_range(k, *d);
+    else if (const auto* i = std::get_if<std::int64_t>(&v))
+      c.in_range(k, double(*i));
     else if (const auto* str = std::get_if<std::string>(&v); str && !k.choices.empty()) {
       if (std::find(k.choices.begin(), k.choices.end(), *str) == k.choices.end())
         c.fail(k.dotted(), "'" + *str + "' is not allowed; allowed: " + k.allowed());
@@ -124,9 +129,9 @@ void check_liner(const Scene& s, const Checker& c) {
   c.at_most("mill.liner.lifter_height_m", m.liner.lifter_height_m, 0.25 * m.radius_m, "mill.radius_m / 4");
   const double circumference = 2 * std::numbers::pi * m.radius_m;
   if (m.liner.lifters * m.liner.lifter_width_m > 0.8 * circumference)
-    c.fail("mill.liner.lifter_width_m", "lifters * width = " + Checker::num(m.liner.lifters * m.liner.lifter_width_m) +
-                                            " m covers more than 80 % of the shell; allowed: width <= " +
-                                            Checker::num(0.8 * circumference / m.liner.lifters) + " m");
+    c.fail("mill.liner.lifter_width_m",
+           "lifters * width = " + Checker::num(m.liner.lifters * m.liner.lifter_width_m) +
+               " m covers more than 80 % of the shell; allowed: width <= " + Checker::num(0.8 * circumference / m.liner.lifters) + " m");
 }
 
 void check_balls(const Scene& s, const Checker& c) {
@@ -146,14 +151,13 @@ void check_balls(const Scene& s, const Checker& c) {
     if (std::abs(sum - 1.0) > 1e-6)
       c.fail("charge.ball_classes", "the mass fractions sum to " + Checker::num(sum) + "; allowed: fractions that sum to 1 (within 1e-6)");
   } else if (!(b.diameter_max_m >= b.diameter_min_m)) {
-    c.fail("charge.ball_diameter_max_m", Checker::num(b.diameter_max_m) + " m is below ball_diameter_min_m (" +
-                                             Checker::num(b.diameter_min_m) + " m); allowed: a maximum diameter >= the minimum, " +
-                                             Checker::num(b.diameter_min_m) + " m");
+    c.fail("charge.ball_diameter_max_m", Checker::num(b.diameter_max_m) + " m is below ball_diameter_min_m (" + Checker::num(b.diameter_min_m) +
+                                             " m); allowed: a maximum diameter >= the minimum, " + Checker::num(b.diameter_min_m) + " m");
   }
   if (b.largest_diameter_m() > 0.25 * m.radius_m)
     c.fail(b.use_classes ? "charge.ball_classes" : "charge.ball_diameter_max_m",
-           "a ball of " + Checker::num(b.largest_diameter_m()) + " m is too large for a mill of radius " +
-               Checker::num(m.radius_m) + " m; allowed: diameter <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
+           "a ball of " + Checker::num(b.largest_diameter_m()) + " m is too large for a mill of radius " + Checker::num(m.radius_m) +
+               " m; allowed: diameter <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
   if (s.coal.present && s.coal.radius_m > 0.25 * m.radius_m)
     c.fail("charge.coal.radius_m", "coal of radius " + Checker::num(s.coal.radius_m) + " m is too large for a mill of radius " +
                                        Checker::num(m.radius_m) + " m; allowed: radius <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
@@ -164,16 +168,15 @@ void check_bed_below_axis(const Scene& s, const Checker& c) {
   const auto& b = s.balls;
   const auto& m = s.mill;
   if (b.bulk_volume_m3() > 0.5 * m.volume_m3())
-    c.fail("charge.ball_load_kg", Checker::num(b.load_kg) + " kg of balls fill " +
-                                      Checker::num(100 * b.bulk_volume_m3() / m.volume_m3()) +
+    c.fail("charge.ball_load_kg", Checker::num(b.load_kg) + " kg of balls fill " + Checker::num(100 * b.bulk_volume_m3() / m.volume_m3()) +
                                       " % of the mill, above its axis; allowed: a load whose bed stays below the axis (<= " +
                                       Checker::num(0.5 * m.volume_m3() * b.density_kg_m3 * (1 - b.bed_porosity)) + " kg)");
   if (s.coal.present) {
     const StaticBed bed = static_bed_at_fill(s, s.coal.fill_fraction);
     if (bed.surface_z_m > 0)
-      c.fail("charge.coal.fill_pct", Checker::num(100 * s.coal.fill_fraction) + " % puts the static bed surface at z = " +
-                                         Checker::num(bed.surface_z_m) + " m, above the mill axis; allowed: 0 <= fill_pct <= " +
-                                         Checker::num(100 * max_fill_below_axis(s)) + " %");
+      c.fail("charge.coal.fill_pct", Checker::num(100 * s.coal.fill_fraction) +
+                                         " % puts the static bed surface at z = " + Checker::num(bed.surface_z_m) +
+                                         " m, above the mill axis; allowed: 0 <= fill_pct <= " + Checker::num(100 * max_fill_below_axis(s)) + " %");
   }
 }
 
@@ -184,14 +187,13 @@ void check_run(const Scene& s, const Checker& c) {
   c.at_most("engine.dem.skin_m", e.dem.skin_m, 0.5 * s.mill.radius_m, "mill.radius_m / 2");
   const double d_max = std::max(s.balls.largest_diameter_m(), s.coal.present ? 2 * s.coal.radius_m : 0.0);
   if (r.slice_length_m < 1.5 * d_max)
-    c.fail("run.slice_length_m", Checker::num(r.slice_length_m) + " m is too thin for the largest particle (" +
-                                     Checker::num(d_max) + " m); allowed: >= 1.5 x its diameter = " + Checker::num(1.5 * d_max) + " m");
+    c.fail("run.slice_length_m", Checker::num(r.slice_length_m) + " m is too thin for the largest particle (" + Checker::num(d_max) +
+                                     " m); allowed: >= 1.5 x its diameter = " + Checker::num(1.5 * d_max) + " m");
   if (r.slice_length_m > s.mill.length_m)
-    c.fail("run.slice_length_m", Checker::num(r.slice_length_m) + " m is longer than the mill (" + Checker::num(s.mill.length_m) +
-                                     " m); allowed: <= mill.length_m");
+    c.fail("run.slice_length_m",
+           Checker::num(r.slice_length_m) + " m is longer than the mill (" + Checker::num(s.mill.length_m) + " m); allowed: <= mill.length_m");
   c.at_most("run.startup_s", r.startup_s, r.duration_s, "run.duration_s");
-  c.at_most("run.spinup_s", r.spinup_s, r.startup_s, "run.startup_s",
-            " (statistics start after the spin-up; set run.spinup_s too, e.g. both 0)");
+  c.at_most("run.spinup_s", r.spinup_s, r.startup_s, "run.startup_s", " (statistics start after the spin-up; set run.spinup_s too, e.g. both 0)");
 }
 
 /// The work the scene implies, before anything is built.
@@ -200,17 +202,19 @@ void check_size(const Scene& s, const Checker& c) {
   const SceneSize size = estimate_scene_size(s);
   if (!(size.particles() <= r.max_particles)) {
     const bool coal_most = size.coal > size.balls;
-    c.fail(coal_most ? "charge.coal.radius_m" : s.balls.use_classes ? "charge.ball_classes" : "charge.ball_diameter_min_m",
+    c.fail(coal_most             ? "charge.coal.radius_m"
+           : s.balls.use_classes ? "charge.ball_classes"
+                                 : "charge.ball_diameter_min_m",
            "the scene implies about " + Checker::num(size.particles()) + " particles (" + Checker::num(size.balls) + " balls, " +
                Checker::num(size.coal) + " coal) and about " + Checker::num(size.memory_bytes(s.engine.kind) / 1e9) + " GB of memory with the " +
                engine_kind_name(s.engine.kind) + " engine; allowed: at most run.max_particles = " + Checker::num(r.max_particles) +
                " particles (raise run.max_particles if you mean it)");
   }
   if (!(size.lattice_sites <= kLatticeSitesPerParticle * r.max_particles))
-    c.fail("mill.radius_m", "the charge builder's initial packing would scan about " + Checker::num(size.lattice_sites) +
-                                " lattice sites in a mill of radius " + Checker::num(s.mill.radius_m) + " m; allowed: at most " +
-                                Checker::num(kLatticeSitesPerParticle) + " x run.max_particles = " +
-                                Checker::num(kLatticeSitesPerParticle * r.max_particles) + " (a smaller mill or larger particles)");
+    c.fail("mill.radius_m",
+           "the charge builder's initial packing would scan about " + Checker::num(size.lattice_sites) + " lattice sites in a mill of radius " +
+               Checker::num(s.mill.radius_m) + " m; allowed: at most " + Checker::num(kLatticeSitesPerParticle) +
+               " x run.max_particles = " + Checker::num(kLatticeSitesPerParticle * r.max_particles) + " (a smaller mill or larger particles)");
 }
 
 }  // namespace

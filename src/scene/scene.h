@@ -49,18 +49,18 @@ struct MillSpec {
 
 /// One discrete ball size class.
 struct BallClass {
-  double diameter_m = 0.05;   ///< ball diameter. m
-  double mass_fraction = 1.0; ///< share of the ball load's mass (classes are normalised to sum 1)
+  double diameter_m = 0.05;    ///< ball diameter. m
+  double mass_fraction = 1.0;  ///< share of the ball load's mass (classes are normalised to sum 1)
 };
 
 struct BallSpec {
-  double load_kg = 38000.0;          ///< steel ball load of the full mill. kg
-  double density_kg_m3 = 7800.0;     ///< steel density. kg/m^3
-  double bed_porosity = 0.40;        ///< void fraction of the static ball bed (bulk volume = solid / (1 - porosity))
-  bool use_classes = false;          ///< false: diameters uniform (by number) in [min, max]
-  double diameter_min_m = 0.04;      ///< smallest diameter of the uniform distribution. m
-  double diameter_max_m = 0.06;      ///< largest diameter of the uniform distribution. m
-  std::vector<BallClass> classes;    ///< discrete classes when use_classes
+  double load_kg = 38000.0;        ///< steel ball load of the full mill. kg
+  double density_kg_m3 = 7800.0;   ///< steel density. kg/m^3
+  double bed_porosity = 0.40;      ///< void fraction of the static ball bed (bulk volume = solid / (1 - porosity))
+  bool use_classes = false;        ///< false: diameters uniform (by number) in [min, max]
+  double diameter_min_m = 0.04;    ///< smallest diameter of the uniform distribution. m
+  double diameter_max_m = 0.06;    ///< largest diameter of the uniform distribution. m
+  std::vector<BallClass> classes;  ///< discrete classes when use_classes
 
   /// Largest ball diameter of the distribution. m
   double largest_diameter_m() const;
@@ -71,19 +71,19 @@ struct BallSpec {
 };
 
 struct CoalSpec {
-  bool present = false;          ///< false: no [charge.coal] section, no coal particles
-  double fill_fraction = 0.0;    ///< fill level per the paper's Eq. (1): V_coal / (V_mill - V_ball). 1
-  double radius_m = 0.01;        ///< coal particle radius. m
-  double density_kg_m3 = 1300.0; ///< coal particle density. kg/m^3
-  double bed_porosity = 0.40;    ///< void fraction of the coal bed. 1
+  bool present = false;           ///< false: no [charge.coal] section, no coal particles
+  double fill_fraction = 0.0;     ///< fill level per the paper's Eq. (1): V_coal / (V_mill - V_ball). 1
+  double radius_m = 0.01;         ///< coal particle radius. m
+  double density_kg_m3 = 1300.0;  ///< coal particle density. kg/m^3
+  double bed_porosity = 0.40;     ///< void fraction of the coal bed. 1
 };
 
 /// Contact coefficients of one pair type. The defaults follow common ball-mill DEM practice (Cleary 1998:
 /// e = 0.3, mu = 0.5 for steel on steel and steel on liner); they are the scene's documented defaults.
 struct PairCoefficients {
-  double friction = 0.5;           ///< Coulomb sliding friction coefficient. 1
-  double restitution = 0.3;        ///< normal coefficient of restitution. 1
-  double rolling_friction_m = 0.0; ///< rolling resistance lever arm (torque = mu_r_len * F_n). m
+  double friction = 0.5;            ///< Coulomb sliding friction coefficient. 1
+  double restitution = 0.3;         ///< normal coefficient of restitution. 1
+  double rolling_friction_m = 0.0;  ///< rolling resistance lever arm (torque = mu_r_len * F_n). m
 };
 
 /// Pair types between particles and walls.
@@ -110,36 +110,36 @@ enum class EngineKind : std::uint8_t { Bullet = 0, Dem = 1 };
 const char* engine_kind_name(EngineKind k);
 
 struct BulletSettings {
-  int solver_iterations = 0;                      ///< sequential-impulse iterations per step (0 = automatic: 10, or 20 with coal)
-  double split_penetration_threshold_m = -0.002;  ///< split impulse below this (negative) penetration. m
-  double restitution_velocity_threshold_m_s = 0.05;///< impact speed: faster contacts get restitution and no Baumgarte. m/s
-  double contact_breaking_threshold_m = 0.001;    ///< gContactBreakingThreshold. m
-  double dbvt_margin_m = 0.005;                   ///< gDbvtMargin. m
-  double erp = 0.2;                               ///< penetration correction rate per step (m_erp2): Baumgarte above the split threshold, split impulse below. 1
-  double split_turn_erp = 0.1;                    ///< rotational part of the split-impulse correction. 1
-  double linear_slop_m = 0.0;                     ///< penetration left uncorrected (m_linearSlop). m
-  std::string broadphase = "sap";                 ///< "sap" (sweep and prune) or "dbvt"
-  int friction_directions = 2;                    ///< 1 (Bullet's default, along the slip) or 2 (the whole tangent plane)
-  bool wall_speculative = false;                  ///< solve wall contacts before they touch (Bullet's default; eats the bounce)
-  int shell_segments = 24;                        ///< kinematic bodies the shell is split into (12-48 measured best)
+  int solver_iterations = 0;                         ///< sequential-impulse iterations per step (0 = automatic: 10, or 20 with coal)
+  double split_penetration_threshold_m = -0.002;     ///< split impulse below this (negative) penetration. m
+  double restitution_velocity_threshold_m_s = 0.05;  ///< impact speed: faster contacts get restitution and no Baumgarte. m/s
+  double contact_breaking_threshold_m = 0.001;       ///< gContactBreakingThreshold. m
+  double dbvt_margin_m = 0.005;                      ///< gDbvtMargin. m
+  double erp = 0.2;                ///< penetration correction rate per step (m_erp2): Baumgarte above the split threshold, split impulse below. 1
+  double split_turn_erp = 0.1;     ///< rotational part of the split-impulse correction. 1
+  double linear_slop_m = 0.0;      ///< penetration left uncorrected (m_linearSlop). m
+  std::string broadphase = "sap";  ///< "sap" (sweep and prune) or "dbvt"
+  int friction_directions = 2;     ///< 1 (Bullet's default, along the slip) or 2 (the whole tangent plane)
+  bool wall_speculative = false;   ///< solve wall contacts before they touch (Bullet's default; eats the bounce)
+  int shell_segments = 24;         ///< kinematic bodies the shell is split into (12-48 measured best)
   /// The drum's velocity in the contacts: "exact" (omega set on every drum body each step) or "derived"
   /// (Bullet's own: from the change of pose, which single precision quantises to 0 below ~1/3000 s).
   std::string drum_velocity = "exact";
 };
 
 struct DemSettings {
-  double contact_time_s = 1e-3;     ///< duration of a ball-ball collision (sets the normal stiffness). s
-  double stiffness_N_m = 0.0;       ///< alternative to contact_time_s: ball-ball normal stiffness (0 = unused). N/m
-  double tangential_ratio = 2.0 / 7.0; ///< k_t / k_n. 1
-  double dt_fraction = 0.05;        ///< safe time step as a fraction of the shortest contact time. 1
-  bool allow_unstable_dt = false;   ///< run even when dt exceeds the safe fraction (stability studies only)
-  int threads = 0;                  ///< OpenMP threads (0 = all cores)
-  double skin_m = 0.0;              ///< Verlet-list skin (0 = automatic: 0.25 x smallest radius). m
+  double contact_time_s = 1e-3;         ///< duration of a ball-ball collision (sets the normal stiffness). s
+  double stiffness_N_m = 0.0;           ///< alternative to contact_time_s: ball-ball normal stiffness (0 = unused). N/m
+  double tangential_ratio = 2.0 / 7.0;  ///< k_t / k_n. 1
+  double dt_fraction = 0.05;            ///< safe time step as a fraction of the shortest contact time. 1
+  bool allow_unstable_dt = false;       ///< run even when dt exceeds the safe fraction (stability studies only)
+  int threads = 0;                      ///< OpenMP threads (0 = all cores)
+  double skin_m = 0.0;                  ///< Verlet-list skin (0 = automatic: 0.25 x smallest radius). m
 };
 
 struct EngineSpec {
   EngineKind kind = EngineKind::Bullet;
-  double dt_s = 0.0;                ///< time step; 0 = the engine's automatic rule (see README). s
+  double dt_s = 0.0;  ///< time step; 0 = the engine's automatic rule (see README). s
   BulletSettings bullet;
   DemSettings dem;
 };
@@ -147,46 +147,46 @@ struct EngineSpec {
 enum class HealthAction : std::uint8_t { Stop = 0, Warn = 1 };
 
 struct RunSpec {
-  double slice_length_m = 0.25;   ///< axial length of the simulated slice. m
-  double settle_s = 1.0;          ///< settling time with the drum at rest (t < 0). s
-  double spinup_s = 0.5;          ///< the drum speed ramps linearly from 0 to full over this time after t = 0. s
-  double startup_s = 1.0;         ///< rotation time before averages and statistics start (>= spinup_s). s
-  double duration_s = 5.0;        ///< rotation time (t from 0 to duration_s). s
-  std::uint64_t seed = 1;         ///< random seed of the charge builder
-  double gravity_m_s2 = 9.81;     ///< gravitational acceleration. m/s^2
-  HealthAction on_health = HealthAction::Stop; ///< what a failed health check does
+  double slice_length_m = 0.25;                 ///< axial length of the simulated slice. m
+  double settle_s = 1.0;                        ///< settling time with the drum at rest (t < 0). s
+  double spinup_s = 0.5;                        ///< the drum speed ramps linearly from 0 to full over this time after t = 0. s
+  double startup_s = 1.0;                       ///< rotation time before averages and statistics start (>= spinup_s). s
+  double duration_s = 5.0;                      ///< rotation time (t from 0 to duration_s). s
+  std::uint64_t seed = 1;                       ///< random seed of the charge builder
+  double gravity_m_s2 = 9.81;                   ///< gravitational acceleration. m/s^2
+  HealthAction on_health = HealthAction::Stop;  ///< what a failed health check does
   double max_overlap_rel = 0.75;  ///< health: largest allowed overlap / smaller radius (Bullet finds contacts only on overlap, ~v dt deep). 1
   double max_particles = 2e6;     ///< refuse a scene whose charge would hold more particles (checked before building it)
   double max_steps = 1e8;         ///< refuse a run of more steps (settle + rotation over the step; checked before it starts)
 };
 
 struct SnapshotSpec {
-  bool enabled = false;     ///< false: no [outputs.snapshots] section, no renderer
-  double every_s = 0.1;     ///< simulated time between snapshots. s
-  int width_px = 1280;      ///< image width. px
-  int height_px = 720;      ///< image height. px
-  std::string color = "species"; ///< "species" or "speed"
-  double slab_m = 0.0;      ///< draw only particles with |x| < slab_m / 2 (0 = all). m
-  bool caption = true;      ///< caption line with scene, fill, engine and time
+  bool enabled = false;           ///< false: no [outputs.snapshots] section, no renderer
+  double every_s = 0.1;           ///< simulated time between snapshots. s
+  int width_px = 1280;            ///< image width. px
+  int height_px = 720;            ///< image height. px
+  std::string color = "species";  ///< "species" or "speed"
+  double slab_m = 0.0;            ///< draw only particles with |x| < slab_m / 2 (0 = all). m
+  bool caption = true;            ///< caption line with scene, fill, engine and time
 };
 
 struct OutputSpec {
-  double timeseries_every_s = 0.01; ///< interval of timeseries.csv rows and torque-balance checks. s
-  double frames_every_s = 0.0;      ///< particle frames (binary + VTK) interval; 0 = none. s
-  bool vtk = true;                  ///< also write legacy VTK for every particle frame
-  bool tracker = false;             ///< outermost-ball tracker (flights.csv, ball_C.csv)
-  bool profile = false;             ///< charge profile (profile.csv, shoulder/toe)
-  bool shell_impacts = false;       ///< shell impact map (shell_impacts.csv, theta_peak_shell_deg)
-  bool shell_sensor = false;        ///< synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)
+  double timeseries_every_s = 0.01;  ///< interval of timeseries.csv rows and torque-balance checks. s
+  double frames_every_s = 0.0;       ///< particle frames (binary + VTK) interval; 0 = none. s
+  bool vtk = true;                   ///< also write legacy VTK for every particle frame
+  bool tracker = false;              ///< outermost-ball tracker (flights.csv, ball_C.csv)
+  bool profile = false;              ///< charge profile (profile.csv, shoulder/toe)
+  bool shell_impacts = false;        ///< shell impact map (shell_impacts.csv, theta_peak_shell_deg)
+  bool shell_sensor = false;         ///< synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)
   SnapshotSpec snapshots;
 };
 
 /// The complete, validated scene. Build with load_scene(); never modified afterwards.
 struct Scene {
-  std::string name;          ///< file stem of the top scene file
-  std::string source_path;   ///< path of the top scene file ("" for scenes built in code)
-  std::string resolved_toml; ///< the merged, resolved scene as TOML (for manifests)
-  std::string title;         ///< free text for captions and reports
+  std::string name;           ///< file stem of the top scene file
+  std::string source_path;    ///< path of the top scene file ("" for scenes built in code)
+  std::string resolved_toml;  ///< the merged, resolved scene as TOML (for manifests)
+  std::string title;          ///< free text for captions and reports
 
   MillSpec mill;
   BallSpec balls;
@@ -207,8 +207,8 @@ struct Scene {
 };
 
 /// Bounds of validate_scene() on the size of a scene (the work it implies); see README, "Hostile input".
-inline constexpr double kMaxMillRadius_m = 100.0;      ///< the largest tumbling mills are ~6 m in radius
-inline constexpr int kMaxStaves = 3600;                 ///< 0.1 deg per stave
+inline constexpr double kMaxMillRadius_m = 100.0;  ///< the largest tumbling mills are ~6 m in radius
+inline constexpr int kMaxStaves = 3600;            ///< 0.1 deg per stave
 inline constexpr int kMaxLifters = 720;
 inline constexpr double kLatticeSitesPerParticle = 25;  ///< lattice sites the builder may scan per run.max_particles
 

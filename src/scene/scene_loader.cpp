@@ -1,5 +1,6 @@
 #include "scene/scene_loader.h"
 
+#include <toml++/toml.h>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -8,7 +9,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "scene/scene_schema.h"
 #include "scene/toml_guard.h"
@@ -72,8 +72,7 @@ void merge_into(toml::table& dst, toml::table&& src) {
   }
 }
 
-toml::table load_tree(const std::string& text, const std::string& name, const fs::path& dir,
-                      std::vector<std::string>& stack);
+toml::table load_tree(const std::string& text, const std::string& name, const fs::path& dir, std::vector<std::string>& stack);
 
 toml::table load_file_tree(const fs::path& path, std::vector<std::string>& stack, const std::string& from) {
   // Every filesystem call takes an error_code: a symlink loop or a name too long is a refusal, not a crash.
@@ -87,7 +86,8 @@ toml::table load_file_tree(const fs::path& path, std::vector<std::string>& stack
   fs::path canon = fs::weakly_canonical(path, ec);
   if (ec) canon = path;
   for (const auto& s : stack)
-    if (s == canon.string()) throw InputError(from + ": include: '" + shown + "' includes itself (cycle); allowed: a base scene that does not include this file");
+    if (s == canon.string())
+      throw InputError(from + ": include: '" + shown + "' includes itself (cycle); allowed: a base scene that does not include this file");
   if (stack.size() >= size_t(kMaxIncludeDepth))
     throw InputError(from + ": include: '" + shown + "' is the " + std::to_string(stack.size() + 1) +
                      "th file of a chain of includes; allowed: at most " + std::to_string(kMaxIncludeDepth) + " files deep");
@@ -105,8 +105,7 @@ toml::table load_file_tree(const fs::path& path, std::vector<std::string>& stack
   return t;
 }
 
-toml::table load_tree(const std::string& text, const std::string& name, const fs::path& dir,
-                      std::vector<std::string>& stack) {
+toml::table load_tree(const std::string& text, const std::string& name, const fs::path& dir, std::vector<std::string>& stack) {
   check_scene_text(text, name);
   toml::table top = parse_text(text, name);
   toml::table merged;
@@ -143,8 +142,7 @@ toml::table set_section(const std::string& origin) {
 /// Applies one "a.b.c=value" override.
 void apply_override(toml::table& root, const std::string& kv) {
   const auto eq = kv.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError("--set: '" + kv + "': expected section.key=value");
+  if (eq == std::string::npos || eq == 0) throw InputError("--set: '" + kv + "': expected section.key=value");
   if (kv.find_first_of("\n\r") != std::string::npos)
     throw InputError("--set: '" + kv.substr(0, eq) + "': the value holds a line break; allowed: one TOML value on one line");
   const std::string key = kv.substr(0, eq);
@@ -185,8 +183,7 @@ void apply_override(toml::table& root, const std::string& kv) {
       t->insert(parts[i], set_section(origin));
       n = t->get(parts[i]);
     }
-    if (!n->is_table())
-      throw InputError("--set: " + key + ": '" + parts[i] + "' is a value, not a section");
+    if (!n->is_table()) throw InputError("--set: " + key + ": '" + parts[i] + "' is a value, not a section");
     t = n->as_table();
   }
   toml::node* v = parsed.get("v");
@@ -246,9 +243,9 @@ class Reader {
     const auto v = integer64(key);
     if (!v) return std::nullopt;
     if (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max())
-      fail_at(where(key), dotted(key), std::to_string(*v) + " does not fit an int; allowed: an integer from " +
-                                           std::to_string(std::numeric_limits<int>::min()) + " to " +
-                                           std::to_string(std::numeric_limits<int>::max()) + " (and the key's own range)");
+      fail_at(where(key), dotted(key),
+              std::to_string(*v) + " does not fit an int; allowed: an integer from " + std::to_string(std::numeric_limits<int>::min()) + " to " +
+                  std::to_string(std::numeric_limits<int>::max()) + " (and the key's own range)");
     return static_cast<int>(*v);
   }
 
@@ -310,8 +307,13 @@ class Reader {
     return n;
   }
   [[noreturn]] void type_error(const char* key, const std::string& expected, const toml::node& n) const {
-    std::string got = n.is_string() ? "a string" : n.is_integer() ? "an integer" : n.is_floating_point() ? "a float"
-                      : n.is_boolean() ? "a boolean" : n.is_table() ? "a section" : n.is_array() ? "a list" : "a date/time";
+    std::string got = n.is_string()           ? "a string"
+                      : n.is_integer()        ? "an integer"
+                      : n.is_floating_point() ? "a float"
+                      : n.is_boolean()        ? "a boolean"
+                      : n.is_table()          ? "a section"
+                      : n.is_array()          ? "a list"
+                                              : "a date/time";
     fail_at(location(n.source()), dotted(key), "wrong type: got " + got + "; allowed: " + expected);
   }
 
@@ -390,7 +392,8 @@ std::optional<KeyValue> read_value(Reader& r, const SceneKey& k) {
     case KeyType::Integer:
       if (auto i = r.integer(name)) return KeyValue(std::int64_t(*i));
       return std::nullopt;
-    case KeyType::Seed: return read_seed(r, k);
+    case KeyType::Seed:
+      return read_seed(r, k);
     case KeyType::Boolean:
       if (auto b = r.boolean(name)) return KeyValue(*b);
       return std::nullopt;
@@ -399,7 +402,8 @@ std::optional<KeyValue> read_value(Reader& r, const SceneKey& k) {
       if (auto s = r.string(name, k.expected(), k.choices, k.allowed())) return KeyValue(*s);
       return std::nullopt;
     case KeyType::BallClasses:
-    case KeyType::Include: break;
+    case KeyType::Include:
+      break;
   }
   return std::nullopt;
 }
@@ -433,8 +437,10 @@ Scene read_scene(const toml::table& root, Context& ctx) {
   for (const SceneSection& sec : scene_sections()) {
     Reader& r = readers.at(sec.path);  // every section is asked for, so that finish() knows it
     if (!sec.on_present) continue;
-    if (r.present()) sec.on_present(s);
-    else absent.insert(sec.path);
+    if (r.present())
+      sec.on_present(s);
+    else
+      absent.insert(sec.path);
   }
   for (const SceneKey& k : scene_keys())
     if (!absent.count(k.section)) read_key(readers.at(k.section), k, s, ctx);
@@ -442,8 +448,7 @@ Scene read_scene(const toml::table& root, Context& ctx) {
   return s;
 }
 
-Scene finish_scene(toml::table&& merged, const std::string& name, const std::string& source_path,
-                   const std::vector<std::string>& overrides) {
+Scene finish_scene(toml::table&& merged, const std::string& name, const std::string& source_path, const std::vector<std::string>& overrides) {
   for (const auto& kv : overrides) apply_override(merged, kv);
   Context ctx;
   ctx.top_name = name;
@@ -469,8 +474,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   return finish_scene(std::move(merged), path, path, overrides);
 }
 
-Scene load_scene_text(const std::string& text, const std::string& name, const std::vector<std::string>& overrides,
-                      const std::string& base_dir) {
+Scene load_scene_text(const std::string& text, const std::string& name, const std::vector<std::string>& overrides, const std::string& base_dir) {
   std::vector<std::string> stack;
   toml::table merged = load_tree(text, name, base_dir, stack);
   return finish_scene(std::move(merged), name, "", overrides);

@@ -18,7 +18,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 
 /// As load_scene, from TOML text (tests embed tiny scenes this way). `name` stands for the file name in
 /// messages; includes are resolved relative to `base_dir`.
-Scene load_scene_text(const std::string& toml_text, const std::string& name,
-                      const std::vector<std::string>& overrides = {}, const std::string& base_dir = ".");
+Scene load_scene_text(const std::string& toml_text, const std::string& name, const std::vector<std::string>& overrides = {},
+                      const std::string& base_dir = ".");
 
 }  // namespace millsim

@@ -14,9 +14,7 @@ namespace millsim {
 
 bool KeyRange::bounded() const { return std::isfinite(lo) && std::isfinite(hi); }
 
-bool KeyRange::contains(double v) const {
-  return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
-}
+bool KeyRange::contains(double v) const { return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi; }
 
 KeyRange positive() { return KeyRange{0.0, std::numeric_limits<double>::infinity(), true}; }
 KeyRange at_least(double lo) { return KeyRange{lo, std::numeric_limits<double>::infinity(), false}; }
@@ -24,14 +22,22 @@ KeyRange between(double lo, double hi) { return KeyRange{lo, hi, false}; }
 
 const char* key_type_name(KeyType t) {
   switch (t) {
-    case KeyType::Number: return "number";
-    case KeyType::Integer: return "integer";
-    case KeyType::Seed: return "integer";
-    case KeyType::Boolean: return "boolean";
-    case KeyType::Choice: return "string";
-    case KeyType::Text: return "string";
-    case KeyType::BallClasses: return "list";
-    case KeyType::Include: return "string or list";
+    case KeyType::Number:
+      return "number";
+    case KeyType::Integer:
+      return "integer";
+    case KeyType::Seed:
+      return "integer";
+    case KeyType::Boolean:
+      return "boolean";
+    case KeyType::Choice:
+      return "string";
+    case KeyType::Text:
+      return "string";
+    case KeyType::BallClasses:
+      return "list";
+    case KeyType::Include:
+      return "string or list";
   }
   return "?";
 }
@@ -96,30 +102,41 @@ std::string SceneKey::allowed() const {
     case KeyType::Number:
     case KeyType::Integer:
     case KeyType::Seed:
-      if (range.bounded())
-        return format_key_number(range.lo) + " <= value <= " + format_key_number(range.hi) + unit_suffix();
+      if (range.bounded()) return format_key_number(range.lo) + " <= value <= " + format_key_number(range.hi) + unit_suffix();
       if (range.lo_open && range.lo == 0) return "a finite value > 0" + unit_suffix();
       if (std::isfinite(range.lo)) return ">= " + format_key_number(range.lo) + unit_suffix();
       return "any finite number" + unit_suffix();
-    case KeyType::Boolean: return "true or false";
-    case KeyType::Choice: return quoted_list(choices);
-    case KeyType::Text: return "a string";
-    case KeyType::BallClasses: return "one or more {diameter_m, mass_fraction}, fractions summing to 1";
-    case KeyType::Include: return "a file name or a list of them, relative to the including file";
+    case KeyType::Boolean:
+      return "true or false";
+    case KeyType::Choice:
+      return quoted_list(choices);
+    case KeyType::Text:
+      return "a string";
+    case KeyType::BallClasses:
+      return "one or more {diameter_m, mass_fraction}, fractions summing to 1";
+    case KeyType::Include:
+      return "a file name or a list of them, relative to the including file";
   }
   return "";
 }
 
 std::string SceneKey::expected() const {
   switch (type) {
-    case KeyType::Number: return "a number (" + unit + ")";
+    case KeyType::Number:
+      return "a number (" + unit + ")";
     case KeyType::Integer:
-    case KeyType::Seed: return "an integer";
-    case KeyType::Boolean: return "true or false";
-    case KeyType::Choice: return "a string, one of " + quoted_list(choices);
-    case KeyType::Text: return "a string";
-    case KeyType::BallClasses: return "a list";
-    case KeyType::Include: return "a file name string or a list of them";
+    case KeyType::Seed:
+      return "an integer";
+    case KeyType::Boolean:
+      return "true or false";
+    case KeyType::Choice:
+      return "a string, one of " + quoted_list(choices);
+    case KeyType::Text:
+      return "a string";
+    case KeyType::BallClasses:
+      return "a list";
+    case KeyType::Include:
+      return "a file name string or a list of them";
   }
   return "";
 }
@@ -145,9 +162,7 @@ void assign(const KeyValue& v, EngineKind& f) { f = std::get<std::string>(v) == 
 void assign(const KeyValue& v, HealthAction& f) { f = std::get<std::string>(v) == "warn" ? HealthAction::Warn : HealthAction::Stop; }
 
 // The getter and setter of a plain field of Scene.
-#define MILLSIM_FIELD(expr)                                          \
-  [](const Scene& s) -> KeyValue { return value_of(s.expr); },       \
-  [](Scene& s, const KeyValue& v) { assign(v, s.expr); }
+#define MILLSIM_FIELD(expr) [](const Scene& s) -> KeyValue { return value_of(s.expr); }, [](Scene& s, const KeyValue& v) { assign(v, s.expr); }
 
 using Get = std::function<KeyValue(const Scene&)>;
 using Set = std::function<void(Scene&, const KeyValue&)>;
@@ -155,16 +170,33 @@ using Set = std::function<void(Scene&, const KeyValue&)>;
 /// Builds one entry; the chained calls add what only some keys have.
 struct Def {
   SceneKey k;
-  Def& note(std::string n) { k.def_note = std::move(n); return *this; }
-  Def& limits(std::string l) { k.limits = std::move(l); return *this; }
-  Def& alternative_to(std::string a) { k.alternative_to = std::move(a); return *this; }
-  Def& required() { k.required = true; return *this; }
-  Def& presence() { k.presence = true; return *this; }
-  Def& when(std::function<bool(const Scene&)> a) { k.active = std::move(a); return *this; }
+  Def& note(std::string n) {
+    k.def_note = std::move(n);
+    return *this;
+  }
+  Def& limits(std::string l) {
+    k.limits = std::move(l);
+    return *this;
+  }
+  Def& alternative_to(std::string a) {
+    k.alternative_to = std::move(a);
+    return *this;
+  }
+  Def& required() {
+    k.required = true;
+    return *this;
+  }
+  Def& presence() {
+    k.presence = true;
+    return *this;
+  }
+  Def& when(std::function<bool(const Scene&)> a) {
+    k.active = std::move(a);
+    return *this;
+  }
 };
 
-Def entry(std::string section, std::string key, KeyType type, std::string unit, KeyValue def, KeyRange range,
-          std::string meaning, Get get, Set set) {
+Def entry(std::string section, std::string key, KeyType type, std::string unit, KeyValue def, KeyRange range, std::string meaning, Get get, Set set) {
   Def d;
   d.k.section = std::move(section);
   d.k.key = std::move(key);
@@ -201,13 +233,20 @@ bool has_snapshots(const Scene& s) { return s.outputs.snapshots.enabled; }
 /// What each pair type is, for the meaning column.
 const char* pair_meaning(PairType t) {
   switch (t) {
-    case PairType::BallBall: return "ball on ball";
-    case PairType::BallCoal: return "ball on coal";
-    case PairType::CoalCoal: return "coal on coal";
-    case PairType::BallWall: return "ball on the shell and lifters";
-    case PairType::CoalWall: return "coal on the shell and lifters";
-    case PairType::BallEnd: return "ball on the end walls";
-    case PairType::CoalEnd: return "coal on the end walls";
+    case PairType::BallBall:
+      return "ball on ball";
+    case PairType::BallCoal:
+      return "ball on coal";
+    case PairType::CoalCoal:
+      return "coal on coal";
+    case PairType::BallWall:
+      return "ball on the shell and lifters";
+    case PairType::CoalWall:
+      return "coal on the shell and lifters";
+    case PairType::BallEnd:
+      return "ball on the end walls";
+    case PairType::CoalEnd:
+      return "coal on the end walls";
   }
   return "?";
 }
@@ -219,88 +258,99 @@ std::vector<SceneKey> build_keys() {
 
   // Top level.
   add(entry("", "title", KeyType::Text, "", std::string(), {}, "free text for captions and reports", MILLSIM_FIELD(title)));
-  add(entry("", "include", KeyType::Include, "", std::string(), {},
-              "base scene(s) loaded first; this file's keys override theirs", nullptr, nullptr).note("none"));
+  add(entry("", "include", KeyType::Include, "", std::string(), {}, "base scene(s) loaded first; this file's keys override theirs", nullptr, nullptr)
+          .note("none"));
 
   // [run] (read first: a fraction of critical speed needs g).
   const std::string R = "run";
   add(number(R, "slice_length_m", 0.25, "m", positive(), "axial length of the simulated slice", MILLSIM_FIELD(run.slice_length_m))
-            .limits(">= 1.5 x the largest particle diameter; <= mill.length_m"));
+          .limits(">= 1.5 x the largest particle diameter; <= mill.length_m"));
   add(number(R, "settle_s", 1.0, "s", at_least(0), "settling time with the drum at rest (t < 0)", MILLSIM_FIELD(run.settle_s)));
   add(number(R, "spinup_s", 0.5, "s", at_least(0), "the drum speed ramps linearly from 0 to full over this time after t = 0",
-               MILLSIM_FIELD(run.spinup_s))
-            .limits("<= run.startup_s (--set run.startup_s=0 needs --set run.spinup_s=0 too)"));
+             MILLSIM_FIELD(run.spinup_s))
+          .limits("<= run.startup_s (--set run.startup_s=0 needs --set run.spinup_s=0 too)"));
   add(number(R, "startup_s", 1.0, "s", at_least(0), "rotation time before averages and statistics start", MILLSIM_FIELD(run.startup_s))
-            .limits("<= run.duration_s"));
+          .limits("<= run.duration_s"));
   add(number(R, "duration_s", 5.0, "s", at_least(0), "rotation time (t from 0 to duration_s)", MILLSIM_FIELD(run.duration_s)));
   add(entry(R, "seed", KeyType::Seed, "1", std::int64_t(1), at_least(0), "random seed of the charge builder", MILLSIM_FIELD(run.seed)));
   add(number(R, "gravity_m_s2", 9.81, "m/s^2", between(0, 1000), "gravitational acceleration", MILLSIM_FIELD(run.gravity_m_s2)));
   add(choice(R, "on_health", "stop", {"stop", "warn"}, "what a failed health check does: end the run (exit 3) or count it and go on",
-               MILLSIM_FIELD(run.on_health)));
+             MILLSIM_FIELD(run.on_health)));
   add(number(R, "max_overlap_rel", 0.75, "1", between(1e-3, 1.0), "health: largest allowed overlap / smaller radius",
-               MILLSIM_FIELD(run.max_overlap_rel)));
+             MILLSIM_FIELD(run.max_overlap_rel)));
   add(number(R, "max_particles", 2e6, "particles", between(1, 1e9), "refuse a scene whose charge would hold more particles",
-               MILLSIM_FIELD(run.max_particles)));
-  add(number(R, "max_steps", 1e8, "steps", between(1, 1e13), "refuse a run of more steps (settling and rotation)",
-               MILLSIM_FIELD(run.max_steps)));
+             MILLSIM_FIELD(run.max_particles)));
+  add(number(R, "max_steps", 1e8, "steps", between(1, 1e13), "refuse a run of more steps (settling and rotation)", MILLSIM_FIELD(run.max_steps)));
 
   // [mill]
   const std::string M = "mill";
   add(number(M, "radius_m", 1.75, "m", between(1e-3, kMaxMillRadius_m), "inner shell radius R", MILLSIM_FIELD(mill.radius_m))
-            .limits("the charge builder's packing scan <= 25 x run.max_particles sites"));
-  add(number(M, "diameter_m", 3.5, "m", between(2e-3, 2 * kMaxMillRadius_m), "alternative to radius_m: the inner shell diameter 2R",
-               [](const Scene& s) -> KeyValue { return 2 * s.mill.radius_m; },
-               [](Scene& s, const KeyValue& v) { s.mill.radius_m = 0.5 * std::get<double>(v); })
-            .alternative_to("mill.radius_m"));
+          .limits("the charge builder's packing scan <= 25 x run.max_particles sites"));
+  add(number(
+          M, "diameter_m", 3.5, "m", between(2e-3, 2 * kMaxMillRadius_m), "alternative to radius_m: the inner shell diameter 2R",
+          [](const Scene& s) -> KeyValue { return 2 * s.mill.radius_m; },
+          [](Scene& s, const KeyValue& v) { s.mill.radius_m = 0.5 * std::get<double>(v); })
+          .alternative_to("mill.radius_m"));
   add(number(M, "length_m", 6.0, "m", positive(), "full mill length L (the slice stands for part of it)", MILLSIM_FIELD(mill.length_m)));
-  add(number(M, "speed_rpm", 1.8399 * 30 / pi, "r/min", positive(), "drum speed", [](const Scene& s) -> KeyValue {
-          return s.mill.speed_rad_s * 30 / std::numbers::pi;
-        }, [](Scene& s, const KeyValue& v) { s.mill.speed_rad_s = std::get<double>(v) * 2 * std::numbers::pi / 60; })
-            .note("omega = 1.8399 rad/s"));
-  add(number(M, "speed_frac_critical", 1.8399 / std::sqrt(9.81 / 1.75), "1", positive(),
-               "alternative to speed_rpm: drum speed as a fraction of critical, omega / sqrt(g/R)",
-               [](const Scene& s) -> KeyValue { return s.speed_fraction_critical(); },
-               [](Scene& s, const KeyValue& v) { s.mill.speed_rad_s = std::get<double>(v) * s.mill.critical_speed_rad_s(s.run.gravity_m_s2); })
-            .alternative_to("mill.speed_rpm"));
+  add(number(
+          M, "speed_rpm", 1.8399 * 30 / pi, "r/min", positive(), "drum speed",
+          [](const Scene& s) -> KeyValue { return s.mill.speed_rad_s * 30 / std::numbers::pi; },
+          [](Scene& s, const KeyValue& v) { s.mill.speed_rad_s = std::get<double>(v) * 2 * std::numbers::pi / 60; })
+          .note("omega = 1.8399 rad/s"));
+  add(number(
+          M, "speed_frac_critical", 1.8399 / std::sqrt(9.81 / 1.75), "1", positive(),
+          "alternative to speed_rpm: drum speed as a fraction of critical, omega / sqrt(g/R)",
+          [](const Scene& s) -> KeyValue { return s.speed_fraction_critical(); },
+          [](Scene& s, const KeyValue& v) { s.mill.speed_rad_s = std::get<double>(v) * s.mill.critical_speed_rad_s(s.run.gravity_m_s2); })
+          .alternative_to("mill.speed_rpm"));
   add(integer(M, "shell_staves", 72, "staves", between(8, kMaxStaves), "flat staves approximating the cylinder (inner faces at radius R)",
-                MILLSIM_FIELD(mill.shell_staves)));
+              MILLSIM_FIELD(mill.shell_staves)));
   add(number(M, "stave_thickness_m", 0.1, "m", positive(), "radial thickness of a stave", MILLSIM_FIELD(mill.stave_thickness_m)));
 
   // [mill.liner]
   const std::string L = "mill.liner";
   add(integer(L, "lifters", 0, "bars", between(0, kMaxLifters), "rectangular lifter bars equally spaced round the shell",
-                MILLSIM_FIELD(mill.liner.lifters))
-            .note("bare faceted shell"));
+              MILLSIM_FIELD(mill.liner.lifters))
+          .note("bare faceted shell"));
   add(number(L, "lifter_height_m", 0.0, "m", at_least(1e-4), "radial height of a bar above the shell surface",
-               MILLSIM_FIELD(mill.liner.lifter_height_m))
-            .when(has_lifters).limits("<= mill.radius_m / 4; used when lifters > 0"));
+             MILLSIM_FIELD(mill.liner.lifter_height_m))
+          .when(has_lifters)
+          .limits("<= mill.radius_m / 4; used when lifters > 0"));
   add(number(L, "lifter_width_m", 0.0, "m", positive(), "tangential width of a bar", MILLSIM_FIELD(mill.liner.lifter_width_m))
-            .when(has_lifters).limits("lifters x width <= 80 % of the shell circumference; used when lifters > 0"));
+          .when(has_lifters)
+          .limits("lifters x width <= 80 % of the shell circumference; used when lifters > 0"));
 
   // [charge]
   const std::string C = "charge";
   add(number(C, "ball_load_kg", 38000.0, "kg", positive(), "steel ball load of the full mill", MILLSIM_FIELD(balls.load_kg))
-            .limits("a static bed below the mill axis"));
+          .limits("a static bed below the mill axis"));
   add(number(C, "ball_density_kg_m3", 7800.0, "kg/m^3", positive(), "steel density", MILLSIM_FIELD(balls.density_kg_m3)));
   add(number(C, "ball_bed_porosity", 0.40, "1", between(0, 0.9), "void fraction of the static ball bed", MILLSIM_FIELD(balls.bed_porosity)));
   add(number(C, "ball_diameter_min_m", 0.04, "m", positive(), "smallest diameter of the uniform (by number) distribution",
-               MILLSIM_FIELD(balls.diameter_min_m))
-            .when(uniform_balls));
+             MILLSIM_FIELD(balls.diameter_min_m))
+          .when(uniform_balls));
   add(number(C, "ball_diameter_max_m", 0.06, "m", positive(), "largest diameter of the uniform (by number) distribution",
-               MILLSIM_FIELD(balls.diameter_max_m))
-            .when(uniform_balls).limits(">= ball_diameter_min_m; <= mill.radius_m / 4"));
+             MILLSIM_FIELD(balls.diameter_max_m))
+          .when(uniform_balls)
+          .limits(">= ball_diameter_min_m; <= mill.radius_m / 4"));
   add(entry(C, "ball_classes", KeyType::BallClasses, "", std::string(), {},
-              "discrete ball classes [{diameter_m, mass_fraction}, ...] instead of ball_diameter_min_m/max_m", nullptr, nullptr)
-            .note("none: uniform").when(ball_classes).limits("diameters <= mill.radius_m / 4"));
+            "discrete ball classes [{diameter_m, mass_fraction}, ...] instead of ball_diameter_min_m/max_m", nullptr, nullptr)
+          .note("none: uniform")
+          .when(ball_classes)
+          .limits("diameters <= mill.radius_m / 4"));
 
   // [charge.coal]
   const std::string K = "charge.coal";
-  add(number(K, "fill_pct", 0.0, "%", at_least(0), "coal fill level, the paper's Eq. (1): V_coal / (V_mill - V_ball)",
-               [](const Scene& s) -> KeyValue { return 100 * s.coal.fill_fraction; },
-               [](Scene& s, const KeyValue& v) { s.coal.fill_fraction = std::get<double>(v) / 100.0; })
-            .required().when(has_coal).limits("a static bed below the mill axis"));
+  add(number(
+          K, "fill_pct", 0.0, "%", at_least(0), "coal fill level, the paper's Eq. (1): V_coal / (V_mill - V_ball)",
+          [](const Scene& s) -> KeyValue { return 100 * s.coal.fill_fraction; },
+          [](Scene& s, const KeyValue& v) { s.coal.fill_fraction = std::get<double>(v) / 100.0; })
+          .required()
+          .when(has_coal)
+          .limits("a static bed below the mill axis"));
   add(number(K, "radius_m", 0.01, "m", positive(), "coal particle radius", MILLSIM_FIELD(coal.radius_m))
-            .when(has_coal).limits("<= mill.radius_m / 4"));
+          .when(has_coal)
+          .limits("<= mill.radius_m / 4"));
   add(number(K, "density_kg_m3", 1300.0, "kg/m^3", positive(), "coal particle density", MILLSIM_FIELD(coal.density_kg_m3)).when(has_coal));
   add(number(K, "bed_porosity", 0.40, "1", between(0, 0.9), "void fraction of the coal bed", MILLSIM_FIELD(coal.bed_porosity)).when(has_coal));
 
@@ -309,91 +359,99 @@ std::vector<SceneKey> build_keys() {
     const auto t = static_cast<PairType>(i);
     const std::string P = std::string("contact.") + pair_type_name(t);
     const bool end = t == PairType::BallEnd || t == PairType::CoalEnd;
-    add(number(P, "friction", end ? 0.0 : 0.5, "1", between(0, 1000), std::string("Coulomb sliding friction, ") + pair_meaning(t),
-                 [i](const Scene& s) -> KeyValue { return s.contact.pairs[i].friction; },
-                 [i](Scene& s, const KeyValue& v) { s.contact.pairs[i].friction = std::get<double>(v); }));
-    add(number(P, "restitution", 0.3, "1", between(0, 1), std::string("normal coefficient of restitution, ") + pair_meaning(t),
-                 [i](const Scene& s) -> KeyValue { return s.contact.pairs[i].restitution; },
-                 [i](Scene& s, const KeyValue& v) { s.contact.pairs[i].restitution = std::get<double>(v); }));
-    add(number(P, "rolling_friction_m", 0.0, "m", between(0, 10), std::string("rolling resistance lever arm (torque = lever x F_n), ") + pair_meaning(t),
-                 [i](const Scene& s) -> KeyValue { return s.contact.pairs[i].rolling_friction_m; },
-                 [i](Scene& s, const KeyValue& v) { s.contact.pairs[i].rolling_friction_m = std::get<double>(v); }));
+    add(number(
+        P, "friction", end ? 0.0 : 0.5, "1", between(0, 1000), std::string("Coulomb sliding friction, ") + pair_meaning(t),
+        [i](const Scene& s) -> KeyValue { return s.contact.pairs[i].friction; },
+        [i](Scene& s, const KeyValue& v) { s.contact.pairs[i].friction = std::get<double>(v); }));
+    add(number(
+        P, "restitution", 0.3, "1", between(0, 1), std::string("normal coefficient of restitution, ") + pair_meaning(t),
+        [i](const Scene& s) -> KeyValue { return s.contact.pairs[i].restitution; },
+        [i](Scene& s, const KeyValue& v) { s.contact.pairs[i].restitution = std::get<double>(v); }));
+    add(number(
+        P, "rolling_friction_m", 0.0, "m", between(0, 10), std::string("rolling resistance lever arm (torque = lever x F_n), ") + pair_meaning(t),
+        [i](const Scene& s) -> KeyValue { return s.contact.pairs[i].rolling_friction_m; },
+        [i](Scene& s, const KeyValue& v) { s.contact.pairs[i].rolling_friction_m = std::get<double>(v); }));
   }
 
   // [engine]
   const std::string E = "engine";
-  add(choice(E, "kind", "bullet", {"bullet", "dem"}, "physics engine: Bullet's rigid bodies or the spring-dashpot DEM",
-               MILLSIM_FIELD(engine.kind)));
+  add(choice(E, "kind", "bullet", {"bullet", "dem"}, "physics engine: Bullet's rigid bodies or the spring-dashpot DEM", MILLSIM_FIELD(engine.kind)));
   Def dt = number(E, "dt_s", 0.0, "s", between(0, 0.05), "time step", MILLSIM_FIELD(engine.dt_s));
   dt.k.range.above_hi = "is far too large";
   add(dt.note("the engine's automatic rule"));
 
   // [engine.bullet]
   const std::string B = "engine.bullet";
-  add(integer(B, "solver_iterations", 0, "1", between(0, 10000), "sequential-impulse iterations per step", MILLSIM_FIELD(engine.bullet.solver_iterations))
-            .note("automatic: 10, or 20 with coal"));
+  add(integer(B, "solver_iterations", 0, "1", between(0, 10000), "sequential-impulse iterations per step",
+              MILLSIM_FIELD(engine.bullet.solver_iterations))
+          .note("automatic: 10, or 20 with coal"));
   add(number(B, "split_penetration_threshold_m", -0.002, "m", between(-1, 0), "split impulse below this (negative) penetration",
-               MILLSIM_FIELD(engine.bullet.split_penetration_threshold_m)));
-  add(number(B, "restitution_velocity_threshold_m_s", 0.05, "m/s", at_least(0),
-               "impact speed: faster contacts get restitution and no Baumgarte push", MILLSIM_FIELD(engine.bullet.restitution_velocity_threshold_m_s)));
+             MILLSIM_FIELD(engine.bullet.split_penetration_threshold_m)));
+  add(number(B, "restitution_velocity_threshold_m_s", 0.05, "m/s", at_least(0), "impact speed: faster contacts get restitution and no Baumgarte push",
+             MILLSIM_FIELD(engine.bullet.restitution_velocity_threshold_m_s)));
   add(number(B, "contact_breaking_threshold_m", 0.001, "m", between(0, 0.1), "Bullet's gContactBreakingThreshold",
-               MILLSIM_FIELD(engine.bullet.contact_breaking_threshold_m)));
+             MILLSIM_FIELD(engine.bullet.contact_breaking_threshold_m)));
   add(number(B, "dbvt_margin_m", 0.005, "m", between(0, 0.1), "Bullet's gDbvtMargin", MILLSIM_FIELD(engine.bullet.dbvt_margin_m)));
   add(number(B, "erp", 0.2, "1", between(0, 1), "penetration correction rate per step (Baumgarte, and split impulse below the threshold)",
-               MILLSIM_FIELD(engine.bullet.erp)));
-  add(number(B, "split_turn_erp", 0.1, "1", between(0, 1), "rotational part of the split-impulse correction", MILLSIM_FIELD(engine.bullet.split_turn_erp)));
+             MILLSIM_FIELD(engine.bullet.erp)));
+  add(number(B, "split_turn_erp", 0.1, "1", between(0, 1), "rotational part of the split-impulse correction",
+             MILLSIM_FIELD(engine.bullet.split_turn_erp)));
   add(number(B, "linear_slop_m", 0.0, "m", between(0, 0.01), "penetration left uncorrected", MILLSIM_FIELD(engine.bullet.linear_slop_m)));
   add(choice(B, "broadphase", "sap", {"sap", "dbvt"}, "broadphase: sweep and prune, or dynamic AABB tree", MILLSIM_FIELD(engine.bullet.broadphase)));
   add(integer(B, "friction_directions", 2, "1", between(1, 2), "1 (Bullet's default, along the slip) or 2 (the whole tangent plane)",
-                MILLSIM_FIELD(engine.bullet.friction_directions)));
+              MILLSIM_FIELD(engine.bullet.friction_directions)));
   add(boolean(B, "wall_speculative", false, "solve wall contacts before they touch (Bullet's default; eats the bounce)",
-                MILLSIM_FIELD(engine.bullet.wall_speculative)));
+              MILLSIM_FIELD(engine.bullet.wall_speculative)));
   add(integer(B, "shell_segments", 24, "1", at_least(1), "kinematic bodies the shell is split into", MILLSIM_FIELD(engine.bullet.shell_segments))
-            .limits("<= mill.shell_staves"));
+          .limits("<= mill.shell_staves"));
   add(choice(B, "drum_velocity", "exact", {"exact", "derived"},
-               "drum velocity in the contacts: omega set each step, or Bullet's own from the change of pose (for comparison)",
-               MILLSIM_FIELD(engine.bullet.drum_velocity)));
+             "drum velocity in the contacts: omega set each step, or Bullet's own from the change of pose (for comparison)",
+             MILLSIM_FIELD(engine.bullet.drum_velocity)));
 
   // [engine.dem]
   const std::string D = "engine.dem";
   add(number(D, "contact_time_s", 1e-3, "s", positive(), "duration of a ball-ball collision (sets the normal stiffness)",
-               MILLSIM_FIELD(engine.dem.contact_time_s)));
+             MILLSIM_FIELD(engine.dem.contact_time_s)));
   add(number(D, "stiffness_N_m", 0.0, "N/m", at_least(0), "alternative to contact_time_s: ball-ball normal stiffness",
-               MILLSIM_FIELD(engine.dem.stiffness_N_m))
-            .note("from contact_time_s"));
-  add(number(D, "tangential_ratio", 2.0 / 7.0, "1", between(0, 1), "tangential / normal stiffness k_t / k_n", MILLSIM_FIELD(engine.dem.tangential_ratio))
-            .note("2/7"));
+             MILLSIM_FIELD(engine.dem.stiffness_N_m))
+          .note("from contact_time_s"));
+  add(number(D, "tangential_ratio", 2.0 / 7.0, "1", between(0, 1), "tangential / normal stiffness k_t / k_n",
+             MILLSIM_FIELD(engine.dem.tangential_ratio))
+          .note("2/7"));
   add(number(D, "dt_fraction", 0.05, "1", between(1e-4, 0.5), "safe time step as a fraction of the shortest contact time",
-               MILLSIM_FIELD(engine.dem.dt_fraction)));
+             MILLSIM_FIELD(engine.dem.dt_fraction)));
   add(boolean(D, "allow_unstable_dt", false, "run even when dt exceeds the safe fraction (stability studies only)",
-                MILLSIM_FIELD(engine.dem.allow_unstable_dt)));
+              MILLSIM_FIELD(engine.dem.allow_unstable_dt)));
   add(integer(D, "threads", 0, "1", between(0, 256), "OpenMP threads", MILLSIM_FIELD(engine.dem.threads)).note("all cores"));
   add(number(D, "skin_m", 0.0, "m", at_least(0), "Verlet-list skin", MILLSIM_FIELD(engine.dem.skin_m))
-            .note("automatic: 0.25 x smallest radius").limits("<= mill.radius_m / 2"));
+          .note("automatic: 0.25 x smallest radius")
+          .limits("<= mill.radius_m / 2"));
 
   // [outputs]
   const std::string O = "outputs";
   add(number(O, "timeseries_every_s", 0.01, "s", positive(), "interval of timeseries.csv rows and torque-balance checks",
-               MILLSIM_FIELD(outputs.timeseries_every_s)));
+             MILLSIM_FIELD(outputs.timeseries_every_s)));
   add(number(O, "frames_every_s", 0.0, "s", at_least(0), "interval of particle frames (binary + VTK)", MILLSIM_FIELD(outputs.frames_every_s))
-            .note("none"));
+          .note("none"));
   add(boolean(O, "vtk", true, "also write legacy VTK for every particle frame", MILLSIM_FIELD(outputs.vtk)));
   add(boolean(O, "tracker", false, "outermost-ball tracker (flights.csv, ball_C.csv)", MILLSIM_FIELD(outputs.tracker)));
   add(boolean(O, "profile", false, "charge profile (profile.csv, shoulder/toe)", MILLSIM_FIELD(outputs.profile)));
   add(boolean(O, "shell_impacts", false, "shell impact map (shell_impacts.csv, theta_peak_shell_deg)", MILLSIM_FIELD(outputs.shell_impacts)));
   add(boolean(O, "shell_sensor", false, "synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)",
-                MILLSIM_FIELD(outputs.shell_sensor)));
+              MILLSIM_FIELD(outputs.shell_sensor)));
 
   // [outputs.snapshots]
   const std::string S = "outputs.snapshots";
   add(boolean(S, "enabled", true, "render PNG snapshots during the run", MILLSIM_FIELD(outputs.snapshots.enabled))
-            .presence().note("when the section is given"));
+          .presence()
+          .note("when the section is given"));
   add(number(S, "every_s", 0.1, "s", positive(), "simulated time between snapshots", MILLSIM_FIELD(outputs.snapshots.every_s)).when(has_snapshots));
   add(integer(S, "width_px", 1280, "px", between(16, 8192), "image width", MILLSIM_FIELD(outputs.snapshots.width_px)).when(has_snapshots));
   add(integer(S, "height_px", 720, "px", between(16, 8192), "image height", MILLSIM_FIELD(outputs.snapshots.height_px)).when(has_snapshots));
   add(choice(S, "color", "species", {"species", "speed"}, "particle colouring", MILLSIM_FIELD(outputs.snapshots.color)).when(has_snapshots));
   add(number(S, "slab_m", 0.0, "m", at_least(0), "draw only particles with |x| < slab_m / 2", MILLSIM_FIELD(outputs.snapshots.slab_m))
-            .note("all particles").when(has_snapshots));
+          .note("all particles")
+          .when(has_snapshots));
   add(boolean(S, "caption", true, "caption line with scene, fill, engine and time", MILLSIM_FIELD(outputs.snapshots.caption)).when(has_snapshots));
   return keys;
 }
@@ -418,8 +476,7 @@ std::vector<SceneSection> build_sections() {
   v.push_back({"engine.bullet", "settings of the Bullet engine", {}});
   v.push_back({"engine.dem", "settings of the spring-dashpot DEM engine", {}});
   v.push_back({"outputs", "what a run writes besides summary.json", {}});
-  v.push_back({"outputs.snapshots", "PNG snapshots during the run (no section: no renderer)",
-               [](Scene& s) { s.outputs.snapshots.enabled = true; }});
+  v.push_back({"outputs.snapshots", "PNG snapshots during the run (no section: no renderer)", [](Scene& s) { s.outputs.snapshots.enabled = true; }});
   return v;
 }
 
@@ -459,16 +516,18 @@ std::string scene_keys_markdown() {
   o << "|---|---|---|---|---|---|---|\n";
   for (const auto& k : scene_keys()) {
     std::string def;
-    if (k.required) def = "required";
-    else if (k.type == KeyType::BallClasses || k.type == KeyType::Include) def = k.def_note;
+    if (k.required)
+      def = "required";
+    else if (k.type == KeyType::BallClasses || k.type == KeyType::Include)
+      def = k.def_note;
     else {
       def.append("`").append(format_value(k.def)).append("`");  // (not "`" + ...: GCC 12's -Wrestrict false positive)
       if (!k.def_note.empty()) def += " (" + k.def_note + ")";
     }
     std::string allowed = k.allowed();
     if (!k.limits.empty()) allowed += "; " + k.limits;
-    o << "| " << (k.section.empty() ? "top" : "`[" + k.section + "]`") << " | `" << k.key << "` | " << key_type_name(k.type) << " | "
-      << def << " | " << k.unit << " | " << allowed << " | " << k.meaning << " |\n";
+    o << "| " << (k.section.empty() ? "top" : "`[" + k.section + "]`") << " | `" << k.key << "` | " << key_type_name(k.type) << " | " << def << " | "
+      << k.unit << " | " << allowed << " | " << k.meaning << " |\n";
   }
   return o.str();
 }
@@ -491,9 +550,12 @@ std::string resolved_scene_keys(const Scene& s) {
       value += "]";
     } else {
       const KeyValue v = k.get(s);
-      if (const auto* d = std::get_if<double>(&v)) value = exact_number(*d);
-      else if (const auto* str = std::get_if<std::string>(&v)) value = toml_string(*str);
-      else value = format_value(v);
+      if (const auto* d = std::get_if<double>(&v))
+        value = exact_number(*d);
+      else if (const auto* str = std::get_if<std::string>(&v))
+        value = toml_string(*str);
+      else
+        value = format_value(v);
     }
     o << k.key << " = " << value << "  # ";
     if (!k.unit.empty() && k.unit != "1") o << k.unit << "; ";

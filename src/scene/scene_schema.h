@@ -42,27 +42,27 @@ struct KeyRange {
   bool bounded() const;
   bool contains(double v) const;
 };
-KeyRange positive();                            ///< > 0
-KeyRange at_least(double lo);                   ///< >= lo
-KeyRange between(double lo, double hi);         ///< lo <= v <= hi
+KeyRange positive();                     ///< > 0
+KeyRange at_least(double lo);            ///< >= lo
+KeyRange between(double lo, double hi);  ///< lo <= v <= hi
 
 struct SceneKey {
-  std::string section;   ///< dotted section ("mill.liner"); "" for the top level
-  std::string key;       ///< key within the section ("lifters")
+  std::string section;  ///< dotted section ("mill.liner"); "" for the top level
+  std::string key;      ///< key within the section ("lifters")
   KeyType type = KeyType::Number;
-  std::string unit;      ///< SI unit ("m", "kg/m^3", "1" for a ratio, a count's noun: "staves"); "" if not numeric
-  KeyValue def;          ///< default: the value the Scene struct's initialiser gives
-  std::string def_note;  ///< what the default means ("automatic: 10, or 20 with coal"), or ""
-  KeyRange range;        ///< Number, Integer and Seed keys
-  std::vector<std::string> choices;  ///< Choice keys
-  std::string meaning;   ///< one line
-  std::string limits;    ///< limits set by other keys, checked by validate_scene()'s code ("<= mill.radius_m / 4")
-  std::string alternative_to;  ///< dotted key this one replaces (diameter_m for radius_m); its checks are that key's
-  bool required = false;       ///< must be given when its section is (charge.coal.fill_pct)
-  bool presence = false;       ///< its default applies only when the section is given (outputs.snapshots.enabled)
-  std::function<KeyValue(const Scene&)> get;          ///< empty for BallClasses and Include
-  std::function<void(Scene&, const KeyValue&)> set;   ///< empty for BallClasses and Include
-  std::function<bool(const Scene&)> active;           ///< empty: always; else whether the scene uses the key
+  std::string unit;                                  ///< SI unit ("m", "kg/m^3", "1" for a ratio, a count's noun: "staves"); "" if not numeric
+  KeyValue def;                                      ///< default: the value the Scene struct's initialiser gives
+  std::string def_note;                              ///< what the default means ("automatic: 10, or 20 with coal"), or ""
+  KeyRange range;                                    ///< Number, Integer and Seed keys
+  std::vector<std::string> choices;                  ///< Choice keys
+  std::string meaning;                               ///< one line
+  std::string limits;                                ///< limits set by other keys, checked by validate_scene()'s code ("<= mill.radius_m / 4")
+  std::string alternative_to;                        ///< dotted key this one replaces (diameter_m for radius_m); its checks are that key's
+  bool required = false;                             ///< must be given when its section is (charge.coal.fill_pct)
+  bool presence = false;                             ///< its default applies only when the section is given (outputs.snapshots.enabled)
+  std::function<KeyValue(const Scene&)> get;         ///< empty for BallClasses and Include
+  std::function<void(Scene&, const KeyValue&)> set;  ///< empty for BallClasses and Include
+  std::function<bool(const Scene&)> active;          ///< empty: always; else whether the scene uses the key
 
   std::string dotted() const { return section.empty() ? key : section + "." + key; }
   bool used_by(const Scene& s) const { return !active || active(s); }

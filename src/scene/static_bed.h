@@ -8,13 +8,13 @@ struct Scene;
 
 /// Bulk volumes and the static bed of the full mill for one fill level.
 struct StaticBed {
-  double mill_volume_m3 = 0;   ///< pi R^2 L. m^3
-  double ball_bulk_m3 = 0;     ///< bulk volume of the ball load. m^3
-  double coal_bulk_m3 = 0;     ///< bulk volume of the coal, fill * (V_mill - V_ball). m^3
-  double area_m2 = 0;          ///< cross-section of the bed, (V_ball + V_coal) / L. m^2
-  double area_fraction = 0;    ///< bed cross-section / pi R^2. 1
-  double height_m = 0;         ///< bed height CH above the lowest shell point C. m
-  double surface_z_m = 0;      ///< height of the bed surface AE, z = h - R (mill centre at z = 0). m
+  double mill_volume_m3 = 0;  ///< pi R^2 L. m^3
+  double ball_bulk_m3 = 0;    ///< bulk volume of the ball load. m^3
+  double coal_bulk_m3 = 0;    ///< bulk volume of the coal, fill * (V_mill - V_ball). m^3
+  double area_m2 = 0;         ///< cross-section of the bed, (V_ball + V_coal) / L. m^2
+  double area_fraction = 0;   ///< bed cross-section / pi R^2. 1
+  double height_m = 0;        ///< bed height CH above the lowest shell point C. m
+  double surface_z_m = 0;     ///< height of the bed surface AE, z = h - R (mill centre at z = 0). m
 };
 
 /// Area of the circular segment of height h (0 <= h <= 2R) of a circle of radius R. m^2

@@ -23,8 +23,10 @@ void check_scene_text(const std::string& text, const std::string& name) {
   bool after_dot = false;  // the chain ended with a dot and waits for its next part
   const size_t n = text.size();
   auto part = [&] {
-    if (parts == 0 || !after_dot) parts = 1, chain_line = line;
-    else ++parts;
+    if (parts == 0 || !after_dot)
+      parts = 1, chain_line = line;
+    else
+      ++parts;
     after_dot = false;
     if (parts > kMaxKeyParts)
       throw InputError(name + ":" + std::to_string(chain_line) + ": a dotted key of more than " + std::to_string(kMaxKeyParts) +
@@ -67,8 +69,10 @@ void check_scene_text(const std::string& text, const std::string& name) {
         ++j;
       }
       i = std::min(n, j + close.size());
-      if (multi) parts = 0, after_dot = false;
-      else part();
+      if (multi)
+        parts = 0, after_dot = false;
+      else
+        part();
       continue;
     }
     if (bare_key_char(c)) {

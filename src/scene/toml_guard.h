@@ -10,8 +10,8 @@
 namespace millsim {
 
 inline constexpr std::size_t kMaxSceneBytes = 4u << 20;  ///< largest scene (or include) file. bytes
-inline constexpr int kMaxKeyParts = 64;                   ///< most parts of a dotted key (nesting of sections)
-inline constexpr int kMaxIncludeDepth = 64;               ///< longest chain of includes
+inline constexpr int kMaxKeyParts = 64;                  ///< most parts of a dotted key (nesting of sections)
+inline constexpr int kMaxIncludeDepth = 64;              ///< longest chain of includes
 
 /// Throws InputError("name:line: key: ...") when `text` is longer than kMaxSceneBytes or holds a dotted
 /// key (in a [section] header, before an '=', or in an inline table) of more than kMaxKeyParts parts.

@@ -39,9 +39,7 @@ TheoryPoint theory_at_fill(const Scene& s, double fill, CosAlphaRounding roundin
   const double zs = paper_round(p.bed.surface_z_m);
   const double a = 0.5 * g, b = -p.vG.y(), c = zs - p.G.y();
   double t_bed = (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a);  // the later (descending) root
-  auto pos = [&](double t) {
-    return Eigen::Vector2d(p.G.x() + p.vG.x() * t, p.G.y() + p.vG.y() * t - 0.5 * g * t * t);
-  };
+  auto pos = [&](double t) { return Eigen::Vector2d(p.G.x() + p.vG.x() * t, p.G.y() + p.vG.y() * t - 0.5 * g * t * t); };
   // If the parabola leaves the circle first, the ball meets the shell: find that time by bisection.
   double t_end = t_bed;
   if (pos(t_bed).norm() > R) {
@@ -66,14 +64,12 @@ TheoryPoint theory_at_fill(const Scene& s, double fill, CosAlphaRounding roundin
   return p;
 }
 
-const char* const kTheoryCsvHeader =
-    "fill_pct,bed_height_m,G_y,G_z,vG_y,vG_z,D_y,D_z,B_y,B_z,theta_deg,flight_time_s,impact_speed_m_s";
+const char* const kTheoryCsvHeader = "fill_pct,bed_height_m,G_y,G_z,vG_y,vG_z,D_y,D_z,B_y,B_z,theta_deg,flight_time_s,impact_speed_m_s";
 
 std::string theory_csv_row(const TheoryPoint& p) {
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%g,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.4f,%.4f", p.fill_pct,
-                p.bed.height_m, p.G.x(), p.G.y(), p.vG.x(), p.vG.y(), p.D.x(), p.D.y(), p.B.x(), p.B.y(), p.theta_deg,
-                p.flight_time_s, p.impact_speed_m_s);
+  std::snprintf(buf, sizeof buf, "%g,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.4f,%.4f", p.fill_pct, p.bed.height_m, p.G.x(), p.G.y(),
+                p.vG.x(), p.vG.y(), p.D.x(), p.D.y(), p.B.x(), p.B.y(), p.theta_deg, p.flight_time_s, p.impact_speed_m_s);
   return buf;
 }
 

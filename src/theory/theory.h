@@ -23,20 +23,20 @@ const char* rounding_name(CosAlphaRounding r);
 
 /// Result of the theory for one fill level.
 struct TheoryPoint {
-  double fill_pct = 0;               ///< fill level, Eq. (1). %
-  StaticBed bed;                     ///< static bed (height CH, surface AE)
-  double cos_alpha = 0;              ///< cos of the detachment angle alpha (from the upward vertical). 1
-  double alpha_deg = 0;              ///< detachment angle from the upward vertical. deg
-  double detach_theta_deg = 0;       ///< shell angle of G from C in the rotation direction (180 - alpha). deg
-  Eigen::Vector2d G{0, 0};           ///< detachment point (y, z). m
-  Eigen::Vector2d vG{0, 0};          ///< launch velocity (omega R, tangent to the shell). m/s
-  Eigen::Vector2d D{0, 0};           ///< collision point (y, z). m
-  Eigen::Vector2d B{0, 0};           ///< nearest shell point R D / |D|. m
-  double theta_deg = 0;              ///< shell angle of B. deg
-  double flight_time_s = 0;          ///< time from G to D. s
-  double impact_speed_m_s = 0;       ///< speed at D. m/s
-  double drop_height_m = 0;          ///< height of the parabola's apex above D. m
-  bool lands_on_bed = true;          ///< false: the parabola meets the shell before the bed surface
+  double fill_pct = 0;          ///< fill level, Eq. (1). %
+  StaticBed bed;                ///< static bed (height CH, surface AE)
+  double cos_alpha = 0;         ///< cos of the detachment angle alpha (from the upward vertical). 1
+  double alpha_deg = 0;         ///< detachment angle from the upward vertical. deg
+  double detach_theta_deg = 0;  ///< shell angle of G from C in the rotation direction (180 - alpha). deg
+  Eigen::Vector2d G{0, 0};      ///< detachment point (y, z). m
+  Eigen::Vector2d vG{0, 0};     ///< launch velocity (omega R, tangent to the shell). m/s
+  Eigen::Vector2d D{0, 0};      ///< collision point (y, z). m
+  Eigen::Vector2d B{0, 0};      ///< nearest shell point R D / |D|. m
+  double theta_deg = 0;         ///< shell angle of B. deg
+  double flight_time_s = 0;     ///< time from G to D. s
+  double impact_speed_m_s = 0;  ///< speed at D. m/s
+  double drop_height_m = 0;     ///< height of the parabola's apex above D. m
+  bool lands_on_bed = true;     ///< false: the parabola meets the shell before the bed surface
 };
 
 /// Detachment condition of the theory (Davis): cos(alpha) = omega^2 R / g, clamped to [-1, 1].

@@ -10,8 +10,7 @@ namespace millsim {
 namespace {
 
 void internal(std::ostream& err, const std::string& what) {
-  err << "millsim: internal error: " << what
-      << "; this is a bug in millsim, please report it with the command line and the input files" << std::endl;
+  err << "millsim: internal error: " << what << "; this is a bug in millsim, please report it with the command line and the input files" << std::endl;
 }
 
 }  // namespace
@@ -27,8 +26,8 @@ int run_guarded(const std::function<int()>& body, std::ostream& err) {
     return kExitRun;
   } catch (const std::filesystem::filesystem_error& e) {
     const std::string p = e.path1().empty() ? std::string("<no path>") : e.path1().string();
-    err << "millsim: error: " << p << ": " << e.code().message() << " (" << e.what()
-        << "); allowed: a path that exists and can be read or written" << std::endl;
+    err << "millsim: error: " << p << ": " << e.code().message() << " (" << e.what() << "); allowed: a path that exists and can be read or written"
+        << std::endl;
     return kExitInput;
   } catch (const std::bad_alloc&) {
     internal(err, "out of memory (a bound on the work an input implies is missing)");

@@ -14,7 +14,9 @@ class Fnv1a {
     for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ p[i]) * 0x100000001b3ull;
   }
   template <class T>
-  void add(const T& v) { add(&v, sizeof(T)); }
+  void add(const T& v) {
+    add(&v, sizeof(T));
+  }
   std::uint64_t value() const { return h_; }
   std::string hex() const {
     char b[17];

@@ -1,9 +1,9 @@
 #include "util/output.h"
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <unistd.h>
 
 #include "util/error.h"
 
@@ -11,8 +11,7 @@ namespace fs = std::filesystem;
 
 namespace millsim {
 
-AtomicFile::AtomicFile(std::string path)
-    : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())), out_(tmp_, std::ios::binary) {
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())), out_(tmp_, std::ios::binary) {
   if (!out_) throw RunError("cannot write '" + tmp_ + "': " + std::strerror(errno));
   out_.precision(10);
 }
@@ -46,8 +45,7 @@ void make_output_dir(const std::string& dir, const std::string& option) {
                      "; allowed: a directory path that can be created");
   // An existing directory millsim cannot write into is bad input too (not a failure halfway through a run).
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError(option + ": cannot write into directory '" + dir + "': " + std::strerror(errno) +
-                     "; allowed: a directory this user can write");
+    throw InputError(option + ": cannot write into directory '" + dir + "': " + std::strerror(errno) + "; allowed: a directory this user can write");
 }
 
 void write_file_atomic(const std::string& path, const std::string& content) {

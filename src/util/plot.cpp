@@ -17,14 +17,12 @@ std::string gnuplot_png_terminal(int w, int h) {
 }
 
 void run_gnuplot(const std::string& dir, const std::string& png_name, const std::string& script) {
-  if (!gnuplot_available())
-    throw RunError("gnuplot not found: install the Debian package gnuplot-nox to make " + png_name);
+  if (!gnuplot_available()) throw RunError("gnuplot not found: install the Debian package gnuplot-nox to make " + png_name);
   const std::string stem = fs::path(png_name).stem().string();
   const std::string tmp_png = png_name + ".tmp.png";
   // The kept script makes the figure by itself (`gnuplot fig.gp`); millsim points it at a temporary
   // name first so that a failed plot never leaves a figure that looks whole.
-  write_file_atomic(join_path(dir, stem + ".gp"),
-                    "if (!exists(\"outfile\")) outfile = '" + png_name + "'\n" + script);
+  write_file_atomic(join_path(dir, stem + ".gp"), "if (!exists(\"outfile\")) outfile = '" + png_name + "'\n" + script);
   const std::string log = stem + ".gp.log";
   const std::string cmd = "cd '" + dir + "' && gnuplot -e \"outfile='" + tmp_png + "'\" '" + stem + ".gp' 2> '" + log + "'";
   const int rc = std::system(cmd.c_str());

@@ -1,7 +1,7 @@
 #include "util/progress.h"
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 namespace millsim {
 
@@ -20,8 +20,8 @@ void ProgressBar::update(double t) {
   const double rate = wall > 0 ? (t - t0_) / wall : 0;  // simulated s per wall s
   const double eta = rate > 0 ? (t1_ - t) / rate : 0;
   const int width = 30, filled = static_cast<int>(frac * width + 0.5);
-  std::fprintf(stderr, "\r[%.*s%*s] t = %7.3f / %.3f s  %6.3f sim-s/s  ETA %4.0f s ", filled, "##############################",
-               width - filled, "", t, t1_, rate, eta);
+  std::fprintf(stderr, "\r[%.*s%*s] t = %7.3f / %.3f s  %6.3f sim-s/s  ETA %4.0f s ", filled, "##############################", width - filled, "", t,
+               t1_, rate, eta);
   std::fflush(stderr);
 }
 

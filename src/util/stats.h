@@ -39,8 +39,8 @@ double block_mean_se(const std::vector<double>& blocks);
 /// Weighted least-squares line y = a + b x (weights 1 / se^2). When the points scatter more than their
 /// standard errors allow (chi^2 / dof > 1), the parameter covariance is scaled up by chi^2 / dof.
 struct LinearFit {
-  bool ok = false;   ///< at least two points with finite values and positive standard errors
-  int n = 0;         ///< points used
+  bool ok = false;                          ///< at least two points with finite values and positive standard errors
+  int n = 0;                                ///< points used
   double a = 0, b = 0;                      ///< intercept (unit of y) and slope (unit of y per unit of x)
   double var_a = 0, var_b = 0, cov_ab = 0;  ///< covariance of (a, b), scaled as above
   double chi2 = 0;                          ///< chi^2 of the residuals (unscaled)
