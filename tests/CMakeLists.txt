@@ -24,6 +24,12 @@ foreach(suite ${MILLSIM_FAST_SUITES})
   add_test(NAME ${suite} COMMAND millsim_tests --test-suite=${suite} --no-version)
   set_tests_properties(${suite} PROPERTIES LABELS "unit" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
+# Under the sanitizers, leaks inside third-party libraries that millsim cannot free are suppressed (the
+# file says which and why); UBSan stops at the first finding so that a test fails on it.
+if(MILLSIM_SANITIZE)
+  set_tests_properties(${MILLSIM_FAST_SUITES} PROPERTIES ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0;UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+endif()
 foreach(suite ${MILLSIM_VALIDATION_SUITES})
   add_test(NAME ${suite} COMMAND millsim_tests --test-suite=${suite} --no-version)
   set_tests_properties(${suite} PROPERTIES LABELS "validation" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
