@@ -13,49 +13,50 @@ namespace {
 
 constexpr int kSummaryFormat = 2;
 
-const MeasureSpec& spec_of(const std::string& name, MeasureKind kind) {
+/// The catalogue's entry `name`; a name outside it is a programming error.
+const MeasureSpec& catalogued(const std::string& name) {
   const MeasureSpec* s = find_measurement(name);
   if (!s) throw std::logic_error("measurement '" + name + "' is not in the catalogue (observe/measurement_catalogue.cpp)");
-  const bool ok = s->kind == kind || (kind == MeasureKind::Number && s->kind == MeasureKind::Count);
-  if (!ok) throw std::logic_error("measurement '" + name + "' is a " + kind_name(s->kind) + ", used as a " + kind_name(kind));
   return *s;
+}
+
+/// The entry `name`, which must be of `kind` (or, where a Count may read as a Number, a Count).
+const MeasureSpec& of_kind(const std::string& name, MeasureKind kind, bool count_as_number) {
+  const MeasureSpec& s = catalogued(name);
+  if (s.kind != kind && !(count_as_number && kind == MeasureKind::Number && s.kind == MeasureKind::Count))
+    throw std::logic_error("measurement '" + name + "' is a " + kind_name(s.kind) + ", used as a " + kind_name(kind));
+  return s;
 }
 
 }  // namespace
 
-Measurement& Measurements::slot(const std::string& name, MeasureKind kind) {
-  const MeasureSpec& s = spec_of(name, kind);
-  if (s.kind != kind) throw std::logic_error("measurement '" + name + "' is a " + kind_name(s.kind) + ", published as a " + kind_name(kind));
-  for (auto& e : entries_)
-    if (e.spec == &s) return e = Measurement{&s};
-  entries_.push_back(Measurement{&s});
-  return entries_.back();
-}
-
-const Measurement* Measurements::find(const std::string& name, MeasureKind kind) const {
-  const MeasureSpec& s = spec_of(name, kind);
+const Measurement* Measurements::entry(const MeasureSpec& spec) const {
   for (const auto& e : entries_)
-    if (e.spec == &s) return &e;
+    if (e.spec == &spec) return &e;
   return nullptr;
 }
 
+Measurement& Measurements::slot(const MeasureSpec& spec) {
+  if (Measurement* e = entry(spec)) return *e = Measurement{&spec};
+  entries_.push_back(Measurement{&spec});
+  return entries_.back();
+}
+
+const Measurement* Measurements::find(const std::string& name, MeasureKind kind) const { return entry(of_kind(name, kind, true)); }
+
 void Measurements::put_number(const std::string& name, double value, double se, std::int64_t samples) {
-  Measurement& m = slot(name, MeasureKind::Number);
+  Measurement& m = slot(of_kind(name, MeasureKind::Number, false));
   m.value[0] = value, m.se = se, m.samples = samples;
 }
-void Measurements::put_pair(const std::string& name, double y, double z) { slot(name, MeasureKind::Pair).value = {y, z}; }
-void Measurements::put_count(const std::string& name, std::int64_t v) { slot(name, MeasureKind::Count).count = v; }
-void Measurements::put_text(const std::string& name, const std::string& v) { slot(name, MeasureKind::Text).text = v; }
-void Measurements::put_flag(const std::string& name, bool v) { slot(name, MeasureKind::Flag).flag = v; }
-void Measurements::put_counts(const std::string& name, const std::map<std::string, std::int64_t>& v) { slot(name, MeasureKind::Counts).counts = v; }
-
-bool Measurements::has(const std::string& name) const {
-  const MeasureSpec* s = find_measurement(name);
-  if (!s) throw std::logic_error("measurement '" + name + "' is not in the catalogue (observe/measurement_catalogue.cpp)");
-  for (const auto& e : entries_)
-    if (e.spec == s) return true;
-  return false;
+void Measurements::put_pair(const std::string& name, double y, double z) { slot(of_kind(name, MeasureKind::Pair, false)).value = {y, z}; }
+void Measurements::put_count(const std::string& name, std::int64_t v) { slot(of_kind(name, MeasureKind::Count, false)).count = v; }
+void Measurements::put_text(const std::string& name, const std::string& v) { slot(of_kind(name, MeasureKind::Text, false)).text = v; }
+void Measurements::put_flag(const std::string& name, bool v) { slot(of_kind(name, MeasureKind::Flag, false)).flag = v; }
+void Measurements::put_counts(const std::string& name, const std::map<std::string, std::int64_t>& v) {
+  slot(of_kind(name, MeasureKind::Counts, false)).counts = v;
 }
+
+bool Measurements::has(const std::string& name) const { return entry(catalogued(name)) != nullptr; }
 
 double Measurements::number(const std::string& name) const {
   const Measurement* m = find(name, MeasureKind::Number);
@@ -140,7 +141,7 @@ Measurements Measurements::from_json(const nlohmann::json& j, const std::string&
       f.integer(1, 1000);
       continue;
     }
-    Measurement& m = out.slot(it.key(), s->kind);
+    Measurement& m = out.slot(*s);
     switch (s->kind) {
       case MeasureKind::Number:
         m.value[0] = f.number_or_nan();
@@ -165,29 +166,27 @@ Measurements Measurements::from_json(const nlohmann::json& j, const std::string&
         break;
     }
   }
-  if (root.has("measurements")) {
-    const JsonField meta = root.at("measurements");
-    for (auto it = meta.object().begin(); it != meta.object().end(); ++it) {
-      const MeasureSpec* s = find_measurement(it.key());
-      if (!s || s->kind != MeasureKind::Number) continue;
-      const JsonField e = meta.at(it.key());
-      for (auto& m : out.entries_)
-        if (m.spec == s) {
-          if (e.has("se")) m.se = e.at("se").number_or_nan();
-          if (e.has("samples")) m.samples = e.at("samples").integer(0, kMax);
-        }
-    }
+  if (!root.has("measurements")) {
+    out.derive_legacy_errors();
+    return out;
   }
-  if (!root.has("measurements")) out.derive_legacy_errors();
+  const JsonField meta = root.at("measurements");
+  for (auto it = meta.object().begin(); it != meta.object().end(); ++it) {
+    const MeasureSpec* s = find_measurement(it.key());
+    Measurement* m = s && s->kind == MeasureKind::Number ? out.entry(*s) : nullptr;
+    if (!m) continue;
+    const JsonField e = meta.at(it.key());
+    if (e.has("se")) m->se = e.at("se").number_or_nan();
+    if (e.has("samples")) m->samples = e.at("samples").integer(0, kMax);
+  }
   return out;
 }
 
 void Measurements::derive_legacy_errors() {
   // summary_format 1 (before units and errors were published) kept the errors beside the values: the
   // medians' IQRs and sample counts, the power's block error, the peaks' own standard errors.
-  const auto set = [&](const char* name, double se, std::int64_t n) {
-    for (auto& m : entries_)
-      if (m.spec == find_measurement(name)) m.se = se, m.samples = n;
+  const auto set = [&](const std::string& name, double se, std::int64_t n) {
+    if (Measurement* m = entry(catalogued(name))) m->se = se, m->samples = n;
   };
   const std::int64_t all = count("flights"), landing = has("flights_landing") ? count("flights_landing") : all;
   if (has("theta_B_median_deg")) set("theta_B_median_deg", median_se(number("theta_B_iqr_deg"), double(landing)), landing);
@@ -200,7 +199,7 @@ void Measurements::derive_legacy_errors() {
   const std::int64_t peak_blocks = count("theta_peak_blocks");
   for (const char* p : {"shell", "charge", "sensor"}) {
     const std::string v = std::string("theta_peak_") + p + "_deg", e = std::string("theta_peak_") + p + "_se_deg";
-    if (has(v)) set(v.c_str(), number(e), std::string(p) == "sensor" ? 0 : peak_blocks);
+    if (has(v)) set(v, number(e), std::string(p) == "sensor" ? 0 : peak_blocks);
   }
 }
 

@@ -15,6 +15,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "observe/measurement_catalogue.h"
@@ -69,7 +70,12 @@ class Measurements {
  private:
   /// A summary of format 1 had no "measurements" section: the errors come from the fields beside the values.
   void derive_legacy_errors();
-  Measurement& slot(const std::string& name, MeasureKind kind);
+  /// The entry of `spec`, or nullptr when it was not published.
+  const Measurement* entry(const MeasureSpec& spec) const;
+  Measurement* entry(const MeasureSpec& spec) { return const_cast<Measurement*>(std::as_const(*this).entry(spec)); }
+  /// A fresh entry of `spec` (replacing one published before).
+  Measurement& slot(const MeasureSpec& spec);
+  /// The entry `name` read as `kind` (a Count reads as a Number too), or nullptr.
   const Measurement* find(const std::string& name, MeasureKind kind) const;
   std::vector<Measurement> entries_;
 };

@@ -1,6 +1,7 @@
 // Observer: reads frames, owns only its accumulators, writes its files and publishes its measurements at the end.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "engine/drum_geometry.h"
@@ -23,9 +24,6 @@ struct RunContext {
   const FlightTracker* flights = nullptr;
 };
 
-/// The flight-tracker settings of a scene (shell radius, gravity).
-FlightTrackerSettings flight_tracker_settings(const Scene& scene);
-
 class Observer {
  public:
   virtual ~Observer() = default;
@@ -42,11 +40,20 @@ class Observer {
   virtual void finish(Measurements& summary, bool partial) = 0;
 };
 
+/// The flight-tracker settings of a scene (shell radius, gravity).
 inline FlightTrackerSettings flight_tracker_settings(const Scene& scene) {
   FlightTrackerSettings s;
   s.shell_radius_m = scene.mill.radius_m;
   s.gravity_m_s2 = scene.run.gravity_m_s2;
   return s;
+}
+
+/// The flight tracker an observer reads: the run's (ctx.flights), or, for an observer driven without the
+/// runner (tests), one made in `own`, which that observer then feeds itself.
+inline const FlightTracker* run_or_own_flights(const RunContext& ctx, std::unique_ptr<FlightTracker>& own) {
+  if (ctx.flights) return ctx.flights;
+  own = std::make_unique<FlightTracker>(flight_tracker_settings(ctx.scene));
+  return own.get();
 }
 
 /// Time-window helper: true when t lies in the statistics window (after the scene's start-up interval).

@@ -40,12 +40,7 @@ void ShellImpactMap::begin(const RunContext& ctx, const Frame& initial) {
   for (AngularHistogram* h :
        {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_, &block_energy_, &block_charge_})
     *h = AngularHistogram(s_.bin_deg);
-  if (ctx.flights) {
-    flights_ = ctx.flights;
-  } else {
-    own_flights_ = std::make_unique<FlightTracker>(flight_tracker_settings(ctx.scene));
-    flights_ = own_flights_.get();
-  }
+  flights_ = run_or_own_flights(ctx, own_flights_);
   prev_v_ = initial.velocity_m_s;
   prev_touch_.assign(initial.size(), 0);
   touch_.assign(initial.size(), 0);

@@ -13,12 +13,7 @@ Eigen::Vector2d ball_c_target(double R) { return Eigen::Vector2d(0.36, -1.71) * 
 void Tracker::begin(const RunContext& ctx, const Frame&) {
   scene_ = &ctx.scene;
   dir_ = ctx.out_dir;
-  if (ctx.flights) {
-    tracker_ = ctx.flights;
-  } else {
-    own_ = std::make_unique<FlightTracker>(flight_tracker_settings(ctx.scene));
-    tracker_ = own_.get();
-  }
+  tracker_ = run_or_own_flights(ctx, own_);
   if (!dir_.empty()) {
     ball_c_csv_ = std::make_unique<AtomicFile>(join_path(dir_, "ball_C.csv"));
     *ball_c_csv_ << "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,contacts,theta_deg\n";

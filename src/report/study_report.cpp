@@ -22,9 +22,6 @@ namespace {
 /// Flights the landing statistics rest on (those whose D is below the axis).
 long landing(const Measurements& s) { return long(s.has("flights_landing") ? s.count("flights_landing") : s.count("flights")); }
 
-double num(const Measurements& m, const char* key) { return m.number(key); }
-double num2(const Measurements& m, const char* key, int i) { return m.pair(key, i); }
-
 std::string fmt(const char* f, double v) { return format_number(f, v, "nan"); }
 
 /// A gnuplot script that draws the four ball-C panels of one quantity pair.
@@ -60,9 +57,9 @@ void write_table2_detachment(const std::string& dir, const std::vector<StudyCase
       << fmt("%.4f", p.vG.y()) << "," << fmt("%.2f", p.detach_theta_deg) << "," << fmt("%.4f", bc ? bc->detach_m.y() : nan) << ","
       << fmt("%.4f", bc ? bc->detach_m.z() : nan) << "," << fmt("%.4f", bc ? bc->detach_v_m_s.y() : nan) << ","
       << fmt("%.4f", bc ? bc->detach_v_m_s.z() : nan) << "," << fmt("%.2f", bc ? bc->detach_theta_deg : nan) << ","
-      << fmt("%.4f", num2(s, "G_median_m", 0)) << "," << fmt("%.4f", num2(s, "G_median_m", 1)) << "," << fmt("%.4f", num2(s, "vG_median_m_s", 0))
-      << "," << fmt("%.4f", num2(s, "vG_median_m_s", 1)) << "," << fmt("%.2f", num(s, "detach_theta_median_deg")) << ","
-      << fmt("%.2f", num(s, "detach_theta_iqr_deg")) << "," << s.count("flights") << "\n";
+      << fmt("%.4f", s.pair("G_median_m", 0)) << "," << fmt("%.4f", s.pair("G_median_m", 1)) << "," << fmt("%.4f", s.pair("vG_median_m_s", 0)) << ","
+      << fmt("%.4f", s.pair("vG_median_m_s", 1)) << "," << fmt("%.2f", s.number("detach_theta_median_deg")) << ","
+      << fmt("%.2f", s.number("detach_theta_iqr_deg")) << "," << s.count("flights") << "\n";
   }
   t.commit();
 }
@@ -86,9 +83,9 @@ void write_table3_power(const std::string& dir, const std::vector<StudyCase>& ca
   t << "fill_pct,power_kW_sim,power_W_per_m_sim,bond_kW,hogg_fuerstenau_kW,torque_balance_rel_error,com_angle_deg\n";
   for (const auto& c : cases) {
     const double hf = hogg_fuerstenau_kW(c, kRepose);
-    t << fmt("%g", c.fill_pct) << "," << fmt("%.1f", num(c.summary, "power_kW_full_mill")) << "," << fmt("%.0f", num(c.summary, "power_W_per_m"))
-      << "," << fmt("%.1f", bond_power_kW(c.scene)) << "," << fmt("%.1f", hf) << "," << fmt("%.2e", num(c.summary, "torque_balance_rel_error")) << ","
-      << fmt("%.2f", num(c.summary, "com_angle_deg")) << "\n";
+    t << fmt("%g", c.fill_pct) << "," << fmt("%.1f", c.summary.number("power_kW_full_mill")) << "," << fmt("%.0f", c.summary.number("power_W_per_m"))
+      << "," << fmt("%.1f", bond_power_kW(c.scene)) << "," << fmt("%.1f", hf) << "," << fmt("%.2e", c.summary.number("torque_balance_rel_error"))
+      << "," << fmt("%.2f", c.summary.number("com_angle_deg")) << "\n";
   }
   t.commit();
 }
@@ -100,12 +97,12 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
        "theta_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s,theta_B_se_deg\n";
   for (const auto& c : cases) {
     const auto& s = c.summary;
-    t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", num2(s, "D_median_m", 0)) << "," << fmt("%.4f", num2(s, "D_median_m", 1)) << ","
-      << fmt("%.4f", num2(s, "D_iqr_m", 0)) << "," << fmt("%.4f", num2(s, "D_iqr_m", 1)) << "," << fmt("%.4f", num2(s, "B_median_m", 0)) << ","
-      << fmt("%.4f", num2(s, "B_median_m", 1)) << "," << fmt("%.2f", num(s, "theta_B_median_deg")) << "," << fmt("%.2f", num(s, "theta_B_iqr_deg"))
+    t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", s.pair("D_median_m", 0)) << "," << fmt("%.4f", s.pair("D_median_m", 1)) << ","
+      << fmt("%.4f", s.pair("D_iqr_m", 0)) << "," << fmt("%.4f", s.pair("D_iqr_m", 1)) << "," << fmt("%.4f", s.pair("B_median_m", 0)) << ","
+      << fmt("%.4f", s.pair("B_median_m", 1)) << "," << fmt("%.2f", s.number("theta_B_median_deg")) << "," << fmt("%.2f", s.number("theta_B_iqr_deg"))
       << "," << fmt("%.2f", c.theory.theta_deg) << "," << fmt("%.4f", c.theory.D.x()) << "," << fmt("%.4f", c.theory.D.y()) << ","
       << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << "," << landing(s) << ","
-      << fmt("%.3f", num(s, "impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
+      << fmt("%.3f", s.number("impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
   }
   t.commit();
 }
@@ -117,7 +114,7 @@ bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& c
   run_gnuplot(dir, "fig7_ballC_velocity.png", ball_c_script(cases, "6", "7", "v_y", "v_z", "velocity (m/s)", "Ball C: velocity (Fig. 7)"));
   // Figs. 8-11 need at least one run with landing flights (a run too short for any has none).
   bool have_landings = false;
-  for (const auto& c : cases) have_landings = have_landings || std::isfinite(num(c.summary, "theta_B_median_deg"));
+  for (const auto& c : cases) have_landings = have_landings || std::isfinite(c.summary.number("theta_B_median_deg"));
   if (have_landings) {
     run_gnuplot(dir, "fig8_theta_sim.png",
                 head +
@@ -157,11 +154,11 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
   bool theory_falls = true, sim_falls = true, below = true;
   for (size_t i = 1; i < cases.size(); ++i) {
     theory_falls = theory_falls && cases[i].theory.theta_deg < cases[i - 1].theory.theta_deg;
-    sim_falls = sim_falls && num(cases[i].summary, "theta_B_median_deg") < num(cases[i - 1].summary, "theta_B_median_deg");
+    sim_falls = sim_falls && cases[i].summary.number("theta_B_median_deg") < cases[i - 1].summary.number("theta_B_median_deg");
   }
   std::ostringstream per_fill;
   for (const auto& c : cases) {
-    const double sim = num(c.summary, "theta_B_median_deg");
+    const double sim = c.summary.number("theta_B_median_deg");
     const bool b = std::isfinite(sim) && sim < c.theory.theta_deg;
     below = below && b;
     per_fill << " " << fmt("%g", c.fill_pct) << " %: " << fmt("%.1f", sim) << " vs " << fmt("%.1f", c.theory.theta_deg) << " deg"
@@ -176,7 +173,7 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
     std::vector<double> x, y, se, theory;
     for (const auto& c : cases) {
       x.push_back(c.fill_pct);
-      y.push_back(num(c.summary, "theta_B_median_deg"));
+      y.push_back(c.summary.number("theta_B_median_deg"));
       se.push_back(c.summary.se("theta_B_median_deg"));
       theory.push_back(c.theory.theta_deg);
     }
@@ -227,10 +224,10 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
      << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases) {
     const auto& s = c.summary;
-    md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("balls") << " | " << s.count("coal") << " | " << fmt("%.3g", num(s, "dt_s")) << " | "
-       << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | " << fmt("%.1f", num(s, "theta_B_median_deg")) << " ("
-       << fmt("%.1f", num(s, "theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg)
-       << " | " << fmt("%.0f", num(s, "power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
+    md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("balls") << " | " << s.count("coal") << " | " << fmt("%.3g", s.number("dt_s")) << " | "
+       << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | " << fmt("%.1f", s.number("theta_B_median_deg")) << " ("
+       << fmt("%.1f", s.number("theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg)
+       << " | " << fmt("%.0f", s.number("power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
   }
   md << "\n## Tables\n\n"
      << "`table1_theory.csv` (theory, exact cos alpha), `table2_detachment.csv` (detachment point G and its velocity: theory, "

@@ -19,8 +19,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string fmt(const char* f, double v) { return format_number(f, v); }
 
-double num(const Measurements& m, const std::string& key) { return m.number(key); }
-
 bool run_ok(const ConvergenceRun& r) { return !r.summary.flag("failed") && !r.summary.flag("partial"); }
 
 }  // namespace
@@ -81,8 +79,8 @@ std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRu
       e.value = r.setting.value;
       e.wall_s = r.wall_s;
       e.metric = m.key;
-      e.measured = run_ok(r) ? num(r.summary, m.key) : kNaN;
-      const double refv = ref && run_ok(*ref) ? num(ref->summary, m.key) : kNaN;
+      e.measured = run_ok(r) ? r.summary.number(m.key) : kNaN;
+      const double refv = ref && run_ok(*ref) ? ref->summary.number(m.key) : kNaN;
       // The sampling error each run published with the metric (power: block means; medians: from the IQR).
       const double se_r = r.summary.se(m.key), se_ref = ref ? ref->summary.se(m.key) : kNaN;
       e.error = std::abs(e.measured - refv);
@@ -170,9 +168,9 @@ void write_convergence_csvs(const std::string& dir, const std::vector<Convergenc
         const auto& r = runs[i];
         if (r.setting.engine != e) continue;
         const bool on = std::find(front.begin(), front.end(), i) != front.end();
-        o << e << "," << r.setting.knob << "," << fmt("%.9g", r.setting.value) << "," << fmt("%.6g", num(r.summary, "dt_s")) << ","
-          << fmt("%.4g", r.wall_s) << "," << fmt("%.0f", num(r.summary, "steps")) << "," << fmt("%.3g", num(r.summary, "revolutions")) << ","
-          << fmt("%.0f", num(r.summary, "power_blocks")) << "," << fmt("%.0f", num(r.summary, "flights")) << ","
+        o << e << "," << r.setting.knob << "," << fmt("%.9g", r.setting.value) << "," << fmt("%.6g", r.summary.number("dt_s")) << ","
+          << fmt("%.4g", r.wall_s) << "," << fmt("%.0f", r.summary.number("steps")) << "," << fmt("%.3g", r.summary.number("revolutions")) << ","
+          << fmt("%.0f", r.summary.number("power_blocks")) << "," << fmt("%.0f", r.summary.number("flights")) << ","
           << fmt("%.4g", normalised_error(errors, e, r.setting.knob, r.setting.value)) << "," << (on ? "yes" : "no") << ","
           << (r.summary.flag("failed") ? "yes" : "no") << "\n";
       }
@@ -214,8 +212,8 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
             for (const auto& s : ref->setting.sets) t += (t.empty() ? "" : ", ") + s;
             return t;
           }()
-         << " (dt " << fmt("%.4g", num(ref->summary, "dt_s")) << " s, " << fmt("%.3g", num(ref->summary, "revolutions")) << " revolutions, "
-         << fmt("%.0f", num(ref->summary, "flights")) << " flights, " << fmt("%.1f", ref->wall_s) << " s wall)"
+         << " (dt " << fmt("%.4g", ref->summary.number("dt_s")) << " s, " << fmt("%.3g", ref->summary.number("revolutions")) << " revolutions, "
+         << fmt("%.0f", ref->summary.number("flights")) << " flights, " << fmt("%.1f", ref->wall_s) << " s wall)"
          << (run_ok(*ref) ? "" : " — the reference run FAILED; errors are not defined") << ".\n";
     if (chk) {
       const double n = normalised_error(errors, e, "reference_check", chk->setting.value);
@@ -228,7 +226,7 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
     const ConvergenceRun* cheapest = nullptr;
     for (const auto& r : runs) {
       if (r.setting.engine != e) continue;
-      md << "| " << r.setting.knob << " | " << fmt("%.4g", r.setting.value) << " | " << fmt("%.4g", num(r.summary, "dt_s")) << " | "
+      md << "| " << r.setting.knob << " | " << fmt("%.4g", r.setting.value) << " | " << fmt("%.4g", r.summary.number("dt_s")) << " | "
          << fmt("%.1f", r.wall_s);
       for (const auto& m : convergence_metrics())
         for (const auto& x : errors)

@@ -27,6 +27,14 @@
 namespace millsim {
 namespace {
 
+/// Feeds the run's one flight tracker (RunContext::flights) each frame; it publishes nothing itself.
+struct FlightFeed final : Observer {
+  explicit FlightFeed(const FlightTrackerSettings& s) : tracker(s) {}
+  void observe(const Frame& f) override { tracker.observe(f); }
+  void finish(Measurements&, bool) override {}
+  FlightTracker tracker;
+};
+
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
 
@@ -98,16 +106,18 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   if (scene.outputs.shell_sensor) ShellSensor::check_step(ShellSensorSettings{}, engine->info().dt_s);
   if (!opt.out_dir.empty()) make_output_dir(opt.out_dir);
   // One flight tracker for the run, shared by the tracker and the impact map.
-  std::unique_ptr<FlightTracker> flights;
-  if (scene.outputs.tracker || scene.outputs.shell_impacts) flights = std::make_unique<FlightTracker>(flight_tracker_settings(scene));
-  RunContext ctx{scene, geometry, engine->info(), opt.out_dir, flights.get()};
+  std::unique_ptr<FlightFeed> flights;
+  if (scene.outputs.tracker || scene.outputs.shell_impacts) flights = std::make_unique<FlightFeed>(flight_tracker_settings(scene));
+  RunContext ctx{scene, geometry, engine->info(), opt.out_dir, flights ? &flights->tracker : nullptr};
 
   // Observers the scene asks for; the health monitor first, so a bad frame stops the run before others see it.
   HealthMonitor health;
   PowerMeter power;
   ChargeMotion motion;
   std::vector<std::unique_ptr<Observer>> owned;
-  std::vector<Observer*> observers = {&health, &power, &motion};
+  std::vector<Observer*> observers = {&health};
+  if (flights) observers.push_back(flights.get());  // after the health check, before the tracker and the impact map
+  observers.insert(observers.end(), {&power, &motion});
   const auto add = [&](std::unique_ptr<Observer> o) {
     observers.push_back(o.get());
     owned.push_back(std::move(o));
@@ -135,7 +145,6 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
       }
       engine->step();
       const Frame& f = engine->frame();
-      if (flights) flights->observe(f);
       for (Observer* o : observers) o->observe(f);
       bar.update(f.time_s);
     }
