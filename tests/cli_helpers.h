@@ -7,6 +7,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace millsim::test {
@@ -26,6 +28,24 @@ inline Result run_shell(const std::string& cmd_line) {
   const int st = pclose(p);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+/// The whole file as bytes ("" when it cannot be read).
+inline std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+/// The text of a generated block in a document: the lines after the line that holds "<!-- NAME:begin" and
+/// before "<!-- NAME:end -->" ("" with `found` false when either marker is missing).
+inline std::string marked_block(const std::string& text, const std::string& name, bool* found = nullptr) {
+  const size_t b = text.find("<!-- " + name + ":begin"), e = text.find("<!-- " + name + ":end -->");
+  const size_t start = b == std::string::npos ? b : text.find('\n', b);
+  const bool ok = b != std::string::npos && e != std::string::npos && start != std::string::npos && start + 1 <= e;
+  if (found) *found = ok;
+  return ok ? text.substr(start + 1, e - start - 1) : std::string();
 }
 
 /// Runs the millsim binary with the arguments.

@@ -1,13 +1,18 @@
 // Helpers for engine tests: tiny scenes and hand-placed particles, stepping, and measuring collisions.
 #pragma once
 
+#include <doctest/doctest.h>
+
 #include <cmath>
 #include <functional>
 #include <memory>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include "charge/charge.h"
 #include "engine/engine.h"
+#include "run/runner.h"
 #include "scene/scene.h"
 
 namespace millsim::test {
@@ -128,6 +133,23 @@ inline Collision wall_drop(const Scene& s, double v, double r = 0.025, double m 
 inline double theory_detachment_deg(const Scene& s, double r) {
   const double R = s.mill.radius_m, w = s.mill.speed_rad_s, g = s.run.gravity_m_s2;
   return 180.0 - std::acos(w * w * (R - r) / g) * 180.0 / std::numbers::pi;
+}
+
+/// Runs a scene holding one ball of radius `r` locked to a smooth liner and checks, for either engine, that
+/// it leaves the shell where the theory says: at least three flights, the median detachment within 2 deg of
+/// theory_detachment_deg, and their IQR below `iqr_limit_deg`. `label` heads the report line.
+inline void check_single_ball_detachment(const Scene& s, double r, double iqr_limit_deg, const std::string& label) {
+  const RunOutcome out = run_scene(s, RunOptions{});
+  const Measurements& j = out.summary;
+  REQUIRE(j.count("balls") == 1);
+  REQUIRE_FALSE(out.failed);
+  const double expected = theory_detachment_deg(s, r);
+  INFO(label << ": flights " << j.number("flights") << ", detachment median " << j.number("detach_theta_median_deg") << " deg (IQR "
+             << j.number("detach_theta_iqr_deg") << "), theory " << expected << " deg");
+  MESSAGE(label << ": detachment " << j.number("detach_theta_median_deg") << " deg over " << j.number("flights") << " flights; theory " << expected);
+  REQUIRE(j.count("flights") >= 3);
+  CHECK(std::abs(j.number("detach_theta_median_deg") - expected) < 2.0);
+  CHECK(j.number("detach_theta_iqr_deg") < iqr_limit_deg);
 }
 
 }  // namespace millsim::test

@@ -104,20 +104,9 @@ TEST_SUITE("bullet") {
     // on 360 staves (2.2 mm half-width, far narrower than the ball) Bullet's compound narrowphase misses
     // the face under a sliding ball for ~100 steps and then kicks it off (README, "Bullet at any time step").
     for (double dt : {1.0 / 1000, 1.0 / 2000, 1.0 / 5000, 1.0 / 10000}) {
-      const Scene s = single_ball(dt);
-      RunOptions ro;
-      const RunOutcome out = run_scene(s, ro);
-      const auto& j = out.summary;
-      REQUIRE(j.count("balls") == 1);
-      REQUIRE_FALSE(out.failed);
-      const double expected = millsim::test::theory_detachment_deg(s, 0.015);
-      INFO("dt = " << dt << " s: flights " << j.number("flights") << ", detachment median " << j.number("detach_theta_median_deg") << " deg (IQR "
-                   << j.number("detach_theta_iqr_deg") << "), theory " << expected << " deg");
-      MESSAGE("Bullet single ball, dt " << dt << " s: detachment " << j.number("detach_theta_median_deg") << " deg over " << j.number("flights")
-                                        << " flights; theory " << expected);
-      REQUIRE(j.count("flights") >= 3);
-      CHECK(std::abs(j.number("detach_theta_median_deg") - expected) < 2.0);
-      CHECK(j.number("detach_theta_iqr_deg") < 4.0);
+      std::ostringstream label;
+      label << "Bullet single ball, dt " << dt << " s";
+      millsim::test::check_single_ball_detachment(single_ball(dt), 0.015, 4.0, label.str());
     }
   }
 

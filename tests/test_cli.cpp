@@ -32,10 +32,8 @@ TEST_SUITE("cli") {
     CHECK(r.status == 0);
     CHECK(r.output.find("331.7") != std::string::npos);
     CHECK(r.output.find("rounded to 0.01 as in the paper") != std::string::npos);
-    std::ifstream f(dir + "/theory.csv");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    CHECK(ss.str().find("fill_pct,bed_height_m,G_y,G_z,vG_y,vG_z,D_y,D_z,B_y,B_z,theta_deg,flight_time_s,impact_speed_m_s") != std::string::npos);
+    CHECK(slurp(dir + "/theory.csv").find("fill_pct,bed_height_m,G_y,G_z,vG_y,vG_z,D_y,D_z,B_y,B_z,theta_deg,flight_time_s,impact_speed_m_s") !=
+          std::string::npos);
     CHECK(fs::file_size(dir + "/fig3_theta_theory.png") > 1000);
     fs::remove_all(dir);
   }
@@ -74,12 +72,6 @@ TEST_SUITE("cli") {
 }
 
 TEST_CASE("the README's test command is the one .ci/run runs" * doctest::test_suite("cli")) {
-  auto slurp = [](const std::string& p) {
-    std::ifstream f(p);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-  };
   const std::string root = std::string(MILLSIM_SCENES_DIR) + "/..";
   const std::string ci = slurp(root + "/.ci/run");
   const std::string readme = slurp(root + "/README.md");
@@ -96,11 +88,9 @@ TEST_CASE("run: Ctrl-C ends the run cleanly, files written and marked partial (e
                           " > /dev/null 2>&1 & pid=$!; sleep 2; kill -INT $pid; wait $pid; echo $?'";
   Result r = run_shell(cmd);
   CHECK(r.output.find("130") != std::string::npos);
-  std::ifstream f(dir + "/summary.json");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  CHECK(ss.str().find("\"interrupted\": true") != std::string::npos);
-  CHECK(ss.str().find("\"partial\": true") != std::string::npos);
+  const std::string summary = slurp(dir + "/summary.json");
+  CHECK(summary.find("\"interrupted\": true") != std::string::npos);
+  CHECK(summary.find("\"partial\": true") != std::string::npos);
   CHECK(fs::exists(dir + "/timeseries.csv"));
   CHECK(fs::exists(dir + "/manifest.json"));
   // No temporary file is left behind.
@@ -116,9 +106,6 @@ TEST_CASE("run: a health failure stops the run with exit 3, naming step, particl
   CHECK(r.output.find("check '") != std::string::npos);
   CHECK(r.output.find("step ") != std::string::npos);
   CHECK(r.output.find("particle ") != std::string::npos);
-  std::ifstream f(dir + "/summary.json");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  CHECK(ss.str().find("\"failed\": true") != std::string::npos);
+  CHECK(slurp(dir + "/summary.json").find("\"failed\": true") != std::string::npos);
   fs::remove_all(dir);
 }

@@ -570,17 +570,5 @@ TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omeg
       {"engine.kind=dem", "mill.liner.lifters=0", "mill.shell_staves=360", "charge.ball_diameter_min_m=0.03", "charge.ball_diameter_max_m=0.03",
        "charge.ball_load_kg=0.6", "contact.ball_wall.friction=100", "contact.ball_wall.rolling_friction_m=1.0", "contact.ball_wall.restitution=0.1",
        "contact.ball_end.friction=0", "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=4.0"});
-  RunOptions ro;
-  const RunOutcome out = run_scene(s, ro);
-  const auto& j = out.summary;
-  REQUIRE(j.count("balls") == 1);
-  REQUIRE_FALSE(out.failed);
-  const double expected = millsim::test::theory_detachment_deg(s, 0.015);
-  INFO("flights " << j.number("flights") << ", detachment median " << j.number("detach_theta_median_deg") << " deg (IQR "
-                  << j.number("detach_theta_iqr_deg") << "), theory " << expected << " deg");
-  MESSAGE("single ball: detachment " << j.number("detach_theta_median_deg") << " deg over " << j.number("flights") << " flights; theory "
-                                     << expected);
-  REQUIRE(j.count("flights") >= 3);
-  CHECK(std::abs(j.number("detach_theta_median_deg") - expected) < 2.0);
-  CHECK(j.number("detach_theta_iqr_deg") < 2.0);
+  millsim::test::check_single_ball_detachment(s, 0.015, 2.0, "DEM single ball");
 }

@@ -31,13 +31,6 @@ namespace {
 
 const std::string kCorpus = std::string(MILLSIM_SCENES_DIR) + "/../tests/fuzz_corpus";
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 double env_number(const char* name, double def) {
   const char* v = std::getenv(name);
   return v && *v ? std::atof(v) : def;
@@ -172,7 +165,7 @@ FuzzStats fuzz(const char* name, const std::vector<std::string>& seeds, const st
 TEST_SUITE("hostile") {
   TEST_CASE("fuzz: the scene reader reads or refuses every mutated scene") {
     std::vector<std::string> seeds;
-    for (const char* f : {"small_mill.toml", "classes_dem.toml"}) seeds.push_back(slurp(kCorpus + "/" + f));
+    for (const char* f : {"small_mill.toml", "classes_dem.toml"}) seeds.push_back(millsim::test::slurp(kCorpus + "/" + f));
     REQUIRE(!seeds.front().empty());
     const FuzzStats st = fuzz("scene", seeds, [](const std::string& text) { load_scene_text(text, "fuzz.toml", {}, kCorpus); });
     CHECK(st.iterations > 100);
@@ -181,7 +174,7 @@ TEST_SUITE("hostile") {
   }
 
   TEST_CASE("fuzz: the frame reader reads or refuses every mutated frame, and the scene it stores") {
-    const std::vector<std::string> seeds = {slurp(kCorpus + "/three_particles.msf")};
+    const std::vector<std::string> seeds = {millsim::test::slurp(kCorpus + "/three_particles.msf")};
     REQUIRE(seeds.front().size() > 16);
     const std::string path = millsim::test::temp_dir("fuzz_frame") + ".msf";
     const FuzzStats st = fuzz("frame", seeds, [&](const std::string& bytes) {

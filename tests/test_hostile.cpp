@@ -43,13 +43,6 @@ void write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 /// The corpus frame with its JSON header replaced (the particle data kept).
 std::string frame_with_header(const nlohmann::json& h, const std::string& data) {
   const std::string hd = h.dump();

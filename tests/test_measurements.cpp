@@ -4,11 +4,11 @@
 
 #include <cmath>
 #include <fstream>
-#include <iterator>
 #include <random>
 #include <set>
 #include <stdexcept>
 
+#include "cli_helpers.h"
 #include "observe/flights_csv.h"
 #include "observe/measurements.h"
 #include "util/error.h"
@@ -32,14 +32,13 @@ TEST_SUITE("tracker") {
   }
 
   TEST_CASE("docs/summary.md lists the catalogue as it is in the code") {
-    std::ifstream f(MILLSIM_SCENES_DIR "/../docs/summary.md");
-    REQUIRE(f);
-    const std::string doc((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    const std::string begin = "<!-- summary-catalogue:begin -->\n", end = "<!-- summary-catalogue:end -->";
-    const size_t a = doc.find(begin), b = doc.find(end);
-    REQUIRE(a != std::string::npos);
-    REQUIRE(b != std::string::npos);
-    CHECK(doc.substr(a + begin.size(), b - a - begin.size()) == measurement_catalogue_markdown());
+    const std::string doc = millsim::test::slurp(MILLSIM_SCENES_DIR "/../docs/summary.md");
+    REQUIRE(!doc.empty());
+    bool found = false;
+    const std::string block = millsim::test::marked_block(doc, "summary-catalogue", &found);
+    REQUIRE(found);
+    INFO("regenerate with: millsim keys --summary, pasted between the summary-catalogue markers of docs/summary.md");
+    CHECK(block == measurement_catalogue_markdown());
   }
 
   TEST_CASE("measurements round-trip through summary.json with units, errors and sample counts") {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_helpers.h"
 #include "scene/scene_loader.h"
 #include "scene/scene_schema.h"
 #include "util/error.h"
@@ -224,18 +225,12 @@ TEST_SUITE("scene") {
   }
 
   TEST_CASE("the schema: README's key table is the one millsim keys --markdown prints") {
-    std::ifstream f(MILLSIM_SCENES_DIR "/../README.md");
-    REQUIRE(f.good());
-    std::stringstream ss;
-    ss << f.rdbuf();
-    const std::string readme = ss.str();
-    const std::string begin = "<!-- keys:begin", end = "<!-- keys:end -->";
-    const size_t b = readme.find(begin), e = readme.find(end);
-    REQUIRE(b != std::string::npos);
-    REQUIRE(e != std::string::npos);
-    const size_t start = readme.find('\n', b) + 1;
-    REQUIRE(start <= e);
+    const std::string readme = millsim::test::slurp(MILLSIM_SCENES_DIR "/../README.md");
+    REQUIRE(!readme.empty());
+    bool found = false;
+    const std::string block = millsim::test::marked_block(readme, "keys", &found);
+    REQUIRE(found);
     INFO("regenerate with: millsim keys --markdown, pasted between the keys:begin and keys:end lines of README.md");
-    CHECK(readme.substr(start, e - start) == scene_keys_markdown());
+    CHECK(block == scene_keys_markdown());
   }
 }
