@@ -13,6 +13,7 @@
 #include "engine/dem_walls.h"
 #include "engine/drum_geometry.h"
 #include "engine/neighbor_list.h"
+#include "engine/team_tuner.h"
 #include "engine_helpers.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
@@ -110,6 +111,9 @@ void through_contact(Engine& e, int p = 0) {
 
 Scene dem_collision_scene(double e, double mu = 0.0) {
   Scene s = collision_scene(EngineKind::Dem, e, mu);
+  // Contact-level tests resolve a contact in ~20 steps (the mill default, 0.1, resolves it in 10: the head-on
+  // test measures what that costs one contact; the convergence study shows the mill's observables hold).
+  s.engine.dem.dt_fraction = 0.05;
   return s;
 }
 
@@ -165,7 +169,7 @@ TEST_SUITE("dem") {
         CHECK(a.restitution == doctest::Approx(e_set).epsilon(1e-9));
         const double m_ref = ratio == 1.0 ? 0.25 : 0.5 * (0.5 + 50.0) / 2;
         CHECK(a.duration_s == doctest::Approx(s.engine.dem.contact_time_s * std::sqrt(m / m_ref)).epsilon(1e-9));
-        // The automatic step (dt_fraction 0.05 of the shortest contact) stays within 1.5 %.
+        // The contact-level step (dt_fraction 0.05 of the shortest contact, dem_collision_scene) stays within 1.5 %.
         s.engine.dt_s = 0;
         const Measured coarse = head_on(s, 1.0, ratio);
         INFO("automatic dt: e = " << coarse.restitution << ", duration " << coarse.duration_s << " s");
@@ -175,6 +179,15 @@ TEST_SUITE("dem") {
                                    << " (overlap lasts " << fine.overlap_duration_s / a.duration_s << " x the force)");
         CHECK(std::abs(coarse.restitution / e_set - 1) < 0.015);
         CHECK(std::abs(coarse.duration_s / a.duration_s - 1) < 0.03);
+        // The error against the step, for the mill's default step (README, "The spring-dashpot engine").
+        for (double f : {0.1, 0.15, 0.2, 0.3}) {
+          Scene sf = s;
+          sf.engine.dem.dt_fraction = f;
+          const Measured m2 = head_on(sf, 1.0, ratio);
+          if (f == Scene{}.engine.dem.dt_fraction) CHECK(std::abs(m2.restitution / e_set - 1) < 0.05);
+          MESSAGE("head-on e_set = " << e_set << ", mass ratio " << ratio << ", dt_fraction " << f << ": e error " << m2.restitution / e_set - 1
+                                     << ", duration error " << m2.duration_s / a.duration_s - 1);
+        }
       }
     }
   }
@@ -557,6 +570,42 @@ TEST_CASE("thread-count independence: threads = 1 and 2 give the same final stat
   CHECK(a.summary.number("power_W_per_m") == b.summary.number("power_W_per_m"));
   const RunOutcome c = run_scene(with("engine.dem.threads=2"), o);
   CHECK(c.state_hash == b.state_hash);
+  // The default policy may switch the team between steps (TeamTuner); all threads on every step is the same.
+  Scene fixed = with("engine.dem.threads=2");
+  fixed.engine.dem.thread_policy = "fixed";
+  CHECK(run_scene(fixed, o).state_hash == b.state_hash);
+}
+
+TEST_CASE("the thread tuner picks the faster team, ends a probe at a stalled step and probes again when the load changes" *
+          doctest::test_suite("dem")) {
+  const int probe = 2 * TeamTuner::kProbeRounds * TeamTuner::kProbeSteps;
+  // Idle machine: two threads take 0.6 of one thread's time.
+  TeamTuner idle(2, true);
+  for (int k = 0; k < probe; ++k) idle.record_step(idle.team() == 2 ? 0.6e-3 : 1e-3);
+  CHECK(idle.team() == 2);
+  // A busy core: a step on two threads waits ~ a time slice at a barrier; the probe stops at the first one.
+  TeamTuner busy(2, true);
+  int steps = 0;
+  while (busy.probes() == 1 && steps < probe) {
+    const bool full = busy.team() == 2;
+    busy.record_step(full ? 20e-3 : 1e-3);
+    ++steps;
+    if (full) break;
+  }
+  CHECK(steps == TeamTuner::kProbeSteps + 1);
+  CHECK(busy.team() == 1);
+  // The idle tuner on two threads sees its steps slow down 3x: within a watch window it probes again, and
+  // with the competing process it now picks one thread.
+  const long before = idle.probes();
+  for (int k = 0; k < TeamTuner::kWatchSteps; ++k) idle.record_step(1.8e-3);
+  CHECK(idle.probes() == before + 1);
+  for (int k = 0; k < probe && idle.probes() == before + 1; ++k) idle.record_step(idle.team() == 2 ? 20e-3 : 1e-3);
+  CHECK(idle.team() == 1);
+  // Fixed: always all threads, never a probe.
+  TeamTuner fixed(2, false);
+  for (int k = 0; k < 100; ++k) fixed.record_step(1.0);
+  CHECK(fixed.team() == 2);
+  CHECK(fixed.probes() == 0);
 }
 
 TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omega^2 R_c / g (DEM)" * doctest::test_suite("dem")) {
@@ -569,6 +618,8 @@ TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omeg
       MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
       {"engine.kind=dem", "mill.liner.lifters=0", "mill.shell_staves=360", "charge.ball_diameter_min_m=0.03", "charge.ball_diameter_max_m=0.03",
        "charge.ball_load_kg=0.6", "contact.ball_wall.friction=100", "contact.ball_wall.rolling_friction_m=1.0", "contact.ball_wall.restitution=0.1",
-       "contact.ball_end.friction=0", "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=4.0"});
+       "contact.ball_end.friction=0", "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=4.0",
+       // The locking contact (a 1 m rolling lever on a 15 mm ball) is contact-level stiff: the fine step.
+       "engine.dem.dt_fraction=0.05"});
   millsim::test::check_single_ball_detachment(s, 0.015, 2.0, "DEM single ball");
 }

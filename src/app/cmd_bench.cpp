@@ -1,6 +1,8 @@
 // millsim bench: the benchmark table. Each case runs in its own process (so peak memory is per case):
 // build the charge, settle, spin up, then time a fixed stretch of rotation at full speed.
+#include <signal.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/bench_liggghts.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "run/runner.h"
@@ -34,6 +37,8 @@ const std::vector<BenchCase>& bench_cases() {
       {"paper-balls", "paper/fill0.toml", {}, "paper mill, 0.25 m ball-only slice"},
       {"paper-coal15", "paper/fill15.toml", {}, "paper mill, 0.25 m slice at 15 % fill (coal r = 0.01 m)"},
       {"paper-balls-long", "paper/fill0.toml", {"run.slice_length_m=1.0"}, "paper mill, 1.0 m ball-only slice (4x longer)"},
+      // Cost against the wall count: the paper ball slice with a 360-stave shell instead of 72 (same lifters).
+      {"paper-balls-360", "paper/fill0.toml", {"mill.shell_staves=360"}, "paper mill, 0.25 m ball-only slice, 360 shell staves"},
       // Cost against particle count: the paper's ball charge (11 900 balls per metre) in slices of 1 000 to 64 000 balls.
       {"scale-1k", "paper/fill0.toml", {"run.slice_length_m=0.09"}, "paper mill, ~1 070 balls (the thinnest slice allowed: 1.5 x 0.06 m)"},
       {"scale-4k", "paper/fill0.toml", {"run.slice_length_m=0.336"}, "paper mill, ~4 000 balls"},
@@ -87,15 +92,16 @@ class StretchTimer final : public Observer {
   double cpu0_ = 0;
 };
 
+/// The run settings of every case: settle, spin up over 0.2 s, 0.1 s at full speed, then the timed stretch.
+std::vector<std::string> bench_run_sets(const std::string& engine, double settle_s, double measure_s) {
+  return {"engine.kind=" + engine, "run.settle_s=" + std::to_string(settle_s),          "run.spinup_s=0.2",
+          "run.startup_s=0.2",     "run.duration_s=" + std::to_string(0.3 + measure_s), "run.on_health=\"warn\""};
+}
+
 /// Runs one case in this process (through the runner, no files) and prints its result as one JSON line.
 int run_child(const BenchCase& c, const std::string& engine, double settle_s, double measure_s, const std::vector<std::string>& extra) {
   std::vector<std::string> sets = c.sets;
-  sets.push_back("engine.kind=" + engine);
-  sets.push_back("run.settle_s=" + std::to_string(settle_s));
-  sets.push_back("run.spinup_s=0.2");
-  sets.push_back("run.startup_s=0.2");
-  sets.push_back("run.duration_s=" + std::to_string(0.3 + measure_s));
-  sets.push_back("run.on_health=\"warn\"");
+  for (const auto& x : bench_run_sets(engine, settle_s, measure_s)) sets.push_back(x);
   for (const auto& e : extra) sets.push_back(e);
   // The engine is timed with the health monitor and the power meter (and the runner's charge-motion
   // statistics), not with the observers that write outputs.
@@ -117,6 +123,7 @@ int run_child(const BenchCase& c, const std::string& engine, double settle_s, do
   j["engine"] = s.text("engine");
   j["precision"] = s.text("precision");
   j["threads"] = s.count("threads");
+  j["thread_policy"] = scene.engine.kind == EngineKind::Dem ? scene.engine.dem.thread_policy : "-";
   j["particles"] = s.count("particles");
   j["balls"] = s.count("balls");
   j["coal"] = s.count("coal");
@@ -144,6 +151,68 @@ std::string machine_line() {
   return cpu + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
 }
 
+/// One row to run: a case on an engine, with its variant's scene settings.
+struct BenchRow {
+  std::string case_name, engine;  // engine: bullet, dem or liggghts
+  std::string variant;            // dem: "auto" or a thread count; liggghts: ranks; bullet: ""
+  std::vector<std::string> sets;  // the variant's scene overrides
+};
+
+/// A process that keeps one core busy until it is killed (the "busy machine" rows).
+class Competitor {
+ public:
+  Competitor() {
+    pid_ = fork();
+    if (pid_ == 0) {
+      volatile unsigned long spin = 0;
+      for (;;) spin = spin + 1;
+    }
+    if (pid_ < 0) throw RunError("bench --busy: cannot start the competing process (fork failed)");
+  }
+  ~Competitor() {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+/// bench.md: the table, and per case the speed against the LIGGGHTS rows (wall s per simulated s, same load).
+std::string markdown_table(const std::vector<nlohmann::json>& rows) {
+  std::ostringstream md;
+  md << "Machine: " << machine_line() << "; millsim " MILLSIM_VERSION " (" MILLSIM_BUILD_TYPE ")\n\n"
+     << "| case | engine | load | particles | dt s | wall s per simulated s | particle-steps/s | peak memory MB | x LIGGGHTS 1 rank | x LIGGGHTS 2 "
+        "ranks |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  auto peer = [&](const nlohmann::json& j, int ranks) -> std::string {
+    for (const auto& p : rows)
+      if (p["engine"] == "liggghts" && p["case"] == j["case"] && p["load"] == j["load"] && p["threads"].get<int>() == ranks)
+        return fmt("%.2f", p["wall_s_per_sim_s"].get<double>() / j["wall_s_per_sim_s"].get<double>());
+    return "";
+  };
+  for (const auto& j : rows) {
+    std::string engine = j["engine"].get<std::string>() + " (" + j["precision"].get<std::string>() + ", " + std::to_string(j["threads"].get<int>()) +
+                         (j["engine"] == "liggghts" ? " ranks" : " thr");
+    if (j["thread_policy"] != "-") engine += ", " + j["thread_policy"].get<std::string>();
+    engine += ")";
+    md << "| " << j["case"].get<std::string>() << " | " << engine << " | " << j["load"].get<std::string>() << " | " << j["particles"].get<size_t>()
+       << " | " << fmt("%.3g", j["dt_s"].get<double>()) << " | " << fmt("%.2f", j["wall_s_per_sim_s"].get<double>()) << " | "
+       << fmt("%.3g", j["particle_steps_per_s"].get<double>()) << " | " << fmt("%.0f", j["peak_rss_MB"].get<double>()) << " | "
+       << (j["engine"] == "liggghts" ? "" : peer(j, 1)) << " | " << (j["engine"] == "liggghts" ? "" : peer(j, 2)) << " |\n";
+  }
+  md << "\nx LIGGGHTS: the LIGGGHTS row's wall s per simulated s over this row's (> 1: faster than the peer), same case and load. "
+        "LIGGGHTS is timed over its whole run (settling included, from its Loop time line), the engines over the last "
+        "stretch at full speed.\n";
+  return md.str();
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -152,10 +221,14 @@ int cmd_bench(int argc, char** argv) {
                         "scenes, each in its own process. Writes DIR/bench.csv and DIR/bench.md.");
   add_engine_option(opts, "engines to run, comma-separated: bullet, dem", "bullet");
   opts.add_options()("cases",
-                     "cases to run, comma-separated (paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k), all "
-                     "(the three paper cases) or scaling (the four scale cases)",
-                     cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))("settle", "settling time before timing, s",
-                                                                                               cxxopts::value<double>()->default_value("0.5"))(
+                     "cases to run, comma-separated (paper-balls, paper-coal15, paper-balls-long, paper-balls-360, scale-1k, scale-4k, scale-16k, "
+                     "scale-64k), all (the three paper cases) or scaling (the four scale cases)",
+                     cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))(
+      "dem-threads", "DEM variants, comma-separated: auto (all threads, adaptive policy: the default), or N (N threads, fixed)",
+      cxxopts::value<std::string>()->default_value("auto"))("liggghts",
+                                                            "also run every case through LIGGGHTS on 1 and 2 MPI ranks (needs liggghts, mpirun)")(
+      "busy", "run every row with a competing process keeping one core busy")("settle", "settling time before timing, s",
+                                                                              cxxopts::value<double>()->default_value("0.5"))(
       "measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))(
       "child", "internal: run one case and print JSON", cxxopts::value<std::string>()->default_value(""));
   add_set_option(opts, "extra scene override for every case (repeatable)");
@@ -170,9 +243,21 @@ int cmd_bench(int argc, char** argv) {
   const std::vector<std::string> extra = set_args(r);
   const std::string child = r["child"].as<std::string>();
   if (!child.empty()) {
+    // case:engine, or case:liggghts:ranks
     const auto colon = child.find(':');
-    for (const auto& c : bench_cases())
-      if (child.substr(0, colon) == c.name) return run_child(c, child.substr(colon + 1), settle, measure, extra);
+    const std::string name = child.substr(0, colon), rest = colon == std::string::npos ? "" : child.substr(colon + 1);
+    for (const auto& c : bench_cases()) {
+      if (name != c.name) continue;
+      if (rest.rfind("liggghts:", 0) == 0) {
+        std::vector<std::string> sets = c.sets;
+        for (const auto& x : bench_run_sets("dem", settle, measure)) sets.push_back(x);
+        for (const auto& x : extra) sets.push_back(x);
+        const Scene scene = load_scene(resolve_scene_path(c.scene), sets);
+        std::cout << run_liggghts_case(c.name, scene, std::stoi(rest.substr(9))).dump() << std::endl;
+        return 0;
+      }
+      return run_child(c, rest, settle, measure, extra);
+    }
     throw InputError("--child: unknown case " + child);
   }
 
@@ -185,21 +270,48 @@ int cmd_bench(int argc, char** argv) {
     bool known = false;
     for (const auto& bc : bench_cases()) known = known || c == bc.name;
     if (!known)
-      throw InputError(
-          "--cases: '" + c +
-          "' is not a case; allowed: paper-balls, paper-coal15, paper-balls-long, scale-1k, scale-4k, scale-16k, scale-64k, all, scaling");
+      throw InputError("--cases: '" + c +
+                       "' is not a case; allowed: paper-balls, paper-coal15, paper-balls-long, paper-balls-360, scale-1k, scale-4k, scale-16k, "
+                       "scale-64k, all, scaling");
     cases.push_back(c);
   }
-  // Every case's scene is loaded and validated before the first child runs.
-  for (const auto& c : cases)
+  std::vector<std::vector<std::string>> dem_variants;  // per item: variant name, then its sets
+  for (const auto& v : parse_list(r["dem-threads"].as<std::string>())) {
+    if (v == "auto") {
+      dem_variants.push_back({"auto"});
+      continue;
+    }
+    char* end = nullptr;
+    const long n = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0' || n < 1 || n > 256)
+      throw InputError("--dem-threads: '" + v + "' is not allowed; allowed: auto, or a thread count from 1 to 256");
+    dem_variants.push_back({v, "engine.dem.threads=" + v, "engine.dem.thread_policy=\"fixed\""});
+  }
+  const bool with_liggghts = r.count("liggghts") > 0, busy = r.count("busy") > 0;
+  if (with_liggghts && !liggghts_available()) throw InputError("--liggghts: liggghts or mpirun is not on the PATH (Debian: liggghts, openmpi-bin)");
+
+  std::vector<BenchRow> plan;
+  for (const auto& c : cases) {
+    for (const auto& e : engines) {
+      if (e != "dem") {
+        plan.push_back({c, e, "", {}});
+        continue;
+      }
+      for (const auto& v : dem_variants) plan.push_back({c, e, v[0], std::vector<std::string>(v.begin() + 1, v.end())});
+    }
+    if (with_liggghts)
+      for (int ranks : {1, 2}) plan.push_back({c, "liggghts", std::to_string(ranks), {}});
+  }
+  // Every row's scene is loaded and validated before the first child runs.
+  for (const auto& row : plan)
     for (const auto& bc : bench_cases())
-      if (bc.name == c)
-        for (const auto& e : engines) {
-          std::vector<std::string> sets = bc.sets;
-          sets.push_back("engine.kind=" + e);
-          for (const auto& x : extra) sets.push_back(x);
-          load_scene(resolve_scene_path(bc.scene), sets);
-        }
+      if (bc.name == row.case_name) {
+        std::vector<std::string> sets = bc.sets;
+        sets.push_back(std::string("engine.kind=") + (row.engine == "bullet" ? "bullet" : "dem"));
+        for (const auto& x : row.sets) sets.push_back(x);
+        for (const auto& x : extra) sets.push_back(x);
+        load_scene(resolve_scene_path(bc.scene), sets);
+      }
   const std::string dir = out_arg(r, "millsim bench");
   make_output_dir(dir);
 
@@ -207,51 +319,55 @@ int cmd_bench(int argc, char** argv) {
   char exe[4096] = {0};
   if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw RunError("cannot find the millsim executable (/proc/self/exe)");
   std::vector<nlohmann::json> rows;
-  // The tables are rewritten (atomically) after every case, so a long bench that is stopped keeps the
-  // cases it finished.
+  // The tables are rewritten (atomically) after every row, so a long bench that is stopped keeps the rows it finished.
   auto write_tables = [&]() {
     AtomicFile csv(join_path(dir, "bench.csv"));
     csv << "# millsim " MILLSIM_VERSION " bench, " << machine_line() << "\n";
-    csv << "case,engine,precision,threads,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,peak_rss_MB,state_"
-           "hash\n";
-    std::ostringstream md;
-    md << "Machine: " << machine_line() << "; millsim " MILLSIM_VERSION " (" MILLSIM_BUILD_TYPE ")\n\n"
-       << "| case | engine | particles | dt s | wall s per simulated s | particle-steps/s | peak memory MB |\n|---|---|---|---|---|---|---|\n";
+    csv << "case,engine,precision,threads,thread_policy,load,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,"
+           "peak_rss_MB,state_hash\n";
     for (const auto& j : rows) {
       char line[512];
-      std::snprintf(line, sizeof line, "%s,%s,%s,%d,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s\n", j["case"].get<std::string>().c_str(),
+      std::snprintf(line, sizeof line, "%s,%s,%s,%d,%s,%s,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s\n", j["case"].get<std::string>().c_str(),
                     j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
-                    j["particles"].get<size_t>(), j["balls"].get<int>(), j["coal"].get<int>(), j["dt_s"].get<double>(), j["steps"].get<long>(),
-                    j["wall_s"].get<double>(), j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(), j["particle_steps_per_s"].get<double>(),
+                    j["thread_policy"].get<std::string>().c_str(), j["load"].get<std::string>().c_str(), j["particles"].get<size_t>(),
+                    j["balls"].get<int>(), j["coal"].get<int>(), j["dt_s"].get<double>(), j["steps"].get<long>(), j["wall_s"].get<double>(),
+                    j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(), j["particle_steps_per_s"].get<double>(),
                     j["peak_rss_MB"].get<double>(), j["state_hash"].get<std::string>().c_str());
       csv << line;
-      std::snprintf(line, sizeof line, "| %s | %s (%s, %d thr) | %zu | %.3g | %.2f | %.3g | %.0f |\n", j["case"].get<std::string>().c_str(),
-                    j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
-                    j["particles"].get<size_t>(), j["dt_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(),
-                    j["particle_steps_per_s"].get<double>(), j["peak_rss_MB"].get<double>());
-      md << line;
     }
     csv.commit();
-    write_file_atomic(join_path(dir, "bench.md"), md.str());
-    return md.str();
+    const std::string md = markdown_table(rows);
+    write_file_atomic(join_path(dir, "bench.md"), md);
+    return md;
   };
 
-  for (const auto& c : cases)
-    for (const auto& e : engines) {
-      std::string cmd =
-          "'" + std::string(exe) + "' bench --child " + c + ":" + e + " --settle " + std::to_string(settle) + " --measure " + std::to_string(measure);
-      for (const auto& x : extra) cmd += " --set '" + x + "'";
-      if (!quiet(r)) std::cerr << "bench: " << c << " (" << e << ") ..." << std::flush;
+  for (const auto& row : plan) {
+    std::string cmd = "'" + std::string(exe) + "' bench --child " + row.case_name + ":" + row.engine +
+                      (row.engine == "liggghts" ? ":" + row.variant : "") + " --settle " + std::to_string(settle) + " --measure " +
+                      std::to_string(measure);
+    for (const auto& x : row.sets) cmd += " --set '" + x + "'";
+    for (const auto& x : extra) cmd += " --set '" + x + "'";
+    const std::string label =
+        row.case_name + " (" + row.engine + (row.variant.empty() ? "" : " " + row.variant) + (busy ? ", 1 core busy" : "") + ")";
+    if (!quiet(r)) std::cerr << "bench: " << label << " ..." << std::flush;
+    std::string out;
+    int st = 0;
+    {
+      std::unique_ptr<Competitor> load;
+      if (busy) load = std::make_unique<Competitor>();
       FILE* p = popen(cmd.c_str(), "r");
-      std::string out;
       char buf[4096];
       while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-      const int st = pclose(p);
-      if (st != 0 || out.find('{') == std::string::npos) throw RunError("bench case " + c + " (" + e + ") failed: " + out);
-      rows.push_back(nlohmann::json::parse(out.substr(out.rfind('{'))));
-      if (!quiet(r)) std::cerr << " " << rows.back()["wall_s_per_sim_s"].get<double>() << " wall s per simulated s" << std::endl;
-      write_tables();
+      st = pclose(p);
     }
+    if (st != 0 || out.find('{') == std::string::npos) throw RunError("bench " + label + " failed: " + out);
+    nlohmann::json j = nlohmann::json::parse(out.substr(out.rfind('{')));
+    j["load"] = busy ? "1 core busy" : "idle";
+    if (!j.contains("thread_policy")) j["thread_policy"] = "-";
+    rows.push_back(j);
+    if (!quiet(r)) std::cerr << " " << rows.back()["wall_s_per_sim_s"].get<double>() << " wall s per simulated s" << std::endl;
+    write_tables();
+  }
 
   std::cout << write_tables();
   return 0;

@@ -12,6 +12,7 @@
 #include "engine/dem_walls.h"
 #include "engine/drum_geometry.h"
 #include "engine/neighbor_list.h"
+#include "engine/team_tuner.h"
 #include "util/error.h"
 
 namespace millsim {
@@ -49,7 +50,8 @@ struct DemEngine::Impl {
   std::string dt_rule;
   double skin = 0;
   int threads = 1;  // threads the engine is set to use
-  int team = 1;     // threads the parallel loops run with: 1 for tiny charges (a fork costs more than the work)
+  int team = 1;     // threads the parallel loops run with this step (the tuner's choice; 1 for tiny charges)
+  TeamTuner tuner{1, false};
   Frame frame;
 
   // Particles (index order of the charge). Position, velocity and spin live in the frame; during a step
@@ -135,7 +137,9 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   const DemSettings& d = s.engine.dem;
   dt = DemEngine::checked_dt(s, c, &dt_rule);
   threads = d.threads > 0 ? d.threads : omp_get_max_threads();
-  team = c.particles.size() >= 256 ? threads : 1;
+  // Tiny charges run on one thread (a fork costs more than the work); otherwise the tuner picks per step.
+  tuner = TeamTuner(c.particles.size() >= 256 ? threads : 1, d.thread_policy == "adaptive");
+  team = tuner.team();
 
   // Particles.
   frame.props = make_props(c);
@@ -487,11 +491,14 @@ DemEngine::~DemEngine() = default;
 void DemEngine::step() {
   Impl& m = *impl_;
   const double t0 = m.frame.time_s;
+  m.team = m.tuner.team();
+  m.tuner.start_step();
   // The drum turns at the speed of the step's midpoint (as in the Bullet engine), to the end angle.
   advance_drum(m.frame, m.scene, m.dt);
   m.walls.set_angle(m.frame.drum_angle_rad);
   m.kick_drift();
   m.evaluate(false);
+  m.tuner.end_step();
   m.frame.step += 1;
   m.frame.time_s = t0 + m.dt;
 }
@@ -515,7 +522,8 @@ EngineInfo DemEngine::info() const {
   std::ostringstream o;
   o << "linear spring-dashpot, no attraction; " << m.table.stiffness_rule << "; k_n ball_ball=" << num(bb.kn_N_m)
     << " N/m ball_wall=" << num(bw.kn_N_m) << " N/m; tangential_ratio=" << d.tangential_ratio << " gamma ball_ball=" << num(bb.gamma)
-    << " ball_wall=" << num(bw.gamma) << "; dt_fraction=" << d.dt_fraction << " skin_m=" << num(m.skin) << " threads=" << m.threads;
+    << " ball_wall=" << num(bw.gamma) << "; dt_fraction=" << d.dt_fraction << " skin_m=" << num(m.skin) << " threads=" << m.threads
+    << " thread_policy=" << d.thread_policy;
   i.settings = o.str();
   return i;
 }

@@ -44,7 +44,9 @@ std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool qui
   } else {
     const std::string e = "dem";
     s.push_back({e, "default", 0, {}, true});
-    const std::vector<double> fr = quick ? std::vector<double>{0.2, 0.1} : std::vector<double>{0.2, 0.1, 0.025};
+    // The default is 0.1: one coarser rung (0.2 meets the acceptance on the lab and paper scenes but fails
+    // the stability suite, see README), then finer ones.
+    const std::vector<double> fr = quick ? std::vector<double>{0.2, 0.05} : std::vector<double>{0.2, 0.05, 0.025};
     for (double f : fr) s.push_back({e, "dt_fraction", f, {"engine.dem.dt_fraction=" + fmt("%.9g", f)}, false});
     const std::vector<double> tc = quick ? std::vector<double>{2e-3} : std::vector<double>{4e-3, 2e-3, 5e-4};
     for (double t : tc) s.push_back({e, "contact_time_s", t, {"engine.dem.contact_time_s=" + fmt("%.9g", t)}, false});

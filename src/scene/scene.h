@@ -128,13 +128,14 @@ struct BulletSettings {
 };
 
 struct DemSettings {
-  double contact_time_s = 1e-3;         ///< duration of a ball-ball collision (sets the normal stiffness). s
-  double stiffness_N_m = 0.0;           ///< alternative to contact_time_s: ball-ball normal stiffness (0 = unused). N/m
-  double tangential_ratio = 2.0 / 7.0;  ///< k_t / k_n. 1
-  double dt_fraction = 0.05;            ///< safe time step as a fraction of the shortest contact time. 1
-  bool allow_unstable_dt = false;       ///< run even when dt exceeds the safe fraction (stability studies only)
-  int threads = 0;                      ///< OpenMP threads (0 = all cores)
-  double skin_m = 0.0;                  ///< Verlet-list skin (0 = automatic: 0.25 x smallest radius). m
+  double contact_time_s = 1e-3;            ///< duration of a ball-ball collision (sets the normal stiffness). s
+  double stiffness_N_m = 0.0;              ///< alternative to contact_time_s: ball-ball normal stiffness (0 = unused). N/m
+  double tangential_ratio = 2.0 / 7.0;     ///< k_t / k_n. 1
+  double dt_fraction = 0.1;                ///< safe time step as a fraction of the shortest contact time. 1
+  bool allow_unstable_dt = false;          ///< run even when dt exceeds the safe fraction (stability studies only)
+  int threads = 0;                         ///< OpenMP threads (0 = all cores)
+  std::string thread_policy = "adaptive";  ///< "adaptive": each step on 1 or all threads, whichever is faster now; "fixed": all
+  double skin_m = 0.0;                     ///< Verlet-list skin (0 = automatic: 0.25 x smallest radius). m
 };
 
 struct EngineSpec {

@@ -418,11 +418,14 @@ std::vector<SceneKey> build_keys() {
   add(number(D, "tangential_ratio", 2.0 / 7.0, "1", between(0, 1), "tangential / normal stiffness k_t / k_n",
              MILLSIM_FIELD(engine.dem.tangential_ratio))
           .note("2/7"));
-  add(number(D, "dt_fraction", 0.05, "1", between(1e-4, 0.5), "safe time step as a fraction of the shortest contact time",
+  add(number(D, "dt_fraction", 0.1, "1", between(1e-4, 0.5), "safe time step as a fraction of the shortest contact time",
              MILLSIM_FIELD(engine.dem.dt_fraction)));
   add(boolean(D, "allow_unstable_dt", false, "run even when dt exceeds the safe fraction (stability studies only)",
               MILLSIM_FIELD(engine.dem.allow_unstable_dt)));
   add(integer(D, "threads", 0, "1", between(0, 256), "OpenMP threads", MILLSIM_FIELD(engine.dem.threads)).note("all cores"));
+  add(choice(D, "thread_policy", "adaptive", {"adaptive", "fixed"},
+             "adaptive: each step runs on one thread or all, whichever the engine measures faster now (same result bit for bit); fixed: all",
+             MILLSIM_FIELD(engine.dem.thread_policy)));
   add(number(D, "skin_m", 0.0, "m", at_least(0), "Verlet-list skin", MILLSIM_FIELD(engine.dem.skin_m))
           .note("automatic: 0.25 x smallest radius")
           .limits("<= mill.radius_m / 2"));

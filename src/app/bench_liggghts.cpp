@@ -1,0 +1,93 @@
+#include "app/bench_liggghts.h"
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "charge/charge.h"
+#include "engine/engine.h"
+#include "liggghts/liggghts_case.h"
+#include "util/error.h"
+
+namespace millsim::app {
+
+bool liggghts_available() { return std::system("command -v liggghts >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1") == 0; }
+
+nlohmann::json run_liggghts_case(const std::string& case_name, const Scene& scene, int ranks) {
+  namespace fs = std::filesystem;
+  char tmpl[] = "/tmp/millsim-bench-liggghts-XXXXXX";
+  if (!mkdtemp(tmpl)) throw RunError("bench: cannot create a temporary folder for the LIGGGHTS case");
+  const std::string dir = tmpl;
+  struct Cleanup {
+    std::string d;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(d, ec);
+    }
+  } cleanup{dir};
+
+  const Charge charge = build_charge(scene);
+  // One dump at most (a whole number of steps, about the run's length): the peer is timed, not read back.
+  const double dt = check_engine(scene, charge).dt_s;
+  LiggghtsCaseOptions o;
+  o.ranks = ranks;
+  const double total_s = scene.run.settle_s + scene.run.duration_s;
+  o.dump_every_s = std::max(1.0, std::floor(total_s / dt)) * dt;
+  const LiggghtsCaseInfo info = write_liggghts_case(scene, charge, dir + "/case", o);
+
+  // /usr/bin/time is not a Debian base package: the peak memory of the ranks comes from getrusage of the
+  // children (the largest child's maximum resident set).
+  const std::string cmd = "NP=" + std::to_string(ranks) + " sh '" + dir + "/case/run.sh' >'" + dir + "/stdout.txt' 2>&1";
+  const int st = std::system(cmd.c_str());
+  if (st != 0) {
+    std::ifstream f(dir + "/stdout.txt");
+    std::string tail((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (tail.size() > 2000) tail = tail.substr(tail.size() - 2000);
+    throw RunError("bench: LIGGGHTS on " + std::to_string(ranks) + " ranks failed (exit " + std::to_string(WEXITSTATUS(st)) + "): " + tail);
+  }
+  rusage ru{};
+  getrusage(RUSAGE_CHILDREN, &ru);
+
+  // "Loop time of 12.3 on 2 procs for 19950 steps with 2976 atoms"
+  std::ifstream log(dir + "/case/log.liggghts");
+  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps with ([0-9]+) atoms)");
+  double loop_s = 0;
+  long steps = 0, atoms = 0;
+  for (std::string line; std::getline(log, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, loop)) {
+      loop_s += std::stod(m[1]);
+      steps += std::stol(m[3]);
+      atoms = std::stol(m[4]);
+    }
+  }
+  if (steps == 0 || !(loop_s > 0)) throw RunError("bench: no 'Loop time' line in " + dir + "/case/log.liggghts");
+
+  nlohmann::json j;
+  j["case"] = case_name;
+  j["engine"] = "liggghts";
+  j["precision"] = "float64";
+  j["threads"] = ranks;
+  j["particles"] = atoms;
+  j["balls"] = charge.report.balls;
+  j["coal"] = charge.report.coal;
+  j["dt_s"] = info.dt_s;
+  j["steps"] = steps;
+  j["wall_s"] = loop_s;
+  j["cpu_s"] = loop_s * ranks;
+  j["wall_s_per_sim_s"] = loop_s / (double(steps) * info.dt_s);
+  j["particle_steps_per_s"] = double(steps) * double(atoms) / loop_s;
+  j["peak_rss_MB"] = ru.ru_maxrss / 1024.0;
+  j["state_hash"] = "-";
+  j["escaped"] = 0;
+  return j;
+}
+
+}  // namespace millsim::app
