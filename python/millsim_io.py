@@ -1,0 +1,723 @@
+"""Read the outputs of a millsim run into numpy arrays (stdlib + numpy only).
+
+What it reads (the formats are those of millsim's writers; see docs/python.md):
+
+- particle frames ``frames/frame_NNNNNN.msf`` (src/io/frame_file.cpp): the 8 bytes
+  ``MSFRAME1``, a little-endian uint64 header length, a JSON header, then per
+  particle, array by array: position (3 x f64, m), velocity (3 x f64, m/s),
+  angular velocity (3 x f64, rad/s), radius (f64, m), mass (f64, kg), species
+  (u8: 0 ball, 1 coal). A file is refused exactly where ``millsim render``
+  refuses it: bad magic, a header length that does not fit, a header that is not
+  a JSON object or lacks ``particles``/``step``/``time_s``/``drum_angle_rad``, a
+  particle count that does not match the bytes that follow (truncated or padded),
+  a non-finite position, velocity or angular velocity, a radius outside
+  (0, 1000) m, a mass that is not finite and > 0, a species byte other than 0 or 1;
+- ``summary.json`` in both layouts (docs/summary.md): ``summary_format`` 2 with
+  its ``measurements`` block ``{name: {unit, se, samples}}``, and format 1 (no
+  block), whose standard errors are derived from the fields beside the values as
+  millsim itself does (``Measurements::derive_legacy_errors``);
+- ``manifest.json`` (src/run/runner.cpp);
+- every CSV millsim writes (timeseries.csv, flights.csv, ball_C.csv, profile.csv,
+  shell_impacts.csv, shell_sensor.csv, shell_sensor_map.csv, theory.csv,
+  theory_curve.csv, the study, calibration, convergence, crosscheck, stability
+  and bench tables): ``#`` comment lines are skipped and kept as metadata.
+
+API
+---
+
+``read_frame(path) -> Frame``
+    One ``.msf`` file. A ``Frame`` has ``time_s``, ``step``, ``dt_s``,
+    ``drum_angle_rad``, ``drum_speed_rad_s``, ``drum_torque_Nm``, ``engine``,
+    ``scene``, ``scene_toml``, ``header`` (the whole JSON header), and numpy
+    arrays ``positions`` (n, 3) m, ``velocities`` (n, 3) m/s, ``omega`` (n, 3)
+    rad/s, ``radius`` (n,) m, ``mass`` (n,) kg, ``species`` (n,) uint8 (0 ball,
+    1 coal) and ``ids`` (n,) int64. The file stores no ids: a particle's id is
+    its index in the file, the same index as ``particle`` in flights.csv and
+    ``ball_C`` in summary.json, and the same in every frame of a run.
+    ``Frame.columns()`` gives one row per particle for ``pandas.DataFrame``.
+``iter_frames(path_or_dir) -> Iterator[Frame]``, ``read_frames(path_or_dir) -> list[Frame]``
+    One file, a ``frames/`` directory, or a run directory (its ``frames/``), in
+    file-name order (= time order). A directory without frames gives none.
+``frame_paths(path_or_dir) -> list[Path]``
+    The ``.msf`` files those would read.
+``stack_frames(frames) -> dict``
+    Frames of one run as arrays over time: ``time_s`` (T,), ``step``,
+    ``drum_angle_rad``, ``positions`` (T, n, 3), ``velocities``, ``omega``.
+``read_summary(dir_or_file) -> Summary``
+    A ``dict`` equal to what ``json.load`` gives for summary.json, plus
+    ``.format`` (1 or 2), ``.path`` and ``.measurements``: name ->
+    ``Measurement(name, value, unit, se, samples)`` for every numeric entry
+    (numbers, counts and (y, z) pairs). ``value`` is a float (NaN for ``null``),
+    an int for counts, a numpy array (2,) for pairs; ``se`` is NaN and
+    ``samples`` 0 where the run states none; ``unit`` is None in format 1, which
+    did not record units. ``Summary.value(name)``, ``.se(name)``, ``.unit(name)``,
+    ``.samples(name)`` read one; ``Summary.table()`` gives columns for pandas.
+``read_manifest(dir_or_file) -> dict``
+    manifest.json as ``json.load`` gives it (checked to be a JSON object).
+``read_csv(path) -> CsvTable``
+    A ``dict`` column name -> numpy array, in file order: int64 where every
+    field is an integer, float64 where every field is a number (``nan``, ``inf``
+    and empty fields read as NaN), str otherwise (e.g. ``yes``/``no``,
+    ``wall``/``charge``). ``.columns`` (header order), ``.comments`` (the ``#``
+    lines, without the ``#``), ``.path``, ``.rows``. A row whose field
+    count differs from the header's is refused.
+``load_run(dir) -> Run``
+    A run folder, read lazily: ``.summary``, ``.manifest``, ``.frames`` (list),
+    ``.frame_paths``, ``.tables`` (a mapping CSV stem -> CsvTable, e.g.
+    ``run.tables["timeseries"]``), ``.csv(name)``; each file is read on first use.
+
+Every failure to read a file millsim wrote raises ``MillsimFormatError`` (a
+``ValueError``) whose message starts with the file's path and says what is wrong
+and what is allowed, in millsim's own words; a missing file raises
+``FileNotFoundError``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional, Union
+
+import numpy as np
+
+__all__ = [
+    "MillsimFormatError",
+    "Frame",
+    "read_frame",
+    "iter_frames",
+    "read_frames",
+    "frame_paths",
+    "stack_frames",
+    "Measurement",
+    "Summary",
+    "read_summary",
+    "read_manifest",
+    "CsvTable",
+    "read_csv",
+    "Run",
+    "load_run",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+FRAME_MAGIC = b"MSFRAME1"
+#: Bytes of one particle in a frame file: 11 doubles and one species byte.
+FRAME_BYTES_PER_PARTICLE = 11 * 8 + 1
+_FRAME_ALLOWED = "a .msf file written by millsim run"
+_INT64_MAX = 2**63 - 1
+
+
+class MillsimFormatError(ValueError):
+    """A file millsim wrote cannot be read: the message names the file and what is wrong."""
+
+    def __init__(self, path: PathLike, what: str, line: Optional[int] = None) -> None:
+        self.path = os.fspath(path)
+        self.what = what
+        self.line = line
+        super().__init__(f"{self.path}:{line}: {what}" if line is not None else f"{self.path}: {what}")
+
+
+# --------------------------------------------------------------------------------------------
+# JSON as millsim reads it (nlohmann::json): no NaN/Infinity tokens, booleans are not numbers.
+
+
+def _reject_constant(token: str) -> Any:
+    raise ValueError(f"'{token}' is not JSON (millsim writes an undefined number as null)")
+
+
+def _parse_json(text: str) -> Any:
+    return json.loads(text, parse_constant=_reject_constant)
+
+
+def _type_name(v: Any) -> str:
+    """A JSON value's type in millsim's words (io/json_input.cpp)."""
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return "a boolean"
+    if isinstance(v, int):
+        return "an integer"
+    if isinstance(v, float):
+        return "a number"
+    if isinstance(v, str):
+        return "a string"
+    if isinstance(v, list):
+        return "a list"
+    return "an object"
+
+
+def _wrong_type(path: Path, key: str, v: Any, allowed: str) -> MillsimFormatError:
+    return MillsimFormatError(path, f"{key}: wrong type: got {_type_name(v)}; allowed: {allowed}")
+
+
+def _missing(path: Path, key: str) -> MillsimFormatError:
+    return MillsimFormatError(path, f"{key}: missing; allowed: the file as millsim writes it")
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _is_integer(v: Any) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _load_json_file(path: Path, allowed: str) -> Any:
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise
+    except OSError as e:
+        raise MillsimFormatError(path, f"cannot be read ({e.strerror}); allowed: {allowed}") from e
+    try:
+        return _parse_json(raw.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError) as e:
+        raise MillsimFormatError(path, f"not valid JSON ({e}); allowed: {allowed}") from e
+
+
+def _in_dir(path: PathLike, name: str) -> Path:
+    """`path` itself, or `path/name` when `path` is a directory."""
+    p = Path(path)
+    return p / name if p.is_dir() else p
+
+
+# --------------------------------------------------------------------------------------------
+# Frames
+
+
+@dataclass
+class Frame:
+    """One particle frame (.msf). Arrays are in the file's particle order (= ids)."""
+
+    path: Path
+    step: int
+    time_s: float
+    dt_s: float
+    drum_angle_rad: float
+    drum_speed_rad_s: float
+    drum_torque_Nm: float
+    engine: str
+    scene: str
+    scene_toml: str
+    positions: np.ndarray  # (n, 3) m
+    velocities: np.ndarray  # (n, 3) m/s
+    omega: np.ndarray  # (n, 3) rad/s
+    radius: np.ndarray  # (n,) m
+    mass: np.ndarray  # (n,) kg
+    species: np.ndarray  # (n,) uint8: 0 ball, 1 coal
+    header: dict = field(repr=False, default_factory=dict)
+
+    @property
+    def particles(self) -> int:
+        return int(self.radius.shape[0])
+
+    def __len__(self) -> int:
+        return self.particles
+
+    @property
+    def ids(self) -> np.ndarray:
+        """Particle ids: the index in the file (the same in every frame of a run)."""
+        return np.arange(self.particles, dtype=np.int64)
+
+    @property
+    def balls(self) -> np.ndarray:
+        """Boolean mask of the balls (species 0)."""
+        return self.species == 0
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """One row per particle, for pandas.DataFrame(frame.columns())."""
+        p, v, w = self.positions, self.velocities, self.omega
+        return {
+            "id": self.ids,
+            "species": self.species,
+            "x_m": p[:, 0], "y_m": p[:, 1], "z_m": p[:, 2],
+            "vx_m_s": v[:, 0], "vy_m_s": v[:, 1], "vz_m_s": v[:, 2],
+            "wx_rad_s": w[:, 0], "wy_rad_s": w[:, 1], "wz_rad_s": w[:, 2],
+            "radius_m": self.radius,
+            "mass_kg": self.mass,
+        }
+
+
+def _header_number(path: Path, h: dict, key: str, required: bool, null_ok: bool) -> float:
+    """A header number as millsim's reader takes it (optional ones: 0 when absent, NaN for null)."""
+    if key not in h:
+        if required:
+            raise _missing(path, f"header: {key}")
+        return 0.0
+    v = h[key]
+    if v is None and null_ok:
+        return math.nan
+    if not _is_number(v):
+        raise _wrong_type(path, f"header: {key}", v, "a number")
+    return float(v)
+
+
+def _header_string(path: Path, h: dict, key: str) -> str:
+    v = h.get(key, "")
+    if not isinstance(v, str):
+        raise _wrong_type(path, f"header: {key}", v, "a string")
+    return v
+
+
+def read_frame(path: PathLike) -> Frame:
+    """Reads one .msf frame; raises MillsimFormatError naming the file on a bad or truncated one."""
+    p = Path(path)
+    if not p.is_file():
+        if not p.exists():
+            raise FileNotFoundError(f"{p}: cannot open frame file (no such file); allowed: {_FRAME_ALLOWED}")
+        raise MillsimFormatError(p, f"cannot open frame file (not a regular file); allowed: {_FRAME_ALLOWED}")
+    try:
+        buf = p.read_bytes()
+    except OSError as e:
+        raise MillsimFormatError(p, f"cannot open frame file ({e.strerror}); allowed: {_FRAME_ALLOWED}") from e
+    size = len(buf)
+    if size < 8 or buf[:8] != FRAME_MAGIC:
+        raise MillsimFormatError(p, f"not a millsim frame file (bad magic); allowed: {_FRAME_ALLOWED}")
+    if size < 16:
+        raise MillsimFormatError(
+            p, f"byte 8: header length missing in a file of {size} bytes; allowed: {_FRAME_ALLOWED}")
+    hlen = int.from_bytes(buf[8:16], "little")
+    if hlen > size - 16 or hlen > (1 << 28):
+        raise MillsimFormatError(
+            p, f"byte 8: header length {hlen} does not fit the file of {size} bytes; allowed: {_FRAME_ALLOWED}")
+    try:
+        h = _parse_json(buf[16:16 + hlen].decode("utf-8"))
+    except (UnicodeDecodeError, ValueError) as e:
+        raise MillsimFormatError(p, f"byte 16: bad frame header ({e}); allowed: {_FRAME_ALLOWED}") from e
+    if not isinstance(h, dict):
+        raise _wrong_type(p, "header: (top level)", h, "an object")
+
+    if "particles" not in h:
+        raise _missing(p, "header: particles")
+    n = h["particles"]
+    if not _is_integer(n):
+        raise _wrong_type(p, "header: particles", n, "a non-negative integer")
+    if not 0 <= n <= (1 << 40):
+        what = "negative" if n < 0 else "out of range"
+        raise MillsimFormatError(p, f"header: particles: {n} is {what}; allowed: 0 to {1 << 40}")
+    data_bytes = size - 16 - hlen
+    if n * FRAME_BYTES_PER_PARTICLE != data_bytes:
+        raise MillsimFormatError(
+            p, f"header: particles: {n} particles need {n * FRAME_BYTES_PER_PARTICLE} bytes of data, the file holds "
+               f"{data_bytes}; allowed: {_FRAME_ALLOWED}")
+    if "step" not in h:
+        raise _missing(p, "header: step")
+    step = h["step"]
+    if not _is_integer(step):
+        raise _wrong_type(p, "header: step", step, "an integer")
+    if not 0 <= step <= _INT64_MAX:
+        raise MillsimFormatError(p, f"header: step: {step} is out of range; allowed: 0 to {_INT64_MAX}")
+    time_s = _header_number(p, h, "time_s", required=True, null_ok=False)
+    drum_angle = _header_number(p, h, "drum_angle_rad", required=True, null_ok=False)
+    if not (math.isfinite(time_s) and math.isfinite(drum_angle)):
+        raise MillsimFormatError(
+            p, "header: (top level): time_s or drum_angle_rad is not finite; allowed: finite numbers")
+
+    start = 16 + hlen
+    f8 = np.dtype("<f8")
+
+    def doubles(offset: int, count: int) -> np.ndarray:
+        return np.frombuffer(buf, dtype=f8, count=count, offset=start + offset).astype(np.float64)
+
+    positions = doubles(0, 3 * n).reshape(n, 3)
+    velocities = doubles(24 * n, 3 * n).reshape(n, 3)
+    omega = doubles(48 * n, 3 * n).reshape(n, 3)
+    radius_at, mass_at = 72 * n, 80 * n
+    radius = doubles(radius_at, n)
+    mass = doubles(mass_at, n)
+    species = np.frombuffer(buf, dtype=np.uint8, count=n, offset=start + 88 * n).copy()
+
+    finite = np.isfinite(positions).all(axis=1) & np.isfinite(velocities).all(axis=1) & np.isfinite(omega).all(axis=1)
+    if not finite.all():
+        i = int(np.argmin(finite))
+        raise MillsimFormatError(p, f"particle {i}: a position or velocity is not finite; allowed: {_FRAME_ALLOWED}")
+    bad = ~((radius > 0) & (radius < 1e3))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise MillsimFormatError(
+            p, f"byte {start + radius_at + 8 * i}: particle {i}: radius {radius[i]:f} m; allowed: 0 < radius < 1000 m")
+    bad = ~((mass > 0) & np.isfinite(mass))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise MillsimFormatError(
+            p, f"byte {start + mass_at + 8 * i}: particle {i}: mass {mass[i]:f} kg; allowed: a finite mass > 0 kg")
+    bad = species > 1
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise MillsimFormatError(
+            p, f"byte {start + 88 * n + i}: particle {i}: bad species {int(species[i])}; allowed: 0 (ball) or 1 (coal)")
+
+    return Frame(
+        path=p,
+        step=int(step),
+        time_s=time_s,
+        dt_s=_header_number(p, h, "dt_s", required=False, null_ok=True),
+        drum_angle_rad=drum_angle,
+        drum_speed_rad_s=_header_number(p, h, "drum_speed_rad_s", required=False, null_ok=True),
+        drum_torque_Nm=_header_number(p, h, "drum_torque_Nm", required=False, null_ok=True),
+        engine=_header_string(p, h, "engine"),
+        scene=_header_string(p, h, "scene"),
+        scene_toml=_header_string(p, h, "scene_toml"),
+        positions=positions,
+        velocities=velocities,
+        omega=omega,
+        radius=radius,
+        mass=mass,
+        species=species,
+        header=h,
+    )
+
+
+def frame_paths(path_or_dir: PathLike) -> list[Path]:
+    """The .msf files of a file, a frames directory or a run directory, in name (= time) order."""
+    p = Path(path_or_dir)
+    if not p.exists():
+        raise FileNotFoundError(
+            f"{p}: no such file or directory; allowed: a .msf file, a frames directory or a run directory")
+    if p.is_file():
+        return [p]
+    d = p / "frames" if (p / "frames").is_dir() else p
+    return sorted(q for q in d.glob("*.msf") if q.is_file())
+
+
+def iter_frames(path_or_dir: PathLike) -> Iterator[Frame]:
+    """Reads the frames one by one (see frame_paths for what is read)."""
+    for q in frame_paths(path_or_dir):
+        yield read_frame(q)
+
+
+def read_frames(path_or_dir: PathLike) -> list[Frame]:
+    """All frames of a file, a frames directory or a run directory, in time order."""
+    return list(iter_frames(path_or_dir))
+
+
+def stack_frames(frames: list[Frame]) -> dict[str, np.ndarray]:
+    """Frames of one run as arrays over time (T frames of n particles each)."""
+    if not frames:
+        raise ValueError("stack_frames: no frames")
+    n = frames[0].particles
+    for f in frames:
+        if f.particles != n:
+            raise MillsimFormatError(f.path, f"{f.particles} particles; allowed: {n}, as in {frames[0].path}")
+    return {
+        "time_s": np.array([f.time_s for f in frames]),
+        "step": np.array([f.step for f in frames], dtype=np.int64),
+        "drum_angle_rad": np.array([f.drum_angle_rad for f in frames]),
+        "positions": np.stack([f.positions for f in frames]),
+        "velocities": np.stack([f.velocities for f in frames]),
+        "omega": np.stack([f.omega for f in frames]),
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# summary.json and manifest.json
+
+_SUMMARY_ALLOWED = "a summary.json written by millsim run"
+_MEDIAN_SE_PER_IQR = 1.2533141373155 / 1.3489795003921  # util/stats.h kMedianSePerIqr
+
+
+@dataclass
+class Measurement:
+    """One numeric entry of summary.json, with its unit, standard error and samples."""
+
+    name: str
+    value: Any  # float (NaN for null), int for counts, np.ndarray (y, z) for pairs
+    unit: Optional[str]  # None in summary_format 1
+    se: float = math.nan  # same unit as value; NaN: none stated
+    samples: int = 0  # 0: not stated
+
+
+class Summary(dict):
+    """summary.json: the dict json.load gives, plus .format, .path and .measurements."""
+
+    def __init__(self, doc: dict, path: Path) -> None:
+        super().__init__(doc)
+        self.path = path
+        self.format: int = 1
+        self.measurements: dict[str, Measurement] = {}
+
+    def value(self, name: str) -> Any:
+        """The value of a numeric entry (NaN for null); a KeyError when the run did not publish it."""
+        return self.measurements[name].value
+
+    def se(self, name: str) -> float:
+        m = self.measurements.get(name)
+        return m.se if m else math.nan
+
+    def samples(self, name: str) -> int:
+        m = self.measurements.get(name)
+        return m.samples if m else 0
+
+    def unit(self, name: str) -> Optional[str]:
+        m = self.measurements.get(name)
+        return m.unit if m else None
+
+    def table(self) -> dict[str, list]:
+        """The numeric entries as columns (pairs as two rows name[y], name[z]), for pandas.DataFrame."""
+        cols: dict[str, list] = {"name": [], "value": [], "unit": [], "se": [], "samples": []}
+        for m in self.measurements.values():
+            values = [(m.name, m.value)] if not isinstance(m.value, np.ndarray) else \
+                [(m.name + "[y]", m.value[0]), (m.name + "[z]", m.value[1])]
+            for name, v in values:
+                cols["name"].append(name)
+                cols["value"].append(float(v))
+                cols["unit"].append(m.unit)
+                cols["se"].append(m.se)
+                cols["samples"].append(m.samples)
+        return cols
+
+
+def _numeric_value(path: Path, key: str, v: Any) -> Any:
+    """A numeric summary value, or None when `v` is not one (text, flag, counts)."""
+    if v is None:
+        return math.nan
+    if _is_integer(v):
+        return int(v)
+    if _is_number(v):
+        return float(v)
+    if isinstance(v, list):
+        if len(v) != 2 or not all(x is None or _is_number(x) for x in v):
+            raise MillsimFormatError(path, f"{key}: a list of {len(v)} values; allowed: a list of two numbers (y, z)")
+        return np.array([math.nan if x is None else float(x) for x in v])
+    return None
+
+
+def _derive_legacy_errors(s: Summary) -> None:
+    """summary_format 1 kept the errors beside the values (as Measurements::derive_legacy_errors reads them)."""
+    def number(name: str) -> float:
+        v = s.get(name)
+        return float(v) if _is_number(v) else math.nan
+
+    def count(name: str) -> int:
+        v = s.get(name)
+        return int(v) if _is_integer(v) else 0
+
+    def put(name: str, se: float, n: int) -> None:
+        m = s.measurements.get(name)
+        if m is not None:
+            m.se, m.samples = se, n
+
+    def median_se(iqr: float, n: int) -> float:
+        return _MEDIAN_SE_PER_IQR * iqr / math.sqrt(n) if n >= 1 and math.isfinite(iqr) else math.nan
+
+    all_flights = count("flights")
+    landing = count("flights_landing") if "flights_landing" in s else all_flights
+    put("theta_B_median_deg", median_se(number("theta_B_iqr_deg"), landing), landing)
+    put("impact_speed_median_m_s", median_se(number("impact_speed_iqr_m_s"), landing), landing)
+    put("detach_theta_median_deg", median_se(number("detach_theta_iqr_deg"), all_flights), all_flights)
+    wpm, wpm_se, blocks = number("power_W_per_m"), number("power_W_per_m_stderr"), count("power_blocks")
+    put("power_W_per_m", wpm_se, blocks)
+    put("power_kW_full_mill", wpm_se * number("power_kW_full_mill") / wpm if wpm != 0 else math.nan, blocks)
+    peak_blocks = count("theta_peak_blocks")
+    for p in ("shell", "charge", "sensor"):
+        put(f"theta_peak_{p}_deg", number(f"theta_peak_{p}_se_deg"), 0 if p == "sensor" else peak_blocks)
+
+
+def read_summary(dir_or_file: PathLike) -> Summary:
+    """summary.json of a run directory (or the file itself), in either layout (summary_format 1 or 2)."""
+    path = _in_dir(dir_or_file, "summary.json")
+    doc = _load_json_file(path, _SUMMARY_ALLOWED)
+    if not isinstance(doc, dict):
+        raise _wrong_type(path, "(top level)", doc, "an object")
+    s = Summary(doc, path)
+    fmt = doc.get("summary_format", 1)
+    if not _is_integer(fmt):
+        raise _wrong_type(path, "summary_format", fmt, "an integer")
+    if not 1 <= fmt <= 1000:
+        raise MillsimFormatError(path, f"summary_format: {fmt} is out of range; allowed: 1 to 1000")
+    meta = doc.get("measurements")
+    if meta is not None and not isinstance(meta, dict):
+        raise _wrong_type(path, "measurements", meta, "an object")
+    s.format = int(fmt) if "summary_format" in doc else (2 if meta is not None else 1)
+
+    if meta is None:  # format 1: every numeric top-level entry, no units
+        for key, v in doc.items():
+            if key == "summary_format":
+                continue
+            value = _numeric_value(path, key, v)
+            if value is not None:
+                s.measurements[key] = Measurement(key, value, None)
+        _derive_legacy_errors(s)
+        return s
+
+    for key, m in meta.items():
+        where = f"measurements.{key}"
+        if not isinstance(m, dict):
+            raise _wrong_type(path, where, m, "an object {unit, se, samples}")
+        if key not in doc:
+            raise MillsimFormatError(
+                path, f"{where}: no value '{key}' at the top level; allowed: the measurement of an entry")
+        value = _numeric_value(path, key, doc[key])
+        if value is None:
+            raise _wrong_type(path, key, doc[key], "a number, null or a list of two numbers (y, z)")
+        unit = m.get("unit")
+        if unit is not None and not isinstance(unit, str):
+            raise _wrong_type(path, f"{where}.unit", unit, "a string")
+        se = m.get("se")
+        if se is not None and not _is_number(se):
+            raise _wrong_type(path, f"{where}.se", se, "a number or null")
+        samples = m.get("samples", 0)
+        if not _is_integer(samples):
+            raise _wrong_type(path, f"{where}.samples", samples, "an integer")
+        if samples < 0:
+            raise MillsimFormatError(path, f"{where}.samples: {samples} is negative; allowed: 0 or more")
+        s.measurements[key] = Measurement(key, value, unit, math.nan if se is None else float(se), int(samples))
+    return s
+
+
+def read_manifest(dir_or_file: PathLike) -> dict:
+    """manifest.json of a run directory (or the file itself), as json.load gives it."""
+    path = _in_dir(dir_or_file, "manifest.json")
+    doc = _load_json_file(path, "a manifest.json written by millsim run")
+    if not isinstance(doc, dict):
+        raise _wrong_type(path, "(top level)", doc, "an object")
+    return doc
+
+
+# --------------------------------------------------------------------------------------------
+# CSV
+
+
+class CsvTable(dict):
+    """A CSV as columns: name -> numpy array (dict order = header order), with its # comment lines."""
+
+    def __init__(self, path: Path, columns: list[str], data: dict[str, np.ndarray], comments: list[str]) -> None:
+        super().__init__(data)
+        self.path = path
+        self.columns = columns
+        self.comments = comments
+
+    @property
+    def rows(self) -> int:
+        """Rows (len() of the table is its number of columns, as for any dict)."""
+        return int(next(iter(self.values())).shape[0]) if self.columns else 0
+
+
+def _column_array(values: list[str]) -> np.ndarray:
+    """int64 where every field is an integer, float64 where every field is a number, str otherwise."""
+    if not values:
+        return np.zeros(0, dtype=np.float64)
+    try:
+        return np.array([int(v) for v in values], dtype=np.int64)
+    except (ValueError, OverflowError):
+        pass
+    try:
+        return np.array([float(v) if v.strip() else math.nan for v in values], dtype=np.float64)
+    except ValueError:
+        return np.array(values, dtype=str)
+
+
+def read_csv(path: PathLike) -> CsvTable:
+    """A CSV millsim wrote: '#' lines are comments (kept in .comments), the first other line the header."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise
+    except (OSError, UnicodeDecodeError) as e:
+        raise MillsimFormatError(p, f"cannot be read ({e}); allowed: a CSV written by millsim") from e
+    comments: list[str] = []
+    lines: list[tuple[int, str]] = []
+    for no, line in enumerate(text.splitlines(), start=1):
+        if line.startswith("#"):
+            comments.append(line[1:].strip())
+        elif line.strip():
+            lines.append((no, line))
+    if not lines:
+        raise MillsimFormatError(p, "no header line; allowed: a CSV written by millsim (a header, then rows)")
+    parsed = csv.reader([line for _, line in lines], strict=True)
+    try:
+        rows = list(parsed)
+    except csv.Error as e:
+        raise MillsimFormatError(p, f"{e}; allowed: a CSV written by millsim", lines[parsed.line_num - 1][0]) from e
+    header = [h.strip() for h in rows[0]]
+    if len(set(header)) != len(header) or any(not h for h in header):
+        raise MillsimFormatError(
+            p, f"header {','.join(header)}: an empty or repeated column name; allowed: one name per column",
+            lines[0][0])
+    for (no, _), row in zip(lines[1:], rows[1:]):
+        if len(row) != len(header):
+            raise MillsimFormatError(p, f"{len(row)} fields; allowed: {len(header)} (one per header column)", no)
+    body = rows[1:]
+    data = {name: _column_array([r[i] for r in body]) for i, name in enumerate(header)}
+    return CsvTable(p, header, data, comments)
+
+
+# --------------------------------------------------------------------------------------------
+# A run folder
+
+
+class _LazyTables(Mapping):
+    """CSV stem -> CsvTable, each read on first use."""
+
+    def __init__(self, paths: dict[str, Path]) -> None:
+        self._paths = paths
+        self._cache: dict[str, CsvTable] = {}
+
+    def __getitem__(self, name: str) -> CsvTable:
+        if name not in self._cache:
+            if name not in self._paths:
+                raise KeyError(f"{name}: no {name}.csv; this run has: {', '.join(self._paths) or 'no CSV'}")
+            self._cache[name] = read_csv(self._paths[name])
+        return self._cache[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._paths)
+
+    def __len__(self) -> int:
+        return len(self._paths)
+
+    def path(self, name: str) -> Path:
+        return self._paths[name]
+
+
+class Run:
+    """The outputs of one run folder (millsim run --out DIR), each read on first use."""
+
+    def __init__(self, directory: PathLike) -> None:
+        self.path = Path(directory)
+        if not self.path.is_dir():
+            raise FileNotFoundError(f"{self.path}: not a directory; allowed: the --out directory of millsim run")
+        self.tables = _LazyTables({q.stem: q for q in sorted(self.path.glob("*.csv")) if q.is_file()})
+        self._summary: Optional[Summary] = None
+        self._manifest: Optional[dict] = None
+        self._frames: Optional[list[Frame]] = None
+
+    @property
+    def summary(self) -> Summary:
+        if self._summary is None:
+            self._summary = read_summary(self.path)
+        return self._summary
+
+    @property
+    def manifest(self) -> dict:
+        if self._manifest is None:
+            self._manifest = read_manifest(self.path)
+        return self._manifest
+
+    @property
+    def frame_paths(self) -> list[Path]:
+        return frame_paths(self.path / "frames") if (self.path / "frames").is_dir() else []
+
+    @property
+    def frames(self) -> list[Frame]:
+        if self._frames is None:
+            self._frames = [read_frame(q) for q in self.frame_paths]
+        return self._frames
+
+    def csv(self, name: str) -> CsvTable:
+        """A CSV of the run by stem or file name ('timeseries' or 'timeseries.csv')."""
+        return self.tables[name[:-4] if name.endswith(".csv") else name]
+
+    def __repr__(self) -> str:
+        return f"Run({str(self.path)!r}: {len(self.frame_paths)} frames, CSVs {', '.join(self.tables) or 'none'})"
+
+
+def load_run(directory: PathLike) -> Run:
+    """A run folder's outputs, read lazily (see Run)."""
+    return Run(directory)
