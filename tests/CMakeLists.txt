@@ -34,3 +34,32 @@ foreach(suite ${MILLSIM_VALIDATION_SUITES})
   add_test(NAME ${suite} COMMAND millsim_tests --test-suite=${suite} --no-version)
   set_tests_properties(${suite} PROPERTIES LABELS "validation" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
+
+# python_io: python/millsim_io.py read on a real run's output (tests/python/test_millsim_io.py). The
+# interpreter is the first python3 that imports numpy (PATH's, then Debian's /usr/bin/python3, where
+# python3-numpy installs); -DMILLSIM_PYTHON3=PATH chooses one. Without numpy the script exits 77 and
+# without any python3 the test exits 77: ctest reports it skipped, not failed.
+if(NOT MILLSIM_PYTHON3)
+  find_program(MILLSIM_PATH_PYTHON3 NAMES python3)
+  set(MILLSIM_PYTHON3_CANDIDATES ${MILLSIM_PATH_PYTHON3} /usr/bin/python3)
+  set(MILLSIM_PYTHON3 "")
+  foreach(candidate ${MILLSIM_PYTHON3_CANDIDATES})
+    if(candidate AND EXISTS "${candidate}")
+      if(NOT MILLSIM_PYTHON3)
+        set(MILLSIM_PYTHON3 "${candidate}")  # without numpy: the test skips
+      endif()
+      execute_process(COMMAND "${candidate}" -c "import numpy" RESULT_VARIABLE numpy_missing OUTPUT_QUIET ERROR_QUIET)
+      if(numpy_missing EQUAL 0)
+        set(MILLSIM_PYTHON3 "${candidate}")
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+if(MILLSIM_PYTHON3)
+  add_test(NAME python_io COMMAND "${MILLSIM_PYTHON3}" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_millsim_io.py --millsim $<TARGET_FILE:millsim>)
+  set_tests_properties(python_io PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+else()
+  add_test(NAME python_io COMMAND sh -c "echo 'SKIP: no python3 found'; exit 77")
+endif()
+set_tests_properties(python_io PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77 TIMEOUT 600 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,402 @@
+"""python/millsim_io.py on the outputs of a real (short) millsim run.
+
+Usage: python3 tests/python/test_millsim_io.py [--millsim PATH] [unittest options]
+The millsim binary is --millsim PATH, else $MILLSIM_BINARY, else build/millsim. Exits 77 (ctest's
+SKIP_RETURN_CODE) when numpy cannot be imported by this interpreter.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "python"))
+sys.dont_write_bytecode = True
+
+try:
+    import numpy as np
+except ImportError:
+    print(f"SKIP: numpy cannot be imported by {sys.executable} (Debian: apt-get install python3-numpy)")
+    sys.exit(77)
+
+import millsim_io as mio  # noqa: E402
+
+MILLSIM = os.environ.get("MILLSIM_BINARY", str(REPO / "build" / "millsim"))
+
+# A short run of the lab mill (~290 balls, Bullet) with every observer that writes a file: 0.2 s of
+# settling and 1 s of rotation, 0.7 s of it in the statistics window (~50 flights), a frame every
+# 0.05 s. About 5 s of wall time.
+SETTLE_S, STARTUP_S, DURATION_S = 0.2, 0.3, 1.0
+FRAMES_EVERY_S, TIMESERIES_EVERY_S = 0.05, 0.01
+SETS = [
+    f"run.settle_s={SETTLE_S}", f"run.startup_s={STARTUP_S}", "run.spinup_s=0.1", f"run.duration_s={DURATION_S}",
+    f"outputs.frames_every_s={FRAMES_EVERY_S}", f"outputs.timeseries_every_s={TIMESERIES_EVERY_S}", "outputs.vtk=true",
+    "outputs.tracker=true", "outputs.profile=true", "outputs.shell_impacts=true", "outputs.shell_sensor=true",
+]
+
+
+def run_millsim(args: list[str], what: str) -> None:
+    p = subprocess.run([MILLSIM, *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+    if p.returncode != 0:
+        raise RuntimeError(f"{what}: millsim {' '.join(args)} exited {p.returncode}:\n{p.stdout[-3000:]}")
+
+
+def scene_number(toml_text: str, section: str, key: str) -> float:
+    """A number of the resolved scene (tomllib where there is one, else the line `key = value` of its section)."""
+    try:
+        import tomllib
+        node = tomllib.loads(toml_text)
+        for part in section.split("."):
+            node = node[part]
+        return float(node[key])
+    except ImportError:
+        block = re.search(r"^\[" + re.escape(section) + r"\]\s*$(.*?)(?=^\[|\Z)", toml_text, re.M | re.S)
+        m = re.search(r"^\s*" + re.escape(key) + r"\s*=\s*([-+0-9.eE]+)", block.group(1) if block else "", re.M)
+        if not m:
+            raise KeyError(f"{section}.{key} not in the resolved scene")
+        return float(m.group(1))
+
+
+def raw_rows(path: Path) -> tuple[list[str], list[str]]:
+    """The comment lines and the other non-empty lines of a CSV, as plain text."""
+    lines = path.read_text().splitlines()
+    return [x for x in lines if x.startswith("#")], [x for x in lines if x.strip() and not x.startswith("#")]
+
+
+class MillsimRunOutputs(unittest.TestCase):
+    tmp: Path
+    run_dir: Path
+    out: mio.Run
+
+    @classmethod
+    def setUpClass(cls) -> None:
+        if not os.access(MILLSIM, os.X_OK):
+            raise RuntimeError(f"{MILLSIM}: no millsim executable; pass --millsim PATH or set MILLSIM_BINARY")
+        cls.tmp = Path(tempfile.mkdtemp(prefix="millsim_pyio_"))
+        cls.run_dir = cls.tmp / "run"
+        args = ["run", str(REPO / "scenes/lab/lab_mill.toml"), "--out", str(cls.run_dir), "--quiet"]
+        for s in SETS:
+            args += ["--set", s]
+        run_millsim(args, "the test run")
+        scene = str(REPO / "scenes/lab/lab_mill.toml")
+        run_millsim(["theory", scene, "--fill", "0,5,10", "--out", str(cls.tmp / "theory")], "the theory table")
+        cls.out = mio.load_run(cls.run_dir)
+
+    @classmethod
+    def tearDownClass(cls) -> None:
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    # --- summary.json and manifest.json ---
+
+    def test_summary_is_json_load(self) -> None:
+        raw = json.loads((self.run_dir / "summary.json").read_text())
+        s = self.out.summary
+        self.assertEqual(dict(s), raw)
+        self.assertEqual(s.format, 2)
+        self.assertEqual(s["summary_format"], 2)
+        self.assertEqual(set(s.measurements), set(raw["measurements"]))
+        for name, meta in raw["measurements"].items():
+            m = s.measurements[name]
+            self.assertEqual(m.unit, meta["unit"], name)
+            self.assertTrue(math.isnan(m.se) if "se" not in meta else m.se == meta["se"], name)
+            self.assertEqual(m.samples, meta.get("samples", 0), name)
+            v = raw[name]
+            if isinstance(v, list):
+                np.testing.assert_array_equal(m.value, [math.nan if x is None else x for x in v])
+            elif v is None:
+                self.assertTrue(math.isnan(m.value), name)
+            else:
+                self.assertEqual(m.value, v, name)
+        self.assertEqual(s.unit("power_W_per_m"), "W/m")
+        self.assertEqual(s.value("particles"), raw["particles"])
+        table = s.table()
+        self.assertEqual(len({len(c) for c in table.values()}), 1)
+        self.assertFalse(raw["failed"], raw.get("failure"))
+
+    def test_summary_format_1(self) -> None:
+        # The same run as a format-1 summary: no units, the errors derived from the fields beside the values.
+        raw = json.loads((self.run_dir / "summary.json").read_text())
+        old = {k: v for k, v in raw.items() if k not in ("summary_format", "measurements")}
+        old.update({"power_W_per_m_stderr": 12.5, "power_blocks": 3, "theta_B_iqr_deg": 20.0, "flights": 9,
+                    "flights_landing": 4, "theta_B_median_deg": 300.0})
+        path = self.tmp / "summary_v1.json"
+        path.write_text(json.dumps(old))
+        s = mio.read_summary(path)
+        self.assertEqual(s.format, 1)
+        self.assertEqual(dict(s), old)
+        self.assertIsNone(s.unit("power_W_per_m"))
+        self.assertEqual(s.se("power_W_per_m"), 12.5)
+        self.assertEqual(s.samples("power_W_per_m"), 3)
+        # A median's standard error: 1.2533 sigma / sqrt(n), sigma = IQR / 1.349.
+        median_se = 1.2533141373155 * (20.0 / 1.3489795003921) / math.sqrt(4)
+        self.assertAlmostEqual(s.se("theta_B_median_deg"), median_se, places=12)
+        self.assertEqual(s.samples("theta_B_median_deg"), 4)
+        self.assertNotIn("scene", s.measurements)  # text entries are values only
+
+    def test_summary_refused(self) -> None:
+        for name, text, what in [("notjson.json", "{", "not valid JSON"), ("list.json", "[1]", "wrong type"),
+                                 ("nan.json", '{"summary_format": 2, "x": NaN, "measurements": {}}', "not valid JSON"),
+                                 ("se.json",
+                                  '{"summary_format": 2, "x": 1, "measurements": {"x": {"unit": "m", "se": "a"}}}',
+                                  "measurements.x.se: wrong type: got a string")]:
+            path = self.tmp / name
+            path.write_text(text)
+            with self.assertRaises(mio.MillsimFormatError) as cm:
+                mio.read_summary(path)
+            self.assertIn(str(path), str(cm.exception))
+            self.assertIn(what, str(cm.exception))
+
+    def test_manifest(self) -> None:
+        raw = json.loads((self.run_dir / "manifest.json").read_text())
+        m = self.out.manifest
+        self.assertEqual(m, raw)
+        self.assertEqual(m["engine"]["name"], self.out.summary["engine"])
+        self.assertEqual(m["charge"]["balls"], self.out.summary["balls"])
+        self.assertEqual(mio.read_manifest(self.run_dir / "manifest.json"), raw)
+
+    # --- frames ---
+
+    def test_frames_match_the_run(self) -> None:
+        s = self.out.summary
+        frames = self.out.frames
+        self.assertEqual(len(frames), s["frames_written"])
+        self.assertEqual([f.path for f in frames], mio.frame_paths(self.run_dir))
+        self.assertEqual(len(mio.read_frames(self.run_dir / "frames")), len(frames))
+        dt = s["dt_s"]
+        t_end = s["simulated_s"] - SETTLE_S  # the time of the run's last step
+        self.assertAlmostEqual(t_end, DURATION_S, delta=2 * dt)
+        # One frame at (the first step at or after) every multiple of frames_every_s from -settle_s on.
+        first = math.ceil(-SETTLE_S / FRAMES_EVERY_S - 1e-9) * FRAMES_EVERY_S
+        for i, f in enumerate(frames):
+            tick = first + i * FRAMES_EVERY_S
+            self.assertGreaterEqual(f.time_s, tick - 1e-9, f.path)
+            self.assertLess(f.time_s, tick + dt + 1e-9, f.path)
+            self.assertAlmostEqual(f.dt_s, dt, delta=1e-15)
+        # ... and every tick up to the run's last step has its frame.
+        ticks = [t for t in first + FRAMES_EVERY_S * np.arange(100) if t <= t_end + 1e-12]
+        self.assertEqual(len(frames), len(ticks))
+        steps = [f.step for f in frames]
+        self.assertEqual(steps, sorted(set(steps)))
+        self.assertLessEqual(steps[-1], s["steps"])
+
+    def test_frame_contents(self) -> None:
+        s, m = self.out.summary, self.out.manifest
+        R = scene_number(m["resolved_scene_toml"], "mill", "diameter_m") / 2
+        staves = scene_number(m["resolved_scene_toml"], "mill", "shell_staves")
+        corner = R / math.cos(math.pi / staves) if staves > 0 else R  # the flat staves touch R at their centres
+        overlap = s["max_overlap_rel"]  # the largest overlap of the run, as a fraction of the radius
+        half = s["slice_length_m"] / 2
+        omega = None
+        for f in self.out.frames:
+            n = s["particles"]
+            self.assertEqual(f.particles, n)
+            self.assertEqual(f.positions.shape, (n, 3))
+            self.assertEqual(f.velocities.shape, (n, 3))
+            self.assertEqual(f.omega.shape, (n, 3))
+            self.assertEqual(f.positions.dtype, np.float64)
+            np.testing.assert_array_equal(f.ids, np.arange(n))
+            self.assertEqual(int(np.count_nonzero(f.species == 0)), s["balls"])
+            self.assertEqual(int(np.count_nonzero(f.species == 1)), s["coal"])
+            self.assertEqual(f.engine, s["engine"])
+            self.assertEqual(f.scene, s["scene"])
+            self.assertEqual(f.scene_toml, m["resolved_scene_toml"])
+            r = np.hypot(f.positions[:, 1], f.positions[:, 2])
+            # Every particle inside the shell (as far as the run's largest overlap allows) and the slice.
+            self.assertTrue(np.all(r + (1 - overlap) * f.radius <= corner + 1e-9), f"{f.path}: a particle in the shell")
+            self.assertTrue(np.all(r < R), f"{f.path}: a particle centre outside the drum radius {R} m: {r.max()} m")
+            self.assertAlmostEqual(f.time_s, f.step * s["dt_s"] - SETTLE_S, delta=1e-9)
+            self.assertTrue(np.all(np.abs(f.positions[:, 0]) <= half + 1e-9), f.path)
+            self.assertTrue(np.all((f.radius >= 0.01 - 1e-12) & (f.radius <= 0.015 + 1e-12)), f.path)
+            np.testing.assert_allclose(f.mass, 7800 * 4 / 3 * np.pi * f.radius**3, rtol=1e-9)
+            self.assertEqual(f.drum_angle_rad == 0.0, f.time_s <= 0.0, f.path)
+            omega = f.drum_speed_rad_s
+        self.assertGreater(omega, 0)
+        st = mio.stack_frames(self.out.frames)
+        self.assertEqual(st["positions"].shape, (len(self.out.frames), s["particles"], 3))
+        cols = self.out.frames[0].columns()
+        self.assertEqual({len(c) for c in cols.values()}, {s["particles"]})
+
+    def test_frames_match_vtk_and_ball_c(self) -> None:
+        # Two other writers of the same particles: the VTK beside each frame, and ball C's track.
+        f = self.out.frames[-1]
+        vtk = f.path.with_suffix(".vtk").read_text().split("\n")
+        start = next(i for i, line in enumerate(vtk) if line.startswith("POINTS "))
+        pts = np.array([[float(x) for x in line.split()] for line in vtk[start + 1:start + 1 + f.particles]])
+        np.testing.assert_allclose(pts, f.positions, rtol=1e-6, atol=1e-9)
+        c = self.out.summary["ball_C"]
+        self.assertGreaterEqual(c, 0)
+        track = self.out.tables["ball_C"]
+        row = int(np.argmin(np.abs(track["t_s"] - f.time_s)))
+        self.assertAlmostEqual(track["t_s"][row], f.time_s, delta=1e-5)
+        got = [track["x_m"][row], track["y_m"][row], track["z_m"][row]]
+        np.testing.assert_allclose(got, f.positions[c], atol=1e-5)
+
+    def test_corrupt_frames_are_refused(self) -> None:
+        good = self.out.frames[0].path.read_bytes()
+        hlen = struct.unpack_from("<Q", good, 8)[0]
+        n = self.out.summary["particles"]
+        data = 16 + hlen
+
+        def patched(offset: int, raw: bytes) -> bytes:
+            return good[:offset] + raw + good[offset + len(raw):]
+
+        cases = {
+            "truncated": (good[:-1], "particles need"),
+            "truncated_header": (good[:16 + hlen // 2], "does not fit the file"),
+            "padded": (good + b"\0", "particles need"),
+            "empty": (b"", "bad magic"),
+            "magic": (b"MSFRAME2" + good[8:], "bad magic"),
+            "header_length": (patched(8, struct.pack("<Q", 1 << 40)), "header length"),
+            "header_json": (patched(16, b"#"), "bad frame header"),
+            "nan_position": (patched(data + 8 * 5, struct.pack("<d", math.nan)),
+                             "particle 1: a position or velocity is not finite"),
+            "radius": (patched(data + 72 * n + 8 * 2, struct.pack("<d", -0.01)), "particle 2: radius"),
+            "mass": (patched(data + 80 * n, struct.pack("<d", math.inf)), "particle 0: mass"),
+            "species": (patched(data + 88 * n + 3, b"\x07"), "particle 3: bad species 7"),
+        }
+        # millsim's own reader (millsim render reads every frame before it draws) refuses the same files.
+        good_path = self.tmp / "good.msf"
+        good_path.write_bytes(good)
+        render = self.render(good_path)
+        cpp = render is not None and render.returncode == 0
+        for name, (raw, what) in cases.items():
+            path = self.tmp / f"{name}.msf"
+            path.write_bytes(raw)
+            with self.assertRaises(mio.MillsimFormatError, msg=name) as cm:
+                mio.read_frame(path)
+            self.assertTrue(str(cm.exception).startswith(str(path) + ": "), str(cm.exception))
+            self.assertIn(what, str(cm.exception), name)
+            if cpp:
+                r = self.render(path)
+                self.assertNotEqual(r.returncode, 0, f"millsim render read {name}.msf")
+                self.assertIn(str(path), r.stdout, name)
+                # The same words, but for the JSON parsers' and the species byte's value (named by Python only).
+                if name not in ("header_json", "species"):
+                    self.assertIn(f"error: {cm.exception}\n", r.stdout, name)
+        with self.assertRaises(FileNotFoundError):
+            mio.read_frame(self.tmp / "none.msf")
+        # The good file, copied, still reads.
+        np.testing.assert_array_equal(mio.read_frame(good_path).positions, self.out.frames[0].positions)
+
+    def render(self, frame: Path) -> subprocess.CompletedProcess | None:
+        """millsim render on one frame (a 16 x 16 picture), or None when this millsim has no renderer."""
+        args = [MILLSIM, "render", str(frame), "--out", str(self.tmp / "render"), "--width", "16", "--height", "16",
+                "--no-caption"]
+        r = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
+        return None if "MILLSIM_RENDER" in r.stdout else r
+
+    # --- CSVs ---
+
+    def all_csvs(self) -> list[Path]:
+        return sorted(self.run_dir.glob("*.csv")) + sorted((self.tmp / "theory").glob("*.csv"))
+
+    def test_every_csv_reads_whole(self) -> None:
+        names = {p.name for p in self.all_csvs()}
+        for expected in ["timeseries.csv", "flights.csv", "ball_C.csv", "profile.csv", "shell_impacts.csv",
+                         "shell_sensor.csv", "shell_sensor_map.csv", "theory.csv", "theory_curve.csv"]:
+            self.assertIn(expected, names)
+        for path in self.all_csvs():
+            with self.subTest(csv=path.name):
+                t = mio.read_csv(path)
+                comments, lines = raw_rows(path)
+                header = lines[0].split(",")
+                self.assertEqual(t.columns, header)
+                self.assertEqual(list(t), header)
+                self.assertEqual(t.comments, [c[1:].strip() for c in comments])
+                self.assertEqual(t.rows, len(lines) - 1)
+                for name, col in t.items():
+                    self.assertEqual(col.shape, (t.rows,), name)
+                for no, line in enumerate(lines[1:], start=2):
+                    self.assertEqual(len(line.split(",")), len(header), f"{path}: data line {no}")
+                for name in header:
+                    if name.endswith(("_s", "_m", "_deg", "_J", "_N", "_Nm", "_W")) and t.rows:
+                        self.assertIn(t[name].dtype.kind, "fi", f"{path.name}: {name} is not numeric")
+
+    def test_csv_values(self) -> None:
+        s = self.out.summary
+        ts = self.out.tables["timeseries"]
+        self.assertEqual(ts["t_s"].dtype, np.float64)
+        steps = np.diff(ts["t_s"])
+        self.assertTrue(np.all(np.abs(steps - TIMESERIES_EVERY_S) <= s["dt_s"] + 1e-5), steps)
+        t_end = s["simulated_s"] - SETTLE_S
+        self.assertGreater(ts["t_s"][-1], t_end - TIMESERIES_EVERY_S - 1e-5)
+        self.assertLessEqual(ts["t_s"][-1], t_end + 1e-5)
+        self.assertAlmostEqual(ts["t_s"][0], -SETTLE_S + TIMESERIES_EVERY_S, delta=s["dt_s"] + 1e-5)
+        fl = self.out.tables["flights"]
+        self.assertEqual(fl.rows, s["flights_total"])
+        self.assertGreater(fl.rows, 5, "the test run should have flights")
+        self.assertEqual(fl["particle"].dtype, np.int64)
+        self.assertTrue(np.all((fl["particle"] >= 0) & (fl["particle"] < s["balls"])))
+        self.assertTrue(set(fl["first_contact"]) <= {"wall", "charge"})
+        # The summary's flight statistics from the rows: counts, and theta_B's median (unwrapped into
+        # [90, 450) as the tracker does; the CSV rounds theta_B to 0.01 deg).
+        window = fl["in_window"] == 1
+        landing = window & (fl["lands_below_axis"] == 1)
+        self.assertEqual(int(window.sum()), s["flights"])
+        self.assertEqual(int(landing.sum()), s["flights_landing"])
+        self.assertEqual(s.samples("theta_B_median_deg"), s["flights_landing"])
+        theta = fl["theta_B_deg"][landing]
+        theta = np.where(theta < 90, theta + 360, theta)
+        self.assertAlmostEqual(float(np.median(theta)) % 360, s.value("theta_B_median_deg"), delta=0.011)
+        self.assertTrue(np.all(fl["t_detach_s"][window] >= STARTUP_S - 1e-9))
+        prof = self.out.tables["profile"]
+        self.assertEqual(len(prof.comments), 1)
+        self.assertIn("near-shell band", prof.comments[0])
+        self.assertTrue(np.all((prof["theta_deg"] >= 0) & (prof["theta_deg"] < 360)))
+        th = mio.read_csv(self.tmp / "theory" / "theory.csv")
+        np.testing.assert_array_equal(th["fill_pct"], [0, 5, 10])
+
+    def test_csv_refused(self) -> None:
+        for name, text, what in [("short.csv", "a,b\n1,2\n3\n", ":3: 1 fields; allowed: 2"),
+                                 ("empty.csv", "# only\n", "no header"), ("dup.csv", "a,a\n1,2\n", "repeated column")]:
+            path = self.tmp / name
+            path.write_text(text)
+            with self.assertRaises(mio.MillsimFormatError) as cm:
+                mio.read_csv(path)
+            self.assertIn(what, str(cm.exception))
+            self.assertTrue(str(cm.exception).startswith(str(path)))
+        path = self.tmp / "mixed.csv"
+        path.write_text('# c1\nk,x,q\n1,0.5,"a, b"\n2,nan,yes\n')
+        t = mio.read_csv(path)
+        self.assertEqual(t["k"].dtype, np.int64)
+        self.assertTrue(math.isnan(t["x"][1]))
+        self.assertEqual(list(t["q"]), ["a, b", "yes"])
+        self.assertEqual(t.comments, ["c1"])
+
+    def test_pandas_accepts_the_structures(self) -> None:
+        try:
+            import pandas as pd
+        except ImportError:
+            self.skipTest("pandas is not installed (the module does not need it)")
+        df = pd.DataFrame(self.out.tables["timeseries"])
+        self.assertEqual(len(df), self.out.tables["timeseries"].rows)
+        self.assertEqual(len(pd.DataFrame(self.out.frames[0].columns())), self.out.summary["particles"])
+        self.assertGreater(len(pd.DataFrame(self.out.summary.table())), 10)
+
+
+def main() -> None:
+    global MILLSIM
+    argv = sys.argv[:1]
+    args = iter(sys.argv[1:])
+    for a in args:
+        if a == "--millsim":
+            MILLSIM = next(args)
+        elif a.startswith("--millsim="):
+            MILLSIM = a.split("=", 1)[1]
+        else:
+            argv.append(a)
+    unittest.main(argv=argv, verbosity=2)
+
+
+if __name__ == "__main__":
+    main()
