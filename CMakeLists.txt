@@ -2,8 +2,8 @@ cmake_minimum_required(VERSION 3.22)
 project(millsim VERSION 0.1.0 LANGUAGES CXX)
 
 # ---- Options ---------------------------------------------------------------
-# Single precision: 14 % faster on the paper slice than double with no measured loss (README, "Bullet
-# precision"); torque, energy and statistics are summed in double either way.
+# Single precision: 14 % faster on the paper slice than double with no measured loss (docs/bullet.md, "Every
+# setting at a glance"); torque, energy and statistics are summed in double either way.
 set(MILLSIM_BULLET_PRECISION "float" CACHE STRING "Bullet build to link: float or double")
 set_property(CACHE MILLSIM_BULLET_PRECISION PROPERTY STRINGS float double)
 option(MILLSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

@@ -136,9 +136,10 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   dt = BulletEngine::checked_dt(s, c, &dt_rule);
   const auto& bs = s.engine.bullet;
 
-  // Speed settings (BULLET-NOTES.md): the defaults (breaking threshold 0.02 m, DBVT margin 0.05 m) make
-  // ~48 pairs per 25 mm ball; small values cut a 500-ball step from 10.2 to 1.4 ms. These are globals of
-  // the Bullet library: every BulletEngine of a process uses the values of the last one built.
+  // Speed settings (docs/bullet.md, "What Debian's Bullet 3.24 does out of the box"): the defaults (breaking
+  // threshold 0.02 m, DBVT margin 0.05 m) make ~48 pairs per 25 mm ball; small values cut a 500-ball step
+  // from 10.2 to 1.4 ms. These are globals of the Bullet library: every BulletEngine of a process uses the
+  // values of the last one built.
   gContactBreakingThreshold = btScalar(bs.contact_breaking_threshold_m);
   gDbvtMargin = btScalar(bs.dbvt_margin_m);
   gCalculateCombinedFrictionCallback = combined_friction;
@@ -153,8 +154,8 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
 
   dispatcher = std::make_unique<btCollisionDispatcher>(&config);
   // Sweep-and-prune by default: on the 15 % paper slice (47 000 bodies) it took 0.55 s a step against
-  // 1.0 s for DBVT, and a third of the memory (BULLET-NOTES.md found DBVT better above ~10 000 bodies
-  // with larger margins; with a 5 mm margin SAP wins at every size measured here).
+  // 1.0 s for DBVT, and a third of the memory (the design measurements in docs/bullet.md found DBVT better
+  // above ~10 000 bodies with larger margins; with a 5 mm margin SAP wins at every size measured here).
   const double ext = s.mill.radius_m + s.mill.stave_thickness_m + s.run.slice_length_m + 1.0;
   if (bs.broadphase == "sap")
     // Handles for every body: the particles, the shell segments and the two end walls (a shell of more
