@@ -1,6 +1,6 @@
-// Bullet at every time step: the isolated experiments behind the drum's convergence (README, "Bullet at
-// any time step"). A ball carried by the turning liner, the theory's detachment point, a ball carried by a
-// lifter face, and the step ladder 1/250 ... 1/10 000 s.
+// Bullet at every time step: the isolated experiments behind the drum's convergence (docs/bullet.md,
+// "Bullet at any time step"). A ball carried by the turning liner, the theory's detachment point, a ball
+// carried by a lifter face, and the step ladder 1/250 ... 1/10 000 s.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -102,7 +102,7 @@ TEST_SUITE("bullet") {
   TEST_CASE("a single ball locked to the liner detaches where cos(alpha) = omega^2 R_c / g at 1/1000 ... 1/10 000 s (Bullet)") {
     // The theory's premise in Bullet; the DEM's version of this test is in test_dem.cpp. A 72-stave shell:
     // on 360 staves (2.2 mm half-width, far narrower than the ball) Bullet's compound narrowphase misses
-    // the face under a sliding ball for ~100 steps and then kicks it off (README, "Bullet at any time step").
+    // the face under a sliding ball for ~100 steps and then kicks it off (docs/bullet.md, "Bullet at any time step").
     for (double dt : {1.0 / 1000, 1.0 / 2000, 1.0 / 5000, 1.0 / 10000}) {
       std::ostringstream label;
       label << "Bullet single ball, dt " << dt << " s";

@@ -3,7 +3,7 @@
 // mutated input must be read or refused with an InputError; any other exception fails the test with the
 // seed and iteration that reproduce it (a crash or a hang shows as the test binary dying or timing out).
 //
-// Environment (README, "Hostile input and fuzzing"):
+// Environment (docs/hostile_input.md):
 //   MILLSIM_FUZZ_SEED        seed of the mutations (default 1)
 //   MILLSIM_FUZZ_SECONDS     time per target (default 8 s; the suite's two targets then take ~16 s)
 //   MILLSIM_FUZZ_ITERATIONS  iterations per target instead of a time budget (exact reproduction)
