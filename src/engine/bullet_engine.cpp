@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -17,6 +18,9 @@
 
 namespace millsim {
 namespace {
+
+// Steps between two sorts of the pair cache and the manifolds into x order (BulletEngine::step).
+constexpr long kSortEvery = 8;
 
 // User indices of collision objects: species for particles, these for drum walls.
 constexpr int kShellIndex = 2;
@@ -83,6 +87,72 @@ struct DrumMotionState final : btMotionState {
   void setWorldTransform(const btTransform&) override {}
 };
 
+/// Bullet's hashed pair cache, able to put its pairs in the order of their bodies' broadphase ids (which
+/// are their creation order: x order, build_particles). The narrowphase walks the pairs in the cache's
+/// order, which is the order the pairs were found in: random in space, so each pair's two bodies were a
+/// cache miss once the bodies outgrew the cache.
+class SortablePairCache final : public btHashedOverlappingPairCache {
+ public:
+  void sort_pairs() {
+    btBroadphasePairArray& pairs = getOverlappingPairArray();
+    const int n = pairs.size();
+    keys_.resize(size_t(n));
+    for (int i = 0; i < n; ++i)
+      keys_[size_t(i)] = {(std::uint64_t(pairs[i].m_pProxy0->getUid()) << 32) | std::uint32_t(pairs[i].m_pProxy1->getUid()), i};
+    if (std::is_sorted(keys_.begin(), keys_.end())) return;
+    std::sort(keys_.begin(), keys_.end());  // a pair of ids occurs once: no ties
+    copy_.resize(size_t(n));
+    for (int i = 0; i < n; ++i) copy_[size_t(i)] = pairs[keys_[size_t(i)].second];
+    for (int i = 0; i < n; ++i) pairs[i] = copy_[size_t(i)];
+    // Rebuild the hash chains as btHashedOverlappingPairCache::growTables does (table size = the pair
+    // array's capacity, a power of two; the same hash of the two ids).
+    const unsigned mask = unsigned(pairs.capacity() - 1);
+    for (int i = 0; i < m_hashTable.size(); ++i) m_hashTable[i] = BT_NULL_PAIR;
+    for (int i = 0; i < m_next.size(); ++i) m_next[i] = BT_NULL_PAIR;
+    for (int i = 0; i < n; ++i) {
+      const unsigned h = hash(unsigned(pairs[i].m_pProxy0->getUid()), unsigned(pairs[i].m_pProxy1->getUid())) & mask;
+      m_next[i] = m_hashTable[int(h)];
+      m_hashTable[int(h)] = i;
+    }
+  }
+
+ private:
+  // btHashedOverlappingPairCache::getHash (private there), verbatim.
+  static unsigned hash(unsigned id1, unsigned id2) {
+    unsigned key = id1 | (id2 << 16);
+    key += ~(key << 15);
+    key ^= (key >> 10);
+    key += (key << 3);
+    key ^= (key >> 6);
+    key += ~(key << 11);
+    key ^= (key >> 16);
+    return key;
+  }
+  std::vector<std::pair<std::uint64_t, int>> keys_;
+  std::vector<btBroadphasePair> copy_;
+};
+
+/// The world millsim steps: all bodies one island, no sleeping. Bullet's island manager still ran a
+/// union-find over every pair, sorted every body by island (O(N log N)) and walked every manifold each step,
+/// only to hand the solver, with setSplitIslands(false), all bodies and all manifolds in the world's and the
+/// dispatcher's order: 7 % of a 16 000-ball step, more per body the larger the charge (each pair a cache miss).
+/// This world hands them over directly; the solver sees the same bodies and manifolds in the same order.
+/// Valid only with no constraints and every body DISABLE_DEACTIVATION (both true here).
+class OneIslandWorld final : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+  void calculateSimulationIslands() override {}
+  void solveConstraints(btContactSolverInfo& info) override {
+    btCollisionObjectArray& bodies = getCollisionObjectArray();
+    btDispatcher* d = getDispatcher();
+    m_constraintSolver->prepareSolve(bodies.size(), d->getNumManifolds());
+    if (bodies.size() > 0)
+      m_constraintSolver->solveGroup(&bodies[0], bodies.size(), d->getInternalManifoldPointer(), d->getNumManifolds(), nullptr, 0, info,
+                                     m_debugDrawer, d);
+    m_constraintSolver->allSolved(info, m_debugDrawer);
+  }
+};
+
 }  // namespace
 
 struct BulletEngine::Impl {
@@ -95,13 +165,16 @@ struct BulletEngine::Impl {
 
   btDefaultCollisionConfiguration config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<SortablePairCache> pair_cache;  // the broadphase's (it does not own it)
   std::unique_ptr<btBroadphaseInterface> broadphase;
   btSequentialImpulseConstraintSolver solver;
   std::unique_ptr<btDiscreteDynamicsWorld> world;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::vector<std::unique_ptr<btRigidBody>> particles;
-  std::vector<std::unique_ptr<btRigidBody>> drum;  // shell segments, then the two end walls
-  DrumMotionState drum_state;                      // shared by all drum bodies
+  std::vector<std::unique_ptr<btRigidBody>> particles;                         // by particle index
+  std::vector<int> world_order;                                                // particle indices in the order the bodies were created
+  std::vector<std::pair<std::uint64_t, btPersistentManifold*>> manifold_keys;  // sort_manifolds' scratch
+  std::vector<std::unique_ptr<btRigidBody>> drum;                              // shell segments, then the two end walls
+  DrumMotionState drum_state;                                                  // shared by all drum bodies
   Frame frame;
 
   Impl(const Scene& s, const Charge& c);
@@ -109,6 +182,7 @@ struct BulletEngine::Impl {
   void build_drum();
   void set_drum_velocity();
   void build_particles(const Charge& c);
+  void sort_manifolds();
   void read_state();
   void read_contacts();
   int particle_of(const btCollisionObject* o) const { return o->getUserIndex() < kShellIndex ? o->getUserIndex2() : -1; }
@@ -155,6 +229,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   // Sweep-and-prune by default: on the 15 % paper slice (47 000 bodies) it took 0.55 s a step against
   // 1.0 s for DBVT, and a third of the memory (BULLET-NOTES.md found DBVT better above ~10 000 bodies
   // with larger margins; with a 5 mm margin SAP wins at every size measured here).
+  pair_cache = std::make_unique<SortablePairCache>();
   const double ext = s.mill.radius_m + s.mill.stave_thickness_m + s.run.slice_length_m + 1.0;
   if (bs.broadphase == "sap")
     // Handles for every body: the particles, the shell segments and the two end walls (a shell of more
@@ -162,11 +237,11 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
     // No ray-cast accelerator: millsim casts no rays, and its per-body DBVT proxies are freed only body by
     // body (the destructor's shortcut below leaked them).
     broadphase = std::make_unique<bt32BitAxisSweep3>(btVector3(-ext, -ext, -ext), btVector3(ext, ext, ext),
-                                                     unsigned(c.particles.size() + s.engine.bullet.shell_segments + 2 + 16), nullptr,
+                                                     unsigned(c.particles.size() + s.engine.bullet.shell_segments + 2 + 16), pair_cache.get(),
                                                      /*disableRaycastAccelerator=*/true);
   else
-    broadphase = std::make_unique<btDbvtBroadphase>();
-  world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), &solver, &config);
+    broadphase = std::make_unique<btDbvtBroadphase>(pair_cache.get());
+  world = std::make_unique<OneIslandWorld>(dispatcher.get(), broadphase.get(), &solver, &config);
   world->setGravity(btVector3(0, 0, btScalar(-s.run.gravity_m_s2)));
   world->getDispatchInfo().m_useContinuous = false;  // CCD covers neither compounds nor two fast bodies
   // Bullet derives a kinematic body's velocity from its change of pose in saveKinematicState(), through
@@ -324,8 +399,18 @@ void BulletEngine::Impl::set_drum_velocity() {
 }
 
 void BulletEngine::Impl::build_particles(const Charge& c) {
+  // Bodies are created in the order of their axial position x, not in the charge's (bottom-up) order.
+  // Creation order is memory order and every index Bullet keeps (broadphase uid, world and solver-body
+  // index); a sphere's contacts lie within 2 r_max in x, and the charge mixes fast across the section but
+  // slowly along the axis, so x order keeps the bodies of a contact close in memory during a whole run.
+  // In the bottom-up order the turning charge soon made every body access a cache miss.
+  world_order.resize(c.particles.size());
+  for (size_t i = 0; i < world_order.size(); ++i) world_order[i] = int(i);
+  std::stable_sort(world_order.begin(), world_order.end(),
+                   [&](int a, int b) { return c.particles[a].position_m.x() < c.particles[b].position_m.x(); });
+  particles.resize(c.particles.size());
   btSphereShape* coal_shape = nullptr;
-  for (size_t i = 0; i < c.particles.size(); ++i) {
+  for (const int i : world_order) {
     const Particle& p = c.particles[i];
     btSphereShape* shape = nullptr;
     if (p.species == Species::Coal && coal_shape && coal_shape->getRadius() == btScalar(p.radius_m)) {
@@ -353,7 +438,28 @@ void BulletEngine::Impl::build_particles(const Charge& c) {
     body->setUserPointer(&materials);
     body->setLinearVelocity(to_bt(p.velocity_m_s));
     world->addRigidBody(body.get());
-    particles.push_back(std::move(body));
+    particles[i] = std::move(body);
+  }
+}
+
+void BulletEngine::Impl::sort_manifolds() {
+  // The solver takes the contacts in the dispatcher's manifold order, which is the order the contacts
+  // began in: random in space, so each contact's two bodies were a cache miss once the bodies outgrew
+  // the cache. Sorted by their bodies' world index (x order, build_particles), the solver walks the
+  // charge along the axis.
+  const int nm = dispatcher->getNumManifolds();
+  btPersistentManifold** m = dispatcher->getInternalManifoldPointer();
+  manifold_keys.resize(size_t(nm));
+  const std::uint64_t nd = drum.size();
+  for (int k = 0; k < nm; ++k) {
+    std::uint64_t a = std::uint64_t(m[k]->getBody0()->getWorldArrayIndex()), b = std::uint64_t(m[k]->getBody1()->getWorldArrayIndex());
+    if (a < nd || (b >= nd && b < a)) std::swap(a, b);  // a: the particle, or the lower-indexed one of two particles
+    manifold_keys[size_t(k)] = {(a << 32) | b, m[k]};
+  }
+  std::stable_sort(manifold_keys.begin(), manifold_keys.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (int k = 0; k < nm; ++k) {
+    m[k] = manifold_keys[size_t(k)].second;
+    m[k]->m_index1a = k;  // the dispatcher's own back-index, used when it releases a manifold
   }
 }
 
@@ -362,7 +468,7 @@ void BulletEngine::Impl::read_state() {
   frame.position_m.resize(n);
   frame.velocity_m_s.resize(n);
   frame.omega_rad_s.resize(n);
-  for (size_t i = 0; i < n; ++i) {
+  for (const int i : world_order) {
     const btRigidBody* b = particles[i].get();
     frame.position_m[i] = to_eigen(b->getWorldTransform().getOrigin());
     frame.velocity_m_s[i] = to_eigen(b->getLinearVelocity());
@@ -441,6 +547,12 @@ void BulletEngine::step() {
   const double w = advance_drum(m.frame, m.scene, m.dt);
   m.drum_state.phi = m.frame.drum_angle_rad;
   m.drum_state.omega = w;
+  // Both orders decay slowly (new pairs and contacts are appended, released ones refilled from the end);
+  // sorting every few steps keeps them close to x order at a fraction of a per-step sort's cost.
+  if (m.frame.step % kSortEvery == 0) {
+    m.pair_cache->sort_pairs();
+    m.sort_manifolds();
+  }
   // One internal step of exactly dt per call (maxSubSteps = 0: no interpolation, no accumulator).
   m.world->stepSimulation(btScalar(m.dt), 0, btScalar(m.dt));
   m.frame.step += 1;
