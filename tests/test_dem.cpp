@@ -586,13 +586,11 @@ TEST_CASE("the thread tuner picks the faster team, ends a probe at a stalled ste
   // A busy core: a step on two threads waits ~ a time slice at a barrier; the probe stops at the first one.
   TeamTuner busy(2, true);
   int steps = 0;
-  while (busy.probes() == 1 && steps < probe) {
-    const bool full = busy.team() == 2;
-    busy.record_step(full ? 20e-3 : 1e-3);
-    ++steps;
-    if (full) break;
-  }
-  CHECK(steps == TeamTuner::kProbeSteps + 1);
+  int full_steps = 0;
+  while (busy.probes() == 1 && busy.team() == 1 && steps < probe) busy.record_step(1e-3), ++steps;
+  while (busy.team() == 2 && full_steps < probe) busy.record_step(20e-3), ++full_steps;
+  CHECK(steps == TeamTuner::kProbeSteps);
+  CHECK(full_steps == 3);  // two warm-up steps (a waking thread may take ~1 ms), then the first counted one
   CHECK(busy.team() == 1);
   // The idle tuner on two threads sees its steps slow down 3x: within a watch window it probes again, and
   // with the competing process it now picks one thread.

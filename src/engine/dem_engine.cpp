@@ -452,10 +452,10 @@ void DemEngine::Impl::evaluate(bool initial) {
 #pragma omp parallel num_threads(team) if (team > 1)
   {
     // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
-#pragma omp for schedule(static, 32)
+#pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) owner_pass(i, spring_dt);
       // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
-#pragma omp for schedule(static, 32)
+#pragma omp for schedule(static)
     for (int j = 0; j < n; ++j) partner_pass(j, initial);
   }
   // Sequential, in a fixed order: drum torque, deepest overlap, wall contacts.

@@ -6,8 +6,9 @@
 // for a thread the kernel has descheduled (a step then costs a scheduler time slice, ~ms, instead of
 // ~0.3 ms), and one thread wins by far. The tuner finds out which holds now:
 //   probe:   blocks of kProbeSteps steps alternating one thread and the full team (kProbeRounds each);
-//            the median step time of each decides (the full team wins ties within 3 %); a step on the
-//            full team slower than 5 x the one-thread median ends the probe there (one thread wins);
+//            the median step time of each decides (the full team wins ties within 3 %); a counted step
+//            on the full team slower than 5 x the one-thread median and kStallS ends the probe there (one
+//            thread wins);
 //   exploit: kExploitSteps steps with the winner (twice as many after each probe that confirms it, up to
 //            kMaxBackoff times), and on all threads watching the median of the last kWatchSteps steps:
 //            past 1.3 x the probe's median the load has changed, and it probes again at once.
@@ -39,7 +40,9 @@ class TeamTuner {
   static constexpr int kProbeRounds = 2;  ///< blocks per candidate in a probe
   static constexpr int kExploitSteps = 2048;
   static constexpr int kWatchSteps = 64;
-  static constexpr int kMaxBackoff = 16;  ///< most exploit lengths between probes when the choice holds
+  static constexpr int kMaxBackoff = 16;
+  static constexpr double kStallS = 2e-3;  ///< a probe step on all threads this long (and 5 x one thread's) ends the probe. s  ///< most exploit
+                                           ///< lengths between probes when the choice holds
 
  private:
   using Clock = std::chrono::steady_clock;
