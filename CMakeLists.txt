@@ -43,7 +43,13 @@ find_path(CXXOPTS_INCLUDE_DIR cxxopts.hpp REQUIRED)
 # ---- Core library ----------------------------------------------------------
 file(GLOB_RECURSE MILLSIM_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER MILLSIM_CORE_SOURCES EXCLUDE REGEX ".*/src/app/.*")
-add_library(millsim_core STATIC ${MILLSIM_CORE_SOURCES})
+# The git commit for manifest.json, regenerated (only when it changes) at every build.
+set(MILLSIM_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.cpp)
+add_custom_target(millsim_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${MILLSIM_BUILD_INFO} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${MILLSIM_BUILD_INFO} COMMENT "git commit for manifest.json")
+add_library(millsim_core STATIC ${MILLSIM_CORE_SOURCES} ${MILLSIM_BUILD_INFO})
+add_dependencies(millsim_core millsim_build_info)
 target_include_directories(millsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(millsim_core PUBLIC PkgConfig::BULLET Eigen3::Eigen tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Threads::Threads)

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -93,6 +94,13 @@ TEST_CASE("run: Ctrl-C ends the run cleanly, files written and marked partial (e
   CHECK(summary.find("\"partial\": true") != std::string::npos);
   CHECK(fs::exists(dir + "/timeseries.csv"));
   CHECK(fs::exists(dir + "/manifest.json"));
+  // The manifest names what built the program: a 40-digit commit (this is a git checkout), compiler, Bullet, host.
+  const nlohmann::json m = nlohmann::json::parse(slurp(dir + "/manifest.json"));
+  CHECK(m["git_commit"].get<std::string>().size() >= 40);
+  CHECK(m["git_commit"].get<std::string>().find_first_not_of("0123456789abcdef") >= 40);
+  CHECK(m["compiler"].get<std::string>().find("++") != std::string::npos);
+  CHECK(m["bullet_version"].get<std::string>().find('.') != std::string::npos);
+  CHECK(!m["host"].get<std::string>().empty());
   // No temporary file is left behind.
   for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp.") == std::string::npos);
   fs::remove_all(dir);

@@ -19,6 +19,7 @@
 #include "observe/shell_sensor.h"
 #include "observe/tracker.h"
 #include "theory/empirical_power.h"
+#include "util/build_info.h"
 #include "util/error.h"
 #include "util/hash.h"
 #include "util/output.h"
@@ -188,6 +189,10 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   if (!opt.out_dir.empty()) {
     nlohmann::json m;
     m["millsim_version"] = MILLSIM_VERSION;
+    m["git_commit"] = build_git_commit();
+    m["compiler"] = build_compiler();
+    m["bullet_version"] = bullet_version();
+    m["host"] = host_name();
     m["build_type"] = MILLSIM_BUILD_TYPE;
     m["bullet_precision"] = MILLSIM_BULLET_PRECISION;
     m["command_line"] = opt.command_line;
