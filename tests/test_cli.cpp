@@ -70,6 +70,23 @@ TEST_SUITE("cli") {
     CHECK(a.status == 2);
     CHECK_FALSE(fs::exists(dir));
   }
+
+  TEST_CASE("render --animation exits non-zero when the animation cannot be made (no encoder on the PATH)") {
+    const std::string dir = temp_dir("anim");
+    Result r = run("run " MILLSIM_SCENES_DIR
+                   "/lab/lab_mill.toml --set run.settle_s=0.2 --set run.duration_s=0.1 --set run.startup_s=0.1 "
+                   "--set run.spinup_s=0.1 --set outputs.frames_every_s=0.1 --quiet --out " +
+                   dir + "/run");
+    REQUIRE(r.status == 0);
+    const std::string frame = dir + "/run/frames/frame_000001.msf";
+    REQUIRE(fs::exists(frame));
+    Result a = run_shell("PATH=/nonexistent " + std::string(MILLSIM_BINARY) + " render " + frame + " --animation a.mp4 --out " + dir + "/pics");
+    INFO(a.output);
+    CHECK(a.status == 3);
+    CHECK(a.output.find("--animation") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir + "/pics/a.mp4"));
+    fs::remove_all(dir);
+  }
 }
 
 TEST_CASE("the README's test command is the one .ci/run runs" * doctest::test_suite("cli")) {

@@ -258,8 +258,9 @@ int cmd_render(int argc, char** argv) {
     const AnimationResult a = make_animation(written, join_path(out_dir, animation), fps);
     if (a.written)
       std::cout << "wrote " << join_path(out_dir, animation) << " (" << a.tool << ", " << written.size() << " pictures)\n";
-    else
-      std::cerr << "millsim render: " << a.note << "\n";
+    else  // the pictures stay (each is complete); the animation asked for is not there, so the command failed
+      throw RunError("--animation: " + join_path(out_dir, animation) + " was not written: " + a.note + " (the " + std::to_string(written.size()) +
+                     " pictures are in " + out_dir + ")");
   }
   return 0;
 #endif
