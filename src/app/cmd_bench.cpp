@@ -20,6 +20,7 @@
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
+#include "util/format.h"
 #include "util/output.h"
 
 namespace millsim::app {
@@ -92,22 +93,24 @@ class StretchTimer final : public Observer {
   double cpu0_ = 0;
 };
 
-/// The run settings of every case: settle, spin up over 0.2 s, 0.1 s at full speed, then the timed stretch.
-std::vector<std::string> bench_run_sets(const std::string& engine, double settle_s, double measure_s) {
-  return {"engine.kind=" + engine, "run.settle_s=" + std::to_string(settle_s),          "run.spinup_s=0.2",
-          "run.startup_s=0.2",     "run.duration_s=" + std::to_string(0.3 + measure_s), "run.on_health=\"warn\""};
+/// The scene of a bench row: the case's scene and overrides, the bench's run settings (settle, spin up
+/// over 0.2 s, 0.1 s at full speed, then the timed stretch), `extra`, and the observers that write outputs
+/// off (the engine is timed with the health monitor, the power meter and the runner's charge-motion
+/// statistics). The parent validates every row's scene with it before the first child runs.
+Scene case_scene(const BenchCase& c, const std::string& engine, double settle_s, double measure_s, const std::vector<std::string>& extra) {
+  std::vector<std::string> sets = c.sets;
+  for (const auto& x : {"engine.kind=" + engine, "run.settle_s=" + std::to_string(settle_s), std::string("run.spinup_s=0.2"),
+                        std::string("run.startup_s=0.2"), "run.duration_s=" + std::to_string(0.3 + measure_s), std::string("run.on_health=\"warn\"")})
+    sets.push_back(x);
+  for (const auto& e : extra) sets.push_back(e);
+  for (const char* off : {"outputs.tracker=false", "outputs.profile=false", "outputs.shell_impacts=false", "outputs.shell_sensor=false"})
+    sets.push_back(off);
+  return load_scene(resolve_scene_path(c.scene), sets);
 }
 
 /// Runs one case in this process (through the runner, no files) and prints its result as one JSON line.
 int run_child(const BenchCase& c, const std::string& engine, double settle_s, double measure_s, const std::vector<std::string>& extra) {
-  std::vector<std::string> sets = c.sets;
-  for (const auto& x : bench_run_sets(engine, settle_s, measure_s)) sets.push_back(x);
-  for (const auto& e : extra) sets.push_back(e);
-  // The engine is timed with the health monitor and the power meter (and the runner's charge-motion
-  // statistics), not with the observers that write outputs.
-  for (const char* off : {"outputs.tracker=false", "outputs.profile=false", "outputs.shell_impacts=false", "outputs.shell_sensor=false"})
-    sets.push_back(off);
-  const Scene scene = load_scene(resolve_scene_path(c.scene), sets);
+  const Scene scene = case_scene(c, engine, settle_s, measure_s, extra);
   StretchTimer timer(0.3);  // settled, spun up, 0.1 s at full speed
   RunOptions ro;
   ro.extra_observers = {&timer};
@@ -178,12 +181,6 @@ class Competitor {
   pid_t pid_ = -1;
 };
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 /// bench.md: the table, and per case the speed against the LIGGGHTS rows (wall s per simulated s, same load).
 std::string markdown_table(const std::vector<nlohmann::json>& rows) {
   std::ostringstream md;
@@ -194,7 +191,7 @@ std::string markdown_table(const std::vector<nlohmann::json>& rows) {
   auto peer = [&](const nlohmann::json& j, int ranks) -> std::string {
     for (const auto& p : rows)
       if (p["engine"] == "liggghts" && p["case"] == j["case"] && p["load"] == j["load"] && p["threads"].get<int>() == ranks)
-        return fmt("%.2f", p["wall_s_per_sim_s"].get<double>() / j["wall_s_per_sim_s"].get<double>());
+        return format_number("%.2f", p["wall_s_per_sim_s"].get<double>() / j["wall_s_per_sim_s"].get<double>());
     return "";
   };
   for (const auto& j : rows) {
@@ -203,8 +200,8 @@ std::string markdown_table(const std::vector<nlohmann::json>& rows) {
     if (j["thread_policy"] != "-") engine += ", " + j["thread_policy"].get<std::string>();
     engine += ")";
     md << "| " << j["case"].get<std::string>() << " | " << engine << " | " << j["load"].get<std::string>() << " | " << j["particles"].get<size_t>()
-       << " | " << fmt("%.3g", j["dt_s"].get<double>()) << " | " << fmt("%.2f", j["wall_s_per_sim_s"].get<double>()) << " | "
-       << fmt("%.3g", j["particle_steps_per_s"].get<double>()) << " | " << fmt("%.0f", j["peak_rss_MB"].get<double>()) << " | "
+       << " | " << format_number("%.3g", j["dt_s"].get<double>()) << " | " << format_number("%.2f", j["wall_s_per_sim_s"].get<double>()) << " | "
+       << format_number("%.3g", j["particle_steps_per_s"].get<double>()) << " | " << format_number("%.0f", j["peak_rss_MB"].get<double>()) << " | "
        << (j["engine"] == "liggghts" ? "" : peer(j, 1)) << " | " << (j["engine"] == "liggghts" ? "" : peer(j, 2)) << " |\n";
   }
   md << "\nx LIGGGHTS: the LIGGGHTS row's wall s per simulated s over this row's (> 1: faster than the peer), same case and load. "
@@ -249,11 +246,7 @@ int cmd_bench(int argc, char** argv) {
     for (const auto& c : bench_cases()) {
       if (name != c.name) continue;
       if (rest.rfind("liggghts:", 0) == 0) {
-        std::vector<std::string> sets = c.sets;
-        for (const auto& x : bench_run_sets("dem", settle, measure)) sets.push_back(x);
-        for (const auto& x : extra) sets.push_back(x);
-        const Scene scene = load_scene(resolve_scene_path(c.scene), sets);
-        std::cout << run_liggghts_case(c.name, scene, std::stoi(rest.substr(9))).dump() << std::endl;
+        std::cout << run_liggghts_case(c.name, case_scene(c, "dem", settle, measure, extra), std::stoi(rest.substr(9))).dump() << std::endl;
         return 0;
       }
       return run_child(c, rest, settle, measure, extra);
@@ -306,11 +299,9 @@ int cmd_bench(int argc, char** argv) {
   for (const auto& row : plan)
     for (const auto& bc : bench_cases())
       if (bc.name == row.case_name) {
-        std::vector<std::string> sets = bc.sets;
-        sets.push_back(std::string("engine.kind=") + (row.engine == "bullet" ? "bullet" : "dem"));
-        for (const auto& x : row.sets) sets.push_back(x);
-        for (const auto& x : extra) sets.push_back(x);
-        load_scene(resolve_scene_path(bc.scene), sets);
+        std::vector<std::string> sets = row.sets;
+        sets.insert(sets.end(), extra.begin(), extra.end());
+        case_scene(bc, row.engine == "bullet" ? "bullet" : "dem", settle, measure, sets);
       }
   const std::string dir = out_arg(r, "millsim bench");
   make_output_dir(dir);

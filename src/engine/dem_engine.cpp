@@ -49,9 +49,8 @@ struct DemEngine::Impl {
   double dt = 0;
   std::string dt_rule;
   double skin = 0;
-  int threads = 1;  // threads the engine is set to use
-  int team = 1;     // threads the parallel loops run with this step (the tuner's choice; 1 for tiny charges)
-  TeamTuner tuner{1, false};
+  int threads = 1;            // threads the engine is set to use
+  TeamTuner tuner{1, false};  // threads the parallel loops run with this step: tuner.team() (1 for tiny charges)
   Frame frame;
 
   // Particles (index order of the charge). Position, velocity and spin live in the frame; during a step
@@ -139,7 +138,6 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   threads = d.threads > 0 ? d.threads : omp_get_max_threads();
   // Tiny charges run on one thread (a fork costs more than the work); otherwise the tuner picks per step.
   tuner = TeamTuner(c.particles.size() >= 256 ? threads : 1, d.thread_policy == "adaptive");
-  team = tuner.team();
 
   // Particles.
   frame.props = make_props(c);
@@ -203,6 +201,7 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
 }
 
 void DemEngine::Impl::rebuild() {
+  const int team = tuner.team();
   const auto& x = frame.position_m;
   const int n = int(x.size());
   x_ref = x;
@@ -254,6 +253,7 @@ void DemEngine::Impl::rebuild() {
 }
 
 void DemEngine::Impl::kick_drift() {
+  const int team = tuner.team();
   auto& x = frame.position_m;
   auto& v = frame.velocity_m_s;
   auto& w = frame.omega_rad_s;
@@ -447,6 +447,7 @@ void DemEngine::Impl::collect_wall_contacts() {
 }
 
 void DemEngine::Impl::evaluate(bool initial) {
+  const int team = tuner.team();
   const int n = int(frame.position_m.size());
   const double spring_dt = initial ? 0.0 : dt;
 #pragma omp parallel num_threads(team) if (team > 1)
@@ -491,7 +492,6 @@ DemEngine::~DemEngine() = default;
 void DemEngine::step() {
   Impl& m = *impl_;
   const double t0 = m.frame.time_s;
-  m.team = m.tuner.team();
   m.tuner.start_step();
   // The drum turns at the speed of the step's midpoint (as in the Bullet engine), to the end angle.
   advance_drum(m.frame, m.scene, m.dt);
