@@ -2,17 +2,9 @@
 
 #include <algorithm>
 
+#include "util/stats.h"
+
 namespace millsim {
-namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + h, v.end());
-  return v[h];
-}
-
-}  // namespace
 
 TeamTuner::TeamTuner(int threads, bool adaptive) : threads_(std::max(1, threads)), adaptive_(adaptive && threads > 1), team_(threads_) {
   watch_.assign(kWatchSteps, 0.0);
