@@ -39,4 +39,21 @@ void Snapshotter::observe(const Frame& f) {
 
 void Snapshotter::finish(Measurements& summary, bool) { summary.put_count("snapshots_written", written_); }
 
+void Snapshotter::save(StateWriter& w) const {
+  w.put("snapshots.clock", clock_);
+  w.put("snapshots.written", written_);
+}
+
+void Snapshotter::resume(const RunContext& ctx, const Frame&, StateReader& r) {
+  ctx_ = &ctx;
+  if (!ctx.out_dir.empty()) {
+    options_ = options_from_scene(ctx.scene);
+    renderer_ = std::make_unique<FrameRenderer>(ctx.scene.outputs.snapshots.width_px, ctx.scene.outputs.snapshots.height_px);
+    dir_ = join_path(ctx.out_dir, "snapshots");
+    make_output_dir(dir_, "snapshots directory");
+  }
+  r.get("snapshots.clock", clock_);
+  r.get("snapshots.written", written_);
+}
+
 }  // namespace millsim::render

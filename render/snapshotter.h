@@ -25,6 +25,10 @@ class Snapshotter final : public Observer {
   void observe(const Frame& f) override;
   /// Adds "snapshots_written" (the number of pictures written) to the summary.
   void finish(Measurements& summary, bool partial) override;
+  bool checkpointable() const override { return true; }
+  void save(StateWriter& w) const override;
+  /// As begin(), without rendering the frame (it was seen before the checkpoint).
+  void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;
 
  private:
   void write(const Frame& f);

@@ -1,9 +1,13 @@
-// millsim run SCENE [--engine bullet|dem] [--set k=v ...] --out DIR
+// millsim run SCENE [--engine bullet|dem] [--set k=v ...] [--stop-at S] --out DIR
+// millsim run --resume DIR
+#include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "io/checkpoint_file.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
@@ -24,15 +28,34 @@ int cmd_run(int argc, char** argv) {
   add_set_option(opts);
   add_out_option(opts);
   add_quiet_option(opts);
-  opts.add_options()("h,help", "print this help");
+  opts.add_options()("resume", "continue the run whose checkpoint is DIR/checkpoint.msc to its run.duration_s, in DIR (no SCENE, --set, --engine or --out)",
+                     cxxopts::value<std::string>())(
+      "stop-at", "stop at this simulated time (s; settling is t < 0) as Ctrl-C would, leaving DIR/checkpoint.msc for --resume",
+      cxxopts::value<double>())("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
-  const std::string path = scene_arg(r, "millsim run");
-  const std::string out_dir = out_arg(r, "millsim run");
-  std::vector<std::string> sets = set_args(r);
-  const std::string engine = r["engine"].as<std::string>();
-  if (!engine.empty()) sets.push_back(std::string("engine.kind=") + engine_kind_name(parse_engine(engine)));
-  const Scene scene = load_scene(path, sets);
+  std::string out_dir, resume;
+  Scene loaded;
+  if (r.count("resume")) {
+    for (const char* o : {"scene", "set", "engine", "out"})
+      if (r.count(o))
+        throw InputError(std::string("millsim run: --resume DIR continues the run as it was set up; allowed: no ") + (o == std::string("scene") ? "SCENE" : std::string("--") + o) +
+                         " beside it");
+    out_dir = r["resume"].as<std::string>();
+    resume = join_path(out_dir, kCheckpointName);
+    const CheckpointInfo info = read_checkpoint_info(resume);
+    loaded = load_scene_text(info.scene_toml, info.scene_path.empty() ? info.scene_name : info.scene_path, {},
+                             std::filesystem::path(info.scene_path).parent_path().string());
+    loaded.source_path = info.scene_path;
+  } else {
+    const std::string path = scene_arg(r, "millsim run");
+    out_dir = out_arg(r, "millsim run");
+    std::vector<std::string> sets = set_args(r);
+    const std::string engine = r["engine"].as<std::string>();
+    if (!engine.empty()) sets.push_back(std::string("engine.kind=") + engine_kind_name(parse_engine(engine)));
+    loaded = load_scene(path, sets);
+  }
+  const Scene scene = std::move(loaded);
 
   RunOptions ro;
   // Snapshots only when the scene asks for them: no [outputs.snapshots] section, no renderer.
@@ -51,6 +74,11 @@ int cmd_run(int argc, char** argv) {
   ro.out_dir = out_dir;
   ro.progress = progress_line(r);
   ro.command_line = cmdline;
+  ro.resume = resume;
+  if (r.count("stop-at")) {
+    ro.stop_at_s = r["stop-at"].as<double>();
+    if (!std::isfinite(ro.stop_at_s)) throw InputError("millsim run: --stop-at: not a finite time; allowed: a simulated time in s");
+  }
   install_interrupt_handler();
   const RunOutcome out = run_scene(scene, ro);
   const Measurements& j = out.summary;
@@ -70,8 +98,10 @@ int cmd_run(int argc, char** argv) {
   if (out.interrupted) {
     std::cerr << "millsim run: interrupted (" << (interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT") << "); outputs written and marked partial"
               << std::endl;
+    if (!out.checkpoint.empty()) std::cerr << "  continue with: millsim run --resume " << ro.out_dir << std::endl;
     return interrupted_exit_status();
   }
+  if (out.stopped) std::cout << "  stopped at t = " << j.number("stopped_at_s") << " s as asked; continue with: millsim run --resume " << ro.out_dir << "\n";
   return 0;
 }
 

@@ -562,6 +562,67 @@ void BulletEngine::step() {
   m.read_contacts();
 }
 
+namespace {
+/// A body's pose and velocities as a checkpoint stores them (double whatever btScalar is).
+struct BodyRecord {
+  double origin[3], rotation[4], velocity[3], omega[3];  // m; quaternion x y z w; m/s; rad/s
+};
+}  // namespace
+
+void BulletEngine::save_state(StateWriter& w) const {
+  const Impl& m = *impl_;
+  w.put("bullet.particles", std::uint64_t(m.particles.size()));
+  save_frame(w, m.frame);
+  std::vector<BodyRecord> bodies(m.particles.size());
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    const btRigidBody& b = *m.particles[i];
+    const btVector3 o = b.getWorldTransform().getOrigin(), v = b.getLinearVelocity(), a = b.getAngularVelocity();
+    const btQuaternion q = b.getWorldTransform().getRotation();
+    bodies[i] = BodyRecord{{o.x(), o.y(), o.z()}, {q.x(), q.y(), q.z(), q.w()}, {v.x(), v.y(), v.z()}, {a.x(), a.y(), a.z()}};
+  }
+  w.put("bullet.bodies", bodies);
+  w.put("bullet.drum_phi_rad", m.drum_state.phi);
+  w.put("bullet.drum_omega_rad_s", m.drum_state.omega);
+}
+
+void BulletEngine::restore_state(StateReader& r) {
+  Impl& m = *impl_;
+  const auto n = static_cast<long long>(m.particles.size());
+  if (r.value<std::uint64_t>("bullet.particles") != std::uint64_t(n)) r.fail("bullet.particles", "another particle count than this scene's charge");
+  restore_frame(r, m.frame);
+  if (std::abs(m.frame.dt_s - m.dt) > 1e-15 * m.dt) r.fail("frame.dt_s", "written with another time step than this scene gives");
+  std::vector<BodyRecord> bodies;
+  r.get("bullet.bodies", bodies, n);
+  r.get("bullet.drum_phi_rad", m.drum_state.phi);
+  r.get("bullet.drum_omega_rad_s", m.drum_state.omega);
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    const BodyRecord& s = bodies[i];
+    const btTransform t(btQuaternion(btScalar(s.rotation[0]), btScalar(s.rotation[1]), btScalar(s.rotation[2]), btScalar(s.rotation[3])),
+                        btVector3(btScalar(s.origin[0]), btScalar(s.origin[1]), btScalar(s.origin[2])));
+    btRigidBody& b = *m.particles[i];
+    b.setWorldTransform(t);
+    b.setInterpolationWorldTransform(t);
+    b.setLinearVelocity(btVector3(btScalar(s.velocity[0]), btScalar(s.velocity[1]), btScalar(s.velocity[2])));
+    b.setAngularVelocity(btVector3(btScalar(s.omega[0]), btScalar(s.omega[1]), btScalar(s.omega[2])));
+    b.setInterpolationLinearVelocity(b.getLinearVelocity());
+    b.setInterpolationAngularVelocity(b.getAngularVelocity());
+    b.clearForces();
+  }
+  // The drum where the saved step left it: the next saveKinematicState() measures its turn from here.
+  const btTransform drum_t = drum_transform(m.drum_state.phi);
+  for (auto& b : m.drum) {
+    b->setWorldTransform(drum_t);
+    b->setInterpolationWorldTransform(drum_t);
+  }
+  if (m.scene.engine.bullet.drum_velocity == "exact") m.set_drum_velocity();
+  m.world->updateAabbs();
+}
+
+std::string BulletEngine::restore_caveat() const {
+  return "bullet: contact manifolds (warm-start impulses) and the broadphase pair cache are not carried; the first step after the restore "
+         "finds the contacts anew and solves them cold";
+}
+
 const Frame& BulletEngine::frame() const { return impl_->frame; }
 
 EngineInfo BulletEngine::info() const {

@@ -16,6 +16,13 @@ class BulletEngine final : public Engine {
   void step() override;
   const Frame& frame() const override;
   EngineInfo info() const override;
+  /// Checkpoints carry the frame, every body's pose and velocities and the drum's angle and speed. Not
+  /// carried: the contact manifolds with their warm-start impulses and the broadphase's pair cache;
+  /// the first step after a restore finds the contacts anew and solves them cold.
+  bool checkpointable() const override { return true; }
+  void save_state(StateWriter& w) const override;
+  void restore_state(StateReader& r) override;
+  std::string restore_caveat() const override;
 
   /// Largest automatic step. s. With the drum's exact velocity (bullet_engine.cpp) the paper's fill-0
   /// slice and the lab mill give the same power, detachment, shoulder and toe from 1/500 to 1/10 000 s and

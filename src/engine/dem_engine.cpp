@@ -503,6 +503,49 @@ void DemEngine::step() {
   m.frame.time_s = t0 + m.dt;
 }
 
+void DemEngine::save_state(StateWriter& w) const {
+  const Impl& m = *impl_;
+  w.put("dem.particles", std::uint64_t(m.frame.size()));
+  save_frame(w, m.frame);
+  w.put("dem.force_N", m.force);
+  w.put("dem.torque_Nm", m.torque);
+  w.put("dem.x_ref_m", m.x_ref);
+  w.put("dem.phi_ref_rad", m.phi_ref);
+  w.put("dem.pair_slots", m.slot);
+  w.put("dem.pair_touching", m.touching);
+  w.put("dem.wall_springs_m", m.wall_spring);
+  w.put("dem.wall_touching", m.wall_touching);
+  w.put("dem.drum_torque_prev_Nm", m.drum_torque_prev);
+}
+
+void DemEngine::restore_state(StateReader& r) {
+  Impl& m = *impl_;
+  const auto n = static_cast<long long>(m.frame.size());
+  if (r.value<std::uint64_t>("dem.particles") != std::uint64_t(n)) r.fail("dem.particles", "another particle count than this scene's charge");
+  restore_frame(r, m.frame);
+  if (std::abs(m.frame.dt_s - m.dt) > 1e-15 * m.dt) r.fail("frame.dt_s", "written with another time step than this scene gives");
+  r.get("dem.force_N", m.force, n);
+  r.get("dem.torque_Nm", m.torque, n);
+  r.get("dem.x_ref_m", m.x_ref, n);
+  r.get("dem.phi_ref_rad", m.phi_ref);
+  // The lists as they were built: from the build's positions with the walls at the build's angle. The
+  // build is a function of those alone, so the entries come in the saved order.
+  m.walls.set_angle(m.phi_ref);
+  const int team = m.tuner.team();
+  m.pairs.build(m.x_ref, team);
+  m.wall_list.build(m.walls, m.x_ref, m.radius, m.skin, team);
+  r.get("dem.pair_slots", m.slot, (long long)m.pairs.size());
+  r.get("dem.pair_touching", m.touching, (long long)m.pairs.size());
+  r.get("dem.wall_springs_m", m.wall_spring, (long long)m.wall_list.size());
+  r.get("dem.wall_touching", m.wall_touching, (long long)m.wall_list.size());
+  r.get("dem.drum_torque_prev_Nm", m.drum_torque_prev);
+  m.out.resize(m.pairs.size());
+  m.wall_hit.resize(m.wall_list.size());
+  m.wall_normal.resize(m.wall_list.size());
+  m.wall_tangential.resize(m.wall_list.size());
+  m.walls.set_angle(m.frame.drum_angle_rad);
+}
+
 const Frame& DemEngine::frame() const { return impl_->frame; }
 const ContactTable& DemEngine::contact_table() const { return impl_->table; }
 double DemEngine::elastic_energy_J() const { return impl_->elastic_energy(); }

@@ -36,6 +36,12 @@ class DemEngine final : public Engine {
   void step() override;
   const Frame& frame() const override;
   EngineInfo info() const override;
+  /// Checkpoints carry the frame, the last forces, the tangential springs of every listed pair and wall
+  /// contact, and the positions and drum angle of the last list build, from which the lists are rebuilt
+  /// entry for entry: a resumed run continues bit for bit.
+  bool checkpointable() const override { return true; }
+  void save_state(StateWriter& w) const override;
+  void restore_state(StateReader& r) override;
 
   /// Largest time step a scene may set, and the automatic one: engine.dem.dt_fraction times the
   /// shortest contact duration of any pair the charge can form. s

@@ -1,12 +1,59 @@
 #include "engine/engine.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "engine/bullet_engine.h"
 #include "engine/dem_engine.h"
 #include "util/error.h"
 
 namespace millsim {
+
+void Engine::save_state(StateWriter&) const { throw std::logic_error("engine " + info().name + " cannot write checkpoints"); }
+void Engine::restore_state(StateReader&) { throw std::logic_error("engine " + info().name + " cannot restore checkpoints"); }
+
+void save_frame(StateWriter& w, const Frame& f) {
+  w.put("frame.step", f.step);
+  w.put("frame.time_s", f.time_s);
+  w.put("frame.dt_s", f.dt_s);
+  w.put("frame.drum_angle_rad", f.drum_angle_rad);
+  w.put("frame.drum_speed_rad_s", f.drum_speed_rad_s);
+  w.put("frame.drum_torque_Nm", f.drum_torque_Nm);
+  w.put("frame.position_m", f.position_m);
+  w.put("frame.velocity_m_s", f.velocity_m_s);
+  w.put("frame.omega_rad_s", f.omega_rad_s);
+  w.put("frame.contacts", f.contacts);
+  w.put("frame.ball_wall_contacts", f.ball_wall_contacts);
+  w.put("frame.wall_contacts", f.wall_contacts);
+  w.put("frame.max_overlap_m", f.max_overlap_m);
+  w.put("frame.max_overlap_rel", f.max_overlap_rel);
+  w.put("frame.max_overlap_particle", f.max_overlap_particle);
+}
+
+void restore_frame(StateReader& r, Frame& f) {
+  const auto n = static_cast<long long>(f.size());
+  r.get("frame.step", f.step);
+  r.get("frame.time_s", f.time_s);
+  r.get("frame.dt_s", f.dt_s);
+  r.get("frame.drum_angle_rad", f.drum_angle_rad);
+  r.get("frame.drum_speed_rad_s", f.drum_speed_rad_s);
+  r.get("frame.drum_torque_Nm", f.drum_torque_Nm);
+  r.get("frame.position_m", f.position_m, n);
+  r.get("frame.velocity_m_s", f.velocity_m_s, n);
+  r.get("frame.omega_rad_s", f.omega_rad_s, n);
+  r.get("frame.contacts", f.contacts, n);
+  r.get("frame.ball_wall_contacts", f.ball_wall_contacts, n);
+  r.get("frame.wall_contacts", f.wall_contacts);
+  for (const WallContact& c : f.wall_contacts)
+    if (c.particle < 0 || c.particle >= n) r.fail("frame.wall_contacts", "a contact names particle " + std::to_string(c.particle));
+  r.get("frame.max_overlap_m", f.max_overlap_m);
+  r.get("frame.max_overlap_rel", f.max_overlap_rel);
+  r.get("frame.max_overlap_particle", f.max_overlap_particle);
+  if (!std::isfinite(f.time_s) || !std::isfinite(f.drum_angle_rad) || !(f.dt_s > 0)) r.fail("frame.time_s", "time, step or drum angle not finite");
+  for (long long i = 0; i < n; ++i)
+    if (!f.position_m[i].allFinite() || !f.velocity_m_s[i].allFinite() || !f.omega_rad_s[i].allFinite())
+      r.fail("frame.position_m", "particle " + std::to_string(i) + " is not finite");
+}
 
 std::shared_ptr<const ParticleProps> make_props(const Charge& charge) {
   auto p = std::make_shared<ParticleProps>();

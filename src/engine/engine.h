@@ -8,6 +8,7 @@
 #include "charge/charge.h"
 #include "engine/frame.h"
 #include "scene/scene.h"
+#include "util/state_archive.h"
 
 namespace millsim {
 
@@ -29,7 +30,20 @@ class Engine {
   /// The state after the last step (before the first step: the initial state).
   virtual const Frame& frame() const = 0;
   virtual EngineInfo info() const = 0;
+
+  /// Checkpoints (io/checkpoint_file.h). An engine that can be checkpointed writes everything its next
+  /// steps depend on, and restores it into a freshly built engine of the same scene and charge.
+  virtual bool checkpointable() const { return false; }
+  virtual void save_state(StateWriter& w) const;  ///< throws std::logic_error unless checkpointable()
+  virtual void restore_state(StateReader& r);     ///< likewise; InputError when the records do not fit
+  /// What restore_state cannot bring back, for the manifest; "" = a resumed run continues bit for bit.
+  virtual std::string restore_caveat() const { return ""; }
 };
+
+/// The frame's state records (everything but the particle properties), for the engines' checkpoints;
+/// restore_frame checks the particle count against the frame's.
+void save_frame(StateWriter& w, const Frame& f);
+void restore_frame(StateReader& r, Frame& f);
 
 /// Builds the engine the scene asks for (scene.engine.kind). Throws InputError for settings the engine
 /// refuses (e.g. a DEM time step above the stable limit).

@@ -92,4 +92,15 @@ AngularPeak find_angular_peak(const std::vector<double>& y, double bin_deg) {
   return p;
 }
 
+void AngularHistogram::save(StateWriter& w) const {
+  w.put("histogram.bin_deg", bin_deg_);
+  w.put("histogram.sums", sum_);
+}
+
+void AngularHistogram::restore(StateReader& r) {
+  r.get("histogram.bin_deg", bin_deg_);
+  r.get("histogram.sums", sum_);
+  if (!(bin_deg_ > 0) || std::abs(double(sum_.size()) * bin_deg_ - 360.0) > 1e-6) r.fail("histogram.sums", "bins do not cover 360 degrees");
+}
+
 }  // namespace millsim

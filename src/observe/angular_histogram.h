@@ -5,6 +5,8 @@
 
 #include <vector>
 
+#include "util/state_archive.h"
+
 namespace millsim {
 
 /// The peak of a smoothed angular density.
@@ -25,6 +27,9 @@ class AngularHistogram {
   /// Adds another histogram of the same binning.
   void add(const AngularHistogram& other);
   void clear();
+  /// Checkpoint records (util/state_archive.h).
+  void save(StateWriter& w) const;
+  void restore(StateReader& r);
 
   int bins() const { return int(sum_.size()); }
   double bin_deg() const { return bin_deg_; }

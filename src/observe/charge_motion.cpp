@@ -42,4 +42,15 @@ void ChargeMotion::finish(Measurements& j, bool) {
   j.put_number("mean_ball_speed_m_s", frames_ ? speed_sum_ / frames_ : 0.0, NAN, frames_);
 }
 
+void ChargeMotion::save(StateWriter& w) const {
+  w.put("motion.frames", frames_);
+  for (double v : {airborne_sum_, above_sum_, max_airborne_z_, speed_sum_}) w.put("motion.sum", v);
+}
+
+void ChargeMotion::resume(const RunContext& ctx, const Frame& f, StateReader& r) {
+  begin(ctx, f);
+  r.get("motion.frames", frames_);
+  for (double* v : {&airborne_sum_, &above_sum_, &max_airborne_z_, &speed_sum_}) r.get("motion.sum", *v);
+}
+
 }  // namespace millsim

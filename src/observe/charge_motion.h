@@ -20,6 +20,9 @@ class ChargeMotion final : public Observer {
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
   void finish(Measurements& summary, bool partial) override;
+  bool checkpointable() const override { return true; }
+  void save(StateWriter& w) const override;
+  void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;
 
   /// Mean fraction of balls airborne above the mill axis.
   double cataracting_fraction() const { return frames_ ? above_sum_ / frames_ : 0.0; }

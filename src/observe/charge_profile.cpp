@@ -107,4 +107,23 @@ void ChargeProfile::finish(Measurements& j, bool) {
   csv.commit();
 }
 
+void ChargeProfile::save(StateWriter& w) const {
+  w.put("profile.clock", clock_);
+  w.put("profile.samples", samples_);
+  w.put("profile.solid_m3", solid_);
+  w.put("profile.com_sum_m", com_sum_);
+  w.put("profile.cataract_sum", cataract_sum_);
+  w.put("profile.corotate_sum", corotate_sum_);
+}
+
+void ChargeProfile::resume(const RunContext& ctx, const Frame& f, StateReader& r) {
+  begin(ctx, f);
+  r.get("profile.clock", clock_);
+  r.get("profile.samples", samples_);
+  r.get("profile.solid_m3", solid_, kBins);
+  r.get("profile.com_sum_m", com_sum_);
+  r.get("profile.cataract_sum", cataract_sum_);
+  r.get("profile.corotate_sum", corotate_sum_);
+}
+
 }  // namespace millsim

@@ -39,6 +39,9 @@ class ChargeProfile final : public Observer {
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
   void finish(Measurements& summary, bool partial) override;
+  bool checkpointable() const override { return true; }
+  void save(StateWriter& w) const override;
+  void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;
   ProfileResult result() const;
 
  private:

@@ -85,4 +85,14 @@ void FlightTracker::observe(const Frame& f) {
   }
 }
 
+void FlightTracker::save(StateWriter& w) const {
+  w.put("flight_tracker.state", state_);
+  w.put("flight_tracker.flights", flights_);
+}
+
+void FlightTracker::restore(StateReader& r) {
+  r.get("flight_tracker.state", state_);
+  r.get("flight_tracker.flights", flights_);
+}
+
 }  // namespace millsim

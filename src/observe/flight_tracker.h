@@ -9,6 +9,8 @@
 // the ball falls (it meets a particle on its way up) reach no D: both are dropped.
 #pragma once
 
+#include "util/state_archive.h"
+
 #include <Eigen/Core>
 #include <vector>
 
@@ -57,6 +59,9 @@ class FlightTracker {
   /// Whether ball i counted as outermost-layer at its last contact.
   bool outermost(int i) const { return i < int(state_.size()) && state_[i].riding; }
   double min_flight_s() const { return min_flight_; }
+  /// Checkpoint records: every ball's state (its flight so far) and the flights recorded.
+  void save(StateWriter& w) const;
+  void restore(StateReader& r);
 
  private:
   struct BallState {

@@ -29,4 +29,17 @@ void FrameWriter::observe(const Frame& f) {
 
 void FrameWriter::finish(Measurements& j, bool) { j.put_count("frames_written", written_); }
 
+void FrameWriter::save(StateWriter& w) const {
+  w.put("frames.clock", clock_);
+  w.put("frames.written", written_);
+}
+
+void FrameWriter::resume(const RunContext& ctx, const Frame&, StateReader& r) {
+  ctx_ = &ctx;
+  dir_ = join_path(ctx.out_dir, "frames");
+  make_output_dir(dir_, "frames directory");
+  r.get("frames.clock", clock_);
+  r.get("frames.written", written_);
+}
+
 }  // namespace millsim

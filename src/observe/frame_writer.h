@@ -12,6 +12,9 @@ class FrameWriter final : public Observer {
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
   void finish(Measurements& summary, bool partial) override;
+  bool checkpointable() const override { return true; }
+  void save(StateWriter& w) const override;
+  void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;
 
  private:
   void write(const Frame& f);

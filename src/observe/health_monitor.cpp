@@ -101,4 +101,21 @@ void HealthMonitor::finish(Measurements& j, bool) {
   if (!first_.empty()) j.put_text("health_first_failure", first_);
 }
 
+void HealthMonitor::save(StateWriter& w) const {
+  w.put("health.counts", counts_);
+  w.put("health.escaped", std::vector<int>(escaped_.begin(), escaped_.end()));
+  w.put("health.first_failure", first_);
+  w.put("health.max_overlap_rel", max_overlap_rel_);
+}
+
+void HealthMonitor::resume(const RunContext& ctx, const Frame& f, StateReader& r) {
+  begin(ctx, f);
+  r.get("health.counts", counts_);
+  std::vector<int> esc;
+  r.get("health.escaped", esc);
+  escaped_ = std::set<int>(esc.begin(), esc.end());
+  r.get("health.first_failure", first_);
+  r.get("health.max_overlap_rel", max_overlap_rel_);
+}
+
 }  // namespace millsim

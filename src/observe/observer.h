@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "engine/drum_geometry.h"
@@ -10,6 +11,8 @@
 #include "observe/flight_tracker.h"
 #include "observe/measurements.h"
 #include "scene/scene.h"
+#include "util/output.h"
+#include "util/state_archive.h"
 
 namespace millsim {
 
@@ -38,7 +41,37 @@ class Observer {
   /// measurement_catalogue.h).
   /// `partial` is true when the run ended early (interrupted or stopped by a health check).
   virtual void finish(Measurements& summary, bool partial) = 0;
+
+  /// Checkpoints (run/runner.h). An observer that can be checkpointed writes in save() everything begin()
+  /// and observe() have accumulated, the text of the files it writes as it goes included; when a run
+  /// resumes, resume() takes the place of begin(): the same set-up without acting on the frame (it was
+  /// observed before the checkpoint), then the saved state read back in the order save() wrote it.
+  /// A run with an observer that cannot be checkpointed writes no checkpoints.
+  virtual bool checkpointable() const { return false; }
+  virtual void save(StateWriter& w) const {
+    (void)w;
+    throw std::logic_error("this observer cannot be checkpointed");
+  }
+  virtual void resume(const RunContext& ctx, const Frame& f, StateReader& r) {
+    (void)ctx, (void)f, (void)r;
+    throw std::logic_error("this observer cannot be checkpointed");
+  }
 };
+
+/// Checkpoint helpers for a file an observer writes as it goes: its text so far, and on resume the file
+/// opened again at `path` holding that text (nullptr stays nullptr: a run without files).
+inline void save_open_file(StateWriter& w, const char* name, const std::unique_ptr<AtomicFile>& file) {
+  w.put(name, file ? file->text_so_far() : std::string());
+}
+inline void resume_open_file(StateReader& r, const char* name, std::unique_ptr<AtomicFile>& file) {
+  std::string text;
+  r.get(name, text);
+  if (!file) return;
+  const std::string path = file->path();
+  file.reset();  // the same temporary name: remove the old one before the new one opens it
+  file = std::make_unique<AtomicFile>(path);
+  file->stream() << text;
+}
 
 /// The flight-tracker settings of a scene (shell radius, gravity).
 inline FlightTrackerSettings flight_tracker_settings(const Scene& scene) {

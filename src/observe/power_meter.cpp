@@ -109,4 +109,31 @@ void PowerMeter::finish(Measurements& j, bool partial) {
   if (csv_) csv_->commit();
 }
 
+void PowerMeter::save(StateWriter& w) const {
+  w.put("power.prev_gravity_torque_Nm", prev_gravity_torque_);
+  w.put("power.interval", cur_);
+  w.put("power.row_clock", row_clock_);
+  w.put("power.window_open", window_open_);
+  for (double v : {window_time_, torque_int_, gravity_int_, L_window0_, L_last_, kinetic_sum_, com_y_sum_, com_z_sum_, max_interval_error_, last_time_,
+                   block_time_, block_torque_int_})
+    w.put("power.sum", v);
+  w.put("power.window_steps", window_steps_);
+  w.put("power.block_torque_Nm", block_torque_);
+  save_open_file(w, "power.timeseries_csv", csv_);
+}
+
+void PowerMeter::resume(const RunContext& ctx, const Frame& f, StateReader& r) {
+  begin(ctx, f);
+  r.get("power.prev_gravity_torque_Nm", prev_gravity_torque_);
+  r.get("power.interval", cur_);
+  r.get("power.row_clock", row_clock_);
+  r.get("power.window_open", window_open_);
+  for (double* v : {&window_time_, &torque_int_, &gravity_int_, &L_window0_, &L_last_, &kinetic_sum_, &com_y_sum_, &com_z_sum_, &max_interval_error_,
+                    &last_time_, &block_time_, &block_torque_int_})
+    r.get("power.sum", *v);
+  r.get("power.window_steps", window_steps_);
+  r.get("power.block_torque_Nm", block_torque_);
+  resume_open_file(r, "power.timeseries_csv", csv_);
+}
+
 }  // namespace millsim

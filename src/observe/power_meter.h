@@ -18,6 +18,9 @@ class PowerMeter final : public Observer {
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
   void finish(Measurements& summary, bool partial) override;
+  bool checkpointable() const override { return true; }
+  void save(StateWriter& w) const override;
+  void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;
 
   /// Mean drum torque over the statistics window. N m
   double mean_torque_Nm() const { return window_time_ > 0 ? torque_int_ / window_time_ : 0.0; }

@@ -159,4 +159,45 @@ void ShellImpactMap::finish(Measurements& j, bool) {
   run_gnuplot(dir_, "shell_impacts.png", gp.str());
 }
 
+void ShellImpactMap::save(StateWriter& w) const {
+  w.put("impacts.own_flights", bool(own_flights_));
+  if (own_flights_) own_flights_->save(w);
+  w.put("impacts.flights_seen", std::uint64_t(flights_seen_));
+  w.put("impacts.prev_v_m_s", prev_v_);
+  w.put("impacts.prev_touch", prev_touch_);
+  w.put("impacts.have_prev", have_prev_);
+  for (const AngularHistogram* h : {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_, &block_energy_,
+                                    &block_charge_})
+    h->save(w);
+  for (const auto* blocks : {&blocks_energy_, &blocks_charge_}) {
+    w.put("impacts.blocks", std::uint64_t(blocks->size()));
+    for (const AngularHistogram& h : *blocks) h.save(w);
+  }
+  for (double v : {block_t0_, window_s_, last_t_}) w.put("impacts.time_s", v);
+  w.put("impacts.impacts", impacts_);
+  w.put("impacts.charge_impacts", charge_impacts_);
+}
+
+void ShellImpactMap::resume(const RunContext& ctx, const Frame& f, StateReader& r) {
+  begin(ctx, f);
+  if (r.value<bool>("impacts.own_flights") != bool(own_flights_)) r.fail("impacts.own_flights", "written by a run that fed its flight tracker otherwise");
+  if (own_flights_) own_flights_->restore(r);
+  flights_seen_ = size_t(r.value<std::uint64_t>("impacts.flights_seen"));
+  r.get("impacts.prev_v_m_s", prev_v_, (long long)f.size());
+  r.get("impacts.prev_touch", prev_touch_, (long long)f.size());
+  r.get("impacts.have_prev", have_prev_);
+  for (AngularHistogram* h : {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_, &block_energy_,
+                              &block_charge_})
+    h->restore(r);
+  for (auto* blocks : {&blocks_energy_, &blocks_charge_}) {
+    const auto n = r.value<std::uint64_t>("impacts.blocks");
+    if (n > 1000000) r.fail("impacts.blocks", "implausible block count");
+    blocks->assign(size_t(n), AngularHistogram(s_.bin_deg));
+    for (AngularHistogram& h : *blocks) h.restore(r);
+  }
+  for (double* v : {&block_t0_, &window_s_, &last_t_}) r.get("impacts.time_s", *v);
+  r.get("impacts.impacts", impacts_);
+  r.get("impacts.charge_impacts", charge_impacts_);
+}
+
 }  // namespace millsim

@@ -105,4 +105,36 @@ void ShellSensor::finish(Measurements& j, bool) {
   map.commit();
 }
 
+void ShellSensor::save(StateWriter& w) const {
+  w.put("sensor.force_N", force_);
+  w.put("sensor.prev_force_N", prev_force_);
+  w.put("sensor.filtered_N", y_);
+  w.put("sensor.started", started_);
+  energy_.save(w);
+  block_.save(w);
+  w.put("sensor.blocks", std::uint64_t(blocks_.size()));
+  for (const AngularHistogram& h : blocks_) h.save(w);
+  w.put("sensor.block_t0_s", block_t0_);
+  w.put("sensor.window_s", window_s_);
+  save_open_file(w, "sensor.shell_sensor_csv", csv_);
+}
+
+void ShellSensor::resume(const RunContext& ctx, const Frame& f, StateReader& r) {
+  begin(ctx, f);
+  const auto n = (long long)s_.sensors;
+  r.get("sensor.force_N", force_, n);
+  r.get("sensor.prev_force_N", prev_force_, n);
+  r.get("sensor.filtered_N", y_, n);
+  r.get("sensor.started", started_);
+  energy_.restore(r);
+  block_.restore(r);
+  const auto nb = r.value<std::uint64_t>("sensor.blocks");
+  if (nb > 1000000) r.fail("sensor.blocks", "implausible block count");
+  blocks_.assign(size_t(nb), AngularHistogram(s_.bin_deg));
+  for (AngularHistogram& h : blocks_) h.restore(r);
+  r.get("sensor.block_t0_s", block_t0_);
+  r.get("sensor.window_s", window_s_);
+  resume_open_file(r, "sensor.shell_sensor_csv", csv_);
+}
+
 }  // namespace millsim

@@ -47,6 +47,9 @@ class ShellSensor final : public Observer {
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
   void finish(Measurements& summary, bool partial) override;
+  bool checkpointable() const override { return true; }
+  void save(StateWriter& w) const override;
+  void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;
 
   /// Vibration energy sum y^2 dt by the sensors' fixed-frame angle. N^2 s
   const AngularHistogram& vibration() const { return energy_; }

@@ -111,4 +111,20 @@ void Tracker::finish(Measurements& j, bool) {
   if (ball_c_csv_) ball_c_csv_->commit();
 }
 
+void Tracker::save(StateWriter& w) const {
+  w.put("tracker.own_flights", bool(own_));
+  if (own_) own_->save(w);
+  w.put("tracker.ball_c", ball_c_);
+  save_open_file(w, "tracker.ball_C_csv", ball_c_csv_);
+}
+
+void Tracker::resume(const RunContext& ctx, const Frame& f, StateReader& r) {
+  begin(ctx, f);
+  if (r.value<bool>("tracker.own_flights") != bool(own_)) r.fail("tracker.own_flights", "written by a run that fed its flight tracker otherwise");
+  if (own_) own_->restore(r);
+  r.get("tracker.ball_c", ball_c_);
+  if (ball_c_ >= f.props->balls) r.fail("tracker.ball_c", "ball C is not a ball of this charge");
+  resume_open_file(r, "tracker.ball_C_csv", ball_c_csv_);
+}
+
 }  // namespace millsim

@@ -5,11 +5,13 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <thread>
 
 #include "charge/charge.h"
 #include "engine/drum_geometry.h"
 #include "engine/engine.h"
+#include "io/checkpoint_file.h"
 #include "observe/charge_motion.h"
 #include "observe/charge_profile.h"
 #include "observe/frame_writer.h"
@@ -17,6 +19,7 @@
 #include "observe/power_meter.h"
 #include "observe/shell_impact_map.h"
 #include "observe/shell_sensor.h"
+#include "observe/sim_clock.h"
 #include "observe/tracker.h"
 #include "theory/empirical_power.h"
 #include "util/build_info.h"
@@ -33,6 +36,9 @@ struct FlightFeed final : Observer {
   explicit FlightFeed(const FlightTrackerSettings& s) : tracker(s) {}
   void observe(const Frame& f) override { tracker.observe(f); }
   void finish(Measurements&, bool) override {}
+  bool checkpointable() const override { return true; }
+  void save(StateWriter& w) const override { tracker.save(w); }
+  void resume(const RunContext&, const Frame&, StateReader& r) override { tracker.restore(r); }
   FlightTracker tracker;
 };
 
@@ -46,7 +52,31 @@ std::string utc_now() {
   return buf;
 }
 
+/// Why a checkpoint is written.
+const char* const kReasonInterval = "interval";
+const char* const kReasonSettled = "end of settling";
+const char* const kReasonInterrupt = "interrupted";
+const char* const kReasonStop = "stop_at_s";
+
 }  // namespace
+
+CheckpointInfo read_checkpoint_info(const std::string& path) {
+  const Checkpoint c = read_checkpoint(path);
+  CheckpointInfo i;
+  try {
+    const auto& h = c.header;
+    if (h.at("format").get<int>() != 1) throw InputError(path + ": checkpoint format " + h.at("format").dump() + "; allowed: format 1");
+    i.scene_toml = h.at("scene_toml").get<std::string>();
+    i.scene_path = h.at("scene_path").get<std::string>();
+    i.scene_name = h.at("scene_name").get<std::string>();
+    i.engine = h.at("engine").get<std::string>();
+    i.time_s = h.at("time_s").get<double>();
+    i.duration_s = h.at("duration_s").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": checkpoint header lacks a field (" + e.what() + "); allowed: a checkpoint.msc written by millsim run");
+  }
+  return i;
+}
 
 void install_interrupt_handler() {
   // SIGTERM (timeout, batch schedulers, docker stop) ends a run as Ctrl-C does. SA_RESETHAND: a second
@@ -130,13 +160,82 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   if (scene.outputs.shell_sensor) add(std::make_unique<ShellSensor>());
   for (Observer* o : opt.extra_observers) observers.push_back(o);
 
+  // Checkpoints need every part of the run to carry its state.
+  bool can_checkpoint = engine->checkpointable() && !opt.out_dir.empty();
+  for (Observer* o : observers) can_checkpoint = can_checkpoint && o->checkpointable();
+  const double every = scene.outputs.checkpoint_every_s;
+  if (every > 0 && !can_checkpoint && !opt.out_dir.empty())
+    throw InputError(scene.where("outputs.checkpoint_every_s") + ": outputs.checkpoint_every_s: this run cannot write checkpoints (" +
+                     (engine->checkpointable() ? "a command's own observer carries no checkpoint state" : "engine " + ctx.engine.name + " has no saved state") +
+                     "); allowed: 0 here");
+  const std::string checkpoint_path = opt.out_dir.empty() ? "" : join_path(opt.out_dir, kCheckpointName);
+
+  // A resumed run: the engine and every observer take up the saved state; the wall time carries on.
+  double wall_before = 0;
+  std::string started = utc_now();
+  nlohmann::json resumed = nlohmann::json::array();
+  if (!opt.resume.empty()) {
+    if (!engine->checkpointable()) throw InputError(opt.resume + ": engine " + ctx.engine.name + " cannot resume a checkpoint");
+    const Checkpoint c = read_checkpoint(opt.resume);
+    const auto& h = c.header;
+    if (h.value("scene_toml", std::string()) != scene.resolved_toml)
+      throw InputError(opt.resume + ": the checkpoint was written for another scene (its resolved scene differs from " + scene.source_path +
+                       "'s); allowed: resume with the scene the checkpoint holds (millsim run --resume DIR)");
+    if (h.value("engine", std::string()) != ctx.engine.name)
+      throw InputError(opt.resume + ": written by engine " + h.value("engine", std::string("?")) + ", this run uses " + ctx.engine.name);
+    if (h.value("observers", -1) != int(observers.size()))
+      throw InputError(opt.resume + ": written by a run with " + std::to_string(h.value("observers", -1)) + " observers, this one has " +
+                       std::to_string(observers.size()) + " (a changed command line?)");
+    StateReader r(c.state, opt.resume);
+    engine->restore_state(r);
+    for (Observer* o : observers) {
+      if (!o->checkpointable()) throw InputError(opt.resume + ": an observer of this run cannot resume a checkpoint");
+      o->resume(ctx, engine->frame(), r);
+    }
+    if (!r.at_end()) r.fail("(end)", "records left over after the last observer");
+    wall_before = h.value("wall_s", 0.0);
+    started = h.value("started_utc", started);
+    resumed = h.value("resumed", nlohmann::json::array());
+    resumed.push_back({{"from_time_s", engine->frame().time_s}, {"from_step", engine->frame().step}, {"utc", utc_now()}});
+  } else {
+    for (Observer* o : observers) o->begin(ctx, engine->frame());
+  }
   const Frame& initial = engine->frame();
-  for (Observer* o : observers) o->begin(ctx, initial);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  const auto write_checkpoint_now = [&](const char* reason) {
+    StateWriter w;
+    engine->save_state(w);
+    for (const Observer* o : observers) o->save(w);
+    const Frame& f = engine->frame();
+    Checkpoint c;
+    c.header = {{"format", 1},
+                {"millsim_version", MILLSIM_VERSION},
+                {"git_commit", build_git_commit()},
+                {"reason", reason},
+                {"written_utc", utc_now()},
+                {"started_utc", started},
+                {"resumed", resumed},
+                {"scene_name", scene.name},
+                {"scene_path", scene.source_path},
+                {"scene_toml", scene.resolved_toml},
+                {"engine", ctx.engine.name},
+                {"seed", scene.run.seed},
+                {"observers", int(observers.size())},
+                {"step", f.step},
+                {"time_s", f.time_s},
+                {"duration_s", scene.run.duration_s},
+                {"wall_s", wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()},
+                {"not_carried", engine->restore_caveat()}};
+    c.state = w.bytes();
+    write_checkpoint(checkpoint_path, c);
+  };
+  SimClock checkpoint_clock = every > 0 ? SimClock::multiples(initial.time_s, every) : SimClock();
+  if (every > 0) checkpoint_clock.tick(initial.time_s);  // not at the start: nothing to save yet
 
   RunOutcome out;
   const double t_end = scene.run.duration_s;
   const double dt = ctx.engine.dt_s;
-  const auto wall0 = std::chrono::steady_clock::now();
   ProgressBar bar(initial.time_s, t_end, opt.progress);
   try {
     while (engine->frame().time_s < t_end - 0.5 * dt) {
@@ -144,17 +243,43 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
         out.interrupted = out.partial = true;
         break;
       }
+      if (engine->frame().time_s >= opt.stop_at_s - 0.5 * dt) {
+        out.stopped = out.partial = true;
+        break;
+      }
+      const double t_prev = engine->frame().time_s;
       engine->step();
       const Frame& f = engine->frame();
       for (Observer* o : observers) o->observe(f);
       bar.update(f.time_s);
+      if (every > 0 && can_checkpoint && f.time_s < t_end - 0.5 * dt) {  // none at the end: the run is done
+        // Settling ends with the step that reaches t = 0 (within half a step); it takes the clock's tick at 0.
+        const bool settled = t_prev < -0.5 * dt && f.time_s >= -0.5 * dt;
+        bool due = checkpoint_clock.tick(f.time_s);
+        if (settled) {
+          checkpoint_clock.tick(f.time_s + dt);
+          due = true;
+        }
+        if (due) write_checkpoint_now(settled ? kReasonSettled : kReasonInterval);
+      }
     }
   } catch (const RunError& e) {
     out.failed = out.partial = true;
     out.failure = e.what();
   }
   bar.done();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  // An interrupted or stopped run leaves its state to resume from (before finish(), which closes the
+  // observers' open records); a finished one removes it; a failed one keeps the last good one, if any.
+  if (can_checkpoint && (out.interrupted || out.stopped)) {
+    write_checkpoint_now(out.interrupted ? kReasonInterrupt : kReasonStop);
+    out.checkpoint = checkpoint_path;
+  } else if (!checkpoint_path.empty() && !out.partial) {
+    std::error_code ec;
+    std::filesystem::remove(checkpoint_path, ec);
+  } else if (!checkpoint_path.empty() && std::filesystem::exists(checkpoint_path)) {
+    out.checkpoint = checkpoint_path;
+  }
+  const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   const Frame& last = engine->frame();
   Measurements& j = out.summary;
@@ -179,6 +304,8 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   j.put_count("seed", std::int64_t(scene.run.seed));
   j.put_flag("partial", out.partial);
   j.put_flag("interrupted", out.interrupted);
+  if (out.stopped) j.put_number("stopped_at_s", last.time_s);
+  j.put_count("resumed", std::int64_t(resumed.size()));
   if (out.interrupted) j.put_text("signal", interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT");
   j.put_flag("failed", out.failed);
   if (out.failed) j.put_text("failure", out.failure);
@@ -196,7 +323,9 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
     m["build_type"] = MILLSIM_BUILD_TYPE;
     m["bullet_precision"] = MILLSIM_BULLET_PRECISION;
     m["command_line"] = opt.command_line;
-    m["started_utc"] = utc_now();
+    m["started_utc"] = started;
+    m["resumed"] = resumed;
+    if (!resumed.empty() && !engine->restore_caveat().empty()) m["resume_not_carried"] = engine->restore_caveat();
     m["hardware_threads"] = std::thread::hardware_concurrency();
     m["scene_path"] = scene.source_path;
     m["scene_name"] = scene.name;

@@ -1,9 +1,16 @@
 // Runner: one simulation from a scene to its outputs. Builds the charge and the engine, creates the
 // observers the scene asks for, steps through settling and rotation, and writes summary.json and
 // manifest.json. Ctrl-C (SIGINT) or SIGTERM ends the run cleanly with what was measured marked as partial.
+//
+// Checkpoints: a run with an output directory writes DIR/checkpoint.msc (io/checkpoint_file.h: the
+// engine's state and every observer's) when it is interrupted or stopped (RunOptions::stop_at_s), and with
+// outputs.checkpoint_every_s > 0 also at that interval and at the end of settling. A run resumed from it
+// (RunOptions::resume) ends with the outputs of one uninterrupted run; with the DEM engine bit for bit.
+// A run that reaches its end removes its checkpoint.
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -25,6 +32,10 @@ struct RunOptions {
   std::vector<Observer*> extra_observers;
   /// Builds the engine instead of make_engine (millsim analyse replays a LIGGGHTS run this way).
   std::function<std::unique_ptr<Engine>(const Scene&, const Charge&)> engine_factory;
+  /// A checkpoint to continue from (the path of a checkpoint.msc written for this scene); "" = start.
+  std::string resume;
+  /// Stop once simulated time reaches this, as an interrupt would, writing a checkpoint. s (NaN: never)
+  double stop_at_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RunOutcome {
@@ -34,7 +45,21 @@ struct RunOutcome {
   bool failed = false;       ///< stopped by a health check
   std::string failure;       ///< the health check's message
   std::string state_hash;    ///< FNV-1a of the final positions and velocities
+  bool stopped = false;      ///< stopped at RunOptions::stop_at_s
+  std::string checkpoint;    ///< the checkpoint the run left ("" = none: it finished, or could not write one)
 };
+
+/// What a checkpoint says about its run (the header of io/checkpoint_file.h), for `millsim run --resume`.
+struct CheckpointInfo {
+  std::string scene_toml;  ///< the resolved scene
+  std::string scene_path;  ///< where it was read from
+  std::string scene_name;
+  std::string engine;      ///< engine name
+  double time_s = 0;       ///< simulated time at the checkpoint. s
+  double duration_s = 0;   ///< the run's run.duration_s. s
+};
+/// Reads a checkpoint's header; throws InputError naming the file when it is not a usable checkpoint.
+CheckpointInfo read_checkpoint_info(const std::string& path);
 
 /// Runs a scene. Health failures (with run.on_health = "stop") end the run with outcome.failed set and
 /// the files written as partial; input errors throw InputError before anything is written.

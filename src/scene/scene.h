@@ -173,6 +173,8 @@ struct SnapshotSpec {
 
 struct OutputSpec {
   double timeseries_every_s = 0.01;  ///< interval of timeseries.csv rows and torque-balance checks. s
+  /// Interval of DIR/checkpoint.msc (0: only when interrupted). With an interval, also at the end of settling. s
+  double checkpoint_every_s = 0;
   double frames_every_s = 0.0;       ///< particle frames (binary + VTK) interval; 0 = none. s
   bool vtk = true;                   ///< also write legacy VTK for every particle frame
   bool tracker = false;              ///< outermost-ball tracker (flights.csv, ball_C.csv)

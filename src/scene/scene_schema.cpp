@@ -434,6 +434,9 @@ std::vector<SceneKey> build_keys() {
   const std::string O = "outputs";
   add(number(O, "timeseries_every_s", 0.01, "s", positive(), "interval of timeseries.csv rows and torque-balance checks",
              MILLSIM_FIELD(outputs.timeseries_every_s)));
+  add(number(O, "checkpoint_every_s", 0.0, "s", at_least(0),
+             "interval of the restart file checkpoint.msc (also written at the end of settling); 0 = only on Ctrl-C/SIGTERM (millsim run --resume DIR continues)",
+             MILLSIM_FIELD(outputs.checkpoint_every_s)));
   add(number(O, "frames_every_s", 0.0, "s", at_least(0), "interval of particle frames (binary + VTK)", MILLSIM_FIELD(outputs.frames_every_s))
           .note("none"));
   add(boolean(O, "vtk", true, "also write legacy VTK for every particle frame", MILLSIM_FIELD(outputs.vtk)));

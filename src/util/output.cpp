@@ -1,5 +1,8 @@
 #include "util/output.h"
 
+#include <fstream>
+#include <iterator>
+
 #include <unistd.h>
 #include <cerrno>
 #include <cstring>
@@ -14,6 +17,13 @@ namespace millsim {
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())), out_(tmp_, std::ios::binary) {
   if (!out_) throw RunError("cannot write '" + tmp_ + "': " + std::strerror(errno));
   out_.precision(10);
+}
+
+std::string AtomicFile::text_so_far() {
+  out_.flush();
+  std::ifstream in(tmp_, std::ios::binary);
+  if (!out_ || !in) throw RunError("cannot read back '" + tmp_ + "' for a checkpoint: " + std::strerror(errno));
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 AtomicFile::~AtomicFile() {

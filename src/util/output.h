@@ -26,6 +26,8 @@ class AtomicFile {
   /// Flushes, closes and renames to the final path. Throws RunError on an I/O failure.
   void commit();
   const std::string& path() const { return path_; }
+  /// Everything written so far (the stream is flushed first), for checkpoints. Throws RunError on an I/O failure.
+  std::string text_so_far();
 
  private:
   std::string path_, tmp_;

@@ -1,0 +1,252 @@
+// Checkpoint and restart: a DEM run stopped and resumed ends bit for bit as an uninterrupted run (state,
+// every output file, every summary field but the wall times); the interval and end-of-settling
+// checkpoints resume the same way; Bullet, which does not carry its contact manifolds, stays within the
+// sampling noise; damaged, foreign and mismatched checkpoints are refused with the file named.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_helpers.h"
+#include "io/checkpoint_file.h"
+#include "run/runner.h"
+#include "scene/scene_loader.h"
+#include "util/error.h"
+
+namespace fs = std::filesystem;
+using namespace millsim;
+using namespace millsim::test;
+
+namespace {
+
+const std::string kLab = MILLSIM_SCENES_DIR "/lab/lab_mill.toml";
+
+/// The lab mill, short, with every checkpointed observer switched on (frames, tracker, profile, shell
+/// impact map, shell sensor).
+Scene lab(const std::string& engine, std::vector<std::string> extra = {}) {
+  std::vector<std::string> sets = {"engine.kind=" + engine,   "run.settle_s=0.3",           "run.duration_s=1.5",
+                                   "run.startup_s=0.5",        "outputs.frames_every_s=0.25", "outputs.vtk=false",
+                                   "outputs.shell_impacts=true", "outputs.shell_sensor=true"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return load_scene(kLab, sets);
+}
+
+RunOutcome run_in(const Scene& s, const std::string& dir, double stop_at = NAN, const std::string& resume = "", std::vector<Observer*> extra = {}) {
+  RunOptions o;
+  o.out_dir = dir;
+  o.stop_at_s = stop_at;
+  o.resume = resume;
+  o.extra_observers = std::move(extra);
+  return run_scene(s, o);
+}
+
+/// Every file of directory a (recursively) has the same bytes in b, manifest.json and summary.json aside.
+void check_same_files(const std::string& a, const std::string& b) {
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = fs::relative(e.path(), a).string();
+    if (rel == "manifest.json" || rel == "summary.json") continue;
+    ++files;
+    INFO("file " << rel);
+    REQUIRE(fs::exists(fs::path(b) / rel));
+    CHECK(slurp(e.path().string()) == slurp((fs::path(b) / rel).string()));
+  }
+  CHECK(files >= 8);  // timeseries, flights, ball_C, profile, impacts, sensor files and frames
+}
+
+/// Every summary field but the wall times and the resume count agree exactly.
+void check_same_summary(const std::string& a, const std::string& b) {
+  const auto ja = nlohmann::json::parse(slurp(a + "/summary.json")), jb = nlohmann::json::parse(slurp(b + "/summary.json"));
+  int fields = 0;
+  for (const auto& [k, v] : ja.items()) {
+    if (k == "wall_s" || k == "wall_s_per_simulated_s" || k == "particle_steps_per_s" || k == "resumed" || k == "measurements") continue;
+    INFO("field " << k);
+    REQUIRE(jb.contains(k));
+    CHECK(jb[k] == v);
+    ++fields;
+  }
+  CHECK(fields > 40);
+}
+
+/// Copies DIR/checkpoint.msc aside each time a new one appears (the frame after it was written), so that
+/// a test can resume from a checkpoint of the middle of a run that then went on to its end.
+struct CheckpointGrabber final : Observer {
+  std::string dir;
+  std::vector<std::string> copies, reasons;
+  fs::file_time_type last{};
+  void observe(const Frame&) override {
+    const std::string p = dir + "/" + kCheckpointName;
+    std::error_code ec;
+    const auto t = fs::last_write_time(p, ec);
+    if (ec || t == last) return;
+    last = t;
+    const std::string copy = dir + "_ck" + std::to_string(copies.size());
+    fs::copy_file(p, copy, fs::copy_options::overwrite_existing);
+    copies.push_back(copy);
+    reasons.push_back(read_checkpoint(copy).header.at("reason").get<std::string>());
+  }
+  void finish(Measurements&, bool) override {}
+  bool checkpointable() const override { return true; }
+  void save(StateWriter&) const override {}
+  void resume(const RunContext&, const Frame&, StateReader&) override {}
+};
+
+}  // namespace
+
+TEST_CASE("checkpoint: a DEM run stopped and resumed ends bit for bit as the uninterrupted run" * doctest::test_suite("checkpoint")) {
+  const std::string a = temp_dir("ck_full"), b = temp_dir("ck_part");
+  const Scene s = lab("dem");
+  const RunOutcome full = run_in(s, a);
+  CHECK_FALSE(full.partial);
+  CHECK_FALSE(fs::exists(a + "/" + kCheckpointName));  // a finished run leaves none
+  // Stopped in the statistics window, with flights, profile samples and sensor blocks under way.
+  const RunOutcome part = run_in(s, b, 0.8);
+  CHECK(part.stopped);
+  REQUIRE(part.checkpoint == b + "/" + kCheckpointName);
+  CHECK(part.state_hash != full.state_hash);
+  const RunOutcome resumed = run_in(s, b, NAN, part.checkpoint);
+  CHECK_FALSE(resumed.partial);
+  CHECK(resumed.state_hash == full.state_hash);
+  CHECK(resumed.summary.count("resumed") == 1);
+  CHECK_FALSE(fs::exists(b + "/" + kCheckpointName));
+  check_same_files(a, b);
+  check_same_summary(a, b);
+  // The wall time of the two segments adds up in the summary.
+  CHECK(resumed.summary.number("wall_s") > 0);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST_CASE("checkpoint: interval and end-of-settling checkpoints resume to the same end" * doctest::test_suite("checkpoint")) {
+  const std::string a = temp_dir("ck_every");
+  const Scene s = lab("dem", {"outputs.checkpoint_every_s=0.5"});
+  CheckpointGrabber grab;
+  grab.dir = a;
+  const RunOutcome full = run_in(s, a, NAN, "", {&grab});
+  // Settling ends at t = 0; the interval's multiples 0.5 and 1.0 lie in the rotation (t = -0.3 .. 1.5 s).
+  REQUIRE(grab.reasons.size() == 3);
+  CHECK(grab.reasons[0] == "end of settling");
+  CHECK(grab.reasons[1] == "interval");
+  CHECK(read_checkpoint(grab.copies[0]).header.at("time_s").get<double>() == doctest::Approx(0).epsilon(1e-3));
+  CHECK(read_checkpoint(grab.copies[2]).header.at("time_s").get<double>() == doctest::Approx(1.0).epsilon(1e-3));
+  // As if the run had been killed after the checkpoint at 0 or 0.5 s: resume it in place.
+  for (const std::string& ck : {grab.copies[0], grab.copies[1]}) {
+    fs::copy_file(ck, a + "/" + kCheckpointName, fs::copy_options::overwrite_existing);
+    CheckpointGrabber again;
+    again.dir = a + "_again";
+    const RunOutcome r = run_in(s, a, NAN, a + "/" + kCheckpointName, {&again});
+    CHECK(r.state_hash == full.state_hash);
+    for (const auto& c : again.copies) fs::remove(c);
+  }
+  for (const auto& c : grab.copies) fs::remove(c);
+  fs::remove_all(a);
+}
+
+TEST_CASE("checkpoint: a resumed Bullet run stays within the sampling noise of the uninterrupted one" * doctest::test_suite("checkpoint")) {
+  // Bullet's contact manifolds (warm-start impulses) are not carried, so the resumed run takes another
+  // path through the chaotic charge; its observables must agree within their standard errors.
+  const std::string a = temp_dir("ckb_full"), b = temp_dir("ckb_part");
+  const Scene s = lab("bullet", {"run.duration_s=2.5", "outputs.shell_sensor=false", "outputs.frames_every_s=0"});
+  const RunOutcome full = run_in(s, a);
+  const RunOutcome part = run_in(s, b, 0.9);
+  const RunOutcome resumed = run_in(s, b, NAN, part.checkpoint);
+  CHECK_FALSE(resumed.partial);
+  const auto m = nlohmann::json::parse(slurp(b + "/manifest.json"));
+  CHECK(m["resume_not_carried"].get<std::string>().find("manifolds") != std::string::npos);
+  for (const char* k : {"power_W_per_m", "theta_B_median_deg", "detach_theta_median_deg", "impact_speed_median_m_s"}) {
+    const double x = full.summary.number(k), y = resumed.summary.number(k);
+    const double se = std::hypot(full.summary.se(k), resumed.summary.se(k));
+    INFO(k << ": uninterrupted " << x << ", resumed " << y << ", combined SE " << se);
+    REQUIRE(se > 0);
+    CHECK(std::abs(x - y) < 3 * se);
+  }
+  CHECK(full.summary.count("flights_landing") > 50);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST_CASE("checkpoint: damaged, cut and foreign checkpoints are refused, naming the file" * doctest::test_suite("checkpoint")) {
+  const std::string d = temp_dir("ck_bad");
+  const Scene s = lab("dem", {"run.duration_s=0.2", "run.startup_s=0.1", "run.spinup_s=0.1", "outputs.shell_sensor=false", "outputs.shell_impacts=false"});
+  const RunOutcome part = run_in(s, d, -0.1);
+  REQUIRE(!part.checkpoint.empty());
+  const std::string good = slurp(part.checkpoint);
+  const auto write = [&](const std::string& text) {
+    std::ofstream(part.checkpoint, std::ios::binary) << text;
+  };
+  const auto refused = [&](const Scene& scene, const std::string& needle) {
+    INFO("expecting: " << needle);
+    try {
+      run_in(scene, d, NAN, part.checkpoint);
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      const std::string w = e.what();
+      CHECK(w.find(part.checkpoint) != std::string::npos);
+      CHECK(w.find(needle) != std::string::npos);
+    }
+  };
+  std::string flipped = good;
+  flipped[flipped.size() / 2] ^= 0x10;
+  write(flipped);
+  refused(s, "checksum");
+  write(good.substr(0, good.size() / 3));
+  refused(s, "truncated");
+  write("hello");
+  refused(s, "not a millsim checkpoint");
+  write(good);
+  refused(lab("dem", {"run.duration_s=0.2", "run.startup_s=0.1", "run.spinup_s=0.1", "outputs.shell_sensor=false", "outputs.shell_impacts=false", "run.seed=12345"}), "another scene");
+  refused(lab("dem", {"run.duration_s=0.2", "run.startup_s=0.1", "run.spinup_s=0.1", "outputs.shell_sensor=false", "outputs.shell_impacts=false", "engine.kind=bullet"}), "another scene");
+  // A record that does not fit: the observers' records of another run (same scene text is required, so
+  // simulate it by cutting the state records short and fixing the checksum through the writer).
+  Checkpoint c = read_checkpoint(part.checkpoint);
+  c.state.resize(c.state.size() - 16);
+  write_checkpoint(part.checkpoint, c);
+  refused(s, "record");
+  fs::remove_all(d);
+}
+
+TEST_CASE("checkpoint: millsim run --stop-at and --resume on the command line" * doctest::test_suite("checkpoint")) {
+  const std::string a = temp_dir("ckcli_full"), b = temp_dir("ckcli_part");
+  std::string sets = " --quiet --set engine.kind=dem --set run.settle_s=0.3 --set run.duration_s=0.6 --set run.startup_s=0.5";
+#ifdef MILLSIM_HAVE_RENDER
+  // The snapshotter (the one observer millsim run adds itself) resumes too: the same pictures.
+  sets += " --set outputs.snapshots.every_s=0.2 --set outputs.snapshots.width_px=160 --set outputs.snapshots.height_px=120";
+#endif
+  REQUIRE(run("run " + kLab + sets + " --out " + a).status == 0);
+  const Result stop = run("run " + kLab + sets + " --stop-at 0.2 --out " + b);
+  REQUIRE(stop.status == 0);
+  CHECK(stop.output.find("--resume " + b) != std::string::npos);
+  // The checkpoint holds the scene: nothing else may be given beside --resume.
+  const Result bad = run("run " + kLab + " --resume " + b);
+  CHECK(bad.status == 2);
+  CHECK(bad.output.find("no SCENE") != std::string::npos);
+  const Result res = run("run --resume " + b + " --quiet");
+  REQUIRE(res.status == 0);
+  const auto ja = nlohmann::json::parse(slurp(a + "/summary.json")), jb = nlohmann::json::parse(slurp(b + "/summary.json"));
+  CHECK(jb["state_hash"] == ja["state_hash"]);
+  CHECK(jb["resumed"] == 1);
+  CHECK(jb["partial"] == false);
+  const auto m = nlohmann::json::parse(slurp(b + "/manifest.json"));
+  CHECK(m["scene_path"].get<std::string>() == kLab);
+  CHECK(m["resumed"].size() == 1);
+#ifdef MILLSIM_HAVE_RENDER
+  for (int k = 0; k < 4; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/snapshots/frame_%06d.png", k);
+    INFO(name);
+    REQUIRE(fs::exists(b + name));
+    CHECK(slurp(a + name) == slurp(b + name));
+  }
+  CHECK_FALSE(fs::exists(b + "/snapshots/frame_000004.png"));
+#endif
+  const Result none = run("run --resume " + a);
+  CHECK(none.status == 2);
+  CHECK(none.output.find("checkpoint") != std::string::npos);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
