@@ -250,3 +250,59 @@ TEST_CASE("checkpoint: millsim run --stop-at and --resume on the command line" *
   fs::remove_all(a);
   fs::remove_all(b);
 }
+
+TEST_CASE("checkpoint: an interrupted convergence sweep resumes, keeping its finished runs, to the same results" * doctest::test_suite("checkpoint")) {
+  const std::string a = temp_dir("ckconv_full"), b = temp_dir("ckconv_part");
+  const std::string cmd = std::string(MILLSIM_BINARY) + " convergence " + kLab +
+                          " --engine dem --quick --duration 0.8 --set run.settle_s=0.3 --set run.startup_s=0.5 --out ";
+  REQUIRE(run_shell(cmd + a + " > /dev/null 2>&1; echo $?").output.find('0') == 0);
+  // Ctrl-C part-way (the sweep takes ~9 s here): the running run leaves a checkpoint, the sweep exits 130.
+  const Result stop = run_shell("sh -c '" + cmd + b + " > " + b + ".log 2>&1 & pid=$!; sleep 4; kill -INT $pid; wait $pid; echo $?'");
+  CHECK(stop.output.find("130") != std::string::npos);
+  bool checkpoint = false;
+  for (const auto& e : fs::directory_iterator(b + "/runs")) checkpoint = checkpoint || fs::exists(e.path() / kCheckpointName);
+  CHECK(checkpoint);
+  const Result again = run_shell(cmd + b + " 2>&1");
+  REQUIRE(again.status == 0);
+  CHECK(again.output.find("kept (finished before") != std::string::npos);
+  CHECK(again.output.find("(resumed)") != std::string::npos);
+  // Every run ends in the state of the uninterrupted sweep's (the DEM engine resumes bit for bit).
+  int runs = 0;
+  for (const auto& e : fs::directory_iterator(a + "/runs")) {
+    if (!e.is_directory()) continue;
+    const std::string name = e.path().filename().string();
+    INFO(name);
+    const auto ja = nlohmann::json::parse(slurp((e.path() / "summary.json").string()));
+    const auto jb = nlohmann::json::parse(slurp(b + "/runs/" + name + "/summary.json"));
+    CHECK(jb["state_hash"] == ja["state_hash"]);
+    CHECK(jb["power_W_per_m"] == ja["power_W_per_m"]);
+    ++runs;
+  }
+  CHECK(runs == 6);
+  // A third time everything is kept; --restart runs everything again.
+  const Result third = run_shell(cmd + b + " 2>&1");
+  CHECK(third.output.find("(resumed)") == std::string::npos);
+  CHECK(third.output.find(" s wall\n") == std::string::npos);
+  fs::remove_all(a);
+  fs::remove_all(b);
+  fs::remove(b + ".log");
+}
+
+TEST_CASE("checkpoint: a study run again keeps its finished runs; another scene or --restart runs them again" * doctest::test_suite("checkpoint")) {
+  const std::string d = temp_dir("ckstudy");
+  const std::string cmd = std::string(MILLSIM_BINARY) + " study --scenes " + kLab + " --engine dem --set run.duration_s=1.0 --set run.settle_s=0.3 --out " + d;
+  REQUIRE(run_shell(cmd + " 2>&1").status == 0);
+  const std::string hash = nlohmann::json::parse(slurp(d + "/runs/lab_mill/summary.json"))["state_hash"];
+  const Result kept = run_shell(cmd + " 2>&1");
+  REQUIRE(kept.status == 0);
+  CHECK(kept.output.find("lab_mill: kept (finished before") != std::string::npos);
+  CHECK(fs::exists(d + "/report.md"));
+  // Another scene (a changed --set) is not the run the folder holds: it starts over.
+  const Result changed = run_shell(cmd + " --set run.seed=3 2>&1");
+  CHECK(changed.output.find("kept") == std::string::npos);
+  CHECK(nlohmann::json::parse(slurp(d + "/runs/lab_mill/summary.json"))["state_hash"] != hash);
+  const Result restart = run_shell(cmd + " --set run.seed=3 --restart 2>&1");
+  CHECK(restart.output.find("kept") == std::string::npos);
+  CHECK(restart.output.find("run lab_mill ...") != std::string::npos);
+  fs::remove_all(d);
+}

@@ -65,7 +65,8 @@ int cmd_calibrate(int argc, char** argv) {
   opts.add_options()("coal-radius", "coal sphere radius, m (0 = the scene's; default 0.02 as the study's default fidelity)",
                      cxxopts::value<double>()->default_value("0.02"))("jobs", "runs in parallel (0 = one per core)",
                                                                       cxxopts::value<int>()->default_value("0"))(
-      "report-only", "do not run: rewrite the tables and figures from the runs already in DIR/runs");
+      "report-only", "do not run: rewrite the tables and figures from the runs already in DIR/runs")(
+      "restart", "run everything from the start (by default a run DIR/runs holds for the same scene is kept if finished, resumed if it left a checkpoint)");
   add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
   add_out_option(opts);
   add_quiet_option(opts);
@@ -120,7 +121,7 @@ int cmd_calibrate(int argc, char** argv) {
     p.run.holdout = held;
     p.run.theory_theta_deg = theory_at_fill(sc, fill / 100, CosAlphaRounding::Exact).theta_deg;
     p.run.run_dir = "runs/" + v.name + (held ? "_holdout" : "") + "_fill" + num_text(fill);
-    p.child = {v.name + (held ? " holdout " : " ") + num_text(fill) + " %", path, sets, join_path(dir, p.run.run_dir)};
+    p.child = {v.name + (held ? " holdout " : " ") + num_text(fill) + " %", path, sets, join_path(dir, p.run.run_dir), sc.resolved_toml};
     plan.push_back(std::move(p));
   };
   for (const auto& v : variants)
@@ -135,7 +136,10 @@ int cmd_calibrate(int argc, char** argv) {
   std::vector<ChildRun> children;
   for (const auto& p : plan) children.push_back(p.child);
   const bool report_only = r.count("report-only") > 0;
-  if (!report_only) run_children(children, jobs, quiet(r));
+  if (!report_only && !run_children(children, jobs, quiet(r), r.count("restart") > 0)) {
+    std::cerr << "millsim calibrate: interrupted; the stopped runs left checkpoints: the same command resumes them (finished runs are kept)" << std::endl;
+    return kExitInterrupted;
+  }
   std::vector<CalibrationRun> runs;
   bool failed = false;
   std::vector<std::string> verdict;
@@ -147,7 +151,7 @@ int cmd_calibrate(int argc, char** argv) {
     if (!std::ifstream(sp))
       throw RunError("calibration run " + plan[k].child.name + " wrote no summary.json (see " + join_path(dir, c.run_dir + ".log") + ")");
     c.summary = read_summary(sp);
-    c.wall_s = report_only ? (c.summary.has("wall_s") ? c.summary.number("wall_s") : 0.0) : children[k].wall_s;
+    c.wall_s = report_only || children[k].reuse != RunReuse::Start ? (c.summary.has("wall_s") ? c.summary.number("wall_s") : 0.0) : children[k].wall_s;
     failed = failed || (!report_only && children[k].status != 0) || c.summary.flag("failed");
     runs.push_back(std::move(c));
   }

@@ -1,12 +1,15 @@
 // millsim convergence SCENE [--engine bullet,dem] [--duration S] [--quick] [--reference-engine dem] --out DIR
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "charge/charge.h"
 #include "engine/engine.h"
+#include "io/checkpoint_file.h"
+#include "run/run_reuse.h"
 #include "run/convergence.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
@@ -27,7 +30,8 @@ int cmd_convergence(int argc, char** argv) {
   add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
   opts.add_options()("quick", "two values per knob and a coarser reference (for tests)")(
       "reference-engine", "judge every engine against this engine's reference run (bullet or dem; default: each its own)",
-      cxxopts::value<std::string>()->default_value(""));
+      cxxopts::value<std::string>()->default_value(""))(
+      "restart", "run every setting from the start (by default a run DIR/runs holds for the same scene is kept if finished, resumed if it left a checkpoint)");
   add_out_option(opts);
   add_quiet_option(opts);
   opts.add_options()("h,help", "print this help");
@@ -67,19 +71,36 @@ int cmd_convergence(int argc, char** argv) {
   make_output_dir(join_path(dir, "runs"));
   install_interrupt_handler();
   std::vector<ConvergenceRun> runs;
+  const bool restart = r.count("restart") > 0;
   for (const auto& [setting, scene] : plan) {
+    // Each run in its own folder, so that an interrupted sweep resumes where it stopped (run/run_reuse.h).
+    const std::string label = setting.engine + "_" + setting.knob + "_" + std::to_string(setting.value);
+    const std::string run_dir = join_path(join_path(dir, "runs"), label);
+    std::string why = "--restart";
+    const RunReuse reuse = restart ? RunReuse::Start : run_reuse(run_dir, scene.resolved_toml, &why);
     if (!quiet(r)) std::cerr << "convergence: " << setting.engine << " " << setting.knob << " = " << setting.value << " ..." << std::flush;
+    if (reuse == RunReuse::Keep) {
+      Measurements m = read_summary(join_path(run_dir, "summary.json"));
+      const double wall = m.has("wall_s") ? m.number("wall_s") : 0.0;
+      runs.push_back({setting, std::move(m), wall});
+      if (!quiet(r)) std::cerr << " kept (" << why << ", " << wall << " s wall then)" << std::endl;
+      continue;
+    }
+    if (reuse == RunReuse::Start) std::filesystem::remove_all(run_dir);
     RunOptions ro;
-    const auto t0 = std::chrono::steady_clock::now();
+    ro.out_dir = run_dir;
+    if (reuse == RunReuse::Resume) ro.resume = join_path(run_dir, kCheckpointName);
     const RunOutcome out = run_scene(scene, ro);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (out.interrupted) throw RunError("convergence: interrupted; nothing written");
+    if (out.interrupted) {
+      std::cerr << "\nconvergence: interrupted; the run left a checkpoint: the same command resumes it (finished runs are kept)" << std::endl;
+      return interrupted_exit_status();
+    }
+    // The wall time of the whole run (all its segments when resumed), as the summary counts it.
+    const double wall = out.summary.number("wall_s");
     runs.push_back({setting, out.summary, wall});
-    // Every run's summary is kept, so that a later comparison need not run it again.
-    write_file_atomic(join_path(join_path(dir, "runs"), setting.engine + "_" + setting.knob + "_" + std::to_string(setting.value) + ".json"),
-                      out.summary.to_json().dump(2) + "\n");
     if (!quiet(r))
-      std::cerr << " " << wall << " s wall" << (out.failed ? " (stopped by a health check: " + out.failure.substr(0, 80) + ")" : "") << std::endl;
+      std::cerr << " " << wall << " s wall" << (reuse == RunReuse::Resume ? " (resumed)" : "")
+                << (out.failed ? " (stopped by a health check: " + out.failure.substr(0, 80) + ")" : "") << std::endl;
   }
   std::cout << write_convergence_outputs(dir, plan.front().second.name, runs, ref_engine);
   std::cout << "wrote " << dir << "/error_vs_runtime.csv, noise.csv, runs.csv, report.md" << std::endl;

@@ -87,7 +87,8 @@ int cmd_study(int argc, char** argv) {
   add_engine_option(opts, "engine: bullet or dem", "bullet");
   opts.add_options()("fidelity", "default (20 mm coal) or full (the scenes as written)", cxxopts::value<std::string>()->default_value("default"))(
       "jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))(
-      "report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs");
+      "report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs")(
+      "restart", "run every scene from the start (by default a run DIR/runs holds for the same scene is kept if finished, resumed if it left a checkpoint)");
   add_set_option(opts, "override a scene key in every scene, section.key=value (repeatable)");
   add_quiet_option(opts);
   opts.add_options()("h,help", "print this help");
@@ -118,6 +119,7 @@ int cmd_study(int argc, char** argv) {
     Scene scene;
     int status = -1;
     double wall_s = 0;
+    RunReuse reuse = RunReuse::Start;
   };
   std::vector<Job> list;
   for (const auto& p : scene_paths) {
@@ -149,9 +151,12 @@ int cmd_study(int argc, char** argv) {
     for (auto& j : list) j.status = 0;
   } else {
     std::vector<ChildRun> runs;
-    for (const auto& j : list) runs.push_back({j.name, j.path, j.sets, join_path(join_path(dir, "runs"), j.name)});
-    run_children(runs, jobs, quiet(r));
-    for (size_t k = 0; k < list.size(); ++k) list[k].status = runs[k].status, list[k].wall_s = runs[k].wall_s;
+    for (const auto& j : list) runs.push_back({j.name, j.path, j.sets, join_path(join_path(dir, "runs"), j.name), j.scene.resolved_toml});
+    if (!run_children(runs, jobs, quiet(r), r.count("restart") > 0)) {
+      std::cerr << "millsim study: interrupted; the stopped runs left checkpoints: the same command resumes them (finished runs are kept)" << std::endl;
+      return kExitInterrupted;
+    }
+    for (size_t k = 0; k < list.size(); ++k) list[k].status = runs[k].status, list[k].wall_s = runs[k].wall_s, list[k].reuse = runs[k].reuse;
   }
 
   std::vector<StudyCase> cases;
@@ -173,7 +178,8 @@ int cmd_study(int argc, char** argv) {
     c.fill_pct = j.scene.coal.present ? 100 * j.scene.coal.fill_fraction : 0.0;
     c.theory = theory_at_fill(j.scene, c.fill_pct / 100, CosAlphaRounding::Exact);
     c.wall_s = j.wall_s;
-    if (report_only) c.wall_s = c.summary.has("wall_s") ? c.summary.number("wall_s") : 0.0;
+    // A kept or resumed run's cost is what its summary says (all its segments), not this invocation's share.
+    if (report_only || j.reuse != RunReuse::Start) c.wall_s = c.summary.has("wall_s") ? c.summary.number("wall_s") : 0.0;
     c.ball_c_flight = read_first_flight(join_path(dir, run_dir + "/flights.csv"), int(c.summary.count("ball_C", -1)), j.scene.run.startup_s);
     failed = failed || j.status != 0;
     cases.push_back(std::move(c));
