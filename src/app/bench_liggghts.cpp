@@ -38,7 +38,7 @@ nlohmann::json run_liggghts_case(const std::string& case_name, const Scene& scen
   const double dt = check_engine(scene, charge).dt_s;
   LiggghtsCaseOptions o;
   o.ranks = ranks;
-  const double total_s = scene.run.settle_s + scene.run.duration_s;
+  const double total_s = scene.run.duration_s - scene.start_time_s();
   o.dump_every_s = std::max(1.0, std::floor(total_s / dt)) * dt;
   const LiggghtsCaseInfo info = write_liggghts_case(scene, charge, dir + "/case", o);
 

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "charge/settled_bed.h"
 #include "util/error.h"
 #include "util/random.h"
 
@@ -180,6 +181,7 @@ Charge build_charge(const Scene& s) {
     rep.coal_mass_kg = placed * mc;
   }
   rep.initial_top_z_m = top;
+  if (!s.run.bed.empty()) apply_settled_bed(s, ch);
   return ch;
 }
 

@@ -15,8 +15,9 @@ struct Particle {
   double radius_m = 0;                                   ///< m
   double mass_kg = 0;                                    ///< kg
   Species species = Species::Ball;
-  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  ///< initial velocity (the builder leaves 0). m/s
+  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  ///< initial velocity (the builder leaves 0; a settled bed sets it). m/s
   double inertia_kg_m2 = 0;  ///< moment of inertia; 0 = a solid sphere, 2/5 m r^2 (tests set a huge one to stop rolling). kg m^2
+  Eigen::Vector3d omega_rad_s = Eigen::Vector3d::Zero();  ///< initial angular velocity (0, or a settled bed's). rad/s
 };
 
 /// What the builder made, for reports.

@@ -298,7 +298,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   build_particles(c);
 
   frame.props = make_props(c);
-  frame.time_s = -s.run.settle_s;
+  frame.time_s = s.start_time_s();
   frame.dt_s = dt;
   read_state();
 }
@@ -438,6 +438,7 @@ void BulletEngine::Impl::build_particles(const Charge& c) {
     body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
     body->setUserPointer(&materials);
     body->setLinearVelocity(to_bt(p.velocity_m_s));
+    body->setAngularVelocity(to_bt(p.omega_rad_s));
     world->addRigidBody(body.get());
     particles[i] = std::move(body);
   }

@@ -170,13 +170,14 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   frame.position_m.resize(n);
   frame.velocity_m_s.resize(n);
   frame.omega_rad_s.assign(n, Vec::Zero());
+  for (int i = 0; i < n; ++i) frame.omega_rad_s[i] = c.particles[i].omega_rad_s;
   for (int i = 0; i < n; ++i) {
     frame.position_m[i] = c.particles[i].position_m;
     frame.velocity_m_s[i] = c.particles[i].velocity_m_s;
   }
   frame.contacts.assign(n, 0);
   frame.ball_wall_contacts.assign(n, 0);
-  frame.time_s = -s.run.settle_s;
+  frame.time_s = s.start_time_s();
   frame.dt_s = dt;
   force.assign(n, Vec::Zero());
   torque.assign(n, Vec::Zero());

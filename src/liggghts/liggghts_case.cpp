@@ -54,7 +54,7 @@ LiggghtsCaseInfo case_clock(const Scene& s, const Charge& c, double dt, const Li
   LiggghtsCaseInfo info;
   info.dt_s = dt;
   info.dump_every_steps = std::max(1L, std::lround(every / dt));
-  const long settle_dumps = std::lround(s.run.settle_s / (info.dump_every_steps * dt));
+  const long settle_dumps = std::lround(-s.start_time_s() / (info.dump_every_steps * dt));
   const long run_dumps = std::lround(s.run.duration_s / (info.dump_every_steps * dt));
   info.settle_steps = settle_dumps * info.dump_every_steps;
   info.total_steps = (settle_dumps + run_dumps) * info.dump_every_steps;

@@ -18,6 +18,7 @@
 #include "observe/health_monitor.h"
 #include "observe/power_meter.h"
 #include "observe/shell_impact_map.h"
+#include "observe/settled_bed_writer.h"
 #include "observe/shell_sensor.h"
 #include "observe/sim_clock.h"
 #include "observe/tracker.h"
@@ -154,6 +155,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
     owned.push_back(std::move(o));
   };
   if (scene.outputs.frames_every_s > 0 && !opt.out_dir.empty()) add(std::make_unique<FrameWriter>());
+  if (scene.outputs.settled_bed && !opt.out_dir.empty()) add(std::make_unique<SettledBedWriter>());
   if (scene.outputs.tracker) add(std::make_unique<Tracker>());
   if (scene.outputs.profile) add(std::make_unique<ChargeProfile>());
   if (scene.outputs.shell_impacts) add(std::make_unique<ShellImpactMap>());

@@ -150,6 +150,9 @@ enum class HealthAction : std::uint8_t { Stop = 0, Warn = 1 };
 struct RunSpec {
   double slice_length_m = 0.25;                 ///< axial length of the simulated slice. m
   double settle_s = 1.0;                        ///< settling time with the drum at rest (t < 0). s
+  /// A settled bed to start from instead of settling (a frame file of this charge at rest, written with
+  /// outputs.settled_bed); "" = build and settle. With a bed the run starts at t = 0 and settle_s is not used.
+  std::string bed;
   double spinup_s = 0.5;                        ///< the drum speed ramps linearly from 0 to full over this time after t = 0. s
   double startup_s = 1.0;                       ///< rotation time before averages and statistics start (>= spinup_s). s
   double duration_s = 5.0;                      ///< rotation time (t from 0 to duration_s). s
@@ -173,6 +176,7 @@ struct SnapshotSpec {
 
 struct OutputSpec {
   double timeseries_every_s = 0.01;  ///< interval of timeseries.csv rows and torque-balance checks. s
+  bool settled_bed = false;  ///< write DIR/settled_bed.msf at the end of settling (for run.bed)
   /// Interval of DIR/checkpoint.msc (0: only when interrupted). With an interval, also at the end of settling. s
   double checkpoint_every_s = 0;
   double frames_every_s = 0.0;       ///< particle frames (binary + VTK) interval; 0 = none. s
@@ -205,6 +209,8 @@ struct Scene {
 
   /// Fraction of critical speed omega / sqrt(g/R).
   double speed_fraction_critical() const;
+  /// Simulated time of the first frame: -run.settle_s, or 0 when the run starts from a settled bed. s
+  double start_time_s() const { return run.bed.empty() ? -run.settle_s : 0.0; }
   /// Where `key` was set, or "<top file> (default value)" ("<scene>" for scenes built in code).
   std::string where(const std::string& key) const;
 };

@@ -266,6 +266,9 @@ std::vector<SceneKey> build_keys() {
   add(number(R, "slice_length_m", 0.25, "m", positive(), "axial length of the simulated slice", MILLSIM_FIELD(run.slice_length_m))
           .limits(">= 1.5 x the largest particle diameter; <= mill.length_m"));
   add(number(R, "settle_s", 1.0, "s", at_least(0), "settling time with the drum at rest (t < 0)", MILLSIM_FIELD(run.settle_s)));
+  add(entry(R, "bed", KeyType::Text, "", std::string(), {},
+            "settled bed to start from at t = 0 instead of settling: a settled_bed.msf of this mill, charge and seed (outputs.settled_bed); \"\" = settle",
+            MILLSIM_FIELD(run.bed)));
   add(number(R, "spinup_s", 0.5, "s", at_least(0), "the drum speed ramps linearly from 0 to full over this time after t = 0",
              MILLSIM_FIELD(run.spinup_s))
           .limits("<= run.startup_s (--set run.startup_s=0 needs --set run.spinup_s=0 too)"));
@@ -434,6 +437,8 @@ std::vector<SceneKey> build_keys() {
   const std::string O = "outputs";
   add(number(O, "timeseries_every_s", 0.01, "s", positive(), "interval of timeseries.csv rows and torque-balance checks",
              MILLSIM_FIELD(outputs.timeseries_every_s)));
+  add(boolean(O, "settled_bed", false, "write settled_bed.msf, the charge at the end of settling, for other runs to start from (run.bed)",
+              MILLSIM_FIELD(outputs.settled_bed)));
   add(number(O, "checkpoint_every_s", 0.0, "s", at_least(0),
              "interval of the restart file checkpoint.msc (also written at the end of settling); 0 = only on Ctrl-C/SIGTERM (millsim run --resume DIR continues)",
              MILLSIM_FIELD(outputs.checkpoint_every_s)));
