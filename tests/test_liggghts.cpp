@@ -11,7 +11,7 @@
 
 #include "cli_helpers.h"
 #include "engine/drum_geometry.h"
-#include "liggghts/drum_mesh.h"
+#include "engine/drum_mesh.h"
 #include "liggghts/liggghts_replay.h"
 #include "scene/scene_loader.h"
 

@@ -9,9 +9,9 @@
 
 #include "engine/dem_contact_model.h"
 #include "engine/drum_geometry.h"
+#include "engine/drum_mesh.h"
 #include "engine/engine.h"
 #include "io/json_input.h"
-#include "liggghts/drum_mesh.h"
 #include "util/error.h"
 #include "util/output.h"
 

@@ -1,4 +1,4 @@
-#include "liggghts/drum_mesh.h"
+#include "engine/drum_mesh.h"
 
 #include <cmath>
 #include <cstdio>
@@ -49,6 +49,14 @@ DrumMesh make_drum_mesh(const DrumGeometry& g, int segments) {
     }
   }
   return m;
+}
+
+DrumMesh posed(const DrumMesh& m, double phi) {
+  const Eigen::Matrix3d rot = drum_rotation(phi);
+  DrumMesh out = m;
+  for (auto* part : {&out.shell, &out.lifters, &out.end_walls})
+    for (Triangle& t : *part) t = Triangle{rot * t.a, rot * t.b, rot * t.c};
+  return out;
 }
 
 void write_stl(const std::string& path, const std::string& name, const std::vector<Triangle>& tris) {
