@@ -33,7 +33,7 @@ Scene scene_from(const cxxopts::ParseResult& r, const std::string& prog) {
 int cmd_charge(int argc, char** argv) {
   cxxopts::Options opts(argv[0], "Build the charge of one slice (balls, coal, loose packing) and report what was built.");
   add_scene_options(opts);
-  opts.add_options()("out", "also write DIR/particles.csv (id,species,x,y,z,radius_m,mass_kg); none by default",
+  opts.add_options()("out", "also write DIR/particles.csv (id,species (0 ball, 1 coal),x_m,y_m,z_m,radius_m,mass_kg); none by default",
                      cxxopts::value<std::string>()->default_value(""));
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
@@ -44,11 +44,12 @@ int cmd_charge(int argc, char** argv) {
   if (!dir.empty()) {
     make_output_dir(dir);
     AtomicFile f(join_path(dir, "particles.csv"));
-    f << "id,species,x_m,y_m,z_m,radius_m,mass_kg\n";
+    // Species as the codes of the .msf frames and the VTK files, so that one mapping serves them all.
+    f << "# species: 0 = ball, 1 = coal; id = the particle's index in a run's frames\nid,species,x_m,y_m,z_m,radius_m,mass_kg\n";
     for (size_t i = 0; i < charge.particles.size(); ++i) {
       const auto& p = charge.particles[i];
-      f << i << "," << (p.species == Species::Ball ? "ball" : "coal") << "," << p.position_m.x() << "," << p.position_m.y() << "," << p.position_m.z()
-        << "," << p.radius_m << "," << p.mass_kg << "\n";
+      f << i << "," << int(p.species) << "," << p.position_m.x() << "," << p.position_m.y() << "," << p.position_m.z() << "," << p.radius_m << ","
+        << p.mass_kg << "\n";
     }
     f.commit();
     std::cout << "wrote " << join_path(dir, "particles.csv") << "\n";
