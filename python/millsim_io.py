@@ -17,6 +17,8 @@ What it reads (the formats are those of millsim's writers; see docs/python.md):
   block), whose standard errors are derived from the fields beside the values as
   millsim itself does (``Measurements::derive_legacy_errors``);
 - ``manifest.json`` (src/run/runner.cpp);
+- the ParaView files ``frames/frame_NNNNNN.vtp`` and ``frames/drum_NNNNNN.vtp``
+  (src/io/vtk_writer.h): VTK XML PolyData, arrays ascii or appended raw;
 - every CSV millsim writes (timeseries.csv, flights.csv, ball_C.csv, profile.csv,
   shell_impacts.csv, shell_sensor.csv, shell_sensor_map.csv, theory.csv,
   theory_curve.csv, the study, calibration, convergence, crosscheck, stability
@@ -43,6 +45,11 @@ API
 ``stack_frames(frames) -> dict``
     Frames of one run as arrays over time: ``time_s`` (T,), ``step``,
     ``drum_angle_rad``, ``positions`` (T, n, 3), ``velocities``, ``omega``.
+``read_vtp(path) -> dict``
+    A ``.vtp`` file millsim wrote: ``"Section/Name"`` -> numpy array, e.g.
+    ``"Points/position_m"`` (n, 3) m, ``"PointData/id"`` (n,), ``"PointData/omega_rad_s"``
+    (n, 3) rad/s, ``"CellData/wall"``, ``"FieldData/TimeValue"`` (1,) s; vectors
+    are shaped (n, components).
 ``read_summary(dir_or_file) -> Summary``
     A ``dict`` equal to what ``json.load`` gives for summary.json, plus
     ``.format`` (1 or 2), ``.path`` and ``.measurements``: name ->
@@ -78,6 +85,7 @@ import csv
 import json
 import math
 import os
+import xml.etree.ElementTree as ET
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -93,6 +101,7 @@ __all__ = [
     "read_frames",
     "frame_paths",
     "stack_frames",
+    "read_vtp",
     "Measurement",
     "Summary",
     "read_summary",
@@ -412,6 +421,46 @@ def stack_frames(frames: list[Frame]) -> dict[str, np.ndarray]:
         "velocities": np.stack([f.velocities for f in frames]),
         "omega": np.stack([f.omega for f in frames]),
     }
+
+
+_VTK_TYPES = {"Float64": "f8", "Float32": "f4", "Int64": "i8", "Int32": "i4", "UInt8": "u1", "UInt64": "u8", "UInt32": "u4"}
+
+
+def read_vtp(path: PathLike) -> dict[str, np.ndarray]:
+    """A VTK XML PolyData file millsim wrote (ascii arrays, or appended raw ones): "Section/Name" -> array."""
+    p = Path(path)
+    data = p.read_bytes()
+    allowed = "a .vtp file written by millsim run"
+    cut = data.find(b"<AppendedData")
+    try:
+        root = ET.fromstring(data if cut < 0 else data[:cut] + b"</VTKFile>")
+    except ET.ParseError as e:
+        raise MillsimFormatError(p, f"not VTK XML ({e}); allowed: {allowed}") from e
+    if root.tag != "VTKFile" or root.get("type") != "PolyData":
+        raise MillsimFormatError(p, f"a {root.tag} of type {root.get('type')}; allowed: {allowed}")
+    order = "<" if root.get("byte_order", "LittleEndian") == "LittleEndian" else ">"
+    header = np.dtype(order + ("u8" if root.get("header_type") == "UInt64" else "u4"))
+    base = data.find(b"_", cut) + 1 if cut >= 0 else -1
+    out: dict[str, np.ndarray] = {}
+    for section in root.iter():
+        for a in section.findall("DataArray"):
+            name, kind = f"{section.tag}/{a.get('Name')}", a.get("type", "")
+            if kind not in _VTK_TYPES:
+                raise MillsimFormatError(p, f"{name}: type {kind}; allowed: {', '.join(_VTK_TYPES)}")
+            dtype = np.dtype(order + _VTK_TYPES[kind])
+            if a.get("format") == "appended":
+                at = base + int(a.get("offset", "0"))
+                if base <= 0 or at + header.itemsize > len(data):
+                    raise MillsimFormatError(p, f"{name}: offset past the end of the file; allowed: {allowed}")
+                nbytes = int(np.frombuffer(data, dtype=header, count=1, offset=at)[0])
+                if at + header.itemsize + nbytes > len(data):
+                    raise MillsimFormatError(p, f"{name}: {nbytes} bytes past the end of the file (truncated); allowed: {allowed}")
+                values = np.frombuffer(data, dtype=dtype, count=nbytes // dtype.itemsize, offset=at + header.itemsize).copy()
+            else:
+                values = np.array((a.text or "").split(), dtype=dtype)
+            comps = int(a.get("NumberOfComponents", "1"))
+            out[name] = values.reshape(-1, comps) if comps > 1 else values
+    return out
 
 
 # --------------------------------------------------------------------------------------------

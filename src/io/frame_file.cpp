@@ -142,25 +142,4 @@ StoredFrame read_frame_binary(const std::string& path) {
   return s;
 }
 
-void write_frame_vtk(const std::string& path, const Frame& f) {
-  AtomicFile file(path);
-  auto& o = file.stream();
-  o.precision(7);
-  const size_t n = f.size();
-  o << "# vtk DataFile Version 3.0\nmillsim frame t = " << f.time_s << " s, drum angle = " << f.drum_angle_rad
-    << " rad\nASCII\nDATASET POLYDATA\nPOINTS " << n << " double\n";
-  for (const auto& p : f.position_m) o << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  o << "VERTICES " << n << ' ' << 2 * n << '\n';
-  for (size_t i = 0; i < n; ++i) o << "1 " << i << '\n';
-  o << "POINT_DATA " << n << "\nSCALARS radius_m double 1\nLOOKUP_TABLE default\n";
-  for (double r : f.props->radius_m) o << r << '\n';
-  o << "SCALARS species int 1\nLOOKUP_TABLE default\n";
-  for (Species s : f.props->species) o << int(s) << '\n';
-  o << "SCALARS speed_m_s double 1\nLOOKUP_TABLE default\n";
-  for (const auto& v : f.velocity_m_s) o << v.norm() << '\n';
-  o << "VECTORS velocity_m_s double\n";
-  for (const auto& v : f.velocity_m_s) o << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-  file.commit();
-}
-
 }  // namespace millsim

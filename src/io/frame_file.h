@@ -4,7 +4,7 @@
 //    time_s, drum_angle_rad, drum_speed_rad_s, particles, engine, scene_toml: the resolved scene); then
 //    for every particle, as arrays in this order: position (3 x f64, m), velocity (3 x f64, m/s),
 //    angular velocity (3 x f64, rad/s), radius (f64, m), mass (f64, kg), species (u8: 0 ball, 1 coal).
-//  - legacy VTK POLYDATA (.vtk, ASCII), for ParaView: points with radius, species, velocity, speed.
+// The ParaView files beside them are io/vtk_writer.h's.
 #pragma once
 
 #include <string>
@@ -26,7 +26,5 @@ void write_frame_binary(const std::string& path, const Frame& f, const std::stri
                         const std::string& scene_toml);
 /// Reads a binary frame; throws InputError naming the file on a bad or truncated file.
 StoredFrame read_frame_binary(const std::string& path);
-/// Writes a legacy VTK file atomically.
-void write_frame_vtk(const std::string& path, const Frame& f);
 
 }  // namespace millsim

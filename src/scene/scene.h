@@ -172,13 +172,14 @@ struct SnapshotSpec {
 };
 
 struct OutputSpec {
-  double timeseries_every_s = 0.01;  ///< interval of timeseries.csv rows and torque-balance checks. s
-  double frames_every_s = 0.0;       ///< particle frames (binary + VTK) interval; 0 = none. s
-  bool vtk = true;                   ///< also write legacy VTK for every particle frame
-  bool tracker = false;              ///< outermost-ball tracker (flights.csv, ball_C.csv)
-  bool profile = false;              ///< charge profile (profile.csv, shoulder/toe)
-  bool shell_impacts = false;        ///< shell impact map (shell_impacts.csv, theta_peak_shell_deg)
-  bool shell_sensor = false;         ///< synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)
+  double timeseries_every_s = 0.01;     ///< interval of timeseries.csv rows and torque-balance checks. s
+  double frames_every_s = 0.0;          ///< particle frames (.msf + VTK) interval; 0 = none. s
+  bool vtk = true;                      ///< also write ParaView files (particles, drum .vtp; frames.pvd) for every frame
+  std::string vtk_encoding = "binary";  ///< "binary" (appended raw arrays) or "ascii" (text)
+  bool tracker = false;                 ///< outermost-ball tracker (flights.csv, ball_C.csv)
+  bool profile = false;                 ///< charge profile (profile.csv, shoulder/toe)
+  bool shell_impacts = false;           ///< shell impact map (shell_impacts.csv, theta_peak_shell_deg)
+  bool shell_sensor = false;            ///< synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)
   SnapshotSpec snapshots;
 };
 

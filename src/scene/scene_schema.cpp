@@ -434,9 +434,12 @@ std::vector<SceneKey> build_keys() {
   const std::string O = "outputs";
   add(number(O, "timeseries_every_s", 0.01, "s", positive(), "interval of timeseries.csv rows and torque-balance checks",
              MILLSIM_FIELD(outputs.timeseries_every_s)));
-  add(number(O, "frames_every_s", 0.0, "s", at_least(0), "interval of particle frames (binary + VTK)", MILLSIM_FIELD(outputs.frames_every_s))
+  add(number(O, "frames_every_s", 0.0, "s", at_least(0), "interval of particle frames (.msf + VTK)", MILLSIM_FIELD(outputs.frames_every_s))
           .note("none"));
-  add(boolean(O, "vtk", true, "also write legacy VTK for every particle frame", MILLSIM_FIELD(outputs.vtk)));
+  add(boolean(O, "vtk", true, "also write ParaView files for every particle frame: particles and drum (.vtp), frames.pvd (docs/paraview.md)",
+              MILLSIM_FIELD(outputs.vtk)));
+  add(choice(O, "vtk_encoding", "binary", {"binary", "ascii"}, "VTK arrays as raw bytes (2.9 x smaller than ascii, 4-7 x faster to write) or as text",
+             MILLSIM_FIELD(outputs.vtk_encoding)));
   add(boolean(O, "tracker", false, "outermost-ball tracker (flights.csv, ball_C.csv)", MILLSIM_FIELD(outputs.tracker)));
   add(boolean(O, "profile", false, "charge profile (profile.csv, shoulder/toe)", MILLSIM_FIELD(outputs.profile)));
   add(boolean(O, "shell_impacts", false, "shell impact map (shell_impacts.csv, theta_peak_shell_deg)", MILLSIM_FIELD(outputs.shell_impacts)));

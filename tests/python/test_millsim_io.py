@@ -229,10 +229,13 @@ class MillsimRunOutputs(unittest.TestCase):
     def test_frames_match_vtk_and_ball_c(self) -> None:
         # Two other writers of the same particles: the VTK beside each frame, and ball C's track.
         f = self.out.frames[-1]
-        vtk = f.path.with_suffix(".vtk").read_text().split("\n")
-        start = next(i for i, line in enumerate(vtk) if line.startswith("POINTS "))
-        pts = np.array([[float(x) for x in line.split()] for line in vtk[start + 1:start + 1 + f.particles]])
-        np.testing.assert_allclose(pts, f.positions, rtol=1e-6, atol=1e-9)
+        vtp = mio.read_vtp(f.path.with_suffix(".vtp"))
+        # 32-bit floats in the .vtp: the .msf's doubles rounded.
+        np.testing.assert_array_equal(vtp["Points/position_m"], f.positions.astype(np.float32))
+        np.testing.assert_array_equal(vtp["PointData/omega_rad_s"], f.omega.astype(np.float32))
+        np.testing.assert_array_equal(vtp["PointData/id"], f.ids)
+        np.testing.assert_array_equal(vtp["PointData/species"], f.species)
+        self.assertEqual(vtp["FieldData/TimeValue"][0], f.time_s)
         c = self.out.summary["ball_C"]
         self.assertGreaterEqual(c, 0)
         track = self.out.tables["ball_C"]
