@@ -29,7 +29,7 @@ const std::string kLab = MILLSIM_SCENES_DIR "/lab/lab_mill.toml";
 /// impact map, shell sensor).
 Scene lab(const std::string& engine, std::vector<std::string> extra = {}) {
   std::vector<std::string> sets = {"engine.kind=" + engine,   "run.settle_s=0.3",           "run.duration_s=1.5",
-                                   "run.startup_s=0.5",        "outputs.frames_every_s=0.25", "outputs.vtk=false",
+                                   "run.startup_s=0.5",        "outputs.frames_every_s=0.25", "outputs.vtk=true",
                                    "outputs.shell_impacts=true", "outputs.shell_sensor=true"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return load_scene(kLab, sets);
@@ -57,6 +57,7 @@ void check_same_files(const std::string& a, const std::string& b) {
     CHECK(slurp(e.path().string()) == slurp((fs::path(b) / rel).string()));
   }
   CHECK(files >= 8);  // timeseries, flights, ball_C, profile, impacts, sensor files and frames
+  CHECK(fs::exists(fs::path(b) / "frames" / "frames.pvd"));
 }
 
 /// Every summary field but the wall times and the resume count agree exactly.
