@@ -9,6 +9,7 @@
 
 #include "run/convergence.h"
 #include "run/runner.h"
+#include "scene/shell_angle.h"
 #include "scene/scene_loader.h"
 #include "util/stats.h"
 
@@ -111,4 +112,17 @@ TEST_SUITE("convergence") {
     CHECK(fs::exists(dir + "/report.md"));
     CHECK(fs::exists(dir + "/runs.csv"));
   }
+}
+
+TEST_CASE("convergence and crosscheck compare shell angles round the circle" * doctest::test_suite("convergence")) {
+  // A toe at 354 deg in the reference and at 2 deg in a run is 8 deg off, not 352.
+  auto a = run("reference", 1e-4, 100, 1000, 358), b = run("dt_s", 1e-3, 10, 1000, 1);
+  b.summary = Measurements::from_json({{"power_W_per_m", 1000.0}, {"toe_deg", 2.0}, {"theta_B_median_deg", 1.0}, {"failed", false}}, "b");
+  a.summary = Measurements::from_json({{"power_W_per_m", 1000.0}, {"toe_deg", 354.0}, {"theta_B_median_deg", 358.0}, {"failed", false}}, "a");
+  const auto e = convergence_errors({a, b});
+  CHECK(err(e, "dt_s", 1e-3, "toe_deg") == doctest::Approx(8.0));
+  CHECK(err(e, "dt_s", 1e-3, "theta_B_median_deg") == doctest::Approx(3.0));
+  CHECK(shell_angle_gap_deg(10, 350) == doctest::Approx(20));
+  CHECK(shell_angle_gap_deg(90, 270) == doctest::Approx(180));
+  CHECK(shell_angle_gap_deg(-5, 5) == doctest::Approx(10));
 }

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "scene/shell_angle.h"
 #include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
@@ -85,7 +86,11 @@ std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRu
       const double refv = ref && run_ok(*ref) ? ref->summary.number(m.key) : kNaN;
       // The sampling error each run published with the metric (power: block means; medians: from the IQR).
       const double se_r = r.summary.se(m.key), se_ref = ref ? ref->summary.se(m.key) : kNaN;
-      e.error = std::abs(e.measured - refv);
+      // Shell angles (deg) are compared round the circle: a toe at 2 deg is 8 deg from one at 354 deg.
+      const std::string key = m.key;
+      const bool angle = key.size() > 4 && key.compare(key.size() - 4, 4, "_deg") == 0;
+      e.error = angle ? shell_angle_gap_deg(e.measured, refv) : std::abs(e.measured - refv);
+      if (!std::isfinite(e.measured) || !std::isfinite(refv)) e.error = kNaN;
       e.noise = std::sqrt(se_r * se_r + se_ref * se_ref);
       if (m.relative) {
         e.error /= std::abs(refv);

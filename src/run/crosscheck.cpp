@@ -1,5 +1,7 @@
 #include "run/crosscheck.h"
 
+#include "scene/shell_angle.h"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -47,7 +49,11 @@ std::vector<CrosscheckRow> compare_summaries(const Measurements& bullet, const M
     r.metric = m.metric;
     r.bullet = bullet.number(m.key);
     r.dem = dem.number(m.key);
-    r.abs_diff = std::abs(r.bullet - r.dem);
+    // Shell angles (deg) are compared round the circle (a toe at 2 deg is 8 deg from one at 354 deg).
+    const std::string key = m.key;
+    const bool angle = key.size() > 4 && key.compare(key.size() - 4, 4, "_deg") == 0;
+    r.abs_diff = angle ? shell_angle_gap_deg(r.bullet, r.dem) : std::abs(r.bullet - r.dem);
+    if (!std::isfinite(r.bullet) || !std::isfinite(r.dem)) r.abs_diff = std::numeric_limits<double>::quiet_NaN();
     const double mean = 0.5 * std::abs(r.bullet + r.dem);
     r.rel_diff = mean > 0 ? r.abs_diff / mean : (r.abs_diff == 0 ? 0.0 : std::numeric_limits<double>::infinity());
     const bool have = std::isfinite(r.bullet) && std::isfinite(r.dem);

@@ -12,4 +12,9 @@ double shell_theta_deg(double y, double z) {
   return t;
 }
 
+double shell_angle_gap_deg(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), 360.0);
+  return d > 180.0 ? 360.0 - d : d;
+}
+
 }  // namespace millsim

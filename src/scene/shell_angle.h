@@ -13,4 +13,8 @@ namespace millsim {
 /// Shell angle theta of the point (y, z) (m, mill frame): from C, in the rotation direction, in [0, 360). deg
 double shell_theta_deg(double y, double z);
 
+/// The smaller angle between two shell angles, in [0, 180] (a toe at 2 deg and one at 354 deg are 8 deg
+/// apart, not 352). deg
+double shell_angle_gap_deg(double a_deg, double b_deg);
+
 }  // namespace millsim
