@@ -6,7 +6,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "run/shared_bed.h"
 #include "util/error.h"
+#include "util/format.h"
+#include "util/output.h"
 #include "util/progress.h"
 
 namespace fs = std::filesystem;
@@ -132,6 +135,18 @@ std::string resolve_scene_path(const std::string& path) {
   const std::string alt = scenes_dir() + "/" + path;
   if (fs::exists(alt, ec)) return alt;
   return path;  // load_scene reports the missing file
+}
+
+void add_bed_option(cxxopts::Options& opts) {
+  opts.add_options()("own-beds", "every run settles its own charge (default: runs of the same mill, charge and contact laws start from one bed, settled once by the DEM engine, kept in DIR/beds)");
+}
+
+std::vector<std::string> sets_with_shared_bed(const cxxopts::ParseResult& r, const Scene& scene, std::vector<std::string> sets, const std::string& dir) {
+  if (r.count("own-beds") || !scene.run.bed.empty() || !(scene.run.settle_s > 0)) return sets;
+  const SharedBed bed = shared_bed(scene, join_path(dir, "beds"));
+  if (bed.made && !quiet(r)) std::cerr << "  settled a shared bed in " << format_number("%.3g", bed.wall_s) << " s: " << bed.path << std::endl;
+  sets.push_back("run.bed=" + bed.path);
+  return sets;
 }
 
 }  // namespace millsim::app

@@ -66,6 +66,7 @@ int cmd_calibrate(int argc, char** argv) {
                      cxxopts::value<double>()->default_value("0.02"))("jobs", "runs in parallel (0 = one per core)",
                                                                       cxxopts::value<int>()->default_value("0"))(
       "report-only", "do not run: rewrite the tables and figures from the runs already in DIR/runs")(
+      "own-beds", "every run settles its own charge (default: runs of the same mill, charge and contact laws start from one bed settled by the DEM engine, kept in DIR/beds)")(
       "restart", "run everything from the start (by default a run DIR/runs holds for the same scene is kept if finished, resumed if it left a checkpoint)");
   add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
   add_out_option(opts);
@@ -133,9 +134,15 @@ int cmd_calibrate(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!quiet(r))
     std::cerr << "millsim calibrate: " << plan.size() << " runs, engine " << engine << ", " << jobs << " in parallel -> " << dir << std::endl;
+  const bool report_only = r.count("report-only") > 0;
+  // Runs of the same mill, charge and contact laws start from one settled bed (unless --own-beds).
+  if (!report_only)
+    for (auto& p : plan) {
+      const std::vector<std::string> sets = sets_with_shared_bed(r, load_scene(path, p.child.sets), p.child.sets, dir);
+      if (sets.size() != p.child.sets.size()) p.child.sets = sets, p.child.scene_toml = load_scene(path, sets).resolved_toml;
+    }
   std::vector<ChildRun> children;
   for (const auto& p : plan) children.push_back(p.child);
-  const bool report_only = r.count("report-only") > 0;
   if (!report_only && !run_children(children, jobs, quiet(r), r.count("restart") > 0)) {
     std::cerr << "millsim calibrate: interrupted; the stopped runs left checkpoints: the same command resumes them (finished runs are kept)" << std::endl;
     return kExitInterrupted;

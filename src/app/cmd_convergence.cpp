@@ -34,6 +34,7 @@ int cmd_convergence(int argc, char** argv) {
       "restart", "run every setting from the start (by default a run DIR/runs holds for the same scene is kept if finished, resumed if it left a checkpoint)");
   add_out_option(opts);
   add_quiet_option(opts);
+  add_bed_option(opts);
   opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
@@ -55,6 +56,7 @@ int cmd_convergence(int argc, char** argv) {
 
   // Every scene of the sweep is loaded and validated before the first run.
   std::vector<std::pair<ConvergenceSetting, Scene>> plan;
+  std::vector<std::vector<std::string>> plan_sets;  // each scene's overrides
   for (EngineKind e : engines)
     for (const auto& s : convergence_settings(e, r.count("quick") > 0)) {
       // An engine judged against another engine's reference needs no reference of its own.
@@ -64,6 +66,7 @@ int cmd_convergence(int argc, char** argv) {
       sets.push_back(std::string("engine.kind=") + engine_kind_name(e));
       for (const auto& x : s.sets) sets.push_back(x);
       plan.emplace_back(s, load_scene(path, sets));
+      plan_sets.push_back(sets);
       check_engine(plan.back().second, build_charge(plan.back().second));
     }
   const std::string& dir = out_dir;
@@ -72,6 +75,12 @@ int cmd_convergence(int argc, char** argv) {
   install_interrupt_handler();
   std::vector<ConvergenceRun> runs;
   const bool restart = r.count("restart") > 0;
+  // Every run of the sweep starts from one settled bed (unless --own-beds): the knobs act on the rotating
+  // charge, and the settling is paid once instead of once per run.
+  for (size_t k = 0; k < plan.size(); ++k) {
+    const std::vector<std::string> sets = sets_with_shared_bed(r, plan[k].second, plan_sets[k], dir);
+    if (sets.size() != plan_sets[k].size()) plan[k].second = load_scene(path, sets);
+  }
   for (const auto& [setting, scene] : plan) {
     // Each run in its own folder, so that an interrupted sweep resumes where it stopped (run/run_reuse.h).
     const std::string label = setting.engine + "_" + setting.knob + "_" + std::to_string(setting.value);

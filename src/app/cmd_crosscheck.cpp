@@ -26,6 +26,7 @@ int cmd_crosscheck(int argc, char** argv) {
   add_set_option(opts, "override a scene key for both engines, section.key=value (repeatable)");
   add_out_option(opts);
   add_quiet_option(opts);
+  add_bed_option(opts);
   opts.add_options()("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
@@ -40,12 +41,18 @@ int cmd_crosscheck(int argc, char** argv) {
     s.push_back(std::string("engine.kind=") + kind);
     return load_scene(path, s);
   };
-  const Scene bullet_scene = with("bullet"), dem_scene = with("dem");
-  check_engine(bullet_scene, build_charge(bullet_scene));
-  check_engine(dem_scene, build_charge(dem_scene));
+  {
+    const Scene b = with("bullet"), d = with("dem");
+    check_engine(b, build_charge(b));
+    check_engine(d, build_charge(d));
+  }
   const std::string& dir = out_dir;
   make_output_dir(dir);
   install_interrupt_handler();
+  // Both engines start from one settled bed (unless --own-beds): the comparison is then of the rotating
+  // charge alone, and the settling is paid once.
+  sets = sets_with_shared_bed(r, with("dem"), sets, dir);
+  const Scene bullet_scene = with("bullet"), dem_scene = with("dem");
 
   Measurements summaries[2];
   const Scene* scenes[2] = {&bullet_scene, &dem_scene};

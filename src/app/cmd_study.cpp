@@ -88,6 +88,7 @@ int cmd_study(int argc, char** argv) {
   opts.add_options()("fidelity", "default (20 mm coal) or full (the scenes as written)", cxxopts::value<std::string>()->default_value("default"))(
       "jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))(
       "report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs")(
+      "own-beds", "every run settles its own charge (default: each scene's runs start from one bed settled by the DEM engine, kept in DIR/beds)")(
       "restart", "run every scene from the start (by default a run DIR/runs holds for the same scene is kept if finished, resumed if it left a checkpoint)");
   add_set_option(opts, "override a scene key in every scene, section.key=value (repeatable)");
   add_quiet_option(opts);
@@ -150,6 +151,12 @@ int cmd_study(int argc, char** argv) {
   if (report_only) {
     for (auto& j : list) j.status = 0;
   } else {
+    // Each fill level's runs start from its settled bed (unless --own-beds), kept in DIR/beds: a study of
+    // the same scenes with the other engine, or run again, settles nothing, and both engines start alike.
+    for (auto& j : list) {
+      std::vector<std::string> sets = sets_with_shared_bed(r, j.scene, j.sets, dir);
+      if (sets.size() != j.sets.size()) j.sets = sets, j.scene = load_scene(j.path, j.sets);
+    }
     std::vector<ChildRun> runs;
     for (const auto& j : list) runs.push_back({j.name, j.path, j.sets, join_path(join_path(dir, "runs"), j.name), j.scene.resolved_toml});
     if (!run_children(runs, jobs, quiet(r), r.count("restart") > 0)) {

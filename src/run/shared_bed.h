@@ -1,0 +1,32 @@
+// SharedBed: one settled bed for every run of the same mill, charge, contact laws and settling, so that a
+// command running one scene many times (convergence: every knob; crosscheck: both engines; calibrate:
+// repeated fills; study: each fill) settles it once instead of once per run.
+//
+// The bed is settled by the DEM engine with its default settings (it is deterministic and bit-identical
+// for any thread count) from the scene with its [engine] and [outputs] sections removed, and run times
+// set to end at t = 0; that scene's resolved text is the bed's key (its FNV-1a hash names the folder
+// BEDS/<hash>/, which holds settled_bed.msf and the settling run's summary.json and manifest.json). The
+// runs then start from it (run.bed) at t = 0, whichever engine they use: the packing at rest is the same
+// physics in both, and the statistics start at run.startup_s after the drum has turned.
+#pragma once
+
+#include <string>
+
+#include "scene/scene.h"
+
+namespace millsim {
+
+/// The scene that settles `scene`'s bed (see above).
+Scene bed_scene(const Scene& scene);
+
+struct SharedBed {
+  std::string path;   ///< the settled_bed.msf to pass as run.bed
+  bool made = false;  ///< false: it was there already (this or an earlier invocation)
+  double wall_s = 0;  ///< wall time of the settling when made. s
+};
+
+/// The bed of `scene` under beds_dir, settled now if it is not there yet. Throws RunError when the settling
+/// fails its health checks, and InputError for a scene the DEM engine refuses.
+SharedBed shared_bed(const Scene& scene, const std::string& beds_dir);
+
+}  // namespace millsim
