@@ -24,6 +24,7 @@ int cmd_run(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 int cmd_render(int argc, char** argv);
 int cmd_study(int argc, char** argv);
+int cmd_liners(int argc, char** argv);
 int cmd_stability(int argc, char** argv);
 int cmd_crosscheck(int argc, char** argv);
 int cmd_convergence(int argc, char** argv);

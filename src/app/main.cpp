@@ -20,6 +20,7 @@ const std::vector<Command>& commands() {
       {"bench", "benchmark table: wall time per simulated second, particle-steps/s, memory", cmd_bench},
       {"render", "render stored particle frames (.msf) to PNG, as the snapshots of a run", cmd_render},
       {"study", "the paper study: four fill levels, Tables 1-4, Figs. 3 and 5-11, report.md", cmd_study},
+      {"liners", "the 0 % mill over a table of liners, judged against what the paper says about its charge", cmd_liners},
       {"stability", "stiff and extreme cases for each engine: sensible result or clear refusal", cmd_stability},
       {"crosscheck", "one scene through both engines, metric by metric against stated tolerances", cmd_crosscheck},
       {"convergence", "error against run time: each engine's accuracy knobs swept against a converged reference", cmd_convergence},
