@@ -1,0 +1,63 @@
+// Liner study: the table holds the liners, and the judgement uses the paper's four statements
+// about the charge (and nothing about theta), with the stated bounds.
+#include <doctest/doctest.h>
+
+#include <set>
+
+#include "run/liner_study.h"
+#include "scene/scene_loader.h"
+
+using namespace millsim;
+
+namespace {
+const std::string kFill0 = MILLSIM_SCENES_DIR "/paper/fill0.toml";
+LinerResult result(const std::string& regime, double detach_deg, double power_kW, std::optional<double> ball_c_deg) {
+  LinerResult r;
+  r.scene = load_scene(kFill0);
+  r.summary = Measurements::from_json({{"regime", regime},
+                                       {"detach_theta_median_deg", detach_deg},
+                                       {"power_kW_full_mill", power_kW},
+                                       {"theta_B_median_deg", 10.0}},  // far from the theory: must not matter
+                                      "test");
+  if (ball_c_deg) {
+    r.ball_c = Flight{};
+    r.ball_c->detach_theta_deg = *ball_c_deg;
+  }
+  judge_liner(r);
+  return r;
+}
+}  // namespace
+
+TEST_CASE("liners: the table holds the bare shell at three frictions with and without rolling, shallow bars and the old bars" * doctest::test_suite("liners")) {
+  const auto v = liner_variants();
+  std::set<std::string> names;
+  for (const auto& x : v) {
+    names.insert(x.name);
+    CHECK_NOTHROW(load_scene(kFill0, x.sets));  // every variant is a valid scene
+  }
+  CHECK(names.size() == v.size());
+  for (const char* n : {"bare_mu0.5", "bare_mu0.8", "bare_mu1.0", "bare_mu0.5_roll", "bare_mu0.8_roll", "bare_mu1.0_roll", "bars24_6x8cm"})
+    CHECK(names.count(n) == 1);
+  int shallow = 0;
+  for (const auto& x : v) {
+    const Scene s = load_scene(kFill0, x.sets);
+    if (s.mill.liner.lifters >= 36 && s.mill.liner.lifter_height_m <= 0.04) ++shallow;
+  }
+  CHECK(shallow >= 4);
+}
+
+TEST_CASE("liners: judged by the paper's statements about the charge, with the stated bounds" * doctest::test_suite("liners")) {
+  const Scene s = load_scene(kFill0);
+  const LinerResult ok = result("cataracting", 0, 0, 0);
+  const double th = ok.theory_detach_deg, bond = ok.bond_kW;
+  CHECK(th == doctest::Approx(127.2).epsilon(0.01));  // Davis at 77 % of critical speed
+  CHECK(bond == doctest::Approx(571).epsilon(0.02));
+  const LinerResult good = result("cataracting", th + 4, bond * 1.2, th - 9);
+  CHECK(good.meets_all());
+  CHECK_FALSE(result("cascading", th, bond, th).meets_all());
+  CHECK_FALSE(result("cataracting", th + 6, bond, th).detachment_near);
+  CHECK_FALSE(result("cataracting", th, bond * 1.3, th).power_industrial);
+  CHECK_FALSE(result("cataracting", th, bond, th + 11).ball_c_rides);
+  CHECK_FALSE(result("cataracting", th, bond, std::nullopt).ball_c_rides);  // ball C never flew
+  (void)s;
+}
