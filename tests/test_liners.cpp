@@ -61,3 +61,44 @@ TEST_CASE("liners: judged by the paper's statements about the charge, with the s
   CHECK_FALSE(result("cataracting", th, bond, std::nullopt).ball_c_rides);  // ball C never flew
   (void)s;
 }
+
+#include "report/paper_claims.h"
+#include "theory/theory.h"
+
+namespace {
+StudyCase study_case(double fill_pct, double detach, double detach_se, double theta_b, double theta_se) {
+  StudyCase c;
+  c.scene = load_scene(MILLSIM_SCENES_DIR "/paper/fill0.toml");
+  c.fill_pct = fill_pct;
+  c.theory = theory_at_fill(c.scene, fill_pct / 100, CosAlphaRounding::Exact);
+  c.summary.put_text("regime", "cataracting");
+  c.summary.put_number("detach_theta_median_deg", detach, detach_se, 100);
+  c.summary.put_number("theta_B_median_deg", theta_b, theta_se, 100);
+  return c;
+}
+std::string verdict(const std::vector<PaperClaim>& v, const std::string& claim_start, const std::string& where) {
+  for (const auto& c : v)
+    if (c.claim.rfind(claim_start, 0) == 0 && c.where == where) return c.verdict;
+  return "missing";
+}
+}  // namespace
+
+TEST_CASE("paper claims: holds, does not hold, or not resolved at two standard errors" * doctest::test_suite("liners")) {
+  const double th0 = theory_at_fill(load_scene(MILLSIM_SCENES_DIR "/paper/fill0.toml"), 0, CosAlphaRounding::Exact).detach_theta_deg;
+  // Detachment: 4 deg off with SE 0.3 holds (within 5 deg); 10 off with SE 1 does not; 6 off with SE 1 is not resolved.
+  CHECK(verdict(paper_claims({study_case(0, th0 + 4, 0.3, 300, 1)}), "the detachment agrees", "0 %") == "holds");
+  CHECK(verdict(paper_claims({study_case(0, th0 + 10, 1, 300, 1)}), "the detachment agrees", "0 %") == "does not hold");
+  CHECK(verdict(paper_claims({study_case(0, th0 + 6, 1, 300, 1)}), "the detachment agrees", "0 %") == "not resolved");
+  // The trend: a fall of 1 deg per % with SE 0.1 deg per % holds; a flat line within noise is not resolved.
+  const auto falls = paper_claims({study_case(0, th0, 1, 320, 0.5), study_case(10, th0, 1, 310, 0.5)});
+  CHECK(verdict(falls, "theta of B falls", "all") == "holds");
+  const auto flat = paper_claims({study_case(0, th0, 1, 320, 3), study_case(10, th0, 1, 321, 3)});
+  CHECK(verdict(flat, "theta of B falls", "all") == "not resolved");
+  const auto rises = paper_claims({study_case(0, th0, 1, 300, 0.5), study_case(10, th0, 1, 320, 0.5)});
+  CHECK(verdict(rises, "theta of B falls", "all") == "does not hold");
+  CHECK(verdict(paper_claims({study_case(0, th0, 1, 320, 1)}), "theta of B falls", "all") == "not resolved");  // one fill
+  // Below the theory: per fill, judged against the theory's theta.
+  CHECK(verdict(falls, "theta of B lies below", "0 %") == "holds");
+  // The table escapes the '|' of |y| in its cells.
+  CHECK(paper_claims_markdown(falls).find("\\|y\\|") != std::string::npos);
+}

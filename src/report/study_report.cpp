@@ -1,5 +1,7 @@
 #include "report/study_report.h"
 
+#include "report/paper_claims.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -153,7 +155,7 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
   std::vector<std::string> verdicts;
   bool theory_falls = true, sim_falls = true, below = true;
   for (size_t i = 1; i < cases.size(); ++i) {
-    theory_falls = theory_falls && cases[i].theory.theta_deg < cases[i - 1].theory.theta_deg;
+    theory_falls = theory_falls && cases[i].theory.theta_deg < cases[i - 1].theory.theta_deg;  // (one fill level: no trend, below)
     sim_falls = sim_falls && cases[i].summary.number("theta_B_median_deg") < cases[i - 1].summary.number("theta_B_median_deg");
   }
   std::ostringstream per_fill;
@@ -164,8 +166,10 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
     per_fill << " " << fmt("%g", c.fill_pct) << " %: " << fmt("%.1f", sim) << " vs " << fmt("%.1f", c.theory.theta_deg) << " deg"
              << (b ? "" : " (not below)") << ";";
   }
-  verdicts.push_back(std::string("Theory: theta falls as the fill level rises: ") + (theory_falls ? "holds" : "does NOT hold") + ".");
-  verdicts.push_back(std::string("Simulation: the median theta_B falls as the fill level rises: ") + (sim_falls ? "holds" : "does NOT hold") + ".");
+  const char* const one = "not judged (one fill level)";
+  verdicts.push_back(std::string("Theory: theta falls as the fill level rises: ") + (cases.size() < 2 ? one : theory_falls ? "holds" : "does NOT hold") + ".");
+  verdicts.push_back(std::string("Simulation: the median theta_B falls as the fill level rises: ") +
+                     (cases.size() < 2 ? one : sim_falls ? "holds" : "does NOT hold") + ".");
   {
     // The trend with its sampling error: weighted least-squares slope of theta_B against fill (weights
     // 1/se^2), beside the theory's slope over the same fills. The slope's error is the one the points'
@@ -229,6 +233,7 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
        << fmt("%.1f", s.number("theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg)
        << " | " << fmt("%.0f", s.number("power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
   }
+  md << "\n## What the paper says, point by point\n\n" << paper_claims_markdown(paper_claims(cases));
   md << "\n## Tables\n\n"
      << "`table1_theory.csv` (theory, exact cos alpha), `table2_detachment.csv` (detachment point G and its velocity: theory, "
      << "ball C's first flight after start-up, median of all outermost-ball flights), `table3_power.csv` (power: simulation, Bond, "
