@@ -102,3 +102,26 @@ TEST_CASE("paper claims: holds, does not hold, or not resolved at two standard e
   // The table escapes the '|' of |y| in its cells.
   CHECK(paper_claims_markdown(falls).find("\\|y\\|") != std::string::npos);
 }
+
+#include "report/resolution_plan.h"
+
+TEST_CASE("resolution plan: the factor that brings the slope's standard error to 0.1 deg per %, and its cost" * doctest::test_suite("liners")) {
+  std::vector<StudyCase> cases = {study_case(0, 130, 1, 320, 1.0), study_case(10, 130, 1, 315, 1.0)};
+  for (auto& c : cases) {
+    c.summary.put_count("flights_landing", 200);
+    c.summary.put_number("statistics_window_s", 4.0);
+    c.summary.put_number("wall_s_per_simulated_s", 10.0);
+  }
+  const ResolutionPlan p = plan_resolution(cases);
+  REQUIRE(p.ok);
+  // Two points 10 % apart with SE 1 deg each: slope SE sqrt(2)/10 = 0.141 deg per %; (0.141/0.1)^2 = 2.
+  CHECK(p.slope == doctest::Approx(-0.5));
+  CHECK(p.slope_se == doctest::Approx(std::sqrt(2.0) / 10));
+  CHECK(p.factor == doctest::Approx(2.0));
+  const Scene& s = cases[0].scene;
+  CHECK(p.fills[0].flights_needed == doctest::Approx(400));
+  CHECK(p.fills[0].rotation_needed_s == doctest::Approx(s.run.startup_s + 8.0));
+  CHECK(p.fills[0].wall_needed_s == doctest::Approx(10.0 * (s.run.settle_s + s.run.startup_s + 8.0)));
+  CHECK(resolution_plan_markdown(p, 2).find("--fidelity resolved") != std::string::npos);
+  CHECK_FALSE(plan_resolution({cases[0]}).ok);  // one fill level: no slope
+}

@@ -33,6 +33,12 @@ namespace {
 /// with 8x fewer particles than 10 mm ones, which keeps the four fill levels within ~15 minutes.
 constexpr double kDefaultCoalRadius = 0.02;
 
+/// The resolved study's statistics window: 6x the default study's 4 s. The default Bullet study gave a
+/// theta_B slope of +0.30 +- 0.24 deg per % from 4 s per fill level; (0.24 / 0.1)^2 = 5.8 times the
+/// flights bring its standard error to 0.1 deg per % (report.md's "What resolving the trend takes"
+/// recomputes the factor from each study's own runs). s
+constexpr double kResolvedWindow = 24.0;
+
 /// Fig. 5: the last stored frame of every fill level, rendered and placed side by side. The runs write
 /// frames on the same simulated-time clock and their drums turn alike, so the frames share a drum angle.
 void write_fig5(const std::string& dir, const std::vector<StudyCase>& cases, const std::string& engine) {
@@ -85,7 +91,8 @@ int cmd_study(int argc, char** argv) {
   opts.add_options()("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>());
   add_out_option(opts, "output directory", "out/study");
   add_engine_option(opts, "engine: bullet or dem", "bullet");
-  opts.add_options()("fidelity", "default (20 mm coal) or full (the scenes as written)", cxxopts::value<std::string>()->default_value("default"))(
+  opts.add_options()("fidelity", "default (20 mm coal), full (the scenes as written) or resolved (20 mm coal, 24 s of statistics per fill level: the theta_B slope to ~0.1 deg per %)",
+                     cxxopts::value<std::string>()->default_value("default"))(
       "jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))(
       "report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs")(
       "own-beds", "every run settles its own charge (default: each scene's runs start from one bed settled by the DEM engine, kept in DIR/beds)")(
@@ -100,7 +107,8 @@ int cmd_study(int argc, char** argv) {
 
   const std::string engine = engine_kind_name(parse_engine(r["engine"].as<std::string>()));
   const std::string fidelity = r["fidelity"].as<std::string>();
-  if (fidelity != "default" && fidelity != "full") throw InputError("--fidelity: '" + fidelity + "' is not allowed; allowed: default, full");
+  if (fidelity != "default" && fidelity != "full" && fidelity != "resolved")
+    throw InputError("--fidelity: '" + fidelity + "' is not allowed; allowed: default, full, resolved");
   const std::string dir = out_arg(r, "millsim study");
   std::vector<std::string> scene_paths;
   if (r.count("scenes"))
@@ -133,7 +141,8 @@ int cmd_study(int argc, char** argv) {
     if (engine == "dem" && jobs > 1)
       j.sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency()) / jobs));
     Scene probe = load_scene(j.path, j.sets);
-    if (fidelity == "default" && probe.coal.present) j.sets.push_back("charge.coal.radius_m=" + std::to_string(kDefaultCoalRadius));
+    if (fidelity != "full" && probe.coal.present) j.sets.push_back("charge.coal.radius_m=" + std::to_string(kDefaultCoalRadius));
+    if (fidelity == "resolved") j.sets.push_back("run.duration_s=" + std::to_string(probe.run.startup_s + kResolvedWindow));
     j.scene = load_scene(j.path, j.sets);
     j.name = j.scene.name;
     for (const auto& other : list)

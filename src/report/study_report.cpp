@@ -1,6 +1,7 @@
 #include "report/study_report.h"
 
 #include "report/paper_claims.h"
+#include "report/resolution_plan.h"
 
 #include <cmath>
 #include <cstdio>
@@ -234,6 +235,7 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
        << " | " << fmt("%.0f", s.number("power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
   }
   md << "\n## What the paper says, point by point\n\n" << paper_claims_markdown(paper_claims(cases));
+  md << "\n## What resolving the trend takes\n\n" << resolution_plan_markdown(plan_resolution(cases), st.jobs);
   md << "\n## Tables\n\n"
      << "`table1_theory.csv` (theory, exact cos alpha), `table2_detachment.csv` (detachment point G and its velocity: theory, "
      << "ball C's first flight after start-up, median of all outermost-ball flights), `table3_power.csv` (power: simulation, Bond, "
