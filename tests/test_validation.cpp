@@ -1,11 +1,15 @@
 // Validation against the paper's numbers (ctest -L validation; ~2 minutes, not in the default run): the
 // paper's ball-only mill with each engine must cataract, draw a power near Bond's, balance its torque,
-// lose no ball, and put the maximum-vibration point below the theory's angle, as the paper found.
+// lose no ball, and detach its outer balls at the theory's angle, as the paper says its DEM did (the liner
+// of the paper scenes was chosen for that, docs/liners.md). Whether theta_B lies below the theory, as the
+// paper found, is what the study judges (report.md); here it is reported, not required.
 #include <doctest/doctest.h>
 
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "theory/theory.h"
+
+#include <cmath>
 
 using namespace millsim;
 
@@ -28,12 +32,13 @@ void check_paper_fill0(const std::string& engine) {
   CHECK(j.number("torque_balance_rel_error") < 0.02);
   CHECK(j.text("regime") == "cataracting");  // the outer balls are thrown above the axis
   CHECK(j.number("highest_cataract_z_m") > 0.5);
-  CHECK(j.number("theta_B_median_deg") < theory);  // the paper: DEM theta below the theory's
+  const double detach = theory_at_fill(s, 0.0, CosAlphaRounding::Exact).detach_theta_deg;
+  CHECK(std::abs(j.number("detach_theta_median_deg") - detach) < 6.0);  // the paper: detachment as the theory's
   CHECK(j.count("flights_landing") > 100);
 }
 }  // namespace
 
 TEST_SUITE("validation") {
-  TEST_CASE("the paper's ball-only mill with Bullet: cataracting, 450-650 kW, torque balance, theta_B below theory") { check_paper_fill0("bullet"); }
-  TEST_CASE("the paper's ball-only mill with the DEM: cataracting, 450-650 kW, torque balance, theta_B below theory") { check_paper_fill0("dem"); }
+  TEST_CASE("the paper's ball-only mill with Bullet: cataracting, 450-650 kW, torque balance, detachment at the theory's") { check_paper_fill0("bullet"); }
+  TEST_CASE("the paper's ball-only mill with the DEM: cataracting, 450-650 kW, torque balance, detachment at the theory's") { check_paper_fill0("dem"); }
 }

@@ -143,7 +143,7 @@ std::vector<std::string> write_liner_report(const std::string& dir, const std::v
     write_file_atomic(join_path(dir, "liners.dat"), dat.str());
     std::ostringstream gp;
     gp << gnuplot_png_terminal(1100, 800) << "\nset output outfile\nset multiplot layout 2,1\nset grid ytics\nset key outside right top\n"
-       << "set xtics rotate by -35 font ',9'\nset xrange [-0.5:" << results.size() - 0.5 << "]\n"
+       << "set xtics rotate by -35 font ',9' noenhanced\nset xrange [-0.5:" << results.size() - 0.5 << "]\n"
        << "set ylabel 'detachment angle, deg'\nplot 'liners.dat' using 1:3:4:xtic(2) with yerrorbars pt 7 title 'median detachment (SE)', "
           "'' using 1:7 with linespoints dt 2 title 'theory (Davis)'\n"
        << "set ylabel 'theta of B, deg'\nplot 'liners.dat' using 1:5:6:xtic(2) with yerrorbars pt 7 title 'median theta_B (SE)', "
