@@ -13,6 +13,7 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <tuple>
 
 #include "engine/drum_geometry.h"
 
@@ -153,6 +154,14 @@ class OneIslandWorld final : public btDiscreteDynamicsWorld {
   }
 };
 
+/// A touching contact point for the impact count: the two bodies (world array indices, lower first) and the
+/// child shapes of each (a shell segment is a compound of boxes: each box is a wall of its own, as in DEM).
+struct TouchKey {
+  std::int32_t a, b, part_a, part_b;
+  bool operator<(const TouchKey& o) const { return std::tie(a, b, part_a, part_b) < std::tie(o.a, o.b, o.part_a, o.part_b); }
+  bool operator==(const TouchKey& o) const { return a == o.a && b == o.b && part_a == o.part_a && part_b == o.part_b; }
+};
+
 }  // namespace
 
 struct BulletEngine::Impl {
@@ -176,6 +185,11 @@ struct BulletEngine::Impl {
   std::vector<std::unique_ptr<btRigidBody>> drum;                              // shell segments, then the two end walls
   DrumMotionState drum_state;                                                  // shared by all drum bodies
   Frame frame;
+  // Collision statistics (outputs.collision_spectrum): the contact points touching at the last step, sorted,
+  // and the velocities at the start of the step (the approach speeds of this step's new contacts).
+  bool collect = false;
+  std::vector<TouchKey> touching_prev, touching_now;
+  std::vector<Eigen::Vector3d> v_before, w_before;  // m/s, rad/s
 
   Impl(const Scene& s, const Charge& c);
   ~Impl();
@@ -185,6 +199,8 @@ struct BulletEngine::Impl {
   void sort_manifolds();
   void read_state();
   void read_contacts();
+  /// The frame's impact record for a touching contact point (pa, pb: particles or -1) if it is new.
+  void note_touch(const btPersistentManifold& man, const btManifoldPoint& pt, int pa, int pb);
   int particle_of(const btCollisionObject* o) const { return o->getUserIndex() < kShellIndex ? o->getUserIndex2() : -1; }
 };
 
@@ -300,6 +316,9 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   frame.props = make_props(c);
   frame.time_s = s.start_time_s();
   frame.dt_s = dt;
+  collect = s.outputs.collision_spectrum;
+  frame.collisions.recorded = collect;
+  frame.collisions.dissipation_split = false;  // the solver's impulses are not split into dissipation per contact
   read_state();
 }
 
@@ -486,6 +505,10 @@ void BulletEngine::Impl::read_contacts() {
   frame.max_overlap_m = 0;
   frame.max_overlap_rel = 0;
   frame.max_overlap_particle = -1;
+  if (collect) {
+    frame.collisions.impacts.clear();
+    touching_now.clear();
+  }
   double torque_impulse = 0;  // x component of sum r x J on the drum. N m s
   const auto& radius = frame.props->radius_m;
   const auto& species = frame.props->species;
@@ -502,6 +525,7 @@ void BulletEngine::Impl::read_contacts() {
       const double dist = double(pt.getDistance());
       const bool touching = dist <= 0 || pt.getAppliedImpulse() > 0;
       if (!touching) continue;
+      if (collect) note_touch(*man, pt, pa, pb);
       if (pa >= 0) ++frame.contacts[pa];
       if (pb >= 0) ++frame.contacts[pb];
       if (pa >= 0 && (pb < 0 || species[pb] == Species::Ball)) ++frame.ball_wall_contacts[pa];
@@ -537,6 +561,52 @@ void BulletEngine::Impl::read_contacts() {
     }
   }
   frame.drum_torque_Nm = torque_impulse / dt;
+  if (collect) {
+    // Impacts in particle order (the manifolds' order changes as they are sorted and released).
+    std::stable_sort(frame.collisions.impacts.begin(), frame.collisions.impacts.end(), [](const Impact& x, const Impact& y) {
+      return std::tie(x.particle, x.other) < std::tie(y.particle, y.other);
+    });
+    std::sort(touching_now.begin(), touching_now.end());
+    touching_now.erase(std::unique(touching_now.begin(), touching_now.end()), touching_now.end());
+    touching_prev.swap(touching_now);
+  }
+}
+
+void BulletEngine::Impl::note_touch(const btPersistentManifold& man, const btManifoldPoint& pt, int pa, int pb) {
+  const btCollisionObject* a = man.getBody0();
+  const btCollisionObject* b = man.getBody1();
+  TouchKey key{a->getWorldArrayIndex(), b->getWorldArrayIndex(), pt.m_index0, pt.m_index1};
+  if (key.a > key.b) key = TouchKey{key.b, key.a, key.part_b, key.part_a};
+  touching_now.push_back(key);
+  if (std::binary_search(touching_prev.begin(), touching_prev.end(), key)) return;
+  // A new touching point: its approach from the velocities before the step. normalWorldOnB points from B to
+  // A; a drum point moves with omega x p, omega = (-w, 0, 0).
+  const double w = frame.drum_speed_rad_s;
+  const auto point_velocity = [&](int p, const btVector3& at) -> Eigen::Vector3d {
+    const Eigen::Vector3d x = to_eigen(at);
+    if (p < 0) return {0, w * x.z(), -w * x.y()};
+    return v_before[size_t(p)] + w_before[size_t(p)].cross(x - frame.position_m[size_t(p)]);
+  };
+  const Eigen::Vector3d n = to_eigen(pt.m_normalWorldOnB);
+  const Eigen::Vector3d rel = point_velocity(pa, pt.getPositionWorldOnA()) - point_velocity(pb, pt.getPositionWorldOnB());
+  const double vn = -rel.dot(n);
+  if (!(vn > 0)) return;
+  const auto& props = *frame.props;
+  Impact im;
+  const int p = pa >= 0 ? pa : pb, q = pa >= 0 ? pb : -1;
+  if (q >= 0) {
+    im.type = particle_pair(props.species[size_t(p)], props.species[size_t(q)]);
+    im.reduced_mass_kg = props.mass_kg[size_t(p)] * props.mass_kg[size_t(q)] / (props.mass_kg[size_t(p)] + props.mass_kg[size_t(q)]);
+  } else {
+    const btCollisionObject* wall = pa >= 0 ? b : a;
+    im.type = wall_pair(props.species[size_t(p)], wall->getUserIndex() == kEndIndex ? WallKind::EndWall : WallKind::Shell);
+    im.reduced_mass_kg = props.mass_kg[size_t(p)];
+  }
+  im.particle = std::min(p, q >= 0 ? q : p);
+  im.other = q >= 0 ? std::max(p, q) : -1;
+  im.normal_speed_m_s = vn;
+  im.tangential_speed_m_s = (rel + vn * n).norm();
+  frame.collisions.impacts.push_back(im);
 }
 
 BulletEngine::BulletEngine(const Scene& s, const Charge& c) : impl_(std::make_unique<Impl>(s, c)) {}
@@ -554,6 +624,10 @@ void BulletEngine::step() {
   if (m.frame.step % kSortEvery == 0) {
     m.pair_cache->sort_pairs();
     m.sort_manifolds();
+  }
+  if (m.collect) {
+    m.v_before = m.frame.velocity_m_s;
+    m.w_before = m.frame.omega_rad_s;
   }
   // One internal step of exactly dt per call (maxSubSteps = 0: no interpolation, no accumulator).
   m.world->stepSimulation(btScalar(m.dt), 0, btScalar(m.dt));
@@ -584,6 +658,8 @@ void BulletEngine::save_state(StateWriter& w) const {
   w.put("bullet.bodies", bodies);
   w.put("bullet.drum_phi_rad", m.drum_state.phi);
   w.put("bullet.drum_omega_rad_s", m.drum_state.omega);
+  // The contacts touching now, from which the next step's impacts are told (the scene is the same on resume).
+  if (m.collect) w.put("bullet.touching_points", m.touching_prev);
 }
 
 void BulletEngine::restore_state(StateReader& r) {
@@ -596,6 +672,7 @@ void BulletEngine::restore_state(StateReader& r) {
   r.get("bullet.bodies", bodies, n);
   r.get("bullet.drum_phi_rad", m.drum_state.phi);
   r.get("bullet.drum_omega_rad_s", m.drum_state.omega);
+  if (m.collect) r.get("bullet.touching_points", m.touching_prev);
   for (size_t i = 0; i < bodies.size(); ++i) {
     const BodyRecord& s = bodies[i];
     const btTransform t(btQuaternion(btScalar(s.rotation[0]), btScalar(s.rotation[1]), btScalar(s.rotation[2]), btScalar(s.rotation[3])),

@@ -22,6 +22,18 @@
 //
 // Rolling resistance (rolling_friction_m > 0): a torque mu_r F_n against the relative rolling angular
 // velocity, limited to what stops that relative rolling within one step.
+//
+// Dissipation (contact_force<true>, for outputs.collision_spectrum): the energy a contact removes from the
+// charge in a step is -F_d . u dt - M_r . (omega_i - omega_j) dt + the spring energy a Coulomb step lets go,
+// with F_d the force's dissipative part (out.dissipative) and u, omega the end-of-step velocities, which the
+// engine has only after the step's last half kick (the leapfrog changes the kinetic energy by exactly F . u dt
+// with those; the predicted velocities the dashpots use would overstate a contact's loss by ~(omega0 dt)^2 / 2):
+//   normal      F_d = (F_n - k_n delta) n: the dashpot's -w c_n v_n, or, while the no-attraction clamp holds
+//               F_n at 0, -k_n delta n (the spring energy the clamp lets go);
+//   tangential  sticking: F_d = the dashpot's -w c_t u_t; capped by Coulomb: F_d = F_t (the friction work) and
+//               out.spring_release_J = minus the change of the spring's energy k_t |xi|^2 / 2 over the step;
+//   rolling     M_r = out.rolling.
+// A contact that separates with a spring left loses its energy k_t |xi|^2 / 2 too (the engine adds it).
 #pragma once
 
 #include <Eigen/Core>
@@ -93,6 +105,9 @@ struct ContactForce {
   Eigen::Vector3d tangential;  ///< tangential (friction) part. N
   Eigen::Vector3d rolling;     ///< rolling-resistance torque on i. N m
   double normal = 0;           ///< normal force (>= 0). N
+  // contact_force<true> only:
+  Eigen::Vector3d dissipative;    ///< dissipative part of `force` (see the head of this file). N
+  double spring_release_J = 0;    ///< tangential spring energy let go in a Coulomb step (0 when sticking). J
 };
 
 /// Evaluates one contact and advances its tangential spring `xi` (m, in the tangent plane).
@@ -103,6 +118,9 @@ struct ContactForce {
 /// A fresh contact began tau = overlap / approach speed before the end of the step. The leapfrog applies
 /// this evaluation's force over [t - dt/2, t + dt/2], so its dashpots are weighted by 1/2 + tau/dt and
 /// its spring starts at v_t tau: the touch phase within a step then leaves no first-order error.
+/// kDissipation: also out.dissipative and out.spring_release_J (see the head of this file); the forces are the
+/// same bit for bit.
+template <bool kDissipation = false>
 [[gnu::always_inline]] inline void contact_force(const ContactLaw& law, double cn, double inertia_eff, double dt, double spring_dt, bool fresh,
                                                  const ContactKinematics& k, Eigen::Vector3d& xi, ContactForce& out) {
   const Eigen::Vector3d& n = k.n;
@@ -120,6 +138,8 @@ struct ContactForce {
 
   // Tangential spring: rotate into the current tangent plane (keeping its length), then advance.
   const Eigen::Vector3d ut_half = k.v_half - k.v_half.dot(n) * n;
+  double spring_energy_before = 0;  // J
+  if constexpr (kDissipation) spring_energy_before = fresh ? 0.0 : 0.5 * law.kt_N_m * xi.squaredNorm();
   if (fresh) {
     xi = ut_half * tau;
   } else {
@@ -136,7 +156,8 @@ struct ContactForce {
   Eigen::Vector3d ft = -law.kt_N_m * xi - (w * law.ct_over_cn * cn) * ut_pred;
   const double cap = law.friction * fn;
   const double ft2 = ft.squaredNorm();
-  if (ft2 > cap * cap) {
+  const bool capped = ft2 > cap * cap;
+  if (capped) {
     ft *= ft2 > 0 ? cap / std::sqrt(ft2) : 0.0;
     if (law.kt_N_m > 0)
       xi = -ft / law.kt_N_m;
@@ -152,6 +173,16 @@ struct ContactForce {
     const Eigen::Vector3d wr = k.w_pred - k.w_pred.dot(n) * n;
     const double wr_len = wr.norm();
     if (wr_len > 0) out.rolling = -std::min(law.rolling_m * fn / wr_len, inertia_eff / dt) * wr;
+  }
+  if constexpr (kDissipation) {
+    out.dissipative = (fn - law.kn_N_m * k.overlap_m) * n;
+    if (capped) {
+      out.dissipative += ft;
+      out.spring_release_J = spring_energy_before - 0.5 * law.kt_N_m * xi.squaredNorm();
+    } else {
+      out.dissipative -= (w * law.ct_over_cn * cn) * ut_pred;
+      out.spring_release_J = 0;
+    }
   }
 }
 

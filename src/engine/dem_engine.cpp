@@ -33,6 +33,21 @@ struct PairSlot {
   Vec spring;      ///< tangential spring. m
   double damping;  ///< normal damping coefficient 2 gamma sqrt(m* k_n). N s/m
 };
+/// The dissipative parts of a touching pair's force, for the work pass (collision statistics only).
+struct PairWork {
+  Vec force;        ///< dissipative part of the force on the owner. N
+  Vec torque;       ///< rolling-resistance torque on the owner. N m
+  Vec n;            ///< contact normal, partner towards owner
+  double li, lj;    ///< levers of the contact point from the two centres. m
+};
+/// The same for a touching wall contact.
+struct WallWork {
+  Vec force;          ///< dissipative part of the force on the particle. N
+  Vec torque;         ///< rolling-resistance torque on the particle. N m
+  Vec arm;            ///< contact point - particle centre. m
+  Vec wall_velocity;  ///< velocity of the wall at the contact point. m/s
+  std::uint8_t type;  ///< PairType
+};
 /// What the owner pass leaves for the partner of a touching pair.
 struct PairOut {
   Vec force;                   ///< force on the partner is minus this. N
@@ -43,6 +58,10 @@ struct PairOut {
 }  // namespace
 
 struct DemEngine::Impl {
+  struct RowCollect;
+  /// An impact of particle i with j (-1: a wall) of reduced mass m (kg), from the kinematics of the contact's
+  /// first evaluation: the half-step velocities are those the pair closed with. Approaching contacts only.
+  static void record_impact(RowCollect& c, PairType type, int i, int j, const ContactKinematics& kin, double m_kg);
   const Scene& scene;
   ContactTable table;
   DrumGeometry geo;
@@ -82,11 +101,21 @@ struct DemEngine::Impl {
 
   double drum_torque_prev = 0;  // x torque on the drum at the last evaluation. N m
 
+  // Collision statistics (outputs.collision_spectrum): per-thread impact lists, merged in particle order,
+  // and per-particle dissipation per pair type, summed in index order (no sum depends on the threads).
+  bool collect = false;
+  std::vector<std::vector<Impact>> thread_impacts;
+  std::vector<std::array<double, kPairTypeCount>> own_dissipated;  // J
+  std::vector<PairWork> pair_work;                                 // per pair entry
+  std::vector<WallWork> wall_work;                                 // per wall entry
+
   Impl(const Scene& s, const Charge& c);
   void rebuild();
   /// Forces at the current positions, the partner pass's half kick (not when `initial`), the frame's
   /// contacts, drum torque, deepest overlap and wall contacts.
   void evaluate(bool initial);
+  template <bool C>
+  void evaluate_passes(bool initial);
   /// What one particle's own contacts (its row of pairs, its walls) add up to in the owner pass.
   struct RowSum {
     Vec force = Vec::Zero(), torque = Vec::Zero();  // on the particle. N, N m
@@ -94,13 +123,29 @@ struct DemEngine::Impl {
     double overlap_rel = 0, overlap_m = 0;          // deepest overlap: of the smaller radius, 1; and m
     double drum_torque_x = 0;                       // x torque of its wall contacts on the drum. N m
   };
+  /// What one particle's own contacts add to the collision statistics (C = true only).
+  struct RowCollect {
+    std::array<double, kPairTypeCount> dissipated{};  // J
+    std::vector<Impact>* impacts = nullptr;           // the thread's list
+  };
   /// The owner pass of particle i: its row of pairs (pair_row, results into the pair slots) and its walls
-  /// (wall_row), summed into its own_* entries. The spring advances by spring_dt (s).
+  /// (wall_row), summed into its own_* entries. The spring advances by spring_dt (s). C: also the
+  /// collision statistics (impacts into the thread's list, dissipation into own_dissipated).
+  template <bool C>
   void owner_pass(int i, double spring_dt);
   /// pair_row sums particle i's row of pairs from zero; wall_row adds its walls to the pairs' sums r. The
   /// sums travel by value (not as references into the engine) so that they can stay in registers.
-  RowSum pair_row(int i, double spring_dt);
-  RowSum wall_row(int i, double spring_dt, RowSum r);
+  template <bool C>
+  RowSum pair_row(int i, double spring_dt, RowCollect* c);
+  template <bool C>
+  RowSum wall_row(int i, double spring_dt, RowSum r, RowCollect* c);
+  /// The work pass of particle i (collision statistics, after the last half kick): the dissipative forces of
+  /// its own contacts against the end-of-step velocities, added to own_dissipated[i].
+  void work_pass(int i);
+  /// The step's impacts in particle order and its dissipation per pair type, into the frame.
+  void gather_collisions();
+  /// Sizes the work slots to the lists (collision statistics only).
+  void size_work_slots();
   /// The partner pass of particle j: its own sums, the pairs it is partner in, gravity; then the half kick.
   void partner_pass(int j, bool initial);
   /// Drum torque (averaged over the step unless `initial`) and the deepest overlap, summed in index order.
@@ -110,6 +155,19 @@ struct DemEngine::Impl {
   void kick_drift();
   double elastic_energy() const;
 };
+
+void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, const ContactKinematics& kin, double m) {
+  const double vn = -kin.v_half.dot(kin.n);
+  if (!(vn > 0)) return;
+  Impact im;
+  im.type = type;
+  im.particle = i;
+  im.other = j;
+  im.normal_speed_m_s = vn;
+  im.tangential_speed_m_s = (kin.v_half + vn * kin.n).norm();
+  im.reduced_mass_kg = m;
+  c.impacts->push_back(im);
+}
 
 double DemEngine::max_stable_dt(const Scene& s, const Charge& c) { return s.engine.dem.dt_fraction * make_contact_table(s, c).shortest_duration_s; }
 
@@ -190,6 +248,13 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   wall_torque_x.resize(n);
   overlap_rel.resize(n);
   overlap_m.resize(n);
+  collect = s.outputs.collision_spectrum;
+  frame.collisions.recorded = collect;
+  frame.collisions.dissipation_split = collect;
+  if (collect) {
+    thread_impacts.resize(size_t(std::max(threads, 1)));
+    own_dissipated.assign(n, {});
+  }
 
   // Lists: skin 0.25 x the smallest radius unless set; the grid covers the drum with its staves.
   skin = d.skin_m > 0 ? d.skin_m : 0.25 * r_min;
@@ -251,6 +316,13 @@ void DemEngine::Impl::rebuild() {
     wall_normal.resize(m);
     wall_tangential.resize(m);
   }
+  size_work_slots();
+}
+
+void DemEngine::Impl::size_work_slots() {
+  if (!collect) return;
+  pair_work.resize(pairs.size());
+  wall_work.resize(wall_list.size());
 }
 
 void DemEngine::Impl::kick_drift() {
@@ -279,7 +351,8 @@ void DemEngine::Impl::kick_drift() {
   if (!(disp <= 0.5 * skin) || !(disp + wall_move <= skin)) rebuild();
 }
 
-DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt) {
+template <bool C>
+DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCollect* c) {
   RowSum r;
   const auto& x = frame.position_m;
   const auto& v = frame.velocity_m_s;
@@ -298,6 +371,8 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt) {
     const double d2 = d.squaredNorm();
     if (!(d2 < cut * cut)) {
       if (touching[k]) {
+        // A spring left at separation is lost.
+        if constexpr (C) c->dissipated[si + species[j]] += 0.5 * table.law[si + species[j]].kt_N_m * slot[k].spring.squaredNorm();
         touching[k] = 0;
         slot[k].spring.setZero();
       }
@@ -314,7 +389,12 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt) {
     const ContactLaw& law = table.law[si + species[j]];  // BallBall, BallCoal, CoalCoal = 0, 1, 2
     const double i_eff = law.rolling_m > 0 ? inertia[i] * inertia[j] / (inertia[i] + inertia[j]) : 0.0;
     PairSlot& ps = slot[k];
-    contact_force(law, ps.damping, i_eff, dt, spring_dt, !touching[k], kin, ps.spring, cf);
+    contact_force<C>(law, ps.damping, i_eff, dt, spring_dt, !touching[k], kin, ps.spring, cf);
+    if constexpr (C) {
+      c->dissipated[si + species[j]] += cf.spring_release_J;
+      pair_work[k] = PairWork{cf.dissipative, cf.rolling, kin.n, li, lj};
+      if (!touching[k]) record_impact(*c, PairType(si + species[j]), i, j, kin, mass[i] * mass[j] / (mass[i] + mass[j]));
+    }
     touching[k] = 1;
     const Vec nxt = kin.n.cross(cf.tangential);
     r.force += cf.force;
@@ -330,7 +410,8 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt) {
   return r;
 }
 
-DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r) {
+template <bool C>
+DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r, RowCollect* c) {
   const Vec xi = frame.position_m[i], vhi = frame.velocity_m_s[i], vpi = v_pred[i], whi = frame.omega_rad_s[i], wpi = w_pred[i];
   const double ri = radius[i], inv_ri = inv_radius[i];
   const double wd = frame.drum_speed_rad_s;
@@ -342,6 +423,10 @@ DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSu
     const int wall = wall_list.wall(k);
     if (!walls.touch(wall, xi, ri, hit)) {
       if (wall_touching[k]) {
+        if constexpr (C) {
+          const int t = walls.kind(wall) == WallKind::Shell ? shell_law[i] : end_law[i];
+          c->dissipated[t] += 0.5 * table.law[t].kt_N_m * wall_spring[k].squaredNorm();
+        }
         wall_touching[k] = 0;
         wall_spring[k].setZero();
       }
@@ -357,9 +442,15 @@ DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSu
     kin.v_pred = vpi + wpi.cross(a) - vw;
     kin.w_pred = wpi - drum_omega;
     const WallKind kind = walls.kind(wall);
-    const ContactLaw& law = table.law[kind == WallKind::Shell ? shell_law[i] : end_law[i]];
+    const int type = kind == WallKind::Shell ? shell_law[i] : end_law[i];
+    const ContactLaw& law = table.law[type];
     const double cn = kind == WallKind::Shell ? damp_shell[i] : damp_end[i];
-    contact_force(law, cn, inertia[i], dt, spring_dt, !wall_touching[k], kin, wall_spring[k], cf);
+    contact_force<C>(law, cn, inertia[i], dt, spring_dt, !wall_touching[k], kin, wall_spring[k], cf);
+    if constexpr (C) {
+      c->dissipated[type] += cf.spring_release_J;
+      wall_work[k] = WallWork{cf.dissipative, cf.rolling, a, vw, std::uint8_t(type)};
+      if (!wall_touching[k]) record_impact(*c, PairType(type), i, -1, kin, mass[i]);
+    }
     wall_touching[k] = 1;
     r.force += cf.force;
     r.torque += a.cross(cf.tangential) + cf.rolling;
@@ -376,8 +467,12 @@ DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSu
   return r;
 }
 
+template <bool C>
 void DemEngine::Impl::owner_pass(int i, double spring_dt) {
-  const RowSum r = wall_row(i, spring_dt, pair_row(i, spring_dt));  // pairs first, then walls
+  RowCollect c;
+  if constexpr (C) c.impacts = &thread_impacts[size_t(omp_get_thread_num())];
+  const RowSum r = wall_row<C>(i, spring_dt, pair_row<C>(i, spring_dt, &c), &c);  // pairs first, then walls
+  if constexpr (C) own_dissipated[i] = c.dissipated;
   own_force[i] = r.force;
   own_torque[i] = r.torque;
   own_contacts[i] = std::uint16_t(std::min(r.contacts, 65535));
@@ -447,7 +542,55 @@ void DemEngine::Impl::collect_wall_contacts() {
     }
 }
 
+void DemEngine::Impl::work_pass(int i) {
+  const auto& v = frame.velocity_m_s;
+  const auto& w = frame.omega_rad_s;
+  const Vec vi = v[i], wi = w[i];
+  const int si = species[i];
+  auto& d = own_dissipated[i];
+  for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
+    if (!touching[k]) continue;
+    const int j = pairs.partner(k);
+    const PairWork& p = pair_work[k];
+    const Vec u = (vi - v[j]) - (p.li * wi + p.lj * w[j]).cross(p.n);
+    d[si + species[j]] -= (p.force.dot(u) + p.torque.dot(wi - w[j])) * dt;
+  }
+  const Vec drum_omega(-frame.drum_speed_rad_s, 0, 0);
+  for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
+    if (!wall_touching[k]) continue;
+    const WallWork& q = wall_work[k];
+    const Vec u = vi + wi.cross(q.arm) - q.wall_velocity;
+    d[q.type] -= (q.force.dot(u) + q.torque.dot(wi - drum_omega)) * dt;
+  }
+}
+
+void DemEngine::Impl::gather_collisions() {
+  CollisionStats& cs = frame.collisions;
+  cs.impacts.clear();
+  for (auto& l : thread_impacts) {
+    cs.impacts.insert(cs.impacts.end(), l.begin(), l.end());
+    l.clear();
+  }
+  // Each particle's impacts come from one thread in row order: a stable sort by particle fixes the order
+  // whatever the split.
+  std::stable_sort(cs.impacts.begin(), cs.impacts.end(), [](const Impact& a, const Impact& b) { return a.particle < b.particle; });
+  cs.dissipated_J.fill(0.0);
+  for (const auto& d : own_dissipated)
+    for (int t = 0; t < kPairTypeCount; ++t) cs.dissipated_J[size_t(t)] += d[size_t(t)];
+}
+
 void DemEngine::Impl::evaluate(bool initial) {
+  // The collision statistics are gathered when the scene asks, on the steps (not the initial evaluation).
+  if (collect && !initial) {
+    evaluate_passes<true>(initial);
+    gather_collisions();
+  } else {
+    evaluate_passes<false>(initial);
+  }
+}
+
+template <bool C>
+void DemEngine::Impl::evaluate_passes(bool initial) {
   const int team = tuner.team();
   const int n = int(frame.position_m.size());
   const double spring_dt = initial ? 0.0 : dt;
@@ -455,10 +598,15 @@ void DemEngine::Impl::evaluate(bool initial) {
   {
     // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
 #pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) owner_pass(i, spring_dt);
+    for (int i = 0; i < n; ++i) owner_pass<C>(i, spring_dt);
       // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
 #pragma omp for schedule(static)
     for (int j = 0; j < n; ++j) partner_pass(j, initial);
+    // Collision statistics: the contacts' dissipative work with the velocities the kick just completed.
+    if constexpr (C) {
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) work_pass(i);
+    }
   }
   // Sequential, in a fixed order: drum torque, deepest overlap, wall contacts.
   drum_torque_and_deepest_overlap(initial);
@@ -544,6 +692,7 @@ void DemEngine::restore_state(StateReader& r) {
   m.wall_hit.resize(m.wall_list.size());
   m.wall_normal.resize(m.wall_list.size());
   m.wall_tangential.resize(m.wall_list.size());
+  m.size_work_slots();
   m.walls.set_angle(m.frame.drum_angle_rad);
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -32,6 +33,28 @@ struct WallContact {
   double overlap_m = 0;                            ///< penetration depth (> 0 when overlapping). m
 };
 
+/// An impact: a contact that was not touching at the previous step and touches now, while its two sides
+/// approach each other (docs/collision_spectrum.md).
+struct Impact {
+  PairType type = PairType::BallBall;  ///< pair type: two particles, or a particle and the shell (staves, lifters) or an end wall
+  std::int32_t particle = -1;          ///< a particle of the contact
+  std::int32_t other = -1;             ///< the other particle; -1 for a wall
+  double normal_speed_m_s = 0;         ///< approach speed along the contact normal before contact (> 0). m/s
+  double tangential_speed_m_s = 0;     ///< tangential speed of the contact points relative to each other before contact (>= 0). m/s
+  double reduced_mass_kg = 0;          ///< m1 m2 / (m1 + m2) for two particles, the particle's mass for a wall. kg
+};
+
+/// Collision statistics of a step. Engines fill them only when the scene asks (outputs.collision_spectrum);
+/// otherwise `recorded` stays false and the rest empty.
+struct CollisionStats {
+  bool recorded = false;           ///< the engine records impacts (and, with dissipation_split, dissipation) every step
+  bool dissipation_split = false;  ///< dissipated_J is measured per contact (DEM); false: not measured (Bullet)
+  std::vector<Impact> impacts;     ///< impacts of the step, in a fixed order (by particle, then its contacts)
+  /// Energy the contacts removed from the charge during the step, per PairType: dashpot work, friction work
+  /// and rolling-resistance work (docs/collision_spectrum.md). J
+  std::array<double, kPairTypeCount> dissipated_J{};
+};
+
 /// The state after one step.
 struct Frame {
   std::int64_t step = 0;        ///< steps taken so far
@@ -58,6 +81,8 @@ struct Frame {
   double max_overlap_m = 0;                ///< deepest particle-particle or particle-wall overlap. m
   double max_overlap_rel = 0;              ///< that overlap / the smaller radius of the pair. 1
   std::int32_t max_overlap_particle = -1;  ///< a particle of the deepest overlap
+
+  CollisionStats collisions;  ///< impacts and dissipation of the step (only when the scene asks)
 
   std::size_t size() const { return position_m.size(); }
 };

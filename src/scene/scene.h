@@ -186,6 +186,9 @@ struct OutputSpec {
   bool profile = false;                 ///< charge profile (profile.csv, shoulder/toe)
   bool shell_impacts = false;           ///< shell impact map (shell_impacts.csv, theta_peak_shell_deg)
   bool shell_sensor = false;            ///< synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)
+  bool collision_spectrum = false;      ///< impact-energy spectra and dissipation per pair type (collision_spectrum.csv)
+  /// Slowest normal approach counted as an impact: about g x contact_time_s, the speed of resting-contact chatter. m/s
+  double collision_min_speed_m_s = 0.01;
   SnapshotSpec snapshots;
 };
 
