@@ -61,10 +61,11 @@ int cmd_analyse(int argc, char** argv) {
   const std::string out_dir = out_arg(r, "millsim analyse liggghts");
   const std::string dir = r["case"].as<std::string>();
   const nlohmann::json m = read_liggghts_manifest(dir);
-  // The synthetic shell sensor needs contact impulses, which dumps do not hold.
+  // The synthetic shell sensor needs contact impulses and the collision spectrum contact onsets and forces,
+  // which dumps do not hold: both are left out (docs/collision_spectrum.md).
   // The scene as exported (its name is the exported scene's; messages name the manifest it came from).
-  const Scene scene =
-      load_scene_text(m["resolved_scene_toml"].get<std::string>(), m["scene_name"].get<std::string>() + ".toml", {"outputs.shell_sensor=false"});
+  const Scene scene = load_scene_text(m["resolved_scene_toml"].get<std::string>(), m["scene_name"].get<std::string>() + ".toml",
+                                      {"outputs.shell_sensor=false", "outputs.collision_spectrum=false"});
   CaseFacts facts(m, liggghts_loop_time_s(join_path(dir, "log.liggghts")));
   RunOptions ro;
   ro.out_dir = out_dir;

@@ -14,6 +14,7 @@
 #include "io/checkpoint_file.h"
 #include "observe/charge_motion.h"
 #include "observe/charge_profile.h"
+#include "observe/collision_spectrum.h"
 #include "observe/frame_writer.h"
 #include "observe/health_monitor.h"
 #include "observe/power_meter.h"
@@ -160,6 +161,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   if (scene.outputs.profile) add(std::make_unique<ChargeProfile>());
   if (scene.outputs.shell_impacts) add(std::make_unique<ShellImpactMap>());
   if (scene.outputs.shell_sensor) add(std::make_unique<ShellSensor>());
+  if (scene.outputs.collision_spectrum) add(std::make_unique<CollisionSpectrum>());
   for (Observer* o : opt.extra_observers) observers.push_back(o);
 
   // Checkpoints need every part of the run to carry its state.

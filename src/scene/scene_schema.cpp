@@ -453,6 +453,12 @@ std::vector<SceneKey> build_keys() {
   add(boolean(O, "shell_impacts", false, "shell impact map (shell_impacts.csv, theta_peak_shell_deg)", MILLSIM_FIELD(outputs.shell_impacts)));
   add(boolean(O, "shell_sensor", false, "synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)",
               MILLSIM_FIELD(outputs.shell_sensor)));
+  add(boolean(O, "collision_spectrum", false,
+              "impact-energy spectra and dissipated power per pair type (collision_spectrum.csv, dissipation_W; docs/collision_spectrum.md)",
+              MILLSIM_FIELD(outputs.collision_spectrum)));
+  add(number(O, "collision_min_speed_m_s", 0.01, "m/s", at_least(0),
+             "slowest normal approach speed counted as an impact (0.01: about g x the 1 ms contact time, resting-contact chatter)",
+             MILLSIM_FIELD(outputs.collision_min_speed_m_s)));
 
   // [outputs.snapshots]
   const std::string S = "outputs.snapshots";
