@@ -79,7 +79,7 @@ void write_fig5(const std::string& dir, const std::vector<StudyCase>& cases, con
 int cmd_study(int argc, char** argv) {
   cxxopts::Options opts(argv[0],
                         "The paper study: runs the fill levels (default: scenes/paper/fill{0,5,10,15}.toml) and writes\n"
-                        "table1_theory.csv, table2_detachment.csv, table3_power.csv, table4_dem.csv, fig3, fig6-fig11 and\n"
+                        "table1_theory.csv, table2_detachment.csv, table3_power.csv, table4_dem.csv, fig3, fig6-fig12 and\n"
                         "report.md into DIR. --fidelity default uses 20 mm coal (about 15 minutes on 2 cores); full uses\n"
                         "the scenes as written (10 mm coal, 4 s of rotation after start-up).");
   opts.add_options()("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>());
@@ -125,8 +125,9 @@ int cmd_study(int argc, char** argv) {
   for (const auto& p : scene_paths) {
     Job j;
     j.path = resolve_scene_path(p);
-    // Every study run tracks and profiles; frames every second (no VTK) give Fig. 5 a common drum angle.
-    j.sets = {"outputs.tracker=true", "outputs.profile=true", "outputs.frames_every_s=1.0", "outputs.vtk=false"};
+    // Every study run tracks, profiles and records its collision spectrum (Fig. 12); frames every second (no
+    // VTK) give Fig. 5 a common drum angle.
+    j.sets = {"outputs.tracker=true", "outputs.profile=true", "outputs.collision_spectrum=true", "outputs.frames_every_s=1.0", "outputs.vtk=false"};
     j.sets.insert(j.sets.end(), user_sets.begin(), user_sets.end());
     j.sets.push_back("engine.kind=" + engine);
     if (engine == "dem" && jobs > 1)

@@ -147,6 +147,46 @@ bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& c
   return have_landings;
 }
 
+/// Fig. 12: the collision spectra of the fill levels, one panel per pair type with a curve per fill level
+/// (impacts per second of the slice per bin, against the normal impact energy). Panels only for pair types
+/// that some run has impacts of. Returns whether it was drawn (runs without collision_spectrum.csv: not).
+bool write_fig12_spectra(const std::string& dir, const std::vector<StudyCase>& cases) {
+  std::vector<const StudyCase*> with;
+  for (const auto& c : cases)
+    if (std::ifstream(join_path(dir, c.run_dir + "/collision_spectrum.csv"))) with.push_back(&c);
+  if (with.empty() || !gnuplot_available()) return false;
+  std::vector<std::string> types;
+  for (int t = 0; t < kPairTypeCount; ++t) {
+    const std::string name = pair_type_name(static_cast<PairType>(t));
+    bool any = false;
+    for (const StudyCase* c : with)
+      if (c->summary.has("collision_impacts_by_pair")) {
+        const auto counts = c->summary.counts("collision_impacts_by_pair");
+        const auto it = counts.find(name);
+        any = any || (it != counts.end() && it->second > 0);
+      }
+    if (any) types.push_back(name);
+  }
+  if (types.empty()) return false;
+  const int cols = types.size() > 4 ? 3 : 2, rows = int((types.size() + size_t(cols) - 1) / size_t(cols));
+  std::ostringstream g;
+  g << gnuplot_png_terminal(500 * cols, 400 * rows) << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\n"
+    << "set logscale xy\nset format x '1e%L'\nset format y '1e%L'\nset key top right\n"
+    << "set multiplot layout " << rows << "," << cols
+    << " title 'Collision spectra (Fig. 12): impacts per s of the slice per bin (10 per decade) against 1/2 m* v_n^2'\n"
+    << "set xlabel 'normal impact energy (J)'\nset ylabel 'impacts per s per bin'\n";
+  for (const auto& t : types) {
+    g << "set title '" << t << "'\nplot ";
+    for (size_t k = 0; k < with.size(); ++k)
+      g << (k ? ", " : "") << "'" << with[k]->run_dir << "/collision_spectrum.csv' skip 3 using (sqrt($2*$3)):(strcol(1) eq '" << t
+        << "' && $5 > 0 ? $5 : 1/0) with linespoints lw 2 pt 7 ps 0.5 title 'fill " << fmt("%g", with[k]->fill_pct) << " %'";
+    g << "\n";
+  }
+  g << "unset multiplot\n";
+  run_gnuplot(dir, "fig12_collision_spectra.png", g.str());
+  return true;
+}
+
 /// The verdicts on the paper's findings: theta against fill in theory and simulation, its fitted slope, and
 /// the simulated theta against the theory.
 std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
@@ -239,6 +279,10 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
                          "![Fig. 11](fig11_theta_compare.png)\n"
                        : "Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?).\n");
   if (std::ifstream(join_path(dir, "fig5_charge_motion.png"))) md << "\n![Fig. 5](fig5_charge_motion.png)\n";
+  if (std::ifstream(join_path(dir, "fig12_collision_spectra.png")))
+    md << "\n![Fig. 12](fig12_collision_spectra.png)\n\nFig. 12: collision spectra (docs/collision_spectrum.md): the impacts per second of each "
+          "pair type and fill level, binned by normal impact energy; each run's `collision_spectrum.csv` holds the numbers and its "
+          "summary.json the dissipated power (`dissipation_W`).\n";
   write_file_atomic(join_path(dir, "report.md"), md.str());
 }
 
@@ -263,6 +307,7 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
   write_table3_power(dir, cases);
   write_table4_dem(dir, cases);
   const bool have_landings = write_study_figures(dir, cases);
+  write_fig12_spectra(dir, cases);
   const std::vector<std::string> verdicts = study_verdicts(cases);
   write_study_markdown(dir, cases, st, verdicts, have_landings);
   return verdicts;
