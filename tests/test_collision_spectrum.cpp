@@ -130,8 +130,8 @@ TEST_CASE("spectrum: DEM dissipation of a collision is (1 - e^2) of its impact e
     d.run(int(3 * 2 * gap / v / d.engine->info().dt_s) + 200);
     const Frame& f = d.engine->frame();
     const double e_out = (f.velocity_m_s[1].y() - f.velocity_m_s[0].y()) / v;
-    MESSAGE("e = " << e << ": measured restitution " << e_out << ", dissipated " << d.spectrum.dissipated_J(PairType::BallBall) << " J of "
-                   << e_imp << " J (1 - e^2: " << (1 - e * e) * e_imp << " J)");
+    MESSAGE("e = " << e << ": measured restitution " << e_out << ", dissipated " << d.spectrum.dissipated_J(PairType::BallBall) << " J of " << e_imp
+                   << " J (1 - e^2: " << (1 - e * e) * e_imp << " J)");
     // Within a few % of the set restitution's loss (measured 0.6 %, 1.6 % and 5.0 %: the engine's restitution
     // at this step, 0.291, 0.490, 0.795, and its integration error) ...
     CHECK(rel_error(d.spectrum.dissipated_J(PairType::BallBall), (1 - e * e) * e_imp) < (e < 0.7 ? 0.03 : 0.06));
@@ -165,16 +165,16 @@ TEST_CASE("spectrum: DEM dissipation of an oblique, sliding, spinning collision 
 
 TEST_CASE("spectrum: the lab mill's DEM dissipation matches its drive power" * doctest::test_suite("spectrum")) {
   // 0.5 s of settling, 0.5 s of start-up, then 2 s (2.7 revolutions) of statistics.
-  const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
-                             {"engine.kind=dem", "outputs.collision_spectrum=true", "outputs.tracker=false", "outputs.profile=false", "run.duration_s=2.5"});
+  const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"engine.kind=dem", "outputs.collision_spectrum=true", "outputs.tracker=false",
+                                                                       "outputs.profile=false", "run.duration_s=2.5"});
   const RunOutcome out = run_scene(s, RunOptions{});
   REQUIRE_FALSE(out.failed);
   const Measurements& j = out.summary;
   const double drive = j.number("dissipation_drive_power_W"), diss = j.number("dissipation_W");
   MESSAGE("lab mill, DEM: drive " << drive << " W, dissipation " << diss << " W (ball-ball " << j.number("dissipation_ball_ball_W") << ", ball-wall "
-                                  << j.number("dissipation_ball_wall_W") << ", ball-end " << j.number("dissipation_ball_end_W")
-                                  << "), d(KE+PE)/dt " << j.number("dissipation_energy_change_W") << " W, relative error "
-                                  << j.number("dissipation_balance_rel_error") << "; " << j.count("collision_impacts") << " impacts");
+                                  << j.number("dissipation_ball_wall_W") << ", ball-end " << j.number("dissipation_ball_end_W") << "), d(KE+PE)/dt "
+                                  << j.number("dissipation_energy_change_W") << " W, relative error " << j.number("dissipation_balance_rel_error")
+                                  << "; " << j.count("collision_impacts") << " impacts");
   CHECK(j.text("dissipation_source") == "contacts");
   REQUIRE(drive > 0);
   // The drive power of the summary is the same mean torque times the same speed.
@@ -194,7 +194,7 @@ TEST_CASE("spectrum: the lab mill's DEM dissipation matches its drive power" * d
 
 TEST_CASE("spectrum: a DEM run stopped and resumed writes the same collision_spectrum.csv" * doctest::test_suite("spectrum")) {
   const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"engine.kind=dem", "outputs.collision_spectrum=true", "outputs.tracker=false",
-                                                                         "outputs.profile=false", "run.settle_s=0.3", "run.duration_s=1.0"});
+                                                                       "outputs.profile=false", "run.settle_s=0.3", "run.duration_s=1.0"});
   const std::string a = temp_dir("spectrum_full"), b = temp_dir("spectrum_part");
   RunOptions full;
   full.out_dir = a;
@@ -224,9 +224,9 @@ TEST_CASE("spectrum: DEM statistics are the same for one thread and two" * docte
   for (int threads : {1, 2}) {
     const std::string d = temp_dir("spectrum_threads" + std::to_string(threads));
     const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
-                               {"engine.kind=dem", "outputs.collision_spectrum=true", "outputs.tracker=false", "outputs.profile=false", "run.settle_s=0.3",
-                                "run.startup_s=0.2", "run.spinup_s=0.2", "run.duration_s=0.5", "engine.dem.thread_policy=\"fixed\"",
-                                "engine.dem.threads=" + std::to_string(threads)});
+                               {"engine.kind=dem", "outputs.collision_spectrum=true", "outputs.tracker=false", "outputs.profile=false",
+                                "run.settle_s=0.3", "run.startup_s=0.2", "run.spinup_s=0.2", "run.duration_s=0.5",
+                                "engine.dem.thread_policy=\"fixed\"", "engine.dem.threads=" + std::to_string(threads)});
     RunOptions o;
     o.out_dir = d;
     run_scene(s, o);

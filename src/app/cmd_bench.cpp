@@ -103,8 +103,8 @@ Scene case_scene(const BenchCase& c, const std::string& engine, double settle_s,
                         std::string("run.startup_s=0.2"), "run.duration_s=" + std::to_string(0.3 + measure_s), std::string("run.on_health=\"warn\"")})
     sets.push_back(x);
   for (const auto& e : extra) sets.push_back(e);
-  for (const char* off :
-       {"outputs.tracker=false", "outputs.profile=false", "outputs.shell_impacts=false", "outputs.shell_sensor=false", "outputs.collision_spectrum=false"})
+  for (const char* off : {"outputs.tracker=false", "outputs.profile=false", "outputs.shell_impacts=false", "outputs.shell_sensor=false",
+                          "outputs.collision_spectrum=false"})
     sets.push_back(off);
   return load_scene(resolve_scene_path(c.scene), sets);
 }

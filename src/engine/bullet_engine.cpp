@@ -563,9 +563,8 @@ void BulletEngine::Impl::read_contacts() {
   frame.drum_torque_Nm = torque_impulse / dt;
   if (collect) {
     // Impacts in particle order (the manifolds' order changes as they are sorted and released).
-    std::stable_sort(frame.collisions.impacts.begin(), frame.collisions.impacts.end(), [](const Impact& x, const Impact& y) {
-      return std::tie(x.particle, x.other) < std::tie(y.particle, y.other);
-    });
+    std::stable_sort(frame.collisions.impacts.begin(), frame.collisions.impacts.end(),
+                     [](const Impact& x, const Impact& y) { return std::tie(x.particle, x.other) < std::tie(y.particle, y.other); });
     std::sort(touching_now.begin(), touching_now.end());
     touching_now.erase(std::unique(touching_now.begin(), touching_now.end()), touching_now.end());
     touching_prev.swap(touching_now);

@@ -106,8 +106,8 @@ struct ContactForce {
   Eigen::Vector3d rolling;     ///< rolling-resistance torque on i. N m
   double normal = 0;           ///< normal force (>= 0). N
   // contact_force<true> only:
-  Eigen::Vector3d dissipative;    ///< dissipative part of `force` (see the head of this file). N
-  double spring_release_J = 0;    ///< tangential spring energy let go in a Coulomb step (0 when sticking). J
+  Eigen::Vector3d dissipative;  ///< dissipative part of `force` (see the head of this file). N
+  double spring_release_J = 0;  ///< tangential spring energy let go in a Coulomb step (0 when sticking). J
 };
 
 /// Evaluates one contact and advances its tangential spring `xi` (m, in the tangent plane).

@@ -35,10 +35,10 @@ struct PairSlot {
 };
 /// The dissipative parts of a touching pair's force, for the work pass (collision statistics only).
 struct PairWork {
-  Vec force;        ///< dissipative part of the force on the owner. N
-  Vec torque;       ///< rolling-resistance torque on the owner. N m
-  Vec n;            ///< contact normal, partner towards owner
-  double li, lj;    ///< levers of the contact point from the two centres. m
+  Vec force;      ///< dissipative part of the force on the owner. N
+  Vec torque;     ///< rolling-resistance torque on the owner. N m
+  Vec n;          ///< contact normal, partner towards owner
+  double li, lj;  ///< levers of the contact point from the two centres. m
 };
 /// The same for a touching wall contact.
 struct WallWork {

@@ -160,7 +160,8 @@ void CollisionSpectrum::finish(Measurements& j, bool) {
   csv.commit();
   if (!gnuplot_available() || plotted.empty()) return;
   std::ostringstream gp;
-  gp << gnuplot_png_terminal() << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque top right\n"
+  gp << gnuplot_png_terminal()
+     << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque top right\n"
      << "set logscale xy\nset format x '1e%L'\nset format y '1e%L'\n"
      << "set title 'Collision spectrum, " << scene_->name << " (impacts >= " << min_speed_ << " m/s, " << T << " s window)'\n"
      << "set xlabel 'normal impact energy 1/2 m* v_n^2 (J)'\nset ylabel 'impacts per s per bin (" << kBinsPerDecade << " bins per decade)'\n"

@@ -126,8 +126,9 @@ const std::vector<MeasureSpec>& measurement_catalogue() {
       {"collision_impact_power_W", K::Number, "W", "normal impact energy 1/2 m* v_n^2 of all impacts per second"},
       {"collision_min_speed_m_s", K::Number, "m/s", "slowest normal approach speed counted as an impact"},
       {"dissipation_W", K::Number, "W", "power dissipated by the contacts of the slice (dissipation_source says how it was measured)"},
-      {"dissipation_source", K::Text, "", "contacts: summed from every contact's dashpot, friction and rolling work (DEM); balance: drive power - "
-                                          "d(KE + PE)/dt (Bullet)"},
+      {"dissipation_source", K::Text, "",
+       "contacts: summed from every contact's dashpot, friction and rolling work (DEM); balance: drive power - "
+       "d(KE + PE)/dt (Bullet)"},
       {"dissipation_drive_power_W", K::Number, "W", "drive power of the slice's drum over the window's steps (torque x drum speed)"},
       {"dissipation_energy_change_W", K::Number, "W", "rate of change of the charge's kinetic + potential energy over the window"},
       {"dissipation_balance_rel_error", K::Number, "1", "(dissipation_W - dissipation_drive_power_W) / dissipation_drive_power_W (DEM)"},
