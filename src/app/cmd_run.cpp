@@ -11,6 +11,7 @@
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
+#include "util/format.h"
 
 #ifdef MILLSIM_HAVE_RENDER
 #include "render/snapshotter.h"
@@ -82,15 +83,15 @@ int cmd_run(int argc, char** argv) {
   install_interrupt_handler();
   const RunOutcome out = run_scene(scene, ro);
   const Measurements& j = out.summary;
+  // Three significant digits: what the measurements resolve (summary.json keeps every digit).
+  const auto num = [&](const char* name) { return format_significant(j.number(name), 3); };
   std::cout << "millsim run: " << scene.name << " (" << j.text("engine") << ", " << j.count("balls") << " balls, " << j.count("coal")
-            << " coal, dt = " << j.number("dt_s") << " s)\n"
-            << "  simulated " << j.number("simulated_s") << " s in " << j.number("wall_s") << " s wall (" << j.number("wall_s_per_simulated_s")
-            << " wall s per simulated s, " << j.number("particle_steps_per_s") << " particle-steps/s)\n"
-            << "  power " << j.number("power_W_per_m") << " W/m, " << j.number("power_kW_full_mill")
-            << " kW for the full mill (Bond: " << j.number("bond_power_kW") << " kW); torque balance error " << j.number("torque_balance_rel_error")
-            << "\n"
-            << "  escaped " << j.count("escaped") << ", max overlap " << j.number("max_overlap_rel") << " of the radius; wrote " << ro.out_dir
-            << "\n";
+            << " coal, dt = " << num("dt_s") << " s)\n"
+            << "  simulated " << num("simulated_s") << " s in " << num("wall_s") << " s wall (" << num("wall_s_per_simulated_s")
+            << " wall s per simulated s, " << num("particle_steps_per_s") << " particle-steps/s)\n"
+            << "  power " << num("power_W_per_m") << " W/m, " << num("power_kW_full_mill") << " kW for the full mill (Bond: " << num("bond_power_kW")
+            << " kW); torque balance error " << num("torque_balance_rel_error") << "\n"
+            << "  escaped " << j.count("escaped") << ", max overlap " << num("max_overlap_rel") << " of the radius; wrote " << ro.out_dir << "\n";
   if (out.failed) {
     std::cerr << "millsim run: stopped by a health check: " << out.failure << "\n  (outputs written and marked partial)" << std::endl;
     return kExitRun;
@@ -101,7 +102,7 @@ int cmd_run(int argc, char** argv) {
     if (!out.checkpoint.empty()) std::cerr << "  continue with: millsim run --resume " << ro.out_dir << std::endl;
     return interrupted_exit_status();
   }
-  if (out.stopped) std::cout << "  stopped at t = " << j.number("stopped_at_s") << " s as asked; continue with: millsim run --resume " << ro.out_dir << "\n";
+  if (out.stopped) std::cout << "  stopped at t = " << format_significant(j.number("stopped_at_s"), 4) << " s as asked; continue with: millsim run --resume " << ro.out_dir << "\n";
   return 0;
 }
 
