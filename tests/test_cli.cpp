@@ -2,13 +2,17 @@
 #include <doctest/doctest.h>
 
 #include "cli_helpers.h"
+#include "util/format.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -33,8 +37,12 @@ TEST_SUITE("cli") {
     CHECK(r.status == 0);
     CHECK(r.output.find("331.7") != std::string::npos);
     CHECK(r.output.find("rounded to 0.01 as in the paper") != std::string::npos);
-    CHECK(slurp(dir + "/theory.csv").find("fill_pct,bed_height_m,G_y,G_z,vG_y,vG_z,D_y,D_z,B_y,B_z,theta_deg,flight_time_s,impact_speed_m_s") !=
-          std::string::npos);
+    // Units in every column name, the rounding as a column (no comment line).
+    CHECK(slurp(dir + "/theory.csv")
+              .rfind("fill_pct,bed_height_m,G_y_m,G_z_m,vG_y_m_s,vG_z_m_s,D_y_m,D_z_m,B_y_m,B_z_m,theta_B_deg,flight_time_s,impact_speed_m_s,"
+                     "cos_alpha,cos_alpha_rounding\n",
+                     0) == 0);
+    CHECK(slurp(dir + "/theory.csv").find(",0.6000,paper\n") != std::string::npos);
     CHECK(fs::file_size(dir + "/fig3_theta_theory.png") > 1000);
     fs::remove_all(dir);
   }
@@ -87,6 +95,60 @@ TEST_SUITE("cli") {
     CHECK_FALSE(fs::exists(dir + "/pics/a.mp4"));
     fs::remove_all(dir);
   }
+}
+
+TEST_CASE("numbers for people: three significant digits, short exponents" * doctest::test_suite("cli")) {
+  using millsim::format_significant;
+  CHECK(format_significant(2.50002) == "2.50");
+  CHECK(format_significant(0.890684) == "0.891");
+  CHECK(format_significant(4.59601e6) == "4.60e6");
+  CHECK(format_significant(1.10056e-05) == "1.10e-5");
+  CHECK(format_significant(877.3) == "877");
+  CHECK(format_significant(12345.0) == "12345");
+  CHECK(format_significant(9.996) == "10.0");
+  CHECK(format_significant(-0.0012345) == "-0.00123");
+  CHECK(format_significant(0.0) == "0");
+  CHECK(format_significant(std::nan("")) == "nan");
+  CHECK(format_significant(2.22673, 4) == "2.227");
+  // Wrapped angles never print as 360 after rounding.
+  CHECK(millsim::wrap_rounded_deg(359.997, 2) == 0.0);
+  CHECK(millsim::wrap_rounded_deg(359.994, 2) == doctest::Approx(359.99));
+  CHECK(millsim::wrap_rounded_deg(-0.001, 2) == 0.0);
+  CHECK(!std::signbit(millsim::wrap_rounded_deg(-0.001, 2)));
+  CHECK(millsim::wrap_rounded_deg(-10.0, 1) == doctest::Approx(350.0));
+}
+
+TEST_CASE("run: console numbers at three significant digits, and timeseries.png beside timeseries.csv (gnuplot)" * doctest::test_suite("cli")) {
+  const std::string dir = temp_dir("timeseries");
+  Result r = run("run " MILLSIM_SCENES_DIR
+                 "/lab/lab_mill.toml --set run.settle_s=0.2 --set run.duration_s=0.6 --set run.startup_s=0.3 --set run.spinup_s=0.1 --quiet --out " +
+                 dir);
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  // e.g. "simulated 0.801 s in 0.418 s wall (0.521 wall s per simulated s, 2.77e5 particle-steps/s)"
+  CHECK(std::regex_search(r.output, std::regex(R"(\n  simulated 0\.80[0-9] s in [0-9.]{1,5} s wall \([0-9.]{1,5} wall s per simulated s, )"
+                                               R"([1-9]\.[0-9]{2}e[0-9] particle-steps/s\)\n)")));
+  CHECK(std::regex_search(r.output, std::regex(R"(\n  power [0-9.]{1,5} W/m, [0-9.]{1,5} kW for the full mill \(Bond: [0-9.]{1,5} kW\))")));
+  const auto bal = r.output.find("torque balance error ");
+  REQUIRE(bal != std::string::npos);
+  const std::string err = r.output.substr(bal + 21, r.output.find('\n', bal) - bal - 21);
+  CHECK(err.size() <= 8);  // e.g. "8.57e-5" or "0.00123", not "8.57123e-05"
+  CHECK(err.find("e-0") == std::string::npos);
+  CHECK(slurp(dir + "/timeseries.csv").rfind("t_s,drum_angle_deg,torque_Nm,slice_power_W,", 0) == 0);
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    CHECK(fs::file_size(dir + "/timeseries.png") > 5000);
+    CHECK(fs::exists(dir + "/timeseries.gp"));
+  }
+  // Without gnuplot on the PATH the run still succeeds, with a note and no figure.
+  Result q = run_shell("PATH=/nonexistent " + std::string(MILLSIM_BINARY) + " run " MILLSIM_SCENES_DIR
+                       "/lab/lab_mill.toml --set run.settle_s=0.1 --set run.duration_s=0.2 --set run.startup_s=0.1 --set run.spinup_s=0.1 "
+                       "--quiet --out " + dir + "/nognuplot");
+  INFO(q.output);
+  CHECK(q.status == 0);
+  CHECK(q.output.find("timeseries.png skipped: gnuplot not found") != std::string::npos);
+  CHECK(fs::exists(dir + "/nognuplot/timeseries.csv"));
+  CHECK(!fs::exists(dir + "/nognuplot/timeseries.png"));
+  fs::remove_all(dir);
 }
 
 TEST_CASE("the README's test command is the one .ci/run runs" * doctest::test_suite("cli")) {

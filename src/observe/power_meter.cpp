@@ -2,10 +2,50 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iostream>
+#include <sstream>
 
+#include "util/error.h"
+#include "util/plot.h"
 #include "util/stats.h"
 
 namespace millsim {
+namespace {
+
+/// timeseries.png from timeseries.csv (beside it, with its script timeseries.gp): slice power, drum torque
+/// beside the gravity torque of the charge, and kinetic energy against time, three panels on one time axis,
+/// settling (t < 0) shaded and the statistics window's start marked. Without gnuplot, or when it fails,
+/// a note on stderr: the run's other outputs do not depend on the figure.
+void plot_timeseries(const Scene& scene, const std::string& dir) {
+  if (!gnuplot_available()) {
+    std::cerr << "millsim: timeseries.png skipped: gnuplot not found (install the Debian package gnuplot-nox)\n";
+    return;
+  }
+  std::ostringstream g;
+  const double t0 = scene.start_time_s(), t1 = scene.run.duration_s, ts = scene.run.startup_s;
+  std::string title = scene.title.empty() ? scene.name : scene.title;
+  for (size_t k = title.find('\''); k != std::string::npos; k = title.find('\'', k + 2)) title.insert(k, 1, '\'');  // gnuplot's '' in '...'
+  g << gnuplot_png_terminal(1000, 900) << "set output outfile\nset datafile separator ','\nset termoption noenhanced\n"
+    << "set multiplot layout 3,1 title '" << title << ": the simulated slice of " << scene.run.slice_length_m
+    << " m, interval means (" << (t0 < 0 ? "grey: settling; " : "") << "dashed: the statistics window starts)'\n"
+    << "set grid\nset key outside right top vertical\nset lmargin 12\nset rmargin 27\nset xrange [" << t0 << ":" << t1 << "]\n";
+  if (t0 < 0) g << "set object 1 rect from " << t0 << ", graph 0 to 0, graph 1 fc rgb '#eeeeee' fs solid noborder behind\n";
+  g << "set arrow 1 from " << ts << ", graph 0 to " << ts << ", graph 1 nohead dt 2 lc rgb '#555555'\n"
+    << "set format x ''\nset xlabel ''\n"
+    << "set ylabel 'power (W)'\nplot 'timeseries.csv' using 't_s':'slice_power_W' with lines lw 1.5 lc rgb '#1f77b4' title 'drum power'\n"
+    << "set ylabel 'torque (N m)'\nplot 'timeseries.csv' using 't_s':'torque_Nm' with lines lw 1.5 lc rgb '#d62728' title 'on the drum', "
+    << "'' using 't_s':'gravity_torque_Nm' with lines lw 1 lc rgb '#7f7f7f' title 'gravity on the charge'\n"
+    << "set format x '%g'\nset xlabel 't (s; rotation from t = 0)'\n"
+    << "set ylabel 'kinetic energy (J)'\nplot 'timeseries.csv' using 't_s':'kinetic_J' with lines lw 1.5 lc rgb '#2ca02c' title 'charge'\n"
+    << "unset multiplot\n";
+  try {
+    run_gnuplot(dir, "timeseries.png", g.str());
+  } catch (const RunError& e) {
+    std::cerr << "millsim: timeseries.png skipped: " << e.what() << "\n";
+  }
+}
+
+}  // namespace
 
 void PowerMeter::begin(const RunContext& ctx, const Frame& initial) {
   scene_ = &ctx.scene;
@@ -14,9 +54,10 @@ void PowerMeter::begin(const RunContext& ctx, const Frame& initial) {
   cur_ = Interval{initial.time_s, 0, 0, 0, s.angular_momentum_x};
   row_clock_ = SimClock(initial.time_s + scene_->outputs.timeseries_every_s, scene_->outputs.timeseries_every_s);
   block_len_s_ = 0.25 * 2 * M_PI / scene_->mill.speed_rad_s;
+  dir_ = ctx.out_dir;
   if (!ctx.out_dir.empty()) {
     csv_ = std::make_unique<AtomicFile>(join_path(ctx.out_dir, "timeseries.csv"));
-    *csv_ << "t_s,drum_angle_deg,torque_Nm,power_W,gravity_torque_Nm,dLdt_Nm,balance_residual_Nm,kinetic_J,potential_J,"
+    *csv_ << "t_s,drum_angle_deg,torque_Nm,slice_power_W,gravity_torque_Nm,dLdt_Nm,balance_residual_Nm,kinetic_J,potential_J,"
              "com_y_m,com_z_m,max_overlap_rel\n";
   }
 }
@@ -106,7 +147,9 @@ void PowerMeter::finish(Measurements& j, bool partial) {
   j.put_number("com_y_m", window_steps_ ? com_y_sum_ / window_steps_ : 0.0, NAN, window_steps_);
   j.put_number("com_z_m", window_steps_ ? com_z_sum_ / window_steps_ : 0.0, NAN, window_steps_);
   (void)partial;
-  if (csv_) csv_->commit();
+  if (!csv_) return;
+  csv_->commit();
+  plot_timeseries(*scene_, dir_);
 }
 
 void PowerMeter::save(StateWriter& w) const {

@@ -1,6 +1,6 @@
 // PowerMeter: drum torque and power from the contact impulses, and the torque-balance check
 //   torque on the drum = gravity torque of the charge - dL/dt of the charge   (about the mill axis)
-// on every output interval; writes timeseries.csv.
+// on every output interval; writes timeseries.csv and, at the end, its figure timeseries.png (gnuplot).
 #pragma once
 
 #include <memory>
@@ -34,6 +34,7 @@ class PowerMeter final : public Observer {
   void close_interval(const Frame& f, const ChargeSums& sums);
 
   const Scene* scene_ = nullptr;
+  std::string dir_;  // the run's output directory ("" = no files); from the run context, not checkpointed
   std::unique_ptr<AtomicFile> csv_;
   double prev_gravity_torque_ = 0;  // of the previous frame: the step's impulses act at its start
   Interval cur_;

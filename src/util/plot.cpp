@@ -13,7 +13,8 @@ namespace millsim {
 bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 std::string gnuplot_png_terminal(int w, int h) {
-  return "set terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) + " font 'Sans,11'\n";
+  // UTF-8 text: labels carry θ, α and ° as they are (the scripts millsim writes are UTF-8).
+  return "set encoding utf8\nset terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) + " font 'Sans,11'\n";
 }
 
 void run_gnuplot(const std::string& dir, const std::string& png_name, const std::string& script) {

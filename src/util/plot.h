@@ -14,7 +14,7 @@ bool gnuplot_available();
 /// Throws RunError when gnuplot is missing or fails.
 void run_gnuplot(const std::string& dir, const std::string& png_name, const std::string& script);
 
-/// Common terminal line: pngcairo of the given size in px.
+/// Common terminal lines: UTF-8 text and pngcairo of the given size in px.
 std::string gnuplot_png_terminal(int width_px = 900, int height_px = 600);
 
 }  // namespace millsim
