@@ -102,12 +102,23 @@ TEST_SUITE("convergence") {
     std::ifstream f(dir + "/error_vs_runtime.csv");
     std::string header;
     std::getline(f, header);
-    CHECK(header == "engine,setting,value,wall_s,metric,value_measured,error");
-    int rows = 0, ref_zero = 0;
-    for (std::string line; std::getline(f, line); ++rows)
-      if (line.rfind("bullet,reference,", 0) == 0 && line.substr(line.rfind(',') + 1) == "0") ++ref_zero;
+    // The columns, then the units of the mixed-unit ones (docs/outputs.md).
+    CHECK(header == "engine,setting,value,wall_s,metric,value_measured,error,value_unit,value_measured_unit,error_unit");
+    int rows = 0, ref_zero = 0, units = 0;
+    for (std::string line; std::getline(f, line); ++rows) {
+      std::vector<std::string> v;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) v.push_back(c);
+      if (line.size() && line.back() == ',') v.emplace_back();
+      REQUIRE(v.size() == 10);
+      if (v[1] == "reference" && v[6] == "0") ++ref_zero;
+      if (v[1] == "dt_s") CHECK(v[7] == "s");
+      if (v[4] == "power_W_per_m") units += v[8] == "W/m" && v[9] == "1";      // relative error
+      if (v[4] == "theta_B_median_deg") units += v[8] == "deg" && v[9] == "deg";  // absolute error
+    }
     CHECK(rows == int(runs.size() * convergence_metrics().size()));
     CHECK(ref_zero >= 5);  // the reference's own errors are 0 (all metrics it produced)
+    CHECK(units == 2 * int(runs.size()));
     CHECK(fs::exists(dir + "/report.md"));
     CHECK(fs::exists(dir + "/runs.csv"));
   }

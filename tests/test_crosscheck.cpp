@@ -1,4 +1,4 @@
-// Crosscheck table: each rule judges what it says, missing values fail, the CSV has the header.
+// Crosscheck table: each rule judges what it says, missing values fail, the CSV has a unit per metric and numeric tolerances.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -32,13 +32,17 @@ const CrosscheckRow& row(const std::vector<CrosscheckRow>& rows, const std::stri
 }  // namespace
 
 TEST_SUITE("crosscheck") {
-  TEST_CASE("the CSV header is metric,bullet,dem,abs_diff,rel_diff,tolerance,pass and every required metric has a row") {
+  TEST_CASE("the CSV: a unit for every metric, tolerances as numbers with their unit, pass as 1/0; every required metric has a row") {
     const auto rows = compare_summaries(summary(1000, 0.001, 100, 330, 10), summary(1000, 0.001, 100, 330, 20));
     const std::string csv = crosscheck_csv(rows);
-    CHECK(csv.rfind("metric,bullet,dem,abs_diff,rel_diff,tolerance,pass\n", 0) == 0);
+    CHECK(csv.rfind("metric,unit,bullet,dem,abs_diff,rel_diff,rule,tolerance,tolerance_unit,pass\n", 0) == 0);
     for (const char* m : {"power_W_per_m", "torque_balance_rel_error", "shoulder_deg", "toe_deg", "com_angle_deg", "detach_theta_median_deg",
                           "theta_B_median_deg", "impact_speed_median_m_s", "wall_s"})
       CHECK(csv.find(std::string("\n") + m + ",") != std::string::npos);
+    CHECK(csv.find("\npower_W_per_m,W/m,1000,1000,0,0,relative,0.1,1,1\n") != std::string::npos);
+    CHECK(csv.find("\ntheta_B_median_deg,deg,330,330,0,0,absolute,3,deg,1\n") != std::string::npos);
+    CHECK(csv.find("\ntorque_balance_rel_error,1,0.001,0.001,0,0,each_below,0.02,1,1\n") != std::string::npos);
+    CHECK(csv.find(",info,,,\n") != std::string::npos);  // wall_s: reported, not judged
     CHECK(crosscheck_failures(rows) == 0);
     CHECK(row(rows, "wall_s").pass == "info");
   }
@@ -63,6 +67,10 @@ TEST_SUITE("crosscheck") {
     dem["theta_B_median_deg"] = nullptr;
     const auto rows = compare_summaries(summary(1000, 0.001, 100, 330, 1), Measurements::from_json(dem, "test summary"));
     CHECK(row(rows, "theta_B_median_deg").pass == "missing");
+    const std::string csv = crosscheck_csv(rows);
+    const auto at = csv.find("\ntheta_B_median_deg,");
+    REQUIRE(at != std::string::npos);
+    CHECK(csv.substr(at, csv.find('\n', at + 1) - at).find(",absolute,3,deg,0") != std::string::npos);  // missing: failed
     CHECK(std::isnan(row(rows, "theta_B_median_deg").dem));
     CHECK(crosscheck_failures(rows) == 1);
   }

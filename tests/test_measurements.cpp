@@ -118,9 +118,13 @@ TEST_SUITE("tracker") {
     Flight a;
     a.particle = 7, a.radius_m = 0.03, a.t_detach_s = 1.25, a.detach_m = {0, -1.2, 0.4}, a.detach_v_m_s = {0, 1.5, 2.5};
     a.detach_theta_deg = 120.5, a.theta_B_deg = 301.25, a.lands_below_axis = true, a.first_contact_wall = true;
-    write_flights_csv(path, {a, a}, [](const Flight& f) { return f.t_detach_s > 1.0; });
+    Flight b = a;
+    b.theta_B_deg = 359.997;  // rounds to 360.00: written wrapped, as 0.00
+    write_flights_csv(path, {a, b}, [](const Flight& f) { return f.t_detach_s > 1.0; });
     const auto rows = read_flights_csv(path);
     REQUIRE(rows.size() == 2);
+    CHECK(rows[1].flight.theta_B_deg == 0.0);
+    CHECK(millsim::test::slurp(path).find(",360.00,") == std::string::npos);
     CHECK(rows[0].flight.particle == 7);
     CHECK(rows[0].flight.detach_m.y() == doctest::Approx(-1.2));
     CHECK(rows[0].flight.detach_v_m_s.z() == doctest::Approx(2.5));
@@ -136,7 +140,7 @@ TEST_SUITE("tracker") {
       read_flights_csv(path);
       FAIL("accepted a bad row");
     } catch (const InputError& e) {
-      CHECK(std::string(e.what()).find(path + ":2: t_detach_s: 'x' is not a number") != std::string::npos);
+      CHECK(std::string(e.what()).find(path + ":2: t_G_s: 'x' is not a number") != std::string::npos);
     }
     {
       std::ofstream f(path);

@@ -231,11 +231,15 @@ TEST_SUITE("impacts") {
     const double load = j.number("theta_peak_load_deg");
     CHECK((load < 90.0 || load > 270.0));
     for (const char* f : {"shell_impacts.csv", "shell_sensor.csv", "shell_sensor_map.csv"}) CHECK(fs::exists(fs::path(dir) / f));
+    // A header, then one row per degree; no comment lines (the smoothing and window are in summary.json).
     std::ifstream csv(fs::path(dir) / "shell_impacts.csv");
     std::string line;
     int rows = 0;
-    while (std::getline(csv, line)) ++rows;
-    CHECK(rows == 2 + 360);
+    while (std::getline(csv, line)) rows += line.rfind('#', 0) == 0 ? 1000 : 1;
+    CHECK(rows == 1 + 360);
+    CHECK(j.number("shell_impact_window_s") > 0);
+    CHECK(j.number("shell_sensor_smoothing_sigma_deg") > 0);
+    CHECK(millsim::test::slurp((fs::path(dir) / "shell_sensor.csv").string()).rfind("t_s,theta_sensor_deg,force_N,vibration_N\n", 0) == 0);
     fs::remove_all(dir);
   }
 }

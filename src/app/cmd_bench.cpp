@@ -313,7 +313,7 @@ int cmd_bench(int argc, char** argv) {
   // The tables are rewritten (atomically) after every row, so a long bench that is stopped keeps the rows it finished.
   auto write_tables = [&]() {
     AtomicFile csv(join_path(dir, "bench.csv"));
-    csv << "# millsim " MILLSIM_VERSION " bench, " << machine_line() << "\n";
+    // The machine and millsim's version are in bench.md's first line (no comment lines in a CSV).
     csv << "case,engine,precision,threads,thread_policy,load,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,"
            "peak_rss_MB,state_hash\n";
     for (const auto& j : rows) {

@@ -44,8 +44,9 @@ int cmd_charge(int argc, char** argv) {
   if (!dir.empty()) {
     make_output_dir(dir);
     AtomicFile f(join_path(dir, "particles.csv"));
-    // Species as the codes of the .msf frames and the VTK files, so that one mapping serves them all.
-    f << "# species: 0 = ball, 1 = coal; id = the particle's index in a run's frames\nid,species,x_m,y_m,z_m,radius_m,mass_kg\n";
+    // Species as the codes of the .msf frames and the VTK files (0 = ball, 1 = coal), so that one mapping
+    // serves them all; id = the particle's index in a run's frames (docs/outputs.md).
+    f << "id,species,x_m,y_m,z_m,radius_m,mass_kg\n";
     for (size_t i = 0; i < charge.particles.size(); ++i) {
       const auto& p = charge.particles[i];
       f << i << "," << int(p.species) << "," << p.position_m.x() << "," << p.position_m.y() << "," << p.position_m.z() << "," << p.radius_m << ","

@@ -45,7 +45,7 @@ int cmd_stability(int argc, char** argv) {
           if (c == '"') c = '\'';
         return "\"" + t + "\"";
       };
-      csv << s.name << "," << s.engine << "," << q(s.expected) << "," << q(s.observed) << "," << (s.pass ? "yes" : "NO") << "," << s.wall_s << "\n";
+      csv << s.name << "," << s.engine << "," << q(s.expected) << "," << q(s.observed) << "," << (s.pass ? 1 : 0) << "," << s.wall_s << "\n";
       std::printf("%-20s %-7s %-4s %s\n", s.name.c_str(), s.engine.c_str(), s.pass ? "pass" : "FAIL", s.observed.c_str());
       std::fflush(stdout);
       failed += !s.pass;

@@ -95,9 +95,10 @@ void ChargeProfile::finish(Measurements& j, bool) {
   j.put_text("regime", r.regime);
   j.put_number("corotating_ball_fraction", r.corotating_fraction, NAN, samples_);
   j.put_number("profile_band_m", band_);
+  j.put_number("profile_threshold", r.threshold);
   if (dir_.empty()) return;
+  // The band and the threshold are in summary.json (profile_band_m, profile_threshold); docs/outputs.md.
   AtomicFile csv(join_path(dir_, "profile.csv"));
-  csv << "# near-shell band " << band_ << " m, threshold " << r.threshold << ", theta from C in the rotation direction\n";
   csv << "theta_deg,solid_fraction\n";
   for (int b = 0; b < kBins; ++b) {
     char buf[64];

@@ -9,12 +9,13 @@
 #include <sstream>
 
 #include "util/error.h"
+#include "util/format.h"
 #include "util/output.h"
 
 namespace millsim {
 
 const char* const kFlightsCsvHeader =
-    "particle,radius_m,t_detach_s,detach_y_m,detach_z_m,detach_vy_m_s,detach_vz_m_s,detach_theta_deg,t_D_s,D_y_m,D_z_m,"
+    "particle,radius_m,t_G_s,G_y_m,G_z_m,vG_y_m_s,vG_z_m_s,theta_G_deg,t_D_s,D_y_m,D_z_m,"
     "vD_y_m_s,vD_z_m_s,B_y_m,B_z_m,theta_B_deg,first_contact_y_m,first_contact_z_m,first_contact,flight_time_s,"
     "drop_height_m,impact_speed_m_s,impact_energy_J,lands_below_axis,in_window";
 
@@ -26,7 +27,7 @@ void write_flights_csv(const std::string& path, const std::vector<Flight>& fligh
     std::snprintf(buf, sizeof buf,
                   "%d,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.2f,%.5f,%.5f,%.5f,%.4f,%.4f,%.5f,%.5f,%.2f,%.5f,%.5f,%s,%.5f,%.5f,%.4f,%.5g,%d,%d\n",
                   fl.particle, fl.radius_m, fl.t_detach_s, fl.detach_m.y(), fl.detach_m.z(), fl.detach_v_m_s.y(), fl.detach_v_m_s.z(),
-                  fl.detach_theta_deg, fl.t_D_s, fl.D_m.y(), fl.D_m.z(), fl.vD_m_s.y(), fl.vD_m_s.z(), fl.B_m.x(), fl.B_m.y(), fl.theta_B_deg,
+                  wrap_rounded_deg(fl.detach_theta_deg, 2), fl.t_D_s, fl.D_m.y(), fl.D_m.z(), fl.vD_m_s.y(), fl.vD_m_s.z(), fl.B_m.x(), fl.B_m.y(), wrap_rounded_deg(fl.theta_B_deg, 2),
                   fl.first_contact_m.y(), fl.first_contact_m.z(), fl.first_contact_wall ? "wall" : "charge", fl.flight_time_s, fl.drop_height_m,
                   fl.impact_speed_m_s, fl.impact_energy_J, fl.lands_below_axis ? 1 : 0, in_window(fl) ? 1 : 0);
     csv << buf;
@@ -83,10 +84,10 @@ std::vector<FlightRow> read_flights_csv(const std::string& path) {
       throw InputError(path + ":" + std::to_string(line_no) + ": particle: '" + text("particle") + "'; allowed: a particle index >= 0");
     f.particle = int(particle);
     f.radius_m = num("radius_m");
-    f.t_detach_s = num("t_detach_s");
-    f.detach_m = {0, num("detach_y_m"), num("detach_z_m")};
-    f.detach_v_m_s = {0, num("detach_vy_m_s"), num("detach_vz_m_s")};
-    f.detach_theta_deg = num("detach_theta_deg");
+    f.t_detach_s = num("t_G_s");
+    f.detach_m = {0, num("G_y_m"), num("G_z_m")};
+    f.detach_v_m_s = {0, num("vG_y_m_s"), num("vG_z_m_s")};
+    f.detach_theta_deg = num("theta_G_deg");
     f.t_D_s = num("t_D_s");
     f.D_m = {0, num("D_y_m"), num("D_z_m")};
     f.vD_m_s = {0, num("vD_y_m_s"), num("vD_z_m_s")};

@@ -1,7 +1,8 @@
 // flights.csv: the tracker's flights, one row per flight, written and read back by column name.
 // Columns (units in the names; angles in degrees from the shell's lowest point C in the rotation
-// direction; y, z in the mill's cross-section):
-//   particle, radius_m, t_detach_s, detach_y_m, detach_z_m, detach_vy_m_s, detach_vz_m_s, detach_theta_deg,
+// direction, wrapped to [0, 360); y, z in the mill's cross-section; G the detachment point, D the first
+// contact with the charge below the axis, B the shell point nearest D, as in the paper; docs/outputs.md):
+//   particle, radius_m, t_G_s, G_y_m, G_z_m, vG_y_m_s, vG_z_m_s, theta_G_deg,
 //   t_D_s, D_y_m, D_z_m, vD_y_m_s, vD_z_m_s, B_y_m, B_z_m, theta_B_deg, first_contact_y_m, first_contact_z_m,
 //   first_contact (wall | charge), flight_time_s, drop_height_m, impact_speed_m_s, impact_energy_J,
 //   lands_below_axis (0 | 1), in_window (0 | 1: detached in the statistics window)

@@ -114,6 +114,7 @@ void ShellImpactMap::finish(Measurements& j, bool) {
   j.put_number("shell_impact_energy_J", energy_.total(), NAN, std::int64_t(impacts_));
   j.put_number("shell_impact_min_approach_m_s", s_.min_approach_m_s);
   j.put_number("shell_impact_smoothing_sigma_deg", s_.smoothing_sigma_deg);
+  j.put_number("shell_impact_window_s", window_s_);
   j.put_number("theta_peak_shell_deg", d.peak.found ? d.peak.theta_deg : NAN, d.se_deg, d.blocks);
   j.put_number("theta_peak_width_deg", d.peak.found ? d.peak.width_deg : NAN);
   j.put_number("theta_peak_shell_se_deg", d.se_deg);
@@ -130,10 +131,10 @@ void ShellImpactMap::finish(Measurements& j, bool) {
   const double sg = s_.smoothing_sigma_deg;
   const auto ed = energy_.smoothed_density(sg), cd = charge_energy_.smoothed_density(sg), er = energy_rot_.smoothed_density(sg),
              ld = impulse_.smoothed_density(sg);
+  // theta: shell angle from C in the rotation direction; *_rot: the shell's rotating frame (theta - drum
+  // angle); densities smoothed (shell_impact_smoothing_sigma_deg), per s of the window (shell_impact_window_s)
+  // and per m of mill length; both in summary.json (docs/outputs.md).
   AtomicFile csv(join_path(dir_, "shell_impacts.csv"));
-  csv << "# theta: shell angle from the bottom point C in the rotation direction, deg; *_rot: the shell's rotating frame "
-         "(theta - drum angle); densities smoothed (Gaussian sigma "
-      << sg << " deg), per s of the " << window_s_ << " s window and per m of mill length\n";
   csv << "theta_deg,impacts,impact_energy_J,impact_energy_density_W_per_deg_m,normal_impulse_Ns,load_density_N_per_deg_m,impacts_rot,"
          "impact_energy_rot_J,impact_energy_density_rot_W_per_deg_m,normal_impulse_rot_Ns,charge_impacts,charge_impact_energy_J,"
          "charge_energy_density_W_per_deg_m\n";
@@ -149,13 +150,13 @@ void ShellImpactMap::finish(Measurements& j, bool) {
   if (!gnuplot_available() || !(energy_.total() > 0 || charge_energy_.total() > 0)) return;
   std::ostringstream gp;
   gp << gnuplot_png_terminal() << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque top left\n"
-     << "set title 'Shell impact map, " << scene_->name << " (theta from the bottom, in the rotation direction)'\n"
-     << "set xlabel 'shell angle theta (deg)'\nset ylabel 'impact energy density (W per deg per m)'\nset xrange [0:360]\nset xtics 30\n";
+     << "set title 'Shell impact map, " << scene_->name << " (θ from the bottom, in the rotation direction)'\n"
+     << "set xlabel 'shell angle θ (°)'\nset ylabel 'impact energy density (W per deg per m)'\nset xrange [0:360]\nset xtics 30\n";
   if (d.peak.found) gp << "set arrow from " << d.peak.theta_deg << ", graph 0 to " << d.peak.theta_deg << ", graph 1 nohead dt 2 lc rgb '#1f77b4'\n";
   if (c.peak.found) gp << "set arrow from " << c.peak.theta_deg << ", graph 0 to " << c.peak.theta_deg << ", graph 1 nohead dt 2 lc rgb '#d62728'\n";
-  gp << "plot 'shell_impacts.csv' skip 2 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'direct shell impacts (fixed frame)', "
-     << "'' skip 2 using 1:13 with lines lw 2 lc rgb '#d62728' title 'charge impacts at B (paper construction)', "
-     << "'' skip 2 using 1:9 with lines lc rgb '#7f7f7f' title 'direct, rotating frame'\n";
+  gp << "plot 'shell_impacts.csv' skip 1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'direct shell impacts (fixed frame)', "
+     << "'' skip 1 using 1:13 with lines lw 2 lc rgb '#d62728' title 'charge impacts at B (paper construction)', "
+     << "'' skip 1 using 1:9 with lines lc rgb '#7f7f7f' title 'direct, rotating frame'\n";
   run_gnuplot(dir_, "shell_impacts.png", gp.str());
 }
 

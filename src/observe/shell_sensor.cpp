@@ -24,12 +24,12 @@ void ShellSensor::begin(const RunContext& ctx, const Frame&) {
   force_.assign(size_t(s_.sensors), 0.0);
   prev_force_ = y_ = force_;
   if (!dir_.empty()) {
+    // Sensor 0: theta_sensor_deg its fixed-frame shell angle from C in the rotation direction (0-360);
+    // force_N the normal contact force within its reach; vibration_N the force after the first-order
+    // high-pass. The sensor count, reach and corner are in summary.json (shell_sensors, shell_sensor_reach_m,
+    // shell_sensor_highpass_hz); docs/outputs.md.
     csv_ = std::make_unique<AtomicFile>(join_path(dir_, "shell_sensor.csv"));
-    *csv_ << "# sensor 0 of " << s_.sensors
-          << ": theta = its fixed-frame shell angle from C in the rotation direction (deg); force = normal contact "
-             "force within its reach (sigma "
-          << s_.reach_m << " m of shell arc); vibration = force after the " << s_.highpass_hz << " Hz first-order high-pass\n";
-    *csv_ << "t_s,theta_deg,force_N,vibration_N\n";
+    *csv_ << "t_s,theta_sensor_deg,force_N,vibration_N\n";
   }
 }
 
@@ -60,7 +60,7 @@ void ShellSensor::observe(const Frame& f) {
   started_ = true;
   if (csv_) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%.6f,%.3f,%.6g,%.6g\n", f.time_s, wrap_deg(drum_deg), force_[0], y_[0]);
+    std::snprintf(buf, sizeof buf, "%.6f,%.3f,%.6g,%.6g\n", f.time_s, wrap_rounded_deg(drum_deg, 3), force_[0], y_[0]);
     *csv_ << buf;
   }
   if (!in_statistics_window(*scene_, f.time_s)) return;
@@ -85,6 +85,7 @@ void ShellSensor::finish(Measurements& j, bool) {
   j.put_count("shell_sensors", s_.sensors);
   j.put_number("shell_sensor_reach_m", s_.reach_m);
   j.put_number("shell_sensor_highpass_hz", s_.highpass_hz);
+  j.put_number("shell_sensor_smoothing_sigma_deg", s_.smoothing_sigma_deg);
   j.put_number("theta_peak_sensor_deg", p.peak.found ? p.peak.theta_deg : NAN, p.se_deg, p.blocks);
   j.put_number("theta_peak_sensor_width_deg", p.peak.found ? p.peak.width_deg : NAN);
   j.put_number("theta_peak_sensor_se_deg", p.se_deg);
@@ -94,7 +95,8 @@ void ShellSensor::finish(Measurements& j, bool) {
   const double sg = s_.smoothing_sigma_deg, per_bin_time = window_s_ * s_.sensors * s_.bin_deg / 360.0;
   const auto sm = energy_.smoothed_density(sg);
   AtomicFile map(join_path(dir_, "shell_sensor_map.csv"));
-  map << "# mean square of the high-passed sensor signal by the sensors' fixed-frame angle; smoothed: Gaussian sigma " << sg << " deg\n";
+  // The mean square of the high-passed signal by the sensors' fixed-frame angle; smoothed with
+  // shell_sensor_smoothing_sigma_deg (summary.json).
   map << "theta_deg,vibration_ms_N2,vibration_ms_smoothed_N2\n";
   for (int i = 0; i < energy_.bins(); ++i) {
     char buf[160];

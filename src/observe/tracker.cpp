@@ -4,6 +4,8 @@
 #include <cstdio>
 
 #include "observe/flights_csv.h"
+#include "scene/shell_angle.h"
+#include "util/format.h"
 #include "util/stats.h"
 
 namespace millsim {
@@ -40,7 +42,7 @@ void Tracker::observe(const Frame& f) {
     const auto& v = f.velocity_m_s[ball_c_];
     char buf[256];
     std::snprintf(buf, sizeof buf, "%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%d,%.2f\n", f.time_s, x.x(), x.y(), x.z(), v.x(), v.y(), v.z(),
-                  int(f.contacts[ball_c_]), std::fmod(std::atan2(-x.y(), -x.z()) * 180 / M_PI + 360, 360.0));
+                  int(f.contacts[ball_c_]), wrap_rounded_deg(shell_theta_deg(x.y(), x.z()), 2));
     *ball_c_csv_ << buf;
   }
 }

@@ -113,8 +113,8 @@ void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) 
   const auto& fit = T.fit;
   {
     AtomicFile t(join_path(dir, "calibration.csv"));
-    t << "fill_pct,theory_theta_deg";
-    for (const auto& n : names) t << "," << n << "_" << reading_unit(n) << "," << n << "_se";
+    t << "fill_pct,theta_B_theory_deg";
+    for (const auto& n : names) t << "," << n << "_" << reading_unit(n) << "," << n << "_se_" << reading_unit(n);
     t << ",flights_landing,shell_impacts,run_dir\n";
     for (const auto* r : base) {
       t << fmt("%g", r->fill_pct) << "," << fmt("%.3f", r->theory_theta_deg);
@@ -144,7 +144,7 @@ void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) 
         const FillEstimate e = estimate_fill(fit.at(n), rd.value, rd.se);
         t << fmt("%g", r->fill_pct) << "," << n << "," << reading_unit(n) << "," << fmt("%.3f", rd.value) << "," << fmt("%.3f", rd.se) << ","
           << fmt("%.2f", e.fill_pct) << "," << fmt("%.2f", e.sd_pct) << "," << fmt("%.2f", e.lo_pct) << "," << fmt("%.2f", e.hi_pct) << ","
-          << (e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct ? "yes" : "no") << "\n";
+          << (e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct ? 1 : 0) << "\n";
       }
     t.commit();
   }

@@ -4,6 +4,7 @@
 #include <ostream>
 
 #include "scene/static_bed.h"
+#include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
 
@@ -37,30 +38,32 @@ void print_theory_table(std::ostream& os, const std::vector<TheoryPoint>& rows, 
 void write_theory_outputs(const Scene& s, const std::vector<TheoryPoint>& rows, CosAlphaRounding r, const std::string& dir,
                           const std::string& csv_name) {
   AtomicFile csv(join_path(dir, csv_name));
-  csv << "# millsim theory, cos(alpha) " << rounding_name(r) << ", scene " << s.name << "\n" << kTheoryCsvHeader << "\n";
-  for (const auto& p : rows) csv << theory_csv_row(p) << "\n";
+  csv << kTheoryCsvHeader << "\n";
+  for (const auto& p : rows) csv << theory_csv_row(p, r) << "\n";
   csv.commit();
 
   AtomicFile curve(join_path(dir, "theory_curve.csv"));
-  curve << "fill_pct,theta_deg\n";
+  curve << "fill_pct,theta_B_deg\n";
   const double fmax = 100 * max_fill_below_axis(s);
   for (double f = 0; f <= fmax + 1e-9; f += 0.5) {
     const TheoryPoint p = theory_at_fill(s, f / 100.0, r);
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%g,%.4f\n", f, p.theta_deg);
+    std::snprintf(buf, sizeof buf, "%g,%.4f\n", f, wrap_rounded_deg(p.theta_deg, 4));
     curve << buf;
   }
   curve.commit();
 
+  // UTF-8 labels (pngcairo draws them; enhanced text makes "θ_B" a subscript), the key below the plot,
+  // the fill axis from 0.
   std::string script = gnuplot_png_terminal();
   script += "set output outfile\nset datafile separator ','\n";
-  script += "set title 'Theory: angular position of the maximum-vibration point B (cos alpha " + std::string(rounding_name(r)) + ")'\n";
-  script += "set xlabel 'fill level (%, Eq. 1)'\nset ylabel 'theta of B (deg, from C in the rotation direction)'\n";
-  script += "set grid\nset key top right\n";
+  script += "set title 'Theory: angular position θ_B of the maximum-vibration point B (cos α " + std::string(rounding_name(r)) + ")'\n";
+  script += "set xlabel 'fill level (%, Eq. 1)'\nset ylabel 'θ_B (°, from C in the rotation direction)'\n";
+  script += "set grid\nset key below\nset xrange [0:*]\n";
   script +=
-      "plot 'theory_curve.csv' using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'theory (bed surface below the axis)', \\\n"
+      "plot 'theory_curve.csv' using 'fill_pct':'theta_B_deg' with lines lw 2 lc rgb '#1f77b4' title 'theory (bed surface below the axis)', \\\n"
       "     '" +
-      csv_name + "' using 1:11 with points pt 7 ps 1.5 lc rgb '#d62728' title 'table fill levels'\n";
+      csv_name + "' using 'fill_pct':'theta_B_deg' with points pt 7 ps 1.5 lc rgb '#d62728' title 'table fill levels'\n";
   run_gnuplot(dir, "fig3_theta_theory.png", script);
 }
 

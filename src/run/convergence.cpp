@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "observe/measurement_catalogue.h"
 #include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
@@ -139,42 +140,67 @@ std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const 
 
 namespace {
 
-/// error_vs_runtime.csv, noise.csv and runs.csv.
+/// The unit of a setting's value: the knob's (the reference rows carry the time step, Bullet's in s, the
+/// spring-dashpot engine's as a fraction of the contact time; "" for the engine's defaults, value 0).
+std::string setting_unit(const std::string& engine, const std::string& knob) {
+  if (knob == "dt_s" || knob == "contact_time_s") return "s";
+  if (knob == "solver_iterations") return "count";
+  if (knob == "dt_fraction") return "1";
+  if (knob == "reference" || knob == "reference_check") return engine == "bullet" ? "s" : "1";
+  return "";
+}
+
+/// The unit of a metric (the measurement catalogue's) and of its error ("1" for a relative error).
+std::string metric_unit(const std::string& metric) {
+  const MeasureSpec* m = find_measurement(metric);
+  return m ? m->unit : "";
+}
+std::string error_unit(const std::string& metric) {
+  for (const auto& m : convergence_metrics())
+    if (metric == m.key) return m.relative ? "1" : metric_unit(metric);
+  return "";
+}
+
+/// error_vs_runtime.csv, noise.csv and runs.csv. Mixed-unit columns (a setting's value, a metric's value,
+/// an error) have a unit column beside them; flags are 1/0 (empty: not known).
 void write_convergence_csvs(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors,
                             const std::vector<std::string>& engines) {
   // error_vs_runtime.csv: the columns.
   {
     std::ostringstream o;
-    o << "engine,setting,value,wall_s,metric,value_measured,error\n";
+    o << "engine,setting,value,wall_s,metric,value_measured,error,value_unit,value_measured_unit,error_unit\n";
     for (const auto& e : errors)
       o << e.engine << "," << e.knob << "," << fmt("%.9g", e.value) << "," << fmt("%.4g", e.wall_s) << "," << e.metric << ","
-        << fmt("%.6g", e.measured) << "," << fmt("%.4g", e.error) << "\n";
+        << fmt("%.6g", e.measured) << "," << fmt("%.4g", e.error) << "," << setting_unit(e.engine, e.knob) << "," << metric_unit(e.metric) << ","
+        << error_unit(e.metric) << "\n";
     write_file_atomic(join_path(dir, "error_vs_runtime.csv"), o.str());
   }
   // noise.csv: the sampling error beside each error (same rows), so a difference can be told from noise.
   {
     std::ostringstream o;
-    o << "engine,setting,value,metric,error,noise,within_2_noise\n";
+    o << "engine,setting,value,metric,error,noise,within_2_noise,value_unit,error_unit\n";
     for (const auto& e : errors)
       o << e.engine << "," << e.knob << "," << fmt("%.9g", e.value) << "," << e.metric << "," << fmt("%.4g", e.error) << "," << fmt("%.4g", e.noise)
-        << "," << (std::isfinite(e.noise) ? (e.error <= 2 * e.noise ? "yes" : "no") : "unknown") << "\n";
+        << "," << (std::isfinite(e.noise) ? (e.error <= 2 * e.noise ? "1" : "0") : "") << "," << setting_unit(e.engine, e.knob) << ","
+        << error_unit(e.metric) << "\n";
     write_file_atomic(join_path(dir, "noise.csv"), o.str());
   }
   // runs.csv: one row per run, with what each estimate rests on and the normalised error.
   {
     std::ostringstream o;
-    o << "engine,setting,value,dt_s,wall_s,steps,revolutions,power_blocks,flights,normalised_error,pareto,failed\n";
+    o << "engine,setting,value,value_unit,dt_s,wall_s,steps,revolutions,power_blocks,flights,normalised_error,pareto,failed\n";
     for (const auto& e : engines) {
       const auto front = pareto_front(runs, errors, e);
       for (size_t i = 0; i < runs.size(); ++i) {
         const auto& r = runs[i];
         if (r.setting.engine != e) continue;
         const bool on = std::find(front.begin(), front.end(), i) != front.end();
-        o << e << "," << r.setting.knob << "," << fmt("%.9g", r.setting.value) << "," << fmt("%.6g", r.summary.number("dt_s")) << ","
+        o << e << "," << r.setting.knob << "," << fmt("%.9g", r.setting.value) << "," << setting_unit(e, r.setting.knob) << ","
+          << fmt("%.6g", r.summary.number("dt_s")) << ","
           << fmt("%.4g", r.wall_s) << "," << fmt("%.0f", r.summary.number("steps")) << "," << fmt("%.3g", r.summary.number("revolutions")) << ","
           << fmt("%.0f", r.summary.number("power_blocks")) << "," << fmt("%.0f", r.summary.number("flights")) << ","
-          << fmt("%.4g", normalised_error(errors, e, r.setting.knob, r.setting.value)) << "," << (on ? "yes" : "no") << ","
-          << (r.summary.flag("failed") ? "yes" : "no") << "\n";
+          << fmt("%.4g", normalised_error(errors, e, r.setting.knob, r.setting.value)) << "," << (on ? 1 : 0) << ","
+          << (r.summary.flag("failed") ? 1 : 0) << "\n";
       }
     }
     write_file_atomic(join_path(dir, "runs.csv"), o.str());

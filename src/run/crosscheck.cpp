@@ -5,7 +5,11 @@
 #include <limits>
 #include <sstream>
 
+#include "observe/measurement_catalogue.h"
+
 namespace millsim {
+
+const char* const kCrosscheckCsvHeader = "metric,unit,bullet,dem,abs_diff,rel_diff,rule,tolerance,tolerance_unit,pass";
 
 const std::vector<CrosscheckMetric>& crosscheck_metrics() {
   // Tolerances: the engines share the geometry, the charge and the coefficients, but not the contact law
@@ -53,21 +57,30 @@ std::vector<CrosscheckRow> compare_summaries(const Measurements& bullet, const M
     const bool have = std::isfinite(r.bullet) && std::isfinite(r.dem);
     const double se_b = bullet.se(m.key), se_d = dem.se(m.key);
     r.noise = std::sqrt(se_b * se_b + se_d * se_d);
+    const MeasureSpec* spec = find_measurement(m.key);
+    r.unit = spec ? spec->unit : "";
+    r.tolerance_value = m.tolerance;
+    r.tolerance_unit = m.rule == CrosscheckRule::Relative ? "1" : (m.rule == CrosscheckRule::Info ? "" : r.unit);
     switch (m.rule) {
       case CrosscheckRule::Relative:
+        r.rule = "relative";
         r.tolerance = "rel " + fmt(m.tolerance);
         r.pass = !have ? "missing" : (r.rel_diff <= m.tolerance ? "yes" : "NO");
         break;
       case CrosscheckRule::Absolute:
+        r.rule = "absolute";
         r.tolerance = "abs " + fmt(m.tolerance);
         r.pass = !have ? "missing" : (r.abs_diff <= m.tolerance ? "yes" : "NO");
         break;
       case CrosscheckRule::EachBelow:
+        r.rule = "each_below";
         r.tolerance = "each <= " + fmt(m.tolerance);
         r.pass = !have ? "missing" : (std::abs(r.bullet) <= m.tolerance && std::abs(r.dem) <= m.tolerance ? "yes" : "NO");
         break;
       case CrosscheckRule::Info:
-        r.tolerance = "-";
+        r.rule = "info";
+        r.tolerance.assign(1, '-');  // (not = "-": GCC 12 warns a false -Wrestrict on it here)
+        r.tolerance_value = NAN;
         r.pass = "info";
         break;
     }
@@ -78,10 +91,11 @@ std::vector<CrosscheckRow> compare_summaries(const Measurements& bullet, const M
 
 std::string crosscheck_csv(const std::vector<CrosscheckRow>& rows) {
   std::ostringstream o;
-  o << "metric,bullet,dem,abs_diff,rel_diff,tolerance,pass\n";
+  o << kCrosscheckCsvHeader << "\n";
   for (const auto& r : rows)
-    o << r.metric << "," << fmt(r.bullet) << "," << fmt(r.dem) << "," << fmt(r.abs_diff) << "," << fmt(r.rel_diff) << "," << r.tolerance << ","
-      << r.pass << "\n";
+    o << r.metric << "," << r.unit << "," << fmt(r.bullet) << "," << fmt(r.dem) << "," << fmt(r.abs_diff) << "," << fmt(r.rel_diff) << "," << r.rule
+      << "," << (std::isfinite(r.tolerance_value) ? fmt(r.tolerance_value) : "") << "," << r.tolerance_unit << ","
+      << (r.pass == "info" ? "" : (r.pass == "yes" ? "1" : "0")) << "\n";
   return o.str();
 }
 

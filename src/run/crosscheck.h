@@ -30,10 +30,14 @@ const std::vector<CrosscheckMetric>& crosscheck_metrics();
 
 struct CrosscheckRow {
   std::string metric;
+  std::string unit;            ///< the metric's unit (the measurement catalogue's; "1" for fractions)
   double bullet = 0, dem = 0;  ///< the two engines' values (NaN when an engine did not produce it)
   double abs_diff = 0;         ///< |bullet - dem|
   double rel_diff = 0;         ///< abs_diff / |mean|
-  std::string tolerance;       ///< the rule in words, e.g. "rel 0.1", "abs 3 deg", "each <= 0.02"
+  std::string rule;            ///< "relative", "absolute", "each_below" or "info" (CrosscheckRule)
+  double tolerance_value = 0;  ///< the rule's bound in tolerance_unit (NaN for info)
+  std::string tolerance_unit;  ///< "1" for a relative bound (a fraction of the mean), else the metric's unit ("" for info)
+  std::string tolerance;       ///< the rule in words for the console table, e.g. "rel 0.1", "abs 3", "each <= 0.02"
   std::string pass;            ///< "yes", "NO", "info", or "missing" (a value absent: counts as failed)
   double noise = 0;            ///< combined sampling error of the two values (NaN when not known), in abs_diff's unit
 };
@@ -41,7 +45,11 @@ struct CrosscheckRow {
 /// Compares two run summaries (Bullet first, DEM second).
 std::vector<CrosscheckRow> compare_summaries(const Measurements& bullet, const Measurements& dem);
 
-/// The rows as CSV, header `metric,bullet,dem,abs_diff,rel_diff,tolerance,pass`.
+/// The header of crosscheck.csv: metric,unit,bullet,dem,abs_diff,rel_diff,rule,tolerance,tolerance_unit,pass
+/// (abs_diff in the metric's unit, rel_diff a fraction, pass 1 or 0, empty for a metric not judged).
+extern const char* const kCrosscheckCsvHeader;
+
+/// The rows as CSV (header kCrosscheckCsvHeader).
 std::string crosscheck_csv(const std::vector<CrosscheckRow>& rows);
 
 /// The rows as a fixed-width text table.

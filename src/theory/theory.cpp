@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "util/format.h"
+
 namespace millsim {
 
 const char* rounding_name(CosAlphaRounding r) { return r == CosAlphaRounding::Exact ? "exact" : "paper"; }
@@ -64,12 +66,15 @@ TheoryPoint theory_at_fill(const Scene& s, double fill, CosAlphaRounding roundin
   return p;
 }
 
-const char* const kTheoryCsvHeader = "fill_pct,bed_height_m,G_y,G_z,vG_y,vG_z,D_y,D_z,B_y,B_z,theta_deg,flight_time_s,impact_speed_m_s";
+const char* const kTheoryCsvHeader =
+    "fill_pct,bed_height_m,G_y_m,G_z_m,vG_y_m_s,vG_z_m_s,D_y_m,D_z_m,B_y_m,B_z_m,theta_B_deg,flight_time_s,impact_speed_m_s,cos_alpha,"
+    "cos_alpha_rounding";
 
-std::string theory_csv_row(const TheoryPoint& p) {
+std::string theory_csv_row(const TheoryPoint& p, CosAlphaRounding r) {
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%g,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.4f,%.4f", p.fill_pct, p.bed.height_m, p.G.x(), p.G.y(),
-                p.vG.x(), p.vG.y(), p.D.x(), p.D.y(), p.B.x(), p.B.y(), p.theta_deg, p.flight_time_s, p.impact_speed_m_s);
+  std::snprintf(buf, sizeof buf, "%g,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.4f,%.4f,%.4f,%s", p.fill_pct, p.bed.height_m, p.G.x(),
+                p.G.y(), p.vG.x(), p.vG.y(), p.D.x(), p.D.y(), p.B.x(), p.B.y(), wrap_rounded_deg(p.theta_deg, 2), p.flight_time_s,
+                p.impact_speed_m_s, p.cos_alpha, rounding_name(r));
   return buf;
 }
 

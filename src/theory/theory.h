@@ -45,9 +45,9 @@ double detachment_cos_alpha(double omega_rad_s, double radius_m, double gravity_
 /// Theory of the scene's mill and ball load at one fill level (fraction).
 TheoryPoint theory_at_fill(const Scene& scene, double fill_fraction, CosAlphaRounding rounding);
 
-/// The CSV header of theory.csv / table1_theory.csv.
+/// The CSV header of theory.csv / table1_theory.csv (columns in docs/outputs.md).
 extern const char* const kTheoryCsvHeader;
-/// One CSV row (matching kTheoryCsvHeader) of a theory point.
-std::string theory_csv_row(const TheoryPoint& p);
+/// One CSV row (matching kTheoryCsvHeader) of a theory point computed with cos(alpha) rounding `r`.
+std::string theory_csv_row(const TheoryPoint& p, CosAlphaRounding r);
 
 }  // namespace millsim
