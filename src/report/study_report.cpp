@@ -24,19 +24,21 @@ long landing(const Measurements& s) { return long(s.has("flights_landing") ? s.c
 
 std::string fmt(const char* f, double v) { return format_number(f, v, "nan"); }
 
-/// A gnuplot script that draws the four ball-C panels of one quantity pair.
+/// A gnuplot script that draws the four ball-C panels of one quantity pair (ball_C.csv columns col_a, col_b),
+/// a 2 x 2 grid with each panel's key outside its plot, below it.
 std::string ball_c_script(const std::vector<StudyCase>& cases, const char* col_a, const char* col_b, const char* label_a, const char* label_b,
                           const char* ylabel, const char* title) {
   std::ostringstream g;
-  g << gnuplot_png_terminal(1200, 850) << "set output outfile\nset datafile separator ','\n";
+  g << gnuplot_png_terminal(1200, 950) << "set output outfile\nset datafile separator ','\n";
   const int n = int(cases.size());
   const int cols = n > 1 ? 2 : 1, rows = (n + cols - 1) / cols;
   g << "set multiplot layout " << rows << "," << cols << " title '" << title << "'\n";
-  g << "set grid\nset xlabel 't (s, from the start of rotation)'\nset ylabel '" << ylabel << "'\nset xrange [0:4]\nset key bottom right\n";
+  g << "set grid\nset xlabel 't (s, from the start of rotation)'\nset ylabel '" << ylabel << "'\nset xrange [0:4]\n"
+    << "set key below horizontal\n";
   for (const auto& c : cases) {
     g << "set title 'fill " << fmt("%g", c.fill_pct) << " %'\n";
-    g << "plot '" << c.run_dir << "/ball_C.csv' using 1:" << col_a << " with lines lw 2 title '" << label_a << "', '' using 1:" << col_b
-      << " with lines lw 2 title '" << label_b << "'\n";
+    g << "plot '" << c.run_dir << "/ball_C.csv' using 't_s':'" << col_a << "' with lines lw 2 title '" << label_a << "', '' using 't_s':'" << col_b
+      << "' with lines lw 2 title '" << label_b << "'\n";
   }
   g << "unset multiplot\n";
   return g.str();
@@ -76,10 +78,7 @@ double hogg_fuerstenau_kW(const StudyCase& c, double repose_deg) {
 
 /// Table 3: mill power, simulation against Bond and Hogg & Fuerstenau.
 void write_table3_power(const std::string& dir, const std::vector<StudyCase>& cases) {
-  const Scene& base = cases.front().scene;
   AtomicFile t(join_path(dir, "table3_power.csv"));
-  t << "# Bond: F. C. Bond (1961), Rowland & Kjos form; Hogg & Fuerstenau (1972) torque-arm model with repose " << kRepose << " deg; full mill of "
-    << base.mill.length_m << " m\n";
   t << "fill_pct,power_kW_sim,power_W_per_m_sim,bond_kW,hogg_fuerstenau_kW,torque_balance_rel_error,com_angle_deg\n";
   for (const auto& c : cases) {
     const double hf = hogg_fuerstenau_kW(c, kRepose);
@@ -94,13 +93,13 @@ void write_table3_power(const std::string& dir, const std::vector<StudyCase>& ca
 void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& cases) {
   AtomicFile t(join_path(dir, "table4_dem.csv"));
   t << "fill_pct,D_y_median_m,D_z_median_m,D_y_iqr_m,D_z_iqr_m,B_y_median_m,B_z_median_m,theta_B_median_deg,theta_B_iqr_deg,"
-       "theta_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s,theta_B_se_deg\n";
+       "theta_B_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s,theta_B_se_deg\n";
   for (const auto& c : cases) {
     const auto& s = c.summary;
     t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", s.pair("D_median_m", 0)) << "," << fmt("%.4f", s.pair("D_median_m", 1)) << ","
       << fmt("%.4f", s.pair("D_iqr_m", 0)) << "," << fmt("%.4f", s.pair("D_iqr_m", 1)) << "," << fmt("%.4f", s.pair("B_median_m", 0)) << ","
-      << fmt("%.4f", s.pair("B_median_m", 1)) << "," << fmt("%.2f", s.number("theta_B_median_deg")) << "," << fmt("%.2f", s.number("theta_B_iqr_deg"))
-      << "," << fmt("%.2f", c.theory.theta_deg) << "," << fmt("%.4f", c.theory.D.x()) << "," << fmt("%.4f", c.theory.D.y()) << ","
+      << fmt("%.4f", s.pair("B_median_m", 1)) << "," << fmt("%.2f", wrap_rounded_deg(s.number("theta_B_median_deg"), 2)) << "," << fmt("%.2f", s.number("theta_B_iqr_deg"))
+      << "," << fmt("%.2f", wrap_rounded_deg(c.theory.theta_deg, 2)) << "," << fmt("%.4f", c.theory.D.x()) << "," << fmt("%.4f", c.theory.D.y()) << ","
       << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << "," << landing(s) << ","
       << fmt("%.3f", s.number("impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
   }
@@ -108,38 +107,50 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
 }
 
 /// Figs. 6-11 (gnuplot, when present). Returns whether any run has landing flights (Figs. 8-11 need them).
+/// Columns by name (table4_dem.csv, ball_C.csv); keys below the plots, off the data; the fill axis from 0.
 bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& cases) {
-  const std::string head = gnuplot_png_terminal() + "set output outfile\nset datafile separator ','\nset grid\nset key box opaque\n";
-  run_gnuplot(dir, "fig6_ballC_position.png", ball_c_script(cases, "3", "4", "y", "z", "position (m)", "Ball C: position (Fig. 6)"));
-  run_gnuplot(dir, "fig7_ballC_velocity.png", ball_c_script(cases, "6", "7", "v_y", "v_z", "velocity (m/s)", "Ball C: velocity (Fig. 7)"));
+  const std::string head = gnuplot_png_terminal() + "set output outfile\nset datafile separator ','\nset grid\nset key below\nset xrange [0:*]\n"
+                                                    "set xlabel 'fill level (%, Eq. 1)'\n";
+  run_gnuplot(dir, "fig6_ballC_position.png", ball_c_script(cases, "y_m", "z_m", "y", "z", "position (m)", "Ball C: position (Fig. 6)"));
+  run_gnuplot(dir, "fig7_ballC_velocity.png", ball_c_script(cases, "vy_m_s", "vz_m_s", "v_y", "v_z", "velocity (m/s)", "Ball C: velocity (Fig. 7)"));
   // Figs. 8-11 need at least one run with landing flights (a run too short for any has none).
   bool have_landings = false;
   for (const auto& c : cases) have_landings = have_landings || std::isfinite(c.summary.number("theta_B_median_deg"));
+  // An IQR bar: the median +- half the IQR of table4_dem.csv's columns.
+  const auto iqr_bars = [](const char* median, const char* iqr) {
+    return std::string("'fill_pct':'") + median + "':(column('" + median + "')-column('" + iqr + "')/2):(column('" + median + "')+column('" + iqr +
+           "')/2)";
+  };
   if (have_landings) {
     run_gnuplot(dir, "fig8_theta_sim.png",
                 head +
-                    "set title 'Simulation: angular position of the maximum-vibration point (median, IQR bars)'\n"
-                    "set xlabel 'fill level (%)'\nset ylabel 'theta_B (deg, from C in the rotation direction)'\nset offsets 1,1,1,1\n"
-                    "plot 'table4_dem.csv' using 1:8:($8-$9/2):($8+$9/2) with yerrorlines lw 2 pt 7 title 'simulation'\n");
+                    "set title 'Simulation: angular position θ_B of the maximum-vibration point (median, IQR bars)'\n"
+                    "set ylabel 'θ_B (°, from C in the rotation direction)'\nset offsets 0,1,1,1\n"
+                    "plot 'table4_dem.csv' using " +
+                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg") + " with yerrorlines lw 2 pt 7 title 'simulation'\n");
     run_gnuplot(dir, "fig9_D_compare.png",
                 head +
-                    "set title 'Collision point D: theory and simulation (Fig. 9)'\nset xlabel 'fill level (%)'\nset ylabel 'coordinate (m)'\n"
-                    "set offsets 1,1,0.1,0.1\nplot 'table4_dem.csv' using 1:11 with linespoints lw 2 pt 6 title 'D_y theory', "
-                    "'' using 1:2:($2-$4/2):($2+$4/2) with yerrorlines lw 2 pt 7 title 'D_y simulation', "
-                    "'' using 1:12 with linespoints lw 2 pt 4 title 'D_z theory', '' using 1:3:($3-$5/2):($3+$5/2) with yerrorlines lw 2 pt 5 title "
-                    "'D_z simulation'\n");
-    run_gnuplot(
-        dir, "fig10_B_compare.png",
-        head +
-            "set title 'Maximum-vibration point B: theory and simulation (Fig. 10)'\nset xlabel 'fill level (%)'\nset ylabel 'coordinate (m)'\n"
-            "set offsets 1,1,0.1,0.1\nplot 'table4_dem.csv' using 1:13 with linespoints lw 2 pt 6 title 'B_y theory', "
-            "'' using 1:6 with linespoints lw 2 pt 7 title 'B_y simulation', '' using 1:14 with linespoints lw 2 pt 4 title 'B_z theory', "
-            "'' using 1:7 with linespoints lw 2 pt 5 title 'B_z simulation'\n");
+                    "set title 'Collision point D: theory and simulation (Fig. 9)'\nset ylabel 'coordinate (m)'\n"
+                    "set offsets 0,1,0.1,0.1\nplot 'table4_dem.csv' using 'fill_pct':'D_y_theory_m' with linespoints lw 2 pt 6 title 'D_y theory', "
+                    "'' using " +
+                    iqr_bars("D_y_median_m", "D_y_iqr_m") +
+                    " with yerrorlines lw 2 pt 7 title 'D_y simulation (median, IQR)', "
+                    "'' using 'fill_pct':'D_z_theory_m' with linespoints lw 2 pt 4 title 'D_z theory', '' using " +
+                    iqr_bars("D_z_median_m", "D_z_iqr_m") + " with yerrorlines lw 2 pt 5 title 'D_z simulation (median, IQR)'\n");
+    run_gnuplot(dir, "fig10_B_compare.png",
+                head +
+                    "set title 'Maximum-vibration point B: theory and simulation (Fig. 10)'\nset ylabel 'coordinate (m)'\n"
+                    "set offsets 0,1,0.1,0.1\nplot 'table4_dem.csv' using 'fill_pct':'B_y_theory_m' with linespoints lw 2 pt 6 title 'B_y theory', "
+                    "'' using 'fill_pct':'B_y_median_m' with linespoints lw 2 pt 7 title 'B_y simulation (median)', "
+                    "'' using 'fill_pct':'B_z_theory_m' with linespoints lw 2 pt 4 title 'B_z theory', "
+                    "'' using 'fill_pct':'B_z_median_m' with linespoints lw 2 pt 5 title 'B_z simulation (median)'\n");
     run_gnuplot(dir, "fig11_theta_compare.png",
                 head +
-                    "set title 'theta of B: theory and simulation (Fig. 11)'\nset xlabel 'fill level (%)'\nset ylabel 'theta_B (deg)'\n"
-                    "set offsets 1,1,1,1\nplot 'table4_dem.csv' using 1:10 with linespoints lw 2 pt 6 title 'theory (exact cos alpha)', "
-                    "'' using 1:8:($8-$9/2):($8+$9/2) with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'\n");
+                    "set title 'θ_B of the maximum-vibration point B: theory and simulation (Fig. 11)'\n"
+                    "set ylabel 'θ_B (°, from C in the rotation direction)'\nset offsets 0,1,1,1\n"
+                    "plot 'table4_dem.csv' using 'fill_pct':'theta_B_theory_deg' with linespoints lw 2 pt 6 title 'theory (exact cos α)', "
+                    "'' using " +
+                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg") + " with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'\n");
   } else {
     std::cerr << "millsim study: Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?)\n";
   }
@@ -232,7 +243,10 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
   md << "\n## Tables\n\n"
      << "`table1_theory.csv` (theory, exact cos alpha), `table2_detachment.csv` (detachment point G and its velocity: theory, "
      << "ball C's first flight after start-up, median of all outermost-ball flights), `table3_power.csv` (power: simulation, Bond, "
-     << "Hogg & Fuerstenau), `table4_dem.csv` (D, B, theta_B: simulation medians and IQR beside the theory).\n\n"
+     << "Hogg & Fuerstenau), `table4_dem.csv` (D, B, theta_B: simulation medians and IQR beside the theory). In `table3_power.csv`, "
+     << "Bond is F. C. Bond (1961) in the Rowland & Kjos form and Hogg & Fuerstenau (1972) the torque-arm model with a dynamic angle of "
+     << "repose of " << fmt("%g", kRepose) << " deg, both for the full mill of " << base.mill.length_m << " m. The columns of every table: "
+     << "docs/outputs.md.\n\n"
      << "## Figures\n\n"
      << "![Fig. 3](fig3_theta_theory.png)\n\n![Fig. 6](fig6_ballC_position.png)\n\n![Fig. 7](fig7_ballC_velocity.png)\n\n"
      << (have_landings ? "![Fig. 8](fig8_theta_sim.png)\n\n![Fig. 9](fig9_D_compare.png)\n\n![Fig. 10](fig10_B_compare.png)\n\n"
