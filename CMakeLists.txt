@@ -8,6 +8,7 @@ set(MILLSIM_BULLET_PRECISION "float" CACHE STRING "Bullet build to link: float o
 set_property(CACHE MILLSIM_BULLET_PRECISION PROPERTY STRINGS float double)
 option(MILLSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MILLSIM_RENDER "Build the OSMesa renderer (render/); off when OSMesa is missing" ON)
+option(MILLSIM_TRUETYPE "Text in pictures in DejaVu Sans through FreeType; off, or without libfreetype-dev and fonts-dejavu-core: the built-in bitmap font" ON)
 option(MILLSIM_TESTS "Build the doctest suite" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

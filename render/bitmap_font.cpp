@@ -3,6 +3,8 @@
 #include <array>
 #include <cstdint>
 
+#include "render/text.h"
+
 namespace millsim::render {
 namespace {
 
@@ -106,16 +108,26 @@ constexpr const char* kGlyphs[95] = {
     "..... ..... .#... #.#.# ...#. ..... .....",              // ~
 };
 
+// Beyond ASCII: the symbols of millsim's captions (the paper's angles and their unit), after the 95 above.
+constexpr char32_t kExtraCodePoints[] = {U'\u00B0', U'\u03B1', U'\u03B8', U'\u03C9'};
+constexpr const char* kExtraGlyphs[] = {
+    ".##.. #..#. #..#. .##..",                   // ° degree sign
+    "..... ..... .##.# #..#. #..#. #..#. .##.#",  // α
+    ".###. #...# #...# ##### #...# #...# .###.",  // θ
+    "..... ..... #...# #...# #.#.# #.#.# .#.#.",  // ω
+};
+constexpr int kGlyphCount = 95 + int(sizeof kExtraCodePoints / sizeof kExtraCodePoints[0]);
+
 /// One glyph as 9 rows of 5 bits (bit 4 = leftmost column).
 using GlyphRows = std::array<std::uint8_t, kGlyphHeight>;
 
-// The glyph strings decoded once into bit rows.
-const std::array<GlyphRows, 95>& glyph_table() {
-  static const std::array<GlyphRows, 95> table = [] {
-    std::array<GlyphRows, 95> t{};
-    for (int g = 0; g < 95; ++g) {
+// The glyph strings decoded once into bit rows (ASCII 32-126, then the extra code points).
+const std::array<GlyphRows, kGlyphCount>& glyph_table() {
+  static const std::array<GlyphRows, kGlyphCount> table = [] {
+    std::array<GlyphRows, kGlyphCount> t{};
+    for (int g = 0; g < kGlyphCount; ++g) {
       int row = 0, col = 0;
-      for (const char* p = kGlyphs[g]; *p && row < kGlyphHeight; ++p) {
+      for (const char* p = g < 95 ? kGlyphs[g] : kExtraGlyphs[g - 95]; *p && row < kGlyphHeight; ++p) {
         if (*p == ' ') {
           ++row, col = 0;
           continue;
@@ -129,24 +141,36 @@ const std::array<GlyphRows, 95>& glyph_table() {
   return table;
 }
 
-}  // namespace
-
-bool glyph_pixel(char c, int col, int row) {
-  if (col < 0 || col >= kGlyphWidth || row < 0 || row >= kGlyphHeight) return false;
-  const unsigned char u = static_cast<unsigned char>(c);
-  const int g = (u >= 32 && u <= 126) ? u - 32 : '?' - 32;
-  return (glyph_table()[g][row] >> (kGlyphWidth - 1 - col)) & 1u;
+// The glyph index of a code point ('?' for one the font lacks).
+int glyph_index(char32_t cp) {
+  if (cp >= 32 && cp <= 126) return int(cp) - 32;
+  for (int k = 0; k < kGlyphCount - 95; ++k)
+    if (kExtraCodePoints[k] == cp) return 95 + k;
+  return '?' - 32;
 }
 
-int text_width_px(const std::string& text, int scale) { return text.empty() ? 0 : (int(text.size()) * kGlyphAdvance - 1) * scale; }
+}  // namespace
+
+bool glyph_pixel(char32_t cp, int col, int row) {
+  if (col < 0 || col >= kGlyphWidth || row < 0 || row >= kGlyphHeight) return false;
+  return (glyph_table()[size_t(glyph_index(cp))][size_t(row)] >> (kGlyphWidth - 1 - col)) & 1u;
+}
+
+bool glyph_pixel(char c, int col, int row) { return glyph_pixel(char32_t(static_cast<unsigned char>(c)), col, row); }
+
+int text_width_px(const std::string& text, int scale) {
+  const size_t n = decode_utf8(text).size();
+  return n == 0 ? 0 : (int(n) * kGlyphAdvance - 1) * scale;
+}
 
 void draw_text(Image& image, int x, int y, const std::string& text, Rgb color, int scale) {
   // Each set font pixel becomes a scale x scale block.
-  for (std::size_t i = 0; i < text.size(); ++i) {
+  const std::u32string cps = decode_utf8(text);
+  for (std::size_t i = 0; i < cps.size(); ++i) {
     const int x0 = x + int(i) * kGlyphAdvance * scale;
     for (int row = 0; row < kGlyphHeight; ++row)
       for (int col = 0; col < kGlyphWidth; ++col)
-        if (glyph_pixel(text[i], col, row)) image.fill_rect(x0 + col * scale, y + row * scale, x0 + (col + 1) * scale, y + (row + 1) * scale, color);
+        if (glyph_pixel(cps[i], col, row)) image.fill_rect(x0 + col * scale, y + row * scale, x0 + (col + 1) * scale, y + (row + 1) * scale, color);
   }
 }
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "render/bitmap_font.h"
+#include "render/annotations.h"
 #include "render/color_map.h"
 #include "render/gl_context.h"
 #include "render/palette.h"
@@ -184,32 +184,6 @@ void push_stave(std::vector<float>& v, const DrumBox& b, double phi, int staves,
   push_quad(v, p, b.half_axial_m, c);
 }
 
-std::string speed_label(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, v == 0 ? "0 m/s" : "%.1f m/s", v);
-  return buf;
-}
-
-// The speed colour bar (fast at the top) with its labels and a title, drawn into the picture.
-void draw_color_bar(Image& im, const ViewLayout& L, double v_max) {
-  const PixelRect& b = L.color_bar;
-  const int h = b.y1 - b.y0, s = L.text_scale;
-  for (int y = b.y0; y < b.y1; ++y) im.fill_rect(b.x0, y, b.x1, y + 1, speed_color(1.0 - (y - b.y0 + 0.5) / h));
-  // A one-pixel frame round the bar.
-  im.fill_rect(b.x0 - 1, b.y0 - 1, b.x1 + 1, b.y0, palette::kText);
-  im.fill_rect(b.x0 - 1, b.y1, b.x1 + 1, b.y1 + 1, palette::kText);
-  im.fill_rect(b.x0 - 1, b.y0, b.x0, b.y1, palette::kText);
-  im.fill_rect(b.x1, b.y0, b.x1 + 1, b.y1, palette::kText);
-  // Labels at the top, middle and bottom, with a tick each; the title above.
-  const int lx = b.x1 + 5 * s, half_text = kGlyphHeight * s / 2;
-  for (int k = 0; k <= 2; ++k) {
-    const int y = b.y1 - (k * h) / 2;
-    im.fill_rect(b.x1, y - 1 + (k == 0), b.x1 + 2 * s, y + (k == 0), palette::kText);
-    draw_text(im, lx, y - half_text, speed_label(v_max * k / 2.0), palette::kText, s);
-  }
-  draw_text(im, b.x0, b.y0 - (kLineHeight + 3) * s, "speed", palette::kText, s);
-}
-
 }  // namespace
 
 struct FrameRenderer::Gl {
@@ -378,9 +352,8 @@ Image FrameRenderer::render(const Frame& f, const DrumGeometry& geom, const Rend
     for (int x = 0; x < width_; ++x) std::memcpy(dst + 3 * x, row + 4 * x, 3);
   }
 
-  // Overlays: the colour bar and the caption.
-  if (speed) draw_color_bar(im, L, v_max);
-  if (!opt.caption.empty()) draw_text(im, 3 * L.text_scale, 3 * L.text_scale, opt.caption, palette::kText, L.text_scale);
+  // Annotations: caption, colour bar, species key, scale bar, rotation arrow (as the options ask).
+  draw_annotations(im, L, opt, v_max);
   return im;
 }
 

@@ -1,8 +1,9 @@
 // FrameRenderer: draws one frame of the charge as the cross-section seen along the mill axis (the
 // paper's Fig. 5): the shell's staves as a ring, the lifter bars at the frame's drum angle, and every
 // particle as a lit sphere with correct occlusion. Off-screen through OSMesa (GL 3.3 core): spheres are
-// GL_POINTS impostors with a per-pixel normal and depth (gl_FragDepth); walls are triangles. The caption
-// and the colour bar are drawn into the picture afterwards with the built-in bitmap font.
+// GL_POINTS impostors with a per-pixel normal and depth (gl_FragDepth); walls are triangles. The caption,
+// colour bar, species key, scale bar and rotation arrow are drawn into the picture afterwards
+// (render/annotations.h).
 // Knows frames and the drum's geometry only, never an engine. Deterministic: the same frame, geometry and
 // options give the same bytes. A renderer is used by one thread at a time (render() makes its context
 // current on the calling thread).

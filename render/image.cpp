@@ -113,4 +113,23 @@ Image tile_horizontally(const std::vector<Image>& images, int gap_px, Rgb backgr
   return out;
 }
 
+Image tile_grid(const std::vector<Image>& images, int columns, int gap_px, Rgb background) {
+  if (images.empty()) return {};
+  gap_px = std::max(gap_px, 0);
+  columns = std::clamp(columns, 1, int(images.size()));
+  const int rows = (int(images.size()) + columns - 1) / columns;
+  int cw = 0, ch = 0;
+  for (const Image& im : images) cw = std::max(cw, im.width), ch = std::max(ch, im.height);
+  const int w = columns * cw + (columns - 1) * gap_px, h = rows * ch + (rows - 1) * gap_px;
+  Image out = Image::filled(w, h, background);
+  for (size_t k = 0; k < images.size(); ++k) {
+    const Image& im = images[k];
+    const int x0 = int(k % size_t(columns)) * (cw + gap_px), y0 = int(k / size_t(columns)) * (ch + gap_px);
+    for (int y = 0; y < im.height; ++y)
+      std::memcpy(&out.rgb[(std::size_t(y0 + y) * std::size_t(w) + std::size_t(x0)) * 3], &im.rgb[std::size_t(y) * std::size_t(im.width) * 3],
+                  std::size_t(im.width) * 3);
+  }
+  return out;
+}
+
 }  // namespace millsim::render

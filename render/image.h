@@ -34,8 +34,13 @@ void write_png(const std::string& path, const Image& image);
 /// Encodes an image as PNG bytes in memory (what write_png writes).
 std::vector<std::uint8_t> encode_png(const Image& image);
 
-/// Places images side by side, top-aligned, with gap_px columns of background between them (the study's
-/// side-by-side Fig. 5). Images of different heights are padded below with the background colour.
+/// Places images side by side, top-aligned, with gap_px columns of background between them. Images of
+/// different heights are padded below with the background colour.
 Image tile_horizontally(const std::vector<Image>& images, int gap_px, Rgb background = {255, 255, 255});
+
+/// Places images in a grid of `columns` columns, row by row (the study's 2 x 2 Fig. 5), gap_px of background
+/// between cells; every cell is as wide as the widest image and as tall as the tallest, an image at its
+/// cell's top left. A last row that is not full is left-aligned.
+Image tile_grid(const std::vector<Image>& images, int columns, int gap_px, Rgb background = {255, 255, 255});
 
 }  // namespace millsim::render

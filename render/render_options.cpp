@@ -18,6 +18,15 @@ double speed_scale_m_s(const Scene& s) {
   return std::sqrt(v_shell * v_shell + 2.0 * s.run.gravity_m_s2 * s.mill.radius_m);
 }
 
+double nice_scale_bar_m(double radius_m) {
+  const double target = 0.3 * radius_m;
+  if (!(target > 0) || !std::isfinite(target)) return 0.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(target) + 1e-9));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * decade <= target * (1 + 1e-9)) return m * decade;
+  return decade;
+}
+
 RenderOptions options_from_scene(const Scene& s) {
   RenderOptions o;
   o.color = parse_color_mode(s.outputs.snapshots.color, "outputs.snapshots.color");

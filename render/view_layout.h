@@ -1,7 +1,9 @@
 // ViewLayout: where things go in a picture of the cross-section. The view is along the mill axis with
 // +x pointing at the viewer, so the picture shows the README frame as drawn there: y to the right, z up
 // (the charge is lifted on the left, the -y side, and falls to the right). Orthographic, square pixels;
-// a caption band at the top when there is a caption, a colour bar at the right when colouring by speed.
+// a caption band at the top when there is a caption, a colour bar at the right when colouring by speed,
+// and, when asked for, a species key at the top left, a scale bar at the bottom left and a rotation arrow
+// in the right margin.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,6 +27,13 @@ struct ViewLayout {
   int text_scale = 1;               ///< font pixels are text_scale x text_scale screen pixels
   PixelRect caption;                ///< caption band (empty without a caption)
   PixelRect color_bar;              ///< the speed colour bar itself (empty unless colouring by speed)
+  PixelRect species_key;            ///< the species key: two rows of a swatch and a label (empty unless asked for)
+  PixelRect scale_bar;              ///< the scale bar itself, its label above it (empty unless asked for)
+  double scale_bar_m = 0;           ///< the length the scale bar stands for. m
+  /// The rotation arrow: an arc about the axis at this radius (0 = none: no margin for it), from
+  /// arrow_from_deg to arrow_to_deg (picture angles from the +y direction, counter-clockwise positive),
+  /// its head at arrow_to_deg. px, deg
+  double arrow_radius_px = 0, arrow_from_deg = 0, arrow_to_deg = 0;
 
   /// Picture position (column, row from the top edge; pixel i spans [i, i + 1)) of a mill-frame point (y, z). px
   Eigen::Vector2d to_pixel(double y_m, double z_m) const { return {axis_col + y_m * px_per_m, axis_row - z_m * px_per_m}; }

@@ -9,6 +9,9 @@ target_compile_definitions(millsim_tests PRIVATE
 if(MILLSIM_HAVE_RENDER)
   target_link_libraries(millsim_tests PRIVATE millsim_render)
   target_compile_definitions(millsim_tests PRIVATE MILLSIM_HAVE_RENDER=1)
+  if(MILLSIM_HAVE_TRUETYPE)
+    target_compile_definitions(millsim_tests PRIVATE MILLSIM_HAVE_TRUETYPE=1)
+  endif()
 endif()
 add_dependencies(millsim_tests millsim)
 

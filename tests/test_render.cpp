@@ -16,6 +16,7 @@
 #include "render/image.h"
 #include "render/palette.h"
 #include "render/snapshotter.h"
+#include "render/text.h"
 #include "render/view_layout.h"
 
 using namespace millsim;
@@ -216,15 +217,19 @@ TEST_SUITE("render") {
       for (int c = 0; c < kGlyphWidth; ++c) CHECK(!glyph_pixel(' ', c, row));
     CHECK(glyph_pixel('\x7f', 2, 6) == glyph_pixel('?', 2, 6));
     CHECK(text_width_px("abc", 2) == (3 * kGlyphAdvance - 1) * 2);
-    // The caption appears in its band as dark text on the background.
+    // The caption appears in its band as dark text on the background, starting at its left.
     const DrumGeometry geom = make_drum_geometry(s);
     RenderOptions opt;
     opt.caption = "HHHH";
     const Image im = renderer().render(make_frame({}, 0.0), geom, opt);
     const ViewLayout L = make_view_layout(geom, 320, 240, opt);
     REQUIRE(!L.caption.empty());
-    CHECK(im.at(3 * L.text_scale, 3 * L.text_scale) == palette::kText);  // top-left pixel of 'H'
-    CHECK(im.at(3 * L.text_scale + 1 * L.text_scale, 3 * L.text_scale) == palette::kBackground);
+    int dark_left = 0, dark_right = 0;
+    for (int y = L.caption.y0; y < L.caption.y1; ++y)
+      for (int x = 0; x < 320; ++x) (x < 3 * L.text_scale + text_width_px_at("HHHH", L.text_scale) ? dark_left : dark_right) += im.at(x, y)[0] < 100;
+    CHECK(dark_left > 20);
+    CHECK(dark_right == 0);
+    CHECK(im.at(1, 1) == palette::kBackground);
     // Tiling: widths and gap add up, the tallest sets the height, each image lands in place.
     const Image t = tile_horizontally({Image::filled(3, 2, {1, 2, 3}), Image::filled(4, 5, {9, 9, 9})}, 2, {0, 0, 0});
     CHECK(t.width == 9);
@@ -233,6 +238,91 @@ TEST_SUITE("render") {
     CHECK(t.at(0, 3) == Rgb{0, 0, 0});
     CHECK(t.at(3, 0) == Rgb{0, 0, 0});
     CHECK(t.at(5, 4) == Rgb{9, 9, 9});
+    // A 2 x 2 grid: cells as wide and tall as the largest image, row by row, the gap between them.
+    const Image g = tile_grid({Image::filled(3, 2, {1, 1, 1}), Image::filled(4, 5, {2, 2, 2}), Image::filled(2, 2, {3, 3, 3}),
+                               Image::filled(4, 4, {4, 4, 4})},
+                              2, 1, {0, 0, 0});
+    CHECK(g.width == 9);
+    CHECK(g.height == 11);
+    CHECK(g.at(0, 0) == Rgb{1, 1, 1});
+    CHECK(g.at(4, 0) == Rgb{0, 0, 0});  // the gap
+    CHECK(g.at(5, 4) == Rgb{2, 2, 2});
+    CHECK(g.at(1, 6) == Rgb{3, 3, 3});
+    CHECK(g.at(8, 9) == Rgb{4, 4, 4});
+    CHECK(g.at(3, 6) == Rgb{0, 0, 0});  // the cell right of the small image
+  }
+
+  TEST_CASE("text: UTF-8 with theta and degree glyphs, the same pixels every time, in DejaVu Sans when built with FreeType") {
+    CHECK(decode_utf8("θ = 3°") == std::u32string{U'\u03B8', U' ', U'=', U' ', U'3', U'\u00B0'});
+    CHECK(decode_utf8("a\xff") == std::u32string{U'a', U'\uFFFD'});
+#ifdef MILLSIM_HAVE_TRUETYPE
+    CHECK(text_is_truetype());
+    CHECK(text_font_description().find("DejaVu Sans") != std::string::npos);
+#else
+    CHECK(!text_is_truetype());
+#endif
+    // The same text twice gives the same pixels; θ and ° are glyphs of their own, not the missing-glyph
+    // box or '?'.
+    const auto draw = [](const std::string& t) {
+      Image im = Image::filled(120, 40, palette::kBackground);
+      draw_label(im, 2, 2, t, palette::kText, 2);
+      return im.rgb;
+    };
+    CHECK(draw("θ_B = 331.7°") == draw("θ_B = 331.7°"));
+    CHECK(draw("θ") != draw("?"));
+    CHECK(draw("°") != draw("?"));
+    CHECK(draw("θ") != draw("\u2603"));  // a snowman: missing in both fonts
+    CHECK(draw("θ") != Image::filled(120, 40, palette::kBackground).rgb);
+    // The bitmap fallback has θ and ° too.
+    CHECK(glyph_pixel(U'\u03B8', 0, 3));
+    CHECK(glyph_pixel(U'\u00B0', 1, 0));
+    CHECK(glyph_pixel(U'\u2603', 2, 6) == glyph_pixel('?', 2, 6));
+    CHECK(text_width_px("θ°", 1) == 2 * kGlyphAdvance - 1);
+  }
+
+  TEST_CASE("annotations: a species key, a scale bar of a nice length and a clockwise rotation arrow where the layout puts them") {
+    CHECK(nice_scale_bar_m(1.75) == doctest::Approx(0.5));
+    CHECK(nice_scale_bar_m(0.25) == doctest::Approx(0.05));
+    CHECK(nice_scale_bar_m(0.2) == doctest::Approx(0.05));
+    CHECK(nice_scale_bar_m(0.7) == doctest::Approx(0.2));
+    const DrumGeometry geom = make_drum_geometry(tiny_scene());
+    RenderOptions plain, annotated;
+    annotated.species_key = true;
+    annotated.scale_bar_m = 0.05;
+    annotated.rotation_arrow = true;
+    FrameRenderer wide(480, 240);
+    const Frame f = make_frame(test_spheres(), kPhi);
+    const Image a = wide.render(f, geom, plain), b = wide.render(f, geom, annotated);
+    const ViewLayout La = make_view_layout(geom, 480, 240, plain), Lb = make_view_layout(geom, 480, 240, annotated);
+    CHECK(La.species_key.empty());
+    CHECK(La.scale_bar.empty());
+    CHECK(La.arrow_radius_px == 0);
+    CHECK(Lb.px_per_m == doctest::Approx(La.px_per_m));  // the drum does not move
+    // The key: a lit grey swatch, then a near-black one, on the background.
+    REQUIRE(!Lb.species_key.empty());
+    const int line = text_line_height_px(Lb.text_scale), pad = 3 * Lb.text_scale;
+    const int sx = Lb.species_key.x0 + line / 2;
+    CHECK(is_grey_ball(b.at(sx, Lb.species_key.y0 + line / 2)));
+    CHECK(is_coal(b.at(sx, Lb.species_key.y0 + line + pad + line / 2)));
+    CHECK(a.at(sx, Lb.species_key.y0 + line / 2) == palette::kBackground);
+    // The scale bar: 0.05 m long at the layout's scale, drawn in the text colour.
+    REQUIRE(!Lb.scale_bar.empty());
+    CHECK(Lb.scale_bar.x1 - Lb.scale_bar.x0 == int(std::lround(0.05 * Lb.px_per_m)));
+    CHECK(b.at((Lb.scale_bar.x0 + Lb.scale_bar.x1) / 2, Lb.scale_bar.y1 - 1) == palette::kText);
+    // The arrow: on its arc at the axis's level right of the drum, and its head below (clockwise: the
+    // right side of the drum moves down).
+    REQUIRE(Lb.arrow_radius_px > 0);
+    CHECK(Lb.arrow_from_deg > Lb.arrow_to_deg);
+    const int ax = int(Lb.axis_col + Lb.arrow_radius_px), ay = int(Lb.axis_row);
+    CHECK(b.at(ax, ay) == palette::kText);
+    CHECK(a.at(ax, ay) == palette::kBackground);
+    // Inside the head, near its base (the head is 0.75 of a line long and ends at arrow_to_deg).
+    const double in_head = Lb.arrow_to_deg * std::numbers::pi / 180 + 0.6 * 0.75 * line / Lb.arrow_radius_px;
+    const Eigen::Vector2d head(Lb.axis_col + Lb.arrow_radius_px * std::cos(in_head), Lb.axis_row - Lb.arrow_radius_px * std::sin(in_head));
+    CHECK(head.y() > ay + 0.3 * Lb.arrow_radius_px);
+    CHECK(b.at(int(head.x()), int(head.y()))[0] < 100);
+    // The same options give the same bytes.
+    CHECK(wide.render(f, geom, annotated).rgb == b.rgb);
   }
 
   TEST_CASE("the snapshotter writes a picture whenever simulated time passes a multiple of every_s, as the renderer draws it") {

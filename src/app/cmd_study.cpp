@@ -14,6 +14,7 @@
 #include "report/study_report.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
+#include "util/format.h"
 #include "util/output.h"
 
 #ifdef MILLSIM_HAVE_RENDER
@@ -33,8 +34,10 @@ namespace {
 /// with 8x fewer particles than 10 mm ones, which keeps the four fill levels within ~15 minutes.
 constexpr double kDefaultCoalRadius = 0.02;
 
-/// Fig. 5: the last stored frame of every fill level, rendered and placed side by side. The runs write
-/// frames on the same simulated-time clock and their drums turn alike, so the frames share a drum angle.
+/// Fig. 5: the last stored frame of every fill level, rendered and placed in a 2 x 2 grid, each panel with
+/// its caption (fill, engine, time, the simulated and theoretical theta_B), a species key, a scale bar and
+/// the drum's direction of rotation. The runs write frames on the same simulated-time clock and their
+/// drums turn alike, so the frames share a drum angle.
 void write_fig5(const std::string& dir, const std::vector<StudyCase>& cases, const std::string& engine) {
 #ifdef MILLSIM_HAVE_RENDER
   // The latest frame time that every run has, so that all panels show the same drum angle.
@@ -61,11 +64,17 @@ void write_fig5(const std::string& dir, const std::vector<StudyCase>& cases, con
       if (std::abs(t - common) < best_dt) best_dt = std::abs(t - common), best = path;
     if (best.empty()) continue;
     const StoredFrame sf = read_frame_binary(best);
+    const StudyCase& c = cases[k];
     render::RenderOptions o;
-    o.caption = render::caption_text(cases[k].scene, engine, sf.frame.time_s);
-    panels.push_back(renderer.render(sf.frame, make_drum_geometry(cases[k].scene), o));
+    o.caption = "fill " + format_number("%g", c.fill_pct) + " % | " + engine + " | t = " + format_number("%.2f", sf.frame.time_s) +
+                " s | θ_B " + format_number("%.1f", c.summary.number("theta_B_median_deg"), "-") + "° (theory " +
+                format_number("%.1f", c.theory.theta_deg) + "°)";
+    o.species_key = true;
+    o.scale_bar_m = render::nice_scale_bar_m(c.scene.mill.radius_m);
+    o.rotation_arrow = true;
+    panels.push_back(renderer.render(sf.frame, make_drum_geometry(c.scene), o));
   }
-  if (!panels.empty()) render::write_png(join_path(dir, "fig5_charge_motion.png"), render::tile_horizontally(panels, 8));
+  if (!panels.empty()) render::write_png(join_path(dir, "fig5_charge_motion.png"), render::tile_grid(panels, 2, 8));
 #else
   (void)dir;
   (void)cases;
