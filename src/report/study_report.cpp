@@ -79,7 +79,7 @@ double hogg_fuerstenau_kW(const StudyCase& c, double repose_deg) {
 /// Table 3: mill power, simulation against Bond and Hogg & Fuerstenau.
 void write_table3_power(const std::string& dir, const std::vector<StudyCase>& cases) {
   AtomicFile t(join_path(dir, "table3_power.csv"));
-  t << "fill_pct,power_kW_sim,power_W_per_m_sim,bond_kW,hogg_fuerstenau_kW,torque_balance_rel_error,com_angle_deg\n";
+  t << "fill_pct,power_sim_kW,power_sim_W_per_m,bond_kW,hogg_fuerstenau_kW,torque_balance_rel_error,com_angle_deg\n";
   for (const auto& c : cases) {
     const double hf = hogg_fuerstenau_kW(c, kRepose);
     t << fmt("%g", c.fill_pct) << "," << fmt("%.1f", c.summary.number("power_kW_full_mill")) << "," << fmt("%.0f", c.summary.number("power_W_per_m"))
