@@ -22,7 +22,10 @@ What it reads (the formats are those of millsim's writers; see docs/python.md):
 - every CSV millsim writes (timeseries.csv, flights.csv, ball_C.csv, profile.csv,
   shell_impacts.csv, shell_sensor.csv, shell_sensor_map.csv, theory.csv,
   theory_curve.csv, the study, calibration, convergence, crosscheck, stability
-  and bench tables): ``#`` comment lines are skipped and kept as metadata.
+  and bench tables; their columns are listed in docs/outputs.md): a header line,
+  then rows, a unit in every column name, flags as 1/0. millsim writes no comment
+  lines; the ``#`` lines of files from older millsims are skipped and kept as
+  metadata.
 
 API
 ---
@@ -64,10 +67,11 @@ API
 ``read_csv(path) -> CsvTable``
     A ``dict`` column name -> numpy array, in file order: int64 where every
     field is an integer, float64 where every field is a number (``nan``, ``inf``
-    and empty fields read as NaN), str otherwise (e.g. ``yes``/``no``,
-    ``wall``/``charge``). ``.columns`` (header order), ``.comments`` (the ``#``
-    lines, without the ``#``), ``.path``, ``.rows``. A row whose field
-    count differs from the header's is refused.
+    and empty fields read as NaN, so a flag column with an empty "not judged"
+    field reads as 1.0/0.0/NaN), str otherwise (e.g. ``wall``/``charge``,
+    units). ``.columns`` (header order), ``.comments`` (``#`` lines of older
+    files, without the ``#``; empty for this millsim's), ``.path``, ``.rows``. A
+    row whose field count differs from the header's is refused.
 ``load_run(dir) -> Run``
     A run folder, read lazily: ``.summary``, ``.manifest``, ``.frames`` (list),
     ``.frame_paths``, ``.tables`` (a mapping CSV stem -> CsvTable, e.g.
@@ -662,7 +666,7 @@ def _column_array(values: list[str]) -> np.ndarray:
 
 
 def read_csv(path: PathLike) -> CsvTable:
-    """A CSV millsim wrote: '#' lines are comments (kept in .comments), the first other line the header."""
+    """A CSV millsim wrote: the first line that is not a '#' comment (older files) is the header."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")

@@ -67,6 +67,13 @@ def scene_number(toml_text: str, section: str, key: str) -> float:
         return float(m.group(1))
 
 
+# Columns without a unit: counts, indices, codes, flags (1/0), fractions and text (docs/outputs.md); every
+# other column name ends in its unit.
+UNITLESS_COLUMNS = {"particle", "contacts", "impacts", "impacts_rot", "charge_impacts", "solid_fraction", "first_contact",
+                    "lands_below_axis", "in_window", "cos_alpha", "cos_alpha_rounding"}
+UNIT_SUFFIXES = ("_s", "_m", "_deg", "_J", "_N", "_Nm", "_Ns", "_W", "_kg", "_rel", "_pct", "_N2", "_W_per_deg_m", "_N_per_deg_m")
+
+
 def raw_rows(path: Path) -> tuple[list[str], list[str]]:
     """The comment lines and the other non-empty lines of a CSV, as plain text."""
     lines = path.read_text().splitlines()
@@ -316,6 +323,9 @@ class MillsimRunOutputs(unittest.TestCase):
                 self.assertEqual(t.columns, header)
                 self.assertEqual(list(t), header)
                 self.assertEqual(t.comments, [c[1:].strip() for c in comments])
+                self.assertEqual(comments, [], f"{path.name}: millsim writes no comment lines")
+                for name in header:
+                    self.assertTrue(name in UNITLESS_COLUMNS or name.endswith(UNIT_SUFFIXES), f"{path.name}: {name} names no unit")
                 self.assertEqual(t.rows, len(lines) - 1)
                 for name, col in t.items():
                     self.assertEqual(col.shape, (t.rows,), name)
@@ -351,13 +361,28 @@ class MillsimRunOutputs(unittest.TestCase):
         theta = fl["theta_B_deg"][landing]
         theta = np.where(theta < 90, theta + 360, theta)
         self.assertAlmostEqual(float(np.median(theta)) % 360, s.value("theta_B_median_deg"), delta=0.011)
-        self.assertTrue(np.all(fl["t_detach_s"][window] >= STARTUP_S - 1e-9))
+        self.assertTrue(np.all(fl["t_G_s"][window] >= STARTUP_S - 1e-9))
+        # Flags are 1/0; wrapped angles lie in [0, 360) as written (never 360.00).
+        for flag in ("lands_below_axis", "in_window"):
+            self.assertTrue(set(fl[flag]) <= {0, 1}, flag)
+        for col in ("theta_G_deg", "theta_B_deg"):
+            self.assertTrue(np.all((fl[col] >= 0) & (fl[col] < 360)), col)
+        ball_c = self.out.tables["ball_C"]
+        self.assertTrue(np.all((ball_c["theta_deg"] >= 0) & (ball_c["theta_deg"] < 360)))
+        sensor = self.out.tables["shell_sensor"]
+        self.assertTrue(np.all((sensor["theta_sensor_deg"] >= 0) & (sensor["theta_sensor_deg"] < 360)))
+        # The settings the comment lines used to carry are in summary.json.
         prof = self.out.tables["profile"]
-        self.assertEqual(len(prof.comments), 1)
-        self.assertIn("near-shell band", prof.comments[0])
+        self.assertEqual(prof.comments, [])
         self.assertTrue(np.all((prof["theta_deg"] >= 0) & (prof["theta_deg"] < 360)))
+        self.assertAlmostEqual(s.value("profile_threshold"), 0.5 * float(prof["solid_fraction"].max()), delta=1e-5)
+        for name in ("profile_band_m", "shell_impact_window_s", "shell_impact_smoothing_sigma_deg", "shell_sensor_reach_m",
+                     "shell_sensor_highpass_hz", "shell_sensor_smoothing_sigma_deg"):
+            self.assertGreater(s.value(name), 0, name)
+        self.assertEqual(ts.columns[3], "slice_power_W")
         th = mio.read_csv(self.tmp / "theory" / "theory.csv")
         np.testing.assert_array_equal(th["fill_pct"], [0, 5, 10])
+        self.assertEqual(list(th["cos_alpha_rounding"]), ["exact"] * 3)
 
     def test_csv_refused(self) -> None:
         for name, text, what in [("short.csv", "a,b\n1,2\n3\n", ":3: 1 fields; allowed: 2"),
