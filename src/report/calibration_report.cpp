@@ -163,7 +163,7 @@ void plot_calibration(const std::string& dir, const CalibrationTables& T, const 
         "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside right\n";
     std::ostringstream gp;
     gp << head << "set title 'Calibration: angle of maximum vibration against fill level (" << st.engine << ")'\n"
-       << "set xlabel 'fill level (%)'\nset ylabel 'theta from C in the rotation direction (deg)'\nset offsets 1, 1, 0, 0\n";
+       << "set xlabel 'fill level (%)'\nset ylabel 'θ from C in the rotation direction (°)'\nset offsets 1, 1, 0, 0\n";
     const char* colors[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c"};
     gp << "plot 'calibration.csv' skip 1 using 1:2 with linespoints lw 2 lc rgb 'black' title 'theory (paper, Sect. 2)'";
     for (int k = 0; k < 4; ++k) {
