@@ -133,7 +133,7 @@ void draw_rotation_arrow(Image& im, const ViewLayout& L) {
                return std::abs(r - R) <= half_w && a >= lo && a <= hi;
              });
   const auto [bx, by] = point(a_end, R);
-  const double tx = std::sin(a_end), ty = std::cos(a_end);  // clockwise tangent in picture coordinates
+  const double tx = std::sin(a_end), ty = std::cos(a_end);   // clockwise tangent in picture coordinates
   const double nx = std::cos(a_end), ny = -std::sin(a_end);  // radial, outwards
   const double px[3] = {bx + tx * head_len, bx + nx * 0.5 * head_w, bx - nx * 0.5 * head_w};
   const double py[3] = {by + ty * head_len, by + ny * 0.5 * head_w, by - ny * 0.5 * head_w};

@@ -111,7 +111,7 @@ constexpr const char* kGlyphs[95] = {
 // Beyond ASCII: the symbols of millsim's captions (the paper's angles and their unit), after the 95 above.
 constexpr char32_t kExtraCodePoints[] = {U'\u00B0', U'\u03B1', U'\u03B8', U'\u03C9'};
 constexpr const char* kExtraGlyphs[] = {
-    ".##.. #..#. #..#. .##..",                   // ° degree sign
+    ".##.. #..#. #..#. .##..",                    // ° degree sign
     "..... ..... .##.# #..#. #..#. #..#. .##.#",  // α
     ".###. #...# #...# ##### #...# #...# .###.",  // θ
     "..... ..... #...# #...# #.#.# #.#.# .#.#.",  // ω

@@ -33,7 +33,8 @@ TrueTypeFont::~TrueTypeFont() = default;
 void TrueTypeFont::set_size(int size_px) {
   size_px = std::max(size_px, 4);
   if (face_->size_px == size_px) return;
-  if (FT_Set_Pixel_Sizes(face_->face, 0, FT_UInt(size_px))) throw RunError(path_ + ": FreeType cannot set a size of " + std::to_string(size_px) + " px");
+  if (FT_Set_Pixel_Sizes(face_->face, 0, FT_UInt(size_px)))
+    throw RunError(path_ + ": FreeType cannot set a size of " + std::to_string(size_px) + " px");
   face_->size_px = size_px;
 }
 

@@ -140,14 +140,38 @@ TEST_CASE("run: console numbers at three significant digits, and timeseries.png 
     CHECK(fs::exists(dir + "/timeseries.gp"));
   }
   // Without gnuplot on the PATH the run still succeeds, with a note and no figure.
-  Result q = run_shell("PATH=/nonexistent " + std::string(MILLSIM_BINARY) + " run " MILLSIM_SCENES_DIR
+  Result q = run_shell("PATH=/nonexistent " + std::string(MILLSIM_BINARY) +
+                       " run " MILLSIM_SCENES_DIR
                        "/lab/lab_mill.toml --set run.settle_s=0.1 --set run.duration_s=0.2 --set run.startup_s=0.1 --set run.spinup_s=0.1 "
-                       "--quiet --out " + dir + "/nognuplot");
+                       "--quiet --out " +
+                       dir + "/nognuplot");
   INFO(q.output);
   CHECK(q.status == 0);
   CHECK(q.output.find("timeseries.png skipped: gnuplot not found") != std::string::npos);
   CHECK(fs::exists(dir + "/nognuplot/timeseries.csv"));
   CHECK(!fs::exists(dir + "/nognuplot/timeseries.png"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a Ctrl-C that comes while a run draws its figure is not lost: the sweep stops at its next run (exit 130)" * doctest::test_suite("cli")) {
+  // A gnuplot that, the first time, sends SIGINT to millsim (its grandparent: millsim -> sh -c -> gnuplot),
+  // and fails. Run through std::system, which ignores SIGINT while it waits, the signal would vanish and
+  // the sweep would run to its end with exit 0.
+  const std::string dir = temp_dir("sigint_plot");
+  fs::create_directories(dir + "/bin");
+  {
+    std::ofstream g(dir + "/bin/gnuplot");
+    g << "#!/bin/sh\nif [ ! -e '" << dir << "/sent' ]; then\n  : > '" << dir
+      << "/sent'\n  read -r _ _ _ gp _ < /proc/$PPID/stat\n  kill -INT \"$gp\"\nfi\nexit 1\n";
+  }
+  fs::permissions(dir + "/bin/gnuplot", fs::perms::owner_all);
+  Result r = run_shell("PATH=" + dir + "/bin:$PATH " + std::string(MILLSIM_BINARY) + " convergence " MILLSIM_SCENES_DIR
+                       "/lab/lab_mill.toml --engine bullet --quick --duration 0.3 --set run.settle_s=0.1 --set run.startup_s=0.2 "
+                       "--set run.spinup_s=0.1 --quiet --out " + dir + "/conv");
+  INFO(r.output);
+  CHECK(r.status == 130);
+  CHECK(r.output.find("convergence: interrupted; the run left a checkpoint") != std::string::npos);
+  CHECK(fs::exists(dir + "/sent"));
   fs::remove_all(dir);
 }
 

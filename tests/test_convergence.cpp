@@ -113,7 +113,7 @@ TEST_SUITE("convergence") {
       REQUIRE(v.size() == 10);
       if (v[1] == "reference" && v[6] == "0") ++ref_zero;
       if (v[1] == "dt_s") CHECK(v[7] == "s");
-      if (v[4] == "power_W_per_m") units += v[8] == "W/m" && v[9] == "1";      // relative error
+      if (v[4] == "power_W_per_m") units += v[8] == "W/m" && v[9] == "1";         // relative error
       if (v[4] == "theta_B_median_deg") units += v[8] == "deg" && v[9] == "deg";  // absolute error
     }
     CHECK(rows == int(runs.size() * convergence_metrics().size()));

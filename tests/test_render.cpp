@@ -239,9 +239,9 @@ TEST_SUITE("render") {
     CHECK(t.at(3, 0) == Rgb{0, 0, 0});
     CHECK(t.at(5, 4) == Rgb{9, 9, 9});
     // A 2 x 2 grid: cells as wide and tall as the largest image, row by row, the gap between them.
-    const Image g = tile_grid({Image::filled(3, 2, {1, 1, 1}), Image::filled(4, 5, {2, 2, 2}), Image::filled(2, 2, {3, 3, 3}),
-                               Image::filled(4, 4, {4, 4, 4})},
-                              2, 1, {0, 0, 0});
+    const Image g =
+        tile_grid({Image::filled(3, 2, {1, 1, 1}), Image::filled(4, 5, {2, 2, 2}), Image::filled(2, 2, {3, 3, 3}), Image::filled(4, 4, {4, 4, 4})}, 2,
+                  1, {0, 0, 0});
     CHECK(g.width == 9);
     CHECK(g.height == 11);
     CHECK(g.at(0, 0) == Rgb{1, 1, 1});

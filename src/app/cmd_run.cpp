@@ -102,7 +102,9 @@ int cmd_run(int argc, char** argv) {
     if (!out.checkpoint.empty()) std::cerr << "  continue with: millsim run --resume " << ro.out_dir << std::endl;
     return interrupted_exit_status();
   }
-  if (out.stopped) std::cout << "  stopped at t = " << format_significant(j.number("stopped_at_s"), 4) << " s as asked; continue with: millsim run --resume " << ro.out_dir << "\n";
+  if (out.stopped)
+    std::cout << "  stopped at t = " << format_significant(j.number("stopped_at_s"), 4) << " s as asked; continue with: millsim run --resume "
+              << ro.out_dir << "\n";
   return 0;
 }
 

@@ -27,9 +27,9 @@ void write_flights_csv(const std::string& path, const std::vector<Flight>& fligh
     std::snprintf(buf, sizeof buf,
                   "%d,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.2f,%.5f,%.5f,%.5f,%.4f,%.4f,%.5f,%.5f,%.2f,%.5f,%.5f,%s,%.5f,%.5f,%.4f,%.5g,%d,%d\n",
                   fl.particle, fl.radius_m, fl.t_detach_s, fl.detach_m.y(), fl.detach_m.z(), fl.detach_v_m_s.y(), fl.detach_v_m_s.z(),
-                  wrap_rounded_deg(fl.detach_theta_deg, 2), fl.t_D_s, fl.D_m.y(), fl.D_m.z(), fl.vD_m_s.y(), fl.vD_m_s.z(), fl.B_m.x(), fl.B_m.y(), wrap_rounded_deg(fl.theta_B_deg, 2),
-                  fl.first_contact_m.y(), fl.first_contact_m.z(), fl.first_contact_wall ? "wall" : "charge", fl.flight_time_s, fl.drop_height_m,
-                  fl.impact_speed_m_s, fl.impact_energy_J, fl.lands_below_axis ? 1 : 0, in_window(fl) ? 1 : 0);
+                  wrap_rounded_deg(fl.detach_theta_deg, 2), fl.t_D_s, fl.D_m.y(), fl.D_m.z(), fl.vD_m_s.y(), fl.vD_m_s.z(), fl.B_m.x(), fl.B_m.y(),
+                  wrap_rounded_deg(fl.theta_B_deg, 2), fl.first_contact_m.y(), fl.first_contact_m.z(), fl.first_contact_wall ? "wall" : "charge",
+                  fl.flight_time_s, fl.drop_height_m, fl.impact_speed_m_s, fl.impact_energy_J, fl.lands_below_axis ? 1 : 0, in_window(fl) ? 1 : 0);
     csv << buf;
   }
   csv.commit();

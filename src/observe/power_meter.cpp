@@ -26,14 +26,16 @@ void plot_timeseries(const Scene& scene, const std::string& dir) {
   std::string title = scene.title.empty() ? scene.name : scene.title;
   for (size_t k = title.find('\''); k != std::string::npos; k = title.find('\'', k + 2)) title.insert(k, 1, '\'');  // gnuplot's '' in '...'
   g << gnuplot_png_terminal(1000, 900) << "set output outfile\nset datafile separator ','\nset termoption noenhanced\n"
-    << "set multiplot layout 3,1 title '" << title << ": the simulated slice of " << scene.run.slice_length_m
-    << " m, interval means (" << (t0 < 0 ? "grey: settling; " : "") << "dashed: the statistics window starts)'\n"
-    << "set grid\nset key outside right top vertical\nset lmargin 12\nset rmargin 27\nset xrange [" << t0 << ":" << t1 << "]\n";
+    << "set multiplot layout 3,1 title '" << title << ": the simulated slice of " << scene.run.slice_length_m << " m ("
+    << (t0 < 0 ? "grey: settling; " : "") << "dashed: the statistics window starts)'\n"
+    << "set grid\nset key outside right top vertical\nset lmargin 12\nset rmargin 31\nset xrange [" << t0 << ":" << t1 << "]\n";
   if (t0 < 0) g << "set object 1 rect from " << t0 << ", graph 0 to 0, graph 1 fc rgb '#eeeeee' fs solid noborder behind\n";
   g << "set arrow 1 from " << ts << ", graph 0 to " << ts << ", graph 1 nohead dt 2 lc rgb '#555555'\n"
     << "set format x ''\nset xlabel ''\n"
-    << "set ylabel 'power (W)'\nplot 'timeseries.csv' using 't_s':'slice_power_W' with lines lw 1.5 lc rgb '#1f77b4' title 'drum power'\n"
-    << "set ylabel 'torque (N m)'\nplot 'timeseries.csv' using 't_s':'torque_Nm' with lines lw 1.5 lc rgb '#d62728' title 'on the drum', "
+    << "set ylabel 'power (W)'\nplot 'timeseries.csv' using 't_s':'slice_power_W' with lines lw 1.5 lc rgb '#1f77b4' "
+    << "title 'drum power (interval mean)'\n"
+    << "set ylabel 'torque (N m)'\nplot 'timeseries.csv' using 't_s':'torque_Nm' with lines lw 1.5 lc rgb '#d62728' "
+    << "title 'on the drum (interval mean)', "
     << "'' using 't_s':'gravity_torque_Nm' with lines lw 1 lc rgb '#7f7f7f' title 'gravity on the charge'\n"
     << "set format x '%g'\nset xlabel 't (s; rotation from t = 0)'\n"
     << "set ylabel 'kinetic energy (J)'\nplot 'timeseries.csv' using 't_s':'kinetic_J' with lines lw 1.5 lc rgb '#2ca02c' title 'charge'\n"

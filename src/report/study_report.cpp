@@ -98,9 +98,9 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
     const auto& s = c.summary;
     t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", s.pair("D_median_m", 0)) << "," << fmt("%.4f", s.pair("D_median_m", 1)) << ","
       << fmt("%.4f", s.pair("D_iqr_m", 0)) << "," << fmt("%.4f", s.pair("D_iqr_m", 1)) << "," << fmt("%.4f", s.pair("B_median_m", 0)) << ","
-      << fmt("%.4f", s.pair("B_median_m", 1)) << "," << fmt("%.2f", wrap_rounded_deg(s.number("theta_B_median_deg"), 2)) << "," << fmt("%.2f", s.number("theta_B_iqr_deg"))
-      << "," << fmt("%.2f", wrap_rounded_deg(c.theory.theta_deg, 2)) << "," << fmt("%.4f", c.theory.D.x()) << "," << fmt("%.4f", c.theory.D.y()) << ","
-      << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << "," << landing(s) << ","
+      << fmt("%.4f", s.pair("B_median_m", 1)) << "," << fmt("%.2f", wrap_rounded_deg(s.number("theta_B_median_deg"), 2)) << ","
+      << fmt("%.2f", s.number("theta_B_iqr_deg")) << "," << fmt("%.2f", wrap_rounded_deg(c.theory.theta_deg, 2)) << "," << fmt("%.4f", c.theory.D.x())
+      << "," << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << "," << landing(s) << ","
       << fmt("%.3f", s.number("impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
   }
   t.commit();
@@ -109,8 +109,9 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
 /// Figs. 6-11 (gnuplot, when present). Returns whether any run has landing flights (Figs. 8-11 need them).
 /// Columns by name (table4_dem.csv, ball_C.csv); keys below the plots, off the data; the fill axis from 0.
 bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& cases) {
-  const std::string head = gnuplot_png_terminal() + "set output outfile\nset datafile separator ','\nset grid\nset key below\nset xrange [0:*]\n"
-                                                    "set xlabel 'fill level (%, Eq. 1)'\n";
+  const std::string head = gnuplot_png_terminal() +
+                           "set output outfile\nset datafile separator ','\nset grid\nset key below\nset xrange [0:*]\n"
+                           "set xlabel 'fill level (%, Eq. 1)'\n";
   run_gnuplot(dir, "fig6_ballC_position.png", ball_c_script(cases, "y_m", "z_m", "y", "z", "position (m)", "Ball C: position (Fig. 6)"));
   run_gnuplot(dir, "fig7_ballC_velocity.png", ball_c_script(cases, "vy_m_s", "vz_m_s", "v_y", "v_z", "velocity (m/s)", "Ball C: velocity (Fig. 7)"));
   // Figs. 8-11 need at least one run with landing flights (a run too short for any has none).

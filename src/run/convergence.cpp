@@ -196,11 +196,10 @@ void write_convergence_csvs(const std::string& dir, const std::vector<Convergenc
         if (r.setting.engine != e) continue;
         const bool on = std::find(front.begin(), front.end(), i) != front.end();
         o << e << "," << r.setting.knob << "," << fmt("%.9g", r.setting.value) << "," << setting_unit(e, r.setting.knob) << ","
-          << fmt("%.6g", r.summary.number("dt_s")) << ","
-          << fmt("%.4g", r.wall_s) << "," << fmt("%.0f", r.summary.number("steps")) << "," << fmt("%.3g", r.summary.number("revolutions")) << ","
-          << fmt("%.0f", r.summary.number("power_blocks")) << "," << fmt("%.0f", r.summary.number("flights")) << ","
-          << fmt("%.4g", normalised_error(errors, e, r.setting.knob, r.setting.value)) << "," << (on ? 1 : 0) << ","
-          << (r.summary.flag("failed") ? 1 : 0) << "\n";
+          << fmt("%.6g", r.summary.number("dt_s")) << "," << fmt("%.4g", r.wall_s) << "," << fmt("%.0f", r.summary.number("steps")) << ","
+          << fmt("%.3g", r.summary.number("revolutions")) << "," << fmt("%.0f", r.summary.number("power_blocks")) << ","
+          << fmt("%.0f", r.summary.number("flights")) << "," << fmt("%.4g", normalised_error(errors, e, r.setting.knob, r.setting.value)) << ","
+          << (on ? 1 : 0) << "," << (r.summary.flag("failed") ? 1 : 0) << "\n";
       }
     }
     write_file_atomic(join_path(dir, "runs.csv"), o.str());
