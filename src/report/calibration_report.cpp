@@ -113,8 +113,8 @@ void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) 
   const auto& fit = T.fit;
   {
     AtomicFile t(join_path(dir, "calibration.csv"));
-    t << "fill_pct,theory_theta_deg";
-    for (const auto& n : names) t << "," << n << "_" << reading_unit(n) << "," << n << "_se";
+    t << "fill_pct,theta_B_theory_deg";
+    for (const auto& n : names) t << "," << n << "_" << reading_unit(n) << "," << n << "_se_" << reading_unit(n);
     t << ",flights_landing,shell_impacts,run_dir\n";
     for (const auto* r : base) {
       t << fmt("%g", r->fill_pct) << "," << fmt("%.3f", r->theory_theta_deg);
@@ -144,7 +144,7 @@ void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) 
         const FillEstimate e = estimate_fill(fit.at(n), rd.value, rd.se);
         t << fmt("%g", r->fill_pct) << "," << n << "," << reading_unit(n) << "," << fmt("%.3f", rd.value) << "," << fmt("%.3f", rd.se) << ","
           << fmt("%.2f", e.fill_pct) << "," << fmt("%.2f", e.sd_pct) << "," << fmt("%.2f", e.lo_pct) << "," << fmt("%.2f", e.hi_pct) << ","
-          << (e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct ? "yes" : "no") << "\n";
+          << (e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct ? 1 : 0) << "\n";
       }
     t.commit();
   }
@@ -163,7 +163,7 @@ void plot_calibration(const std::string& dir, const CalibrationTables& T, const 
         "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside right\n";
     std::ostringstream gp;
     gp << head << "set title 'Calibration: angle of maximum vibration against fill level (" << st.engine << ")'\n"
-       << "set xlabel 'fill level (%)'\nset ylabel 'theta from C in the rotation direction (deg)'\nset offsets 1, 1, 0, 0\n";
+       << "set xlabel 'fill level (%)'\nset ylabel 'θ from C in the rotation direction (°)'\nset offsets 1, 1, 0, 0\n";
     const char* colors[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c"};
     gp << "plot 'calibration.csv' skip 1 using 1:2 with linespoints lw 2 lc rgb 'black' title 'theory (paper, Sect. 2)'";
     for (int k = 0; k < 4; ++k) {
