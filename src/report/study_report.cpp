@@ -96,7 +96,8 @@ void write_table3_power(const std::string& dir, const std::vector<StudyCase>& ca
 void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& cases) {
   AtomicFile t(join_path(dir, "table4_dem.csv"));
   t << "fill_pct,D_y_median_m,D_z_median_m,D_y_iqr_m,D_z_iqr_m,B_y_median_m,B_z_median_m,theta_B_median_deg,theta_B_iqr_deg,"
-       "theta_B_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s,theta_B_se_deg\n";
+       "theta_B_theory_deg,D_y_theory_m,D_z_theory_m,B_y_theory_m,B_z_theory_m,flights,impact_speed_median_m_s,theta_B_se_deg,"
+       "D_y_se_m,D_z_se_m,B_y_se_m,B_z_se_m\n";
   for (const auto& c : cases) {
     const auto& s = c.summary;
     t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", s.pair("D_median_m", 0)) << "," << fmt("%.4f", s.pair("D_median_m", 1)) << ","
@@ -104,7 +105,13 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
       << fmt("%.4f", s.pair("B_median_m", 1)) << "," << fmt("%.2f", wrap_rounded_deg(s.number("theta_B_median_deg"), 2)) << ","
       << fmt("%.2f", s.number("theta_B_iqr_deg")) << "," << fmt("%.2f", wrap_rounded_deg(c.theory.theta_deg, 2)) << "," << fmt("%.4f", c.theory.D.x())
       << "," << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << "," << landing(s) << ","
-      << fmt("%.3f", s.number("impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg")) << "\n";
+      << fmt("%.3f", s.number("impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg"));
+    // Standard errors of the medians: D's from its IQR and the landing flights; B's from theta_B's (B lies
+    // on the shell at theta_B: B_y = -R sin theta, B_z = -R cos theta).
+    const double n = double(landing(s)), R = c.scene.mill.radius_m, th = s.number("theta_B_median_deg") * M_PI / 180;
+    const double se_th = s.se("theta_B_median_deg") * M_PI / 180;
+    t << "," << fmt("%.4f", median_se(s.pair("D_iqr_m", 0), n)) << "," << fmt("%.4f", median_se(s.pair("D_iqr_m", 1), n)) << ","
+      << fmt("%.4f", R * std::abs(std::cos(th)) * se_th) << "," << fmt("%.4f", R * std::abs(std::sin(th)) * se_th) << "\n";
   }
   t.commit();
 }
@@ -113,7 +120,7 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
 /// Columns by name (table4_dem.csv, ball_C.csv); keys below the plots, off the data; the fill axis from 0.
 bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& cases) {
   const std::string head = gnuplot_png_terminal() +
-                           "set output outfile\nset datafile separator ','\nset grid\nset key below\nset xrange [0:*]\n"
+                           "set output outfile\nset datafile separator ','\nset grid\nset key below\nset xrange [-0.6:*]\n"
                            "set xlabel 'fill level (%, Eq. 1)'\n";
   run_gnuplot(dir, "fig6_ballC_position.png", ball_c_script(cases, "y_m", "z_m", "y", "z", "position (m)", "Ball C: position (Fig. 6)"));
   run_gnuplot(dir, "fig7_ballC_velocity.png", ball_c_script(cases, "vy_m_s", "vz_m_s", "v_y", "v_z", "velocity (m/s)", "Ball C: velocity (Fig. 7)"));
@@ -125,36 +132,46 @@ bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& c
     return std::string("'fill_pct':'") + median + "':(column('" + median + "')-column('" + iqr + "')/2):(column('" + median + "')+column('" + iqr +
            "')/2)";
   };
+  // A standard-error bar, drawn 0.25 % to the right of the IQR bar so that both show: the sampling error of
+  // the median, from which a reader judges a trend (the IQR is the spread of single flights).
+  const auto se_bars = [](const char* median, const char* se, const char* title) {
+    return std::string(", '' using (column('fill_pct')+0.25):'") + median + "':'" + se + "' with yerrorbars lw 2 pt 1 lc rgb 'black' title '" + title + "'";
+  };
   if (have_landings) {
     run_gnuplot(dir, "fig8_theta_sim.png",
                 head +
-                    "set title 'Simulation: angular position θ_B of the maximum-vibration point (median, IQR bars)'\n"
+                    "set title 'Simulation: angular position θ_B of the maximum-vibration point (median; IQR and standard-error bars)'\n"
                     "set ylabel 'θ_B (°, from C in the rotation direction)'\nset offsets 0,1,1,1\n"
                     "plot 'table4_dem.csv' using " +
-                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg") + " with yerrorlines lw 2 pt 7 title 'simulation'\n");
+                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg") + " with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'" +
+                    se_bars("theta_B_median_deg", "theta_B_se_deg", "standard error of the median") + "\n");
     run_gnuplot(dir, "fig9_D_compare.png",
                 head +
                     "set title 'Collision point D: theory and simulation (Fig. 9)'\nset ylabel 'coordinate (m)'\n"
                     "set offsets 0,1,0.1,0.1\nplot 'table4_dem.csv' using 'fill_pct':'D_y_theory_m' with linespoints lw 2 pt 6 title 'D_y theory', "
                     "'' using " +
                     iqr_bars("D_y_median_m", "D_y_iqr_m") +
-                    " with yerrorlines lw 2 pt 7 title 'D_y simulation (median, IQR)', "
-                    "'' using 'fill_pct':'D_z_theory_m' with linespoints lw 2 pt 4 title 'D_z theory', '' using " +
-                    iqr_bars("D_z_median_m", "D_z_iqr_m") + " with yerrorlines lw 2 pt 5 title 'D_z simulation (median, IQR)'\n");
+                    " with yerrorlines lw 2 pt 7 title 'D_y simulation (median, IQR)'" + se_bars("D_y_median_m", "D_y_se_m", "D_y standard error") +
+                    ", '' using 'fill_pct':'D_z_theory_m' with linespoints lw 2 pt 4 title 'D_z theory', '' using " +
+                    iqr_bars("D_z_median_m", "D_z_iqr_m") + " with yerrorlines lw 2 pt 5 title 'D_z simulation (median, IQR)'" +
+                    se_bars("D_z_median_m", "D_z_se_m", "D_z standard error") + "\n");
     run_gnuplot(dir, "fig10_B_compare.png",
                 head +
                     "set title 'Maximum-vibration point B: theory and simulation (Fig. 10)'\nset ylabel 'coordinate (m)'\n"
                     "set offsets 0,1,0.1,0.1\nplot 'table4_dem.csv' using 'fill_pct':'B_y_theory_m' with linespoints lw 2 pt 6 title 'B_y theory', "
-                    "'' using 'fill_pct':'B_y_median_m' with linespoints lw 2 pt 7 title 'B_y simulation (median)', "
-                    "'' using 'fill_pct':'B_z_theory_m' with linespoints lw 2 pt 4 title 'B_z theory', "
-                    "'' using 'fill_pct':'B_z_median_m' with linespoints lw 2 pt 5 title 'B_z simulation (median)'\n");
+                    "'' using 'fill_pct':'B_y_median_m' with linespoints lw 2 pt 7 title 'B_y simulation (median)'" +
+                    se_bars("B_y_median_m", "B_y_se_m", "B_y standard error") +
+                    ", '' using 'fill_pct':'B_z_theory_m' with linespoints lw 2 pt 4 title 'B_z theory', "
+                    "'' using 'fill_pct':'B_z_median_m' with linespoints lw 2 pt 5 title 'B_z simulation (median)'" +
+                    se_bars("B_z_median_m", "B_z_se_m", "B_z standard error") + "\n");
     run_gnuplot(dir, "fig11_theta_compare.png",
                 head +
                     "set title 'θ_B of the maximum-vibration point B: theory and simulation (Fig. 11)'\n"
                     "set ylabel 'θ_B (°, from C in the rotation direction)'\nset offsets 0,1,1,1\n"
                     "plot 'table4_dem.csv' using 'fill_pct':'theta_B_theory_deg' with linespoints lw 2 pt 6 title 'theory (exact cos α)', "
                     "'' using " +
-                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg") + " with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'\n");
+                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg") + " with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'" +
+                    se_bars("theta_B_median_deg", "theta_B_se_deg", "standard error of the median") + "\n");
   } else {
     std::cerr << "millsim study: Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?)\n";
   }
