@@ -257,8 +257,9 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
       const double t_slope = line_slope(x, theory);
       verdicts.push_back("Simulation: theta_B against fill, weighted linear fit: " + fmt("%.2f", slope) + " +- " + fmt("%.2f", slope_se) +
                          " deg per % fill (theory " + fmt("%.2f", t_slope) + "); " +
-                         (slope + 2 * slope_se < 0 ? "a fall resolved beyond 2 standard errors"
-                                                   : "not resolved from sampling noise at 2 standard errors (longer runs would tell)") +
+                         (slope + 2 * slope_se < 0   ? "a fall resolved beyond 2 standard errors"
+                          : slope - 2 * slope_se > 0 ? "a rise resolved beyond 2 standard errors: the paper's fall does NOT hold"
+                                                     : "not resolved from sampling noise at 2 standard errors (longer runs would tell)") +
                          ".");
     }
   }
