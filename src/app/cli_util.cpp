@@ -1,6 +1,8 @@
 #include "app/cli_util.h"
 
 #include <cmath>
+#include <thread>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -147,6 +149,12 @@ std::vector<std::string> sets_with_shared_bed(const cxxopts::ParseResult& r, con
   if (bed.made && !quiet(r)) std::cerr << "  settled a shared bed in " << format_number("%.3g", bed.wall_s) << " s: " << bed.path << std::endl;
   sets.push_back("run.bed=" + bed.path);
   return sets;
+}
+
+int jobs_arg(const cxxopts::ParseResult& r) {
+  const int jobs = r["jobs"].as<int>();
+  if (jobs < 0) throw InputError("--jobs: must be >= 0");
+  return jobs == 0 ? int(std::max(1u, std::thread::hardware_concurrency())) : jobs;
 }
 
 }  // namespace millsim::app

@@ -49,6 +49,9 @@ void add_quiet_option(cxxopts::Options& opts);
 /// --quiet was given.
 bool quiet(const cxxopts::ParseResult& r);
 
+/// --jobs: runs in parallel, 0 = one per core; InputError when negative.
+int jobs_arg(const cxxopts::ParseResult& r);
+
 /// --own-beds: every run settles its own charge. By default the runs of a command that share a mill,
 /// charge, contact laws and settling start from one settled bed (run/shared_bed.h) kept in DIR/beds.
 void add_bed_option(cxxopts::Options& opts);

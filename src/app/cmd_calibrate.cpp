@@ -85,9 +85,7 @@ int cmd_calibrate(int argc, char** argv) {
   if (fills.size() < 2) throw InputError("--fill: at least two fill levels are needed for a calibration line");
   const double coal_r = r["coal-radius"].as<double>();
   if (!(coal_r >= 0)) throw InputError("--coal-radius: must be >= 0 m");
-  int jobs = r["jobs"].as<int>();
-  if (jobs < 0) throw InputError("--jobs: must be >= 0");
-  if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = jobs_arg(r);
   const std::vector<std::string> user = set_args(r);
 
   // The scene as written (without the sweep's overrides): whether it has coal, and the coal's radius.

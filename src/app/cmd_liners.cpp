@@ -45,9 +45,7 @@ int cmd_liners(int argc, char** argv) {
   const std::string engine = engine_kind_name(parse_engine(r["engine"].as<std::string>()));
   const double duration = r["duration"].as<double>();
   if (!(duration > 0)) throw InputError("millsim liners: --duration: must be > 0 s");
-  int jobs = r["jobs"].as<int>();
-  if (jobs < 0) throw InputError("millsim liners: --jobs: must be >= 0");
-  if (jobs == 0) jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = jobs_arg(r);
   const std::vector<std::string> user = set_args(r);
 
   // Every liner's scene, loaded and validated before anything runs.

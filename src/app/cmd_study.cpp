@@ -124,10 +124,7 @@ int cmd_study(int argc, char** argv) {
   else
     for (int f : {0, 5, 10, 15}) scene_paths.push_back(scenes_dir() + "/paper/fill" + std::to_string(f) + ".toml");
   const std::vector<std::string> user_sets = set_args(r);
-  int jobs = r["jobs"].as<int>();
-  if (jobs < 0) throw InputError("--jobs: must be >= 0");
-  if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
-  jobs = std::min<int>(jobs, int(scene_paths.size()));
+  const int jobs = std::min<int>(jobs_arg(r), int(scene_paths.size()));
 
   // Load and validate every scene with its overrides before anything is written.
   struct Job {

@@ -114,15 +114,8 @@ std::vector<PaperClaim> paper_claims(const std::vector<StudyCase>& cases) {
 
   // The trend: the weighted slope of theta_B against fill with its standard error.
   {
-    std::vector<double> x, y, se, th;
-    for (const auto& c : cases) {
-      x.push_back(c.fill_pct);
-      y.push_back(c.summary.number("theta_B_median_deg"));
-      se.push_back(c.summary.se("theta_B_median_deg"));
-      th.push_back(c.theory.theta_deg);
-    }
-    const LinearFit fit = weighted_line_fit(x, y, se);
-    PaperClaim t{"theta of B falls as the fill level rises", "all", NAN, NAN, cases.size() >= 2 ? line_slope(x, th) : NAN, "deg per % fill", kOpen,
+    const LinearFit fit = theta_b_fit(cases);
+    PaperClaim t{"theta of B falls as the fill level rises", "all", NAN, NAN, theory_theta_slope(cases), "deg per % fill", kOpen,
                  "weighted least-squares slope, SE from the points' errors"};
     if (cases.size() < 2 || !fit.ok) {
       t.note = "needs two fill levels or more";

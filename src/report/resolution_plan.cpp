@@ -13,13 +13,7 @@ std::string fmt(const char* f, double v) { return format_number(f, v, "nan"); }
 
 ResolutionPlan plan_resolution(const std::vector<StudyCase>& cases) {
   ResolutionPlan p;
-  std::vector<double> x, y, se;
-  for (const auto& c : cases) {
-    x.push_back(c.fill_pct);
-    y.push_back(c.summary.number("theta_B_median_deg"));
-    se.push_back(c.summary.se("theta_B_median_deg"));
-  }
-  const LinearFit fit = weighted_line_fit(x, y, se);
+  const LinearFit fit = theta_b_fit(cases);
   if (cases.size() < 2 || !fit.ok) return p;
   p.ok = true;
   p.slope = fit.b;

@@ -244,17 +244,10 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
     // The trend with its sampling error: weighted least-squares slope of theta_B against fill (weights
     // 1/se^2), beside the theory's slope over the same fills. The slope's error is the one the points'
     // own standard errors give (not scaled up by the scatter about the line).
-    std::vector<double> x, y, se, theory;
-    for (const auto& c : cases) {
-      x.push_back(c.fill_pct);
-      y.push_back(c.summary.number("theta_B_median_deg"));
-      se.push_back(c.summary.se("theta_B_median_deg"));
-      theory.push_back(c.theory.theta_deg);
-    }
-    const LinearFit fit = weighted_line_fit(x, y, se);
+    const LinearFit fit = theta_b_fit(cases);
     if (cases.size() >= 2 && fit.ok) {
       const double slope = fit.b, slope_se = fit.slope_se_unscaled();
-      const double t_slope = line_slope(x, theory);
+      const double t_slope = theory_theta_slope(cases);
       verdicts.push_back("Simulation: theta_B against fill, weighted linear fit: " + fmt("%.2f", slope) + " +- " + fmt("%.2f", slope_se) +
                          " deg per % fill (theory " + fmt("%.2f", t_slope) + "); " +
                          (slope + 2 * slope_se < 0   ? "a fall resolved beyond 2 standard errors"
@@ -333,6 +326,23 @@ std::optional<Flight> read_first_flight(const std::string& path, int ball, doubl
   for (const FlightRow& r : read_flights_csv(path))
     if (r.flight.particle == ball && r.flight.t_detach_s >= t_from) return r.flight;
   return std::nullopt;
+}
+
+LinearFit theta_b_fit(const std::vector<StudyCase>& cases) {
+  std::vector<double> x, y, se;
+  for (const auto& c : cases) {
+    x.push_back(c.fill_pct);
+    y.push_back(c.summary.number("theta_B_median_deg"));
+    se.push_back(c.summary.se("theta_B_median_deg"));
+  }
+  return weighted_line_fit(x, y, se);
+}
+
+double theory_theta_slope(const std::vector<StudyCase>& cases) {
+  if (cases.size() < 2) return NAN;
+  std::vector<double> x, th;
+  for (const auto& c : cases) x.push_back(c.fill_pct), th.push_back(c.theory.theta_deg);
+  return line_slope(x, th);
 }
 
 std::vector<std::string> write_study_report(const std::string& dir, std::vector<StudyCase>& cases, const StudySettings& st) {

@@ -9,6 +9,7 @@
 #include "observe/measurements.h"
 #include "scene/scene.h"
 #include "theory/theory.h"
+#include "util/stats.h"
 
 namespace millsim {
 
@@ -41,5 +42,10 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
 /// Reads ball C's first flight whose detachment lies at or after `t_from` from a flights.csv (none when
 /// the file is absent or holds no such flight; a malformed file is an InputError). `ball` is ball C's index.
 std::optional<Flight> read_first_flight(const std::string& flights_csv, int ball, double t_from);
+
+/// The weighted least-squares line of the median theta_B against the fill level (weights 1 / se^2), and
+/// the theory's slope over the same fills (deg per %; NaN for fewer than two cases).
+LinearFit theta_b_fit(const std::vector<StudyCase>& cases);
+double theory_theta_slope(const std::vector<StudyCase>& cases);
 
 }  // namespace millsim
