@@ -481,6 +481,65 @@ TEST_SUITE("dem") {
     }
   }
 
+  TEST_CASE("neighbour list: renumbered particles keep their pairs' owners, and the entry map follows them") {
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Eigen::Vector3d> x;
+    std::vector<double> r;
+    for (int i = 0; i < 1200; ++i) {
+      x.emplace_back(0.2 * u(rng) - 0.1, 0.5 * u(rng) - 0.25, 0.5 * u(rng) - 0.25);
+      r.push_back(i % 4 == 0 ? 0.02 : 0.012);  // equal radii within each size: owners by key
+    }
+    const Eigen::Vector3d lo(-0.1, -0.25, -0.25), hi(0.1, 0.25, 0.25);
+    std::vector<std::int32_t> key(x.size());
+    for (size_t i = 0; i < x.size(); ++i) key[i] = std::int32_t(i);
+    NeighborList nl(r, 0.004, lo, hi);
+    nl.build(x, key, nullptr, 2);
+    // Pairs by key: (owner key, partner key).
+    auto pairs_of = [](const NeighborList& l, const std::vector<std::int32_t>& k) {
+      std::vector<std::pair<int, int>> p;
+      for (int i = 0; i < int(k.size()); ++i)
+        for (int e = l.row_begin(i); e < l.row_end(i); ++e) p.push_back({k[size_t(i)], k[size_t(l.partner(e))]});
+      return p;
+    };
+    const auto before = pairs_of(nl, key);
+    // Renumber in cell order, move a little, build again.
+    const std::vector<std::int32_t> order = nl.cell_order(x);
+    CHECK(order != key);
+    std::vector<Eigen::Vector3d> y(x.size());
+    std::vector<std::int32_t> key2(x.size());
+    std::vector<double> r2(x.size());
+    for (size_t i = 0; i < x.size(); ++i) {
+      y[i] = x[size_t(order[i])] + Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.0005;
+      key2[i] = key[size_t(order[i])];
+      r2[i] = r[size_t(order[i])];
+    }
+    nl.renumber(order);
+    nl.build(y, key2, &order, 1);
+    // Rows are sorted by key, and a mapped entry is the same pair (same owner, same partner) as before.
+    int mapped = 0;
+    for (int i = 0; i < int(y.size()); ++i)
+      for (int e = nl.row_begin(i); e < nl.row_end(i); ++e) {
+        if (e + 1 < nl.row_end(i)) CHECK(key2[size_t(nl.partner(e))] < key2[size_t(nl.partner(e + 1))]);
+        const int j = nl.partner(e);
+        CHECK((r2[size_t(j)] < r2[size_t(i)] || (r2[size_t(j)] == r2[size_t(i)] && key2[size_t(j)] > key2[size_t(i)])));
+        const int p = nl.previous_entry()[size_t(e)];
+        if (p < 0) continue;
+        ++mapped;
+        CHECK(before[size_t(p)] == std::make_pair(int(key2[size_t(i)]), int(key2[size_t(j)])));
+      }
+    CHECK(mapped > 0.9 * before.size());
+    // The same pairs as a fresh list of the moved particles in the charge's numbering finds.
+    std::vector<Eigen::Vector3d> y_by_key(x.size());
+    for (size_t i = 0; i < x.size(); ++i) y_by_key[size_t(key2[i])] = y[i];
+    NeighborList fresh(r, 0.004, lo, hi);
+    fresh.build(y_by_key, key, nullptr, 1);
+    auto a = pairs_of(nl, key2), b = pairs_of(fresh, key);
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    CHECK(a == b);
+  }
+
   TEST_CASE("refusal: engine.dt_s above the stable limit is an InputError naming engine.dt_s and the allowed value") {
     Scene s = lab_short();
     const Charge c = build_charge(s);

@@ -5,10 +5,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <random>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -109,12 +111,25 @@ Scene case_scene(const BenchCase& c, const std::string& engine, double settle_s,
   return load_scene(resolve_scene_path(c.scene), sets);
 }
 
+/// The charge with its balls, and its coal, each in a random order (seeded): the index order a long run's
+/// charge reaches as it mixes. The builder's order is a lattice's, in space order, which flatters an engine
+/// whose memory follows the index.
+Charge mixed_order(const Charge& c, std::uint64_t seed) {
+  Charge m = c;
+  std::mt19937_64 rng(seed);
+  auto first_coal = std::find_if(m.particles.begin(), m.particles.end(), [](const Particle& p) { return p.species != Species::Ball; });
+  std::shuffle(m.particles.begin(), first_coal, rng);
+  std::shuffle(first_coal, m.particles.end(), rng);
+  return m;
+}
+
 /// Runs one case in this process (through the runner, no files) and prints its result as one JSON line.
-int run_child(const BenchCase& c, const std::string& engine, double settle_s, double measure_s, const std::vector<std::string>& extra) {
+int run_child(const BenchCase& c, const std::string& engine, double settle_s, double measure_s, const std::vector<std::string>& extra, bool mixed) {
   const Scene scene = case_scene(c, engine, settle_s, measure_s, extra);
   StretchTimer timer(0.3);  // settled, spun up, 0.1 s at full speed
   RunOptions ro;
   ro.extra_observers = {&timer};
+  if (mixed) ro.engine_factory = [](const Scene& s, const Charge& ch) { return make_engine(s, mixed_order(ch, s.run.seed)); };
   const RunOutcome out = run_scene(scene, ro);
   if (out.failed) throw RunError("bench case " + std::string(c.name) + ": " + out.failure);
   const Measurements& s = out.summary;
@@ -225,7 +240,8 @@ int cmd_bench(int argc, char** argv) {
       "dem-threads", "DEM variants, comma-separated: auto (all threads, adaptive policy: the default), or N (N threads, fixed)",
       cxxopts::value<std::string>()->default_value("auto"))("liggghts",
                                                             "also run every case through LIGGGHTS on 1 and 2 MPI ranks (needs liggghts, mpirun)")(
-      "busy", "run every row with a competing process keeping one core busy")("settle", "settling time before timing, s",
+      "busy", "run every row with a competing process keeping one core busy")(
+      "mixed", "start every row from its charge in a random index order (as a long run's charge becomes), not the builder's lattice order")("settle", "settling time before timing, s",
                                                                               cxxopts::value<double>()->default_value("0.5"))(
       "measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))(
       "child", "internal: run one case and print JSON", cxxopts::value<std::string>()->default_value(""));
@@ -250,7 +266,7 @@ int cmd_bench(int argc, char** argv) {
         std::cout << run_liggghts_case(c.name, case_scene(c, "dem", settle, measure, extra), std::stoi(rest.substr(9))).dump() << std::endl;
         return 0;
       }
-      return run_child(c, rest, settle, measure, extra);
+      return run_child(c, rest, settle, measure, extra, r.count("mixed") > 0);
     }
     throw InputError("--child: unknown case " + child);
   }
@@ -281,7 +297,7 @@ int cmd_bench(int argc, char** argv) {
       throw InputError("--dem-threads: '" + v + "' is not allowed; allowed: auto, or a thread count from 1 to 256");
     dem_variants.push_back({v, "engine.dem.threads=" + v, "engine.dem.thread_policy=\"fixed\""});
   }
-  const bool with_liggghts = r.count("liggghts") > 0, busy = r.count("busy") > 0;
+  const bool with_liggghts = r.count("liggghts") > 0, busy = r.count("busy") > 0, mixed = r.count("mixed") > 0;
   if (with_liggghts && !liggghts_available()) throw InputError("--liggghts: liggghts or mpirun is not on the PATH (Debian: liggghts, openmpi-bin)");
 
   std::vector<BenchRow> plan;
@@ -336,7 +352,7 @@ int cmd_bench(int argc, char** argv) {
   for (const auto& row : plan) {
     std::string cmd = "'" + std::string(exe) + "' bench --child " + row.case_name + ":" + row.engine +
                       (row.engine == "liggghts" ? ":" + row.variant : "") + " --settle " + std::to_string(settle) + " --measure " +
-                      std::to_string(measure);
+                      std::to_string(measure) + (mixed ? " --mixed" : "");
     for (const auto& x : row.sets) cmd += " --set '" + x + "'";
     for (const auto& x : extra) cmd += " --set '" + x + "'";
     const std::string label =
@@ -354,7 +370,7 @@ int cmd_bench(int argc, char** argv) {
     }
     if (st != 0 || out.find('{') == std::string::npos) throw RunError("bench " + label + " failed: " + out);
     nlohmann::json j = nlohmann::json::parse(out.substr(out.rfind('{')));
-    j["load"] = busy ? "1 core busy" : "idle";
+    j["load"] = std::string(busy ? "1 core busy" : "idle") + (mixed ? ", mixed order" : "");
     if (!j.contains("thread_policy")) j["thread_policy"] = "-";
     rows.push_back(j);
     if (!quiet(r)) std::cerr << " " << rows.back()["wall_s_per_sim_s"].get<double>() << " wall s per simulated s" << std::endl;

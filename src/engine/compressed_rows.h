@@ -48,21 +48,24 @@ void build_rows(int n, int threads, RowScratch& scratch, std::vector<std::int32_
   }
 }
 
-/// For each entry of the new rows, the index of the same entry in the old rows, or -1 (a merge of the
-/// sorted old and new row of each particle). All -1 when the particle count changed.
-inline void map_previous_entries(const std::vector<std::int32_t>& old_start, const std::vector<std::int32_t>& old_entries,
-                                 const std::vector<std::int32_t>& start, const std::vector<std::int32_t>& entries, int threads,
-                                 std::vector<std::int32_t>& previous) {
-  previous.assign(entries.size(), -1);
+/// For each entry of the new rows, the index of the same entry in the old rows, or -1: a merge of the old
+/// and the new row of each particle by key (old_keys, keys: one per entry, ascending within a row).
+/// prev_row[i] is the old row of the particle whose new row is i (the particles were renumbered between
+/// the builds); nullptr: the same row. All -1 when the particle count changed.
+inline void map_previous_entries(const std::vector<std::int32_t>& old_start, const std::vector<std::int32_t>& old_keys,
+                                 const std::vector<std::int32_t>& start, const std::vector<std::int32_t>& keys,
+                                 const std::vector<std::int32_t>* prev_row, int threads, std::vector<std::int32_t>& previous) {
+  previous.assign(keys.size(), -1);
   if (old_start.size() != start.size()) return;
   const int n = int(start.size()) - 1;
 #pragma omp parallel for num_threads(threads) schedule(static, 64) if (threads > 1)
   for (int i = 0; i < n; ++i) {
-    std::int32_t a = old_start[i];
-    const std::int32_t a_end = old_start[i + 1];
+    const int p = prev_row ? (*prev_row)[i] : i;
+    std::int32_t a = old_start[p];
+    const std::int32_t a_end = old_start[p + 1];
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
-      while (a < a_end && old_entries[a] < entries[k]) ++a;
-      if (a < a_end && old_entries[a] == entries[k]) previous[k] = a;
+      while (a < a_end && old_keys[a] < keys[k]) ++a;
+      if (a < a_end && old_keys[a] == keys[k]) previous[k] = a;
     }
   }
 }

@@ -105,14 +105,15 @@ bool DemWalls::touch(int w, const Eigen::Vector3d& x, double r, WallHit& hit) co
   return true;
 }
 
-void WallList::build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius, double skin, int threads) {
+void WallList::build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius, double skin,
+                     const std::vector<std::int32_t>* prev_row, int threads) {
   const int n = int(x.size());
   std::swap(row_start_, old_row_start_);
   std::swap(wall_, old_wall_);
   // Rows into per-thread buffers (near() lists walls in ascending order), as in NeighborList::build.
   build_rows(n, threads, scratch_, row_start_, wall_,
              [&](int i, std::vector<std::int32_t>& buf) { walls.near(x[i], radius[i] + skin, [&](int w) { buf.push_back(w); }); });
-  map_previous_entries(old_row_start_, old_wall_, row_start_, wall_, threads, previous_);
+  map_previous_entries(old_row_start_, old_wall_, row_start_, wall_, prev_row, threads, previous_);
 }
 
 }  // namespace millsim

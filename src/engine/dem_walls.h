@@ -61,8 +61,10 @@ class DemWalls {
 /// Per-particle rows of the walls within r_i + skin at the last build (compressed rows, like NeighborList).
 class WallList {
  public:
-  /// Rebuilds the rows for centres x and radii r (m) with the walls at their current angle.
-  void build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius_m, double skin_m, int threads);
+  /// Rebuilds the rows for centres x and radii r (m) with the walls at their current angle. prev_row[i]:
+  /// the index particle i had at the previous build (nullptr: the same), for previous_entry().
+  void build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius_m, double skin_m,
+             const std::vector<std::int32_t>* prev_row, int threads);
   std::size_t size() const { return wall_.size(); }
   std::int32_t row_begin(int i) const { return row_start_[i]; }
   std::int32_t row_end(int i) const { return row_start_[i + 1]; }

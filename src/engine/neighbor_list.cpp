@@ -38,7 +38,7 @@ int NeighborList::cell_of(const Eigen::Vector3d& x) const {
 }
 
 template <class Visit>
-void NeighborList::scan(int i, const std::vector<Eigen::Vector3d>& x, Visit&& visit) const {
+void NeighborList::scan(int i, const std::vector<Eigen::Vector3d>& x, const std::int32_t* key, Visit&& visit) const {
   const int c = particle_cell_[i];
   const int cx = c % nx_, cy = (c / nx_) % ny_, cz = c / (nx_ * ny_);
   const int R = range_[i];
@@ -51,14 +51,43 @@ void NeighborList::scan(int i, const std::vector<Eigen::Vector3d>& x, Visit&& vi
       for (int m = c0; m < c1; ++m) {
         const int j = cell_particle_[m];
         const double rj = radius_[j];
-        if (!(rj < ri || (rj == ri && j > i))) continue;
+        if (!(rj < ri || (rj == ri && key[j] > key[i]))) continue;
         const double cut = ri + rj + skin_;
         if ((x[j] - xi).squaredNorm() < cut * cut) visit(j);
       }
     }
 }
 
+void NeighborList::renumber(const std::vector<std::int32_t>& order) {
+  std::vector<double> r(order.size());
+  std::vector<std::int16_t> range(order.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    r[i] = radius_[size_t(order[i])];
+    range[i] = range_[size_t(order[i])];
+  }
+  radius_.swap(r);
+  range_.swap(range);
+}
+
+std::vector<std::int32_t> NeighborList::cell_order(const std::vector<Eigen::Vector3d>& x) const {
+  const int n = int(x.size());
+  std::vector<std::int32_t> cell(n), start(cell_start_.size(), 0), order(n);
+  for (int i = 0; i < n; ++i) ++start[(cell[i] = cell_of(x[i])) + 1];
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  for (int i = 0; i < n; ++i) order[start[cell[i]]++] = i;
+  return order;
+}
+
 void NeighborList::build(const std::vector<Eigen::Vector3d>& x, int threads) {
+  if (identity_.size() != x.size()) {
+    identity_.resize(x.size());
+    for (size_t i = 0; i < x.size(); ++i) identity_[i] = std::int32_t(i);
+  }
+  build(x, identity_, nullptr, threads);
+}
+
+void NeighborList::build(const std::vector<Eigen::Vector3d>& x, const std::vector<std::int32_t>& key, const std::vector<std::int32_t>* prev_row,
+                         int threads) {
   const int n = int(x.size());
   // Cells: a counting sort of the particles by cell (ascending index within a cell).
   particle_cell_.resize(n);
@@ -73,17 +102,21 @@ void NeighborList::build(const std::vector<Eigen::Vector3d>& x, int threads) {
     for (int i = 0; i < n; ++i) cell_particle_[fill[particle_cell_[i]]++] = i;
   }
 
-  // Rows in one pass: each thread collects its rows (sorted by partner) in its own buffer; after a prefix
+  // Rows in one pass: each thread collects its rows (sorted by key) in its own buffer; after a prefix
   // sum the same static schedule copies them into place, so the list does not depend on the thread count.
   std::swap(row_start_, old_row_start_);
-  std::swap(partner_, old_partner_);
+  std::swap(partner_key_, old_partner_key_);
+  const std::int32_t* k = key.data();
   build_rows(n, threads, scratch_, row_start_, partner_, [&](int i, std::vector<std::int32_t>& buf) {
     const std::int32_t begin = std::int32_t(buf.size());
-    scan(i, x, [&](int j) { buf.push_back(j); });
-    std::sort(buf.begin() + begin, buf.end());
+    scan(i, x, k, [&](int j) { buf.push_back(j); });
+    std::sort(buf.begin() + begin, buf.end(), [k](std::int32_t a, std::int32_t b) { return k[a] < k[b]; });
   });
+  partner_key_.resize(partner_.size());
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (std::int32_t e = 0; e < std::int32_t(partner_.size()); ++e) partner_key_[e] = k[partner_[e]];
   // Entry map to the previous build.
-  map_previous_entries(old_row_start_, old_partner_, row_start_, partner_, threads, previous_);
+  map_previous_entries(old_row_start_, old_partner_key_, row_start_, partner_key_, prev_row, threads, previous_);
 
   // Incidence rows: the entries in which each particle is the partner, in ascending entry order.
   incident_start_.assign(n + 1, 0);

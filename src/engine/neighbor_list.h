@@ -19,10 +19,20 @@ class NeighborList {
   NeighborList(const std::vector<double>& radius_m, double skin_m, const Eigen::Vector3d& lo_m, const Eigen::Vector3d& hi_m);
 
   /// Rebuilds the list for the centres x (m) with up to `threads` OpenMP threads. The row of particle i
-  /// holds its partners j with r_j < r_i, or r_j == r_i and j > i (the larger particle owns a pair, so a
-  /// small particle searches only the cells within 2 r_i + skin), sorted by j. The result does not
-  /// depend on the thread count.
+  /// holds its partners j with r_j < r_i, or r_j == r_i and key[j] > key[i] (the larger particle owns a
+  /// pair, so a small particle searches only the cells within 2 r_i + skin), sorted by key. Keys are
+  /// distinct per particle and follow a particle when the particles are renumbered (the DEM engine gives
+  /// each particle's charge index), so a pair keeps its owner and its row order whatever the numbering.
+  /// prev_row[i]: the index particle i had at the previous build (nullptr: the same), for previous_entry().
+  /// The result does not depend on the thread count.
+  void build(const std::vector<Eigen::Vector3d>& x, const std::vector<std::int32_t>& key, const std::vector<std::int32_t>* prev_row, int threads);
+  /// The same with key[i] = i and no renumbering.
   void build(const std::vector<Eigen::Vector3d>& x, int threads);
+  /// The particles were renumbered: new particle i is old particle order[i].
+  void renumber(const std::vector<std::int32_t>& order);
+  /// The particles in cell order (cells in z, then y, then x; ascending index within a cell): a
+  /// renumbering that puts neighbours in space next to each other in memory.
+  std::vector<std::int32_t> cell_order(const std::vector<Eigen::Vector3d>& x) const;
 
   /// Number of listed pairs.
   std::size_t size() const { return partner_.size(); }
@@ -48,7 +58,7 @@ class NeighborList {
  private:
   int cell_of(const Eigen::Vector3d& x) const;
   template <class Visit>
-  void scan(int i, const std::vector<Eigen::Vector3d>& x, Visit&& visit) const;
+  void scan(int i, const std::vector<Eigen::Vector3d>& x, const std::int32_t* key, Visit&& visit) const;
 
   std::vector<double> radius_;
   std::vector<std::int16_t> range_;  // cells searched in each direction per particle
@@ -56,8 +66,9 @@ class NeighborList {
   Eigen::Vector3d lo_;
   int nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::int32_t> cell_start_, cell_particle_, particle_cell_;
-  std::vector<std::int32_t> row_start_, partner_;
-  std::vector<std::int32_t> old_row_start_, old_partner_;
+  std::vector<std::int32_t> row_start_, partner_, partner_key_;  // rows; partner and its key per entry
+  std::vector<std::int32_t> old_row_start_, old_partner_key_;
+  std::vector<std::int32_t> identity_;
   std::vector<std::int32_t> incident_start_, incident_entry_;
   std::vector<std::int32_t> previous_;
   RowScratch scratch_;

@@ -82,7 +82,10 @@ ProfileResult ChargeProfile::result() const {
     r.cataracting_fraction = cataract_sum_ / samples_;
     r.corotating_fraction = corotate_sum_ / samples_;
   }
-  r.regime = r.corotating_fraction >= 0.75 ? "centrifuging" : r.cataracting_fraction >= 0.01 ? "cataracting" : "cascading";
+  // Cataracting from 2 % of the balls airborne above the axis: cascading beds gave 0.4-1.0 % (bare shells of
+  // the liner study, the 30 %-critical stability case, whose 0.76-1.02 % over two realisations straddled the
+  // earlier 1 %), cataracting ones 2.6-17 %.
+  r.regime = r.corotating_fraction >= 0.75 ? "centrifuging" : r.cataracting_fraction >= kCataractingFraction ? "cataracting" : "cascading";
   return r;
 }
 

@@ -30,6 +30,9 @@ struct ProfileResult {
   std::string regime;                    ///< "cascading", "cataracting" or "centrifuging"
 };
 
+/// Time-averaged fraction of the balls airborne above the axis from which the regime is "cataracting". 1
+inline constexpr double kCataractingFraction = 0.02;
+
 /// Shoulder, toe and regime from a binned profile (exposed for tests).
 void analyse_profile(ProfileResult& r);
 

@@ -1,5 +1,6 @@
 #include "observe/health_monitor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -16,10 +17,15 @@ void HealthMonitor::begin(const RunContext& ctx, const Frame& initial) {
   scene_ = &ctx.scene;
   shell_r_ = ctx.geometry.shell_corner_radius_m();
   half_x_ = ctx.geometry.half_length_m;
-  // A particle cannot move faster than the shell plus a free fall across the diameter; 1.5 x that is
-  // numerical trouble. The total kinetic energy cannot exceed every particle at that bound.
+  // A particle cannot move faster than the shell plus a free fall across the diameter, except by a
+  // collision with a heavier one, which passes on up to (1 + e) times its speed. Beyond 1.5 x the bound
+  // (or 1 + e_max x, for e_max > 0.5: an elastic charge's small balls legitimately exceed 1.5 x) is
+  // numerical trouble. The total kinetic energy cannot exceed every particle at the bound.
   const double vb = physical_speed_bound(*scene_);
-  speed_limit_ = 1.5 * vb;
+  double e_max = 0;
+  for (const auto& pc : scene_->contact.pairs) e_max = std::max(e_max, pc.restitution);
+  speed_factor_ = std::max(1.5, 1 + e_max);
+  speed_limit_ = speed_factor_ * vb;
   double m = 0;
   for (double mi : initial.props->mass_kg) m += mi;
   energy_limit_ = 0.5 * m * vb * vb;
@@ -75,7 +81,7 @@ void HealthMonitor::observe(const Frame& f) {
   }
   if (worst_v > speed_limit_) {
     std::ostringstream o;
-    o << "moves at " << worst_v << " m/s, above 1.5 x the physical bound sqrt((omega R)^2 + 4 g R) = " << speed_limit_ << " m/s";
+    o << "moves at " << worst_v << " m/s, above " << speed_factor_ << " x the physical bound sqrt((omega R)^2 + 4 g R) = " << speed_limit_ << " m/s";
     fail(Speed, f, worst_speed, o.str());
   }
   if (kinetic > energy_limit_) {

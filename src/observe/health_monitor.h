@@ -38,7 +38,7 @@ class HealthMonitor final : public Observer {
 
   const Scene* scene_ = nullptr;
   double shell_r_ = 0, half_x_ = 0;
-  double speed_limit_ = 0, energy_limit_ = 0;
+  double speed_factor_ = 1.5, speed_limit_ = 0, energy_limit_ = 0;  // speed limit: factor x the physical bound (1), m/s; J
   std::array<long, kChecks> counts_{};
   std::set<int> escaped_;
   std::string first_;

@@ -1,0 +1,176 @@
+// DemEngine::Impl: the state of the spring-dashpot DEM engine, shared by its two sources, dem_engine.cpp
+// (the passes of a step) and dem_engine_setup.cpp (construction, the particle order and the lists,
+// checkpoints). Private to the engine (engine/dem_engine.h has the method); include it first, before Eigen.
+#pragma once
+
+// Eigen vectorises a Vector3d as one packet of 2 and a scalar; here that costs more than it saves (the
+// contact kernel ran ~20 % faster as plain scalar code, measured on this machine).
+#define EIGEN_UNALIGNED_VECTORIZE 0
+#include <omp.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/dem_engine.h"
+#include "engine/dem_walls.h"
+#include "engine/drum_geometry.h"
+#include "engine/neighbor_list.h"
+#include "engine/team_tuner.h"
+
+namespace millsim {
+namespace dem_detail {
+
+using Vec = Eigen::Vector3d;
+constexpr std::uint8_t kBall = static_cast<std::uint8_t>(Species::Ball);
+
+/// What a listed pair carries from step to step.
+struct PairSlot {
+  Vec spring;      ///< tangential spring. m
+  double damping;  ///< normal damping coefficient 2 gamma sqrt(m* k_n). N s/m
+};
+/// The dissipative parts of a touching pair's force, for the work pass (collision statistics only).
+struct PairWork {
+  Vec force;      ///< dissipative part of the force on the owner. N
+  Vec torque;     ///< rolling-resistance torque on the owner. N m
+  Vec n;          ///< contact normal, partner towards owner
+  double li, lj;  ///< levers of the contact point from the two centres. m
+};
+/// The same for a touching wall contact.
+struct WallWork {
+  Vec force;          ///< dissipative part of the force on the particle. N
+  Vec torque;         ///< rolling-resistance torque on the particle. N m
+  Vec arm;            ///< contact point - particle centre. m
+  Vec wall_velocity;  ///< velocity of the wall at the contact point. m/s
+  std::uint8_t type;  ///< PairType
+};
+/// What the owner pass leaves for the partner of a touching pair.
+struct PairOut {
+  Vec force;                   ///< force on the partner is minus this. N
+  Vec torque;                  ///< torque on the partner. N m
+  std::uint8_t owner_is_ball;  ///< the owner is a ball (for the partner's ball_wall_contacts)
+};
+
+}  // namespace dem_detail
+
+struct DemEngine::Impl {
+  using Vec = dem_detail::Vec;
+  using PairSlot = dem_detail::PairSlot;
+  using PairWork = dem_detail::PairWork;
+  using WallWork = dem_detail::WallWork;
+  using PairOut = dem_detail::PairOut;
+  struct RowCollect;
+  /// An impact of particle i with j (-1: a wall) of reduced mass m (kg), from the kinematics of the contact's
+  /// first evaluation: the half-step velocities are those the pair closed with. Approaching contacts only.
+  static void record_impact(RowCollect& c, PairType type, int i, int j, const ContactKinematics& kin, double m_kg);
+  const Scene& scene;
+  ContactTable table;
+  DrumGeometry geo;
+  double dt = 0;
+  std::string dt_rule;
+  double skin = 0;
+  int threads = 1;            // threads the engine is set to use
+  TeamTuner tuner{1, false};  // threads the parallel loops run with this step: tuner.team() (1 for tiny charges)
+  Frame frame;
+
+  // Particles, in the engine's order: renumbered in cell order at every list build, so that neighbours in
+  // space sit next to each other in memory (and in one thread's range); id[i] is the charge index of the
+  // particle at i. The frame holds the charge's order: publish() copies into it after each step. Springs,
+  // owners and sums follow the charge index (NeighborList keys), so the physics does not depend on the
+  // thread count; the renumbering changes only the order of sums.
+  std::vector<std::int32_t> id;
+  static constexpr std::int64_t kRenumberEvery = 16;  // list builds per renumbering (~every 200 steps)
+  std::int64_t list_builds = 0;  // list builds so far (renumbered before those with list_builds % kRenumberEvery == 0)
+  std::vector<Vec> x, v, w;  // centres (m), velocities (m/s; half-step values during a step), spins (rad/s)
+  std::vector<std::uint16_t> contacts, ball_wall_contacts;  // as the frame's
+  std::vector<double> radius, inv_radius, mass, inv_mass, inertia, inv_inertia;
+  std::vector<std::uint8_t> species, shell_law, end_law;  // species; pair type of its shell and end-wall contacts
+  std::vector<double> damp_shell, damp_end;               // normal damping of each particle's wall contacts. N s/m
+  std::vector<Vec> force, torque;                         // from the last evaluation. N, N m
+  std::vector<Vec> v_pred, w_pred;                        // predicted end-of-step velocities. m/s, rad/s
+  std::vector<Vec> x_ref;                                 // positions at the last list build. m
+  double phi_ref = 0;                                     // drum angle at the last list build. rad
+  // Per-particle results of the owner pass.
+  std::vector<Vec> own_force, own_torque;
+  std::vector<std::uint16_t> own_contacts, own_ball_wall;
+  std::vector<double> wall_torque_x, overlap_rel, overlap_m;
+
+  // Pairs: list, and per entry the carried state, touching flag and the owner pass's output.
+  NeighborList pairs;
+  std::vector<PairSlot> slot;
+  std::vector<std::uint8_t> touching;
+  std::vector<PairOut> out;
+  // Walls: list, and per entry the spring, flag and what the contact did.
+  DemWalls walls;
+  WallList wall_list;
+  std::vector<Vec> wall_spring, wall_tangential;
+  std::vector<std::uint8_t> wall_touching;
+  std::vector<WallHit> wall_hit;
+  std::vector<double> wall_normal;
+
+  double drum_torque_prev = 0;  // x torque on the drum at the last evaluation. N m
+
+  // Collision statistics (outputs.collision_spectrum): per-thread impact lists, merged in particle order,
+  // and per-particle dissipation per pair type, summed in index order (no sum depends on the threads).
+  bool collect = false;
+  std::vector<std::vector<Impact>> thread_impacts;
+  std::vector<std::array<double, kPairTypeCount>> own_dissipated;  // J
+  std::vector<PairWork> pair_work;                                 // per pair entry
+  std::vector<WallWork> wall_work;                                 // per wall entry
+
+  Impl(const Scene& s, const Charge& c);
+  /// The per-particle constants (radius, mass, laws, damping) in the order `id`, from the frame's props.
+  void load_constants();
+  /// Renumbers the particles in the order `order` (old indices): id, the dynamic state and the constants.
+  void renumber(const std::vector<std::int32_t>& order);
+  /// Renumbers the particles in cell order and rebuilds both lists, carrying the contact history over.
+  void rebuild();
+  /// Builds both lists at the current positions; prev_row as in NeighborList::build.
+  void build_lists(const std::vector<std::int32_t>* prev_row);
+  /// Forces at the current positions, the partner pass's half kick (not when `initial`), the frame's
+  /// contacts, drum torque, deepest overlap and wall contacts.
+  void evaluate(bool initial);
+  template <bool C>
+  void evaluate_passes(bool initial);
+  /// What one particle's own contacts (its row of pairs, its walls) add up to in the owner pass.
+  struct RowSum {
+    Vec force = Vec::Zero(), torque = Vec::Zero();  // on the particle. N, N m
+    int contacts = 0, heavy = 0;                    // contacts; of them with balls and walls
+    double overlap_rel = 0, overlap_m = 0;          // deepest overlap: of the smaller radius, 1; and m
+    double drum_torque_x = 0;                       // x torque of its wall contacts on the drum. N m
+  };
+  /// What one particle's own contacts add to the collision statistics (C = true only).
+  struct RowCollect {
+    std::array<double, kPairTypeCount> dissipated{};  // J
+    std::vector<Impact>* impacts = nullptr;           // the thread's list
+  };
+  /// The owner pass of particle i: its row of pairs (pair_row, results into the pair slots) and its walls
+  /// (wall_row), summed into its own_* entries. The spring advances by spring_dt (s). C: also the
+  /// collision statistics (impacts into the thread's list, dissipation into own_dissipated).
+  template <bool C>
+  void owner_pass(int i, double spring_dt);
+  /// pair_row sums particle i's row of pairs from zero; wall_row adds its walls to the pairs' sums r. The
+  /// sums travel by value (not as references into the engine) so that they can stay in registers.
+  template <bool C>
+  RowSum pair_row(int i, double spring_dt, RowCollect* c);
+  template <bool C>
+  RowSum wall_row(int i, double spring_dt, RowSum r, RowCollect* c);
+  /// The work pass of particle i (collision statistics, after the last half kick): the dissipative forces of
+  /// its own contacts against the end-of-step velocities, added to own_dissipated[i].
+  void work_pass(int i);
+  /// The step's impacts in particle order and its dissipation per pair type, into the frame.
+  void gather_collisions();
+  /// Sizes the work slots to the lists (collision statistics only).
+  void size_work_slots();
+  /// The partner pass of particle j: its own sums, the pairs it is partner in, gravity; then the half kick.
+  void partner_pass(int j, bool initial);
+  /// Drum torque (averaged over the step unless `initial`) and the deepest overlap, summed in the engine's order.
+  void drum_torque_and_deepest_overlap(bool initial);
+  /// The frame's wall contacts (end-of-step forces times dt), in the engine's order.
+  void collect_wall_contacts();
+  void kick_drift();
+  double elastic_energy() const;
+};
+
+}  // namespace millsim

@@ -1,0 +1,329 @@
+// DemEngine: construction, the particle order and the Verlet lists, checkpoints and facts (method in
+// engine/dem_engine.h, state in engine/dem_engine_impl.h, the passes of a step in dem_engine.cpp).
+#include "engine/dem_engine_impl.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace millsim {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+double DemEngine::max_stable_dt(const Scene& s, const Charge& c) { return s.engine.dem.dt_fraction * make_contact_table(s, c).shortest_duration_s; }
+
+double DemEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule) {
+  const DemSettings& d = s.engine.dem;
+  const ContactTable table = make_contact_table(s, c);
+  // Time step: the scene's if stable, otherwise refused; 0 = dt_fraction x the shortest contact.
+  const double dt_max = d.dt_fraction * table.shortest_duration_s;
+  const std::string limit = "engine.dem.dt_fraction (" + num(d.dt_fraction) + ") x the shortest contact duration (" + num(table.shortest_duration_s) +
+                            " s, " + pair_type_name(table.shortest_pair) + " contact of the lightest particles) = " + num(dt_max) + " s";
+  if (s.engine.dt_s > 0) {
+    if (s.engine.dt_s > dt_max && !d.allow_unstable_dt)
+      throw InputError(s.where("engine.dt_s") + ": engine.dt_s: " + num(s.engine.dt_s) + " s is above the stable limit of the DEM engine, " + limit +
+                       "; allowed: 0 (automatic) or a value <= " + num(dt_max) + " s (engine.dem.allow_unstable_dt = true runs it anyway)");
+    if (rule) *rule = "scene engine.dt_s (stable limit " + limit + ")";
+    return s.engine.dt_s;
+  }
+  if (rule) *rule = "auto: " + limit;
+  return dt_max;
+}
+
+DemEngine::Impl::Impl(const Scene& s, const Charge& c)
+    : scene(s), table(make_contact_table(s, c)), geo(make_drum_geometry(s)), pairs({}, 1, Vec::Zero(), Vec::Zero()), walls(geo, 0) {
+  const DemSettings& d = s.engine.dem;
+  dt = DemEngine::checked_dt(s, c, &dt_rule);
+  threads = d.threads > 0 ? d.threads : omp_get_max_threads();
+  // Tiny charges run on one thread (a fork costs more than the work); otherwise the tuner picks per step.
+  tuner = TeamTuner(c.particles.size() >= 256 ? threads : 1, d.thread_policy == "adaptive");
+
+  // Particles, first in the charge's order.
+  frame.props = make_props(c);
+  const ParticleProps& P = *frame.props;
+  const int n = int(P.size());
+  id.resize(n);
+  for (int i = 0; i < n; ++i) id[i] = i;
+  load_constants();
+  double r_min = n ? radius[0] : 0.01, r_max = r_min;
+  for (int i = 0; i < n; ++i) {
+    r_min = std::min(r_min, radius[i]);
+    r_max = std::max(r_max, radius[i]);
+  }
+  x.resize(n);
+  v.resize(n);
+  w.resize(n);
+  for (int i = 0; i < n; ++i) {
+    x[i] = c.particles[i].position_m;
+    v[i] = c.particles[i].velocity_m_s;
+    w[i] = c.particles[i].omega_rad_s;
+  }
+  frame.position_m = x;
+  frame.velocity_m_s = v;
+  frame.omega_rad_s = w;
+  contacts.assign(n, 0);
+  ball_wall_contacts.assign(n, 0);
+  frame.contacts.assign(n, 0);
+  frame.ball_wall_contacts.assign(n, 0);
+  frame.time_s = s.start_time_s();
+  frame.dt_s = dt;
+  force.assign(n, Vec::Zero());
+  torque.assign(n, Vec::Zero());
+  v_pred = v;
+  w_pred = w;
+  own_force.resize(n);
+  own_torque.resize(n);
+  own_contacts.resize(n);
+  own_ball_wall.resize(n);
+  wall_torque_x.resize(n);
+  overlap_rel.resize(n);
+  overlap_m.resize(n);
+  collect = s.outputs.collision_spectrum;
+  frame.collisions.recorded = collect;
+  frame.collisions.dissipation_split = collect;
+  if (collect) {
+    thread_impacts.resize(size_t(std::max(threads, 1)));
+    own_dissipated.assign(n, {});
+  }
+
+  // Lists: skin 0.25 x the smallest radius unless set; the grid covers the drum with its staves.
+  skin = d.skin_m > 0 ? d.skin_m : 0.25 * r_min;
+  const double E = geo.shell_corner_radius_m() + geo.stave_thickness_m;
+  pairs = NeighborList(radius, skin, Vec(-geo.half_length_m, -E, -E), Vec(geo.half_length_m, E, E));
+  walls = DemWalls(geo, r_max + skin);
+  walls.set_angle(0);
+  rebuild();
+  evaluate(true);
+}
+
+void DemEngine::Impl::load_constants() {
+  const ParticleProps& P = *frame.props;
+  const size_t n = id.size();
+  for (auto* a : {&radius, &inv_radius, &mass, &inv_mass, &inertia, &inv_inertia, &damp_shell, &damp_end}) a->resize(n);
+  for (auto* a : {&species, &shell_law, &end_law}) a->resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t c = size_t(id[i]);
+    radius[i] = P.radius_m[c];
+    mass[i] = P.mass_kg[c];
+    inertia[i] = P.inertia_kg_m2[c];
+    inv_mass[i] = 1 / mass[i];
+    inv_inertia[i] = 1 / inertia[i];
+    inv_radius[i] = 1 / radius[i];
+    species[i] = static_cast<std::uint8_t>(P.species[c]);
+    shell_law[i] = static_cast<std::uint8_t>(wall_pair(P.species[c], WallKind::Shell));
+    end_law[i] = static_cast<std::uint8_t>(wall_pair(P.species[c], WallKind::EndWall));
+    damp_shell[i] = table[wall_pair(P.species[c], WallKind::Shell)].damping_N_s_m(mass[i]);
+    damp_end[i] = table[wall_pair(P.species[c], WallKind::EndWall)].damping_N_s_m(mass[i]);
+  }
+}
+
+void DemEngine::Impl::renumber(const std::vector<std::int32_t>& order) {
+  const size_t n = order.size();
+  auto permute = [&](auto& a) {
+    std::remove_reference_t<decltype(a)> b(n);
+    for (size_t i = 0; i < n; ++i) b[i] = a[size_t(order[i])];
+    a.swap(b);
+  };
+  permute(id);
+  for (auto* a : {&x, &v, &w, &v_pred, &w_pred, &force, &torque}) permute(*a);
+  load_constants();
+  pairs.renumber(order);
+}
+
+void DemEngine::Impl::rebuild() {
+  // Cell order every kRenumberEvery builds: the particles' data then sit in memory as they sit in space
+  // (cache lines and each thread's range). Without it the order decays as the charge mixes: a charge in
+  // random index order ran 1.15x slower on one thread and 1.45x on two (paper ball slice).
+  if (list_builds++ % kRenumberEvery != 0) return build_lists(nullptr);
+  const std::vector<std::int32_t> order = pairs.cell_order(x);
+  renumber(order);
+  build_lists(&order);
+}
+
+void DemEngine::Impl::build_lists(const std::vector<std::int32_t>* prev_row) {
+  const int team = tuner.team();
+  const int n = int(x.size());
+  x_ref = x;
+  phi_ref = frame.drum_angle_rad;
+  // Pairs: carry springs and touching flags over to the new entries; damping per pair from m*.
+  pairs.build(x, id, prev_row, team);
+  {
+    const auto& prev = pairs.previous_entry();
+    const std::int32_t m = std::int32_t(pairs.size());
+    std::vector<PairSlot> s2(m);
+    std::vector<std::uint8_t> t2(m);
+#pragma omp parallel for num_threads(team) schedule(static, 64) if (team > 1)
+    for (int i = 0; i < n; ++i)
+      for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
+        const std::int32_t p = prev[k];
+        const int j = pairs.partner(k);
+        if (p >= 0) {
+          s2[k] = slot[p];
+          t2[k] = touching[p];
+        } else {
+          const double m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
+          s2[k] = PairSlot{Vec::Zero(), table.law[species[i] + species[j]].damping_N_s_m(m_eff)};
+          t2[k] = 0;
+        }
+      }
+    slot.swap(s2);
+    touching.swap(t2);
+    out.resize(m);
+  }
+  // Walls likewise.
+  wall_list.build(walls, x, radius, skin, prev_row, team);
+  {
+    const auto& prev = wall_list.previous_entry();
+    const size_t m = wall_list.size();
+    std::vector<Vec> s2(m);
+    std::vector<std::uint8_t> t2(m);
+#pragma omp parallel for num_threads(team) schedule(static, 64) if (team > 1)
+    for (int i = 0; i < n; ++i)
+      for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
+        s2[k] = prev[k] >= 0 ? wall_spring[prev[k]] : Vec::Zero();
+        t2[k] = prev[k] >= 0 ? wall_touching[prev[k]] : 0;
+      }
+    wall_spring.swap(s2);
+    wall_touching.swap(t2);
+    wall_hit.resize(m);
+    wall_normal.resize(m);
+    wall_tangential.resize(m);
+  }
+  size_work_slots();
+}
+
+void DemEngine::Impl::size_work_slots() {
+  if (!collect) return;
+  pair_work.resize(pairs.size());
+  wall_work.resize(wall_list.size());
+}
+
+double DemEngine::Impl::elastic_energy() const {
+  double e = 0;
+  for (int i = 0; i < int(x.size()); ++i) {
+    for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
+      const int j = pairs.partner(k);
+      const double overlap = radius[i] + radius[j] - (x[i] - x[j]).norm();
+      if (overlap <= 0) continue;
+      const ContactLaw& law = table.law[species[i] + species[j]];
+      e += 0.5 * law.kn_N_m * overlap * overlap + 0.5 * law.kt_N_m * slot[k].spring.squaredNorm();
+    }
+    WallHit hit;
+    for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
+      const int wall = wall_list.wall(k);
+      if (!walls.touch(wall, x[i], radius[i], hit)) continue;
+      const ContactLaw& law = table[wall_pair(Species(species[i]), walls.kind(wall))];
+      e += 0.5 * law.kn_N_m * hit.overlap_m * hit.overlap_m + 0.5 * law.kt_N_m * wall_spring[k].squaredNorm();
+    }
+  }
+  return e;
+}
+
+DemEngine::DemEngine(const Scene& s, const Charge& c) : impl_(std::make_unique<Impl>(s, c)) {}
+DemEngine::~DemEngine() = default;
+
+void DemEngine::save_state(StateWriter& w) const {
+  const Impl& m = *impl_;
+  w.put("dem.particles", std::uint64_t(m.frame.size()));
+  save_frame(w, m.frame);
+  w.put("dem.order", m.id);
+  w.put("dem.list_builds", m.list_builds);
+  w.put("dem.force_N", m.force);
+  w.put("dem.torque_Nm", m.torque);
+  w.put("dem.x_ref_m", m.x_ref);
+  w.put("dem.phi_ref_rad", m.phi_ref);
+  w.put("dem.pair_slots", m.slot);
+  w.put("dem.pair_touching", m.touching);
+  w.put("dem.wall_springs_m", m.wall_spring);
+  w.put("dem.wall_touching", m.wall_touching);
+  w.put("dem.drum_torque_prev_Nm", m.drum_torque_prev);
+}
+
+void DemEngine::restore_state(StateReader& r) {
+  Impl& m = *impl_;
+  const auto n = static_cast<long long>(m.frame.size());
+  if (r.value<std::uint64_t>("dem.particles") != std::uint64_t(n)) r.fail("dem.particles", "another particle count than this scene's charge");
+  restore_frame(r, m.frame);
+  if (std::abs(m.frame.dt_s - m.dt) > 1e-15 * m.dt) r.fail("frame.dt_s", "written with another time step than this scene gives");
+  // The engine's order of the particles at the save: a permutation of the charge's indices.
+  std::vector<std::int32_t> saved;
+  r.get("dem.order", saved, n);
+  std::vector<std::int32_t> now_at(static_cast<size_t>(n), -1);  // charge index -> engine index now
+  for (long long i = 0; i < n; ++i) now_at[size_t(m.id[size_t(i)])] = std::int32_t(i);
+  std::vector<std::int32_t> order(static_cast<size_t>(n));
+  std::vector<char> seen(static_cast<size_t>(n), 0);
+  for (long long i = 0; i < n; ++i) {
+    const std::int32_t c = saved[size_t(i)];
+    if (c < 0 || c >= n || seen[size_t(c)]) r.fail("dem.order", "not a permutation of the charge's particle indices");
+    seen[size_t(c)] = 1;
+    order[size_t(i)] = now_at[size_t(c)];
+  }
+  m.renumber(order);
+  for (long long i = 0; i < n; ++i) {
+    const size_t c = size_t(m.id[size_t(i)]);
+    m.x[size_t(i)] = m.frame.position_m[c];
+    m.v[size_t(i)] = m.frame.velocity_m_s[c];
+    m.w[size_t(i)] = m.frame.omega_rad_s[c];
+    m.contacts[size_t(i)] = m.frame.contacts[c];
+    m.ball_wall_contacts[size_t(i)] = m.frame.ball_wall_contacts[c];
+  }
+  r.get("dem.list_builds", m.list_builds);
+  r.get("dem.force_N", m.force, n);
+  r.get("dem.torque_Nm", m.torque, n);
+  r.get("dem.x_ref_m", m.x_ref, n);
+  r.get("dem.phi_ref_rad", m.phi_ref);
+  // The lists as they were built: from the build's positions with the walls at the build's angle. The
+  // build is a function of those and the order alone, so the entries come in the saved order.
+  m.walls.set_angle(m.phi_ref);
+  const int team = m.tuner.team();
+  m.pairs.build(m.x_ref, m.id, nullptr, team);
+  m.wall_list.build(m.walls, m.x_ref, m.radius, m.skin, nullptr, team);
+  r.get("dem.pair_slots", m.slot, (long long)m.pairs.size());
+  r.get("dem.pair_touching", m.touching, (long long)m.pairs.size());
+  r.get("dem.wall_springs_m", m.wall_spring, (long long)m.wall_list.size());
+  r.get("dem.wall_touching", m.wall_touching, (long long)m.wall_list.size());
+  r.get("dem.drum_torque_prev_Nm", m.drum_torque_prev);
+  m.out.resize(m.pairs.size());
+  m.wall_hit.resize(m.wall_list.size());
+  m.wall_normal.resize(m.wall_list.size());
+  m.wall_tangential.resize(m.wall_list.size());
+  m.size_work_slots();
+  m.walls.set_angle(m.frame.drum_angle_rad);
+}
+
+const Frame& DemEngine::frame() const { return impl_->frame; }
+const ContactTable& DemEngine::contact_table() const { return impl_->table; }
+double DemEngine::elastic_energy_J() const { return impl_->elastic_energy(); }
+long DemEngine::list_builds() const { return impl_->pairs.builds(); }
+
+EngineInfo DemEngine::info() const {
+  const Impl& m = *impl_;
+  EngineInfo i;
+  i.name = "dem";
+  i.precision = "float64";
+  i.threads = m.threads;
+  i.dt_s = m.dt;
+  i.dt_rule = m.dt_rule;
+  const DemSettings& d = m.scene.engine.dem;
+  const ContactLaw& bb = m.table[PairType::BallBall];
+  const ContactLaw& bw = m.table[PairType::BallWall];
+  std::ostringstream o;
+  o << "linear spring-dashpot, no attraction; " << m.table.stiffness_rule << "; k_n ball_ball=" << num(bb.kn_N_m)
+    << " N/m ball_wall=" << num(bw.kn_N_m) << " N/m; tangential_ratio=" << d.tangential_ratio << " gamma ball_ball=" << num(bb.gamma)
+    << " ball_wall=" << num(bw.gamma) << "; dt_fraction=" << d.dt_fraction << " skin_m=" << num(m.skin) << " threads=" << m.threads
+    << " thread_policy=" << d.thread_policy;
+  i.settings = o.str();
+  return i;
+}
+
+}  // namespace millsim
