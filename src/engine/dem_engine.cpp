@@ -299,10 +299,11 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
 #pragma omp for schedule(static)
       for (int i = 0; i < n; ++i) work_pass(i);
     }
-    // The frame in the charge's order.
+    // The frame in the charge's order, gathered (each thread writes a contiguous range of the frame; a
+    // scatter by id made the two threads write the same cache lines once the charge had mixed).
 #pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      const int c = id[i];
+    for (int c = 0; c < n; ++c) {
+      const int i = at[c];
       frame.position_m[c] = x[i];
       frame.velocity_m_s[c] = v[i];
       frame.omega_rad_s[c] = w[i];
@@ -319,12 +320,13 @@ void DemEngine::step() {
   Impl& m = *impl_;
   const double t0 = m.frame.time_s;
   m.tuner.start_step();
+  const std::int64_t builds = m.list_builds;
   // The drum turns at the speed of the step's midpoint (as in the Bullet engine), to the end angle.
   advance_drum(m.frame, m.scene, m.dt);
   m.walls.set_angle(m.frame.drum_angle_rad);
   m.kick_drift();
   m.evaluate(false);
-  m.tuner.end_step();
+  m.tuner.end_step(m.list_builds != builds);
   m.frame.step += 1;
   m.frame.time_s = t0 + m.dt;
 }

@@ -79,7 +79,7 @@ struct DemEngine::Impl {
   // particle at i. The frame holds the charge's order: publish() copies into it after each step. Springs,
   // owners and sums follow the charge index (NeighborList keys), so the physics does not depend on the
   // thread count; the renumbering changes only the order of sums.
-  std::vector<std::int32_t> id;
+  std::vector<std::int32_t> id, at;  // charge index of engine particle i; engine index of charge particle c
   static constexpr std::int64_t kRenumberEvery = 16;  // list builds per renumbering (~every 200 steps)
   std::int64_t list_builds = 0;  // list builds so far (renumbered before those with list_builds % kRenumberEvery == 0)
   std::vector<Vec> x, v, w;  // centres (m), velocities (m/s; half-step values during a step), spins (rad/s)

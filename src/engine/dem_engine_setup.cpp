@@ -54,6 +54,7 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   const int n = int(P.size());
   id.resize(n);
   for (int i = 0; i < n; ++i) id[i] = i;
+  at = id;
   load_constants();
   double r_min = n ? radius[0] : 0.01, r_max = r_min;
   for (int i = 0; i < n; ++i) {
@@ -96,8 +97,10 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
     own_dissipated.assign(n, {});
   }
 
-  // Lists: skin 0.25 x the smallest radius unless set; the grid covers the drum with its staves.
-  skin = d.skin_m > 0 ? d.skin_m : 0.25 * r_min;
+  // Lists: skin 0.5 x the smallest radius unless set (the forces do not depend on it; measured on the
+  // paper slice with two threads, 0.25 / 0.5 / 1.0 x r_min: balls 1 / 0.95 / 0.93 of the wall time, the
+  // coal mixture 1 / 0.82 / 0.90: fewer list builds against longer rows); the grid covers the drum with its staves.
+  skin = d.skin_m > 0 ? d.skin_m : 0.5 * r_min;
   const double E = geo.shell_corner_radius_m() + geo.stave_thickness_m;
   pairs = NeighborList(radius, skin, Vec(-geo.half_length_m, -E, -E), Vec(geo.half_length_m, E, E));
   walls = DemWalls(geo, r_max + skin);
@@ -135,6 +138,7 @@ void DemEngine::Impl::renumber(const std::vector<std::int32_t>& order) {
     a.swap(b);
   };
   permute(id);
+  for (size_t i = 0; i < n; ++i) at[size_t(id[i])] = std::int32_t(i);
   for (auto* a : {&x, &v, &w, &v_pred, &w_pred, &force, &torque}) permute(*a);
   load_constants();
   pairs.renumber(order);
@@ -258,15 +262,13 @@ void DemEngine::restore_state(StateReader& r) {
   // The engine's order of the particles at the save: a permutation of the charge's indices.
   std::vector<std::int32_t> saved;
   r.get("dem.order", saved, n);
-  std::vector<std::int32_t> now_at(static_cast<size_t>(n), -1);  // charge index -> engine index now
-  for (long long i = 0; i < n; ++i) now_at[size_t(m.id[size_t(i)])] = std::int32_t(i);
   std::vector<std::int32_t> order(static_cast<size_t>(n));
   std::vector<char> seen(static_cast<size_t>(n), 0);
   for (long long i = 0; i < n; ++i) {
     const std::int32_t c = saved[size_t(i)];
     if (c < 0 || c >= n || seen[size_t(c)]) r.fail("dem.order", "not a permutation of the charge's particle indices");
     seen[size_t(c)] = 1;
-    order[size_t(i)] = now_at[size_t(c)];
+    order[size_t(i)] = m.at[size_t(c)];
   }
   m.renumber(order);
   for (long long i = 0; i < n; ++i) {

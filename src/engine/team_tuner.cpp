@@ -41,8 +41,8 @@ void TeamTuner::finish_probe() {
   watch_at_ = 0;
 }
 
-void TeamTuner::end_step() {
-  if (adaptive_) record_step(std::chrono::duration<double>(Clock::now() - t0_).count());
+void TeamTuner::end_step(bool irregular) {
+  if (adaptive_ && !irregular) record_step(std::chrono::duration<double>(Clock::now() - t0_).count());
 }
 
 void TeamTuner::record_step(double s) {

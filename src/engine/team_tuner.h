@@ -27,9 +27,10 @@ class TeamTuner {
 
   /// Threads for the next step.
   int team() const { return team_; }
-  /// Call before and after each timed step.
+  /// Call before and after each timed step. A step that rebuilt the engine's lists (`irregular`) costs
+  /// several ordinary steps on any team: it is not compared (it neither counts in a probe nor ends one).
   void start_step() { t0_ = Clock::now(); }
-  void end_step();
+  void end_step(bool irregular = false);
   /// What end_step does with a step that took `seconds` (s): for tests, which feed made-up times.
   void record_step(double seconds);
   /// How often the choice changed from one exploit phase to the next, and how many probes ran.

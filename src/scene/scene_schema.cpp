@@ -430,7 +430,7 @@ std::vector<SceneKey> build_keys() {
              "adaptive: each step runs on one thread or all, whichever the engine measures faster now (same result bit for bit); fixed: all",
              MILLSIM_FIELD(engine.dem.thread_policy)));
   add(number(D, "skin_m", 0.0, "m", at_least(0), "Verlet-list skin", MILLSIM_FIELD(engine.dem.skin_m))
-          .note("automatic: 0.25 x smallest radius")
+          .note("automatic: 0.5 x smallest radius")
           .limits("<= mill.radius_m / 2"));
 
   // [outputs]
