@@ -370,7 +370,7 @@ int cmd_bench(int argc, char** argv) {
     }
     if (st != 0 || out.find('{') == std::string::npos) throw RunError("bench " + label + " failed: " + out);
     nlohmann::json j = nlohmann::json::parse(out.substr(out.rfind('{')));
-    j["load"] = std::string(busy ? "1 core busy" : "idle") + (mixed ? ", mixed order" : "");
+    j["load"] = std::string(busy ? "1 core busy" : "idle") + (mixed ? " (mixed order)" : "");  // no comma: a CSV field
     if (!j.contains("thread_policy")) j["thread_policy"] = "-";
     rows.push_back(j);
     if (!quiet(r)) std::cerr << " " << rows.back()["wall_s_per_sim_s"].get<double>() << " wall s per simulated s" << std::endl;
