@@ -41,11 +41,13 @@ std::vector<LinerVariant> liner_variants() {
     int n;
     double h, w;  // m
   };
-  for (const Bars b : {Bars{36, 0.01, 0.03}, Bars{36, 0.02, 0.04}, Bars{36, 0.04, 0.06}, Bars{72, 0.01, 0.03}, Bars{72, 0.02, 0.04}, Bars{72, 0.04, 0.05},
-                       Bars{24, 0.06, 0.08}}) {
+  // 36 bars of 1.5, 1.75 and 1.9 cm: between the 1 cm bars (the outer balls slip, leaving at ~101 deg) and the
+  // 2 cm bars (~134 deg once the charge has settled), where the theory's 127 deg lies.
+  for (const Bars b : {Bars{36, 0.01, 0.03}, Bars{36, 0.015, 0.04}, Bars{36, 0.0175, 0.04}, Bars{36, 0.019, 0.04}, Bars{36, 0.02, 0.04}, Bars{36, 0.04, 0.06},
+                       Bars{72, 0.01, 0.03}, Bars{72, 0.02, 0.04}, Bars{72, 0.04, 0.05}, Bars{24, 0.06, 0.08}}) {
     LinerVariant x;
-    x.name = "bars" + std::to_string(b.n) + "_" + f("%.0f", b.h * 100) + "x" + f("%.0f", b.w * 100) + "cm";
-    x.what = std::to_string(b.n) + " bars of " + f("%.0f", b.h * 100) + " cm height x " + f("%.0f", b.w * 100) + " cm width" +
+    x.name = "bars" + std::to_string(b.n) + "_" + f("%g", b.h * 100) + "x" + f("%g", b.w * 100) + "cm";
+    x.what = std::to_string(b.n) + " bars of " + f("%g", b.h * 100) + " cm height x " + f("%g", b.w * 100) + " cm width" +
              (b.n == 24 ? " (the liner of the paper scenes so far)" : "");
     x.sets = {"mill.liner.lifters=" + std::to_string(b.n), "mill.liner.lifter_height_m=" + f("%g", b.h), "mill.liner.lifter_width_m=" + f("%g", b.w)};
     v.push_back(x);
