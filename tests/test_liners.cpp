@@ -125,3 +125,20 @@ TEST_CASE("resolution plan: the factor that brings the slope's standard error to
   CHECK(resolution_plan_markdown(p, 2).find("--fidelity resolved") != std::string::npos);
   CHECK_FALSE(plan_resolution({cases[0]}).ok);  // one fill level: no slope
 }
+
+#include "report/study_report.h"
+
+TEST_CASE("study: the shell-impact peak and the power get the same weighted fill fit as theta_B" * doctest::test_suite("liners")) {
+  std::vector<StudyCase> cases = {study_case(0, 130, 1, 320, 1.0), study_case(10, 130, 1, 315, 1.0)};
+  cases[0].summary.put_number("theta_peak_shell_deg", 330.0, 0.5, 16);
+  cases[1].summary.put_number("theta_peak_shell_deg", 336.0, 1.5, 16);
+  const LinearFit f = fill_fit(cases, "theta_peak_shell_deg");
+  REQUIRE(f.ok);
+  CHECK(f.b == doctest::Approx(0.6));
+  CHECK(f.slope_se_unscaled() == doctest::Approx(std::sqrt(0.5 * 0.5 + 1.5 * 1.5) / 10));
+  CHECK(theta_b_fit(cases).b == doctest::Approx(-0.5));
+  // A run without shell impacts (no peak) gives no fit, not a line through NaN.
+  StudyCase bare = study_case(5, 130, 1, 318, 1.0);
+  cases.push_back(bare);
+  CHECK_FALSE(fill_fit({cases[2], bare}, "theta_peak_shell_deg").ok);
+}

@@ -139,9 +139,11 @@ int cmd_study(int argc, char** argv) {
   for (const auto& p : scene_paths) {
     Job j;
     j.path = resolve_scene_path(p);
-    // Every study run tracks, profiles and records its collision spectrum (Fig. 12); frames every second (no
-    // VTK) give Fig. 5 a common drum angle.
-    j.sets = {"outputs.tracker=true", "outputs.profile=true", "outputs.collision_spectrum=true", "outputs.frames_every_s=1.0", "outputs.vtk=false"};
+    // Every study run tracks, profiles, maps its shell impacts (the vibration peak the paper's sensor would
+    // see) and records its collision spectrum (Fig. 12); frames every second (no VTK) give Fig. 5 a common
+    // drum angle.
+    j.sets = {"outputs.tracker=true",           "outputs.profile=true",     "outputs.shell_impacts=true", "outputs.collision_spectrum=true",
+              "outputs.frames_every_s=1.0", "outputs.vtk=false"};
     j.sets.insert(j.sets.end(), user_sets.begin(), user_sets.end());
     j.sets.push_back("engine.kind=" + engine);
     if (engine == "dem" && jobs > 1)

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include "observe/flights_csv.h"
 #include "report/theory_report.h"
@@ -256,6 +257,17 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
                          ".");
     }
   }
+  // The other two slopes the resolved study quotes: the shell-impact peak (the vibration maximum the paper's
+  // sensor would see; outputs.shell_impacts) and the power.
+  for (const auto& [key, what, unit] : {std::tuple<const char*, const char*, const char*>{"theta_peak_shell_deg", "the shell-impact peak", "deg"},
+                                        {"power_kW_full_mill", "the full-mill power", "kW"}}) {
+    const LinearFit f = fill_fit(cases, key);
+    if (cases.size() < 2 || !f.ok) continue;
+    const double sl = f.b, sl_se = f.slope_se_unscaled();
+    verdicts.push_back(std::string("Simulation: ") + what + " against fill, weighted linear fit: " + fmt("%.2f", sl) + " +- " + fmt("%.2f", sl_se) +
+                       " " + unit + " per % fill (" +
+                       (sl + 2 * sl_se < 0 ? "falls" : sl - 2 * sl_se > 0 ? "rises" : "no trend resolved") + " at 2 standard errors).");
+  }
   verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") + (below ? "holds" : "does NOT hold") + " (" +
                      per_fill.str().substr(1) + ")");
 
@@ -328,15 +340,17 @@ std::optional<Flight> read_first_flight(const std::string& path, int ball, doubl
   return std::nullopt;
 }
 
-LinearFit theta_b_fit(const std::vector<StudyCase>& cases) {
+LinearFit fill_fit(const std::vector<StudyCase>& cases, const std::string& key) {
   std::vector<double> x, y, se;
   for (const auto& c : cases) {
     x.push_back(c.fill_pct);
-    y.push_back(c.summary.number("theta_B_median_deg"));
-    se.push_back(c.summary.se("theta_B_median_deg"));
+    y.push_back(c.summary.number(key));
+    se.push_back(c.summary.se(key));
   }
   return weighted_line_fit(x, y, se);
 }
+
+LinearFit theta_b_fit(const std::vector<StudyCase>& cases) { return fill_fit(cases, "theta_B_median_deg"); }
 
 double theory_theta_slope(const std::vector<StudyCase>& cases) {
   if (cases.size() < 2) return NAN;

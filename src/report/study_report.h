@@ -46,6 +46,9 @@ std::optional<Flight> read_first_flight(const std::string& flights_csv, int ball
 /// The weighted least-squares line of the median theta_B against the fill level (weights 1 / se^2), and
 /// the theory's slope over the same fills (deg per %; NaN for fewer than two cases).
 LinearFit theta_b_fit(const std::vector<StudyCase>& cases);
+/// The same for any summary number with a standard error (key: a summary.json measurement); not ok when a
+/// case lacks it or its error.
+LinearFit fill_fit(const std::vector<StudyCase>& cases, const std::string& key);
 double theory_theta_slope(const std::vector<StudyCase>& cases);
 
 }  // namespace millsim
