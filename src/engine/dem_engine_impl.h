@@ -74,9 +74,10 @@ struct DemEngine::Impl {
   TeamTuner tuner{1, false};  // threads the parallel loops run with this step: tuner.team() (1 for tiny charges)
   Frame frame;
 
-  // Particles, in the engine's order: renumbered in cell order at every list build, so that neighbours in
-  // space sit next to each other in memory (and in one thread's range); id[i] is the charge index of the
-  // particle at i. The frame holds the charge's order: publish() copies into it after each step. Springs,
+  // Particles, in the engine's order: renumbered in cell order every kRenumberEvery list builds, so that
+  // neighbours in space sit next to each other in memory (and in one thread's range); id[i] is the charge
+  // index of the particle at i. The frame holds the charge's order: the last loop of evaluate_passes gathers
+  // into it after each step. Springs,
   // owners and sums follow the charge index (NeighborList keys), so the physics does not depend on the
   // thread count; the renumbering changes only the order of sums.
   std::vector<std::int32_t> id, at;  // charge index of engine particle i; engine index of charge particle c

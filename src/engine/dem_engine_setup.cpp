@@ -306,7 +306,7 @@ void DemEngine::restore_state(StateReader& r) {
 const Frame& DemEngine::frame() const { return impl_->frame; }
 const ContactTable& DemEngine::contact_table() const { return impl_->table; }
 double DemEngine::elastic_energy_J() const { return impl_->elastic_energy(); }
-long DemEngine::list_builds() const { return impl_->pairs.builds(); }
+long DemEngine::list_builds() const { return long(impl_->list_builds); }
 
 EngineInfo DemEngine::info() const {
   const Impl& m = *impl_;
