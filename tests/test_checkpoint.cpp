@@ -289,6 +289,27 @@ TEST_CASE("checkpoint: an interrupted convergence sweep resumes, keeping its fin
   fs::remove(b + ".log");
 }
 
+TEST_CASE("study: the runs start costliest first (particles x simulated time), whatever the order of the scenes" * doctest::test_suite("checkpoint")) {
+  const std::string d = temp_dir("ckorder");
+  fs::create_directories(d + "/scenes");
+  std::string lab = slurp(kLab);
+  // Two copies of the lab mill, the lighter charge listed first.
+  const std::string load = "ball_load_kg = 95.0";
+  REQUIRE(lab.find(load) != std::string::npos);
+  std::string light = lab;
+  light.replace(light.find(load), load.size(), "ball_load_kg = 30.0");
+  std::ofstream(d + "/scenes/a_light.toml") << light;
+  std::ofstream(d + "/scenes/b_heavy.toml") << lab;
+  const Result r = run_shell(std::string(MILLSIM_BINARY) + " study " + d + "/scenes/a_light.toml " + d + "/scenes/b_heavy.toml --jobs 1 --engine dem" +
+                             " --set run.duration_s=0.6 --set run.settle_s=0.2 --own-beds --out " + d + "/out 2>&1");
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  const size_t heavy = r.output.find("run b_heavy ..."), light_at = r.output.find("run a_light ...");
+  REQUIRE(heavy != std::string::npos);
+  REQUIRE(light_at != std::string::npos);
+  CHECK(heavy < light_at);
+  fs::remove_all(d);
+}
+
 TEST_CASE("checkpoint: a study run again keeps its finished runs; another scene or --restart runs them again" * doctest::test_suite("checkpoint")) {
   const std::string d = temp_dir("ckstudy");
   const std::string cmd = std::string(MILLSIM_BINARY) + " study --scenes " + kLab + " --engine dem --set run.duration_s=1.0 --set run.settle_s=0.3 --out " + d;

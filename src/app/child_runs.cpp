@@ -26,12 +26,16 @@ std::string shell_quote(const std::string& s) {
 bool run_children(std::vector<ChildRun>& runs, int jobs, bool quiet, bool restart) {
   char exe[4096] = {0};
   if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw RunError("cannot find the millsim executable (/proc/self/exe)");
+  // Longest processing time first: with jobs < runs, the costliest runs share the cores from the start.
+  std::vector<size_t> order(runs.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return runs[a].cost > runs[b].cost; });
   std::atomic<size_t> next{0};
   std::atomic<bool> interrupted{false};
   std::mutex io;
   auto worker = [&]() {
     for (size_t i; !interrupted && (i = next++) < runs.size();) {
-      ChildRun& j = runs[i];
+      ChildRun& j = runs[order[i]];
       std::string why = "--restart";
       j.reuse = restart ? RunReuse::Start : run_reuse(j.out_dir, j.scene_toml, &why);
       if (j.reuse == RunReuse::Keep) {

@@ -13,6 +13,7 @@
 #include "io/json_input.h"
 #include "report/study_report.h"
 #include "scene/scene_loader.h"
+#include "scene/scene_size.h"
 #include "util/error.h"
 #include "util/format.h"
 #include "util/output.h"
@@ -34,11 +35,12 @@ namespace {
 /// with 8x fewer particles than 10 mm ones, which keeps the four fill levels within ~15 minutes.
 constexpr double kDefaultCoalRadius = 0.02;
 
-/// The resolved study's statistics window: 6x the default study's 4 s. The default Bullet study gave a
-/// theta_B slope of +0.30 +- 0.24 deg per % from 4 s per fill level; (0.24 / 0.1)^2 = 5.8 times the
-/// flights bring its standard error to 0.1 deg per % (report.md's "What resolving the trend takes"
-/// recomputes the factor from each study's own runs). s
-constexpr double kResolvedWindow = 24.0;
+/// The resolved study's statistics window: 18x the default study's 4 s. Its first version (24 s) gave a
+/// theta_B slope of +0.85 +- 0.16 deg per % on the 1.9 cm bars (bench/study_resolved_dem_bars19); the
+/// standard error falls as 1/sqrt(flights), so (0.16 / 0.1)^2 = 2.4 times the flights reach 0.1 deg per %,
+/// and 3 times (72 s) leave a margin for the next realisation's scatter, ~0.09 expected (report.md's "What
+/// resolving the trend takes" recomputes the factor from each study's own runs).
+constexpr double kResolvedWindow = 72.0;
 
 /// Fig. 5: the last stored frame of every fill level, rendered and placed in a 2 x 2 grid, each panel with
 /// its caption (fill, engine, time, the simulated and theoretical theta_B), a species key, a scale bar and
@@ -99,7 +101,7 @@ int cmd_study(int argc, char** argv) {
   opts.add_options()("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>());
   add_out_option(opts, "output directory", "out/study");
   add_engine_option(opts, "engine: bullet or dem", "bullet");
-  opts.add_options()("fidelity", "default (20 mm coal), full (the scenes as written) or resolved (20 mm coal, 24 s of statistics per fill level: the theta_B slope to ~0.1 deg per %)",
+  opts.add_options()("fidelity", "default (20 mm coal), full (the scenes as written) or resolved (20 mm coal, 72 s of statistics per fill level: the theta_B slope to ~0.1 deg per %)",
                      cxxopts::value<std::string>()->default_value("default"))(
       "jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))(
       "report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs")(
@@ -175,7 +177,10 @@ int cmd_study(int argc, char** argv) {
       if (sets.size() != j.sets.size()) j.sets = sets, j.scene = load_scene(j.path, j.sets);
     }
     std::vector<ChildRun> runs;
-    for (const auto& j : list) runs.push_back({j.name, j.path, j.sets, join_path(join_path(dir, "runs"), j.name), j.scene.resolved_toml});
+    // Launch order by expected work, particles x simulated time: the 15 % run starts first.
+    for (const auto& j : list)
+      runs.push_back({j.name, j.path, j.sets, join_path(join_path(dir, "runs"), j.name), j.scene.resolved_toml,
+                      estimate_scene_size(j.scene).particles() * j.scene.run.duration_s});
     if (!run_children(runs, jobs, quiet(r), r.count("restart") > 0)) {
       std::cerr << "millsim study: interrupted; the stopped runs left checkpoints: the same command resumes them (finished runs are kept)" << std::endl;
       return kExitInterrupted;
