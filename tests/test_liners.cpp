@@ -123,7 +123,17 @@ TEST_CASE("resolution plan: the factor that brings the slope's standard error to
   CHECK(p.fills[0].rotation_needed_s == doctest::Approx(s.run.startup_s + 8.0));
   CHECK(p.fills[0].wall_needed_s == doctest::Approx(10.0 * (s.run.settle_s + s.run.startup_s + 8.0)));
   CHECK(resolution_plan_markdown(p, 2).find("--fidelity resolved") != std::string::npos);
+  CHECK(resolution_plan_markdown(p, 2).find("needs 2.0 times the statistics") != std::string::npos);
   CHECK_FALSE(plan_resolution({cases[0]}).ok);  // one fill level: no slope
+  // Runs that already reach the target say so, not "needs 0.5 times".
+  for (auto& c : cases) c.summary.put_number("theta_B_median_deg", c.summary.number("theta_B_median_deg"), 0.5, 200);
+  const ResolutionPlan q = plan_resolution(cases);
+  REQUIRE(q.ok);
+  CHECK(q.factor == doctest::Approx(0.5));
+  const std::string md = resolution_plan_markdown(q, 2);
+  CHECK(md.find("These runs reach the standard error") != std::string::npos);
+  CHECK(md.find("needs") == std::string::npos);
+  CHECK(md.find("seeds") == std::string::npos);
 }
 
 #include "report/study_report.h"
@@ -141,4 +151,19 @@ TEST_CASE("study: the shell-impact peak and the power get the same weighted fill
   StudyCase bare = study_case(5, 130, 1, 318, 1.0);
   cases.push_back(bare);
   CHECK_FALSE(fill_fit({cases[2], bare}, "theta_peak_shell_deg").ok);
+}
+
+TEST_CASE("study: theta_B medians on both sides of C are fitted and judged on one branch, [90, 450)" * doctest::test_suite("liners")) {
+  // The resolved study's 15 % landings centred 7 deg past C: stored as 7.1 (summary.json wraps to [0, 360)),
+  // it must be read as 367.1 beside 347.3 at 10 %, a rise, not a fall of 340 deg.
+  std::vector<StudyCase> cases = {study_case(0, 128, 1, 338.4, 0.3), study_case(5, 122, 1, 343.1, 0.6), study_case(10, 115, 1, 347.3, 1.0),
+                                  study_case(15, 115, 1, 7.1, 3.1)};
+  CHECK(study_number(cases[3], "theta_B_median_deg") == doctest::Approx(367.1));
+  CHECK(study_number(cases[3], "detach_theta_median_deg") == doctest::Approx(115));  // on the branch already
+  const LinearFit f = theta_b_fit(cases);
+  REQUIRE(f.ok);
+  CHECK(f.b == doctest::Approx(1.047).epsilon(0.001));  // weighted least squares of these points, by hand: 1.0473 +- 0.0817
+  CHECK(f.slope_se_unscaled() == doctest::Approx(0.0817).epsilon(0.002));
+  // Not below the theory (330.4 deg at 15 %): 367.1 is above it.
+  CHECK(verdict(paper_claims(cases), "theta of B lies below", "15 %") == "does not hold");
 }

@@ -4,6 +4,7 @@
 #include <functional>
 #include <sstream>
 
+#include "scene/shell_angle.h"
 #include "theory/empirical_power.h"
 #include "util/format.h"
 #include "util/stats.h"
@@ -106,7 +107,9 @@ std::vector<PaperClaim> paper_claims(const std::vector<StudyCase>& cases) {
                      std::abs(c.theory.B.y())};
       });
   add("theta of B lies below the theory's", "deg", Test::Less, 0, "median theta_B of the landing flights",
-      [](const StudyCase& c) { return Point{c.summary.number("theta_B_median_deg"), c.summary.se("theta_B_median_deg"), c.theory.theta_deg}; });
+      [](const StudyCase& c) {
+        return Point{study_number(c, "theta_B_median_deg"), c.summary.se("theta_B_median_deg"), shell_theta_unwrapped_deg(c.theory.theta_deg)};
+      });
   add("the power matches the measured power (Bond's formula stands for the lost Table 3)", "kW", Test::Within, -0.25,
       "full-mill power within 25 % of Bond's", [](const StudyCase& c) {
         return Point{c.summary.number("power_kW_full_mill"), c.summary.se("power_kW_full_mill"), bond_power_kW(c.scene)};

@@ -42,16 +42,26 @@ std::string resolution_plan_markdown(const ResolutionPlan& p, int jobs) {
     md << "Not estimated: it needs two fill levels or more with landing flights and their standard errors.\n";
     return md.str();
   }
-  md << "The weighted slope of theta_B against fill is " << fmt("%.2f", p.slope) << " ± " << fmt("%.2f", p.slope_se)
-     << " deg per % here. A standard error of " << fmt("%.1f", kTargetSlopeSe) << " deg per % (a third of the theory's slope) needs "
-     << fmt("%.1f", p.factor) << " times the statistics of these runs: with the same slice and seed, each run rotating for";
+  const bool reached = p.factor <= 1;
+  md << "The weighted slope of theta_B against fill is " << fmt("%.2f", p.slope) << " ± " << fmt("%.2f", p.slope_se) << " deg per % here. ";
+  if (reached)
+    md << "These runs reach the standard error of " << fmt("%.1f", kTargetSlopeSe) << " deg per % aimed at (a third of the theory's slope); "
+       << fmt("%.1f", p.factor) << " times their statistics would, with the same slice and seed, each run rotating for";
+  else
+    md << "A standard error of " << fmt("%.1f", kTargetSlopeSe) << " deg per % (a third of the theory's slope) needs " << fmt("%.1f", p.factor)
+       << " times the statistics of these runs: with the same slice and seed, each run rotating for";
   md << ":\n\n| fill % | landing flights now | needed | run.duration_s needed, s | revolutions of statistics | wall s at this run's rate |\n"
         "|---|---|---|---|---|---|\n";
   for (const auto& f : p.fills)
     md << "| " << fmt("%g", f.fill_pct) << " | " << f.flights_now << " | " << fmt("%.0f", f.flights_needed) << " | " << fmt("%.1f", f.rotation_needed_s)
        << " | " << fmt("%.1f", f.revolutions_needed) << " | " << fmt("%.0f", f.wall_needed_s) << " |\n";
   md << "\nIn all about " << fmt("%.0f", p.wall_total_s / 60) << " minutes of run time, " << fmt("%.0f", p.wall_total_s / 60 / std::max(1, jobs))
-     << " on this machine with " << jobs << " runs in parallel (each run's rate measured with that many beside it). The same statistics come from a "
+     << " on this machine with " << jobs << " runs in parallel (each run's rate measured with that many beside it).";
+  if (reached) {
+    md << " `millsim study --fidelity resolved` is such a study.\n";
+    return md.str();
+  }
+  md << " The same statistics come from a "
      << fmt("%.1f", p.factor) << "x longer slice (flights grow with the slice length; the cost per simulated second too) or from "
      << fmt("%.0f", std::ceil(p.factor)) << " seeds per fill level run side by side. `millsim study --fidelity resolved` is such a study.\n";
   return md.str();

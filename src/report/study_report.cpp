@@ -13,6 +13,7 @@
 
 #include "observe/flights_csv.h"
 #include "report/theory_report.h"
+#include "scene/shell_angle.h"
 #include "scene/static_bed.h"
 #include "theory/empirical_power.h"
 #include "util/format.h"
@@ -103,8 +104,8 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
     const auto& s = c.summary;
     t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", s.pair("D_median_m", 0)) << "," << fmt("%.4f", s.pair("D_median_m", 1)) << ","
       << fmt("%.4f", s.pair("D_iqr_m", 0)) << "," << fmt("%.4f", s.pair("D_iqr_m", 1)) << "," << fmt("%.4f", s.pair("B_median_m", 0)) << ","
-      << fmt("%.4f", s.pair("B_median_m", 1)) << "," << fmt("%.2f", wrap_rounded_deg(s.number("theta_B_median_deg"), 2)) << ","
-      << fmt("%.2f", s.number("theta_B_iqr_deg")) << "," << fmt("%.2f", wrap_rounded_deg(c.theory.theta_deg, 2)) << "," << fmt("%.4f", c.theory.D.x())
+      << fmt("%.4f", s.pair("B_median_m", 1)) << "," << fmt("%.2f", study_number(c, "theta_B_median_deg")) << ","
+      << fmt("%.2f", s.number("theta_B_iqr_deg")) << "," << fmt("%.2f", shell_theta_unwrapped_deg(c.theory.theta_deg)) << "," << fmt("%.4f", c.theory.D.x())
       << "," << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << "," << landing(s) << ","
       << fmt("%.3f", s.number("impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg"));
     // Standard errors of the medians: D's from its IQR and the landing flights; B's from theta_B's (B lies
@@ -227,12 +228,12 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
   bool theory_falls = true, sim_falls = true, below = true;
   for (size_t i = 1; i < cases.size(); ++i) {
     theory_falls = theory_falls && cases[i].theory.theta_deg < cases[i - 1].theory.theta_deg;  // (one fill level: no trend, below)
-    sim_falls = sim_falls && cases[i].summary.number("theta_B_median_deg") < cases[i - 1].summary.number("theta_B_median_deg");
+    sim_falls = sim_falls && study_number(cases[i], "theta_B_median_deg") < study_number(cases[i - 1], "theta_B_median_deg");
   }
   std::ostringstream per_fill;
   for (const auto& c : cases) {
-    const double sim = c.summary.number("theta_B_median_deg");
-    const bool b = std::isfinite(sim) && sim < c.theory.theta_deg;
+    const double sim = study_number(c, "theta_B_median_deg");
+    const bool b = std::isfinite(sim) && sim < shell_theta_unwrapped_deg(c.theory.theta_deg);
     below = below && b;
     per_fill << " " << fmt("%g", c.fill_pct) << " %: " << fmt("%.1f", sim) << " vs " << fmt("%.1f", c.theory.theta_deg) << " deg"
              << (b ? "" : " (not below)") << ";";
@@ -305,7 +306,7 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
   for (const auto& c : cases) {
     const auto& s = c.summary;
     md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("balls") << " | " << s.count("coal") << " | " << fmt("%.3g", s.number("dt_s")) << " | "
-       << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | " << fmt("%.1f", s.number("theta_B_median_deg")) << " ("
+       << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | " << fmt("%.1f", study_number(c, "theta_B_median_deg")) << " ("
        << fmt("%.1f", s.number("theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg)
        << " | " << fmt("%.0f", s.number("power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
   }
@@ -340,11 +341,17 @@ std::optional<Flight> read_first_flight(const std::string& path, int ball, doubl
   return std::nullopt;
 }
 
+double study_number(const StudyCase& c, const std::string& key) {
+  const double v = c.summary.number(key);
+  const bool shell_angle = key.rfind("theta_", 0) == 0 && key.size() > 4 && key.compare(key.size() - 4, 4, "_deg") == 0;
+  return shell_angle ? shell_theta_unwrapped_deg(v) : v;
+}
+
 LinearFit fill_fit(const std::vector<StudyCase>& cases, const std::string& key) {
   std::vector<double> x, y, se;
   for (const auto& c : cases) {
     x.push_back(c.fill_pct);
-    y.push_back(c.summary.number(key));
+    y.push_back(study_number(c, key));
     se.push_back(c.summary.se(key));
   }
   return weighted_line_fit(x, y, se);

@@ -43,11 +43,16 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
 /// the file is absent or holds no such flight; a malformed file is an InputError). `ball` is ball C's index.
 std::optional<Flight> read_first_flight(const std::string& flights_csv, int ball, double t_from);
 
+/// A summary number as the study compares and fits it: a shell angle (key theta_*_deg) on the tracker's
+/// branch [90, 450) (shell_theta_unwrapped_deg), so a median 7 deg past C reads 367, beside 340 at a lower
+/// fill, not 7; any other number as stored.
+double study_number(const StudyCase& c, const std::string& key);
+
 /// The weighted least-squares line of the median theta_B against the fill level (weights 1 / se^2), and
 /// the theory's slope over the same fills (deg per %; NaN for fewer than two cases).
 LinearFit theta_b_fit(const std::vector<StudyCase>& cases);
-/// The same for any summary number with a standard error (key: a summary.json measurement); not ok when a
-/// case lacks it or its error.
+/// The same for any summary number with a standard error (key: a summary.json measurement, taken by
+/// study_number); not ok when a case lacks it or its error.
 LinearFit fill_fit(const std::vector<StudyCase>& cases, const std::string& key);
 double theory_theta_slope(const std::vector<StudyCase>& cases);
 

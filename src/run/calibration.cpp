@@ -3,21 +3,10 @@
 #include <cmath>
 #include <map>
 
+#include "scene/shell_angle.h"
 #include "util/format.h"
 
 namespace millsim {
-namespace {
-
-/// Angles into [90, 450), as the tracker does: the impacts lie on the falling side and just past C.
-double unwrap(double deg) {
-  if (!std::isfinite(deg)) return deg;
-  double t = std::fmod(deg, 360.0);
-  if (t < 0) t += 360.0;
-  return t < 90.0 ? t + 360.0 : t;
-}
-
-}  // namespace
-
 const std::vector<std::string>& calibration_readings() {
   static const std::vector<std::string> r = {"theta_B", "charge_peak", "shell_peak", "sensor_peak", "power"};
   return r;
@@ -36,7 +25,7 @@ Reading read_reading(const Measurements& s, const std::string& r) {
   if (it == kMeasurement.end()) return out;
   out.value = s.number(it->second);
   out.se = s.se(it->second);
-  if (r != "power") out.value = unwrap(out.value);
+  if (r != "power") out.value = shell_theta_unwrapped_deg(out.value);  // as the tracker's statistics
   return out;
 }
 

@@ -13,6 +13,12 @@ namespace millsim {
 /// Shell angle theta of the point (y, z) (m, mill frame): from C, in the rotation direction, in [0, 360). deg
 double shell_theta_deg(double y, double z);
 
+/// A shell angle on the branch [90, 450) that the tracker's statistics use (impacts lie on the falling side
+/// and just past C, so a spread of landings across C stays in one piece: 367 is 7 deg past C). Analyses
+/// that compare or fit angles (the study's fill fits, calibration lines) take them on this branch. NaN stays
+/// NaN. deg
+double shell_theta_unwrapped_deg(double deg);
+
 /// The smaller angle between two shell angles, in [0, 180] (a toe at 2 deg and one at 354 deg are 8 deg
 /// apart, not 352). deg
 double shell_angle_gap_deg(double a_deg, double b_deg);
