@@ -123,10 +123,11 @@ TEST_CASE("golden state hash of a small scene (Box2D-style determinism check)" *
   // The committed hash pins the whole pipeline (scene defaults, charge builder, engine settings) for this
   // build's Bullet precision. A deliberate change to any of them updates it:
   //   MILLSIM_UPDATE_GOLDEN=1 ./build/tests/millsim_tests -ts=bullet -tc="golden*"
-  // Last changed when the Bullet engine began creating its bodies in x order and sorting its pair cache
-  // and manifolds (docs/bullet.md, "Cost against body count"): the solver meets the contacts in another
-  // order, which changes the state in the last bits, not the physics (paper fill-0 observables agree within
-  // their standard errors, same section).
+  // Last changed when the uniform-grid broadphase became the default (docs/bullet.md, "The uniform-grid
+  // broadphase"): the same pairs as sweep-and-prune's, but new ones join the pair cache in another order
+  // between its sorts, so the solver meets some contacts in another order; the state changes in the last
+  // bits, not the physics (paper fill-0 observables agree within their standard errors, same section).
+  // With engine.bullet.broadphase = "sap" the state is bit for bit the previous default's.
   RunOptions o;
   const Scene s = lab_short({"run.duration_s=0.3", "run.startup_s=0.1", "run.spinup_s=0.1"});
   const RunOutcome r = run_scene(s, o);

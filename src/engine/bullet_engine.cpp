@@ -16,6 +16,7 @@
 #include <tuple>
 
 #include "engine/drum_geometry.h"
+#include "engine/grid_broadphase.h"
 
 namespace millsim {
 namespace {
@@ -243,9 +244,11 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   gContactAddedCallback = on_contact_added;
 
   dispatcher = std::make_unique<btCollisionDispatcher>(&config);
-  // Sweep-and-prune by default: on the 15 % paper slice (47 000 bodies) it took 0.55 s a step against
-  // 1.0 s for DBVT, and a third of the memory (the design measurements in docs/bullet.md found DBVT better
-  // above ~10 000 bodies with larger margins; with a 5 mm margin SAP wins at every size measured here).
+  // The uniform grid by default (GridBroadphase): sweep-and-prune's cost per body grows with the body count
+  // on a long slice (its y and z axes get denser), the grid's does not; in paired runs it was faster at
+  // every size measured, 1.04-1.14x on the paper balls, 1.37x at 16 000 balls, 1.13x on the 47 000-body
+  // coal slice (docs/bullet.md, "The uniform-grid broadphase"). Sweep-and-prune beat DBVT on the coal
+  // slice (0.55 s a step against 1.0 s).
   pair_cache = std::make_unique<SortablePairCache>();
   const double ext = s.mill.radius_m + s.mill.stave_thickness_m + s.run.slice_length_m + 1.0;
   if (bs.broadphase == "sap")
@@ -256,7 +259,14 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
     broadphase = std::make_unique<bt32BitAxisSweep3>(btVector3(-ext, -ext, -ext), btVector3(ext, ext, ext),
                                                      unsigned(c.particles.size() + s.engine.bullet.shell_segments + 2 + 16), pair_cache.get(),
                                                      /*disableRaycastAccelerator=*/true);
-  else
+  else if (bs.broadphase == "grid") {
+    // Cells as large as the largest particle's AABB (its diameter plus the contact breaking threshold on
+    // each side, as btCollisionWorld::updateSingleAabb pads it); the drum's bodies are larger and are tested
+    // against every box.
+    double r_max = 0;
+    for (const auto& p : c.particles) r_max = std::max(r_max, p.radius_m);
+    broadphase = std::make_unique<GridBroadphase>(1.001 * 2 * (r_max + bs.contact_breaking_threshold_m) + 1e-6, pair_cache.get());
+  } else
     broadphase = std::make_unique<btDbvtBroadphase>(pair_cache.get());
   world = std::make_unique<OneIslandWorld>(dispatcher.get(), broadphase.get(), &solver, &config);
   world->setGravity(btVector3(0, 0, btScalar(-s.run.gravity_m_s2)));

@@ -118,7 +118,7 @@ struct BulletSettings {
   double erp = 0.2;                ///< penetration correction rate per step (m_erp2): Baumgarte above the split threshold, split impulse below. 1
   double split_turn_erp = 0.1;     ///< rotational part of the split-impulse correction. 1
   double linear_slop_m = 0.0;      ///< penetration left uncorrected (m_linearSlop). m
-  std::string broadphase = "sap";  ///< "sap" (sweep and prune) or "dbvt"
+  std::string broadphase = "grid";  ///< "grid" (GridBroadphase), "sap" (sweep and prune) or "dbvt"
   int friction_directions = 2;     ///< 1 (Bullet's default, along the slip) or 2 (the whole tangent plane)
   bool wall_speculative = false;   ///< solve wall contacts before they touch (Bullet's default; eats the bounce)
   int shell_segments = 24;         ///< kinematic bodies the shell is split into (12-48 measured best)

@@ -400,7 +400,7 @@ std::vector<SceneKey> build_keys() {
   add(number(B, "split_turn_erp", 0.1, "1", between(0, 1), "rotational part of the split-impulse correction",
              MILLSIM_FIELD(engine.bullet.split_turn_erp)));
   add(number(B, "linear_slop_m", 0.0, "m", between(0, 0.01), "penetration left uncorrected", MILLSIM_FIELD(engine.bullet.linear_slop_m)));
-  add(choice(B, "broadphase", "sap", {"sap", "dbvt"}, "broadphase: sweep and prune, or dynamic AABB tree", MILLSIM_FIELD(engine.bullet.broadphase)));
+  add(choice(B, "broadphase", "grid", {"sap", "dbvt", "grid"}, "broadphase: sweep and prune, dynamic AABB tree, or uniform grid (millsim's: O(1) per body at any slice length)", MILLSIM_FIELD(engine.bullet.broadphase)));
   add(integer(B, "friction_directions", 2, "1", between(1, 2), "1 (Bullet's default, along the slip) or 2 (the whole tangent plane)",
               MILLSIM_FIELD(engine.bullet.friction_directions)));
   add(boolean(B, "wall_speculative", false, "solve wall contacts before they touch (Bullet's default; eats the bounce)",
