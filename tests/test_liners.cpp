@@ -167,3 +167,52 @@ TEST_CASE("study: theta_B medians on both sides of C are fitted and judged on on
   // Not below the theory (330.4 deg at 15 %): 367.1 is above it.
   CHECK(verdict(paper_claims(cases), "theta of B lies below", "15 %") == "does not hold");
 }
+
+#include "report/block_median.h"
+
+TEST_CASE("batch means of theta_B: a steady run's blocks agree, a drifting run's block error shows the drift" * doctest::test_suite("liners")) {
+  auto flights = [](double drift_deg) {
+    std::vector<FlightRow> rows;
+    for (int i = 0; i < 600; ++i) {
+      FlightRow r;
+      r.in_window = true;
+      r.flight.lands_below_axis = true;
+      r.flight.t_detach_s = 1.0 + 0.01 * i;                              // 1 ... 7 s
+      const double spread = 10.0 * std::sin(1.7 * i);                    // +-10 deg, the same in every block
+      double th = 350.0 + spread + drift_deg * (r.flight.t_detach_s - 1.0) / 6.0;  // drifting by drift_deg over the window
+      if (th >= 360) th -= 360;                                          // stored as flights.csv stores it
+      r.flight.theta_B_deg = th;
+      r.flight.t_D_s = r.flight.t_detach_s + 0.9;
+      rows.push_back(r);
+    }
+    FlightRow out;  // outside the window, and one that did not land below the axis: both left out
+    out.flight.t_detach_s = 3.0, out.flight.theta_B_deg = 100, out.flight.lands_below_axis = true;
+    rows.push_back(out);
+    return rows;
+  };
+  const BlockMedian steady = theta_b_block_median(flights(0), 1.0, 7.0, 6);
+  REQUIRE(steady.ok);
+  CHECK(steady.counts == std::vector<int>(6, 100));
+  CHECK(steady.mean == doctest::Approx(350).epsilon(0.003));
+  CHECK(steady.se < 1.0);
+  // Drifting 30 deg over the window (across C: 350 -> 380, stored wrapped): the blocks step ~5 deg apart.
+  const BlockMedian drift = theta_b_block_median(flights(30), 1.0, 7.0, 6);
+  REQUIRE(drift.ok);
+  CHECK(drift.medians.front() < 355);
+  CHECK(drift.medians.back() > 375);  // on the branch [90, 450), not 15
+  CHECK(drift.mean == doctest::Approx(365).epsilon(0.005));
+  CHECK(drift.se > 3.0);
+  // Too few landings per block: not ok.
+  CHECK_FALSE(theta_b_block_median(flights(0), 1.0, 7.0, 200).ok);
+  CHECK_FALSE(theta_b_block_median(std::string("/nonexistent/flights.csv"), 1.0, 7.0, 6).ok);
+}
+
+TEST_CASE("study: the batch-means slope needs every fill level's blocks" * doctest::test_suite("liners")) {
+  std::vector<StudyCase> cases = {study_case(0, 128, 1, 338, 0.3), study_case(10, 115, 1, 348, 1.0)};
+  for (auto& c : cases) c.theta_b_blocks.ok = true, c.theta_b_blocks.mean = c.summary.number("theta_B_median_deg"), c.theta_b_blocks.se = 1.0;
+  const LinearFit f = theta_b_block_fit(cases);
+  REQUIRE(f.ok);
+  CHECK(f.b == doctest::Approx(1.0));
+  cases[1].theta_b_blocks.ok = false;  // a run whose landings stop part way: no slope over the rest
+  CHECK_FALSE(theta_b_block_fit(cases).ok);
+}

@@ -2,6 +2,7 @@
 // Runs the paper's fill levels (in parallel processes), then writes the paper's tables, figures and report.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -210,6 +211,11 @@ int cmd_study(int argc, char** argv) {
     // A kept or resumed run's cost is what its summary says (all its segments), not this invocation's share.
     if (report_only || j.reuse != RunReuse::Start) c.wall_s = c.summary.has("wall_s") ? c.summary.number("wall_s") : 0.0;
     c.ball_c_flight = read_first_flight(join_path(dir, run_dir + "/flights.csv"), int(c.summary.count("ball_C", -1)), j.scene.run.startup_s);
+    // Blocks of detachment time up to one median flight before the end: a ball that leaves the shell later
+    // has no landing in the run, and the last block would be short of landings by construction.
+    const double flight_s = c.summary.has("flight_time_median_s") ? c.summary.number("flight_time_median_s") : 0.0;
+    c.theta_b_blocks = theta_b_block_median(join_path(dir, run_dir + "/flights.csv"), j.scene.run.startup_s,
+                                            j.scene.run.duration_s - (std::isfinite(flight_s) ? flight_s : 0.0), kStudyBlocks);
     failed = failed || j.status != 0;
     cases.push_back(std::move(c));
   }

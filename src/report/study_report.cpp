@@ -221,6 +221,32 @@ bool write_fig12_spectra(const std::string& dir, const std::vector<StudyCase>& c
   return true;
 }
 
+/// The batch-means check of theta_B's errors: per fill level the median with its IQR error beside the
+/// block medians and their mean with its batch-means error.
+std::string block_table_markdown(const std::vector<StudyCase>& cases) {
+  std::ostringstream md;
+  md << "\n### The errors, checked by batch means\n\nThe standard errors above treat the landing flights as independent draws from one "
+        "distribution. Split into "
+     << kStudyBlocks << " equal blocks of detachment time, a steady charge gives block medians that scatter as those errors say; a charge "
+                        "that drifts over the window scatters more, and the batch-means error (the spread of the block medians / sqrt("
+     << kStudyBlocks << ")) is the one to trust.\n\n| fill % | median (IQR error) deg | block medians deg | block mean ± batch-means error deg |\n|---|---|---|---|\n";
+  for (const auto& c : cases) {
+    const BlockMedian& b = c.theta_b_blocks;
+    std::string meds;
+    for (size_t k = 0; k < b.medians.size(); ++k)
+      meds += (k ? ", " : "") + fmt("%.1f", b.medians[k]) + " (" + std::to_string(b.counts[k]) + ")";
+    md << "| " << fmt("%g", c.fill_pct) << " | " << fmt("%.1f", study_number(c, "theta_B_median_deg")) << " ± " << fmt("%.1f", c.summary.se("theta_B_median_deg"))
+       << " | " << (meds.empty() ? "-" : meds) << " | " << (b.ok ? fmt("%.1f", b.mean) + " ± " + fmt("%.1f", b.se) : std::string("not enough landings per block"))
+       << " |\n";
+  }
+  const LinearFit fb = theta_b_block_fit(cases);
+  if (!fb.ok) md << "\nNo slope with these errors: a run has fewer than " << kMinPerBlock << " landing flights in some block.\n";
+  if (fb.ok)
+    md << "\nWith these errors the weighted slope of theta_B against fill is " << fmt("%.2f", fb.b) << " ± " << fmt("%.2f", fb.slope_se_unscaled())
+       << " deg per % (block counts of landing flights in brackets).\n";
+  return md.str();
+}
+
 /// The verdicts on the paper's findings: theta against fill in theory and simulation, its fitted slope, and
 /// the simulated theta against the theory.
 std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
@@ -256,6 +282,23 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
                           : slope - 2 * slope_se > 0 ? "a rise resolved beyond 2 standard errors: the paper's fall does NOT hold"
                                                      : "not resolved from sampling noise at 2 standard errors (longer runs would tell)") +
                          ".");
+    }
+  }
+  {
+    // The same slope with batch-means errors: they hold when the charge drifts over the window, which the
+    // IQR errors (independent flights from one distribution) do not allow for.
+    const LinearFit fb = theta_b_block_fit(cases);
+    if (cases.size() >= 2 && fb.ok) {
+      const double sl = fb.b, sl_se = fb.slope_se_unscaled();
+      verdicts.push_back("Simulation: theta_B against fill with batch-means errors (" + std::to_string(kStudyBlocks) +
+                         " time blocks per run, for a charge that drifts): " + fmt("%.2f", sl) + " +- " + fmt("%.2f", sl_se) + " deg per % fill (" +
+                         (sl + 2 * sl_se < 0 ? "falls" : sl - 2 * sl_se > 0 ? "rises" : "no trend resolved") + " at 2 standard errors).");
+    } else if (cases.size() >= 2) {
+      std::string short_of;
+      for (const auto& c : cases)
+        if (!c.theta_b_blocks.ok) short_of += (short_of.empty() ? "" : ", ") + fmt("%g", c.fill_pct) + " %";
+      verdicts.push_back("Simulation: theta_B's errors not checked by batch means: too few landing flights in some time block at " + short_of +
+                         " (the landings are not spread over the window; see report.md).");
     }
   }
   // The other two slopes the resolved study quotes: the shell-impact peak (the vibration maximum the paper's
@@ -312,6 +355,7 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
   }
   md << "\n## What the paper says, point by point\n\n" << paper_claims_markdown(paper_claims(cases));
   md << "\n## What resolving the trend takes\n\n" << resolution_plan_markdown(plan_resolution(cases), st.jobs);
+  md << block_table_markdown(cases);
   md << "\n## Tables\n\n"
      << "`table1_theory.csv` (theory, exact cos alpha), `table2_detachment.csv` (detachment point G and its velocity: theory, "
      << "ball C's first flight after start-up, median of all outermost-ball flights), `table3_power.csv` (power: simulation, Bond, "
@@ -358,6 +402,15 @@ LinearFit fill_fit(const std::vector<StudyCase>& cases, const std::string& key) 
 }
 
 LinearFit theta_b_fit(const std::vector<StudyCase>& cases) { return fill_fit(cases, "theta_B_median_deg"); }
+
+LinearFit theta_b_block_fit(const std::vector<StudyCase>& cases) {
+  std::vector<double> x, y, se;
+  for (const auto& c : cases) {
+    if (!c.theta_b_blocks.ok) return {};  // a slope over the fills that happen to have landings would mislead
+    x.push_back(c.fill_pct), y.push_back(c.theta_b_blocks.mean), se.push_back(c.theta_b_blocks.se);
+  }
+  return weighted_line_fit(x, y, se);
+}
 
 double theory_theta_slope(const std::vector<StudyCase>& cases) {
   if (cases.size() < 2) return NAN;

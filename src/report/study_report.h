@@ -7,6 +7,7 @@
 
 #include "observe/flight_tracker.h"
 #include "observe/measurements.h"
+#include "report/block_median.h"
 #include "scene/scene.h"
 #include "theory/theory.h"
 #include "util/stats.h"
@@ -24,7 +25,17 @@ struct StudyCase {
   double wall_s = 0;     ///< wall time of the run. s
   /// Ball C's first flight after start-up, from flights.csv (empty when it made none).
   std::optional<Flight> ball_c_flight;
+  /// theta_B's batch means over kStudyBlocks time blocks of the statistics window (from flights.csv; not
+  /// ok when a block has too few landings or the file is absent).
+  BlockMedian theta_b_blocks;
 };
+
+/// Time blocks per run for theta_B's batch-means error.
+constexpr int kStudyBlocks = 6;
+
+/// The weighted line of theta_B against fill from the runs' batch means (block means, block errors); not ok
+/// unless two cases or more have them.
+LinearFit theta_b_block_fit(const std::vector<StudyCase>& cases);
 
 /// What the study was run with, for the report.
 struct StudySettings {
