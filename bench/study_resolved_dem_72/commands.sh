@@ -7,3 +7,6 @@ millsim study --engine dem --fidelity resolved --out bench/study_resolved_dem_72
 # e49949b's report had fitted 7.1 and printed a fall of -2.28 deg per %):
 millsim study --engine dem --fidelity resolved --out bench/study_resolved_dem_72 --report-only
 # Kept here: report.md, the tables, the figures with their scripts, each run's summary.json and manifest.json.
+# Rewritten again with the batch-means check of theta_B's errors (report.md, "The errors, checked by batch
+# means": 0.93 +- 0.12 deg per % with 6 time blocks per run):
+millsim study --engine dem --fidelity resolved --out bench/study_resolved_dem_72 --report-only
