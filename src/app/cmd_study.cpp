@@ -39,8 +39,9 @@ constexpr double kDefaultCoalRadius = 0.02;
 /// The resolved study's statistics window: 18x the default study's 4 s. Its first version (24 s) gave a
 /// theta_B slope of +0.85 +- 0.16 deg per % on the 1.9 cm bars (bench/study_resolved_dem_bars19); the
 /// standard error falls as 1/sqrt(flights), so (0.16 / 0.1)^2 = 2.4 times the flights reach 0.1 deg per %,
-/// and 3 times (72 s) leave a margin for the next realisation's scatter, ~0.09 expected (report.md's "What
-/// resolving the trend takes" recomputes the factor from each study's own runs).
+/// and 3 times (72 s) leave a margin for the next realisation's scatter. Measured (bench/study_resolved_dem_72):
+/// 0.08 by the IQR errors, 0.12 by batch means, which allow for the 15 % charge's drift over its first ~50 s
+/// (report.md's "What resolving the trend takes" recomputes the factor from each study's own runs).
 constexpr double kResolvedWindow = 72.0;
 
 /// Fig. 5: the last stored frame of every fill level, rendered and placed in a 2 x 2 grid, each panel with
@@ -102,7 +103,7 @@ int cmd_study(int argc, char** argv) {
   opts.add_options()("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>());
   add_out_option(opts, "output directory", "out/study");
   add_engine_option(opts, "engine: bullet or dem", "bullet");
-  opts.add_options()("fidelity", "default (20 mm coal), full (the scenes as written) or resolved (20 mm coal, 72 s of statistics per fill level: the theta_B slope to ~0.1 deg per %)",
+  opts.add_options()("fidelity", "default (20 mm coal), full (the scenes as written) or resolved (20 mm coal, 72 s of statistics per fill level: the theta_B slope to 0.08 deg per % by its IQR errors, 0.12 by batch means, measured)",
                      cxxopts::value<std::string>()->default_value("default"))(
       "jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))(
       "report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs")(
