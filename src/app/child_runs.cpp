@@ -13,6 +13,7 @@
 #include <mutex>
 #include <thread>
 
+#include "scene/scene_size.h"
 #include "util/error.h"
 
 namespace millsim::app {
@@ -22,6 +23,8 @@ std::string shell_quote(const std::string& s) {
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
+
+double child_run_cost(const Scene& s) { return estimate_scene_size(s).particles() * s.run.duration_s; }
 
 bool run_children(std::vector<ChildRun>& runs, int jobs, bool quiet, bool restart) {
   char exe[4096] = {0};

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "run/run_reuse.h"
+#include "scene/scene.h"
 
 namespace millsim::app {
 
@@ -29,6 +30,9 @@ struct ChildRun {
 /// run starts and ends. Returns false when a run was interrupted (Ctrl-C, SIGTERM: exit 130 or 143; it
 /// left a checkpoint): the runs not yet started are then not started, and the caller should stop.
 bool run_children(std::vector<ChildRun>& runs, int jobs, bool quiet = false, bool restart = false);
+
+/// A run's expected work for ChildRun::cost: the particles the scene implies x its simulated time.
+double child_run_cost(const Scene& s);
 
 /// `s` quoted for a POSIX shell.
 std::string shell_quote(const std::string& s);

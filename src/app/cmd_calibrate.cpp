@@ -15,7 +15,6 @@
 #include "io/json_input.h"
 #include "report/calibration_report.h"
 #include "scene/scene_loader.h"
-#include "scene/scene_size.h"
 #include "theory/theory.h"
 #include "util/error.h"
 #include "util/output.h"
@@ -122,7 +121,7 @@ int cmd_calibrate(int argc, char** argv) {
     p.run.theory_theta_deg = theory_at_fill(sc, fill / 100, CosAlphaRounding::Exact).theta_deg;
     p.run.run_dir = "runs/" + v.name + (held ? "_holdout" : "") + "_fill" + num_text(fill);
     p.child = {v.name + (held ? " holdout " : " ") + num_text(fill) + " %", path, sets, join_path(dir, p.run.run_dir), sc.resolved_toml,
-               estimate_scene_size(sc).particles() * sc.run.duration_s};  // the fullest mills start first
+               child_run_cost(sc)};  // the fullest mills start first
     plan.push_back(std::move(p));
   };
   for (const auto& v : variants)

@@ -14,7 +14,6 @@
 #include "io/json_input.h"
 #include "report/study_report.h"
 #include "scene/scene_loader.h"
-#include "scene/scene_size.h"
 #include "util/error.h"
 #include "util/format.h"
 #include "util/output.h"
@@ -182,7 +181,7 @@ int cmd_study(int argc, char** argv) {
     // Launch order by expected work, particles x simulated time: the 15 % run starts first.
     for (const auto& j : list)
       runs.push_back({j.name, j.path, j.sets, join_path(join_path(dir, "runs"), j.name), j.scene.resolved_toml,
-                      estimate_scene_size(j.scene).particles() * j.scene.run.duration_s});
+                      child_run_cost(j.scene)});
     if (!run_children(runs, jobs, quiet(r), r.count("restart") > 0)) {
       std::cerr << "millsim study: interrupted; the stopped runs left checkpoints: the same command resumes them (finished runs are kept)" << std::endl;
       return kExitInterrupted;
@@ -211,12 +210,17 @@ int cmd_study(int argc, char** argv) {
     c.wall_s = j.wall_s;
     // A kept or resumed run's cost is what its summary says (all its segments), not this invocation's share.
     if (report_only || j.reuse != RunReuse::Start) c.wall_s = c.summary.has("wall_s") ? c.summary.number("wall_s") : 0.0;
-    c.ball_c_flight = read_first_flight(join_path(dir, run_dir + "/flights.csv"), int(c.summary.count("ball_C", -1)), j.scene.run.startup_s);
-    // Blocks of detachment time up to one median flight before the end: a ball that leaves the shell later
-    // has no landing in the run, and the last block would be short of landings by construction.
+    // flights.csv, read once: ball C's first flight, and theta_B's batch means over blocks of detachment
+    // time up to one median flight before the end (a ball that leaves the shell later has no landing in the
+    // run, and the last block would be short of landings by construction).
+    const std::string flights_path = join_path(dir, run_dir + "/flights.csv");
+    const bool have_flights = bool(std::ifstream(flights_path));
+    const std::vector<FlightRow> flights = have_flights ? read_flights_csv(flights_path) : std::vector<FlightRow>{};
+    c.ball_c_flight = first_flight(flights, int(c.summary.count("ball_C", -1)), j.scene.run.startup_s);
     const double flight_s = c.summary.has("flight_time_median_s") ? c.summary.number("flight_time_median_s") : 0.0;
-    c.theta_b_blocks = theta_b_block_median(join_path(dir, run_dir + "/flights.csv"), j.scene.run.startup_s,
-                                            j.scene.run.duration_s - (std::isfinite(flight_s) ? flight_s : 0.0), kStudyBlocks);
+    if (have_flights)
+      c.theta_b_blocks = theta_b_block_median(flights, j.scene.run.startup_s, j.scene.run.duration_s - (std::isfinite(flight_s) ? flight_s : 0.0),
+                                              kStudyBlocks);
     failed = failed || j.status != 0;
     cases.push_back(std::move(c));
   }

@@ -85,13 +85,12 @@ void GridBroadphase::bin_small() {
   if (n == 0) return;
   btVector3 lo = small_[0]->m_aabbMin, hi = lo;
   for (const Proxy* p : small_) lo.setMin(p->m_aabbMin), hi.setMax(p->m_aabbMin);
-  origin_ = lo;
   // Any edge >= the largest box keeps overlapping boxes in neighbouring cells; a coarser one only tests more
-  // candidates.
-  h_ = cell_m_;
+  // candidates: the edge is doubled while the grid would be too large.
+  double h = cell_m_;  // m
   double cells = 0;
-  for (;; h_ *= 2) {
-    nx_ = int((hi.x() - lo.x()) / h_) + 1, ny_ = int((hi.y() - lo.y()) / h_) + 1, nz_ = int((hi.z() - lo.z()) / h_) + 1;
+  for (;; h *= 2) {
+    nx_ = int((hi.x() - lo.x()) / h) + 1, ny_ = int((hi.y() - lo.y()) / h) + 1, nz_ = int((hi.z() - lo.z()) / h) + 1;
     cells = double(nx_) * ny_ * nz_;
     if (cells <= kMaxCellsPerBox * double(n) + 4096) break;
   }
@@ -99,15 +98,15 @@ void GridBroadphase::bin_small() {
   cell_of_.resize(n);
   cell_start_.assign(nc + 1, 0);
   for (size_t i = 0; i < n; ++i) {
-    const btVector3 d = (small_[i]->m_aabbMin - origin_) / btScalar(h_);
+    const btVector3 d = (small_[i]->m_aabbMin - lo) / btScalar(h);
     const int ix = std::min(nx_ - 1, int(d.x())), iy = std::min(ny_ - 1, int(d.y())), iz = std::min(nz_ - 1, int(d.z()));
     cell_of_[i] = std::uint32_t((size_t(ix) * size_t(ny_) + size_t(iy)) * size_t(nz_) + size_t(iz));
     ++cell_start_[cell_of_[i] + 1];
   }
   for (size_t k = 0; k < nc; ++k) cell_start_[k + 1] += cell_start_[k];
   sorted_.resize(n);
-  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = small_[i];  // stable: id order within a cell
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (size_t i = 0; i < n; ++i) sorted_[fill_[cell_of_[i]]++] = small_[i];  // stable: id order within a cell
 }
 
 void GridBroadphase::calculateOverlappingPairs(btDispatcher* dispatcher) {

@@ -75,10 +75,9 @@ class GridBroadphase final : public btBroadphaseInterface {
   std::vector<std::uint32_t> cell_start_;  // grid: small_ sorted by cell, cell k holds [cell_start_[k], cell_start_[k + 1])
   std::vector<std::uint32_t> cell_of_;     // scratch: each small box's cell
   std::vector<Proxy*> sorted_;             // scratch: small_ in cell order
+  std::vector<std::uint32_t> fill_;        // scratch: each cell's next free slot in sorted_
   std::vector<std::pair<btBroadphaseProxy*, btBroadphaseProxy*>> stale_;  // scratch: pairs to remove
   int nx_ = 0, ny_ = 0, nz_ = 0;           // grid dimensions, cells
-  double h_ = 0;                           // this update's cell edge (cell_m_, doubled while the grid would be too large). m
-  btVector3 origin_;                       // lower corner of the grid. m
 };
 
 }  // namespace millsim

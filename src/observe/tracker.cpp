@@ -58,8 +58,8 @@ void Tracker::finish(Measurements& j, bool) {
   const std::vector<Flight> w = window_flights();
   std::vector<double> theta_B, detach_theta, detach_speed, impact, Dy, Dz, By, Bz, Gy, Gz, vGy, vGz, tf;
   // Angles are unwrapped before their statistics, so that a spread across the bottom point C (0/360 deg)
-  // is not torn apart: theta_B into [90, 450) (impacts lie on the falling side and just past C),
-  // detachment angles into [-90, 270) (the lifting side and over the top).
+  // is not torn apart: theta_B into [90, 450) (shell_theta_unwrapped_deg: impacts lie on the falling side
+  // and just past C), detachment angles into [-90, 270) (the lifting side and over the top).
   auto unwrap = [](double a, double lo) { return a < lo ? a + 360.0 : (a >= lo + 360.0 ? a - 360.0 : a); };
   // Detachment statistics over every flight; where the charge is struck (D, B, theta_B, impact speed,
   // flight time) over the flights that land below the axis (mid-air collisions with the stream excluded).
@@ -69,7 +69,7 @@ void Tracker::finish(Measurements& j, bool) {
     detach_speed.push_back(Eigen::Vector2d(fl.detach_v_m_s.y(), fl.detach_v_m_s.z()).norm());
     if (fl.lands_below_axis) {
       ++landing;
-      theta_B.push_back(unwrap(fl.theta_B_deg, 90.0));
+      theta_B.push_back(shell_theta_unwrapped_deg(fl.theta_B_deg));
       impact.push_back(fl.impact_speed_m_s);
       Dy.push_back(fl.D_m.y());
       Dz.push_back(fl.D_m.z());

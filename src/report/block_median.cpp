@@ -26,11 +26,8 @@ BlockMedian theta_b_block_median(const std::vector<FlightRow>& rows, double t_fr
     out.medians.push_back(v.empty() ? NAN : median(v));
   }
   if (!out.ok) return out;
-  double sum = 0, sq = 0;
-  for (double m : out.medians) sum += m;
-  out.mean = sum / blocks;
-  for (double m : out.medians) sq += (m - out.mean) * (m - out.mean);
-  out.se = std::sqrt(sq / (blocks - 1) / blocks);
+  for (double m : out.medians) out.mean += m / blocks;
+  out.se = block_mean_se(out.medians);
   return out;
 }
 

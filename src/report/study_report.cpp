@@ -221,6 +221,12 @@ bool write_fig12_spectra(const std::string& dir, const std::vector<StudyCase>& c
   return true;
 }
 
+/// "falls", "rises" or "no trend resolved", judged at two standard errors of a fitted slope.
+const char* trend_at_2se(const LinearFit& f) {
+  const double sl = f.b, se = f.slope_se_unscaled();
+  return sl + 2 * se < 0 ? "falls" : sl - 2 * se > 0 ? "rises" : "no trend resolved";
+}
+
 /// The batch-means check of theta_B's errors: per fill level the median with its IQR error beside the
 /// block medians and their mean with its batch-means error.
 std::string block_table_markdown(const std::vector<StudyCase>& cases) {
@@ -240,8 +246,9 @@ std::string block_table_markdown(const std::vector<StudyCase>& cases) {
        << " |\n";
   }
   const LinearFit fb = theta_b_block_fit(cases);
-  if (!fb.ok) md << "\nNo slope with these errors: a run has fewer than " << kMinPerBlock << " landing flights in some block.\n";
-  if (fb.ok)
+  if (!fb.ok)
+    md << "\nNo slope with these errors: a run has fewer than " << kMinPerBlock << " landing flights in some block.\n";
+  else
     md << "\nWith these errors the weighted slope of theta_B against fill is " << fmt("%.2f", fb.b) << " ± " << fmt("%.2f", fb.slope_se_unscaled())
        << " deg per % (block counts of landing flights in brackets).\n";
   return md.str();
@@ -289,10 +296,9 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
     // IQR errors (independent flights from one distribution) do not allow for.
     const LinearFit fb = theta_b_block_fit(cases);
     if (cases.size() >= 2 && fb.ok) {
-      const double sl = fb.b, sl_se = fb.slope_se_unscaled();
       verdicts.push_back("Simulation: theta_B against fill with batch-means errors (" + std::to_string(kStudyBlocks) +
-                         " time blocks per run, for a charge that drifts): " + fmt("%.2f", sl) + " +- " + fmt("%.2f", sl_se) + " deg per % fill (" +
-                         (sl + 2 * sl_se < 0 ? "falls" : sl - 2 * sl_se > 0 ? "rises" : "no trend resolved") + " at 2 standard errors).");
+                         " time blocks per run, for a charge that drifts): " + fmt("%.2f", fb.b) + " +- " + fmt("%.2f", fb.slope_se_unscaled()) +
+                         " deg per % fill (" + trend_at_2se(fb) + " at 2 standard errors).");
     } else if (cases.size() >= 2) {
       std::string short_of;
       for (const auto& c : cases)
@@ -307,10 +313,8 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
                                         {"power_kW_full_mill", "the full-mill power", "kW"}}) {
     const LinearFit f = fill_fit(cases, key);
     if (cases.size() < 2 || !f.ok) continue;
-    const double sl = f.b, sl_se = f.slope_se_unscaled();
-    verdicts.push_back(std::string("Simulation: ") + what + " against fill, weighted linear fit: " + fmt("%.2f", sl) + " +- " + fmt("%.2f", sl_se) +
-                       " " + unit + " per % fill (" +
-                       (sl + 2 * sl_se < 0 ? "falls" : sl - 2 * sl_se > 0 ? "rises" : "no trend resolved") + " at 2 standard errors).");
+    verdicts.push_back(std::string("Simulation: ") + what + " against fill, weighted linear fit: " + fmt("%.2f", f.b) + " +- " +
+                       fmt("%.2f", f.slope_se_unscaled()) + " " + unit + " per % fill (" + trend_at_2se(f) + " at 2 standard errors).");
   }
   verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") + (below ? "holds" : "does NOT hold") + " (" +
                      per_fill.str().substr(1) + ")");
@@ -378,17 +382,20 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
 
 }  // namespace
 
-std::optional<Flight> read_first_flight(const std::string& path, int ball, double t_from) {
-  if (!std::ifstream(path)) return std::nullopt;
-  for (const FlightRow& r : read_flights_csv(path))
+std::optional<Flight> first_flight(const std::vector<FlightRow>& rows, int ball, double t_from) {
+  for (const FlightRow& r : rows)
     if (r.flight.particle == ball && r.flight.t_detach_s >= t_from) return r.flight;
   return std::nullopt;
 }
 
+std::optional<Flight> read_first_flight(const std::string& path, int ball, double t_from) {
+  if (!std::ifstream(path)) return std::nullopt;
+  return first_flight(read_flights_csv(path), ball, t_from);
+}
+
 double study_number(const StudyCase& c, const std::string& key) {
   const double v = c.summary.number(key);
-  const bool shell_angle = key.rfind("theta_", 0) == 0 && key.size() > 4 && key.compare(key.size() - 4, 4, "_deg") == 0;
-  return shell_angle ? shell_theta_unwrapped_deg(v) : v;
+  return key.starts_with("theta_") && key.ends_with("_deg") ? shell_theta_unwrapped_deg(v) : v;
 }
 
 LinearFit fill_fit(const std::vector<StudyCase>& cases, const std::string& key) {

@@ -53,6 +53,8 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
 /// Reads ball C's first flight whose detachment lies at or after `t_from` from a flights.csv (none when
 /// the file is absent or holds no such flight; a malformed file is an InputError). `ball` is ball C's index.
 std::optional<Flight> read_first_flight(const std::string& flights_csv, int ball, double t_from);
+/// The same from rows already read.
+std::optional<Flight> first_flight(const std::vector<FlightRow>& rows, int ball, double t_from);
 
 /// A summary number as the study compares and fits it: a shell angle (key theta_*_deg) on the tracker's
 /// branch [90, 450) (shell_theta_unwrapped_deg), so a median 7 deg past C reads 367, beside 340 at a lower
