@@ -1,9 +1,10 @@
 // Settled and shared beds: a run writes the frame that ends settling; a run of the same mill, charge and
 // seed starts from it at t = 0 (either engine), deterministically; a bed of another charge or mill is
-// refused naming run.bed; the shared bed's key ignores the engine and the outputs and nothing else that
+// refused naming run.bed; a frame of a turning charge continues it from its time and drum angle; the shared bed's key ignores the engine and the outputs and nothing else that
 // shapes the bed; crosscheck starts both engines from one bed.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -27,10 +28,29 @@ Scene lab(std::vector<std::string> extra) {
   sets.insert(sets.end(), extra.begin(), extra.end());
   return load_scene(kLab, sets);
 }
-RunOutcome run_in(const Scene& s, const std::string& dir) {
+RunOutcome run_in(const Scene& s, const std::string& dir, Observer* extra = nullptr) {
   RunOptions o;
   o.out_dir = dir;
+  if (extra) o.extra_observers = {extra};
   return run_scene(s, o);
+}
+/// Keeps a run's first and last frames.
+struct Ends final : Observer {
+  void begin(const RunContext&, const Frame& f) override { first = f; }
+  void observe(const Frame& f) override { last = f; }
+  void finish(Measurements&, bool) override {}
+  Frame first, last;
+};
+double largest_gap(const Frame& a, const Frame& b) {
+  double d = 0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a.position_m[i] - b.position_m[i]).norm());
+  return d;
+}
+double median_gap(const Frame& a, const Frame& b) {
+  std::vector<double> d;
+  for (size_t i = 0; i < a.size(); ++i) d.push_back((a.position_m[i] - b.position_m[i]).norm());
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
 }
 }  // namespace
 
@@ -84,6 +104,65 @@ TEST_CASE("settled bed: a bed of another charge or mill is refused, naming run.b
   refused({"charge.ball_load_kg=100"}, "particles where");
   refused({"mill.liner.lifters=0"}, "another mill");
   refused({"run.bed=" + d + "/none.msf"}, "none.msf");
+  fs::remove_all(d);
+}
+
+TEST_CASE("turning bed: a frame of a turning charge continues it from the frame's time and drum angle" * doctest::test_suite("checkpoint")) {
+  // The lab mill turns from t = 0 (spin-up 0.5 s); frames every 0.25 s; the frame at t = 0.75 s is one of
+  // the charge at full speed with its lifters 1.4 rad from where they started.
+  const std::string d = temp_dir("bed_turning");
+  for (const char* engine : {"dem", "bullet"}) {
+    INFO(engine);
+    const std::string kind = std::string("engine.kind=") + engine;
+    run_in(lab({kind, "outputs.frames_every_s=0.25", "run.duration_s=0.8"}), d + "/" + engine);
+    const StoredFrame at = read_frame_binary(d + "/" + engine + "/frames/frame_000004.msf");  // t = -0.25 (settling), 0, 0.25, 0.5, 0.75
+    REQUIRE(at.frame.time_s == doctest::Approx(0.75).epsilon(1e-3));
+    REQUIRE(at.frame.drum_angle_rad > 1.0);
+    const double dt = at.frame.dt_s, t_end = at.frame.time_s + 20 * dt;
+    const std::string set = "run.bed=" + d + "/" + engine + "/frames/frame_000004.msf", until = "run.duration_s=" + std::to_string(t_end);
+    Ends cont, whole;
+    const RunOutcome r = run_in(lab({kind, set, until}), d + "/" + engine + "_cont", &cont);
+    run_in(lab({kind, until}), d + "/" + engine + "_whole", &whole);
+    CHECK_FALSE(r.summary.flag("partial"));
+    // The first frame is the bed's, at its time and drum angle and speed.
+    CHECK(cont.first.time_s == at.frame.time_s);
+    CHECK(cont.first.drum_angle_rad == at.frame.drum_angle_rad);
+    CHECK(cont.first.drum_speed_rad_s == doctest::Approx(at.frame.drum_speed_rad_s));
+    CHECK(largest_gap(cont.first, at.frame) == 0.0);
+    // 20 steps on, the continued charge is where the uninterrupted run has it, to within the tangential
+    // springs (DEM) or manifolds (Bullet) a frame does not carry, where a drum restarted at angle 0 would
+    // drive its lifters through the charge.
+    CHECK(cont.last.time_s == doctest::Approx(whole.last.time_s).epsilon(1e-9));
+    CHECK(cont.last.drum_angle_rad == doctest::Approx(whole.last.drum_angle_rad).epsilon(1e-9));
+    const double gap = largest_gap(cont.last, whole.last), typical = median_gap(cont.last, whole.last);
+    MESSAGE(std::string(engine) << ": position gap after 20 steps: median " << typical << " m, largest " << gap << " m");
+    // Measured 2026-12-21: DEM median 0, largest 5.5e-5 m; Bullet (its contacts solved cold) median
+    // 6.3e-5 m, largest 3.7e-3 m.
+    const bool dem = std::string(engine) == "dem";
+    CHECK(typical < (dem ? 1e-6 : 5e-4));
+    CHECK(gap < (dem ? 1e-3 : 1e-2));
+    CHECK(r.summary.number("simulated_s") == doctest::Approx(20 * dt).epsilon(1e-6));
+  }
+  // Refused, naming run.bed: a frame of settling, one at or after the run's end, one turning at another
+  // speed (another spin-up), and the LIGGGHTS export of a turning bed.
+  const auto refused = [&](std::vector<std::string> sets, const std::string& needle) {
+    INFO(needle);
+    try {
+      build_charge(lab(sets));
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).find("run.bed") != std::string::npos);
+      CHECK(std::string(e.what()).find(needle) != std::string::npos);
+    }
+  };
+  refused({"run.bed=" + d + "/dem/frames/frame_000000.msf"}, "during settling");
+  refused({"run.bed=" + d + "/dem/frames/frame_000004.msf", "run.duration_s=0.7"}, "not before this run's end");
+  refused({"run.bed=" + d + "/dem/frames/frame_000002.msf", "run.spinup_s=0.2", "run.startup_s=0.5"}, "another run.spinup_s");
+  const Result ex = run("export liggghts " + kLab + " --set run.settle_s=0.3 --set run.duration_s=1 --set run.bed=" + d +
+                        "/dem/frames/frame_000004.msf --out " + d + "/lig");
+  CHECK(ex.status != 0);
+  CHECK(ex.output.find("a frame of a turning charge") != std::string::npos);
+  CHECK_FALSE(fs::exists(d + "/lig"));
   fs::remove_all(d);
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "scene/scene.h"
@@ -35,9 +36,23 @@ struct ChargeReport {
   StaticBed bed;                    ///< static bed of the full mill at the scene's fill level
 };
 
+/// Where a charge that continues a turning one (run.bed = a frame at t > 0) starts.
+struct TurningStart {
+  double time_s = 0;          ///< the frame's time. s
+  double drum_angle_rad = 0;  ///< the frame's drum angle since t = 0, in the rotation direction. rad
+};
+
 struct Charge {
   std::vector<Particle> particles;  ///< balls first, then coal
   ChargeReport report;
+  /// Set when run.bed is a frame of a turning charge: the run continues it from there. Otherwise the run's
+  /// first frame is at Scene::start_time_s() with the drum at angle 0.
+  std::optional<TurningStart> turning;
+
+  /// Time of the run's first frame: the turning charge's, or Scene::start_time_s(). s
+  double start_time_s(const Scene& s) const { return turning ? turning->time_s : s.start_time_s(); }
+  /// Drum angle of the run's first frame, in the rotation direction. rad
+  double start_drum_angle_rad() const { return turning ? turning->drum_angle_rad : 0.0; }
 };
 
 /// Builds the slice's particles: ball count from the load x slice / length, sizes sampled with the

@@ -34,7 +34,9 @@ bool same(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::
 
 void apply_settled_bed(const Scene& s, Charge& ch) {
   const std::string where = s.where("run.bed") + ": run.bed: " + s.run.bed;
-  const std::string allowed = "; allowed: a settled_bed.msf written by a run of this mill, charge and seed (outputs.settled_bed = true)";
+  const std::string allowed =
+      "; allowed: a settled_bed.msf written by a run of this mill, charge and seed (outputs.settled_bed = true), or a frame such a run wrote while "
+      "the drum turned (frames/frame_N.msf)";
   StoredFrame bed;
   try {
     bed = read_frame_binary(s.run.bed);
@@ -42,7 +44,17 @@ void apply_settled_bed(const Scene& s, Charge& ch) {
     throw InputError(where + ": " + e.what());
   }
   const Frame& f = bed.frame;
-  if (!(std::abs(f.time_s) < 1e-2)) throw InputError(where + ": its frame is at t = " + std::to_string(f.time_s) + " s, not the end of settling (t = 0)" + allowed);
+  // A settled bed ends settling (t = 0 within a step); a later frame is a turning charge to continue.
+  const bool turning = f.time_s >= 1e-2;
+  if (!std::isfinite(f.time_s) || f.time_s <= -1e-2)
+    throw InputError(where + ": its frame is at t = " + std::to_string(f.time_s) + " s, during settling (t < 0)" + allowed);
+  if (turning && !(f.time_s < s.run.duration_s))
+    throw InputError(where + ": its frame is at t = " + std::to_string(f.time_s) + " s, not before this run's end (run.duration_s = " +
+                     std::to_string(s.run.duration_s) + " s)" + allowed + ", with run.duration_s after its time");
+  if (turning && !(std::abs(f.drum_speed_rad_s - s.drum_speed_at(f.time_s)) <= 1e-3 * s.mill.speed_rad_s))
+    throw InputError(where + ": its drum turns at " + std::to_string(f.drum_speed_rad_s) + " rad/s at t = " + std::to_string(f.time_s) +
+                     " s, this scene's at " + std::to_string(s.drum_speed_at(f.time_s)) + " rad/s (another run.spinup_s?)" + allowed);
+  if (turning && !std::isfinite(f.drum_angle_rad)) throw InputError(where + ": its drum angle is not finite" + allowed);
   if (mill_table(bed.scene_toml) != mill_table(s.resolved_toml)) throw InputError(where + ": settled in another mill (its [mill] differs from this scene's)" + allowed);
   if (f.size() != ch.particles.size())
     throw InputError(where + ": " + std::to_string(f.size()) + " particles where this scene's charge has " + std::to_string(ch.particles.size()) + allowed);
@@ -58,6 +70,8 @@ void apply_settled_bed(const Scene& s, Charge& ch) {
     p.velocity_m_s = f.velocity_m_s[i];
     p.omega_rad_s = f.omega_rad_s[i];
   }
+  ch.turning.reset();
+  if (turning) ch.turning = TurningStart{f.time_s, f.drum_angle_rad};
 }
 
 }  // namespace millsim

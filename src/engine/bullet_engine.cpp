@@ -194,7 +194,7 @@ struct BulletEngine::Impl {
 
   Impl(const Scene& s, const Charge& c);
   ~Impl();
-  void build_drum();
+  void build_drum(double phi0_rad);  // the drum's bodies at angle phi0 (the first frame's). rad
   void set_drum_velocity();
   void build_particles(const Charge& c);
   void sort_manifolds();
@@ -320,11 +320,14 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
       materials.pair[i][j] = pc;
     }
 
-  build_drum();
+  build_drum(c.start_drum_angle_rad());
   build_particles(c);
 
   frame.props = make_props(c);
-  frame.time_s = s.start_time_s();
+  frame.time_s = c.start_time_s(s);
+  frame.drum_angle_rad = c.start_drum_angle_rad();
+  // A continued turning charge starts at its speed; otherwise the first step sets it (goldens rest on 0 here).
+  frame.drum_speed_rad_s = c.turning ? s.drum_speed_at(c.turning->time_s) : 0.0;
   frame.dt_s = dt;
   collect = s.outputs.collision_spectrum;
   frame.collisions.recorded = collect;
@@ -353,7 +356,7 @@ BulletEngine::Impl::~Impl() {
   world.reset();
 }
 
-void BulletEngine::Impl::build_drum() {
+void BulletEngine::Impl::build_drum(double phi0) {
   // The shell is split into angular segments (separate kinematic bodies: -11...-14 % step time), each
   // a btCompoundShape of its staves and lifters; body origins lie on the axis, so a body's velocity is
   // exactly the drum's angular velocity.
@@ -412,10 +415,10 @@ void BulletEngine::Impl::build_drum() {
   // Pose and interpolation pose initialised once before the first step (a jump explodes the charge);
   // afterwards the pose comes from the motion state only (setting the interpolation pose every step
   // would zero the velocity Bullet derives, and the shell would turn under the charge without carrying it).
-  drum_state.phi = 0;
+  drum_state.phi = phi0;
   for (auto& b : drum) {
-    b->setWorldTransform(drum_transform(0));
-    b->setInterpolationWorldTransform(drum_transform(0));
+    b->setWorldTransform(drum_transform(phi0));
+    b->setInterpolationWorldTransform(drum_transform(phi0));
     b->setMotionState(&drum_state);
   }
 }

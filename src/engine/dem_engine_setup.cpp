@@ -76,7 +76,10 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   ball_wall_contacts.assign(n, 0);
   frame.contacts.assign(n, 0);
   frame.ball_wall_contacts.assign(n, 0);
-  frame.time_s = s.start_time_s();
+  frame.time_s = c.start_time_s(s);
+  frame.drum_angle_rad = c.start_drum_angle_rad();
+  // A continued turning charge starts at its speed; otherwise the first step sets it (goldens rest on 0 here).
+  frame.drum_speed_rad_s = c.turning ? s.drum_speed_at(c.turning->time_s) : 0.0;
   frame.dt_s = dt;
   force.assign(n, Vec::Zero());
   torque.assign(n, Vec::Zero());
@@ -104,7 +107,7 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   const double E = geo.shell_corner_radius_m() + geo.stave_thickness_m;
   pairs = NeighborList(radius, skin, Vec(-geo.half_length_m, -E, -E), Vec(geo.half_length_m, E, E));
   walls = DemWalls(geo, r_max + skin);
-  walls.set_angle(0);
+  walls.set_angle(frame.drum_angle_rad);
   rebuild();
   evaluate(true);
 }

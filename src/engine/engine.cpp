@@ -67,11 +67,7 @@ std::shared_ptr<const ParticleProps> make_props(const Charge& charge) {
   return p;
 }
 
-double drum_speed_at(const Scene& s, double t) {
-  if (t < 0) return 0.0;
-  if (t < s.run.spinup_s) return s.mill.speed_rad_s * t / s.run.spinup_s;
-  return s.mill.speed_rad_s;
-}
+double drum_speed_at(const Scene& s, double t) { return s.drum_speed_at(t); }
 
 double advance_drum(Frame& f, const Scene& s, double dt) {
   const double w = drum_speed_at(s, f.time_s + 0.5 * dt);

@@ -62,8 +62,7 @@ EngineStep check_engine(const Scene& scene, const Charge& charge);
 /// Particle properties of a built charge.
 std::shared_ptr<const ParticleProps> make_props(const Charge& charge);
 
-/// Drum speed at time t: 0 while settling (t < 0), then a linear ramp over run.spinup_s to the scene's
-/// speed (a sudden start drives lifters into the resting bed at full shell speed). rad/s
+/// Drum speed at time t (Scene::drum_speed_at). rad/s
 double drum_speed_at(const Scene& scene, double time_s);
 
 /// Turns the frame's drum through one step of dt starting at the frame's time, at the speed of the step's

@@ -222,6 +222,9 @@ LiggghtsCaseInfo write_liggghts_case(const Scene& s, const Charge& c, const std:
   if (s.engine.kind != EngineKind::Dem)
     throw InputError(s.where("engine.kind") + ": engine.kind: '" + engine_kind_name(s.engine.kind) +
                      "': a LIGGGHTS case is written for the spring-dashpot engine; allowed: dem");
+  if (c.turning)
+    throw InputError(s.where("run.bed") + ": run.bed: " + s.run.bed + ": a frame of a turning charge (t = " + std::to_string(c.turning->time_s) +
+                     " s); a LIGGGHTS case starts with the drum at rest; allowed: a settled bed (outputs.settled_bed) or none");
   const EngineStep step = check_engine(s, c);
   const ContactTable table = make_contact_table(s, c);
   LiggghtsCaseInfo info = case_clock(s, c, step.dt_s, opt);

@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "util/error.h"
+#include "util/output.h"
 #include "util/plot.h"
 #include "util/stats.h"
 
@@ -21,8 +24,17 @@ void plot_timeseries(const Scene& scene, const std::string& dir) {
     std::cerr << "millsim: timeseries.png skipped: gnuplot not found (install the Debian package gnuplot-nox)\n";
     return;
   }
+  // The axis starts at the first row: -run.settle_s, 0 from a settled bed, later for a run that continues a
+  // turning charge (run.bed a frame at t > 0). Fewer than two rows make no plot.
+  std::ifstream csv(join_path(dir, "timeseries.csv"));
+  std::string header, first, second;
+  if (!std::getline(csv, header) || !std::getline(csv, first) || !std::getline(csv, second)) {
+    std::cerr << "millsim: timeseries.png skipped: timeseries.csv has fewer than two rows\n";
+    return;
+  }
   std::ostringstream g;
-  const double t0 = scene.start_time_s(), t1 = scene.run.duration_s, ts = scene.run.startup_s;
+  const double t_first = std::strtod(first.c_str(), nullptr), t1 = scene.run.duration_s, ts = scene.run.startup_s;
+  const double t0 = std::max(scene.start_time_s(), t_first - scene.outputs.timeseries_every_s);  // the run's first frame. s
   std::string title = scene.title.empty() ? scene.name : scene.title;
   for (size_t k = title.find('\''); k != std::string::npos; k = title.find('\'', k + 2)) title.insert(k, 1, '\'');  // gnuplot's '' in '...'
   g << gnuplot_png_terminal(1000, 900) << "set output outfile\nset datafile separator ','\nset termoption noenhanced\n"

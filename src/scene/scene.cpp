@@ -32,6 +32,11 @@ double BallSpec::smallest_diameter_m() const {
 double BallSpec::bulk_volume_m3() const { return load_kg / (density_kg_m3 * (1.0 - bed_porosity)); }
 
 double Scene::speed_fraction_critical() const { return mill.speed_rad_s / mill.critical_speed_rad_s(run.gravity_m_s2); }
+double Scene::drum_speed_at(double t) const {
+  if (t < 0) return 0.0;
+  if (t < run.spinup_s) return mill.speed_rad_s * t / run.spinup_s;
+  return mill.speed_rad_s;
+}
 
 std::string Scene::where(const std::string& key) const {
   auto it = key_locations.find(key);

@@ -150,8 +150,10 @@ enum class HealthAction : std::uint8_t { Stop = 0, Warn = 1 };
 struct RunSpec {
   double slice_length_m = 0.25;                 ///< axial length of the simulated slice. m
   double settle_s = 1.0;                        ///< settling time with the drum at rest (t < 0). s
-  /// A settled bed to start from instead of settling (a frame file of this charge at rest, written with
-  /// outputs.settled_bed); "" = build and settle. With a bed the run starts at t = 0 and settle_s is not used.
+  /// A bed to start from instead of settling: a frame file of this charge at rest, written with
+  /// outputs.settled_bed (the run starts at t = 0), or a frame of this charge turning (frames/frame_N.msf;
+  /// the run continues it from the frame's time and drum angle); "" = build and settle. With a bed
+  /// settle_s is not used.
   std::string bed;
   double spinup_s = 0.5;                        ///< the drum speed ramps linearly from 0 to full over this time after t = 0. s
   double startup_s = 1.0;                       ///< rotation time before averages and statistics start (>= spinup_s). s
@@ -213,8 +215,12 @@ struct Scene {
 
   /// Fraction of critical speed omega / sqrt(g/R).
   double speed_fraction_critical() const;
-  /// Simulated time of the first frame: -run.settle_s, or 0 when the run starts from a settled bed. s
+  /// Simulated time of the first frame: -run.settle_s, or 0 when the run starts from a bed (a bed that is a
+  /// frame of a turning charge starts the run at its own time instead: Charge::start_time_s). s
   double start_time_s() const { return run.bed.empty() ? -run.settle_s : 0.0; }
+  /// Drum speed at time t: 0 while settling (t < 0), then a linear ramp over run.spinup_s to the mill's
+  /// speed (a sudden start drives lifters into the resting bed at full shell speed). rad/s
+  double drum_speed_at(double time_s) const;
   /// Where `key` was set, or "<top file> (default value)" ("<scene>" for scenes built in code).
   std::string where(const std::string& key) const;
 };

@@ -267,7 +267,8 @@ std::vector<SceneKey> build_keys() {
           .limits(">= 1.5 x the largest particle diameter; <= mill.length_m"));
   add(number(R, "settle_s", 1.0, "s", at_least(0), "settling time with the drum at rest (t < 0)", MILLSIM_FIELD(run.settle_s)));
   add(entry(R, "bed", KeyType::Text, "", std::string(), {},
-            "settled bed to start from at t = 0 instead of settling: a settled_bed.msf of this mill, charge and seed (outputs.settled_bed); \"\" = settle",
+            "bed to start from instead of settling: a settled_bed.msf of this mill, charge and seed (outputs.settled_bed; the run starts at t = 0), or a "
+            "frame such a run wrote while the drum turned (frames/frame_N.msf; the run continues it from its time and drum angle); \"\" = settle",
             MILLSIM_FIELD(run.bed)));
   add(number(R, "spinup_s", 0.5, "s", at_least(0), "the drum speed ramps linearly from 0 to full over this time after t = 0",
              MILLSIM_FIELD(run.spinup_s))
