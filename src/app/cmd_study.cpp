@@ -102,7 +102,7 @@ int cmd_study(int argc, char** argv) {
   opts.add_options()("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>());
   add_out_option(opts, "output directory", "out/study");
   add_engine_option(opts, "engine: bullet or dem", "bullet");
-  opts.add_options()("fidelity", "default (20 mm coal), full (the scenes as written) or resolved (20 mm coal, 72 s of statistics per fill level: the theta_B slope to 0.08 deg per % by its IQR errors, 0.12 by batch means, measured)",
+  opts.add_options()("fidelity", "default (20 mm coal), full (the scenes as written) or resolved (20 mm coal, 72 s of statistics per fill level: the theta_B slope to 0.08 deg per % by its IQR errors, 0.12 by batch means, measured; its runs continued from their last frames with run.bed to t = 118 s give 0.08 by both from t = 50 s: bench/study_settled_dem)",
                      cxxopts::value<std::string>()->default_value("default"))(
       "jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))(
       "report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs")(
