@@ -100,15 +100,19 @@ TEST_SUITE("bullet") {
       REQUIRE(got == want);
       if (step == 0) CHECK(want.size() > 600);
       if (step == 0) CHECK(bp.large_count() == 3);
-      if (step > 20) CHECK(bp.cell_count() <= 8 * 600 + 4096);
+      if (step == 0) CHECK(bp.fine_count() > 150);  // the boxes of 1-2.5 cm go in the fine grid (~37 %)
+      if (step == 0) CHECK(bp.fine_count() < 350);
+      if (step > 20) CHECK(bp.cell_count() <= 8 * 600 + 2 * 4096);  // each grid coarsened on its own
     }
   }
 
   TEST_CASE("grid broadphase: the pairs are the ones sweep-and-prune finds") {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    btHashedOverlappingPairCache grid_cache, sap_cache;
+    btHashedOverlappingPairCache grid_cache, sap_cache, wide_cache;
     GridBroadphase grid(0.04, &grid_cache);
+    GridBroadphase wide(0.2, &wide_cache);  // every box below half its cell and none larger: one grid, not two
+    std::vector<btBroadphaseProxy*> wp;
     bt32BitAxisSweep3 sap(btVector3(-2, -2, -2), btVector3(2, 2, 2), 1000, &sap_cache, true);
     std::vector<btBroadphaseProxy*> gp, sp;
     std::vector<btVector3> centre;
@@ -116,6 +120,7 @@ TEST_SUITE("bullet") {
       centre.emplace_back(btScalar(u(rng)), btScalar(0.3 * u(rng)), btScalar(0.3 * u(rng)));
       const btVector3 h(0.02, 0.02, 0.02);
       gp.push_back(grid.createProxy(centre[i] - h, centre[i] + h, 0, nullptr, 1, -1, nullptr));
+      wp.push_back(wide.createProxy(centre[i] - h, centre[i] + h, 0, nullptr, 1, -1, nullptr));
       sp.push_back(sap.createProxy(centre[i] - h, centre[i] + h, 0, nullptr, 1, -1, nullptr));
     }
     for (int step = 0; step < 20; ++step) {
@@ -123,12 +128,16 @@ TEST_SUITE("bullet") {
         centre[i] += btVector3(btScalar(0.01 * (u(rng) - 0.5)), btScalar(0.01 * (u(rng) - 0.5)), btScalar(0.01 * (u(rng) - 0.5)));
         const btVector3 h(0.02, 0.02, 0.02);
         grid.setAabb(gp[i], centre[i] - h, centre[i] + h, nullptr);
+        wide.setAabb(wp[i], centre[i] - h, centre[i] + h, nullptr);
         sap.setAabb(sp[i], centre[i] - h, centre[i] + h, nullptr);
       }
       grid.calculateOverlappingPairs(nullptr);
+      wide.calculateOverlappingPairs(nullptr);
       sap.calculateOverlappingPairs(nullptr);
-      // Both number their proxies 1, 2, 3, ... in creation order.
+      // All number their proxies 1, 2, 3, ... in creation order.
       CHECK(cached_pairs(grid_cache) == cached_pairs(sap_cache));
+      CHECK(cached_pairs(wide_cache) == cached_pairs(sap_cache));
+      CHECK(wide.fine_count() == 0);
     }
   }
 }

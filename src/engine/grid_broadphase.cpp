@@ -79,34 +79,68 @@ void GridBroadphase::add_if_new(Proxy* a, Proxy* b) {
   cache_->addOverlappingPair(a, b);  // the cache applies the collision filter and orders the two by id
 }
 
-void GridBroadphase::bin_small() {
-  const size_t n = small_.size();
-  cell_start_.clear();
+void GridBroadphase::Grid::bin(double h0) {
+  const size_t n = boxes.size();
+  cell_start.clear();
   if (n == 0) return;
-  btVector3 lo = small_[0]->m_aabbMin, hi = lo;
-  for (const Proxy* p : small_) lo.setMin(p->m_aabbMin), hi.setMax(p->m_aabbMin);
+  btVector3 hi = boxes[0]->m_aabbMin;
+  lo = hi;
+  for (const Proxy* p : boxes) lo.setMin(p->m_aabbMin), hi.setMax(p->m_aabbMin);
   // Any edge >= the largest box keeps overlapping boxes in neighbouring cells; a coarser one only tests more
   // candidates: the edge is doubled while the grid would be too large.
-  double h = cell_m_;  // m
   double cells = 0;
-  for (;; h *= 2) {
-    nx_ = int((hi.x() - lo.x()) / h) + 1, ny_ = int((hi.y() - lo.y()) / h) + 1, nz_ = int((hi.z() - lo.z()) / h) + 1;
-    cells = double(nx_) * ny_ * nz_;
+  for (h = h0;; h *= 2) {
+    nx = int((hi.x() - lo.x()) / h) + 1, ny = int((hi.y() - lo.y()) / h) + 1, nz = int((hi.z() - lo.z()) / h) + 1;
+    cells = double(nx) * ny * nz;
     if (cells <= kMaxCellsPerBox * double(n) + 4096) break;
   }
   const size_t nc = size_t(cells);
-  cell_of_.resize(n);
-  cell_start_.assign(nc + 1, 0);
+  cell_of.resize(n);
+  cell_start.assign(nc + 1, 0);
   for (size_t i = 0; i < n; ++i) {
-    const btVector3 d = (small_[i]->m_aabbMin - lo) / btScalar(h);
-    const int ix = std::min(nx_ - 1, int(d.x())), iy = std::min(ny_ - 1, int(d.y())), iz = std::min(nz_ - 1, int(d.z()));
-    cell_of_[i] = std::uint32_t((size_t(ix) * size_t(ny_) + size_t(iy)) * size_t(nz_) + size_t(iz));
-    ++cell_start_[cell_of_[i] + 1];
+    const btVector3 d = (boxes[i]->m_aabbMin - lo) / btScalar(h);
+    const int ix = std::min(nx - 1, int(d.x())), iy = std::min(ny - 1, int(d.y())), iz = std::min(nz - 1, int(d.z()));
+    cell_of[i] = std::uint32_t((size_t(ix) * size_t(ny) + size_t(iy)) * size_t(nz) + size_t(iz));
+    ++cell_start[cell_of[i] + 1];
   }
-  for (size_t k = 0; k < nc; ++k) cell_start_[k + 1] += cell_start_[k];
-  sorted_.resize(n);
-  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (size_t i = 0; i < n; ++i) sorted_[fill_[cell_of_[i]]++] = small_[i];  // stable: id order within a cell
+  for (size_t k = 0; k < nc; ++k) cell_start[k + 1] += cell_start[k];
+  sorted.resize(n);
+  fill.assign(cell_start.begin(), cell_start.end() - 1);
+  for (size_t i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = boxes[i];  // stable: id order within a cell
+}
+
+void GridBroadphase::pairs_within(const Grid& g) {
+  const size_t nc = g.cells();
+  for (size_t k = 0; k < nc; ++k) {
+    const std::uint32_t b0 = g.cell_start[k], b1 = g.cell_start[k + 1];
+    if (b0 == b1) continue;
+    for (std::uint32_t i = b0; i < b1; ++i)
+      for (std::uint32_t j = i + 1; j < b1; ++j) add_if_new(g.sorted[i], g.sorted[j]);
+    const int iz = int(k % size_t(g.nz)), iy = int((k / size_t(g.nz)) % size_t(g.ny)), ix = int(k / (size_t(g.nz) * size_t(g.ny)));
+    for (const Offset& o : kForward) {
+      const int jx = ix + o.dx, jy = iy + o.dy, jz = iz + o.dz;
+      if (jx >= g.nx || jy < 0 || jy >= g.ny || jz < 0 || jz >= g.nz) continue;
+      const size_t k2 = (size_t(jx) * size_t(g.ny) + size_t(jy)) * size_t(g.nz) + size_t(jz);
+      const std::uint32_t c0 = g.cell_start[k2], c1 = g.cell_start[k2 + 1];
+      for (std::uint32_t i = b0; i < b1; ++i)
+        for (std::uint32_t j = c0; j < c1; ++j) add_if_new(g.sorted[i], g.sorted[j]);
+    }
+  }
+}
+
+void GridBroadphase::pairs_against(Proxy* a, const Grid& g, double reach) {
+  if (g.cells() == 0) return;
+  // A box of g overlapping a has its lower corner in [a.min - reach, a.max] on every axis.
+  const btVector3 &mn = a->m_aabbMin, &mx = a->m_aabbMax;
+  const int x0 = Grid::axis_cell(mn.x() - reach, g.lo.x(), g.h, g.nx), x1 = Grid::axis_cell(mx.x(), g.lo.x(), g.h, g.nx);
+  const int y0 = Grid::axis_cell(mn.y() - reach, g.lo.y(), g.h, g.ny), y1 = Grid::axis_cell(mx.y(), g.lo.y(), g.h, g.ny);
+  const int z0 = Grid::axis_cell(mn.z() - reach, g.lo.z(), g.h, g.nz), z1 = Grid::axis_cell(mx.z(), g.lo.z(), g.h, g.nz);
+  for (int ix = x0; ix <= x1; ++ix)
+    for (int iy = y0; iy <= y1; ++iy) {
+      const size_t row = (size_t(ix) * size_t(g.ny) + size_t(iy)) * size_t(g.nz);
+      const std::uint32_t c0 = g.cell_start[row + size_t(z0)], c1 = g.cell_start[row + size_t(z1) + 1];  // z cells are contiguous
+      for (std::uint32_t j = c0; j < c1; ++j) add_if_new(a, g.sorted[j]);
+    }
 }
 
 void GridBroadphase::calculateOverlappingPairs(btDispatcher* dispatcher) {
@@ -120,38 +154,37 @@ void GridBroadphase::calculateOverlappingPairs(btDispatcher* dispatcher) {
   }
   for (const auto& [a, b] : stale_) cache_->removeOverlappingPair(a, b, dispatcher);
 
-  // 2. The boxes that go in the grid and the larger ones (non-finite boxes overlap nothing).
-  small_.clear();
+  // 2. The boxes that go in the grids and the larger ones (non-finite boxes overlap nothing).
+  coarse_.boxes.clear();
+  fine_.boxes.clear();
   large_.clear();
-  const btScalar h = btScalar(cell_m_);
+  const btScalar h = btScalar(cell_m_), half = btScalar(0.5 * cell_m_);
+  fine_edge_ = 0;
   for (auto& p : proxies_) {
     if (!p.alive || !finite(p.m_aabbMin) || !finite(p.m_aabbMax)) continue;
     const btVector3 e = p.m_aabbMax - p.m_aabbMin;
-    (e.x() <= h && e.y() <= h && e.z() <= h ? small_ : large_).push_back(&p);
-  }
-  bin_small();
-
-  // 3. New pairs among grid boxes: each cell with itself and its 13 forward neighbours.
-  const size_t nc = cell_count();
-  for (size_t k = 0; k < nc; ++k) {
-    const std::uint32_t b0 = cell_start_[k], b1 = cell_start_[k + 1];
-    if (b0 == b1) continue;
-    for (std::uint32_t i = b0; i < b1; ++i)
-      for (std::uint32_t j = i + 1; j < b1; ++j) add_if_new(sorted_[i], sorted_[j]);
-    const int iz = int(k % size_t(nz_)), iy = int((k / size_t(nz_)) % size_t(ny_)), ix = int(k / (size_t(nz_) * size_t(ny_)));
-    for (const Offset& o : kForward) {
-      const int jx = ix + o.dx, jy = iy + o.dy, jz = iz + o.dz;
-      if (jx >= nx_ || jy < 0 || jy >= ny_ || jz < 0 || jz >= nz_) continue;
-      const size_t k2 = (size_t(jx) * size_t(ny_) + size_t(jy)) * size_t(nz_) + size_t(jz);
-      const std::uint32_t c0 = cell_start_[k2], c1 = cell_start_[k2 + 1];
-      for (std::uint32_t i = b0; i < b1; ++i)
-        for (std::uint32_t j = c0; j < c1; ++j) add_if_new(sorted_[i], sorted_[j]);
+    const btScalar edge = std::max(e.x(), std::max(e.y(), e.z()));
+    if (edge <= half) {
+      fine_.boxes.push_back(&p);
+      fine_edge_ = std::max(fine_edge_, double(edge));
+    } else {
+      (edge <= h ? coarse_.boxes : large_).push_back(&p);
     }
   }
+  // A fine grid only pays beside larger boxes; alone, its boxes take the coarse grid's place.
+  if (coarse_.boxes.empty()) std::swap(coarse_.boxes, fine_.boxes), fine_edge_ = 0;
+  coarse_.bin(cell_m_);
+  fine_.bin(fine_edge_);  // nothing to bin when empty
+
+  // 3. New pairs within each grid, then of each coarse box with the fine boxes it can reach.
+  pairs_within(coarse_);
+  pairs_within(fine_);
+  for (Proxy* a : coarse_.boxes) pairs_against(a, fine_, fine_edge_);
 
   // 4. New pairs of the larger boxes (the drum's bodies): against every grid box and each other.
   for (size_t a = 0; a < large_.size(); ++a) {
-    for (Proxy* s : small_) add_if_new(large_[a], s);
+    for (Proxy* s : coarse_.boxes) add_if_new(large_[a], s);
+    for (Proxy* s : fine_.boxes) add_if_new(large_[a], s);
     for (size_t b = a + 1; b < large_.size(); ++b) add_if_new(large_[a], large_[b]);
   }
 

@@ -9,6 +9,11 @@
 //   1. drops the cached pairs whose AABBs no longer overlap,
 //   2. adds the pairs that overlap now and did not at the last step (grid neighbours for particle boxes;
 //      the few larger boxes, the drum's shell segments and end walls, against every box).
+// Two grids: boxes no larger than half the cell (coal beside balls) go in a fine grid of their own size,
+// the others in the coarse one. A coarse cell of 10 mm coal held ~16 spheres and every sphere was tested
+// against ~220 boxes a step (16 % of the 15 % coal slice's time); now coal meets coal in the fine grid and
+// a ball scans the fine cells its box can reach. A charge of one size uses the coarse grid alone, with
+// the same order of new pairs as before the fine grid.
 // The pair cache then holds exactly the pairs whose AABBs overlap, as sweep-and-prune's does (the same
 // pairs; only the order in which new ones are appended differs). New pairs are added in cell order, so a
 // run is deterministic.
@@ -21,6 +26,8 @@
 #include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
 #include <BulletCollision/BroadphaseCollision/btOverlappingPairCache.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <vector>
@@ -49,8 +56,10 @@ class GridBroadphase final : public btBroadphaseInterface {
   void getBroadphaseAabb(btVector3& aabbMin, btVector3& aabbMax) const override;
   void printStats() override {}
 
-  /// Grid cells in use at the last update (for tests and diagnostics).
-  std::size_t cell_count() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
+  /// Grid cells in use at the last update, both grids (for tests and diagnostics).
+  std::size_t cell_count() const { return coarse_.cells() + fine_.cells(); }
+  /// Boxes in the fine grid at the last update.
+  std::size_t fine_count() const { return fine_.boxes.size(); }
   /// Boxes tested against every box at the last update (larger than a cell on some axis).
   std::size_t large_count() const { return large_.size(); }
 
@@ -64,20 +73,37 @@ class GridBroadphase final : public btBroadphaseInterface {
     return amin.x() <= bmax.x() && amax.x() >= bmin.x() && amin.y() <= bmax.y() && amax.y() >= bmin.y() && amin.z() <= bmax.z() &&
            amax.z() >= bmin.z();
   }
+  /// One grid: boxes binned by their lower corner in cubic cells of edge h.
+  struct Grid {
+    std::vector<Proxy*> boxes;               // this update's boxes (id order)
+    std::vector<std::uint32_t> cell_start;   // boxes sorted by cell: cell k holds [cell_start[k], cell_start[k + 1])
+    std::vector<std::uint32_t> cell_of;      // scratch: each box's cell
+    std::vector<Proxy*> sorted;              // boxes in cell order (id order within a cell)
+    std::vector<std::uint32_t> fill;         // scratch: each cell's next free slot in sorted
+    btVector3 lo{0, 0, 0};                   // lowest lower corner. m
+    double h = 0;                            // cell edge (doubled from the nominal while the grid would be too large). m
+    int nx = 0, ny = 0, nz = 0;              // dimensions, cells
+    std::size_t cells() const { return cell_start.empty() ? 0 : cell_start.size() - 1; }
+    /// Bins `boxes` with a nominal edge h0 (>= every box's edge).
+    void bin(double h0);
+    /// Cell index along one axis of a coordinate, clamped to the grid.
+    static int axis_cell(double c, double lo, double h, int n) { return std::clamp(int(std::floor((c - lo) / h)), 0, n - 1); }
+  };
   /// Adds the pair if the two boxes overlap now and did not at the last update.
   void add_if_new(Proxy* a, Proxy* b);
-  void bin_small();
+  /// New pairs within one grid: each cell with itself and its 13 forward neighbours.
+  void pairs_within(const Grid& g);
+  /// New pairs of box a (not in g) with g's boxes: the cells whose lower corners a box of edge <= reach
+  /// can have while overlapping a.
+  void pairs_against(Proxy* a, const Grid& g, double reach);
 
-  double cell_m_;                          // cell edge. m
-  btOverlappingPairCache* cache_;          // not owned
-  std::deque<Proxy> proxies_;              // stable addresses; index = uid - 1
-  std::vector<Proxy*> small_, large_;      // this update's grid boxes and the boxes tested against all
-  std::vector<std::uint32_t> cell_start_;  // grid: small_ sorted by cell, cell k holds [cell_start_[k], cell_start_[k + 1])
-  std::vector<std::uint32_t> cell_of_;     // scratch: each small box's cell
-  std::vector<Proxy*> sorted_;             // scratch: small_ in cell order
-  std::vector<std::uint32_t> fill_;        // scratch: each cell's next free slot in sorted_
+  double cell_m_;                  // coarse cell edge. m
+  btOverlappingPairCache* cache_;  // not owned
+  std::deque<Proxy> proxies_;      // stable addresses; index = uid - 1
+  Grid coarse_, fine_;             // boxes up to the coarse edge, and up to the fine edge (half of it or less)
+  double fine_edge_ = 0;           // this update's largest fine box edge (0: no fine grid). m
+  std::vector<Proxy*> large_;      // this update's boxes larger than a coarse cell: tested against all
   std::vector<std::pair<btBroadphaseProxy*, btBroadphaseProxy*>> stale_;  // scratch: pairs to remove
-  int nx_ = 0, ny_ = 0, nz_ = 0;           // grid dimensions, cells
 };
 
 }  // namespace millsim
