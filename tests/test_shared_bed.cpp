@@ -1,7 +1,8 @@
 // Settled and shared beds: a run writes the frame that ends settling; a run of the same mill, charge and
 // seed starts from it at t = 0 (either engine), deterministically; a bed of another charge or mill is
-// refused naming run.bed; a frame of a turning charge continues it from its time and drum angle; the shared bed's key ignores the engine and the outputs and nothing else that
-// shapes the bed; crosscheck starts both engines from one bed.
+// refused naming run.bed; a frame of a turning charge continues it from its time and drum angle; the
+// shared bed's key ignores the engine and the outputs and nothing else that shapes the bed; crosscheck
+// starts both engines from one bed.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -41,16 +42,22 @@ struct Ends final : Observer {
   void finish(Measurements&, bool) override {}
   Frame first, last;
 };
-double largest_gap(const Frame& a, const Frame& b) {
-  double d = 0;
-  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a.position_m[i] - b.position_m[i]).norm());
-  return d;
-}
-double median_gap(const Frame& a, const Frame& b) {
+/// Each particle's distance between two frames of the same charge. m
+std::vector<double> position_gaps(const Frame& a, const Frame& b) {
   std::vector<double> d;
   for (size_t i = 0; i < a.size(); ++i) d.push_back((a.position_m[i] - b.position_m[i]).norm());
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2];
+  return d;
+}
+/// The charge of the lab scene with `sets` must be refused with a message naming run.bed and `needle`.
+void check_bed_refused(const std::vector<std::string>& sets, const std::string& needle) {
+  INFO(needle);
+  try {
+    build_charge(lab(sets));
+    FAIL("accepted");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("run.bed") != std::string::npos);
+    CHECK(std::string(e.what()).find(needle) != std::string::npos);
+  }
 }
 }  // namespace
 
@@ -89,21 +96,10 @@ TEST_CASE("settled bed: a bed of another charge or mill is refused, naming run.b
   const std::string d = temp_dir("bed_bad");
   run_in(lab({"engine.kind=dem", "outputs.settled_bed=true", "run.duration_s=0", "run.startup_s=0", "run.spinup_s=0"}), d);
   const std::string set = "run.bed=" + d + "/settled_bed.msf";
-  const auto refused = [&](std::vector<std::string> extra, const std::string& needle) {
-    extra.insert(extra.begin(), set);  // a later run.bed in `extra` wins
-    INFO(needle);
-    try {
-      build_charge(lab(extra));
-      FAIL("accepted");
-    } catch (const InputError& e) {
-      CHECK(std::string(e.what()).find("run.bed") != std::string::npos);
-      CHECK(std::string(e.what()).find(needle) != std::string::npos);
-    }
-  };
-  refused({"run.seed=99"}, "particle");  // another seed: other ball sizes
-  refused({"charge.ball_load_kg=100"}, "particles where");
-  refused({"mill.liner.lifters=0"}, "another mill");
-  refused({"run.bed=" + d + "/none.msf"}, "none.msf");
+  check_bed_refused({set, "run.seed=99"}, "particle");  // another seed: other ball sizes
+  check_bed_refused({set, "charge.ball_load_kg=100"}, "particles where");
+  check_bed_refused({set, "mill.liner.lifters=0"}, "another mill");
+  check_bed_refused({set, "run.bed=" + d + "/none.msf"}, "none.msf");  // the later run.bed wins
   fs::remove_all(d);
 }
 
@@ -128,13 +124,19 @@ TEST_CASE("turning bed: a frame of a turning charge continues it from the frame'
     CHECK(cont.first.time_s == at.frame.time_s);
     CHECK(cont.first.drum_angle_rad == at.frame.drum_angle_rad);
     CHECK(cont.first.drum_speed_rad_s == doctest::Approx(at.frame.drum_speed_rad_s));
-    CHECK(largest_gap(cont.first, at.frame) == 0.0);
+    {
+      const std::vector<double> g0 = position_gaps(cont.first, at.frame);
+      CHECK(*std::max_element(g0.begin(), g0.end()) == 0.0);
+    }
     // 20 steps on, the continued charge is where the uninterrupted run has it, to within the tangential
     // springs (DEM) or manifolds (Bullet) a frame does not carry, where a drum restarted at angle 0 would
     // drive its lifters through the charge.
     CHECK(cont.last.time_s == doctest::Approx(whole.last.time_s).epsilon(1e-9));
     CHECK(cont.last.drum_angle_rad == doctest::Approx(whole.last.drum_angle_rad).epsilon(1e-9));
-    const double gap = largest_gap(cont.last, whole.last), typical = median_gap(cont.last, whole.last);
+    std::vector<double> gaps = position_gaps(cont.last, whole.last);
+    const double gap = *std::max_element(gaps.begin(), gaps.end());
+    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+    const double typical = gaps[gaps.size() / 2];
     MESSAGE(std::string(engine) << ": position gap after 20 steps: median " << typical << " m, largest " << gap << " m");
     // Measured 2026-12-21: DEM median 0, largest 5.5e-5 m; Bullet (its contacts solved cold) median
     // 6.3e-5 m, largest 3.7e-3 m.
@@ -145,19 +147,9 @@ TEST_CASE("turning bed: a frame of a turning charge continues it from the frame'
   }
   // Refused, naming run.bed: a frame of settling, one at or after the run's end, one turning at another
   // speed (another spin-up), and the LIGGGHTS export of a turning bed.
-  const auto refused = [&](std::vector<std::string> sets, const std::string& needle) {
-    INFO(needle);
-    try {
-      build_charge(lab(sets));
-      FAIL("accepted");
-    } catch (const InputError& e) {
-      CHECK(std::string(e.what()).find("run.bed") != std::string::npos);
-      CHECK(std::string(e.what()).find(needle) != std::string::npos);
-    }
-  };
-  refused({"run.bed=" + d + "/dem/frames/frame_000000.msf"}, "during settling");
-  refused({"run.bed=" + d + "/dem/frames/frame_000004.msf", "run.duration_s=0.7"}, "not before this run's end");
-  refused({"run.bed=" + d + "/dem/frames/frame_000002.msf", "run.spinup_s=0.2", "run.startup_s=0.5"}, "another run.spinup_s");
+  check_bed_refused({"run.bed=" + d + "/dem/frames/frame_000000.msf"}, "during settling");
+  check_bed_refused({"run.bed=" + d + "/dem/frames/frame_000004.msf", "run.duration_s=0.7"}, "not before this run's end");
+  check_bed_refused({"run.bed=" + d + "/dem/frames/frame_000002.msf", "run.spinup_s=0.2", "run.startup_s=0.5"}, "another run.spinup_s");
   const Result ex = run("export liggghts " + kLab + " --set run.settle_s=0.3 --set run.duration_s=1 --set run.bed=" + d +
                         "/dem/frames/frame_000004.msf --out " + d + "/lig");
   CHECK(ex.status != 0);

@@ -324,10 +324,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   build_particles(c);
 
   frame.props = make_props(c);
-  frame.time_s = c.start_time_s(s);
-  frame.drum_angle_rad = c.start_drum_angle_rad();
-  // A continued turning charge starts at its speed; otherwise the first step sets it (goldens rest on 0 here).
-  frame.drum_speed_rad_s = c.turning ? s.drum_speed_at(c.turning->time_s) : 0.0;
+  start_frame_clock(frame, s, c);
   frame.dt_s = dt;
   collect = s.outputs.collision_spectrum;
   frame.collisions.recorded = collect;

@@ -67,10 +67,15 @@ std::shared_ptr<const ParticleProps> make_props(const Charge& charge) {
   return p;
 }
 
-double drum_speed_at(const Scene& s, double t) { return s.drum_speed_at(t); }
+void start_frame_clock(Frame& f, const Scene& s, const Charge& c) {
+  f.time_s = c.start_time_s(s);
+  f.drum_angle_rad = c.start_drum_angle_rad();
+  // A continued turning charge starts at its speed; otherwise the first step sets it (goldens rest on 0 here).
+  f.drum_speed_rad_s = c.turning ? s.drum_speed_at(c.turning->time_s) : 0.0;
+}
 
 double advance_drum(Frame& f, const Scene& s, double dt) {
-  const double w = drum_speed_at(s, f.time_s + 0.5 * dt);
+  const double w = s.drum_speed_at(f.time_s + 0.5 * dt);
   f.drum_speed_rad_s = w;
   f.drum_angle_rad += w * dt;
   return w;

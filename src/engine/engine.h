@@ -62,11 +62,13 @@ EngineStep check_engine(const Scene& scene, const Charge& charge);
 /// Particle properties of a built charge.
 std::shared_ptr<const ParticleProps> make_props(const Charge& charge);
 
-/// Drum speed at time t (Scene::drum_speed_at). rad/s
-double drum_speed_at(const Scene& scene, double time_s);
+/// Sets the first frame's time, drum angle and drum speed: the scene's start (-run.settle_s or 0) with the
+/// drum at rest at angle 0, or, for a charge that continues a turning one (Charge::turning), its time and
+/// angle at the speed of that time. Both engines start their frame with it.
+void start_frame_clock(Frame& frame, const Scene& scene, const Charge& charge);
 
 /// Turns the frame's drum through one step of dt starting at the frame's time, at the speed of the step's
-/// midpoint (drum_speed_at), and records that speed in the frame. Both engines step the drum with it.
+/// midpoint (Scene::drum_speed_at), and records that speed in the frame. Both engines step the drum with it.
 /// Returns the speed. rad/s
 double advance_drum(Frame& frame, const Scene& scene, double dt_s);
 

@@ -159,27 +159,27 @@ void GridBroadphase::calculateOverlappingPairs(btDispatcher* dispatcher) {
   fine_.boxes.clear();
   large_.clear();
   const btScalar h = btScalar(cell_m_), half = btScalar(0.5 * cell_m_);
-  fine_edge_ = 0;
+  double fine_edge = 0;  // this update's largest fine box edge (0: no fine grid). m
   for (auto& p : proxies_) {
     if (!p.alive || !finite(p.m_aabbMin) || !finite(p.m_aabbMax)) continue;
     const btVector3 e = p.m_aabbMax - p.m_aabbMin;
     const btScalar edge = std::max(e.x(), std::max(e.y(), e.z()));
     if (edge <= half) {
       fine_.boxes.push_back(&p);
-      fine_edge_ = std::max(fine_edge_, double(edge));
+      fine_edge = std::max(fine_edge, double(edge));
     } else {
       (edge <= h ? coarse_.boxes : large_).push_back(&p);
     }
   }
   // A fine grid only pays beside larger boxes; alone, its boxes take the coarse grid's place.
-  if (coarse_.boxes.empty()) std::swap(coarse_.boxes, fine_.boxes), fine_edge_ = 0;
+  if (coarse_.boxes.empty()) std::swap(coarse_.boxes, fine_.boxes), fine_edge = 0;
   coarse_.bin(cell_m_);
-  fine_.bin(fine_edge_);  // nothing to bin when empty
+  fine_.bin(fine_edge);  // nothing to bin when empty
 
   // 3. New pairs within each grid, then of each coarse box with the fine boxes it can reach.
   pairs_within(coarse_);
   pairs_within(fine_);
-  for (Proxy* a : coarse_.boxes) pairs_against(a, fine_, fine_edge_);
+  for (Proxy* a : coarse_.boxes) pairs_against(a, fine_, fine_edge);
 
   // 4. New pairs of the larger boxes (the drum's bodies): against every grid box and each other.
   for (size_t a = 0; a < large_.size(); ++a) {

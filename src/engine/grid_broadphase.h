@@ -101,7 +101,6 @@ class GridBroadphase final : public btBroadphaseInterface {
   btOverlappingPairCache* cache_;  // not owned
   std::deque<Proxy> proxies_;      // stable addresses; index = uid - 1
   Grid coarse_, fine_;             // boxes up to the coarse edge, and up to the fine edge (half of it or less)
-  double fine_edge_ = 0;           // this update's largest fine box edge (0: no fine grid). m
   std::vector<Proxy*> large_;      // this update's boxes larger than a coarse cell: tested against all
   std::vector<std::pair<btBroadphaseProxy*, btBroadphaseProxy*>> stale_;  // scratch: pairs to remove
 };
