@@ -220,3 +220,35 @@ TEST_CASE("run: a health failure stops the run with exit 3, naming step, particl
   CHECK(slurp(dir + "/summary.json").find("\"failed\": true") != std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST_CASE("bench: a DEM row carries its contacts per particle and where its time went, part by part" * doctest::test_suite("cli")) {
+  const std::string dir = temp_dir("bench");
+  const Result r = run("bench --engine dem --cases scale-1k --dem-threads 1 --settle 0.2 --measure 0.02 --quiet --out " + dir);
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  std::istringstream csv(slurp(dir + "/bench.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  CHECK(header.find(",contacts_per_particle,ns_per_contact_step,share_drift,share_rebuild,share_owner,share_partner,share_gather,share_serial,"
+                    "share_observers") != std::string::npos);
+  std::vector<std::string> cells;
+  std::istringstream rs(row);
+  for (std::string c; std::getline(rs, c, ',');) cells.push_back(c);
+  REQUIRE(cells.size() == 26);
+  const double contacts = std::stod(cells[17]), ns = std::stod(cells[18]);
+  INFO(row);
+  // A settled ball bed: each ball touches a few neighbours and walls; a contact-step costs some ns.
+  CHECK(contacts > 1.0);
+  CHECK(contacts < 12.0);
+  CHECK(ns > 1.0);
+  double shares = 0;
+  for (size_t k = 19; k < 26; ++k) {
+    const double s = std::stod(cells[k]);
+    CHECK(s >= 0);
+    shares += s;
+  }
+  CHECK(shares == doctest::Approx(1.0).epsilon(0.01));
+  CHECK(std::stod(cells[21]) > 0.2);  // the owner pass is the largest part of a ball bed's step
+  CHECK(slurp(dir + "/bench.md").find("| contacts per particle | ns per contact-step | drift | rebuild | owner |") != std::string::npos);
+  fs::remove_all(dir);
+}

@@ -3,6 +3,7 @@
 // force, torque balance, thread-count independence, the time-step refusal.
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -679,4 +680,39 @@ TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omeg
        // The locking contact (a 1 m rolling lever on a 15 mm ball) is contact-level stiff: the fine step.
        "engine.dem.dt_fraction=0.05"});
   millsim::test::check_single_ball_detachment(s, 0.015, 2.0, "DEM single ball");
+}
+
+TEST_CASE("the phase clock: every step's wall time is in one of its parts, list builds in rebuild only" * doctest::test_suite("dem")) {
+  for (const char* threads : {"engine.dem.threads=1", "engine.dem.threads=2"}) {
+    const Scene s = lab_short({threads, "engine.dem.thread_policy=\"fixed\""});
+    DemEngine e(s, build_charge(s));
+    CHECK(e.phase_times().steps == 0);
+    CHECK(e.phase_times().total_s() == 0);
+    const long builds0 = e.list_builds();
+    // Steps without a list build add nothing to rebuild; the settling bed moves enough to rebuild within 400 steps.
+    DemPhaseTimes before = e.phase_times();
+    bool quiet_step_seen = false;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 400; ++k) {
+      const long b = e.list_builds();
+      before = e.phase_times();
+      e.step();
+      if (e.list_builds() == b) {
+        CHECK(e.phase_times().rebuild_s == before.rebuild_s);
+        quiet_step_seen = true;
+      }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const DemPhaseTimes& p = e.phase_times();
+    INFO(threads << ": drift " << p.drift_s << " rebuild " << p.rebuild_s << " owner " << p.owner_s << " partner " << p.partner_s << " gather "
+                 << p.gather_s << " serial " << p.serial_s << " of " << wall << " s");
+    CHECK(quiet_step_seen);
+    CHECK(p.steps == 400);
+    CHECK(e.list_builds() > builds0);
+    CHECK(p.rebuild_s > 0);
+    for (double part : {p.drift_s, p.owner_s, p.partner_s, p.gather_s, p.serial_s}) CHECK(part > 0);
+    // The parts are disjoint stretches of the steps: together no more than the loop, and most of it.
+    CHECK(p.total_s() <= wall);
+    CHECK(p.total_s() > 0.5 * wall);
+  }
 }

@@ -19,6 +19,7 @@
 #include "app/bench_liggghts.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "engine/dem_engine.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
@@ -63,6 +64,8 @@ double thread_cpu_s() {
 class StretchTimer final : public Observer {
  public:
   explicit StretchTimer(double t_start_s) : t_start_(t_start_s) {}
+  /// A DEM engine whose phase times the stretch also takes (set before the run starts; nullptr: none).
+  const DemEngine* dem = nullptr;
   void begin(const RunContext& ctx, const Frame&) override {
     half_dt_ = 0.5 * ctx.engine.dt_s;
     t_end_ = ctx.scene.run.duration_s;
@@ -74,22 +77,43 @@ class StretchTimer final : public Observer {
       step0_ = f.step;
       wall0_ = std::chrono::steady_clock::now();
       cpu0_ = thread_cpu_s();
+      if (dem) phases0_ = dem->phase_times();
     }
-    if (started_ && f.time_s >= t_end_ - half_dt_) {
+    if (!started_ || done_) return;
+    // Contacts per particle, from every 16th frame of the stretch (each pair counts at both particles).
+    if ((f.step - step0_) % 16 == 0) {
+      std::int64_t sum = 0;
+      for (std::uint16_t c : f.contacts) sum += c;
+      contact_sum_ += double(sum);
+      particle_samples_ += double(f.contacts.size());
+    }
+    if (f.time_s >= t_end_ - half_dt_) {
+      done_ = true;
       cpu_s = thread_cpu_s() - cpu0_;
       wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
       steps = f.step - step0_;
+      if (dem) {
+        const DemPhaseTimes& p = dem->phase_times();
+        phases = DemPhaseTimes{p.drift_s - phases0_.drift_s,     p.rebuild_s - phases0_.rebuild_s, p.owner_s - phases0_.owner_s,
+                               p.partner_s - phases0_.partner_s, p.gather_s - phases0_.gather_s,   p.serial_s - phases0_.serial_s,
+                               p.steps - phases0_.steps};
+      }
     }
   }
+  /// Mean contacts per particle over the stretch (each pair at both of its particles, a wall contact once). 1
+  double contacts_per_particle() const { return particle_samples_ > 0 ? contact_sum_ / particle_samples_ : 0.0; }
   void finish(Measurements&, bool) override {}
 
   double wall_s = 0;  ///< s
   double cpu_s = 0;   ///< s
   long steps = 0;
+  DemPhaseTimes phases;  ///< the DEM engine's parts over the stretch (dem set only)
 
  private:
   double t_start_, t_end_ = 0, half_dt_ = 0;
-  bool started_ = false;
+  bool started_ = false, done_ = false;
+  DemPhaseTimes phases0_;
+  double contact_sum_ = 0, particle_samples_ = 0;
   long step0_ = 0;
   std::chrono::steady_clock::time_point wall0_;
   double cpu0_ = 0;
@@ -129,7 +153,14 @@ int run_child(const BenchCase& c, const std::string& engine, double settle_s, do
   StretchTimer timer(0.3);  // settled, spun up, 0.1 s at full speed
   RunOptions ro;
   ro.extra_observers = {&timer};
-  if (mixed) ro.engine_factory = [](const Scene& s, const Charge& ch) { return make_engine(s, mixed_order(ch, s.run.seed)); };
+  // The engine as make_engine builds it; a DEM engine is built here so that the timer can read its phases.
+  ro.engine_factory = [&timer, mixed](const Scene& s, const Charge& built) -> std::unique_ptr<Engine> {
+    const Charge ch = mixed ? mixed_order(built, s.run.seed) : built;
+    if (s.engine.kind != EngineKind::Dem) return make_engine(s, ch);
+    auto dem = std::make_unique<DemEngine>(s, ch);
+    timer.dem = dem.get();
+    return dem;
+  };
   const RunOutcome out = run_scene(scene, ro);
   if (out.failed) throw RunError("bench case " + std::string(c.name) + ": " + out.failure);
   const Measurements& s = out.summary;
@@ -155,6 +186,15 @@ int run_child(const BenchCase& c, const std::string& engine, double settle_s, do
   j["peak_rss_MB"] = ru.ru_maxrss / 1024.0;
   j["state_hash"] = out.state_hash;
   j["escaped"] = s.count("escaped");
+  j["contacts_per_particle"] = timer.contacts_per_particle();
+  if (timer.dem) {
+    const DemPhaseTimes& p = timer.phases;
+    // Shares of the stretch's wall time; "observers": what the steps leave (the runner's observers).
+    const double w = timer.wall_s;
+    j["phase_share"] = {{"drift", p.drift_s / w},     {"rebuild", p.rebuild_s / w}, {"owner", p.owner_s / w},
+                        {"partner", p.partner_s / w}, {"gather", p.gather_s / w},   {"serial", p.serial_s / w},
+                        {"observers", (w - p.total_s()) / w}};
+  }
   std::cout << j.dump() << std::endl;
   return 0;
 }
@@ -197,6 +237,25 @@ class Competitor {
   pid_t pid_ = -1;
 };
 
+/// The parts of a DEM step, as the child's phase_share names them (DemPhaseTimes, and what the steps leave).
+constexpr const char* kPhases[] = {"drift", "rebuild", "owner", "partner", "gather", "serial", "observers"};
+
+/// A row's contacts per particle, ns per contact-step (wall time over steps x contacts, each pair counted at
+/// both particles) and, for a DEM row, its phase shares, joined by sep; empty cells where the row has none
+/// (LIGGGHTS rows).
+std::string contact_cost_cells(const nlohmann::json& j, const std::string& sep) {
+  std::vector<std::string> cells;
+  const double cpp = j.value("contacts_per_particle", 0.0);
+  cells.push_back(cpp > 0 ? format_number("%.3f", cpp) : "");
+  const double contact_steps = double(j["steps"].get<long>()) * cpp * double(j["particles"].get<size_t>());
+  cells.push_back(contact_steps > 0 ? format_number("%.1f", 1e9 * j["wall_s"].get<double>() / contact_steps) : "");
+  for (const char* phase : kPhases)
+    cells.push_back(j.contains("phase_share") ? format_number("%.3f", j["phase_share"][phase].get<double>()) : "");
+  std::string out;
+  for (size_t i = 0; i < cells.size(); ++i) out += (i ? sep : "") + cells[i];
+  return out;
+}
+
 /// bench.md: the table, and per case the speed against the LIGGGHTS rows (wall s per simulated s, same load).
 std::string markdown_table(const std::vector<nlohmann::json>& rows) {
   std::ostringstream md;
@@ -223,6 +282,20 @@ std::string markdown_table(const std::vector<nlohmann::json>& rows) {
   md << "\nx LIGGGHTS: the LIGGGHTS row's wall s per simulated s over this row's (> 1: faster than the peer), same case and load. "
         "LIGGGHTS is timed over its whole run (settling included, from its Loop time line), the engines over the last "
         "stretch at full speed.\n";
+  // Where the time goes: per contact, and for the DEM part by part.
+  md << "\n| case | engine | load | contacts per particle | ns per contact-step | drift | rebuild | owner | partner | gather | serial | observers |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& j : rows) {
+    if (j["engine"] == "liggghts") continue;
+    md << "| " << j["case"].get<std::string>() << " | " << j["engine"].get<std::string>() << " (" << j["threads"].get<int>() << " thr) | "
+       << j["load"].get<std::string>() << " | " << contact_cost_cells(j, " | ") << " |\n";
+  }
+  md << "\nContacts per particle: the mean over every 16th step of the timed stretch, a pair counted at both of its particles and a "
+        "wall contact once; ns per contact-step: the stretch's wall time over steps x particles x that mean. The DEM's parts "
+        "(shares of the stretch's wall time, thread 0's clock, a pass ending at its closing barrier): drift = half kick, drift "
+        "and list check; rebuild = list builds; owner = pair and wall forces; partner = each particle's sums and the second "
+        "half kick; gather = the frame's copy in the charge's order; serial = drum torque, deepest overlap, wall contacts; "
+        "observers = the rest of the stretch (health monitor, power meter, charge motion).\n";
   return md.str();
 }
 
@@ -332,16 +405,18 @@ int cmd_bench(int argc, char** argv) {
     AtomicFile csv(join_path(dir, "bench.csv"));
     // The machine and millsim's version are in bench.md's first line (no comment lines in a CSV).
     csv << "case,engine,precision,threads,thread_policy,load,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,"
-           "peak_rss_MB,state_hash\n";
+           "peak_rss_MB,state_hash,contacts_per_particle,ns_per_contact_step";
+    for (const char* phase : kPhases) csv << ",share_" << phase;
+    csv << "\n";
     for (const auto& j : rows) {
       char line[512];
-      std::snprintf(line, sizeof line, "%s,%s,%s,%d,%s,%s,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s\n", j["case"].get<std::string>().c_str(),
+      std::snprintf(line, sizeof line, "%s,%s,%s,%d,%s,%s,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s", j["case"].get<std::string>().c_str(),
                     j["engine"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
                     j["thread_policy"].get<std::string>().c_str(), j["load"].get<std::string>().c_str(), j["particles"].get<size_t>(),
                     j["balls"].get<int>(), j["coal"].get<int>(), j["dt_s"].get<double>(), j["steps"].get<long>(), j["wall_s"].get<double>(),
                     j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(), j["particle_steps_per_s"].get<double>(),
                     j["peak_rss_MB"].get<double>(), j["state_hash"].get<std::string>().c_str());
-      csv << line;
+      csv << line << "," << contact_cost_cells(j, ",") << "\n";
     }
     csv.commit();
     const std::string md = markdown_table(rows);
@@ -369,7 +444,10 @@ int cmd_bench(int argc, char** argv) {
       st = pclose(p);
     }
     if (st != 0 || out.find('{') == std::string::npos) throw RunError("bench " + label + " failed: " + out);
-    nlohmann::json j = nlohmann::json::parse(out.substr(out.rfind('{')));
+    // The child's result is its last line, one JSON object.
+    while (!out.empty() && out.back() == '\n') out.pop_back();
+    const size_t last_line = out.rfind('\n');
+    nlohmann::json j = nlohmann::json::parse(out.substr(last_line == std::string::npos ? 0 : last_line + 1));
     j["load"] = std::string(busy ? "1 core busy" : "idle") + (mixed ? " (mixed order)" : "");  // no comma: a CSV field
     if (!j.contains("thread_policy")) j["thread_policy"] = "-";
     rows.push_back(j);

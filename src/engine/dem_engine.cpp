@@ -22,6 +22,7 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
 }
 
 void DemEngine::Impl::kick_drift() {
+  const double t0 = omp_get_wtime();
   const int team = tuner.team();
   const int n = int(x.size());
   const double h = 0.5 * dt;
@@ -41,7 +42,12 @@ void DemEngine::Impl::kick_drift() {
   // (the particle's move plus the wall's turn reach the skin). A non-finite move also rebuilds.
   const double disp = std::sqrt(disp2);
   const double wall_move = walls.max_radius_m() * std::abs(frame.drum_angle_rad - phi_ref);
-  if (!(disp <= 0.5 * skin) || !(disp + wall_move <= skin)) rebuild();
+  const double t1 = omp_get_wtime();
+  phases.drift_s += t1 - t0;
+  if (!(disp <= 0.5 * skin) || !(disp + wall_move <= skin)) {
+    rebuild();
+    phases.rebuild_s += omp_get_wtime() - t1;
+  }
 }
 
 template <bool C>
@@ -286,14 +292,19 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const int team = tuner.team();
   const int n = int(x.size());
   const double spring_dt = initial ? 0.0 : dt;
+  // Thread 0's clock at the start of the region and at the end of the owner and the partner pass.
+  double t_start = omp_get_wtime(), t_owner = t_start, t_partner = t_start;
 #pragma omp parallel num_threads(team) if (team > 1)
   {
+    const bool clock = omp_get_thread_num() == 0;
     // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) owner_pass<C>(i, spring_dt);
-      // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
+    if (clock) t_owner = omp_get_wtime();
+    // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
 #pragma omp for schedule(static)
     for (int j = 0; j < n; ++j) partner_pass(j, initial);
+    if (clock) t_partner = omp_get_wtime();
     // Collision statistics: the contacts' dissipative work with the velocities the kick just completed.
     if constexpr (C) {
 #pragma omp for schedule(static)
@@ -311,9 +322,16 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
       frame.ball_wall_contacts[c] = ball_wall_contacts[i];
     }
   }
+  const double t_end = omp_get_wtime();
   // Sequential, in a fixed order: drum torque, deepest overlap, wall contacts.
   drum_torque_and_deepest_overlap(initial);
   collect_wall_contacts();
+  if (!initial) {
+    phases.owner_s += t_owner - t_start;
+    phases.partner_s += t_partner - t_owner;
+    phases.gather_s += t_end - t_partner;
+    phases.serial_s += omp_get_wtime() - t_end;
+  }
 }
 
 void DemEngine::step() {
@@ -327,6 +345,7 @@ void DemEngine::step() {
   m.kick_drift();
   m.evaluate(false);
   m.tuner.end_step(m.list_builds != builds);
+  ++m.phases.steps;
   m.frame.step += 1;
   m.frame.time_s = t0 + m.dt;
 }

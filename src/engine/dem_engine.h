@@ -28,6 +28,22 @@
 
 namespace millsim {
 
+/// Where the steps' wall time has gone, part by part, as thread 0 saw it (a part of a parallel pass ends at
+/// its closing barrier, so a wait for the slower thread counts in the part it ends). For `millsim bench`:
+/// the parts that do not shrink with more threads, or grow, are the ones to work on. Steps only, not the
+/// evaluation at construction. s
+struct DemPhaseTimes {
+  double drift_s = 0;    ///< half kick, drift and the list check
+  double rebuild_s = 0;  ///< list builds, with the renumbering in cell order
+  double owner_s = 0;    ///< owner pass: every pair's and wall contact's force, from the start of the force region
+  double partner_s = 0;  ///< partner pass: each particle's sums and the second half kick
+  double gather_s = 0;   ///< work pass (collision statistics only) and the gather into the frame, to the region's end
+  double serial_s = 0;   ///< drum torque, deepest overlap and the frame's wall contacts, on one thread
+  long steps = 0;
+  /// All parts. s
+  double total_s() const { return drift_s + rebuild_s + owner_s + partner_s + gather_s + serial_s; }
+};
+
 class DemEngine final : public Engine {
  public:
   /// Throws InputError when engine.dt_s exceeds max_stable_dt() (unless engine.dem.allow_unstable_dt).
@@ -56,6 +72,8 @@ class DemEngine final : public Engine {
   double elastic_energy_J() const;
   /// Neighbour-list builds so far.
   long list_builds() const;
+  /// Wall time per part of the steps so far.
+  const DemPhaseTimes& phase_times() const;
 
  private:
   struct Impl;

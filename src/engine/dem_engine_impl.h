@@ -111,6 +111,7 @@ struct DemEngine::Impl {
   std::vector<double> wall_normal;
 
   double drum_torque_prev = 0;  // x torque on the drum at the last evaluation. N m
+  DemPhaseTimes phases;         // wall time of the steps' parts (thread 0's clock, omp_get_wtime)
 
   // Collision statistics (outputs.collision_spectrum): per-thread impact lists, merged in particle order,
   // and per-particle dissipation per pair type, summed in index order (no sum depends on the threads).

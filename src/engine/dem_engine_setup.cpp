@@ -307,6 +307,7 @@ const Frame& DemEngine::frame() const { return impl_->frame; }
 const ContactTable& DemEngine::contact_table() const { return impl_->table; }
 double DemEngine::elastic_energy_J() const { return impl_->elastic_energy(); }
 long DemEngine::list_builds() const { return long(impl_->list_builds); }
+const DemPhaseTimes& DemEngine::phase_times() const { return impl_->phases; }
 
 EngineInfo DemEngine::info() const {
   const Impl& m = *impl_;
