@@ -689,11 +689,13 @@ TEST_CASE("the phase clock: every step's wall time is in one of its parts, list 
     CHECK(e.phase_times().steps == 0);
     CHECK(e.phase_times().total_s() == 0);
     const long builds0 = e.list_builds();
-    // Steps without a list build add nothing to rebuild; the settling bed moves enough to rebuild within 400 steps.
+    // Steps without a list build add nothing to rebuild. 400 steps at least, and on until the settling bed
+    // has moved far enough for a build.
     DemPhaseTimes before = e.phase_times();
     bool quiet_step_seen = false;
+    int steps = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < 400; ++k) {
+    for (; steps < 400 || (e.list_builds() == builds0 && steps < 20000); ++steps) {
       const long b = e.list_builds();
       before = e.phase_times();
       e.step();
@@ -707,7 +709,7 @@ TEST_CASE("the phase clock: every step's wall time is in one of its parts, list 
     INFO(threads << ": drift " << p.drift_s << " rebuild " << p.rebuild_s << " owner " << p.owner_s << " partner " << p.partner_s << " gather "
                  << p.gather_s << " serial " << p.serial_s << " of " << wall << " s");
     CHECK(quiet_step_seen);
-    CHECK(p.steps == 400);
+    CHECK(p.steps == steps);
     CHECK(e.list_builds() > builds0);
     CHECK(p.rebuild_s > 0);
     for (double part : {p.drift_s, p.owner_s, p.partner_s, p.gather_s, p.serial_s}) CHECK(part > 0);

@@ -5,3 +5,9 @@ B=build/millsim
 $B bench --engine bullet,dem --cases paper-balls,scale-1k --liggghts --mixed --out bench/issue16e/liggghts --quiet
 $B bench --engine dem --cases paper-balls,scale-1k,scale-64k --dem-threads 1,2 --mixed --out bench/issue16e/phases --quiet
 $B bench --engine dem --cases paper-balls --dem-threads 1,auto,1,auto,1,auto --busy --mixed --out bench/issue16e/busy --quiet
+# After the PREFETCHW drift (7a1a942) and the ball-charge skin of one smallest radius (this commit):
+$B bench --engine dem --cases paper-balls,scale-1k --dem-threads 1,2 --mixed --out bench/issue16e/final --quiet
+# Pairs, previous build (pf) against this one, stretch wall s per simulated s, three times:
+#   for b in pf skin; do /tmp/millsim_$b bench --engine dem --cases paper-balls --dem-threads 1,2 --mixed --out /tmp/sk2_$b --quiet; done
+# Crosscheck before / after the skin change:
+#   millsim crosscheck scenes/paper/fill0.toml --out /tmp/cx_before (and cx_after)

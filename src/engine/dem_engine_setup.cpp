@@ -97,10 +97,12 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
     own_dissipated.assign(n, {});
   }
 
-  // Lists: skin 0.5 x the smallest radius unless set (the forces do not depend on it; measured on the
-  // paper slice with two threads, 0.25 / 0.5 / 1.0 x r_min: balls 1 / 0.95 / 0.93 of the wall time, the
-  // coal mixture 1 / 0.82 / 0.90: fewer list builds against longer rows); the grid covers the drum with its staves.
-  skin = d.skin_m > 0 ? d.skin_m : 0.5 * r_min;
+  // Lists: unless set, a skin of the smallest radius where the sizes differ by less than 2x (a ball charge)
+  // and of half of it in a wider mixture (coal and balls). The forces do not depend on it: it trades list
+  // builds against longer rows. Measured on the paper slice with two threads, 0.25 / 0.5 / 1.0 x r_min:
+  // the coal mixture 1 / 0.82 / 0.90 of the wall time (2026-12-15); the ball slice at full speed 1 / 0.96
+  // for 0.5 / 1.0 x r_min (2026-12-22, three pairs; 1.25 x gave no more). The grid covers the drum with its staves.
+  skin = d.skin_m > 0 ? d.skin_m : (r_max <= 2 * r_min ? 1.0 : 0.5) * r_min;
   const double E = geo.shell_corner_radius_m() + geo.stave_thickness_m;
   pairs = NeighborList(radius, skin, Vec(-geo.half_length_m, -E, -E), Vec(geo.half_length_m, E, E));
   walls = DemWalls(geo, r_max + skin);

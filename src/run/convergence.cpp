@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <iostream>
 #include <sstream>
 
 #include "observe/measurement_catalogue.h"
@@ -288,12 +289,13 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
 void plot_convergence(const std::string& dir, const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors,
                       const std::vector<std::string>& engines, const std::string& scene_name) {
   std::ostringstream data;
+  int points = 0;
   for (const auto& e : engines) {
     data << "# " << e << " runs: wall_s normalised_error\n";
     for (const auto& r : runs)
       if (r.setting.engine == e && r.setting.knob != "reference") {
         const double n = normalised_error(errors, e, r.setting.knob, r.setting.value);
-        if (std::isfinite(n))
+        if (std::isfinite(n) && ++points)
           data << fmt("%.6g", r.wall_s) << " " << fmt("%.6g", std::max(n, 1e-3)) << " \"" << r.setting.knob
                << (r.setting.knob == "default" || r.setting.knob == "reference_check" ? "" : "=" + fmt("%.4g", r.setting.value)) << "\"\n";
       }
@@ -304,6 +306,13 @@ void plot_convergence(const std::string& dir, const std::vector<ConvergenceRun>&
     data << "\n\n";
   }
   write_file_atomic(join_path(dir, "error_vs_runtime.dat"), data.str());
+  if (points == 0) {
+    // A short sweep whose reference saw no flight has no theta_B error, so no run has a worst error: gnuplot
+    // would refuse the empty plot and fail the whole sweep after its runs had finished.
+    std::cerr << "millsim: error_vs_runtime.png skipped: no run has a finite worst error (a metric the runs could not measure, "
+                 "see error_vs_runtime.csv)\n";
+    return;
+  }
   std::ostringstream gp;
   gp << gnuplot_png_terminal(1000, 650) << "set output outfile\nset termoption noenhanced\nset logscale xy\nset grid\nset key top right box opaque\n"
      << "set yrange [0.05:*]\nset offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"

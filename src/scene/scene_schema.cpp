@@ -431,7 +431,7 @@ std::vector<SceneKey> build_keys() {
              "adaptive: each step runs on one thread or all, whichever the engine measures faster now (same result bit for bit); fixed: all",
              MILLSIM_FIELD(engine.dem.thread_policy)));
   add(number(D, "skin_m", 0.0, "m", at_least(0), "Verlet-list skin", MILLSIM_FIELD(engine.dem.skin_m))
-          .note("automatic: 0.5 x smallest radius")
+          .note("automatic: the smallest radius when radii differ by less than 2x, else half of it")
           .limits("<= mill.radius_m / 2"));
 
   // [outputs]
