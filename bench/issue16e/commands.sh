@@ -11,3 +11,5 @@ $B bench --engine dem --cases paper-balls,scale-1k --dem-threads 1,2 --mixed --o
 #   for b in pf skin; do /tmp/millsim_$b bench --engine dem --cases paper-balls --dem-threads 1,2 --mixed --out /tmp/sk2_$b --quiet; done
 # Crosscheck before / after the skin change:
 #   millsim crosscheck scenes/paper/fill0.toml --out /tmp/cx_before (and cx_after)
+# scale-64k, two threads, the skin build then the build before it (skin64k/new.md, old.md):
+#   for b in skin pf; do /tmp/millsim_$b bench --engine dem --cases scale-64k --dem-threads 2 --mixed --out /tmp/s64b_$b --quiet; done
