@@ -718,3 +718,26 @@ TEST_CASE("the phase clock: every step's wall time is in one of its parts, list 
     CHECK(p.total_s() > 0.5 * wall);
   }
 }
+
+TEST_CASE("morton_cell_ranks: a permutation of the cells along the Z-order curve, each octant of 2 x 2 x 2 cells together") {
+  const int nx = 5, ny = 4, nz = 3;
+  const std::vector<std::int32_t> rank = morton_cell_ranks(nx, ny, nz);
+  REQUIRE(rank.size() == size_t(nx * ny * nz));
+  std::vector<int> seen(rank.size(), 0);
+  for (std::int32_t r : rank) {
+    REQUIRE(r >= 0);
+    REQUIRE(r < std::int32_t(rank.size()));
+    ++seen[size_t(r)];
+  }
+  for (int s : seen) CHECK(s == 1);
+  auto cell = [&](int x, int y, int z) { return rank[size_t((z * ny + y) * nx + x)]; };
+  // The first 2 x 2 x 2 block takes the first eight places, x fastest, then y, then z.
+  CHECK(cell(0, 0, 0) == 0);
+  CHECK(cell(1, 0, 0) == 1);
+  CHECK(cell(0, 1, 0) == 2);
+  CHECK(cell(1, 1, 0) == 3);
+  CHECK(cell(0, 0, 1) == 4);
+  CHECK(cell(1, 1, 1) == 7);
+  // Along the curve, a cell's neighbour one layer up is nearer than a whole layer away (row order: nx ny = 20).
+  CHECK(std::abs(cell(2, 2, 1) - cell(2, 2, 0)) < nx * ny);
+}

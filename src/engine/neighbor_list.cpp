@@ -23,8 +23,47 @@ NeighborList::NeighborList(const std::vector<double>& radius, double skin, const
   ny_ = cells(lo.y(), hi.y());
   nz_ = cells(lo.z(), hi.z());
   cell_start_.assign(size_t(nx_) * ny_ * nz_ + 1, 0);
+  // Row order while a layer of cells is small enough to stay in cache with the layers beside it (the paper
+  // slice: 4 x 34 cells; the Morton curve ran it 2-5 % slower), the Morton curve beyond (64 000 balls in a
+  // 5.4 m drum, 77 x 34 cells a layer: 0.90 and 0.96 of the time on two threads).
+  if (size_t(nx_) * ny_ > kRowOrderLayerCells) {
+    cell_rank_ = morton_cell_ranks(nx_, ny_, nz_);
+  } else {
+    cell_rank_.resize(size_t(nx_) * ny_ * nz_);
+    for (size_t c = 0; c < cell_rank_.size(); ++c) cell_rank_[c] = std::int32_t(c);
+  }
   row_start_.assign(radius.size() + 1, 0);
   incident_start_.assign(radius.size() + 1, 0);
+}
+
+namespace {
+
+// The bits of v (< 2^21) spread to every third bit.
+std::uint64_t spread3(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
+std::vector<std::int32_t> morton_cell_ranks(int nx, int ny, int nz) {
+  const size_t cells = size_t(nx) * ny * nz;
+  std::vector<std::pair<std::uint64_t, std::int32_t>> key(cells);
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const std::int32_t c = std::int32_t((size_t(z) * ny + y) * nx + x);
+        key[size_t(c)] = {spread3(std::uint64_t(x)) | spread3(std::uint64_t(y)) << 1 | spread3(std::uint64_t(z)) << 2, c};
+      }
+  std::sort(key.begin(), key.end());
+  std::vector<std::int32_t> rank(cells);
+  for (size_t r = 0; r < cells; ++r) rank[size_t(key[r].second)] = std::int32_t(r);
+  return rank;
 }
 
 int NeighborList::cell_of(const Eigen::Vector3d& x) const {
@@ -72,7 +111,7 @@ void NeighborList::renumber(const std::vector<std::int32_t>& order) {
 std::vector<std::int32_t> NeighborList::cell_order(const std::vector<Eigen::Vector3d>& x) const {
   const int n = int(x.size());
   std::vector<std::int32_t> cell(n), start(cell_start_.size(), 0), order(n);
-  for (int i = 0; i < n; ++i) ++start[(cell[i] = cell_of(x[i])) + 1];
+  for (int i = 0; i < n; ++i) ++start[(cell[i] = cell_rank_[size_t(cell_of(x[i]))]) + 1];
   for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
   for (int i = 0; i < n; ++i) order[start[cell[i]]++] = i;
   return order;

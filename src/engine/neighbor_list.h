@@ -12,6 +12,12 @@
 
 namespace millsim {
 
+/// The place of each cell of an nx x ny x nz grid (cells numbered (z ny + y) nx + x) along a Morton
+/// (Z-order) curve. Particles sorted by it sit close in memory to their neighbours in all three directions;
+/// in row order a neighbour one layer up sat a whole layer of cells away, which in a long drum (64 000 balls,
+/// 77 x 34 cells a layer) put each partner pass's pair results a megabyte apart.
+std::vector<std::int32_t> morton_cell_ranks(int nx, int ny, int nz);
+
 class NeighborList {
  public:
   /// A list for particles of the given radii (m) that stay inside the box [lo, hi] (m; particles outside
@@ -30,9 +36,12 @@ class NeighborList {
   void build(const std::vector<Eigen::Vector3d>& x, int threads);
   /// The particles were renumbered: new particle i is old particle order[i].
   void renumber(const std::vector<std::int32_t>& order);
-  /// The particles in cell order (cells in z, then y, then x; ascending index within a cell): a
-  /// renumbering that puts neighbours in space next to each other in memory.
+  /// The particles in cell order (ascending index within a cell): a renumbering that puts neighbours in
+  /// space next to each other in memory. Cells in row order (z, then y, then x) while a layer of cells
+  /// (nx x ny) has at most kRowOrderLayerCells, along a Morton curve (morton_cell_ranks) beyond.
   std::vector<std::int32_t> cell_order(const std::vector<Eigen::Vector3d>& x) const;
+  /// Most cells in a layer (nx x ny) for which cell_order keeps row order.
+  static constexpr std::size_t kRowOrderLayerCells = 1024;
 
   /// Number of listed pairs.
   std::size_t size() const { return partner_.size(); }
@@ -66,6 +75,7 @@ class NeighborList {
   Eigen::Vector3d lo_;
   int nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::int32_t> cell_start_, cell_particle_, particle_cell_;
+  std::vector<std::int32_t> cell_rank_;  // place of each cell (numbered (z ny + y) nx + x) in the renumbering
   std::vector<std::int32_t> row_start_, partner_, partner_key_;  // rows; partner and its key per entry
   std::vector<std::int32_t> old_row_start_, old_partner_key_;
   std::vector<std::int32_t> identity_;
