@@ -691,13 +691,12 @@ TEST_CASE("the phase clock: every step's wall time is in one of its parts, list 
     const long builds0 = e.list_builds();
     // Steps without a list build add nothing to rebuild. 400 steps at least, and on until the settling bed
     // has moved far enough for a build.
-    DemPhaseTimes before = e.phase_times();
     bool quiet_step_seen = false;
     int steps = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (; steps < 400 || (e.list_builds() == builds0 && steps < 20000); ++steps) {
       const long b = e.list_builds();
-      before = e.phase_times();
+      const DemPhaseTimes before = e.phase_times();
       e.step();
       if (e.list_builds() == b) {
         CHECK(e.phase_times().rebuild_s == before.rebuild_s);

@@ -153,13 +153,11 @@ int run_child(const BenchCase& c, const std::string& engine, double settle_s, do
   StretchTimer timer(0.3);  // settled, spun up, 0.1 s at full speed
   RunOptions ro;
   ro.extra_observers = {&timer};
-  // The engine as make_engine builds it; a DEM engine is built here so that the timer can read its phases.
-  ro.engine_factory = [&timer, mixed](const Scene& s, const Charge& built) -> std::unique_ptr<Engine> {
-    const Charge ch = mixed ? mixed_order(built, s.run.seed) : built;
-    if (s.engine.kind != EngineKind::Dem) return make_engine(s, ch);
-    auto dem = std::make_unique<DemEngine>(s, ch);
-    timer.dem = dem.get();
-    return dem;
+  // The engine make_engine builds; the timer reads a DEM engine's phases.
+  ro.engine_factory = [&timer, mixed](const Scene& s, const Charge& built) {
+    std::unique_ptr<Engine> engine = make_engine(s, mixed ? mixed_order(built, s.run.seed) : built);
+    timer.dem = dynamic_cast<const DemEngine*>(engine.get());
+    return engine;
   };
   const RunOutcome out = run_scene(scene, ro);
   if (out.failed) throw RunError("bench case " + std::string(c.name) + ": " + out.failure);

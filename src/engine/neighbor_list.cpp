@@ -24,7 +24,7 @@ NeighborList::NeighborList(const std::vector<double>& radius, double skin, const
   nz_ = cells(lo.z(), hi.z());
   cell_start_.assign(size_t(nx_) * ny_ * nz_ + 1, 0);
   // Row order while a layer of cells is small enough to stay in cache with the layers beside it (the paper
-  // slice: 4 x 34 cells; the Morton curve ran it 2-5 % slower), the Morton curve beyond (64 000 balls in a
+  // slice: 4 x 34 cells; the Morton curve ran it 2-6 % slower on one thread), the Morton curve beyond (64 000 balls in a
   // 5.4 m drum, 77 x 34 cells a layer: 0.90 and 0.96 of the time on two threads).
   if (size_t(nx_) * ny_ > kRowOrderLayerCells) {
     cell_rank_ = morton_cell_ranks(nx_, ny_, nz_);

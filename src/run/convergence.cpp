@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <limits>
 #include <map>
-#include <set>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "observe/measurement_catalogue.h"
@@ -295,9 +295,10 @@ void plot_convergence(const std::string& dir, const std::vector<ConvergenceRun>&
     for (const auto& r : runs)
       if (r.setting.engine == e && r.setting.knob != "reference") {
         const double n = normalised_error(errors, e, r.setting.knob, r.setting.value);
-        if (std::isfinite(n) && ++points)
-          data << fmt("%.6g", r.wall_s) << " " << fmt("%.6g", std::max(n, 1e-3)) << " \"" << r.setting.knob
-               << (r.setting.knob == "default" || r.setting.knob == "reference_check" ? "" : "=" + fmt("%.4g", r.setting.value)) << "\"\n";
+        if (!std::isfinite(n)) continue;
+        ++points;
+        data << fmt("%.6g", r.wall_s) << " " << fmt("%.6g", std::max(n, 1e-3)) << " \"" << r.setting.knob
+             << (r.setting.knob == "default" || r.setting.knob == "reference_check" ? "" : "=" + fmt("%.4g", r.setting.value)) << "\"\n";
       }
     data << "\n\n# " << e << " Pareto front\n";
     for (size_t i : pareto_front(runs, errors, e))
