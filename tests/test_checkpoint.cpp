@@ -257,8 +257,11 @@ TEST_CASE("checkpoint: an interrupted convergence sweep resumes, keeping its fin
   const std::string cmd = std::string(MILLSIM_BINARY) + " convergence " + kLab +
                           " --engine dem --quick --duration 0.8 --set run.settle_s=0.3 --set run.startup_s=0.5 --out ";
   REQUIRE(run_shell(cmd + a + " > /dev/null 2>&1; echo $?").output.find('0') == 0);
-  // Ctrl-C part-way (the sweep takes ~9 s here): the running run leaves a checkpoint, the sweep exits 130.
-  const Result stop = run_shell("sh -c '" + cmd + b + " > " + b + ".log 2>&1 & pid=$!; sleep 4; kill -INT $pid; wait $pid; echo $?'");
+  // Ctrl-C part-way (the sweep takes ~9 s here), once its first run has finished (a fixed delay failed on a
+  // loaded machine, with no run finished yet): the running run leaves a checkpoint, the sweep exits 130.
+  const Result stop = run_shell("sh -c '" + cmd + b + " > " + b + ".log 2>&1 & pid=$!; n=0; until ls " + b +
+                                "/runs/*/summary.json >/dev/null 2>&1 || [ $n -ge 600 ]; do sleep 0.1; n=$((n+1)); done; sleep 0.3; kill -INT $pid; "
+                                "wait $pid; echo $?'");
   CHECK(stop.output.find("130") != std::string::npos);
   bool checkpoint = false;
   for (const auto& e : fs::directory_iterator(b + "/runs")) checkpoint = checkpoint || fs::exists(e.path() / kCheckpointName);

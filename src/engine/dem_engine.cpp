@@ -210,6 +210,10 @@ void DemEngine::Impl::owner_pass(int i, double spring_dt) {
   if constexpr (C) c.impacts = &thread_impacts[size_t(omp_get_thread_num())];
   const RowSum r = wall_row<C>(i, spring_dt, pair_row<C>(i, spring_dt, &c), &c);  // pairs first, then walls
   if constexpr (C) own_dissipated[i] = c.dissipated;
+  store_own(i, r);
+}
+
+void DemEngine::Impl::store_own(int i, const RowSum& r) {
   own_force[i] = r.force;
   own_torque[i] = r.torque;
   own_contacts[i] = std::uint16_t(std::min(r.contacts, 65535));
@@ -217,6 +221,149 @@ void DemEngine::Impl::owner_pass(int i, double spring_dt) {
   wall_torque_x[i] = r.drum_torque_x;
   overlap_rel[i] = r.overlap_rel;
   overlap_m[i] = r.overlap_m;
+}
+
+void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s) {
+  using dem_detail::ContactBatch;
+  constexpr int kLanes = ContactBatch::kLanes;
+  const std::int32_t* partner = pairs.partners();
+  const int nb = i1 - i0;
+  const int pair_rows = pairs.row_end(i1 - 1) - pairs.row_begin(i0);
+  const int wall_rows = wall_list.row_end(i1 - 1) - wall_list.row_begin(i0);
+  ContactBatch &b = s.pair, &bw = s.wall;
+  b.reserve(pair_rows + kLanes);
+  bw.reserve(wall_rows + kLanes);
+  if (int(s.entry.size()) < b.capacity()) s.entry.resize(size_t(b.capacity())), s.owner.resize(size_t(b.capacity()));
+  if (int(s.wall_entry.size()) < bw.capacity()) s.wall_entry.resize(size_t(bw.capacity())), s.hit.resize(size_t(bw.capacity()));
+  s.first.resize(size_t(nb + 1));
+  s.wall_first.resize(size_t(nb + 1));
+  // The block's listed pairs and walls: the touching ones into the batches, the separated ones lose their
+  // springs. A pair's entry is written for every entry and counted where the spheres overlap, so that no
+  // branch waits on the test.
+  std::int32_t* entry = s.entry.data();
+  int c = 0, cw = 0;
+  for (int i = i0; i < i1; ++i) {
+    s.first[size_t(i - i0)] = c;
+    s.wall_first[size_t(i - i0)] = cw;
+    const Vec xi = x[i];
+    const double ri = radius[i];
+    for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
+      const int j = partner[k];
+      const double cut = ri + radius[j];
+      const bool hit = (xi - x[j]).squaredNorm() < cut * cut;
+      entry[c] = k;
+      c += hit;
+      // One test of both flags (two tests compile to a second branch on the overlap, which the CPU guesses
+      // as badly as the first).
+      if ((unsigned(touching[k]) & unsigned(!hit)) != 0) {
+        touching[k] = 0;  // a spring left at separation is lost
+        slot[k].spring.setZero();
+      }
+    }
+    for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
+      if (walls.touch(wall_list.wall(k), xi, ri, s.hit[size_t(cw)])) {
+        s.wall_entry[size_t(cw++)] = k;
+      } else if (wall_touching[k]) {
+        wall_touching[k] = 0;
+        wall_spring[k].setZero();
+      }
+    }
+  }
+  s.first[size_t(nb)] = c;
+  s.wall_first[size_t(nb)] = cw;
+  // Each touching pair's and wall contact's inputs.
+  const auto put = [](ContactBatch& a, int f, int q, const Vec& u) { a[f][q] = u.x(), a[f + 1][q] = u.y(), a[f + 2][q] = u.z(); };
+  for (int i = i0; i < i1; ++i)
+    for (int q = s.first[size_t(i - i0)]; q < s.first[size_t(i - i0 + 1)]; ++q) s.owner[size_t(q)] = i;
+  for (int q = 0; q < c; ++q) {
+    const int k = entry[q], i = s.owner[size_t(q)], j = partner[k];
+    const Vec d = x[i] - x[j];
+    const ContactLaw& law = table.law[species[i] + species[j]];
+    put(b, dem_detail::kDx, q, d);
+    b[dem_detail::kD2][q] = d.squaredNorm(), b[dem_detail::kCut][q] = radius[i] + radius[j];
+    b[dem_detail::kRi][q] = radius[i], b[dem_detail::kRj][q] = radius[j];
+    put(b, dem_detail::kVhX, q, v[i] - v[j]), put(b, dem_detail::kWhiX, q, w[i]), put(b, dem_detail::kWhjX, q, w[j]);
+    put(b, dem_detail::kVpX, q, v_pred[i] - v_pred[j]), put(b, dem_detail::kWpiX, q, w_pred[i]), put(b, dem_detail::kWpjX, q, w_pred[j]);
+    put(b, dem_detail::kSx, q, slot[k].spring);
+    b[dem_detail::kCn][q] = slot[k].damping, b[dem_detail::kFresh][q] = touching[k] ? 0.0 : 1.0;
+    b[dem_detail::kKn][q] = law.kn_N_m, b[dem_detail::kKt][q] = law.kt_N_m, b[dem_detail::kCtCn][q] = law.ct_over_cn;
+    b[dem_detail::kMu][q] = law.friction, b[dem_detail::kRoll][q] = law.rolling_m;
+    b[dem_detail::kIeff][q] = law.rolling_m > 0 ? inertia[i] * inertia[j] / (inertia[i] + inertia[j]) : 0.0;
+  }
+  // A wall point moves with the drum: omega x p, omega = (-wd, 0, 0).
+  const double wd = frame.drum_speed_rad_s;
+  const Vec drum_omega(-wd, 0, 0);
+  for (int i = i0; i < i1; ++i)
+    for (int q = s.wall_first[size_t(i - i0)]; q < s.wall_first[size_t(i - i0 + 1)]; ++q) {
+      const int k = s.wall_entry[size_t(q)];
+      const WallHit& hit = s.hit[size_t(q)];
+      const Vec& p = hit.point;
+      const Vec a = p - x[i];
+      const Vec vw(0, wd * p.z(), -wd * p.y());
+      const bool shell = walls.kind(wall_list.wall(k)) == WallKind::Shell;
+      const ContactLaw& law = table.law[shell ? shell_law[i] : end_law[i]];
+      put(bw, dem_detail::kWNx, q, hit.normal);
+      bw[dem_detail::kWOverlap][q] = hit.overlap_m;
+      put(bw, dem_detail::kWVhX, q, v[i] + w[i].cross(a) - vw);
+      put(bw, dem_detail::kWVpX, q, v_pred[i] + w_pred[i].cross(a) - vw);
+      put(bw, dem_detail::kWWpX, q, w_pred[i] - drum_omega);
+      put(bw, dem_detail::kWSx, q, wall_spring[k]);
+      bw[dem_detail::kWCn][q] = shell ? damp_shell[i] : damp_end[i], bw[dem_detail::kWFresh][q] = wall_touching[k] ? 0.0 : 1.0;
+      bw[dem_detail::kWKn][q] = law.kn_N_m, bw[dem_detail::kWKt][q] = law.kt_N_m, bw[dem_detail::kWCtCn][q] = law.ct_over_cn;
+      bw[dem_detail::kWMu][q] = law.friction, bw[dem_detail::kWRoll][q] = law.rolling_m, bw[dem_detail::kWIeff][q] = inertia[i];
+    }
+  if (c > 0) {
+    const int lanes = (c + kLanes - 1) / kLanes * kLanes;
+    b.pad(c - 1, lanes);
+    dem_detail::pair_kernel(b, lanes, dt, spring_dt);
+  }
+  if (cw > 0) {
+    const int lanes = (cw + kLanes - 1) / kLanes * kLanes;
+    bw.pad(cw - 1, lanes);
+    dem_detail::wall_kernel(bw, lanes, dt, spring_dt);
+  }
+  // Each owner's row in order (pair_row's sums), then its walls (wall_row's).
+  const auto get = [](const ContactBatch& a, int f, int q) { return Vec(a[f][q], a[f + 1][q], a[f + 2][q]); };
+  for (int i = i0; i < i1; ++i) {
+    RowSum r;
+    const double inv_ri = inv_radius[i];
+    const std::uint8_t i_ball = species[i] == kBall;
+    for (int q = s.first[size_t(i - i0)]; q < s.first[size_t(i - i0 + 1)]; ++q) {
+      const int k = entry[q], j = partner[k];
+      const Vec f = get(b, dem_detail::kFx, q);
+      slot[k].spring = get(b, dem_detail::kSx, q);
+      touching[k] = 1;
+      r.force += f;
+      r.torque += get(b, dem_detail::kTix, q);
+      out[k].force = f;
+      out[k].torque = get(b, dem_detail::kTjx, q);
+      out[k].owner_is_ball = i_ball;
+        ++r.contacts;
+      r.heavy += species[j] == kBall;
+      const double overlap = b[dem_detail::kOverlap][q];
+      const double rel = overlap * std::max(inv_ri, inv_radius[j]);
+      if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = overlap;
+    }
+    for (int q = s.wall_first[size_t(i - i0)]; q < s.wall_first[size_t(i - i0 + 1)]; ++q) {
+      const int k = s.wall_entry[size_t(q)];
+      const WallHit& hit = s.hit[size_t(q)];
+      const Vec& p = hit.point;
+      const Vec f = get(bw, dem_detail::kWFx, q), ft = get(bw, dem_detail::kWTx, q), rolling = get(bw, dem_detail::kWRx, q);
+      wall_spring[k] = get(bw, dem_detail::kWSx, q);
+      wall_touching[k] = 1;
+      r.force += f;
+      r.torque += (p - x[i]).cross(ft) + rolling;
+      r.drum_torque_x -= p.y() * f.z() - p.z() * f.y() + rolling.x();
+      wall_hit[k] = hit;
+      wall_normal[k] = bw[dem_detail::kWFn][q];
+      wall_tangential[k] = ft;
+      ++r.contacts;
+      ++r.heavy;
+      const double rel = hit.overlap_m * inv_ri;
+      if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = hit.overlap_m;
+    }
+    store_own(i, r);
+  }
 }
 
 void DemEngine::Impl::partner_pass(int j, bool initial) {
@@ -333,14 +480,21 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const int team = tuner.team();
   const int n = int(x.size());
   const double spring_dt = initial ? 0.0 : dt;
+  const int blocks = (n + kOwnerBlock - 1) / kOwnerBlock;
   // Thread 0's clock at the start of the region and at the end of the owner and the partner pass.
   double t_start = omp_get_wtime(), t_owner = t_start, t_partner = t_start;
 #pragma omp parallel num_threads(team) if (team > 1)
   {
     const bool clock = omp_get_thread_num() == 0;
     // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
+    if (!C && vector_kernel) {
+      auto& scratch = owner_scratch[size_t(omp_get_thread_num())];
 #pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) owner_pass<C>(i, spring_dt);
+      for (int b = 0; b < blocks; ++b) owner_block(b * kOwnerBlock, std::min(n, (b + 1) * kOwnerBlock), spring_dt, scratch);
+    } else {
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) owner_pass<C>(i, spring_dt);
+    }
     if (clock) t_owner = omp_get_wtime();
     // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
 #pragma omp for schedule(static)

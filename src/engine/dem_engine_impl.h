@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/dem_engine.h"
+#include "engine/dem_pair_kernel.h"
 #include "engine/dem_walls.h"
 #include "engine/drum_geometry.h"
 #include "engine/neighbor_list.h"
@@ -50,6 +51,14 @@ struct PairOut {
   Vec force;                   ///< force on the partner is minus this. N
   Vec torque;                  ///< torque on the partner. N m
   std::uint8_t owner_is_ball;  ///< the owner is a ball (for the partner's ball_wall_contacts)
+};
+/// A thread's room for the owner pass of a block of particles through the vector kernels.
+struct OwnerScratch {
+  ContactBatch pair{kPairFieldCount};   // the block's touching pairs
+  ContactBatch wall{kWallFieldCount};   // and wall contacts
+  std::vector<std::int32_t> entry, owner, first;  // each pair's list entry and owner; each owner's first pair, and the count
+  std::vector<std::int32_t> wall_entry, wall_first;  // the same for wall contacts (entries of the wall list)
+  std::vector<WallHit> hit;                          // where each wall contact touches
 };
 
 }  // namespace dem_detail
@@ -110,6 +119,12 @@ struct DemEngine::Impl {
   std::vector<WallHit> wall_hit;
   std::vector<double> wall_normal;
 
+  // The owner pass through the vector kernels (engine.dem.kernel "auto" where pair_kernel_available(); not
+  // with collision statistics): blocks of kOwnerBlock owners, a scratch per thread.
+  bool vector_kernel = false;
+  static constexpr int kOwnerBlock = 64;
+  std::vector<dem_detail::OwnerScratch> owner_scratch;
+
   double drum_torque_prev = 0;  // x torque on the drum at the last evaluation. N m
   DemPhaseTimes phases;         // wall time of the steps' parts (thread 0's clock, omp_get_wtime)
 
@@ -152,6 +167,12 @@ struct DemEngine::Impl {
   /// collision statistics (impacts into the thread's list, dissipation into own_dissipated).
   template <bool C>
   void owner_pass(int i, double spring_dt);
+  /// The owner pass of particles [i0, i1) through pair_kernel and wall_kernel, bit for bit owner_pass<false>
+  /// of each: the block's listed pairs and walls are checked, the touching ones evaluated four at a time, then
+  /// each owner's row and walls summed in order.
+  void owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s);
+  /// Stores particle i's owner-pass sums.
+  void store_own(int i, const RowSum& r);
   /// pair_row sums particle i's row of pairs from zero; wall_row adds its walls to the pairs' sums r. The
   /// sums travel by value (not as references into the engine) so that they can stay in registers.
   template <bool C>

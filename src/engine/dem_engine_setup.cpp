@@ -89,6 +89,8 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   wall_torque_x.resize(n);
   overlap_rel.resize(n);
   overlap_m.resize(n);
+  vector_kernel = d.kernel == "auto" && dem_detail::pair_kernel_available();
+  owner_scratch.resize(size_t(std::max(threads, 1)));
   collect = s.outputs.collision_spectrum;
   frame.collisions.recorded = collect;
   frame.collisions.dissipation_split = collect;
@@ -326,7 +328,7 @@ EngineInfo DemEngine::info() const {
   o << "linear spring-dashpot, no attraction; " << m.table.stiffness_rule << "; k_n ball_ball=" << num(bb.kn_N_m)
     << " N/m ball_wall=" << num(bw.kn_N_m) << " N/m; tangential_ratio=" << d.tangential_ratio << " gamma ball_ball=" << num(bb.gamma)
     << " ball_wall=" << num(bw.gamma) << "; dt_fraction=" << d.dt_fraction << " skin_m=" << num(m.skin) << " threads=" << m.threads
-    << " thread_policy=" << d.thread_policy;
+    << " thread_policy=" << d.thread_policy << " kernel=" << (m.vector_kernel ? "avx2" : "scalar");
   i.settings = o.str();
   return i;
 }

@@ -135,7 +135,8 @@ struct DemSettings {
   bool allow_unstable_dt = false;          ///< run even when dt exceeds the safe fraction (stability studies only)
   int threads = 0;                         ///< OpenMP threads (0 = all cores)
   std::string thread_policy = "adaptive";  ///< "adaptive": each step on 1 or all threads, whichever is faster now; "fixed": all
-  double skin_m = 0.0;                     ///< Verlet-list skin (0 = automatic: 0.5 x smallest radius). m
+  double skin_m = 0.0;                     ///< Verlet-list skin (0 = automatic: see the schema). m
+  std::string kernel = "auto";             ///< "auto": the contact law four contacts at a time (AVX2) where the CPU can; "scalar": one at a time
 };
 
 struct EngineSpec {

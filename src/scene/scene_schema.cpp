@@ -433,6 +433,9 @@ std::vector<SceneKey> build_keys() {
   add(number(D, "skin_m", 0.0, "m", at_least(0), "Verlet-list skin", MILLSIM_FIELD(engine.dem.skin_m))
           .note("automatic: the smallest radius when radii differ by less than 2x, else half of it")
           .limits("<= mill.radius_m / 2"));
+  add(choice(D, "kernel", "auto", {"auto", "scalar"},
+             "auto: the contact law for four contacts at a time (AVX2) where the CPU has it, else one at a time; scalar: one at a time (same result bit for bit)",
+             MILLSIM_FIELD(engine.dem.kernel)));
 
   // [outputs]
   const std::string O = "outputs";
