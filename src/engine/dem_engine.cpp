@@ -55,29 +55,32 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
 void DemEngine::Impl::kick_drift() {
   const double t0 = omp_get_wtime();
   const int team = tuner.team();
-  const int n = int(x.size());
   const double h = 0.5 * dt;
   double disp2 = 0;
   // Half kick with the last forces, drift, predicted end-of-step velocities; largest move since the build.
   const bool prefetch = kHavePrefetchw && team > 1;
-#pragma omp parallel for num_threads(team) schedule(static) reduction(max : disp2) if (team > 1)
-  for (int i = 0; i < n; ++i) {
-    // On two or more threads the frame's gather has read most of these lines from the other core, so each
-    // first store would wait for that core to give the line up; claimed ahead, the waits overlap (paper
-    // slice, two threads: the drift took 2.2x one thread's time, about one thread's with it; the step 5 % less).
-    if (prefetch && i + kAhead < n) {
-      const int p = i + kAhead;
-      prefetch_for_write(&x[p]);
-      prefetch_for_write(&v[p]);
-      prefetch_for_write(&w[p]);
+  // Each thread's range of the force passes, so that a thread stores the lines its passes read next.
+#pragma omp parallel num_threads(team) reduction(max : disp2) if (team > 1)
+  {
+    const int tid = omp_get_thread_num(), end = range_begin(tid + 1, team);
+    for (int i = range_begin(tid, team); i < end; ++i) {
+      // On two or more threads the frame's gather has read most of these lines from the other core, so each
+      // first store would wait for that core to give the line up; claimed ahead, the waits overlap (paper
+      // slice, two threads: the drift took 2.2x one thread's time, about one thread's with it; the step 5 % less).
+      if (prefetch && i + kAhead < end) {
+        const int p = i + kAhead;
+        prefetch_for_write(&x[p]);
+        prefetch_for_write(&v[p]);
+        prefetch_for_write(&w[p]);
+      }
+      const Vec a = force[i] * inv_mass[i], al = torque[i] * inv_inertia[i];
+      v[i] += h * a;
+      w[i] += h * al;
+      x[i] += dt * v[i];
+      v_pred[i] = v[i] + h * a;
+      w_pred[i] = w[i] + h * al;
+      disp2 = std::max(disp2, (x[i] - x_ref[i]).squaredNorm());
     }
-    const Vec a = force[i] * inv_mass[i], al = torque[i] * inv_inertia[i];
-    v[i] += h * a;
-    w[i] += h * al;
-    x[i] += dt * v[i];
-    v_pred[i] = v[i] + h * a;
-    w_pred[i] = w[i] + h * al;
-    disp2 = std::max(disp2, (x[i] - x_ref[i]).squaredNorm());
   }
   // Rebuild when a pair may have closed the skin (each partner moved skin/2) or a particle and a wall
   // (the particle's move plus the wall's turn reach the skin). A non-finite move also rebuilds.
@@ -480,25 +483,26 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const int team = tuner.team();
   const int n = int(x.size());
   const double spring_dt = initial ? 0.0 : dt;
-  const int blocks = (n + kOwnerBlock - 1) / kOwnerBlock;
   // Thread 0's clock at the start of the region and at the end of the owner and the partner pass.
   double t_start = omp_get_wtime(), t_owner = t_start, t_partner = t_start;
 #pragma omp parallel num_threads(team) if (team > 1)
   {
-    const bool clock = omp_get_thread_num() == 0;
+    const int tid = omp_get_thread_num();
+    const bool clock = tid == 0;
+    // The thread's particles (range_begin: about equal work).
+    const int lo = range_begin(tid, team), hi = range_begin(tid + 1, team);
     // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
     if (!C && vector_kernel) {
-      auto& scratch = owner_scratch[size_t(omp_get_thread_num())];
-#pragma omp for schedule(static)
-      for (int b = 0; b < blocks; ++b) owner_block(b * kOwnerBlock, std::min(n, (b + 1) * kOwnerBlock), spring_dt, scratch);
+      auto& scratch = owner_scratch[size_t(tid)];
+      for (int b = lo; b < hi; b += kOwnerBlock) owner_block(b, std::min(hi, b + kOwnerBlock), spring_dt, scratch);
     } else {
-#pragma omp for schedule(static)
-      for (int i = 0; i < n; ++i) owner_pass<C>(i, spring_dt);
+      for (int i = lo; i < hi; ++i) owner_pass<C>(i, spring_dt);
     }
+#pragma omp barrier
     if (clock) t_owner = omp_get_wtime();
     // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
-#pragma omp for schedule(static)
-    for (int j = 0; j < n; ++j) partner_pass(j, initial);
+    for (int j = lo; j < hi; ++j) partner_pass(j, initial);
+#pragma omp barrier
     if (clock) t_partner = omp_get_wtime();
     // Collision statistics: the contacts' dissipative work with the velocities the kick just completed.
     if constexpr (C) {

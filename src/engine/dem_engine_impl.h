@@ -125,6 +125,20 @@ struct DemEngine::Impl {
   static constexpr int kOwnerBlock = 64;
   std::vector<dem_detail::OwnerScratch> owner_scratch;
 
+  // Each thread's particles: a contiguous range, of about equal work rather than equal count (in cell order
+  // the lower half of a drum holds the bed and most contacts: split by count, the first of two threads took
+  // 1.57x the second's time in the owner pass of the paper slice). work_prefix[i]: the estimated work of
+  // particles [0, i), in units of about one listed entry checked: kWorkParticle per particle, one per pair
+  // entry it owns or is partner in, kWorkTouching more per touching pair it owns, kWorkWall per listed wall.
+  // kWorkTouching measured on the paper slice, two threads, owner / partner pass time of thread 0 and 1 (s):
+  // 6: 1.068 / 0.878, 0.188 / 0.175; 14: 1.031 / 0.931, 0.180 / 0.190; 24: 1.002 / 0.980, 0.170 / 0.199;
+  // 32: 0.982 / 0.982, 0.166 / 0.204. Set at every list build; the split changes no result (no sum depends on it).
+  std::vector<std::int64_t> work_prefix;
+  static constexpr std::int64_t kWorkParticle = 8, kWorkTouching = 24, kWorkWall = 3;
+  void update_work_split();
+  /// First particle of thread t of a team of `team` (t = team: the particle count).
+  int range_begin(int t, int team) const;
+
   double drum_torque_prev = 0;  // x torque on the drum at the last evaluation. N m
   DemPhaseTimes phases;         // wall time of the steps' parts (thread 0's clock, omp_get_wtime)
 

@@ -208,6 +208,27 @@ void DemEngine::Impl::build_lists(const std::vector<std::int32_t>* prev_row) {
     wall_tangential.resize(m);
   }
   size_work_slots();
+  update_work_split();
+}
+
+void DemEngine::Impl::update_work_split() {
+  const int n = int(x.size());
+  work_prefix.assign(size_t(n) + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    std::int64_t touching_pairs = 0;
+    for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) touching_pairs += touching[k];
+    const std::int64_t cost = kWorkParticle + (pairs.row_end(i) - pairs.row_begin(i)) + (pairs.incident_end(i) - pairs.incident_begin(i)) +
+                              kWorkTouching * touching_pairs + kWorkWall * (wall_list.row_end(i) - wall_list.row_begin(i));
+    work_prefix[size_t(i) + 1] = work_prefix[size_t(i)] + cost;
+  }
+}
+
+int DemEngine::Impl::range_begin(int t, int team) const {
+  const int n = int(x.size());
+  if (t <= 0) return 0;
+  if (t >= team) return n;
+  const std::int64_t goal = work_prefix.back() * t / team;
+  return int(std::lower_bound(work_prefix.begin(), work_prefix.end(), goal) - work_prefix.begin());
 }
 
 void DemEngine::Impl::size_work_slots() {
@@ -300,6 +321,7 @@ void DemEngine::restore_state(StateReader& r) {
   r.get("dem.wall_touching", m.wall_touching, (long long)m.wall_list.size());
   r.get("dem.drum_torque_prev_Nm", m.drum_torque_prev);
   m.out.resize(m.pairs.size());
+  m.update_work_split();
   m.wall_hit.resize(m.wall_list.size());
   m.wall_normal.resize(m.wall_list.size());
   m.wall_tangential.resize(m.wall_list.size());
