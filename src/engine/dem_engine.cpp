@@ -7,6 +7,8 @@
 #include <cpuid.h>
 #endif
 
+#include "engine/frame_totals.h"
+
 namespace millsim {
 
 using dem_detail::kBall;
@@ -483,6 +485,8 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const int team = tuner.team();
   const int n = int(x.size());
   const double spring_dt = initial ? 0.0 : dt;
+  const int total_blocks = int((size_t(n) + kFrameTotalsBlock - 1) / kFrameTotalsBlock);
+  block_sums.resize(size_t(total_blocks));
   // Thread 0's clock at the start of the region and at the end of the owner and the partner pass.
   double t_start = omp_get_wtime(), t_owner = t_start, t_partner = t_start;
 #pragma omp parallel num_threads(team) if (team > 1)
@@ -509,19 +513,28 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
 #pragma omp for schedule(static)
       for (int i = 0; i < n; ++i) work_pass(i);
     }
-    // The frame in the charge's order, gathered (each thread writes a contiguous range of the frame; a
-    // scatter by id made the two threads write the same cache lines once the charge had mixed).
+    // The frame in the charge's order, gathered block by block (each thread writes a contiguous range of the
+    // frame; a scatter by id made the two threads write the same cache lines once the charge had mixed), and
+    // each block's totals while it is in the cache: the observers' sums over the frame, on all threads.
 #pragma omp for schedule(static)
-    for (int c = 0; c < n; ++c) {
-      const int i = at[c];
-      frame.position_m[c] = x[i];
-      frame.velocity_m_s[c] = v[i];
-      frame.omega_rad_s[c] = w[i];
-      frame.contacts[c] = contacts[i];
-      frame.ball_wall_contacts[c] = ball_wall_contacts[i];
+    for (int b = 0; b < total_blocks; ++b) {
+      const int c1 = std::min(n, (b + 1) * int(kFrameTotalsBlock));
+      for (int c = b * int(kFrameTotalsBlock); c < c1; ++c) {
+        const int i = at[c];
+        frame.position_m[c] = x[i];
+        frame.velocity_m_s[c] = v[i];
+        frame.omega_rad_s[c] = w[i];
+        frame.contacts[c] = contacts[i];
+        frame.ball_wall_contacts[c] = ball_wall_contacts[i];
+      }
+      block_sums[size_t(b)] = block_totals(frame, size_t(b) * kFrameTotalsBlock, size_t(c1), scene.run.gravity_m_s2);
     }
   }
   const double t_end = omp_get_wtime();
+  frame.totals = FrameTotals{};
+  frame.totals.gravity_m_s2 = scene.run.gravity_m_s2;
+  for (const FrameTotals& b : block_sums) add_block(frame.totals, b);
+  frame.totals_valid = true;
   // Sequential, in a fixed order: drum torque, deepest overlap, wall contacts.
   drum_torque_and_deepest_overlap(initial);
   collect_wall_contacts();

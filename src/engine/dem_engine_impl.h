@@ -139,6 +139,8 @@ struct DemEngine::Impl {
   /// First particle of thread t of a team of `team` (t = team: the particle count).
   int range_begin(int t, int team) const;
 
+  std::vector<FrameTotals> block_sums;  // the frame's totals per block of kFrameTotalsBlock particles
+
   double drum_torque_prev = 0;  // x torque on the drum at the last evaluation. N m
   DemPhaseTimes phases;         // wall time of the steps' parts (thread 0's clock, omp_get_wtime)
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/frame_totals.h"
 #include "util/error.h"
 
 namespace millsim {
@@ -283,6 +284,9 @@ void DemEngine::restore_state(StateReader& r) {
   const auto n = static_cast<long long>(m.frame.size());
   if (r.value<std::uint64_t>("dem.particles") != std::uint64_t(n)) r.fail("dem.particles", "another particle count than this scene's charge");
   restore_frame(r, m.frame);
+  m.frame.totals_valid = false;
+  m.frame.totals = frame_totals(m.frame, m.scene.run.gravity_m_s2);  // as the steps sum them, block by block
+  m.frame.totals_valid = true;
   if (std::abs(m.frame.dt_s - m.dt) > 1e-15 * m.dt) r.fail("frame.dt_s", "written with another time step than this scene gives");
   // The engine's order of the particles at the save: a permutation of the charge's indices.
   std::vector<std::int32_t> saved;

@@ -56,6 +56,27 @@ struct CollisionStats {
 };
 
 /// The state after one step.
+/// Totals over a frame's particles that observers read every step: the power meter's mechanical sums and
+/// the health monitor's bounds. Summed in blocks of kFrameTotalsBlock particles in the charge's order and
+/// the blocks in order (engine/frame_totals.h), so that an engine summing its blocks in parallel gives the
+/// bits the serial sum gives.
+struct FrameTotals {
+  double gravity_m_s2 = 0;                  ///< the gravity the potential and the gravity torque use. m/s^2
+  double mass_kg = 0;                       ///< kg
+  double kinetic_J = 0;                     ///< translational + rotational kinetic energy. J
+  double potential_J = 0;                   ///< gravitational potential energy relative to z = 0. J
+  double angular_momentum_x = 0;            ///< x component of the angular momentum about O (orbital + spin). kg m^2/s
+  double gravity_torque_x = 0;              ///< x component of the torque of gravity about O, -g sum m y. N m
+  Eigen::Vector3d mass_moment{0, 0, 0};     ///< sum of m r. kg m
+  // Over the particles whose position, velocity and spin are finite:
+  bool finite = true;                       ///< every particle's are
+  double translational_kinetic_J = 0;       ///< J
+  double max_speed2 = 0;                    ///< largest |v|^2. m^2/s^2
+  std::int32_t fastest = -1;                ///< first particle (charge order) of that speed
+  double max_radial2 = 0;                   ///< largest y^2 + z^2. m^2
+  double max_abs_x = 0;                     ///< largest |x|. m
+};
+
 struct Frame {
   std::int64_t step = 0;        ///< steps taken so far
   double time_s = 0;            ///< simulated time; t = 0 when the drum starts to turn (settling is t < 0). s
@@ -83,6 +104,12 @@ struct Frame {
   std::int32_t max_overlap_particle = -1;  ///< a particle of the deepest overlap
 
   CollisionStats collisions;  ///< impacts and dissipation of the step (only when the scene asks)
+
+  /// Totals of this frame, where the engine summed them with its steps (totals_valid; the DEM engine);
+  /// otherwise an observer sums them (frame_totals). Whoever changes a particle of a frame the engine wrote
+  /// clears totals_valid.
+  FrameTotals totals;
+  bool totals_valid = false;
 
   std::size_t size() const { return position_m.size(); }
 };

@@ -14,7 +14,7 @@ struct ChargeSums {
   Eigen::Vector3d com_m{0, 0, 0};  ///< centre of mass. m
 };
 
-/// Sums over all particles of a frame.
+/// Sums over all particles of a frame (its FrameTotals: the engine's where it summed them).
 ChargeSums charge_sums(const Frame& f, double gravity_m_s2);
 
 }  // namespace millsim

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/frame_totals.h"
 #include "util/error.h"
 
 namespace millsim {
@@ -49,11 +50,16 @@ void HealthMonitor::fail(int check, const Frame& f, int particle, const std::str
 
 void HealthMonitor::observe(const Frame& f) {
   const auto& P = *f.props;
-  double kinetic = 0;
-  int worst_speed = -1;
-  double worst_v = 0;
+  // The frame's totals (the engine's, where it summed them on its threads) answer every check while all
+  // particles are finite and inside the drum; otherwise the particles are checked one by one.
+  const FrameTotals t = frame_totals(f, scene_->run.gravity_m_s2);
+  double kinetic = t.translational_kinetic_J;
+  int worst_speed = t.fastest;
+  double worst_v = std::sqrt(t.max_speed2);
   bool reported[kChecks] = {};
-  for (size_t i = 0; i < f.size(); ++i) {
+  const bool inside = t.finite && t.max_radial2 <= shell_r_ * shell_r_ && t.max_abs_x <= half_x_;
+  if (!inside) kinetic = 0, worst_speed = -1, worst_v = 0;
+  for (size_t i = 0; !inside && i < f.size(); ++i) {
     const Eigen::Vector3d& x = f.position_m[i];
     const Eigen::Vector3d& v = f.velocity_m_s[i];
     if (!x.allFinite() || !v.allFinite() || !f.omega_rad_s[i].allFinite()) {

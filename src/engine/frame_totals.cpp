@@ -1,0 +1,59 @@
+#include "engine/frame_totals.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace millsim {
+
+FrameTotals block_totals(const Frame& f, std::size_t begin, std::size_t end, double g) {
+  FrameTotals t;
+  t.gravity_m_s2 = g;
+  const auto& P = *f.props;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double m = P.mass_kg[i];
+    const Eigen::Vector3d& r = f.position_m[i];
+    const Eigen::Vector3d& v = f.velocity_m_s[i];
+    const Eigen::Vector3d& w = f.omega_rad_s[i];
+    const double v2 = v.squaredNorm();
+    t.mass_kg += m;
+    t.kinetic_J += 0.5 * m * v2 + 0.5 * P.inertia_kg_m2[i] * w.squaredNorm();
+    t.potential_J += m * g * r.z();
+    t.angular_momentum_x += m * (r.y() * v.z() - r.z() * v.y()) + P.inertia_kg_m2[i] * w.x();
+    t.gravity_torque_x += -g * m * r.y();
+    t.mass_moment += m * r;
+    if (!r.allFinite() || !v.allFinite() || !w.allFinite()) {
+      t.finite = false;
+      continue;
+    }
+    t.translational_kinetic_J += 0.5 * m * v2;
+    if (v2 > t.max_speed2) t.max_speed2 = v2, t.fastest = std::int32_t(i);
+    t.max_radial2 = std::max(t.max_radial2, r.y() * r.y() + r.z() * r.z());
+    t.max_abs_x = std::max(t.max_abs_x, std::abs(r.x()));
+  }
+  return t;
+}
+
+void add_block(FrameTotals& t, const FrameTotals& b) {
+  t.gravity_m_s2 = b.gravity_m_s2;
+  t.mass_kg += b.mass_kg;
+  t.kinetic_J += b.kinetic_J;
+  t.potential_J += b.potential_J;
+  t.angular_momentum_x += b.angular_momentum_x;
+  t.gravity_torque_x += b.gravity_torque_x;
+  t.mass_moment += b.mass_moment;
+  t.finite = t.finite && b.finite;
+  t.translational_kinetic_J += b.translational_kinetic_J;
+  if (b.max_speed2 > t.max_speed2) t.max_speed2 = b.max_speed2, t.fastest = b.fastest;
+  t.max_radial2 = std::max(t.max_radial2, b.max_radial2);
+  t.max_abs_x = std::max(t.max_abs_x, b.max_abs_x);
+}
+
+FrameTotals frame_totals(const Frame& f, double g) {
+  if (f.totals_valid && f.totals.gravity_m_s2 == g) return f.totals;
+  FrameTotals t;
+  t.gravity_m_s2 = g;
+  for (std::size_t b = 0; b < f.size(); b += kFrameTotalsBlock) add_block(t, block_totals(f, b, std::min(f.size(), b + kFrameTotalsBlock), g));
+  return t;
+}
+
+}  // namespace millsim
