@@ -395,28 +395,36 @@ void DemEngine::Impl::partner_pass(int j, bool initial) {
   }
 }
 
+DemEngine::Impl::EngineBlock DemEngine::Impl::engine_block(int b) const {
+  EngineBlock e;
+  const int i1 = std::min(int(x.size()), (b + 1) * kEngineBlock);
+  for (int i = b * kEngineBlock; i < i1; ++i) {
+    e.torque_x += wall_torque_x[i];
+    if (overlap_rel[i] > e.overlap_rel) e.overlap_rel = overlap_rel[i], e.overlap_m = overlap_m[i], e.particle = i;
+  }
+  return e;
+}
+
 void DemEngine::Impl::drum_torque_and_deepest_overlap(bool initial) {
-  const int n = int(x.size());
   double tx = 0;
   frame.max_overlap_rel = 0;
   frame.max_overlap_m = 0;
   frame.max_overlap_particle = -1;
-  for (int i = 0; i < n; ++i) {
-    tx += wall_torque_x[i];
-    if (overlap_rel[i] > frame.max_overlap_rel) {
-      frame.max_overlap_rel = overlap_rel[i];
-      frame.max_overlap_m = overlap_m[i];
-      frame.max_overlap_particle = id[i];
+  for (const EngineBlock& e : engine_blocks) {
+    tx += e.torque_x;
+    if (e.overlap_rel > frame.max_overlap_rel) {
+      frame.max_overlap_rel = e.overlap_rel;
+      frame.max_overlap_m = e.overlap_m;
+      frame.max_overlap_particle = id[size_t(e.particle)];
     }
   }
   frame.drum_torque_Nm = initial ? tx : 0.5 * (drum_torque_prev + tx);
   drum_torque_prev = tx;
 }
 
-void DemEngine::Impl::collect_wall_contacts() {
-  const int n = int(x.size());
-  frame.wall_contacts.clear();
-  for (int i = 0; i < n; ++i)
+void DemEngine::Impl::collect_wall_contacts(int lo, int hi, std::vector<WallContact>& out_contacts) const {
+  out_contacts.clear();
+  for (int i = lo; i < hi; ++i)
     for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
       if (!wall_touching[k]) continue;
       WallContact c;
@@ -427,7 +435,7 @@ void DemEngine::Impl::collect_wall_contacts() {
       c.normal_impulse_Ns = wall_normal[k] * dt;
       c.tangential_impulse_Ns = wall_tangential[k] * dt;
       c.overlap_m = wall_hit[k].overlap_m;
-      frame.wall_contacts.push_back(c);
+      out_contacts.push_back(c);
     }
 }
 
@@ -487,6 +495,9 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const double spring_dt = initial ? 0.0 : dt;
   const int total_blocks = int((size_t(n) + kFrameTotalsBlock - 1) / kFrameTotalsBlock);
   block_sums.resize(size_t(total_blocks));
+  const int n_engine_blocks = (n + kEngineBlock - 1) / kEngineBlock;
+  engine_blocks.resize(size_t(n_engine_blocks));
+  thread_walls.resize(size_t(std::max(team, 1)));
   // Thread 0's clock at the start of the region and at the end of the owner and the partner pass.
   double t_start = omp_get_wtime(), t_owner = t_start, t_partner = t_start;
 #pragma omp parallel num_threads(team) if (team > 1)
@@ -508,6 +519,10 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     for (int j = lo; j < hi; ++j) partner_pass(j, initial);
 #pragma omp barrier
     if (clock) t_partner = omp_get_wtime();
+    // Each block's drum torque and deepest overlap; the thread's wall contacts.
+#pragma omp for schedule(static) nowait
+    for (int b = 0; b < n_engine_blocks; ++b) engine_blocks[size_t(b)] = engine_block(b);
+    collect_wall_contacts(lo, hi, thread_walls[size_t(tid)]);
     // Collision statistics: the contacts' dissipative work with the velocities the kick just completed.
     if constexpr (C) {
 #pragma omp for schedule(static)
@@ -531,13 +546,15 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     }
   }
   const double t_end = omp_get_wtime();
+  // In a fixed order: drum torque and deepest overlap from the blocks, the wall contacts thread by thread
+  // (the threads' ranges follow each other in the engine's order).
+  drum_torque_and_deepest_overlap(initial);
+  frame.wall_contacts.clear();
+  for (int t = 0; t < team; ++t) frame.wall_contacts.insert(frame.wall_contacts.end(), thread_walls[size_t(t)].begin(), thread_walls[size_t(t)].end());
   frame.totals = FrameTotals{};
   frame.totals.gravity_m_s2 = scene.run.gravity_m_s2;
   for (const FrameTotals& b : block_sums) add_block(frame.totals, b);
   frame.totals_valid = true;
-  // Sequential, in a fixed order: drum torque, deepest overlap, wall contacts.
-  drum_torque_and_deepest_overlap(initial);
-  collect_wall_contacts();
   if (!initial) {
     phases.owner_s += t_owner - t_start;
     phases.partner_s += t_partner - t_owner;

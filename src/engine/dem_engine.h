@@ -37,8 +37,8 @@ struct DemPhaseTimes {
   double rebuild_s = 0;  ///< list builds, with the renumbering in cell order
   double owner_s = 0;    ///< owner pass: every pair's and wall contact's force, from the start of the force region
   double partner_s = 0;  ///< partner pass: each particle's sums and the second half kick
-  double gather_s = 0;   ///< work pass (collision statistics only) and the gather into the frame, to the region's end
-  double serial_s = 0;   ///< drum torque, deepest overlap and the frame's wall contacts, on one thread
+  double gather_s = 0;   ///< drum torque and wall contacts per block and thread, work pass (collision statistics only), the gather into the frame and its totals, to the region's end
+  double serial_s = 0;   ///< adding up the blocks and the threads' wall contacts, on one thread
   long steps = 0;
   /// All parts. s
   double total_s() const { return drift_s + rebuild_s + owner_s + partner_s + gather_s + serial_s; }

@@ -204,10 +204,21 @@ struct DemEngine::Impl {
   void size_work_slots();
   /// The partner pass of particle j: its own sums, the pairs it is partner in, gravity; then the half kick.
   void partner_pass(int j, bool initial);
-  /// Drum torque (averaged over the step unless `initial`) and the deepest overlap, summed in the engine's order.
+  /// One block of kEngineBlock particles (engine order): the x torque of its wall contacts on the drum (N m,
+  /// summed in order) and its deepest overlap (the first particle of it; its index in the engine's order).
+  struct EngineBlock {
+    double torque_x = 0, overlap_rel = 0, overlap_m = 0;
+    int particle = -1;
+  };
+  static constexpr int kEngineBlock = 256;
+  std::vector<EngineBlock> engine_blocks;
+  std::vector<std::vector<WallContact>> thread_walls;  // each thread's wall contacts (its range, in order)
+  EngineBlock engine_block(int b) const;
+  /// Drum torque (averaged over the step unless `initial`) and the deepest overlap, from the blocks in order
+  /// (so that neither depends on the thread count).
   void drum_torque_and_deepest_overlap(bool initial);
-  /// The frame's wall contacts (end-of-step forces times dt), in the engine's order.
-  void collect_wall_contacts();
+  /// The wall contacts of particles [lo, hi) (end-of-step forces times dt), in the engine's order.
+  void collect_wall_contacts(int lo, int hi, std::vector<WallContact>& out) const;
   void kick_drift();
   double elastic_energy() const;
 };
