@@ -258,6 +258,9 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
       const bool hit = (xi - x[j]).squaredNorm() < cut * cut;
       entry[c] = k;
       c += hit;
+      // The gather below reads the touching entries' springs: ask for their lines now (in a 64 000-ball
+      // drum the spring slots are ~11 MB, and the gather waited for each touching entry's).
+      __builtin_prefetch(&slot[size_t(k)]);
       // One test of both flags (two tests compile to a second branch on the overlap, which the CPU guesses
       // as badly as the first).
       if ((unsigned(touching[k]) & unsigned(!hit)) != 0) {

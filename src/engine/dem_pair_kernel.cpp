@@ -15,7 +15,11 @@ void ContactBatch::reserve(int contacts) {
   const int want = (contacts + kLanes - 1) / kLanes * kLanes;
   if (want <= cap_) return;
   cap_ = std::max(want, 2 * cap_);
-  buf_.assign(std::size_t(fields_) * std::size_t(cap_) + 4, 0.0);
+  // Fields an odd number of cache lines apart: at a multiple of 4 KiB (cap_ of 512, 1024, ...) they all fell
+  // into the same L1 set, and the 64 000-ball drum (longer rows, larger batches) ran its owner pass 3x slower.
+  stride_ = (cap_ + 7) / 8 * 8;
+  if ((stride_ / 8) % 2 == 0) stride_ += 8;
+  buf_.assign(std::size_t(fields_) * std::size_t(stride_) + 4, 0.0);
   const auto addr = reinterpret_cast<std::uintptr_t>(buf_.data());
   data_ = buf_.data() + ((32 - addr % 32) % 32) / sizeof(double);
 }

@@ -66,8 +66,8 @@ class ContactBatch {
   /// Room for at least `contacts` contacts (rounded up to lanes); keeps nothing.
   void reserve(int contacts);
   int capacity() const { return cap_; }
-  double* operator[](int f) { return data_ + std::size_t(f) * std::size_t(cap_); }
-  const double* operator[](int f) const { return data_ + std::size_t(f) * std::size_t(cap_); }
+  double* operator[](int f) { return data_ + std::size_t(f) * std::size_t(stride_); }
+  const double* operator[](int f) const { return data_ + std::size_t(f) * std::size_t(stride_); }
   /// Copies contact `from` into the lanes [from + 1, to) (the padding of a batch).
   void pad(int from, int to);
 
@@ -76,6 +76,7 @@ class ContactBatch {
   std::vector<double> buf_;
   double* data_ = nullptr;  // buf_'s first 32-byte boundary
   int cap_ = 0;
+  int stride_ = 0;  // doubles from one field to the next (>= cap_)
 };
 
 /// Whether pair_kernel and wall_kernel can run here (the CPU has AVX2).
