@@ -16,3 +16,5 @@ $B crosscheck scenes/paper/fill0.toml --out bench/issue16f/crosscheck --quiet   
 #        --set outputs.tracker=false --set outputs.profile=false --out"
 #   farm-bench -n 8 --timeout 300 --vs "/tmp/millsim_base $CMD /tmp/fb_b" -- /tmp/millsim_final $CMD /tmp/fb_a
 #   (and engine.dem.threads=1)
+# 360 staves against 72, two threads (staves/):
+$B bench --engine dem --cases paper-balls,paper-balls-360 --dem-threads 2 --mixed --out bench/issue16f/staves --quiet
