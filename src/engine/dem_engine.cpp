@@ -54,6 +54,54 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
   c.impacts->push_back(im);
 }
 
+// The per-contact helpers below run on every contact of both owner passes: inlined, as the loops they came from.
+[[gnu::always_inline]] inline DemEngine::Impl::WallKinematics DemEngine::Impl::wall_kinematics(int i, const WallHit& hit) const {
+  // The wall point moves with the drum: omega x p, omega = (-wd, 0, 0).
+  const double wd = frame.drum_speed_rad_s;
+  const Vec& p = hit.point;
+  WallKinematics k;
+  k.arm = p - x[i];
+  k.wall_velocity = Vec(0, wd * p.z(), -wd * p.y());
+  k.kin.n = hit.normal;
+  k.kin.overlap_m = hit.overlap_m;
+  k.kin.v_half = v[i] + w[i].cross(k.arm) - k.wall_velocity;
+  k.kin.v_pred = v_pred[i] + w_pred[i].cross(k.arm) - k.wall_velocity;
+  k.kin.w_pred = w_pred[i] - Vec(-wd, 0, 0);
+  return k;
+}
+
+[[gnu::always_inline]] inline void DemEngine::Impl::add_pair(RowSum& r, int i, std::int32_t k, const Vec& force, const Vec& torque_i,
+                                                             const Vec& torque_j, double overlap) {
+  const int j = pairs.partner(k);
+  touching[k] = 1;
+  r.force += force;
+  r.torque += torque_i;
+  out[k].force = force;
+  out[k].torque = torque_j;
+  out[k].owner_is_ball = species[i] == kBall;
+  ++r.contacts;
+  r.heavy += species[j] == kBall;
+  const double rel = overlap * std::max(inv_radius[i], inv_radius[j]);
+  if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = overlap;
+}
+
+[[gnu::always_inline]] inline void DemEngine::Impl::add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force,
+                                                             const Vec& tangential, const Vec& rolling, double normal) {
+  const Vec& p = hit.point;
+  wall_touching[k] = 1;
+  r.force += force;
+  r.torque += (p - x[i]).cross(tangential) + rolling;
+  // Torque on the drum about the axis: p x (-F) and the rolling couple's reaction.
+  r.drum_torque_x -= p.y() * force.z() - p.z() * force.y() + rolling.x();
+  wall_hit[k] = hit;
+  wall_normal[k] = normal;
+  wall_tangential[k] = tangential;
+  ++r.contacts;
+  ++r.heavy;
+  const double rel = hit.overlap_m * inv_radius[i];
+  if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = hit.overlap_m;
+}
+
 void DemEngine::Impl::kick_drift() {
   const double t0 = omp_get_wtime();
   const int team = tuner.team();
@@ -101,9 +149,8 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCo
   RowSum r;
   const std::int32_t* partner = pairs.partners();
   const Vec xi = x[i], vhi = v[i], vpi = v_pred[i], whi = w[i], wpi = w_pred[i];
-  const double ri = radius[i], inv_ri = inv_radius[i];
+  const double ri = radius[i];
   const int si = species[i];
-  const std::uint8_t i_ball = species[i] == kBall;
   ContactKinematics kin;
   ContactForce cf;
   for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
@@ -137,36 +184,25 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCo
       pair_work[k] = PairWork{cf.dissipative, cf.rolling, kin.n, li, lj};
       if (!touching[k]) record_impact(*c, PairType(si + species[j]), i, j, kin, mass[i] * mass[j] / (mass[i] + mass[j]));
     }
-    touching[k] = 1;
     const Vec nxt = kin.n.cross(cf.tangential);
-    r.force += cf.force;
-    r.torque += cf.rolling - li * nxt;
-    out[k].force = cf.force;
-    out[k].torque = -lj * nxt - cf.rolling;
-    out[k].owner_is_ball = i_ball;
-    ++r.contacts;
-    r.heavy += species[j] == kBall;
-    const double rel = kin.overlap_m * std::max(inv_ri, inv_radius[j]);
-    if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = kin.overlap_m;
+    add_pair(r, i, k, cf.force, cf.rolling - li * nxt, -lj * nxt - cf.rolling, kin.overlap_m);
   }
   return r;
 }
 
 template <bool C>
 DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r, RowCollect* c) {
-  const Vec xi = x[i], vhi = v[i], vpi = v_pred[i], whi = w[i], wpi = w_pred[i];
-  const double ri = radius[i], inv_ri = inv_radius[i];
-  const double wd = frame.drum_speed_rad_s;
-  const Vec drum_omega(-wd, 0, 0);
-  ContactKinematics kin;
+  const Vec xi = x[i];
+  const double ri = radius[i];
   ContactForce cf;
   WallHit hit;
   for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
     const int wall = wall_list.wall(k);
+    const WallKind kind = walls.kind(wall);
     if (!walls.touch(wall, xi, ri, hit)) {
       if (wall_touching[k]) {
         if constexpr (C) {
-          const int t = walls.kind(wall) == WallKind::Shell ? shell_law[i] : end_law[i];
+          const int t = wall_type(i, kind);
           c->dissipated[t] += 0.5 * table.law[t].kt_N_m * wall_spring[k].squaredNorm();
         }
         wall_touching[k] = 0;
@@ -174,37 +210,15 @@ DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSu
       }
       continue;
     }
-    // The wall point moves with the drum: omega x p, omega = (-wd, 0, 0).
-    const Vec& p = hit.point;
-    const Vec a = p - xi;
-    const Vec vw(0, wd * p.z(), -wd * p.y());
-    kin.n = hit.normal;
-    kin.overlap_m = hit.overlap_m;
-    kin.v_half = vhi + whi.cross(a) - vw;
-    kin.v_pred = vpi + wpi.cross(a) - vw;
-    kin.w_pred = wpi - drum_omega;
-    const WallKind kind = walls.kind(wall);
-    const int type = kind == WallKind::Shell ? shell_law[i] : end_law[i];
-    const ContactLaw& law = table.law[type];
-    const double cn = kind == WallKind::Shell ? damp_shell[i] : damp_end[i];
-    contact_force<C>(law, cn, inertia[i], dt, spring_dt, !wall_touching[k], kin, wall_spring[k], cf);
+    const WallKinematics wk = wall_kinematics(i, hit);
+    const int type = wall_type(i, kind);
+    contact_force<C>(table.law[type], wall_damping(i, kind), inertia[i], dt, spring_dt, !wall_touching[k], wk.kin, wall_spring[k], cf);
     if constexpr (C) {
       c->dissipated[type] += cf.spring_release_J;
-      wall_work[k] = WallWork{cf.dissipative, cf.rolling, a, vw, std::uint8_t(type)};
-      if (!wall_touching[k]) record_impact(*c, PairType(type), i, -1, kin, mass[i]);
+      wall_work[k] = WallWork{cf.dissipative, cf.rolling, wk.arm, wk.wall_velocity, std::uint8_t(type)};
+      if (!wall_touching[k]) record_impact(*c, PairType(type), i, -1, wk.kin, mass[i]);
     }
-    wall_touching[k] = 1;
-    r.force += cf.force;
-    r.torque += a.cross(cf.tangential) + cf.rolling;
-    // Torque on the drum about the axis: p x (-F) and the rolling couple's reaction.
-    r.drum_torque_x -= p.y() * cf.force.z() - p.z() * cf.force.y() + cf.rolling.x();
-    wall_hit[k] = hit;
-    wall_normal[k] = cf.normal;
-    wall_tangential[k] = cf.tangential;
-    ++r.contacts;
-    ++r.heavy;
-    const double rel = hit.overlap_m * inv_ri;
-    if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = hit.overlap_m;
+    add_wall(r, i, k, hit, cf.force, cf.tangential, cf.rolling, cf.normal);
   }
   return r;
 }
@@ -281,6 +295,8 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
   s.wall_first[size_t(nb)] = cw;
   // Each touching pair's and wall contact's inputs.
   const auto put = [](ContactBatch& a, int f, int q, const Vec& u) { a[f][q] = u.x(), a[f + 1][q] = u.y(), a[f + 2][q] = u.z(); };
+  // The pairs in one flat loop over the batch, their owners looked up (nested in owners, as the walls are
+  // below, the whole run took 1.03x the time on two threads).
   for (int i = i0; i < i1; ++i)
     for (int q = s.first[size_t(i - i0)]; q < s.first[size_t(i - i0 + 1)]; ++q) s.owner[size_t(q)] = i;
   for (int q = 0; q < c; ++q) {
@@ -298,25 +314,19 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
     b[dem_detail::kMu][q] = law.friction, b[dem_detail::kRoll][q] = law.rolling_m;
     b[dem_detail::kIeff][q] = law.rolling_m > 0 ? inertia[i] * inertia[j] / (inertia[i] + inertia[j]) : 0.0;
   }
-  // A wall point moves with the drum: omega x p, omega = (-wd, 0, 0).
-  const double wd = frame.drum_speed_rad_s;
-  const Vec drum_omega(-wd, 0, 0);
   for (int i = i0; i < i1; ++i)
     for (int q = s.wall_first[size_t(i - i0)]; q < s.wall_first[size_t(i - i0 + 1)]; ++q) {
       const int k = s.wall_entry[size_t(q)];
-      const WallHit& hit = s.hit[size_t(q)];
-      const Vec& p = hit.point;
-      const Vec a = p - x[i];
-      const Vec vw(0, wd * p.z(), -wd * p.y());
-      const bool shell = walls.kind(wall_list.wall(k)) == WallKind::Shell;
-      const ContactLaw& law = table.law[shell ? shell_law[i] : end_law[i]];
-      put(bw, dem_detail::kWNx, q, hit.normal);
-      bw[dem_detail::kWOverlap][q] = hit.overlap_m;
-      put(bw, dem_detail::kWVhX, q, v[i] + w[i].cross(a) - vw);
-      put(bw, dem_detail::kWVpX, q, v_pred[i] + w_pred[i].cross(a) - vw);
-      put(bw, dem_detail::kWWpX, q, w_pred[i] - drum_omega);
+      const WallKind kind = walls.kind(wall_list.wall(k));
+      const ContactKinematics kin = wall_kinematics(i, s.hit[size_t(q)]).kin;
+      const ContactLaw& law = table.law[wall_type(i, kind)];
+      put(bw, dem_detail::kWNx, q, kin.n);
+      bw[dem_detail::kWOverlap][q] = kin.overlap_m;
+      put(bw, dem_detail::kWVhX, q, kin.v_half);
+      put(bw, dem_detail::kWVpX, q, kin.v_pred);
+      put(bw, dem_detail::kWWpX, q, kin.w_pred);
       put(bw, dem_detail::kWSx, q, wall_spring[k]);
-      bw[dem_detail::kWCn][q] = shell ? damp_shell[i] : damp_end[i], bw[dem_detail::kWFresh][q] = wall_touching[k] ? 0.0 : 1.0;
+      bw[dem_detail::kWCn][q] = wall_damping(i, kind), bw[dem_detail::kWFresh][q] = wall_touching[k] ? 0.0 : 1.0;
       bw[dem_detail::kWKn][q] = law.kn_N_m, bw[dem_detail::kWKt][q] = law.kt_N_m, bw[dem_detail::kWCtCn][q] = law.ct_over_cn;
       bw[dem_detail::kWMu][q] = law.friction, bw[dem_detail::kWRoll][q] = law.rolling_m, bw[dem_detail::kWIeff][q] = inertia[i];
     }
@@ -334,41 +344,16 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
   const auto get = [](const ContactBatch& a, int f, int q) { return Vec(a[f][q], a[f + 1][q], a[f + 2][q]); };
   for (int i = i0; i < i1; ++i) {
     RowSum r;
-    const double inv_ri = inv_radius[i];
-    const std::uint8_t i_ball = species[i] == kBall;
     for (int q = s.first[size_t(i - i0)]; q < s.first[size_t(i - i0 + 1)]; ++q) {
-      const int k = entry[q], j = partner[k];
-      const Vec f = get(b, dem_detail::kFx, q);
+      const int k = entry[q];
       slot[k].spring = get(b, dem_detail::kSx, q);
-      touching[k] = 1;
-      r.force += f;
-      r.torque += get(b, dem_detail::kTix, q);
-      out[k].force = f;
-      out[k].torque = get(b, dem_detail::kTjx, q);
-      out[k].owner_is_ball = i_ball;
-        ++r.contacts;
-      r.heavy += species[j] == kBall;
-      const double overlap = b[dem_detail::kOverlap][q];
-      const double rel = overlap * std::max(inv_ri, inv_radius[j]);
-      if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = overlap;
+      add_pair(r, i, k, get(b, dem_detail::kFx, q), get(b, dem_detail::kTix, q), get(b, dem_detail::kTjx, q), b[dem_detail::kOverlap][q]);
     }
     for (int q = s.wall_first[size_t(i - i0)]; q < s.wall_first[size_t(i - i0 + 1)]; ++q) {
       const int k = s.wall_entry[size_t(q)];
-      const WallHit& hit = s.hit[size_t(q)];
-      const Vec& p = hit.point;
-      const Vec f = get(bw, dem_detail::kWFx, q), ft = get(bw, dem_detail::kWTx, q), rolling = get(bw, dem_detail::kWRx, q);
       wall_spring[k] = get(bw, dem_detail::kWSx, q);
-      wall_touching[k] = 1;
-      r.force += f;
-      r.torque += (p - x[i]).cross(ft) + rolling;
-      r.drum_torque_x -= p.y() * f.z() - p.z() * f.y() + rolling.x();
-      wall_hit[k] = hit;
-      wall_normal[k] = bw[dem_detail::kWFn][q];
-      wall_tangential[k] = ft;
-      ++r.contacts;
-      ++r.heavy;
-      const double rel = hit.overlap_m * inv_ri;
-      if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = hit.overlap_m;
+      add_wall(r, i, k, s.hit[size_t(q)], get(bw, dem_detail::kWFx, q), get(bw, dem_detail::kWTx, q), get(bw, dem_detail::kWRx, q),
+               bw[dem_detail::kWFn][q]);
     }
     store_own(i, r);
   }
@@ -553,7 +538,8 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   // (the threads' ranges follow each other in the engine's order).
   drum_torque_and_deepest_overlap(initial);
   frame.wall_contacts.clear();
-  for (int t = 0; t < team; ++t) frame.wall_contacts.insert(frame.wall_contacts.end(), thread_walls[size_t(t)].begin(), thread_walls[size_t(t)].end());
+  for (int t = 0; t < team; ++t)
+    frame.wall_contacts.insert(frame.wall_contacts.end(), thread_walls[size_t(t)].begin(), thread_walls[size_t(t)].end());
   frame.totals = FrameTotals{};
   frame.totals.gravity_m_s2 = scene.run.gravity_m_s2;
   for (const FrameTotals& b : block_sums) add_block(frame.totals, b);

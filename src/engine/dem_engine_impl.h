@@ -189,6 +189,23 @@ struct DemEngine::Impl {
   void owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s);
   /// Stores particle i's owner-pass sums.
   void store_own(int i, const RowSum& r);
+  /// A touching pair k of owner i, evaluated: its results into the pair's slot and into i's sums r.
+  /// torque_i, torque_j: on the owner and on the partner. N, N m, m
+  void add_pair(RowSum& r, int i, std::int32_t k, const Vec& force, const Vec& torque_i, const Vec& torque_j, double overlap_m);
+  /// A touching wall contact k of particle i, evaluated: its results into the entry and into i's sums r
+  /// (with the drum torque). N, N, N m, N
+  void add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force, const Vec& tangential, const Vec& rolling,
+                double normal_N);
+  /// Kinematics of particle i against the wall point of `hit` (turning with the drum), with the lever from
+  /// i's centre to that point (m) and the point's velocity (m/s).
+  struct WallKinematics {
+    ContactKinematics kin;
+    Vec arm, wall_velocity;
+  };
+  WallKinematics wall_kinematics(int i, const WallHit& hit) const;
+  /// Pair type and normal damping (N s/m) of particle i's contacts with a wall of this kind.
+  int wall_type(int i, WallKind kind) const { return kind == WallKind::Shell ? shell_law[i] : end_law[i]; }
+  double wall_damping(int i, WallKind kind) const { return kind == WallKind::Shell ? damp_shell[i] : damp_end[i]; }
   /// pair_row sums particle i's row of pairs from zero; wall_row adds its walls to the pairs' sums r. The
   /// sums travel by value (not as references into the engine) so that they can stay in registers.
   template <bool C>
