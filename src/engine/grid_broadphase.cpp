@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace millsim {
 
@@ -79,6 +80,12 @@ void GridBroadphase::add_if_new(Proxy* a, Proxy* b) {
   cache_->addOverlappingPair(a, b);  // the cache applies the collision filter and orders the two by id
 }
 
+GridBroadphase::Box GridBroadphase::box_of(const Proxy& p) {
+  if (p.has_prev) return {p.m_aabbMin, p.m_aabbMax, p.prev_min, p.prev_max};
+  const btScalar inf = std::numeric_limits<btScalar>::infinity();
+  return {p.m_aabbMin, p.m_aabbMax, btVector3(inf, inf, inf), btVector3(-inf, -inf, -inf)};
+}
+
 void GridBroadphase::Grid::bin(double h0) {
   const size_t n = boxes.size();
   cell_start.clear();
@@ -105,8 +112,15 @@ void GridBroadphase::Grid::bin(double h0) {
   }
   for (size_t k = 0; k < nc; ++k) cell_start[k + 1] += cell_start[k];
   sorted.resize(n);
+  packed.resize(n);
+  rank.resize(n);
   fill.assign(cell_start.begin(), cell_start.end() - 1);
-  for (size_t i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = boxes[i];  // stable: id order within a cell
+  for (size_t i = 0; i < n; ++i) {  // stable: id order within a cell
+    const std::uint32_t at = fill[cell_of[i]]++;
+    sorted[at] = boxes[i];
+    packed[at] = box_of(*boxes[i]);
+    rank[at] = std::uint32_t(i);
+  }
 }
 
 void GridBroadphase::pairs_within(const Grid& g) {
@@ -114,8 +128,10 @@ void GridBroadphase::pairs_within(const Grid& g) {
   for (size_t k = 0; k < nc; ++k) {
     const std::uint32_t b0 = g.cell_start[k], b1 = g.cell_start[k + 1];
     if (b0 == b1) continue;
+    const Box* box = g.packed.data();
     for (std::uint32_t i = b0; i < b1; ++i)
-      for (std::uint32_t j = i + 1; j < b1; ++j) add_if_new(g.sorted[i], g.sorted[j]);
+      for (std::uint32_t j = i + 1; j < b1; ++j)
+        if (is_new(box[i], box[j])) cache_->addOverlappingPair(g.sorted[i], g.sorted[j]);
     const int iz = int(k % size_t(g.nz)), iy = int((k / size_t(g.nz)) % size_t(g.ny)), ix = int(k / (size_t(g.nz) * size_t(g.ny)));
     for (const Offset& o : kForward) {
       const int jx = ix + o.dx, jy = iy + o.dy, jz = iz + o.dz;
@@ -123,7 +139,8 @@ void GridBroadphase::pairs_within(const Grid& g) {
       const size_t k2 = (size_t(jx) * size_t(g.ny) + size_t(jy)) * size_t(g.nz) + size_t(jz);
       const std::uint32_t c0 = g.cell_start[k2], c1 = g.cell_start[k2 + 1];
       for (std::uint32_t i = b0; i < b1; ++i)
-        for (std::uint32_t j = c0; j < c1; ++j) add_if_new(g.sorted[i], g.sorted[j]);
+        for (std::uint32_t j = c0; j < c1; ++j)
+          if (is_new(box[i], box[j])) cache_->addOverlappingPair(g.sorted[i], g.sorted[j]);
     }
   }
 }
@@ -131,6 +148,7 @@ void GridBroadphase::pairs_within(const Grid& g) {
 void GridBroadphase::pairs_against(Proxy* a, const Grid& g, double reach) {
   if (g.cells() == 0) return;
   // A box of g overlapping a has its lower corner in [a.min - reach, a.max] on every axis.
+  const Box ab = box_of(*a);
   const btVector3 &mn = a->m_aabbMin, &mx = a->m_aabbMax;
   const int x0 = Grid::axis_cell(mn.x() - reach, g.lo.x(), g.h, g.nx), x1 = Grid::axis_cell(mx.x(), g.lo.x(), g.h, g.nx);
   const int y0 = Grid::axis_cell(mn.y() - reach, g.lo.y(), g.h, g.ny), y1 = Grid::axis_cell(mx.y(), g.lo.y(), g.h, g.ny);
@@ -139,8 +157,28 @@ void GridBroadphase::pairs_against(Proxy* a, const Grid& g, double reach) {
     for (int iy = y0; iy <= y1; ++iy) {
       const size_t row = (size_t(ix) * size_t(g.ny) + size_t(iy)) * size_t(g.nz);
       const std::uint32_t c0 = g.cell_start[row + size_t(z0)], c1 = g.cell_start[row + size_t(z1) + 1];  // z cells are contiguous
-      for (std::uint32_t j = c0; j < c1; ++j) add_if_new(a, g.sorted[j]);
+      for (std::uint32_t j = c0; j < c1; ++j)
+        if (is_new(ab, g.packed[j])) cache_->addOverlappingPair(a, g.sorted[j]);
     }
+}
+
+void GridBroadphase::pairs_of_large(Proxy* a, const Grid& g, double reach) {
+  if (g.cells() == 0) return;
+  const Box ab = box_of(*a);
+  const btVector3 &mn = a->m_aabbMin, &mx = a->m_aabbMax;
+  const int x0 = Grid::axis_cell(mn.x() - reach, g.lo.x(), g.h, g.nx), x1 = Grid::axis_cell(mx.x(), g.lo.x(), g.h, g.nx);
+  const int y0 = Grid::axis_cell(mn.y() - reach, g.lo.y(), g.h, g.ny), y1 = Grid::axis_cell(mx.y(), g.lo.y(), g.h, g.ny);
+  const int z0 = Grid::axis_cell(mn.z() - reach, g.lo.z(), g.h, g.nz), z1 = Grid::axis_cell(mx.z(), g.lo.z(), g.h, g.nz);
+  found_.clear();
+  for (int ix = x0; ix <= x1; ++ix)
+    for (int iy = y0; iy <= y1; ++iy) {
+      const size_t row = (size_t(ix) * size_t(g.ny) + size_t(iy)) * size_t(g.nz);
+      const std::uint32_t c0 = g.cell_start[row + size_t(z0)], c1 = g.cell_start[row + size_t(z1) + 1];
+      for (std::uint32_t j = c0; j < c1; ++j)
+        if (is_new(ab, g.packed[j])) found_.push_back(g.rank[j]);
+    }
+  std::sort(found_.begin(), found_.end());
+  for (const std::uint32_t r : found_) cache_->addOverlappingPair(a, g.boxes[r]);
 }
 
 void GridBroadphase::calculateOverlappingPairs(btDispatcher* dispatcher) {
@@ -182,9 +220,12 @@ void GridBroadphase::calculateOverlappingPairs(btDispatcher* dispatcher) {
   for (Proxy* a : coarse_.boxes) pairs_against(a, fine_, fine_edge);
 
   // 4. New pairs of the larger boxes (the drum's bodies): against every grid box and each other.
+  // Each against the grid cells its box reaches, the new pairs in the boxes' id order (as a scan of every
+  // box adds them: the 24 shell segments and 2 end walls had been tested against every box, 26 x N tests a
+  // step, the largest part of this update on the paper slice).
   for (size_t a = 0; a < large_.size(); ++a) {
-    for (Proxy* s : coarse_.boxes) add_if_new(large_[a], s);
-    for (Proxy* s : fine_.boxes) add_if_new(large_[a], s);
+    pairs_of_large(large_[a], coarse_, coarse_.h);
+    pairs_of_large(large_[a], fine_, fine_edge);
     for (size_t b = a + 1; b < large_.size(); ++b) add_if_new(large_[a], large_[b]);
   }
 

@@ -31,6 +31,9 @@
 #include <cstdint>
 #include <deque>
 #include <vector>
+#if defined(__SSE__) && !defined(BT_USE_DOUBLE_PRECISION)
+#include <xmmintrin.h>
+#endif
 
 namespace millsim {
 
@@ -73,12 +76,37 @@ class GridBroadphase final : public btBroadphaseInterface {
     return amin.x() <= bmax.x() && amax.x() >= bmin.x() && amin.y() <= bmax.y() && amax.y() >= bmin.y() && amin.z() <= bmax.z() &&
            amax.z() >= bmin.z();
   }
+  /// A box as the pair tests read it: this update's AABB and the last one's, side by side in cell order (a
+  /// test then reads one 64-byte record of consecutive memory, not two proxies scattered in the deque). A
+  /// box without a last AABB has an empty one (+inf to -inf), which overlaps nothing.
+  struct Box {
+    btVector3 min, max;            // m
+    btVector3 prev_min, prev_max;  // m
+  };
+  static Box box_of(const Proxy& p);
+  /// The pair overlaps now and did not at the last update (add_if_new's test, on the records).
+  /// Without a branch per axis: most tests overlap on some axes and not on others, and each guess the CPU
+  /// got wrong cost more than the whole test (SSE: the three axes at once, the fourth lane left out).
+  static bool is_new(const Box& a, const Box& b) {
+#if defined(__SSE__) && !defined(BT_USE_DOUBLE_PRECISION)
+    const auto axes = [](const btVector3& amin, const btVector3& amax, const btVector3& bmin, const btVector3& bmax) {
+      const __m128 le = _mm_cmple_ps(_mm_loadu_ps(amin.m_floats), _mm_loadu_ps(bmax.m_floats));
+      const __m128 ge = _mm_cmpge_ps(_mm_loadu_ps(amax.m_floats), _mm_loadu_ps(bmin.m_floats));
+      return _mm_movemask_ps(_mm_and_ps(le, ge)) & 7;
+    };
+    return (axes(a.min, a.max, b.min, b.max) == 7) & (axes(a.prev_min, a.prev_max, b.prev_min, b.prev_max) != 7);
+#else
+    return overlap(a.min, a.max, b.min, b.max) && !overlap(a.prev_min, a.prev_max, b.prev_min, b.prev_max);
+#endif
+  }
   /// One grid: boxes binned by their lower corner in cubic cells of edge h.
   struct Grid {
     std::vector<Proxy*> boxes;               // this update's boxes (id order)
     std::vector<std::uint32_t> cell_start;   // boxes sorted by cell: cell k holds [cell_start[k], cell_start[k + 1])
     std::vector<std::uint32_t> cell_of;      // scratch: each box's cell
     std::vector<Proxy*> sorted;              // boxes in cell order (id order within a cell)
+    std::vector<Box> packed;                 // their AABBs, in the same order
+    std::vector<std::uint32_t> rank;         // each sorted box's index in `boxes` (its id order)
     std::vector<std::uint32_t> fill;         // scratch: each cell's next free slot in sorted
     btVector3 lo{0, 0, 0};                   // lowest lower corner. m
     double h = 0;                            // cell edge (doubled from the nominal while the grid would be too large). m
@@ -96,6 +124,9 @@ class GridBroadphase final : public btBroadphaseInterface {
   /// New pairs of box a (not in g) with g's boxes: the cells whose lower corners a box of edge <= reach
   /// can have while overlapping a.
   void pairs_against(Proxy* a, const Grid& g, double reach);
+  /// The same for a box larger than a cell (a drum body), added in g's id order (as a scan of every box
+  /// in id order adds them): the candidates are collected, then sorted.
+  void pairs_of_large(Proxy* a, const Grid& g, double reach);
 
   double cell_m_;                  // coarse cell edge. m
   btOverlappingPairCache* cache_;  // not owned
@@ -103,6 +134,7 @@ class GridBroadphase final : public btBroadphaseInterface {
   Grid coarse_, fine_;             // boxes up to the coarse edge, and up to the fine edge (half of it or less)
   std::vector<Proxy*> large_;      // this update's boxes larger than a coarse cell: tested against all
   std::vector<std::pair<btBroadphaseProxy*, btBroadphaseProxy*>> stale_;  // scratch: pairs to remove
+  std::vector<std::uint32_t> found_;  // scratch: pairs_of_large's new partners (their ranks)
 };
 
 }  // namespace millsim
