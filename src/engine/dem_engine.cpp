@@ -76,9 +76,11 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
   touching[k] = 1;
   r.force += force;
   r.torque += torque_i;
-  out[k].force = force;
-  out[k].torque = torque_j;
-  out[k].owner_is_ball = species[i] == kBall;
+  PairOut& o = out[size_t(pairs.incident_position(k))];
+  o.force = force;
+  o.torque = torque_j;
+  o.owner_is_ball = species[i] == kBall;
+  o.touching = 1;
   ++r.contacts;
   r.heavy += species[j] == kBall;
   const double rel = overlap * std::max(inv_radius[i], inv_radius[j]);
@@ -163,6 +165,7 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCo
         // A spring left at separation is lost.
         if constexpr (C) c->dissipated[si + species[j]] += 0.5 * table.law[si + species[j]].kt_N_m * slot[k].spring.squaredNorm();
         touching[k] = 0;
+        out[size_t(pairs.incident_position(k))].touching = 0;
         slot[k].spring.setZero();
       }
       continue;
@@ -279,6 +282,7 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
       // as badly as the first).
       if ((unsigned(touching[k]) & unsigned(!hit)) != 0) {
         touching[k] = 0;  // a spring left at separation is lost
+        out[size_t(pairs.incident_position(k))].touching = 0;
         slot[k].spring.setZero();
       }
     }
@@ -365,12 +369,12 @@ void DemEngine::Impl::partner_pass(int j, bool initial) {
   Vec f = own_force[j], t = own_torque[j];
   int count = own_contacts[j], heavy = own_ball_wall[j];
   for (std::int32_t m = pairs.incident_begin(j); m < pairs.incident_end(j); ++m) {
-    const std::int32_t k = pairs.incident(m);
-    if (!touching[k]) continue;
-    f -= out[k].force;
-    t += out[k].torque;
+    const PairOut& o = out[size_t(m)];
+    if (!o.touching) continue;
+    f -= o.force;
+    t += o.torque;
     ++count;
-    heavy += out[k].owner_is_ball;
+    heavy += o.owner_is_ball;
   }
   f += mass[j] * gravity;
   force[j] = f;

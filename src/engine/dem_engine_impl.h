@@ -46,11 +46,15 @@ struct WallWork {
   Vec wall_velocity;  ///< velocity of the wall at the contact point. m/s
   std::uint8_t type;  ///< PairType
 };
-/// What the owner pass leaves for the partner of a touching pair.
+/// What the owner pass leaves for the partner of a pair, at the entry's place in the partner's incidence
+/// row (NeighborList::incident_position): the partner pass then reads its row's records one after the other.
+/// Indexed by entry, each was a cache miss (the records of 3 000 balls' entries outgrow the L2), and that
+/// load was a third of the partner pass's time.
 struct PairOut {
   Vec force;                   ///< force on the partner is minus this. N
   Vec torque;                  ///< torque on the partner. N m
   std::uint8_t owner_is_ball;  ///< the owner is a ball (for the partner's ball_wall_contacts)
+  std::uint8_t touching;       ///< the pair touched at this evaluation (0: force and torque are stale)
 };
 /// A thread's room for the owner pass of a block of particles through the vector kernels.
 struct OwnerScratch {
@@ -110,7 +114,7 @@ struct DemEngine::Impl {
   NeighborList pairs;
   std::vector<PairSlot> slot;
   std::vector<std::uint8_t> touching;
-  std::vector<PairOut> out;
+  std::vector<PairOut> out;  // by place in the partners' incidence rows; all zero after each list build
   // Walls: list, and per entry the spring, flag and what the contact did.
   DemWalls walls;
   WallList wall_list;

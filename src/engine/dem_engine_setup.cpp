@@ -171,8 +171,11 @@ void DemEngine::Impl::build_lists(const std::vector<std::int32_t>* prev_row) {
     const std::int32_t m = std::int32_t(pairs.size());
     std::vector<PairSlot> s2(m);
     std::vector<std::uint8_t> t2(m);
+    out.resize(size_t(m));
 #pragma omp parallel for num_threads(team) schedule(static, 64) if (team > 1)
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
+      // No pair has touched yet at this build's entries: the owner pass sets each touching one's record.
+      for (std::int32_t q = pairs.incident_begin(i); q < pairs.incident_end(i); ++q) out[size_t(q)].touching = 0;
       for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
         const std::int32_t p = prev[k];
         const int j = pairs.partner(k);
@@ -185,9 +188,9 @@ void DemEngine::Impl::build_lists(const std::vector<std::int32_t>* prev_row) {
           t2[k] = 0;
         }
       }
+    }
     slot.swap(s2);
     touching.swap(t2);
-    out.resize(m);
   }
   // Walls likewise.
   wall_list.build(walls, x, radius, skin, prev_row, team);
@@ -324,7 +327,7 @@ void DemEngine::restore_state(StateReader& r) {
   r.get("dem.wall_springs_m", m.wall_spring, (long long)m.wall_list.size());
   r.get("dem.wall_touching", m.wall_touching, (long long)m.wall_list.size());
   r.get("dem.drum_torque_prev_Nm", m.drum_torque_prev);
-  m.out.resize(m.pairs.size());
+  m.out.assign(m.pairs.size(), dem_detail::PairOut{});
   m.update_work_split();
   m.wall_hit.resize(m.wall_list.size());
   m.wall_normal.resize(m.wall_list.size());

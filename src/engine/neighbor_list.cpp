@@ -162,9 +162,14 @@ void NeighborList::build(const std::vector<Eigen::Vector3d>& x, const std::vecto
   for (std::int32_t j : partner_) ++incident_start_[j + 1];
   for (int j = 0; j < n; ++j) incident_start_[j + 1] += incident_start_[j];
   incident_entry_.resize(partner_.size());
+  incident_position_.resize(partner_.size());
   {
     std::vector<std::int32_t> fill(incident_start_.begin(), incident_start_.end() - 1);
-    for (std::int32_t k = 0; k < std::int32_t(partner_.size()); ++k) incident_entry_[fill[partner_[k]]++] = k;
+    for (std::int32_t k = 0; k < std::int32_t(partner_.size()); ++k) {
+      const std::int32_t m = fill[partner_[k]]++;
+      incident_entry_[m] = k;
+      incident_position_[k] = m;
+    }
   }
   ++builds_;
 }

@@ -55,6 +55,8 @@ class NeighborList {
   std::int32_t incident_begin(int j) const { return incident_start_[j]; }
   std::int32_t incident_end(int j) const { return incident_start_[j + 1]; }
   std::int32_t incident(std::int32_t m) const { return incident_entry_[m]; }
+  /// The place m of entry k in its partner's incidence row (incident(incident_position(k)) == k).
+  std::int32_t incident_position(std::int32_t k) const { return incident_position_[k]; }
   /// For each entry of the last build, the entry of the same pair in the build before (-1 if it is new).
   const std::vector<std::int32_t>& previous_entry() const { return previous_; }
   /// Skin. m
@@ -79,7 +81,7 @@ class NeighborList {
   std::vector<std::int32_t> row_start_, partner_, partner_key_;  // rows; partner and its key per entry
   std::vector<std::int32_t> old_row_start_, old_partner_key_;
   std::vector<std::int32_t> identity_;
-  std::vector<std::int32_t> incident_start_, incident_entry_;
+  std::vector<std::int32_t> incident_start_, incident_entry_, incident_position_;
   std::vector<std::int32_t> previous_;
   RowScratch scratch_;
   long builds_ = 0;
