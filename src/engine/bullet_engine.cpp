@@ -261,8 +261,8 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
                                                      /*disableRaycastAccelerator=*/true);
   else if (bs.broadphase == "grid") {
     // Cells as large as the largest particle's AABB (its diameter plus the contact breaking threshold on
-    // each side, as btCollisionWorld::updateSingleAabb pads it); the drum's bodies are larger and are tested
-    // against every box.
+    // each side, as btCollisionWorld::updateSingleAabb pads it); the drum's bodies are larger and scan the
+    // cells their boxes reach.
     double r_max = 0;
     for (const auto& p : c.particles) r_max = std::max(r_max, p.radius_m);
     broadphase = std::make_unique<GridBroadphase>(1.001 * 2 * (r_max + bs.contact_breaking_threshold_m) + 1e-6, pair_cache.get());

@@ -219,10 +219,10 @@ void GridBroadphase::calculateOverlappingPairs(btDispatcher* dispatcher) {
   pairs_within(fine_);
   for (Proxy* a : coarse_.boxes) pairs_against(a, fine_, fine_edge);
 
-  // 4. New pairs of the larger boxes (the drum's bodies): against every grid box and each other.
-  // Each against the grid cells its box reaches, the new pairs in the boxes' id order (as a scan of every
-  // box adds them: the 24 shell segments and 2 end walls had been tested against every box, 26 x N tests a
-  // step, the largest part of this update on the paper slice).
+  // 4. New pairs of the larger boxes (the drum's bodies): each against the grid cells its box reaches, the
+  // new pairs in the boxes' id order (as a scan of every box adds them: the 24 shell segments and 2 end walls
+  // had been tested against every box, 26 x N tests a step, the largest part of this update on the paper
+  // slice), then against each other.
   for (size_t a = 0; a < large_.size(); ++a) {
     pairs_of_large(large_[a], coarse_, coarse_.h);
     pairs_of_large(large_[a], fine_, fine_edge);

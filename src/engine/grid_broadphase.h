@@ -8,7 +8,8 @@
 // boxes then lie in neighbouring cells), and every step
 //   1. drops the cached pairs whose AABBs no longer overlap,
 //   2. adds the pairs that overlap now and did not at the last step (grid neighbours for particle boxes;
-//      the few larger boxes, the drum's shell segments and end walls, against every box).
+//      each of the few larger boxes, the drum's shell segments and end walls, against the grid cells its
+//      box reaches, its new pairs in the boxes' id order, as a scan of every box would add them).
 // Two grids: boxes no larger than half the cell (coal beside balls) go in a fine grid of their own size,
 // the others in the coarse one. A coarse cell of 10 mm coal held ~16 spheres and every sphere was tested
 // against ~220 boxes a step (16 % of the 15 % coal slice's time); now coal meets coal in the fine grid and
@@ -40,7 +41,7 @@ namespace millsim {
 class GridBroadphase final : public btBroadphaseInterface {
  public:
   /// cell_m: the cell edge, at least the largest AABB edge of the boxes that should go in the grid (larger
-  /// boxes are tested against every box instead). m. `cache` is the pair cache to fill (not owned).
+  /// boxes scan the cells they reach instead). m. `cache` is the pair cache to fill (not owned).
   GridBroadphase(double cell_m, btOverlappingPairCache* cache);
   ~GridBroadphase() override = default;
 
@@ -63,7 +64,7 @@ class GridBroadphase final : public btBroadphaseInterface {
   std::size_t cell_count() const { return coarse_.cells() + fine_.cells(); }
   /// Boxes in the fine grid at the last update.
   std::size_t fine_count() const { return fine_.boxes.size(); }
-  /// Boxes tested against every box at the last update (larger than a cell on some axis).
+  /// Boxes larger than a cell on some axis at the last update (tested against the cells they reach).
   std::size_t large_count() const { return large_.size(); }
 
  private:
@@ -132,7 +133,7 @@ class GridBroadphase final : public btBroadphaseInterface {
   btOverlappingPairCache* cache_;  // not owned
   std::deque<Proxy> proxies_;      // stable addresses; index = uid - 1
   Grid coarse_, fine_;             // boxes up to the coarse edge, and up to the fine edge (half of it or less)
-  std::vector<Proxy*> large_;      // this update's boxes larger than a coarse cell: tested against all
+  std::vector<Proxy*> large_;      // this update's boxes larger than a coarse cell: tested against the cells they reach
   std::vector<std::pair<btBroadphaseProxy*, btBroadphaseProxy*>> stale_;  // scratch: pairs to remove
   std::vector<std::uint32_t> found_;  // scratch: pairs_of_large's new partners (their ranks)
 };
