@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include "charge/charge.h"
 #include "engine/engine.h"
@@ -11,6 +13,7 @@
 #include "observe/flight_tracker.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
+#include "scene/shell_angle.h"
 #include "theory/theory.h"
 
 using namespace millsim;
@@ -169,4 +172,26 @@ TEST_SUITE("tracker") {
     analyse_profile(full);
     CHECK_FALSE(full.has_footprint);
   }
+}
+
+TEST_CASE("shell_lifting_half is shell_theta_deg < 180 for every input, the boundary and non-finite values included" *
+          doctest::test_suite("tracker")) {
+  const auto agrees = [](double y, double z) { return shell_lifting_half(y, z) == (shell_theta_deg(y, z) < 180.0); };
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> u(-2, 2);
+  std::uniform_int_distribution<int> e(-330, 10);
+  int checked = 0, lifting = 0;
+  for (int k = 0; k < 200000; ++k) {
+    // Points anywhere, and points within a factor 1e-12 ... 1e-330 of the line through C and the top.
+    const double z = u(g), y = k % 2 ? u(g) : u(g) * std::pow(10.0, e(g));
+    CHECK_MESSAGE(agrees(y, z), "y = " << y << ", z = " << z);
+    ++checked;
+    lifting += shell_lifting_half(y, z);
+  }
+  CHECK(lifting > checked / 4);
+  CHECK(lifting < 3 * checked / 4);
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  for (double y : {0.0, -0.0, tiny, -tiny, 1e-300, -1e-300, 1.0, -1.0, inf, -inf, nan})
+    for (double z : {0.0, -0.0, tiny, -tiny, 1.0, -1.0, 1e300, -1e300, inf, -inf, nan}) CHECK_MESSAGE(agrees(y, z), "y = " << y << ", z = " << z);
 }

@@ -60,7 +60,7 @@ void FlightTracker::observe(const Frame& f) {
       const double r = P.radius_m[i];
       const double rho_min = std::max(0.0, R - 3 * r);
       const bool near_shell = wall_touch_[i] || x.y() * x.y() + x.z() * x.z() >= rho_min * rho_min;
-      b.riding = near_shell && shell_theta_deg(x.y(), x.z()) < 180.0;
+      b.riding = near_shell && shell_lifting_half(x.y(), x.z());
       continue;
     }
     if (b.riding) {

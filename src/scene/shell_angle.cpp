@@ -12,6 +12,17 @@ double shell_theta_deg(double y, double z) {
   return t;
 }
 
+bool shell_lifting_half(double y, double z) {
+  // theta = atan2(a, b) with a = -y, b = -z, in degrees mapped to [0, 360). Where |a| > 1e-6 |b| the angle
+  // atan2(a, b) lies at least ~1e-6 rad from 0 and from +-pi, so its rounding cannot reach the boundary:
+  // theta < 180 exactly when a > 0. Nearer the line through C and the top (a tiny a, a signed zero) the
+  // rounding decides, and the arctangent does.
+  const double a = -y, b = -z;
+  if (a > 1e-6 * std::abs(b)) return true;
+  if (a < -1e-6 * std::abs(b)) return false;
+  return shell_theta_deg(y, z) < 180.0;
+}
+
 double shell_theta_unwrapped_deg(double deg) {
   if (!std::isfinite(deg)) return deg;
   double t = std::fmod(deg, 360.0);

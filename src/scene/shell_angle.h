@@ -13,6 +13,11 @@ namespace millsim {
 /// Shell angle theta of the point (y, z) (m, mill frame): from C, in the rotation direction, in [0, 360). deg
 double shell_theta_deg(double y, double z);
 
+/// shell_theta_deg(y, z) < 180, the lifting half of the shell, exactly (same result for every input: zeros of
+/// either sign, values near the boundary, non-finite ones), without the arctangent away from the boundary
+/// (the tracker asks it of every ball near the shell at every step).
+bool shell_lifting_half(double y, double z);
+
 /// A shell angle on the branch [90, 450) that the tracker's statistics use (impacts lie on the falling side
 /// and just past C, so a spread of landings across C stays in one piece: 367 is 7 deg past C). Analyses
 /// that compare or fit angles (the study's fill fits, calibration lines) take them on this branch. NaN stays
