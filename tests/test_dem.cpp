@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "engine/dem_engine.h"
 #include "engine/dem_walls.h"
@@ -55,14 +56,17 @@ Measured measure(Engine& e, Gap gap_of, Velocity vel_of, double v_in) {
   const double dt = e.info().dt_s;
   double g_prev = gap_of(e.frame()), t_touch = 0, t_change = 0, t_open = 0;
   bool touched = false, opened = false;
-  Eigen::VectorXd v_prev = vel_of(e.frame());
+  // Plain vectors for the comparison: a one-element Eigen::VectorXd copy made GCC 12 warn of a 16-byte
+  // access to its 8-byte buffer (-Warray-bounds, a false positive of the packet copy).
+  const auto values = [](const Eigen::VectorXd& q) { return std::vector<double>(q.data(), q.data() + q.size()); };
+  std::vector<double> v_prev = values(vel_of(e.frame()));
   for (int n = 0; n < 2000000; ++n) {
     e.step();
     const Frame& f = e.frame();
     const double g = gap_of(f);
     if (!touched && g <= 0) t_touch = f.time_s - dt + dt * g_prev / (g_prev - g), touched = true;
     if (touched && !opened && g > 0) t_open = f.time_s - dt + dt * (-g_prev) / (g - g_prev), opened = true;
-    const Eigen::VectorXd v = vel_of(f);
+    const std::vector<double> v = values(vel_of(f));
     if (v != v_prev) t_change = f.time_s;
     v_prev = v;
     g_prev = g;
@@ -71,7 +75,7 @@ Measured measure(Engine& e, Gap gap_of, Velocity vel_of, double v_in) {
   REQUIRE(opened);
   out.duration_s = t_change - 0.5 * dt - t_touch;
   out.overlap_duration_s = t_open - t_touch;
-  out.restitution = v_prev(0) / v_in;
+  out.restitution = v_prev[0] / v_in;
   return out;
 }
 

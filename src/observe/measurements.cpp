@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "io/json_input.h"
 #include "util/format.h"
@@ -37,8 +38,10 @@ const Measurement* Measurements::entry(const MeasureSpec& spec) const {
 }
 
 Measurement& Measurements::slot(const MeasureSpec& spec) {
-  if (Measurement* e = entry(spec)) return *e = Measurement{&spec};
-  entries_.push_back(Measurement{&spec});
+  Measurement fresh;  // every field at its default
+  fresh.spec = &spec;
+  if (Measurement* e = entry(spec)) return *e = fresh;
+  entries_.push_back(std::move(fresh));
   return entries_.back();
 }
 
