@@ -125,10 +125,10 @@ void GridBroadphase::Grid::bin(double h0) {
 
 void GridBroadphase::pairs_within(const Grid& g) {
   const size_t nc = g.cells();
+  const Box* box = g.packed.data();
   for (size_t k = 0; k < nc; ++k) {
     const std::uint32_t b0 = g.cell_start[k], b1 = g.cell_start[k + 1];
     if (b0 == b1) continue;
-    const Box* box = g.packed.data();
     for (std::uint32_t i = b0; i < b1; ++i)
       for (std::uint32_t j = i + 1; j < b1; ++j)
         if (is_new(box[i], box[j])) cache_->addOverlappingPair(g.sorted[i], g.sorted[j]);
@@ -145,11 +145,12 @@ void GridBroadphase::pairs_within(const Grid& g) {
   }
 }
 
-void GridBroadphase::pairs_against(Proxy* a, const Grid& g, double reach) {
-  if (g.cells() == 0) return;
-  // A box of g overlapping a has its lower corner in [a.min - reach, a.max] on every axis.
-  const Box ab = box_of(*a);
-  const btVector3 &mn = a->m_aabbMin, &mx = a->m_aabbMax;
+namespace {
+/// Calls visit(j) for each box j of g (its place in g.sorted) whose lower corner lies in [a.min - reach,
+/// a.max] on every axis: every box of g of edge <= reach that can overlap a, cell row by cell row.
+template <class Grid, class Visit>
+void for_each_reachable(const btBroadphaseProxy& a, const Grid& g, double reach, Visit&& visit) {
+  const btVector3 &mn = a.m_aabbMin, &mx = a.m_aabbMax;
   const int x0 = Grid::axis_cell(mn.x() - reach, g.lo.x(), g.h, g.nx), x1 = Grid::axis_cell(mx.x(), g.lo.x(), g.h, g.nx);
   const int y0 = Grid::axis_cell(mn.y() - reach, g.lo.y(), g.h, g.ny), y1 = Grid::axis_cell(mx.y(), g.lo.y(), g.h, g.ny);
   const int z0 = Grid::axis_cell(mn.z() - reach, g.lo.z(), g.h, g.nz), z1 = Grid::axis_cell(mx.z(), g.lo.z(), g.h, g.nz);
@@ -157,26 +158,26 @@ void GridBroadphase::pairs_against(Proxy* a, const Grid& g, double reach) {
     for (int iy = y0; iy <= y1; ++iy) {
       const size_t row = (size_t(ix) * size_t(g.ny) + size_t(iy)) * size_t(g.nz);
       const std::uint32_t c0 = g.cell_start[row + size_t(z0)], c1 = g.cell_start[row + size_t(z1) + 1];  // z cells are contiguous
-      for (std::uint32_t j = c0; j < c1; ++j)
-        if (is_new(ab, g.packed[j])) cache_->addOverlappingPair(a, g.sorted[j]);
+      for (std::uint32_t j = c0; j < c1; ++j) visit(j);
     }
+}
+}  // namespace
+
+void GridBroadphase::pairs_against(Proxy* a, const Grid& g, double reach) {
+  if (g.cells() == 0) return;
+  const Box ab = box_of(*a);
+  for_each_reachable(*a, g, reach, [&](std::uint32_t j) {
+    if (is_new(ab, g.packed[j])) cache_->addOverlappingPair(a, g.sorted[j]);
+  });
 }
 
 void GridBroadphase::pairs_of_large(Proxy* a, const Grid& g, double reach) {
   if (g.cells() == 0) return;
   const Box ab = box_of(*a);
-  const btVector3 &mn = a->m_aabbMin, &mx = a->m_aabbMax;
-  const int x0 = Grid::axis_cell(mn.x() - reach, g.lo.x(), g.h, g.nx), x1 = Grid::axis_cell(mx.x(), g.lo.x(), g.h, g.nx);
-  const int y0 = Grid::axis_cell(mn.y() - reach, g.lo.y(), g.h, g.ny), y1 = Grid::axis_cell(mx.y(), g.lo.y(), g.h, g.ny);
-  const int z0 = Grid::axis_cell(mn.z() - reach, g.lo.z(), g.h, g.nz), z1 = Grid::axis_cell(mx.z(), g.lo.z(), g.h, g.nz);
   found_.clear();
-  for (int ix = x0; ix <= x1; ++ix)
-    for (int iy = y0; iy <= y1; ++iy) {
-      const size_t row = (size_t(ix) * size_t(g.ny) + size_t(iy)) * size_t(g.nz);
-      const std::uint32_t c0 = g.cell_start[row + size_t(z0)], c1 = g.cell_start[row + size_t(z1) + 1];
-      for (std::uint32_t j = c0; j < c1; ++j)
-        if (is_new(ab, g.packed[j])) found_.push_back(g.rank[j]);
-    }
+  for_each_reachable(*a, g, reach, [&](std::uint32_t j) {
+    if (is_new(ab, g.packed[j])) found_.push_back(g.rank[j]);
+  });
   std::sort(found_.begin(), found_.end());
   for (const std::uint32_t r : found_) cache_->addOverlappingPair(a, g.boxes[r]);
 }
