@@ -87,6 +87,12 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
   if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = overlap;
 }
 
+[[gnu::always_inline]] inline void DemEngine::Impl::drop_pair(std::int32_t k) {
+  touching[k] = 0;
+  out[size_t(pairs.incident_position(k))].touching = 0;
+  slot[k].spring.setZero();
+}
+
 [[gnu::always_inline]] inline void DemEngine::Impl::add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force,
                                                              const Vec& tangential, const Vec& rolling, double normal) {
   const Vec& p = hit.point;
@@ -164,9 +170,7 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCo
       if (touching[k]) {
         // A spring left at separation is lost.
         if constexpr (C) c->dissipated[si + species[j]] += 0.5 * table.law[si + species[j]].kt_N_m * slot[k].spring.squaredNorm();
-        touching[k] = 0;
-        out[size_t(pairs.incident_position(k))].touching = 0;
-        slot[k].spring.setZero();
+        drop_pair(k);
       }
       continue;
     }
@@ -281,9 +285,7 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
       // One test of both flags (two tests compile to a second branch on the overlap, which the CPU guesses
       // as badly as the first).
       if ((unsigned(touching[k]) & unsigned(!hit)) != 0) {
-        touching[k] = 0;  // a spring left at separation is lost
-        out[size_t(pairs.incident_position(k))].touching = 0;
-        slot[k].spring.setZero();
+        drop_pair(k);  // a spring left at separation is lost
       }
     }
     for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {

@@ -196,6 +196,8 @@ struct DemEngine::Impl {
   /// A touching pair k of owner i, evaluated: its results into the pair's slot and into i's sums r.
   /// torque_i, torque_j: on the owner and on the partner. N, N m, m
   void add_pair(RowSum& r, int i, std::int32_t k, const Vec& force, const Vec& torque_i, const Vec& torque_j, double overlap_m);
+  /// Listed pair k stopped touching: its flags cleared (entry and partner record) and its spring lost.
+  void drop_pair(std::int32_t k);
   /// A touching wall contact k of particle i, evaluated: its results into the entry and into i's sums r
   /// (with the drum torque). N, N, N m, N
   void add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force, const Vec& tangential, const Vec& rolling,
