@@ -17,6 +17,7 @@
 
 #include "engine/drum_geometry.h"
 #include "engine/grid_broadphase.h"
+#include "engine/slab_dispatcher.h"
 
 namespace millsim {
 namespace {
@@ -174,7 +175,7 @@ struct BulletEngine::Impl {
   MaterialTable materials;
 
   btDefaultCollisionConfiguration config;
-  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<SlabDispatcher> dispatcher;  // the sphere pairs' contacts in pair order (relayout)
   std::unique_ptr<SortablePairCache> pair_cache;  // the broadphase's (it does not own it)
   std::unique_ptr<btBroadphaseInterface> broadphase;
   btSequentialImpulseConstraintSolver solver;
@@ -243,7 +244,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   g_linear_slop = btScalar(bs.linear_slop_m);
   gContactAddedCallback = on_contact_added;
 
-  dispatcher = std::make_unique<btCollisionDispatcher>(&config);
+  dispatcher = std::make_unique<SlabDispatcher>(&config);
   // The uniform grid by default (GridBroadphase): sweep-and-prune's cost per body grows with the body count
   // on a long slice (its y and z axes get denser), the grid's does not; in paired runs it was faster at
   // every size measured, 1.04-1.14x on the paper balls, 1.37x at 16 000 balls, 1.13x on the 47 000-body
@@ -629,9 +630,12 @@ void BulletEngine::step() {
   m.drum_state.phi = m.frame.drum_angle_rad;
   m.drum_state.omega = w;
   // Both orders decay slowly (new pairs and contacts are appended, released ones refilled from the end);
-  // sorting every few steps keeps them close to x order at a fraction of a per-step sort's cost.
+  // sorting every few steps keeps them close to x order at a fraction of a per-step sort's cost. The
+  // sphere pairs' algorithms and manifolds then move into the pairs' order in memory (~10 ms for 70 000
+  // at 16 000 balls; relaying them out only every 64 steps made the run 1.05-1.10x slower).
   if (m.frame.step % kSortEvery == 0) {
     m.pair_cache->sort_pairs();
+    m.dispatcher->relayout(m.pair_cache->getOverlappingPairArray());
     m.sort_manifolds();
   }
   if (m.collect) {
