@@ -15,6 +15,7 @@
 #include <BulletDynamics/Dynamics/btDiscreteDynamicsWorld.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -110,6 +111,27 @@ struct BoxOfSpheres {
   btBroadphasePairArray& pairs() { return broadphase.getOverlappingPairCache()->getOverlappingPairArray(); }
 };
 
+/// The sphere pairs' slots follow the pair array: each the next slot of its block (a block is
+/// SlabDispatcher::block_slots() slots; blocks lie anywhere), the manifold right behind its algorithm.
+void check_pair_order(const btBroadphasePairArray& pa, const SlabDispatcher& slab, bool (*sphere_pair)(const btBroadphasePair&)) {
+  const char* last = nullptr;
+  size_t jumps = 0, seen = 0;
+  for (int i = 0; i < pa.size(); ++i) {
+    if (!pa[i].m_algorithm || !sphere_pair(pa[i])) continue;
+    const char* here = reinterpret_cast<const char*>(pa[i].m_algorithm);
+    if (last && here != last + SlabDispatcher::slot_bytes()) ++jumps;
+    last = here;
+    ++seen;
+    btManifoldArray m;
+    pa[i].m_algorithm->getAllContactManifolds(m);
+    REQUIRE(m.size() == 1);
+    REQUIRE(reinterpret_cast<const char*>(m[0]) > here);
+    REQUIRE(reinterpret_cast<const char*>(m[0]) - here < 64);
+  }
+  REQUIRE(seen == slab.slots_in_use());
+  REQUIRE(jumps <= seen / SlabDispatcher::block_slots());
+}
+
 bool both_spheres(const btBroadphasePair& p) {
   return static_cast<const btCollisionObject*>(p.m_pProxy0->m_clientObject)->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE &&
          static_cast<const btCollisionObject*>(p.m_pProxy1->m_clientObject)->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE;
@@ -133,21 +155,31 @@ TEST_SUITE("bullet") {
       most_pairs = std::max(most_pairs, sphere_pairs);
       if (k % 8 == 7) {
         slab.relayout(slabbed.pairs());
-        // The slots now follow the pairs in address order, each algorithm's manifold right behind it.
-        const char* last = nullptr;
+        check_pair_order(pa, slab, both_spheres);
         for (int i = 0; i < pa.size(); ++i) {
           if (!pa[i].m_algorithm || !both_spheres(pa[i])) continue;
-          const char* here = reinterpret_cast<const char*>(pa[i].m_algorithm);
-          if (last) REQUIRE(here > last);
-          last = here;
           btManifoldArray m;
           pa[i].m_algorithm->getAllContactManifolds(m);
-          REQUIRE(m.size() == 1);
-          REQUIRE(reinterpret_cast<const char*>(m[0]) > here);
-          REQUIRE(reinterpret_cast<const char*>(m[0]) - here < 64);
           REQUIRE(slabbed.dispatcher->getManifoldByIndexInternal(m[0]->m_index1a) == m[0]);
         }
         ++relayouts_checked;
+      }
+      if (k == 200) {
+        // The pairs in a random order: the relayout's moves now form cycles. Then back to the cache's own
+        // order (its hash chains index the array) and relaid again before the next step.
+        btBroadphasePairArray& arr = slabbed.pairs();
+        std::vector<btBroadphasePair> kept(arr.size());
+        std::vector<int> perm(size_t(arr.size()));
+        for (int i = 0; i < arr.size(); ++i) kept[size_t(i)] = arr[i], perm[size_t(i)] = i;
+        std::shuffle(perm.begin(), perm.end(), std::mt19937(3));
+        for (int i = 0; i < arr.size(); ++i) arr[i] = kept[size_t(perm[size_t(i)])];
+        slab.relayout(arr);
+        CHECK(slab.last_cycles() >= 3);  // a random order of m pairs has ~ln m cycles
+        CHECK(slab.last_moves() > slab.slots_in_use() / 2);
+        check_pair_order(arr, slab, both_spheres);
+        for (int i = 0; i < arr.size(); ++i) kept[size_t(perm[size_t(i)])] = arr[i];
+        for (int i = 0; i < arr.size(); ++i) arr[i] = kept[size_t(i)];
+        slab.relayout(arr);
       }
       // The same manifolds in the same order (the solver's order), each with the same points.
       REQUIRE(plain.dispatcher->getNumManifolds() == slabbed.dispatcher->getNumManifolds());
@@ -155,6 +187,9 @@ TEST_SUITE("bullet") {
     CHECK(most_pairs > 500);
     CHECK(relayouts_checked == 50);
     CHECK(slab.slots_in_use() < most_pairs);  // pairs ended after the push at step 150
+    // The slab shrank with them: one block of room beyond the pairs.
+    slab.relayout(slabbed.pairs());
+    CHECK(slab.capacity() <= slab.slots_in_use() + 2 * SlabDispatcher::block_slots());
     for (size_t i = 0; i < 400; ++i) {
       const btTransform& a = plain.bodies[i]->getWorldTransform();
       const btTransform& b = slabbed.bodies[i]->getWorldTransform();

@@ -75,7 +75,7 @@ struct SlabDispatcher::CreateFunc final : btCollisionAlgorithmCreateFunc {
 };
 
 namespace {
-constexpr std::size_t kBlockSlots = 4096;  // slots per block while the slab grows between relayouts (~3.6 MB)
+constexpr std::size_t kBlockSlots = 4096;  // slots per block (~3.7 MB)
 }
 
 SlabDispatcher::SlabDispatcher(btCollisionConfiguration* config) : btCollisionDispatcher(config), create_func_(std::make_unique<CreateFunc>()) {
@@ -84,30 +84,39 @@ SlabDispatcher::SlabDispatcher(btCollisionConfiguration* config) : btCollisionDi
 
 SlabDispatcher::~SlabDispatcher() = default;  // the engine frees every pair's algorithm before (its destructor)
 
-void SlabDispatcher::add_block(std::size_t slots) {
-  Block b;
-  b.slots.reset(new Slot[slots]);
-  b.count = slots;
-  for (std::size_t i = slots; i-- > 0;) free_.push_back(&b.slots[i]);  // taken from the back: in address order
-  blocks_.push_back(std::move(b));
-  std::sort(blocks_.begin(), blocks_.end(), [](const Block& x, const Block& y) { return std::less<const Slot*>()(x.slots.get(), y.slots.get()); });
+void SlabDispatcher::add_block() {
+  blocks_.emplace_back(new Slot[kBlockSlots]);
+  const Slot* first = blocks_.back().get();
+  by_address_.insert(std::upper_bound(by_address_.begin(), by_address_.end(), std::make_pair(first, std::size_t(0)),
+                                      [](const auto& x, const auto& y) { return std::less<const Slot*>()(x.first, y.first); }),
+                     {first, blocks_.size() - 1});
+  for (std::size_t i = kBlockSlots; i-- > 0;) free_.push_back(&blocks_.back()[i]);  // taken from the back: in address order
 }
 
 SlabDispatcher::Slot* SlabDispatcher::take_slot() {
-  if (free_.empty()) add_block(kBlockSlots);
+  if (free_.empty()) add_block();
   Slot* s = free_.back();
   free_.pop_back();
   ++in_use_;
   return s;
 }
 
-bool SlabDispatcher::owns(const void* p) const {
-  const auto* s = static_cast<const Slot*>(p);
+std::size_t SlabDispatcher::capacity() const { return blocks_.size() * kBlockSlots; }
+std::size_t SlabDispatcher::block_slots() { return kBlockSlots; }
+std::size_t SlabDispatcher::slot_bytes() { return sizeof(Slot); }
+
+SlabDispatcher::Slot* SlabDispatcher::slot_at(std::size_t pos) const { return &blocks_[pos / kBlockSlots][pos % kBlockSlots]; }
+
+std::ptrdiff_t SlabDispatcher::position(const void* p) const {
+  const auto* c = static_cast<const Slot*>(p);
   // The last block starting at or before p.
-  auto it = std::upper_bound(blocks_.begin(), blocks_.end(), s, [](const Slot* q, const Block& b) { return std::less<const Slot*>()(q, b.slots.get()); });
-  if (it == blocks_.begin()) return false;
+  auto it = std::upper_bound(by_address_.begin(), by_address_.end(), c,
+                             [](const Slot* q, const auto& b) { return std::less<const Slot*>()(q, b.first); });
+  if (it == by_address_.begin()) return -1;
   --it;
-  return std::less<const Slot*>()(s, it->slots.get() + it->count);
+  const auto offset = std::size_t(static_cast<const unsigned char*>(p) - reinterpret_cast<const unsigned char*>(it->first));
+  if (offset >= kBlockSlots * sizeof(Slot)) return -1;
+  return std::ptrdiff_t(it->second * kBlockSlots + offset / sizeof(Slot));
 }
 
 btPersistentManifold* SlabDispatcher::new_manifold(Slot* slot, const btCollisionObject* body0, const btCollisionObject* body1) {
@@ -148,37 +157,70 @@ void SlabDispatcher::freeCollisionAlgorithm(void* ptr) {
 }
 
 void SlabDispatcher::relayout(btBroadphasePairArray& pairs) {
-  // The new slots: the live ones, and a block's worth of room for the pairs that begin before the next
-  // relayout. The memory of the last layout is kept for the next one: a fresh 200 MB (64 000 balls) each
-  // time would be a page fault every 4 kB.
-  const std::size_t need = in_use_ + kBlockSlots;
-  Block fresh = std::exchange(spare_, Block{});
-  if (fresh.count < need) {
-    fresh.count = need + need / 8;
-    fresh.slots.reset(new Slot[fresh.count]);
-  }
-  std::size_t moved = 0;
+  // Item j (the j-th sphere pair of the array) goes to position j. Moved in place, each slot once where
+  // the moves form chains (a free position is filled by the item that belongs there, whose old position
+  // is then free in turn), and one slot twice per cycle; a second copy of the slab would double its
+  // memory (a fresh one each time made the run slower: a page fault every 4 kB).
+  if (in_use_ == blocks_.size() * kBlockSlots) add_block();  // a free position beyond the items, to park one
+  const std::size_t total = blocks_.size() * kBlockSlots;
+  occupant_.assign(total, -1);
+  where_.clear();
+  pair_of_.clear();
   for (int i = 0; i < pairs.size(); ++i) {
-    btCollisionAlgorithm* a = pairs[i].m_algorithm;
-    if (!a || !owns(a)) continue;
-    if (moved == in_use_) throw std::logic_error("SlabDispatcher::relayout: more sphere pairs than slots in use");
-    auto* from = static_cast<SphereSphere*>(a);
-    Slot* to = &fresh.slots[moved++];
-    auto* m = new (to->manifold) btPersistentManifold(*from->manifold_);
-    auto* copy = new (to->algorithm) SphereSphere(*from);  // the old one is not destroyed: it would release the manifold
+    if (!pairs[i].m_algorithm) continue;
+    const std::ptrdiff_t p = position(pairs[i].m_algorithm);
+    if (p < 0) continue;
+    if (where_.size() == in_use_) throw std::logic_error("SlabDispatcher::relayout: more sphere pairs than slots in use");
+    occupant_[std::size_t(p)] = std::int32_t(where_.size());
+    where_.push_back(std::int32_t(p));
+    pair_of_.push_back(i);
+  }
+  if (where_.size() != in_use_)
+    throw std::logic_error("SlabDispatcher::relayout: " + std::to_string(in_use_ - where_.size()) + " slots in use belong to no pair");
+  const std::size_t n = in_use_;
+  moves_ = cycles_ = 0;
+
+  const auto move = [&](std::int32_t item, std::size_t to) {
+    const std::size_t from_pos = std::size_t(where_[std::size_t(item)]);
+    btBroadphasePair& pair = pairs[pair_of_[std::size_t(item)]];
+    auto* from = static_cast<SphereSphere*>(pair.m_algorithm);
+    Slot* dst = slot_at(to);
+    auto* m = new (dst->manifold) btPersistentManifold(*from->manifold_);
+    auto* copy = new (dst->algorithm) SphereSphere(*from);  // the old one is not destroyed: it would release the manifold
     copy->manifold_ = m;
     m_manifoldsPtr[m->m_index1a] = m;
-    pairs[i].m_algorithm = copy;
+    pair.m_algorithm = copy;
+    occupant_[from_pos] = -1;
+    occupant_[to] = item;
+    where_[std::size_t(item)] = std::int32_t(to);
+    ++moves_;
+  };
+  const auto chain_from = [&](std::size_t p) {  // p < n is free
+    for (;;) {
+      const std::size_t src = std::size_t(where_[p]);  // of item p, which belongs at p
+      move(std::int32_t(p), p);
+      if (src >= n) return;
+      p = src;
+    }
+  };
+  for (std::size_t f = 0; f < n; ++f)
+    if (occupant_[f] < 0) chain_from(f);
+  // Now every position below n is taken, so every one from n on is free; what is misplaced forms cycles.
+  for (std::size_t j = 0; j < n; ++j) {
+    if (where_[j] == std::int32_t(j)) continue;
+    move(occupant_[j], n);  // parked; the chain from j ends by moving it home
+    chain_from(j);
+    ++cycles_;
   }
-  if (moved != in_use_)
-    throw std::logic_error("SlabDispatcher::relayout: " + std::to_string(in_use_ - moved) + " slots in use belong to no pair");
+
+  // Keep one block of room beyond the items; the blocks after it are empty.
+  const std::size_t keep = std::min(blocks_.size(), (n + kBlockSlots - 1) / kBlockSlots + 1);
+  if (keep < blocks_.size()) {
+    blocks_.resize(keep);
+    by_address_.erase(std::remove_if(by_address_.begin(), by_address_.end(), [&](const auto& b) { return b.second >= keep; }), by_address_.end());
+  }
   free_.clear();
-  for (std::size_t k = fresh.count; k-- > moved;) free_.push_back(&fresh.slots[k]);
-  // The largest old block is the next relayout's memory; the others go.
-  for (Block& b : blocks_)
-    if (b.count > spare_.count) spare_ = std::move(b);
-  blocks_.clear();
-  blocks_.push_back(std::move(fresh));
+  for (std::size_t k = keep * kBlockSlots; k-- > n;) free_.push_back(slot_at(k));
 }
 
 }  // namespace millsim

@@ -21,6 +21,8 @@
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <memory>
 #include <vector>
 
@@ -40,13 +42,21 @@ class SlabDispatcher final : public btCollisionDispatcher {
   void releaseManifold(btPersistentManifold* manifold) override;
   void freeCollisionAlgorithm(void* ptr) override;
 
-  /// Moves the slots of the pairs in `pairs` into new memory in the order of the array and points the
-  /// pairs, the algorithms and the dispatcher's manifold array at their new places. Every live slot
-  /// belongs to one pair of the array (throws std::logic_error otherwise: the slab would leak).
+  /// Moves the slots of the pairs in `pairs`, in place, to the slab's first positions in the order of the
+  /// array, and points the pairs, the algorithms and the dispatcher's manifold array at their new places;
+  /// frees the blocks beyond the next one. Every live slot belongs to one pair of the array (throws
+  /// std::logic_error otherwise: the slab would leak).
   void relayout(btBroadphasePairArray& pairs);
 
   /// Slots in use (= sphere–sphere pairs with an algorithm).
   std::size_t slots_in_use() const { return in_use_; }
+  /// The last relayout's slot copies and the cycles among them (each cycle costs one copy more).
+  std::size_t last_moves() const { return moves_; }
+  std::size_t last_cycles() const { return cycles_; }
+  /// Slots the slab holds, used or free, in blocks of block_slots() slots of slot_bytes() each.
+  std::size_t capacity() const;
+  static std::size_t block_slots();
+  static std::size_t slot_bytes();
 
   struct Slot;
   class SphereSphere;
@@ -56,20 +66,21 @@ class SlabDispatcher final : public btCollisionDispatcher {
   friend class SphereSphere;
   friend struct CreateFunc;
   Slot* take_slot();
-  bool owns(const void* p) const;
+  /// The slot's position in the slab (blocks in creation order, kBlockSlots each), or -1 if p is in no block.
+  std::ptrdiff_t position(const void* p) const;
+  bool owns(const void* p) const { return position(p) >= 0; }
+  Slot* slot_at(std::size_t pos) const;
   /// A new manifold for bodies b0, b1 in `slot`, added to the manifold array as getNewManifold adds one.
   btPersistentManifold* new_manifold(Slot* slot, const btCollisionObject* b0, const btCollisionObject* b1);
-  void add_block(std::size_t slots);
+  void add_block();
 
-  struct Block {
-    std::unique_ptr<Slot[]> slots;
-    std::size_t count = 0;
-  };
-  std::vector<Block> blocks_;               // in address order (owns() bisects them)
-  Block spare_;                             // the memory of the layout before the last one, for the next
-  std::vector<Slot*> free_;                 // free slots, the next one taken at the back
-  std::size_t in_use_ = 0;
+  std::vector<std::unique_ptr<Slot[]>> blocks_;                 // kBlockSlots each, in creation order
+  std::vector<std::pair<const Slot*, std::size_t>> by_address_;  // (block start, block number), sorted
+  std::vector<Slot*> free_;                                     // free slots, the next one taken at the back
+  std::size_t in_use_ = 0, moves_ = 0, cycles_ = 0;
   std::unique_ptr<CreateFunc> create_func_;
+  // relayout's scratch: each pair's slot position, the pair index behind each, the item at each position
+  std::vector<std::int32_t> where_, pair_of_, occupant_;
 };
 
 }  // namespace millsim
