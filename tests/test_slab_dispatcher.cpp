@@ -111,13 +111,19 @@ struct BoxOfSpheres {
   btBroadphasePairArray& pairs() { return broadphase.getOverlappingPairCache()->getOverlappingPairArray(); }
 };
 
+bool both_spheres(const btBroadphasePair& p) {
+  return static_cast<const btCollisionObject*>(p.m_pProxy0->m_clientObject)->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE &&
+         static_cast<const btCollisionObject*>(p.m_pProxy1->m_clientObject)->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE;
+}
+
 /// The sphere pairs' slots follow the pair array: each the next slot of its block (a block is
-/// SlabDispatcher::block_slots() slots; blocks lie anywhere), the manifold right behind its algorithm.
-void check_pair_order(const btBroadphasePairArray& pa, const SlabDispatcher& slab, bool (*sphere_pair)(const btBroadphasePair&)) {
+/// SlabDispatcher::block_slots() slots; blocks lie anywhere), the manifold right behind its algorithm and
+/// at its place in the dispatcher's manifold array.
+void check_pair_order(const btBroadphasePairArray& pa, const SlabDispatcher& slab) {
   const char* last = nullptr;
   size_t jumps = 0, seen = 0;
   for (int i = 0; i < pa.size(); ++i) {
-    if (!pa[i].m_algorithm || !sphere_pair(pa[i])) continue;
+    if (!pa[i].m_algorithm || !both_spheres(pa[i])) continue;
     const char* here = reinterpret_cast<const char*>(pa[i].m_algorithm);
     if (last && here != last + SlabDispatcher::slot_bytes()) ++jumps;
     last = here;
@@ -127,15 +133,12 @@ void check_pair_order(const btBroadphasePairArray& pa, const SlabDispatcher& sla
     REQUIRE(m.size() == 1);
     REQUIRE(reinterpret_cast<const char*>(m[0]) > here);
     REQUIRE(reinterpret_cast<const char*>(m[0]) - here < 64);
+    REQUIRE(slab.getManifoldByIndexInternal(m[0]->m_index1a) == m[0]);
   }
   REQUIRE(seen == slab.slots_in_use());
   REQUIRE(jumps <= seen / SlabDispatcher::block_slots());
 }
 
-bool both_spheres(const btBroadphasePair& p) {
-  return static_cast<const btCollisionObject*>(p.m_pProxy0->m_clientObject)->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE &&
-         static_cast<const btCollisionObject*>(p.m_pProxy1->m_clientObject)->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE;
-}
 
 }  // namespace
 
@@ -155,13 +158,7 @@ TEST_SUITE("bullet") {
       most_pairs = std::max(most_pairs, sphere_pairs);
       if (k % 8 == 7) {
         slab.relayout(slabbed.pairs());
-        check_pair_order(pa, slab, both_spheres);
-        for (int i = 0; i < pa.size(); ++i) {
-          if (!pa[i].m_algorithm || !both_spheres(pa[i])) continue;
-          btManifoldArray m;
-          pa[i].m_algorithm->getAllContactManifolds(m);
-          REQUIRE(slabbed.dispatcher->getManifoldByIndexInternal(m[0]->m_index1a) == m[0]);
-        }
+        check_pair_order(pa, slab);
         ++relayouts_checked;
       }
       if (k == 200) {
@@ -176,12 +173,12 @@ TEST_SUITE("bullet") {
         slab.relayout(arr);
         CHECK(slab.last_cycles() >= 3);  // a random order of m pairs has ~ln m cycles
         CHECK(slab.last_moves() > slab.slots_in_use() / 2);
-        check_pair_order(arr, slab, both_spheres);
+        check_pair_order(arr, slab);
         for (int i = 0; i < arr.size(); ++i) kept[size_t(perm[size_t(i)])] = arr[i];
         for (int i = 0; i < arr.size(); ++i) arr[i] = kept[size_t(i)];
         slab.relayout(arr);
       }
-      // The same manifolds in the same order (the solver's order), each with the same points.
+      // As many manifolds as Bullet's dispatcher keeps (the final state below checks what they did).
       REQUIRE(plain.dispatcher->getNumManifolds() == slabbed.dispatcher->getNumManifolds());
     }
     CHECK(most_pairs > 500);

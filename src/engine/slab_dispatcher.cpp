@@ -26,13 +26,10 @@ class SlabDispatcher::SphereSphere final : public btCollisionAlgorithm {
       : btCollisionAlgorithm(ci), manifold_(slab->new_manifold(slot, w0->getCollisionObject(), w1->getCollisionObject())) {}
   SphereSphere(const SphereSphere&) = default;  // relayout's move: the copy takes over the manifold
   SphereSphere& operator=(const SphereSphere&) = delete;
-  ~SphereSphere() override {
-    if (manifold_) m_dispatcher->releaseManifold(manifold_);
-  }
+  ~SphereSphere() override { m_dispatcher->releaseManifold(manifold_); }
 
   void processCollision(const btCollisionObjectWrapper* col0Wrap, const btCollisionObjectWrapper* col1Wrap, const btDispatcherInfo&,
                         btManifoldResult* resultOut) override {
-    if (!manifold_) return;
     resultOut->setPersistentManifold(manifold_);
     const btSphereShape* sphere0 = static_cast<const btSphereShape*>(col0Wrap->getCollisionShape());
     const btSphereShape* sphere1 = static_cast<const btSphereShape*>(col1Wrap->getCollisionShape());
@@ -52,10 +49,10 @@ class SlabDispatcher::SphereSphere final : public btCollisionAlgorithm {
     return btScalar(1);  // as Bullet's: no time of impact for spheres
   }
   void getAllContactManifolds(btManifoldArray& manifoldArray) override {
-    if (manifold_) manifoldArray.push_back(manifold_);
+    manifoldArray.push_back(manifold_);
   }
 
-  btPersistentManifold* manifold_;
+  btPersistentManifold* manifold_;  // always one (Bullet's may have none: it can be handed a shared one or not)
 };
 
 /// One sphere–sphere pair's memory: its algorithm at the slot's start (the pair's m_algorithm points
@@ -161,9 +158,8 @@ void SlabDispatcher::relayout(btBroadphasePairArray& pairs) {
   // the moves form chains (a free position is filled by the item that belongs there, whose old position
   // is then free in turn), and one slot twice per cycle; a second copy of the slab would double its
   // memory (a fresh one each time made the run slower: a page fault every 4 kB).
-  if (in_use_ == blocks_.size() * kBlockSlots) add_block();  // a free position beyond the items, to park one
-  const std::size_t total = blocks_.size() * kBlockSlots;
-  occupant_.assign(total, -1);
+  if (in_use_ == capacity()) add_block();  // a free position beyond the items, to park one
+  occupant_.assign(capacity(), -1);
   where_.clear();
   pair_of_.clear();
   for (int i = 0; i < pairs.size(); ++i) {

@@ -1,16 +1,17 @@
 // SlabDispatcher: Bullet's collision dispatcher with the sphere–sphere contacts laid out in memory in the
-// pair cache's order (docs/bullet.md, "Issue 16: the contact slab").
+// pair cache's order (docs/bullet.md, "The contact slab").
 //
 // Bullet gives every broadphase pair a collision algorithm and, for two spheres, a persistent manifold
 // (~0.9 kB with its four contact points), each allocated on its own when the pair appears: after a few
 // hundred steps their addresses are random. The engine sorts the pairs and the manifolds by their bodies
 // (x order) every few steps, but the narrowphase (each pair's algorithm and manifold), the solver's setup
-// (each manifold's points) and the engine's contact read-out then still jump through memory: at 64 000
-// balls the manifolds (~190 MB) were a cache miss each, a quarter of the step.
+// (each manifold's points) and the engine's contact read-out then still jump through memory: at 16 000
+// balls ~70 000 manifolds (62 MB), each a cache miss three times a step; at 64 000 the sphere algorithm
+// alone took 11.7 % of the run, against 2.2 % at 1 000.
 //
 // This dispatcher keeps the algorithm of every sphere–sphere pair and the manifold it owns together in one
-// slot of a slab of its own, and relayout() moves the slots into the order of the pair array (after the
-// engine sorted it): the narrowphase and the solver then walk them in address order. The algorithm
+// slot of a slab of its own, and relayout() moves the slots, in place, into the order of the pair array
+// (after the engine sorted it): the narrowphase and the solver then walk them in address order. The algorithm
 // computes exactly what Bullet's btSphereSphereCollisionAlgorithm does (its code, verbatim), the manifolds
 // are created with the same thresholds, and the dispatcher's manifold array changes in the same way when
 // one is released: a run gives the same state, bit for bit. Every other pair (a ball against a shell
