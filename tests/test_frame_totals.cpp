@@ -3,6 +3,7 @@
 // from their own loops.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -41,11 +42,15 @@ TEST_CASE("frame totals: the DEM engine's, summed on two threads with its steps,
            {"translational kinetic", engine.translational_kinetic_J, serial.translational_kinetic_J},
            {"max speed", engine.max_speed2, serial.max_speed2},
            {"max radial", engine.max_radial2, serial.max_radial2},
-           {"max |x|", engine.max_abs_x, serial.max_abs_x}}) {
+           {"max |x|", engine.max_abs_x, serial.max_abs_x},
+           {"ball speeds", engine.ball_speed_sum_m_s, serial.ball_speed_sum_m_s},
+           {"highest airborne z", engine.highest_airborne_z_m, serial.highest_airborne_z_m}}) {
     INFO(name);
     CHECK(same_bits(a, b));
   }
   CHECK(engine.fastest == serial.fastest);
+  CHECK(engine.airborne_balls == serial.airborne_balls);
+  CHECK(engine.airborne_above_axis == serial.airborne_above_axis);
   CHECK(engine.finite);
   // Against a plain loop over the particles, to round-off (the blocks change only the order of the sums).
   double kinetic = 0, mass = 0;
@@ -56,6 +61,29 @@ TEST_CASE("frame totals: the DEM engine's, summed on two threads with its steps,
   CHECK(kinetic > 0);
   CHECK(engine.kinetic_J == doctest::Approx(kinetic).epsilon(1e-12));
   CHECK(charge_sums(f, s.run.gravity_m_s2).mass_kg == doctest::Approx(mass).epsilon(1e-12));
+  // The balls' part (ChargeMotion, ChargeProfile), against a plain loop: a ball flies when it touches no ball
+  // and no wall (coal does not hold it up), and cataracts when it flies above the axis.
+  double speed = 0, highest = -1e300;
+  int airborne = 0, above = 0;
+  REQUIRE(f.props->balls > 0);
+  REQUIRE(f.props->balls < int(f.size()));  // coal after the balls: not counted
+  for (int i = 0; i < f.props->balls; ++i) {
+    speed += f.velocity_m_s[size_t(i)].norm();
+    if (f.ball_wall_contacts[size_t(i)] != 0) continue;
+    ++airborne;
+    if (f.position_m[size_t(i)].z() > 0) ++above, highest = std::max(highest, f.position_m[size_t(i)].z());
+  }
+  CHECK(speed > 0);
+  CHECK(engine.ball_speed_sum_m_s == doctest::Approx(speed).epsilon(1e-12));
+  CHECK(engine.airborne_balls == airborne);
+  CHECK(engine.airborne_above_axis == above);
+  CHECK(engine.highest_airborne_z_m == highest);
+  // A frame without contact counts has no airborne balls to count (and reads none).
+  Frame bare = copy;
+  bare.contacts.clear();
+  bare.ball_wall_contacts.clear();
+  CHECK(frame_totals(bare, s.run.gravity_m_s2).airborne_balls == 0);
+  CHECK(frame_totals(bare, s.run.gravity_m_s2).ball_speed_sum_m_s == serial.ball_speed_sum_m_s);
   // A non-finite particle: the totals say so (the health monitor then checks the particles one by one).
   copy.velocity_m_s[7].y() = std::nan("");
   CHECK_FALSE(frame_totals(copy, s.run.gravity_m_s2).finite);

@@ -17,6 +17,7 @@
 
 #include "engine/drum_geometry.h"
 #include "engine/grid_broadphase.h"
+#include "engine/frame_totals.h"
 #include "engine/slab_dispatcher.h"
 
 namespace millsim {
@@ -201,6 +202,12 @@ struct BulletEngine::Impl {
   void sort_manifolds();
   void read_state();
   void read_contacts();
+  /// The frame's totals, once for all observers (they summed the frame each, three times a step).
+  void sum_totals() {
+    frame.totals_valid = false;
+    frame.totals = frame_totals(frame, scene.run.gravity_m_s2);
+    frame.totals_valid = true;
+  }
   /// The frame's impact record for a touching contact point (pa, pb: particles or -1) if it is new.
   void note_touch(const btPersistentManifold& man, const btManifoldPoint& pt, int pa, int pb);
   int particle_of(const btCollisionObject* o) const { return o->getUserIndex() < kShellIndex ? o->getUserIndex2() : -1; }
@@ -331,6 +338,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   frame.collisions.recorded = collect;
   frame.collisions.dissipation_split = false;  // the solver's impulses are not split into dissipation per contact
   read_state();
+  sum_totals();
 }
 
 BulletEngine::Impl::~Impl() {
@@ -648,6 +656,7 @@ void BulletEngine::step() {
   m.frame.time_s = t0 + m.dt;
   m.read_state();
   m.read_contacts();
+  m.sum_totals();
 }
 
 namespace {
@@ -680,6 +689,7 @@ void BulletEngine::restore_state(StateReader& r) {
   const auto n = static_cast<long long>(m.particles.size());
   if (r.value<std::uint64_t>("bullet.particles") != std::uint64_t(n)) r.fail("bullet.particles", "another particle count than this scene's charge");
   restore_frame(r, m.frame);
+  m.sum_totals();
   if (std::abs(m.frame.dt_s - m.dt) > 1e-15 * m.dt) r.fail("frame.dt_s", "written with another time step than this scene gives");
   std::vector<BodyRecord> bodies;
   r.get("bullet.bodies", bodies, n);

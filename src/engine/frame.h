@@ -75,6 +75,11 @@ struct FrameTotals {
   std::int32_t fastest = -1;                ///< first particle (charge order) of that speed
   double max_radial2 = 0;                   ///< largest y^2 + z^2. m^2
   double max_abs_x = 0;                     ///< largest |x|. m
+  // Over the balls (the charge's first props->balls particles), finite or not (ChargeMotion, ChargeProfile):
+  double ball_speed_sum_m_s = 0;            ///< sum of |v|. m/s
+  std::int32_t airborne_balls = 0;          ///< balls touching nothing: no ball, no wall (coal does not hold a ball up)
+  std::int32_t airborne_above_axis = 0;     ///< of them, those above the mill axis (z > 0): cataracting
+  double highest_airborne_z_m = -1e300;     ///< highest z of those. m
 };
 
 struct Frame {

@@ -9,6 +9,21 @@ FrameTotals block_totals(const Frame& f, std::size_t begin, std::size_t end, dou
   FrameTotals t;
   t.gravity_m_s2 = g;
   const auto& P = *f.props;
+  // The balls: their speeds, and which of them fly (touching nothing; see Frame::ball_wall_contacts).
+  // A frame without contact counts (none of the engines' frames) has no airborne balls to count.
+  const std::vector<std::uint16_t>& touch = f.ball_wall_contacts.empty() ? f.contacts : f.ball_wall_contacts;
+  const std::size_t ball_end = std::min(end, std::size_t(std::max(P.balls, 0)));
+  const bool counted = touch.size() >= ball_end;
+  for (std::size_t i = begin; i < ball_end; ++i) {
+    const Eigen::Vector3d& r = f.position_m[i];
+    t.ball_speed_sum_m_s += f.velocity_m_s[i].norm();
+    if (!counted || touch[i] != 0) continue;
+    ++t.airborne_balls;
+    if (r.z() > 0) {
+      ++t.airborne_above_axis;
+      t.highest_airborne_z_m = std::max(t.highest_airborne_z_m, r.z());
+    }
+  }
   for (std::size_t i = begin; i < end; ++i) {
     const double m = P.mass_kg[i];
     const Eigen::Vector3d& r = f.position_m[i];
@@ -46,6 +61,10 @@ void add_block(FrameTotals& t, const FrameTotals& b) {
   if (b.max_speed2 > t.max_speed2) t.max_speed2 = b.max_speed2, t.fastest = b.fastest;
   t.max_radial2 = std::max(t.max_radial2, b.max_radial2);
   t.max_abs_x = std::max(t.max_abs_x, b.max_abs_x);
+  t.ball_speed_sum_m_s += b.ball_speed_sum_m_s;
+  t.airborne_balls += b.airborne_balls;
+  t.airborne_above_axis += b.airborne_above_axis;
+  t.highest_airborne_z_m = std::max(t.highest_airborne_z_m, b.highest_airborne_z_m);
 }
 
 FrameTotals frame_totals(const Frame& f, double g) {

@@ -2,22 +2,9 @@
 
 #include <algorithm>
 
-namespace millsim {
+#include "engine/frame_totals.h"
 
-AirborneCount count_airborne(const Frame& f) {
-  AirborneCount c;
-  // Airborne: touching no ball and no wall (coal does not hold a ball up; see Frame::ball_wall_contacts).
-  const auto& touch = f.ball_wall_contacts.empty() ? f.contacts : f.ball_wall_contacts;
-  for (int i = 0; i < f.props->balls; ++i) {
-    if (touch[i] != 0) continue;
-    ++c.airborne;
-    if (f.position_m[i].z() > 0) {
-      ++c.above_axis;
-      c.highest_z_m = std::max(c.highest_z_m, f.position_m[i].z());
-    }
-  }
-  return c;
-}
+namespace millsim {
 
 void ChargeMotion::begin(const RunContext& ctx, const Frame&) { scene_ = &ctx.scene; }
 
@@ -25,13 +12,12 @@ void ChargeMotion::observe(const Frame& f) {
   if (!in_statistics_window(*scene_, f.time_s)) return;
   const auto& P = *f.props;
   if (P.balls == 0) return;
-  double speed = 0;
-  for (int i = 0; i < P.balls; ++i) speed += f.velocity_m_s[i].norm();
-  const AirborneCount c = count_airborne(f);
-  max_airborne_z_ = std::max(max_airborne_z_, c.highest_z_m);
-  airborne_sum_ += double(c.airborne) / P.balls;
-  above_sum_ += double(c.above_axis) / P.balls;
-  speed_sum_ += speed / P.balls;
+  // The frame's totals: the DEM engine sums them on its threads as it gathers the frame.
+  const FrameTotals t = frame_totals(f, scene_->run.gravity_m_s2);
+  max_airborne_z_ = std::max(max_airborne_z_, t.highest_airborne_z_m);
+  airborne_sum_ += double(t.airborne_balls) / P.balls;
+  above_sum_ += double(t.airborne_above_axis) / P.balls;
+  speed_sum_ += t.ball_speed_sum_m_s / P.balls;
   ++frames_;
 }
 

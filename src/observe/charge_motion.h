@@ -7,14 +7,6 @@
 
 namespace millsim {
 
-/// Balls touching nothing, and those of them above the mill axis, in one frame.
-struct AirborneCount {
-  int airborne = 0;
-  int above_axis = 0;
-  double highest_z_m = -1e300;
-};
-AirborneCount count_airborne(const Frame& f);
-
 class ChargeMotion final : public Observer {
  public:
   void begin(const RunContext& ctx, const Frame& initial) override;

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "observe/charge_motion.h"
+#include "engine/frame_totals.h"
 #include "scene/shell_angle.h"
 #include "util/output.h"
 
@@ -58,7 +58,7 @@ void ChargeProfile::observe(const Frame& f) {
   }
   if (m > 0) com_sum_ += mr / m;
   if (P.balls > 0) {
-    cataract_sum_ += double(count_airborne(f).above_axis) / P.balls;
+    cataract_sum_ += double(frame_totals(f, scene_->run.gravity_m_s2).airborne_above_axis) / P.balls;
     // Balls that turn with the drum: velocity within 10 % of omega R of the drum's own motion there.
     const Eigen::Vector3d w(-f.drum_speed_rad_s, 0, 0);
     const double tol = 0.1 * f.drum_speed_rad_s * scene_->mill.radius_m;
