@@ -94,7 +94,8 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
 }
 
 [[gnu::always_inline]] inline void DemEngine::Impl::add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force,
-                                                             const Vec& tangential, const Vec& rolling, double normal) {
+                                                             const Vec& tangential, const Vec& rolling, double normal,
+                                                             std::vector<WallContact>& frame_walls) {
   const Vec& p = hit.point;
   wall_touching[k] = 1;
   r.force += force;
@@ -104,6 +105,15 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
   wall_hit[k] = hit;
   wall_normal[k] = normal;
   wall_tangential[k] = tangential;
+  // The frame's record of it (the impulses of this, the step's last, evaluation).
+  WallContact& c = frame_walls.emplace_back();
+  c.particle = id[i];
+  c.wall = walls.kind(wall_list.wall(k));
+  c.point_m = p;
+  c.normal = hit.normal;
+  c.normal_impulse_Ns = normal * dt;
+  c.tangential_impulse_Ns = tangential * dt;
+  c.overlap_m = hit.overlap_m;
   ++r.contacts;
   ++r.heavy;
   const double rel = hit.overlap_m * inv_radius[i];
@@ -198,7 +208,7 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCo
 }
 
 template <bool C>
-DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r, RowCollect* c) {
+DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r, RowCollect* c, std::vector<WallContact>& frame_walls) {
   const Vec xi = x[i];
   const double ri = radius[i];
   ContactForce cf;
@@ -225,16 +235,16 @@ DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSu
       wall_work[k] = WallWork{cf.dissipative, cf.rolling, wk.arm, wk.wall_velocity, std::uint8_t(type)};
       if (!wall_touching[k]) record_impact(*c, PairType(type), i, -1, wk.kin, mass[i]);
     }
-    add_wall(r, i, k, hit, cf.force, cf.tangential, cf.rolling, cf.normal);
+    add_wall(r, i, k, hit, cf.force, cf.tangential, cf.rolling, cf.normal, frame_walls);
   }
   return r;
 }
 
 template <bool C>
-void DemEngine::Impl::owner_pass(int i, double spring_dt) {
+void DemEngine::Impl::owner_pass(int i, double spring_dt, std::vector<WallContact>& frame_walls) {
   RowCollect c;
   if constexpr (C) c.impacts = &thread_impacts[size_t(omp_get_thread_num())];
-  const RowSum r = wall_row<C>(i, spring_dt, pair_row<C>(i, spring_dt, &c), &c);  // pairs first, then walls
+  const RowSum r = wall_row<C>(i, spring_dt, pair_row<C>(i, spring_dt, &c), &c, frame_walls);  // pairs first, then walls
   if constexpr (C) own_dissipated[i] = c.dissipated;
   store_own(i, r);
 }
@@ -249,7 +259,7 @@ void DemEngine::Impl::store_own(int i, const RowSum& r) {
   overlap_m[i] = r.overlap_m;
 }
 
-void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s) {
+void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, std::vector<WallContact>& frame_walls) {
   using dem_detail::ContactBatch;
   constexpr int kLanes = ContactBatch::kLanes;
   const std::int32_t* partner = pairs.partners();
@@ -359,7 +369,7 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
       const int k = s.wall_entry[size_t(q)];
       wall_spring[k] = get(bw, dem_detail::kWSx, q);
       add_wall(r, i, k, s.hit[size_t(q)], get(bw, dem_detail::kWFx, q), get(bw, dem_detail::kWTx, q), get(bw, dem_detail::kWRx, q),
-               bw[dem_detail::kWFn][q]);
+               bw[dem_detail::kWFn][q], frame_walls);
     }
     store_own(i, r);
   }
@@ -414,23 +424,6 @@ void DemEngine::Impl::drum_torque_and_deepest_overlap(bool initial) {
   }
   frame.drum_torque_Nm = initial ? tx : 0.5 * (drum_torque_prev + tx);
   drum_torque_prev = tx;
-}
-
-void DemEngine::Impl::collect_wall_contacts(int lo, int hi, std::vector<WallContact>& out_contacts) const {
-  out_contacts.clear();
-  for (int i = lo; i < hi; ++i)
-    for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
-      if (!wall_touching[k]) continue;
-      WallContact c;
-      c.particle = id[i];
-      c.wall = walls.kind(wall_list.wall(k));
-      c.point_m = wall_hit[k].point;
-      c.normal = wall_hit[k].normal;
-      c.normal_impulse_Ns = wall_normal[k] * dt;
-      c.tangential_impulse_Ns = wall_tangential[k] * dt;
-      c.overlap_m = wall_hit[k].overlap_m;
-      out_contacts.push_back(c);
-    }
 }
 
 void DemEngine::Impl::work_pass(int i) {
@@ -500,12 +493,15 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     const bool clock = tid == 0;
     // The thread's particles (range_begin: about equal work).
     const int lo = range_begin(tid, team), hi = range_begin(tid + 1, team);
-    // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots.
+    // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots; the
+    // touching wall contacts also into the thread's part of the frame's list, in the engine's order.
+    std::vector<WallContact>& walls_out = thread_walls[size_t(tid)].list;
+    walls_out.clear();
     if (!C && vector_kernel) {
       auto& scratch = owner_scratch[size_t(tid)];
-      for (int b = lo; b < hi; b += kOwnerBlock) owner_block(b, std::min(hi, b + kOwnerBlock), spring_dt, scratch);
+      for (int b = lo; b < hi; b += kOwnerBlock) owner_block(b, std::min(hi, b + kOwnerBlock), spring_dt, scratch, walls_out);
     } else {
-      for (int i = lo; i < hi; ++i) owner_pass<C>(i, spring_dt);
+      for (int i = lo; i < hi; ++i) owner_pass<C>(i, spring_dt, walls_out);
     }
 #pragma omp barrier
     if (clock) t_owner = omp_get_wtime();
@@ -513,10 +509,9 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     for (int j = lo; j < hi; ++j) partner_pass(j, initial);
 #pragma omp barrier
     if (clock) t_partner = omp_get_wtime();
-    // Each block's drum torque and deepest overlap; the thread's wall contacts.
+    // Each block's drum torque and deepest overlap.
 #pragma omp for schedule(static) nowait
     for (int b = 0; b < n_engine_blocks; ++b) engine_blocks[size_t(b)] = engine_block(b);
-    collect_wall_contacts(lo, hi, thread_walls[size_t(tid)]);
     // Collision statistics: the contacts' dissipative work with the velocities the kick just completed.
     if constexpr (C) {
 #pragma omp for schedule(static)
@@ -545,7 +540,7 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   drum_torque_and_deepest_overlap(initial);
   frame.wall_contacts.clear();
   for (int t = 0; t < team; ++t)
-    frame.wall_contacts.insert(frame.wall_contacts.end(), thread_walls[size_t(t)].begin(), thread_walls[size_t(t)].end());
+    frame.wall_contacts.insert(frame.wall_contacts.end(), thread_walls[size_t(t)].list.begin(), thread_walls[size_t(t)].list.end());
   frame.totals = FrameTotals{};
   frame.totals.gravity_m_s2 = scene.run.gravity_m_s2;
   for (const FrameTotals& b : block_sums) add_block(frame.totals, b);

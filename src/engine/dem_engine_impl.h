@@ -183,14 +183,15 @@ struct DemEngine::Impl {
     std::vector<Impact>* impacts = nullptr;           // the thread's list
   };
   /// The owner pass of particle i: its row of pairs (pair_row, results into the pair slots) and its walls
-  /// (wall_row), summed into its own_* entries. The spring advances by spring_dt (s). C: also the
+  /// (wall_row), summed into its own_* entries. The spring advances by spring_dt (s). Its touching wall
+  /// contacts are appended to frame_walls (the thread's part of the frame's list). C: also the
   /// collision statistics (impacts into the thread's list, dissipation into own_dissipated).
   template <bool C>
-  void owner_pass(int i, double spring_dt);
+  void owner_pass(int i, double spring_dt, std::vector<WallContact>& frame_walls);
   /// The owner pass of particles [i0, i1) through pair_kernel and wall_kernel, bit for bit owner_pass<false>
   /// of each: the block's listed pairs and walls are checked, the touching ones evaluated four at a time, then
   /// each owner's row and walls summed in order.
-  void owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s);
+  void owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, std::vector<WallContact>& frame_walls);
   /// Stores particle i's owner-pass sums.
   void store_own(int i, const RowSum& r);
   /// A touching pair k of owner i, evaluated: its results into the pair's slot and into i's sums r.
@@ -199,9 +200,9 @@ struct DemEngine::Impl {
   /// Listed pair k stopped touching: its flags cleared (entry and partner record) and its spring lost.
   void drop_pair(std::int32_t k);
   /// A touching wall contact k of particle i, evaluated: its results into the entry and into i's sums r
-  /// (with the drum torque). N, N, N m, N
+  /// (with the drum torque), and its record (impulses = these forces times dt) onto frame_walls. N, N, N m, N
   void add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force, const Vec& tangential, const Vec& rolling,
-                double normal_N);
+                double normal_N, std::vector<WallContact>& frame_walls);
   /// Kinematics of particle i against the wall point of `hit` (turning with the drum), with the lever from
   /// i's centre to that point (m) and the point's velocity (m/s).
   struct WallKinematics {
@@ -217,7 +218,7 @@ struct DemEngine::Impl {
   template <bool C>
   RowSum pair_row(int i, double spring_dt, RowCollect* c);
   template <bool C>
-  RowSum wall_row(int i, double spring_dt, RowSum r, RowCollect* c);
+  RowSum wall_row(int i, double spring_dt, RowSum r, RowCollect* c, std::vector<WallContact>& frame_walls);
   /// The work pass of particle i (collision statistics, after the last half kick): the dissipative forces of
   /// its own contacts against the end-of-step velocities, added to own_dissipated[i].
   void work_pass(int i);
@@ -235,13 +236,17 @@ struct DemEngine::Impl {
   };
   static constexpr int kEngineBlock = 256;
   std::vector<EngineBlock> engine_blocks;
-  std::vector<std::vector<WallContact>> thread_walls;  // each thread's wall contacts (its range, in order)
+  // Each thread's touching wall contacts, its range in order, as the owner pass evaluates them (a pass of its
+  // own over every listed wall took 2.4 % of a one-thread paper-slice run). A cache line each: the lists'
+  // ends move with every contact, on both threads at once.
+  struct alignas(64) ThreadWalls {
+    std::vector<WallContact> list;
+  };
+  std::vector<ThreadWalls> thread_walls;
   EngineBlock engine_block(int b) const;
   /// Drum torque (averaged over the step unless `initial`) and the deepest overlap, from the blocks in order
   /// (so that neither depends on the thread count).
   void drum_torque_and_deepest_overlap(bool initial);
-  /// The wall contacts of particles [lo, hi) (end-of-step forces times dt), in the engine's order.
-  void collect_wall_contacts(int lo, int hi, std::vector<WallContact>& out) const;
   void kick_drift();
   double elastic_energy() const;
 };
