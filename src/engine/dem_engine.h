@@ -35,9 +35,9 @@ namespace millsim {
 struct DemPhaseTimes {
   double drift_s = 0;    ///< half kick, drift and the list check
   double rebuild_s = 0;  ///< list builds, with the renumbering in cell order
-  double owner_s = 0;    ///< owner pass: every pair's and wall contact's force, from the start of the force region
+  double owner_s = 0;    ///< owner pass: every pair's and wall contact's force (and the frame's wall contacts), from the start of the force region
   double partner_s = 0;  ///< partner pass: each particle's sums and the second half kick
-  double gather_s = 0;   ///< drum torque and wall contacts per block and thread, work pass (collision statistics only), the gather into the frame and its totals, to the region's end
+  double gather_s = 0;   ///< drum torque and deepest overlap per block, work pass (collision statistics only), the gather into the frame and its totals, to the region's end
   double serial_s = 0;   ///< adding up the blocks and the threads' wall contacts, on one thread
   long steps = 0;
   /// All parts. s
