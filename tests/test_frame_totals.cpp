@@ -1,17 +1,24 @@
-// FrameTotals (engine/frame_totals.h): the DEM engine's block sums, made on its threads with each step, are
-// the serial sum's bits; the observers that read them (charge_sums, the health monitor) get what they got
-// from their own loops.
+// FrameTotals (engine/frame_totals.h): the DEM engine sums them in its own order of the particles, on its
+// threads with each step, the same bits on one thread and on two, and within round-off of the frame's own
+// sums (the order of the additions differs); the observers that read them get what their own loops would.
+// Frames on demand (Engine::set_frame_on_demand): the steps leave the particles stale and change nothing else.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "charge/charge.h"
 #include "engine/dem_engine.h"
 #include "engine/frame_totals.h"
 #include "observe/charge_state.h"
+#include "run/runner.h"
 #include "scene/scene_loader.h"
+#include "util/state_archive.h"
 
 using namespace millsim;
 
@@ -19,38 +26,65 @@ namespace {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 }  // namespace
 
-TEST_CASE("frame totals: the DEM engine's, summed on two threads with its steps, are the serial block sums bit for bit" *
+namespace {
+Scene lab_with_coal(int threads) {
+  return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"engine.kind=dem", "engine.dem.threads=" + std::to_string(threads),
+                                                               "engine.dem.thread_policy=\"fixed\"", "charge.coal.fill_pct=3", "charge.coal.radius_m=0.006"});
+}
+/// The sums of a, b by name, for the checks below.
+std::vector<std::tuple<const char*, double, double>> sums(const FrameTotals& a, const FrameTotals& b) {
+  return {{"mass", a.mass_kg, b.mass_kg},
+          {"kinetic", a.kinetic_J, b.kinetic_J},
+          {"potential", a.potential_J, b.potential_J},
+          {"angular momentum", a.angular_momentum_x, b.angular_momentum_x},
+          {"gravity torque", a.gravity_torque_x, b.gravity_torque_x},
+          {"mass moment y", a.mass_moment.y(), b.mass_moment.y()},
+          {"translational kinetic", a.translational_kinetic_J, b.translational_kinetic_J},
+          {"ball speeds", a.ball_speed_sum_m_s, b.ball_speed_sum_m_s}};
+}
+/// The maxima and counts of a, b by name: the same whatever the order of the particles.
+std::vector<std::tuple<const char*, double, double>> extremes(const FrameTotals& a, const FrameTotals& b) {
+  return {{"max speed", a.max_speed2, b.max_speed2},
+          {"max radial", a.max_radial2, b.max_radial2},
+          {"max |x|", a.max_abs_x, b.max_abs_x},
+          {"highest airborne z", a.highest_airborne_z_m, b.highest_airborne_z_m},
+          {"fastest", double(a.fastest), double(b.fastest)},
+          {"airborne", double(a.airborne_balls), double(b.airborne_balls)},
+          {"above the axis", double(a.airborne_above_axis), double(b.airborne_above_axis)},
+          {"contacts", double(a.contact_sum), double(b.contact_sum)}};
+}
+}  // namespace
+
+TEST_CASE("frame totals: the DEM engine's, in its order of the particles, are the same bits on one thread and two, and the frame's sums to round-off" *
           doctest::test_suite("dem")) {
-  const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"engine.kind=dem", "engine.dem.threads=2", "engine.dem.thread_policy=\"fixed\"",
-                                                                        "charge.coal.fill_pct=3", "charge.coal.radius_m=0.006"});
+  const Scene s = lab_with_coal(2), s1 = lab_with_coal(1);
   const Charge c = build_charge(s);
   REQUIRE(c.particles.size() > 2 * kFrameTotalsBlock);  // more than one block, with a part block at the end
-  DemEngine e(s, c);
-  for (int k = 0; k < 300; ++k) e.step();
+  DemEngine e(s, c), e1(s1, c);
+  for (int k = 0; k < 2000; ++k) e.step(), e1.step();  // 0.14 s: the charge has fallen into contact
   const Frame& f = e.frame();
   REQUIRE(f.totals_valid);
+  REQUIRE(e1.frame().totals_valid);
+  for (const auto& [name, a, b] : sums(f.totals, e1.frame().totals)) {
+    INFO("two threads against one: ", name);
+    CHECK(same_bits(a, b));
+  }
+  for (const auto& [name, a, b] : extremes(f.totals, e1.frame().totals)) {
+    INFO("two threads against one: ", name);
+    CHECK(same_bits(a, b));
+  }
   Frame copy = f;
   copy.totals_valid = false;
   const FrameTotals serial = frame_totals(copy, s.run.gravity_m_s2), engine = f.totals;
-  for (const auto& [name, a, b] : std::initializer_list<std::tuple<const char*, double, double>>{
-           {"mass", engine.mass_kg, serial.mass_kg},
-           {"kinetic", engine.kinetic_J, serial.kinetic_J},
-           {"potential", engine.potential_J, serial.potential_J},
-           {"angular momentum", engine.angular_momentum_x, serial.angular_momentum_x},
-           {"gravity torque", engine.gravity_torque_x, serial.gravity_torque_x},
-           {"mass moment y", engine.mass_moment.y(), serial.mass_moment.y()},
-           {"translational kinetic", engine.translational_kinetic_J, serial.translational_kinetic_J},
-           {"max speed", engine.max_speed2, serial.max_speed2},
-           {"max radial", engine.max_radial2, serial.max_radial2},
-           {"max |x|", engine.max_abs_x, serial.max_abs_x},
-           {"ball speeds", engine.ball_speed_sum_m_s, serial.ball_speed_sum_m_s},
-           {"highest airborne z", engine.highest_airborne_z_m, serial.highest_airborne_z_m}}) {
-    INFO(name);
+  for (const auto& [name, a, b] : sums(engine, serial)) {
+    INFO("engine against the frame's blocks: ", name);
+    CHECK(a == doctest::Approx(b).epsilon(1e-12));
+  }
+  for (const auto& [name, a, b] : extremes(engine, serial)) {
+    INFO("engine against the frame's blocks: ", name);
     CHECK(same_bits(a, b));
   }
-  CHECK(engine.fastest == serial.fastest);
-  CHECK(engine.airborne_balls == serial.airborne_balls);
-  CHECK(engine.airborne_above_axis == serial.airborne_above_axis);
+  CHECK(engine.contact_sum > 0);
   CHECK(engine.finite);
   // Against a plain loop over the particles, to round-off (the blocks change only the order of the sums).
   double kinetic = 0, mass = 0;
@@ -83,9 +117,73 @@ TEST_CASE("frame totals: the DEM engine's, summed on two threads with its steps,
   bare.contacts.clear();
   bare.ball_wall_contacts.clear();
   CHECK(frame_totals(bare, s.run.gravity_m_s2).airborne_balls == 0);
+  CHECK(frame_totals(bare, s.run.gravity_m_s2).contact_sum == 0);
   CHECK(frame_totals(bare, s.run.gravity_m_s2).ball_speed_sum_m_s == serial.ball_speed_sum_m_s);
   // A non-finite particle: the totals say so (the health monitor then checks the particles one by one).
   copy.velocity_m_s[7].y() = std::nan("");
   CHECK_FALSE(frame_totals(copy, s.run.gravity_m_s2).finite);
   CHECK(frame_totals(copy, s.run.gravity_m_s2).fastest != 7);
+}
+
+TEST_CASE("frames on demand: the DEM's steps leave the particles stale and change nothing else; complete_frame brings them" *
+          doctest::test_suite("dem")) {
+  const Scene s = lab_with_coal(2);
+  const Charge c = build_charge(s);
+  DemEngine full(s, c), lazy(s, c);
+  lazy.set_frame_on_demand(true);
+  for (int k = 1; k <= 200; ++k) {
+    full.step();
+    lazy.step();
+    const Frame &a = full.frame(), &b = lazy.frame();
+    REQUIRE_FALSE(a.particles_stale);
+    REQUIRE(b.particles_stale);
+    REQUIRE(b.step == a.step);
+    REQUIRE(same_bits(b.drum_torque_Nm, a.drum_torque_Nm));
+    REQUIRE(same_bits(b.max_overlap_rel, a.max_overlap_rel));
+    REQUIRE(b.wall_contacts.size() == a.wall_contacts.size());
+    for (const auto& [name, x, y] : sums(b.totals, a.totals)) {
+      INFO(name);
+      REQUIRE(same_bits(x, y));
+    }
+    if (k % 50 == 0) {
+      lazy.complete_frame();
+      REQUIRE_FALSE(b.particles_stale);
+      REQUIRE(state_hash(b) == state_hash(a));
+      REQUIRE(b.contacts == a.contacts);
+      REQUIRE(b.ball_wall_contacts == a.ball_wall_contacts);
+      for (size_t i = 0; i < a.size(); ++i) REQUIRE(b.omega_rad_s[i] == a.omega_rad_s[i]);
+    }
+  }
+  // A stale frame cannot be checkpointed; switching back completes it.
+  lazy.step();
+  full.step();
+  StateWriter w;
+  CHECK_THROWS_AS(lazy.save_state(w), std::logic_error);
+  lazy.set_frame_on_demand(false);
+  CHECK_FALSE(lazy.frame().particles_stale);
+  CHECK(state_hash(lazy.frame()) == state_hash(full.frame()));
+}
+
+TEST_CASE("frames on demand: a run whose observers read only totals gives the outputs of one that reads particles every step" *
+          doctest::test_suite("dem")) {
+  // Without the profile every observer reads the frame's totals only, and the run takes its frames on
+  // demand; the profile reads the particles, so with it every frame is copied.
+  for (const char* engine : {"dem", "bullet"}) {
+    INFO(engine);
+    const std::vector<std::string> base = {std::string("engine.kind=") + engine, "run.settle_s=0.1", "run.spinup_s=0.05", "run.startup_s=0.05",
+                                           "run.duration_s=0.2", "outputs.tracker=false", "outputs.shell_impacts=false"};
+    auto with = [&](const char* profile) {
+      std::vector<std::string> v = base;
+      v.push_back(std::string("outputs.profile=") + profile);
+      return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", v);
+    };
+    const RunOutcome lazy = run_scene(with("false"), RunOptions{}), full = run_scene(with("true"), RunOptions{});
+    REQUIRE_FALSE(lazy.failed);
+    REQUIRE_FALSE(full.failed);
+    CHECK(lazy.state_hash == full.state_hash);
+    for (const char* key : {"power_W_per_m", "torque_Nm", "torque_balance_rel_error", "mean_ball_speed_m_s", "cataracting_ball_fraction", "airborne_ball_fraction", "highest_cataract_z_m"}) {
+      INFO(key);
+      CHECK(same_bits(lazy.summary.number(key), full.summary.number(key)));
+    }
+  }
 }

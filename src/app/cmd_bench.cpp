@@ -20,6 +20,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "engine/dem_engine.h"
+#include "engine/frame_totals.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
@@ -66,7 +67,9 @@ class StretchTimer final : public Observer {
   explicit StretchTimer(double t_start_s) : t_start_(t_start_s) {}
   /// A DEM engine whose phase times the stretch also takes (set before the run starts; nullptr: none).
   const DemEngine* dem = nullptr;
+  bool reads_particles_every_step() const override { return false; }  // the frame's totals only
   void begin(const RunContext& ctx, const Frame&) override {
+    g_ = ctx.scene.run.gravity_m_s2;
     half_dt_ = 0.5 * ctx.engine.dt_s;
     t_end_ = ctx.scene.run.duration_s;
   }
@@ -82,10 +85,8 @@ class StretchTimer final : public Observer {
     if (!started_ || done_) return;
     // Contacts per particle, from every 16th frame of the stretch (each pair counts at both particles).
     if ((f.step - step0_) % 16 == 0) {
-      std::int64_t sum = 0;
-      for (std::uint16_t c : f.contacts) sum += c;
-      contact_sum_ += double(sum);
-      particle_samples_ += double(f.contacts.size());
+      contact_sum_ += double(frame_totals(f, g_).contact_sum);
+      particle_samples_ += double(f.size());
     }
     if (f.time_s >= t_end_ - half_dt_) {
       done_ = true;
@@ -110,7 +111,7 @@ class StretchTimer final : public Observer {
   DemPhaseTimes phases;  ///< the DEM engine's parts over the stretch (dem set only)
 
  private:
-  double t_start_, t_end_ = 0, half_dt_ = 0;
+  double t_start_, t_end_ = 0, half_dt_ = 0, g_ = 0;
   bool started_ = false, done_ = false;
   DemPhaseTimes phases0_;
   double contact_sum_ = 0, particle_samples_ = 0;
@@ -292,8 +293,9 @@ std::string markdown_table(const std::vector<nlohmann::json>& rows) {
         "wall contact once; ns per contact-step: the stretch's wall time over steps x particles x that mean. The DEM's parts "
         "(shares of the stretch's wall time, thread 0's clock, a pass ending at its closing barrier): drift = half kick, drift "
         "and list check; rebuild = list builds; owner = pair and wall forces, and the frame's wall contacts; partner = each "
-        "particle's sums and the second half kick; gather = drum torque and deepest overlap per block, the frame's copy in "
-        "the charge's order and its totals; serial = adding up the blocks; "
+        "particle's sums and the second half kick; gather = drum torque, deepest overlap and the frame's totals per block, "
+        "and the frame's copy in the charge's order (none on the bench's steps: its observers read only the totals); "
+        "serial = adding up the blocks; "
         "observers = the rest of the stretch (health monitor, power meter, charge motion).\n";
   return md.str();
 }

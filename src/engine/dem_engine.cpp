@@ -406,7 +406,35 @@ DemEngine::Impl::EngineBlock DemEngine::Impl::engine_block(int b) const {
     e.torque_x += wall_torque_x[i];
     if (overlap_rel[i] > e.overlap_rel) e.overlap_rel = overlap_rel[i], e.overlap_m = overlap_m[i], e.particle = i;
   }
+  e.totals = engine_totals(b);
   return e;
+}
+
+FrameTotals DemEngine::Impl::engine_totals(int b) const {
+  FrameTotals t;
+  t.gravity_m_s2 = scene.run.gravity_m_s2;
+  const int i1 = std::min(int(x.size()), (b + 1) * kEngineBlock);
+  for (int i = b * kEngineBlock; i < i1; ++i)
+    add_particle(t, id[i], mass[i], inertia[i], x[i], v[i], w[i], species[i] == kBall, ball_wall_contacts[i], contacts[i]);
+  return t;
+}
+
+void DemEngine::Impl::add_up_totals() {
+  frame.totals = FrameTotals{};
+  frame.totals.gravity_m_s2 = scene.run.gravity_m_s2;
+  for (const EngineBlock& e : engine_blocks) add_block(frame.totals, e.totals);
+  frame.totals_valid = true;
+}
+
+void DemEngine::Impl::copy_frame(int c0, int c1) {
+  for (int c = c0; c < c1; ++c) {
+    const int i = at[c];
+    frame.position_m[c] = x[i];
+    frame.velocity_m_s[c] = v[i];
+    frame.omega_rad_s[c] = w[i];
+    frame.contacts[c] = contacts[i];
+    frame.ball_wall_contacts[c] = ball_wall_contacts[i];
+  }
 }
 
 void DemEngine::Impl::drum_torque_and_deepest_overlap(bool initial) {
@@ -481,7 +509,7 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const int n = int(x.size());
   const double spring_dt = initial ? 0.0 : dt;
   const int total_blocks = int((size_t(n) + kFrameTotalsBlock - 1) / kFrameTotalsBlock);
-  block_sums.resize(size_t(total_blocks));
+  const bool copy = initial || !frame_on_demand;
   const int n_engine_blocks = (n + kEngineBlock - 1) / kEngineBlock;
   engine_blocks.resize(size_t(n_engine_blocks));
   thread_walls.resize(size_t(std::max(team, 1)));
@@ -509,29 +537,20 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     for (int j = lo; j < hi; ++j) partner_pass(j, initial);
 #pragma omp barrier
     if (clock) t_partner = omp_get_wtime();
-    // Each block's drum torque and deepest overlap.
-#pragma omp for schedule(static) nowait
-    for (int b = 0; b < n_engine_blocks; ++b) engine_blocks[size_t(b)] = engine_block(b);
+    // Each block's drum torque, deepest overlap and the frame's totals, by the thread whose range holds the
+    // block's first particle (its own lines; the sums of a block in order whatever the thread count).
+    for (int b = (lo + kEngineBlock - 1) / kEngineBlock; b * kEngineBlock < hi; ++b) engine_blocks[size_t(b)] = engine_block(b);
     // Collision statistics: the contacts' dissipative work with the velocities the kick just completed.
     if constexpr (C) {
 #pragma omp for schedule(static)
       for (int i = 0; i < n; ++i) work_pass(i);
     }
-    // The frame in the charge's order, gathered block by block (each thread writes a contiguous range of the
-    // frame; a scatter by id made the two threads write the same cache lines once the charge had mixed), and
-    // each block's totals while it is in the cache: the observers' sums over the frame, on all threads.
+    // The frame in the charge's order, block by block (each thread writes a contiguous range of the frame; a
+    // scatter by id made the two threads write the same cache lines once the charge had mixed). Half of what
+    // it reads, the other core wrote: 12 % of a two-thread paper-slice step. On demand only when asked.
+    if (copy) {
 #pragma omp for schedule(static)
-    for (int b = 0; b < total_blocks; ++b) {
-      const int c1 = std::min(n, (b + 1) * int(kFrameTotalsBlock));
-      for (int c = b * int(kFrameTotalsBlock); c < c1; ++c) {
-        const int i = at[c];
-        frame.position_m[c] = x[i];
-        frame.velocity_m_s[c] = v[i];
-        frame.omega_rad_s[c] = w[i];
-        frame.contacts[c] = contacts[i];
-        frame.ball_wall_contacts[c] = ball_wall_contacts[i];
-      }
-      block_sums[size_t(b)] = block_totals(frame, size_t(b) * kFrameTotalsBlock, size_t(c1), scene.run.gravity_m_s2);
+      for (int b = 0; b < total_blocks; ++b) copy_frame(b * int(kFrameTotalsBlock), std::min(n, (b + 1) * int(kFrameTotalsBlock)));
     }
   }
   const double t_end = omp_get_wtime();
@@ -541,16 +560,29 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   frame.wall_contacts.clear();
   for (int t = 0; t < team; ++t)
     frame.wall_contacts.insert(frame.wall_contacts.end(), thread_walls[size_t(t)].list.begin(), thread_walls[size_t(t)].list.end());
-  frame.totals = FrameTotals{};
-  frame.totals.gravity_m_s2 = scene.run.gravity_m_s2;
-  for (const FrameTotals& b : block_sums) add_block(frame.totals, b);
-  frame.totals_valid = true;
+  add_up_totals();
+  frame.particles_stale = !copy;
   if (!initial) {
     phases.owner_s += t_owner - t_start;
     phases.partner_s += t_partner - t_owner;
     phases.gather_s += t_end - t_partner;
     phases.serial_s += omp_get_wtime() - t_end;
   }
+}
+
+void DemEngine::set_frame_on_demand(bool on) {
+  impl_->frame_on_demand = on;
+  if (!on) complete_frame();
+}
+
+void DemEngine::complete_frame() {
+  Impl& m = *impl_;
+  if (!m.frame.particles_stale) return;
+  const int n = int(m.x.size()), team = m.tuner.team();
+#pragma omp parallel for num_threads(team) schedule(static) if (team > 1)
+  for (int b = 0; b < (n + int(kFrameTotalsBlock) - 1) / int(kFrameTotalsBlock); ++b)
+    m.copy_frame(b * int(kFrameTotalsBlock), std::min(n, (b + 1) * int(kFrameTotalsBlock)));
+  m.frame.particles_stale = false;
 }
 
 void DemEngine::step() {

@@ -37,7 +37,7 @@ struct DemPhaseTimes {
   double rebuild_s = 0;  ///< list builds, with the renumbering in cell order
   double owner_s = 0;    ///< owner pass: every pair's and wall contact's force (and the frame's wall contacts), from the start of the force region
   double partner_s = 0;  ///< partner pass: each particle's sums and the second half kick
-  double gather_s = 0;   ///< drum torque and deepest overlap per block, work pass (collision statistics only), the gather into the frame and its totals, to the region's end
+  double gather_s = 0;   ///< drum torque, deepest overlap and the frame's totals per block, work pass (collision statistics only), the copy into the frame (not on demand), to the region's end
   double serial_s = 0;   ///< adding up the blocks and the threads' wall contacts, on one thread
   long steps = 0;
   /// All parts. s
@@ -52,6 +52,10 @@ class DemEngine final : public Engine {
   void step() override;
   const Frame& frame() const override;
   EngineInfo info() const override;
+  /// On demand, the steps copy nothing into the frame's particle arrays; its totals are summed in the
+  /// engine's order either way, so they do not depend on it.
+  void set_frame_on_demand(bool on) override;
+  void complete_frame() override;
   /// Checkpoints carry the frame, the last forces, the tangential springs of every listed pair and wall
   /// contact, and the positions and drum angle of the last list build, from which the lists are rebuilt
   /// entry for entry: a resumed run continues bit for bit.

@@ -16,6 +16,7 @@
 #include "engine/dem_engine.h"
 #include "engine/dem_pair_kernel.h"
 #include "engine/dem_walls.h"
+#include "engine/frame_totals.h"
 #include "engine/drum_geometry.h"
 #include "engine/neighbor_list.h"
 #include "engine/team_tuner.h"
@@ -143,7 +144,6 @@ struct DemEngine::Impl {
   /// First particle of thread t of a team of `team` (t = team: the particle count).
   int range_begin(int t, int team) const;
 
-  std::vector<FrameTotals> block_sums;  // the frame's totals per block of kFrameTotalsBlock particles
 
   double drum_torque_prev = 0;  // x torque on the drum at the last evaluation. N m
   DemPhaseTimes phases;         // wall time of the steps' parts (thread 0's clock, omp_get_wtime)
@@ -233,6 +233,7 @@ struct DemEngine::Impl {
   struct EngineBlock {
     double torque_x = 0, overlap_rel = 0, overlap_m = 0;
     int particle = -1;
+    FrameTotals totals;  // the frame's totals over the block (engine_totals)
   };
   static constexpr int kEngineBlock = 256;
   std::vector<EngineBlock> engine_blocks;
@@ -244,6 +245,17 @@ struct DemEngine::Impl {
   };
   std::vector<ThreadWalls> thread_walls;
   EngineBlock engine_block(int b) const;
+  /// The frame's totals over engine block b, in the engine's order (through add_particle, as frame_totals
+  /// sums a frame's blocks in the charge's order). Each block is summed by the thread whose range holds its
+  /// first particle, from that thread's own lines, and the blocks are added up in order: the totals do not
+  /// depend on the thread count, and need no copy of the frame.
+  FrameTotals engine_totals(int b) const;
+  /// frame.totals from engine_blocks, in order.
+  void add_up_totals();
+  /// Frames on demand (Engine::set_frame_on_demand): the steps leave the frame's particles stale.
+  bool frame_on_demand = false;
+  /// The frame's per-particle arrays from the engine's, in the charge's order, for the charges [c0, c1).
+  void copy_frame(int c0, int c1);
   /// Drum torque (averaged over the step unless `initial`) and the deepest overlap, from the blocks in order
   /// (so that neither depends on the thread count).
   void drum_torque_and_deepest_overlap(bool initial);

@@ -287,9 +287,6 @@ void DemEngine::restore_state(StateReader& r) {
   const auto n = static_cast<long long>(m.frame.size());
   if (r.value<std::uint64_t>("dem.particles") != std::uint64_t(n)) r.fail("dem.particles", "another particle count than this scene's charge");
   restore_frame(r, m.frame);
-  m.frame.totals_valid = false;
-  m.frame.totals = frame_totals(m.frame, m.scene.run.gravity_m_s2);  // as the steps sum them, block by block
-  m.frame.totals_valid = true;
   if (std::abs(m.frame.dt_s - m.dt) > 1e-15 * m.dt) r.fail("frame.dt_s", "written with another time step than this scene gives");
   // The engine's order of the particles at the save: a permutation of the charge's indices.
   std::vector<std::int32_t> saved;
@@ -311,6 +308,11 @@ void DemEngine::restore_state(StateReader& r) {
     m.contacts[size_t(i)] = m.frame.contacts[c];
     m.ball_wall_contacts[size_t(i)] = m.frame.ball_wall_contacts[c];
   }
+  // The totals as the steps sum them: the engine's blocks in order.
+  m.engine_blocks.resize((size_t(n) + Impl::kEngineBlock - 1) / Impl::kEngineBlock);
+  for (size_t b = 0; b < m.engine_blocks.size(); ++b) m.engine_blocks[b].totals = m.engine_totals(int(b));
+  m.add_up_totals();
+  m.frame.particles_stale = false;
   r.get("dem.list_builds", m.list_builds);
   r.get("dem.force_N", m.force, n);
   r.get("dem.torque_Nm", m.torque, n);

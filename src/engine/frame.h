@@ -80,6 +80,7 @@ struct FrameTotals {
   std::int32_t airborne_balls = 0;          ///< balls touching nothing: no ball, no wall (coal does not hold a ball up)
   std::int32_t airborne_above_axis = 0;     ///< of them, those above the mill axis (z > 0): cataracting
   double highest_airborne_z_m = -1e300;     ///< highest z of those. m
+  std::int64_t contact_sum = 0;             ///< sum of the particles' contact counts (a pair counts at both)
 };
 
 struct Frame {
@@ -115,6 +116,10 @@ struct Frame {
   /// clears totals_valid.
   FrameTotals totals;
   bool totals_valid = false;
+  /// The per-particle arrays above (position_m ... ball_wall_contacts) are of an earlier step: the engine
+  /// was told that no observer reads them (Engine::set_frame_on_demand), and nobody has called
+  /// Engine::complete_frame since the step. Everything else in the frame is always current.
+  bool particles_stale = false;
 
   std::size_t size() const { return position_m.size(); }
 };

@@ -5,46 +5,48 @@
 
 namespace millsim {
 
+void add_particle(FrameTotals& t, std::int32_t index, double m, double inertia, const Eigen::Vector3d& r, const Eigen::Vector3d& v,
+                  const Eigen::Vector3d& w, bool ball, int touch, int contacts) {
+  const double g = t.gravity_m_s2;
+  // A ball: its speed, and whether it flies (touching nothing; see Frame::ball_wall_contacts).
+  if (ball) {
+    t.ball_speed_sum_m_s += v.norm();
+    if (touch == 0) {
+      ++t.airborne_balls;
+      if (r.z() > 0) {
+        ++t.airborne_above_axis;
+        t.highest_airborne_z_m = std::max(t.highest_airborne_z_m, r.z());
+      }
+    }
+  }
+  t.contact_sum += contacts;
+  const double v2 = v.squaredNorm();
+  t.mass_kg += m;
+  t.kinetic_J += 0.5 * m * v2 + 0.5 * inertia * w.squaredNorm();
+  t.potential_J += m * g * r.z();
+  t.angular_momentum_x += m * (r.y() * v.z() - r.z() * v.y()) + inertia * w.x();
+  t.gravity_torque_x += -g * m * r.y();
+  t.mass_moment += m * r;
+  if (!r.allFinite() || !v.allFinite() || !w.allFinite()) {
+    t.finite = false;
+    return;
+  }
+  t.translational_kinetic_J += 0.5 * m * v2;
+  if (v2 > t.max_speed2) t.max_speed2 = v2, t.fastest = index;
+  t.max_radial2 = std::max(t.max_radial2, r.y() * r.y() + r.z() * r.z());
+  t.max_abs_x = std::max(t.max_abs_x, std::abs(r.x()));
+}
+
 FrameTotals block_totals(const Frame& f, std::size_t begin, std::size_t end, double g) {
   FrameTotals t;
   t.gravity_m_s2 = g;
   const auto& P = *f.props;
-  // The balls: their speeds, and which of them fly (touching nothing; see Frame::ball_wall_contacts).
   // A frame without contact counts (none of the engines' frames) has no airborne balls to count.
   const std::vector<std::uint16_t>& touch = f.ball_wall_contacts.empty() ? f.contacts : f.ball_wall_contacts;
-  const std::size_t ball_end = std::min(end, std::size_t(std::max(P.balls, 0)));
-  const bool counted = touch.size() >= ball_end;
-  for (std::size_t i = begin; i < ball_end; ++i) {
-    const Eigen::Vector3d& r = f.position_m[i];
-    t.ball_speed_sum_m_s += f.velocity_m_s[i].norm();
-    if (!counted || touch[i] != 0) continue;
-    ++t.airborne_balls;
-    if (r.z() > 0) {
-      ++t.airborne_above_axis;
-      t.highest_airborne_z_m = std::max(t.highest_airborne_z_m, r.z());
-    }
-  }
-  for (std::size_t i = begin; i < end; ++i) {
-    const double m = P.mass_kg[i];
-    const Eigen::Vector3d& r = f.position_m[i];
-    const Eigen::Vector3d& v = f.velocity_m_s[i];
-    const Eigen::Vector3d& w = f.omega_rad_s[i];
-    const double v2 = v.squaredNorm();
-    t.mass_kg += m;
-    t.kinetic_J += 0.5 * m * v2 + 0.5 * P.inertia_kg_m2[i] * w.squaredNorm();
-    t.potential_J += m * g * r.z();
-    t.angular_momentum_x += m * (r.y() * v.z() - r.z() * v.y()) + P.inertia_kg_m2[i] * w.x();
-    t.gravity_torque_x += -g * m * r.y();
-    t.mass_moment += m * r;
-    if (!r.allFinite() || !v.allFinite() || !w.allFinite()) {
-      t.finite = false;
-      continue;
-    }
-    t.translational_kinetic_J += 0.5 * m * v2;
-    if (v2 > t.max_speed2) t.max_speed2 = v2, t.fastest = std::int32_t(i);
-    t.max_radial2 = std::max(t.max_radial2, r.y() * r.y() + r.z() * r.z());
-    t.max_abs_x = std::max(t.max_abs_x, std::abs(r.x()));
-  }
+  const bool counted = touch.size() >= end, have_contacts = f.contacts.size() >= end;
+  for (std::size_t i = begin; i < end; ++i)
+    add_particle(t, std::int32_t(i), P.mass_kg[i], P.inertia_kg_m2[i], f.position_m[i], f.velocity_m_s[i], f.omega_rad_s[i],
+                 int(i) < P.balls, counted ? int(touch[i]) : -1, have_contacts ? int(f.contacts[i]) : 0);
   return t;
 }
 
@@ -65,6 +67,7 @@ void add_block(FrameTotals& t, const FrameTotals& b) {
   t.airborne_balls += b.airborne_balls;
   t.airborne_above_axis += b.airborne_above_axis;
   t.highest_airborne_z_m = std::max(t.highest_airborne_z_m, b.highest_airborne_z_m);
+  t.contact_sum += b.contact_sum;
 }
 
 FrameTotals frame_totals(const Frame& f, double g) {

@@ -1,6 +1,7 @@
 // FrameTotals (engine/frame.h): the sums over a frame's particles that observers read every step, in fixed
-// blocks. An engine that has the frame's particles on several threads sums its blocks there
-// (frame.totals_valid); observers of other engines sum them here. The block order fixes the bits either way.
+// blocks. An engine that has the frame's particles on several threads sums its own blocks there, in its own
+// order of the particles (frame.totals_valid: the DEM engine); observers of other frames sum the frame's
+// blocks here, in the charge's order. The block order fixes the bits either way.
 #pragma once
 
 #include <cstddef>
@@ -12,6 +13,12 @@ namespace millsim {
 /// Particles per block (charge order).
 inline constexpr std::size_t kFrameTotalsBlock = 256;
 
+/// Adds one particle to t (t.gravity_m_s2 set): charge index, mass (kg), moment of inertia (kg m^2), centre
+/// (m), velocity (m/s), spin (rad/s); whether it is a ball, its count of touching balls and walls (a ball
+/// with 0 flies; < 0: not known, not counted) and of all its contacts. Every sum below goes through it, so
+/// an engine that sums its particles in its own order performs the same operations per particle.
+void add_particle(FrameTotals& t, std::int32_t index, double m, double inertia, const Eigen::Vector3d& r, const Eigen::Vector3d& v,
+                  const Eigen::Vector3d& w, bool ball, int touch, int contacts);
 /// The totals of particles [begin, end) of f, with gravity g (m/s^2).
 FrameTotals block_totals(const Frame& f, std::size_t begin, std::size_t end, double gravity_m_s2);
 /// Adds the totals of the next block (in charge order) to `total`.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/frame_totals.h"
 #include "util/error.h"
@@ -32,9 +33,18 @@ void HealthMonitor::begin(const RunContext& ctx, const Frame& initial) {
   energy_limit_ = 0.5 * m * vb * vb;
 }
 
+bool HealthMonitor::reads_particles(const Frame& f) const {
+  // observe()'s tests on the totals, as it makes them: any that fails reads particles.
+  const FrameTotals t = frame_totals(f, scene_->run.gravity_m_s2);
+  const bool inside = t.finite && t.max_radial2 <= shell_r_ * shell_r_ && t.max_abs_x <= half_x_;
+  return !inside || std::sqrt(t.max_speed2) > speed_limit_ || t.translational_kinetic_J > energy_limit_ ||
+         f.max_overlap_rel > scene_->run.max_overlap_rel;
+}
+
 void HealthMonitor::fail(int check, const Frame& f, int particle, const std::string& what) {
   ++counts_[check];
   if (!first_.empty()) return;
+  if (particle >= 0 && f.particles_stale) throw std::logic_error("health monitor: a failed check names a particle of a stale frame");
   std::ostringstream o;
   o << "step " << f.step << " (t = " << f.time_s << " s): check '" << check_name(check) << "'";
   if (particle >= 0) {
@@ -59,6 +69,7 @@ void HealthMonitor::observe(const Frame& f) {
   bool reported[kChecks] = {};
   const bool inside = t.finite && t.max_radial2 <= shell_r_ * shell_r_ && t.max_abs_x <= half_x_;
   if (!inside) kinetic = 0, worst_speed = -1, worst_v = 0;
+  if (!inside && f.particles_stale) throw std::logic_error("health monitor: the totals call for the particles of a stale frame");
   for (size_t i = 0; !inside && i < f.size(); ++i) {
     const Eigen::Vector3d& x = f.position_m[i];
     const Eigen::Vector3d& v = f.velocity_m_s[i];

@@ -19,6 +19,10 @@ class HealthMonitor final : public Observer {
 
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
+  /// The frame's totals answer every check while all is well; the particles are read (to find the culprit,
+  /// to name it) only when a check fails.
+  bool reads_particles_every_step() const override { return false; }
+  bool reads_particles(const Frame& f) const override;
   void finish(Measurements& summary, bool partial) override;
   bool checkpointable() const override { return true; }
   void save(StateWriter& w) const override;

@@ -205,9 +205,16 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
     for (Observer* o : observers) o->begin(ctx, engine->frame());
   }
   const Frame& initial = engine->frame();
+  // Frames on demand when no observer reads the particles on most steps (the health monitor, the power meter
+  // and the charge motion read the frame's totals): the engine then copies them only for the steps on which
+  // an observer asks, for checkpoints and at the end.
+  bool on_demand = true;
+  for (const Observer* o : observers) on_demand = on_demand && !o->reads_particles_every_step();
+  engine->set_frame_on_demand(on_demand);
 
   const auto wall0 = std::chrono::steady_clock::now();
   const auto write_checkpoint_now = [&](const char* reason) {
+    engine->complete_frame();
     StateWriter w;
     engine->save_state(w);
     for (const Observer* o : observers) o->save(w);
@@ -254,6 +261,12 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
       const double t_prev = engine->frame().time_s;
       engine->step();
       const Frame& f = engine->frame();
+      if (on_demand)
+        for (const Observer* o : observers)
+          if (o->reads_particles(f)) {
+            engine->complete_frame();
+            break;
+          }
       for (Observer* o : observers) o->observe(f);
       bar.update(f.time_s);
       if (every > 0 && can_checkpoint && f.time_s < t_end - 0.5 * dt) {  // none at the end: the run is done
@@ -271,6 +284,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
     out.failed = out.partial = true;
     out.failure = e.what();
   }
+  engine->complete_frame();  // the last frame whole, for the observers' finish and the state hash
   bar.done();
   // An interrupted or stopped run leaves its state to resume from (before finish(), which closes the
   // observers' open records); a finished one removes it; a failed one keeps the last good one, if any.
