@@ -1,6 +1,6 @@
-# 2026-12-22 (night), 2-vCPU AMD EPYC, machine alone. Builds: 2b08ade (base, /tmp/millsim_base) and
+# 2026-12-22 (night), 2-vCPU AMD EPYC, machine alone. Builds: 2b08ade (base, /tmp/millsim_base);
 # b0b8a4b (the charge-motion sums in the frame's totals, e36f530; the frame's wall contacts from the owner
-# pass, b0b8a4b).
+# pass, b0b8a4b); 2cbbc74 (frames on demand; final/ and crosscheck/ were run with it).
 set -x
 B=build/millsim
 # One invocation: both engines and LIGGGHTS 3.8 on 1 and 2 ranks, the DEM on 1 and 2 threads (final/).
@@ -21,3 +21,8 @@ $B crosscheck scenes/paper/fill0.toml --out bench/issue16i/crosscheck --quiet   
 #   millsim run scenes/paper/fill0.toml --set engine.kind=bullet --set run.settle_s=0.3 --set run.duration_s=0.4 \
 #     --set run.startup_s=0.1 --set run.spinup_s=0.1 --set outputs.tracker=false --set outputs.profile=false \
 #     --set run.on_health="warn" --set run.slice_length_m=0.09 (and 5.376) --out DIR
+# Frames on demand (2cbbc74 against the base), alternating, two rounds:
+#   for k in 1 2; do for b in base new3; do /tmp/millsim_$b bench --engine dem --cases paper-balls --dem-threads 1,2 --mixed --out /tmp/be_$b$k --quiet; done; done
+# and the study's configuration (tracker and profile on), farm-bench 6 pairs: the CMD above without the two outputs.* sets.
+# The measure that led to it: the same build with the frame's copy switched off by a throw-away environment
+# switch (not in the tree), alternating with it on, bench as above.
