@@ -426,7 +426,8 @@ void DemEngine::Impl::add_up_totals() {
   frame.totals_valid = true;
 }
 
-void DemEngine::Impl::copy_frame(int c0, int c1) {
+void DemEngine::Impl::copy_frame_block(int b) {
+  const int c0 = b * int(kFrameTotalsBlock), c1 = std::min(int(x.size()), c0 + int(kFrameTotalsBlock));
   for (int c = c0; c < c1; ++c) {
     const int i = at[c];
     frame.position_m[c] = x[i];
@@ -508,7 +509,7 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const int team = tuner.team();
   const int n = int(x.size());
   const double spring_dt = initial ? 0.0 : dt;
-  const int total_blocks = int((size_t(n) + kFrameTotalsBlock - 1) / kFrameTotalsBlock);
+  const int frame_blocks = frame_block_count();
   const bool copy = initial || !frame_on_demand;
   const int n_engine_blocks = (n + kEngineBlock - 1) / kEngineBlock;
   engine_blocks.resize(size_t(n_engine_blocks));
@@ -550,7 +551,7 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     // it reads, the other core wrote: 12 % of a two-thread paper-slice step. On demand only when asked.
     if (copy) {
 #pragma omp for schedule(static)
-      for (int b = 0; b < total_blocks; ++b) copy_frame(b * int(kFrameTotalsBlock), std::min(n, (b + 1) * int(kFrameTotalsBlock)));
+      for (int b = 0; b < frame_blocks; ++b) copy_frame_block(b);
     }
   }
   const double t_end = omp_get_wtime();
@@ -578,10 +579,9 @@ void DemEngine::set_frame_on_demand(bool on) {
 void DemEngine::complete_frame() {
   Impl& m = *impl_;
   if (!m.frame.particles_stale) return;
-  const int n = int(m.x.size()), team = m.tuner.team();
+  const int team = m.tuner.team(), frame_blocks = m.frame_block_count();
 #pragma omp parallel for num_threads(team) schedule(static) if (team > 1)
-  for (int b = 0; b < (n + int(kFrameTotalsBlock) - 1) / int(kFrameTotalsBlock); ++b)
-    m.copy_frame(b * int(kFrameTotalsBlock), std::min(n, (b + 1) * int(kFrameTotalsBlock)));
+  for (int b = 0; b < frame_blocks; ++b) m.copy_frame_block(b);
   m.frame.particles_stale = false;
 }
 

@@ -254,8 +254,10 @@ struct DemEngine::Impl {
   void add_up_totals();
   /// Frames on demand (Engine::set_frame_on_demand): the steps leave the frame's particles stale.
   bool frame_on_demand = false;
-  /// The frame's per-particle arrays from the engine's, in the charge's order, for the charges [c0, c1).
-  void copy_frame(int c0, int c1);
+  /// Blocks of kFrameTotalsBlock charges in the frame (the last may be part of one).
+  int frame_block_count() const { return int((x.size() + kFrameTotalsBlock - 1) / kFrameTotalsBlock); }
+  /// The frame's per-particle arrays from the engine's, in the charge's order, for the charges of block b.
+  void copy_frame_block(int b);
   /// Drum torque (averaged over the step unless `initial`) and the deepest overlap, from the blocks in order
   /// (so that neither depends on the thread count).
   void drum_torque_and_deepest_overlap(bool initial);

@@ -72,7 +72,7 @@ struct FrameTotals {
   bool finite = true;                       ///< every particle's are
   double translational_kinetic_J = 0;       ///< J
   double max_speed2 = 0;                    ///< largest |v|^2. m^2/s^2
-  std::int32_t fastest = -1;                ///< first particle (charge order) of that speed
+  std::int32_t fastest = -1;                ///< charge index of the first particle of that speed in the summing order (the charge's; the DEM's own)
   double max_radial2 = 0;                   ///< largest y^2 + z^2. m^2
   double max_abs_x = 0;                     ///< largest |x|. m
   // Over the balls (the charge's first props->balls particles), finite or not (ChargeMotion, ChargeProfile):
@@ -111,7 +111,7 @@ struct Frame {
 
   CollisionStats collisions;  ///< impacts and dissipation of the step (only when the scene asks)
 
-  /// Totals of this frame, where the engine summed them with its steps (totals_valid; the DEM engine);
+  /// Totals of this frame, where the engine summed them with its steps (totals_valid; both engines do);
   /// otherwise an observer sums them (frame_totals). Whoever changes a particle of a frame the engine wrote
   /// clears totals_valid.
   FrameTotals totals;

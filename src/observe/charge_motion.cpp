@@ -12,7 +12,7 @@ void ChargeMotion::observe(const Frame& f) {
   if (!in_statistics_window(*scene_, f.time_s)) return;
   const auto& P = *f.props;
   if (P.balls == 0) return;
-  // The frame's totals: the DEM engine sums them on its threads as it gathers the frame.
+  // The frame's totals: the engine sums them with its steps (the DEM on its threads).
   const FrameTotals t = frame_totals(f, scene_->run.gravity_m_s2);
   max_airborne_z_ = std::max(max_airborne_z_, t.highest_airborne_z_m);
   airborne_sum_ += double(t.airborne_balls) / P.balls;

@@ -36,9 +36,7 @@ void HealthMonitor::begin(const RunContext& ctx, const Frame& initial) {
 bool HealthMonitor::reads_particles(const Frame& f) const {
   // observe()'s tests on the totals, as it makes them: any that fails reads particles.
   const FrameTotals t = frame_totals(f, scene_->run.gravity_m_s2);
-  const bool inside = t.finite && t.max_radial2 <= shell_r_ * shell_r_ && t.max_abs_x <= half_x_;
-  return !inside || std::sqrt(t.max_speed2) > speed_limit_ || t.translational_kinetic_J > energy_limit_ ||
-         f.max_overlap_rel > scene_->run.max_overlap_rel;
+  return !inside(t) || too_fast(std::sqrt(t.max_speed2)) || too_energetic(t.translational_kinetic_J) || too_deep(f);
 }
 
 void HealthMonitor::fail(int check, const Frame& f, int particle, const std::string& what) {
@@ -67,10 +65,10 @@ void HealthMonitor::observe(const Frame& f) {
   int worst_speed = t.fastest;
   double worst_v = std::sqrt(t.max_speed2);
   bool reported[kChecks] = {};
-  const bool inside = t.finite && t.max_radial2 <= shell_r_ * shell_r_ && t.max_abs_x <= half_x_;
-  if (!inside) kinetic = 0, worst_speed = -1, worst_v = 0;
-  if (!inside && f.particles_stale) throw std::logic_error("health monitor: the totals call for the particles of a stale frame");
-  for (size_t i = 0; !inside && i < f.size(); ++i) {
+  const bool all_inside = inside(t);
+  if (!all_inside) kinetic = 0, worst_speed = -1, worst_v = 0;
+  if (!all_inside && f.particles_stale) throw std::logic_error("health monitor: the totals call for the particles of a stale frame");
+  for (size_t i = 0; !all_inside && i < f.size(); ++i) {
     const Eigen::Vector3d& x = f.position_m[i];
     const Eigen::Vector3d& v = f.velocity_m_s[i];
     if (!x.allFinite() || !v.allFinite() || !f.omega_rad_s[i].allFinite()) {
@@ -96,18 +94,18 @@ void HealthMonitor::observe(const Frame& f) {
       worst_speed = int(i);
     }
   }
-  if (worst_v > speed_limit_) {
+  if (too_fast(worst_v)) {
     std::ostringstream o;
     o << "moves at " << worst_v << " m/s, above " << speed_factor_ << " x the physical bound sqrt((omega R)^2 + 4 g R) = " << speed_limit_ << " m/s";
     fail(Speed, f, worst_speed, o.str());
   }
-  if (kinetic > energy_limit_) {
+  if (too_energetic(kinetic)) {
     std::ostringstream o;
     o << "total kinetic energy " << kinetic << " J exceeds the physical bound " << energy_limit_ << " J (energy blow-up)";
     fail(Energy, f, -1, o.str());
   }
   max_overlap_rel_ = std::max(max_overlap_rel_, f.max_overlap_rel);
-  if (f.max_overlap_rel > scene_->run.max_overlap_rel) {
+  if (too_deep(f)) {
     std::ostringstream o;
     o << "overlaps a neighbour or wall by " << 100 * f.max_overlap_rel << " % of the smaller radius (limit " << 100 * scene_->run.max_overlap_rel
       << " %, run.max_overlap_rel)";
