@@ -1,7 +1,8 @@
 // FrameTotals (engine/frame_totals.h): the DEM engine sums them in its own order of the particles, on its
 // threads with each step, the same bits on one thread and on two, and within round-off of the frame's own
 // sums (the order of the additions differs); the observers that read them get what their own loops would.
-// Frames on demand (Engine::set_frame_on_demand): the steps leave the particles stale and change nothing else.
+// Frames on demand (Engine::set_frame_on_demand): the steps leave the particles and wall contacts stale and change
+// nothing else.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -125,13 +126,14 @@ TEST_CASE("frame totals: the DEM engine's, in its order of the particles, are th
   CHECK(frame_totals(copy, s.run.gravity_m_s2).fastest != 7);
 }
 
-TEST_CASE("frames on demand: the DEM's steps leave the particles stale and change nothing else; complete_frame brings them" *
+TEST_CASE("frames on demand: the DEM's steps leave the particles and wall contacts stale and change nothing else; complete_frame brings them" *
           doctest::test_suite("dem")) {
   const Scene s = lab_with_coal(2);
   const Charge c = build_charge(s);
   DemEngine full(s, c), lazy(s, c);
   lazy.set_frame_on_demand(true);
-  for (int k = 1; k <= 200; ++k) {
+  std::size_t most_walls = 0;
+  for (int k = 1; k <= 3000; ++k) {  // 0.2 s: the charge falls onto the shell
     full.step();
     lazy.step();
     const Frame &a = full.frame(), &b = lazy.frame();
@@ -140,20 +142,34 @@ TEST_CASE("frames on demand: the DEM's steps leave the particles stale and chang
     REQUIRE(b.step == a.step);
     REQUIRE(same_bits(b.drum_torque_Nm, a.drum_torque_Nm));
     REQUIRE(same_bits(b.max_overlap_rel, a.max_overlap_rel));
-    REQUIRE(b.wall_contacts.size() == a.wall_contacts.size());
     for (const auto& [name, x, y] : sums(b.totals, a.totals)) {
       INFO(name);
       REQUIRE(same_bits(x, y));
     }
-    if (k % 50 == 0) {
+    if (k % 300 == 0) {
       lazy.complete_frame();
       REQUIRE_FALSE(b.particles_stale);
       REQUIRE(state_hash(b) == state_hash(a));
       REQUIRE(b.contacts == a.contacts);
       REQUIRE(b.ball_wall_contacts == a.ball_wall_contacts);
       for (size_t i = 0; i < a.size(); ++i) REQUIRE(b.omega_rad_s[i] == a.omega_rad_s[i]);
+      // The wall contacts of the step, in the same order, bit for bit.
+      most_walls = std::max(most_walls, a.wall_contacts.size());
+      REQUIRE(b.wall_contacts.size() == a.wall_contacts.size());
+      for (size_t q = 0; q < a.wall_contacts.size(); ++q) {
+        const WallContact &p = a.wall_contacts[q], &r = b.wall_contacts[q];
+        REQUIRE(r.particle == p.particle);
+        REQUIRE(r.wall == p.wall);
+        REQUIRE(r.point_m == p.point_m);
+        REQUIRE(r.normal == p.normal);
+        REQUIRE(same_bits(r.normal_impulse_Ns, p.normal_impulse_Ns));
+        REQUIRE(r.tangential_impulse_Ns == p.tangential_impulse_Ns);
+        REQUIRE(same_bits(r.overlap_m, p.overlap_m));
+      }
     }
   }
+  MESSAGE("most wall contacts in a compared frame: " << most_walls);
+  CHECK(most_walls > 20);
   // A stale frame cannot be checkpointed; switching back completes it.
   lazy.step();
   full.step();

@@ -292,9 +292,10 @@ std::string markdown_table(const std::vector<nlohmann::json>& rows) {
   md << "\nContacts per particle: the mean over every 16th step of the timed stretch, a pair counted at both of its particles and a "
         "wall contact once; ns per contact-step: the stretch's wall time over steps x particles x that mean. The DEM's parts "
         "(shares of the stretch's wall time, thread 0's clock, a pass ending at its closing barrier): drift = half kick, drift "
-        "and list check; rebuild = list builds; owner = pair and wall forces, and the frame's wall contacts; partner = each "
-        "particle's sums and the second half kick; gather = drum torque, deepest overlap and the frame's totals per block, "
-        "and the frame's copy in the charge's order (none on the bench's steps: its observers read only the totals); "
+        "and list check; rebuild = list builds; owner = pair and wall forces, and each thread's list of wall contacts; partner = "
+        "each particle's sums and the second half kick; gather = drum torque, deepest overlap and the frame's totals per "
+        "block, the frame's copy in the charge's order and the threads' wall contacts into it (neither on the bench's "
+        "steps: its observers read only the totals); "
         "serial = adding up the blocks; "
         "observers = the rest of the stretch (health monitor, power meter, charge motion).\n";
   return md.str();

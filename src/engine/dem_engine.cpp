@@ -102,9 +102,6 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
   r.torque += (p - x[i]).cross(tangential) + rolling;
   // Torque on the drum about the axis: p x (-F) and the rolling couple's reaction.
   r.drum_torque_x -= p.y() * force.z() - p.z() * force.y() + rolling.x();
-  wall_hit[k] = hit;
-  wall_normal[k] = normal;
-  wall_tangential[k] = tangential;
   // The frame's record of it (the impulses of this, the step's last, evaluation).
   WallContact& c = frame_walls.emplace_back();
   c.particle = id[i];
@@ -534,10 +531,15 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     }
 #pragma omp barrier
     if (clock) t_owner = omp_get_wtime();
+    // Room in the frame for every thread's wall contacts, made by thread 0 before its partner pass; each thread
+    // copies its own list there after the pass (one thread copying all lists, the other waiting, took 6 % of a
+    // two-thread paper-slice step). On demand only when asked, as the particles.
+    if (copy && tid == 0) size_frame_walls();
     // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
     for (int j = lo; j < hi; ++j) partner_pass(j, initial);
 #pragma omp barrier
     if (clock) t_partner = omp_get_wtime();
+    if (copy) copy_frame_walls(tid);
     // Each block's drum torque, deepest overlap and the frame's totals, by the thread whose range holds the
     // block's first particle (its own lines; the sums of a block in order whatever the thread count).
     for (int b = (lo + kEngineBlock - 1) / kEngineBlock; b * kEngineBlock < hi; ++b) engine_blocks[size_t(b)] = engine_block(b);
@@ -555,12 +557,9 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     }
   }
   const double t_end = omp_get_wtime();
-  // In a fixed order: drum torque and deepest overlap from the blocks, the wall contacts thread by thread
-  // (the threads' ranges follow each other in the engine's order).
+  // In a fixed order: drum torque and deepest overlap from the blocks. (The frame's wall contacts are the
+  // threads' lists one after the other: the threads' ranges follow each other in the engine's order.)
   drum_torque_and_deepest_overlap(initial);
-  frame.wall_contacts.clear();
-  for (int t = 0; t < team; ++t)
-    frame.wall_contacts.insert(frame.wall_contacts.end(), thread_walls[size_t(t)].list.begin(), thread_walls[size_t(t)].list.end());
   add_up_totals();
   frame.particles_stale = !copy;
   if (!initial) {
@@ -576,10 +575,24 @@ void DemEngine::set_frame_on_demand(bool on) {
   if (!on) complete_frame();
 }
 
+void DemEngine::Impl::size_frame_walls() {
+  std::size_t total = 0;
+  for (ThreadWalls& t : thread_walls) t.offset = total, total += t.list.size();
+  frame.wall_contacts.resize(total);
+}
+
+void DemEngine::Impl::copy_frame_walls(int t) {
+  const ThreadWalls& tw = thread_walls[size_t(t)];
+  std::copy(tw.list.begin(), tw.list.end(), frame.wall_contacts.begin() + std::ptrdiff_t(tw.offset));
+}
+
 void DemEngine::complete_frame() {
   Impl& m = *impl_;
   if (!m.frame.particles_stale) return;
   const int team = m.tuner.team(), frame_blocks = m.frame_block_count();
+  // The wall contacts of the last step are still in the lists of the threads that evaluated it.
+  m.size_frame_walls();
+  for (int t = 0; t < int(m.thread_walls.size()); ++t) m.copy_frame_walls(t);
 #pragma omp parallel for num_threads(team) schedule(static) if (team > 1)
   for (int b = 0; b < frame_blocks; ++b) m.copy_frame_block(b);
   m.frame.particles_stale = false;

@@ -116,13 +116,12 @@ struct DemEngine::Impl {
   std::vector<PairSlot> slot;
   std::vector<std::uint8_t> touching;
   std::vector<PairOut> out;  // by place in the partners' incidence rows; all zero after each list build
-  // Walls: list, and per entry the spring, flag and what the contact did.
+  // Walls: list, and per entry the spring and the touching flag (what a touching contact did goes into the
+  // frame's list as the owner pass evaluates it).
   DemWalls walls;
   WallList wall_list;
-  std::vector<Vec> wall_spring, wall_tangential;
+  std::vector<Vec> wall_spring;
   std::vector<std::uint8_t> wall_touching;
-  std::vector<WallHit> wall_hit;
-  std::vector<double> wall_normal;
 
   // The owner pass through the vector kernels (engine.dem.kernel "auto" where pair_kernel_available(); not
   // with collision statistics): blocks of kOwnerBlock owners, a scratch per thread.
@@ -242,8 +241,12 @@ struct DemEngine::Impl {
   // ends move with every contact, on both threads at once.
   struct alignas(64) ThreadWalls {
     std::vector<WallContact> list;
+    std::size_t offset = 0;  // where the list goes in the frame's (the lists of the threads before it)
   };
   std::vector<ThreadWalls> thread_walls;
+  /// Sizes frame.wall_contacts to the threads' lists and sets their offsets; copies thread t's list there.
+  void size_frame_walls();
+  void copy_frame_walls(int t);
   EngineBlock engine_block(int b) const;
   /// The frame's totals over engine block b, in the engine's order (through add_particle, as frame_totals
   /// sums a frame's blocks in the charge's order). Each block is summed by the thread whose range holds its

@@ -207,9 +207,6 @@ void DemEngine::Impl::build_lists(const std::vector<std::int32_t>* prev_row) {
       }
     wall_spring.swap(s2);
     wall_touching.swap(t2);
-    wall_hit.resize(m);
-    wall_normal.resize(m);
-    wall_tangential.resize(m);
   }
   size_work_slots();
   update_work_split();
@@ -331,9 +328,6 @@ void DemEngine::restore_state(StateReader& r) {
   r.get("dem.drum_torque_prev_Nm", m.drum_torque_prev);
   m.out.assign(m.pairs.size(), dem_detail::PairOut{});
   m.update_work_split();
-  m.wall_hit.resize(m.wall_list.size());
-  m.wall_normal.resize(m.wall_list.size());
-  m.wall_tangential.resize(m.wall_list.size());
   m.size_work_slots();
   m.walls.set_angle(m.frame.drum_angle_rad);
 }

@@ -31,12 +31,12 @@ class Engine {
   virtual const Frame& frame() const = 0;
   virtual EngineInfo info() const = 0;
 
-  /// Frames on demand: with `on`, a step may leave the frame's per-particle arrays as they were (its scalars,
-  /// totals and wall contacts are current; Frame::particles_stale says so) until
+  /// Frames on demand: with `on`, a step may leave the frame's per-particle arrays and its list of wall
+  /// contacts as they were (its scalars and totals are current; Frame::particles_stale says so) until
   /// complete_frame() copies them. For runs none of whose observers read particles on most steps. An engine
   /// whose frame costs nothing extra ignores it (the default: every frame complete).
   virtual void set_frame_on_demand(bool on) { (void)on; }
-  /// Brings the frame's per-particle arrays up to the last step (nothing to do when they are).
+  /// Brings the frame's per-particle arrays and wall contacts up to the last step (nothing to do when they are).
   virtual void complete_frame() {}
 
   /// Checkpoints (io/checkpoint_file.h). An engine that can be checkpointed writes everything its next

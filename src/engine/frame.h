@@ -116,9 +116,9 @@ struct Frame {
   /// clears totals_valid.
   FrameTotals totals;
   bool totals_valid = false;
-  /// The per-particle arrays above (position_m ... ball_wall_contacts) are of an earlier step: the engine
-  /// was told that no observer reads them (Engine::set_frame_on_demand), and nobody has called
-  /// Engine::complete_frame since the step. Everything else in the frame is always current.
+  /// The per-particle arrays above (position_m ... ball_wall_contacts) and wall_contacts are of an earlier
+  /// step: the engine was told that no observer reads them (Engine::set_frame_on_demand), and nobody has
+  /// called Engine::complete_frame since the step. Everything else in the frame is always current.
   bool particles_stale = false;
 
   std::size_t size() const { return position_m.size(); }

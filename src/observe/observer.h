@@ -37,11 +37,12 @@ class Observer {
   }
   /// Called after every step.
   virtual void observe(const Frame& f) = 0;
-  /// Whether observe() reads the frame's per-particle arrays (positions, velocities, spins, contact counts)
-  /// on most steps. An observer that answers false reads only the frame's scalars, totals and wall contacts,
-  /// except on the steps for which reads_particles(f) says so: the runner then completes the frame first.
+  /// Whether observe() reads the frame's per-particle arrays (positions, velocities, spins, contact counts) or
+  /// its wall contacts on most steps. An observer that answers false reads only the frame's scalars and
+  /// totals, except on the steps for which reads_particles(f) says so: the runner then completes the frame
+  /// first.
   virtual bool reads_particles_every_step() const { return true; }
-  /// Whether observe(f) will read f's per-particle arrays (f's scalars and totals are current).
+  /// Whether observe(f) will read f's per-particle arrays or wall contacts (f's scalars and totals are current).
   virtual bool reads_particles(const Frame& f) const {
     (void)f;
     return reads_particles_every_step();
