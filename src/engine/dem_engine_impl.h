@@ -58,7 +58,7 @@ struct PairOut {
   std::uint8_t touching;       ///< the pair touched at this evaluation (0: force and torque are stale)
 };
 /// A thread's room for the owner pass of a block of particles through the vector kernels.
-struct OwnerScratch {
+struct alignas(64) OwnerScratch {  // a cache line of its own: each thread resizes its vectors as it goes
   ContactBatch pair{kPairFieldCount};   // the block's touching pairs
   ContactBatch wall{kWallFieldCount};   // and wall contacts
   std::vector<std::int32_t> entry, owner, first;  // each pair's list entry and owner; each owner's first pair, and the count
