@@ -76,25 +76,38 @@ int NeighborList::cell_of(const Eigen::Vector3d& x) const {
   return (idx(x.z(), lo_.z(), nz_) * ny_ + idx(x.y(), lo_.y(), ny_)) * nx_ + idx(x.x(), lo_.x(), nx_);
 }
 
-template <class Visit>
-void NeighborList::scan(int i, const std::vector<Eigen::Vector3d>& x, const std::int32_t* key, Visit&& visit) const {
+void NeighborList::scan(int i, const std::vector<Eigen::Vector3d>& x, const std::int32_t* key, std::vector<std::int32_t>& out) const {
   const int c = particle_cell_[i];
   const int cx = c % nx_, cy = (c / nx_) % ny_, cz = c / (nx_ * ny_);
   const int R = range_[i];
   const double ri = radius_[i];
+  const std::int32_t ki = key[i];
   const Eigen::Vector3d xi = x[i];
+  // Every candidate is written, and counted where it is a partner: whether a neighbour lies within the cut
+  // is a coin toss near the cut, and as a branch the CPU guessed it wrong so often that the guesses took a
+  // third of the scan's time (perf). Without the branch the paper ball slice ran 0.96x the time on two
+  // threads, a 5 % coal fill 0.91x. (Skipping the cells beyond a particle's reach as well, where it scans
+  // +-2 cells or more, spared nothing measurable: the candidates are cheap now.)
+  static thread_local std::vector<std::int32_t> found;
+  std::size_t n = 0;
   for (int z = std::max(0, cz - R); z <= std::min(nz_ - 1, cz + R); ++z)
     for (int y = std::max(0, cy - R); y <= std::min(ny_ - 1, cy + R); ++y) {
       const int row = (z * ny_ + y) * nx_;
       const int c0 = cell_start_[row + std::max(0, cx - R)], c1 = cell_start_[row + std::min(nx_ - 1, cx + R) + 1];
+      if (found.size() < n + std::size_t(c1 - c0)) found.resize(std::max(2 * found.size(), n + std::size_t(c1 - c0)));
+      std::int32_t* f = found.data();
       for (int m = c0; m < c1; ++m) {
         const int j = cell_particle_[m];
         const double rj = radius_[j];
-        if (!(rj < ri || (rj == ri && key[j] > key[i]))) continue;
+        // i owns the pair: j is smaller, or as large with a larger key.
+        const bool owns = (rj < ri) | ((rj == ri) & (key[j] > ki));
         const double cut = ri + rj + skin_;
-        if ((x[j] - xi).squaredNorm() < cut * cut) visit(j);
+        const bool near = (x[j] - xi).squaredNorm() < cut * cut;
+        f[n] = j;
+        n += std::size_t(owns & near);
       }
     }
+  out.insert(out.end(), found.begin(), found.begin() + std::ptrdiff_t(n));
 }
 
 void NeighborList::renumber(const std::vector<std::int32_t>& order) {
@@ -148,7 +161,7 @@ void NeighborList::build(const std::vector<Eigen::Vector3d>& x, const std::vecto
   const std::int32_t* k = key.data();
   build_rows(n, threads, scratch_, row_start_, partner_, [&](int i, std::vector<std::int32_t>& buf) {
     const std::int32_t begin = std::int32_t(buf.size());
-    scan(i, x, k, [&](int j) { buf.push_back(j); });
+    scan(i, x, k, buf);
     std::sort(buf.begin() + begin, buf.end(), [k](std::int32_t a, std::int32_t b) { return k[a] < k[b]; });
   });
   partner_key_.resize(partner_.size());

@@ -68,8 +68,8 @@ class NeighborList {
 
  private:
   int cell_of(const Eigen::Vector3d& x) const;
-  template <class Visit>
-  void scan(int i, const std::vector<Eigen::Vector3d>& x, const std::int32_t* key, Visit&& visit) const;
+  /// Appends the partners of particle i (those it owns within the cut, in cell order) to out.
+  void scan(int i, const std::vector<Eigen::Vector3d>& x, const std::int32_t* key, std::vector<std::int32_t>& out) const;
 
   std::vector<double> radius_;
   std::vector<std::int16_t> range_;  // cells searched in each direction per particle
