@@ -2,6 +2,7 @@
 #include "engine/dem_engine_impl.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #if defined(__x86_64__)
 #include <cpuid.h>
@@ -377,13 +378,21 @@ void DemEngine::Impl::partner_pass(int j, bool initial) {
   const double h = 0.5 * dt;
   Vec f = own_force[j], t = own_torque[j];
   int count = own_contacts[j], heavy = own_ball_wall[j];
+  // Every incident entry is added, a separated one's as +0 (its bits masked off): a branch on the flag
+  // (a quarter of a ball bed's listed pairs touch) was guessed wrong so often that it took a quarter of
+  // the pass's samples. The sums are those of the touching entries alone, bit for bit: f - (+0) is f, and
+  // t + (+0) is t for every t but -0, which a sum that starts at +0 never is.
+  const auto keep = [](const Vec& a, std::uint64_t mask) {
+    return Vec(std::bit_cast<double>(std::bit_cast<std::uint64_t>(a.x()) & mask), std::bit_cast<double>(std::bit_cast<std::uint64_t>(a.y()) & mask),
+               std::bit_cast<double>(std::bit_cast<std::uint64_t>(a.z()) & mask));
+  };
   for (std::int32_t m = pairs.incident_begin(j); m < pairs.incident_end(j); ++m) {
     const PairOut& o = out[size_t(m)];
-    if (!o.touching) continue;
-    f -= o.force;
-    t += o.torque;
-    ++count;
-    heavy += o.owner_is_ball;
+    const std::uint64_t mask = 0 - std::uint64_t(o.touching);  // touching is 0 or 1
+    f -= keep(o.force, mask);
+    t += keep(o.torque, mask);
+    count += o.touching;
+    heavy += o.owner_is_ball & o.touching;
   }
   f += mass[j] * gravity;
   force[j] = f;
