@@ -5,38 +5,6 @@
 
 namespace millsim {
 
-void add_particle(FrameTotals& t, std::int32_t index, double m, double inertia, const Eigen::Vector3d& r, const Eigen::Vector3d& v,
-                  const Eigen::Vector3d& w, bool ball, int touch, int contacts) {
-  const double g = t.gravity_m_s2;
-  // A ball: its speed, and whether it flies (touching nothing; see Frame::ball_wall_contacts).
-  if (ball) {
-    t.ball_speed_sum_m_s += v.norm();
-    if (touch == 0) {
-      ++t.airborne_balls;
-      if (r.z() > 0) {
-        ++t.airborne_above_axis;
-        t.highest_airborne_z_m = std::max(t.highest_airborne_z_m, r.z());
-      }
-    }
-  }
-  t.contact_sum += contacts;
-  const double v2 = v.squaredNorm();
-  t.mass_kg += m;
-  t.kinetic_J += 0.5 * m * v2 + 0.5 * inertia * w.squaredNorm();
-  t.potential_J += m * g * r.z();
-  t.angular_momentum_x += m * (r.y() * v.z() - r.z() * v.y()) + inertia * w.x();
-  t.gravity_torque_x += -g * m * r.y();
-  t.mass_moment += m * r;
-  if (!r.allFinite() || !v.allFinite() || !w.allFinite()) {
-    t.finite = false;
-    return;
-  }
-  t.translational_kinetic_J += 0.5 * m * v2;
-  if (v2 > t.max_speed2) t.max_speed2 = v2, t.fastest = index;
-  t.max_radial2 = std::max(t.max_radial2, r.y() * r.y() + r.z() * r.z());
-  t.max_abs_x = std::max(t.max_abs_x, std::abs(r.x()));
-}
-
 FrameTotals block_totals(const Frame& f, std::size_t begin, std::size_t end, double g) {
   FrameTotals t;
   t.gravity_m_s2 = g;

@@ -4,6 +4,8 @@
 // blocks here, in the charge's order. The block order fixes the bits either way.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 #include "engine/frame.h"
@@ -17,13 +19,47 @@ inline constexpr std::size_t kFrameTotalsBlock = 256;
 /// (m), velocity (m/s), spin (rad/s); whether it is a ball, its count of touching balls and walls (a ball
 /// with 0 flies; < 0: not known, not counted) and of all its contacts. Every sum below goes through it, so
 /// an engine that sums its particles in its own order performs the same operations per particle.
-void add_particle(FrameTotals& t, std::int32_t index, double m, double inertia, const Eigen::Vector3d& r, const Eigen::Vector3d& v,
-                  const Eigen::Vector3d& w, bool ball, int touch, int contacts);
+/// (Inline, below: called out of line, each particle's sums went through memory, a chain of stores and
+/// loads from one particle to the next that took a third of the engine's totals.)
+inline void add_particle(FrameTotals& t, std::int32_t index, double m, double inertia, const Eigen::Vector3d& r, const Eigen::Vector3d& v,
+                         const Eigen::Vector3d& w, bool ball, int touch, int contacts);
 /// The totals of particles [begin, end) of f, with gravity g (m/s^2).
 FrameTotals block_totals(const Frame& f, std::size_t begin, std::size_t end, double gravity_m_s2);
 /// Adds the totals of the next block (in charge order) to `total`.
 void add_block(FrameTotals& total, const FrameTotals& block);
 /// The totals of the whole frame: its blocks in order (f.totals where the engine summed them for g).
 FrameTotals frame_totals(const Frame& f, double gravity_m_s2);
+
+inline void add_particle(FrameTotals& t, std::int32_t index, double m, double inertia, const Eigen::Vector3d& r, const Eigen::Vector3d& v,
+                         const Eigen::Vector3d& w, bool ball, int touch, int contacts) {
+  const double g = t.gravity_m_s2;
+  // A ball: its speed, and whether it flies (touching nothing; see Frame::ball_wall_contacts).
+  if (ball) {
+    t.ball_speed_sum_m_s += v.norm();
+    if (touch == 0) {
+      ++t.airborne_balls;
+      if (r.z() > 0) {
+        ++t.airborne_above_axis;
+        t.highest_airborne_z_m = std::max(t.highest_airborne_z_m, r.z());
+      }
+    }
+  }
+  t.contact_sum += contacts;
+  const double v2 = v.squaredNorm();
+  t.mass_kg += m;
+  t.kinetic_J += 0.5 * m * v2 + 0.5 * inertia * w.squaredNorm();
+  t.potential_J += m * g * r.z();
+  t.angular_momentum_x += m * (r.y() * v.z() - r.z() * v.y()) + inertia * w.x();
+  t.gravity_torque_x += -g * m * r.y();
+  t.mass_moment += m * r;
+  if (!r.allFinite() || !v.allFinite() || !w.allFinite()) {
+    t.finite = false;
+    return;
+  }
+  t.translational_kinetic_J += 0.5 * m * v2;
+  if (v2 > t.max_speed2) t.max_speed2 = v2, t.fastest = index;
+  t.max_radial2 = std::max(t.max_radial2, r.y() * r.y() + r.z() * r.z());
+  t.max_abs_x = std::max(t.max_abs_x, std::abs(r.x()));
+}
 
 }  // namespace millsim
