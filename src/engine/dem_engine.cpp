@@ -71,6 +71,15 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
   return k;
 }
 
+// The deeper of the row's deepest overlap and this one (relative overlap rel, 1; overlap m), as selects: a
+// branch on it is a coin toss from the second contact of a row on.
+template <class Row>
+[[gnu::always_inline]] inline void keep_deeper(Row& r, double rel, double overlap_m) {
+  const bool deeper = rel > r.overlap_rel;
+  r.overlap_m = deeper ? overlap_m : r.overlap_m;
+  r.overlap_rel = deeper ? rel : r.overlap_rel;
+}
+
 [[gnu::always_inline]] inline void DemEngine::Impl::add_pair(RowSum& r, int i, std::int32_t k, const Vec& force, const Vec& torque_i,
                                                              const Vec& torque_j, double overlap) {
   const int j = pairs.partner(k);
@@ -85,7 +94,7 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
   ++r.contacts;
   r.heavy += species[j] == kBall;
   const double rel = overlap * std::max(inv_radius[i], inv_radius[j]);
-  if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = overlap;
+  keep_deeper(r, rel, overlap);
 }
 
 [[gnu::always_inline]] inline void DemEngine::Impl::drop_pair(std::int32_t k) {
@@ -114,8 +123,7 @@ void DemEngine::Impl::record_impact(RowCollect& c, PairType type, int i, int j, 
   c.overlap_m = hit.overlap_m;
   ++r.contacts;
   ++r.heavy;
-  const double rel = hit.overlap_m * inv_radius[i];
-  if (rel > r.overlap_rel) r.overlap_rel = rel, r.overlap_m = hit.overlap_m;
+  keep_deeper(r, hit.overlap_m * inv_radius[i], hit.overlap_m);
 }
 
 void DemEngine::Impl::kick_drift() {
