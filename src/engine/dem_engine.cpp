@@ -269,60 +269,54 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
   using dem_detail::ContactBatch;
   constexpr int kLanes = ContactBatch::kLanes;
   const std::int32_t* partner = pairs.partners();
-  const int nb = i1 - i0;
-  const int pair_rows = pairs.row_end(i1 - 1) - pairs.row_begin(i0);
-  const int wall_rows = wall_list.row_end(i1 - 1) - wall_list.row_begin(i0);
+  const std::int32_t* pair_owner = pairs.owners();
+  const std::int32_t* wall_owner = wall_list.owners();
+  const std::int32_t k0 = pairs.row_begin(i0), k1 = pairs.row_end(i1 - 1);
+  const std::int32_t m0 = wall_list.row_begin(i0), m1 = wall_list.row_end(i1 - 1);
   ContactBatch &b = s.pair, &bw = s.wall;
-  b.reserve(pair_rows + kLanes);
-  bw.reserve(wall_rows + kLanes);
+  b.reserve(k1 - k0 + kLanes);
+  bw.reserve(m1 - m0 + kLanes);
   if (int(s.entry.size()) < b.capacity()) s.entry.resize(size_t(b.capacity())), s.owner.resize(size_t(b.capacity()));
-  if (int(s.wall_entry.size()) < bw.capacity()) s.wall_entry.resize(size_t(bw.capacity())), s.hit.resize(size_t(bw.capacity()));
-  s.first.resize(size_t(nb + 1));
-  s.wall_first.resize(size_t(nb + 1));
-  // The block's listed pairs and walls: the touching ones into the batches, the separated ones lose their
-  // springs. A pair's entry is written for every entry and counted where the spheres overlap, so that no
-  // branch waits on the test.
-  std::int32_t* entry = s.entry.data();
+  if (int(s.wall_entry.size()) < bw.capacity())
+    s.wall_entry.resize(size_t(bw.capacity())), s.wall_owner.resize(size_t(bw.capacity())), s.hit.resize(size_t(bw.capacity()));
+  // The block's listed pairs, then its listed walls, each in one flat loop over the entries (each entry's
+  // owner from the lists): the touching ones into the batches, the separated ones lose their springs. An
+  // entry is written for every listed one and counted where it touches, so that no branch waits on the
+  // test. (Nested in owners, every owner's rows ended at a count the CPU could not guess: the paper ball
+  // slice ran ~1.0x the time on two threads this way.)
+  std::int32_t *entry = s.entry.data(), *owner = s.owner.data();
   int c = 0, cw = 0;
-  for (int i = i0; i < i1; ++i) {
-    s.first[size_t(i - i0)] = c;
-    s.wall_first[size_t(i - i0)] = cw;
-    const Vec xi = x[i];
-    const double ri = radius[i];
-    for (std::int32_t k = pairs.row_begin(i); k < pairs.row_end(i); ++k) {
-      const int j = partner[k];
-      const double cut = ri + radius[j];
-      const bool hit = (xi - x[j]).squaredNorm() < cut * cut;
-      entry[c] = k;
-      c += hit;
-      // The gather below reads the touching entries' springs: ask for their lines now (in a 64 000-ball
-      // drum the spring slots are ~11 MB, and the gather waited for each touching entry's).
-      __builtin_prefetch(&slot[size_t(k)]);
-      // One test of both flags (two tests compile to a second branch on the overlap, which the CPU guesses
-      // as badly as the first).
-      if ((unsigned(touching[k]) & unsigned(!hit)) != 0) {
-        drop_pair(k);  // a spring left at separation is lost
-      }
-    }
-    for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
-      if (walls.touch(wall_list.wall(k), xi, ri, s.hit[size_t(cw)])) {
-        s.wall_entry[size_t(cw++)] = k;
-      } else if (wall_touching[k]) {
-        wall_touching[k] = 0;
-        wall_spring[k].setZero();
-      }
+  for (std::int32_t k = k0; k < k1; ++k) {
+    const int i = pair_owner[k], j = partner[k];
+    const double cut = radius[i] + radius[j];
+    const bool hit = (x[i] - x[j]).squaredNorm() < cut * cut;
+    entry[c] = k;
+    owner[c] = i;
+    c += hit;
+    // The gather below reads the touching entries' springs: ask for their lines now (in a 64 000-ball
+    // drum the spring slots are ~11 MB, and the gather waited for each touching entry's).
+    __builtin_prefetch(&slot[size_t(k)]);
+    // One test of both flags (two tests compile to a second branch on the overlap, which the CPU guesses
+    // as badly as the first).
+    if ((unsigned(touching[k]) & unsigned(!hit)) != 0) {
+      drop_pair(k);  // a spring left at separation is lost
     }
   }
-  s.first[size_t(nb)] = c;
-  s.wall_first[size_t(nb)] = cw;
+  for (std::int32_t k = m0; k < m1; ++k) {
+    const int i = wall_owner[k];
+    const bool hit = walls.touch(wall_list.wall(k), x[i], radius[i], s.hit[size_t(cw)]);
+    s.wall_entry[size_t(cw)] = k;
+    s.wall_owner[size_t(cw)] = i;
+    cw += hit;
+    if ((unsigned(wall_touching[k]) & unsigned(!hit)) != 0) {
+      wall_touching[k] = 0;
+      wall_spring[k].setZero();
+    }
+  }
   // Each touching pair's and wall contact's inputs.
   const auto put = [](ContactBatch& a, int f, int q, const Vec& u) { a[f][q] = u.x(), a[f + 1][q] = u.y(), a[f + 2][q] = u.z(); };
-  // The pairs in one flat loop over the batch, their owners looked up (nested in owners, as the walls are
-  // below, the whole run took 1.03x the time on two threads).
-  for (int i = i0; i < i1; ++i)
-    for (int q = s.first[size_t(i - i0)]; q < s.first[size_t(i - i0 + 1)]; ++q) s.owner[size_t(q)] = i;
   for (int q = 0; q < c; ++q) {
-    const int k = entry[q], i = s.owner[size_t(q)], j = partner[k];
+    const int k = entry[q], i = owner[q], j = partner[k];
     const Vec d = x[i] - x[j];
     const ContactLaw& law = table.law[species[i] + species[j]];
     put(b, dem_detail::kDx, q, d);
@@ -336,22 +330,21 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
     b[dem_detail::kMu][q] = law.friction, b[dem_detail::kRoll][q] = law.rolling_m;
     b[dem_detail::kIeff][q] = law.rolling_m > 0 ? inertia[i] * inertia[j] / (inertia[i] + inertia[j]) : 0.0;
   }
-  for (int i = i0; i < i1; ++i)
-    for (int q = s.wall_first[size_t(i - i0)]; q < s.wall_first[size_t(i - i0 + 1)]; ++q) {
-      const int k = s.wall_entry[size_t(q)];
-      const WallKind kind = walls.kind(wall_list.wall(k));
-      const ContactKinematics kin = wall_kinematics(i, s.hit[size_t(q)]).kin;
-      const ContactLaw& law = table.law[wall_type(i, kind)];
-      put(bw, dem_detail::kWNx, q, kin.n);
-      bw[dem_detail::kWOverlap][q] = kin.overlap_m;
-      put(bw, dem_detail::kWVhX, q, kin.v_half);
-      put(bw, dem_detail::kWVpX, q, kin.v_pred);
-      put(bw, dem_detail::kWWpX, q, kin.w_pred);
-      put(bw, dem_detail::kWSx, q, wall_spring[k]);
-      bw[dem_detail::kWCn][q] = wall_damping(i, kind), bw[dem_detail::kWFresh][q] = wall_touching[k] ? 0.0 : 1.0;
-      bw[dem_detail::kWKn][q] = law.kn_N_m, bw[dem_detail::kWKt][q] = law.kt_N_m, bw[dem_detail::kWCtCn][q] = law.ct_over_cn;
-      bw[dem_detail::kWMu][q] = law.friction, bw[dem_detail::kWRoll][q] = law.rolling_m, bw[dem_detail::kWIeff][q] = inertia[i];
-    }
+  for (int q = 0; q < cw; ++q) {
+    const int k = s.wall_entry[size_t(q)], i = s.wall_owner[size_t(q)];
+    const WallKind kind = walls.kind(wall_list.wall(k));
+    const ContactKinematics kin = wall_kinematics(i, s.hit[size_t(q)]).kin;
+    const ContactLaw& law = table.law[wall_type(i, kind)];
+    put(bw, dem_detail::kWNx, q, kin.n);
+    bw[dem_detail::kWOverlap][q] = kin.overlap_m;
+    put(bw, dem_detail::kWVhX, q, kin.v_half);
+    put(bw, dem_detail::kWVpX, q, kin.v_pred);
+    put(bw, dem_detail::kWWpX, q, kin.w_pred);
+    put(bw, dem_detail::kWSx, q, wall_spring[k]);
+    bw[dem_detail::kWCn][q] = wall_damping(i, kind), bw[dem_detail::kWFresh][q] = wall_touching[k] ? 0.0 : 1.0;
+    bw[dem_detail::kWKn][q] = law.kn_N_m, bw[dem_detail::kWKt][q] = law.kt_N_m, bw[dem_detail::kWCtCn][q] = law.ct_over_cn;
+    bw[dem_detail::kWMu][q] = law.friction, bw[dem_detail::kWRoll][q] = law.rolling_m, bw[dem_detail::kWIeff][q] = inertia[i];
+  }
   if (c > 0) {
     const int lanes = (c + kLanes - 1) / kLanes * kLanes;
     b.pad(c - 1, lanes);
@@ -362,23 +355,24 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
     bw.pad(cw - 1, lanes);
     dem_detail::wall_kernel(bw, lanes, dt, spring_dt);
   }
-  // Each owner's row in order (pair_row's sums), then its walls (wall_row's).
+  // Each owner's sums: its pairs in order (pair_row's), then its walls (wall_row's), added in flat loops over
+  // the batches; the frame's wall contacts come in the same order as owner by owner.
+  const int nb = i1 - i0;
+  s.rows.assign(size_t(nb), RowSum{});
+  RowSum* rows = s.rows.data() - i0;
   const auto get = [](const ContactBatch& a, int f, int q) { return Vec(a[f][q], a[f + 1][q], a[f + 2][q]); };
-  for (int i = i0; i < i1; ++i) {
-    RowSum r;
-    for (int q = s.first[size_t(i - i0)]; q < s.first[size_t(i - i0 + 1)]; ++q) {
-      const int k = entry[q];
-      slot[k].spring = get(b, dem_detail::kSx, q);
-      add_pair(r, i, k, get(b, dem_detail::kFx, q), get(b, dem_detail::kTix, q), get(b, dem_detail::kTjx, q), b[dem_detail::kOverlap][q]);
-    }
-    for (int q = s.wall_first[size_t(i - i0)]; q < s.wall_first[size_t(i - i0 + 1)]; ++q) {
-      const int k = s.wall_entry[size_t(q)];
-      wall_spring[k] = get(bw, dem_detail::kWSx, q);
-      add_wall(r, i, k, s.hit[size_t(q)], get(bw, dem_detail::kWFx, q), get(bw, dem_detail::kWTx, q), get(bw, dem_detail::kWRx, q),
-               bw[dem_detail::kWFn][q], frame_walls);
-    }
-    store_own(i, r);
+  for (int q = 0; q < c; ++q) {
+    const int k = entry[q], i = owner[q];
+    slot[k].spring = get(b, dem_detail::kSx, q);
+    add_pair(rows[i], i, k, get(b, dem_detail::kFx, q), get(b, dem_detail::kTix, q), get(b, dem_detail::kTjx, q), b[dem_detail::kOverlap][q]);
   }
+  for (int q = 0; q < cw; ++q) {
+    const int k = s.wall_entry[size_t(q)], i = s.wall_owner[size_t(q)];
+    wall_spring[k] = get(bw, dem_detail::kWSx, q);
+    add_wall(rows[i], i, k, s.hit[size_t(q)], get(bw, dem_detail::kWFx, q), get(bw, dem_detail::kWTx, q), get(bw, dem_detail::kWRx, q),
+             bw[dem_detail::kWFn][q], frame_walls);
+  }
+  for (int i = i0; i < i1; ++i) store_own(i, rows[i]);
 }
 
 void DemEngine::Impl::partner_pass(int j, bool initial) {

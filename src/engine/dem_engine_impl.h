@@ -57,13 +57,21 @@ struct PairOut {
   std::uint8_t owner_is_ball;  ///< the owner is a ball (for the partner's ball_wall_contacts)
   std::uint8_t touching;       ///< the pair touched at this evaluation (0: force and torque are stale)
 };
+/// What one particle's own contacts (its row of pairs, its walls) add up to in the owner pass.
+struct RowSum {
+  Vec force = Vec::Zero(), torque = Vec::Zero();  // on the particle. N, N m
+  int contacts = 0, heavy = 0;                    // contacts; of them with balls and walls
+  double overlap_rel = 0, overlap_m = 0;          // deepest overlap: of the smaller radius, 1; and m
+  double drum_torque_x = 0;                       // x torque of its wall contacts on the drum. N m
+};
 /// A thread's room for the owner pass of a block of particles through the vector kernels.
 struct alignas(64) OwnerScratch {  // a cache line of its own: each thread resizes its vectors as it goes
-  ContactBatch pair{kPairFieldCount};   // the block's touching pairs
-  ContactBatch wall{kWallFieldCount};   // and wall contacts
-  std::vector<std::int32_t> entry, owner, first;  // each pair's list entry and owner; each owner's first pair, and the count
-  std::vector<std::int32_t> wall_entry, wall_first;  // the same for wall contacts (entries of the wall list)
-  std::vector<WallHit> hit;                          // where each wall contact touches
+  ContactBatch pair{kPairFieldCount};            // the block's touching pairs
+  ContactBatch wall{kWallFieldCount};            // and wall contacts
+  std::vector<std::int32_t> entry, owner;        // each touching pair's list entry and owner
+  std::vector<std::int32_t> wall_entry, wall_owner;  // the same for wall contacts (entries of the wall list)
+  std::vector<WallHit> hit;                      // where each wall contact touches
+  std::vector<RowSum> rows;                      // each owner's sums
 };
 
 }  // namespace dem_detail
@@ -169,13 +177,7 @@ struct DemEngine::Impl {
   void evaluate(bool initial);
   template <bool C>
   void evaluate_passes(bool initial);
-  /// What one particle's own contacts (its row of pairs, its walls) add up to in the owner pass.
-  struct RowSum {
-    Vec force = Vec::Zero(), torque = Vec::Zero();  // on the particle. N, N m
-    int contacts = 0, heavy = 0;                    // contacts; of them with balls and walls
-    double overlap_rel = 0, overlap_m = 0;          // deepest overlap: of the smaller radius, 1; and m
-    double drum_torque_x = 0;                       // x torque of its wall contacts on the drum. N m
-  };
+  using RowSum = dem_detail::RowSum;
   /// What one particle's own contacts add to the collision statistics (C = true only).
   struct RowCollect {
     std::array<double, kPairTypeCount> dissipated{};  // J

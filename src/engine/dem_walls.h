@@ -70,11 +70,13 @@ class WallList {
   std::int32_t row_end(int i) const { return row_start_[i + 1]; }
   /// Wall of entry k.
   std::int32_t wall(std::int32_t k) const { return wall_[k]; }
+  /// Particle of each entry (the row it is in).
+  const std::int32_t* owners() const { return owner_.data(); }
   /// For each entry of the last build, the entry of the same particle and wall before (-1 if it is new).
   const std::vector<std::int32_t>& previous_entry() const { return previous_; }
 
  private:
-  std::vector<std::int32_t> row_start_, wall_, old_row_start_, old_wall_, previous_;
+  std::vector<std::int32_t> row_start_, wall_, old_row_start_, old_wall_, previous_, owner_;
   RowScratch scratch_;
 };
 

@@ -51,6 +51,8 @@ class NeighborList {
   /// Partner particle of entry k.
   std::int32_t partner(std::int32_t k) const { return partner_[k]; }
   const std::int32_t* partners() const { return partner_.data(); }
+  /// Owner particle of each entry (the row it is in).
+  const std::int32_t* owners() const { return owner_.data(); }
   /// Entries in which particle j is the partner: incident(m) for m in [incident_begin(j), incident_end(j)), ascending.
   std::int32_t incident_begin(int j) const { return incident_start_[j]; }
   std::int32_t incident_end(int j) const { return incident_start_[j + 1]; }
@@ -77,6 +79,7 @@ class NeighborList {
   Eigen::Vector3d lo_;
   int nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::int32_t> cell_start_, cell_particle_, particle_cell_;
+  std::vector<std::int32_t> owner_;  // each entry's row
   std::vector<std::int32_t> cell_rank_;  // place of each cell (numbered (z ny + y) nx + x) in the renumbering
   std::vector<std::int32_t> row_start_, partner_, partner_key_;  // rows; partner and its key per entry
   std::vector<std::int32_t> old_row_start_, old_partner_key_;
