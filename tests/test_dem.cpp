@@ -432,6 +432,44 @@ TEST_SUITE("dem") {
     CHECK(hits > 100);
   }
 
+  TEST_CASE("wall list: each particle's row is the walls near it, in order, its owner each entry's, any thread count") {
+    Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {});
+    const DrumGeometry g = make_drum_geometry(s);
+    const double skin = 0.004;
+    DemWalls walls(g, 0.012 + skin);
+    walls.set_angle(0.7);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Eigen::Vector3d> x;
+    std::vector<double> r;
+    for (int i = 0; i < 800; ++i) {
+      const double a = kPi * u(rng), rho = (g.radius_m - 0.02) * std::sqrt(0.5 + 0.5 * u(rng));
+      x.emplace_back(g.half_length_m * u(rng), -rho * std::sin(a), -rho * std::cos(a));
+      r.push_back(i % 2 ? 0.012 : 0.006);
+    }
+    for (int threads : {1, 2}) {
+      WallList list;
+      list.build(walls, x, r, skin, nullptr, threads);
+      int entries = 0, misowned = 0, wrong = 0;
+      for (int i = 0; i < int(x.size()); ++i) {
+        std::vector<int> near;
+        walls.near(x[size_t(i)], r[size_t(i)] + skin, [&](int w) { near.push_back(w); });
+        std::vector<int> row;
+        for (std::int32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
+          row.push_back(list.wall(k));
+          misowned += list.owners()[k] != i;
+        }
+        wrong += row != near;
+        entries += int(row.size());
+      }
+      INFO("threads " << threads);
+      CHECK(entries > 200);  // particles near the shell and the end walls
+      CHECK(size_t(entries) == list.size());
+      CHECK(misowned == 0);
+      CHECK(wrong == 0);
+    }
+  }
+
   TEST_CASE("neighbour list: every pair within r_i + r_j + skin exactly once, any thread count, across rebuilds") {
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(0, 1);
@@ -457,6 +495,11 @@ TEST_SUITE("dem") {
           }
       CHECK(listed.size() == expected);
       CHECK(nl.size() == expected);
+      // Each entry's owner is the particle whose row holds it (the DEM's owner pass reads it entry by entry).
+      int misowned = 0;
+      for (int i = 0; i < int(x.size()); ++i)
+        for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) misowned += nl.owners()[k] != i;
+      CHECK(misowned == 0);
       // Incidence rows list each entry under its partner.
       size_t inc = 0;
       for (int j = 0; j < int(x.size()); ++j)
@@ -483,6 +526,9 @@ TEST_SUITE("dem") {
           CHECK(old_partner[p] == nl.partner(k));
         }
       CHECK(mapped > 0.8 * expected);
+      for (int i = 0; i < int(y.size()); ++i)
+        for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) misowned += nl.owners()[k] != i;
+      CHECK(misowned == 0);
     }
   }
 
