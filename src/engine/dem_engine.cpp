@@ -282,8 +282,8 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
   // The block's listed pairs, then its listed walls, each in one flat loop over the entries (each entry's
   // owner from the lists): the touching ones into the batches, the separated ones lose their springs. An
   // entry is written for every listed one and counted where it touches, so that no branch waits on the
-  // test. (Nested in owners, every owner's rows ended at a count the CPU could not guess: the paper ball
-  // slice ran ~1.0x the time on two threads this way.)
+  // test. (Nested in owners, each owner's loops ended at a count the CPU could not guess, five times a
+  // particle: the paper ball slice took 1.15x this time on one thread, 1.09x on two.)
   std::int32_t *entry = s.entry.data(), *owner = s.owner.data();
   int c = 0, cw = 0;
   for (std::int32_t k = k0; k < k1; ++k) {
