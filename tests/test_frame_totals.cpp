@@ -180,26 +180,95 @@ TEST_CASE("frames on demand: the DEM's steps leave the particles and wall contac
   CHECK(state_hash(lazy.frame()) == state_hash(full.frame()));
 }
 
+namespace {
+/// An observer that reads every particle on every step (Observer's defaults): with it a run copies every frame.
+struct ReadsEverything final : Observer {
+  void observe(const Frame&) override {}
+  void finish(Measurements&, bool) override {}
+};
+/// The run of `scene` with its own observers, and with ReadsEverything beside them.
+std::pair<RunOutcome, RunOutcome> run_lazy_and_full(const Scene& scene) {
+  ReadsEverything all;
+  RunOptions full;
+  full.extra_observers.push_back(&all);
+  return {run_scene(scene, RunOptions{}), run_scene(scene, full)};
+}
+}  // namespace
+
 TEST_CASE("frames on demand: a run whose observers read only totals gives the outputs of one that reads particles every step" *
           doctest::test_suite("dem")) {
-  // Without the profile every observer reads the frame's totals only, and the run takes its frames on
-  // demand; the profile reads the particles, so with it every frame is copied.
+  // The profile reads the particles at its ticks only, so with the tracker off every observer of the run
+  // reads the frame's totals on most steps, and the run takes its frames on demand; beside an observer that
+  // reads every particle every step, every frame is copied.
   for (const char* engine : {"dem", "bullet"}) {
     INFO(engine);
-    const std::vector<std::string> base = {std::string("engine.kind=") + engine, "run.settle_s=0.1", "run.spinup_s=0.05", "run.startup_s=0.05",
-                                           "run.duration_s=0.2", "outputs.tracker=false", "outputs.shell_impacts=false"};
-    auto with = [&](const char* profile) {
-      std::vector<std::string> v = base;
-      v.push_back(std::string("outputs.profile=") + profile);
-      return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", v);
-    };
-    const RunOutcome lazy = run_scene(with("false"), RunOptions{}), full = run_scene(with("true"), RunOptions{});
+    const Scene scene = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
+                                   {std::string("engine.kind=") + engine, "run.settle_s=0.1", "run.spinup_s=0.05", "run.startup_s=0.05",
+                                    "run.duration_s=0.2", "outputs.tracker=false", "outputs.shell_impacts=false", "outputs.profile=true"});
+    const auto [lazy, full] = run_lazy_and_full(scene);
     REQUIRE_FALSE(lazy.failed);
     REQUIRE_FALSE(full.failed);
     CHECK(lazy.state_hash == full.state_hash);
-    for (const char* key : {"power_W_per_m", "torque_Nm", "torque_balance_rel_error", "mean_ball_speed_m_s", "cataracting_ball_fraction", "airborne_ball_fraction", "highest_cataract_z_m"}) {
+    for (const char* key : {"power_W_per_m", "torque_Nm", "torque_balance_rel_error", "mean_ball_speed_m_s", "cataracting_ball_fraction",
+                            "airborne_ball_fraction", "highest_cataract_z_m", "com_angle_deg", "corotating_ball_fraction"}) {
       INFO(key);
+      REQUIRE(full.summary.has(key));
       CHECK(same_bits(lazy.summary.number(key), full.summary.number(key)));
     }
   }
+}
+
+TEST_CASE("coal on demand: the tracker and the profile in a coal charge give what they give when every frame is copied" *
+          doctest::test_suite("dem")) {
+  // The tracker reads the balls and the wall contacts on every step, the profile the particles at its ticks:
+  // the DEM keeps the balls' entries of the frame current and copies the coal's only when the profile asks.
+  Scene scene = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
+                           {"engine.kind=dem", "engine.dem.threads=2", "engine.dem.thread_policy=\"fixed\"", "charge.coal.fill_pct=3",
+                            "charge.coal.radius_m=0.006", "run.settle_s=0.2", "run.spinup_s=0.05", "run.startup_s=0.05", "run.duration_s=0.6",
+                            "outputs.tracker=true", "outputs.profile=true", "outputs.shell_impacts=false"});
+  const auto [lazy, full] = run_lazy_and_full(scene);
+  REQUIRE_FALSE(lazy.failed);
+  REQUIRE_FALSE(full.failed);
+  CHECK(lazy.state_hash == full.state_hash);
+  REQUIRE(full.summary.number("coal") > 0);
+  MESSAGE("flights: " << full.summary.number("flights_total"));
+  CHECK(full.summary.number("flights_total") >= 3);  // 5 in 0.6 s
+  for (const char* key : {"flights_total", "flights_landing", "detach_theta_median_deg", "theta_B_median_deg", "impact_speed_median_m_s",
+                          "com_angle_deg", "corotating_ball_fraction", "power_W_per_m", "mean_ball_speed_m_s", "cataracting_ball_fraction"}) {
+    INFO(key);
+    REQUIRE(full.summary.has(key));
+    CHECK(same_bits(lazy.summary.number(key), full.summary.number(key)));
+  }
+  // The engine itself: the balls' entries current after every step, the coal's stale until completed.
+  const Scene s = lab_with_coal(2);
+  const Charge c = build_charge(s);
+  DemEngine all(s, c), balls(s, c);
+  balls.set_coal_on_demand(true);
+  const int nb = balls.frame().props->balls;
+  REQUIRE(int(balls.frame().size()) > nb + int(kFrameTotalsBlock));  // coal beyond the balls' blocks
+  for (int k = 1; k <= 600; ++k) {
+    all.step();
+    balls.step();
+    const Frame &a = all.frame(), &b = balls.frame();
+    REQUIRE(b.coal_stale);
+    REQUIRE_FALSE(b.particles_stale);
+    REQUIRE(b.wall_contacts.size() == a.wall_contacts.size());
+    for (int i = 0; i < nb; ++i) {
+      REQUIRE(b.position_m[size_t(i)] == a.position_m[size_t(i)]);
+      REQUIRE(b.velocity_m_s[size_t(i)] == a.velocity_m_s[size_t(i)]);
+      REQUIRE(b.ball_wall_contacts[size_t(i)] == a.ball_wall_contacts[size_t(i)]);
+    }
+    if (k % 200 == 0) {
+      balls.complete_frame();
+      REQUIRE_FALSE(b.coal_stale);
+      REQUIRE(state_hash(b) == state_hash(a));
+    }
+  }
+  balls.step();
+  all.step();
+  StateWriter w;
+  CHECK_THROWS_AS(balls.save_state(w), std::logic_error);
+  balls.set_coal_on_demand(false);
+  CHECK_FALSE(balls.frame().coal_stale);
+  CHECK(state_hash(balls.frame()) == state_hash(all.frame()));
 }

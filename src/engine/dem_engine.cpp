@@ -519,6 +519,9 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const double spring_dt = initial ? 0.0 : dt;
   const int frame_blocks = frame_block_count();
   const bool copy = initial || !frame_on_demand;
+  // With coal on demand only the blocks that hold balls (a 10 % coal fill: 0.93x the time of a whole run with
+  // the tracker on).
+  const int copied_blocks = initial || !coal_on_demand ? frame_blocks : std::min(frame_blocks, ball_block_count());
   const int n_engine_blocks = (n + kEngineBlock - 1) / kEngineBlock;
   engine_blocks.resize(size_t(n_engine_blocks));
   thread_walls.resize(size_t(std::max(team, 1)));
@@ -564,7 +567,7 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     // it reads, the other core wrote: 12 % of a two-thread paper-slice step. On demand only when asked.
     if (copy) {
 #pragma omp for schedule(static)
-      for (int b = 0; b < frame_blocks; ++b) copy_frame_block(b);
+      for (int b = 0; b < copied_blocks; ++b) copy_frame_block(b);
     }
   }
   const double t_end = omp_get_wtime();
@@ -573,6 +576,7 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   drum_torque_and_deepest_overlap(initial);
   add_up_totals();
   frame.particles_stale = !copy;
+  frame.coal_stale = copy && copied_blocks < frame_blocks;
   if (!initial) {
     phases.owner_s += t_owner - t_start;
     phases.partner_s += t_partner - t_owner;
@@ -583,6 +587,11 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
 
 void DemEngine::set_frame_on_demand(bool on) {
   impl_->frame_on_demand = on;
+  if (!on) complete_frame();
+}
+
+void DemEngine::set_coal_on_demand(bool on) {
+  impl_->coal_on_demand = on;
   if (!on) complete_frame();
 }
 
@@ -599,14 +608,18 @@ void DemEngine::Impl::copy_frame_walls(int t) {
 
 void DemEngine::complete_frame() {
   Impl& m = *impl_;
-  if (!m.frame.particles_stale) return;
+  if (!m.frame.particles_stale && !m.frame.coal_stale) return;
   const int team = m.tuner.team(), frame_blocks = m.frame_block_count();
-  // The wall contacts of the last step are still in the lists of the threads that evaluated it.
-  m.size_frame_walls();
-  for (int t = 0; t < int(m.thread_walls.size()); ++t) m.copy_frame_walls(t);
+  // Everything stale, or only the blocks after the balls'.
+  const int first = m.frame.particles_stale ? 0 : std::min(frame_blocks, m.ball_block_count());
+  if (m.frame.particles_stale) {
+    // The wall contacts of the last step are still in the lists of the threads that evaluated it.
+    m.size_frame_walls();
+    for (int t = 0; t < int(m.thread_walls.size()); ++t) m.copy_frame_walls(t);
+  }
 #pragma omp parallel for num_threads(team) schedule(static) if (team > 1)
-  for (int b = 0; b < frame_blocks; ++b) m.copy_frame_block(b);
-  m.frame.particles_stale = false;
+  for (int b = first; b < frame_blocks; ++b) m.copy_frame_block(b);
+  m.frame.particles_stale = m.frame.coal_stale = false;
 }
 
 void DemEngine::step() {

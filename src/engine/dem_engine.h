@@ -55,6 +55,7 @@ class DemEngine final : public Engine {
   /// On demand, the steps copy nothing into the frame's particle arrays; its totals are summed in the
   /// engine's order either way, so they do not depend on it.
   void set_frame_on_demand(bool on) override;
+  void set_coal_on_demand(bool on) override;
   void complete_frame() override;
   /// Checkpoints carry the frame, the last forces, the tangential springs of every listed pair and wall
   /// contact, and the positions and drum angle of the last list build, from which the lists are rebuilt

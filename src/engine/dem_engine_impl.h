@@ -257,8 +257,11 @@ struct DemEngine::Impl {
   FrameTotals engine_totals(int b) const;
   /// frame.totals from engine_blocks, in order.
   void add_up_totals();
-  /// Frames on demand (Engine::set_frame_on_demand): the steps leave the frame's particles stale.
-  bool frame_on_demand = false;
+  /// Frames on demand (Engine::set_frame_on_demand): the steps leave the frame's particles stale; coal on
+  /// demand (Engine::set_coal_on_demand): they copy only the frame blocks that hold balls.
+  bool frame_on_demand = false, coal_on_demand = false;
+  /// Frame blocks that hold a ball (the balls come first in the charge's order).
+  int ball_block_count() const { return int((size_t(frame.props->balls) + kFrameTotalsBlock - 1) / kFrameTotalsBlock); }
   /// Blocks of kFrameTotalsBlock charges in the frame (the last may be part of one).
   int frame_block_count() const { return int((x.size() + kFrameTotalsBlock - 1) / kFrameTotalsBlock); }
   /// The frame's per-particle arrays from the engine's, in the charge's order, for the charges of block b.

@@ -36,6 +36,10 @@ class Engine {
   /// complete_frame() copies them. For runs none of whose observers read particles on most steps. An engine
   /// whose frame costs nothing extra ignores it (the default: every frame complete).
   virtual void set_frame_on_demand(bool on) { (void)on; }
+  /// With `on` (and frames on demand off), a step may leave the coal's entries of the per-particle arrays as
+  /// they were, everything else current (Frame::coal_stale says so) until complete_frame(). For runs whose
+  /// observers read the balls on every step and the coal only on some (the tracker and the charge profile).
+  virtual void set_coal_on_demand(bool on) { (void)on; }
   /// Brings the frame's per-particle arrays and wall contacts up to the last step (nothing to do when they are).
   virtual void complete_frame() {}
 

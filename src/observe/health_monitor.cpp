@@ -42,7 +42,8 @@ bool HealthMonitor::reads_particles(const Frame& f) const {
 void HealthMonitor::fail(int check, const Frame& f, int particle, const std::string& what) {
   ++counts_[check];
   if (!first_.empty()) return;
-  if (particle >= 0 && f.particles_stale) throw std::logic_error("health monitor: a failed check names a particle of a stale frame");
+  if (particle >= 0 && (f.particles_stale || (f.coal_stale && particle >= f.props->balls)))
+    throw std::logic_error("health monitor: a failed check names a particle of a stale frame");
   std::ostringstream o;
   o << "step " << f.step << " (t = " << f.time_s << " s): check '" << check_name(check) << "'";
   if (particle >= 0) {
@@ -67,7 +68,7 @@ void HealthMonitor::observe(const Frame& f) {
   bool reported[kChecks] = {};
   const bool all_inside = inside(t);
   if (!all_inside) kinetic = 0, worst_speed = -1, worst_v = 0;
-  if (!all_inside && f.particles_stale) throw std::logic_error("health monitor: the totals call for the particles of a stale frame");
+  if (!all_inside && (f.particles_stale || f.coal_stale)) throw std::logic_error("health monitor: the totals call for the particles of a stale frame");
   for (size_t i = 0; !all_inside && i < f.size(); ++i) {
     const Eigen::Vector3d& x = f.position_m[i];
     const Eigen::Vector3d& v = f.velocity_m_s[i];

@@ -47,6 +47,13 @@ class Observer {
     (void)f;
     return reads_particles_every_step();
   }
+  /// Of an observer that reads particles: whether it reads the coal's entries (charge indices props->balls
+  /// and up) on most steps. One that answers false reads the balls, the wall contacts, the scalars and the
+  /// totals, and the coal only on the steps for which reads_coal(f) says so.
+  virtual bool reads_coal_every_step() const { return reads_particles_every_step(); }
+  /// Whether observe(f) will read the coal's entries: by default, always if reads_coal_every_step(); for an
+  /// observer that reads particles only on some steps, on those; never for one that reads the balls only.
+  virtual bool reads_coal(const Frame& f) const { return reads_coal_every_step() || (!reads_particles_every_step() && reads_particles(f)); }
   /// Writes the observer's files (when ctx.out_dir is set) and publishes its measurements (names from
   /// measurement_catalogue.h).
   /// `partial` is true when the run ended early (interrupted or stopped by a health check).

@@ -37,6 +37,7 @@ namespace {
 struct FlightFeed final : Observer {
   explicit FlightFeed(const FlightTrackerSettings& s) : tracker(s) {}
   void observe(const Frame& f) override { tracker.observe(f); }
+  bool reads_coal_every_step() const override { return false; }  // the balls and the wall contacts only
   void finish(Measurements&, bool) override {}
   bool checkpointable() const override { return true; }
   void save(StateWriter& w) const override { tracker.save(w); }
@@ -208,9 +209,16 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   // Frames on demand when no observer reads the particles on most steps (the health monitor, the power meter
   // and the charge motion read the frame's totals): the engine then copies them only for the steps on which
   // an observer asks, for checkpoints and at the end.
-  bool on_demand = true;
-  for (const Observer* o : observers) on_demand = on_demand && !o->reads_particles_every_step();
+  // Otherwise the coal on demand when none reads the coal on most steps (the tracker reads the balls, the
+  // charge profile the particles at its ticks): the engine keeps the balls' entries current on every step.
+  bool on_demand = true, coal_on_demand = true;
+  for (const Observer* o : observers) {
+    on_demand = on_demand && !o->reads_particles_every_step();
+    coal_on_demand = coal_on_demand && !o->reads_coal_every_step();
+  }
+  coal_on_demand = coal_on_demand && !on_demand;
   engine->set_frame_on_demand(on_demand);
+  engine->set_coal_on_demand(coal_on_demand);
 
   const auto wall0 = std::chrono::steady_clock::now();
   const auto write_checkpoint_now = [&](const char* reason) {
@@ -261,9 +269,9 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
       const double t_prev = engine->frame().time_s;
       engine->step();
       const Frame& f = engine->frame();
-      if (on_demand)
+      if (on_demand || coal_on_demand)
         for (const Observer* o : observers)
-          if (o->reads_particles(f)) {
+          if (on_demand ? o->reads_particles(f) : o->reads_coal(f)) {
             engine->complete_frame();
             break;
           }
