@@ -120,7 +120,7 @@ struct Frame {
   /// step: the engine was told that no observer reads them (Engine::set_frame_on_demand), and nobody has
   /// called Engine::complete_frame since the step. Everything else in the frame is always current.
   bool particles_stale = false;
-  /// The coal's entries of the per-particle arrays (charge indices props->balls and up) are of an earlier
+  /// The coal's entries of the per-particle arrays (charge indices props->balls and up) may be of an earlier
   /// step; the balls' and everything else are current (Engine::set_coal_on_demand: the run's observers read
   /// the balls and the wall contacts on every step, the coal only on some).
   bool coal_stale = false;
