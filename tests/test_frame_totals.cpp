@@ -126,6 +126,21 @@ TEST_CASE("frame totals: the DEM engine's, in its order of the particles, are th
   CHECK(frame_totals(copy, s.run.gravity_m_s2).fastest != 7);
 }
 
+namespace {
+/// One more step of both: `lazy`'s frame (stale by `flag`) cannot be checkpointed; switching it back with
+/// `off` completes it, to full's state.
+void stale_until_switched_back(DemEngine& lazy, DemEngine& full, void (DemEngine::*off)(bool), bool Frame::*flag) {
+  lazy.step();
+  full.step();
+  REQUIRE(lazy.frame().*flag);
+  StateWriter w;
+  CHECK_THROWS_AS(lazy.save_state(w), std::logic_error);
+  (lazy.*off)(false);
+  CHECK_FALSE(lazy.frame().*flag);
+  CHECK(state_hash(lazy.frame()) == state_hash(full.frame()));
+}
+}  // namespace
+
 TEST_CASE("frames on demand: the DEM's steps leave the particles and wall contacts stale and change nothing else; complete_frame brings them" *
           doctest::test_suite("dem")) {
   const Scene s = lab_with_coal(2);
@@ -171,13 +186,7 @@ TEST_CASE("frames on demand: the DEM's steps leave the particles and wall contac
   MESSAGE("most wall contacts in a compared frame: " << most_walls);
   CHECK(most_walls > 20);
   // A stale frame cannot be checkpointed; switching back completes it.
-  lazy.step();
-  full.step();
-  StateWriter w;
-  CHECK_THROWS_AS(lazy.save_state(w), std::logic_error);
-  lazy.set_frame_on_demand(false);
-  CHECK_FALSE(lazy.frame().particles_stale);
-  CHECK(state_hash(lazy.frame()) == state_hash(full.frame()));
+  stale_until_switched_back(lazy, full, &DemEngine::set_frame_on_demand, &Frame::particles_stale);
 }
 
 namespace {
@@ -264,11 +273,5 @@ TEST_CASE("coal on demand: the tracker and the profile in a coal charge give wha
       REQUIRE(state_hash(b) == state_hash(a));
     }
   }
-  balls.step();
-  all.step();
-  StateWriter w;
-  CHECK_THROWS_AS(balls.save_state(w), std::logic_error);
-  balls.set_coal_on_demand(false);
-  CHECK_FALSE(balls.frame().coal_stale);
-  CHECK(state_hash(balls.frame()) == state_hash(all.frame()));
+  stale_until_switched_back(balls, all, &DemEngine::set_coal_on_demand, &Frame::coal_stale);
 }

@@ -48,6 +48,15 @@ void build_rows(int n, int threads, RowScratch& scratch, std::vector<std::int32_
   }
 }
 
+/// The row of each entry: owner[e] = i for the entries e of row i (row_start as build_rows leaves it).
+inline void fill_row_owners(const std::vector<std::int32_t>& row_start, std::vector<std::int32_t>& owner, int threads) {
+  const int n = int(row_start.size()) - 1;
+  owner.resize(n > 0 ? size_t(row_start[size_t(n)]) : 0);
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (int i = 0; i < n; ++i)
+    for (std::int32_t e = row_start[size_t(i)]; e < row_start[size_t(i) + 1]; ++e) owner[size_t(e)] = i;
+}
+
 /// For each entry of the new rows, the index of the same entry in the old rows, or -1: a merge of the old
 /// and the new row of each particle by key (old_keys, keys: one per entry, ascending within a row).
 /// prev_row[i] is the old row of the particle whose new row is i (the particles were renumbered between

@@ -114,10 +114,7 @@ void WallList::build(const DemWalls& walls, const std::vector<Eigen::Vector3d>& 
   build_rows(n, threads, scratch_, row_start_, wall_,
              [&](int i, std::vector<std::int32_t>& buf) { walls.near(x[i], radius[i] + skin, [&](int w) { buf.push_back(w); }); });
   map_previous_entries(old_row_start_, old_wall_, row_start_, wall_, prev_row, threads, previous_);
-  owner_.resize(wall_.size());
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-  for (int i = 0; i < n; ++i)
-    for (std::int32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) owner_[e] = i;
+  fill_row_owners(row_start_, owner_, threads);
 }
 
 }  // namespace millsim

@@ -165,15 +165,9 @@ void NeighborList::build(const std::vector<Eigen::Vector3d>& x, const std::vecto
     std::sort(buf.begin() + begin, buf.end(), [k](std::int32_t a, std::int32_t b) { return k[a] < k[b]; });
   });
   partner_key_.resize(partner_.size());
-  owner_.resize(partner_.size());
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-#pragma omp for schedule(static) nowait
-    for (std::int32_t e = 0; e < std::int32_t(partner_.size()); ++e) partner_key_[e] = k[partner_[e]];
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i)
-      for (std::int32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) owner_[e] = i;
-  }
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (std::int32_t e = 0; e < std::int32_t(partner_.size()); ++e) partner_key_[e] = k[partner_[e]];
+  fill_row_owners(row_start_, owner_, threads);
   // Entry map to the previous build.
   map_previous_entries(old_row_start_, old_partner_key_, row_start_, partner_key_, prev_row, threads, previous_);
 

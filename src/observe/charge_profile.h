@@ -43,7 +43,7 @@ class ChargeProfile final : public Observer {
   void observe(const Frame& f) override;
   /// The particles (and the totals) at its clock's ticks only.
   bool reads_particles_every_step() const override { return false; }
-  bool reads_particles(const Frame& f) const override { return f.time_s >= clock_.next_s() - 1e-12; }  // as SimClock::tick
+  bool reads_particles(const Frame& f) const override { return clock_.due(f.time_s); }
   void finish(Measurements& summary, bool partial) override;
   bool checkpointable() const override { return true; }
   void save(StateWriter& w) const override;

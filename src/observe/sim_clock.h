@@ -16,9 +16,11 @@ class SimClock {
   /// Ticks at the multiples of every_s from the first one at or after t0_s. s
   static SimClock multiples(double t0_s, double every_s) { return SimClock(std::ceil(t0_s / every_s - 1e-9) * every_s, every_s); }
 
+  /// True when t_s has reached the next tick (within 1e-12 s), without moving it.
+  bool due(double t_s) const { return t_s >= next_s_ - 1e-12; }
   /// True when t_s has reached the next tick; the next tick then moves past t_s.
   bool tick(double t_s) {
-    if (t_s < next_s_ - 1e-12) return false;
+    if (!due(t_s)) return false;
     while (next_s_ <= t_s + 1e-12) next_s_ += every_s_;
     return true;
   }
