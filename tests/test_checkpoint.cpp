@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "cli_helpers.h"
@@ -236,14 +237,19 @@ TEST_CASE("checkpoint: millsim run --stop-at and --resume on the command line" *
   CHECK(m["scene_path"].get<std::string>() == kLab);
   CHECK(m["resumed"].size() == 1);
 #ifdef MILLSIM_HAVE_RENDER
-  for (int k = 0; k < 4; ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "/snapshots/frame_%06d.png", k);
+  // The same pictures, no more and no fewer: the stopped and resumed run drew what the whole run drew.
+  const auto pictures = [](const std::string& dir) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir + "/snapshots")) names.insert(e.path().filename().string());
+    return names;
+  };
+  const std::set<std::string> drawn = pictures(a);
+  CHECK(drawn.size() >= 4);  // every 0.2 s from t = -0.3 to 0.6 s
+  CHECK(pictures(b) == drawn);
+  for (const auto& name : drawn) {
     INFO(name);
-    REQUIRE(fs::exists(b + name));
-    CHECK(slurp(a + name) == slurp(b + name));
+    CHECK(slurp(a + "/snapshots/" + name) == slurp(b + "/snapshots/" + name));
   }
-  CHECK_FALSE(fs::exists(b + "/snapshots/frame_000004.png"));
 #endif
   const Result none = run("run --resume " + a);
   CHECK(none.status == 2);

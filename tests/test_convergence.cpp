@@ -87,7 +87,7 @@ TEST_SUITE("convergence") {
     namespace fs = std::filesystem;
     const Scene base = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"run.duration_s=1.2", "run.startup_s=0.6"});
     std::vector<ConvergenceRun> runs;
-    for (const auto& s : convergence_settings(EngineKind::Bullet, true)) {
+    for (const auto& s : convergence_settings(EngineKind::Bullet, true, base)) {
       if (s.knob != "default" && s.knob != "reference" && s.knob != "dt_s") continue;
       std::vector<std::string> sets = s.sets;
       sets.push_back("run.duration_s=1.2");

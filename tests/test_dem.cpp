@@ -87,8 +87,9 @@ Measured head_on(const Scene& s, double v, double ratio, double* k_out = nullptr
   DemEngine e(s, c);
   const double m_eff = m1 * m2 / (m1 + m2);
   const ContactLaw& law = e.contact_table()[PairType::BallBall];
-  if (k_out) *k_out = law.kn_N_m;
-  if (c_out) *c_out = law.damping_N_s_m(m_eff);
+  const double k = law.kn_coeff * law.pair_geometry(r, r);
+  if (k_out) *k_out = k;
+  if (c_out) *c_out = law.damping(m_eff, k);
   if (m_out) *m_out = m_eff;
   return measure(
       e, [&](const Frame& f) { return (f.position_m[1] - f.position_m[0]).norm() - 2 * r; },
@@ -170,10 +171,12 @@ TEST_SUITE("dem") {
                         << fine.duration_s << " s (analytic " << a.duration_s << " s)");
         CHECK(std::abs(fine.restitution / a.restitution - 1) < 0.01);
         CHECK(std::abs(fine.duration_s / a.duration_s - 1) < 0.02);
-        // The calibration: the set restitution for any mass ratio, contact_time_s for mean-mass partners.
+        // The calibration: the set restitution for any mass ratio; the stiffness of the modulus rule, pi E* r^2 / 2r
+        // with E* = E / (2 (1 - nu^2)) for two balls of one material.
         CHECK(a.restitution == doctest::Approx(e_set).epsilon(1e-9));
-        const double m_ref = ratio == 1.0 ? 0.25 : 0.5 * (0.5 + 50.0) / 2;
-        CHECK(a.duration_s == doctest::Approx(s.engine.dem.contact_time_s * std::sqrt(m / m_ref)).epsilon(1e-9));
+        const MaterialSpec& steel = s.materials.ball;
+        const double e_star = steel.youngs_modulus_Pa / (2 * (1 - steel.poisson_ratio * steel.poisson_ratio));
+        CHECK(k == doctest::Approx(kPi * e_star * 0.025 / 2).epsilon(1e-12));
         // The contact-level step (dt_fraction 0.05 of the shortest contact, dem_collision_scene) stays within 1.5 %.
         s.engine.dt_s = 0;
         const Measured coarse = head_on(s, 1.0, ratio);
@@ -216,7 +219,8 @@ TEST_SUITE("dem") {
       const double R = s.mill.radius_m, r = 0.025, v = 1.0;
       DemEngine e = drop_engine(s, v);
       const ContactLaw& law = e.contact_table()[PairType::BallWall];
-      const Analytic a = clamped_oscillator(law.kn_N_m, law.damping_N_s_m(0.5), 0.5);
+      const double k = law.kn_coeff * law.wall_geometry(r);
+      const Analytic a = clamped_oscillator(k, law.damping(0.5, k), 0.5);
       const Measured m = measure(
           e, [&](const Frame& f) { return f.position_m[0].z() - (-R + r); },
           [](const Frame& f) {
@@ -231,7 +235,9 @@ TEST_SUITE("dem") {
       CHECK(std::abs(m.restitution / a.restitution - 1) < 0.01);
       CHECK(std::abs(m.duration_s / a.duration_s - 1) < 0.02);
       CHECK(a.restitution == doctest::Approx(e_set).epsilon(1e-9));
-      CHECK(a.duration_s == doctest::Approx(s.engine.dem.contact_time_s).epsilon(1e-9));  // m*_ref = the mean ball mass
+      // A ball on a wall of the same material: k_n = pi E* r, twice a pair's of equal balls (pi E* r / 2).
+      const double e_star = s.materials.ball.youngs_modulus_Pa / (2 * (1 - 0.3 * 0.3));
+      CHECK(k == doctest::Approx(kPi * e_star * r).epsilon(1e-12));
     }
     // e = 0 runs as e = 0.01: the ball stays down.
     Scene s0 = dem_collision_scene(0.0);
@@ -721,15 +727,21 @@ TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omeg
   // rolling lever of 1 m lock it to the liner) leaves the shell when gravity's normal component equals the
   // centripetal force, at alpha from the upward vertical with cos(alpha) = omega^2 R_c / g, R_c = R - r
   // the radius of its centre; theta_G = 180 - alpha from the bottom point C in the rotation direction.
-  // A 360-stave shell stands for the cylinder (its inner faces lie within R (1 - cos 0.5 deg) = 10 um of it).
-  const Scene s = load_scene(
-      MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
-      {"engine.kind=dem", "mill.liner.lifters=0", "mill.shell_staves=360", "charge.ball_diameter_min_m=0.03", "charge.ball_diameter_max_m=0.03",
-       "charge.ball_load_kg=0.6", "contact.ball_wall.friction=100", "contact.ball_wall.rolling_friction_m=1.0", "contact.ball_wall.restitution=0.1",
-       "contact.ball_end.friction=0", "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=4.0",
-       // The locking contact (a 1 m rolling lever on a 15 mm ball) is contact-level stiff: the fine step.
-       "engine.dem.dt_fraction=0.05"});
-  millsim::test::check_single_ball_detachment(s, 0.015, 2.0, "DEM single ball");
+  // A 360-stave shell stands for the cylinder (its inner faces lie within R (1 - cos 0.5 deg) = 10 um of it). The
+  // ball touches two or three facets at once: each contact's rolling torque stops its share of the ball's
+  // inertia in a step (DemEngine::Impl::rolling_inertia); when each stopped all of it, the 1 m lever's lock
+  // overshot and gained energy on landing at most steps (stopped by the speed or energy check), so the
+  // detachment is checked at three steps.
+  for (const char* fraction : {"0.05", "0.03", "0.02"}) {
+    const Scene s = load_scene(
+        MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
+        {"engine.kind=dem", "mill.liner.lifters=0", "mill.shell_staves=360", "charge.ball_diameter_min_m=0.03", "charge.ball_diameter_max_m=0.03",
+         "charge.ball_load_kg=0.6", "contact.ball_wall.friction=100", "contact.ball_wall.rolling_friction_m=1.0", "contact.ball_wall.restitution=0.1",
+         "contact.ball_end.friction=0", "run.settle_s=0.3", "run.startup_s=0.6", "run.duration_s=4.0",
+         // The locking contact (a 1 m rolling lever on a 15 mm ball) is contact-level stiff: fine steps.
+         std::string("engine.dem.dt_fraction=") + fraction});
+    millsim::test::check_single_ball_detachment(s, 0.015, 2.0, std::string("DEM single ball, dt_fraction ") + fraction);
+  }
 }
 
 TEST_CASE("the phase clock: every step's wall time is in one of its parts, list builds in rebuild only" * doctest::test_suite("dem")) {

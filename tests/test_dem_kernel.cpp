@@ -30,18 +30,20 @@ bool same_bits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 /// stiffness or with rolling resistance, speeds from creeping to fast (so that Coulomb caps about half).
 struct RandomContact {
   ContactLaw law;
-  double cn = 0, i_eff = 0;
+  double kn = 0, kt = 0, cn = 0, i_eff = 0;
   bool fresh = false;
   ContactKinematics kin;
   Eigen::Vector3d spring;
 };
-RandomContact random_contact(std::mt19937_64& g) {
+RandomContact random_contact(std::mt19937_64& g, DemForceLaw force_law) {
   std::uniform_real_distribution<double> u(-1, 1), p(0, 1);
   auto vec = [&](double s) { return Eigen::Vector3d(s * u(g), s * u(g), s * u(g)); };
   RandomContact c;
-  c.law.kn_N_m = 1e5 * (1 + 10 * p(g));
-  c.law.kt_N_m = p(g) < 0.1 ? 0.0 : 2.0 / 7.0 * c.law.kn_N_m;
-  c.law.ct_over_cn = std::sqrt(2.0 / 7.0 * c.law.kt_N_m / c.law.kn_N_m);
+  c.law.force_law = force_law;
+  // Hertz-Mindlin: K_n = 4/3 E* sqrt(R*) for E* ~ 1e7-1e8 Pa, R* ~ 1 cm (N/m^1.5).
+  c.kn = force_law == DemForceLaw::HertzMindlin ? 1e6 * (1 + 10 * p(g)) : 1e5 * (1 + 10 * p(g));
+  c.kt = p(g) < 0.1 ? 0.0 : 2.0 / 7.0 * c.kn;
+  c.law.ct_over_cn = std::sqrt(2.0 / 7.0 * c.kt / c.kn);
   c.law.friction = p(g) < 0.1 ? 0.0 : p(g);
   c.law.rolling_m = p(g) < 0.5 ? 0.0 : 1e-3 * p(g);
   c.cn = 50 * p(g);
@@ -59,7 +61,7 @@ RandomContact random_contact(std::mt19937_64& g) {
 
 }  // namespace
 
-TEST_CASE("the vector wall kernel gives contact_force's forces and springs bit for bit, on every branch" * doctest::test_suite("dem")) {
+TEST_CASE("the vector wall kernel gives contact_force's forces and springs bit for bit, on every branch, both laws" * doctest::test_suite("dem")) {
   if (!pair_kernel_available()) {
     MESSAGE("no AVX2 on this CPU: the engine runs the scalar law only");
     return;
@@ -67,26 +69,27 @@ TEST_CASE("the vector wall kernel gives contact_force's forces and springs bit f
   std::mt19937_64 g(11);
   constexpr int kN = 4000;
   const double dt = 3e-5;
+  for (const DemForceLaw force_law : {DemForceLaw::Linear, DemForceLaw::HertzMindlin})
   for (const double spring_dt : {dt, 0.0}) {
     ContactBatch b(kWallFieldCount);
     b.reserve(kN);
     std::vector<RandomContact> in(kN);
     for (int q = 0; q < kN; ++q) {
-      in[size_t(q)] = random_contact(g);
+      in[size_t(q)] = random_contact(g, force_law);
       const RandomContact& c = in[size_t(q)];
       const auto put = [&](int f, const Eigen::Vector3d& v) { b[f][q] = v.x(), b[f + 1][q] = v.y(), b[f + 2][q] = v.z(); };
       put(kWNx, c.kin.n), b[kWOverlap][q] = c.kin.overlap_m;
       put(kWVhX, c.kin.v_half), put(kWVpX, c.kin.v_pred), put(kWWpX, c.kin.w_pred), put(kWSx, c.spring);
       b[kWCn][q] = c.cn, b[kWFresh][q] = c.fresh ? 1.0 : 0.0;
-      b[kWKn][q] = c.law.kn_N_m, b[kWKt][q] = c.law.kt_N_m, b[kWCtCn][q] = c.law.ct_over_cn, b[kWMu][q] = c.law.friction;
+      b[kWKn][q] = c.kn, b[kWKt][q] = c.kt, b[kWCtCn][q] = c.law.ct_over_cn, b[kWMu][q] = c.law.friction;
       b[kWRoll][q] = c.law.rolling_m, b[kWIeff][q] = c.i_eff;
     }
-    wall_kernel(b, kN, dt, spring_dt);
+    wall_kernel(b, kN, dt, spring_dt, force_law == DemForceLaw::HertzMindlin);
     int capped = 0, rolling = 0, mismatches = 0;
     for (int q = 0; q < kN; ++q) {
       RandomContact& c = in[size_t(q)];
       ContactForce cf;
-      contact_force<false>(c.law, c.cn, c.i_eff, dt, spring_dt, c.fresh, c.kin, c.spring, cf);
+      contact_force<false>(c.law, c.kn, c.kt, c.cn, c.i_eff, dt, spring_dt, c.fresh, c.kin, c.spring, cf);
       const auto get = [&](int f) { return Eigen::Vector3d(b[f][q], b[f + 1][q], b[f + 2][q]); };
       const bool same = same_bits(get(kWFx), cf.force) && same_bits(get(kWTx), cf.tangential) && same_bits(get(kWRx), cf.rolling) &&
                         same_bits(b[kWFn][q], cf.normal) && same_bits(get(kWSx), c.spring);
@@ -94,7 +97,7 @@ TEST_CASE("the vector wall kernel gives contact_force's forces and springs bit f
       capped += cf.tangential.norm() >= c.law.friction * cf.normal * (1 - 1e-12) && cf.normal > 0;
       rolling += cf.rolling.squaredNorm() > 0;
     }
-    INFO("spring_dt " << spring_dt << ": capped " << capped << ", rolling " << rolling);
+    INFO("law " << int(force_law) << ", spring_dt " << spring_dt << ": capped " << capped << ", rolling " << rolling);
     CHECK(mismatches == 0);
     // The random contacts reach the branches.
     CHECK(capped > kN / 10);

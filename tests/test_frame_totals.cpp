@@ -28,9 +28,13 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 }  // namespace
 
 namespace {
+/// The lab mill with 6 mm coal. These tests are of the frame's machinery, not of the contact law: the
+/// contact-time rule (1 ms for every mean-mass pair) keeps their 2000-3000 steps 0.14-0.2 s, in which the charge
+/// falls onto the shell (coal of 6 mm at the lab's modulus lasts 0.19 ms: four times the steps).
 Scene lab_with_coal(int threads) {
-  return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"engine.kind=dem", "engine.dem.threads=" + std::to_string(threads),
-                                                               "engine.dem.thread_policy=\"fixed\"", "charge.coal.fill_pct=3", "charge.coal.radius_m=0.006"});
+  return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
+                    {"engine.kind=dem", "engine.dem.threads=" + std::to_string(threads), "engine.dem.thread_policy=\"fixed\"", "charge.coal.fill_pct=3",
+                     "charge.coal.radius_m=0.006", "engine.dem.stiffness=contact_time"});
 }
 /// The sums of a, b by name, for the checks below.
 std::vector<std::tuple<const char*, double, double>> sums(const FrameTotals& a, const FrameTotals& b) {

@@ -327,7 +327,7 @@ TEST_SUITE("hostile") {
         // Runs: bounds checked before anything is written.
         {"step of 1e-9 s", "run " + kLab + " --set engine.dt_s=1e-9 --out {D}/out", 2, "are 2.5e+09 steps; allowed: at most run.max_steps = 1e+08"},
         {"duration 1e308 s", "run " + kLab + " --set run.duration_s=1e308 --out {D}/out", 2, "run.duration_s: settling and rotation (1e+308 s)"},
-        {"DEM stiffness 1e308 N/m", "run " + kLab + " --set engine.kind=dem --set engine.dem.stiffness_N_m=1e308 --out {D}/out", 2,
+        {"DEM stiffness 1e308 N/m", "run " + kLab + " --set engine.kind=dem --set engine.dem.stiffness=constant --set engine.dem.stiffness_N_m=1e308 --out {D}/out", 2,
          "engine.dt_s: settling and rotation (2.5 s) at a step of"},
         {"timeseries every 1e-300 s", "run " + kLab + " --set outputs.timeseries_every_s=1e-300 --out {D}/out", 2,
          "--set: outputs.timeseries_every_s: 1e-300 s is below the time step of the run ("},

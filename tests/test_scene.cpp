@@ -191,6 +191,10 @@ TEST_SUITE("scene") {
       if (k.section == "charge.coal") sets.push_back("charge.coal.fill_pct=5");
       if (k.section == "mill.liner")
         sets.insert(sets.end(), {"mill.liner.lifters=12", "mill.liner.lifter_height_m=0.1", "mill.liner.lifter_width_m=0.1"});
+      // The DEM's stiffness keys are read by one stiffness rule each (the rule's own values: "constant" needs a stiffness).
+      if (k.dotted() == "engine.dem.contact_time_s") sets.push_back("engine.dem.stiffness=contact_time");
+      if (k.dotted() == "engine.dem.stiffness_N_m") sets.push_back("engine.dem.stiffness=constant");
+      if (k.dotted() == "engine.dem.stiffness") sets.push_back("engine.dem.stiffness_N_m=1e6");
       sets.push_back(k.dotted() + "=" + format_value(v));
       Scene s;
       try {

@@ -57,8 +57,11 @@ int cmd_convergence(int argc, char** argv) {
   // Every scene of the sweep is loaded and validated before the first run.
   std::vector<std::pair<ConvergenceSetting, Scene>> plan;
   std::vector<std::vector<std::string>> plan_sets;  // each scene's overrides
-  for (EngineKind e : engines)
-    for (const auto& s : convergence_settings(e, r.count("quick") > 0)) {
+  for (EngineKind e : engines) {
+    std::vector<std::string> base_sets = user;
+    base_sets.push_back(std::string("engine.kind=") + engine_kind_name(e));
+    const Scene base = load_scene(path, base_sets);
+    for (const auto& s : convergence_settings(e, r.count("quick") > 0, base)) {
       // An engine judged against another engine's reference needs no reference of its own.
       const bool own_ref = ref_engine.empty() || ref_engine == engine_kind_name(e);
       if (!own_ref && (s.knob == "reference" || s.knob == "reference_check")) continue;
@@ -69,6 +72,7 @@ int cmd_convergence(int argc, char** argv) {
       plan_sets.push_back(sets);
       check_engine(plan.back().second, build_charge(plan.back().second));
     }
+  }
   const std::string& dir = out_dir;
   make_output_dir(dir);
   make_output_dir(join_path(dir, "runs"));

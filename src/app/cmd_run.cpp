@@ -92,6 +92,7 @@ int cmd_run(int argc, char** argv) {
             << "  power " << num("power_W_per_m") << " W/m, " << num("power_kW_full_mill") << " kW for the full mill (Bond: " << num("bond_power_kW")
             << " kW); torque balance error " << num("torque_balance_rel_error") << "\n"
             << "  escaped " << j.count("escaped") << ", max overlap " << num("max_overlap_rel") << " of the radius; wrote " << ro.out_dir << "\n";
+  if (!j.text("overlap_warning").empty()) std::cerr << "millsim run: warning: " << j.text("overlap_warning") << std::endl;
   if (out.failed) {
     std::cerr << "millsim run: stopped by a health check: " << out.failure << "\n  (outputs written and marked partial)" << std::endl;
     return kExitRun;

@@ -211,6 +211,13 @@ struct BulletEngine::Impl {
   /// The frame's impact record for a touching contact point (pa, pb: particles or -1) if it is new.
   void note_touch(const btPersistentManifold& man, const btManifoldPoint& pt, int pa, int pb);
   int particle_of(const btCollisionObject* o) const { return o->getUserIndex() < kShellIndex ? o->getUserIndex2() : -1; }
+  /// The pair type of a contact between a and b (pa, pb: their particles or -1 for a drum body).
+  PairType pair_type_of(const btCollisionObject* a, const btCollisionObject* b, int pa, int pb) const {
+    const auto& species = frame.props->species;
+    if (pa >= 0 && pb >= 0) return particle_pair(species[size_t(pa)], species[size_t(pb)]);
+    const btCollisionObject* wall = pa >= 0 ? b : a;
+    return wall_pair(species[size_t(pa >= 0 ? pa : pb)], wall->getUserIndex() == kEndIndex ? WallKind::EndWall : WallKind::Shell);
+  }
 };
 
 double BulletEngine::auto_dt(const Scene& s, const Charge& c) {
@@ -524,6 +531,7 @@ void BulletEngine::Impl::read_contacts() {
   frame.max_overlap_m = 0;
   frame.max_overlap_rel = 0;
   frame.max_overlap_particle = -1;
+  frame.overlaps.clear();
   if (collect) {
     frame.collisions.impacts.clear();
     touching_now.clear();
@@ -551,10 +559,13 @@ void BulletEngine::Impl::read_contacts() {
       if (pb >= 0 && (pa < 0 || species[pa] == Species::Ball)) ++frame.ball_wall_contacts[pb];
       const double overlap = -dist;
       const double rmin = (pa >= 0 && pb >= 0) ? std::min(radius[pa], radius[pb]) : radius[pa >= 0 ? pa : pb];
-      if (overlap > 0 && overlap / rmin > frame.max_overlap_rel) {
-        frame.max_overlap_rel = overlap / rmin;
-        frame.max_overlap_m = overlap;
-        frame.max_overlap_particle = pa >= 0 ? pa : pb;
+      if (overlap > 0) {
+        if (overlap / rmin > frame.max_overlap_rel) {
+          frame.max_overlap_rel = overlap / rmin;
+          frame.max_overlap_m = overlap;
+          frame.max_overlap_particle = pa >= 0 ? pa : pb;
+        }
+        frame.overlaps.add(pair_type_of(a, b, pa, pb), overlap / rmin);
       }
       if (pa >= 0 && pb >= 0) continue;
       // A particle-drum contact. Bullet applies +J along normalWorldOnB (B towards A) to body A and -J to B,
@@ -612,14 +623,9 @@ void BulletEngine::Impl::note_touch(const btPersistentManifold& man, const btMan
   const auto& props = *frame.props;
   Impact im;
   const int p = pa >= 0 ? pa : pb, q = pa >= 0 ? pb : -1;
-  if (q >= 0) {
-    im.type = particle_pair(props.species[size_t(p)], props.species[size_t(q)]);
-    im.reduced_mass_kg = props.mass_kg[size_t(p)] * props.mass_kg[size_t(q)] / (props.mass_kg[size_t(p)] + props.mass_kg[size_t(q)]);
-  } else {
-    const btCollisionObject* wall = pa >= 0 ? b : a;
-    im.type = wall_pair(props.species[size_t(p)], wall->getUserIndex() == kEndIndex ? WallKind::EndWall : WallKind::Shell);
-    im.reduced_mass_kg = props.mass_kg[size_t(p)];
-  }
+  im.type = pair_type_of(a, b, pa, pb);
+  im.reduced_mass_kg = q >= 0 ? props.mass_kg[size_t(p)] * props.mass_kg[size_t(q)] / (props.mass_kg[size_t(p)] + props.mass_kg[size_t(q)])
+                              : props.mass_kg[size_t(p)];
   im.particle = std::min(p, q >= 0 ? q : p);
   im.other = q >= 0 ? std::max(p, q) : -1;
   im.normal_speed_m_s = vn;

@@ -81,7 +81,7 @@ template <class Row>
 }
 
 [[gnu::always_inline]] inline void DemEngine::Impl::add_pair(RowSum& r, int i, std::int32_t k, const Vec& force, const Vec& torque_i,
-                                                             const Vec& torque_j, double overlap) {
+                                                             const Vec& torque_j, double overlap, OverlapHistogram& overlaps) {
   const int j = pairs.partner(k);
   touching[k] = 1;
   r.force += force;
@@ -95,6 +95,7 @@ template <class Row>
   r.heavy += species[j] == kBall;
   const double rel = overlap * std::max(inv_radius[i], inv_radius[j]);
   keep_deeper(r, rel, overlap);
+  overlaps.add(PairType(species[i] + species[j]), rel);  // BallBall, BallCoal, CoalCoal = 0, 1, 2
 }
 
 [[gnu::always_inline]] inline void DemEngine::Impl::drop_pair(std::int32_t k) {
@@ -105,7 +106,7 @@ template <class Row>
 
 [[gnu::always_inline]] inline void DemEngine::Impl::add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force,
                                                              const Vec& tangential, const Vec& rolling, double normal,
-                                                             std::vector<WallContact>& frame_walls) {
+                                                             dem_detail::ThreadWalls& out) {
   const Vec& p = hit.point;
   wall_touching[k] = 1;
   r.force += force;
@@ -113,7 +114,7 @@ template <class Row>
   // Torque on the drum about the axis: p x (-F) and the rolling couple's reaction.
   r.drum_torque_x -= p.y() * force.z() - p.z() * force.y() + rolling.x();
   // The frame's record of it (the impulses of this, the step's last, evaluation).
-  WallContact& c = frame_walls.emplace_back();
+  WallContact& c = out.list.emplace_back();
   c.particle = id[i];
   c.wall = walls.kind(wall_list.wall(k));
   c.point_m = p;
@@ -124,6 +125,7 @@ template <class Row>
   ++r.contacts;
   ++r.heavy;
   keep_deeper(r, hit.overlap_m * inv_radius[i], hit.overlap_m);
+  out.overlaps.add(PairType(wall_type(i, c.wall)), hit.overlap_m * inv_radius[i]);
 }
 
 void DemEngine::Impl::kick_drift() {
@@ -169,7 +171,7 @@ void DemEngine::Impl::kick_drift() {
 }
 
 template <bool C>
-DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCollect* c) {
+DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCollect* c, OverlapHistogram& overlaps) {
   RowSum r;
   const std::int32_t* partner = pairs.partners();
   const Vec xi = x[i], vhi = v[i], vpi = v_pred[i], whi = w[i], wpi = w_pred[i];
@@ -185,7 +187,10 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCo
     if (!(d2 < cut * cut)) {
       if (touching[k]) {
         // A spring left at separation is lost.
-        if constexpr (C) c->dissipated[si + species[j]] += 0.5 * table.law[si + species[j]].kt_N_m * slot[k].spring.squaredNorm();
+        if constexpr (C) {
+          const ContactLaw& law = table.law[si + species[j]];
+          c->dissipated[si + species[j]] += 0.5 * law.kt_coeff * law.pair_geometry(ri, radius[j]) * slot[k].spring.squaredNorm();
+        }
         drop_pair(k);
       }
       continue;
@@ -199,22 +204,23 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCo
     kin.v_pred = (vpi - v_pred[j]) - (li * wpi + lj * w_pred[j]).cross(kin.n);
     kin.w_pred = wpi - w_pred[j];
     const ContactLaw& law = table.law[si + species[j]];  // BallBall, BallCoal, CoalCoal = 0, 1, 2
-    const double i_eff = law.rolling_m > 0 ? inertia[i] * inertia[j] / (inertia[i] + inertia[j]) : 0.0;
+    const double i_eff = law.rolling_m > 0 ? rolling_inertia(i, j) : 0.0;
+    const double g = law.pair_geometry(ri, radius[j]);
     PairSlot& ps = slot[k];
-    contact_force<C>(law, ps.damping, i_eff, dt, spring_dt, !touching[k], kin, ps.spring, cf);
+    contact_force<C>(law, law.kn_coeff * g, law.kt_coeff * g, ps.damping, i_eff, dt, spring_dt, !touching[k], kin, ps.spring, cf);
     if constexpr (C) {
       c->dissipated[si + species[j]] += cf.spring_release_J;
       pair_work[k] = PairWork{cf.dissipative, cf.rolling, kin.n, li, lj};
       if (!touching[k]) record_impact(*c, PairType(si + species[j]), i, j, kin, mass[i] * mass[j] / (mass[i] + mass[j]));
     }
     const Vec nxt = kin.n.cross(cf.tangential);
-    add_pair(r, i, k, cf.force, cf.rolling - li * nxt, -lj * nxt - cf.rolling, kin.overlap_m);
+    add_pair(r, i, k, cf.force, cf.rolling - li * nxt, -lj * nxt - cf.rolling, kin.overlap_m, overlaps);
   }
   return r;
 }
 
 template <bool C>
-DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r, RowCollect* c, std::vector<WallContact>& frame_walls) {
+DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r, RowCollect* c, dem_detail::ThreadWalls& out) {
   const Vec xi = x[i];
   const double ri = radius[i];
   ContactForce cf;
@@ -226,7 +232,7 @@ DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSu
       if (wall_touching[k]) {
         if constexpr (C) {
           const int t = wall_type(i, kind);
-          c->dissipated[t] += 0.5 * table.law[t].kt_N_m * wall_spring[k].squaredNorm();
+          c->dissipated[t] += 0.5 * table.law[t].kt_coeff * table.law[t].wall_geometry(ri) * wall_spring[k].squaredNorm();
         }
         wall_touching[k] = 0;
         wall_spring[k].setZero();
@@ -235,22 +241,25 @@ DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSu
     }
     const WallKinematics wk = wall_kinematics(i, hit);
     const int type = wall_type(i, kind);
-    contact_force<C>(table.law[type], wall_damping(i, kind), inertia[i], dt, spring_dt, !wall_touching[k], wk.kin, wall_spring[k], cf);
+    const ContactLaw& law = table.law[type];
+    const double g = law.wall_geometry(ri);
+    contact_force<C>(law, law.kn_coeff * g, law.kt_coeff * g, wall_damping(i, kind), rolling_inertia(i), dt, spring_dt, !wall_touching[k], wk.kin,
+                     wall_spring[k], cf);
     if constexpr (C) {
       c->dissipated[type] += cf.spring_release_J;
       wall_work[k] = WallWork{cf.dissipative, cf.rolling, wk.arm, wk.wall_velocity, std::uint8_t(type)};
       if (!wall_touching[k]) record_impact(*c, PairType(type), i, -1, wk.kin, mass[i]);
     }
-    add_wall(r, i, k, hit, cf.force, cf.tangential, cf.rolling, cf.normal, frame_walls);
+    add_wall(r, i, k, hit, cf.force, cf.tangential, cf.rolling, cf.normal, out);
   }
   return r;
 }
 
 template <bool C>
-void DemEngine::Impl::owner_pass(int i, double spring_dt, std::vector<WallContact>& frame_walls) {
+void DemEngine::Impl::owner_pass(int i, double spring_dt, dem_detail::ThreadWalls& out) {
   RowCollect c;
   if constexpr (C) c.impacts = &thread_impacts[size_t(omp_get_thread_num())];
-  const RowSum r = wall_row<C>(i, spring_dt, pair_row<C>(i, spring_dt, &c), &c, frame_walls);  // pairs first, then walls
+  const RowSum r = wall_row<C>(i, spring_dt, pair_row<C>(i, spring_dt, &c, out.overlaps), &c, out);  // pairs first, then walls
   if constexpr (C) own_dissipated[i] = c.dissipated;
   store_own(i, r);
 }
@@ -265,7 +274,7 @@ void DemEngine::Impl::store_own(int i, const RowSum& r) {
   overlap_m[i] = r.overlap_m;
 }
 
-void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, std::vector<WallContact>& frame_walls) {
+void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, dem_detail::ThreadWalls& out) {
   using dem_detail::ContactBatch;
   constexpr int kLanes = ContactBatch::kLanes;
   const std::int32_t* partner = pairs.partners();
@@ -326,9 +335,10 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
     put(b, dem_detail::kVpX, q, v_pred[i] - v_pred[j]), put(b, dem_detail::kWpiX, q, w_pred[i]), put(b, dem_detail::kWpjX, q, w_pred[j]);
     put(b, dem_detail::kSx, q, slot[k].spring);
     b[dem_detail::kCn][q] = slot[k].damping, b[dem_detail::kFresh][q] = touching[k] ? 0.0 : 1.0;
-    b[dem_detail::kKn][q] = law.kn_N_m, b[dem_detail::kKt][q] = law.kt_N_m, b[dem_detail::kCtCn][q] = law.ct_over_cn;
+    const double g = law.pair_geometry(radius[i], radius[j]);
+    b[dem_detail::kKn][q] = law.kn_coeff * g, b[dem_detail::kKt][q] = law.kt_coeff * g, b[dem_detail::kCtCn][q] = law.ct_over_cn;
     b[dem_detail::kMu][q] = law.friction, b[dem_detail::kRoll][q] = law.rolling_m;
-    b[dem_detail::kIeff][q] = law.rolling_m > 0 ? inertia[i] * inertia[j] / (inertia[i] + inertia[j]) : 0.0;
+    b[dem_detail::kIeff][q] = law.rolling_m > 0 ? rolling_inertia(i, j) : 0.0;
   }
   for (int q = 0; q < cw; ++q) {
     const int k = s.wall_entry[size_t(q)], i = s.wall_owner[size_t(q)];
@@ -342,18 +352,19 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
     put(bw, dem_detail::kWWpX, q, kin.w_pred);
     put(bw, dem_detail::kWSx, q, wall_spring[k]);
     bw[dem_detail::kWCn][q] = wall_damping(i, kind), bw[dem_detail::kWFresh][q] = wall_touching[k] ? 0.0 : 1.0;
-    bw[dem_detail::kWKn][q] = law.kn_N_m, bw[dem_detail::kWKt][q] = law.kt_N_m, bw[dem_detail::kWCtCn][q] = law.ct_over_cn;
-    bw[dem_detail::kWMu][q] = law.friction, bw[dem_detail::kWRoll][q] = law.rolling_m, bw[dem_detail::kWIeff][q] = inertia[i];
+    const double g = law.wall_geometry(radius[i]);
+    bw[dem_detail::kWKn][q] = law.kn_coeff * g, bw[dem_detail::kWKt][q] = law.kt_coeff * g, bw[dem_detail::kWCtCn][q] = law.ct_over_cn;
+    bw[dem_detail::kWMu][q] = law.friction, bw[dem_detail::kWRoll][q] = law.rolling_m, bw[dem_detail::kWIeff][q] = rolling_inertia(i);
   }
   if (c > 0) {
     const int lanes = (c + kLanes - 1) / kLanes * kLanes;
     b.pad(c - 1, lanes);
-    dem_detail::pair_kernel(b, lanes, dt, spring_dt);
+    dem_detail::pair_kernel(b, lanes, dt, spring_dt, hertz);
   }
   if (cw > 0) {
     const int lanes = (cw + kLanes - 1) / kLanes * kLanes;
     bw.pad(cw - 1, lanes);
-    dem_detail::wall_kernel(bw, lanes, dt, spring_dt);
+    dem_detail::wall_kernel(bw, lanes, dt, spring_dt, hertz);
   }
   // Each owner's sums: its pairs in order (pair_row's), then its walls (wall_row's), added in flat loops over
   // the batches; the frame's wall contacts come in the same order as owner by owner.
@@ -364,13 +375,14 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
   for (int q = 0; q < c; ++q) {
     const int k = entry[q], i = owner[q];
     slot[k].spring = get(b, dem_detail::kSx, q);
-    add_pair(rows[i], i, k, get(b, dem_detail::kFx, q), get(b, dem_detail::kTix, q), get(b, dem_detail::kTjx, q), b[dem_detail::kOverlap][q]);
+    add_pair(rows[i], i, k, get(b, dem_detail::kFx, q), get(b, dem_detail::kTix, q), get(b, dem_detail::kTjx, q), b[dem_detail::kOverlap][q],
+             out.overlaps);
   }
   for (int q = 0; q < cw; ++q) {
     const int k = s.wall_entry[size_t(q)], i = s.wall_owner[size_t(q)];
     wall_spring[k] = get(bw, dem_detail::kWSx, q);
     add_wall(rows[i], i, k, s.hit[size_t(q)], get(bw, dem_detail::kWFx, q), get(bw, dem_detail::kWTx, q), get(bw, dem_detail::kWRx, q),
-             bw[dem_detail::kWFn][q], frame_walls);
+             bw[dem_detail::kWFn][q], out);
   }
   for (int i = i0; i < i1; ++i) store_own(i, rows[i]);
 }
@@ -535,8 +547,9 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     const int lo = range_begin(tid, team), hi = range_begin(tid + 1, team);
     // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots; the
     // touching wall contacts also into the thread's part of the frame's list, in the engine's order.
-    std::vector<WallContact>& walls_out = thread_walls[size_t(tid)].list;
-    walls_out.clear();
+    ThreadWalls& walls_out = thread_walls[size_t(tid)];
+    walls_out.list.clear();
+    walls_out.overlaps.clear();
     if (!C && vector_kernel) {
       auto& scratch = owner_scratch[size_t(tid)];
       for (int b = lo; b < hi; b += kOwnerBlock) owner_block(b, std::min(hi, b + kOwnerBlock), spring_dt, scratch, walls_out);
@@ -574,6 +587,8 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   // In a fixed order: drum torque and deepest overlap from the blocks. (The frame's wall contacts are the
   // threads' lists one after the other: the threads' ranges follow each other in the engine's order.)
   drum_torque_and_deepest_overlap(initial);
+  frame.overlaps.clear();
+  for (const ThreadWalls& t : thread_walls) frame.overlaps.merge(t.overlaps);  // integer counts: any order, the same sums
   add_up_totals();
   frame.particles_stale = !copy;
   frame.coal_stale = copy && copied_blocks < frame_blocks;

@@ -64,6 +64,15 @@ struct RowSum {
   double overlap_rel = 0, overlap_m = 0;          // deepest overlap: of the smaller radius, 1; and m
   double drum_torque_x = 0;                       // x torque of its wall contacts on the drum. N m
 };
+/// What a thread's owner pass leaves for the frame: its touching wall contacts, its range in order, as the
+/// owner pass evaluates them (a pass of its own over every listed wall took 2.4 % of a one-thread paper-slice
+/// run), and the depths of its contacts. A cache line each: the lists' ends move with every contact, on both
+/// threads at once.
+struct alignas(64) ThreadWalls {
+  std::vector<WallContact> list;
+  std::size_t offset = 0;     // where the list goes in the frame's (the lists of the threads before it)
+  OverlapHistogram overlaps;  // the thread's touching contacts by pair type and depth
+};
 /// A thread's room for the owner pass of a block of particles through the vector kernels.
 struct alignas(64) OwnerScratch {  // a cache line of its own: each thread resizes its vectors as it goes
   ContactBatch pair{kPairFieldCount};            // the block's touching pairs
@@ -134,6 +143,7 @@ struct DemEngine::Impl {
   // The owner pass through the vector kernels (engine.dem.kernel "auto" where pair_kernel_available(); not
   // with collision statistics): blocks of kOwnerBlock owners, a scratch per thread.
   bool vector_kernel = false;
+  bool hertz = false;  // the Hertz-Mindlin law (engine.dem.contact_law): the kernels scale k_n, k_t and c_n with the overlap
   static constexpr int kOwnerBlock = 64;
   std::vector<dem_detail::OwnerScratch> owner_scratch;
 
@@ -185,25 +195,28 @@ struct DemEngine::Impl {
   };
   /// The owner pass of particle i: its row of pairs (pair_row, results into the pair slots) and its walls
   /// (wall_row), summed into its own_* entries. The spring advances by spring_dt (s). Its touching wall
-  /// contacts are appended to frame_walls (the thread's part of the frame's list). C: also the
+  /// contacts are appended to out.list (the thread's part of the frame's list), every touching contact's depth
+  /// to out.overlaps. C: also the
   /// collision statistics (impacts into the thread's list, dissipation into own_dissipated).
   template <bool C>
-  void owner_pass(int i, double spring_dt, std::vector<WallContact>& frame_walls);
+  void owner_pass(int i, double spring_dt, dem_detail::ThreadWalls& out);
   /// The owner pass of particles [i0, i1) through pair_kernel and wall_kernel, bit for bit owner_pass<false>
   /// of each: the block's listed pairs and walls are checked, the touching ones evaluated four at a time, then
   /// each owner's row and walls summed in order.
-  void owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, std::vector<WallContact>& frame_walls);
+  void owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, dem_detail::ThreadWalls& out);
   /// Stores particle i's owner-pass sums.
   void store_own(int i, const RowSum& r);
   /// A touching pair k of owner i, evaluated: its results into the pair's slot and into i's sums r.
-  /// torque_i, torque_j: on the owner and on the partner. N, N m, m
-  void add_pair(RowSum& r, int i, std::int32_t k, const Vec& force, const Vec& torque_i, const Vec& torque_j, double overlap_m);
+  /// torque_i, torque_j: on the owner and on the partner; its depth into `overlaps`. N, N m, m
+  void add_pair(RowSum& r, int i, std::int32_t k, const Vec& force, const Vec& torque_i, const Vec& torque_j, double overlap_m,
+                OverlapHistogram& overlaps);
   /// Listed pair k stopped touching: its flags cleared (entry and partner record) and its spring lost.
   void drop_pair(std::int32_t k);
   /// A touching wall contact k of particle i, evaluated: its results into the entry and into i's sums r
-  /// (with the drum torque), and its record (impulses = these forces times dt) onto frame_walls. N, N, N m, N
+  /// (with the drum torque), its record (impulses = these forces times dt) onto out.list and its depth into
+  /// out.overlaps. N, N, N m, N
   void add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force, const Vec& tangential, const Vec& rolling,
-                double normal_N, std::vector<WallContact>& frame_walls);
+                double normal_N, dem_detail::ThreadWalls& out);
   /// Kinematics of particle i against the wall point of `hit` (turning with the drum), with the lever from
   /// i's centre to that point (m) and the point's velocity (m/s).
   struct WallKinematics {
@@ -211,15 +224,25 @@ struct DemEngine::Impl {
     Vec arm, wall_velocity;
   };
   WallKinematics wall_kinematics(int i, const WallHit& hit) const;
+  /// The moment of inertia a contact's rolling resistance may stop in one step: particle i's, shared among its
+  /// contacts of the last step (each contact caps its rolling torque at what stops the relative rolling in a
+  /// step on its own; a ball on two or three narrow facets took two or three times that, and the lock of a
+  /// 1 m lever gained energy). kg m^2
+  double rolling_inertia(int i) const { return inertia[i] / double(contacts[i] > 1 ? contacts[i] : 1); }
+  /// I_i I_j / (I_i + I_j) of the two shares. kg m^2
+  double rolling_inertia(int i, int j) const {
+    const double a = rolling_inertia(i), b = rolling_inertia(j);
+    return a * b / (a + b);
+  }
   /// Pair type and normal damping (N s/m) of particle i's contacts with a wall of this kind.
   int wall_type(int i, WallKind kind) const { return kind == WallKind::Shell ? shell_law[i] : end_law[i]; }
   double wall_damping(int i, WallKind kind) const { return kind == WallKind::Shell ? damp_shell[i] : damp_end[i]; }
   /// pair_row sums particle i's row of pairs from zero; wall_row adds its walls to the pairs' sums r. The
   /// sums travel by value (not as references into the engine) so that they can stay in registers.
   template <bool C>
-  RowSum pair_row(int i, double spring_dt, RowCollect* c);
+  RowSum pair_row(int i, double spring_dt, RowCollect* c, OverlapHistogram& overlaps);
   template <bool C>
-  RowSum wall_row(int i, double spring_dt, RowSum r, RowCollect* c, std::vector<WallContact>& frame_walls);
+  RowSum wall_row(int i, double spring_dt, RowSum r, RowCollect* c, dem_detail::ThreadWalls& out);
   /// The work pass of particle i (collision statistics, after the last half kick): the dissipative forces of
   /// its own contacts against the end-of-step velocities, added to own_dissipated[i].
   void work_pass(int i);
@@ -238,13 +261,7 @@ struct DemEngine::Impl {
   };
   static constexpr int kEngineBlock = 256;
   std::vector<EngineBlock> engine_blocks;
-  // Each thread's touching wall contacts, its range in order, as the owner pass evaluates them (a pass of its
-  // own over every listed wall took 2.4 % of a one-thread paper-slice run). A cache line each: the lists'
-  // ends move with every contact, on both threads at once.
-  struct alignas(64) ThreadWalls {
-    std::vector<WallContact> list;
-    std::size_t offset = 0;  // where the list goes in the frame's (the lists of the threads before it)
-  };
+  using ThreadWalls = dem_detail::ThreadWalls;
   std::vector<ThreadWalls> thread_walls;
   /// Sizes frame.wall_contacts to the threads' lists and sets their offsets; copies thread t's list there.
   void size_frame_walls();

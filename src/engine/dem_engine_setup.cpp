@@ -19,6 +19,18 @@ std::string num(double v) {
   return o.str();
 }
 
+/// The elastic energy of a touching contact of `law` with geometry factor g at overlap delta (m) with its
+/// tangential spring xi (m): linear k_n delta^2 / 2, Hertz-Mindlin 2/5 K_n delta^(5/2), plus k_t |xi|^2 / 2 at
+/// the overlap's k_t. J
+double contact_energy(const ContactLaw& law, double g, double delta, const Eigen::Vector3d& xi) {
+  const double kn = law.kn_coeff * g, kt = law.kt_coeff * g;
+  if (law.force_law == DemForceLaw::HertzMindlin) {
+    const double s = std::sqrt(delta);
+    return 0.4 * kn * delta * delta * s + 0.5 * kt * s * xi.squaredNorm();
+  }
+  return 0.5 * kn * delta * delta + 0.5 * kt * xi.squaredNorm();
+}
+
 }  // namespace
 
 double DemEngine::max_stable_dt(const Scene& s, const Charge& c) { return s.engine.dem.dt_fraction * make_contact_table(s, c).shortest_duration_s; }
@@ -29,7 +41,8 @@ double DemEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule)
   // Time step: the scene's if stable, otherwise refused; 0 = dt_fraction x the shortest contact.
   const double dt_max = d.dt_fraction * table.shortest_duration_s;
   const std::string limit = "engine.dem.dt_fraction (" + num(d.dt_fraction) + ") x the shortest contact duration (" + num(table.shortest_duration_s) +
-                            " s, " + pair_type_name(table.shortest_pair) + " contact of the lightest particles) = " + num(dt_max) + " s";
+                            " s, " + pair_type_name(table.shortest_pair) + " contact of the lightest particles at " + num(table.impact_speed_m_s) +
+                            " m/s, overlapping " + num(table.shortest_peak_overlap_rel) + " of the smaller radius) = " + num(dt_max) + " s";
   if (s.engine.dt_s > 0) {
     if (s.engine.dt_s > dt_max && !d.allow_unstable_dt)
       throw InputError(s.where("engine.dt_s") + ": engine.dt_s: " + num(s.engine.dt_s) + " s is above the stable limit of the DEM engine, " + limit +
@@ -91,10 +104,13 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   overlap_rel.resize(n);
   overlap_m.resize(n);
   vector_kernel = d.kernel == "auto" && dem_detail::pair_kernel_available();
+  hertz = table.law[0].force_law == DemForceLaw::HertzMindlin;
   owner_scratch.resize(size_t(std::max(threads, 1)));
   collect = s.outputs.collision_spectrum;
   frame.collisions.recorded = collect;
-  frame.collisions.dissipation_split = collect;
+  // Under Hertz-Mindlin the tangential spring's stiffness changes with the overlap, so its energy is no
+  // potential and the split of the dissipation per contact is not measured (docs/collision_spectrum.md).
+  frame.collisions.dissipation_split = collect && !hertz;
   if (collect) {
     thread_impacts.resize(size_t(std::max(threads, 1)));
     own_dissipated.assign(n, {});
@@ -130,8 +146,10 @@ void DemEngine::Impl::load_constants() {
     species[i] = static_cast<std::uint8_t>(P.species[c]);
     shell_law[i] = static_cast<std::uint8_t>(wall_pair(P.species[c], WallKind::Shell));
     end_law[i] = static_cast<std::uint8_t>(wall_pair(P.species[c], WallKind::EndWall));
-    damp_shell[i] = table[wall_pair(P.species[c], WallKind::Shell)].damping_N_s_m(mass[i]);
-    damp_end[i] = table[wall_pair(P.species[c], WallKind::EndWall)].damping_N_s_m(mass[i]);
+    const ContactLaw& ls = table[wall_pair(P.species[c], WallKind::Shell)];
+    const ContactLaw& le = table[wall_pair(P.species[c], WallKind::EndWall)];
+    damp_shell[i] = ls.damping(mass[i], ls.kn_coeff * ls.wall_geometry(radius[i]));
+    damp_end[i] = le.damping(mass[i], le.kn_coeff * le.wall_geometry(radius[i]));
   }
 }
 
@@ -145,6 +163,8 @@ void DemEngine::Impl::renumber(const std::vector<std::int32_t>& order) {
   permute(id);
   for (size_t i = 0; i < n; ++i) at[size_t(id[i])] = std::int32_t(i);
   for (auto* a : {&x, &v, &w, &v_pred, &w_pred, &force, &torque}) permute(*a);
+  permute(contacts);  // the owner pass reads the last step's counts (rolling_inertia)
+  permute(ball_wall_contacts);
   load_constants();
   pairs.renumber(order);
 }
@@ -184,7 +204,8 @@ void DemEngine::Impl::build_lists(const std::vector<std::int32_t>* prev_row) {
           t2[k] = touching[p];
         } else {
           const double m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
-          s2[k] = PairSlot{Vec::Zero(), table.law[species[i] + species[j]].damping_N_s_m(m_eff)};
+          const ContactLaw& law = table.law[species[i] + species[j]];
+          s2[k] = PairSlot{Vec::Zero(), law.damping(m_eff, law.kn_coeff * law.pair_geometry(radius[i], radius[j]))};
           t2[k] = 0;
         }
       }
@@ -245,15 +266,15 @@ double DemEngine::Impl::elastic_energy() const {
       const int j = pairs.partner(k);
       const double overlap = radius[i] + radius[j] - (x[i] - x[j]).norm();
       if (overlap <= 0) continue;
-      const ContactLaw& law = table.law[species[i] + species[j]];
-      e += 0.5 * law.kn_N_m * overlap * overlap + 0.5 * law.kt_N_m * slot[k].spring.squaredNorm();
+      e += contact_energy(table.law[species[i] + species[j]], table.law[species[i] + species[j]].pair_geometry(radius[i], radius[j]), overlap,
+                          slot[k].spring);
     }
     WallHit hit;
     for (std::int32_t k = wall_list.row_begin(i); k < wall_list.row_end(i); ++k) {
       const int wall = wall_list.wall(k);
       if (!walls.touch(wall, x[i], radius[i], hit)) continue;
       const ContactLaw& law = table[wall_pair(Species(species[i]), walls.kind(wall))];
-      e += 0.5 * law.kn_N_m * hit.overlap_m * hit.overlap_m + 0.5 * law.kt_N_m * wall_spring[k].squaredNorm();
+      e += contact_energy(law, law.wall_geometry(radius[i]), hit.overlap_m, wall_spring[k]);
     }
   }
   return e;
@@ -349,11 +370,13 @@ EngineInfo DemEngine::info() const {
   const DemSettings& d = m.scene.engine.dem;
   const ContactLaw& bb = m.table[PairType::BallBall];
   const ContactLaw& bw = m.table[PairType::BallWall];
+  const char* unit = m.hertz ? " N/m^1.5" : " N/m";
   std::ostringstream o;
-  o << "linear spring-dashpot, no attraction; " << m.table.stiffness_rule << "; k_n ball_ball=" << num(bb.kn_N_m)
-    << " N/m ball_wall=" << num(bw.kn_N_m) << " N/m; tangential_ratio=" << d.tangential_ratio << " gamma ball_ball=" << num(bb.gamma)
-    << " ball_wall=" << num(bw.gamma) << "; dt_fraction=" << d.dt_fraction << " skin_m=" << num(m.skin) << " threads=" << m.threads
-    << " thread_policy=" << d.thread_policy << " kernel=" << (m.vector_kernel ? "avx2" : "scalar");
+  o << (m.hertz ? "Hertz-Mindlin" : "linear spring-dashpot") << ", no attraction; " << m.table.stiffness_rule
+    << "; k_n of mean-mass partners ball_ball=" << num(bb.ref_kn) << unit << " ball_wall=" << num(bw.ref_kn) << unit;
+  if (!m.hertz) o << "; tangential_ratio=" << d.tangential_ratio;
+  o << "; damping factor ball_ball=" << num(bb.damping_factor) << " ball_wall=" << num(bw.damping_factor) << "; dt_fraction=" << d.dt_fraction
+    << " skin_m=" << num(m.skin) << " threads=" << m.threads << " thread_policy=" << d.thread_policy << " kernel=" << (m.vector_kernel ? "avx2" : "scalar");
   i.settings = o.str();
   return i;
 }

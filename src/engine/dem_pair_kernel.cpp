@@ -103,10 +103,18 @@ struct StepConstants {
         advancing(spring_dt_s > 0 ? _mm256_castsi256_pd(_mm256_set1_epi64x(-1)) : _mm256_setzero_pd()) {}
 };
 
-/// contact_force<false> for four contacts, line by line.
-[[gnu::always_inline]] inline Law law(const StepConstants& c, const LawInput& in, const V3& nrm, V overlap, const V3& v_half, const V3& v_pred,
+/// contact_force<false> for four contacts, line by line; kHertz: the Hertz-Mindlin law.
+template <bool kHertz>
+[[gnu::always_inline]] inline Law law(const StepConstants& c, LawInput in, const V3& nrm, V overlap, const V3& v_half, const V3& v_pred,
                                       const V3& w_pred, const V3& xi_old) {
   const V zero = c.zero, one = c.one, half = c.half, dt = c.dt;
+  // Hertz-Mindlin: the stiffnesses at this overlap, K sqrt(delta), and the dashpot's delta^(1/4).
+  if constexpr (kHertz) {
+    const V g = _mm256_sqrt_pd(overlap);
+    in.kn = mul(in.kn, g);
+    in.kt = mul(in.kt, g);
+    in.cn = mul(in.cn, _mm256_sqrt_pd(g));
+  }
   const V fresh = gt(in.fresh, zero);
   // Weight of the dashpots and age of the spring on a contact's first step.
   const V vh_n = dot(v_half, nrm);
@@ -161,9 +169,9 @@ struct StepConstants {
   return out;
 }
 
-}  // namespace
-
-void pair_kernel(ContactBatch& b, int n, double dt_s, double spring_dt_s) {
+/// The pairs through law<kHertz>.
+template <bool kHertz>
+void pair_lanes(ContactBatch& b, int n, double dt_s, double spring_dt_s) {
   const StepConstants c(dt_s, spring_dt_s);
   for (int l = 0; l < n; l += ContactBatch::kLanes) {
     const V3 d = load3(b, kDx, l);
@@ -178,7 +186,7 @@ void pair_kernel(ContactBatch& b, int n, double dt_s, double spring_dt_s) {
     const V3 v_pred = sub(load3(b, kVpX, l), cross(add(scale(li, wpi), scale(lj, wpj)), nrm));
     const LawInput in{load(b, kCn, l), load(b, kFresh, l), load(b, kKn, l), load(b, kKt, l),
                       load(b, kCtCn, l), load(b, kMu, l), load(b, kRoll, l), load(b, kIeff, l)};
-    const Law r = law(c, in, nrm, overlap, v_half, v_pred, sub(wpi, wpj), load3(b, kSx, l));
+    const Law r = law<kHertz>(c, in, nrm, overlap, v_half, v_pred, sub(wpi, wpj), load3(b, kSx, l));
     // pair_row: torques on the owner and on the partner.
     const V3 nxt = cross(nrm, r.ft);
     store3(b, kFx, l, r.force);
@@ -189,13 +197,15 @@ void pair_kernel(ContactBatch& b, int n, double dt_s, double spring_dt_s) {
   }
 }
 
-void wall_kernel(ContactBatch& b, int n, double dt_s, double spring_dt_s) {
+/// The wall contacts through law<kHertz>.
+template <bool kHertz>
+void wall_lanes(ContactBatch& b, int n, double dt_s, double spring_dt_s) {
   const StepConstants c(dt_s, spring_dt_s);
   for (int l = 0; l < n; l += ContactBatch::kLanes) {
     const LawInput in{load(b, kWCn, l), load(b, kWFresh, l), load(b, kWKn, l), load(b, kWKt, l),
                       load(b, kWCtCn, l), load(b, kWMu, l), load(b, kWRoll, l), load(b, kWIeff, l)};
-    const Law r = law(c, in, load3(b, kWNx, l), load(b, kWOverlap, l), load3(b, kWVhX, l), load3(b, kWVpX, l), load3(b, kWWpX, l),
-                      load3(b, kWSx, l));
+    const Law r = law<kHertz>(c, in, load3(b, kWNx, l), load(b, kWOverlap, l), load3(b, kWVhX, l), load3(b, kWVpX, l), load3(b, kWWpX, l),
+                              load3(b, kWSx, l));
     store3(b, kWFx, l, r.force);
     store3(b, kWTx, l, r.ft);
     store3(b, kWRx, l, r.rolling);
@@ -204,13 +214,23 @@ void wall_kernel(ContactBatch& b, int n, double dt_s, double spring_dt_s) {
   }
 }
 
+}  // namespace
+
+void pair_kernel(ContactBatch& b, int n, double dt_s, double spring_dt_s, bool hertz) {
+  hertz ? pair_lanes<true>(b, n, dt_s, spring_dt_s) : pair_lanes<false>(b, n, dt_s, spring_dt_s);
+}
+
+void wall_kernel(ContactBatch& b, int n, double dt_s, double spring_dt_s, bool hertz) {
+  hertz ? wall_lanes<true>(b, n, dt_s, spring_dt_s) : wall_lanes<false>(b, n, dt_s, spring_dt_s);
+}
+
 #pragma GCC pop_options
 
 #else
 
 bool pair_kernel_available() { return false; }
-void pair_kernel(ContactBatch&, int, double, double) {}
-void wall_kernel(ContactBatch&, int, double, double) {}
+void pair_kernel(ContactBatch&, int, double, double, bool) {}
+void wall_kernel(ContactBatch&, int, double, double, bool) {}
 
 #endif
 

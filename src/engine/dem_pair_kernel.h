@@ -32,8 +32,8 @@ enum PairField : int {
   kSx, kSy, kSz,
   // Normal damping c_n (N s/m); 1 for a contact not touching at the previous evaluation, else 0.
   kCn, kFresh,
-  // The pair type's law: k_n, k_t (N/m), c_t / c_n (1), friction (1), rolling lever (m); I_i I_j / (I_i + I_j)
-  // where the lever is > 0, else 0 (kg m^2).
+  // The contact's law: k_n, k_t (N/m; Hertz-Mindlin: N/m^1.5), c_t / c_n (1), friction (1), rolling lever (m);
+  // I_i I_j / (I_i + I_j) where the lever is > 0, else 0 (kg m^2).
   kKn, kKt, kCtCn, kMu, kRoll, kIeff,
   // Out: force on i (N), torque on i (N m), torque on j (N m), overlap (m).
   kFx, kFy, kFz, kTix, kTiy, kTiz, kTjx, kTjy, kTjz, kOverlap,
@@ -84,10 +84,12 @@ bool pair_kernel_available();
 
 /// Evaluates pairs [0, n) of b (PairField; n a multiple of kLanes): forces, torques, overlaps and advanced
 /// springs, as pair_row and contact_force<false> give them. dt: time step (s); spring_dt: time the springs
-/// advance (dt, or 0 on an initial evaluation; s). Only where pair_kernel_available().
-void pair_kernel(ContactBatch& b, int n, double dt, double spring_dt);
+/// advance (dt, or 0 on an initial evaluation; s); hertz: the Hertz-Mindlin law (kKn, kKt and kCn are then
+/// scaled by sqrt(delta), sqrt(delta) and delta^(1/4) as contact_force scales them). Only where
+/// pair_kernel_available().
+void pair_kernel(ContactBatch& b, int n, double dt, double spring_dt, bool hertz);
 /// The same for wall contacts (WallField): forces, their parts and advanced springs, as contact_force<false>.
-void wall_kernel(ContactBatch& b, int n, double dt, double spring_dt);
+void wall_kernel(ContactBatch& b, int n, double dt, double spring_dt, bool hertz);
 
 }  // namespace dem_detail
 }  // namespace millsim

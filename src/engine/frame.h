@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/overlap_histogram.h"
 #include "scene/scene.h"
 
 namespace millsim {
@@ -108,6 +109,9 @@ struct Frame {
   double max_overlap_m = 0;                ///< deepest particle-particle or particle-wall overlap. m
   double max_overlap_rel = 0;              ///< that overlap / the smaller radius of the pair. 1
   std::int32_t max_overlap_particle = -1;  ///< a particle of the deepest overlap
+  /// Every touching contact of the step by pair type and depth (relative to the smaller radius). Both
+  /// engines fill it every step; observe/overlap_meter.h sums it over the statistics window.
+  OverlapHistogram overlaps;
 
   CollisionStats collisions;  ///< impacts and dissipation of the step (only when the scene asks)
 

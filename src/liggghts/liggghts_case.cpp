@@ -93,28 +93,67 @@ void write_particles_data(const std::string& path, const Scene& s, const Charge&
   f.commit();
 }
 
+/// LIGGGHTS' restitution for millsim's Hertz-Mindlin damping factor alpha: LIGGGHTS' hertz model damps with
+/// gamma_n = 2 sqrt(5/6) beta sqrt(S_n m*), S_n = 2 E* sqrt(R* delta), beta = ln e / sqrt(ln^2 e + pi^2), which is
+/// millsim's alpha sqrt(m* K_n) delta^(1/4) (K_n = 4/3 E* sqrt(R*)) for beta = alpha / sqrt(5). Its own e would
+/// give another alpha, since LIGGGHTS takes beta from the linear oscillator's formula. 1
+double liggghts_restitution(double alpha) {
+  const double beta = alpha / std::sqrt(5.0);
+  if (beta >= 1) return 0.0;
+  return std::exp(-M_PI * beta / std::sqrt(1 - beta * beta));
+}
+
+/// The materials of LIGGGHTS types 1-4: ball, coal, liner (shell and lifters), liner (end walls).
+const MaterialSpec& material_of_type(const Scene& s, int type) { return type == 1 ? s.materials.ball : type == 2 ? s.materials.coal : s.materials.liner; }
+
+/// A peratomtype property: the value of every type.
+std::string per_type(const std::string& id, const std::string& name, const Scene& s, double (*value)(const MaterialSpec&)) {
+  std::ostringstream o;
+  o << "fix " << id << " all property/global " << name << " peratomtype";
+  for (int i = 1; i <= kTypes; ++i) o << " " << g(value(material_of_type(s, i)));
+  return o.str() + "\n";
+}
+
 /// The comment block at the head of in.mill: the frame, the clock, the charge and how millsim's contact law
 /// maps onto LIGGGHTS' (per pair type).
 std::string script_header(const Scene& s, const Charge& c, const ContactTable& table, const LiggghtsCaseInfo& info, const std::string& rule) {
   const double settle = info.settle_steps * info.dt_s;  // LIGGGHTS time at which the drum starts. s
+  const bool hertz = table.law[0].force_law == DemForceLaw::HertzMindlin;
   std::ostringstream in;
   in << "# LIGGGHTS 3.8 input written by millsim " << MILLSIM_VERSION << " for scene '" << s.name << "' (" << s.title << ")\n"
      << "# Run: sh run.sh (mpirun -np N liggghts -in in.mill); then: millsim analyse liggghts <this directory> --out OUT\n#\n"
      << "# Frame (millsim scene.h): x is the mill axis, z up, gravity -z; the drum turns about -x; t = 0 when it starts.\n"
      << "# LIGGGHTS time = millsim time + " << g(settle) << " s (settling with the drum at rest first).\n"
      << "# Charge: millsim's particles (seed " << s.run.seed << "), " << c.report.balls << " balls (type 1) and " << c.report.coal
-     << " coal (type 2); walls: shell and lifters type 3, end walls type 4.\n#\n"
-     << "# Contact law: millsim's spring-dashpot engine (src/engine/dem_contact_model.h) as LIGGGHTS 'hooke/stiffness' with\n"
-     << "# limitForce on (no attraction) and tangential history. Per pair type (millsim: " << table.stiffness_rule << "):\n"
-     << "#   kn = k_n, kt = k_t = engine.dem.tangential_ratio k_n, coefficientFriction = the scene's friction;\n"
-     << "#   damping: LIGGGHTS multiplies gamman by the contact's effective mass m*, millsim uses c_n = 2 gamma sqrt(m* k_n) with the\n"
-     << "#   damping ratio gamma of the pair's restitution (clamped oscillator); gamman = 2 gamma sqrt(k_n / m*_ref) makes both equal\n"
-     << "#   for a contact of mean-mass partners (m*_ref); lighter or heavier pairs get a restitution a little above or below;\n"
-     << "#   gammat = (c_t / c_n) gamman with c_t / c_n = sqrt(2/7 k_t / k_n).\n";
-  for (int i = 0; i < kPairTypeCount; ++i) {
-    const ContactLaw& L = table.law[size_t(i)];
-    in << "#   " << pair_type_name(PairType(i)) << ": k_n " << g(L.kn_N_m) << " N/m, e " << g(L.restitution) << ", gamma " << g(L.gamma)
-       << ", m*_ref " << g(L.ref_mass_kg) << " kg, contact time " << g(L.duration_s(L.ref_mass_kg)) << " s, friction " << g(L.friction) << "\n";
+     << " coal (type 2); walls: shell and lifters type 3, end walls type 4.\n#\n";
+  if (hertz) {
+    in << "# Contact law: millsim's Hertz-Mindlin (src/engine/dem_contact_model.h) as LIGGGHTS 'hertz' with limitForce on (no\n"
+       << "# attraction) and tangential history, exactly: youngsModulus and poissonsRatio per type from [materials] (types 3 and 4:\n"
+       << "# the liner), so E*, G*, R* and the stiffnesses 4/3 E* sqrt(R*) sqrt(delta), 8 G* sqrt(R* delta) are millsim's; damping:\n"
+       << "# LIGGGHTS' gamma_n = 2 sqrt(5/6) beta sqrt(2 E* sqrt(R* delta) m*) is millsim's alpha sqrt(m* K_n) delta^(1/4) for\n"
+       << "# beta = alpha / sqrt(5), so coefficientRestitution is the e whose LIGGGHTS beta is that (not the scene's e, which\n"
+       << "# millsim's alpha gives exactly); gamma_t = sqrt(S_t / S_n) gamma_n in both. Per pair type:\n";
+    for (int i = 0; i < kPairTypeCount; ++i) {
+      const ContactLaw& L = table.law[size_t(i)];
+      in << "#   " << pair_type_name(PairType(i)) << ": E* " << g(L.effective_modulus_Pa) << " Pa, e " << g(L.restitution) << ", alpha "
+         << g(L.damping_factor) << ", LIGGGHTS e " << g(liggghts_restitution(L.damping_factor)) << ", friction " << g(L.friction) << "\n";
+    }
+  } else {
+    in << "# Contact law: millsim's linear spring-dashpot (src/engine/dem_contact_model.h) as LIGGGHTS 'hooke/stiffness' with\n"
+       << "# limitForce on (no attraction) and tangential history. Per pair type (millsim: " << table.stiffness_rule << "):\n"
+       << "#   kn = k_n, kt = k_t = engine.dem.tangential_ratio k_n of mean-mass partners (with stiffness = \"modulus\" millsim's k_n\n"
+       << "#   follows each contact's radii: here one value per pair type, that of the species' mean-mass particles; smaller or\n"
+       << "#   larger partners are softer or stiffer in millsim), coefficientFriction = the scene's friction;\n"
+       << "#   damping: LIGGGHTS multiplies gamman by the contact's effective mass m*, millsim uses c_n = 2 gamma sqrt(m* k_n) with the\n"
+       << "#   damping ratio gamma of the pair's restitution (clamped oscillator); gamman = 2 gamma sqrt(k_n / m*_ref) makes both equal\n"
+       << "#   for a contact of mean-mass partners (m*_ref); lighter or heavier pairs get a restitution a little above or below;\n"
+       << "#   gammat = (c_t / c_n) gamman with c_t / c_n = sqrt(2/7 k_t / k_n).\n";
+    for (int i = 0; i < kPairTypeCount; ++i) {
+      const ContactLaw& L = table.law[size_t(i)];
+      in << "#   " << pair_type_name(PairType(i)) << ": k_n " << g(L.ref_kn) << " N/m, e " << g(L.restitution) << ", gamma " << g(L.gamma)
+         << ", m*_ref " << g(L.ref_mass_kg) << " kg, contact time " << g(L.duration_s(L.ref_mass_kg, L.ref_kn, 1.0)) << " s, friction "
+         << g(L.friction) << "\n";
+    }
   }
   in << "# Time step " << g(info.dt_s) << " s (" << rule << ").\n\n";
   return in.str();
@@ -126,6 +165,7 @@ std::string input_script(const Scene& s, const Charge& c, const ContactTable& ta
                          const LiggghtsCaseInfo& info, const std::string& rule) {
   const double dt = info.dt_s;
   const double settle = info.settle_steps * dt;  // LIGGGHTS time at which the drum starts. s
+  const bool hertz = table.law[0].force_law == DemForceLaw::HertzMindlin;
   bool rolling = false;
   for (const auto& L : table.law) rolling = rolling || L.rolling_m > 0;
   const double r_mean = 0.25 * (s.balls.smallest_diameter_m() + s.balls.largest_diameter_m());
@@ -145,13 +185,21 @@ std::string input_script(const Scene& s, const Charge& c, const ContactTable& ta
      << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n"
      << (long_mill ? "processors * 1 1\n" : "") << "read_data particles.data\n"
      << "neighbor " << g(skin) << " bin\nneigh_modify delay 0\n\n";
-  in << matrix("m1", "kn", table, [](const ContactLaw& L) { return L.kn_N_m; })
-     << matrix("m2", "kt", table, [](const ContactLaw& L) { return L.kt_N_m; })
-     << matrix("m3", "gamman", table, [](const ContactLaw& L) { return 2 * L.gamma * std::sqrt(L.kn_N_m / L.ref_mass_kg); })
-     << matrix("m4", "gammat", table, [](const ContactLaw& L) { return L.ct_over_cn * 2 * L.gamma * std::sqrt(L.kn_N_m / L.ref_mass_kg); })
-     << matrix("m5", "coefficientFriction", table, [](const ContactLaw& L) { return L.friction; });
+  if (hertz) {
+    in << per_type("m1", "youngsModulus", s, [](const MaterialSpec& m) { return m.youngs_modulus_Pa; })
+       << per_type("m2", "poissonsRatio", s, [](const MaterialSpec& m) { return m.poisson_ratio; })
+       << matrix("m3", "coefficientRestitution", table, [](const ContactLaw& L) { return liggghts_restitution(L.damping_factor); })
+       << matrix("m5", "coefficientFriction", table, [](const ContactLaw& L) { return L.friction; });
+  } else {
+    in << matrix("m1", "kn", table, [](const ContactLaw& L) { return L.ref_kn; })
+       << matrix("m2", "kt", table, [](const ContactLaw& L) { return L.kt_coeff / L.kn_coeff * L.ref_kn; })
+       << matrix("m3", "gamman", table, [](const ContactLaw& L) { return 2 * L.gamma * std::sqrt(L.ref_kn / L.ref_mass_kg); })
+       << matrix("m4", "gammat", table, [](const ContactLaw& L) { return L.ct_over_cn * 2 * L.gamma * std::sqrt(L.ref_kn / L.ref_mass_kg); })
+       << matrix("m5", "coefficientFriction", table, [](const ContactLaw& L) { return L.friction; });
+  }
   // The wall fix takes the model keywords after its mesh list, the pair style after the models.
-  const std::string wall_model = std::string("model hooke/stiffness tangential history") + (rolling ? " rolling_friction cdt" : "");
+  const std::string wall_model = std::string(hertz ? "model hertz tangential history" : "model hooke/stiffness tangential history") +
+                                 (rolling ? " rolling_friction cdt" : "");
   const std::string model = wall_model + " limitForce on";
   if (rolling) {
     in << "# rolling friction: millsim's lever arm mu_r (m) as LIGGGHTS' coefficient mu_r / r with r the mean ball radius " << g(r_mean) << " m\n";
@@ -213,6 +261,7 @@ nlohmann::json case_manifest(const Scene& s, const Charge& c, const ContactTable
   m["ranks"] = ranks;
   m["meshes"] = mesh_names(mesh);
   m["stiffness_rule"] = table.stiffness_rule;
+  m["contact_law"] = s.engine.dem.contact_law;
   return m;
 }
 
@@ -264,6 +313,7 @@ nlohmann::json read_liggghts_manifest(const std::string& dir) {
   m.at("particles").count(std::uint64_t(1) << 31);
   if (m.has("ranks")) m.at("ranks").integer(1, 1 << 20);
   if (m.has("stiffness_rule")) m.at("stiffness_rule").string();
+  if (m.has("contact_law")) m.at("contact_law").string();
   return j;
 }
 

@@ -314,7 +314,9 @@ EngineInfo LiggghtsReplay::info() const {
   i.threads = impl_->manifest.value("ranks", 1);
   i.dt_s = impl_->every * impl_->dt_lig;
   i.dt_rule = "the case's dump interval (" + std::to_string(impl_->every) + " LIGGGHTS steps of " + std::to_string(impl_->dt_lig) + " s)";
-  i.settings = "LIGGGHTS hooke/stiffness, tangential history, limitForce on; " + impl_->manifest.value("stiffness_rule", std::string());
+  const bool hertz = impl_->manifest.value("contact_law", std::string()) == "hertz_mindlin";
+  i.settings = std::string(hertz ? "LIGGGHTS hertz" : "LIGGGHTS hooke/stiffness") + ", tangential history, limitForce on; " +
+               impl_->manifest.value("stiffness_rule", std::string());
   return i;
 }
 

@@ -26,7 +26,17 @@ bool run_ok(const ConvergenceRun& r) { return !r.summary.flag("failed") && !r.su
 
 }  // namespace
 
-std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool quick) {
+std::vector<std::string> stiffness_scale_sets(const Scene& s, double scale) {
+  const DemSettings& d = s.engine.dem;
+  if (d.contact_law == "linear" && d.stiffness == "contact_time")
+    return {"engine.dem.contact_time_s=" + fmt("%.9g", d.contact_time_s / std::sqrt(scale))};
+  if (d.contact_law == "linear" && d.stiffness == "constant") return {"engine.dem.stiffness_N_m=" + fmt("%.9g", d.stiffness_N_m * scale)};
+  return {"materials.ball.youngs_modulus_Pa=" + fmt("%.9g", s.materials.ball.youngs_modulus_Pa * scale),
+          "materials.coal.youngs_modulus_Pa=" + fmt("%.9g", s.materials.coal.youngs_modulus_Pa * scale),
+          "materials.liner.youngs_modulus_Pa=" + fmt("%.9g", s.materials.liner.youngs_modulus_Pa * scale)};
+}
+
+std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool quick, const Scene& base) {
   std::vector<ConvergenceSetting> s;
   if (engine == EngineKind::Bullet) {
     const std::string e = "bullet";
@@ -51,13 +61,18 @@ std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool qui
     // the stability suite, see README), then finer ones.
     const std::vector<double> fr = quick ? std::vector<double>{0.2, 0.05} : std::vector<double>{0.2, 0.05, 0.025};
     for (double f : fr) s.push_back({e, "dt_fraction", f, {"engine.dem.dt_fraction=" + fmt("%.9g", f)}, false});
-    const std::vector<double> tc = quick ? std::vector<double>{2e-3} : std::vector<double>{4e-3, 2e-3, 5e-4};
-    for (double t : tc) s.push_back({e, "contact_time_s", t, {"engine.dem.contact_time_s=" + fmt("%.9g", t)}, false});
+    // The stiffness, as a factor on the scene's (its moduli, or the stiffness of its rule): x 1/16, 1/4 and 4
+    // make every contact 4x, 2x and 1/2x as long (the ladder of contact times 4, 2 and 0.5 ms about the
+    // default 1 ms it stood for); the reference is x 16 at the finest step.
+    const std::vector<double> ks = quick ? std::vector<double>{0.25} : std::vector<double>{1.0 / 16, 0.25, 4.0};
+    for (double k : ks) s.push_back({e, "stiffness_scale", k, stiffness_scale_sets(base, k), false});
     const double ref_f = quick ? 0.025 : 0.0125, chk_f = quick ? 0.05 : 0.025;
-    const double ref_t = quick ? 5e-4 : 2.5e-4, chk_t = quick ? 1e-3 : 5e-4;
-    s.push_back({e, "reference", ref_f, {"engine.dem.dt_fraction=" + fmt("%.9g", ref_f), "engine.dem.contact_time_s=" + fmt("%.9g", ref_t)}, false});
-    s.push_back(
-        {e, "reference_check", chk_f, {"engine.dem.dt_fraction=" + fmt("%.9g", chk_f), "engine.dem.contact_time_s=" + fmt("%.9g", chk_t)}, false});
+    const double ref_k = quick ? 4.0 : 16.0, chk_k = quick ? 1.0 : 4.0;
+    std::vector<std::string> ref = stiffness_scale_sets(base, ref_k), chk = stiffness_scale_sets(base, chk_k);
+    ref.push_back("engine.dem.dt_fraction=" + fmt("%.9g", ref_f));
+    chk.push_back("engine.dem.dt_fraction=" + fmt("%.9g", chk_f));
+    s.push_back({e, "reference", ref_f, ref, false});
+    s.push_back({e, "reference_check", chk_f, chk, false});
   }
   return s;
 }
@@ -149,7 +164,7 @@ namespace {
 /// The unit of a setting's value: the knob's (the reference rows carry the time step, Bullet's in s, the
 /// spring-dashpot engine's as a fraction of the contact time; "" for the engine's defaults, value 0).
 std::string setting_unit(const std::string& engine, const std::string& knob) {
-  if (knob == "dt_s" || knob == "contact_time_s") return "s";
+  if (knob == "dt_s") return "s";
   if (knob == "solver_iterations") return "count";
   if (knob == "dt_fraction") return "1";
   if (knob == "reference" || knob == "reference_check") return engine == "bullet" ? "s" : "1";

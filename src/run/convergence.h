@@ -16,14 +16,18 @@ namespace millsim {
 /// One run of a sweep.
 struct ConvergenceSetting {
   std::string engine;             ///< "bullet" or "dem"
-  std::string knob;               ///< "dt_s", "solver_iterations", "dt_fraction", "contact_time_s", or "reference"/"reference_check"
+  std::string knob;               ///< "dt_s", "solver_iterations", "dt_fraction", "stiffness_scale", or "reference"/"reference_check"
   double value = 0;               ///< the knob's value (in its unit; for reference rows the time step). s or 1
   std::vector<std::string> sets;  ///< scene overrides that make the setting
   bool is_default = false;        ///< the engine's default value of this knob
 };
 
 /// The sweeps for one engine. `quick` keeps two values per knob (for tests).
-std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool quick);
+std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool quick, const Scene& base);
+/// The overrides that multiply the DEM stiffness of scene `s` by `scale`: its three materials' moduli (stiffness
+/// = "modulus", and Hertz-Mindlin), its contact time by 1/sqrt(scale) ("contact_time") or its stiffness_N_m
+/// ("constant"). Every contact then lasts 1/sqrt(scale) as long (Hertz-Mindlin: scale^(-2/5)).
+std::vector<std::string> stiffness_scale_sets(const Scene& s, double scale);
 
 /// The observables compared, with the unit their error is given in.
 struct ConvergenceMetric {

@@ -17,6 +17,7 @@
 #include "observe/collision_spectrum.h"
 #include "observe/frame_writer.h"
 #include "observe/health_monitor.h"
+#include "observe/overlap_meter.h"
 #include "observe/power_meter.h"
 #include "observe/shell_impact_map.h"
 #include "observe/settled_bed_writer.h"
@@ -148,10 +149,11 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   HealthMonitor health;
   PowerMeter power;
   ChargeMotion motion;
+  OverlapMeter overlaps;
   std::vector<std::unique_ptr<Observer>> owned;
   std::vector<Observer*> observers = {&health};
   if (flights) observers.push_back(flights.get());  // after the health check, before the tracker and the impact map
-  observers.insert(observers.end(), {&power, &motion});
+  observers.insert(observers.end(), {&power, &motion, &overlaps});
   const auto add = [&](std::unique_ptr<Observer> o) {
     observers.push_back(o.get());
     owned.push_back(std::move(o));

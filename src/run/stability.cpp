@@ -7,6 +7,7 @@
 #include "charge/charge.h"
 #include "engine/engine.h"
 #include "observe/charge_state.h"
+#include "run/convergence.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
@@ -144,7 +145,7 @@ StabilityResult run_stability_case(const std::string& name, EngineKind engine, c
           r.pass = true;
           return r;
         }
-        sets.push_back("engine.dem.contact_time_s=" + std::to_string(probe.engine.dem.contact_time_s / std::sqrt(1000.0)));
+        for (const std::string& k : stiffness_scale_sets(probe, 1000.0)) sets.push_back(k);
         sets.push_back("engine.dt_s=" + std::to_string(dt0));
       } else {
         sets.push_back("engine.dt_s=" + std::to_string(engine == EngineKind::Bullet ? 10 * dt0 : 2 * dt0));

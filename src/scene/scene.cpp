@@ -201,6 +201,25 @@ void check_run(const Scene& s, const Checker& c) {
   c.at_most("run.spinup_s", r.spinup_s, r.startup_s, "run.startup_s", " (statistics start after the spin-up; set run.spinup_s too, e.g. both 0)");
 }
 
+/// The DEM's stiffness keys: each is read by one stiffness rule only, so one given for another rule would be
+/// ignored without a word.
+void check_dem_stiffness(const Scene& s, const Checker& c) {
+  const DemSettings& d = s.engine.dem;
+  const bool hertz = d.contact_law == "hertz_mindlin";
+  const auto given = [&](const char* key) { return s.key_locations.count(key) > 0; };
+  if (hertz && d.stiffness != "modulus")
+    c.fail("engine.dem.stiffness", "'" + d.stiffness + "' with engine.dem.contact_law = \"hertz_mindlin\", which takes its stiffness from " +
+                                       "[materials]; allowed: \"modulus\" (or contact_law = \"linear\")");
+  if (given("engine.dem.contact_time_s") && (hertz || d.stiffness != "contact_time"))
+    c.fail("engine.dem.contact_time_s", "is read only with engine.dem.stiffness = \"contact_time\" (this scene: \"" + d.stiffness + "\", law " +
+                                            d.contact_law + "); allowed: set engine.dem.stiffness = \"contact_time\" too, or leave it out");
+  if (given("engine.dem.stiffness_N_m") && (hertz || d.stiffness != "constant"))
+    c.fail("engine.dem.stiffness_N_m", "is read only with engine.dem.stiffness = \"constant\" (this scene: \"" + d.stiffness + "\", law " +
+                                           d.contact_law + "); allowed: set engine.dem.stiffness = \"constant\" too, or leave it out");
+  if (!hertz && d.stiffness == "constant" && !(d.stiffness_N_m > 0))
+    c.fail("engine.dem.stiffness_N_m", Checker::num(d.stiffness_N_m) + " N/m with engine.dem.stiffness = \"constant\"; allowed: > 0 N/m");
+}
+
 /// The work the scene implies, before anything is built.
 void check_size(const Scene& s, const Checker& c) {
   const auto& r = s.run;
@@ -233,6 +252,7 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
   check_balls(s, c);
   check_bed_below_axis(s, c);
   check_run(s, c);
+  check_dem_stiffness(s, c);
   check_size(s, c);
 }
 

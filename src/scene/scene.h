@@ -106,6 +106,24 @@ struct ContactSpec {
   PairCoefficients& operator[](PairType t) { return pairs[static_cast<int>(t)]; }
 };
 
+/// Default Young's modulus of the DEM materials. It is a numerical modulus, as in most DEM of mills, not steel's
+/// 210 GPa (which would need a step ~50x shorter): chosen so that two paper-mill balls of the mean mass (0.04-0.06 m,
+/// uniform by number: 0.531 kg, radius 25.33 mm) meet for 1.001 ms under the linear law at e = 0.3 and nu = 0.3
+/// (k_n = 1.554e6 N/m), as the earlier fixed-contact-time rule made every mean-mass contact last 1 ms (docs/dem.md,
+/// "Contact stiffness"). Pa
+inline constexpr double kDefaultDemModulus_Pa = 7.1e7;
+
+/// Elastic properties of a material for the DEM engine's contact stiffness (Bullet's bodies are rigid).
+struct MaterialSpec {
+  double youngs_modulus_Pa = kDefaultDemModulus_Pa;  ///< Young's modulus E. Pa
+  double poisson_ratio = 0.3;                        ///< Poisson's ratio nu. 1
+};
+
+/// The three materials of a mill: balls, coal, and the liner (shell staves, lifters and end walls).
+struct MaterialsSpec {
+  MaterialSpec ball, coal, liner;
+};
+
 enum class EngineKind : std::uint8_t { Bullet = 0, Dem = 1 };
 const char* engine_kind_name(EngineKind k);
 
@@ -128,9 +146,17 @@ struct BulletSettings {
 };
 
 struct DemSettings {
-  double contact_time_s = 1e-3;            ///< duration of a ball-ball collision (sets the normal stiffness). s
-  double stiffness_N_m = 0.0;              ///< alternative to contact_time_s: ball-ball normal stiffness (0 = unused). N/m
-  double tangential_ratio = 2.0 / 7.0;     ///< k_t / k_n. 1
+  /// The normal force law: "linear" (spring-dashpot, F = k_n delta - c_n v_n) or "hertz_mindlin" (F = 4/3 E* sqrt(R*)
+  /// delta^1.5 with a delta^(1/4) dashpot and a Mindlin tangential stiffness 8 G* sqrt(R* delta)).
+  std::string contact_law = "linear";
+  /// How the linear law's normal stiffness is set: "modulus" (from [materials] and the pair's radii,
+  /// k_n = pi E* min(r_i, r_j)^2 / (r_i + r_j), a wall pi E* r), "contact_time" (per pair type, so that
+  /// mean-mass partners meet for contact_time_s) or "constant" (stiffness_N_m for every contact). Hertz-Mindlin
+  /// takes its stiffness from the modulus only.
+  std::string stiffness = "modulus";
+  double contact_time_s = 1e-3;            ///< stiffness = "contact_time": duration of a mean-mass contact. s
+  double stiffness_N_m = 0.0;              ///< stiffness = "constant": the normal stiffness of every contact. N/m
+  double tangential_ratio = 2.0 / 7.0;     ///< linear law: k_t / k_n. 1
   double dt_fraction = 0.1;                ///< safe time step as a fraction of the shortest contact time. 1
   bool allow_unstable_dt = false;          ///< run even when dt exceeds the safe fraction (stability studies only)
   int threads = 0;                         ///< OpenMP threads (0 = all cores)
@@ -163,6 +189,7 @@ struct RunSpec {
   double gravity_m_s2 = 9.81;                   ///< gravitational acceleration. m/s^2
   HealthAction on_health = HealthAction::Stop;  ///< what a failed health check does
   double max_overlap_rel = 0.75;  ///< health: largest allowed overlap / smaller radius (Bullet finds contacts only on overlap, ~v dt deep). 1
+  double warn_overlap_p99_rel = 0.10;  ///< warn when a pair type's 99th-percentile overlap / smaller radius passes this (OverlapMeter). 1
   double max_particles = 2e6;     ///< refuse a scene whose charge would hold more particles (checked before building it)
   double max_steps = 1e8;         ///< refuse a run of more steps (settle + rotation over the step; checked before it starts)
 };
@@ -206,6 +233,7 @@ struct Scene {
   BallSpec balls;
   CoalSpec coal;
   ContactSpec contact;
+  MaterialsSpec materials;
   EngineSpec engine;
   RunSpec run;
   OutputSpec outputs;

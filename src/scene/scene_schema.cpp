@@ -229,6 +229,11 @@ bool uniform_balls(const Scene& s) { return !s.balls.use_classes; }
 bool ball_classes(const Scene& s) { return s.balls.use_classes; }
 bool has_coal(const Scene& s) { return s.coal.present; }
 bool has_snapshots(const Scene& s) { return s.outputs.snapshots.enabled; }
+bool dem(const Scene& s) { return s.engine.kind == EngineKind::Dem; }
+bool dem_hertz(const Scene& s) { return dem(s) && s.engine.dem.contact_law == "hertz_mindlin"; }
+/// The DEM takes its stiffness from [materials]: stiffness = "modulus", or the Hertz-Mindlin law.
+bool dem_modulus(const Scene& s) { return dem(s) && (dem_hertz(s) || s.engine.dem.stiffness == "modulus"); }
+bool dem_linear(const Scene& s) { return dem(s) && !dem_hertz(s); }
 
 /// What each pair type is, for the meaning column.
 const char* pair_meaning(PairType t) {
@@ -282,6 +287,9 @@ std::vector<SceneKey> build_keys() {
              MILLSIM_FIELD(run.on_health)));
   add(number(R, "max_overlap_rel", 0.75, "1", between(1e-3, 1.0), "health: largest allowed overlap / smaller radius",
              MILLSIM_FIELD(run.max_overlap_rel)));
+  add(number(R, "warn_overlap_p99_rel", 0.10, "1", between(1e-4, 1.0),
+             "warn (console and summary's overlap_warning) when a pair type's 99th-percentile overlap / smaller radius over the statistics window passes this",
+             MILLSIM_FIELD(run.warn_overlap_p99_rel)));
   add(number(R, "max_particles", 2e6, "particles", between(1, 1e9), "refuse a scene whose charge would hold more particles",
              MILLSIM_FIELD(run.max_particles)));
   add(number(R, "max_steps", 1e8, "steps", between(1, 1e13), "refuse a run of more steps (settling and rotation)", MILLSIM_FIELD(run.max_steps)));
@@ -377,6 +385,24 @@ std::vector<SceneKey> build_keys() {
         [i](Scene& s, const KeyValue& v) { s.contact.pairs[i].rolling_friction_m = std::get<double>(v); }));
   }
 
+  // [materials.<material>]
+  const auto material = [](Scene& s, int m) -> MaterialSpec& { return m == 0 ? s.materials.ball : m == 1 ? s.materials.coal : s.materials.liner; };
+  const char* const material_meaning[] = {"the balls", "the coal", "the liner (shell staves, lifters and end walls)"};
+  for (int m = 0; m < 3; ++m) {
+    const std::string P = std::string("materials.") + (m == 0 ? "ball" : m == 1 ? "coal" : "liner");
+    add(number(
+            P, "youngs_modulus_Pa", kDefaultDemModulus_Pa, "Pa", between(1e3, 1e13),
+            std::string("Young's modulus of ") + material_meaning[m] + " for the DEM's contact stiffness (a numerical modulus: docs/dem.md)",
+            [m, material](const Scene& s) -> KeyValue { return material(const_cast<Scene&>(s), m).youngs_modulus_Pa; },
+            [m, material](Scene& s, const KeyValue& v) { material(s, m).youngs_modulus_Pa = std::get<double>(v); })
+            .when(dem_modulus));
+    add(number(
+            P, "poisson_ratio", 0.3, "1", between(0, 0.49), std::string("Poisson's ratio of ") + material_meaning[m],
+            [m, material](const Scene& s) -> KeyValue { return material(const_cast<Scene&>(s), m).poisson_ratio; },
+            [m, material](Scene& s, const KeyValue& v) { material(s, m).poisson_ratio = std::get<double>(v); })
+            .when(dem_modulus));
+  }
+
   // [engine]
   const std::string E = "engine";
   add(choice(E, "kind", "bullet", {"bullet", "dem"}, "physics engine: Bullet's rigid bodies or the spring-dashpot DEM", MILLSIM_FIELD(engine.kind)));
@@ -414,14 +440,25 @@ std::vector<SceneKey> build_keys() {
 
   // [engine.dem]
   const std::string D = "engine.dem";
-  add(number(D, "contact_time_s", 1e-3, "s", positive(), "duration of a ball-ball collision (sets the normal stiffness)",
-             MILLSIM_FIELD(engine.dem.contact_time_s)));
-  add(number(D, "stiffness_N_m", 0.0, "N/m", at_least(0), "alternative to contact_time_s: ball-ball normal stiffness",
+  add(choice(D, "contact_law", "linear", {"linear", "hertz_mindlin"},
+             "normal force law: linear spring-dashpot, or Hertz-Mindlin (4/3 E* sqrt(R*) delta^1.5, Tsuji dashpot, Mindlin tangential stiffness 8 G* sqrt(R* delta))",
+             MILLSIM_FIELD(engine.dem.contact_law)));
+  add(choice(D, "stiffness", "modulus", {"modulus", "contact_time", "constant"},
+             "linear law's normal stiffness: from [materials] and the radii (pi E* min(r)^2 / (r_i + r_j), a wall pi E* r), per pair type from "
+             "contact_time_s, or stiffness_N_m for every contact (Hertz-Mindlin: modulus only)",
+             MILLSIM_FIELD(engine.dem.stiffness))
+          .when(dem_linear));
+  add(number(D, "contact_time_s", 1e-3, "s", positive(), "stiffness = \"contact_time\": duration of a contact of mean-mass partners of any pair type",
+             MILLSIM_FIELD(engine.dem.contact_time_s))
+          .when([](const Scene& s) { return dem_linear(s) && s.engine.dem.stiffness == "contact_time"; }));
+  add(number(D, "stiffness_N_m", 0.0, "N/m", at_least(0), "stiffness = \"constant\": the normal stiffness of every contact",
              MILLSIM_FIELD(engine.dem.stiffness_N_m))
-          .note("from contact_time_s"));
-  add(number(D, "tangential_ratio", 2.0 / 7.0, "1", between(0, 1), "tangential / normal stiffness k_t / k_n",
+          .when([](const Scene& s) { return dem_linear(s) && s.engine.dem.stiffness == "constant"; })
+          .limits("> 0"));
+  add(number(D, "tangential_ratio", 2.0 / 7.0, "1", between(0, 1), "linear law: tangential / normal stiffness k_t / k_n",
              MILLSIM_FIELD(engine.dem.tangential_ratio))
-          .note("2/7"));
+          .note("2/7")
+          .when(dem_linear));
   add(number(D, "dt_fraction", 0.1, "1", between(1e-4, 0.5), "safe time step as a fraction of the shortest contact time",
              MILLSIM_FIELD(engine.dem.dt_fraction)));
   add(boolean(D, "allow_unstable_dt", false, "run even when dt exceeds the safe fraction (stability studies only)",
@@ -496,6 +533,11 @@ std::vector<SceneSection> build_sections() {
     const auto t = static_cast<PairType>(i);
     v.push_back({std::string("contact.") + pair_type_name(t), pair_meaning(t), {}});
   }
+  v.push_back({"materials", "elastic properties for the DEM's contact stiffness (Bullet's bodies are rigid)", {}});
+  for (const char* m : {"ball", "coal", "liner"})
+    v.push_back({std::string("materials.") + m,
+                 m == std::string("liner") ? "the liner: shell staves, lifters and end walls" : std::string("the ") + (m == std::string("ball") ? "balls" : "coal"),
+                 {}});
   v.push_back({"engine", "the physics engine and its time step", {}});
   v.push_back({"engine.bullet", "settings of the Bullet engine", {}});
   v.push_back({"engine.dem", "settings of the spring-dashpot DEM engine", {}});
