@@ -221,9 +221,21 @@ int cmd_study(int argc, char** argv) {
     if (have_flights)
       c.theta_b_blocks = theta_b_block_median(flights, j.scene.run.startup_s, j.scene.run.duration_s - (std::isfinite(flight_s) ? flight_s : 0.0),
                                               kStudyBlocks);
-    failed = failed || j.status != 0;
+    // A run that did not finish is no data point: named, and left out of everything below.
+    const bool partial = c.summary.flag("partial") || c.summary.flag("failed") || j.status != 0;
+    if (partial) {
+      std::string why = c.summary.flag("failed")        ? "stopped by a health check at t = " + format_significant(c.summary.number("rotation_s"), 3) +
+                                                             " s: " + c.summary.text("failure")
+                        : c.summary.flag("interrupted") ? "interrupted (" + c.summary.text("signal") + ")"
+                                                        : "exit status " + std::to_string(j.status);
+      st.excluded.push_back(j.name + " (" + run_dir + "): " + why);
+      failed = true;
+      continue;
+    }
     cases.push_back(std::move(c));
   }
+  for (const auto& e : st.excluded)
+    std::cerr << "millsim study: left out of every table, fit and figure (the run did not finish): " << e << std::endl;
   st.engine = engine;
   st.fidelity = fidelity;
   st.overrides = list.front().sets;
@@ -237,6 +249,9 @@ int cmd_study(int argc, char** argv) {
   else
     std::cout << "millsim study: " << list.size() << " runs in " << int(st.wall_s) << " s; wrote " << join_path(dir, "report.md") << "\n";
   for (const auto& v : verdicts) std::cout << "  " << v << "\n";
+  if (failed)
+    std::cerr << "millsim study: " << st.excluded.size() << " of " << list.size()
+              << " runs did not finish; report.md names them and rests on the others only (exit status " << kExitRun << ")" << std::endl;
   return failed ? kExitRun : 0;
 }
 

@@ -322,6 +322,17 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
   return verdicts;
 }
 
+/// The head of report.md when runs did not finish: which, and that nothing below uses them.
+std::string excluded_markdown(const StudySettings& st) {
+  if (st.excluded.empty()) return "";
+  std::ostringstream md;
+  md << "**Incomplete study: " << st.excluded.size() << (st.excluded.size() == 1 ? " run" : " runs")
+     << " did not finish and " << (st.excluded.size() == 1 ? "is" : "are") << " left out of every table, fit, figure and verdict below:**\n\n";
+  for (const auto& e : st.excluded) md << "- " << e << "\n";
+  md << "\n";
+  return md.str();
+}
+
 /// report.md: the findings, the settings, one row per fill level, the tables and the figures.
 void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& cases, const StudySettings& st,
                           const std::vector<std::string>& verdicts, bool have_landings) {
@@ -329,6 +340,7 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
   const double R = base.mill.radius_m;
   std::ostringstream md;
   md << "# millsim study: the fill level and the maximum-vibration point\n\n"
+     << excluded_markdown(st)
      << "Reproduction of Huang, Jia & Zhong (2010), *New Method to Measure the Fill Level of the Ball Mill I*. "
      << "theta is measured on the shell from the bottom point C in the direction of the shell's rotation (README, 'Angle convention').\n\n"
      << "## Findings\n\n";
@@ -427,6 +439,11 @@ double theory_theta_slope(const std::vector<StudyCase>& cases) {
 }
 
 std::vector<std::string> write_study_report(const std::string& dir, std::vector<StudyCase>& cases, const StudySettings& st) {
+  if (cases.empty()) {
+    write_file_atomic(join_path(dir, "report.md"), "# millsim study: the fill level and the maximum-vibration point\n\n" + excluded_markdown(st) +
+                                                       "No run finished: there is nothing to tabulate, fit or draw.\n");
+    return {};
+  }
   std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
   const Scene& base = cases.front().scene;
   // Table 1: the theory (exact cos alpha) at the study's fill levels, and Fig. 3.

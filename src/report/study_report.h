@@ -44,10 +44,15 @@ struct StudySettings {
   std::vector<std::string> overrides;  ///< the --set overrides applied to every scene
   double wall_s = 0;                   ///< wall time of the whole study (0 = not known: report rewritten from stored runs). s
   int jobs = 1;                        ///< runs in parallel
+  /// Runs left out of every table, fit and figure because they did not finish (stopped by a health check,
+  /// interrupted or failed), one line each: "fill10: stopped by a health check at t = 1.91 s: ...".
+  std::vector<std::string> excluded;
 };
 
 /// Writes table1_theory.csv, table2_detachment.csv, table3_power.csv, table4_dem.csv, the figures
-/// fig3, fig6-fig11 and report.md into `dir`. Returns the report's verdict lines.
+/// fig3, fig6-fig11 and report.md into `dir`, from the finished runs `cases` (settings.excluded names the
+/// others at the head of report.md; with no finished run, report.md says only that). Returns the report's
+/// verdict lines.
 std::vector<std::string> write_study_report(const std::string& dir, std::vector<StudyCase>& cases, const StudySettings& settings);
 
 /// Reads ball C's first flight whose detachment lies at or after `t_from` from a flights.csv (none when
