@@ -214,12 +214,15 @@ struct BulletEngine::Impl {
 };
 
 double BulletEngine::auto_dt(const Scene& s, const Charge& c) {
-  double r_min = 1e9;
-  for (const auto& p : c.particles) r_min = std::min(r_min, p.radius_m);
-  if (c.particles.empty()) r_min = 0.5 * s.balls.smallest_diameter_m();
+  double r_ball = 1e9, r_coal = 1e9;
+  for (const auto& p : c.particles) (p.species == Species::Coal ? r_coal : r_ball) = std::min(p.species == Species::Coal ? r_coal : r_ball, p.radius_m);
+  if (c.particles.empty()) r_ball = 0.5 * s.balls.smallest_diameter_m();
   const double v_shell = s.mill.speed_rad_s * s.mill.radius_m;
   const double v_impact = std::sqrt(v_shell * v_shell + 2 * s.run.gravity_m_s2 * s.mill.radius_m);
-  return std::min(kMaxAutoDt, 0.5 * r_min / v_impact);
+  // Coal takes a smaller part of its radius per step: a first contact overlaps by up to v dt, and in the
+  // paper scenes almost every coal overlap beyond a quarter of its radius was a first contact; heavy balls
+  // on light coal also converge better at the finer step (docs/bullet.md, "Coal in Bullet").
+  return std::min({kMaxAutoDt, 0.5 * r_ball / v_impact, s.engine.bullet.coal_step_fraction * r_coal / v_impact});
 }
 
 double BulletEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule) {
@@ -227,7 +230,7 @@ double BulletEngine::checked_dt(const Scene& s, const Charge& c, std::string* ru
     if (rule) *rule = "scene engine.dt_s";
     return s.engine.dt_s;
   }
-  if (rule) *rule = "auto: min(1/500 s, 0.5 r_min / sqrt((omega R)^2 + 2 g R))";
+  if (rule) *rule = "auto: min(1/500 s, (0.5 r_ball_min, coal_step_fraction r_coal_min) / sqrt((omega R)^2 + 2 g R))";
   return BulletEngine::auto_dt(s, c);
 }
 
@@ -735,7 +738,7 @@ EngineInfo BulletEngine::info() const {
   i.dt_rule = impl_->dt_rule;
   const auto& bs = impl_->scene.engine.bullet;
   std::ostringstream o;
-  o << "iterations=" << impl_->iterations << " split_threshold_m=" << bs.split_penetration_threshold_m
+  o << "iterations=" << impl_->iterations << " coal_step_fraction=" << bs.coal_step_fraction << " split_threshold_m=" << bs.split_penetration_threshold_m
     << " restitution_threshold_m_s=" << bs.restitution_velocity_threshold_m_s << " breaking_threshold_m=" << bs.contact_breaking_threshold_m
     << " dbvt_margin_m=" << bs.dbvt_margin_m << " erp=" << bs.erp << " segments=" << bs.shell_segments
     << " friction_directions=" << bs.friction_directions << " drum_velocity=" << bs.drum_velocity;

@@ -111,6 +111,9 @@ const char* engine_kind_name(EngineKind k);
 
 struct BulletSettings {
   int solver_iterations = 0;                         ///< sequential-impulse iterations per step (0 = automatic: 10, or 20 with coal)
+  /// Automatic step (engine.dt_s = 0): the part of the smallest coal radius that the impact speed covers in one
+  /// step (balls: 0.5 of theirs). A first contact overlaps by up to this part of the coal radius. 1
+  double coal_step_fraction = 0.25;
   double split_penetration_threshold_m = -0.002;     ///< split impulse below this (negative) penetration. m
   double restitution_velocity_threshold_m_s = 0.05;  ///< impact speed: faster contacts get restitution and no Baumgarte. m/s
   double contact_breaking_threshold_m = 0.001;       ///< gContactBreakingThreshold. m

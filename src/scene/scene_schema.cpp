@@ -389,6 +389,9 @@ std::vector<SceneKey> build_keys() {
   add(integer(B, "solver_iterations", 0, "1", between(0, 10000), "sequential-impulse iterations per step",
               MILLSIM_FIELD(engine.bullet.solver_iterations))
           .note("automatic: 10, or 20 with coal"));
+  add(number(B, "coal_step_fraction", 0.25, "1", between(0.01, 1),
+             "automatic step: the part of the smallest coal radius the impact speed covers in a step (balls: 0.5)",
+             MILLSIM_FIELD(engine.bullet.coal_step_fraction)));
   add(number(B, "split_penetration_threshold_m", -0.002, "m", between(-1, 0), "split impulse below this (negative) penetration",
              MILLSIM_FIELD(engine.bullet.split_penetration_threshold_m)));
   add(number(B, "restitution_velocity_threshold_m_s", 0.05, "m/s", at_least(0), "impact speed: faster contacts get restitution and no Baumgarte push",
