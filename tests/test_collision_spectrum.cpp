@@ -119,12 +119,15 @@ TEST_CASE("spectrum: a ball dropped on the shell counts as one ball-wall impact"
 TEST_CASE("spectrum: DEM dissipation of a collision is (1 - e^2) of its impact energy" * doctest::test_suite("spectrum")) {
   const double r = 0.025, m1 = 0.5, m2 = 0.8, v = 1.0, gap = 0.0107;
   const double m_star = m1 * m2 / (m1 + m2), e_imp = 0.5 * m_star * v * v;
-  // The pair's actual loss differs from the dashpots' work by the integration's own error at the contact's end
-  // (measured 0.05 %, 0.3 % and 2.9 % of the loss; the exit of a lightly damped contact lies inside a step).
-  const std::pair<double, double> cases[] = {{0.3, 2e-3}, {0.5, 6e-3}, {0.8, 0.04}};
+  // The pair's actual loss differs from the dashpots' work by the integration's own error at the contact's end,
+  // which depends on where in a step the contact ends and falls as dt^2: over 15 phases (gaps 10.00-10.98 mm)
+  // the worst was 1.2 %, 1.6 % and 4.4 % at dt_fraction 0.1, 0.31 %, 0.45 % and 0.98 % at 0.05 (this test's
+  // contact-level step), 0.08 %, 0.11 % and 0.29 % at 0.025. The bounds: 1.5 x the worst at 0.05.
+  const std::pair<double, double> cases[] = {{0.3, 4.7e-3}, {0.5, 6.8e-3}, {0.8, 0.015}};
   for (const auto& [e, integration_tol] : cases) {
     INFO("restitution " << e);
-    const Scene s = spectrum_scene(EngineKind::Dem, e);
+    Scene s = spectrum_scene(EngineKind::Dem, e);
+    s.engine.dem.dt_fraction = 0.05;
     const double v1 = v * m2 / (m1 + m2), v2 = -v * m1 / (m1 + m2);
     Driven d(s, charge_of({ball({0, -r - gap, 0}, r, m1, {0, v1, 0}), ball({0, r + gap, 0}, r, m2, {0, v2, 0})}));
     d.run(int(3 * 2 * gap / v / d.engine->info().dt_s) + 200);
@@ -132,8 +135,8 @@ TEST_CASE("spectrum: DEM dissipation of a collision is (1 - e^2) of its impact e
     const double e_out = (f.velocity_m_s[1].y() - f.velocity_m_s[0].y()) / v;
     MESSAGE("e = " << e << ": measured restitution " << e_out << ", dissipated " << d.spectrum.dissipated_J(PairType::BallBall) << " J of " << e_imp
                    << " J (1 - e^2: " << (1 - e * e) * e_imp << " J)");
-    // Within a few % of the set restitution's loss (measured 0.6 %, 1.6 % and 5.0 %: the engine's restitution
-    // at this step, 0.291, 0.490, 0.795, and its integration error) ...
+    // Within a few % of the set restitution's loss (the engine's restitution at this step, 0.297, 0.498 and 0.799,
+    // and its integration error) ...
     CHECK(rel_error(d.spectrum.dissipated_J(PairType::BallBall), (1 - e * e) * e_imp) < (e < 0.7 ? 0.03 : 0.06));
     // ... and the energy the pair lost, to the integration's error.
     CHECK(rel_error(d.spectrum.dissipated_J(PairType::BallBall), (1 - e_out * e_out) * e_imp) < integration_tol);

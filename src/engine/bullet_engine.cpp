@@ -222,7 +222,10 @@ struct BulletEngine::Impl {
 
 double BulletEngine::auto_dt(const Scene& s, const Charge& c) {
   double r_ball = 1e9, r_coal = 1e9;
-  for (const auto& p : c.particles) (p.species == Species::Coal ? r_coal : r_ball) = std::min(p.species == Species::Coal ? r_coal : r_ball, p.radius_m);
+  for (const auto& p : c.particles) {
+    double& r = p.species == Species::Coal ? r_coal : r_ball;
+    r = std::min(r, p.radius_m);
+  }
   if (c.particles.empty()) r_ball = 0.5 * s.balls.smallest_diameter_m();
   const double v_shell = s.mill.speed_rad_s * s.mill.radius_m;
   const double v_impact = std::sqrt(v_shell * v_shell + 2 * s.run.gravity_m_s2 * s.mill.radius_m);
@@ -237,7 +240,7 @@ double BulletEngine::checked_dt(const Scene& s, const Charge& c, std::string* ru
     if (rule) *rule = "scene engine.dt_s";
     return s.engine.dt_s;
   }
-  if (rule) *rule = "auto: min(1/500 s, (0.5 r_ball_min, coal_step_fraction r_coal_min) / sqrt((omega R)^2 + 2 g R))";
+  if (rule) *rule = "auto: min(1/500 s, 0.5 r_ball_min / v, engine.bullet.coal_step_fraction r_coal_min / v), v = sqrt((omega R)^2 + 2 g R)";
   return BulletEngine::auto_dt(s, c);
 }
 

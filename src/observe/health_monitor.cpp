@@ -20,13 +20,15 @@ void HealthMonitor::begin(const RunContext& ctx, const Frame& initial) {
   shell_r_ = ctx.geometry.shell_corner_radius_m();
   half_x_ = ctx.geometry.half_length_m;
   // A particle cannot move faster than the shell plus a free fall across the diameter, except by a
-  // collision with a heavier one, which passes on up to (1 + e) times its speed. Beyond 1.5 x the bound
-  // (or 1 + e_max x, for e_max > 0.5: an elastic charge's small balls legitimately exceed 1.5 x) is
-  // numerical trouble. The total kinetic energy cannot exceed every particle at the bound.
+  // collision with a much heavier one: struck at v_h while it moves at v_l against it, it leaves at
+  // (1 + e) v_h + e v_l, up to (1 + 2e) x the bound. Beyond 1.5 x the bound, or (1 + 2 e_max) x where that is
+  // more (a 10 mm coal sphere struck by a falling ball in the paper mill left at 13.4 m/s, 1.51 x the bound:
+  // the DEM's 10 % fill with the paper's coal stopped on it), is numerical trouble. The total kinetic energy
+  // cannot exceed every particle at the bound.
   const double vb = physical_speed_bound(*scene_);
   double e_max = 0;
   for (const auto& pc : scene_->contact.pairs) e_max = std::max(e_max, pc.restitution);
-  speed_factor_ = std::max(1.5, 1 + e_max);
+  speed_factor_ = std::max(1.5, 1 + 2 * e_max);
   speed_limit_ = speed_factor_ * vb;
   double m = 0;
   for (double mi : initial.props->mass_kg) m += mi;
