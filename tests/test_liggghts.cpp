@@ -5,11 +5,14 @@
 
 #include "observe/measurements.h"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_helpers.h"
+#include "engine/dem_contact_model.h"
 #include "engine/drum_geometry.h"
 #include "engine/drum_mesh.h"
 #include "liggghts/liggghts_replay.h"
@@ -21,7 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 const std::string kLab = std::string(MILLSIM_SCENES_DIR) + "/lab/lab_mill.toml";
-const std::string kShort = " --set run.settle_s=0.2 --set run.spinup_s=0.1 --set run.startup_s=0.2 --set run.duration_s=0.4";
+const std::string kShortBase = " --set run.settle_s=0.2 --set run.spinup_s=0.1 --set run.startup_s=0.2 --set run.duration_s=0.4";
 }  // namespace
 
 TEST_SUITE("liggghts") {
@@ -62,9 +65,12 @@ TEST_SUITE("liggghts") {
     fs::remove_all(dir);
   }
 
-  TEST_CASE("export, mpirun -np 2 liggghts, analyse: the lab mill against millsim's DEM engine") {
+  TEST_CASE("export, mpirun -np 2 liggghts, analyse: the lab mill against millsim's DEM engine, linear and Hertz-Mindlin") {
     REQUIRE_MESSAGE(run_shell("command -v liggghts && command -v mpirun").status == 0,
                     "liggghts or mpirun is not installed: .ci/install-deps installs them (liggghts, openmpi-bin)");
+    for (const std::string law : {"linear", "hertz_mindlin"}) {
+    INFO("contact law " << law);
+    const std::string kShort = kShortBase + " --set engine.dem.contact_law=" + law;
     const std::string dir = temp_dir("liggghts_case"), out = temp_dir("liggghts_out"), dem = temp_dir("liggghts_dem");
     // Refusals first: nothing is written.
     CHECK(run("export vtk " + kLab + " --out " + dir).status == 2);
@@ -73,6 +79,18 @@ TEST_SUITE("liggghts") {
     REQUIRE(e.status == 0);
     for (const char* f : {"in.mill", "particles.data", "run.sh", "millsim_case.json", "meshes/shell.stl", "meshes/liner.stl", "meshes/end_walls.stl"})
       CHECK(fs::exists(fs::path(dir) / f));
+    const std::string script = slurp(dir + "/in.mill");
+    if (law == "hertz_mindlin") {
+      // The exact mapping: the materials' moduli per type, and the restitution whose LIGGGHTS beta is alpha / sqrt(5).
+      CHECK(script.find("pair_style gran model hertz tangential history") != std::string::npos);
+      CHECK(script.find("youngsModulus peratomtype 17800000 17800000 17800000 17800000") != std::string::npos);
+      const double beta = hertz_damping_for_restitution(0.3) / std::sqrt(5.0);
+      char e_l[32];
+      std::snprintf(e_l, sizeof e_l, "%.10g", std::exp(-M_PI * beta / std::sqrt(1 - beta * beta)));
+      CHECK(script.find(std::string("coefficientRestitution peratomtypepair 4 &\n    ") + e_l) != std::string::npos);
+    } else {
+      CHECK(script.find("pair_style gran model hooke/stiffness tangential history") != std::string::npos);
+    }
     Result not_run = run("analyse liggghts " + dir + " --out " + out);
     CHECK(not_run.status == 2);
     CHECK(not_run.output.find("dumps") != std::string::npos);
@@ -101,6 +119,9 @@ TEST_SUITE("liggghts") {
     CHECK(std::abs(p_lig - p_dem) < 0.15 * p_dem);
     CHECK(std::abs(j.number("com_y_m") - k.number("com_y_m")) < 0.02);
     CHECK(std::abs(j.number("com_z_m") - k.number("com_z_m")) < 0.02);
+    MESSAGE(law << ": power W/m LIGGGHTS " << p_lig << ", millsim DEM " << p_dem << "; centre of mass (y, z) LIGGGHTS (" << j.number("com_y_m")
+                << ", " << j.number("com_z_m") << "), DEM (" << k.number("com_y_m") << ", " << k.number("com_z_m") << ") m");
     fs::remove_all(dir), fs::remove_all(out), fs::remove_all(dem);
+    }
   }
 }

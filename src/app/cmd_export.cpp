@@ -22,7 +22,7 @@ int cmd_export(int argc, char** argv) {
   cxxopts::Options opts("millsim export liggghts",
                         "Writes SCENE as a LIGGGHTS 3.8 case for MPI: in.mill, particles.data (millsim's charge), meshes/*.stl\n"
                         "(shell staves, lifter bars, end walls), run.sh (mpirun -np N liggghts) and millsim_case.json. The contact\n"
-                        "law is millsim's spring-dashpot engine's (hooke/stiffness, tangential history), its mapping stated in\n"
+                        "law is millsim's spring-dashpot engine's (linear: hooke/stiffness; Hertz-Mindlin: hertz; tangential history), its mapping stated in\n"
                         "in.mill. Read the results back with millsim analyse liggghts DIR --out OUT.");
   add_scene_option(opts);
   add_out_option(opts, "case directory");
