@@ -1,6 +1,6 @@
-// DemContactModel: the force law of the spring-dashpot DEM engine and its parameterisation.
+// DemContactModel: the force laws of the spring-dashpot DEM engine and their parameterisation.
 //
-// Normal: a linear spring and dashpot, F_n = k_n delta - c_n v_n (v_n > 0 separating), with no attraction:
+// Normal (linear, the default): a linear spring and dashpot, F_n = k_n delta - c_n v_n (v_n > 0 separating), with no attraction:
 // F_n is clamped at 0, so a contact ends when the dashpot would pull, before the overlap is gone. The
 // clamp changes restitution and duration against the textbook half-period formulas (e = 0.3 set with
 // gamma = -ln e / sqrt(pi^2 + ln^2 e) would give e = 0.397 and a contact 23 % shorter), so the damping
@@ -10,7 +10,17 @@
 // for gamma > 1 (e < exp(-2)), with roots r1,2 = -gamma +- sqrt(gamma^2 - 1):
 //   omega0 t_c = ln(r2 / r1) / sqrt(gamma^2 - 1)             and  e = (r1 / r2) exp(r1 omega0 t_c).
 // Both depend on gamma only, so c_n = 2 gamma sqrt(m* k_n) per contact gives every contact (any mass
-// ratio) exactly the restitution e of its pair type, and a duration t_c sqrt(m* / m*_ref).
+// ratio and stiffness) exactly the restitution e of its pair type.
+//
+// Stiffness (make_contact_table): from the materials and each contact's radii, k_n = pi E* min(r_i, r_j)^2 /
+// (r_i + r_j), a wall pi E* r (engine.dem.stiffness = "modulus"); or one value per pair type, from a contact
+// time of mean-mass partners ("contact_time") or given ("constant").
+//
+// Hertz-Mindlin (engine.dem.contact_law = "hertz_mindlin"): F_n = K_n sqrt(delta) delta - alpha sqrt(m* K_n)
+// delta^(1/4) v_n, clamped at 0, K_n = 4/3 E* sqrt(R*), and the tangential spring's stiffness K_t sqrt(delta),
+// K_t = 8 G* sqrt(R*), c_t = sqrt(S_t / S_n) c_n (S: the tangent stiffnesses). In scaled form the clamped contact
+// depends on alpha alone (hertz_response), which is solved for the pair type's restitution. contact_force
+// takes K_n, K_t and the prefactor alpha sqrt(m* K_n) and applies the overlap's factors itself.
 //
 // Tangential: a spring with history (carried across steps, rotated into the current tangent plane keeping
 // its length), k_t = tangential_ratio k_n, and a dashpot with the normal damping ratio,
@@ -21,7 +31,8 @@
 // impact reverses the contact-point tangential velocity to exactly -e times its incoming value.
 //
 // Rolling resistance (rolling_friction_m > 0): a torque mu_r F_n against the relative rolling angular
-// velocity, limited to what stops that relative rolling within one step.
+// velocity, limited to what stops that relative rolling within one step for the inertia_eff given (the
+// engine gives each contact the particles' inertia shared among their contacts).
 //
 // Dissipation (contact_force<true>, for outputs.collision_spectrum): the energy a contact removes from the
 // charge in a step is -F_d . u dt - M_r . (omega_i - omega_j) dt + the spring energy a Coulomb step lets go,
