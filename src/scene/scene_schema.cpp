@@ -501,7 +501,7 @@ std::vector<SceneKey> build_keys() {
               "impact-energy spectra and dissipated power per pair type (collision_spectrum.csv, dissipation_W; docs/collision_spectrum.md)",
               MILLSIM_FIELD(outputs.collision_spectrum)));
   add(number(O, "collision_min_speed_m_s", 0.01, "m/s", at_least(0),
-             "slowest normal approach speed counted as an impact (0.01: about g x the 1 ms contact time, resting-contact chatter)",
+             "slowest normal approach speed counted as an impact (0.01: about g x a 1 ms contact, resting-contact chatter)",
              MILLSIM_FIELD(outputs.collision_min_speed_m_s)));
 
   // [outputs.snapshots]
