@@ -106,9 +106,11 @@ TEST_CASE("the vector wall kernel gives contact_force's forces and springs bit f
   }
 }
 
-TEST_CASE("the vector kernels and the scalar law give the same run bit for bit: lifters, end walls, coal, rolling resistance" *
+TEST_CASE("the vector kernels and the scalar law give the same run bit for bit: lifters, end walls, coal, rolling resistance, both laws" *
           doctest::test_suite("dem")) {
-  const std::vector<std::string> sets = {"engine.kind=dem",
+  for (const std::string law : {"linear", "hertz_mindlin"}) {
+  INFO("contact law " << law);
+  const std::vector<std::string> sets = {"engine.kind=dem", "engine.dem.contact_law=" + law,
                                          "run.settle_s=0.25",
                                          "run.duration_s=0.25",
                                          "run.startup_s=0.1",
@@ -131,4 +133,5 @@ TEST_CASE("the vector kernels and the scalar law give the same run bit for bit: 
   CHECK(vector_run.summary.count("coal") > 0);
   CHECK(vector_run.state_hash == scalar_run.state_hash);
   CHECK(vector_run.summary.number("power_W_per_m") == scalar_run.summary.number("power_W_per_m"));
+  }
 }
