@@ -106,7 +106,7 @@ template <class Row>
 
 [[gnu::always_inline]] inline void DemEngine::Impl::add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force,
                                                              const Vec& tangential, const Vec& rolling, double normal,
-                                                             dem_detail::ThreadWalls& out) {
+                                                             dem_detail::ThreadOutput& out) {
   const Vec& p = hit.point;
   wall_touching[k] = 1;
   r.force += force;
@@ -220,7 +220,7 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCo
 }
 
 template <bool C>
-DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r, RowCollect* c, dem_detail::ThreadWalls& out) {
+DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSum r, RowCollect* c, dem_detail::ThreadOutput& out) {
   const Vec xi = x[i];
   const double ri = radius[i];
   ContactForce cf;
@@ -256,7 +256,7 @@ DemEngine::Impl::RowSum DemEngine::Impl::wall_row(int i, double spring_dt, RowSu
 }
 
 template <bool C>
-void DemEngine::Impl::owner_pass(int i, double spring_dt, dem_detail::ThreadWalls& out) {
+void DemEngine::Impl::owner_pass(int i, double spring_dt, dem_detail::ThreadOutput& out) {
   RowCollect c;
   if constexpr (C) c.impacts = &thread_impacts[size_t(omp_get_thread_num())];
   const RowSum r = wall_row<C>(i, spring_dt, pair_row<C>(i, spring_dt, &c, out.overlaps), &c, out);  // pairs first, then walls
@@ -274,7 +274,7 @@ void DemEngine::Impl::store_own(int i, const RowSum& r) {
   overlap_m[i] = r.overlap_m;
 }
 
-void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, dem_detail::ThreadWalls& out) {
+void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, dem_detail::ThreadOutput& out) {
   using dem_detail::ContactBatch;
   constexpr int kLanes = ContactBatch::kLanes;
   const std::int32_t* partner = pairs.partners();
@@ -536,7 +536,7 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const int copied_blocks = initial || !coal_on_demand ? frame_blocks : std::min(frame_blocks, ball_block_count());
   const int n_engine_blocks = (n + kEngineBlock - 1) / kEngineBlock;
   engine_blocks.resize(size_t(n_engine_blocks));
-  thread_walls.resize(size_t(std::max(team, 1)));
+  thread_out.resize(size_t(std::max(team, 1)));
   // Thread 0's clock at the start of the region and at the end of the owner and the partner pass.
   double t_start = omp_get_wtime(), t_owner = t_start, t_partner = t_start;
 #pragma omp parallel num_threads(team) if (team > 1)
@@ -547,7 +547,7 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     const int lo = range_begin(tid, team), hi = range_begin(tid + 1, team);
     // Owner pass: each particle's row of pairs and its walls. Pair results go to the pair's slots; the
     // touching wall contacts also into the thread's part of the frame's list, in the engine's order.
-    ThreadWalls& walls_out = thread_walls[size_t(tid)];
+    ThreadOutput& walls_out = thread_out[size_t(tid)];
     walls_out.list.clear();
     walls_out.overlaps.clear();
     if (!C && vector_kernel) {
@@ -588,7 +588,7 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   // threads' lists one after the other: the threads' ranges follow each other in the engine's order.)
   drum_torque_and_deepest_overlap(initial);
   frame.overlaps.clear();
-  for (const ThreadWalls& t : thread_walls) frame.overlaps.merge(t.overlaps);  // integer counts: any order, the same sums
+  for (const ThreadOutput& t : thread_out) frame.overlaps.merge(t.overlaps);  // integer counts: any order, the same sums
   add_up_totals();
   frame.particles_stale = !copy;
   frame.coal_stale = copy && copied_blocks < frame_blocks;
@@ -612,12 +612,12 @@ void DemEngine::set_coal_on_demand(bool on) {
 
 void DemEngine::Impl::size_frame_walls() {
   std::size_t total = 0;
-  for (ThreadWalls& t : thread_walls) t.offset = total, total += t.list.size();
+  for (ThreadOutput& t : thread_out) t.offset = total, total += t.list.size();
   frame.wall_contacts.resize(total);
 }
 
 void DemEngine::Impl::copy_frame_walls(int t) {
-  const ThreadWalls& tw = thread_walls[size_t(t)];
+  const ThreadOutput& tw = thread_out[size_t(t)];
   std::copy(tw.list.begin(), tw.list.end(), frame.wall_contacts.begin() + std::ptrdiff_t(tw.offset));
 }
 
@@ -630,7 +630,7 @@ void DemEngine::complete_frame() {
   if (m.frame.particles_stale) {
     // The wall contacts of the last step are still in the lists of the threads that evaluated it.
     m.size_frame_walls();
-    for (int t = 0; t < int(m.thread_walls.size()); ++t) m.copy_frame_walls(t);
+    for (int t = 0; t < int(m.thread_out.size()); ++t) m.copy_frame_walls(t);
   }
 #pragma omp parallel for num_threads(team) schedule(static) if (team > 1)
   for (int b = first; b < frame_blocks; ++b) m.copy_frame_block(b);

@@ -68,7 +68,7 @@ struct RowSum {
 /// owner pass evaluates them (a pass of its own over every listed wall took 2.4 % of a one-thread paper-slice
 /// run), and the depths of its contacts. A cache line each: the lists' ends move with every contact, on both
 /// threads at once.
-struct alignas(64) ThreadWalls {
+struct alignas(64) ThreadOutput {
   std::vector<WallContact> list;
   std::size_t offset = 0;     // where the list goes in the frame's (the lists of the threads before it)
   OverlapHistogram overlaps;  // the thread's touching contacts by pair type and depth
@@ -199,11 +199,11 @@ struct DemEngine::Impl {
   /// to out.overlaps. C: also the
   /// collision statistics (impacts into the thread's list, dissipation into own_dissipated).
   template <bool C>
-  void owner_pass(int i, double spring_dt, dem_detail::ThreadWalls& out);
+  void owner_pass(int i, double spring_dt, dem_detail::ThreadOutput& out);
   /// The owner pass of particles [i0, i1) through pair_kernel and wall_kernel, bit for bit owner_pass<false>
   /// of each: the block's listed pairs and walls are checked, the touching ones evaluated four at a time, then
   /// each owner's row and walls summed in order.
-  void owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, dem_detail::ThreadWalls& out);
+  void owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, dem_detail::ThreadOutput& out);
   /// Stores particle i's owner-pass sums.
   void store_own(int i, const RowSum& r);
   /// A touching pair k of owner i, evaluated: its results into the pair's slot and into i's sums r.
@@ -216,7 +216,7 @@ struct DemEngine::Impl {
   /// (with the drum torque), its record (impulses = these forces times dt) onto out.list and its depth into
   /// out.overlaps. N, N, N m, N
   void add_wall(RowSum& r, int i, std::int32_t k, const WallHit& hit, const Vec& force, const Vec& tangential, const Vec& rolling,
-                double normal_N, dem_detail::ThreadWalls& out);
+                double normal_N, dem_detail::ThreadOutput& out);
   /// Kinematics of particle i against the wall point of `hit` (turning with the drum), with the lever from
   /// i's centre to that point (m) and the point's velocity (m/s).
   struct WallKinematics {
@@ -242,7 +242,7 @@ struct DemEngine::Impl {
   template <bool C>
   RowSum pair_row(int i, double spring_dt, RowCollect* c, OverlapHistogram& overlaps);
   template <bool C>
-  RowSum wall_row(int i, double spring_dt, RowSum r, RowCollect* c, dem_detail::ThreadWalls& out);
+  RowSum wall_row(int i, double spring_dt, RowSum r, RowCollect* c, dem_detail::ThreadOutput& out);
   /// The work pass of particle i (collision statistics, after the last half kick): the dissipative forces of
   /// its own contacts against the end-of-step velocities, added to own_dissipated[i].
   void work_pass(int i);
@@ -261,8 +261,8 @@ struct DemEngine::Impl {
   };
   static constexpr int kEngineBlock = 256;
   std::vector<EngineBlock> engine_blocks;
-  using ThreadWalls = dem_detail::ThreadWalls;
-  std::vector<ThreadWalls> thread_walls;
+  using ThreadOutput = dem_detail::ThreadOutput;
+  std::vector<ThreadOutput> thread_out;
   /// Sizes frame.wall_contacts to the threads' lists and sets their offsets; copies thread t's list there.
   void size_frame_walls();
   void copy_frame_walls(int t);
