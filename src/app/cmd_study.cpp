@@ -224,10 +224,10 @@ int cmd_study(int argc, char** argv) {
     // A run that did not finish is no data point: named, and left out of everything below.
     const bool partial = c.summary.flag("partial") || c.summary.flag("failed") || j.status != 0;
     if (partial) {
-      std::string why = c.summary.flag("failed")        ? "stopped by a health check at t = " + format_significant(c.summary.number("rotation_s"), 3) +
-                                                             " s: " + c.summary.text("failure")
-                        : c.summary.flag("interrupted") ? "interrupted (" + c.summary.text("signal") + ")"
-                                                        : "exit status " + std::to_string(j.status);
+      const std::string why = c.summary.flag("failed")        ? "stopped by a health check: " + c.summary.text("failure")
+                              : c.summary.flag("interrupted") ? "interrupted (" + c.summary.text("signal") + ")"
+                              : j.status != 0                 ? "exit status " + std::to_string(j.status)
+                                                              : "partial (its summary.json)";
       st.excluded.push_back(j.name + " (" + run_dir + "): " + why);
       failed = true;
       continue;
