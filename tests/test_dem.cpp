@@ -258,14 +258,17 @@ TEST_SUITE("dem") {
     CHECK(f.contacts[0] == 0);
   }
 
-  TEST_CASE("e = 1, mu = 0: a drum of ~290 balls bouncing under gravity conserves energy over 1 s") {
+  TEST_CASE("e = 1, mu = 0: a drum of ~290 balls bouncing under gravity conserves energy over 1 s, both laws") {
     // Velocity Verlet conserves energy to O(dt^2) per contact; the bound is checked at the automatic step
-    // (dt = 0.05 t_c) and at half of it, where the error must have fallen at least twofold.
+    // (dt = 0.05 t_c) and at half of it, where the error must have fallen at least twofold. Hertz-Mindlin's
+    // elastic energy is 2/5 K_n delta^(5/2) (DemEngine::elastic_energy_J).
+    for (const std::string law : {"linear", "hertz_mindlin"}) {
+    INFO("contact law " << law);
     double drift_at[2] = {0, 0};
     const char* fractions[2] = {"0.05", "0.025"};
     for (int k = 0; k < 2; ++k) {
-      Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
-                           {"engine.kind=dem", "run.settle_s=2", std::string("engine.dem.dt_fraction=") + fractions[k]});
+      Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"engine.kind=dem", "run.settle_s=2", "engine.dem.contact_law=" + law,
+                                                                     std::string("engine.dem.dt_fraction=") + fractions[k]});
       for (auto& p : s.contact.pairs) p = PairCoefficients{0.0, 1.0, 0.0};
       const Charge c = build_charge(s);
       DemEngine e(s, c);
@@ -284,13 +287,14 @@ TEST_SUITE("dem") {
         k_max = std::max(k_max, kinetic(e.frame()));
       }
       INFO("dt_fraction " << fractions[k] << ": max |E - E0| = " << drift << " J, peak kinetic energy " << k_max << " J");
-      MESSAGE("energy at dt_fraction " << fractions[k] << ": max |E - E0| = " << drift << " J against a peak kinetic energy of " << k_max << " J ("
-                                       << c.particles.size() << " balls)");
+      MESSAGE(law << ": energy at dt_fraction " << std::string(fractions[k]) << ": max |E - E0| = " << drift << " J against a peak kinetic energy of " << k_max
+                  << " J (" << c.particles.size() << " balls)");
       CHECK(drift < (k == 0 ? 2e-3 : 1e-3) * k_max);
       CHECK(k_max > 1.0);  // the charge did fall and bounce
       drift_at[k] = drift;
     }
     CHECK(drift_at[1] < 0.5 * drift_at[0]);
+    }
   }
 
   TEST_CASE("oblique impacts on a wall: sticking reverses the contact-point slip to -e; gross sliding gives J_t = mu J_n") {
