@@ -189,7 +189,7 @@ TEST_SUITE("dem") {
   }
 }
 
-TEST_SUITE("overlaps") {
+TEST_SUITE("health") {
   TEST_CASE("overlap histogram: every value falls in the bin whose edges hold it; quantiles within a bin's width; the maximum exact") {
     std::mt19937_64 g(5);
     std::uniform_real_distribution<double> u(-6, 0.5);  // 1e-6 to 3 radii (the bins reach 8)

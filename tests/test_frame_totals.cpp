@@ -54,6 +54,8 @@ std::vector<std::tuple<const char*, double, double>> extremes(const FrameTotals&
           {"max |x|", a.max_abs_x, b.max_abs_x},
           {"highest airborne z", a.highest_airborne_z_m, b.highest_airborne_z_m},
           {"fastest", double(a.fastest), double(b.fastest)},
+          {"max ball speed", a.max_ball_speed2, b.max_ball_speed2},
+          {"fastest ball", double(a.fastest_ball), double(b.fastest_ball)},
           {"airborne", double(a.airborne_balls), double(b.airborne_balls)},
           {"above the axis", double(a.airborne_above_axis), double(b.airborne_above_axis)},
           {"contacts", double(a.contact_sum), double(b.contact_sum)}};
@@ -71,22 +73,22 @@ TEST_CASE("frame totals: the DEM engine's, in its order of the particles, are th
   REQUIRE(f.totals_valid);
   REQUIRE(e1.frame().totals_valid);
   for (const auto& [name, a, b] : sums(f.totals, e1.frame().totals)) {
-    INFO("two threads against one: ", name);
+    INFO("two threads against one: " << std::string(name));
     CHECK(same_bits(a, b));
   }
   for (const auto& [name, a, b] : extremes(f.totals, e1.frame().totals)) {
-    INFO("two threads against one: ", name);
+    INFO("two threads against one: " << std::string(name));
     CHECK(same_bits(a, b));
   }
   Frame copy = f;
   copy.totals_valid = false;
   const FrameTotals serial = frame_totals(copy, s.run.gravity_m_s2), engine = f.totals;
   for (const auto& [name, a, b] : sums(engine, serial)) {
-    INFO("engine against the frame's blocks: ", name);
+    INFO("engine against the frame's blocks: " << std::string(name));
     CHECK(a == doctest::Approx(b).epsilon(1e-12));
   }
   for (const auto& [name, a, b] : extremes(engine, serial)) {
-    INFO("engine against the frame's blocks: ", name);
+    INFO("engine against the frame's blocks: " << std::string(name) << ": " << a << " against " << b);
     CHECK(same_bits(a, b));
   }
   CHECK(engine.contact_sum > 0);

@@ -74,6 +74,8 @@ struct FrameTotals {
   double translational_kinetic_J = 0;       ///< J
   double max_speed2 = 0;                    ///< largest |v|^2. m^2/s^2
   std::int32_t fastest = -1;                ///< charge index of the first particle of that speed in the summing order (the charge's; the DEM's own)
+  double max_ball_speed2 = 0;               ///< largest |v|^2 of a ball. m^2/s^2
+  std::int32_t fastest_ball = -1;           ///< charge index of the first ball of that speed, as `fastest`
   double max_radial2 = 0;                   ///< largest y^2 + z^2. m^2
   double max_abs_x = 0;                     ///< largest |x|. m
   // Over the balls (the charge's first props->balls particles), finite or not (ChargeMotion, ChargeProfile):

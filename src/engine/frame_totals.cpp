@@ -29,6 +29,7 @@ void add_block(FrameTotals& t, const FrameTotals& b) {
   t.finite = t.finite && b.finite;
   t.translational_kinetic_J += b.translational_kinetic_J;
   if (b.max_speed2 > t.max_speed2) t.max_speed2 = b.max_speed2, t.fastest = b.fastest;
+  if (b.max_ball_speed2 > t.max_ball_speed2) t.max_ball_speed2 = b.max_ball_speed2, t.fastest_ball = b.fastest_ball;
   t.max_radial2 = std::max(t.max_radial2, b.max_radial2);
   t.max_abs_x = std::max(t.max_abs_x, b.max_abs_x);
   t.ball_speed_sum_m_s += b.ball_speed_sum_m_s;

@@ -30,12 +30,17 @@ void add_block(FrameTotals& total, const FrameTotals& block);
 /// The totals of the whole frame: its blocks in order (f.totals where the engine summed them for g).
 FrameTotals frame_totals(const Frame& f, double gravity_m_s2);
 
+/// |a|^2 summed as a_x^2 + (a_y^2 + a_z^2) in every translation unit: Eigen's squaredNorm() sums in another
+/// order where it vectorises (frame_totals.cpp) than where it does not (the DEM engine), and an engine's
+/// extremes (the fastest ball) then differed in the last bit from the frame's.
+inline double squared_norm3(const Eigen::Vector3d& a) { return a.x() * a.x() + (a.y() * a.y() + a.z() * a.z()); }
+
 inline void add_particle(FrameTotals& t, std::int32_t index, double m, double inertia, const Eigen::Vector3d& r, const Eigen::Vector3d& v,
                          const Eigen::Vector3d& w, bool ball, int touch, int contacts) {
   const double g = t.gravity_m_s2;
   // A ball: its speed, and whether it flies (touching nothing; see Frame::ball_wall_contacts).
   if (ball) {
-    t.ball_speed_sum_m_s += v.norm();
+    t.ball_speed_sum_m_s += std::sqrt(squared_norm3(v));
     if (touch == 0) {
       ++t.airborne_balls;
       if (r.z() > 0) {
@@ -45,9 +50,9 @@ inline void add_particle(FrameTotals& t, std::int32_t index, double m, double in
     }
   }
   t.contact_sum += contacts;
-  const double v2 = v.squaredNorm();
+  const double v2 = squared_norm3(v);
   t.mass_kg += m;
-  t.kinetic_J += 0.5 * m * v2 + 0.5 * inertia * w.squaredNorm();
+  t.kinetic_J += 0.5 * m * v2 + 0.5 * inertia * squared_norm3(w);
   t.potential_J += m * g * r.z();
   t.angular_momentum_x += m * (r.y() * v.z() - r.z() * v.y()) + inertia * w.x();
   t.gravity_torque_x += -g * m * r.y();
@@ -58,6 +63,7 @@ inline void add_particle(FrameTotals& t, std::int32_t index, double m, double in
   }
   t.translational_kinetic_J += 0.5 * m * v2;
   if (v2 > t.max_speed2) t.max_speed2 = v2, t.fastest = index;
+  if (ball && v2 > t.max_ball_speed2) t.max_ball_speed2 = v2, t.fastest_ball = index;
   t.max_radial2 = std::max(t.max_radial2, r.y() * r.y() + r.z() * r.z());
   t.max_abs_x = std::max(t.max_abs_x, std::abs(r.x()));
 }

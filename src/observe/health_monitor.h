@@ -42,12 +42,14 @@ class HealthMonitor final : public Observer {
   // The checks' rules, for observe() and reads_particles() alike.
   bool inside(const FrameTotals& t) const { return t.finite && t.max_radial2 <= shell_r_ * shell_r_ && t.max_abs_x <= half_x_; }
   bool too_fast(double speed_m_s) const { return speed_m_s > speed_limit_; }
+  bool too_fast_light(double speed_m_s) const { return speed_m_s > light_speed_limit_; }
   bool too_energetic(double kinetic_J) const { return kinetic_J > energy_limit_; }
   bool too_deep(const Frame& f) const { return f.max_overlap_rel > scene_->run.max_overlap_rel; }
 
   const Scene* scene_ = nullptr;
   double shell_r_ = 0, half_x_ = 0;
   double speed_factor_ = 1.5, speed_limit_ = 0, energy_limit_ = 0;  // speed limit: factor x the physical bound (1), m/s; J
+  double light_speed_limit_ = 0;  // speed limit of the particles that are not balls (coal): see begin(). m/s
   std::array<long, kChecks> counts_{};
   std::set<int> escaped_;
   std::string first_;
