@@ -4,7 +4,7 @@
 # usage: shell_layer.py RUNDIR [RUNDIR ...]   (needs the run's frames/ and flights.csv; python/millsim_io.py)
 import csv, sys
 from pathlib import Path
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "python"))
 import numpy as np
 import millsim_io as m
 

@@ -4,7 +4,7 @@
 # (frames/frame_000073.msf, t = 73 s) to t = END s with run.bed, the same keys the study gave it, and
 # the same binary (the 0 % scene has no coal, so no coal radius). settled.py then measures theta_B from t = 50 s over both segments.
 #   sh run.sh SRC OUT [END]    SRC = the resolved study's directory, OUT = where the continued runs go
-# 2026-12-21: SRC = /tmp/study_resolved_72 (bench/study_resolved_dem_72), END = 118, 2 runs at a time.
+# 2026-12-21: SRC = /tmp/study_resolved_72 (bench/amd-epyc-2vcpu/study-resolved-dem), END = 118, 2 runs at a time.
 set -eu
 SRC=$1; OUT=$2; END=${3:-118}; MILLSIM=${MILLSIM:-millsim}
 mkdir -p "$OUT"
