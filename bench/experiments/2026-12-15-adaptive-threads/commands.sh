@@ -1,3 +1,9 @@
+# 2026-12-15, 2-vCPU AMD EPYC: the adaptive thread team, contiguous per-thread ranges, the 0.1 default step
+# (docs/benchmark.md "2026-12-15"). build/millsim = the new build, /tmp/millsim_base = the commit before (fa357bc).
+# The outputs went to /tmp/fb and are kept here as: A -> after-dem-idle/ (with the LIGGGHTS rows),
+# B -> after-dem-scale-64k/, C -> after-bullet/, D -> after-dem-busy-core/, OLD -> before-dem/,
+# OLD1 -> before-dem-one-thread/. crosscheck_before/ and crosscheck_after/ are `millsim crosscheck
+# scenes/paper/fill0.toml` with each build (not in this script).
 set -x
 cd /work/main
 B=build/millsim
