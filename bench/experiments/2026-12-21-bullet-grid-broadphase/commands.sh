@@ -2,7 +2,7 @@
 # Bullet's broadphase, sweep-and-prune against millsim's uniform grid (2026-12-21), one binary (1cd925c's
 # code; at that time the option already existed, the default was still sap). Every pair of rows is the same
 # bench run twice back to back, --set engine.bullet.broadphase=sap then =grid.
-# pair.sh (sap_1, grid_1, sap_2, grid_2): scale-1k, -4k, -16k and paper-balls while one core ran the last
+# pair.sh (busy-core-sap-1, busy-core-grid-1, busy-core-sap-2, busy-core-grid-2): scale-1k, -4k, -16k and paper-balls while one core ran the last
 #   run of the resolved DEM study.
 # pair2.sh (balls1-3_*, coal20_*_*, s16k_3_*): the machine alone.
 # coal10_sap, coal10_grid: the full-fidelity 15 % slice (47 387 bodies), the two run side by side:
