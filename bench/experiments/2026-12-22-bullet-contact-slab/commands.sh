@@ -4,13 +4,13 @@
 # /tmp/millsim_inplace = the slab relaid in place (the commit that lands). Run from the repository root.
 #
 # Scaling, each build's rows in one invocation, one after the other:
-#   /tmp/millsim_new     bench --engine bullet --cases scale-1k,scale-16k,scale-64k --out bench/issue16h/bullet_scaling_new --quiet
-#   /tmp/millsim_base    bench --engine bullet --cases scale-1k,scale-16k,scale-64k --out bench/issue16h/bullet_scaling_base --quiet
-#   /tmp/millsim_inplace bench --engine bullet --cases scale-1k,scale-16k,scale-64k --out bench/issue16h/bullet_scaling_inplace --quiet
+#   /tmp/millsim_new     bench --engine bullet --cases scale-1k,scale-16k,scale-64k --out bench/experiments/2026-12-22-bullet-contact-slab/bullet_scaling_double_buffer --quiet
+#   /tmp/millsim_base    bench --engine bullet --cases scale-1k,scale-16k,scale-64k --out bench/experiments/2026-12-22-bullet-contact-slab/bullet_scaling_base --quiet
+#   /tmp/millsim_inplace bench --engine bullet --cases scale-1k,scale-16k,scale-64k --out bench/experiments/2026-12-22-bullet-contact-slab/bullet_scaling_inplace --quiet
 # The 15 % coal slice (47 387 bodies), each build:
-#   /tmp/millsim_new     bench --engine bullet --cases paper-coal15 --out bench/issue16h/coal_slab_double_buffer --quiet
-#   /tmp/millsim_base    bench --engine bullet --cases paper-coal15 --out bench/issue16h/coal_base --quiet
-#   /tmp/millsim_inplace bench --engine bullet --cases paper-coal15 --out bench/issue16h/coal_inplace --quiet
+#   /tmp/millsim_new     bench --engine bullet --cases paper-coal15 --out bench/experiments/2026-12-22-bullet-contact-slab/coal_slab_double_buffer --quiet
+#   /tmp/millsim_base    bench --engine bullet --cases paper-coal15 --out bench/experiments/2026-12-22-bullet-contact-slab/coal_base --quiet
+#   /tmp/millsim_inplace bench --engine bullet --cases paper-coal15 --out bench/experiments/2026-12-22-bullet-contact-slab/coal_inplace --quiet
 # Paired whole runs (farm-bench; A the new build, B the old), paper slice and a 16k slice:
 CMD='run scenes/paper/fill0.toml --set engine.kind=bullet --set run.settle_s=0.3 --set run.duration_s=0.4 --set run.startup_s=0.1 --set run.spinup_s=0.1 --set outputs.tracker=false --set outputs.profile=false'
 #   farm-bench -n 6 --timeout 300 --vs "/tmp/millsim_base $CMD --out /tmp/fb_b" -- /tmp/millsim_new $CMD --out /tmp/fb_a
