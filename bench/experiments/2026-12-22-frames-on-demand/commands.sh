@@ -1,11 +1,11 @@
 # 2026-12-22 (night), 2-vCPU AMD EPYC, machine alone. Builds: 2b08ade (base, /tmp/millsim_base);
 # b0b8a4b (the charge-motion sums in the frame's totals, e36f530; the frame's wall contacts from the owner
-# pass, b0b8a4b); 2cbbc74 (frames on demand; final/ and crosscheck/ were run with it).
+# pass, b0b8a4b); 2cbbc74 (frames on demand; engines-liggghts/ and crosscheck/ were run with it).
 set -x
 B=build/millsim
-# One invocation: both engines and LIGGGHTS 3.8 on 1 and 2 ranks, the DEM on 1 and 2 threads (final/).
-$B bench --engine dem,bullet --cases paper-balls,scale-1k --dem-threads 1,2 --liggghts --mixed --out bench/issue16i/final --quiet
-$B crosscheck scenes/paper/fill0.toml --out bench/issue16i/crosscheck --quiet   # only crosscheck.csv kept
+# One invocation: both engines and LIGGGHTS 3.8 on 1 and 2 ranks, the DEM on 1 and 2 threads (engines-liggghts/).
+$B bench --engine dem,bullet --cases paper-balls,scale-1k --dem-threads 1,2 --liggghts --mixed --out bench/experiments/2026-12-22-frames-on-demand/engines-liggghts --quiet
+$B crosscheck scenes/paper/fill0.toml --out bench/experiments/2026-12-22-frames-on-demand/crosscheck --quiet   # only crosscheck.csv kept
 # The base build and this one alternating, two rounds each, DEM 1 and 2 threads (stretch, not kept: the
 # figures are in docs/benchmark.md "2026-12-22 (night)"):
 #   for k in 1 2; do for b in base new; do /tmp/millsim_$b bench --engine dem --cases paper-balls --dem-threads 1,2 --mixed --out /tmp/bd_$b$k --quiet; done; done
