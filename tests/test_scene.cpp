@@ -228,13 +228,13 @@ TEST_SUITE("scene") {
     }
   }
 
-  TEST_CASE("the schema: README's key table is the one millsim keys --markdown prints") {
-    const std::string readme = millsim::test::slurp(MILLSIM_SCENES_DIR "/../README.md");
+  TEST_CASE("the schema: docs/scenes.md's key table is the one millsim keys --markdown prints") {
+    const std::string readme = millsim::test::slurp(MILLSIM_SCENES_DIR "/../docs/scenes.md");
     REQUIRE(!readme.empty());
     bool found = false;
     const std::string block = millsim::test::marked_block(readme, "keys", &found);
     REQUIRE(found);
-    INFO("regenerate with: millsim keys --markdown, pasted between the keys:begin and keys:end lines of README.md");
+    INFO("regenerate with: millsim keys --markdown, pasted between the keys:begin and keys:end lines of docs/scenes.md");
     CHECK(block == scene_keys_markdown());
   }
 }
