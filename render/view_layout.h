@@ -1,5 +1,5 @@
 // ViewLayout: where things go in a picture of the cross-section. The view is along the mill axis with
-// +x pointing at the viewer, so the picture shows the README frame as drawn there: y to the right, z up
+// +x pointing at the viewer, so the picture shows the mill frame of docs/frame.md: y to the right, z up
 // (the charge is lifted on the left, the -y side, and falls to the right). Orthographic, square pixels;
 // a caption band at the top when there is a caption, a colour bar at the right when colouring by speed,
 // and, when asked for, a species key at the top left, a scale bar at the bottom left and a rotation arrow

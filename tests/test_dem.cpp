@@ -187,7 +187,7 @@ TEST_SUITE("dem") {
                                    << " (overlap lasts " << fine.overlap_duration_s / a.duration_s << " x the force)");
         CHECK(std::abs(coarse.restitution / e_set - 1) < 0.015);
         CHECK(std::abs(coarse.duration_s / a.duration_s - 1) < 0.03);
-        // The error against the step, for the mill's default step (README, "The spring-dashpot engine").
+        // The error against the step, for the mill's default step (docs/dem.md, "The default step").
         for (double f : {0.1, 0.15, 0.2, 0.3}) {
           Scene sf = s;
           sf.engine.dem.dt_fraction = f;

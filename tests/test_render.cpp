@@ -102,7 +102,7 @@ TEST_SUITE("render") {
     REQUIRE(im.width == 320);
     REQUIRE(im.height == 240);
     REQUIRE(im.rgb.size() == 320u * 240u * 3u);
-    // Orientation: y to the right, z up (the README frame with +x towards the viewer).
+    // Orientation: y to the right, z up (the frame of docs/frame.md with +x towards the viewer).
     CHECK(L.to_pixel(-0.1, 0).x() < 160);
     CHECK(L.to_pixel(0, -0.1).y() > 120);
     // Sphere centres: a lit steel ball is mid grey, coal near-black.

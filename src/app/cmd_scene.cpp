@@ -74,7 +74,7 @@ int cmd_keys(int argc, char** argv) {
   cxxopts::Options opts(argv[0],
                         "Print the reference of every scene key: type, default, unit, allowed values, meaning.\n"
                         "With --summary: every entry of a run's summary.json (kind, unit, meaning) instead.");
-  opts.add_options()("markdown", "print it as the markdown table of README.md (\"Scene files\")")(
+  opts.add_options()("markdown", "print it as the markdown table of docs/scenes.md")(
       "summary", "print the catalogue of summary.json entries (the table of docs/summary.md)")("h,help", "print this help");
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;

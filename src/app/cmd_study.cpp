@@ -1,4 +1,4 @@
-// millsim study [SCENES...] --out DIR [--engine bullet|dem] [--fidelity default|full] [--set k=v ...]
+// millsim study [SCENES...] --out DIR [--engine bullet|dem] [--fidelity default|full|resolved] [--set k=v ...]
 // Runs the paper's fill levels (in parallel processes), then writes the paper's tables, figures and report.
 #include <algorithm>
 #include <chrono>
@@ -32,15 +32,16 @@ namespace millsim::app {
 namespace {
 
 /// The default study's coal resolution: 20 mm spheres hold the paper's fill level (the same bulk volume)
-/// with 8x fewer particles than 10 mm ones, which keeps the four fill levels within ~15 minutes.
+/// with 8x fewer particles than 10 mm ones, which keeps the four fill levels short to run (their wall time:
+/// docs/study.md, "The default study").
 constexpr double kDefaultCoalRadius = 0.02;
 
-/// The resolved study's statistics window: 18x the default study's 4 s. Its first version (24 s) gave a
-/// theta_B slope of +0.85 +- 0.16 deg per % on the 1.9 cm bars (bench/study_resolved_dem_bars19); the
-/// standard error falls as 1/sqrt(flights), so (0.16 / 0.1)^2 = 2.4 times the flights reach 0.1 deg per %,
-/// and 3 times (72 s) leave a margin for the next realisation's scatter. Measured (bench/study_resolved_dem_72):
-/// 0.08 by the IQR errors, 0.12 by batch means, which allow for the 15 % charge's drift over its first ~50 s
-/// (report.md's "What resolving the trend takes" recomputes the factor from each study's own runs).
+/// The resolved study's statistics window: 18x the default study's 4 s. The standard error of the theta_B
+/// slope falls as 1/sqrt(flights), so the first version's window (24 s) needed (its slope error / the 0.1 deg
+/// per % aimed at)^2 times the flights, and 3 times (72 s) leave a margin for the next realisation's scatter.
+/// The errors both versions gave, by the IQR and by batch means (which allow for a charge that drifts):
+/// docs/study.md, "The resolved study" (report.md's "What resolving the trend takes" recomputes the factor
+/// from each study's own runs).
 constexpr double kResolvedWindow = 72.0;
 
 /// Fig. 5: the last stored frame of every fill level, rendered and placed in a 2 x 2 grid, each panel with
@@ -97,12 +98,16 @@ int cmd_study(int argc, char** argv) {
   cxxopts::Options opts(argv[0],
                         "The paper study: runs the fill levels (default: scenes/paper/fill{0,5,10,15}.toml) and writes\n"
                         "table1_theory.csv, table2_detachment.csv, table3_power.csv, table4_dem.csv, fig3, fig6-fig12 and\n"
-                        "report.md into DIR. --fidelity default uses 20 mm coal (about 15 minutes on 2 cores); full uses\n"
-                        "the scenes as written (10 mm coal, 4 s of rotation after start-up).");
+                        "report.md into DIR. --fidelity default uses 20 mm coal (8x fewer particles than 10 mm);\n"
+                        "full uses the scenes as written (10 mm coal, 4 s of rotation after start-up). Run times\n"
+                        "and results of each fidelity: docs/study.md.");
   opts.add_options()("scenes", "scene files (default: the paper's four fill levels)", cxxopts::value<std::vector<std::string>>());
   add_out_option(opts, "output directory", "out/study");
   add_engine_option(opts, "engine: bullet or dem", "bullet");
-  opts.add_options()("fidelity", "default (20 mm coal), full (the scenes as written) or resolved (20 mm coal, 72 s of statistics per fill level: the theta_B slope to 0.08 deg per % by its IQR errors, 0.12 by batch means, measured; its runs continued from their last frames with run.bed to t = 118 s give 0.08 by both from t = 50 s: bench/study_settled_dem)",
+  opts.add_options()("fidelity",
+                     "default (20 mm coal, the scenes' times), full (the scenes as written) or resolved (20 mm coal, "
+                     "72 s of statistics per fill level: the window sized for a theta_B slope error of 0.1 deg per %); "
+                     "what each measured: docs/study.md",
                      cxxopts::value<std::string>()->default_value("default"))(
       "jobs", "runs in parallel (0 = one per core)", cxxopts::value<int>()->default_value("0"))(
       "report-only", "do not run: rewrite the tables, figures and report from the runs already in DIR/runs")(

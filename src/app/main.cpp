@@ -14,7 +14,7 @@ const std::vector<Command>& commands() {
       {"charge", "build a scene's charge and report counts, masses, bulk volumes and the static bed", cmd_charge},
       {"check", "parse and validate a scene, print every key it uses resolved", cmd_check},
       {"keys",
-       "the reference of every scene key: type, default, unit, allowed values (--markdown: README's table; --summary: the entries of summary.json)",
+       "the reference of every scene key: type, default, unit, allowed values (--markdown: the table of docs/scenes.md; --summary: the entries of summary.json)",
        cmd_keys},
       {"run", "run one scene (settle, rotate, measure power, track, record)", cmd_run},
       {"bench", "benchmark table: wall time per simulated second, particle-steps/s, memory", cmd_bench},
@@ -42,7 +42,7 @@ void print_usage() {
                "usage: millsim <command> [options]     (millsim <command> --help for its options)\n\ncommands:\n";
   for (const auto& c : millsim::app::commands()) std::cout << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
   std::cout << "\nUnits are SI; angles are in degrees, theta measured on the shell from the bottom point C\n"
-               "in the direction of the shell's rotation (README, 'Angle convention').\n"
+               "in the direction of the shell's rotation (docs/frame.md).\n"
                "Exit status: 0 ok, 2 bad input, 3 numerical trouble in a run, 70 internal error (a bug: please report it),\n"
                "130 interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM).\n";
 }

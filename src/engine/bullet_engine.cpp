@@ -139,7 +139,8 @@ class SortablePairCache final : public btHashedOverlappingPairCache {
 /// The world millsim steps: all bodies one island, no sleeping. Bullet's island manager still ran a
 /// union-find over every pair, sorted every body by island (O(N log N)) and walked every manifold each step,
 /// only to hand the solver, with setSplitIslands(false), all bodies and all manifolds in the world's and the
-/// dispatcher's order: 7 % of a 16 000-ball step, more per body the larger the charge (each pair a cache miss).
+/// dispatcher's order: a cost that grows per body with the charge (each pair a cache miss; its share of a step:
+/// docs/bullet.md, "Where the time goes").
 /// This world hands them over directly; the solver sees the same bodies and manifolds in the same order.
 /// Valid only with no constraints and every body DISABLE_DEACTIVATION (both true here).
 class OneIslandWorld final : public btDiscreteDynamicsWorld {
@@ -249,9 +250,9 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   const auto& bs = s.engine.bullet;
 
   // Speed settings (docs/bullet.md, "What Debian's Bullet 3.24 does out of the box"): the defaults (breaking
-  // threshold 0.02 m, DBVT margin 0.05 m) make ~48 pairs per 25 mm ball; small values cut a 500-ball step
-  // from 10.2 to 1.4 ms. These are globals of the Bullet library: every BulletEngine of a process uses the
-  // values of the last one built.
+  // threshold 0.02 m, DBVT margin 0.05 m) make dozens of pairs per 25 mm ball; small values cut a step
+  // several times over (the figures are there). These are globals of the Bullet library: every BulletEngine
+  // of a process uses the values of the last one built.
   gContactBreakingThreshold = btScalar(bs.contact_breaking_threshold_m);
   gDbvtMargin = btScalar(bs.dbvt_margin_m);
   gCalculateCombinedFrictionCallback = combined_friction;
@@ -267,9 +268,8 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   dispatcher = std::make_unique<SlabDispatcher>(&config);
   // The uniform grid by default (GridBroadphase): sweep-and-prune's cost per body grows with the body count
   // on a long slice (its y and z axes get denser), the grid's does not; in paired runs it was faster at
-  // every size measured, 1.04-1.14x on the paper balls, 1.37x at 16 000 balls, 1.13x on the 47 000-body
-  // coal slice (docs/bullet.md, "The uniform-grid broadphase"). Sweep-and-prune beat DBVT on the coal
-  // slice (0.55 s a step against 1.0 s).
+  // every size measured (docs/bullet.md, "The uniform-grid broadphase"). Sweep-and-prune beat DBVT on the
+  // coal slice (docs/bullet.md, "Every setting at a glance").
   pair_cache = std::make_unique<SortablePairCache>();
   const double ext = s.mill.radius_m + s.mill.stave_thickness_m + s.run.slice_length_m + 1.0;
   if (bs.broadphase == "sap")
@@ -295,16 +295,18 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   // Bullet derives a kinematic body's velocity from its change of pose in saveKinematicState(), through
   // acos of the rotation quaternion's w = cos(omega dt / 2). In single precision w rounds to 1 once
   // omega dt < ~7e-4 rad: the paper drum (omega = 1.84 rad/s) then moves at 0 m/s in every contact below
-  // ~1/2600 s, and at 1/1000 s its speed scatters from -8 % to -1 % step by step (mean -2.3 %). The
-  // pre-tick callback runs after saveKinematicState() and before the contacts are solved: it sets the
-  // drum's exact angular velocity, so friction and restitution see the shell speed at any step.
+  // ~1/2600 s, and at coarser steps its speed scatters step by step (docs/bullet.md, "The step-dependence
+  // that was: the drum's velocity"). The pre-tick callback runs after saveKinematicState() and before the
+  // contacts are solved: it sets the drum's exact angular velocity, so friction and restitution see the
+  // shell speed at any step.
   if (bs.drum_velocity == "exact")
     world->setInternalTickCallback([](btDynamicsWorld* w, btScalar) { static_cast<Impl*>(w->getWorldUserInfo())->set_drum_velocity(); }, this,
                                    /*isPreTick=*/true);
 
   auto& si = world->getSolverInfo();
-  // Heavy balls on light coal (mass ratio 40-150) need more iterations: on the 5 % paper slice 10
-  // iterations let balls crush coal to 81 % overlaps, 20 kept them below 64 % for 8 % more time.
+  // Heavy balls on light coal (mass ratio 40-150) need more iterations: with 10 the balls crushed coal to
+  // deep overlaps on the 5 % paper slice, 20 kept them shallower for little more time (docs/bullet.md,
+  // "Contacts").
   iterations = bs.solver_iterations > 0 ? bs.solver_iterations : (c.report.coal > 0 ? 20 : 10);
   si.m_numIterations = iterations;
   si.m_splitImpulse = 1;
@@ -376,7 +378,8 @@ BulletEngine::Impl::~Impl() {
 }
 
 void BulletEngine::Impl::build_drum(double phi0) {
-  // The shell is split into angular segments (separate kinematic bodies: -11...-14 % step time), each
+  // The shell is split into angular segments (separate kinematic bodies: shorter steps, docs/bullet.md,
+  // "What Debian's Bullet 3.24 does out of the box"), each
   // a btCompoundShape of its staves and lifters; body origins lie on the axis, so a body's velocity is
   // exactly the drum's angular velocity.
   const int nseg = std::max(1, std::min<int>(scene.engine.bullet.shell_segments, int(geo.staves.size())));
@@ -651,8 +654,8 @@ void BulletEngine::step() {
   m.drum_state.omega = w;
   // Both orders decay slowly (new pairs and contacts are appended, released ones refilled from the end);
   // sorting every few steps keeps them close to x order at a fraction of a per-step sort's cost. The
-  // sphere pairs' algorithms and manifolds then move into the pairs' order in memory (~10 ms for 70 000
-  // at 16 000 balls; relaying them out only every 64 steps made the run 1.05-1.10x slower).
+  // sphere pairs' algorithms and manifolds then move into the pairs' order in memory (relaying them out
+  // less often made the run slower: docs/bullet.md, "The contact slab", has the cost and the timings).
   if (m.frame.step % kSortEvery == 0) {
     m.pair_cache->sort_pairs();
     m.dispatcher->relayout(m.pair_cache->getOverlappingPairArray());

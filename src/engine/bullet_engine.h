@@ -1,5 +1,5 @@
 // BulletEngine: balls and coal as Bullet rigid spheres in a kinematic rotating drum.
-// See docs/bullet.md and README "The Bullet engine" for the measured facts behind the settings.
+// See docs/bullet.md for the measured facts behind the settings.
 #pragma once
 
 #include <memory>
@@ -27,7 +27,8 @@ class BulletEngine final : public Engine {
   /// Largest automatic step. s. With the drum's exact velocity (bullet_engine.cpp) the paper's fill-0
   /// slice and the lab mill give the same power, detachment, shoulder and toe from 1/500 to 1/10 000 s and
   /// theta_B within its sampling noise; 1/500 s is the coarsest step of the ladder within the acceptance
-  /// of the converged 1/10 000 s reference on both (1/250 s is stopped by the overlap check).
+  /// of the converged 1/10 000 s reference on both (1/250 s is stopped by the overlap check; the ladder:
+  /// docs/bullet.md, "Bullet at any time step").
   static constexpr double kMaxAutoDt = 1.0 / 500.0;
   /// The automatic time step: half the smallest ball radius, and engine.bullet.coal_step_fraction (0.25) of
   /// the smallest coal radius, travelled at the impact speed sqrt((omega R)^2 + 2 g R) (a fall from the

@@ -141,8 +141,9 @@ void DemEngine::Impl::kick_drift() {
     const int tid = omp_get_thread_num(), end = range_begin(tid + 1, team);
     for (int i = range_begin(tid, team); i < end; ++i) {
       // On two or more threads the frame's gather has read most of these lines from the other core, so each
-      // first store would wait for that core to give the line up; claimed ahead, the waits overlap (paper
-      // slice, two threads: the drift took 2.2x one thread's time, about one thread's with it; the step 5 % less).
+      // first store would wait for that core to give the line up; claimed ahead, the waits overlap (on two
+      // threads the drift then costs about what it does on one: docs/benchmark.md, "The DEM:
+      // where a step's time goes").
       if (prefetch && i + kAhead < end) {
         const int p = i + kAhead;
         prefetch_for_write(&x[p]);
@@ -292,7 +293,7 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
   // owner from the lists): the touching ones into the batches, the separated ones lose their springs. An
   // entry is written for every listed one and counted where it touches, so that no branch waits on the
   // test. (Nested in owners, each owner's loops ended at a count the CPU could not guess, five times a
-  // particle: the paper ball slice took 1.15x this time on one thread, 1.09x on two.)
+  // particle, and ran slower: docs/benchmark.md, "The DEM: contact kernel and branches".)
   std::int32_t *entry = s.entry.data(), *owner = s.owner.data();
   int c = 0, cw = 0;
   for (std::int32_t k = k0; k < k1; ++k) {
@@ -393,8 +394,9 @@ void DemEngine::Impl::partner_pass(int j, bool initial) {
   Vec f = own_force[j], t = own_torque[j];
   int count = own_contacts[j], heavy = own_ball_wall[j];
   // Every incident entry is added, a separated one's as +0 (its bits masked off): a branch on the flag
-  // (a quarter of a ball bed's listed pairs touch) was guessed wrong so often that it took a quarter of
-  // the pass's samples. The sums are those of the touching entries alone, bit for bit: f - (+0) is f, and
+  // (a quarter of a ball bed's listed pairs touch) was guessed wrong so often that it took a large part of
+  // the pass's samples (docs/benchmark.md, "The DEM: contact kernel and branches"). The sums are those of the touching
+  // entries alone, bit for bit: f - (+0) is f, and
   // t + (+0) is t for every t but -0, which a sum that starts at +0 never is.
   const auto keep = [](const Vec& a, std::uint64_t mask) {
     return Vec(std::bit_cast<double>(std::bit_cast<std::uint64_t>(a.x()) & mask), std::bit_cast<double>(std::bit_cast<std::uint64_t>(a.y()) & mask),
@@ -531,8 +533,8 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const double spring_dt = initial ? 0.0 : dt;
   const int frame_blocks = frame_block_count();
   const bool copy = initial || !frame_on_demand;
-  // With coal on demand only the blocks that hold balls (a 10 % coal fill: 0.93x the time of a whole run with
-  // the tracker on).
+  // With coal on demand only the blocks that hold balls (a coal fill with the tracker on runs faster:
+  // docs/benchmark.md, "Observers and frames on demand").
   const int copied_blocks = initial || !coal_on_demand ? frame_blocks : std::min(frame_blocks, ball_block_count());
   const int n_engine_blocks = (n + kEngineBlock - 1) / kEngineBlock;
   engine_blocks.resize(size_t(n_engine_blocks));
@@ -559,8 +561,8 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
 #pragma omp barrier
     if (clock) t_owner = omp_get_wtime();
     // Room in the frame for every thread's wall contacts, made by thread 0 before its partner pass; each thread
-    // copies its own list there after the pass (one thread copying all lists, the other waiting, took 6 % of a
-    // two-thread paper-slice step). On demand only when asked, as the particles.
+    // copies its own list there after the pass (one thread copying all lists, the other waiting, cost time:
+    // docs/benchmark.md, "Observers and frames on demand"). On demand only when asked, as the particles.
     if (copy && tid == 0) size_frame_walls();
     // Partner pass: add the pairs each particle is partner in (ascending entry order), gravity, and kick.
     for (int j = lo; j < hi; ++j) partner_pass(j, initial);
@@ -577,7 +579,8 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
     }
     // The frame in the charge's order, block by block (each thread writes a contiguous range of the frame; a
     // scatter by id made the two threads write the same cache lines once the charge had mixed). Half of what
-    // it reads, the other core wrote: 12 % of a two-thread paper-slice step. On demand only when asked.
+    // it reads, the other core wrote (its share of a two-thread step: docs/benchmark.md, "Observers and frames
+    // on demand"). On demand only when asked.
     if (copy) {
 #pragma omp for schedule(static)
       for (int b = 0; b < copied_blocks; ++b) copy_frame_block(b);

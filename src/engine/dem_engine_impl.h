@@ -4,7 +4,7 @@
 #pragma once
 
 // Eigen vectorises a Vector3d as one packet of 2 and a scalar; here that costs more than it saves (the
-// contact kernel ran ~20 % faster as plain scalar code, measured on this machine).
+// contact kernel ran faster as plain scalar code).
 #define EIGEN_UNALIGNED_VECTORIZE 0
 #include <omp.h>
 
@@ -49,8 +49,8 @@ struct WallWork {
 };
 /// What the owner pass leaves for the partner of a pair, at the entry's place in the partner's incidence
 /// row (NeighborList::incident_position): the partner pass then reads its row's records one after the other.
-/// Indexed by entry, each was a cache miss (the records of 3 000 balls' entries outgrow the L2), and that
-/// load was a third of the partner pass's time.
+/// Indexed by entry, each was a cache miss (the records of 3 000 balls' entries outgrow the L2), a large
+/// part of the partner pass's time (docs/dem.md, "threads").
 struct PairOut {
   Vec force;                   ///< force on the partner is minus this. N
   Vec torque;                  ///< torque on the partner. N m
@@ -65,9 +65,9 @@ struct RowSum {
   double drum_torque_x = 0;                       // x torque of its wall contacts on the drum. N m
 };
 /// What a thread's owner pass leaves for the frame: its touching wall contacts, its range in order, as the
-/// owner pass evaluates them (a pass of its own over every listed wall took 2.4 % of a one-thread paper-slice
-/// run), and the depths of its contacts. A cache line each: the lists' ends move with every contact, on both
-/// threads at once.
+/// owner pass evaluates them (a pass of its own over every listed wall cost time of its own: docs/benchmark.md,
+/// "Observers and frames on demand"), and the depths of its contacts. A cache line each: the lists' ends move with every
+/// contact, on both threads at once.
 struct alignas(64) ThreadOutput {
   std::vector<WallContact> list;
   std::size_t offset = 0;     // where the list goes in the frame's (the lists of the threads before it)
@@ -149,12 +149,12 @@ struct DemEngine::Impl {
 
   // Each thread's particles: a contiguous range, of about equal work rather than equal count (in cell order
   // the lower half of a drum holds the bed and most contacts: split by count, the first of two threads took
-  // 1.57x the second's time in the owner pass of the paper slice). work_prefix[i]: the estimated work of
+  // much longer than the second in the owner pass). work_prefix[i]: the estimated work of
   // particles [0, i), in units of about one listed entry checked: kWorkParticle per particle, one per pair
   // entry it owns or is partner in, kWorkTouching more per touching pair it owns, kWorkWall per listed wall.
-  // kWorkTouching measured on the paper slice, two threads, owner / partner pass time of thread 0 and 1 (s):
-  // 6: 1.068 / 0.878, 0.188 / 0.175; 14: 1.031 / 0.931, 0.180 / 0.190; 24: 1.002 / 0.980, 0.170 / 0.199;
-  // 32: 0.982 / 0.982, 0.166 / 0.204. Set at every list build; the split changes no result (no sum depends on it).
+  // kWorkTouching was chosen from both threads' owner and partner pass times on the paper slice with 6, 14,
+  // 24 and 32 (the times: docs/benchmark.md, "The DEM: threads and the adaptive team"; the imbalance by count: docs/dem.md,
+  // "threads"). Set at every list build; the split changes no result (no sum depends on it).
   std::vector<std::int64_t> work_prefix;
   static constexpr std::int64_t kWorkParticle = 8, kWorkTouching = 24, kWorkWall = 3;
   void update_work_split();

@@ -118,9 +118,8 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
 
   // Lists: unless set, a skin of the smallest radius where the sizes differ by less than 2x (a ball charge)
   // and of half of it in a wider mixture (coal and balls). The forces do not depend on it: it trades list
-  // builds against longer rows. Measured on the paper slice with two threads, 0.25 / 0.5 / 1.0 x r_min:
-  // the coal mixture 1 / 0.82 / 0.90 of the wall time (2026-12-15); the ball slice at full speed 1 / 0.96
-  // for 0.5 / 1.0 x r_min (2026-12-22, three pairs; 1.25 x gave no more). The grid covers the drum with its staves.
+  // builds against longer rows; these two ran fastest of the skins tried on the paper slice (the timings:
+  // docs/dem.md, "neighbours"). The grid covers the drum with its staves.
   skin = d.skin_m > 0 ? d.skin_m : (r_max <= 2 * r_min ? 1.0 : 0.5) * r_min;
   const double E = geo.shell_corner_radius_m() + geo.stave_thickness_m;
   pairs = NeighborList(radius, skin, Vec(-geo.half_length_m, -E, -E), Vec(geo.half_length_m, E, E));
@@ -171,8 +170,8 @@ void DemEngine::Impl::renumber(const std::vector<std::int32_t>& order) {
 
 void DemEngine::Impl::rebuild() {
   // Cell order every kRenumberEvery builds: the particles' data then sit in memory as they sit in space
-  // (cache lines and each thread's range). Without it the order decays as the charge mixes: a charge in
-  // random index order ran 1.15x slower on one thread and 1.45x on two (paper ball slice).
+  // (cache lines and each thread's range). Without it the order decays as the charge mixes, and a mixed
+  // charge runs slower, the more so on more threads (docs/dem.md, "particle order").
   if (list_builds++ % kRenumberEvery != 0) return build_lists(nullptr);
   const std::vector<std::int32_t> order = pairs.cell_order(x);
   renumber(order);

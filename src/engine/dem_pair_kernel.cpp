@@ -16,7 +16,8 @@ void ContactBatch::reserve(int contacts) {
   if (want <= cap_) return;
   cap_ = std::max(want, 2 * cap_);
   // Fields an odd number of cache lines apart: at a multiple of 4 KiB (cap_ of 512, 1024, ...) they all fell
-  // into the same L1 set, and the 64 000-ball drum (longer rows, larger batches) ran its owner pass 3x slower.
+  // into the same L1 set, and the 64 000-ball drum (longer rows, larger batches) ran its owner pass far slower
+  // (docs/benchmark.md, "The DEM: contact kernel and branches").
   stride_ = (cap_ + 7) / 8 * 8;
   if ((stride_ / 8) % 2 == 0) stride_ += 8;
   buf_.assign(std::size_t(fields_) * std::size_t(stride_) + 4, 0.0);

@@ -20,7 +20,8 @@ inline constexpr std::size_t kFrameTotalsBlock = 256;
 /// with 0 flies; < 0: not known, not counted) and of all its contacts. Every sum below goes through it, so
 /// an engine that sums its particles in its own order performs the same operations per particle.
 /// (Inline, below: called out of line, each particle's sums went through memory, a chain of stores and
-/// loads from one particle to the next that took a third of the engine's totals.)
+/// loads from one particle to the next that slowed the engine's totals; docs/benchmark.md,
+/// "The DEM: contact kernel and branches".)
 inline void add_particle(FrameTotals& t, std::int32_t index, double m, double inertia, const Eigen::Vector3d& r, const Eigen::Vector3d& v,
                          const Eigen::Vector3d& w, bool ball, int touch, int contacts);
 /// The totals of particles [begin, end) of f, with gravity g (m/s^2).

@@ -1,5 +1,5 @@
 // GridBroadphase: a uniform-grid broadphase behind Bullet's btBroadphaseInterface, O(1) per body at any
-// slice length (docs/bullet.md, "Issue 16").
+// slice length (docs/bullet.md, "Cost against body count").
 //
 // Bullet's sweep-and-prune keeps the bodies' AABB endpoints sorted on three axes. A mill slice made longer
 // along the axis (x) packs ever more endpoints on the y and z axes, so every moving body swaps past a number
@@ -12,7 +12,8 @@
 //      box reaches, its new pairs in the boxes' id order, as a scan of every box would add them).
 // Two grids: boxes no larger than half the cell (coal beside balls) go in a fine grid of their own size,
 // the others in the coarse one. A coarse cell of 10 mm coal held ~16 spheres and every sphere was tested
-// against ~220 boxes a step (16 % of the 15 % coal slice's time); now coal meets coal in the fine grid and
+// against ~220 boxes a step (its cost in the 15 % coal slice: docs/bullet.md, "The uniform-grid
+// broadphase"); now coal meets coal in the fine grid and
 // a ball scans the fine cells its box can reach. A charge of one size uses the coarse grid alone, with
 // the same order of new pairs as before the fine grid.
 // The pair cache then holds exactly the pairs whose AABBs overlap, as sweep-and-prune's does (the same

@@ -24,8 +24,8 @@ NeighborList::NeighborList(const std::vector<double>& radius, double skin, const
   nz_ = cells(lo.z(), hi.z());
   cell_start_.assign(size_t(nx_) * ny_ * nz_ + 1, 0);
   // Row order while a layer of cells is small enough to stay in cache with the layers beside it (the paper
-  // slice: 4 x 34 cells; the Morton curve ran it 2-6 % slower on one thread), the Morton curve beyond (64 000 balls in a
-  // 5.4 m drum, 77 x 34 cells a layer: 0.90 and 0.96 of the time on two threads).
+  // slice: 4 x 34 cells, which the Morton curve ran slower), the Morton curve beyond (64 000 balls in a 5.4 m
+  // drum, 77 x 34 cells a layer, which it ran faster; the timings: docs/dem.md, "particle order").
   if (size_t(nx_) * ny_ > kRowOrderLayerCells) {
     cell_rank_ = morton_cell_ranks(nx_, ny_, nz_);
   } else {
@@ -84,9 +84,9 @@ void NeighborList::scan(int i, const std::vector<Eigen::Vector3d>& x, const std:
   const std::int32_t ki = key[i];
   const Eigen::Vector3d xi = x[i];
   // Every candidate is written, and counted where it is a partner: whether a neighbour lies within the cut
-  // is a coin toss near the cut, and as a branch the CPU guessed it wrong so often that the guesses took a
-  // third of the scan's time (perf). Without the branch the paper ball slice ran 0.96x the time on two
-  // threads, a 5 % coal fill 0.91x. (Skipping the cells beyond a particle's reach as well, where it scans
+  // is a coin toss near the cut, and as a branch the CPU guessed it wrong so often that the guesses were a
+  // large part of the scan's time (perf). Without the branch the list builds run faster (docs/benchmark.md,
+  // "The DEM: contact kernel and branches"). (Skipping the cells beyond a particle's reach as well, where it scans
   // +-2 cells or more, spared nothing measurable: the candidates are cheap now.)
   static thread_local std::vector<std::int32_t> found;
   std::size_t n = 0;

@@ -6,8 +6,8 @@
 // hundred steps their addresses are random. The engine sorts the pairs and the manifolds by their bodies
 // (x order) every few steps, but the narrowphase (each pair's algorithm and manifold), the solver's setup
 // (each manifold's points) and the engine's contact read-out then still jump through memory: at 16 000
-// balls ~70 000 manifolds (62 MB), each a cache miss three times a step; at 64 000 the sphere algorithm
-// alone took 11.7 % of the run, against 2.2 % at 1 000.
+// balls ~70 000 manifolds (62 MB), each a cache miss three times a step, and the sphere algorithm's share
+// of a run grows with the charge (the profile: docs/bullet.md, "The contact slab").
 //
 // This dispatcher keeps the algorithm of every sphere–sphere pair and the manifold it owns together in one
 // slot of a slab of its own, and relayout() moves the slots, in place, into the order of the pair array

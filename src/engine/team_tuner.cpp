@@ -50,9 +50,10 @@ void TeamTuner::record_step(double s) {
   if (probing_) {
     const bool full = block_ % 2 == 1;
     // A step on all threads far slower than on one and longer than kStallS (a thread descheduled at a
-    // barrier waits for a scheduler time slice, 3-50 ms measured) ends the probe at once: more would only
-    // repeat the loss. Not on the first two steps of the block, and not below kStallS: waking an idle
-    // core's thread alone took ~0.6 ms here (a VM).
+    // barrier waits for a scheduler time slice) ends the probe at once: more would only repeat the loss.
+    // Not on the first two steps of the block, and not below kStallS: waking an idle core's thread alone
+    // takes a sizeable part of it on a VM (the measured waits: docs/dem.md, "threads"; docs/benchmark.md,
+    // "The DEM: threads and the adaptive team").
     if (full && in_block_ >= 2 && !probe_one_.empty() && s > std::max(5 * median(probe_one_), kStallS)) {
       probe_full_.assign(1, s);
       finish_probe();

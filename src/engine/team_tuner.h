@@ -3,8 +3,8 @@
 // The engine's state does not depend on the thread count (see DemEngine), so the team may change from
 // step to step without changing a single bit of the result; only the wall time changes. On an idle
 // machine all threads win; when another process takes a core, every barrier of a multi-thread step waits
-// for a thread the kernel has descheduled (a step then costs a scheduler time slice, ~ms, instead of
-// ~0.3 ms), and one thread wins by far. The tuner finds out which holds now:
+// for a thread the kernel has descheduled (a step then costs a scheduler time slice, many times its own
+// work; docs/dem.md, "threads", has the times), and one thread wins by far. The tuner finds out which holds now:
 //   probe:   blocks of kProbeSteps steps alternating one thread and the full team (kProbeRounds each);
 //            the median step time of each decides (the full team wins ties within 3 %); a counted step
 //            on the full team slower than 5 x the one-thread median and kStallS ends the probe there (one

@@ -175,8 +175,8 @@ std::string input_script(const Scene& s, const Charge& c, const ContactTable& ta
     return c.particles.empty() ? r_mean : r;
   }();
   // Ranks along the axis when the slice is at least 20 ball diameters long: the default split of a slice
-  // (across it, 1 x 1 x 2) left one rank under the bed: 16 000 balls ran slower on 2 ranks than on 1
-  // (64.6 s against 58.3 s), while 64 000 balls split along the axis ran 1.87x faster on 2.
+  // (across it, 1 x 1 x 2) left one rank under the bed: 16 000 balls ran slower on 2 ranks than on 1, while
+  // 64 000 balls split along the axis ran faster on 2 (docs/liggghts.md, the cost table).
   const bool long_mill = 2 * geom.half_length_m >= 20 * s.balls.largest_diameter_m();
   const std::vector<std::string> meshes = mesh_names(mesh);
 

@@ -82,9 +82,9 @@ ProfileResult ChargeProfile::result() const {
     r.cataracting_fraction = cataract_sum_ / samples_;
     r.corotating_fraction = corotate_sum_ / samples_;
   }
-  // Cataracting from 2 % of the balls airborne above the axis: cascading beds gave 0.4-1.0 % (bare shells of
-  // the liner study, the 30 %-critical stability case, whose 0.76-1.02 % over two realisations straddled the
-  // earlier 1 %), cataracting ones 2.6-17 %.
+  // Cataracting from 2 % of the balls airborne above the axis: the threshold lies between what the cascading
+  // beds (bare shells of the liner study, the 30 %-critical stability case, which the earlier 1 % put either
+  // way by the realisation) and the cataracting ones gave (docs/tracker.md).
   r.regime = r.corotating_fraction >= 0.75 ? "centrifuging" : r.cataracting_fraction >= kCataractingFraction ? "cataracting" : "cascading";
   return r;
 }

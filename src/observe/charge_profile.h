@@ -8,7 +8,7 @@
 // The angle of the charge's centre of mass from the bottom (the dynamic angle of repose) comes from the
 // time-averaged centre of mass. Regime: centrifuging when on average at least 75 % of the balls turn with
 // the drum (their velocity within 10 % of omega R of the drum's motion at their place), cataracting when
-// on average at least 1 % of the balls fly above the mill axis, cascading otherwise.
+// on average at least 2 % of the balls fly above the mill axis, cascading otherwise.
 #pragma once
 
 #include <vector>

@@ -23,17 +23,16 @@ void HealthMonitor::begin(const RunContext& ctx, const Frame& initial) {
   // A particle cannot move faster than the shell plus a free fall across the diameter, except by a
   // collision with a much heavier one: struck at v_h while it moves at v_l against it, it leaves at
   // (1 + e) v_h + e v_l, up to (1 + 2e) x the bound. Beyond 1.5 x the bound, or (1 + 2 e_max) x where that is
-  // more (a 10 mm coal sphere struck by a falling ball in the paper mill left at 13.4 m/s, 1.51 x the bound:
-  // the DEM's 10 % fill with the paper's coal stopped on it), is numerical trouble. The total kinetic energy
-  // cannot exceed every particle at the bound.
+  // more, is numerical trouble for a ball (coal, which can be squeezed out faster, has its own limit below).
+  // The total kinetic energy cannot exceed every particle at the bound.
   const double vb = physical_speed_bound(*scene_);
   double e_max = 0;
   for (const auto& pc : scene_->contact.pairs) e_max = std::max(e_max, pc.restitution);
   speed_factor_ = std::max(1.5, 1 + 2 * e_max);
   speed_limit_ = speed_factor_ * vb;
   // A light particle pinched between a heavy one and the bed is squeezed out faster than any collision of two
-  // gives: the DEM's 10 mm coal left at 13.4 and 14.3 m/s (1.51 and 1.61 x the bound) at t = 2.16 s of the
-  // paper's 10 % fill, as the first cataracting balls landed on the toe. It cannot carry more kinetic energy
+  // gives: the DEM's 10 mm coal in the paper's 10 % fill left past 1.5 x the bound as the first cataracting
+  // balls landed on the toe (docs/running.md has the speeds). It cannot carry more kinetic energy
   // than the heaviest particle at the balls' limit, so the particles that are not balls (coal) are held to
   // the speed at which the lightest of them would: speed_limit sqrt(m_heaviest / m_lightest).
   const auto& P = *initial.props;

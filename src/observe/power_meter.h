@@ -25,7 +25,7 @@ class PowerMeter final : public Observer {
 
   /// Mean drum torque over the statistics window. N m
   double mean_torque_Nm() const { return window_time_ > 0 ? torque_int_ / window_time_ : 0.0; }
-  /// Relative torque-balance error over the statistics window (see README "Power draw").
+  /// Relative torque-balance error over the statistics window (docs/power.md).
   double balance_rel_error() const;
 
  private:

@@ -29,9 +29,9 @@ struct ShellSensorSettings {
   int sensors = 36;       ///< sensors equally spaced round the shell
   double reach_m = 0.10;  ///< standard deviation of a sensor's sensitivity along the shell. m
   /// Corner of the first-order high-pass response. Hz. 150 Hz keeps the impacts and drops the slowly
-  /// varying bed load (with a 20 Hz corner the fill-0 paper slice's map peaked at 3 deg, under the bed where the
-  /// lifters enter it; with 150 Hz at 326 deg, beside the direct-impact peak at 326 deg). It must lie below
-  /// the Nyquist frequency 1 / (2 dt) of the engine's step.
+  /// varying bed load (a 20 Hz corner put the fill-0 paper slice's peak under the bed where the lifters enter
+  /// it, 150 Hz beside the direct-impact peak: docs/shell_impacts.md). It must lie below the Nyquist
+  /// frequency 1 / (2 dt) of the engine's step.
   double highpass_hz = 150.0;
   double bin_deg = 1.0;              ///< angular bin of the map. deg
   double smoothing_sigma_deg = 3.0;  ///< Gaussian smoothing of the map. deg

@@ -2,8 +2,8 @@
 //
 // The study's standard error of a median comes from the landing flights' IQR, which treats the flights as
 // independent draws from one distribution. A charge that is still changing over the statistics window
-// breaks that: in the resolved study (72 s per fill level) the 15 % fill's median landing moved from 343
-// to 420 and back to 368 deg between 12 s blocks, far beyond the IQR error of each. The batch-means error
+// breaks that: in the resolved study (72 s per fill level) the 15 % fill's median landing moved between
+// 12 s blocks far beyond the IQR error of each (docs/study.md, "The resolved study"). The batch-means error
 // splits the window into equal blocks of detachment time and takes the spread of the blocks' medians:
 // it holds for a drifting or correlated sequence, and is close to the IQR error for a steady one.
 #pragma once

@@ -342,7 +342,7 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
   md << "# millsim study: the fill level and the maximum-vibration point\n\n"
      << excluded_markdown(st)
      << "Reproduction of Huang, Jia & Zhong (2010), *New Method to Measure the Fill Level of the Ball Mill I*. "
-     << "theta is measured on the shell from the bottom point C in the direction of the shell's rotation (README, 'Angle convention').\n\n"
+     << "theta is measured on the shell from the bottom point C in the direction of the shell's rotation (docs/frame.md).\n\n"
      << "## Findings\n\n";
   for (const auto& v : verdicts) md << "- " << v << "\n";
   md << "\n## Settings\n\n"

@@ -58,7 +58,7 @@ std::vector<ConvergenceSetting> convergence_settings(EngineKind engine, bool qui
     const std::string e = "dem";
     s.push_back({e, "default", 0, {}, true});
     // The default is 0.1: one coarser rung (0.2 meets the acceptance on the lab and paper scenes but fails
-    // the stability suite, see README), then finer ones.
+    // the stability suite, docs/stability.md), then finer ones.
     const std::vector<double> fr = quick ? std::vector<double>{0.2, 0.05} : std::vector<double>{0.2, 0.05, 0.025};
     for (double f : fr) s.push_back({e, "dt_fraction", f, {"engine.dem.dt_fraction=" + fmt("%.9g", f)}, false});
     // The stiffness, as a factor on the scene's (its moduli, or the stiffness of its rule): x 1/16, 1/4 and 4
@@ -250,7 +250,7 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
     md << "## " << e << "\n\n";
     if (re != e) {
       md << "Judged against the " << re << " engine's reference (--reference-engine " << re << "), not against a run of its own: "
-         << "its own finest setting is not a converged reference (see the README, \"Accuracy against run time\").\n";
+         << "its own finest setting is not a converged reference (docs/accuracy.md).\n";
       chk = nullptr;
     }
     if (ref)

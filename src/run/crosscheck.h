@@ -1,5 +1,5 @@
 // Crosscheck: the same scene and seed through both engines, compared metric by metric. The tolerances
-// live here, in one table (crosscheck_metrics), and the README quotes them.
+// live here, in one table (crosscheck_metrics), and docs/crosscheck.md quotes them.
 #pragma once
 
 #include <string>

@@ -41,8 +41,9 @@ std::vector<LinerVariant> liner_variants() {
     int n;
     double h, w;  // m
   };
-  // 36 bars of 1.5, 1.75 and 1.9 cm: between the 1 cm bars (the outer balls slip, leaving at ~101 deg) and the
-  // 2 cm bars (~134 deg once the charge has settled), where the theory's 127 deg lies.
+  // 36 bars of 1.5, 1.75 and 1.9 cm: between the 1 cm bars (the outer balls slip and leave early) and the
+  // 2 cm bars (they leave late once the charge has settled), where the theory's 127 deg lies (the measured
+  // detachments: docs/liners.md, "The result: the settled motion").
   for (const Bars b : {Bars{36, 0.01, 0.03}, Bars{36, 0.015, 0.04}, Bars{36, 0.0175, 0.04}, Bars{36, 0.019, 0.04}, Bars{36, 0.02, 0.04}, Bars{36, 0.04, 0.06},
                        Bars{72, 0.01, 0.03}, Bars{72, 0.02, 0.04}, Bars{72, 0.04, 0.05}, Bars{24, 0.06, 0.08}}) {
     LinerVariant x;

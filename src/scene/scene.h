@@ -142,9 +142,11 @@ struct BulletSettings {
   std::string broadphase = "grid";  ///< "grid" (GridBroadphase), "sap" (sweep and prune) or "dbvt"
   int friction_directions = 2;     ///< 1 (Bullet's default, along the slip) or 2 (the whole tangent plane)
   bool wall_speculative = false;   ///< solve wall contacts before they touch (Bullet's default; eats the bounce)
-  int shell_segments = 24;         ///< kinematic bodies the shell is split into (12-48 measured best)
+  /// Kinematic bodies the shell is split into (a split shell steps faster than one body: docs/bullet.md,
+  /// "What Debian's Bullet 3.24 does out of the box").
+  int shell_segments = 24;
   /// The drum's velocity in the contacts: "exact" (omega set on every drum body each step) or "derived"
-  /// (Bullet's own: from the change of pose, which single precision quantises to 0 below ~1/3000 s).
+  /// (Bullet's own: from the change of pose, which single precision quantises to 0 below ~1/2600 s for the paper drum).
   std::string drum_velocity = "exact";
 };
 
@@ -170,7 +172,7 @@ struct DemSettings {
 
 struct EngineSpec {
   EngineKind kind = EngineKind::Bullet;
-  double dt_s = 0.0;  ///< time step; 0 = the engine's automatic rule (see README). s
+  double dt_s = 0.0;  ///< time step; 0 = the engine's automatic rule (docs/bullet.md, docs/dem.md). s
   BulletSettings bullet;
   DemSettings dem;
 };
@@ -257,7 +259,7 @@ struct Scene {
   std::string where(const std::string& key) const;
 };
 
-/// Bounds of validate_scene() on the size of a scene (the work it implies); see README, "Hostile input".
+/// Bounds of validate_scene() on the size of a scene (the work it implies); see docs/hostile_input.md.
 inline constexpr double kMaxMillRadius_m = 100.0;  ///< the largest tumbling mills are ~6 m in radius
 inline constexpr int kMaxStaves = 3600;            ///< 0.1 deg per stave
 inline constexpr int kMaxLifters = 720;
@@ -265,7 +267,7 @@ inline constexpr double kLatticeSitesPerParticle = 25;  ///< lattice sites the b
 
 /// A scene with the documented defaults of every section and no coal (for tests and code-built scenes):
 /// Scene{} named "default". The member initialisers above are the defaults of the key table
-/// (scene_schema.h, README "Scene files"); tests/test_scene.cpp checks that they agree.
+/// (scene_schema.h, docs/scenes.md); tests/test_scene.cpp checks that they agree.
 Scene default_scene();
 
 /// Maps a dotted scene key ("mill.radius_m") to where it was set ("scenes/x.toml:12"), for messages.

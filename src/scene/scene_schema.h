@@ -1,8 +1,8 @@
 // The scene schema: the one table of every scene key (section, key, type, default, unit, allowed range,
 // meaning), each bound to its Scene field by a getter and a setter. The loader reads keys by it (type,
 // unknown keys), validate_scene() checks its ranges, `millsim check` prints a scene's resolved values by
-// it, `millsim keys` prints it as the README's key table, and a test checks that the Scene struct's
-// initialisers and the README agree with it. Checks that relate two keys (spinup_s <= startup_s, ball
+// it, `millsim keys` prints it as the key table of docs/scenes.md, and a test checks that the Scene struct's
+// initialisers and docs/scenes.md agree with it. Checks that relate two keys (spinup_s <= startup_s, ball
 // diameters against the mill radius, ...) stay code in validate_scene(), named by this table's keys.
 #pragma once
 
@@ -97,7 +97,7 @@ std::string format_key_number(double v);
 /// A value as the key table writes it: 1.75, 72, true, "sap".
 std::string format_value(const KeyValue& v);
 
-/// The reference table of all keys as markdown (what `millsim keys` prints and README.md holds).
+/// The reference table of all keys as markdown (what `millsim keys` prints and docs/scenes.md holds).
 std::string scene_keys_markdown();
 /// Every key the scene uses with its resolved value, as TOML with the unit and where it was set in comments.
 std::string resolved_scene_keys(const Scene& s);

@@ -13,7 +13,7 @@ struct SceneSize {
   double coal = 0;           ///< coal particles in the slice
   double lattice_sites = 0;  ///< sites the builder's FCC lattices scan (balls' and coal's, rejected ones included)
   double particles() const { return balls + coal; }
-  /// Memory of a run of this size with the scene's engine, from the bench table (README, "Benchmark"):
+  /// Memory of a run of this size with the scene's engine, from the bench table (docs/benchmark.md):
   /// ~10 kB per particle for Bullet, ~1.3 kB for the DEM, 24 bytes per lattice site, 60 MB of base. bytes
   double memory_bytes(EngineKind engine) const;
 };
