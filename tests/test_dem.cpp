@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -694,6 +696,29 @@ TEST_CASE("thread-count independence: threads = 1 and 2 give the same final stat
   Scene fixed = with("engine.dem.threads=2");
   fixed.engine.dem.thread_policy = "fixed";
   CHECK(run_scene(fixed, o).state_hash == b.state_hash);
+}
+
+TEST_CASE("golden state hash of a small scene, each contact law (Box2D-style determinism check)" * doctest::test_suite("dem")) {
+  // The committed hashes pin the whole DEM pipeline (scene defaults, charge builder, stiffness and damping
+  // rules, contact law, integration, neighbour lists) for either law. The state is the same for any thread
+  // count (the test above) and for the scalar and the vector contact kernel (test_dem_kernel.cpp). A
+  // deliberate change to any of them updates the files:
+  //   MILLSIM_UPDATE_GOLDEN=1 ./build/tests/millsim_tests -ts=dem -tc="golden*"
+  RunOptions o;
+  for (const char* law : {"linear", "hertz_mindlin"}) {
+    CAPTURE(law);
+    const Scene s = lab_short({"run.duration_s=0.3", "run.startup_s=0.1", "run.spinup_s=0.1", std::string("engine.dem.contact_law=") + law});
+    const RunOutcome r = run_scene(s, o);
+    REQUIRE_FALSE(r.failed);
+    const std::string path = std::string(MILLSIM_SCENES_DIR) + "/../tests/golden/lab_short_dem_" + law + ".txt";
+    if (std::getenv("MILLSIM_UPDATE_GOLDEN")) std::ofstream(path) << r.state_hash << "\n";
+    std::ifstream f(path);
+    std::string golden;
+    f >> golden;
+    INFO("golden file " << path << " (regenerate with MILLSIM_UPDATE_GOLDEN=1 after a deliberate change)");
+    CHECK(!golden.empty());
+    CHECK(r.state_hash == golden);
+  }
 }
 
 TEST_CASE("the thread tuner picks the faster team, ends a probe at a stalled step and probes again when the load changes" *
