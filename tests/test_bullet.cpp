@@ -119,6 +119,32 @@ TEST_CASE("determinism: the same scene and seed give the same final state, bit f
   CHECK(c.state_hash != a.state_hash);
 }
 
+TEST_CASE("settings belong to the engine: two Bullet engines of one process with other settings, stepped in turn, "
+          "each give the state they give alone" * doctest::test_suite("bullet")) {
+  // Bullet keeps its contact thresholds and callbacks in library globals; each engine sets them to its own
+  // values when it builds and steps, and its callbacks read the restitution correction from its own table.
+  const Scene a_scene = lab_short();
+  const Scene b_scene = lab_short({"engine.bullet.contact_breaking_threshold_m=0.004", "engine.bullet.erp=0.4",
+                                   "engine.bullet.restitution_velocity_threshold_m_s=0.2", "engine.bullet.split_penetration_threshold_m=-0.004"});
+  const Charge a_charge = build_charge(a_scene), b_charge = build_charge(b_scene);
+  constexpr int kSteps = 300;
+  auto alone = [&](const Scene& s, const Charge& c) {
+    auto e = make_engine(s, c);
+    for (int i = 0; i < kSteps; ++i) e->step();
+    return state_hash(e->frame());
+  };
+  const std::string a_alone = alone(a_scene, a_charge), b_alone = alone(b_scene, b_charge);
+  REQUIRE(a_alone != b_alone);  // the settings matter for this charge
+  auto a = make_engine(a_scene, a_charge);
+  auto b = make_engine(b_scene, b_charge);  // built last: before, its values were everyone's
+  for (int i = 0; i < kSteps; ++i) {
+    a->step();
+    b->step();
+  }
+  CHECK(state_hash(a->frame()) == a_alone);
+  CHECK(state_hash(b->frame()) == b_alone);
+}
+
 TEST_CASE("golden state hash of a small scene (Box2D-style determinism check)" * doctest::test_suite("bullet")) {
   // The committed hash pins the whole pipeline (scene defaults, charge builder, engine settings) for this
   // build's Bullet precision. A deliberate change to any of them updates it:

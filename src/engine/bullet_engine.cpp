@@ -30,9 +30,15 @@ constexpr long kSortEvery = 8;
 constexpr int kShellIndex = 2;
 constexpr int kEndIndex = 3;
 
-/// Pair coefficients looked up by (user index, user index); every body points at its world's table.
+/// What Bullet's callbacks need of one engine, held by that engine: the pair coefficients by (user index,
+/// user index) and the restitution correction below. Every body points at its world's table (user
+/// pointer), so two engines of one process each call back with their own.
 struct MaterialTable {
   std::array<std::array<PairCoefficients, 4>, 4> pair{};
+  double impact_speed_m_s = 0.05;                  // restitution applies above this approach speed. m/s
+  double erp_per_dt = 0;                           // erp / dt. 1/s
+  btScalar split_threshold_m = btScalar(-0.002);  // Bullet's split threshold: deeper penetrations get no velocity push. m
+  btScalar linear_slop_m = 0;                      // Bullet's linear slop. m
 };
 
 const PairCoefficients& lookup(const btCollisionObject* a, const btCollisionObject* b) {
@@ -50,12 +56,9 @@ btScalar combined_spinning(const btCollisionObject*, const btCollisionObject*) {
 // penetration p (up to v dt on the first contact step) when p is shallower than the split threshold,
 // which made e too large by up to erp (deeper ones go to split impulse, which adds no speed). The push
 // is kept (a deep bed needs it to stay up) and the contact's restitution is lowered by the same amount,
-// e' = e - erp p / (v dt), so that it separates at e v. Process-wide, like the other Bullet globals.
-double g_impact_speed = 0.05;                   // m/s
-double g_erp_per_dt = 0;                        // erp / dt. 1/s
-btScalar g_split_threshold = btScalar(-0.002);  // Bullet's split threshold: deeper penetrations get no velocity push. m
-btScalar g_linear_slop = 0;
+// e' = e - erp p / (v dt), so that it separates at e v. The settings are the engine's (its MaterialTable).
 bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, int, const btCollisionObjectWrapper* w1, int, int) {
+  const auto& t = *static_cast<const MaterialTable*>(w0->getCollisionObject()->getUserPointer());
   const btRigidBody* a = btRigidBody::upcast(w0->getCollisionObject());
   const btRigidBody* b = btRigidBody::upcast(w1->getCollisionObject());
   btVector3 va(0, 0, 0), vb(0, 0, 0);
@@ -64,10 +67,10 @@ bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, i
   // normalWorldOnB points from B to A: a negative normal relative velocity of A is an approach.
   const double approach = -double(cp.m_normalWorldOnB.dot(va - vb));
   // The same test as Bullet's solver: Baumgarte acts when distance + slop lies between the split threshold and 0.
-  const btScalar penetration = cp.getDistance() + g_linear_slop;
+  const btScalar penetration = cp.getDistance() + t.linear_slop_m;
   const double depth = -double(penetration);
-  if (approach > g_impact_speed && penetration < 0 && penetration > g_split_threshold)
-    cp.m_combinedRestitution = btScalar(std::max(0.0, double(cp.m_combinedRestitution) - g_erp_per_dt * depth / approach));
+  if (approach > t.impact_speed_m_s && penetration < 0 && penetration > t.split_threshold_m)
+    cp.m_combinedRestitution = btScalar(std::max(0.0, double(cp.m_combinedRestitution) - t.erp_per_dt * depth / approach));
   return false;
 }
 
@@ -175,6 +178,20 @@ struct BulletEngine::Impl {
   int iterations = 10;
   std::string dt_rule;
   MaterialTable materials;
+  btScalar contact_breaking_threshold = 0;  // Bullet's gContactBreakingThreshold for this engine. m
+  btScalar dbvt_margin = 0;                 // Bullet's gDbvtMargin for this engine. m
+
+  /// Sets the Bullet library's globals (two thresholds and the callbacks) to this engine's values; called
+  /// when it builds its world and before every step, so engines of one process never share settings.
+  void use_library_globals() const {
+    gContactBreakingThreshold = contact_breaking_threshold;
+    gDbvtMargin = dbvt_margin;
+    gCalculateCombinedFrictionCallback = combined_friction;
+    gCalculateCombinedRestitutionCallback = combined_restitution;
+    gCalculateCombinedRollingFrictionCallback = combined_rolling;
+    gCalculateCombinedSpinningFrictionCallback = combined_spinning;
+    gContactAddedCallback = on_contact_added;
+  }
 
   btDefaultCollisionConfiguration config;
   std::unique_ptr<SlabDispatcher> dispatcher;  // the sphere pairs' contacts in pair order (relayout)
@@ -251,19 +268,15 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
 
   // Speed settings (docs/bullet.md, "What Debian's Bullet 3.24 does out of the box"): the defaults (breaking
   // threshold 0.02 m, DBVT margin 0.05 m) make dozens of pairs per 25 mm ball; small values cut a step
-  // several times over (the figures are there). These are globals of the Bullet library: every BulletEngine
-  // of a process uses the values of the last one built.
-  gContactBreakingThreshold = btScalar(bs.contact_breaking_threshold_m);
-  gDbvtMargin = btScalar(bs.dbvt_margin_m);
-  gCalculateCombinedFrictionCallback = combined_friction;
-  gCalculateCombinedRestitutionCallback = combined_restitution;
-  gCalculateCombinedRollingFrictionCallback = combined_rolling;
-  gCalculateCombinedSpinningFrictionCallback = combined_spinning;
-  g_impact_speed = bs.restitution_velocity_threshold_m_s;
-  g_erp_per_dt = bs.erp / dt;
-  g_split_threshold = btScalar(bs.split_penetration_threshold_m);
-  g_linear_slop = btScalar(bs.linear_slop_m);
-  gContactAddedCallback = on_contact_added;
+  // several times over (the figures are there). Bullet keeps them, and its callbacks, in globals of the
+  // library; this engine holds its values and sets them whenever it builds or steps (use_library_globals).
+  contact_breaking_threshold = btScalar(bs.contact_breaking_threshold_m);
+  dbvt_margin = btScalar(bs.dbvt_margin_m);
+  materials.impact_speed_m_s = bs.restitution_velocity_threshold_m_s;
+  materials.erp_per_dt = bs.erp / dt;
+  materials.split_threshold_m = btScalar(bs.split_penetration_threshold_m);
+  materials.linear_slop_m = btScalar(bs.linear_slop_m);
+  use_library_globals();
 
   dispatcher = std::make_unique<SlabDispatcher>(&config);
   // The uniform grid by default (GridBroadphase): sweep-and-prune's cost per body grows with the body count
@@ -647,6 +660,7 @@ BulletEngine::~BulletEngine() = default;
 
 void BulletEngine::step() {
   Impl& m = *impl_;
+  m.use_library_globals();
   const double t0 = m.frame.time_s;
   // The drum turns during a step that ends after t = 0 (the first rotating step starts at t = 0).
   const double w = advance_drum(m.frame, m.scene, m.dt);
@@ -731,6 +745,7 @@ void BulletEngine::restore_state(StateReader& r) {
     b->setInterpolationWorldTransform(drum_t);
   }
   if (m.scene.engine.bullet.drum_velocity == "exact") m.set_drum_velocity();
+  m.use_library_globals();
   m.world->updateAabbs();
 }
 
