@@ -141,7 +141,6 @@ struct BulletSettings {
   double linear_slop_m = 0.0;      ///< penetration left uncorrected (m_linearSlop). m
   std::string broadphase = "grid";  ///< "grid" (GridBroadphase), "sap" (sweep and prune) or "dbvt"
   int friction_directions = 2;     ///< 1 (Bullet's default, along the slip) or 2 (the whole tangent plane)
-  bool wall_speculative = false;   ///< solve wall contacts before they touch (Bullet's default; eats the bounce)
   /// Kinematic bodies the shell is split into (a split shell steps faster than one body: docs/bullet.md,
   /// "What Debian's Bullet 3.24 does out of the box").
   int shell_segments = 24;

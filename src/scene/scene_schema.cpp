@@ -433,8 +433,6 @@ std::vector<SceneKey> build_keys() {
   add(choice(B, "broadphase", "grid", {"sap", "dbvt", "grid"}, "broadphase: sweep and prune, dynamic AABB tree, or uniform grid (millsim's: O(1) per body at any slice length)", MILLSIM_FIELD(engine.bullet.broadphase)));
   add(integer(B, "friction_directions", 2, "1", between(1, 2), "1 (Bullet's default, along the slip) or 2 (the whole tangent plane)",
               MILLSIM_FIELD(engine.bullet.friction_directions)));
-  add(boolean(B, "wall_speculative", false, "solve wall contacts before they touch (Bullet's default; eats the bounce)",
-              MILLSIM_FIELD(engine.bullet.wall_speculative)));
   add(integer(B, "shell_segments", 24, "1", at_least(1), "kinematic bodies the shell is split into", MILLSIM_FIELD(engine.bullet.shell_segments))
           .limits("<= mill.shell_staves"));
   add(choice(B, "drum_velocity", "exact", {"exact", "derived"},
