@@ -8,8 +8,7 @@
 namespace millsim::render {
 
 ColorMode parse_color_mode(const std::string& text, const std::string& where) {
-  if (text == "species") return ColorMode::Species;
-  if (text == "speed") return ColorMode::Speed;
+  if (const auto c = enum_from_name<ColorMode>(text)) return *c;
   throw InputError(where + ": '" + text + "' is not allowed; allowed: species, speed");
 }
 
@@ -29,7 +28,7 @@ double nice_scale_bar_m(double radius_m) {
 
 RenderOptions options_from_scene(const Scene& s) {
   RenderOptions o;
-  o.color = parse_color_mode(s.outputs.snapshots.color, "outputs.snapshots.color");
+  o.color = s.outputs.snapshots.color;
   o.slab_m = s.outputs.snapshots.slab_m;
   o.speed_max_m_s = speed_scale_m_s(s);
   return o;

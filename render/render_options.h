@@ -8,8 +8,8 @@
 
 namespace millsim::render {
 
-/// How particles are coloured.
-enum class ColorMode { Species, Speed };
+/// How particles are coloured: the scene's outputs.snapshots.color enum (Species, Speed; scene/scene_enums.h).
+using ColorMode = SnapshotColor;
 
 struct RenderOptions {
   ColorMode color = ColorMode::Species;  ///< steel grey and coal black, or a speed colour scale with a bar

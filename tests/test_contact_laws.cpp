@@ -60,7 +60,7 @@ HeadOn head_on(const Scene& s, double v, double r1, double m1, double r2, double
   return out;
 }
 
-Scene collision(double e, const std::string& law = "linear") {
+Scene collision(double e, DemContactLaw law = DemContactLaw::Linear) {
   Scene s = collision_scene(EngineKind::Dem, e);
   s.engine.dem.contact_law = law;
   s.engine.dem.dt_fraction = 0.02;
@@ -120,7 +120,7 @@ TEST_SUITE("dem") {
 
   TEST_CASE("Hertz-Mindlin head-on: the set restitution at any speed, duration and peak overlap as Hertz and Tsuji give") {
     for (double e_set : {0.3, 0.8}) {
-      Scene s = collision(e_set, "hertz_mindlin");
+      Scene s = collision(e_set, DemContactLaw::HertzMindlin);
       const double r = 0.025, m = 0.5, m_eff = 0.25;
       const ContactTable t = DemEngine(s, charge_of({ball({0, 0, 0}, r, m)})).contact_table();
       const ContactLaw& bb = t[PairType::BallBall];

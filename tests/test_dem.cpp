@@ -694,7 +694,7 @@ TEST_CASE("thread-count independence: threads = 1 and 2 give the same final stat
   CHECK(c.state_hash == b.state_hash);
   // The default policy may switch the team between steps (TeamTuner); all threads on every step is the same.
   Scene fixed = with("engine.dem.threads=2");
-  fixed.engine.dem.thread_policy = "fixed";
+  fixed.engine.dem.thread_policy = ThreadPolicy::Fixed;
   CHECK(run_scene(fixed, o).state_hash == b.state_hash);
 }
 

@@ -126,7 +126,7 @@ TEST_CASE("the vector kernels and the scalar law give the same run bit for bit: 
   const Charge one = test::charge_of({test::ball({0, 0, 0}, 0.01, 0.03, {0, 0, 0})});
   CHECK(DemEngine(s, one).info().settings.find(pair_kernel_available() ? "kernel=avx2" : "kernel=scalar") != std::string::npos);
   const RunOutcome vector_run = run_scene(s, o);
-  s.engine.dem.kernel = "scalar";
+  s.engine.dem.kernel = DemKernel::Scalar;
   CHECK(DemEngine(s, one).info().settings.find("kernel=scalar") != std::string::npos);
   const RunOutcome scalar_run = run_scene(s, o);
   REQUIRE_FALSE(vector_run.failed);

@@ -21,6 +21,7 @@
 #include <random>
 #include <vector>
 
+#include "engine/bullet_library_globals.h"
 #include "engine/slab_dispatcher.h"
 
 using namespace millsim;
@@ -30,28 +31,9 @@ namespace {
 /// Bullet's own combination rules, contact threshold and AABB margin for the test's raw worlds, whatever an engine built
 /// earlier in the process left in Bullet's globals (millsim's rules read a material table these bodies lack).
 struct BulletDefaults {
-  CalculateCombinedCallback friction = gCalculateCombinedFrictionCallback, restitution = gCalculateCombinedRestitutionCallback,
-                            rolling = gCalculateCombinedRollingFrictionCallback, spinning = gCalculateCombinedSpinningFrictionCallback;
-  ContactAddedCallback added = gContactAddedCallback;
-  btScalar breaking = gContactBreakingThreshold, margin = gDbvtMargin;
-  BulletDefaults() {
-    gCalculateCombinedFrictionCallback = &btManifoldResult::calculateCombinedFriction;
-    gCalculateCombinedRestitutionCallback = &btManifoldResult::calculateCombinedRestitution;
-    gCalculateCombinedRollingFrictionCallback = &btManifoldResult::calculateCombinedRollingFriction;
-    gCalculateCombinedSpinningFrictionCallback = &btManifoldResult::calculateCombinedSpinningFriction;
-    gContactAddedCallback = nullptr;
-    gContactBreakingThreshold = btScalar(0.02);  // m, Bullet's default
-    gDbvtMargin = btScalar(0.05);                // m, Bullet's default
-  }
-  ~BulletDefaults() {
-    gCalculateCombinedFrictionCallback = friction;
-    gCalculateCombinedRestitutionCallback = restitution;
-    gCalculateCombinedRollingFrictionCallback = rolling;
-    gCalculateCombinedSpinningFrictionCallback = spinning;
-    gContactAddedCallback = added;
-    gContactBreakingThreshold = breaking;
-    gDbvtMargin = margin;
-  }
+  BulletLibraryGlobals found = BulletLibraryGlobals::current();
+  BulletDefaults() { BulletLibraryGlobals::bullet_defaults().apply(); }
+  ~BulletDefaults() { found.apply(); }
 };
 
 /// Spheres of three sizes dropped in a square box of four planes on a floor, all of them moving, half of

@@ -172,7 +172,7 @@ int run_child(const BenchCase& c, const std::string& engine, double settle_s, do
   j["engine"] = s.text("engine");
   j["precision"] = s.text("precision");
   j["threads"] = s.count("threads");
-  j["thread_policy"] = scene.engine.kind == EngineKind::Dem ? scene.engine.dem.thread_policy : "-";
+  j["thread_policy"] = scene.engine.kind == EngineKind::Dem ? std::string(enum_name(scene.engine.dem.thread_policy)) : std::string("-");
   j["particles"] = s.count("particles");
   j["balls"] = s.count("balls");
   j["coal"] = s.count("coal");

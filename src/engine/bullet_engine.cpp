@@ -15,6 +15,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "engine/bullet_library_globals.h"
 #include "engine/drum_geometry.h"
 #include "engine/grid_broadphase.h"
 #include "engine/frame_totals.h"
@@ -178,20 +179,10 @@ struct BulletEngine::Impl {
   int iterations = 10;
   std::string dt_rule;
   MaterialTable materials;
-  btScalar contact_breaking_threshold = 0;  // Bullet's gContactBreakingThreshold for this engine. m
-  btScalar dbvt_margin = 0;                 // Bullet's gDbvtMargin for this engine. m
-
-  /// Sets the Bullet library's globals (two thresholds and the callbacks) to this engine's values; called
-  /// when it builds its world and before every step, so engines of one process never share settings.
-  void use_library_globals() const {
-    gContactBreakingThreshold = contact_breaking_threshold;
-    gDbvtMargin = dbvt_margin;
-    gCalculateCombinedFrictionCallback = combined_friction;
-    gCalculateCombinedRestitutionCallback = combined_restitution;
-    gCalculateCombinedRollingFrictionCallback = combined_rolling;
-    gCalculateCombinedSpinningFrictionCallback = combined_spinning;
-    gContactAddedCallback = on_contact_added;
-  }
+  // This engine's values of the Bullet library's globals: set when it builds its world, restores and before
+  // every step (use_library_globals), so engines of one process never share settings.
+  BulletLibraryGlobals library{combined_friction, combined_restitution, combined_rolling, combined_spinning, on_contact_added, 0, 0};
+  void use_library_globals() const { library.apply(); }
 
   btDefaultCollisionConfiguration config;
   std::unique_ptr<SlabDispatcher> dispatcher;  // the sphere pairs' contacts in pair order (relayout)
@@ -270,8 +261,8 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   // threshold 0.02 m, DBVT margin 0.05 m) make dozens of pairs per 25 mm ball; small values cut a step
   // several times over (the figures are there). Bullet keeps them, and its callbacks, in globals of the
   // library; this engine holds its values and sets them whenever it builds or steps (use_library_globals).
-  contact_breaking_threshold = btScalar(bs.contact_breaking_threshold_m);
-  dbvt_margin = btScalar(bs.dbvt_margin_m);
+  library.contact_breaking_threshold = btScalar(bs.contact_breaking_threshold_m);
+  library.dbvt_margin = btScalar(bs.dbvt_margin_m);
   materials.impact_speed_m_s = bs.restitution_velocity_threshold_m_s;
   materials.erp_per_dt = bs.erp / dt;
   materials.split_threshold_m = btScalar(bs.split_penetration_threshold_m);
@@ -285,7 +276,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   // coal slice (docs/bullet.md, "Every setting at a glance").
   pair_cache = std::make_unique<SortablePairCache>();
   const double ext = s.mill.radius_m + s.mill.stave_thickness_m + s.run.slice_length_m + 1.0;
-  if (bs.broadphase == "sap")
+  if (bs.broadphase == Broadphase::Sap)
     // Handles for every body: the particles, the shell segments and the two end walls (a shell of more
     // than ~60 segments overflowed a particles + 64 capacity and crashed).
     // No ray-cast accelerator: millsim casts no rays, and its per-body DBVT proxies are freed only body by
@@ -293,7 +284,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
     broadphase = std::make_unique<bt32BitAxisSweep3>(btVector3(-ext, -ext, -ext), btVector3(ext, ext, ext),
                                                      unsigned(c.particles.size() + s.engine.bullet.shell_segments + 2 + 16), pair_cache.get(),
                                                      /*disableRaycastAccelerator=*/true);
-  else if (bs.broadphase == "grid") {
+  else if (bs.broadphase == Broadphase::Grid) {
     // Cells as large as the largest particle's AABB (its diameter plus the contact breaking threshold on
     // each side, as btCollisionWorld::updateSingleAabb pads it); the drum's bodies are larger and scan the
     // cells their boxes reach.
@@ -312,7 +303,7 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   // that was: the drum's velocity"). The pre-tick callback runs after saveKinematicState() and before the
   // contacts are solved: it sets the drum's exact angular velocity, so friction and restitution see the
   // shell speed at any step.
-  if (bs.drum_velocity == "exact")
+  if (bs.drum_velocity == DrumVelocity::Exact)
     world->setInternalTickCallback([](btDynamicsWorld* w, btScalar) { static_cast<Impl*>(w->getWorldUserInfo())->set_drum_velocity(); }, this,
                                    /*isPreTick=*/true);
 
@@ -744,7 +735,7 @@ void BulletEngine::restore_state(StateReader& r) {
     b->setWorldTransform(drum_t);
     b->setInterpolationWorldTransform(drum_t);
   }
-  if (m.scene.engine.bullet.drum_velocity == "exact") m.set_drum_velocity();
+  if (m.scene.engine.bullet.drum_velocity == DrumVelocity::Exact) m.set_drum_velocity();
   m.use_library_globals();
   m.world->updateAabbs();
 }
@@ -768,7 +759,7 @@ EngineInfo BulletEngine::info() const {
   o << "iterations=" << impl_->iterations << " coal_step_fraction=" << bs.coal_step_fraction << " split_threshold_m=" << bs.split_penetration_threshold_m
     << " restitution_threshold_m_s=" << bs.restitution_velocity_threshold_m_s << " breaking_threshold_m=" << bs.contact_breaking_threshold_m
     << " dbvt_margin_m=" << bs.dbvt_margin_m << " erp=" << bs.erp << " segments=" << bs.shell_segments
-    << " friction_directions=" << bs.friction_directions << " drum_velocity=" << bs.drum_velocity;
+    << " friction_directions=" << bs.friction_directions << " drum_velocity=" << enum_name(bs.drum_velocity);
   i.settings = o.str();
   return i;
 }

@@ -179,8 +179,8 @@ ContactTable make_contact_table(const Scene& s, const Charge& c) {
   const std::array<const MaterialSpec*, kSpeciesCount> material = {&s.materials.ball, &s.materials.coal};
 
   const DemSettings& d = s.engine.dem;
-  const bool hertz = d.contact_law == "hertz_mindlin";
-  const bool modulus = hertz || d.stiffness == "modulus";
+  const bool hertz = d.contact_law == DemContactLaw::HertzMindlin;
+  const bool modulus = hertz || d.stiffness == DemStiffness::Modulus;
   ContactTable t;
   t.impact_speed_m_s = physical_speed_bound(s) + s.mill.speed_rad_s * s.mill.radius_m;
   t.shortest_duration_s = std::numeric_limits<double>::infinity();
@@ -241,8 +241,8 @@ ContactTable make_contact_table(const Scene& s, const Charge& c) {
       }
     } else {
       L.geometry = StiffnessGeometry::Uniform;
-      L.kn_coeff = d.stiffness == "constant" ? d.stiffness_N_m
-                                             : L.ref_mass_kg * L.duration_scaled * L.duration_scaled / (d.contact_time_s * d.contact_time_s);
+      L.kn_coeff = d.stiffness == DemStiffness::Constant ? d.stiffness_N_m
+                                                          : L.ref_mass_kg * L.duration_scaled * L.duration_scaled / (d.contact_time_s * d.contact_time_s);
       L.kt_coeff = d.tangential_ratio * L.kn_coeff;
     }
     if (!hertz) L.ct_over_cn = std::sqrt(2.0 / 7.0 * d.tangential_ratio);
@@ -267,7 +267,7 @@ ContactTable make_contact_table(const Scene& s, const Charge& c) {
     o << "Hertz-Mindlin from [materials]: K_n = 4/3 E* sqrt(R*), K_t = 8 G* sqrt(R*), Tsuji dashpot for the pair type's restitution";
   else if (modulus)
     o << "k_n = pi E* min(r_i, r_j)^2 / (r_i + r_j) (a wall: pi E* r) from [materials]";
-  else if (d.stiffness == "constant")
+  else if (d.stiffness == DemStiffness::Constant)
     o << "k_n = engine.dem.stiffness_N_m = " << d.stiffness_N_m << " N/m for every contact";
   else
     o << "k_n = m*_ref (omega0 t_c)^2 / t_c^2 with t_c = engine.dem.contact_time_s = " << d.contact_time_s

@@ -60,7 +60,7 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   dt = DemEngine::checked_dt(s, c, &dt_rule);
   threads = d.threads > 0 ? d.threads : omp_get_max_threads();
   // Tiny charges run on one thread (a fork costs more than the work); otherwise the tuner picks per step.
-  tuner = TeamTuner(c.particles.size() >= 256 ? threads : 1, d.thread_policy == "adaptive");
+  tuner = TeamTuner(c.particles.size() >= 256 ? threads : 1, d.thread_policy == ThreadPolicy::Adaptive);
 
   // Particles, first in the charge's order.
   frame.props = make_props(c);
@@ -103,7 +103,7 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   wall_torque_x.resize(n);
   overlap_rel.resize(n);
   overlap_m.resize(n);
-  vector_kernel = d.kernel == "auto" && dem_detail::pair_kernel_available();
+  vector_kernel = d.kernel == DemKernel::Auto && dem_detail::pair_kernel_available();
   hertz = table.law[0].force_law == DemForceLaw::HertzMindlin;
   owner_scratch.resize(size_t(std::max(threads, 1)));
   collect = s.outputs.collision_spectrum;
@@ -375,7 +375,7 @@ EngineInfo DemEngine::info() const {
     << "; k_n of mean-mass partners ball_ball=" << num(bb.ref_kn) << unit << " ball_wall=" << num(bw.ref_kn) << unit;
   if (!m.hertz) o << "; tangential_ratio=" << d.tangential_ratio;
   o << "; damping factor ball_ball=" << num(bb.damping_factor) << " ball_wall=" << num(bw.damping_factor) << "; dt_fraction=" << d.dt_fraction
-    << " skin_m=" << num(m.skin) << " threads=" << m.threads << " thread_policy=" << d.thread_policy << " kernel=" << (m.vector_kernel ? "avx2" : "scalar");
+    << " skin_m=" << num(m.skin) << " threads=" << m.threads << " thread_policy=" << enum_name(d.thread_policy) << " kernel=" << (m.vector_kernel ? "avx2" : "scalar");
   i.settings = o.str();
   return i;
 }

@@ -7,7 +7,6 @@
 #include <map>
 #include <ostream>
 
-#include "util/error.h"
 #include "util/output.h"
 
 namespace millsim {
@@ -158,12 +157,6 @@ std::vector<Array> time_fields(double time_s, double drum_angle_rad) {
 }
 
 }  // namespace
-
-VtkEncoding vtk_encoding(const std::string& name) {
-  if (name == "binary") return VtkEncoding::Binary;
-  if (name == "ascii") return VtkEncoding::Ascii;
-  throw InputError("outputs.vtk_encoding: '" + name + "' is not allowed; allowed: \"binary\", \"ascii\"");
-}
 
 void write_particles_vtp(const std::string& path, const Frame& f, VtkEncoding enc) {
   const std::size_t n = f.size();

@@ -20,13 +20,11 @@
 
 #include "engine/drum_mesh.h"
 #include "engine/frame.h"
+#include "scene/scene_enums.h"
 
 namespace millsim {
 
-enum class VtkEncoding { Binary, Ascii };
-
-/// The encoding of a scene's outputs.vtk_encoding ("binary" or "ascii"); throws InputError otherwise.
-VtkEncoding vtk_encoding(const std::string& name);
+// VtkEncoding (binary or ascii) is the scene's outputs.vtk_encoding enum (scene/scene_enums.h).
 
 /// Codes of the drum file's `wall` cell array.
 enum class DrumWallCode : int { Stave = 0, Lifter = 1, EndWall = 2 };

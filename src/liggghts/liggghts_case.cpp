@@ -261,7 +261,7 @@ nlohmann::json case_manifest(const Scene& s, const Charge& c, const ContactTable
   m["ranks"] = ranks;
   m["meshes"] = mesh_names(mesh);
   m["stiffness_rule"] = table.stiffness_rule;
-  m["contact_law"] = s.engine.dem.contact_law;
+  m["contact_law"] = std::string(enum_name(s.engine.dem.contact_law));
   return m;
 }
 

@@ -21,7 +21,7 @@ void FrameWriter::begin(const RunContext& ctx, const Frame& initial) {
   ctx_ = &ctx;
   dir_ = join_path(ctx.out_dir, "frames");
   vtk_ = ctx.scene.outputs.vtk;
-  encoding_ = vtk_encoding(ctx.scene.outputs.vtk_encoding);
+  encoding_ = ctx.scene.outputs.vtk_encoding;
   if (vtk_) drum_ = make_drum_mesh(ctx.geometry);
   make_output_dir(dir_, "frames directory");
   clock_ = SimClock::multiples(initial.time_s, ctx.scene.outputs.frames_every_s);
@@ -68,7 +68,7 @@ void FrameWriter::resume(const RunContext& ctx, const Frame&, StateReader& r) {
   ctx_ = &ctx;
   dir_ = join_path(ctx.out_dir, "frames");
   vtk_ = ctx.scene.outputs.vtk;
-  encoding_ = vtk_encoding(ctx.scene.outputs.vtk_encoding);
+  encoding_ = ctx.scene.outputs.vtk_encoding;
   if (vtk_) drum_ = make_drum_mesh(ctx.geometry);
   make_output_dir(dir_, "frames directory");
   r.get("frames.clock", clock_);

@@ -28,9 +28,9 @@ bool run_ok(const ConvergenceRun& r) { return !r.summary.flag("failed") && !r.su
 
 std::vector<std::string> stiffness_scale_sets(const Scene& s, double scale) {
   const DemSettings& d = s.engine.dem;
-  if (d.contact_law == "linear" && d.stiffness == "contact_time")
+  if (d.contact_law == DemContactLaw::Linear && d.stiffness == DemStiffness::ContactTime)
     return {"engine.dem.contact_time_s=" + fmt("%.9g", d.contact_time_s / std::sqrt(scale))};
-  if (d.contact_law == "linear" && d.stiffness == "constant") return {"engine.dem.stiffness_N_m=" + fmt("%.9g", d.stiffness_N_m * scale)};
+  if (d.contact_law == DemContactLaw::Linear && d.stiffness == DemStiffness::Constant) return {"engine.dem.stiffness_N_m=" + fmt("%.9g", d.stiffness_N_m * scale)};
   return {"materials.ball.youngs_modulus_Pa=" + fmt("%.9g", s.materials.ball.youngs_modulus_Pa * scale),
           "materials.coal.youngs_modulus_Pa=" + fmt("%.9g", s.materials.coal.youngs_modulus_Pa * scale),
           "materials.liner.youngs_modulus_Pa=" + fmt("%.9g", s.materials.liner.youngs_modulus_Pa * scale)};

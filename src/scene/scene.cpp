@@ -76,7 +76,7 @@ PairType wall_pair(Species s, WallKind w) {
   return s == Species::Ball ? PairType::BallEnd : PairType::CoalEnd;
 }
 
-const char* engine_kind_name(EngineKind k) { return k == EngineKind::Bullet ? "bullet" : "dem"; }
+const char* engine_kind_name(EngineKind k) { return enum_name(k).data(); }
 
 Scene default_scene() {
   Scene s;
@@ -205,18 +205,18 @@ void check_run(const Scene& s, const Checker& c) {
 /// ignored without a word.
 void check_dem_stiffness(const Scene& s, const Checker& c) {
   const DemSettings& d = s.engine.dem;
-  const bool hertz = d.contact_law == "hertz_mindlin";
+  const bool hertz = d.contact_law == DemContactLaw::HertzMindlin;
   const auto given = [&](const char* key) { return s.key_locations.count(key) > 0; };
-  if (hertz && d.stiffness != "modulus")
-    c.fail("engine.dem.stiffness", "'" + d.stiffness + "' with engine.dem.contact_law = \"hertz_mindlin\", which takes its stiffness from " +
+  if (hertz && d.stiffness != DemStiffness::Modulus)
+    c.fail("engine.dem.stiffness", "'" + std::string(enum_name(d.stiffness)) + "' with engine.dem.contact_law = \"hertz_mindlin\", which takes its stiffness from " +
                                        "[materials]; allowed: \"modulus\" (or contact_law = \"linear\")");
-  if (given("engine.dem.contact_time_s") && (hertz || d.stiffness != "contact_time"))
-    c.fail("engine.dem.contact_time_s", "is read only with engine.dem.stiffness = \"contact_time\" (this scene: \"" + d.stiffness + "\", law " +
-                                            d.contact_law + "); allowed: set engine.dem.stiffness = \"contact_time\" too, or leave it out");
-  if (given("engine.dem.stiffness_N_m") && (hertz || d.stiffness != "constant"))
-    c.fail("engine.dem.stiffness_N_m", "is read only with engine.dem.stiffness = \"constant\" (this scene: \"" + d.stiffness + "\", law " +
-                                           d.contact_law + "); allowed: set engine.dem.stiffness = \"constant\" too, or leave it out");
-  if (!hertz && d.stiffness == "constant" && !(d.stiffness_N_m > 0))
+  if (given("engine.dem.contact_time_s") && (hertz || d.stiffness != DemStiffness::ContactTime))
+    c.fail("engine.dem.contact_time_s", "is read only with engine.dem.stiffness = \"contact_time\" (this scene: \"" + std::string(enum_name(d.stiffness)) + "\", law " +
+                                            std::string(enum_name(d.contact_law)) + "); allowed: set engine.dem.stiffness = \"contact_time\" too, or leave it out");
+  if (given("engine.dem.stiffness_N_m") && (hertz || d.stiffness != DemStiffness::Constant))
+    c.fail("engine.dem.stiffness_N_m", "is read only with engine.dem.stiffness = \"constant\" (this scene: \"" + std::string(enum_name(d.stiffness)) + "\", law " +
+                                           std::string(enum_name(d.contact_law)) + "); allowed: set engine.dem.stiffness = \"constant\" too, or leave it out");
+  if (!hertz && d.stiffness == DemStiffness::Constant && !(d.stiffness_N_m > 0))
     c.fail("engine.dem.stiffness_N_m", Checker::num(d.stiffness_N_m) + " N/m with engine.dem.stiffness = \"constant\"; allowed: > 0 N/m");
 }
 

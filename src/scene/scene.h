@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "scene/scene_enums.h"
+
 namespace millsim {
 
 /// Particle species. Walls are not species; see WallKind.
@@ -124,7 +126,7 @@ struct MaterialsSpec {
   MaterialSpec ball, coal, liner;
 };
 
-enum class EngineKind : std::uint8_t { Bullet = 0, Dem = 1 };
+/// "bullet" or "dem" (enum_name, as a C string).
 const char* engine_kind_name(EngineKind k);
 
 struct BulletSettings {
@@ -139,34 +141,34 @@ struct BulletSettings {
   double erp = 0.2;                ///< penetration correction rate per step (m_erp2): Baumgarte above the split threshold, split impulse below. 1
   double split_turn_erp = 0.1;     ///< rotational part of the split-impulse correction. 1
   double linear_slop_m = 0.0;      ///< penetration left uncorrected (m_linearSlop). m
-  std::string broadphase = "grid";  ///< "grid" (GridBroadphase), "sap" (sweep and prune) or "dbvt"
+  Broadphase broadphase = Broadphase::Grid;  ///< "grid" (GridBroadphase), "sap" (sweep and prune) or "dbvt"
   int friction_directions = 2;     ///< 1 (Bullet's default, along the slip) or 2 (the whole tangent plane)
   /// Kinematic bodies the shell is split into (a split shell steps faster than one body: docs/bullet.md,
   /// "What Debian's Bullet 3.24 does out of the box").
   int shell_segments = 24;
   /// The drum's velocity in the contacts: "exact" (omega set on every drum body each step) or "derived"
   /// (Bullet's own: from the change of pose, which single precision quantises to 0 below ~1/2600 s for the paper drum).
-  std::string drum_velocity = "exact";
+  DrumVelocity drum_velocity = DrumVelocity::Exact;
 };
 
 struct DemSettings {
   /// The normal force law: "linear" (spring-dashpot, F = k_n delta - c_n v_n) or "hertz_mindlin" (F = 4/3 E* sqrt(R*)
   /// delta^1.5 with a delta^(1/4) dashpot and a Mindlin tangential stiffness 8 G* sqrt(R* delta)).
-  std::string contact_law = "linear";
+  DemContactLaw contact_law = DemContactLaw::Linear;
   /// How the linear law's normal stiffness is set: "modulus" (from [materials] and the pair's radii,
   /// k_n = pi E* min(r_i, r_j)^2 / (r_i + r_j), a wall pi E* r), "contact_time" (per pair type, so that
   /// mean-mass partners meet for contact_time_s) or "constant" (stiffness_N_m for every contact). Hertz-Mindlin
   /// takes its stiffness from the modulus only.
-  std::string stiffness = "modulus";
+  DemStiffness stiffness = DemStiffness::Modulus;
   double contact_time_s = 1e-3;            ///< stiffness = "contact_time": duration of a mean-mass contact. s
   double stiffness_N_m = 0.0;              ///< stiffness = "constant": the normal stiffness of every contact. N/m
   double tangential_ratio = 2.0 / 7.0;     ///< linear law: k_t / k_n. 1
   double dt_fraction = 0.1;                ///< safe time step as a fraction of the shortest contact time. 1
   bool allow_unstable_dt = false;          ///< run even when dt exceeds the safe fraction (stability studies only)
   int threads = 0;                         ///< OpenMP threads (0 = all cores)
-  std::string thread_policy = "adaptive";  ///< "adaptive": each step on 1 or all threads, whichever is faster now; "fixed": all
+  ThreadPolicy thread_policy = ThreadPolicy::Adaptive;  ///< "adaptive": each step on 1 or all threads, whichever is faster now; "fixed": all
   double skin_m = 0.0;                     ///< Verlet-list skin (0 = automatic: see the schema). m
-  std::string kernel = "auto";             ///< "auto": the contact law four contacts at a time (AVX2) where the CPU can; "scalar": one at a time
+  DemKernel kernel = DemKernel::Auto;  ///< "auto": the contact law four contacts at a time (AVX2) where the CPU can; "scalar": one at a time
 };
 
 struct EngineSpec {
@@ -175,8 +177,6 @@ struct EngineSpec {
   BulletSettings bullet;
   DemSettings dem;
 };
-
-enum class HealthAction : std::uint8_t { Stop = 0, Warn = 1 };
 
 struct RunSpec {
   double slice_length_m = 0.25;                 ///< axial length of the simulated slice. m
@@ -203,7 +203,7 @@ struct SnapshotSpec {
   double every_s = 0.1;           ///< simulated time between snapshots. s
   int width_px = 1280;            ///< image width. px
   int height_px = 720;            ///< image height. px
-  std::string color = "species";  ///< "species" or "speed"
+  SnapshotColor color = SnapshotColor::Species;  ///< "species" or "speed"
   double slab_m = 0.0;            ///< draw only particles with |x| < slab_m / 2 (0 = all). m
   bool caption = true;            ///< caption line with scene, fill, engine and time
 };
@@ -215,7 +215,7 @@ struct OutputSpec {
   double checkpoint_every_s = 0;
   double frames_every_s = 0.0;          ///< particle frames (.msf + VTK) interval; 0 = none. s
   bool vtk = true;                      ///< also write ParaView files (particles, drum .vtp; frames.pvd) for every frame
-  std::string vtk_encoding = "binary";  ///< "binary" (appended raw arrays) or "ascii" (text)
+  VtkEncoding vtk_encoding = VtkEncoding::Binary;  ///< "binary" (appended raw arrays) or "ascii" (text)
   bool tracker = false;                 ///< outermost-ball tracker (flights.csv, ball_C.csv)
   bool profile = false;                 ///< charge profile (profile.csv, shoulder/toe)
   bool shell_impacts = false;           ///< shell impact map (shell_impacts.csv, theta_peak_shell_deg)

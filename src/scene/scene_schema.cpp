@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -150,16 +151,23 @@ KeyValue value_of(int v) { return std::int64_t(v); }
 KeyValue value_of(std::uint64_t v) { return std::int64_t(v); }
 KeyValue value_of(bool v) { return v; }
 KeyValue value_of(const std::string& v) { return v; }
-KeyValue value_of(EngineKind k) { return std::string(engine_kind_name(k)); }
-KeyValue value_of(HealthAction h) { return std::string(h == HealthAction::Warn ? "warn" : "stop"); }
+template <NamedEnum E>
+KeyValue value_of(E e) {
+  return std::string(enum_name(e));
+}
 
 void assign(const KeyValue& v, double& f) { f = std::get<double>(v); }
 void assign(const KeyValue& v, int& f) { f = static_cast<int>(std::get<std::int64_t>(v)); }
 void assign(const KeyValue& v, std::uint64_t& f) { f = static_cast<std::uint64_t>(std::get<std::int64_t>(v)); }
 void assign(const KeyValue& v, bool& f) { f = std::get<bool>(v); }
 void assign(const KeyValue& v, std::string& f) { f = std::get<std::string>(v); }
-void assign(const KeyValue& v, EngineKind& f) { f = std::get<std::string>(v) == "dem" ? EngineKind::Dem : EngineKind::Bullet; }
-void assign(const KeyValue& v, HealthAction& f) { f = std::get<std::string>(v) == "warn" ? HealthAction::Warn : HealthAction::Stop; }
+template <NamedEnum E>
+void assign(const KeyValue& v, E& f) {
+  const std::string& name = std::get<std::string>(v);
+  const std::optional<E> e = enum_from_name<E>(name);
+  if (!e) throw std::logic_error("scene schema: '" + name + "' is not a name of the key's enum");  // the loader checks the choices first
+  f = *e;
+}
 
 // The getter and setter of a plain field of Scene.
 #define MILLSIM_FIELD(expr) [](const Scene& s) -> KeyValue { return value_of(s.expr); }, [](Scene& s, const KeyValue& v) { assign(v, s.expr); }
@@ -218,9 +226,12 @@ Def integer(std::string section, std::string key, std::int64_t def, std::string 
 Def boolean(std::string section, std::string key, bool def, std::string meaning, Get g, Set s) {
   return entry(std::move(section), std::move(key), KeyType::Boolean, "", def, {}, std::move(meaning), std::move(g), std::move(s));
 }
-Def choice(std::string section, std::string key, std::string def, std::vector<std::string> choices, std::string meaning, Get g, Set s) {
-  Def d = entry(std::move(section), std::move(key), KeyType::Choice, "", std::move(def), {}, std::move(meaning), std::move(g), std::move(s));
-  d.k.choices = std::move(choices);
+/// A key of an enum E: its allowed values are EnumNames<E>::names, in that order; its default is def's name.
+template <NamedEnum E>
+Def choice(std::string section, std::string key, E def, std::string meaning, Get g, Set s) {
+  Def d = entry(std::move(section), std::move(key), KeyType::Choice, "", std::string(enum_name(def)), {}, std::move(meaning), std::move(g),
+                std::move(s));
+  d.k.choices.assign(EnumNames<E>::names.begin(), EnumNames<E>::names.end());
   return d;
 }
 
@@ -230,9 +241,9 @@ bool ball_classes(const Scene& s) { return s.balls.use_classes; }
 bool has_coal(const Scene& s) { return s.coal.present; }
 bool has_snapshots(const Scene& s) { return s.outputs.snapshots.enabled; }
 bool dem(const Scene& s) { return s.engine.kind == EngineKind::Dem; }
-bool dem_hertz(const Scene& s) { return dem(s) && s.engine.dem.contact_law == "hertz_mindlin"; }
+bool dem_hertz(const Scene& s) { return dem(s) && s.engine.dem.contact_law == DemContactLaw::HertzMindlin; }
 /// The DEM takes its stiffness from [materials]: stiffness = "modulus", or the Hertz-Mindlin law.
-bool dem_modulus(const Scene& s) { return dem(s) && (dem_hertz(s) || s.engine.dem.stiffness == "modulus"); }
+bool dem_modulus(const Scene& s) { return dem(s) && (dem_hertz(s) || s.engine.dem.stiffness == DemStiffness::Modulus); }
 bool dem_linear(const Scene& s) { return dem(s) && !dem_hertz(s); }
 
 /// What each pair type is, for the meaning column.
@@ -283,7 +294,7 @@ std::vector<SceneKey> build_keys() {
   add(number(R, "duration_s", 5.0, "s", at_least(0), "rotation time (t from 0 to duration_s)", MILLSIM_FIELD(run.duration_s)));
   add(entry(R, "seed", KeyType::Seed, "1", std::int64_t(1), at_least(0), "random seed of the charge builder", MILLSIM_FIELD(run.seed)));
   add(number(R, "gravity_m_s2", 9.81, "m/s^2", between(0, 1000), "gravitational acceleration", MILLSIM_FIELD(run.gravity_m_s2)));
-  add(choice(R, "on_health", "stop", {"stop", "warn"}, "what a failed health check does: end the run (exit 3) or count it and go on",
+  add(choice(R, "on_health", HealthAction::Stop, "what a failed health check does: end the run (exit 3) or count it and go on",
              MILLSIM_FIELD(run.on_health)));
   add(number(R, "max_overlap_rel", 0.75, "1", between(1e-3, 1.0), "health: largest allowed overlap / smaller radius",
              MILLSIM_FIELD(run.max_overlap_rel)));
@@ -405,7 +416,7 @@ std::vector<SceneKey> build_keys() {
 
   // [engine]
   const std::string E = "engine";
-  add(choice(E, "kind", "bullet", {"bullet", "dem"}, "physics engine: Bullet's rigid bodies or the spring-dashpot DEM", MILLSIM_FIELD(engine.kind)));
+  add(choice(E, "kind", EngineKind::Bullet, "physics engine: Bullet's rigid bodies or the spring-dashpot DEM", MILLSIM_FIELD(engine.kind)));
   Def dt = number(E, "dt_s", 0.0, "s", between(0, 0.05), "time step", MILLSIM_FIELD(engine.dt_s));
   dt.k.range.above_hi = "is far too large";
   add(dt.note("the engine's automatic rule"));
@@ -430,31 +441,31 @@ std::vector<SceneKey> build_keys() {
   add(number(B, "split_turn_erp", 0.1, "1", between(0, 1), "rotational part of the split-impulse correction",
              MILLSIM_FIELD(engine.bullet.split_turn_erp)));
   add(number(B, "linear_slop_m", 0.0, "m", between(0, 0.01), "penetration left uncorrected", MILLSIM_FIELD(engine.bullet.linear_slop_m)));
-  add(choice(B, "broadphase", "grid", {"sap", "dbvt", "grid"}, "broadphase: sweep and prune, dynamic AABB tree, or uniform grid (millsim's: O(1) per body at any slice length)", MILLSIM_FIELD(engine.bullet.broadphase)));
+  add(choice(B, "broadphase", Broadphase::Grid, "broadphase: sweep and prune, dynamic AABB tree, or uniform grid (millsim's: O(1) per body at any slice length)", MILLSIM_FIELD(engine.bullet.broadphase)));
   add(integer(B, "friction_directions", 2, "1", between(1, 2), "1 (Bullet's default, along the slip) or 2 (the whole tangent plane)",
               MILLSIM_FIELD(engine.bullet.friction_directions)));
   add(integer(B, "shell_segments", 24, "1", at_least(1), "kinematic bodies the shell is split into", MILLSIM_FIELD(engine.bullet.shell_segments))
           .limits("<= mill.shell_staves"));
-  add(choice(B, "drum_velocity", "exact", {"exact", "derived"},
+  add(choice(B, "drum_velocity", DrumVelocity::Exact,
              "drum velocity in the contacts: omega set each step, or Bullet's own from the change of pose (for comparison)",
              MILLSIM_FIELD(engine.bullet.drum_velocity)));
 
   // [engine.dem]
   const std::string D = "engine.dem";
-  add(choice(D, "contact_law", "linear", {"linear", "hertz_mindlin"},
+  add(choice(D, "contact_law", DemContactLaw::Linear,
              "normal force law: linear spring-dashpot, or Hertz-Mindlin (4/3 E* sqrt(R*) delta^1.5, Tsuji dashpot, Mindlin tangential stiffness 8 G* sqrt(R* delta))",
              MILLSIM_FIELD(engine.dem.contact_law)));
-  add(choice(D, "stiffness", "modulus", {"modulus", "contact_time", "constant"},
+  add(choice(D, "stiffness", DemStiffness::Modulus,
              "linear law's normal stiffness: from [materials] and the radii (pi E* min(r)^2 / (r_i + r_j), a wall pi E* r), per pair type from "
              "contact_time_s, or stiffness_N_m for every contact (Hertz-Mindlin: modulus only)",
              MILLSIM_FIELD(engine.dem.stiffness))
           .when(dem_linear));
   add(number(D, "contact_time_s", 1e-3, "s", positive(), "stiffness = \"contact_time\": duration of a contact of mean-mass partners of any pair type",
              MILLSIM_FIELD(engine.dem.contact_time_s))
-          .when([](const Scene& s) { return dem_linear(s) && s.engine.dem.stiffness == "contact_time"; }));
+          .when([](const Scene& s) { return dem_linear(s) && s.engine.dem.stiffness == DemStiffness::ContactTime; }));
   add(number(D, "stiffness_N_m", 0.0, "N/m", at_least(0), "stiffness = \"constant\": the normal stiffness of every contact",
              MILLSIM_FIELD(engine.dem.stiffness_N_m))
-          .when([](const Scene& s) { return dem_linear(s) && s.engine.dem.stiffness == "constant"; })
+          .when([](const Scene& s) { return dem_linear(s) && s.engine.dem.stiffness == DemStiffness::Constant; })
           .limits("> 0"));
   add(number(D, "tangential_ratio", 2.0 / 7.0, "1", between(0, 1), "linear law: tangential / normal stiffness k_t / k_n",
              MILLSIM_FIELD(engine.dem.tangential_ratio))
@@ -465,13 +476,13 @@ std::vector<SceneKey> build_keys() {
   add(boolean(D, "allow_unstable_dt", false, "run even when dt exceeds the safe fraction (stability studies only)",
               MILLSIM_FIELD(engine.dem.allow_unstable_dt)));
   add(integer(D, "threads", 0, "1", between(0, 256), "OpenMP threads", MILLSIM_FIELD(engine.dem.threads)).note("all cores"));
-  add(choice(D, "thread_policy", "adaptive", {"adaptive", "fixed"},
+  add(choice(D, "thread_policy", ThreadPolicy::Adaptive,
              "adaptive: each step runs on one thread or all, whichever the engine measures faster now (same result bit for bit); fixed: all",
              MILLSIM_FIELD(engine.dem.thread_policy)));
   add(number(D, "skin_m", 0.0, "m", at_least(0), "Verlet-list skin", MILLSIM_FIELD(engine.dem.skin_m))
           .note("automatic: the smallest radius when radii differ by less than 2x, else half of it")
           .limits("<= mill.radius_m / 2"));
-  add(choice(D, "kernel", "auto", {"auto", "scalar"},
+  add(choice(D, "kernel", DemKernel::Auto,
              "auto: the contact law for four contacts at a time (AVX2) where the CPU has it, else one at a time; scalar: one at a time (same result bit for bit)",
              MILLSIM_FIELD(engine.dem.kernel)));
 
@@ -488,7 +499,7 @@ std::vector<SceneKey> build_keys() {
           .note("none"));
   add(boolean(O, "vtk", true, "also write ParaView files for every particle frame: particles and drum (.vtp), frames.pvd (docs/paraview.md)",
               MILLSIM_FIELD(outputs.vtk)));
-  add(choice(O, "vtk_encoding", "binary", {"binary", "ascii"}, "VTK arrays as raw bytes (2.9 x smaller than ascii, 4-7 x faster to write) or as text",
+  add(choice(O, "vtk_encoding", VtkEncoding::Binary, "VTK arrays as raw bytes (2.9 x smaller than ascii, 4-7 x faster to write) or as text",
              MILLSIM_FIELD(outputs.vtk_encoding)));
   add(boolean(O, "tracker", false, "outermost-ball tracker (flights.csv, ball_C.csv)", MILLSIM_FIELD(outputs.tracker)));
   add(boolean(O, "profile", false, "charge profile (profile.csv, shoulder/toe)", MILLSIM_FIELD(outputs.profile)));
@@ -510,7 +521,7 @@ std::vector<SceneKey> build_keys() {
   add(number(S, "every_s", 0.1, "s", positive(), "simulated time between snapshots", MILLSIM_FIELD(outputs.snapshots.every_s)).when(has_snapshots));
   add(integer(S, "width_px", 1280, "px", between(16, 8192), "image width", MILLSIM_FIELD(outputs.snapshots.width_px)).when(has_snapshots));
   add(integer(S, "height_px", 720, "px", between(16, 8192), "image height", MILLSIM_FIELD(outputs.snapshots.height_px)).when(has_snapshots));
-  add(choice(S, "color", "species", {"species", "speed"}, "particle colouring", MILLSIM_FIELD(outputs.snapshots.color)).when(has_snapshots));
+  add(choice(S, "color", SnapshotColor::Species, "particle colouring", MILLSIM_FIELD(outputs.snapshots.color)).when(has_snapshots));
   add(number(S, "slab_m", 0.0, "m", at_least(0), "draw only particles with |x| < slab_m / 2", MILLSIM_FIELD(outputs.snapshots.slab_m))
           .note("all particles")
           .when(has_snapshots));
