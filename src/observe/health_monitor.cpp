@@ -72,16 +72,15 @@ void HealthMonitor::fail(int check, const Frame& f, int particle, const std::str
 }
 
 void HealthMonitor::observe(const Frame& f) {
-  const auto& P = *f.props;
-  // The frame's totals (the engine's, where it summed them on its threads) answer every check while all
-  // particles are finite and inside the drum; otherwise the particles are checked one by one.
+  // The frame's totals (the engine's, where it summed them on its threads) answer the speed and energy
+  // checks: their kinetic energy and fastest particles are those of the finite particles, escaped or not.
+  // Only when a particle is non-finite or outside the drum are the particles visited, to name it.
   const FrameTotals t = frame_totals(f, scene_->run.gravity_m_s2);
-  double kinetic = t.translational_kinetic_J;
-  int worst_speed = t.fastest, worst_ball = t.fastest_ball;
-  double worst_v = std::sqrt(t.max_speed2), worst_ball_v = std::sqrt(t.max_ball_speed2);
+  const double kinetic = t.translational_kinetic_J;
+  const int worst_speed = t.fastest, worst_ball = t.fastest_ball;
+  const double worst_v = std::sqrt(t.max_speed2), worst_ball_v = std::sqrt(t.max_ball_speed2);
   bool reported[kChecks] = {};
   const bool all_inside = inside(t);
-  if (!all_inside) kinetic = 0, worst_speed = -1, worst_v = 0, worst_ball = -1, worst_ball_v = 0;
   if (!all_inside && (f.particles_stale || f.coal_stale)) throw std::logic_error("health monitor: the totals call for the particles of a stale frame");
   for (size_t i = 0; !all_inside && i < f.size(); ++i) {
     const Eigen::Vector3d& x = f.position_m[i];
@@ -101,16 +100,6 @@ void HealthMonitor::observe(const Frame& f) {
         fail(Escaped, f, int(i), o.str());
         reported[Escaped] = true;
       }
-    }
-    const double v2 = v.squaredNorm();
-    kinetic += 0.5 * P.mass_kg[i] * v2;
-    if (v2 > worst_v * worst_v) {
-      worst_v = std::sqrt(v2);
-      worst_speed = int(i);
-    }
-    if (P.species[i] == Species::Ball && v2 > worst_ball_v * worst_ball_v) {
-      worst_ball_v = std::sqrt(v2);
-      worst_ball = int(i);
     }
   }
   if (too_fast(worst_ball_v)) {
