@@ -7,11 +7,11 @@
 #include <cmath>
 #include <memory>
 
-#include "engine/drum_geometry.h"
 #include "engine/engine.h"
 #include "observe/measurements.h"
 #include "observe/power_meter.h"
 #include "observe/sim_clock.h"
+#include "observer_helpers.h"
 
 using namespace millsim;
 
@@ -48,24 +48,17 @@ Frame frame_at(double t, double vz, double drum_torque_Nm, double omega) {
   return f;
 }
 
-/// Runs the meter from t = 0 to 5 s; torque(t, G, dLdt) gives the drum torque of each step.
+/// Runs the meter from t = 0 to 5 s; torque_of(t, G, dLdt) gives the drum torque of each step.
 template <class TorqueOf>
 Measurements run_meter(const Scene& s, double accel_m_s2, TorqueOf torque_of) {
-  const DrumGeometry g = make_drum_geometry(s);
-  const RunContext ctx{s, g, EngineInfo{}, "", nullptr};
   const double w = s.mill.speed_rad_s;
   const double G = -s.run.gravity_m_s2 * kMass * kY;  // gravity torque about x. N m
   const double dLdt = kMass * kY * accel_m_s2;        // L_x = m (y vz - z vy) with vz = a t. N m
   PowerMeter p;
-  p.begin(ctx, frame_at(0, 0, 0, w));
-  const int steps = int(std::lround(5.0 / kDt));
-  for (int i = 1; i <= steps; ++i) {
+  return millsim::test::observe_frames(p, s, int(std::lround(5.0 / kDt)), [&](int i) {
     const double t = i * kDt;
-    p.observe(frame_at(t, accel_m_s2 * t, torque_of(t, G, dLdt), w));
-  }
-  Measurements m;
-  p.finish(m, false);
-  return m;
+    return i == 0 ? frame_at(0, 0, 0, w) : frame_at(t, accel_m_s2 * t, torque_of(t, G, dLdt), w);
+  });
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "cli_helpers.h"
+#include "observer_helpers.h"
 #include "engine/drum_geometry.h"
 #include "observe/angular_histogram.h"
 #include "observe/shell_impact_map.h"
@@ -118,14 +119,7 @@ Scene synthetic_scene() {
 /// mill, and returns the summary fields it writes.
 Measurements feed(
     Observer& o, ImpactStream& st, int steps, const std::function<Frame(Frame)>& shape = [](Frame f) { return f; }) {
-  const Scene scene = synthetic_scene();
-  const DrumGeometry geom = make_drum_geometry(scene);
-  RunContext ctx{scene, geom, EngineInfo{}, ""};
-  o.begin(ctx, shape(st.frame(0)));
-  for (int k = 1; k <= steps; ++k) o.observe(shape(st.frame(k)));
-  Measurements j;
-  o.finish(j, false);
-  return j;
+  return millsim::test::observe_frames(o, synthetic_scene(), steps, [&](int k) { return shape(st.frame(k)); });
 }
 
 }  // namespace
