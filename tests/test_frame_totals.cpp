@@ -1,8 +1,8 @@
 // FrameTotals (engine/frame_totals.h): the DEM engine sums them in its own order of the particles, on its
 // threads with each step, the same bits on one thread and on two, and within round-off of the frame's own
 // sums (the order of the additions differs); the observers that read them get what their own loops would.
-// Frames on demand (Engine::set_frame_on_demand): the steps leave the particles and wall contacts stale and change
-// nothing else.
+// Frames on demand (Engine::complete_frame, Observer::reads): the steps leave the parts no observer asked for
+// stale and change nothing else.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -133,33 +133,33 @@ TEST_CASE("frame totals: the DEM engine's, in its order of the particles, are th
 }
 
 namespace {
-/// One more step of both: `lazy`'s frame (stale by `flag`) cannot be checkpointed; switching it back with
-/// `off` completes it, to full's state.
-void stale_until_switched_back(DemEngine& lazy, DemEngine& full, void (DemEngine::*off)(bool), bool Frame::*flag) {
+/// One more step of both: `lazy`'s frame (holding only `stale_parts`) cannot be checkpointed; completing it
+/// brings it to full's state.
+void stale_until_completed(DemEngine& lazy, DemEngine& full, FrameParts stale_parts) {
   lazy.step();
   full.step();
-  REQUIRE(lazy.frame().*flag);
+  REQUIRE(lazy.frame().current == stale_parts);
   StateWriter w;
   CHECK_THROWS_AS(lazy.save_state(w), std::logic_error);
-  (lazy.*off)(false);
-  CHECK_FALSE(lazy.frame().*flag);
+  lazy.complete_frame(FrameParts::all);
+  CHECK(lazy.frame().current == FrameParts::all);
   CHECK(state_hash(lazy.frame()) == state_hash(full.frame()));
 }
 }  // namespace
 
-TEST_CASE("frames on demand: the DEM's steps leave the particles and wall contacts stale and change nothing else; complete_frame brings them" *
+TEST_CASE("frames on demand: asked for the totals only, the DEM's steps leave the particles and wall contacts stale and change nothing else; complete_frame brings them" *
           doctest::test_suite("dem")) {
   const Scene s = lab_with_coal(2);
   const Charge c = build_charge(s);
   DemEngine full(s, c), lazy(s, c);
-  lazy.set_frame_on_demand(true);
   std::size_t most_walls = 0;
   for (int k = 1; k <= 3000; ++k) {  // 0.2 s: the charge falls onto the shell
     full.step();
     lazy.step();
     const Frame &a = full.frame(), &b = lazy.frame();
-    REQUIRE_FALSE(a.particles_stale);
-    REQUIRE(b.particles_stale);
+    REQUIRE(a.current == FrameParts::all);
+    // The first step copies all (nothing was asked before it); from the third on, what the two before asked.
+    if (k >= 3) REQUIRE(b.current == FrameParts::totals);
     REQUIRE(b.step == a.step);
     REQUIRE(same_bits(b.drum_torque_Nm, a.drum_torque_Nm));
     REQUIRE(same_bits(b.max_overlap_rel, a.max_overlap_rel));
@@ -167,9 +167,9 @@ TEST_CASE("frames on demand: the DEM's steps leave the particles and wall contac
       INFO(name);
       REQUIRE(same_bits(x, y));
     }
+    lazy.complete_frame(k % 300 == 0 ? FrameParts::all : FrameParts::totals);
     if (k % 300 == 0) {
-      lazy.complete_frame();
-      REQUIRE_FALSE(b.particles_stale);
+      REQUIRE(b.current == FrameParts::all);
       REQUIRE(state_hash(b) == state_hash(a));
       REQUIRE(b.contacts == a.contacts);
       REQUIRE(b.ball_wall_contacts == a.ball_wall_contacts);
@@ -192,7 +192,7 @@ TEST_CASE("frames on demand: the DEM's steps leave the particles and wall contac
   MESSAGE("most wall contacts in a compared frame: " << most_walls);
   CHECK(most_walls > 20);
   // A stale frame cannot be checkpointed; switching back completes it.
-  stale_until_switched_back(lazy, full, &DemEngine::set_frame_on_demand, &Frame::particles_stale);
+  stale_until_completed(lazy, full, FrameParts::totals);
 }
 
 namespace {
@@ -258,26 +258,24 @@ TEST_CASE("coal on demand: the tracker and the profile in a coal charge give wha
   const Scene s = lab_with_coal(2);
   const Charge c = build_charge(s);
   DemEngine all(s, c), balls(s, c);
-  balls.set_coal_on_demand(true);
   const int nb = balls.frame().props->balls;
   REQUIRE(int(balls.frame().size()) > nb + int(kFrameTotalsBlock));  // coal beyond the balls' blocks
   for (int k = 1; k <= 600; ++k) {
     all.step();
     balls.step();
     const Frame &a = all.frame(), &b = balls.frame();
-    REQUIRE(b.coal_stale);
-    REQUIRE_FALSE(b.particles_stale);
+    if (k >= 3) REQUIRE(b.current == FrameParts::balls);
     REQUIRE(b.wall_contacts.size() == a.wall_contacts.size());
     for (int i = 0; i < nb; ++i) {
       REQUIRE(b.position_m[size_t(i)] == a.position_m[size_t(i)]);
       REQUIRE(b.velocity_m_s[size_t(i)] == a.velocity_m_s[size_t(i)]);
       REQUIRE(b.ball_wall_contacts[size_t(i)] == a.ball_wall_contacts[size_t(i)]);
     }
+    balls.complete_frame(k % 200 == 0 ? FrameParts::all : FrameParts::balls);
     if (k % 200 == 0) {
-      balls.complete_frame();
-      REQUIRE_FALSE(b.coal_stale);
+      REQUIRE(b.current == FrameParts::all);
       REQUIRE(state_hash(b) == state_hash(a));
     }
   }
-  stale_until_switched_back(balls, all, &DemEngine::set_coal_on_demand, &Frame::coal_stale);
+  stale_until_completed(balls, all, FrameParts::balls);
 }

@@ -67,7 +67,7 @@ class StretchTimer final : public Observer {
   explicit StretchTimer(double t_start_s) : t_start_(t_start_s) {}
   /// A DEM engine whose phase times the stretch also takes (set before the run starts; nullptr: none).
   const DemEngine* dem = nullptr;
-  bool reads_particles_every_step() const override { return false; }  // the frame's totals only
+  FrameParts reads(const Frame&) const override { return FrameParts::totals; }  // the frame's totals only
   void begin(const RunContext& ctx, const Frame&) override {
     g_ = ctx.scene.run.gravity_m_s2;
     half_dt_ = 0.5 * ctx.engine.dt_s;

@@ -532,10 +532,11 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   const int n = int(x.size());
   const double spring_dt = initial ? 0.0 : dt;
   const int frame_blocks = frame_block_count();
-  const bool copy = initial || !frame_on_demand;
-  // With coal on demand only the blocks that hold balls (a coal fill with the tracker on runs faster:
-  // docs/benchmark.md, "Observers and frames on demand").
-  const int copied_blocks = initial || !coal_on_demand ? frame_blocks : std::min(frame_blocks, ball_block_count());
+  // What the last requests asked for (Frame::current): nothing of the particles, the balls' blocks only (a coal
+  // fill with the tracker on runs faster: docs/benchmark.md, "Observers and frames on demand"), or all.
+  const FrameParts in_step = initial ? FrameParts::all : copied_in_step();
+  const bool copy = in_step != FrameParts::totals;
+  const int copied_blocks = in_step == FrameParts::all ? frame_blocks : std::min(frame_blocks, ball_block_count());
   const int n_engine_blocks = (n + kEngineBlock - 1) / kEngineBlock;
   engine_blocks.resize(size_t(n_engine_blocks));
   thread_out.resize(size_t(std::max(team, 1)));
@@ -593,24 +594,13 @@ void DemEngine::Impl::evaluate_passes(bool initial) {
   frame.overlaps.clear();
   for (const ThreadOutput& t : thread_out) frame.overlaps.merge(t.overlaps);  // integer counts: any order, the same sums
   add_up_totals();
-  frame.particles_stale = !copy;
-  frame.coal_stale = copy && copied_blocks < frame_blocks;
+  frame.current = !copy ? FrameParts::totals : copied_blocks < frame_blocks ? FrameParts::balls : FrameParts::all;
   if (!initial) {
     phases.owner_s += t_owner - t_start;
     phases.partner_s += t_partner - t_owner;
     phases.gather_s += t_end - t_partner;
     phases.serial_s += omp_get_wtime() - t_end;
   }
-}
-
-void DemEngine::set_frame_on_demand(bool on) {
-  impl_->frame_on_demand = on;
-  if (!on) complete_frame();
-}
-
-void DemEngine::set_coal_on_demand(bool on) {
-  impl_->coal_on_demand = on;
-  if (!on) complete_frame();
 }
 
 void DemEngine::Impl::size_frame_walls() {
@@ -624,20 +614,24 @@ void DemEngine::Impl::copy_frame_walls(int t) {
   std::copy(tw.list.begin(), tw.list.end(), frame.wall_contacts.begin() + std::ptrdiff_t(tw.offset));
 }
 
-void DemEngine::complete_frame() {
+void DemEngine::complete_frame(FrameParts parts) {
   Impl& m = *impl_;
-  if (!m.frame.particles_stale && !m.frame.coal_stale) return;
-  const int team = m.tuner.team(), frame_blocks = m.frame_block_count();
-  // Everything stale, or only the blocks after the balls'.
-  const int first = m.frame.particles_stale ? 0 : std::min(frame_blocks, m.ball_block_count());
-  if (m.frame.particles_stale) {
-    // The wall contacts of the last step are still in the lists of the threads that evaluated it.
+  // The request of this step (the most asked, when asked more than once), after the one of the step before.
+  if (m.frame.step != m.asked_step) m.asked_before = m.asked_last, m.asked_last = parts, m.asked_step = m.frame.step;
+  m.asked_last = std::max(m.asked_last, parts);
+  if (m.frame.current >= parts) return;
+  const int team = m.tuner.team(), frame_blocks = m.frame_block_count(), ball_blocks = std::min(frame_blocks, m.ball_block_count());
+  // The wall contacts of the last step are still in the lists of the threads that evaluated it.
+  if (m.frame.current == FrameParts::totals) {
     m.size_frame_walls();
     for (int t = 0; t < int(m.thread_out.size()); ++t) m.copy_frame_walls(t);
   }
+  // The blocks not yet copied: from the first (nothing copied) or after the balls', to the balls' end or all.
+  const int first = m.frame.current == FrameParts::totals ? 0 : ball_blocks;
+  const int last = parts == FrameParts::all ? frame_blocks : ball_blocks;
 #pragma omp parallel for num_threads(team) schedule(static) if (team > 1)
-  for (int b = first; b < frame_blocks; ++b) m.copy_frame_block(b);
-  m.frame.particles_stale = m.frame.coal_stale = false;
+  for (int b = first; b < last; ++b) m.copy_frame_block(b);
+  m.frame.current = last == frame_blocks ? FrameParts::all : FrameParts::balls;
 }
 
 void DemEngine::step() {

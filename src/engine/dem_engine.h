@@ -52,11 +52,11 @@ class DemEngine final : public Engine {
   void step() override;
   const Frame& frame() const override;
   EngineInfo info() const override;
-  /// On demand, the steps copy nothing into the frame's particle arrays; its totals are summed in the
-  /// engine's order either way, so they do not depend on it.
-  void set_frame_on_demand(bool on) override;
-  void set_coal_on_demand(bool on) override;
-  void complete_frame() override;
+  /// A step copies into the frame, in its parallel region, the parts that the requests after each of the two
+  /// steps before it both asked for (so the tracker's every-step balls are copied in passing, and a profile's
+  /// tick does not make the next step copy the coal); complete_frame copies the rest when asked. The totals
+  /// are summed in the engine's order either way, so they do not depend on it.
+  void complete_frame(FrameParts parts) override;
   /// Checkpoints carry the frame, the last forces, the tangential springs of every listed pair and wall
   /// contact, and the positions and drum angle of the last list build, from which the lists are rebuilt
   /// entry for entry: a resumed run continues bit for bit.

@@ -274,9 +274,12 @@ struct DemEngine::Impl {
   FrameTotals engine_totals(int b) const;
   /// frame.totals from engine_blocks, in order.
   void add_up_totals();
-  /// Frames on demand (Engine::set_frame_on_demand): the steps leave the frame's particles stale; coal on
-  /// demand (Engine::set_coal_on_demand): they copy only the frame blocks that hold balls.
-  bool frame_on_demand = false, coal_on_demand = false;
+  /// The parts asked for (DemEngine::complete_frame) after the last step and the one before it (the most asked
+  /// on each), and the step of the last request; a step copies the lesser of the two in passing.
+  FrameParts asked_last = FrameParts::all, asked_before = FrameParts::all;
+  std::int64_t asked_step = -1;
+  /// What a step copies in passing: the lesser of the last two steps' requests.
+  FrameParts copied_in_step() const { return std::min(asked_last, asked_before); }
   /// Frame blocks that hold a ball (the balls come first in the charge's order).
   int ball_block_count() const { return int((size_t(frame.props->balls) + kFrameTotalsBlock - 1) / kFrameTotalsBlock); }
   /// Blocks of kFrameTotalsBlock charges in the frame (the last may be part of one).

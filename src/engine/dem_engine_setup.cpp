@@ -329,7 +329,7 @@ void DemEngine::restore_state(StateReader& r) {
   m.engine_blocks.resize((size_t(n) + Impl::kEngineBlock - 1) / Impl::kEngineBlock);
   for (size_t b = 0; b < m.engine_blocks.size(); ++b) m.engine_blocks[b].totals = m.engine_totals(int(b));
   m.add_up_totals();
-  m.frame.particles_stale = m.frame.coal_stale = false;
+  m.frame.current = FrameParts::all;
   r.get("dem.list_builds", m.list_builds);
   r.get("dem.force_N", m.force, n);
   r.get("dem.torque_Nm", m.torque, n);

@@ -13,7 +13,7 @@ void Engine::save_state(StateWriter&) const { throw std::logic_error("engine " +
 void Engine::restore_state(StateReader&) { throw std::logic_error("engine " + info().name + " cannot restore checkpoints"); }
 
 void save_frame(StateWriter& w, const Frame& f) {
-  if (f.particles_stale || f.coal_stale) throw std::logic_error("save_frame: the frame's particles are stale (Engine::complete_frame first)");
+  if (f.current != FrameParts::all) throw std::logic_error("save_frame: the frame's particles are stale (Engine::complete_frame first)");
   w.put("frame.step", f.step);
   w.put("frame.time_s", f.time_s);
   w.put("frame.dt_s", f.dt_s);
@@ -33,7 +33,7 @@ void save_frame(StateWriter& w, const Frame& f) {
 
 void restore_frame(StateReader& r, Frame& f) {
   const auto n = static_cast<long long>(f.size());
-  f.particles_stale = f.coal_stale = false;
+  f.current = FrameParts::all;
   r.get("frame.step", f.step);
   r.get("frame.time_s", f.time_s);
   r.get("frame.dt_s", f.dt_s);

@@ -31,17 +31,11 @@ class Engine {
   virtual const Frame& frame() const = 0;
   virtual EngineInfo info() const = 0;
 
-  /// Frames on demand: with `on`, a step may leave the frame's per-particle arrays and its list of wall
-  /// contacts as they were (its scalars and totals are current; Frame::particles_stale says so) until
-  /// complete_frame() copies them. For runs none of whose observers read particles on most steps. An engine
-  /// whose frame costs nothing extra ignores it (the default: every frame complete).
-  virtual void set_frame_on_demand(bool on) { (void)on; }
-  /// With `on` (and frames on demand off), a step may leave the coal's entries of the per-particle arrays as
-  /// they were, everything else current (Frame::coal_stale says so) until complete_frame(). For runs whose
-  /// observers read the balls on every step and the coal only on some (the tracker and the charge profile).
-  virtual void set_coal_on_demand(bool on) { (void)on; }
-  /// Brings the frame's per-particle arrays and wall contacts up to the last step (nothing to do when they are).
-  virtual void complete_frame() {}
+  /// Brings `parts` of the frame (FrameParts) up to the last step; the runner calls it after every step with
+  /// the most any observer reads (Observer::reads). A step may leave the parts no one asked for as they were
+  /// (Frame::current says which are of the step): an engine may learn from these requests what its next steps
+  /// need not copy. One whose frame costs nothing extra keeps every frame whole (the default).
+  virtual void complete_frame(FrameParts parts) { (void)parts; }
 
   /// Checkpoints (io/checkpoint_file.h). An engine that can be checkpointed writes everything its next
   /// steps depend on, and restores it into a freshly built engine of the same scene and charge.

@@ -13,6 +13,14 @@
 
 namespace millsim {
 
+/// The parts of a frame, each including the ones before it: what an observer reads on a step
+/// (Observer::reads) and what of the frame is of the last step (Frame::current).
+enum class FrameParts : std::uint8_t {
+  totals = 0,  ///< the scalars (time, drum, torque, deepest overlap), the totals, overlap histogram and collision statistics
+  balls = 1,   ///< also the balls' entries of the per-particle arrays (charge indices [0, props->balls)) and the wall contacts
+  all = 2,     ///< also the coal's entries: the whole frame
+};
+
 /// Per-particle properties that never change during a run (shared by all frames of a run).
 struct ParticleProps {
   std::vector<double> radius_m;       ///< m
@@ -122,16 +130,16 @@ struct Frame {
   /// clears totals_valid.
   FrameTotals totals;
   bool totals_valid = false;
-  /// The per-particle arrays above (position_m ... ball_wall_contacts) and wall_contacts are of an earlier
-  /// step: the engine was told that no observer reads them (Engine::set_frame_on_demand), and nobody has
-  /// called Engine::complete_frame since the step. Everything else in the frame is always current.
-  bool particles_stale = false;
-  /// The coal's entries of the per-particle arrays (charge indices props->balls and up) may be of an earlier
-  /// step; the balls' and everything else are current (Engine::set_coal_on_demand: the run's observers read
-  /// the balls and the wall contacts on every step, the coal only on some).
-  bool coal_stale = false;
+  /// Which parts of the frame are of this step (FrameParts); the others are of an earlier step.
+  /// Engine::complete_frame brings the parts an observer asks for up to date.
+  FrameParts current = FrameParts::all;
 
   std::size_t size() const { return position_m.size(); }
 };
+
+/// Whether the frame's entries of `particle` (a charge index) are of its step.
+inline bool particle_current(const Frame& f, int particle) {
+  return f.current == FrameParts::all || (f.current == FrameParts::balls && particle < f.props->balls);
+}
 
 }  // namespace millsim

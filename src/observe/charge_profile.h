@@ -42,8 +42,7 @@ class ChargeProfile final : public Observer {
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
   /// The particles (and the totals) at its clock's ticks only.
-  bool reads_particles_every_step() const override { return false; }
-  bool reads_particles(const Frame& f) const override { return clock_.due(f.time_s); }
+  FrameParts reads(const Frame& f) const override { return clock_.due(f.time_s) ? FrameParts::all : FrameParts::totals; }
   void finish(Measurements& summary, bool partial) override;
   bool checkpointable() const override { return true; }
   void save(StateWriter& w) const override;

@@ -46,17 +46,18 @@ void HealthMonitor::begin(const RunContext& ctx, const Frame& initial) {
   energy_limit_ = 0.5 * m * vb * vb;
 }
 
-bool HealthMonitor::reads_particles(const Frame& f) const {
+FrameParts HealthMonitor::reads(const Frame& f) const {
   // observe()'s tests on the totals, as it makes them: any that fails reads particles.
   const FrameTotals t = frame_totals(f, scene_->run.gravity_m_s2);
-  return !inside(t) || too_fast(std::sqrt(t.max_ball_speed2)) || too_fast_light(std::sqrt(t.max_speed2)) || too_energetic(t.translational_kinetic_J) ||
+  const bool fails = !inside(t) || too_fast(std::sqrt(t.max_ball_speed2)) || too_fast_light(std::sqrt(t.max_speed2)) || too_energetic(t.translational_kinetic_J) ||
          too_deep(f);
+  return fails ? FrameParts::all : FrameParts::totals;
 }
 
 void HealthMonitor::fail(int check, const Frame& f, int particle, const std::string& what) {
   ++counts_[check];
   if (!first_.empty()) return;
-  if (particle >= 0 && (f.particles_stale || (f.coal_stale && particle >= f.props->balls)))
+  if (particle >= 0 && !particle_current(f, particle))
     throw std::logic_error("health monitor: a failed check names a particle of a stale frame");
   std::ostringstream o;
   o << "step " << f.step << " (t = " << f.time_s << " s): check '" << check_name(check) << "'";
@@ -81,7 +82,7 @@ void HealthMonitor::observe(const Frame& f) {
   const double worst_v = std::sqrt(t.max_speed2), worst_ball_v = std::sqrt(t.max_ball_speed2);
   bool reported[kChecks] = {};
   const bool all_inside = inside(t);
-  if (!all_inside && (f.particles_stale || f.coal_stale)) throw std::logic_error("health monitor: the totals call for the particles of a stale frame");
+  if (!all_inside && f.current != FrameParts::all) throw std::logic_error("health monitor: the totals call for the particles of a stale frame");
   for (size_t i = 0; !all_inside && i < f.size(); ++i) {
     const Eigen::Vector3d& x = f.position_m[i];
     const Eigen::Vector3d& v = f.velocity_m_s[i];

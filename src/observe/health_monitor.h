@@ -21,8 +21,7 @@ class HealthMonitor final : public Observer {
   void observe(const Frame& f) override;
   /// The frame's totals answer every check while all is well; the particles are read (to find the culprit,
   /// to name it) only when a check fails.
-  bool reads_particles_every_step() const override { return false; }
-  bool reads_particles(const Frame& f) const override;
+  FrameParts reads(const Frame& f) const override;
   void finish(Measurements& summary, bool partial) override;
   bool checkpointable() const override { return true; }
   void save(StateWriter& w) const override;
@@ -39,7 +38,7 @@ class HealthMonitor final : public Observer {
 
  private:
   void fail(int check, const Frame& f, int particle, const std::string& what);
-  // The checks' rules, for observe() and reads_particles() alike.
+  // The checks' rules, for observe() and reads() alike.
   bool inside(const FrameTotals& t) const { return t.finite && t.max_radial2 <= shell_r_ * shell_r_ && t.max_abs_x <= half_x_; }
   bool too_fast(double speed_m_s) const { return speed_m_s > speed_limit_; }
   bool too_fast_light(double speed_m_s) const { return speed_m_s > light_speed_limit_; }

@@ -37,23 +37,13 @@ class Observer {
   }
   /// Called after every step.
   virtual void observe(const Frame& f) = 0;
-  /// Whether observe() reads the frame's per-particle arrays (positions, velocities, spins, contact counts) or
-  /// its wall contacts on most steps. An observer that answers false reads only the frame's scalars and
-  /// totals, except on the steps for which reads_particles(f) says so: the runner then completes the frame
-  /// first.
-  virtual bool reads_particles_every_step() const { return true; }
-  /// Whether observe(f) will read f's per-particle arrays or wall contacts (f's scalars and totals are current).
-  virtual bool reads_particles(const Frame& f) const {
+  /// What observe(f) will read of f (FrameParts): its totals and scalars only, the balls and wall contacts too,
+  /// or the whole frame (the default). Asked after every step, with f's scalars and totals current; the runner
+  /// then completes the frame to the most its observers ask.
+  virtual FrameParts reads(const Frame& f) const {
     (void)f;
-    return reads_particles_every_step();
+    return FrameParts::all;
   }
-  /// Of an observer that reads particles: whether it reads the coal's entries (charge indices props->balls
-  /// and up) on most steps. One that answers false reads the balls, the wall contacts, the scalars and the
-  /// totals, and the coal only on the steps for which reads_coal(f) says so.
-  virtual bool reads_coal_every_step() const { return reads_particles_every_step(); }
-  /// Whether observe(f) will read the coal's entries: by default, always if reads_coal_every_step(); for an
-  /// observer that reads particles only on some steps, on those; never for one that reads the balls only.
-  virtual bool reads_coal(const Frame& f) const { return reads_coal_every_step() || (!reads_particles_every_step() && reads_particles(f)); }
   /// Writes the observer's files (when ctx.out_dir is set) and publishes its measurements (names from
   /// measurement_catalogue.h).
   /// `partial` is true when the run ended early (interrupted or stopped by a health check).

@@ -17,7 +17,7 @@ class PowerMeter final : public Observer {
  public:
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  bool reads_particles_every_step() const override { return false; }  ///< the frame's totals only
+  FrameParts reads(const Frame&) const override { return FrameParts::totals; }  ///< the frame's totals only
   void finish(Measurements& summary, bool partial) override;
   bool checkpointable() const override { return true; }
   void save(StateWriter& w) const override;

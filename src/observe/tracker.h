@@ -19,7 +19,7 @@ class Tracker final : public Observer {
  public:
   void begin(const RunContext& ctx, const Frame& initial) override;
   void observe(const Frame& f) override;
-  bool reads_coal_every_step() const override { return false; }  ///< the balls (ball C, its flight tracker) and the wall contacts
+  FrameParts reads(const Frame&) const override { return FrameParts::balls; }  ///< ball C, its flight tracker and the wall contacts
   void finish(Measurements& summary, bool partial) override;
   bool checkpointable() const override { return true; }
   void save(StateWriter& w) const override;
