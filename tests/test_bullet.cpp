@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "engine/bullet_engine.h"
+#include "engine/bullet/bullet_engine.h"
 #include "engine_helpers.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"

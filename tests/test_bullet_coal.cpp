@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "charge/charge.h"
-#include "engine/bullet_engine.h"
+#include "engine/bullet/bullet_engine.h"
 #include "engine/drum_geometry.h"
 #include "engine/engine.h"
 #include "engine_helpers.h"

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <random>
 
-#include "engine/dem_contact_model.h"
-#include "engine/dem_engine.h"
+#include "engine/dem/dem_contact_model.h"
+#include "engine/dem/dem_engine.h"
 #include "engine/overlap_histogram.h"
 #include "engine_helpers.h"
 #include "run/runner.h"

@@ -13,11 +13,11 @@
 #include <sstream>
 #include <vector>
 
-#include "engine/dem_engine.h"
-#include "engine/dem_walls.h"
+#include "engine/dem/dem_engine.h"
+#include "engine/dem/dem_walls.h"
 #include "engine/drum_geometry.h"
-#include "engine/neighbor_list.h"
-#include "engine/team_tuner.h"
+#include "engine/dem/neighbor_list.h"
+#include "engine/dem/team_tuner.h"
 #include "engine_helpers.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"

@@ -1,7 +1,7 @@
-// The DEM engine's vector contact kernels (engine/dem_pair_kernel.h) against the scalar law, bit for bit:
+// The DEM engine's vector contact kernels (engine/dem/dem_pair_kernel.h) against the scalar law, bit for bit:
 // contact by contact over random contacts that take every branch of contact_force, and a whole run of a
 // scene with staves, lifters, end walls, coal, balls and rolling resistance.
-// As the engine compiles the scalar law (engine/dem_engine_impl.h): with Eigen's unaligned vectorisation a
+// As the engine compiles the scalar law (engine/dem/dem_engine_impl.h): with Eigen's unaligned vectorisation a
 // 3-vector's dot product sums (x0 + x1) + x2 instead of x0 + (x1 + x2), a different last bit.
 #define EIGEN_UNALIGNED_VECTORIZE 0
 #include <doctest/doctest.h>
@@ -9,9 +9,9 @@
 #include <cstring>
 #include <random>
 
-#include "engine/dem_contact_model.h"
-#include "engine/dem_engine.h"
-#include "engine/dem_pair_kernel.h"
+#include "engine/dem/dem_contact_model.h"
+#include "engine/dem/dem_engine.h"
+#include "engine/dem/dem_pair_kernel.h"
 #include "engine_helpers.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"

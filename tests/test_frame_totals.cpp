@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "charge/charge.h"
-#include "engine/dem_engine.h"
+#include "engine/dem/dem_engine.h"
 #include "engine/frame_totals.h"
 #include "observe/charge_state.h"
 #include "run/runner.h"

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/grid_broadphase.h"
+#include "engine/bullet/grid_broadphase.h"
 #include "engine_helpers.h"
 #include "run/runner.h"
 

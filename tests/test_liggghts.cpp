@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_helpers.h"
-#include "engine/dem_contact_model.h"
+#include "engine/dem/dem_contact_model.h"
 #include "engine/drum_geometry.h"
 #include "engine/drum_mesh.h"
 #include "liggghts/liggghts_replay.h"

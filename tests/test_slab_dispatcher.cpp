@@ -21,8 +21,8 @@
 #include <random>
 #include <vector>
 
-#include "engine/bullet_library_globals.h"
-#include "engine/slab_dispatcher.h"
+#include "engine/bullet/bullet_library_globals.h"
+#include "engine/bullet/slab_dispatcher.h"
 
 using namespace millsim;
 

@@ -19,7 +19,7 @@
 #include "app/bench_liggghts.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "engine/dem_engine.h"
+#include "engine/dem/dem_engine.h"
 #include "engine/frame_totals.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"

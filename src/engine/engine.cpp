@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/bullet_engine.h"
-#include "engine/dem_engine.h"
+#include "engine/bullet/bullet_engine.h"
+#include "engine/dem/dem_engine.h"
 #include "util/error.h"
 
 namespace millsim {

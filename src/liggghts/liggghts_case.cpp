@@ -7,7 +7,7 @@
 #include <functional>
 #include <sstream>
 
-#include "engine/dem_contact_model.h"
+#include "engine/dem/dem_contact_model.h"
 #include "engine/drum_geometry.h"
 #include "engine/drum_mesh.h"
 #include "engine/engine.h"
@@ -127,7 +127,7 @@ std::string script_header(const Scene& s, const Charge& c, const ContactTable& t
      << "# Charge: millsim's particles (seed " << s.run.seed << "), " << c.report.balls << " balls (type 1) and " << c.report.coal
      << " coal (type 2); walls: shell and lifters type 3, end walls type 4.\n#\n";
   if (hertz) {
-    in << "# Contact law: millsim's Hertz-Mindlin (src/engine/dem_contact_model.h) as LIGGGHTS 'hertz' with limitForce on (no\n"
+    in << "# Contact law: millsim's Hertz-Mindlin (src/engine/dem/dem_contact_model.h) as LIGGGHTS 'hertz' with limitForce on (no\n"
        << "# attraction) and tangential history, exactly: youngsModulus and poissonsRatio per type from [materials] (types 3 and 4:\n"
        << "# the liner), so E*, G*, R* and the stiffnesses 4/3 E* sqrt(R*) sqrt(delta), 8 G* sqrt(R* delta) are millsim's; damping:\n"
        << "# LIGGGHTS' gamma_n = 2 sqrt(5/6) beta sqrt(2 E* sqrt(R* delta) m*) is millsim's alpha sqrt(m* K_n) delta^(1/4) for\n"
@@ -139,7 +139,7 @@ std::string script_header(const Scene& s, const Charge& c, const ContactTable& t
          << g(L.damping_factor) << ", LIGGGHTS e " << g(liggghts_restitution(L.damping_factor)) << ", friction " << g(L.friction) << "\n";
     }
   } else {
-    in << "# Contact law: millsim's linear spring-dashpot (src/engine/dem_contact_model.h) as LIGGGHTS 'hooke/stiffness' with\n"
+    in << "# Contact law: millsim's linear spring-dashpot (src/engine/dem/dem_contact_model.h) as LIGGGHTS 'hooke/stiffness' with\n"
        << "# limitForce on (no attraction) and tangential history. Per pair type (millsim: " << table.stiffness_rule << "):\n"
        << "#   kn = k_n, kt = k_t = engine.dem.tangential_ratio k_n of mean-mass partners (with stiffness = \"modulus\" millsim's k_n\n"
        << "#   follows each contact's radii: here one value per pair type, that of the species' mean-mass particles; smaller or\n"

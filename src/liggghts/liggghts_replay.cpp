@@ -9,9 +9,9 @@
 #include <optional>
 #include <sstream>
 
-#include "engine/dem_walls.h"
+#include "engine/dem/dem_walls.h"
 #include "engine/drum_geometry.h"
-#include "engine/neighbor_list.h"
+#include "engine/dem/neighbor_list.h"
 #include "liggghts/liggghts_case.h"
 #include "util/error.h"
 #include "util/output.h"

@@ -1,4 +1,4 @@
-#include "engine/slab_dispatcher.h"
+#include "engine/bullet/slab_dispatcher.h"
 
 #include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionCreateFunc.h>

@@ -1,4 +1,4 @@
-#include "engine/grid_broadphase.h"
+#include "engine/bullet/grid_broadphase.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
-// DemPairKernel: the AVX2 pair law (see engine/dem_pair_kernel.h). Each line below mirrors a line of
-// contact_force (engine/dem_contact_model.h) or of DemEngine::Impl::pair_row; keep them in step.
-#include "engine/dem_pair_kernel.h"
+// DemPairKernel: the AVX2 pair law (see engine/dem/dem_pair_kernel.h). Each line below mirrors a line of
+// contact_force (engine/dem/dem_contact_model.h) or of DemEngine::Impl::pair_row; keep them in step.
+#include "engine/dem/dem_pair_kernel.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,5 +1,5 @@
-// DemEngine: the passes of one step (method in engine/dem_engine.h, state in engine/dem_engine_impl.h).
-#include "engine/dem_engine_impl.h"
+// DemEngine: the passes of one step (method in engine/dem/dem_engine.h, state in engine/dem/dem_engine_impl.h).
+#include "engine/dem/dem_engine_impl.h"
 
 #include <algorithm>
 #include <bit>

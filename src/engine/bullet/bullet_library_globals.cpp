@@ -1,4 +1,4 @@
-#include "engine/bullet_library_globals.h"
+#include "engine/bullet/bullet_library_globals.h"
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>

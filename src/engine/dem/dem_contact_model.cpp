@@ -1,4 +1,4 @@
-#include "engine/dem_contact_model.h"
+#include "engine/dem/dem_contact_model.h"
 
 #include <algorithm>
 #include <limits>

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/compressed_rows.h"
+#include "engine/dem/compressed_rows.h"
 
 namespace millsim {
 

@@ -1,6 +1,6 @@
 // DemEngine: construction, the particle order and the Verlet lists, checkpoints and facts (method in
-// engine/dem_engine.h, state in engine/dem_engine_impl.h, the passes of a step in dem_engine.cpp).
-#include "engine/dem_engine_impl.h"
+// engine/dem/dem_engine.h, state in engine/dem/dem_engine_impl.h, the passes of a step in dem_engine.cpp).
+#include "engine/dem/dem_engine_impl.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// DemPairKernel: the spring-dashpot force law of engine/dem_contact_model.h for four touching pairs or wall
+// DemPairKernel: the spring-dashpot force law of engine/dem/dem_contact_model.h for four touching pairs or wall
 // contacts at once (AVX2), over structure-of-arrays batches the DEM engine's owner pass fills.
 //
 // The scalar law branches on every contact (a fresh contact's weighting, the spring's rotation, the

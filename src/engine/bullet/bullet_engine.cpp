@@ -1,4 +1,4 @@
-#include "engine/bullet_engine.h"
+#include "engine/bullet/bullet_engine.h"
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
@@ -15,11 +15,11 @@
 #include <sstream>
 #include <tuple>
 
-#include "engine/bullet_library_globals.h"
+#include "engine/bullet/bullet_library_globals.h"
 #include "engine/drum_geometry.h"
-#include "engine/grid_broadphase.h"
+#include "engine/bullet/grid_broadphase.h"
 #include "engine/frame_totals.h"
-#include "engine/slab_dispatcher.h"
+#include "engine/bullet/slab_dispatcher.h"
 
 namespace millsim {
 namespace {

@@ -1,4 +1,4 @@
-#include "engine/dem_walls.h"
+#include "engine/dem/dem_walls.h"
 
 #include <omp.h>
 #include <algorithm>

@@ -1,6 +1,6 @@
 // DemEngine: the spring-dashpot DEM engine (Cundall-Strack, as the paper's PFC3D). Force law and its
-// parameterisation in engine/dem_contact_model.h, the drum's walls in engine/dem_walls.h, the pair search in
-// engine/neighbor_list.h.
+// parameterisation in engine/dem/dem_contact_model.h, the drum's walls in engine/dem/dem_walls.h, the pair search in
+// engine/dem/neighbor_list.h.
 //
 // Integration: velocity Verlet (second order) with predicted velocities for the dashpots:
 //   v+ = v + dt/2 a,  w+ = w + dt/2 alpha,  x <- x + dt v+               (kick, drift)
@@ -23,7 +23,7 @@
 #include <memory>
 #include <string>
 
-#include "engine/dem_contact_model.h"
+#include "engine/dem/dem_contact_model.h"
 #include "engine/engine.h"
 
 namespace millsim {

@@ -1,6 +1,6 @@
 // DemEngine::Impl: the state of the spring-dashpot DEM engine, shared by its two sources, dem_engine.cpp
 // (the passes of a step) and dem_engine_setup.cpp (construction, the particle order and the lists,
-// checkpoints). Private to the engine (engine/dem_engine.h has the method); include it first, before Eigen.
+// checkpoints). Private to the engine (engine/dem/dem_engine.h has the method); include it first, before Eigen.
 #pragma once
 
 // Eigen vectorises a Vector3d as one packet of 2 and a scalar; here that costs more than it saves (the
@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "engine/dem_engine.h"
-#include "engine/dem_pair_kernel.h"
-#include "engine/dem_walls.h"
+#include "engine/dem/dem_engine.h"
+#include "engine/dem/dem_pair_kernel.h"
+#include "engine/dem/dem_walls.h"
 #include "engine/frame_totals.h"
 #include "engine/drum_geometry.h"
-#include "engine/neighbor_list.h"
-#include "engine/team_tuner.h"
+#include "engine/dem/neighbor_list.h"
+#include "engine/dem/team_tuner.h"
 
 namespace millsim {
 namespace dem_detail {

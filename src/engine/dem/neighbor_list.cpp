@@ -1,4 +1,4 @@
-#include "engine/neighbor_list.h"
+#include "engine/dem/neighbor_list.h"
 
 #include <omp.h>
 #include <algorithm>
