@@ -1,7 +1,10 @@
 # One doctest binary; ctest runs each suite as its own test. Suites labelled `validation` are slow
 # and left out of the default run (ctest -LE validation); run them with ctest -L validation.
-file(GLOB MILLSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# The test files mirror the library: tests/engine/ tests src/engine/, tests/observe/ src/observe/, and so on;
+# the helpers they share (cli_helpers.h, engine_helpers.h, observer_helpers.h) stay here.
+file(GLOB_RECURSE MILLSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(millsim_tests ${MILLSIM_TEST_SOURCES})
+target_include_directories(millsim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(millsim_tests PRIVATE millsim_core)
 target_compile_definitions(millsim_tests PRIVATE
   MILLSIM_BINARY="$<TARGET_FILE:millsim>"

@@ -266,7 +266,7 @@ inline constexpr double kLatticeSitesPerParticle = 25;  ///< lattice sites the b
 
 /// A scene with the documented defaults of every section and no coal (for tests and code-built scenes):
 /// Scene{} named "default". The member initialisers above are the defaults of the key table
-/// (scene_schema.h, docs/scenes.md); tests/test_scene.cpp checks that they agree.
+/// (scene_schema.h, docs/scenes.md); tests/scene/test_scene.cpp checks that they agree.
 Scene default_scene();
 
 /// Maps a dotted scene key ("mill.radius_m") to where it was set ("scenes/x.toml:12"), for messages.
