@@ -184,6 +184,85 @@ void push_stave(std::vector<float>& v, const DrumBox& b, double phi, int staves,
   push_quad(v, p, b.half_axial_m, c);
 }
 
+// Depth range: everything drawn lies within |x| < the returned half-depth. m
+double depth_range_m(const Frame& f, const DrumGeometry& geom) {
+  double wall_x = geom.half_length_m;
+  for (const auto* boxes : {&geom.staves, &geom.lifters})
+    for (const DrumBox& b : *boxes) wall_x = std::max(wall_x, b.half_axial_m);
+  double depth_m = wall_x;
+  for (std::size_t i = 0; i < f.size(); ++i) depth_m = std::max(depth_m, std::abs(f.position_m[i].x()) + f.props->radius_m[i]);
+  return 1.05 * depth_m + 1e-6;
+}
+
+// Walls: the back end wall (a disc behind everything), then the staves, then the lifters in front.
+std::vector<float> wall_vertices(const DrumGeometry& geom, double phi, double depth_m) {
+  std::vector<float> walls;
+  const int disc_segments = 4 * std::max<int>(int(geom.staves.size()), 32);
+  const double disc_r = geom.shell_corner_radius_m() + 0.5 * geom.stave_thickness_m;
+  for (int k = 0; k < disc_segments; ++k) {
+    const double a0 = 2 * std::numbers::pi * k / disc_segments, a1 = 2 * std::numbers::pi * (k + 1) / disc_segments;
+    const Eigen::Vector3d p[4] = {Eigen::Vector3d::Zero(), disc_r * radial_dir(a0), disc_r * radial_dir(a1), Eigen::Vector3d::Zero()};
+    push_quad(walls, p, -0.99 * depth_m, palette::kInterior);
+  }
+  for (const DrumBox& b : geom.staves) push_stave(walls, b, phi, int(geom.staves.size()), palette::kStave);
+  for (const DrumBox& b : geom.lifters) push_box(walls, b, phi, palette::kLifter);
+  return walls;
+}
+
+// Top of the speed colour scale: the options' scale, else the frame's fastest particle; 0 without speed colours. m/s
+double speed_top_m_s(const Frame& f, const RenderOptions& opt) {
+  if (opt.color != ColorMode::Speed) return 0.0;
+  if (opt.speed_max_m_s > 0) return opt.speed_max_m_s;
+  double m = 0;
+  for (const auto& v : f.velocity_m_s) m = std::max(m, v.norm());
+  return std::max(m, 1e-3);
+}
+
+// Sphere vertices (y, z, x, radius, r, g, b, shine) of the particles in the slab, coloured by species or
+// speed: `points` for those a GL point of at most max_point_px draws, `quads` for the wider ones.
+void sphere_vertices(const Frame& f, const RenderOptions& opt, double v_max, double px_per_m, float max_point_px, std::vector<float>& points,
+                     std::vector<float>& quads) {
+  const bool speed = opt.color == ColorMode::Speed;
+  points.reserve(f.size() * kSphereFloats);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Eigen::Vector3d& x = f.position_m[i];
+    if (opt.slab_m > 0 && std::abs(x.x()) >= 0.5 * opt.slab_m) continue;
+    const double r = f.props->radius_m[i];
+    const bool ball = f.props->species[i] == Species::Ball;
+    Rgb c = ball ? palette::kBall : palette::kCoal;
+    float shine = ball ? kShineBall : kShineCoal;
+    if (speed) {
+      c = speed_color(i < f.velocity_m_s.size() ? f.velocity_m_s[i].norm() / v_max : 0.0);
+      shine = kShineSpeed;
+    }
+    std::vector<float>& dst = 2.0 * r * px_per_m + 1.0 > max_point_px ? quads : points;
+    dst.insert(dst.end(), {float(x.y()), float(x.z()), float(x.x()), float(r)});
+    push_color(dst, c);
+    dst.push_back(shine);
+  }
+}
+
+// Binds vertex array `vao` and its buffer `vbo` and uploads `data` into it (GL_STREAM_DRAW).
+void upload(GLuint vao, GLuint vbo, const std::vector<float>& data) {
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STREAM_DRAW);
+}
+
+// The picture from the context's RGBA pixels, bottom row first: RGB, top row first.
+Image read_back(const std::uint8_t* src, int width, int height) {
+  Image im;
+  im.width = width;
+  im.height = height;
+  im.rgb.resize(std::size_t(width) * std::size_t(height) * 3);
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* row = src + std::size_t(height - 1 - y) * std::size_t(width) * 4;
+    std::uint8_t* dst = &im.rgb[std::size_t(y) * std::size_t(width) * 3];
+    for (int x = 0; x < width; ++x) std::memcpy(dst + 3 * x, row + 4 * x, 3);
+  }
+  return im;
+}
+
 }  // namespace
 
 struct FrameRenderer::Gl {
@@ -240,59 +319,24 @@ const std::string& FrameRenderer::gl_description() const { return context_->desc
 
 Image FrameRenderer::render(const Frame& f, const DrumGeometry& geom, const RenderOptions& opt) {
   context_->make_current();
-  Gl& g = *gl_;
   const ViewLayout L = make_view_layout(geom, width_, height_, opt);
-  const double phi = f.drum_angle_rad;
-  const bool speed = opt.color == ColorMode::Speed;
   const std::size_t n = f.size();
   if (n && (!f.props || f.props->size() != n))
     throw RunError("renderer: frame of " + std::to_string(n) + " particles has properties for " + std::to_string(f.props ? f.props->size() : 0));
-
-  // Depth range: everything drawn lies within |x| < depth_m.
-  double wall_x = geom.half_length_m;
-  for (const auto* boxes : {&geom.staves, &geom.lifters})
-    for (const DrumBox& b : *boxes) wall_x = std::max(wall_x, b.half_axial_m);
-  double depth_m = wall_x;
-  for (std::size_t i = 0; i < n; ++i) depth_m = std::max(depth_m, std::abs(f.position_m[i].x()) + f.props->radius_m[i]);
-  depth_m = 1.05 * depth_m + 1e-6;
-
-  // Walls: the back end wall (a disc behind everything), then the staves, then the lifters in front.
-  std::vector<float> walls;
-  const int disc_segments = 4 * std::max<int>(int(geom.staves.size()), 32);
-  const double disc_r = geom.shell_corner_radius_m() + 0.5 * geom.stave_thickness_m;
-  for (int k = 0; k < disc_segments; ++k) {
-    const double a0 = 2 * std::numbers::pi * k / disc_segments, a1 = 2 * std::numbers::pi * (k + 1) / disc_segments;
-    const Eigen::Vector3d p[4] = {Eigen::Vector3d::Zero(), disc_r * radial_dir(a0), disc_r * radial_dir(a1), Eigen::Vector3d::Zero()};
-    push_quad(walls, p, -0.99 * depth_m, palette::kInterior);
-  }
-  for (const DrumBox& b : geom.staves) push_stave(walls, b, phi, int(geom.staves.size()), palette::kStave);
-  for (const DrumBox& b : geom.lifters) push_box(walls, b, phi, palette::kLifter);
-
-  // Spheres in the slab, coloured by species or speed; those wider than the largest point go to quads.
-  const double v_max = speed ? (opt.speed_max_m_s > 0 ? opt.speed_max_m_s : [&] {
-    double m = 0;
-    for (const auto& v : f.velocity_m_s) m = std::max(m, v.norm());
-    return std::max(m, 1e-3);
-  }()) : 0.0;
+  const double depth_m = depth_range_m(f, geom);
+  const double v_max = speed_top_m_s(f, opt);
   std::vector<float> points, quads;
-  points.reserve(n * kSphereFloats);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& x = f.position_m[i];
-    if (opt.slab_m > 0 && std::abs(x.x()) >= 0.5 * opt.slab_m) continue;
-    const double r = f.props->radius_m[i];
-    const bool ball = f.props->species[i] == Species::Ball;
-    Rgb c = ball ? palette::kBall : palette::kCoal;
-    float shine = ball ? kShineBall : kShineCoal;
-    if (speed) {
-      c = speed_color(i < f.velocity_m_s.size() ? f.velocity_m_s[i].norm() / v_max : 0.0);
-      shine = kShineSpeed;
-    }
-    std::vector<float>& dst = 2.0 * r * L.px_per_m + 1.0 > g.max_point_px ? quads : points;
-    dst.insert(dst.end(), {float(x.y()), float(x.z()), float(x.x()), float(r)});
-    push_color(dst, c);
-    dst.push_back(shine);
-  }
+  sphere_vertices(f, opt, v_max, L.px_per_m, gl_->max_point_px, points, quads);
+  draw(L, depth_m, wall_vertices(geom, f.drum_angle_rad, depth_m), points, quads);
+  Image im = read_back(context_->rgba(), width_, height_);
+  // Annotations: caption, colour bar, species key, scale bar, rotation arrow (as the options ask).
+  draw_annotations(im, L, opt, v_max);
+  return im;
+}
 
+void FrameRenderer::draw(const ViewLayout& L, double depth_m, const std::vector<float>& walls, const std::vector<float>& points,
+                         const std::vector<float>& quads) {
+  Gl& g = *gl_;
   // Clear to the background and draw: walls, then points, then quads.
   glViewport(0, 0, width_, height_);
   glClearColor(palette::kBackground[0] / 255.0f, palette::kBackground[1] / 255.0f, palette::kBackground[2] / 255.0f, 1.0f);
@@ -306,9 +350,7 @@ Image FrameRenderer::render(const Frame& f, const DrumGeometry& geom, const Rend
   glUniform2f(glGetUniformLocation(g.flat_prog, "u_scale"), sx, sy);
   glUniform2f(glGetUniformLocation(g.flat_prog, "u_offset"), ox, oy);
   glUniform1f(glGetUniformLocation(g.flat_prog, "u_depth"), dz);
-  glBindVertexArray(g.flat_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.flat_vbo);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(walls.size() * sizeof(float)), walls.data(), GL_STREAM_DRAW);
+  upload(g.flat_vao, g.flat_vbo, walls);
   glDrawArrays(GL_TRIANGLES, 0, GLsizei(walls.size() / kFlatFloats));
   // Sphere impostors; light from the upper left, in front.
   const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.55, 0.76).normalized();
@@ -324,37 +366,17 @@ Image FrameRenderer::render(const Frame& f, const DrumGeometry& geom, const Rend
   glUniform3f(u("u_half"), float(half.x()), float(half.y()), float(half.z()));
   if (!points.empty()) {
     glUniform1i(u("u_quad"), 0);
-    glBindVertexArray(g.point_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g.point_vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(float)), points.data(), GL_STREAM_DRAW);
+    upload(g.point_vao, g.point_vbo, points);
     glDrawArrays(GL_POINTS, 0, GLsizei(points.size() / kSphereFloats));
   }
   if (!quads.empty()) {
     glUniform1i(u("u_quad"), 1);
-    glBindVertexArray(g.quad_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g.quad_vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(float)), quads.data(), GL_STREAM_DRAW);
+    upload(g.quad_vao, g.quad_vbo, quads);
     glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(quads.size() / kSphereFloats));
   }
   glBindVertexArray(0);
   glFinish();
   if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw RunError("renderer: OpenGL error " + std::to_string(e) + " while drawing");
-
-  // Copy out: RGBA bottom row first -> RGB top row first.
-  Image im;
-  im.width = width_;
-  im.height = height_;
-  im.rgb.resize(std::size_t(width_) * std::size_t(height_) * 3);
-  const std::uint8_t* src = context_->rgba();
-  for (int y = 0; y < height_; ++y) {
-    const std::uint8_t* row = src + std::size_t(height_ - 1 - y) * std::size_t(width_) * 4;
-    std::uint8_t* dst = &im.rgb[std::size_t(y) * std::size_t(width_) * 3];
-    for (int x = 0; x < width_; ++x) std::memcpy(dst + 3 * x, row + 4 * x, 3);
-  }
-
-  // Annotations: caption, colour bar, species key, scale bar, rotation arrow (as the options ask).
-  draw_annotations(im, L, opt, v_max);
-  return im;
 }
 
 }  // namespace millsim::render

@@ -10,6 +10,8 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "engine/drum_geometry.h"
 #include "engine/frame.h"
@@ -19,6 +21,7 @@
 namespace millsim::render {
 
 class GlContext;
+struct ViewLayout;
 
 class FrameRenderer {
  public:
@@ -40,6 +43,10 @@ class FrameRenderer {
 
  private:
   struct Gl;  // GL object names (programs, buffers, vertex arrays)
+  /// Clears to the background and draws the wall triangles, then the sphere points, then the sphere quads
+  /// (vertices as the buffers hold them), `depth_m` the half-depth of the scene along x. m
+  void draw(const ViewLayout& layout, double depth_m, const std::vector<float>& walls, const std::vector<float>& points,
+            const std::vector<float>& quads);
   int width_, height_;
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<Gl> gl_;
