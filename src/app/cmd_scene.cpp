@@ -6,6 +6,8 @@
 #include "charge/charge.h"
 #include "observe/measurement_catalogue.h"
 #include "report/charge_report.h"
+#include "report/particles_csv.h"
+#include "report/scene_keys_text.h"
 #include "scene/scene_loader.h"
 #include "scene/scene_schema.h"
 #include "util/error.h"
@@ -14,18 +16,11 @@
 namespace millsim::app {
 namespace {
 
+/// SCENE, --set and --help, as charge and check take them.
 void add_scene_options(cxxopts::Options& opts) {
-  opts.add_options()("scene", "scene file", cxxopts::value<std::string>())("set", "override a scene key, section.key=value (repeatable)",
-                                                                           cxxopts::value<std::vector<std::string>>())("h,help", "print this help");
-  opts.parse_positional({"scene"});
-  opts.positional_help("SCENE");
-}
-
-Scene scene_from(const cxxopts::ParseResult& r, const std::string& prog) {
-  if (!r.count("scene")) throw InputError(prog + ": no SCENE given; allowed: a scene file such as scenes/paper/fill0.toml");
-  std::vector<std::string> sets;
-  if (r.count("set")) sets = r["set"].as<std::vector<std::string>>();
-  return load_scene(resolve_scene_path(r["scene"].as<std::string>()), sets);
+  add_scene_option(opts);
+  add_set_option(opts);
+  opts.add_options()("h,help", "print this help");
 }
 
 }  // namespace
@@ -37,22 +32,13 @@ int cmd_charge(int argc, char** argv) {
                      cxxopts::value<std::string>()->default_value(""));
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
-  const Scene scene = scene_from(r, argv[0]);
+  const Scene scene = load_scene(scene_arg(r, argv[0]), set_args(r));
   const Charge charge = build_charge(scene);
   print_charge_report(std::cout, scene, charge.report);
   const std::string dir = r["out"].as<std::string>();
   if (!dir.empty()) {
     make_output_dir(dir);
-    AtomicFile f(join_path(dir, "particles.csv"));
-    // Species as the codes of the .msf frames and the VTK files (0 = ball, 1 = coal), so that one mapping
-    // serves them all; id = the particle's index in a run's frames (docs/outputs.md).
-    f << "id,species,x_m,y_m,z_m,radius_m,mass_kg\n";
-    for (size_t i = 0; i < charge.particles.size(); ++i) {
-      const auto& p = charge.particles[i];
-      f << i << "," << int(p.species) << "," << p.position_m.x() << "," << p.position_m.y() << "," << p.position_m.z() << "," << p.radius_m << ","
-        << p.mass_kg << "\n";
-    }
-    f.commit();
+    write_particles_csv(join_path(dir, "particles.csv"), charge.particles);
     std::cout << "wrote " << join_path(dir, "particles.csv") << "\n";
   }
   return 0;
@@ -63,7 +49,7 @@ int cmd_check(int argc, char** argv) {
   add_scene_options(opts);
   auto r = parse_or_throw(opts, argc, argv);
   if (handle_help(opts, r)) return 0;
-  const Scene scene = scene_from(r, argv[0]);
+  const Scene scene = load_scene(scene_arg(r, argv[0]), set_args(r));
   std::cout << "# " << scene.source_path << ": valid\n"
             << "# every key the scene uses, resolved (includes, defaults and --set applied), with its unit and where it was set\n"
             << resolved_scene_keys(scene);
@@ -86,12 +72,7 @@ int cmd_keys(int argc, char** argv) {
     std::cout << scene_keys_markdown();
     return 0;
   }
-  for (const SceneKey& k : scene_keys()) {
-    std::string def = k.required ? "required" : k.get ? format_value(k.def) + (k.unit_suffix()) : k.def_note;
-    if (k.get && !k.def_note.empty()) def += " (" + k.def_note + ")";
-    std::cout << k.dotted() << " = " << def << "\n    " << key_type_name(k.type) << "; allowed: " << k.allowed()
-              << (k.limits.empty() ? "" : "; " + k.limits) << "\n    " << k.meaning << "\n";
-  }
+  std::cout << scene_keys_text();
   return 0;
 }
 
