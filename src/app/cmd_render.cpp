@@ -51,7 +51,8 @@ int cmd_render(int argc, char** argv) {
 
   // Options, checked before anything is written.
   render::FramePictures job;
-  job.width_px = r["width"].as<int>(), job.height_px = r["height"].as<int>();
+  job.width_px = r["width"].as<int>();
+  job.height_px = r["height"].as<int>();
   for (auto [name, v] : {std::pair{"--width", job.width_px}, std::pair{"--height", job.height_px}})
     if (v < 16 || v > 16384) throw InputError(std::string(name) + ": " + std::to_string(v) + " px is not allowed; allowed: 16-16384");
   job.options.color = render::parse_color_mode(r["color"].as<std::string>(), "--color");
