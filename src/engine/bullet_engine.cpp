@@ -205,6 +205,16 @@ struct BulletEngine::Impl {
 
   Impl(const Scene& s, const Charge& c);
   ~Impl();
+  /// This engine's values of the library's globals and the restitution correction's settings, then applied.
+  void set_library_settings();
+  /// The pair cache and the broadphase of engine.bullet.broadphase, sized for the charge c.
+  void make_broadphase(const Charge& c);
+  /// The world over the dispatcher and broadphase: gravity, no CCD, and the drum's exact velocity.
+  void make_world();
+  /// The solver's settings from engine.bullet (the iteration count for the charge c).
+  void set_solver(const Charge& c);
+  /// The pair coefficients of every pair of user indices (materials.pair).
+  void fill_material_table();
   void build_drum(double phi0_rad);  // the drum's bodies at angle phi0 (the first frame's). rad
   void set_drum_velocity();
   void build_particles(const Charge& c);
@@ -255,8 +265,28 @@ double BulletEngine::checked_dt(const Scene& s, const Charge& c, std::string* ru
 
 BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_drum_geometry(s)) {
   dt = BulletEngine::checked_dt(s, c, &dt_rule);
-  const auto& bs = s.engine.bullet;
+  set_library_settings();
+  dispatcher = std::make_unique<SlabDispatcher>(&config);
+  make_broadphase(c);
+  make_world();
+  set_solver(c);
+  fill_material_table();
 
+  build_drum(c.start_drum_angle_rad());
+  build_particles(c);
+
+  frame.props = make_props(c);
+  start_frame_clock(frame, s, c);
+  frame.dt_s = dt;
+  collect = s.outputs.collision_spectrum;
+  frame.collisions.recorded = collect;
+  frame.collisions.dissipation_split = false;  // the solver's impulses are not split into dissipation per contact
+  read_state();
+  sum_totals();
+}
+
+void BulletEngine::Impl::set_library_settings() {
+  const auto& bs = scene.engine.bullet;
   // Speed settings (docs/bullet.md, "What Debian's Bullet 3.24 does out of the box"): the defaults (breaking
   // threshold 0.02 m, DBVT margin 0.05 m) make dozens of pairs per 25 mm ball; small values cut a step
   // several times over (the figures are there). Bullet keeps them, and its callbacks, in globals of the
@@ -268,8 +298,11 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   materials.split_threshold_m = btScalar(bs.split_penetration_threshold_m);
   materials.linear_slop_m = btScalar(bs.linear_slop_m);
   use_library_globals();
+}
 
-  dispatcher = std::make_unique<SlabDispatcher>(&config);
+void BulletEngine::Impl::make_broadphase(const Charge& c) {
+  const Scene& s = scene;
+  const auto& bs = s.engine.bullet;
   // The uniform grid by default (GridBroadphase): sweep-and-prune's cost per body grows with the body count
   // on a long slice (its y and z axes get denser), the grid's does not; in paired runs it was faster at
   // every size measured (docs/bullet.md, "The uniform-grid broadphase"). Sweep-and-prune beat DBVT on the
@@ -293,8 +326,11 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
     broadphase = std::make_unique<GridBroadphase>(1.001 * 2 * (r_max + bs.contact_breaking_threshold_m) + 1e-6, pair_cache.get());
   } else
     broadphase = std::make_unique<btDbvtBroadphase>(pair_cache.get());
+}
+
+void BulletEngine::Impl::make_world() {
   world = std::make_unique<OneIslandWorld>(dispatcher.get(), broadphase.get(), &solver, &config);
-  world->setGravity(btVector3(0, 0, btScalar(-s.run.gravity_m_s2)));
+  world->setGravity(btVector3(0, 0, btScalar(-scene.run.gravity_m_s2)));
   world->getDispatchInfo().m_useContinuous = false;  // CCD covers neither compounds nor two fast bodies
   // Bullet derives a kinematic body's velocity from its change of pose in saveKinematicState(), through
   // acos of the rotation quaternion's w = cos(omega dt / 2). In single precision w rounds to 1 once
@@ -303,10 +339,13 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   // that was: the drum's velocity"). The pre-tick callback runs after saveKinematicState() and before the
   // contacts are solved: it sets the drum's exact angular velocity, so friction and restitution see the
   // shell speed at any step.
-  if (bs.drum_velocity == DrumVelocity::Exact)
+  if (scene.engine.bullet.drum_velocity == DrumVelocity::Exact)
     world->setInternalTickCallback([](btDynamicsWorld* w, btScalar) { static_cast<Impl*>(w->getWorldUserInfo())->set_drum_velocity(); }, this,
                                    /*isPreTick=*/true);
+}
 
+void BulletEngine::Impl::set_solver(const Charge& c) {
+  const auto& bs = scene.engine.bullet;
   auto& si = world->getSolverInfo();
   // Heavy balls on light coal (mass ratio 40-150) need more iterations: with 10 the balls crushed coal to
   // deep overlaps on the 5 % paper slice, 20 kept them shallower for little more time (docs/bullet.md,
@@ -332,32 +371,22 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   if (bs.friction_directions == 2) si.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   // The charge is one island anyway; not splitting saves the island bookkeeping.
   world->getSimulationIslandManager()->setSplitIslands(false);
+}
 
+void BulletEngine::Impl::fill_material_table() {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {
       const bool pi = i < kShellIndex, pj = j < kShellIndex;
       PairCoefficients pc{};
       if (pi && pj)
-        pc = s.contact[particle_pair(Species(i), Species(j))];
+        pc = scene.contact[particle_pair(Species(i), Species(j))];
       else if (pi || pj) {
         const Species sp = Species(pi ? i : j);
         const int w = pi ? j : i;
-        pc = s.contact[wall_pair(sp, w == kShellIndex ? WallKind::Shell : WallKind::EndWall)];
+        pc = scene.contact[wall_pair(sp, w == kShellIndex ? WallKind::Shell : WallKind::EndWall)];
       }
       materials.pair[i][j] = pc;
     }
-
-  build_drum(c.start_drum_angle_rad());
-  build_particles(c);
-
-  frame.props = make_props(c);
-  start_frame_clock(frame, s, c);
-  frame.dt_s = dt;
-  collect = s.outputs.collision_spectrum;
-  frame.collisions.recorded = collect;
-  frame.collisions.dissipation_split = false;  // the solver's impulses are not split into dissipation per contact
-  read_state();
-  sum_totals();
 }
 
 BulletEngine::Impl::~Impl() {

@@ -152,13 +152,12 @@ struct SpeciesFacts {
   double count = 0, mass_sum = 0, min_mass = std::numeric_limits<double>::infinity(), min_radius = std::numeric_limits<double>::infinity();
   double mean_mass = 0, ref_radius = 0;  // kg; the radius of a sphere of the mean mass, m
 };
+using ChargeFacts = std::array<SpeciesFacts, kSpeciesCount>;
 
-}  // namespace
-
-ContactTable make_contact_table(const Scene& s, const Charge& c) {
-  // Mean and smallest particle of each species in the charge; a species the charge lacks takes a particle
-  // of the scene's nominal size (its pair types are then never used).
-  std::array<SpeciesFacts, kSpeciesCount> sp{};
+/// Mean and smallest particle of each species in the charge; a species the charge lacks takes a particle
+/// of the scene's nominal size (its pair types are then never used).
+ChargeFacts charge_facts(const Scene& s, const Charge& c) {
+  ChargeFacts sp{};
   for (const auto& p : c.particles) {
     SpeciesFacts& f = sp[static_cast<int>(p.species)];
     f.count += 1;
@@ -175,93 +174,98 @@ ContactTable make_contact_table(const Scene& s, const Charge& c) {
     f.mean_mass = f.count > 0 ? f.mass_sum / f.count : nominal_mass;
     f.ref_radius = std::cbrt(3 * f.mean_mass / (4 * std::numbers::pi * density[size_t(k)]));
   }
-  auto reduced = [](double a, double b) { return a * b / (a + b); };
-  const std::array<const MaterialSpec*, kSpeciesCount> material = {&s.materials.ball, &s.materials.coal};
+  return sp;
+}
 
+/// The two sides of a pair type: species a and species b, or species a and a wall (b = -1).
+struct PairSides {
+  int a = 0, b = -1;
+};
+PairSides pair_sides(PairType pt) {
+  switch (pt) {
+    case PairType::BallBall:
+      return {0, 0};
+    case PairType::BallCoal:
+      return {0, 1};
+    case PairType::CoalCoal:
+      return {1, 1};
+    case PairType::BallWall:
+    case PairType::BallEnd:
+      return {0, -1};
+    case PairType::CoalWall:
+    case PairType::CoalEnd:
+      return {1, -1};
+  }
+  return {};
+}
+
+double reduced(double a, double b) { return a * b / (a + b); }
+
+/// The law's restitution, friction and rolling lever from the scene's coefficients, and its dashpot and
+/// scaled response (duration, peak overlap) for that restitution.
+void set_response(ContactLaw& L, const PairCoefficients& pc, bool hertz) {
+  L.force_law = hertz ? DemForceLaw::HertzMindlin : DemForceLaw::Linear;
+  L.restitution = std::clamp(pc.restitution, kDemMinRestitution, 1.0);
+  L.friction = pc.friction;
+  L.rolling_m = pc.rolling_friction_m;
+  if (hertz) {
+    L.damping_factor = hertz_damping_for_restitution(L.restitution);
+    const HertzResponse hr = hertz_response(L.damping_factor);
+    L.duration_scaled = hr.duration;
+    L.peak_scaled = hr.peak;
+  } else {
+    L.gamma = damping_ratio_for_restitution(L.restitution);
+    L.damping_factor = 2 * L.gamma;
+    L.duration_scaled = clamped_duration_omega0(L.gamma);
+    L.peak_scaled = linear_peak_overlap(L.gamma);
+  }
+}
+
+/// The law's stiffness coefficients for sides p of the pair type (L.ref_mass_kg and L.duration_scaled set).
+void set_stiffness(ContactLaw& L, const Scene& s, PairSides p, bool hertz, bool modulus) {
   const DemSettings& d = s.engine.dem;
-  const bool hertz = d.contact_law == DemContactLaw::HertzMindlin;
-  const bool modulus = hertz || d.stiffness == DemStiffness::Modulus;
-  ContactTable t;
-  t.impact_speed_m_s = physical_speed_bound(s) + s.mill.speed_rad_s * s.mill.radius_m;
-  t.shortest_duration_s = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < kPairTypeCount; ++i) {
-    const PairType pt = static_cast<PairType>(i);
-    // The two sides of the pair type: species a and species b, or species a and a wall (b = -1).
-    int a = 0, b = -1;
-    switch (pt) {
-      case PairType::BallBall:
-        a = 0, b = 0;
-        break;
-      case PairType::BallCoal:
-        a = 0, b = 1;
-        break;
-      case PairType::CoalCoal:
-        a = 1, b = 1;
-        break;
-      case PairType::BallWall:
-      case PairType::BallEnd:
-        a = 0;
-        break;
-      case PairType::CoalWall:
-      case PairType::CoalEnd:
-        a = 1;
-        break;
-    }
-    const PairCoefficients& pc = s.contact[pt];
-    ContactLaw& L = t.law[size_t(i)];
-    L.force_law = hertz ? DemForceLaw::HertzMindlin : DemForceLaw::Linear;
-    L.restitution = std::clamp(pc.restitution, kDemMinRestitution, 1.0);
-    L.friction = pc.friction;
-    L.rolling_m = pc.rolling_friction_m;
+  if (modulus) {
+    const std::array<const MaterialSpec*, kSpeciesCount> material = {&s.materials.ball, &s.materials.coal};
+    const PairModuli pm = pair_moduli(*material[size_t(p.a)], p.b < 0 ? s.materials.liner : *material[size_t(p.b)]);
+    L.effective_modulus_Pa = pm.e_star;
     if (hertz) {
-      L.damping_factor = hertz_damping_for_restitution(L.restitution);
-      const HertzResponse hr = hertz_response(L.damping_factor);
-      L.duration_scaled = hr.duration;
-      L.peak_scaled = hr.peak;
+      L.geometry = StiffnessGeometry::Hertz;
+      L.kn_coeff = 4.0 / 3.0 * pm.e_star;
+      L.kt_coeff = 8 * pm.g_star;
+      L.ct_over_cn = std::sqrt(L.kt_coeff / (1.5 * L.kn_coeff));
     } else {
-      L.gamma = damping_ratio_for_restitution(L.restitution);
-      L.damping_factor = 2 * L.gamma;
-      L.duration_scaled = clamped_duration_omega0(L.gamma);
-      L.peak_scaled = linear_peak_overlap(L.gamma);
-    }
-    // The reference contact: mean-mass partners of the pair type.
-    L.ref_mass_kg = b < 0 ? sp[size_t(a)].mean_mass : reduced(sp[size_t(a)].mean_mass, sp[size_t(b)].mean_mass);
-    if (modulus) {
-      const PairModuli pm = pair_moduli(*material[size_t(a)], b < 0 ? s.materials.liner : *material[size_t(b)]);
-      L.effective_modulus_Pa = pm.e_star;
-      if (hertz) {
-        L.geometry = StiffnessGeometry::Hertz;
-        L.kn_coeff = 4.0 / 3.0 * pm.e_star;
-        L.kt_coeff = 8 * pm.g_star;
-        L.ct_over_cn = std::sqrt(L.kt_coeff / (1.5 * L.kn_coeff));
-      } else {
-        L.geometry = StiffnessGeometry::LinearModulus;
-        L.kn_coeff = std::numbers::pi * pm.e_star;
-        L.kt_coeff = d.tangential_ratio * L.kn_coeff;
-      }
-    } else {
-      L.geometry = StiffnessGeometry::Uniform;
-      L.kn_coeff = d.stiffness == DemStiffness::Constant ? d.stiffness_N_m
-                                                          : L.ref_mass_kg * L.duration_scaled * L.duration_scaled / (d.contact_time_s * d.contact_time_s);
+      L.geometry = StiffnessGeometry::LinearModulus;
+      L.kn_coeff = std::numbers::pi * pm.e_star;
       L.kt_coeff = d.tangential_ratio * L.kn_coeff;
     }
-    if (!hertz) L.ct_over_cn = std::sqrt(2.0 / 7.0 * d.tangential_ratio);
-    const double ra = sp[size_t(a)].ref_radius;
-    L.ref_kn = L.kn_coeff * (b < 0 ? L.wall_geometry(ra) : L.pair_geometry(ra, sp[size_t(b)].ref_radius));
-    // The shortest contact of this pair type is the one of its two lightest (smallest) partners, at the
-    // fastest impact.
-    if (sp[size_t(a)].count == 0 || (b >= 0 && sp[size_t(b)].count < (a == b ? 2 : 1))) continue;  // a pair type the charge can form
-    const double m_min = b < 0 ? sp[size_t(a)].min_mass : reduced(sp[size_t(a)].min_mass, sp[size_t(b)].min_mass);
-    const double r_a = sp[size_t(a)].min_radius, r_b = b < 0 ? 0.0 : sp[size_t(b)].min_radius;
-    const double kn = L.kn_coeff * (b < 0 ? L.wall_geometry(r_a) : L.pair_geometry(r_a, r_b));
-    const double tc = L.duration_s(m_min, kn, t.impact_speed_m_s);
-    if (tc < t.shortest_duration_s) {
-      t.shortest_duration_s = tc;
-      t.shortest_pair = pt;
-      t.shortest_peak_overlap_rel = L.peak_overlap_m(m_min, kn, t.impact_speed_m_s) / (b < 0 ? r_a : std::min(r_a, r_b));
-    }
+  } else {
+    L.geometry = StiffnessGeometry::Uniform;
+    L.kn_coeff = d.stiffness == DemStiffness::Constant ? d.stiffness_N_m
+                                                        : L.ref_mass_kg * L.duration_scaled * L.duration_scaled / (d.contact_time_s * d.contact_time_s);
+    L.kt_coeff = d.tangential_ratio * L.kn_coeff;
   }
-  if (!std::isfinite(t.shortest_duration_s)) t.shortest_duration_s = d.contact_time_s;  // no particles
+  if (!hertz) L.ct_over_cn = std::sqrt(2.0 / 7.0 * d.tangential_ratio);
+}
+
+/// Keeps in t the shortest contact of pair type pt if the charge can form it: that of its two lightest
+/// (smallest) partners at the fastest impact.
+void note_shortest(ContactTable& t, PairType pt, PairSides p, const ChargeFacts& sp) {
+  const int a = p.a, b = p.b;
+  if (sp[size_t(a)].count == 0 || (b >= 0 && sp[size_t(b)].count < (a == b ? 2 : 1))) return;
+  const ContactLaw& L = t.law[size_t(pt)];
+  const double m_min = b < 0 ? sp[size_t(a)].min_mass : reduced(sp[size_t(a)].min_mass, sp[size_t(b)].min_mass);
+  const double r_a = sp[size_t(a)].min_radius, r_b = b < 0 ? 0.0 : sp[size_t(b)].min_radius;
+  const double kn = L.kn_coeff * (b < 0 ? L.wall_geometry(r_a) : L.pair_geometry(r_a, r_b));
+  const double tc = L.duration_s(m_min, kn, t.impact_speed_m_s);
+  if (tc < t.shortest_duration_s) {
+    t.shortest_duration_s = tc;
+    t.shortest_pair = pt;
+    t.shortest_peak_overlap_rel = L.peak_overlap_m(m_min, kn, t.impact_speed_m_s) / (b < 0 ? r_a : std::min(r_a, r_b));
+  }
+}
+
+/// The stiffness rule in words, for the engine's facts.
+std::string stiffness_rule(const DemSettings& d, bool hertz, bool modulus) {
   std::ostringstream o;
   if (hertz)
     o << "Hertz-Mindlin from [materials]: K_n = 4/3 E* sqrt(R*), K_t = 8 G* sqrt(R*), Tsuji dashpot for the pair type's restitution";
@@ -272,7 +276,33 @@ ContactTable make_contact_table(const Scene& s, const Charge& c) {
   else
     o << "k_n = m*_ref (omega0 t_c)^2 / t_c^2 with t_c = engine.dem.contact_time_s = " << d.contact_time_s
       << " s and m*_ref from the species' mean masses";
-  t.stiffness_rule = o.str();
+  return o.str();
+}
+
+}  // namespace
+
+ContactTable make_contact_table(const Scene& s, const Charge& c) {
+  const ChargeFacts sp = charge_facts(s, c);
+  const DemSettings& d = s.engine.dem;
+  const bool hertz = d.contact_law == DemContactLaw::HertzMindlin;
+  const bool modulus = hertz || d.stiffness == DemStiffness::Modulus;
+  ContactTable t;
+  t.impact_speed_m_s = physical_speed_bound(s) + s.mill.speed_rad_s * s.mill.radius_m;
+  t.shortest_duration_s = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kPairTypeCount; ++i) {
+    const PairType pt = static_cast<PairType>(i);
+    const PairSides p = pair_sides(pt);
+    ContactLaw& L = t.law[size_t(i)];
+    set_response(L, s.contact[pt], hertz);
+    // The reference contact: mean-mass partners of the pair type.
+    L.ref_mass_kg = p.b < 0 ? sp[size_t(p.a)].mean_mass : reduced(sp[size_t(p.a)].mean_mass, sp[size_t(p.b)].mean_mass);
+    set_stiffness(L, s, p, hertz, modulus);
+    const double ra = sp[size_t(p.a)].ref_radius;
+    L.ref_kn = L.kn_coeff * (p.b < 0 ? L.wall_geometry(ra) : L.pair_geometry(ra, sp[size_t(p.b)].ref_radius));
+    note_shortest(t, pt, p, sp);
+  }
+  if (!std::isfinite(t.shortest_duration_s)) t.shortest_duration_s = d.contact_time_s;  // no particles
+  t.stiffness_rule = stiffness_rule(d, hertz, modulus);
   return t;
 }
 

@@ -275,27 +275,43 @@ void DemEngine::Impl::store_own(int i, const RowSum& r) {
   overlap_m[i] = r.overlap_m;
 }
 
-void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, dem_detail::ThreadOutput& out) {
-  using dem_detail::ContactBatch;
-  constexpr int kLanes = ContactBatch::kLanes;
-  const std::int32_t* partner = pairs.partners();
-  const std::int32_t* pair_owner = pairs.owners();
-  const std::int32_t* wall_owner = wall_list.owners();
-  const std::int32_t k0 = pairs.row_begin(i0), k1 = pairs.row_end(i1 - 1);
-  const std::int32_t m0 = wall_list.row_begin(i0), m1 = wall_list.row_end(i1 - 1);
-  ContactBatch &b = s.pair, &bw = s.wall;
-  b.reserve(k1 - k0 + kLanes);
-  bw.reserve(m1 - m0 + kLanes);
+namespace {
+
+/// Vector u into fields f, f + 1, f + 2 of contact q of a batch, and back.
+[[gnu::always_inline]] inline void put3(dem_detail::ContactBatch& a, int f, int q, const Eigen::Vector3d& u) {
+  a[f][q] = u.x(), a[f + 1][q] = u.y(), a[f + 2][q] = u.z();
+}
+[[gnu::always_inline]] inline Eigen::Vector3d get3(const dem_detail::ContactBatch& a, int f, int q) {
+  return Eigen::Vector3d(a[f][q], a[f + 1][q], a[f + 2][q]);
+}
+
+/// Runs `kernel` over the batch's first n contacts, padded to whole lanes.
+template <class Kernel>
+[[gnu::always_inline]] inline void run_batch(dem_detail::ContactBatch& b, int n, Kernel kernel, double dt, double spring_dt, bool hertz) {
+  constexpr int kLanes = dem_detail::ContactBatch::kLanes;
+  if (n <= 0) return;
+  const int lanes = (n + kLanes - 1) / kLanes * kLanes;
+  b.pad(n - 1, lanes);
+  kernel(b, lanes, dt, spring_dt, hertz);
+}
+
+}  // namespace
+
+[[gnu::always_inline]] inline void DemEngine::Impl::size_owner_scratch(int pair_entries, int wall_entries, dem_detail::OwnerScratch& s) {
+  constexpr int kLanes = dem_detail::ContactBatch::kLanes;
+  dem_detail::ContactBatch &b = s.pair, &bw = s.wall;
+  b.reserve(pair_entries + kLanes);
+  bw.reserve(wall_entries + kLanes);
   if (int(s.entry.size()) < b.capacity()) s.entry.resize(size_t(b.capacity())), s.owner.resize(size_t(b.capacity()));
   if (int(s.wall_entry.size()) < bw.capacity())
     s.wall_entry.resize(size_t(bw.capacity())), s.wall_owner.resize(size_t(bw.capacity())), s.hit.resize(size_t(bw.capacity()));
-  // The block's listed pairs, then its listed walls, each in one flat loop over the entries (each entry's
-  // owner from the lists): the touching ones into the batches, the separated ones lose their springs. An
-  // entry is written for every listed one and counted where it touches, so that no branch waits on the
-  // test. (Nested in owners, each owner's loops ended at a count the CPU could not guess, five times a
-  // particle, and ran slower: docs/benchmark.md, "The DEM: contact kernel and branches".)
+}
+
+[[gnu::always_inline]] inline int DemEngine::Impl::check_block_pairs(std::int32_t k0, std::int32_t k1, dem_detail::OwnerScratch& s) {
+  const std::int32_t* partner = pairs.partners();
+  const std::int32_t* pair_owner = pairs.owners();
   std::int32_t *entry = s.entry.data(), *owner = s.owner.data();
-  int c = 0, cw = 0;
+  int c = 0;
   for (std::int32_t k = k0; k < k1; ++k) {
     const int i = pair_owner[k], j = partner[k];
     const double cut = radius[i] + radius[j];
@@ -312,6 +328,12 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
       drop_pair(k);  // a spring left at separation is lost
     }
   }
+  return c;
+}
+
+[[gnu::always_inline]] inline int DemEngine::Impl::check_block_walls(std::int32_t m0, std::int32_t m1, dem_detail::OwnerScratch& s) {
+  const std::int32_t* wall_owner = wall_list.owners();
+  int cw = 0;
   for (std::int32_t k = m0; k < m1; ++k) {
     const int i = wall_owner[k];
     const bool hit = walls.touch(wall_list.wall(k), x[i], radius[i], s.hit[size_t(cw)]);
@@ -323,69 +345,92 @@ void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::
       wall_spring[k].setZero();
     }
   }
-  // Each touching pair's and wall contact's inputs.
-  const auto put = [](ContactBatch& a, int f, int q, const Vec& u) { a[f][q] = u.x(), a[f + 1][q] = u.y(), a[f + 2][q] = u.z(); };
+  return cw;
+}
+
+[[gnu::always_inline]] inline void DemEngine::Impl::gather_block_pairs(int c, dem_detail::OwnerScratch& s) {
+  const std::int32_t* partner = pairs.partners();
+  const std::int32_t *entry = s.entry.data(), *owner = s.owner.data();
+  dem_detail::ContactBatch& b = s.pair;
   for (int q = 0; q < c; ++q) {
     const int k = entry[q], i = owner[q], j = partner[k];
     const Vec d = x[i] - x[j];
     const ContactLaw& law = table.law[species[i] + species[j]];
-    put(b, dem_detail::kDx, q, d);
+    put3(b, dem_detail::kDx, q, d);
     b[dem_detail::kD2][q] = d.squaredNorm(), b[dem_detail::kCut][q] = radius[i] + radius[j];
     b[dem_detail::kRi][q] = radius[i], b[dem_detail::kRj][q] = radius[j];
-    put(b, dem_detail::kVhX, q, v[i] - v[j]), put(b, dem_detail::kWhiX, q, w[i]), put(b, dem_detail::kWhjX, q, w[j]);
-    put(b, dem_detail::kVpX, q, v_pred[i] - v_pred[j]), put(b, dem_detail::kWpiX, q, w_pred[i]), put(b, dem_detail::kWpjX, q, w_pred[j]);
-    put(b, dem_detail::kSx, q, slot[k].spring);
+    put3(b, dem_detail::kVhX, q, v[i] - v[j]), put3(b, dem_detail::kWhiX, q, w[i]), put3(b, dem_detail::kWhjX, q, w[j]);
+    put3(b, dem_detail::kVpX, q, v_pred[i] - v_pred[j]), put3(b, dem_detail::kWpiX, q, w_pred[i]), put3(b, dem_detail::kWpjX, q, w_pred[j]);
+    put3(b, dem_detail::kSx, q, slot[k].spring);
     b[dem_detail::kCn][q] = slot[k].damping, b[dem_detail::kFresh][q] = touching[k] ? 0.0 : 1.0;
     const double g = law.pair_geometry(radius[i], radius[j]);
     b[dem_detail::kKn][q] = law.kn_coeff * g, b[dem_detail::kKt][q] = law.kt_coeff * g, b[dem_detail::kCtCn][q] = law.ct_over_cn;
     b[dem_detail::kMu][q] = law.friction, b[dem_detail::kRoll][q] = law.rolling_m;
     b[dem_detail::kIeff][q] = law.rolling_m > 0 ? rolling_inertia(i, j) : 0.0;
   }
+}
+
+[[gnu::always_inline]] inline void DemEngine::Impl::gather_block_walls(int cw, dem_detail::OwnerScratch& s) {
+  dem_detail::ContactBatch& bw = s.wall;
   for (int q = 0; q < cw; ++q) {
     const int k = s.wall_entry[size_t(q)], i = s.wall_owner[size_t(q)];
     const WallKind kind = walls.kind(wall_list.wall(k));
     const ContactKinematics kin = wall_kinematics(i, s.hit[size_t(q)]).kin;
     const ContactLaw& law = table.law[wall_type(i, kind)];
-    put(bw, dem_detail::kWNx, q, kin.n);
+    put3(bw, dem_detail::kWNx, q, kin.n);
     bw[dem_detail::kWOverlap][q] = kin.overlap_m;
-    put(bw, dem_detail::kWVhX, q, kin.v_half);
-    put(bw, dem_detail::kWVpX, q, kin.v_pred);
-    put(bw, dem_detail::kWWpX, q, kin.w_pred);
-    put(bw, dem_detail::kWSx, q, wall_spring[k]);
+    put3(bw, dem_detail::kWVhX, q, kin.v_half);
+    put3(bw, dem_detail::kWVpX, q, kin.v_pred);
+    put3(bw, dem_detail::kWWpX, q, kin.w_pred);
+    put3(bw, dem_detail::kWSx, q, wall_spring[k]);
     bw[dem_detail::kWCn][q] = wall_damping(i, kind), bw[dem_detail::kWFresh][q] = wall_touching[k] ? 0.0 : 1.0;
     const double g = law.wall_geometry(radius[i]);
     bw[dem_detail::kWKn][q] = law.kn_coeff * g, bw[dem_detail::kWKt][q] = law.kt_coeff * g, bw[dem_detail::kWCtCn][q] = law.ct_over_cn;
     bw[dem_detail::kWMu][q] = law.friction, bw[dem_detail::kWRoll][q] = law.rolling_m, bw[dem_detail::kWIeff][q] = rolling_inertia(i);
   }
-  if (c > 0) {
-    const int lanes = (c + kLanes - 1) / kLanes * kLanes;
-    b.pad(c - 1, lanes);
-    dem_detail::pair_kernel(b, lanes, dt, spring_dt, hertz);
-  }
-  if (cw > 0) {
-    const int lanes = (cw + kLanes - 1) / kLanes * kLanes;
-    bw.pad(cw - 1, lanes);
-    dem_detail::wall_kernel(bw, lanes, dt, spring_dt, hertz);
-  }
-  // Each owner's sums: its pairs in order (pair_row's), then its walls (wall_row's), added in flat loops over
-  // the batches; the frame's wall contacts come in the same order as owner by owner.
-  const int nb = i1 - i0;
-  s.rows.assign(size_t(nb), RowSum{});
+}
+
+[[gnu::always_inline]] inline void DemEngine::Impl::sum_block(int i0, int i1, int c, int cw, dem_detail::OwnerScratch& s,
+                                                              dem_detail::ThreadOutput& out) {
+  const dem_detail::ContactBatch &b = s.pair, &bw = s.wall;
+  const std::int32_t *entry = s.entry.data(), *owner = s.owner.data();
+  s.rows.assign(size_t(i1 - i0), RowSum{});
   RowSum* rows = s.rows.data() - i0;
-  const auto get = [](const ContactBatch& a, int f, int q) { return Vec(a[f][q], a[f + 1][q], a[f + 2][q]); };
   for (int q = 0; q < c; ++q) {
     const int k = entry[q], i = owner[q];
-    slot[k].spring = get(b, dem_detail::kSx, q);
-    add_pair(rows[i], i, k, get(b, dem_detail::kFx, q), get(b, dem_detail::kTix, q), get(b, dem_detail::kTjx, q), b[dem_detail::kOverlap][q],
+    slot[k].spring = get3(b, dem_detail::kSx, q);
+    add_pair(rows[i], i, k, get3(b, dem_detail::kFx, q), get3(b, dem_detail::kTix, q), get3(b, dem_detail::kTjx, q), b[dem_detail::kOverlap][q],
              out.overlaps);
   }
   for (int q = 0; q < cw; ++q) {
     const int k = s.wall_entry[size_t(q)], i = s.wall_owner[size_t(q)];
-    wall_spring[k] = get(bw, dem_detail::kWSx, q);
-    add_wall(rows[i], i, k, s.hit[size_t(q)], get(bw, dem_detail::kWFx, q), get(bw, dem_detail::kWTx, q), get(bw, dem_detail::kWRx, q),
+    wall_spring[k] = get3(bw, dem_detail::kWSx, q);
+    add_wall(rows[i], i, k, s.hit[size_t(q)], get3(bw, dem_detail::kWFx, q), get3(bw, dem_detail::kWTx, q), get3(bw, dem_detail::kWRx, q),
              bw[dem_detail::kWFn][q], out);
   }
   for (int i = i0; i < i1; ++i) store_own(i, rows[i]);
+}
+
+void DemEngine::Impl::owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, dem_detail::ThreadOutput& out) {
+  const std::int32_t k0 = pairs.row_begin(i0), k1 = pairs.row_end(i1 - 1);
+  const std::int32_t m0 = wall_list.row_begin(i0), m1 = wall_list.row_end(i1 - 1);
+  size_owner_scratch(k1 - k0, m1 - m0, s);
+  // The block's listed pairs, then its listed walls, each in one flat loop over the entries (each entry's
+  // owner from the lists): the touching ones into the batches, the separated ones lose their springs. An
+  // entry is written for every listed one and counted where it touches, so that no branch waits on the
+  // test. (Nested in owners, each owner's loops ended at a count the CPU could not guess, five times a
+  // particle, and ran slower: docs/benchmark.md, "The DEM: contact kernel and branches".)
+  const int c = check_block_pairs(k0, k1, s);
+  const int cw = check_block_walls(m0, m1, s);
+  // Each touching pair's and wall contact's inputs.
+  gather_block_pairs(c, s);
+  gather_block_walls(cw, s);
+  // The contact laws, four contacts at a time.
+  run_batch(s.pair, c, dem_detail::pair_kernel, dt, spring_dt, hertz);
+  run_batch(s.wall, cw, dem_detail::wall_kernel, dt, spring_dt, hertz);
+  // Each owner's sums: its pairs in order (pair_row's), then its walls (wall_row's), added in flat loops over
+  // the batches; the frame's wall contacts come in the same order as owner by owner.
+  sum_block(i0, i1, c, cw, s, out);
 }
 
 void DemEngine::Impl::partner_pass(int j, bool initial) {

@@ -204,6 +204,16 @@ struct DemEngine::Impl {
   /// of each: the block's listed pairs and walls are checked, the touching ones evaluated four at a time, then
   /// each owner's row and walls summed in order.
   void owner_block(int i0, int i1, double spring_dt, dem_detail::OwnerScratch& s, dem_detail::ThreadOutput& out);
+  /// owner_block's steps: the scratch sized for a block's pair_entries and wall_entries; the listed pairs
+  /// [k0, k1) and walls [m0, m1) checked, the touching ones' entries into s (returned: how many), the separated
+  /// ones' springs dropped; the touching ones' inputs into the batches; each owner of [i0, i1) summed from
+  /// the evaluated batches (c pairs, cw wall contacts) and stored.
+  void size_owner_scratch(int pair_entries, int wall_entries, dem_detail::OwnerScratch& s);
+  int check_block_pairs(std::int32_t k0, std::int32_t k1, dem_detail::OwnerScratch& s);
+  int check_block_walls(std::int32_t m0, std::int32_t m1, dem_detail::OwnerScratch& s);
+  void gather_block_pairs(int c, dem_detail::OwnerScratch& s);
+  void gather_block_walls(int cw, dem_detail::OwnerScratch& s);
+  void sum_block(int i0, int i1, int c, int cw, dem_detail::OwnerScratch& s, dem_detail::ThreadOutput& out);
   /// Stores particle i's owner-pass sums.
   void store_own(int i, const RowSum& r);
   /// A touching pair k of owner i, evaluated: its results into the pair's slot and into i's sums r.

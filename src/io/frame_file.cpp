@@ -56,42 +56,56 @@ void write_frame_binary(const std::string& path, const Frame& f, const std::stri
   file.commit();
 }
 
-StoredFrame read_frame_binary(const std::string& path) {
-  const std::string allowed = "a .msf file written by millsim run";
+namespace {
+
+/// What a frame file may be, for the messages.
+const std::string kAllowed = "a .msf file written by millsim run";
+
+/// Opens the frame file at path; its size in bytes into file_bytes.
+std::ifstream open_frame(const std::string& path, std::uintmax_t& file_bytes) {
   std::error_code ec;
   const bool regular = fs::is_regular_file(path, ec);
-  const std::uintmax_t file_bytes = regular ? fs::file_size(path, ec) : 0;
+  file_bytes = regular ? fs::file_size(path, ec) : 0;
   std::ifstream in(path, std::ios::binary);
   if (!regular || ec || !in)
-    throw InputError(path + ": cannot open frame file" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: " + allowed);
+    throw InputError(path + ": cannot open frame file" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: " + kAllowed);
+  return in;
+}
+
+/// The magic, the header length and the JSON header of the file, parsed; its length into hlen.
+nlohmann::json read_header(std::istream& in, const std::string& path, std::uintmax_t file_bytes, std::uint64_t& hlen) {
   char magic[8];
-  std::uint64_t hlen = 0;
+  hlen = 0;
   if (!in.read(magic, 8) || std::memcmp(magic, "MSFRAME1", 8) != 0)
-    throw InputError(path + ": not a millsim frame file (bad magic); allowed: " + allowed);
+    throw InputError(path + ": not a millsim frame file (bad magic); allowed: " + kAllowed);
   if (!get(in, hlen) || hlen > file_bytes - 16 || hlen > (1u << 28))
     throw InputError(path + ": byte 8: header length " + std::to_string(hlen) + " does not fit the file of " + std::to_string(file_bytes) +
-                     " bytes; allowed: " + allowed);
+                     " bytes; allowed: " + kAllowed);
   std::string header(hlen, '\0');
-  if (!in.read(header.data(), std::streamsize(hlen))) throw InputError(path + ": truncated frame header; allowed: " + allowed);
-  nlohmann::json h;
+  if (!in.read(header.data(), std::streamsize(hlen))) throw InputError(path + ": truncated frame header; allowed: " + kAllowed);
   try {
-    h = nlohmann::json::parse(header);
+    return nlohmann::json::parse(header);
   } catch (const std::exception& e) {
-    throw InputError(path + ": byte 16: bad frame header (" + std::string(e.what()) + "); allowed: " + allowed);
+    throw InputError(path + ": byte 16: bad frame header (" + std::string(e.what()) + "); allowed: " + kAllowed);
   }
-  const JsonField head(h, path + ": header");
-  head.object();
-  StoredFrame s;
-  Frame& f = s.frame;
-  // The particle count must match the bytes that follow: 11 doubles and one species byte each.
-  const std::uint64_t data_bytes = file_bytes - 16 - hlen;
+}
+
+/// The header's particle count, which must match the data_bytes that follow it: 11 doubles and one species
+/// byte each.
+std::uint64_t particle_count(const JsonField& head, std::uint64_t data_bytes) {
   constexpr std::uint64_t kBytesPerParticle = 11 * sizeof(double) + 1;
   const std::uint64_t n = head.at("particles").count(std::uint64_t(1) << 40);
   if (n * kBytesPerParticle != data_bytes)
     head.at("particles")
         .fail(std::to_string(n) + " particles need " + std::to_string(n * kBytesPerParticle) + " bytes of data, the file holds " +
                   std::to_string(data_bytes),
-              allowed);
+              kAllowed);
+  return n;
+}
+
+/// The frame's step, clock and drum, and what the header says about its run.
+void read_header_fields(const JsonField& head, StoredFrame& s) {
+  Frame& f = s.frame;
   f.step = head.at("step").integer(0, std::numeric_limits<std::int64_t>::max());
   f.time_s = head.at("time_s").number();
   auto optional_number = [&](const char* key) { return head.has(key) ? head.at(key).number_or_nan() : 0.0; };
@@ -104,39 +118,72 @@ StoredFrame read_frame_binary(const std::string& path) {
   s.engine = optional_string("engine");
   s.scene_name = optional_string("scene");
   s.scene_toml = optional_string("scene_toml");
-  auto props = std::make_shared<ParticleProps>();
-  const std::uint64_t data_start = 16 + hlen;
+}
+
+/// The n particles' positions, velocities, spins, radii and masses.
+void read_arrays(std::istream& in, const std::string& path, std::uint64_t n, Frame& f, ParticleProps& props) {
   for (auto* arr : {&f.position_m, &f.velocity_m_s, &f.omega_rad_s}) {
     arr->resize(n);
     for (auto& v : *arr)
-      if (!in.read(reinterpret_cast<char*>(v.data()), 3 * sizeof(double))) throw InputError(path + ": truncated frame data; allowed: " + allowed);
+      if (!in.read(reinterpret_cast<char*>(v.data()), 3 * sizeof(double))) throw InputError(path + ": truncated frame data; allowed: " + kAllowed);
   }
-  props->radius_m.resize(n);
-  props->mass_kg.resize(n);
-  props->species.resize(n);
-  if (!in.read(reinterpret_cast<char*>(props->radius_m.data()), std::streamsize(n * sizeof(double))) ||
-      !in.read(reinterpret_cast<char*>(props->mass_kg.data()), std::streamsize(n * sizeof(double))))
-    throw InputError(path + ": truncated frame data; allowed: " + allowed);
-  const std::uint64_t radius_at = data_start + 9 * sizeof(double) * n, mass_at = radius_at + sizeof(double) * n;
-  for (size_t i = 0; i < n; ++i) {
+  props.radius_m.resize(n);
+  props.mass_kg.resize(n);
+  props.species.resize(n);
+  if (!in.read(reinterpret_cast<char*>(props.radius_m.data()), std::streamsize(n * sizeof(double))) ||
+      !in.read(reinterpret_cast<char*>(props.mass_kg.data()), std::streamsize(n * sizeof(double))))
+    throw InputError(path + ": truncated frame data; allowed: " + kAllowed);
+}
+
+/// Refuses a particle with a non-finite state or a bad radius or mass (radius_at, mass_at: the file's byte
+/// offsets of the radii and the masses).
+void check_particles(const std::string& path, const Frame& f, const ParticleProps& props, std::uint64_t radius_at, std::uint64_t mass_at) {
+  for (size_t i = 0; i < props.radius_m.size(); ++i) {
     if (!f.position_m[i].allFinite() || !f.velocity_m_s[i].allFinite() || !f.omega_rad_s[i].allFinite())
-      throw InputError(path + ": particle " + std::to_string(i) + ": a position or velocity is not finite; allowed: " + allowed);
-    if (!(props->radius_m[i] > 0 && props->radius_m[i] < 1e3))
+      throw InputError(path + ": particle " + std::to_string(i) + ": a position or velocity is not finite; allowed: " + kAllowed);
+    if (!(props.radius_m[i] > 0 && props.radius_m[i] < 1e3))
       throw InputError(path + ": byte " + std::to_string(radius_at + 8 * i) + ": particle " + std::to_string(i) + ": radius " +
-                       std::to_string(props->radius_m[i]) + " m; allowed: 0 < radius < 1000 m");
-    if (!(props->mass_kg[i] > 0 && std::isfinite(props->mass_kg[i])))
+                       std::to_string(props.radius_m[i]) + " m; allowed: 0 < radius < 1000 m");
+    if (!(props.mass_kg[i] > 0 && std::isfinite(props.mass_kg[i])))
       throw InputError(path + ": byte " + std::to_string(mass_at + 8 * i) + ": particle " + std::to_string(i) + ": mass " +
-                       std::to_string(props->mass_kg[i]) + " kg; allowed: a finite mass > 0 kg");
+                       std::to_string(props.mass_kg[i]) + " kg; allowed: a finite mass > 0 kg");
   }
-  for (size_t i = 0; i < n; ++i) {
+}
+
+/// The particles' species bytes (species_at: the file's byte offset of the first), their inertia and the
+/// ball count.
+void read_species(std::istream& in, const std::string& path, std::uint64_t species_at, ParticleProps& props) {
+  for (size_t i = 0; i < props.species.size(); ++i) {
     std::uint8_t sp = 0;
     if (!get(in, sp) || sp > 1)
-      throw InputError(path + ": byte " + std::to_string(mass_at + 8 * n + i) + ": particle " + std::to_string(i) +
+      throw InputError(path + ": byte " + std::to_string(species_at + i) + ": particle " + std::to_string(i) +
                        ": bad species; allowed: 0 (ball) or 1 (coal)");
-    props->species[i] = static_cast<Species>(sp);
-    props->inertia_kg_m2.push_back(0.4 * props->mass_kg[i] * props->radius_m[i] * props->radius_m[i]);
-    if (props->species[i] == Species::Ball) ++props->balls;
+    props.species[i] = static_cast<Species>(sp);
+    props.inertia_kg_m2.push_back(0.4 * props.mass_kg[i] * props.radius_m[i] * props.radius_m[i]);
+    if (props.species[i] == Species::Ball) ++props.balls;
   }
+}
+
+}  // namespace
+
+StoredFrame read_frame_binary(const std::string& path) {
+  std::uintmax_t file_bytes = 0;
+  std::ifstream in = open_frame(path, file_bytes);
+  std::uint64_t hlen = 0;
+  const nlohmann::json h = read_header(in, path, file_bytes, hlen);
+  const JsonField head(h, path + ": header");
+  head.object();
+  StoredFrame s;
+  Frame& f = s.frame;
+  const std::uint64_t n = particle_count(head, file_bytes - 16 - hlen);
+  read_header_fields(head, s);
+  // The particles: the arrays, their checks, the species.
+  auto props = std::make_shared<ParticleProps>();
+  read_arrays(in, path, n, f, *props);
+  const std::uint64_t data_start = 16 + hlen;
+  const std::uint64_t radius_at = data_start + 9 * sizeof(double) * n, mass_at = radius_at + sizeof(double) * n;
+  check_particles(path, f, *props, radius_at, mass_at);
+  read_species(in, path, mass_at + 8 * n, *props);
   f.props = props;
   f.contacts.assign(n, 0);
   return s;
