@@ -20,6 +20,7 @@
 #include "engine/grid_broadphase.h"
 #include "engine/frame_totals.h"
 #include "engine/slab_dispatcher.h"
+#include "scene/automatic_values.h"
 
 namespace millsim {
 namespace {
@@ -240,18 +241,12 @@ struct BulletEngine::Impl {
 };
 
 double BulletEngine::auto_dt(const Scene& s, const Charge& c) {
-  double r_ball = 1e9, r_coal = 1e9;
+  double r_ball = std::numeric_limits<double>::infinity(), r_coal = r_ball;
   for (const auto& p : c.particles) {
     double& r = p.species == Species::Coal ? r_coal : r_ball;
     r = std::min(r, p.radius_m);
   }
-  if (c.particles.empty()) r_ball = 0.5 * s.balls.smallest_diameter_m();
-  const double v_shell = s.mill.speed_rad_s * s.mill.radius_m;
-  const double v_impact = std::sqrt(v_shell * v_shell + 2 * s.run.gravity_m_s2 * s.mill.radius_m);
-  // Coal takes a smaller part of its radius per step: a first contact overlaps by up to v dt, and in the
-  // paper scenes almost every coal overlap beyond a quarter of its radius was a first contact; heavy balls
-  // on light coal also converge better at the finer step (docs/bullet.md, "Coal in Bullet").
-  return std::min({kMaxAutoDt, 0.5 * r_ball / v_impact, s.engine.bullet.coal_step_fraction * r_coal / v_impact});
+  return bullet_automatic_dt_s(s, r_ball, r_coal);
 }
 
 double BulletEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule) {
@@ -259,7 +254,7 @@ double BulletEngine::checked_dt(const Scene& s, const Charge& c, std::string* ru
     if (rule) *rule = "scene engine.dt_s";
     return s.engine.dt_s;
   }
-  if (rule) *rule = "auto: min(1/500 s, 0.5 r_ball_min / v, engine.bullet.coal_step_fraction r_coal_min / v), v = sqrt((omega R)^2 + 2 g R)";
+  if (rule) *rule = std::string("auto: ") + kBulletAutomaticDtRule;
   return BulletEngine::auto_dt(s, c);
 }
 
@@ -347,10 +342,7 @@ void BulletEngine::Impl::make_world() {
 void BulletEngine::Impl::set_solver(const Charge& c) {
   const auto& bs = scene.engine.bullet;
   auto& si = world->getSolverInfo();
-  // Heavy balls on light coal (mass ratio 40-150) need more iterations: with 10 the balls crushed coal to
-  // deep overlaps on the 5 % paper slice, 20 kept them shallower for little more time (docs/bullet.md,
-  // "Contacts").
-  iterations = bs.solver_iterations > 0 ? bs.solver_iterations : (c.report.coal > 0 ? 20 : 10);
+  iterations = bullet_solver_iterations(bs, c.report.coal > 0);
   si.m_numIterations = iterations;
   si.m_splitImpulse = 1;
   // Penetrations deeper than this are corrected by split impulse (no energy added); shallower ones by

@@ -64,8 +64,8 @@ class DemEngine final : public Engine {
   void save_state(StateWriter& w) const override;
   void restore_state(StateReader& r) override;
 
-  /// Largest time step a scene may set, and the automatic one: engine.dem.dt_fraction times the
-  /// shortest contact duration of any pair the charge can form. s
+  /// Largest time step a scene may set, and the automatic one: dem_stable_dt_s (scene/automatic_values.h)
+  /// of the shortest contact duration of any pair the charge can form. s
   static double max_stable_dt(const Scene& scene, const Charge& charge);
   /// The time step the engine would run with and the rule behind it; throws InputError (naming
   /// engine.dt_s and the largest allowed value) when the scene's step is above the stable limit. Callers

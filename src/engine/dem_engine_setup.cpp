@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/frame_totals.h"
+#include "scene/automatic_values.h"
 #include "util/error.h"
 
 namespace millsim {
@@ -33,13 +34,13 @@ double contact_energy(const ContactLaw& law, double g, double delta, const Eigen
 
 }  // namespace
 
-double DemEngine::max_stable_dt(const Scene& s, const Charge& c) { return s.engine.dem.dt_fraction * make_contact_table(s, c).shortest_duration_s; }
+double DemEngine::max_stable_dt(const Scene& s, const Charge& c) { return dem_stable_dt_s(s.engine.dem, make_contact_table(s, c).shortest_duration_s); }
 
 double DemEngine::checked_dt(const Scene& s, const Charge& c, std::string* rule) {
   const DemSettings& d = s.engine.dem;
   const ContactTable table = make_contact_table(s, c);
-  // Time step: the scene's if stable, otherwise refused; 0 = dt_fraction x the shortest contact.
-  const double dt_max = d.dt_fraction * table.shortest_duration_s;
+  // Time step: the scene's if stable, otherwise refused; 0 = the stable step.
+  const double dt_max = dem_stable_dt_s(d, table.shortest_duration_s);
   const std::string limit = "engine.dem.dt_fraction (" + num(d.dt_fraction) + ") x the shortest contact duration (" + num(table.shortest_duration_s) +
                             " s, " + pair_type_name(table.shortest_pair) + " contact of the lightest particles at " + num(table.impact_speed_m_s) +
                             " m/s, overlapping " + num(table.shortest_peak_overlap_rel) + " of the smaller radius) = " + num(dt_max) + " s";
@@ -58,7 +59,7 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
     : scene(s), table(make_contact_table(s, c)), geo(make_drum_geometry(s)), pairs({}, 1, Vec::Zero(), Vec::Zero()), walls(geo, 0) {
   const DemSettings& d = s.engine.dem;
   dt = DemEngine::checked_dt(s, c, &dt_rule);
-  threads = d.threads > 0 ? d.threads : omp_get_max_threads();
+  threads = dem_threads(d, omp_get_max_threads());
   // Tiny charges run on one thread (a fork costs more than the work); otherwise the tuner picks per step.
   tuner = TeamTuner(c.particles.size() >= 256 ? threads : 1, d.thread_policy == ThreadPolicy::Adaptive);
 
@@ -103,7 +104,7 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   wall_torque_x.resize(n);
   overlap_rel.resize(n);
   overlap_m.resize(n);
-  vector_kernel = d.kernel == DemKernel::Auto && dem_detail::pair_kernel_available();
+  vector_kernel = dem_vector_kernel(d, dem_detail::pair_kernel_available());
   hertz = table.law[0].force_law == DemForceLaw::HertzMindlin;
   owner_scratch.resize(size_t(std::max(threads, 1)));
   collect = s.outputs.collision_spectrum;
@@ -116,11 +117,8 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
     own_dissipated.assign(n, {});
   }
 
-  // Lists: unless set, a skin of the smallest radius where the sizes differ by less than 2x (a ball charge)
-  // and of half of it in a wider mixture (coal and balls). The forces do not depend on it: it trades list
-  // builds against longer rows; these two ran fastest of the skins tried on the paper slice (the timings:
-  // docs/dem.md, "neighbours"). The grid covers the drum with its staves.
-  skin = d.skin_m > 0 ? d.skin_m : (r_max <= 2 * r_min ? 1.0 : 0.5) * r_min;
+  // Lists: the skin of engine.dem.skin_m (automatic: dem_skin_m). The grid covers the drum with its staves.
+  skin = dem_skin_m(d, r_min, r_max);
   const double E = geo.shell_corner_radius_m() + geo.stave_thickness_m;
   pairs = NeighborList(radius, skin, Vec(-geo.half_length_m, -E, -E), Vec(geo.half_length_m, E, E));
   walls = DemWalls(geo, r_max + skin);

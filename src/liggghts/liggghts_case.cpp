@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 
 #include "engine/dem_contact_model.h"
@@ -12,6 +13,7 @@
 #include "engine/drum_mesh.h"
 #include "engine/engine.h"
 #include "io/json_input.h"
+#include "scene/automatic_values.h"
 #include "util/error.h"
 #include "util/output.h"
 
@@ -169,11 +171,9 @@ std::string input_script(const Scene& s, const Charge& c, const ContactTable& ta
   bool rolling = false;
   for (const auto& L : table.law) rolling = rolling || L.rolling_m > 0;
   const double r_mean = 0.25 * (s.balls.smallest_diameter_m() + s.balls.largest_diameter_m());
-  const double skin = s.engine.dem.skin_m > 0 ? s.engine.dem.skin_m : 0.25 * [&] {
-    double r = 1e300;
-    for (const auto& p : c.particles) r = std::min(r, p.radius_m);
-    return c.particles.empty() ? r_mean : r;
-  }();
+  double r_min = std::numeric_limits<double>::infinity();
+  for (const auto& p : c.particles) r_min = std::min(r_min, p.radius_m);
+  const double skin = liggghts_skin_m(s, r_min);
   // Ranks along the axis when the slice is at least 20 ball diameters long: the default split of a slice
   // (across it, 1 x 1 x 2) left one rank under the bed: 16 000 balls ran slower on 2 ranks than on 1, while
   // 64 000 balls split along the axis ran faster on 2 (docs/liggghts.md, the cost table).

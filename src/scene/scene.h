@@ -129,10 +129,11 @@ struct MaterialsSpec {
 /// "bullet" or "dem" (enum_name, as a C string).
 const char* engine_kind_name(EngineKind k);
 
+/// [engine.bullet]. The keys whose 0 means "automatic" take their values from scene/automatic_values.h.
 struct BulletSettings {
-  int solver_iterations = 0;                         ///< sequential-impulse iterations per step (0 = automatic: 10, or 20 with coal)
-  /// Automatic step (engine.dt_s = 0): the part of the smallest coal radius that the impact speed covers in one
-  /// step (balls: 0.5 of theirs). A first contact overlaps by up to this part of the coal radius. 1
+  int solver_iterations = 0;                         ///< sequential-impulse iterations per step (0 = automatic: bullet_solver_iterations)
+  /// Automatic step (engine.dt_s = 0, bullet_automatic_dt_s): the part of the smallest coal radius that the impact
+  /// speed covers in one step. A first contact overlaps by up to this part of the coal radius. 1
   double coal_step_fraction = 0.25;
   double split_penetration_threshold_m = -0.002;     ///< split impulse below this (negative) penetration. m
   double restitution_velocity_threshold_m_s = 0.05;  ///< impact speed: faster contacts get restitution and no Baumgarte. m/s
@@ -151,6 +152,7 @@ struct BulletSettings {
   DrumVelocity drum_velocity = DrumVelocity::Exact;
 };
 
+/// [engine.dem]. The keys whose 0 (or "auto") means "automatic" take their values from scene/automatic_values.h.
 struct DemSettings {
   /// The normal force law: "linear" (spring-dashpot, F = k_n delta - c_n v_n) or "hertz_mindlin" (F = 4/3 E* sqrt(R*)
   /// delta^1.5 with a delta^(1/4) dashpot and a Mindlin tangential stiffness 8 G* sqrt(R* delta)).
@@ -165,15 +167,17 @@ struct DemSettings {
   double tangential_ratio = 2.0 / 7.0;     ///< linear law: k_t / k_n. 1
   double dt_fraction = 0.1;                ///< safe time step as a fraction of the shortest contact time. 1
   bool allow_unstable_dt = false;          ///< run even when dt exceeds the safe fraction (stability studies only)
-  int threads = 0;                         ///< OpenMP threads (0 = all cores)
+  int threads = 0;                         ///< OpenMP threads (0 = all cores: dem_threads)
   ThreadPolicy thread_policy = ThreadPolicy::Adaptive;  ///< "adaptive": each step on 1 or all threads, whichever is faster now; "fixed": all
-  double skin_m = 0.0;                     ///< Verlet-list skin (0 = automatic: see the schema). m
-  DemKernel kernel = DemKernel::Auto;  ///< "auto": the contact law four contacts at a time (AVX2) where the CPU can; "scalar": one at a time
+  double skin_m = 0.0;                     ///< Verlet-list skin (0 = automatic: dem_skin_m; LIGGGHTS cases liggghts_skin_m). m
+  /// "auto": the contact law four contacts at a time where the CPU can (dem_vector_kernel); "scalar": one at a time.
+  DemKernel kernel = DemKernel::Auto;
 };
 
+/// [engine]. engine.dt_s = 0 takes the engine's automatic step from scene/automatic_values.h.
 struct EngineSpec {
   EngineKind kind = EngineKind::Bullet;
-  double dt_s = 0.0;  ///< time step; 0 = the engine's automatic rule (docs/bullet.md, docs/dem.md). s
+  double dt_s = 0.0;  ///< time step; 0 = the engine's automatic rule (bullet_automatic_dt_s, dem_stable_dt_s). s
   BulletSettings bullet;
   DemSettings dem;
 };

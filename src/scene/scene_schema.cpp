@@ -419,15 +419,15 @@ std::vector<SceneKey> build_keys() {
   add(choice(E, "kind", EngineKind::Bullet, "physics engine: Bullet's rigid bodies or the spring-dashpot DEM", MILLSIM_FIELD(engine.kind)));
   Def dt = number(E, "dt_s", 0.0, "s", between(0, 0.05), "time step", MILLSIM_FIELD(engine.dt_s));
   dt.k.range.above_hi = "is far too large";
-  add(dt.note("the engine's automatic rule"));
+  add(dt.note("automatic: bullet_automatic_dt_s or dem_stable_dt_s, src/scene/automatic_values.h"));
 
   // [engine.bullet]
   const std::string B = "engine.bullet";
   add(integer(B, "solver_iterations", 0, "1", between(0, 10000), "sequential-impulse iterations per step",
               MILLSIM_FIELD(engine.bullet.solver_iterations))
-          .note("automatic: 10, or 20 with coal"));
+          .note("automatic: bullet_solver_iterations, src/scene/automatic_values.h"));
   add(number(B, "coal_step_fraction", 0.25, "1", between(0.01, 1),
-             "automatic step: the part of the smallest coal radius the impact speed covers in a step (balls: 0.5)",
+             "automatic step (bullet_automatic_dt_s): the part of the smallest coal radius the impact speed covers in a step",
              MILLSIM_FIELD(engine.bullet.coal_step_fraction)));
   add(number(B, "split_penetration_threshold_m", -0.002, "m", between(-1, 0), "split impulse below this (negative) penetration",
              MILLSIM_FIELD(engine.bullet.split_penetration_threshold_m)));
@@ -475,15 +475,17 @@ std::vector<SceneKey> build_keys() {
              MILLSIM_FIELD(engine.dem.dt_fraction)));
   add(boolean(D, "allow_unstable_dt", false, "run even when dt exceeds the safe fraction (stability studies only)",
               MILLSIM_FIELD(engine.dem.allow_unstable_dt)));
-  add(integer(D, "threads", 0, "1", between(0, 256), "OpenMP threads", MILLSIM_FIELD(engine.dem.threads)).note("all cores"));
+  add(integer(D, "threads", 0, "1", between(0, 256), "OpenMP threads", MILLSIM_FIELD(engine.dem.threads))
+          .note("all cores: dem_threads, src/scene/automatic_values.h"));
   add(choice(D, "thread_policy", ThreadPolicy::Adaptive,
              "adaptive: each step runs on one thread or all, whichever the engine measures faster now (same result bit for bit); fixed: all",
              MILLSIM_FIELD(engine.dem.thread_policy)));
   add(number(D, "skin_m", 0.0, "m", at_least(0), "Verlet-list skin", MILLSIM_FIELD(engine.dem.skin_m))
-          .note("automatic: the smallest radius when radii differ by less than 2x, else half of it")
+          .note("automatic: dem_skin_m (LIGGGHTS cases: liggghts_skin_m), src/scene/automatic_values.h")
           .limits("<= mill.radius_m / 2"));
   add(choice(D, "kernel", DemKernel::Auto,
-             "auto: the contact law for four contacts at a time (AVX2) where the CPU has it, else one at a time; scalar: one at a time (same result bit for bit)",
+             "auto: the contact law for four contacts at a time where the CPU can (dem_vector_kernel, src/scene/automatic_values.h); "
+             "scalar: one at a time (same result bit for bit)",
              MILLSIM_FIELD(engine.dem.kernel)));
 
   // [outputs]

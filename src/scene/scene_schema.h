@@ -52,7 +52,7 @@ struct SceneKey {
   KeyType type = KeyType::Number;
   std::string unit;                                  ///< SI unit ("m", "kg/m^3", "1" for a ratio, a count's noun: "staves"); "" if not numeric
   KeyValue def;                                      ///< default: the value the Scene struct's initialiser gives
-  std::string def_note;                              ///< what the default means ("automatic: 10, or 20 with coal"), or ""
+  std::string def_note;                              ///< what the default means ("all cores: dem_threads, src/scene/automatic_values.h"), or ""
   KeyRange range;                                    ///< Number, Integer and Seed keys
   std::vector<std::string> choices;                  ///< Choice keys
   std::string meaning;                               ///< one line
