@@ -8,7 +8,6 @@
 #include <iostream>
 #include <sstream>
 
-#include "run/shared_bed.h"
 #include "util/error.h"
 #include "util/format.h"
 #include "util/output.h"
@@ -143,12 +142,13 @@ void add_bed_option(cxxopts::Options& opts) {
   opts.add_options()("own-beds", "every run settles its own charge (default: runs of the same mill, charge and contact laws start from one bed, settled once by the DEM engine, kept in DIR/beds)");
 }
 
-std::vector<std::string> sets_with_shared_bed(const cxxopts::ParseResult& r, const Scene& scene, std::vector<std::string> sets, const std::string& dir) {
-  if (r.count("own-beds") || !scene.run.bed.empty() || !(scene.run.settle_s > 0)) return sets;
-  const SharedBed bed = shared_bed(scene, join_path(dir, "beds"));
-  if (bed.made && !quiet(r)) std::cerr << "  settled a shared bed in " << format_number("%.3g", bed.wall_s) << " s: " << bed.path << std::endl;
-  sets.push_back("run.bed=" + bed.path);
-  return sets;
+SweepOptions sweep_args(const cxxopts::ParseResult& r, const std::string& dir, int jobs) {
+  SweepOptions o;
+  o.jobs = jobs;
+  o.quiet = quiet(r);
+  o.restart = r.count("restart") > 0;
+  if (!r.count("own-beds")) o.beds_dir = join_path(dir, "beds");
+  return o;
 }
 
 int jobs_arg(const cxxopts::ParseResult& r) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "run/sweep.h"
 #include "scene/scene.h"
 
 namespace millsim::app {
@@ -55,10 +56,9 @@ int jobs_arg(const cxxopts::ParseResult& r);
 /// --own-beds: every run settles its own charge. By default the runs of a command that share a mill,
 /// charge, contact laws and settling start from one settled bed (run/shared_bed.h) kept in DIR/beds.
 void add_bed_option(cxxopts::Options& opts);
-/// `sets` plus run.bed = the shared bed of `scene` under DIR/beds (settled now if it is not there), unless
-/// --own-beds was given or the scene has its own run.bed or no settling. Prints a line when it settles one
-/// (unless --quiet).
-std::vector<std::string> sets_with_shared_bed(const cxxopts::ParseResult& r, const Scene& scene, std::vector<std::string> sets, const std::string& dir);
+/// How a command's sweep runs (run/sweep.h): `jobs` at once, --quiet, --restart, and shared beds under
+/// DIR/beds unless --own-beds.
+SweepOptions sweep_args(const cxxopts::ParseResult& r, const std::string& dir, int jobs = 1);
 /// Whether to draw a progress line: stderr is a terminal and --quiet was not given.
 bool progress_line(const cxxopts::ParseResult& r);
 

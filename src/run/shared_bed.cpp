@@ -33,11 +33,16 @@ Scene bed_scene(const Scene& scene) {
   return s;
 }
 
-SharedBed shared_bed(const Scene& scene, const std::string& beds_dir) {
+std::string shared_bed_key(const Scene& scene) {
   const Scene b = bed_scene(scene);
   Fnv1a h;
   h.add(b.resolved_toml.data(), b.resolved_toml.size());
-  const std::string dir = join_path(beds_dir, h.hex());
+  return h.hex();
+}
+
+SharedBed shared_bed(const Scene& scene, const std::string& beds_dir) {
+  const Scene b = bed_scene(scene);
+  const std::string dir = join_path(beds_dir, shared_bed_key(scene));
   SharedBed out;
   out.path = std::filesystem::absolute(join_path(dir, "settled_bed.msf")).string();
   if (std::filesystem::exists(out.path)) return out;

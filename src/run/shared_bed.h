@@ -19,6 +19,9 @@ namespace millsim {
 /// The scene that settles `scene`'s bed (see above).
 Scene bed_scene(const Scene& scene);
 
+/// The key of `scene`'s bed: the FNV-1a hash of bed_scene's resolved text, which names its folder BEDS/<key>/.
+std::string shared_bed_key(const Scene& scene);
+
 struct SharedBed {
   std::string path;   ///< the settled_bed.msf to pass as run.bed
   bool made = false;  ///< false: it was there already (this or an earlier invocation)

@@ -1,7 +1,6 @@
-#include "app/bench_liggghts.h"
+#include "run/bench_liggghts.h"
 
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -14,11 +13,16 @@
 #include "charge/charge.h"
 #include "engine/engine.h"
 #include "liggghts/liggghts_case.h"
+#include "run/process_launcher.h"
 #include "util/error.h"
 
-namespace millsim::app {
+namespace millsim {
 
-bool liggghts_available() { return std::system("command -v liggghts >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1") == 0; }
+bool liggghts_available() {
+  ProcessSpec p;
+  p.argv = {"sh", "-c", "command -v liggghts >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1"};
+  return launch_process(p).exit_status == 0;
+}
 
 nlohmann::json run_liggghts_case(const std::string& case_name, const Scene& scene, int ranks) {
   namespace fs = std::filesystem;
@@ -44,13 +48,16 @@ nlohmann::json run_liggghts_case(const std::string& case_name, const Scene& scen
 
   // /usr/bin/time is not a Debian base package: the peak memory of the ranks comes from getrusage of the
   // children (the largest child's maximum resident set).
-  const std::string cmd = "NP=" + std::to_string(ranks) + " sh '" + dir + "/case/run.sh' >'" + dir + "/stdout.txt' 2>&1";
-  const int st = std::system(cmd.c_str());
-  if (st != 0) {
+  ProcessSpec run;
+  run.argv = {"sh", dir + "/case/run.sh"};
+  run.env = {"NP=" + std::to_string(ranks)};
+  run.log_path = dir + "/stdout.txt";
+  const ProcessResult st = launch_process(run);
+  if (st.exit_status != 0) {
     std::ifstream f(dir + "/stdout.txt");
     std::string tail((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     if (tail.size() > 2000) tail = tail.substr(tail.size() - 2000);
-    throw RunError("bench: LIGGGHTS on " + std::to_string(ranks) + " ranks failed (exit " + std::to_string(WEXITSTATUS(st)) + "): " + tail);
+    throw RunError("bench: LIGGGHTS on " + std::to_string(ranks) + " ranks failed (exit " + std::to_string(st.exit_status) + "): " + tail);
   }
   rusage ru{};
   getrusage(RUSAGE_CHILDREN, &ru);
@@ -90,4 +97,4 @@ nlohmann::json run_liggghts_case(const std::string& case_name, const Scene& scen
   return j;
 }
 
-}  // namespace millsim::app
+}  // namespace millsim

@@ -8,7 +8,7 @@
 
 #include "scene/scene.h"
 
-namespace millsim::app {
+namespace millsim {
 
 /// True when `liggghts` and `mpirun` are on the PATH.
 bool liggghts_available();
@@ -19,4 +19,4 @@ bool liggghts_available();
 /// steps per second, peak memory of a rank). Throws RunError when LIGGGHTS fails.
 nlohmann::json run_liggghts_case(const std::string& case_name, const Scene& scene, int ranks);
 
-}  // namespace millsim::app
+}  // namespace millsim

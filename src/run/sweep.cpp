@@ -1,0 +1,173 @@
+#include "run/sweep.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "io/checkpoint_file.h"
+#include "run/shared_bed.h"
+#include "scene/scene_loader.h"
+#include "scene/scene_size.h"
+#include "util/error.h"
+#include "util/format.h"
+#include "util/output.h"
+
+namespace millsim {
+
+SweepRun make_sweep_run(const std::string& name, const std::string& scene_path, const std::vector<std::string>& sets, const std::string& out_dir) {
+  SweepRun r;
+  r.name = name;
+  r.scene_path = scene_path;
+  r.sets = sets;
+  r.out_dir = out_dir;
+  r.scene = load_scene(scene_path, sets);
+  r.cost = sweep_cost(r.scene);
+  return r;
+}
+
+double sweep_cost(const Scene& s) { return estimate_scene_size(s).particles() * s.run.duration_s; }
+
+double run_wall_s(const SweepRun& run) {
+  if (run.launched && run.reuse == RunReuse::Start) return run.wall_s;
+  return run.summary && run.summary->has("wall_s") ? run.summary->number("wall_s") : 0.0;
+}
+
+RunLauncher child_process_launcher(ProcessFn process, std::string executable) {
+  return [process = std::move(process), exe = std::move(executable)](const SweepRun& j) {
+    ProcessSpec p;
+    p.argv = {exe.empty() ? self_executable() : exe, "run"};
+    if (j.reuse == RunReuse::Resume) {
+      p.argv.insert(p.argv.end(), {"--resume", j.out_dir, "--quiet"});
+    } else {
+      p.argv.insert(p.argv.end(), {j.scene_path, "--quiet", "--out", j.out_dir});
+      for (const auto& s : j.sets) p.argv.insert(p.argv.end(), {"--set", s});
+    }
+    p.log_path = j.out_dir + ".log";
+    p.append_log = j.reuse == RunReuse::Resume;
+    p.shield_interrupts = true;
+    const ProcessResult r = process(p);
+    LaunchResult out;
+    out.status = r.exit_status;
+    out.interrupted = r.interrupted();
+    out.log = p.log_path;
+    return out;
+  };
+}
+
+RunLauncher in_process_launcher(RunOptions base) {
+  return [base = std::move(base)](const SweepRun& j) {
+    RunOptions ro = base;
+    ro.out_dir = j.out_dir;
+    make_output_dir(ro.out_dir);
+    if (j.reuse == RunReuse::Resume) ro.resume = join_path(j.out_dir, kCheckpointName);
+    const RunOutcome r = run_scene(j.scene, ro);
+    LaunchResult out;
+    out.interrupted = r.interrupted;
+    out.status = r.interrupted ? interrupted_exit_status() : r.failed ? kExitRun : 0;
+    out.summary = r.summary;
+    return out;
+  };
+}
+
+std::vector<size_t> sweep_launch_order(const std::vector<SweepRun>& runs) {
+  std::vector<size_t> order(runs.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return runs[a].cost > runs[b].cost; });
+  return order;
+}
+
+bool use_shared_bed(SweepRun& run, const std::string& beds_dir, bool quiet) {
+  if (!run.scene.run.bed.empty() || !(run.scene.run.settle_s > 0)) return false;
+  const SharedBed bed = shared_bed(run.scene, beds_dir);
+  if (bed.made && !quiet) std::cerr << "  settled a shared bed in " << format_number("%.3g", bed.wall_s) << " s: " << bed.path << std::endl;
+  run.sets.push_back("run.bed=" + bed.path);
+  run.scene = load_scene(run.scene_path, run.sets);
+  return true;
+}
+
+namespace {
+
+/// What an earlier invocation left in a run's directory is worth (`why`: a few words for the progress line).
+RunReuse decide_reuse(const SweepRun& j, const SweepOptions& o, std::string& why) {
+  why = o.restart ? "--restart" : "";
+  if (o.restart || !o.reuse) return RunReuse::Start;
+  return run_reuse(j.out_dir, j.scene.resolved_toml, &why);
+}
+
+/// The progress lines of the runs, one at a time.
+struct SweepLog {
+  bool quiet = false;
+  std::mutex io;
+  void line(const std::string& s) {
+    if (quiet) return;
+    std::lock_guard<std::mutex> lock(io);
+    std::cerr << s << std::endl;
+  }
+};
+
+/// Decides and launches one run; returns false when the sweep must stop after it.
+bool sweep_one(SweepRun& j, const SweepOptions& o, const RunLauncher& launch, SweepLog& log) {
+  std::string why;
+  j.reuse = decide_reuse(j, o, why);
+  if (j.reuse == RunReuse::Keep) {
+    j.status = 0;
+    j.wall_s = 0;
+    log.line("  " + j.name + ": kept (" + why + ", " + j.out_dir + ")");
+    return true;
+  }
+  if (j.reuse == RunReuse::Start && o.reuse) {
+    std::error_code ec;
+    std::filesystem::remove_all(j.out_dir, ec);  // no file of an earlier run may pass for this one's
+  }
+  log.line("  run " + j.name + (j.reuse == RunReuse::Resume ? " (resumed: " + why + ")" : "") + " ...");
+  const auto s0 = std::chrono::steady_clock::now();
+  LaunchResult r = launch(j);
+  j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+  j.status = r.status;
+  j.launched = true;
+  if (r.summary) j.summary = std::move(r.summary);
+  const std::string see = r.log.empty() ? "" : ", see " + r.log;
+  log.line("  " + j.name + " finished in " + std::to_string(int(j.wall_s)) + " s" + (j.status ? " (exit status " + std::to_string(j.status) + see + ")" : ""));
+  return !r.interrupted && !(o.stop_on_failure && j.status != 0);
+}
+
+}  // namespace
+
+bool run_sweep(std::vector<SweepRun>& runs, const SweepOptions& o, const RunLauncher& launch) {
+  if (!o.beds_dir.empty())
+    for (auto& j : runs) use_shared_bed(j, o.beds_dir, o.quiet);
+  const std::vector<size_t> order = sweep_launch_order(runs);
+  std::atomic<size_t> next{0};
+  std::atomic<bool> stopped{false};
+  SweepLog log;
+  log.quiet = o.quiet;
+  auto worker = [&]() {
+    for (size_t i; !stopped && (i = next++) < runs.size();)
+      if (!sweep_one(runs[order[i]], o, launch, log)) stopped = true;
+  };
+  std::vector<std::thread> pool;
+  for (int k = 0; k < std::max(1, std::min<int>(o.jobs, int(runs.size()))); ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  return !stopped;
+}
+
+void read_sweep_summaries(std::vector<SweepRun>& runs, const std::string& what) {
+  for (auto& j : runs) {
+    if (j.summary) continue;
+    const std::string sp = join_path(j.out_dir, "summary.json");
+    if (!std::ifstream(sp))
+      throw RunError(what + " run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " + j.out_dir + ".log)");
+    j.summary = read_summary(sp);
+  }
+}
+
+std::string sweep_interrupted_message(const std::string& program) {
+  return program + ": interrupted; the stopped runs left checkpoints: the same command resumes them (finished runs are kept)";
+}
+
+}  // namespace millsim
