@@ -10,6 +10,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -119,7 +120,7 @@ TEST_SUITE("sweep") {
     const std::string d = temp_dir("sweep_jobs");
     for (int jobs : {1, 3}) {
       std::vector<SweepRun> runs;
-      for (int k = 0; k < 6; ++k) runs.push_back(lab_run(d, "r" + std::to_string(10 * jobs + k)));
+      for (int k = 0; k < 6; ++k) runs.push_back(lab_run(d, "run" + std::to_string(10 * jobs + k) + "_"));
       FakeLauncher fake;
       fake.sleep_ms = 60;
       REQUIRE(run_sweep(runs, quiet_options(jobs), fake.fn()));
@@ -208,6 +209,34 @@ TEST_SUITE("sweep") {
     failing_again.fail_at = 0;
     CHECK_FALSE(run_sweep(more, strict, failing_again.fn()));
     CHECK(failing_again.launched.size() == 1);
+    fs::remove_all(d);
+  }
+
+  TEST_CASE("progress: a command's own lines for started, kept and ended runs, none when quiet") {
+    struct Recorder final : SweepProgress {
+      std::vector<std::string> lines;
+      void started(const SweepRun& r, const std::string&) override { lines.push_back("start " + r.name); }
+      void kept(const SweepRun& r, const std::string& why) override { lines.push_back("kept " + r.name + " " + why + " " + r.summary->text("regime")); }
+      void ended(const SweepRun& r, bool interrupted, const std::string&) override {
+        lines.push_back("end " + r.name + " " + std::to_string(r.status) + (interrupted ? " interrupted" : ""));
+      }
+    };
+    const std::string d = temp_dir("sweep_progress");
+    std::vector<SweepRun> runs = {lab_run(d, "a"), lab_run(d, "b")};
+    leave_finished(runs[0], 1.0);
+    auto rec = std::make_shared<Recorder>();
+    SweepOptions o;
+    o.progress = rec;
+    FakeLauncher fake;
+    REQUIRE(run_sweep(runs, o, fake.fn()));
+    CHECK(rec->lines == std::vector<std::string>{"kept a finished before a", "start b", "end b 0"});
+    rec->lines.clear();
+    o.quiet = true;
+    o.restart = true;
+    FakeLauncher again;
+    REQUIRE(run_sweep(runs, o, again.fn()));
+    CHECK(again.launched.size() == 2);
+    CHECK(rec->lines.empty());
     fs::remove_all(d);
   }
 

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "run/sweep.h"
 #include "util/error.h"
 #include "util/format.h"
 #include "util/output.h"

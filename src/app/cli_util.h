@@ -10,8 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "run/sweep.h"
 #include "scene/scene.h"
+
+namespace millsim {
+struct SweepOptions;
+}  // namespace millsim
 
 namespace millsim::app {
 

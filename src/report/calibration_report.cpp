@@ -205,6 +205,31 @@ void plot_calibration(const std::string& dir, const CalibrationTables& T, const 
   }
 }
 
+/// report.md's robustness section: the fill each variant's runs read with the baseline calibration.
+void robustness_markdown(std::ostream& md, const CalibrationTables& T, const std::vector<CalibrationVariant>& variants, std::vector<std::string>& verdict) {
+  const auto& names = calibration_readings();
+  const auto& rob = T.rob;
+  md << "\n## Robustness: fill estimated with the baseline calibration\n\n";
+  for (const auto& v : variants)
+    if (v.name != "baseline") md << "- `" << v.name << "`: " << v.description << "\n";
+  md << "\n| variant | reading | mean shift | mean fill error % | largest |fill error| % |\n|---|---|---|---|---|\n";
+  for (const auto& v : variants) {
+    if (v.name == "baseline") continue;
+    for (const auto& n : names) {
+      double s = 0, e = 0, m = 0;
+      int k = 0;
+      for (const auto& r : rob)
+        if (r.variant == v.name && r.reading == n && std::isfinite(r.est))
+          s += r.value - r.base_value, e += r.est - r.fill, m = std::max(m, std::abs(r.est - r.fill)), ++k;
+      md << "| " << v.name << " | " << n << " | " << fmt("%.2f", k ? s / k : NAN) << " " << reading_unit(n) << " | " << fmt("%.1f", k ? e / k : NAN)
+         << " | " << fmt("%.1f", k ? m : NAN) << " |\n";
+      if (n == "theta_B" || n == "shell_peak" || n == "power")
+        verdict.push_back(v.name + ", " + n + ": mean fill error " + fmt("%.1f", k ? e / k : NAN) + " %, largest " + fmt("%.1f", k ? m : NAN) +
+                          " %");
+    }
+  }
+}
+
 /// report.md; returns the verdict lines.
 std::vector<std::string> write_calibration_markdown(const std::string& dir, const CalibrationTables& T, const std::vector<CalibrationRun>& runs,
                                                     const std::vector<CalibrationVariant>& variants, const CalibrationSettings& st) {
@@ -264,27 +289,7 @@ std::vector<std::string> write_calibration_markdown(const std::string& dir, cons
                           fmt("%.1f", e.lo_pct) + ", " + fmt("%.1f", e.hi_pct) + "]" + (in ? "" : " (true fill outside)"));
       }
   }
-  if (!rob.empty()) {
-    md << "\n## Robustness: fill estimated with the baseline calibration\n\n";
-    for (const auto& v : variants)
-      if (v.name != "baseline") md << "- `" << v.name << "`: " << v.description << "\n";
-    md << "\n| variant | reading | mean shift | mean fill error % | largest |fill error| % |\n|---|---|---|---|---|\n";
-    for (const auto& v : variants) {
-      if (v.name == "baseline") continue;
-      for (const auto& n : names) {
-        double s = 0, e = 0, m = 0;
-        int k = 0;
-        for (const auto& r : rob)
-          if (r.variant == v.name && r.reading == n && std::isfinite(r.est))
-            s += r.value - r.base_value, e += r.est - r.fill, m = std::max(m, std::abs(r.est - r.fill)), ++k;
-        md << "| " << v.name << " | " << n << " | " << fmt("%.2f", k ? s / k : NAN) << " " << reading_unit(n) << " | " << fmt("%.1f", k ? e / k : NAN)
-           << " | " << fmt("%.1f", k ? m : NAN) << " |\n";
-        if (n == "theta_B" || n == "shell_peak" || n == "power")
-          verdict.push_back(v.name + ", " + n + ": mean fill error " + fmt("%.1f", k ? e / k : NAN) + " %, largest " + fmt("%.1f", k ? m : NAN) +
-                            " %");
-      }
-    }
-  }
+  if (!rob.empty()) robustness_markdown(md, T, variants, verdict);
   md << "\nFiles: calibration.csv, calibration.json (read by `millsim estimate`), calibration.png, calibration_power.png"
      << (rob.empty() ? "" : ", robustness.csv, robustness.png") << (held.empty() ? "" : ", holdout.csv") << "; the runs under runs/.\n";
   write_file_atomic(join_path(dir, "report.md"), md.str());

@@ -9,16 +9,14 @@
 #include "scene/scene_loader.h"
 #include "theory/theory.h"
 #include "util/error.h"
+#include "util/format.h"
 #include "util/output.h"
 
 namespace millsim {
 namespace {
 
-std::string num_text(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
+/// A number as the run folders and overrides write it (10 significant digits).
+std::string num_text(double v) { return format_number("%.10g", v); }
 
 }  // namespace
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <iostream>
+#include <map>
+#include <memory>
 
 #include "charge/charge.h"
 #include "engine/engine.h"
@@ -10,6 +12,36 @@
 #include "util/output.h"
 
 namespace millsim {
+namespace {
+
+/// The sweep's progress lines: "convergence: ENGINE KNOB = VALUE ..." and, on the same line, what came of it.
+class ConvergenceProgress final : public SweepProgress {
+ public:
+  explicit ConvergenceProgress(const std::vector<std::pair<ConvergenceSetting, SweepRun>>& plan) {
+    for (const auto& [setting, run] : plan) settings_[run.name] = setting;
+  }
+  void started(const SweepRun& run, const std::string&) override {
+    const ConvergenceSetting& s = settings_.at(run.name);
+    std::cerr << "convergence: " << s.engine << " " << s.knob << " = " << s.value << " ..." << std::flush;
+  }
+  void kept(const SweepRun& run, const std::string& why) override {
+    started(run, why);
+    std::cerr << " kept (" << why << ", " << wall_s(*run.summary) << " s wall then)" << std::endl;
+  }
+  void ended(const SweepRun& run, bool interrupted, const std::string&) override {
+    if (interrupted) return;
+    const Measurements& m = *run.summary;
+    std::cerr << " " << wall_s(m) << " s wall" << (run.reuse == RunReuse::Resume ? " (resumed)" : "")
+              << (m.flag("failed") ? " (stopped by a health check: " + m.text("failure").substr(0, 80) + ")" : "") << std::endl;
+  }
+  /// The wall time of the whole run (all its segments when resumed), as the summary counts it. s
+  static double wall_s(const Measurements& m) { return m.has("wall_s") ? m.number("wall_s") : 0.0; }
+
+ private:
+  std::map<std::string, ConvergenceSetting> settings_;
+};
+
+}  // namespace
 
 std::vector<std::pair<ConvergenceSetting, SweepRun>> plan_convergence(const ConvergenceRequest& q) {
   std::vector<std::string> user = q.sets;
@@ -48,11 +80,12 @@ int run_convergence(const ConvergenceRequest& q, const RunLauncher& launch) {
   make_output_dir(join_path(q.dir, "runs"));
   install_interrupt_handler();
   std::vector<SweepRun> sweep;
-  for (auto& p : plan) sweep.push_back(std::move(p.second));
+  for (const auto& p : plan) sweep.push_back(p.second);
   // Every run of the sweep starts from one settled bed (unless --own-beds): the knobs act on the rotating
   // charge, and the settling is paid once instead of once per run.
   SweepOptions o = q.sweep;
   o.jobs = 1;
+  o.progress = std::make_shared<ConvergenceProgress>(plan);
   if (!run_sweep(sweep, o, launch)) {
     std::cerr << "\nconvergence: interrupted; the run left a checkpoint: the same command resumes it (finished runs are kept)" << std::endl;
     return interrupted_exit_status();
@@ -60,9 +93,8 @@ int run_convergence(const ConvergenceRequest& q, const RunLauncher& launch) {
   read_sweep_summaries(sweep, "convergence");
   std::vector<ConvergenceRun> runs;
   for (size_t k = 0; k < plan.size(); ++k) {
-    // The wall time of the whole run (all its segments when resumed), as the summary counts it.
     const Measurements& m = *sweep[k].summary;
-    runs.push_back({plan[k].first, m, m.has("wall_s") ? m.number("wall_s") : 0.0});
+    runs.push_back({plan[k].first, m, ConvergenceProgress::wall_s(m)});
   }
   std::cout << write_convergence_outputs(q.dir, sweep.front().scene.name, runs, ref);
   std::cout << "wrote " << q.dir << "/error_vs_runtime.csv, noise.csv, runs.csv, report.md" << std::endl;

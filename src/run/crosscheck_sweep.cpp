@@ -1,6 +1,7 @@
 #include "run/crosscheck_sweep.h"
 
 #include <iostream>
+#include <memory>
 
 #include "charge/charge.h"
 #include "engine/engine.h"
@@ -8,6 +9,16 @@
 #include "util/output.h"
 
 namespace millsim {
+namespace {
+
+/// "crosscheck: ENGINE ..." as each run starts; the run's own progress line follows.
+class CrosscheckProgress final : public SweepProgress {
+ public:
+  void started(const SweepRun& run, const std::string&) override { std::cerr << "crosscheck: " << run.name << " ..." << std::endl; }
+  void ended(const SweepRun&, bool, const std::string&) override {}
+};
+
+}  // namespace
 
 std::vector<SweepRun> plan_crosscheck(const CrosscheckRequest& q) {
   std::vector<std::string> sets = q.sets;
@@ -34,6 +45,7 @@ int run_crosscheck(const CrosscheckRequest& q, const RunLauncher& launch) {
   o.jobs = 1;
   o.reuse = false;
   o.stop_on_failure = true;
+  o.progress = std::make_shared<CrosscheckProgress>();
   run_sweep(runs, o, launch);
   for (const auto& j : runs) {
     if (j.status == -1 && !j.launched) continue;

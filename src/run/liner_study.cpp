@@ -20,6 +20,22 @@ constexpr double kRepose = 35.0;
 std::string f(const char* format, double v) { return format_number(format, v, "nan"); }
 const char* tf(bool b) { return b ? "true" : "false"; }
 
+/// The liners that meet every statement, best first: detachment closest to the theory, then power to Bond.
+std::vector<std::string> best_liners(const std::vector<LinerResult>& results) {
+  std::vector<const LinerResult*> ok;
+  for (const auto& r : results)
+    if (r.meets_all()) ok.push_back(&r);
+  std::sort(ok.begin(), ok.end(), [](const LinerResult* a, const LinerResult* b) {
+    const double da = shell_angle_gap_deg(a->summary.number("detach_theta_median_deg"), a->theory_detach_deg);
+    const double db = shell_angle_gap_deg(b->summary.number("detach_theta_median_deg"), b->theory_detach_deg);
+    if (std::abs(da - db) > 0.5) return da < db;
+    return std::abs(a->summary.number("power_kW_full_mill") - a->bond_kW) < std::abs(b->summary.number("power_kW_full_mill") - b->bond_kW);
+  });
+  std::vector<std::string> best;
+  for (const auto* r : ok) best.push_back(r->variant.name);
+  return best;
+}
+
 }  // namespace
 
 std::vector<LinerVariant> liner_variants() {
@@ -100,19 +116,7 @@ std::vector<std::string> write_liner_report(const std::string& dir, const std::v
   }
   csv.commit();
 
-  // Ranking of the liners that meet every statement: detachment closest to the theory, then power to Bond.
-  std::vector<const LinerResult*> ok;
-  for (const auto& r : results)
-    if (r.meets_all()) ok.push_back(&r);
-  std::sort(ok.begin(), ok.end(), [](const LinerResult* a, const LinerResult* b) {
-    const double da = shell_angle_gap_deg(a->summary.number("detach_theta_median_deg"), a->theory_detach_deg);
-    const double db = shell_angle_gap_deg(b->summary.number("detach_theta_median_deg"), b->theory_detach_deg);
-    if (std::abs(da - db) > 0.5) return da < db;
-    return std::abs(a->summary.number("power_kW_full_mill") - a->bond_kW) < std::abs(b->summary.number("power_kW_full_mill") - b->bond_kW);
-  });
-  std::vector<std::string> best;
-  for (const auto* r : ok) best.push_back(r->variant.name);
-
+  const std::vector<std::string> best = best_liners(results);
   std::ostringstream md;
   md << "# Liner study: which liner makes the paper's mill behave as the paper says?\n\n"
      << "Engine " << engine << "; the 0 % scene with each liner; shell angles from the bottom point C in the direction of rotation (deg). "

@@ -90,6 +90,18 @@ bool use_shared_bed(SweepRun& run, const std::string& beds_dir, bool quiet) {
   return true;
 }
 
+void SweepProgress::started(const SweepRun& j, const std::string& why) {
+  std::cerr << "  run " << j.name << (j.reuse == RunReuse::Resume ? " (resumed: " + why + ")" : "") << " ..." << std::endl;
+}
+
+void SweepProgress::kept(const SweepRun& j, const std::string& why) { std::cerr << "  " << j.name << ": kept (" << why << ", " << j.out_dir << ")" << std::endl; }
+
+void SweepProgress::ended(const SweepRun& j, bool, const std::string& log) {
+  const std::string see = log.empty() ? "" : ", see " + log;
+  std::cerr << "  " << j.name << " finished in " << int(j.wall_s) << " s" << (j.status ? " (exit status " + std::to_string(j.status) + see + ")" : "")
+            << std::endl;
+}
+
 namespace {
 
 /// What an earlier invocation left in a run's directory is worth (`why`: a few words for the progress line).
@@ -99,15 +111,21 @@ RunReuse decide_reuse(const SweepRun& j, const SweepOptions& o, std::string& why
   return run_reuse(j.out_dir, j.scene.resolved_toml, &why);
 }
 
-/// The progress lines of the runs, one at a time.
-struct SweepLog {
-  bool quiet = false;
-  std::mutex io;
-  void line(const std::string& s) {
-    if (quiet) return;
-    std::lock_guard<std::mutex> lock(io);
-    std::cerr << s << std::endl;
+/// The progress lines of the runs, one at a time (none when quiet).
+class SweepLog {
+ public:
+  explicit SweepLog(const SweepOptions& o) : quiet_(o.quiet), p_(o.progress ? o.progress : std::make_shared<SweepProgress>()) {}
+  template <class F>
+  void say(F&& f) {
+    if (quiet_) return;
+    std::lock_guard<std::mutex> lock(io_);
+    f(*p_);
   }
+
+ private:
+  bool quiet_;
+  std::shared_ptr<SweepProgress> p_;
+  std::mutex io_;
 };
 
 /// Decides and launches one run; returns false when the sweep must stop after it.
@@ -117,22 +135,22 @@ bool sweep_one(SweepRun& j, const SweepOptions& o, const RunLauncher& launch, Sw
   if (j.reuse == RunReuse::Keep) {
     j.status = 0;
     j.wall_s = 0;
-    log.line("  " + j.name + ": kept (" + why + ", " + j.out_dir + ")");
+    j.summary = read_summary(join_path(j.out_dir, "summary.json"));
+    log.say([&](SweepProgress& p) { p.kept(j, why); });
     return true;
   }
   if (j.reuse == RunReuse::Start && o.reuse) {
     std::error_code ec;
     std::filesystem::remove_all(j.out_dir, ec);  // no file of an earlier run may pass for this one's
   }
-  log.line("  run " + j.name + (j.reuse == RunReuse::Resume ? " (resumed: " + why + ")" : "") + " ...");
+  log.say([&](SweepProgress& p) { p.started(j, why); });
   const auto s0 = std::chrono::steady_clock::now();
   LaunchResult r = launch(j);
   j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
   j.status = r.status;
   j.launched = true;
   if (r.summary) j.summary = std::move(r.summary);
-  const std::string see = r.log.empty() ? "" : ", see " + r.log;
-  log.line("  " + j.name + " finished in " + std::to_string(int(j.wall_s)) + " s" + (j.status ? " (exit status " + std::to_string(j.status) + see + ")" : ""));
+  log.say([&](SweepProgress& p) { p.ended(j, r.interrupted, r.log); });
   return !r.interrupted && !(o.stop_on_failure && j.status != 0);
 }
 
@@ -144,8 +162,7 @@ bool run_sweep(std::vector<SweepRun>& runs, const SweepOptions& o, const RunLaun
   const std::vector<size_t> order = sweep_launch_order(runs);
   std::atomic<size_t> next{0};
   std::atomic<bool> stopped{false};
-  SweepLog log;
-  log.quiet = o.quiet;
+  SweepLog log(o);
   auto worker = [&]() {
     for (size_t i; !stopped && (i = next++) < runs.size();)
       if (!sweep_one(runs[order[i]], o, launch, log)) stopped = true;

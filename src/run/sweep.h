@@ -8,6 +8,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -68,6 +69,21 @@ RunLauncher child_process_launcher(ProcessFn process = launch_process, std::stri
 /// out_dir, resuming from its checkpoint when told; the summary comes back with it.
 RunLauncher in_process_launcher(RunOptions base = {});
 
+/// What a sweep says on stderr as its runs go (one call at a time). The default lines: "  run NAME ...",
+/// "  NAME: kept (WHY, DIR)", "  NAME finished in N s" (with the exit status and log when not 0); a command
+/// may say it its own way.
+class SweepProgress {
+ public:
+  virtual ~SweepProgress() = default;
+  /// `run` is launched; `why`: the words on its reuse decision (run.reuse says whether it resumes).
+  virtual void started(const SweepRun& run, const std::string& why);
+  /// `run` is kept as an earlier invocation left it (run.summary read).
+  virtual void kept(const SweepRun& run, const std::string& why);
+  /// A launched run ended: run.status, run.wall_s and (when the launcher gave it) run.summary are set; `log`
+  /// is the launcher's log file ("" none).
+  virtual void ended(const SweepRun& run, bool interrupted, const std::string& log);
+};
+
 /// How a sweep runs.
 struct SweepOptions {
   int jobs = 1;            ///< runs at once (>= 1)
@@ -76,6 +92,7 @@ struct SweepOptions {
   bool reuse = true;       ///< false: every run starts into out_dir as it is (nothing kept, resumed or cleared)
   bool stop_on_failure = false;  ///< a run that ends with a status other than 0 stops the runs not yet started
   std::string beds_dir;    ///< shared beds kept here ("": every run settles its own charge)
+  std::shared_ptr<SweepProgress> progress;  ///< the progress lines (null: the default ones; none when quiet)
 };
 
 /// The order the runs start in: costliest first, ties in list order (the last run to start is a short one,
