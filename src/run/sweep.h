@@ -105,8 +105,8 @@ std::vector<size_t> sweep_launch_order(const std::vector<SweepRun>& runs);
 bool use_shared_bed(SweepRun& run, const std::string& beds_dir, bool quiet);
 
 /// Runs the sweep: shared beds first (when beds_dir is set), then each run's reuse decided and the rest
-/// launched, o.jobs at a time in sweep_launch_order; fills status, wall_s, reuse, launched (and summary when
-/// the launcher gives it). Returns false when a run was interrupted (or failed, with stop_on_failure): the
+/// launched, o.jobs at a time in sweep_launch_order; fills status, wall_s, reuse, launched (and summary for a
+/// kept run, or when the launcher gives it). Returns false when a run was interrupted (or failed, with stop_on_failure): the
 /// runs not yet started are then not started, and the caller should stop.
 bool run_sweep(std::vector<SweepRun>& runs, const SweepOptions& o, const RunLauncher& launch);
 
