@@ -30,14 +30,8 @@ TEST_CASE("toml guard: too many parts of a dotted key are refused with the file,
   const std::string deep = dotted(kMaxKeyParts + 1);
   for (const std::string& text : {"x = 1\n[" + deep + "]\n", "x = 1\n" + deep + " = 1\n", "x = 1\ny = { " + deep + " = 1 }\n"}) {
     INFO(text);
-    try {
-      check_scene_text(text, "hostile.toml");
-      FAIL("not refused");
-    } catch (const InputError& e) {
-      const std::string m = e.what();
-      CHECK(m.find("hostile.toml:2") != std::string::npos);
-      CHECK(m.find(std::to_string(kMaxKeyParts)) != std::string::npos);
-    }
+    CHECK_THROWS_WITH_AS(check_scene_text(text, "hostile.toml"),
+                         doctest::Contains("hostile.toml:2: a dotted key of more than " + std::to_string(kMaxKeyParts) + " parts"), InputError);
   }
 }
 
