@@ -18,18 +18,16 @@ namespace fs = std::filesystem;
 
 namespace millsim::app {
 
-cxxopts::ParseResult parse_or_throw(cxxopts::Options& opts, int argc, char** argv) {
+bool parse_command(cxxopts::Options& opts, int argc, char** argv, cxxopts::ParseResult& r) {
+  opts.add_options()("h,help", "print this help");
   try {
-    return opts.parse(argc, argv);
+    r = opts.parse(argc, argv);
   } catch (const cxxopts::exceptions::exception& e) {
     throw InputError(opts.program() + ": " + e.what() + " (see " + opts.program() + " --help)");
   }
-}
-
-bool handle_help(const cxxopts::Options& opts, const cxxopts::ParseResult& r) {
-  if (!r.count("help")) return false;
+  if (!r.count("help")) return true;
   std::cout << opts.help() << std::endl;
-  return true;
+  return false;
 }
 
 void add_scene_option(cxxopts::Options& opts, const std::string& help) {

@@ -18,11 +18,10 @@ struct SweepOptions;
 
 namespace millsim::app {
 
-/// Parses options; on a parse error throws InputError naming the command and the option.
-cxxopts::ParseResult parse_or_throw(cxxopts::Options& opts, int argc, char** argv);
-
-/// Prints help and returns true when --help was given.
-bool handle_help(const cxxopts::Options& opts, const cxxopts::ParseResult& r);
+/// Adds -h/--help (the last option of the help text) and parses argv into `r`; on a parse error throws
+/// InputError naming the command and the option. Returns false when --help was given: the help is printed
+/// and the command exits 0.
+bool parse_command(cxxopts::Options& opts, int argc, char** argv, cxxopts::ParseResult& r);
 
 // ---- The scene options. Each add_* declares the option; the matching reader checks and returns it.
 

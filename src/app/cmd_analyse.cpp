@@ -24,11 +24,10 @@ int cmd_analyse(int argc, char** argv) {
                         "profile.csv, shell_impacts.csv as the case's scene asks. Contacts come from the overlaps in each dump.");
   opts.add_options()("case", "case directory", cxxopts::value<std::string>());
   add_out_option(opts);
-  opts.add_options()("h,help", "print this help");
   opts.parse_positional({"case"});
   opts.positional_help("DIR");
-  auto r = parse_or_throw(opts, argc - 1, argv + 1);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc - 1, argv + 1, r)) return 0;
   if (!r.count("case")) throw InputError("millsim analyse liggghts: no DIR given; allowed: a case directory written by millsim export liggghts");
   const std::string out_dir = out_arg(r, "millsim analyse liggghts");
   install_interrupt_handler();

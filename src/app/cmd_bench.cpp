@@ -28,9 +28,8 @@ int cmd_bench(int argc, char** argv) {
   add_set_option(opts, "extra scene override for every case (repeatable)");
   add_out_option(opts, "output directory", "out/bench");
   add_quiet_option(opts);
-  opts.add_options()("h,help", "print this help");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   BenchRequest q;
   q.timing = {r["settle"].as<double>(), r["measure"].as<double>(), r.count("mixed") > 0};
   q.extra = set_args(r);

@@ -29,9 +29,8 @@ int cmd_calibrate(int argc, char** argv) {
   add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
   add_out_option(opts);
   add_quiet_option(opts);
-  opts.add_options()("h,help", "print this help");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   CalibrationRequest q;
   q.scene_path = scene_arg(r, "millsim calibrate", "scenes/paper/mill.toml");
   q.dir = out_arg(r, "millsim calibrate");

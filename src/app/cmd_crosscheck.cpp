@@ -19,9 +19,8 @@ int cmd_crosscheck(int argc, char** argv) {
   add_out_option(opts);
   add_quiet_option(opts);
   add_bed_option(opts);
-  opts.add_options()("h,help", "print this help");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   CrosscheckRequest q;
   q.scene_path = scene_arg(r, "millsim crosscheck");
   q.dir = out_arg(r, "millsim crosscheck");

@@ -22,9 +22,9 @@ int cmd_estimate(int argc, char** argv) {
       "se", "standard error of the measured value (deg or kW)", cxxopts::value<double>())(
       "reading", "which calibration line: theta_B, charge_peak, shell_peak, sensor_peak, power",
       cxxopts::value<std::string>()->default_value("theta_B"))("run", "a run directory: estimate from every reading of its summary.json",
-                                                               cxxopts::value<std::string>())("h,help", "print this help");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+                                                               cxxopts::value<std::string>());
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   require_option(r, "calibration", "millsim estimate", "a directory written by millsim calibrate");
   const CalibrationFile cal(r["calibration"].as<std::string>());
   if (r.count("run") == r.count("theta")) throw InputError("millsim estimate: give exactly one of --theta DEG and --run RUNDIR");

@@ -31,9 +31,8 @@ int cmd_export(int argc, char** argv) {
       "dump-every", "particle dump and torque interval, s (0 = the scene's outputs.timeseries_every_s)",
       cxxopts::value<double>()->default_value("0"));
   add_set_option(opts);
-  opts.add_options()("h,help", "print this help");
-  auto r = parse_or_throw(opts, argc - 1, argv + 1);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc - 1, argv + 1, r)) return 0;
   const std::string path = scene_arg(r, "millsim export liggghts", "scenes/lab/lab_mill.toml");
   const std::string out_dir = out_arg(r, "millsim export liggghts", "a case directory");
   std::vector<std::string> sets = set_args(r);

@@ -24,11 +24,10 @@ int cmd_liners(int argc, char** argv) {
   add_bed_option(opts);
   add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
   add_quiet_option(opts);
-  opts.add_options()("h,help", "print this help");
   opts.parse_positional({"scene"});
   opts.positional_help("[SCENE]");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   LinerSweepRequest q;
   q.scene_path = resolve_scene_path(r["scene"].as<std::string>());
   q.dir = out_arg(r, "millsim liners");

@@ -43,11 +43,11 @@ int cmd_render(int argc, char** argv) {
       "bench",
       "time the renderer on a synthetic frame of N spheres in the paper mill (5 draws, 5 PNG writes); "
       "--out, if given, keeps the picture",
-      cxxopts::value<int>()->default_value("0"))("h,help", "print this help");
+      cxxopts::value<int>()->default_value("0"));
   opts.parse_positional({"frames"});
   opts.positional_help("FRAMEFILE...");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
 
   // Options, checked before anything is written.
   render::FramePictures job;

@@ -69,9 +69,9 @@ int cmd_run(int argc, char** argv) {
   opts.add_options()("resume", "continue the run whose checkpoint is DIR/checkpoint.msc to its run.duration_s, in DIR (no SCENE, --set, --engine or --out)",
                      cxxopts::value<std::string>())(
       "stop-at", "stop at this simulated time (s; settling is t < 0) as Ctrl-C would, leaving DIR/checkpoint.msc for --resume",
-      cxxopts::value<double>())("h,help", "print this help");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+      cxxopts::value<double>());
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   RunOptions ro;
   const Scene scene = scene_to_run(r, ro);
   const std::unique_ptr<Observer> snapshotter = snapshotter_for(scene);

@@ -16,11 +16,10 @@
 namespace millsim::app {
 namespace {
 
-/// SCENE, --set and --help, as charge and check take them.
+/// SCENE and --set, as charge and check take them.
 void add_scene_options(cxxopts::Options& opts) {
   add_scene_option(opts);
   add_set_option(opts);
-  opts.add_options()("h,help", "print this help");
 }
 
 }  // namespace
@@ -30,8 +29,8 @@ int cmd_charge(int argc, char** argv) {
   add_scene_options(opts);
   opts.add_options()("out", "also write DIR/particles.csv (id,species (0 ball, 1 coal),x_m,y_m,z_m,radius_m,mass_kg); none by default",
                      cxxopts::value<std::string>()->default_value(""));
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   const Scene scene = load_scene(scene_arg(r, argv[0]), set_args(r));
   const Charge charge = build_charge(scene);
   print_charge_report(std::cout, scene, charge.report);
@@ -47,8 +46,8 @@ int cmd_charge(int argc, char** argv) {
 int cmd_check(int argc, char** argv) {
   cxxopts::Options opts(argv[0], "Parse and validate a scene (includes and --set applied) and print it resolved.");
   add_scene_options(opts);
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   const Scene scene = load_scene(scene_arg(r, argv[0]), set_args(r));
   std::cout << "# " << scene.source_path << ": valid\n"
             << "# every key the scene uses, resolved (includes, defaults and --set applied), with its unit and where it was set\n"
@@ -61,9 +60,9 @@ int cmd_keys(int argc, char** argv) {
                         "Print the reference of every scene key: type, default, unit, allowed values, meaning.\n"
                         "With --summary: every entry of a run's summary.json (kind, unit, meaning) instead.");
   opts.add_options()("markdown", "print it as the markdown table of docs/scenes.md")(
-      "summary", "print the catalogue of summary.json entries (the table of docs/summary.md)")("h,help", "print this help");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+      "summary", "print the catalogue of summary.json entries (the table of docs/summary.md)");
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   if (r.count("summary")) {
     std::cout << measurement_catalogue_markdown();
     return 0;

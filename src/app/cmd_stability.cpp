@@ -15,9 +15,8 @@ int cmd_stability(int argc, char** argv) {
   opts.add_options()("cases", "cases, comma-separated, or all", cxxopts::value<std::string>()->default_value("all"))(
       "quick", "the short versions the test suite runs");
   add_out_option(opts, "output directory", "out/stability");
-  opts.add_options()("h,help", "print this help");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   const std::vector<EngineKind> engines = parse_engine_list(r["engine"].as<std::string>());
   std::vector<std::string> names = stability_case_names();
   if (r["cases"].as<std::string>() != "all") {

@@ -95,11 +95,10 @@ int cmd_study(int argc, char** argv) {
       "restart", "run every scene from the start (by default a run DIR/runs holds for the same scene is kept if finished, resumed if it left a checkpoint)");
   add_set_option(opts, "override a scene key in every scene, section.key=value (repeatable)");
   add_quiet_option(opts);
-  opts.add_options()("h,help", "print this help");
   opts.parse_positional({"scenes"});
   opts.positional_help("[SCENES...]");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
   StudyRequest q;
   q.engine = engine_kind_name(parse_engine(r["engine"].as<std::string>()));
   q.fidelity = r["fidelity"].as<std::string>();

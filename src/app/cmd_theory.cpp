@@ -17,11 +17,10 @@ int cmd_theory(int argc, char** argv) {
       "rounding", "cos(alpha) evaluation: exact, or paper (rounded to 0.01 as the paper did)", cxxopts::value<std::string>()->default_value("exact"));
   add_set_option(opts);
   add_out_option(opts, "output directory for theory.csv and fig3_theta_theory.png", "out/theory");
-  opts.add_options()("h,help", "print this help");
   opts.parse_positional({"scene"});
   opts.positional_help("SCENE");
-  auto r = parse_or_throw(opts, argc, argv);
-  if (handle_help(opts, r)) return 0;
+  cxxopts::ParseResult r;
+  if (!parse_command(opts, argc, argv, r)) return 0;
 
   const CosAlphaRounding rounding = parse_cos_alpha_rounding(r["rounding"].as<std::string>(), "--rounding");
   const std::vector<double> fills = parse_number_list(r["fill"].as<std::string>(), "--fill");

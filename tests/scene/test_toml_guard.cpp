@@ -31,7 +31,7 @@ TEST_CASE("toml guard: too many parts of a dotted key are refused with the file,
   for (const std::string& text : {"x = 1\n[" + deep + "]\n", "x = 1\n" + deep + " = 1\n", "x = 1\ny = { " + deep + " = 1 }\n"}) {
     INFO(text);
     CHECK_THROWS_WITH_AS(check_scene_text(text, "hostile.toml"),
-                         doctest::Contains("hostile.toml:2: a dotted key of more than " + std::to_string(kMaxKeyParts) + " parts"), InputError);
+                         doctest::Contains(("hostile.toml:2: a dotted key of more than " + std::to_string(kMaxKeyParts) + " parts").c_str()), InputError);
   }
 }
 
