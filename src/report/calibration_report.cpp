@@ -144,7 +144,7 @@ void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) 
         const FillEstimate e = estimate_fill(fit.at(n), rd.value, rd.se);
         t << fmt("%g", r->fill_pct) << "," << n << "," << reading_unit(n) << "," << fmt("%.3f", rd.value) << "," << fmt("%.3f", rd.se) << ","
           << fmt("%.2f", e.fill_pct) << "," << fmt("%.2f", e.sd_pct) << "," << fmt("%.2f", e.lo_pct) << "," << fmt("%.2f", e.hi_pct) << ","
-          << (e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct ? 1 : 0) << "\n";
+          << (!e.ok ? "n/a" : r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct ? "1" : "0") << "\n";
       }
     t.commit();
   }
@@ -284,9 +284,11 @@ std::vector<std::string> write_calibration_markdown(const std::string& dir, cons
         const FillEstimate e = estimate_fill(fit.at(n), rd.value, rd.se);
         const bool in = e.ok && r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct;
         md << "| " << fmt("%g", r->fill_pct) << " | " << n << " | " << fmt("%.1f", rd.value) << " | " << fmt("%.1f", e.fill_pct) << " | ["
-           << fmt("%.1f", e.lo_pct) << ", " << fmt("%.1f", e.hi_pct) << "] | " << (in ? "yes" : "no") << " |\n";
+           << fmt("%.1f", e.lo_pct) << ", " << fmt("%.1f", e.hi_pct) << "] | " << (!e.ok ? "n/a" : in ? "yes" : "no") << " |\n";
+        // Without a calibration line for the reading there is no estimate to hold the true fill against.
+        const std::string where = !e.ok ? " (no estimate: no calibration line)" : in ? "" : " (true fill outside)";
         verdict.push_back("held-out " + fmt("%g", r->fill_pct) + " %, " + n + ": estimated " + fmt("%.1f", e.fill_pct) + " % [" +
-                          fmt("%.1f", e.lo_pct) + ", " + fmt("%.1f", e.hi_pct) + "]" + (in ? "" : " (true fill outside)"));
+                          fmt("%.1f", e.lo_pct) + ", " + fmt("%.1f", e.hi_pct) + "]" + where);
       }
   }
   if (!rob.empty()) robustness_markdown(md, T, variants, verdict);

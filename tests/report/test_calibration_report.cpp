@@ -79,9 +79,9 @@ TEST_CASE("calibration report: verdict, tables and calibration.json from hand-ma
       "sensor_peak" + none,
       "power: 4.000 +- 0.141 kW per % fill, resolved at 2 se; one run reads the fill to +-1.0 % (95 %)",
       "held-out 5 %, theta_B: estimated 5.0 % [3.8, 6.2]",
-      "held-out 5 %, charge_peak: estimated n/a % [n/a, n/a] (true fill outside)",
-      "held-out 5 %, shell_peak: estimated n/a % [n/a, n/a] (true fill outside)",
-      "held-out 5 %, sensor_peak: estimated n/a % [n/a, n/a] (true fill outside)",
+      "held-out 5 %, charge_peak: estimated n/a % [n/a, n/a] (no estimate: no calibration line)",
+      "held-out 5 %, shell_peak: estimated n/a % [n/a, n/a] (no estimate: no calibration line)",
+      "held-out 5 %, sensor_peak: estimated n/a % [n/a, n/a] (no estimate: no calibration line)",
       "held-out 5 %, power: estimated 5.0 % [3.8, 6.2]",
       // Fill errors -1, -1, 0 (theta) and +1, +1, 0 (power): means -0.7 and 0.7, largest 1.
       "ball_load_30t, theta_B: mean fill error -0.7 %, largest 1.0 %",
@@ -101,6 +101,9 @@ TEST_CASE("calibration report: verdict, tables and calibration.json from hand-ma
   REQUIRE(held.size() == 6);
   CHECK(held[1] == "5,theta_B,deg,330.000,1.000,5.00,0.60,3.82,6.18,1");
   CHECK(held[5] == "5,power,kW,520.000,2.000,5.00,0.60,3.82,6.18,1");
+  // A reading without a calibration line has no estimate: its within_interval is n/a, not 0.
+  CHECK(held[2].rfind("5,charge_peak,", 0) == 0);
+  CHECK(held[2].substr(held[2].size() - 4) == ",n/a");
 
   const auto rob = lines_of(millsim::test::slurp(dir + "/robustness.csv"));
   REQUIRE(rob.size() == 1 + 3 * 5);  // every baseline fill x every reading
