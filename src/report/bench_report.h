@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "run/bench.h"
-#include "run/process_launcher.h"
+#include "util/process_launcher.h"
 
 namespace millsim {
 

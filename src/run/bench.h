@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "charge/charge.h"
-#include "run/process_launcher.h"
+#include "util/process_launcher.h"
 #include "scene/scene.h"
 
 namespace millsim {

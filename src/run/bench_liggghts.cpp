@@ -13,7 +13,7 @@
 #include "charge/charge.h"
 #include "engine/engine.h"
 #include "liggghts/liggghts_case.h"
-#include "run/process_launcher.h"
+#include "util/process_launcher.h"
 #include "util/error.h"
 
 namespace millsim {

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "observe/measurements.h"
-#include "run/process_launcher.h"
+#include "util/process_launcher.h"
 #include "run/run_reuse.h"
 #include "run/runner.h"
 #include "scene/scene.h"

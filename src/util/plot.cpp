@@ -1,51 +1,16 @@
 #include "util/plot.h"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdlib>
 #include <filesystem>
-#include <sstream>
 
 #include "util/error.h"
 #include "util/output.h"
-
-extern char** environ;
+#include "util/process_launcher.h"
 
 namespace fs = std::filesystem;
 
 namespace millsim {
-namespace {
 
-/// Runs a shell command line (/bin/sh -c) and returns its wait status (-1 if it could not start).
-/// Unlike std::system, it leaves this process's signal handling alone: std::system ignores SIGINT and
-/// SIGTERM while it waits, and a Ctrl-C that came while a run drew its figures would be lost (the run
-/// ends, a sweep that should stop starts its next run). Here the handler sees it.
-int run_shell_command(const std::string& cmd) {
-  const char* argv[] = {"sh", "-c", cmd.c_str(), nullptr};
-  pid_t pid = -1;
-  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  return status;
-}
-
-}  // namespace
-
-bool gnuplot_available() {
-  // The first "gnuplot" on PATH that is an executable file (what the shell would run).
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "");
-  for (std::string d; std::getline(dirs, d, ':');) {
-    const fs::path p = fs::path(d.empty() ? "." : d) / "gnuplot";
-    std::error_code ec;
-    if (fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0) return true;
-  }
-  return false;
-}
+bool gnuplot_available() { return !find_on_path("gnuplot").empty(); }
 
 std::string gnuplot_png_terminal(int w, int h) {
   // UTF-8 text: labels carry θ, α and ° as they are (the scripts millsim writes are UTF-8).
@@ -60,8 +25,14 @@ void run_gnuplot(const std::string& dir, const std::string& png_name, const std:
   // name first so that a failed plot never leaves a figure that looks whole.
   write_file_atomic(join_path(dir, stem + ".gp"), "if (!exists(\"outfile\")) outfile = '" + png_name + "'\n" + script);
   const std::string log = stem + ".gp.log";
-  const std::string cmd = "cd '" + dir + "' && gnuplot -e \"outfile='" + tmp_png + "'\" '" + stem + ".gp' 2> '" + log + "'";
-  const int rc = run_shell_command(cmd);
+  // In the figure's folder, its messages into the log. The launcher leaves this process's signal handling
+  // alone (std::system ignores SIGINT while it waits: a Ctrl-C that came while a run drew its figures would
+  // be lost, and a sweep that should stop would start its next run).
+  ProcessSpec gp;
+  gp.argv = {"gnuplot", "-e", "outfile='" + tmp_png + "'", stem + ".gp"};
+  gp.cwd = dir;
+  gp.log_path = log;
+  const int rc = launch_process(gp).exit_status;
   std::error_code ec;
   if (rc != 0 || !fs::exists(join_path(dir, tmp_png), ec)) {
     fs::remove(join_path(dir, tmp_png), ec);  // gnuplot may leave half a picture

@@ -154,7 +154,7 @@ TEST_CASE("run: console numbers at three significant digits, and timeseries.png 
 }
 
 TEST_CASE("a Ctrl-C that comes while a run draws its figure is not lost: the sweep stops at its next run (exit 130)" * doctest::test_suite("cli")) {
-  // A gnuplot that, the first time, sends SIGINT to millsim (its grandparent: millsim -> sh -c -> gnuplot),
+  // A gnuplot that, the first time, sends SIGINT to millsim (its parent: the launcher starts gnuplot itself),
   // and fails. Run through std::system, which ignores SIGINT while it waits, the signal would vanish and
   // the sweep would run to its end with exit 0.
   const std::string dir = temp_dir("sigint_plot");
@@ -162,7 +162,7 @@ TEST_CASE("a Ctrl-C that comes while a run draws its figure is not lost: the swe
   {
     std::ofstream g(dir + "/bin/gnuplot");
     g << "#!/bin/sh\nif [ ! -e '" << dir << "/sent' ]; then\n  : > '" << dir
-      << "/sent'\n  read -r _ _ _ gp _ < /proc/$PPID/stat\n  kill -INT \"$gp\"\nfi\nexit 1\n";
+      << "/sent'\n  kill -INT \"$PPID\"\nfi\nexit 1\n";
   }
   fs::permissions(dir + "/bin/gnuplot", fs::perms::owner_all);
   Result r = run_shell("PATH=" + dir + "/bin:$PATH " + std::string(MILLSIM_BINARY) + " convergence " MILLSIM_SCENES_DIR

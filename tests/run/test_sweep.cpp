@@ -17,7 +17,7 @@
 
 #include "cli_helpers.h"
 #include "io/checkpoint_file.h"
-#include "run/process_launcher.h"
+#include "util/process_launcher.h"
 #include "run/shared_bed.h"
 #include "run/sweep.h"
 #include "util/error.h"

@@ -1,4 +1,4 @@
-#include "run/process_launcher.h"
+#include "util/process_launcher.h"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -6,6 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
 #include <csignal>
 #include <cstring>
 #include <mutex>
@@ -77,6 +80,17 @@ bool ProcessResult::interrupted() const {
   return exit_status == kExitInterrupted || exit_status == kExitTerminated || term_signal == SIGINT || term_signal == SIGTERM;
 }
 
+std::string find_on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  for (std::string d; std::getline(dirs, d, ':');) {
+    const std::filesystem::path p = std::filesystem::path(d.empty() ? "." : d) / program;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0) return p.string();
+  }
+  return "";
+}
+
 std::string self_executable() {
   char exe[4096] = {0};
   if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw RunError("cannot find the millsim executable (/proc/self/exe)");
@@ -94,6 +108,8 @@ ProcessResult launch_process(const ProcessSpec& spec) {
 
   SpawnSetup setup;
   int pipe_fd[2] = {-1, -1};
+  // Into the working directory first, so that a relative log path is taken from it.
+  if (!spec.cwd.empty()) posix_spawn_file_actions_addchdir_np(&setup.actions, spec.cwd.c_str());
   if (!spec.log_path.empty()) {
     posix_spawn_file_actions_addopen(&setup.actions, 1, spec.log_path.c_str(), O_WRONLY | O_CREAT | (spec.append_log ? O_APPEND : O_TRUNC), 0644);
     posix_spawn_file_actions_adddup2(&setup.actions, 1, 2);

@@ -1,6 +1,7 @@
 // ProcessLauncher: runs a program in a child process and waits for it. The one way millsim starts a child
-// (a sweep's `millsim run`, a bench row, the LIGGGHTS peer): the program is exec'd directly (no shell, so
-// no argument needs quoting), its output goes to a log file, into a string, or where this process's goes.
+// (a sweep's `millsim run`, a bench row, the LIGGGHTS peer, gnuplot, ffmpeg): the program is exec'd directly
+// (no shell, so no argument needs quoting), its output goes to a log file, into a string, or where this
+// process's goes.
 #pragma once
 
 #include <functional>
@@ -13,6 +14,7 @@ namespace millsim {
 struct ProcessSpec {
   std::vector<std::string> argv;  ///< the program (looked up on PATH when it holds no '/') and its arguments
   std::vector<std::string> env;   ///< NAME=value added to this process's environment
+  std::string cwd;                ///< the child's working directory ("": this process's); a relative log_path is taken from it
   std::string log_path;           ///< stdout and stderr into this file ("": stdout captured or inherited, stderr inherited)
   bool append_log = false;        ///< add to log_path instead of replacing it
   bool capture = false;           ///< stdout into ProcessResult::output (without log_path)
@@ -35,6 +37,10 @@ ProcessResult launch_process(const ProcessSpec& spec);
 
 /// A process launcher: launch_process, or a stand-in (tests).
 using ProcessFn = std::function<ProcessResult(const ProcessSpec&)>;
+
+/// The first file called `program` on PATH that this user may execute (what a shell would run), or "" when
+/// there is none.
+std::string find_on_path(const std::string& program);
 
 /// The path of this program (/proc/self/exe), to start it again as a child. Throws RunError when unknown.
 std::string self_executable();
