@@ -18,11 +18,7 @@
 
 namespace millsim {
 
-bool liggghts_available() {
-  ProcessSpec p;
-  p.argv = {"sh", "-c", "command -v liggghts >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1"};
-  return launch_process(p).exit_status == 0;
-}
+bool liggghts_available() { return !find_on_path("liggghts").empty() && !find_on_path("mpirun").empty(); }
 
 nlohmann::json run_liggghts_case(const std::string& case_name, const Scene& scene, int ranks) {
   namespace fs = std::filesystem;

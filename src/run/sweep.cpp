@@ -62,8 +62,7 @@ RunLauncher child_process_launcher(ProcessFn process, std::string executable) {
 RunLauncher in_process_launcher(RunOptions base) {
   return [base = std::move(base)](const SweepRun& j) {
     RunOptions ro = base;
-    ro.out_dir = j.out_dir;
-    make_output_dir(ro.out_dir);
+    ro.out_dir = j.out_dir;  // run_scene makes it, once its plan has passed every check
     if (j.reuse == RunReuse::Resume) ro.resume = join_path(j.out_dir, kCheckpointName);
     const RunOutcome r = run_scene(j.scene, ro);
     LaunchResult out;
