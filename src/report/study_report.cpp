@@ -355,7 +355,11 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
      << fmt("%.1f", (base.run.duration_s - base.run.startup_s) * base.mill.speed_rad_s / (2 * M_PI)) << " revolutions)\n"
      << "- coal radius " << (cases.back().scene.coal.present ? cases.back().scene.coal.radius_m : 0.0) << " m (the paper: 0.01 m); overrides:";
   for (const auto& o : st.overrides) md << " `" << o << "`";
-  if (st.wall_s > 0)
+  if (st.wall_s > 0 && st.kept + st.resumed > 0)
+    md << "\n- this invocation " << fmt("%.0f", st.wall_s) << " s with " << st.jobs << " runs in parallel; " << st.kept
+       << " run(s) kept from an earlier invocation, " << st.resumed
+       << " resumed from a checkpoint: the wall times below are each run's own, all its parts\n\n";
+  else if (st.wall_s > 0)
     md << "\n- study wall time " << fmt("%.0f", st.wall_s) << " s with " << st.jobs << " runs in parallel\n\n";
   else
     md << "\n- report rewritten from stored runs (`--report-only`); the wall times below are each run's own\n\n";

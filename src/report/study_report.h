@@ -44,6 +44,8 @@ struct StudySettings {
   std::vector<std::string> overrides;  ///< the --set overrides applied to every scene
   double wall_s = 0;                   ///< wall time of the whole study (0 = not known: report rewritten from stored runs). s
   int jobs = 1;                        ///< runs in parallel
+  int kept = 0;                        ///< runs kept from an earlier invocation (finished there; not run again)
+  int resumed = 0;                     ///< runs this invocation resumed from a checkpoint
   /// Runs left out of every table, fit and figure because they did not finish (stopped by a health check,
   /// interrupted or failed), one line each: "fill10: stopped by a health check at t = 1.91 s: ...".
   std::vector<std::string> excluded;

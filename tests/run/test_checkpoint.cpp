@@ -328,6 +328,10 @@ TEST_CASE("checkpoint: a study run again keeps its finished runs; another scene 
   REQUIRE(kept.status == 0);
   CHECK(kept.output.find("lab_mill: kept (finished before") != std::string::npos);
   CHECK(fs::exists(d + "/report.md"));
+  // The report says the run was kept, not that the study took this invocation's fraction of a second.
+  const std::string report = slurp(d + "/report.md");
+  CHECK(report.find("1 run(s) kept from an earlier invocation, 0 resumed") != std::string::npos);
+  CHECK(report.find("study wall time") == std::string::npos);
   // Another scene (a changed --set) is not the run the folder holds: it starts over.
   const Result changed = run_shell(cmd + " --set run.seed=3 2>&1");
   CHECK(changed.output.find("kept") == std::string::npos);

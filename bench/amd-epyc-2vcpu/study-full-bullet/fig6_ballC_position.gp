@@ -1,0 +1,20 @@
+if (!exists("outfile")) outfile = 'fig6_ballC_position.png'
+set encoding utf8
+set terminal pngcairo size 1200,950 font 'Sans,11'
+set output outfile
+set datafile separator ','
+set multiplot layout 2,2 title 'Ball C: position (Fig. 6)'
+set grid
+set xlabel 't (s, from the start of rotation)'
+set ylabel 'position (m)'
+set xrange [0:4]
+set key below horizontal
+set title 'fill 0 %'
+plot 'runs/fill0/ball_C.csv' using 't_s':'y_m' with lines lw 2 title 'y', '' using 't_s':'z_m' with lines lw 2 title 'z'
+set title 'fill 5 %'
+plot 'runs/fill5/ball_C.csv' using 't_s':'y_m' with lines lw 2 title 'y', '' using 't_s':'z_m' with lines lw 2 title 'z'
+set title 'fill 10 %'
+plot 'runs/fill10/ball_C.csv' using 't_s':'y_m' with lines lw 2 title 'y', '' using 't_s':'z_m' with lines lw 2 title 'z'
+set title 'fill 15 %'
+plot 'runs/fill15/ball_C.csv' using 't_s':'y_m' with lines lw 2 title 'y', '' using 't_s':'z_m' with lines lw 2 title 'z'
+unset multiplot
