@@ -27,18 +27,15 @@ endif()
 
 # ---- Dependencies (Debian 12 packages, listed in .ci/packages.txt) ---------
 find_package(PkgConfig REQUIRED)
-if(MILLSIM_BULLET_PRECISION STREQUAL "double")
-  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-elseif(MILLSIM_BULLET_PRECISION STREQUAL "float")
-  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
-else()
+if(NOT MILLSIM_BULLET_PRECISION MATCHES "^(float|double)$")
   message(FATAL_ERROR "MILLSIM_BULLET_PRECISION must be float or double, not '${MILLSIM_BULLET_PRECISION}'")
 endif()
+find_package(Threads REQUIRED)
+include(cmake/bullet.cmake)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
-find_package(Threads REQUIRED)
 find_path(CXXOPTS_INCLUDE_DIR cxxopts.hpp REQUIRED)
 
 # ---- Core library ----------------------------------------------------------
@@ -52,12 +49,13 @@ add_custom_target(millsim_build_info
 add_library(millsim_core STATIC ${MILLSIM_CORE_SOURCES} ${MILLSIM_BUILD_INFO})
 add_dependencies(millsim_core millsim_build_info)
 target_include_directories(millsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(millsim_core PUBLIC PkgConfig::BULLET Eigen3::Eigen tomlplusplus::tomlplusplus
+target_link_libraries(millsim_core PUBLIC millsim_bullet Eigen3::Eigen tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Threads::Threads)
 target_compile_definitions(millsim_core PUBLIC
   MILLSIM_VERSION="${PROJECT_VERSION}"
   MILLSIM_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   MILLSIM_BULLET_PRECISION="${MILLSIM_BULLET_PRECISION}"
+  MILLSIM_BULLET_BUILD="${MILLSIM_BULLET_BUILD}"
   MILLSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # ---- Renderer (render/: sees frames only) ----------------------------------

@@ -69,3 +69,10 @@ else()
   add_test(NAME python_io COMMAND sh -c "echo 'SKIP: no python3 found'; exit 77")
 endif()
 set_tests_properties(python_io PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77 TIMEOUT 600 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# bullet_system_build (ctest -L bullet-system; .ci/run runs it after the README's tests): millsim built
+# against Debian's libbullet-dev package reaches the default build's state hash on a short Bullet run.
+add_test(NAME bullet_system_build COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DBIN=${CMAKE_BINARY_DIR}/bullet-system
+         -DMILLSIM=$<TARGET_FILE:millsim> -DSCENE=${CMAKE_SOURCE_DIR}/scenes/paper/fill15.toml
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/bullet_system_build.cmake)
+set_tests_properties(bullet_system_build PROPERTIES LABELS "bullet-system;validation" TIMEOUT 1800)

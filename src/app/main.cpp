@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     return argc < 2 ? millsim::kExitInput : millsim::kExitOk;
   }
   if (!std::strcmp(argv[1], "--version")) {
-    std::cout << "millsim " MILLSIM_VERSION " (" MILLSIM_BUILD_TYPE ", Bullet " MILLSIM_BULLET_PRECISION ")\n";
+    std::cout << "millsim " MILLSIM_VERSION " (" MILLSIM_BUILD_TYPE "; Bullet: " MILLSIM_BULLET_BUILD ")\n";
     return 0;
   }
   for (const auto& c : millsim::app::commands()) {

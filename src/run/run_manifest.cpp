@@ -16,6 +16,7 @@ nlohmann::json run_manifest(const RunPlan& plan, const LiveRun& run) {
   m["git_commit"] = build_git_commit();
   m["compiler"] = build_compiler();
   m["bullet_version"] = bullet_version();
+  m["bullet_build"] = bullet_build();
   m["host"] = host_name();
   m["build_type"] = MILLSIM_BUILD_TYPE;
   m["bullet_precision"] = MILLSIM_BULLET_PRECISION;

@@ -20,6 +20,8 @@ std::string bullet_version() {
   return std::to_string(v / 100) + "." + std::to_string(v % 100);
 }
 
+std::string bullet_build() { return MILLSIM_BULLET_BUILD; }
+
 std::string host_name() {
   char h[256] = {0};
   if (gethostname(h, sizeof h - 1) != 0) return "unknown";

@@ -13,6 +13,9 @@ const char* build_git_commit();
 std::string build_compiler();
 /// Bullet's version as its headers give it, e.g. "3.24".
 std::string bullet_version();
+/// Which Bullet was linked and how it was built (CMake's MILLSIM_BULLET: Debian's sources built with BT_THREADSAFE,
+/// or the libbullet-dev package), e.g. "Debian 3.24+dfsg-2 from source, BT_THREADSAFE, float".
+std::string bullet_build();
 /// This machine's host name.
 std::string host_name();
 

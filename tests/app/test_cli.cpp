@@ -203,6 +203,7 @@ TEST_CASE("run: Ctrl-C ends the run cleanly, files written and marked partial (e
   CHECK(m["git_commit"].get<std::string>().find_first_not_of("0123456789abcdef") >= 40);
   CHECK(m["compiler"].get<std::string>().find("++") != std::string::npos);
   CHECK(m["bullet_version"].get<std::string>().find('.') != std::string::npos);
+  CHECK(m["bullet_build"].get<std::string>().find("Debian 3.24") != std::string::npos);
   CHECK(!m["host"].get<std::string>().empty());
   // No temporary file is left behind.
   for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp.") == std::string::npos);
