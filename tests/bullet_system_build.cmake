@@ -1,7 +1,8 @@
 # ctest -L bullet-system: millsim built against Debian's libbullet-dev package (-DMILLSIM_BULLET=system) takes a
 # short Bullet run of the paper scene (15 % fill, 10 mm coal, a 0.09 m slice) to the same state hash as the
-# default build (Debian's sources with BT_THREADSAFE, one thread): the threaded build is the package's library. Arguments: SRC (source tree), BIN (a
-# build dir for the system build), MILLSIM (the default build's program), SCENE.
+# default build (Debian's sources with BT_THREADSAFE, one thread): the threaded build is the package's library.
+# Arguments: SRC (source tree), BIN (a build dir for the system build), MILLSIM (the default build's program),
+# SCENE.
 foreach(v SRC BIN MILLSIM SCENE)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "bullet_system_build.cmake needs -D${v}=...")

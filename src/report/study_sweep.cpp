@@ -109,11 +109,11 @@ int run_study(const StudyRequest& q, const RunLauncher& launch) {
   st.fidelity = q.fidelity;
   st.overrides = list.front().sets;
   st.jobs = so.jobs;
-  for (const auto& j : list) {
-    if (q.report_only) break;
-    if (j.reuse == RunReuse::Keep) ++st.kept;
-    else if (j.reuse == RunReuse::Resume) ++st.resumed;
-  }
+  if (!q.report_only)
+    for (const auto& j : list) {
+      if (j.reuse == RunReuse::Keep) ++st.kept;
+      else if (j.reuse == RunReuse::Resume) ++st.resumed;
+    }
   st.wall_s = q.report_only ? 0.0 : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::sort(cases.begin(), cases.end(), [](const StudyCase& a, const StudyCase& b) { return a.fill_pct < b.fill_pct; });
   if (q.figures) q.figures(q.dir, cases, q.engine);
