@@ -9,15 +9,25 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "charge/charge.h"
 #include "engine/engine.h"
 #include "run/runner.h"
 #include "scene/scene.h"
+#include "scene/scene_loader.h"
 
 namespace millsim::test {
 
 /// A drum of radius 0.5 m with no lifters, drum at rest for `settle_s`, no gravity unless set.
+/// The lab mill, settled 0.4 s and turned 1 s (0.5 s of start-up), no tracker or profile, with `extra`
+/// scene overrides after these (the engine is the scene's, Bullet, unless they say otherwise).
+inline Scene lab_short(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> sets = {"run.settle_s=0.4", "run.duration_s=1.0", "run.startup_s=0.5", "outputs.tracker=false", "outputs.profile=false"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets);
+}
+
 inline Scene collision_scene(EngineKind kind, double restitution, double friction = 0.0, double gravity = 0.0) {
   Scene s = default_scene();
   s.name = "collision";

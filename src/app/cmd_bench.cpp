@@ -18,7 +18,9 @@ int cmd_bench(int argc, char** argv) {
                      "scale-64k), all (the three paper cases) or scaling (the four scale cases)",
                      cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))(
       "dem-threads", "DEM variants, comma-separated: auto (all threads, adaptive policy: the default), or N (N threads, fixed)",
-      cxxopts::value<std::string>()->default_value("auto"))("liggghts",
+      cxxopts::value<std::string>()->default_value("auto"))(
+      "bullet-threads", "Bullet variants, comma-separated: 1 (Bullet's own solver order: the default), or N (N solver domains on N threads, fixed)",
+      cxxopts::value<std::string>()->default_value("1"))("liggghts",
                                                             "also run every case through LIGGGHTS on 1 and 2 MPI ranks (needs liggghts, mpirun)")(
       "busy", "run every row with a competing process keeping one core busy")(
       "mixed", "start every row from its charge in a random index order (as a long run's charge becomes), not the builder's lattice order")("settle", "settling time before timing, s",
@@ -45,6 +47,8 @@ int cmd_bench(int argc, char** argv) {
     q.dem_variants.push_back({v});
     for (const auto& x : bench_dem_variant(v)) q.dem_variants.back().push_back(x);
   }
+  q.bullet_variants.clear();
+  for (const auto& v : parse_list(r["bullet-threads"].as<std::string>())) q.bullet_variants.push_back(bench_bullet_variant(v));
   q.liggghts = r.count("liggghts") > 0;
   q.busy = r.count("busy") > 0;
   q.dir = out_arg(r, "millsim bench");

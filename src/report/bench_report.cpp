@@ -115,6 +115,10 @@ std::vector<BenchRow> plan_bench(const BenchRequest& q) {
   std::vector<BenchRow> plan;
   for (const auto& c : q.cases) {
     for (const auto& e : q.engines) {
+      if (e == "bullet") {
+        for (const auto& v : q.bullet_variants) plan.push_back({c, e, v[0], std::vector<std::string>(v.begin() + 1, v.end())});
+        continue;
+      }
       if (e != "dem") {
         plan.push_back({c, e, "", {}});
         continue;

@@ -17,6 +17,7 @@ struct BenchRequest {
   std::vector<std::string> engines;                   ///< bullet, dem
   std::vector<std::string> cases;                     ///< case names (bench_case_names)
   std::vector<std::vector<std::string>> dem_variants;  ///< per DEM variant: its name, then its overrides
+  std::vector<std::vector<std::string>> bullet_variants = {{""}};  ///< per Bullet variant: its name ("" the default), then its overrides
   bool liggghts = false;                              ///< also every case through LIGGGHTS on 1 and 2 ranks
   bool busy = false;                                  ///< every row with a competing process on one core
   BenchTiming timing;                                 ///< settle, measure, mixed order

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <thread>
 
 #include "scene/scene_loader.h"
 #include "theory/theory.h"
@@ -50,8 +49,7 @@ std::vector<CalibrationPlanItem> plan_calibration(const CalibrationRequest& q, c
     if (fill > 0 && q.coal_radius_m > 0) sets.push_back("charge.coal.radius_m=" + num_text(q.coal_radius_m));
     sets.insert(sets.end(), q.sets.begin(), q.sets.end());
     sets.insert(sets.end(), v.sets.begin(), v.sets.end());
-    if (q.engine == "dem" && jobs > 1)
-      sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency() / unsigned(jobs))));
+    for (const auto& t : sweep_thread_sets(q.engine, jobs)) sets.push_back(t);
     CalibrationPlanItem p;
     p.run.variant = v.name;
     p.run.fill_pct = fill;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <iostream>
-#include <thread>
 
 #include "report/study_report.h"
 #include "util/error.h"
@@ -18,8 +17,7 @@ std::vector<SweepRun> plan_liner_sweep(const LinerSweepRequest& q) {
                                      "run.duration_s=" + std::to_string(q.duration_s)};
     sets.insert(sets.end(), v.sets.begin(), v.sets.end());
     sets.insert(sets.end(), q.sets.begin(), q.sets.end());
-    if (q.engine == "dem" && jobs > 1)
-      sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency() / unsigned(jobs))));
+    for (const auto& t : sweep_thread_sets(q.engine, jobs)) sets.push_back(t);
     SweepRun j = make_sweep_run(v.name, q.scene_path, sets, join_path(join_path(q.dir, "runs"), v.name));
     if (j.scene.coal.present && j.scene.coal.fill_fraction > 0)
       throw InputError(q.scene_path + ": the liner study runs the empty mill (fill 0 %); allowed: a scene without coal, such as scenes/paper/fill0.toml");

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
-#include <thread>
 
 #include "observe/flights_csv.h"
 #include "scene/scene_loader.h"
@@ -24,7 +23,7 @@ std::vector<SweepRun> plan_study(const StudyRequest& q, int jobs) {
                                      "outputs.collision_spectrum=true", "outputs.frames_every_s=1.0", "outputs.vtk=false"};
     sets.insert(sets.end(), q.sets.begin(), q.sets.end());
     sets.push_back("engine.kind=" + q.engine);
-    if (q.engine == "dem" && jobs > 1) sets.push_back("engine.dem.threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency()) / jobs));
+    for (const auto& t : sweep_thread_sets(q.engine, jobs)) sets.push_back(t);
     const Scene probe = load_scene(path, sets);
     if (q.fidelity != "full" && probe.coal.present) sets.push_back("charge.coal.radius_m=" + std::to_string(kDefaultCoalRadius));
     if (q.fidelity == "resolved") sets.push_back("run.duration_s=" + std::to_string(probe.run.startup_s + kResolvedWindow));

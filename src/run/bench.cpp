@@ -65,6 +65,15 @@ std::vector<std::string> bench_dem_variant(const std::string& v) {
   return {"engine.dem.threads=" + v, "engine.dem.thread_policy=\"fixed\""};
 }
 
+std::vector<std::string> bench_bullet_variant(const std::string& v) {
+  char* end = nullptr;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || n < 1 || n > 64)
+    throw InputError("--bullet-threads: '" + v + "' is not allowed; allowed: a thread count from 1 to 64 (1: Bullet's own solver order)");
+  if (n == 1) return {""};
+  return {v + " domains", "engine.bullet.solver_domains=" + v, "engine.bullet.threads=" + v, "engine.bullet.thread_policy=\"fixed\""};
+}
+
 void check_bench_timing(const BenchTiming& t) {
   if (!(t.settle_s >= 0.2)) throw InputError("--settle: must be >= 0.2 s");
   if (!(t.measure_s > 0)) throw InputError("--measure: must be > 0 s");
@@ -186,6 +195,8 @@ nlohmann::json run_bench_row(const BenchCase& c, const Scene& scene, bool mixed)
   j["precision"] = s.text("precision");
   j["threads"] = s.count("threads");
   j["thread_policy"] = scene.engine.kind == EngineKind::Dem ? std::string(enum_name(scene.engine.dem.thread_policy)) : std::string("-");
+  if (scene.engine.kind == EngineKind::Bullet && scene.engine.bullet.solver_domains > 1)
+    j["thread_policy"] = std::to_string(scene.engine.bullet.solver_domains) + " domains, " + std::string(enum_name(scene.engine.bullet.thread_policy));
   j["particles"] = s.count("particles");
   j["balls"] = s.count("balls");
   j["coal"] = s.count("coal");

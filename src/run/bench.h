@@ -34,6 +34,11 @@ std::vector<std::string> bench_case_names(const std::string& list);
 /// InputError otherwise. Returns the overrides.
 std::vector<std::string> bench_dem_variant(const std::string& v);
 
+/// A Bullet variant of --bullet-threads: "1" (the default: one domain, Bullet's own order, no overrides) or
+/// N >= 2 (N solver domains on N threads, fixed policy); InputError otherwise. Returns the variant's name
+/// ("" or "N domains") and then its overrides.
+std::vector<std::string> bench_bullet_variant(const std::string& v);
+
 /// The timing of a bench row: settling before it, and the simulated rotation timed. s
 struct BenchTiming {
   double settle_s = 0.5;   ///< >= 0.2 (InputError otherwise). s
@@ -69,7 +74,7 @@ nlohmann::json run_bench_child(const std::string& child, const BenchTiming& t, c
 /// One row to run: a case on an engine, with its variant's scene settings.
 struct BenchRow {
   std::string case_name, engine;  ///< engine: bullet, dem or liggghts
-  std::string variant;            ///< dem: "auto" or a thread count; liggghts: ranks; bullet: ""
+  std::string variant;            ///< dem: "auto" or a thread count; liggghts: ranks; bullet: "" (the default) or "N domains"
   std::vector<std::string> sets;  ///< the variant's scene overrides
 };
 

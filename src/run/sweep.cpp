@@ -19,6 +19,11 @@
 
 namespace millsim {
 
+std::vector<std::string> sweep_thread_sets(const std::string& engine, int jobs) {
+  if (jobs <= 1 || (engine != "dem" && engine != "bullet")) return {};
+  return {"engine." + engine + ".threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency() / unsigned(jobs)))};
+}
+
 SweepRun make_sweep_run(const std::string& name, const std::string& scene_path, const std::vector<std::string>& sets, const std::string& out_dir) {
   SweepRun r;
   r.name = name;

@@ -37,6 +37,10 @@ struct SweepRun {
   std::optional<Measurements> summary;  ///< its summary.json (read_sweep_summaries), or the in-process run's
 };
 
+/// The overrides that share the cores among `jobs` runs at once: each engine's threads set to the cores /
+/// jobs (at least 1); none for one job. engine: "bullet" or "dem".
+std::vector<std::string> sweep_thread_sets(const std::string& engine, int jobs);
+
 /// `scene_path` loaded with `sets` (an InputError names the bad override) into a run named `name` writing
 /// into out_dir, with the default cost (sweep_cost).
 SweepRun make_sweep_run(const std::string& name, const std::string& scene_path, const std::vector<std::string>& sets, const std::string& out_dir);

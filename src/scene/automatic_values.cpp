@@ -22,6 +22,9 @@ int bullet_solver_iterations(const BulletSettings& b, bool charge_has_coal) {
 double dem_stable_dt_s(const DemSettings& d, double shortest_contact_s) { return d.dt_fraction * shortest_contact_s; }
 
 int dem_threads(const DemSettings& d, int available_threads) { return d.threads > 0 ? d.threads : available_threads; }
+int bullet_threads(const BulletSettings& b, int available_threads) {
+  return std::max(1, std::min(b.threads > 0 ? b.threads : available_threads, b.solver_domains));
+}
 
 double dem_skin_m(const DemSettings& d, double r_min_m, double r_max_m) {
   return d.skin_m > 0 ? d.skin_m : (r_max_m <= 2 * r_min_m ? 1.0 : 0.5) * r_min_m;

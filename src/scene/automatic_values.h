@@ -42,6 +42,10 @@ double dem_stable_dt_s(const DemSettings& dem, double shortest_contact_s);
 /// unless OMP_NUM_THREADS says fewer).
 int dem_threads(const DemSettings& dem, int available_threads);
 
+/// The threads a Bullet step uses: engine.bullet.threads (0: every thread OpenMP offers, as dem_threads), at
+/// most engine.bullet.solver_domains (the solver's domains are what runs at once; one domain: one thread).
+int bullet_threads(const BulletSettings& bullet, int available_threads);
+
 /// engine.dem.skin_m = 0: the smallest particle radius r_min_m where the radii differ by less than 2x
 /// (r_max_m <= 2 r_min_m: a ball charge), half of it in a wider mixture (coal and balls). The forces do not
 /// depend on it: it trades list builds against longer rows; these two ran fastest of the skins tried on the

@@ -150,6 +150,11 @@ struct BulletSettings {
   /// The drum's velocity in the contacts: "exact" (omega set on every drum body each step) or "derived"
   /// (Bullet's own: from the change of pose, which single precision quantises to 0 below ~1/2600 s for the paper drum).
   DrumVelocity drum_velocity = DrumVelocity::Exact;
+  /// Spatial domains the solver's sweeps are split into (DomainSolver, src/engine/bullet/domain_solver.h): 1 is
+  /// Bullet's own order; d > 1 lets d threads sweep at once and gives the same state on any number of threads.
+  int solver_domains = 1;
+  int threads = 0;                                       ///< threads of the solver, at most solver_domains (0 = all cores: bullet_threads)
+  ThreadPolicy thread_policy = ThreadPolicy::Adaptive;  ///< as engine.dem.thread_policy: each step on 1 or all threads, whichever is faster now
 };
 
 /// [engine.dem]. The keys whose 0 (or "auto") means "automatic" take their values from scene/automatic_values.h.

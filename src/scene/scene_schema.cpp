@@ -449,6 +449,16 @@ std::vector<SceneKey> build_keys() {
   add(choice(B, "drum_velocity", DrumVelocity::Exact,
              "drum velocity in the contacts: omega set each step, or Bullet's own from the change of pose (for comparison)",
              MILLSIM_FIELD(engine.bullet.drum_velocity)));
+  add(integer(B, "solver_domains", 1, "1", between(1, 64),
+              "spatial domains the solver's sweeps are split into: 1 is Bullet's own order; d > 1 lets d threads sweep at once "
+              "(the same state on any number of threads, another Gauss-Seidel order than 1)",
+              MILLSIM_FIELD(engine.bullet.solver_domains)));
+  add(integer(B, "threads", 0, "1", between(0, 256), "OpenMP threads of the solver (at most solver_domains of them run at once)",
+              MILLSIM_FIELD(engine.bullet.threads))
+          .note("all cores: bullet_threads, src/scene/automatic_values.h"));
+  add(choice(B, "thread_policy", ThreadPolicy::Adaptive,
+             "adaptive: each step runs on one thread or all, whichever the engine measures faster now (same result bit for bit); fixed: all",
+             MILLSIM_FIELD(engine.bullet.thread_policy)));
 
   // [engine.dem]
   const std::string D = "engine.dem";

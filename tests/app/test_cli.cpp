@@ -222,6 +222,21 @@ TEST_CASE("run: a health failure stops the run with exit 3, naming step, particl
   fs::remove_all(dir);
 }
 
+TEST_CASE("bench: --bullet-threads gives one Bullet row per variant, the domains named; a bad variant is refused" * doctest::test_suite("cli")) {
+  const std::string dir = temp_dir("bench_bullet");
+  const Result r = run("bench --engine bullet --cases scale-1k --bullet-threads 1,2 --settle 0.2 --measure 0.02 --quiet --out " + dir);
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  const std::string md = slurp(dir + "/bench.md");
+  INFO(md);
+  CHECK(md.find(" thr) | ") != std::string::npos);                   // the default row
+  CHECK(md.find(" thr, 2 domains, fixed) | ") != std::string::npos);  // the two-domain row
+  fs::remove_all(dir);
+  const Result bad = run("bench --engine bullet --cases scale-1k --bullet-threads 0 --quiet --out " + dir);
+  CHECK(bad.status == 2);
+  CHECK(bad.output.find("--bullet-threads: '0' is not allowed") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/bench.csv"));
+}
+
 TEST_CASE("bench: a DEM row carries its contacts per particle and where its time went, part by part" * doctest::test_suite("cli")) {
   const std::string dir = temp_dir("bench");
   const Result r = run("bench --engine dem --cases scale-1k --dem-threads 1 --settle 0.2 --measure 0.02 --quiet --out " + dir);

@@ -87,14 +87,6 @@ TEST_SUITE("bullet") {
   }
 }
 
-namespace {
-Scene lab_short(const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets = {"run.settle_s=0.4", "run.duration_s=1.0", "run.startup_s=0.5", "outputs.tracker=false", "outputs.profile=false"};
-  sets.insert(sets.end(), extra.begin(), extra.end());
-  return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets);
-}
-}  // namespace
-
 TEST_CASE("torque balance: drum torque = gravity torque - dL/dt on the lab mill" * doctest::test_suite("bullet")) {
   RunOptions o;
   const RunOutcome r = run_scene(lab_short(), o);

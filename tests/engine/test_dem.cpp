@@ -17,7 +17,7 @@
 #include "engine/dem/dem_walls.h"
 #include "engine/drum_geometry.h"
 #include "engine/dem/neighbor_list.h"
-#include "engine/dem/team_tuner.h"
+#include "engine/team_tuner.h"
 #include "engine_helpers.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
@@ -132,11 +132,10 @@ double kinetic(const Frame& f) {
   return k;
 }
 
-Scene lab_short(const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets = {"engine.kind=dem",   "run.settle_s=0.4",      "run.duration_s=1.0",
-                                   "run.startup_s=0.5", "outputs.tracker=false", "outputs.profile=false"};
+Scene lab_short_dem(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> sets = {"engine.kind=dem"};
   sets.insert(sets.end(), extra.begin(), extra.end());
-  return load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", sets);
+  return lab_short(sets);
 }
 
 }  // namespace
@@ -604,7 +603,7 @@ TEST_SUITE("dem") {
   }
 
   TEST_CASE("refusal: engine.dt_s above the stable limit is an InputError naming engine.dt_s and the allowed value") {
-    Scene s = lab_short();
+    Scene s = lab_short_dem();
     const Charge c = build_charge(s);
     const double limit = DemEngine::max_stable_dt(s, c);
     std::ostringstream o;
@@ -661,7 +660,7 @@ TEST_SUITE("dem") {
 
 TEST_CASE("torque balance: drum torque = gravity torque - dL/dt on the lab mill (DEM)" * doctest::test_suite("dem")) {
   RunOptions o;
-  const RunOutcome r = run_scene(lab_short(), o);
+  const RunOutcome r = run_scene(lab_short_dem(), o);
   const auto& j = r.summary;
   INFO(j.to_json().dump(1));
   CHECK_FALSE(r.failed);
@@ -682,7 +681,7 @@ TEST_CASE("thread-count independence: threads = 1 and 2 give the same final stat
   auto with = [&](const char* t) {
     auto v = sets;
     v.push_back(t);
-    return lab_short(v);
+    return lab_short_dem(v);
   };
   const RunOutcome a = run_scene(with("engine.dem.threads=1"), o);
   const RunOutcome b = run_scene(with("engine.dem.threads=2"), o);
@@ -707,7 +706,7 @@ TEST_CASE("golden state hash of a small scene, each contact law (Box2D-style det
   RunOptions o;
   for (const char* law : {"linear", "hertz_mindlin"}) {
     CAPTURE(law);
-    const Scene s = lab_short({"run.duration_s=0.3", "run.startup_s=0.1", "run.spinup_s=0.1", std::string("engine.dem.contact_law=") + law});
+    const Scene s = lab_short_dem({"run.duration_s=0.3", "run.startup_s=0.1", "run.spinup_s=0.1", std::string("engine.dem.contact_law=") + law});
     const RunOutcome r = run_scene(s, o);
     REQUIRE_FALSE(r.failed);
     const std::string path = std::string(MILLSIM_SCENES_DIR) + "/../tests/golden/lab_short_dem_" + law + ".txt";
@@ -775,7 +774,7 @@ TEST_CASE("a single ball riding a no-slip liner detaches where cos(alpha) = omeg
 
 TEST_CASE("the phase clock: every step's wall time is in one of its parts, list builds in rebuild only" * doctest::test_suite("dem")) {
   for (const char* threads : {"engine.dem.threads=1", "engine.dem.threads=2"}) {
-    const Scene s = lab_short({threads, "engine.dem.thread_policy=\"fixed\""});
+    const Scene s = lab_short_dem({threads, "engine.dem.thread_policy=\"fixed\""});
     DemEngine e(s, build_charge(s));
     CHECK(e.phase_times().steps == 0);
     CHECK(e.phase_times().total_s() == 0);

@@ -22,19 +22,13 @@
 #include <vector>
 
 #include "engine/bullet/bullet_library_globals.h"
+#include "bullet_defaults.h"
 #include "engine/bullet/slab_dispatcher.h"
 
 using namespace millsim;
+using millsim::test::BulletDefaults;
 
 namespace {
-
-/// Bullet's own combination rules, contact threshold and AABB margin for the test's raw worlds, whatever an engine built
-/// earlier in the process left in Bullet's globals (millsim's rules read a material table these bodies lack).
-struct BulletDefaults {
-  BulletLibraryGlobals found = BulletLibraryGlobals::current();
-  BulletDefaults() { BulletLibraryGlobals::bullet_defaults().apply(); }
-  ~BulletDefaults() { found.apply(); }
-};
 
 /// Spheres of three sizes dropped in a square box of four planes on a floor, all of them moving, half of
 /// them pushed apart again at step 150: sphere pairs begin and end throughout.

@@ -15,11 +15,16 @@
 #include <sstream>
 #include <tuple>
 
+#include <omp.h>
+
 #include "engine/bullet/bullet_library_globals.h"
+#include "engine/bullet/domain_solver.h"
 #include "engine/drum_geometry.h"
 #include "engine/bullet/grid_broadphase.h"
 #include "engine/frame_totals.h"
+#include "engine/team_tuner.h"
 #include "engine/bullet/slab_dispatcher.h"
+#include "engine/bullet/sortable_pair_cache.h"
 #include "scene/automatic_values.h"
 
 namespace millsim {
@@ -96,51 +101,6 @@ struct DrumMotionState final : btMotionState {
   void setWorldTransform(const btTransform&) override {}
 };
 
-/// Bullet's hashed pair cache, able to put its pairs in the order of their bodies' broadphase ids (which
-/// are their creation order: x order, build_particles). The narrowphase walks the pairs in the cache's
-/// order, which is the order the pairs were found in: random in space, so each pair's two bodies were a
-/// cache miss once the bodies outgrew the cache.
-class SortablePairCache final : public btHashedOverlappingPairCache {
- public:
-  void sort_pairs() {
-    btBroadphasePairArray& pairs = getOverlappingPairArray();
-    const int n = pairs.size();
-    keys_.resize(size_t(n));
-    for (int i = 0; i < n; ++i)
-      keys_[size_t(i)] = {(std::uint64_t(pairs[i].m_pProxy0->getUid()) << 32) | std::uint32_t(pairs[i].m_pProxy1->getUid()), i};
-    if (std::is_sorted(keys_.begin(), keys_.end())) return;
-    std::sort(keys_.begin(), keys_.end());  // a pair of ids occurs once: no ties
-    copy_.resize(size_t(n));
-    for (int i = 0; i < n; ++i) copy_[size_t(i)] = pairs[keys_[size_t(i)].second];
-    for (int i = 0; i < n; ++i) pairs[i] = copy_[size_t(i)];
-    // Rebuild the hash chains as btHashedOverlappingPairCache::growTables does (table size = the pair
-    // array's capacity, a power of two; the same hash of the two ids).
-    const unsigned mask = unsigned(pairs.capacity() - 1);
-    for (int i = 0; i < m_hashTable.size(); ++i) m_hashTable[i] = BT_NULL_PAIR;
-    for (int i = 0; i < m_next.size(); ++i) m_next[i] = BT_NULL_PAIR;
-    for (int i = 0; i < n; ++i) {
-      const unsigned h = hash(unsigned(pairs[i].m_pProxy0->getUid()), unsigned(pairs[i].m_pProxy1->getUid())) & mask;
-      m_next[i] = m_hashTable[int(h)];
-      m_hashTable[int(h)] = i;
-    }
-  }
-
- private:
-  // btHashedOverlappingPairCache::getHash (private there), verbatim.
-  static unsigned hash(unsigned id1, unsigned id2) {
-    unsigned key = id1 | (id2 << 16);
-    key += ~(key << 15);
-    key ^= (key >> 10);
-    key += (key << 3);
-    key ^= (key >> 6);
-    key += ~(key << 11);
-    key ^= (key >> 16);
-    return key;
-  }
-  std::vector<std::pair<std::uint64_t, int>> keys_;
-  std::vector<btBroadphasePair> copy_;
-};
-
 /// The world millsim steps: all bodies one island, no sleeping. Bullet's island manager still ran a
 /// union-find over every pair, sorted every body by island (O(N log N)) and walked every manifold each step,
 /// only to hand the solver, with setSplitIslands(false), all bodies and all manifolds in the world's and the
@@ -189,7 +149,8 @@ struct BulletEngine::Impl {
   std::unique_ptr<SlabDispatcher> dispatcher;  // the sphere pairs' contacts in pair order (relayout)
   std::unique_ptr<SortablePairCache> pair_cache;  // the broadphase's (it does not own it)
   std::unique_ptr<btBroadphaseInterface> broadphase;
-  btSequentialImpulseConstraintSolver solver;
+  std::unique_ptr<DomainSolver> solver;  // Bullet's sequential impulses, swept by domains (engine.bullet.solver_domains)
+  TeamTuner tuner{1, false};              // threads of the solver's next sweeps (engine.bullet.threads, thread_policy)
   std::unique_ptr<btDiscreteDynamicsWorld> world;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> particles;                         // by particle index
@@ -324,7 +285,11 @@ void BulletEngine::Impl::make_broadphase(const Charge& c) {
 }
 
 void BulletEngine::Impl::make_world() {
-  world = std::make_unique<OneIslandWorld>(dispatcher.get(), broadphase.get(), &solver, &config);
+  const auto& bs = scene.engine.bullet;
+  const int threads = bullet_threads(bs, omp_get_max_threads());
+  solver = std::make_unique<DomainSolver>(bs.solver_domains, threads);
+  tuner = TeamTuner(threads, bs.thread_policy == ThreadPolicy::Adaptive);
+  world = std::make_unique<OneIslandWorld>(dispatcher.get(), broadphase.get(), solver.get(), &config);
   world->setGravity(btVector3(0, 0, btScalar(-scene.run.gravity_m_s2)));
   world->getDispatchInfo().m_useContinuous = false;  // CCD covers neither compounds nor two fast bodies
   // Bullet derives a kinematic body's velocity from its change of pose in saveKinematicState(), through
@@ -682,7 +647,8 @@ void BulletEngine::step() {
   // sorting every few steps keeps them close to x order at a fraction of a per-step sort's cost. The
   // sphere pairs' algorithms and manifolds then move into the pairs' order in memory (relaying them out
   // less often made the run slower: docs/bullet.md, "The contact slab", has the cost and the timings).
-  if (m.frame.step % kSortEvery == 0) {
+  const bool sorts = m.frame.step % kSortEvery == 0;
+  if (sorts) {
     m.pair_cache->sort_pairs();
     m.dispatcher->relayout(m.pair_cache->getOverlappingPairArray());
     m.sort_manifolds();
@@ -692,7 +658,11 @@ void BulletEngine::step() {
     m.w_before = m.frame.omega_rad_s;
   }
   // One internal step of exactly dt per call (maxSubSteps = 0: no interpolation, no accumulator).
+  // The solver's team is the tuner's (the state does not depend on it); a sorting step is not compared.
+  m.solver->set_team(m.tuner.team());
+  m.tuner.start_step();
   m.world->stepSimulation(btScalar(m.dt), 0, btScalar(m.dt));
+  m.tuner.end_step(sorts);
   m.frame.step += 1;
   m.frame.time_s = t0 + m.dt;
   m.read_state();
@@ -772,7 +742,7 @@ EngineInfo BulletEngine::info() const {
   EngineInfo i;
   i.name = "bullet";
   i.precision = sizeof(btScalar) == 8 ? "float64" : "float32";
-  i.threads = 1;
+  i.threads = bullet_threads(impl_->scene.engine.bullet, omp_get_max_threads());
   i.dt_s = impl_->dt;
   i.dt_rule = impl_->dt_rule;
   const auto& bs = impl_->scene.engine.bullet;
@@ -780,7 +750,8 @@ EngineInfo BulletEngine::info() const {
   o << "iterations=" << impl_->iterations << " coal_step_fraction=" << bs.coal_step_fraction << " split_threshold_m=" << bs.split_penetration_threshold_m
     << " restitution_threshold_m_s=" << bs.restitution_velocity_threshold_m_s << " breaking_threshold_m=" << bs.contact_breaking_threshold_m
     << " dbvt_margin_m=" << bs.dbvt_margin_m << " erp=" << bs.erp << " segments=" << bs.shell_segments
-    << " friction_directions=" << bs.friction_directions << " drum_velocity=" << enum_name(bs.drum_velocity);
+    << " friction_directions=" << bs.friction_directions << " drum_velocity=" << enum_name(bs.drum_velocity) << " solver_domains=" << bs.solver_domains
+    << " thread_policy=" << enum_name(bs.thread_policy);
   i.settings = o.str();
   return i;
 }

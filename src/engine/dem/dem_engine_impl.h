@@ -19,7 +19,7 @@
 #include "engine/frame_totals.h"
 #include "engine/drum_geometry.h"
 #include "engine/dem/neighbor_list.h"
-#include "engine/dem/team_tuner.h"
+#include "engine/team_tuner.h"
 
 namespace millsim {
 namespace dem_detail {

@@ -1,4 +1,4 @@
-#include "engine/dem/team_tuner.h"
+#include "engine/team_tuner.h"
 
 #include <algorithm>
 

@@ -1,6 +1,6 @@
-// TeamTuner: how many OpenMP threads the DEM engine's loops run with, chosen by measuring the steps.
+// TeamTuner: how many OpenMP threads an engine's loops run with (the DEM's, Bullet's solver sweeps), chosen by measuring the steps.
 //
-// The engine's state does not depend on the thread count (see DemEngine), so the team may change from
+// The engine's state does not depend on the thread count (DemEngine; Bullet's DomainSolver), so the team may change from
 // step to step without changing a single bit of the result; only the wall time changes. On an idle
 // machine all threads win; when another process takes a core, every barrier of a multi-thread step waits
 // for a thread the kernel has descheduled (a step then costs a scheduler time slice, many times its own
