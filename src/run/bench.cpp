@@ -56,20 +56,26 @@ std::vector<std::string> bench_case_names(const std::string& list) {
   return names;
 }
 
-std::vector<std::string> bench_dem_variant(const std::string& v) {
-  if (v == "auto") return {};
+namespace {
+
+/// v as a whole number from 1 to `most`, or 0 when it is not one.
+long thread_count(const std::string& v, long most) {
   char* end = nullptr;
   const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || n < 1 || n > 256)
-    throw InputError("--dem-threads: '" + v + "' is not allowed; allowed: auto, or a thread count from 1 to 256");
+  return v.empty() || *end != '\0' || n < 1 || n > most ? 0 : n;
+}
+
+}  // namespace
+
+std::vector<std::string> bench_dem_variant(const std::string& v) {
+  if (v == "auto") return {};
+  if (thread_count(v, 256) == 0) throw InputError("--dem-threads: '" + v + "' is not allowed; allowed: auto, or a thread count from 1 to 256");
   return {"engine.dem.threads=" + v, "engine.dem.thread_policy=\"fixed\""};
 }
 
 std::vector<std::string> bench_bullet_variant(const std::string& v) {
-  char* end = nullptr;
-  const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || n < 1 || n > 64)
-    throw InputError("--bullet-threads: '" + v + "' is not allowed; allowed: a thread count from 1 to 64 (1: Bullet's own solver order)");
+  const long n = thread_count(v, 64);
+  if (n == 0) throw InputError("--bullet-threads: '" + v + "' is not allowed; allowed: a thread count from 1 to 64 (1: Bullet's own solver order)");
   if (n == 1) return {""};
   return {v + " domains", "engine.bullet.solver_domains=" + v, "engine.bullet.threads=" + v, "engine.bullet.thread_policy=\"fixed\""};
 }

@@ -137,11 +137,13 @@ void DomainSolver::convertContacts(btPersistentManifold** manifolds, int numMani
   // convertContact would make it, so that no shadow has to.
   for (auto& l : manifolds_of_) l.clear();
   auto id_of = [&](const btCollisionObject* o) {
-    return o->isStaticOrKinematicObject() ? getOrInitSolverBody(*const_cast<btCollisionObject*>(o), info.m_timeStep) : o->getCompanionId();
+    if (!o->isStaticOrKinematicObject()) return o->getCompanionId();
+    const int id = getOrInitSolverBody(*const_cast<btCollisionObject*>(o), info.m_timeStep);
+    body_domain_.resize(size_t(m_tmpSolverBodyPool.size()), -1);  // a body made here is in no domain
+    return id;
   };
   for (int m = 0; m < numManifolds; ++m) {
     const int a = id_of(manifolds[m]->getBody0()), b = id_of(manifolds[m]->getBody1());
-    body_domain_.resize(size_t(m_tmpSolverBodyPool.size()), -1);
     manifolds_of_[size_t(pair_domain(a, b))].push_back(manifolds[m]);
   }
   const int n = m_tmpSolverBodyPool.size();
@@ -196,15 +198,14 @@ btScalar DomainSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, 
   const btScalar r = btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySetup(bodies, numBodies, manifolds, numManifolds, constraints,
                                                                                       numConstraints, info, debugDrawer);
   if (numManifolds == 0) return r;  // (Bullet's island callback solves once more with nothing)
+  auto rows_of = [](const DomainSolver& o) {
+    return long(o.m_tmpSolverContactConstraintPool.size()) + o.m_tmpSolverContactFrictionConstraintPool.size() +
+           o.m_tmpSolverContactRollingFrictionConstraintPool.size();
+  };
   rows_ = boundary_rows_ = 0;
-  for (int d = 0; d <= domains_; ++d) {
-    const DomainSolver& o = owner(d);
-    const long k = o.m_tmpSolverContactConstraintPool.size() + o.m_tmpSolverContactFrictionConstraintPool.size() +
-                   o.m_tmpSolverContactRollingFrictionConstraintPool.size();
-    rows_ += k;
-    if (d == domains_ && domains_ > 1) boundary_rows_ = k;
-    if (domains_ == 1) break;
-  }
+  for (int d = 0; d < domains_; ++d) rows_ += rows_of(owner(d));
+  if (domains_ > 1) boundary_rows_ = rows_of(owner(domains_));
+  rows_ += boundary_rows_;
   return r;
 }
 
