@@ -14,7 +14,7 @@ int cmd_bench(int argc, char** argv) {
                         "scenes, each in its own process. Writes DIR/bench.csv and DIR/bench.md.");
   add_engine_option(opts, "engines to run, comma-separated: bullet, dem", "bullet");
   opts.add_options()("cases",
-                     "cases to run, comma-separated (paper-balls, paper-coal15, paper-balls-long, paper-balls-360, scale-1k, scale-4k, scale-16k, "
+                     "cases to run, comma-separated (paper-balls, paper-coal15, study-coal15, paper-balls-long, paper-balls-360, scale-1k, scale-4k, scale-16k, "
                      "scale-64k), all (the three paper cases) or scaling (the four scale cases)",
                      cxxopts::value<std::string>()->default_value("paper-balls,paper-coal15"))(
       "dem-threads", "DEM variants, comma-separated: auto (all threads, adaptive policy: the default), or N (N threads, fixed)",

@@ -27,6 +27,8 @@ const std::vector<BenchCase>& bench_cases() {
   static const std::vector<BenchCase> cases = {
       {"paper-balls", "paper/fill0.toml", {}, "paper mill, 0.25 m ball-only slice"},
       {"paper-coal15", "paper/fill15.toml", {}, "paper mill, 0.25 m slice at 15 % fill (coal r = 0.01 m)"},
+      // The settled study's coal (r = 0.02 m, 8x fewer coal spheres than the paper's) at the same fill.
+      {"study-coal15", "paper/fill15.toml", {"charge.coal.radius_m=0.02"}, "paper mill, 0.25 m slice at 15 % fill (coal r = 0.02 m)"},
       {"paper-balls-long", "paper/fill0.toml", {"run.slice_length_m=1.0"}, "paper mill, 1.0 m ball-only slice (4x longer)"},
       // Cost against the wall count: the paper ball slice with a 360-stave shell instead of 72 (same lifters).
       {"paper-balls-360", "paper/fill0.toml", {"mill.shell_staves=360"}, "paper mill, 0.25 m ball-only slice, 360 shell staves"},
@@ -49,7 +51,7 @@ std::vector<std::string> bench_case_names(const std::string& list) {
     if (c.empty()) continue;
     if (std::none_of(bench_cases().begin(), bench_cases().end(), [&](const BenchCase& bc) { return c == bc.name; }))
       throw InputError("--cases: '" + c +
-                       "' is not a case; allowed: paper-balls, paper-coal15, paper-balls-long, paper-balls-360, scale-1k, scale-4k, scale-16k, "
+                       "' is not a case; allowed: paper-balls, paper-coal15, study-coal15, paper-balls-long, paper-balls-360, scale-1k, scale-4k, scale-16k, "
                        "scale-64k, all, scaling");
     names.push_back(c);
   }
