@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "scene/shell_angle.h"
 
@@ -11,7 +12,78 @@ FlightTracker::FlightTracker(const FlightTrackerSettings& s) : s_(s) {
   min_flight_ = s.min_flight_s > 0 ? s.min_flight_s : 0.2 * std::sqrt(s.shell_radius_m / std::max(s.gravity_m_s2, 1e-9));
 }
 
+bool ball_outboard(const Eigen::Vector3d& xi, double ri, const Eigen::Vector3d& xj, double rj) {
+  const double rho_i = std::hypot(xi.y(), xi.z());
+  if (!(rho_i > 0)) return false;
+  const double uy = xi.y() / rho_i, uz = xi.z() / rho_i;
+  const double along = xj.y() * uy + xj.z() * uz;  // j's distance from the axis along i's ray
+  if (!(along > rho_i + ri)) return false;
+  const double across = xj.y() * uz - xj.z() * uy, dx = xj.x() - xi.x();
+  return across * across + dx * dx < (ri + rj) * (ri + rj);
+}
+
+void FlightTracker::index_balls(const Frame& f) {
+  const int n = f.props->balls;
+  if (max_radius_m_ <= 0)
+    for (int i = 0; i < n; ++i) max_radius_m_ = std::max(max_radius_m_, f.props->radius_m[i]);
+  // Cells 2 r_max long axially and 4 r_max / R wide in angle (twice a ball's width at the shell), over the
+  // whole circle so that a ball near the top or the bottom sees its neighbours across 0 and 180 deg.
+  double x_lo = 1e300, x_hi = -1e300;
+  for (int i = 0; i < n; ++i) {
+    x_lo = std::min(x_lo, f.position_m[i].x());
+    x_hi = std::max(x_hi, f.position_m[i].x());
+  }
+  cell_x_m_ = 2 * max_radius_m_;
+  x0_m_ = x_lo;
+  n_x_ = std::max(1, int(std::min((x_hi - x_lo) / cell_x_m_, 1e6)) + 1);
+  n_angle_ = std::max(3, int(std::ceil(2 * std::numbers::pi / (4 * max_radius_m_ / s_.shell_radius_m))));
+  cell_angle_rad_ = 2 * std::numbers::pi / n_angle_;
+  angle_rad_.resize(size_t(n));
+  std::vector<int> cell(static_cast<size_t>(n));
+  cell_start_.assign(size_t(n_angle_) * size_t(n_x_) + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& x = f.position_m[i];
+    double a = std::atan2(-x.y(), -x.z());  // the shell angle (scene/shell_angle.h), in radians
+    if (a < 0) a += 2 * std::numbers::pi;
+    angle_rad_[size_t(i)] = a;
+    const int ca = std::min(n_angle_ - 1, std::max(0, int(a / cell_angle_rad_)));
+    const int cx = std::min(n_x_ - 1, std::max(0, int((x.x() - x0_m_) / cell_x_m_)));
+    cell[size_t(i)] = ca * n_x_ + cx;
+    ++cell_start_[size_t(cell[size_t(i)]) + 1];
+  }
+  for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  cell_items_.resize(size_t(n));
+  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (int i = 0; i < n; ++i) cell_items_[size_t(fill[size_t(cell[size_t(i)])]++)] = i;
+  indexed_frame_ = frames_seen_;
+}
+
+bool FlightTracker::ball_covered(const Frame& f, int i) {
+  if (indexed_frame_ != frames_seen_) index_balls(f);
+  const Eigen::Vector3d& xi = f.position_m[i];
+  const double ri = f.props->radius_m[i], reach_m = ri + max_radius_m_;
+  const double rho = std::hypot(xi.y(), xi.z());
+  // An outboard ball's centre lies within reach_m of i's ray and further out than i: within asin(reach / rho)
+  // of i's angle, and within reach_m axially.
+  const double reach_rad = reach_m >= rho ? std::numbers::pi : std::asin(reach_m / rho);
+  const int span = std::min(n_angle_ / 2, int(std::ceil(reach_rad / cell_angle_rad_)));
+  const int ca = std::min(n_angle_ - 1, int(angle_rad_[size_t(i)] / cell_angle_rad_));
+  const int cx0 = std::max(0, int((xi.x() - reach_m - x0_m_) / cell_x_m_)), cx1 = std::min(n_x_ - 1, int((xi.x() + reach_m - x0_m_) / cell_x_m_));
+  for (int da = -span; da <= span; ++da) {
+    const int a = ((ca + da) % n_angle_ + n_angle_) % n_angle_;
+    for (int cx = cx0; cx <= cx1; ++cx) {
+      const int c = a * n_x_ + cx;
+      for (int k = cell_start_[size_t(c)]; k < cell_start_[size_t(c) + 1]; ++k) {
+        const int j = cell_items_[size_t(k)];
+        if (j != i && ball_outboard(xi, ri, f.position_m[j], f.props->radius_m[j])) return true;
+      }
+    }
+  }
+  return false;
+}
+
 void FlightTracker::observe(const Frame& f) {
+  ++frames_seen_;
   const auto& P = *f.props;
   const int n = P.balls;  // balls come first; coal is not tracked
   if (int(state_.size()) < n) state_.resize(n);
@@ -24,8 +96,11 @@ void FlightTracker::observe(const Frame& f) {
     BallState& b = state_[i];
     const Eigen::Vector3d& x = f.position_m[i];
     const Eigen::Vector3d& v = f.velocity_m_s[i];
-    // Touching a ball or the drum: coal (~1/100 of a ball's mass) does not end or prevent a flight.
-    const bool touching = (f.ball_wall_contacts.empty() ? f.contacts[i] : f.ball_wall_contacts[i]) > 0;
+    // Touching anything, or only a ball or the drum (coal left out: ~1/100 of a ball's mass). `held`: a riding
+    // ball has not detached; `ends`: a flight ends.
+    const bool touch_all = f.contacts[i] > 0;
+    const bool touch_bw = f.ball_wall_contacts.empty() ? touch_all : f.ball_wall_contacts[i] > 0;
+    const bool held = s_.coal_holds ? touch_all : touch_bw, ends = s_.coal_ends_flight ? touch_all : touch_bw;
     if (b.flying) {
       b.f.apex_z_m = std::max(b.f.apex_z_m, x.z());
       // The paper's D: the peak of |v_z| at the end of the flight, i.e. while falling (the first-contact
@@ -36,7 +111,9 @@ void FlightTracker::observe(const Frame& f) {
         b.f.D_m = x;
         b.f.vD_m_s = v;
       }
-      if (!touching) continue;
+      // Coal that does not end a flight still ends it once the ball has fallen and no longer falls: it came to
+      // rest in a coal bed without meeting a ball.
+      if (!ends && !(touch_all && b.peak_vz >= 0 && v.z() >= 0)) continue;
       b.flying = false;
       Flight& fl = b.f;
       fl.first_contact_m = x;
@@ -54,7 +131,11 @@ void FlightTracker::observe(const Frame& f) {
       }
       // fall through: the ball touches something again; decide whether it rides the shell
     }
-    if (touching) {
+    if (held && s_.layer == TrackerLayer::OuterBall) {
+      b.riding = shell_lifting_half(x.y(), x.z());  // whether a ball lies outboard is asked at detachment only
+      continue;
+    }
+    if (held) {
       // Near the shell: touching it, or the surface within one diameter of it (|x| + r >= R - 2 r).
       // The angle is computed only for those (this runs for every ball at every step).
       const double r = P.radius_m[i];
@@ -66,6 +147,7 @@ void FlightTracker::observe(const Frame& f) {
     if (b.riding) {
       // Detachment: an outermost-layer ball touches nothing (its v_y is constant from here on).
       b.riding = false;
+      if (s_.layer == TrackerLayer::OuterBall && ball_covered(f, i)) continue;
       b.flying = true;
       b.peak_vz = v.z() < 0 ? std::abs(v.z()) : -1.0;  // -1: not falling yet
       Flight& fl = b.f;
@@ -85,14 +167,15 @@ void FlightTracker::observe(const Frame& f) {
   }
 }
 
-void FlightTracker::save(StateWriter& w) const {
-  w.put("flight_tracker.state", state_);
-  w.put("flight_tracker.flights", flights_);
+void FlightTracker::save(StateWriter& w, const std::string& prefix) const {
+  w.put((prefix + ".state").c_str(), state_);
+  w.put((prefix + ".flights").c_str(), flights_);
 }
 
-void FlightTracker::restore(StateReader& r) {
-  r.get("flight_tracker.state", state_);
-  r.get("flight_tracker.flights", flights_);
+void FlightTracker::restore(StateReader& r, const std::string& prefix) {
+  r.get((prefix + ".state").c_str(), state_);
+  r.get((prefix + ".flights").c_str(), flights_);
+  indexed_frame_ = -1;
 }
 
 }  // namespace millsim

@@ -1,17 +1,21 @@
 // FlightTracker: finds the flights of outermost-layer balls in a sequence of frames.
 //
-// A ball is in the outermost layer while it touches the shell or a lifter, or its surface is within one
-// ball diameter of the shell, on the rising side (0 <= theta < 180 deg). When such a ball next touches
-// nothing at all, it has detached (the paper's sign: v_y becomes constant) and a flight begins; the
-// flight ends at its first contact. D is where |v_z| peaks at the end of the flight while the ball falls
-// (the paper's sign, the frame before or at the first contact), B = R D / |D| the nearest shell point.
-// Flights shorter than a fifth of sqrt(R/g) are rattle within the charge, and flights that end before
-// the ball falls (it meets a particle on its way up) reach no D: both are dropped.
+// The outermost layer (FlightTrackerSettings::layer) is either the shell layer, a ball touching the shell
+// or a lifter or with its surface within one ball diameter of the shell, or the outer ball layer, a ball
+// with no other ball outboard of it (so one carried on layers of coal counts); either only on the rising
+// side (0 <= theta < 180 deg). While such a ball touches something it rides; when it next touches nothing
+// it has detached (the paper's sign: v_y becomes constant) and a flight begins; the flight ends at its first
+// contact. Whether coal counts is FlightTrackerSettings::coal_holds (for riding) and coal_ends_flight (for
+// the end of a flight); balls and the drum always count. D is where |v_z| peaks at the end of the flight while the ball
+// falls (the paper's sign, the frame before or at the first contact), B = R D / |D| the nearest shell
+// point. Flights shorter than a fifth of sqrt(R/g) are rattle within the charge, and flights that end
+// before the ball falls (it meets a particle on its way up) reach no D: both are dropped.
 #pragma once
 
 #include "util/state_archive.h"
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "engine/drum_geometry.h"
@@ -44,11 +48,28 @@ struct Flight {
   double impact_energy_J = 0;   ///< 1/2 m |v|^2 at D. J
 };
 
+/// Which balls form the outermost layer whose flights are tracked.
+enum class TrackerLayer {
+  Shell,      ///< touching the shell or a lifter, or the surface within one ball diameter of the shell (the paper's)
+  OuterBall,  ///< no other ball outboard of it (ball_covered): a ball carried on coal layers counts
+};
+
 struct FlightTrackerSettings {
   double shell_radius_m = 0;   ///< R. m
   double gravity_m_s2 = 9.81;  ///< m/s^2
   double min_flight_s = 0;     ///< shorter contact-free spells are not flights (0: 0.2 sqrt(R/g)). s
+  /// A contact with coal holds a riding ball (it has not detached); false: only balls and the drum do.
+  bool coal_holds = true;
+  /// A contact with coal ends a flight; false: only a ball or the drum does (a coal sphere met in the air,
+  /// ~1/100 of a ball's mass, does not; D, the peak of |v_z|, still marks where the falling ball is stopped).
+  bool coal_ends_flight = false;
+  TrackerLayer layer = TrackerLayer::Shell;
 };
+
+/// Whether ball j lies outboard of ball i: more than i's radius further from the axis, and its centre
+/// within r_i + r_j of the ray from the axis through i's centre (axial offset included). Positions in the
+/// mill frame. m
+bool ball_outboard(const Eigen::Vector3d& xi, double ri, const Eigen::Vector3d& xj, double rj);
 
 class FlightTracker {
  public:
@@ -59,13 +80,18 @@ class FlightTracker {
   /// Whether ball i counted as outermost-layer at its last contact.
   bool outermost(int i) const { return i < int(state_.size()) && state_[i].riding; }
   double min_flight_s() const { return min_flight_; }
-  /// Checkpoint records: every ball's state (its flight so far) and the flights recorded.
-  void save(StateWriter& w) const;
-  void restore(StateReader& r);
+  /// Checkpoint records under `prefix`: every ball's state (its flight so far) and the flights recorded.
+  void save(StateWriter& w, const std::string& prefix = "flight_tracker") const;
+  void restore(StateReader& r, const std::string& prefix = "flight_tracker");
 
  private:
+  /// Whether some ball of the frame lies outboard of ball i (ball_outboard); indexes the frame's balls by
+  /// angle and axial position the first time a frame asks.
+  bool ball_covered(const Frame& f, int i);
+  void index_balls(const Frame& f);
+
   struct BallState {
-    bool riding = false;  // outermost layer at the last frame with contacts
+    bool riding = false;  // outermost layer at the last frame with contacts (OuterBall: on the rising side; outboard balls checked at detachment)
     bool flying = false;  // in a flight that began from the outermost layer
     Flight f;             // the flight being recorded
     double peak_vz = -1;  // largest |v_z| while falling so far in this flight (-1: not falling yet)
@@ -75,6 +101,12 @@ class FlightTracker {
   std::vector<BallState> state_;
   std::vector<char> wall_touch_;
   std::vector<Flight> flights_;
+  // The outer-ball layer's index of one frame: balls on the rising side in cells of angle and axial position.
+  std::int64_t frames_seen_ = 0, indexed_frame_ = -1;  // observe() calls; the call whose frame is indexed
+  double cell_angle_rad_ = 0, cell_x_m_ = 0, x0_m_ = 0, max_radius_m_ = 0;
+  int n_angle_ = 0, n_x_ = 0;
+  std::vector<int> cell_start_, cell_items_;
+  std::vector<double> angle_rad_;
 };
 
 }  // namespace millsim

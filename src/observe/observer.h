@@ -80,11 +80,13 @@ inline void resume_open_file(StateReader& r, const char* name, std::unique_ptr<A
   file->stream() << text;
 }
 
-/// The flight-tracker settings of a scene (shell radius, gravity).
+/// The flight-tracker settings of a scene (shell radius, gravity, what holds a ball; the shell layer).
 inline FlightTrackerSettings flight_tracker_settings(const Scene& scene) {
   FlightTrackerSettings s;
   s.shell_radius_m = scene.mill.radius_m;
   s.gravity_m_s2 = scene.run.gravity_m_s2;
+  s.coal_holds = scene.outputs.tracker_contacts != TrackerContacts::BallsWalls;
+  s.coal_ends_flight = scene.outputs.tracker_contacts == TrackerContacts::All;
   return s;
 }
 

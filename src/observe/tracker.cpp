@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "observe/flights_csv.h"
+#include "observe/landing_classes.h"
 #include "scene/shell_angle.h"
 #include "util/format.h"
 #include "util/stats.h"
@@ -16,6 +17,12 @@ void Tracker::begin(const RunContext& ctx, const Frame&) {
   scene_ = &ctx.scene;
   dir_ = ctx.out_dir;
   tracker_ = run_or_own_flights(ctx, own_);
+  outer_.reset();
+  if (ctx.scene.outputs.tracker_outer_layer) {
+    FlightTrackerSettings s = flight_tracker_settings(ctx.scene);
+    s.layer = TrackerLayer::OuterBall;
+    outer_ = std::make_unique<FlightTracker>(s);
+  }
   if (!dir_.empty()) {
     ball_c_csv_ = std::make_unique<AtomicFile>(join_path(dir_, "ball_C.csv"));
     *ball_c_csv_ << "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,contacts,theta_deg\n";
@@ -24,6 +31,7 @@ void Tracker::begin(const RunContext& ctx, const Frame&) {
 
 void Tracker::observe(const Frame& f) {
   if (own_) own_->observe(f);
+  if (outer_) outer_->observe(f);
   if (f.time_s < 0) return;
   if (ball_c_ < 0) {
     // Ball C: the ball nearest the paper's starting point when the drum starts to turn.
@@ -47,12 +55,36 @@ void Tracker::observe(const Frame& f) {
   }
 }
 
-std::vector<Flight> Tracker::window_flights() const {
+namespace {
+
+std::vector<Flight> in_window(const Scene& scene, const FlightTracker& t) {
   std::vector<Flight> out;
-  for (const auto& fl : tracker_->flights())
-    if (in_statistics_window(*scene_, fl.t_detach_s)) out.push_back(fl);
+  for (const auto& fl : t.flights())
+    if (in_statistics_window(scene, fl.t_detach_s)) out.push_back(fl);
   return out;
 }
+
+/// The outer-ball layer's statistics: its flights, all-landing and toe-side medians, detachment quartiles.
+void put_outer_layer(Measurements& j, const std::vector<Flight>& w) {
+  const LandingSplit s = split_landings(w);
+  std::vector<double> theta_B;
+  for (const auto& fl : w)
+    if (fl.lands_below_axis) theta_B.push_back(shell_theta_unwrapped_deg(fl.theta_B_deg));
+  auto wrap = [](double a) { return std::isfinite(a) ? std::fmod(a + 720.0, 360.0) : a; };
+  const LandingClassStats& toe = s.classes[size_t(LandingClass::Toe)];
+  j.put_count("outer_flights", s.flights);
+  j.put_count("outer_flights_landing", s.landings);
+  j.put_number("outer_theta_B_median_deg", wrap(median(theta_B)), median_se(iqr(theta_B), double(theta_B.size())), std::int64_t(theta_B.size()));
+  j.put_number("outer_theta_B_toe_fraction", toe.fraction, toe.fraction_se, s.landings);
+  j.put_number("outer_theta_B_toe_median_deg", wrap(toe.median_deg), toe.median_se_deg, toe.count);
+  j.put_number("outer_detach_theta_median_deg", wrap(s.detach_median_deg), NAN, s.flights);
+  j.put_number("outer_detach_theta_q1_deg", wrap(s.detach_q1_deg), NAN, s.flights);
+  j.put_number("outer_detach_theta_q3_deg", wrap(s.detach_q3_deg), NAN, s.flights);
+}
+
+}  // namespace
+
+std::vector<Flight> Tracker::window_flights() const { return in_window(*scene_, *tracker_); }
 
 void Tracker::finish(Measurements& j, bool) {
   const std::vector<Flight> w = window_flights();
@@ -106,16 +138,21 @@ void Tracker::finish(Measurements& j, bool) {
   j.put_pair("B_median_m", median(By), median(Bz));
   j.put_pair("G_median_m", median(Gy), median(Gz));
   j.put_pair("vG_median_m_s", median(vGy), median(vGz));
+  put_landing_split(j, split_landings(w));
   j.put_count("ball_C", ball_c_);
+  if (outer_) put_outer_layer(j, in_window(*scene_, *outer_));
   if (dir_.empty()) return;
-  write_flights_csv(join_path(dir_, "flights.csv"), tracker_->flights(),
-                    [&](const Flight& fl) { return in_statistics_window(*scene_, fl.t_detach_s); });
+  const auto window = [&](const Flight& fl) { return in_statistics_window(*scene_, fl.t_detach_s); };
+  write_flights_csv(join_path(dir_, "flights.csv"), tracker_->flights(), window);
+  if (outer_) write_flights_csv(join_path(dir_, "flights_outer_layer.csv"), outer_->flights(), window);
   if (ball_c_csv_) ball_c_csv_->commit();
 }
 
 void Tracker::save(StateWriter& w) const {
   w.put("tracker.own_flights", bool(own_));
   if (own_) own_->save(w);
+  w.put("tracker.outer_layer", bool(outer_));
+  if (outer_) outer_->save(w, "tracker.outer_layer_flights");
   w.put("tracker.ball_c", ball_c_);
   save_open_file(w, "tracker.ball_C_csv", ball_c_csv_);
 }
@@ -124,6 +161,9 @@ void Tracker::resume(const RunContext& ctx, const Frame& f, StateReader& r) {
   begin(ctx, f);
   if (r.value<bool>("tracker.own_flights") != bool(own_)) r.fail("tracker.own_flights", "written by a run that fed its flight tracker otherwise");
   if (own_) own_->restore(r);
+  if (r.value<bool>("tracker.outer_layer") != bool(outer_))
+    r.fail("tracker.outer_layer", "written by a run that tracked the outer-ball layer otherwise (outputs.tracker_outer_layer)");
+  if (outer_) outer_->restore(r, "tracker.outer_layer_flights");
   r.get("tracker.ball_c", ball_c_);
   if (ball_c_ >= f.props->balls) r.fail("tracker.ball_c", "ball C is not a ball of this charge");
   resume_open_file(r, "tracker.ball_C_csv", ball_c_csv_);

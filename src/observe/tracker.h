@@ -1,6 +1,7 @@
 // Tracker: the outermost-layer ball tracker of the paper (flights, detachment, D, B, theta) and the
 // paper's ball C. Writes DIR/flights.csv and DIR/ball_C.csv; adds the flight statistics of the
-// statistics window as measurements.
+// statistics window as measurements, the landings split by class (observe/landing_classes.h), and, with
+// outputs.tracker_outer_layer, the same for the outer-ball layer (DIR/flights_outer_layer.csv, outer_*).
 #pragma once
 
 #include <memory>
@@ -35,6 +36,7 @@ class Tracker final : public Observer {
   std::string dir_;
   const FlightTracker* tracker_ = nullptr;  // the run's (RunContext::flights) or own_
   std::unique_ptr<FlightTracker> own_;
+  std::unique_ptr<FlightTracker> outer_;  // the outer-ball layer (outputs.tracker_outer_layer), fed here
   int ball_c_ = -1;
   std::unique_ptr<AtomicFile> ball_c_csv_;
 };

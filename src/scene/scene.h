@@ -226,6 +226,13 @@ struct OutputSpec {
   bool vtk = true;                      ///< also write ParaView files (particles, drum .vtp; frames.pvd) for every frame
   VtkEncoding vtk_encoding = VtkEncoding::Binary;  ///< "binary" (appended raw arrays) or "ascii" (text)
   bool tracker = false;                 ///< outermost-ball tracker (flights.csv, ball_C.csv)
+  /// Which contacts hold a riding ball and which end a flight: coal_holds (a ball touching coal has not
+  /// detached; only a ball or the drum ends a flight), all (coal does both) or balls_walls (coal does neither:
+  /// the rule of the studies before 2026-12-24). docs/tracker.md
+  TrackerContacts tracker_contacts = TrackerContacts::CoalHolds;
+  /// Also track the outermost ball layer (no ball outboard of it, so a ball carried on coal layers counts) beside
+  /// the shell layer (within one diameter of the shell): flights_outer_layer.csv and the outer_* measurements.
+  bool tracker_outer_layer = false;
   bool profile = false;                 ///< charge profile (profile.csv, shoulder/toe)
   bool shell_impacts = false;           ///< shell impact map (shell_impacts.csv, theta_peak_shell_deg)
   bool shell_sensor = false;            ///< synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)

@@ -34,6 +34,8 @@ enum class DemKernel : std::uint8_t { Auto, Scalar };
 enum class VtkEncoding : std::uint8_t { Binary, Ascii };
 /// outputs.snapshots.color
 enum class SnapshotColor : std::uint8_t { Species, Speed };
+/// outputs.tracker_contacts: which contacts hold a riding ball (it has not detached) and which end a flight
+enum class TrackerContacts : std::uint8_t { CoalHolds, All, BallsWalls };
 
 /// The names of an enum's values, in enum order (specialised below for each enumerated key).
 template <class E>
@@ -56,6 +58,7 @@ MILLSIM_ENUM_NAMES(ThreadPolicy, "adaptive", "fixed");
 MILLSIM_ENUM_NAMES(DemKernel, "auto", "scalar");
 MILLSIM_ENUM_NAMES(VtkEncoding, "binary", "ascii");
 MILLSIM_ENUM_NAMES(SnapshotColor, "species", "speed");
+MILLSIM_ENUM_NAMES(TrackerContacts, "coal_holds", "all", "balls_walls");
 #undef MILLSIM_ENUM_NAMES
 
 /// An enum whose value names are in EnumNames<E>.

@@ -514,6 +514,14 @@ std::vector<SceneKey> build_keys() {
   add(choice(O, "vtk_encoding", VtkEncoding::Binary, "VTK arrays as raw bytes (2.9 x smaller than ascii, 4-7 x faster to write) or as text",
              MILLSIM_FIELD(outputs.vtk_encoding)));
   add(boolean(O, "tracker", false, "outermost-ball tracker (flights.csv, ball_C.csv)", MILLSIM_FIELD(outputs.tracker)));
+  add(choice(O, "tracker_contacts", TrackerContacts::CoalHolds,
+             "coal_holds: a ball touching coal has not detached, and only a ball or the drum ends a flight; all: coal also ends a flight; "
+             "balls_walls: coal does neither (the studies before 2026-12-24); docs/tracker.md",
+             MILLSIM_FIELD(outputs.tracker_contacts)));
+  add(boolean(O, "tracker_outer_layer", false,
+              "also track the outermost ball layer (no ball outboard, so balls carried on coal count): flights_outer_layer.csv, outer_* "
+              "measurements (docs/tracker.md)",
+              MILLSIM_FIELD(outputs.tracker_outer_layer)));
   add(boolean(O, "profile", false, "charge profile (profile.csv, shoulder/toe)", MILLSIM_FIELD(outputs.profile)));
   add(boolean(O, "shell_impacts", false, "shell impact map (shell_impacts.csv, theta_peak_shell_deg)", MILLSIM_FIELD(outputs.shell_impacts)));
   add(boolean(O, "shell_sensor", false, "synthetic shell accelerometers (shell_sensor.csv, theta_peak_sensor_deg)",
