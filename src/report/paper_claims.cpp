@@ -115,20 +115,30 @@ std::vector<PaperClaim> paper_claims(const std::vector<StudyCase>& cases) {
         return Point{c.summary.number("power_kW_full_mill"), c.summary.se("power_kW_full_mill"), bond_power_kW(c.scene)};
       });
 
-  // The trend: the weighted slope of theta_B against fill with its standard error.
-  {
-    const LinearFit fit = theta_b_fit(cases);
-    PaperClaim t{"theta of B falls as the fill level rises", "all", NAN, NAN, theory_theta_slope(cases), "deg per % fill", kOpen,
-                 "weighted least-squares slope, SE from the points' errors"};
+  add("theta of B lies below the theory's, toe-side landings (the paper's B)", "deg", Test::Less, 0,
+      "median theta_B of the landings before C (report: B by landing class)", [](const StudyCase& c) {
+        const LandingClassStats& t = c.landings.classes[size_t(LandingClass::Toe)];
+        return Point{t.count ? t.median_deg : NAN, t.median_se_deg, shell_theta_unwrapped_deg(c.theory.theta_deg)};
+      });
+
+  // The trend: the weighted slope of theta_B against fill, over all landings and over the toe-side ones (the
+  // paper's B), judged on its error with lack of fit; the points' own errors alone are stated in the note.
+  const auto trend = [&](const std::string& claim, const LinearFit& fit, const std::string& what) {
+    PaperClaim t{claim, "all", NAN, NAN, theory_theta_slope(cases), "deg per % fill", kOpen, ""};
     if (cases.size() < 2 || !fit.ok) {
-      t.note = "needs two fill levels or more";
+      t.note = "needs two fill levels or more with " + what;
     } else {
       t.simulated = fit.b;
-      t.se = fit.slope_se_unscaled();
+      t.se = fit.slope_se();
       t.verdict = t.simulated + 2 * t.se < 0 ? kHolds : t.simulated - 2 * t.se > 0 ? kFails : kOpen;
+      t.note = "weighted least-squares slope of the median " + what + "; SE with lack of fit" +
+               (fit.n > 2 ? " (chi2/dof " + fmt("%.1f", fit.chi2_per_dof()) + "; from the points' own errors alone " + fmt("%.2f", fit.slope_se_unscaled()) + ")"
+                          : std::string(" (two points: not judged)"));
     }
     out.push_back(t);
-  }
+  };
+  trend("theta of B falls as the fill level rises", theta_b_fit(cases), "theta_B of all landings");
+  trend("theta of B falls as the fill level rises, toe-side landings (the paper's B)", theta_b_toe_fit(cases), "theta_B of the toe-side landings");
   return out;
 }
 

@@ -18,6 +18,8 @@ ResolutionPlan plan_resolution(const std::vector<StudyCase>& cases) {
   p.ok = true;
   p.slope = fit.b;
   p.slope_se = fit.slope_se_unscaled();
+  p.slope_se_lack_of_fit = fit.slope_se();
+  p.chi2_per_dof = fit.chi2_per_dof();
   p.factor = std::pow(p.slope_se / kTargetSlopeSe, 2);
   for (const auto& c : cases) {
     const Measurements& s = c.summary;
@@ -43,7 +45,15 @@ std::string resolution_plan_markdown(const ResolutionPlan& p, int jobs) {
     return md.str();
   }
   const bool reached = p.factor <= 1;
-  md << "The weighted slope of theta_B against fill is " << fmt("%.2f", p.slope) << " ± " << fmt("%.2f", p.slope_se) << " deg per % here. ";
+  md << "The weighted slope of theta_B against fill is " << fmt("%.2f", p.slope) << " ± " << fmt("%.2f", p.slope_se)
+     << " deg per % here from the points' own errors";
+  if (std::isfinite(p.chi2_per_dof))
+    md << " (± " << fmt("%.2f", p.slope_se_lack_of_fit) << " with lack of fit, chi2/dof " << fmt("%.1f", p.chi2_per_dof) << ")";
+  md << ". The plan below prices the sampling error, which longer runs shrink";
+  if (std::isfinite(p.chi2_per_dof) && p.chi2_per_dof > 1)
+    md << "; the points scatter about a straight line more than their errors allow, and that part of the error stays however long the runs are "
+          "(the fill levels' values are not on one line)";
+  md << ". ";
   if (reached)
     md << "These runs reach the standard error of " << fmt("%.1f", kTargetSlopeSe) << " deg per % aimed at (a third of the theory's slope); "
        << fmt("%.1f", p.factor) << " times their statistics would, with the same slice and seed, each run rotating for";

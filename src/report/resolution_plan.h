@@ -17,7 +17,9 @@ inline constexpr double kTargetSlopeSe = 0.1;  ///< target standard error of the
 
 struct ResolutionPlan {
   bool ok = false;               ///< two fill levels or more with landing flights and a standard error
-  double slope = 0, slope_se = 0;  ///< the study's weighted slope of theta_B and its error. deg per %
+  double slope = 0, slope_se = 0;  ///< the study's weighted slope of theta_B and its error from the points' own errors. deg per %
+  double slope_se_lack_of_fit = 0;  ///< the same error scaled by sqrt(chi2/dof) (lack of fit), which more statistics do not shrink. deg per %
+  double chi2_per_dof = 0;          ///< of the line (NaN for two fill levels). 1
   double factor = 0;             ///< (slope_se / target)^2: how many times the statistics each run needs. 1
   struct Fill {
     double fill_pct = 0;           ///< %

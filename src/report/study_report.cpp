@@ -221,9 +221,10 @@ bool write_fig12_spectra(const std::string& dir, const std::vector<StudyCase>& c
   return true;
 }
 
-/// "falls", "rises" or "no trend resolved", judged at two standard errors of a fitted slope.
+/// "falls", "rises" or "no trend resolved", judged at two standard errors of a fitted slope, lack of fit
+/// included (LinearFit::slope_se).
 const char* trend_at_2se(const LinearFit& f) {
-  const double sl = f.b, se = f.slope_se_unscaled();
+  const double sl = f.b, se = f.slope_se();
   return sl + 2 * se < 0 ? "falls" : sl - 2 * se > 0 ? "rises" : "no trend resolved";
 }
 
@@ -249,8 +250,65 @@ std::string block_table_markdown(const std::vector<StudyCase>& cases) {
   if (!fb.ok)
     md << "\nNo slope with these errors: a run has fewer than " << kMinPerBlock << " landing flights in some block.\n";
   else
-    md << "\nWith these errors the weighted slope of theta_B against fill is " << fmt("%.2f", fb.b) << " ± " << fmt("%.2f", fb.slope_se_unscaled())
+    md << "\nWith these errors the weighted slope of theta_B against fill is " << slope_with_errors(fb)
        << " deg per % (block counts of landing flights in brackets).\n";
+  return md.str();
+}
+
+/// "0.22 ± 0.01" (a fraction), "331.5 ± 0.4" (an angle on the branch [90, 450), wrapped to [0, 360)), "-" for none.
+std::string class_cell(const LandingClassStats& c) {
+  if (c.count == 0) return fmt("%.2f", c.fraction) + "; -";
+  const double med = std::fmod(c.median_deg, 360.0), mode = std::fmod(c.mode_deg, 360.0);
+  return fmt("%.2f", c.fraction) + " ± " + fmt("%.2f", c.fraction_se) + "; " + fmt("%.1f", med) + " ± " + fmt("%.1f", c.median_se_deg) + "; " +
+         fmt("%.1f", mode);
+}
+
+/// B decomposed: each fill level's landings by class, the detachment distribution, and the outer-ball layer
+/// beside the shell layer where the runs tracked it.
+std::string landing_classes_markdown(const std::vector<StudyCase>& cases) {
+  std::ostringstream md;
+  md << "\n## Where the tracked balls land: B by landing class\n\n"
+     << "theta_B over all landing flights is a mixture whose weights can move with the fill level while no part of it moves: the toe "
+        "side (B before C, 90-360 deg), past C (within 30 deg past the bottom point) and the rising side (30-90 deg up it). The paper's B "
+        "is the toe-side one: its construction lands the outermost ball's parabola on the charge surface before the toe, beside the falling "
+        "shell (its B, (0.83, -1.54) m, is at 331.7 deg); a ball thrown past C strikes the bed that rises with the shell, not the shell point "
+        "the paper's sensor watches. Each cell: fraction of the landing flights ± its binomial error; median ± its IQR error; mode "
+        "(peak of a kernel density, 2 deg bandwidth), deg.\n\n"
+     << "| fill % | landings | all: median deg | toe side | past C | rising side | detachment median (quartiles) deg |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& c : cases) {
+    const LandingSplit& L = c.landings;
+    auto wrap = [](double a) { return std::fmod(a + 720.0, 360.0); };
+    md << "| " << fmt("%g", c.fill_pct) << " | " << L.landings << " | " << fmt("%.1f", c.summary.number("theta_B_median_deg")) << " | "
+       << class_cell(L.classes[size_t(LandingClass::Toe)]) << " | " << class_cell(L.classes[size_t(LandingClass::PastC)]) << " | "
+       << class_cell(L.classes[size_t(LandingClass::Rising)]) << " | " << fmt("%.1f", wrap(L.detach_median_deg)) << " (" << fmt("%.1f", wrap(L.detach_q1_deg))
+       << "-" << fmt("%.1f", wrap(L.detach_q3_deg)) << ") |\n";
+  }
+  const LinearFit toe = theta_b_toe_fit(cases), all = theta_b_fit(cases);
+  if (cases.size() >= 2 && toe.ok && all.ok)
+    md << "\nSlopes against fill, deg per %: all landings " << slope_with_errors(all) << "; toe side " << slope_with_errors(toe)
+       << ". Errors first with lack of fit (the covariance scaled by chi2/dof when the points scatter about the line more than their errors "
+          "allow); a trend is called resolved on that one.\n";
+  bool outer = false;
+  for (const auto& c : cases) outer = outer || c.summary.has("outer_flights");
+  if (!outer) return md.str();
+  md << "\nThe outer-ball layer (`outputs.tracker_outer_layer`: a ball with no other ball outboard of it, so one carried on coal layers "
+        "counts) beside the shell layer (within one ball diameter of the shell), docs/tracker.md:\n\n"
+     << "| fill % | shell layer: flights (landing) | its theta_B median; toe-side median deg | outer-ball layer: flights (landing) | its theta_B "
+        "median; toe-side median deg | its detachment median (quartiles) deg |\n|---|---|---|---|---|---|\n";
+  for (const auto& c : cases) {
+    const Measurements& s = c.summary;
+    const LandingClassStats& t = c.landings.classes[size_t(LandingClass::Toe)];
+    md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("flights") << " (" << landing(s) << ") | " << fmt("%.1f", s.number("theta_B_median_deg")) << " ± "
+       << fmt("%.1f", s.se("theta_B_median_deg")) << "; " << fmt("%.1f", t.count ? t.median_deg : NAN) << " | ";
+    if (!s.has("outer_flights")) {
+      md << "- | - | - |\n";
+      continue;
+    }
+    md << s.count("outer_flights") << " (" << s.count("outer_flights_landing") << ") | " << fmt("%.1f", s.number("outer_theta_B_median_deg")) << " ± "
+       << fmt("%.1f", s.se("outer_theta_B_median_deg")) << "; " << fmt("%.1f", s.number("outer_theta_B_toe_median_deg")) << " | "
+       << fmt("%.1f", s.number("outer_detach_theta_median_deg")) << " (" << fmt("%.1f", s.number("outer_detach_theta_q1_deg")) << "-"
+       << fmt("%.1f", s.number("outer_detach_theta_q3_deg")) << ") |\n";
+  }
   return md.str();
 }
 
@@ -276,20 +334,25 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
   verdicts.push_back(std::string("Simulation: the median theta_B falls as the fill level rises: ") +
                      (cases.size() < 2 ? one : sim_falls ? "holds" : "does NOT hold") + ".");
   {
-    // The trend with its sampling error: weighted least-squares slope of theta_B against fill (weights
-    // 1/se^2), beside the theory's slope over the same fills. The slope's error is the one the points'
-    // own standard errors give (not scaled up by the scatter about the line).
+    // The trend with its error: weighted least-squares slope of theta_B against fill (weights 1/se^2),
+    // beside the theory's slope over the same fills. The slope's error includes lack of fit (scaled by
+    // sqrt(chi2/dof) when the points scatter about the line more than their errors allow) and is the one
+    // the verdict uses; the error from the points' own errors alone is stated beside it.
     const LinearFit fit = theta_b_fit(cases);
     if (cases.size() >= 2 && fit.ok) {
-      const double slope = fit.b, slope_se = fit.slope_se_unscaled();
+      const double slope = fit.b, slope_se = fit.slope_se();
       const double t_slope = theory_theta_slope(cases);
-      verdicts.push_back("Simulation: theta_B against fill, weighted linear fit: " + fmt("%.2f", slope) + " +- " + fmt("%.2f", slope_se) +
+      verdicts.push_back("Simulation: theta_B against fill (all landings), weighted linear fit: " + slope_with_errors(fit) +
                          " deg per % fill (theory " + fmt("%.2f", t_slope) + "); " +
                          (slope + 2 * slope_se < 0   ? "a fall resolved beyond 2 standard errors"
                           : slope - 2 * slope_se > 0 ? "a rise resolved beyond 2 standard errors: the paper's fall does NOT hold"
-                                                     : "not resolved from sampling noise at 2 standard errors (longer runs would tell)") +
+                                                     : "not resolved at 2 standard errors with lack of fit") +
                          ".");
     }
+    const LinearFit toe = theta_b_toe_fit(cases);
+    if (cases.size() >= 2 && toe.ok)
+      verdicts.push_back("Simulation: the toe-side theta_B (landings before C: the paper's B) against fill: " + slope_with_errors(toe) +
+                         " deg per % fill (" + trend_at_2se(toe) + " at 2 standard errors with lack of fit).");
   }
   {
     // The same slope with batch-means errors: they hold when the charge drifts over the window, which the
@@ -297,8 +360,8 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
     const LinearFit fb = theta_b_block_fit(cases);
     if (cases.size() >= 2 && fb.ok) {
       verdicts.push_back("Simulation: theta_B against fill with batch-means errors (" + std::to_string(kStudyBlocks) +
-                         " time blocks per run, for a charge that drifts): " + fmt("%.2f", fb.b) + " +- " + fmt("%.2f", fb.slope_se_unscaled()) +
-                         " deg per % fill (" + trend_at_2se(fb) + " at 2 standard errors).");
+                         " time blocks per run, for a charge that drifts): " + slope_with_errors(fb) + " deg per % fill (" + trend_at_2se(fb) +
+                         " at 2 standard errors with lack of fit).");
     } else if (cases.size() >= 2) {
       std::string short_of;
       for (const auto& c : cases)
@@ -313,8 +376,8 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
                                         {"power_kW_full_mill", "the full-mill power", "kW"}}) {
     const LinearFit f = fill_fit(cases, key);
     if (cases.size() < 2 || !f.ok) continue;
-    verdicts.push_back(std::string("Simulation: ") + what + " against fill, weighted linear fit: " + fmt("%.2f", f.b) + " +- " +
-                       fmt("%.2f", f.slope_se_unscaled()) + " " + unit + " per % fill (" + trend_at_2se(f) + " at 2 standard errors).");
+    verdicts.push_back(std::string("Simulation: ") + what + " against fill, weighted linear fit: " + slope_with_errors(f) + " " + unit +
+                       " per % fill (" + trend_at_2se(f) + " at 2 standard errors with lack of fit).");
   }
   verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") + (below ? "holds" : "does NOT hold") + " (" +
                      per_fill.str().substr(1) + ")");
@@ -376,6 +439,7 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
   md << "\n## What the paper says, point by point\n\n" << paper_claims_markdown(paper_claims(cases));
   md << "\n## What resolving the trend takes\n\n" << resolution_plan_markdown(plan_resolution(cases), st.jobs);
   md << block_table_markdown(cases);
+  md << landing_classes_markdown(cases);
   md << "\n## Tables\n\n"
      << "`table1_theory.csv` (theory, exact cos alpha), `table2_detachment.csv` (detachment point G and its velocity: theory, "
      << "ball C's first flight after start-up, median of all outermost-ball flights), `table3_power.csv` (power: simulation, Bond, "
@@ -425,6 +489,26 @@ LinearFit fill_fit(const std::vector<StudyCase>& cases, const std::string& key) 
 }
 
 LinearFit theta_b_fit(const std::vector<StudyCase>& cases) { return fill_fit(cases, "theta_B_median_deg"); }
+
+LinearFit theta_b_toe_fit(const std::vector<StudyCase>& cases) {
+  std::vector<double> x, y, se;
+  for (const auto& c : cases) {
+    const LandingClassStats& t = c.landings.classes[size_t(LandingClass::Toe)];
+    if (t.count == 0) return {};
+    x.push_back(c.fill_pct), y.push_back(t.median_deg), se.push_back(t.median_se_deg);
+  }
+  return weighted_line_fit(x, y, se);
+}
+
+std::string slope_with_errors(const LinearFit& f, int digits) {
+  const std::string d = "%." + std::to_string(digits) + "f";
+  std::string out = fmt(d.c_str(), f.b) + " +- " + fmt(d.c_str(), f.slope_se());
+  if (f.n > 2)
+    out += " (+- " + fmt(d.c_str(), f.slope_se_unscaled()) + " from the points' own errors alone; chi2/dof " + fmt("%.1f", f.chi2_per_dof()) + ")";
+  else
+    out += " (two points: lack of fit not judged)";
+  return out;
+}
 
 LinearFit theta_b_block_fit(const std::vector<StudyCase>& cases) {
   std::vector<double> x, y, se;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "observe/flight_tracker.h"
+#include "observe/landing_classes.h"
 #include "observe/measurements.h"
 #include "report/block_median.h"
 #include "scene/scene.h"
@@ -28,6 +29,9 @@ struct StudyCase {
   /// theta_B's batch means over kStudyBlocks time blocks of the statistics window (from flights.csv; not
   /// ok when a block has too few landings or the file is absent).
   BlockMedian theta_b_blocks;
+  /// The statistics window's landings by class (toe side, past C, rising side) and the detachment
+  /// distribution, from flights.csv (empty when the file is absent).
+  LandingSplit landings;
 };
 
 /// Time blocks per run for theta_B's batch-means error.
@@ -71,6 +75,12 @@ double study_number(const StudyCase& c, const std::string& key);
 /// The weighted least-squares line of the median theta_B against the fill level (weights 1 / se^2), and
 /// the theory's slope over the same fills (deg per %; NaN for fewer than two cases).
 LinearFit theta_b_fit(const std::vector<StudyCase>& cases);
+/// The same for the toe-side landings' median theta_B (the paper's B: landings before C), from each case's
+/// LandingSplit; not ok unless every case has toe-side landings.
+LinearFit theta_b_toe_fit(const std::vector<StudyCase>& cases);
+/// A fitted slope in words, its error with lack of fit first: "+0.91 ± 0.42 (± 0.08 from the points' own
+/// errors alone; chi2/dof 28.0)", with `digits` decimals.
+std::string slope_with_errors(const LinearFit& f, int digits = 2);
 /// The same for any summary number with a standard error (key: a summary.json measurement, taken by
 /// study_number); not ok when a case lacks it or its error.
 LinearFit fill_fit(const std::vector<StudyCase>& cases, const std::string& key);

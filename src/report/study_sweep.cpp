@@ -53,6 +53,10 @@ StudyCase study_case(const SweepRun& j, const std::string& dir) {
   const std::vector<FlightRow> flights = have_flights ? read_flights_csv(flights_path) : std::vector<FlightRow>{};
   c.ball_c_flight = first_flight(flights, int(c.summary.count("ball_C", -1)), j.scene.run.startup_s);
   const double flight_s = c.summary.has("flight_time_median_s") ? c.summary.number("flight_time_median_s") : 0.0;
+  std::vector<Flight> window;
+  for (const FlightRow& r : flights)
+    if (r.in_window) window.push_back(r.flight);
+  c.landings = split_landings(window);
   if (have_flights)
     c.theta_b_blocks =
         theta_b_block_median(flights, j.scene.run.startup_s, j.scene.run.duration_s - (std::isfinite(flight_s) ? flight_s : 0.0), kStudyBlocks);

@@ -45,8 +45,13 @@ struct LinearFit {
   double var_a = 0, var_b = 0, cov_ab = 0;  ///< covariance of (a, b), scaled as above
   double chi2 = 0;                          ///< chi^2 of the residuals (unscaled)
   double scale = 1;                         ///< max(1, chi^2 / dof) (1 for two points)
+  /// Standard error of the slope with lack of fit: scaled by sqrt(chi^2 / dof) when the points scatter more
+  /// than their errors allow. A trend is called resolved on this one.
+  double slope_se() const { return std::sqrt(var_b); }
   /// Standard error of the slope from the points' own errors alone (before the chi^2 scaling).
   double slope_se_unscaled() const { return std::sqrt(var_b / scale); }
+  /// chi^2 / degrees of freedom (NaN for two points: no freedom to judge the fit).
+  double chi2_per_dof() const { return n > 2 ? chi2 / (n - 2) : std::nan(""); }
 };
 /// Points with a non-finite x or y, or a standard error that is not finite and positive, are left out.
 LinearFit weighted_line_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se);
