@@ -2,6 +2,7 @@
 
 #include "scene/shell_angle.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -11,7 +12,8 @@
 
 namespace millsim {
 
-const char* const kCrosscheckCsvHeader = "metric,unit,bullet,dem,abs_diff,rel_diff,rule,tolerance,tolerance_unit,pass";
+const char* const kCrosscheckCsvHeader =
+    "metric,unit,bullet,dem,abs_diff,rel_diff,rule,tolerance,tolerance_unit,pass,verdict,noise,diff_lo,diff_hi,noise_known";
 
 const std::vector<CrosscheckMetric>& crosscheck_metrics() {
   // Tolerances: the engines share the geometry, the charge and the coefficients, but not the contact law
@@ -44,6 +46,12 @@ std::string fmt(double v) {
   return b;
 }
 
+/// A CSV cell: the number, or empty when it is not known.
+std::string cell(double v) { return std::isfinite(v) ? fmt(v) : ""; }
+
+/// Whether the rule judges the difference of the two values (relative or absolute).
+bool judges_difference(const CrosscheckRow& r) { return r.rule == "relative" || r.rule == "absolute"; }
+
 }  // namespace
 
 std::vector<CrosscheckRow> compare_summaries(const Measurements& bullet, const Measurements& dem) {
@@ -71,23 +79,25 @@ std::vector<CrosscheckRow> compare_summaries(const Measurements& bullet, const M
       case CrosscheckRule::Relative:
         r.rule = "relative";
         r.tolerance = "rel " + fmt(m.tolerance);
-        r.pass = !have ? "missing" : (r.rel_diff <= m.tolerance ? "yes" : "NO");
+        // The standard error on the difference's scale: divided by |mean| as the difference is.
+        r.judged = judge_equivalence(have ? r.rel_diff : NAN, mean > 0 ? r.noise / mean : NAN, m.tolerance);
         break;
       case CrosscheckRule::Absolute:
         r.rule = "absolute";
         r.tolerance = "abs " + fmt(m.tolerance);
-        r.pass = !have ? "missing" : (r.abs_diff <= m.tolerance ? "yes" : "NO");
+        r.judged = judge_equivalence(have ? r.abs_diff : NAN, r.noise, m.tolerance);
         break;
       case CrosscheckRule::EachBelow:
         r.rule = "each_below";
         r.tolerance = "each <= " + fmt(m.tolerance);
-        r.pass = !have ? "missing" : (std::abs(r.bullet) <= m.tolerance && std::abs(r.dem) <= m.tolerance ? "yes" : "NO");
+        r.judged.verdict =
+            !have ? Verdict::Missing : (std::abs(r.bullet) <= m.tolerance && std::abs(r.dem) <= m.tolerance ? Verdict::Pass : Verdict::Fail);
         break;
       case CrosscheckRule::Info:
         r.rule = "info";
         r.tolerance.assign(1, '-');  // (not = "-": GCC 12 warns a false -Wrestrict on it here)
         r.tolerance_value = NAN;
-        r.pass = "info";
+        r.judged.verdict = Verdict::Info;
         break;
     }
     rows.push_back(r);
@@ -98,34 +108,59 @@ std::vector<CrosscheckRow> compare_summaries(const Measurements& bullet, const M
 std::string crosscheck_csv(const std::vector<CrosscheckRow>& rows) {
   std::ostringstream o;
   o << kCrosscheckCsvHeader << "\n";
-  for (const auto& r : rows)
+  for (const auto& r : rows) {
+    const Verdict v = r.judged.verdict;
     o << r.metric << "," << r.unit << "," << fmt(r.bullet) << "," << fmt(r.dem) << "," << fmt(r.abs_diff) << "," << fmt(r.rel_diff) << "," << r.rule
-      << "," << (std::isfinite(r.tolerance_value) ? fmt(r.tolerance_value) : "") << "," << r.tolerance_unit << ","
-      << (r.pass == "info" ? "" : (r.pass == "yes" ? "1" : "0")) << "\n";
+      << "," << cell(r.tolerance_value) << "," << r.tolerance_unit << "," << (v == Verdict::Info ? "" : (v == Verdict::Pass ? "1" : "0")) << ","
+      << verdict_name(v) << "," << cell(r.noise) << "," << cell(r.judged.lo) << "," << cell(r.judged.hi) << ","
+      << (judges_difference(r) ? (r.judged.noise_known() ? "1" : "0") : "") << "\n";
+  }
   return o.str();
 }
 
 std::string crosscheck_table(const std::vector<CrosscheckRow>& rows) {
   std::ostringstream o;
   char b[256];
-  std::snprintf(b, sizeof b, "%-26s %12s %12s %10s %9s %-12s %-7s %s\n", "metric", "bullet", "dem", "abs_diff", "rel_diff", "tolerance", "pass",
-                "sampling noise (combined standard error)");
+  std::snprintf(b, sizeof b, "%-26s %12s %12s %10s %9s %-12s %-12s %s\n", "metric", "bullet", "dem", "abs_diff", "rel_diff", "tolerance", "verdict",
+                "95 % interval of the difference, in the tolerance's unit (its standard error)");
   o << b;
   for (const auto& r : rows) {
-    char noise[64] = "-";
-    if (std::isfinite(r.noise) && r.noise > 0) std::snprintf(noise, sizeof noise, "%.3g (diff = %.1f of it)", r.noise, r.abs_diff / r.noise);
-    std::snprintf(b, sizeof b, "%-26s %12.5g %12.5g %10.3g %9.3g %-12s %-7s %s\n", r.metric.c_str(), r.bullet, r.dem, r.abs_diff, r.rel_diff,
-                  r.tolerance.c_str(), r.pass.c_str(), noise);
+    const Equivalence& j = r.judged;
+    char interval[96] = "-";
+    if (judges_difference(r) && j.noise_known())
+      std::snprintf(interval, sizeof interval, "[%.3g, %.3g] (se %.3g)", j.lo, j.hi, j.se);
+    else if (judges_difference(r) && j.verdict != Verdict::Missing)
+      std::snprintf(interval, sizeof interval, "noise unknown: judged on the difference alone");
+    std::snprintf(b, sizeof b, "%-26s %12.5g %12.5g %10.3g %9.3g %-12s %-12s %s\n", r.metric.c_str(), r.bullet, r.dem, r.abs_diff, r.rel_diff,
+                  r.tolerance.c_str(), verdict_name(j.verdict), interval);
     o << b;
   }
-  o << "(pass is judged on the tolerance alone; a difference under ~2 standard errors is not told apart from sampling noise)\n";
+  o << "(pass: the difference's 95 % interval, |diff| ± 1.96 standard errors, lies within the tolerance; fail: it lies beyond it;\n"
+       " not_resolved: it straddles the tolerance, so longer runs may tell (--extend-until-resolved); missing: an engine gave no value)\n";
   return o.str();
 }
 
 int crosscheck_failures(const std::vector<CrosscheckRow>& rows) {
   int n = 0;
-  for (const auto& r : rows) n += r.pass == "NO" || r.pass == "missing";
+  for (const auto& r : rows) n += r.judged.verdict == Verdict::Fail || r.judged.verdict == Verdict::Missing;
   return n;
+}
+
+int crosscheck_unresolved(const std::vector<CrosscheckRow>& rows) {
+  int n = 0;
+  for (const auto& r : rows) n += r.judged.verdict == Verdict::NotResolved;
+  return n;
+}
+
+double extended_duration_s(const std::vector<CrosscheckRow>& rows, double startup_s, double duration_s, double max_s) {
+  // At least twice the statistics: a smaller step would mostly repeat the window already run.
+  double factor = 2;
+  for (const auto& r : rows) {
+    const double f = resolving_factor(r.judged);  // NaN for a row that is resolved
+    if (f > factor) factor = f;
+  }
+  const double window = std::max(0.0, duration_s - startup_s);
+  return std::isfinite(factor) && window > 0 ? std::min(max_s, startup_s + window * factor) : max_s;
 }
 
 }  // namespace millsim

@@ -26,6 +26,7 @@ class RunError : public std::runtime_error {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInput = 2;
 inline constexpr int kExitRun = 3;
+inline constexpr int kExitNotResolved = 4;    ///< crosscheck: no metric failed, but one's interval straddles its tolerance
 inline constexpr int kExitInternal = 70;      ///< a bug: an exception millsim did not expect (EX_SOFTWARE)
 inline constexpr int kExitInterrupted = 130;  ///< 128 + SIGINT (Ctrl-C)
 inline constexpr int kExitTerminated = 143;   ///< 128 + SIGTERM (timeout, batch schedulers, docker stop)

@@ -70,6 +70,14 @@ TEST_SUITE("cli") {
     CHECK(r.status == 2);  // the DEM refuses a step above its stable limit before either engine runs
     CHECK(r.output.find("engine.dt_s") != std::string::npos);
     CHECK_FALSE(fs::exists(dir));
+    Result m = run("crosscheck " MILLSIM_SCENES_DIR "/lab/lab_mill.toml --max-duration 8 --out " + dir);
+    CHECK(m.status == 2);  // a cap on an extension not asked for
+    CHECK(m.output.find("--max-duration: only with --extend-until-resolved") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir));
+    Result s = run("crosscheck " MILLSIM_SCENES_DIR "/lab/lab_mill.toml --extend-until-resolved --max-duration 1 --out " + dir);
+    CHECK(s.status == 2);  // shorter than the scene's run.duration_s (2 s)
+    CHECK(s.output.find("--max-duration") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir));
     Result c = run("convergence " MILLSIM_SCENES_DIR "/lab/lab_mill.toml --engine chrono --out " + dir);
     CHECK(c.status == 2);
     CHECK(c.output.find("--engine") != std::string::npos);

@@ -176,7 +176,7 @@ TEST_CASE("shared bed: one per mill, charge, contact laws and settling, whatever
 TEST_CASE("shared bed: crosscheck starts both engines from one bed, settled once" * doctest::test_suite("checkpoint")) {
   const std::string d = temp_dir("bed_cross");
   const Result r = run("crosscheck " + kLab + " --quiet --set run.settle_s=0.3 --set run.duration_s=1.0 --set run.startup_s=0.5 --out " + d);
-  CHECK((r.status == 0 || r.status == 3));  // 3: a metric outside its tolerance in so short a run
+  CHECK((r.status == 0 || r.status == 3 || r.status == 4));  // 3, 4: a metric outside its tolerance, or not resolved, in so short a run
   const auto mb = nlohmann::json::parse(slurp(d + "/bullet/manifest.json")), md = nlohmann::json::parse(slurp(d + "/dem/manifest.json"));
   const std::string tb = mb["resolved_scene_toml"], td = md["resolved_scene_toml"];
   const auto bed_of = [](const std::string& toml) {
