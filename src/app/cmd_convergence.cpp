@@ -10,7 +10,9 @@ int cmd_convergence(int argc, char** argv) {
                         "Error against run time: sweep each engine's accuracy knobs on one scene (Bullet: time step\n"
                         "1/250-1/10 000 s, solver iterations 10-50; DEM: time step fraction of the contact time,\n"
                         "contact time 4-0.25 ms), compare every run with the engine's finest (reference) run, and write\n"
-                        "DIR/error_vs_runtime.csv, noise.csv, runs.csv, error_vs_runtime.png and report.md.");
+                        "DIR/error_vs_runtime.csv, noise.csv, runs.csv, error_vs_runtime.png and report.md. Each error\n"
+                        "passes, fails or is not resolved (its 95 % interval straddles the acceptance: a longer --duration\n"
+                        "may resolve it).");
   add_scene_option(opts);
   add_engine_option(opts, "engines, comma-separated: bullet, dem", "bullet,dem");
   opts.add_options()("duration", "rotation time of every run, s (0 = the scene's run.duration_s)", cxxopts::value<double>()->default_value("0"));

@@ -108,11 +108,13 @@ std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRu
       const bool angle = key.size() > 4 && key.compare(key.size() - 4, 4, "_deg") == 0;
       e.error = angle ? shell_angle_gap_deg(e.measured, refv) : std::abs(e.measured - refv);
       if (!std::isfinite(e.measured) || !std::isfinite(refv)) e.error = kNaN;
-      e.noise = std::sqrt(se_r * se_r + se_ref * se_ref);
+      // The reference against itself differs by exactly 0: no sampling error.
+      e.noise = &r == ref ? 0.0 : std::sqrt(se_r * se_r + se_ref * se_ref);
       if (m.relative) {
         e.error /= std::abs(refv);
         e.noise /= std::abs(refv);
       }
+      if (m.tolerance > 0) e.judged = judge_equivalence(e.error, e.noise, m.tolerance);
       out.push_back(e);
     }
   }
@@ -134,9 +136,15 @@ double normalised_error(const std::vector<ConvergenceError>& errors, const std::
   return any ? worst : kNaN;
 }
 
+Verdict convergence_verdict(const std::vector<ConvergenceError>& errors, const std::string& engine, const std::string& knob, double value) {
+  std::vector<Verdict> v;
+  for (const auto& e : errors)
+    if (e.engine == engine && e.knob == knob && e.value == value) v.push_back(e.judged.verdict);
+  return overall_verdict(v);
+}
+
 bool meets_tolerance(const std::vector<ConvergenceError>& errors, const std::string& engine, const std::string& knob, double value) {
-  const double n = normalised_error(errors, engine, knob, value);
-  return std::isfinite(n) && n <= 1.0;
+  return convergence_verdict(errors, engine, knob, value) == Verdict::Pass;
 }
 
 std::vector<size_t> pareto_front(const std::vector<ConvergenceRun>& runs, const std::vector<ConvergenceError>& errors, const std::string& engine) {
@@ -199,17 +207,21 @@ void write_convergence_csvs(const std::string& dir, const std::vector<Convergenc
   // noise.csv: the sampling error beside each error (same rows), so a difference can be told from noise.
   {
     std::ostringstream o;
-    o << "engine,setting,value,metric,error,noise,within_2_noise,value_unit,error_unit\n";
-    for (const auto& e : errors)
+    o << "engine,setting,value,metric,error,noise,within_2_noise,value_unit,error_unit,verdict,error_lo,error_hi,noise_known\n";
+    for (const auto& e : errors) {
+      const Equivalence& j = e.judged;
+      const bool judged = j.verdict != Verdict::Info;
       o << e.engine << "," << e.knob << "," << fmt("%.9g", e.value) << "," << e.metric << "," << fmt("%.4g", e.error) << "," << fmt("%.4g", e.noise)
         << "," << (std::isfinite(e.noise) ? (e.error <= 2 * e.noise ? "1" : "0") : "") << "," << setting_unit(e.engine, e.knob) << ","
-        << error_unit(e.metric) << "\n";
+        << error_unit(e.metric) << "," << verdict_name(j.verdict) << "," << (std::isfinite(j.lo) ? fmt("%.4g", j.lo) : "") << ","
+        << (std::isfinite(j.hi) ? fmt("%.4g", j.hi) : "") << "," << (judged ? (j.noise_known() ? "1" : "0") : "") << "\n";
+    }
     write_file_atomic(join_path(dir, "noise.csv"), o.str());
   }
   // runs.csv: one row per run, with what each estimate rests on and the normalised error.
   {
     std::ostringstream o;
-    o << "engine,setting,value,value_unit,dt_s,wall_s,steps,revolutions,power_blocks,flights,normalised_error,pareto,failed\n";
+    o << "engine,setting,value,value_unit,dt_s,wall_s,steps,revolutions,power_blocks,flights,normalised_error,pareto,failed,verdict\n";
     for (const auto& e : engines) {
       const auto front = pareto_front(runs, errors, e);
       for (size_t i = 0; i < runs.size(); ++i) {
@@ -220,11 +232,27 @@ void write_convergence_csvs(const std::string& dir, const std::vector<Convergenc
           << fmt("%.6g", r.summary.number("dt_s")) << "," << fmt("%.4g", r.wall_s) << "," << fmt("%.0f", r.summary.number("steps")) << ","
           << fmt("%.3g", r.summary.number("revolutions")) << "," << fmt("%.0f", r.summary.number("power_blocks")) << ","
           << fmt("%.0f", r.summary.number("flights")) << "," << fmt("%.4g", normalised_error(errors, e, r.setting.knob, r.setting.value)) << ","
-          << (on ? 1 : 0) << "," << (r.summary.flag("failed") ? 1 : 0) << "\n";
+          << (on ? 1 : 0) << "," << (r.summary.flag("failed") ? 1 : 0) << ","
+          << verdict_name(convergence_verdict(errors, e, r.setting.knob, r.setting.value)) << "\n";
       }
     }
     write_file_atomic(join_path(dir, "runs.csv"), o.str());
   }
+}
+
+/// The mark of a judged metric in report.md's table: none for a pass (or a metric not judged).
+std::string verdict_tag(Verdict v) {
+  if (v == Verdict::Fail) return " FAIL";
+  if (v == Verdict::NotResolved) return " (n/r)";
+  return "";
+}
+
+/// What the reference check's verdict says of the reference.
+const char* converged_words(Verdict v) {
+  if (v == Verdict::Pass) return "the reference is converged to within the acceptance.";
+  if (v == Verdict::NotResolved)
+    return "not resolved: no metric is beyond the acceptance, but one's 95 % interval straddles it; longer runs (--duration) may tell.";
+  return "NOT converged to within the acceptance.";
 }
 
 /// report.md: per engine, the reference, whether it is converged, each run's errors and the cheapest setting.
@@ -235,10 +263,11 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
   md << "# Error against run time: " << scene_name << "\n\n"
      << "Error of each run against its engine's reference run (the finest setting of every knob together). Power and impact "
         "speed as a fraction of the reference, angles in degrees. Acceptance: power within 5 %, shoulder, toe, detachment and "
-        "theta_B within 3 deg. `noise` is the combined sampling error of the run and the reference (power: standard error of "
-        "quarter-revolution block means; medians: 1.2533 sigma / sqrt(flights), sigma = IQR / 1.349); an error below twice the noise is not told "
-        "apart "
-        "from sampling noise. Shoulder and toe carry no noise estimate.\n\n";
+        "theta_B within 3 deg, judged as an equivalence test: a metric passes when its error's 95 % interval (error ± 1.96 noise) "
+        "lies within the acceptance, fails (FAIL) when it lies beyond it, and is not resolved (n/r) when it straddles it; a run "
+        "passes when every judged metric passes. `noise` is the combined sampling error of the run and the reference (power: "
+        "standard error of quarter-revolution block means; medians: 1.2533 sigma / sqrt(flights), sigma = IQR / 1.349). Shoulder "
+        "and toe carry no noise estimate: they are judged on their error alone. Longer runs (--duration) narrow the intervals.\n\n";
   for (const auto& e : engines) {
     const ConvergenceRun *ref = nullptr, *chk = nullptr;
     const std::string& re = reference_engine.empty() ? e : reference_engine;
@@ -265,13 +294,13 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
          << (run_ok(*ref) ? "" : " — the reference run FAILED; errors are not defined") << ".\n";
     if (chk) {
       const double n = normalised_error(errors, e, "reference_check", chk->setting.value);
-      md << "Converged? The run one notch coarser in every knob differs from it by " << fmt("%.2f", n) << " of the tolerance (worst metric)"
-         << (std::isfinite(n) && n <= 1 ? ": the reference is converged to within the acceptance." : ": NOT converged to within the acceptance.")
-         << "\n";
+      md << "Converged? The run one notch coarser in every knob differs from it by " << fmt("%.2f", n)
+         << " of the tolerance (worst metric): " << converged_words(convergence_verdict(errors, e, "reference_check", chk->setting.value)) << "\n";
     }
-    md << "\n| setting | value | dt s | wall s | power err | shoulder err | toe err | detach err | theta_B err | impact err | worst/tol |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md << "\n| setting | value | dt s | wall s | power err | shoulder err | toe err | detach err | theta_B err | impact err | worst/tol | verdict |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     const ConvergenceRun* cheapest = nullptr;
+    int unresolved = 0;
     for (const auto& r : runs) {
       if (r.setting.engine != e) continue;
       md << "| " << r.setting.knob << " | " << fmt("%.4g", r.setting.value) << " | " << fmt("%.4g", r.summary.number("dt_s")) << " | "
@@ -280,20 +309,23 @@ std::string write_convergence_markdown(const std::string& dir, const std::vector
         for (const auto& x : errors)
           if (x.engine == e && x.knob == r.setting.knob && x.value == r.setting.value && x.metric == m.key)
             md << " | " << (m.relative ? fmt("%.3f", x.error) : fmt("%.2f", x.error))
-               << (std::isfinite(x.noise) ? " ± " + fmt(m.relative ? "%.3f" : "%.2f", x.noise) : "");
+               << (std::isfinite(x.noise) ? " ± " + fmt(m.relative ? "%.3f" : "%.2f", x.noise) : "") << verdict_tag(x.judged.verdict);
       const double n = normalised_error(errors, e, r.setting.knob, r.setting.value);
-      md << " | " << (r.summary.flag("failed") ? "failed: " + r.summary.text("failure", "health check").substr(0, 60) : fmt("%.2f", n)) << " |\n";
+      md << " | " << (r.summary.flag("failed") ? "failed: " + r.summary.text("failure", "health check").substr(0, 60) : fmt("%.2f", n)) << " | "
+         << verdict_name(convergence_verdict(errors, e, r.setting.knob, r.setting.value)) << " |\n";
       if (r.setting.knob != "reference" && meets_tolerance(errors, e, r.setting.knob, r.setting.value) && (!cheapest || r.wall_s < cheapest->wall_s))
         cheapest = &r;
+      unresolved += r.setting.knob != "reference" && convergence_verdict(errors, e, r.setting.knob, r.setting.value) == Verdict::NotResolved;
     }
-    md << "\nCheapest setting within the acceptance: ";
+    md << "\nCheapest setting within the acceptance (every judged metric passes, resolved): ";
     if (cheapest) {
       std::string t;
       for (const auto& s : cheapest->setting.sets) t += (t.empty() ? "" : ", ") + s;
       md << (t.empty() ? "the engine's defaults" : t) << " (" << fmt("%.1f", cheapest->wall_s) << " s wall"
          << (cheapest->setting.is_default ? ", the default" : "") << ").\n\n";
     } else {
-      md << "none of the swept settings.\n\n";
+      md << "none of the swept settings"
+         << (unresolved ? " (" + std::to_string(unresolved) + " not resolved: longer runs, --duration, may tell)" : "") << ".\n\n";
     }
   }
   write_file_atomic(join_path(dir, "report.md"), md.str());

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "observe/measurements.h"
+#include "run/equivalence.h"
 #include "scene/scene.h"
 
 namespace millsim {
@@ -51,7 +52,10 @@ struct ConvergenceError {
   std::string metric;
   double measured = 0;  ///< the run's value
   double error = 0;     ///< |measured - reference| (relative for power and speed)
-  double noise = 0;     ///< combined sampling error of run and reference, in the error's unit (NaN if unknown)
+  double noise = 0;     ///< combined sampling error of run and reference, in the error's unit (NaN if unknown; 0 for the reference itself)
+  /// The error judged against the metric's tolerance with its noise (run/equivalence.h); Info for a metric
+  /// reported, not judged.
+  Equivalence judged;
 };
 
 /// Errors of every run against its engine's reference (the run with knob "reference"), or, when
@@ -59,7 +63,12 @@ struct ConvergenceError {
 /// converged is judged against one that is: Bullet against the spring-dashpot engine).
 std::vector<ConvergenceError> convergence_errors(const std::vector<ConvergenceRun>& runs, const std::string& reference_engine = "");
 
-/// Whether a run meets the acceptance (power within 5 %, angles within 3 deg of the reference).
+/// A run's verdict over its judged metrics (overall_verdict): Pass when every one's 95 % interval lies
+/// within the acceptance, Fail when one lies beyond it, NotResolved when none fails but one straddles it.
+Verdict convergence_verdict(const std::vector<ConvergenceError>& errors, const std::string& engine, const std::string& knob, double value);
+
+/// Whether a run meets the acceptance (power within 5 %, angles within 3 deg of the reference), resolved:
+/// its convergence_verdict is Pass.
 bool meets_tolerance(const std::vector<ConvergenceError>& errors, const std::string& engine, const std::string& knob, double value);
 
 /// Indices of the runs of `engine` on the Pareto front of (wall time, worst normalised error): no other

@@ -40,6 +40,12 @@ double err(const std::vector<ConvergenceError>& e, const std::string& knob, doub
     if (x.knob == knob && x.value == v && x.metric == m) return x.error;
   return NAN;
 }
+const Equivalence& judged(const std::vector<ConvergenceError>& e, const std::string& knob, double v, const std::string& m) {
+  for (const auto& x : e)
+    if (x.knob == knob && x.value == v && x.metric == m) return x.judged;
+  FAIL("no error " << knob << " " << v << " " << m);
+  return e.front().judged;
+}
 }  // namespace
 
 TEST_SUITE("convergence") {
@@ -54,10 +60,53 @@ TEST_SUITE("convergence") {
     for (const auto& x : e)
       if (x.knob == "dt_s" && x.value == 1e-3 && x.metric == "theta_B_median_deg")
         CHECK(x.noise == doctest::Approx(std::sqrt(2.0) * kMedianSePerIqr * 20.0 / 20.0));
-    // theta_B 4 deg off: outside the 3 deg acceptance, worst/tol = 4/3.
+    // theta_B 4 deg off: outside the 3 deg acceptance, worst/tol = 4/3; but 4 ± 1.96 x 1.31 deg straddles 3 deg:
+    // not resolved, so the run does not meet the acceptance (nor fails it).
     CHECK(normalised_error(e, "bullet", "dt_s", 1e-3) == doctest::Approx(4.0 / 3.0));
+    CHECK(judged(e, "dt_s", 1e-3, "theta_B_median_deg").verdict == Verdict::NotResolved);
+    CHECK(convergence_verdict(e, "bullet", "dt_s", 1e-3) == Verdict::NotResolved);
     CHECK_FALSE(meets_tolerance(e, "bullet", "dt_s", 1e-3));
+    // The reference against itself: 0 apart with no sampling error.
+    CHECK(judged(e, "reference", 1e-4, "theta_B_median_deg").se == 0);
+    CHECK(convergence_verdict(e, "bullet", "reference", 1e-4) == Verdict::Pass);
     CHECK(meets_tolerance(e, "bullet", "reference", 1e-4));
+    CHECK(convergence_verdict(e, "bullet", "dt_s", 4e-3) == Verdict::Missing);  // a failed run has no values
+    CHECK_FALSE(meets_tolerance(e, "bullet", "dt_s", 4e-3));
+  }
+
+  TEST_CASE("the acceptance as an equivalence test: a run passes when every judged metric's 95 % interval is inside it") {
+    // Power and theta_B carry standard errors (5 W/m; 0.929 x 20 deg / sqrt(400) = 0.93 deg per run).
+    const std::vector<ConvergenceRun> runs = {run("reference", 1e-4, 100, 1000, 330), run("dt_s", 1e-3, 10, 1005, 330.2),
+                                              run("dt_s", 2e-3, 5, 1005, 340), run("dt_s", 5e-3, 3, 1050, 330.2)};
+    auto e = convergence_errors(runs);
+    // 0.5 % and 0.2 deg off: intervals [0, 1.9 %] and [0, 2.8 deg], inside 5 % and 3 deg.
+    const Equivalence& t = judged(e, "dt_s", 1e-3, "theta_B_median_deg");
+    CHECK(t.se == doctest::Approx(std::sqrt(2.0) * kMedianSePerIqr * 20.0 / 20.0));
+    CHECK(t.hi == doctest::Approx(0.2 + 1.96 * t.se));
+    CHECK(t.verdict == Verdict::Pass);
+    // Power is relative: its noise divided by the reference's value as its error is.
+    const Equivalence& p = judged(e, "dt_s", 1e-3, "power_W_per_m");
+    CHECK(p.diff == doctest::Approx(0.005));
+    CHECK(p.se == doctest::Approx(std::sqrt(50.0) / 1000.0));
+    CHECK(p.verdict == Verdict::Pass);
+    CHECK(convergence_verdict(e, "bullet", "dt_s", 1e-3) == Verdict::Pass);
+    CHECK(meets_tolerance(e, "bullet", "dt_s", 1e-3));
+    // theta_B 10 deg off with 1.31 deg of noise: [7.4, 12.6], beyond 3 deg.
+    CHECK(judged(e, "dt_s", 2e-3, "theta_B_median_deg").verdict == Verdict::Fail);
+    CHECK(convergence_verdict(e, "bullet", "dt_s", 2e-3) == Verdict::Fail);
+    // Power 5 % off: [3.6 %, 6.4 %] straddles 5 %.
+    CHECK(judged(e, "dt_s", 5e-3, "power_W_per_m").verdict == Verdict::NotResolved);
+    CHECK(convergence_verdict(e, "bullet", "dt_s", 5e-3) == Verdict::NotResolved);
+    // Shoulder and toe state no standard error: their error alone against 3 deg (the old rule), and the
+    // metric not judged (impact speed) has no verdict.
+    CHECK_FALSE(judged(e, "dt_s", 1e-3, "shoulder_deg").noise_known());
+    CHECK(judged(e, "dt_s", 1e-3, "shoulder_deg").verdict == Verdict::Pass);
+    CHECK(judged(e, "dt_s", 1e-3, "impact_speed_median_m_s").verdict == Verdict::Info);
+    std::vector<ConvergenceRun> off = runs;
+    off[1].summary.put_number("shoulder_deg", 124.0);  // 4 deg from the reference's 120, noise unknown
+    e = convergence_errors(off);
+    CHECK(judged(e, "dt_s", 1e-3, "shoulder_deg").verdict == Verdict::Fail);
+    CHECK(convergence_verdict(e, "bullet", "dt_s", 1e-3) == Verdict::Fail);
   }
 
   TEST_CASE("--reference-engine: one engine's runs judged against the other engine's reference") {
@@ -122,6 +171,22 @@ TEST_SUITE("convergence") {
     CHECK(units == 2 * int(runs.size()));
     CHECK(fs::exists(dir + "/report.md"));
     CHECK(fs::exists(dir + "/runs.csv"));
+    // noise.csv and runs.csv carry each judgement's verdict (noise.csv its interval too).
+    std::ifstream noise(dir + "/noise.csv"), runs_csv(dir + "/runs.csv");
+    std::getline(noise, header);
+    CHECK(header == "engine,setting,value,metric,error,noise,within_2_noise,value_unit,error_unit,verdict,error_lo,error_hi,noise_known");
+    std::getline(runs_csv, header);
+    CHECK(header.size() > 8);
+    CHECK(header.substr(header.size() - 8) == ",verdict");
+    int verdicts = 0;
+    for (std::string line; std::getline(runs_csv, line);) {
+      const std::string v = line.substr(line.rfind(',') + 1);
+      verdicts += v == "pass" || v == "fail" || v == "not_resolved" || v == "missing";
+    }
+    CHECK(verdicts == int(runs.size()));
+    std::stringstream report;
+    report << std::ifstream(dir + "/report.md").rdbuf();
+    CHECK(report.str().find("| worst/tol | verdict |") != std::string::npos);
   }
 }
 
