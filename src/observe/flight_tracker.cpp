@@ -38,14 +38,12 @@ void FlightTracker::index_balls(const Frame& f) {
   n_x_ = std::max(1, int(std::min((x_hi - x_lo) / cell_x_m_, 1e6)) + 1);
   n_angle_ = std::max(3, int(std::ceil(2 * std::numbers::pi / (4 * max_radius_m_ / s_.shell_radius_m))));
   cell_angle_rad_ = 2 * std::numbers::pi / n_angle_;
-  angle_rad_.resize(size_t(n));
   std::vector<int> cell(static_cast<size_t>(n));
   cell_start_.assign(size_t(n_angle_) * size_t(n_x_) + 1, 0);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d& x = f.position_m[i];
     double a = std::atan2(-x.y(), -x.z());  // the shell angle (scene/shell_angle.h), in radians
     if (a < 0) a += 2 * std::numbers::pi;
-    angle_rad_[size_t(i)] = a;
     const int ca = std::min(n_angle_ - 1, std::max(0, int(a / cell_angle_rad_)));
     const int cx = std::min(n_x_ - 1, std::max(0, int((x.x() - x0_m_) / cell_x_m_)));
     cell[size_t(i)] = ca * n_x_ + cx;
@@ -55,19 +53,22 @@ void FlightTracker::index_balls(const Frame& f) {
   cell_items_.resize(size_t(n));
   std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (int i = 0; i < n; ++i) cell_items_[size_t(fill[size_t(cell[size_t(i)])]++)] = i;
-  indexed_frame_ = frames_seen_;
+  indexed_time_s_ = f.time_s;
 }
 
 bool FlightTracker::ball_covered(const Frame& f, int i) {
-  if (indexed_frame_ != frames_seen_) index_balls(f);
+  // The cells are of the frame last indexed (at most kIndexRefresh_s old); the positions tested are this frame's.
+  if (!(f.time_s < indexed_time_s_ + kIndexRefresh_s - 1e-12) || f.time_s < indexed_time_s_) index_balls(f);
   const Eigen::Vector3d& xi = f.position_m[i];
-  const double ri = f.props->radius_m[i], reach_m = ri + max_radius_m_;
+  const double ri = f.props->radius_m[i], reach_m = ri + max_radius_m_ + kIndexSlack_m;
   const double rho = std::hypot(xi.y(), xi.z());
   // An outboard ball's centre lies within reach_m of i's ray and further out than i: within asin(reach / rho)
   // of i's angle, and within reach_m axially.
   const double reach_rad = reach_m >= rho ? std::numbers::pi : std::asin(reach_m / rho);
   const int span = std::min(n_angle_ / 2, int(std::ceil(reach_rad / cell_angle_rad_)));
-  const int ca = std::min(n_angle_ - 1, int(angle_rad_[size_t(i)] / cell_angle_rad_));
+  double ai = std::atan2(-xi.y(), -xi.z());
+  if (ai < 0) ai += 2 * std::numbers::pi;
+  const int ca = std::min(n_angle_ - 1, int(ai / cell_angle_rad_));
   const int cx0 = std::max(0, int((xi.x() - reach_m - x0_m_) / cell_x_m_)), cx1 = std::min(n_x_ - 1, int((xi.x() + reach_m - x0_m_) / cell_x_m_));
   for (int da = -span; da <= span; ++da) {
     const int a = ((ca + da) % n_angle_ + n_angle_) % n_angle_;
@@ -83,7 +84,6 @@ bool FlightTracker::ball_covered(const Frame& f, int i) {
 }
 
 void FlightTracker::observe(const Frame& f) {
-  ++frames_seen_;
   const auto& P = *f.props;
   const int n = P.balls;  // balls come first; coal is not tracked
   if (int(state_.size()) < n) state_.resize(n);
@@ -175,7 +175,7 @@ void FlightTracker::save(StateWriter& w, const std::string& prefix) const {
 void FlightTracker::restore(StateReader& r, const std::string& prefix) {
   r.get((prefix + ".state").c_str(), state_);
   r.get((prefix + ".flights").c_str(), flights_);
-  indexed_frame_ = -1;
+  indexed_time_s_ = -1e300;
 }
 
 }  // namespace millsim

@@ -102,11 +102,13 @@ class FlightTracker {
   std::vector<char> wall_touch_;
   std::vector<Flight> flights_;
   // The outer-ball layer's index of one frame: balls on the rising side in cells of angle and axial position.
-  std::int64_t frames_seen_ = 0, indexed_frame_ = -1;  // observe() calls; the call whose frame is indexed
+  // The index is rebuilt at most every kIndexRefresh_s of simulated time: a ball moves less than
+  // kIndexSlack_m in that time, and the search reaches that much further to make up for it.
+  static constexpr double kIndexRefresh_s = 1e-3, kIndexSlack_m = 0.02;
+  double indexed_time_s_ = -1e300;  // time of the frame last indexed. s
   double cell_angle_rad_ = 0, cell_x_m_ = 0, x0_m_ = 0, max_radius_m_ = 0;
   int n_angle_ = 0, n_x_ = 0;
   std::vector<int> cell_start_, cell_items_;
-  std::vector<double> angle_rad_;
 };
 
 }  // namespace millsim
