@@ -79,7 +79,7 @@ LandingSplit split_landings(const std::vector<Flight>& flights) {
 }
 
 void put_landing_split(Measurements& j, const LandingSplit& s) {
-  auto wrap = [](double a) { return std::isfinite(a) ? std::fmod(a + 720.0, 360.0) : a; };
+  const auto wrap = shell_theta_wrapped_deg;
   for (int k = 0; k < kLandingClasses; ++k) {
     const LandingClassStats& c = s.classes[size_t(k)];
     const std::string name = std::string("theta_B_") + landing_class_name(LandingClass(k));

@@ -70,8 +70,8 @@ void put_outer_layer(Measurements& j, const std::vector<Flight>& w) {
   std::vector<double> theta_B;
   for (const auto& fl : w)
     if (fl.lands_below_axis) theta_B.push_back(shell_theta_unwrapped_deg(fl.theta_B_deg));
-  auto wrap = [](double a) { return std::isfinite(a) ? std::fmod(a + 720.0, 360.0) : a; };
   const LandingClassStats& toe = s.classes[size_t(LandingClass::Toe)];
+  const auto wrap = shell_theta_wrapped_deg;
   j.put_count("outer_flights", s.flights);
   j.put_count("outer_flights_landing", s.landings);
   j.put_number("outer_theta_B_median_deg", wrap(median(theta_B)), median_se(iqr(theta_B), double(theta_B.size())), std::int64_t(theta_B.size()));
@@ -120,7 +120,7 @@ void Tracker::finish(Measurements& j, bool) {
   j.put_count("flights_midair", n_all - n_land);
   j.put_count("flights_total", std::int64_t(tracker_->flights().size()));
   j.put_number("min_flight_s", tracker_->min_flight_s());
-  auto wrap = [](double a) { return std::fmod(a + 360.0, 360.0); };
+  const auto wrap = shell_theta_wrapped_deg;
   // Medians carry the standard error of a median from their IQR (util/stats.h) and their sample count.
   const auto put_median = [&](const char* name, const std::vector<double>& v, double value) {
     j.put_number(name, value, median_se(iqr(v), double(v.size())), std::int64_t(v.size()));

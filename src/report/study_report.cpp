@@ -258,7 +258,7 @@ std::string block_table_markdown(const std::vector<StudyCase>& cases) {
 /// "0.22 ± 0.01" (a fraction), "331.5 ± 0.4" (an angle on the branch [90, 450), wrapped to [0, 360)), "-" for none.
 std::string class_cell(const LandingClassStats& c) {
   if (c.count == 0) return fmt("%.2f", c.fraction) + "; -";
-  const double med = std::fmod(c.median_deg, 360.0), mode = std::fmod(c.mode_deg, 360.0);
+  const double med = shell_theta_wrapped_deg(c.median_deg), mode = shell_theta_wrapped_deg(c.mode_deg);
   return fmt("%.2f", c.fraction) + " ± " + fmt("%.2f", c.fraction_se) + "; " + fmt("%.1f", med) + " ± " + fmt("%.1f", c.median_se_deg) + "; " +
          fmt("%.1f", mode);
 }
@@ -277,7 +277,7 @@ std::string landing_classes_markdown(const std::vector<StudyCase>& cases) {
      << "| fill % | landings | all: median deg | toe side | past C | rising side | detachment median (quartiles) deg |\n|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases) {
     const LandingSplit& L = c.landings;
-    auto wrap = [](double a) { return std::fmod(a + 720.0, 360.0); };
+    const auto wrap = shell_theta_wrapped_deg;
     md << "| " << fmt("%g", c.fill_pct) << " | " << L.landings << " | " << fmt("%.1f", c.summary.number("theta_B_median_deg")) << " | "
        << class_cell(L.classes[size_t(LandingClass::Toe)]) << " | " << class_cell(L.classes[size_t(LandingClass::PastC)]) << " | "
        << class_cell(L.classes[size_t(LandingClass::Rising)]) << " | " << fmt("%.1f", wrap(L.detach_median_deg)) << " (" << fmt("%.1f", wrap(L.detach_q1_deg))

@@ -8,6 +8,8 @@
 // only on the direction from the axis, not on the distance. The paper's B = (0.83, -1.54) m is at 331.7 deg.
 #pragma once
 
+#include <cmath>
+
 namespace millsim {
 
 /// Shell angle theta of the point (y, z) (m, mill frame): from C, in the rotation direction, in [0, 360). deg
@@ -23,6 +25,10 @@ bool shell_lifting_half(double y, double z);
 /// that compare or fit angles (the study's fill fits, calibration lines) take them on this branch. NaN stays
 /// NaN. deg
 double shell_theta_unwrapped_deg(double deg);
+
+/// A shell angle of any branch at or above -360 deg (the tracker's [90, 450), detachment's [-90, 270)) taken
+/// back to [0, 360), as summaries store angles. NaN stays NaN. deg
+inline double shell_theta_wrapped_deg(double deg) { return std::fmod(deg + 360.0, 360.0); }
 
 /// The smaller angle between two shell angles, in [0, 180] (a toe at 2 deg and one at 354 deg are 8 deg
 /// apart, not 352). deg
