@@ -111,6 +111,37 @@ std::string fmt(double v) {
 
 double free_radius(const MillSpec& mill) { return mill.radius_m - (mill.liner.lifters > 0 ? mill.liner.lifter_height_m : 0.0) - 1e-3; }
 
+namespace {
+
+/// The balls on the lowest FCC sites of nearest-neighbour distance `spacing`, each shifted at random inside its
+/// site's clearance so the packing is not a perfect crystal. Returns the z of the ball region's top
+/// (the highest used site plus half a spacing). m
+double place_balls(const Scene& s, const std::vector<double>& ball_r, const std::vector<Eigen::Vector3d>& sites, double spacing,
+                   Rng& rng, Charge& ch, PlacedGrid& grid, double& top) {
+  for (size_t i = 0; i < ball_r.size(); ++i) {
+    const double r = ball_r[i];
+    const double play = 0.5 * spacing - r - 1e-5;
+    Eigen::Vector3d p = sites[i];
+    for (int d = 0; d < 3; ++d) p[d] += play > 0 ? rng.uniform(-play, play) / std::sqrt(3.0) : 0.0;
+    ch.particles.push_back({p, r, sphere_mass(r, s.balls.density_kg_m3), Species::Ball, Eigen::Vector3d::Zero()});
+    grid.add(p, r);
+    top = std::max(top, p.z() + r);
+  }
+  return sites[ball_r.size() - 1].z() + 0.5 * spacing;
+}
+
+/// The coal sites clear of the placed balls below z_top (the gaps of the ball region), bottom up.
+std::vector<Eigen::Vector3d> coal_gaps_below(const std::vector<Eigen::Vector3d>& csites, double rc, double z_top, const PlacedGrid& grid) {
+  std::vector<Eigen::Vector3d> gaps;
+  for (const auto& p : csites) {
+    if (p.z() >= z_top) break;  // csites are sorted by z
+    if (grid.clear(p, rc + 1e-5)) gaps.push_back(p);
+  }
+  return gaps;
+}
+
+}  // namespace
+
 Charge build_charge(const Scene& s) {
   Charge ch;
   ChargeReport& rep = ch.report;
@@ -126,57 +157,102 @@ Charge build_charge(const Scene& s) {
     throw InputError(s.where("charge.ball_load_kg") + ": charge.ball_load_kg: the slice holds no ball (" + fmt(rep.ball_target_kg) +
                      " kg); allowed: a load or slice that gives at least one ball");
   const double r_max = 0.5 * s.balls.largest_diameter_m();
-  const double spacing = 2 * r_max * 1.01 + 1e-4;
-  std::vector<Eigen::Vector3d> sites = lattice_sites(spacing, r_max, free_r, half_x);
-  if (sites.size() < ball_r.size())
-    throw InputError(s.where("charge.ball_load_kg") + ": charge.ball_load_kg: " + std::to_string(ball_r.size()) +
-                     " balls do not fit in the loose initial packing (" + std::to_string(sites.size()) + " sites); allowed: a smaller load");
+  const double base_spacing = 2 * r_max * 1.01 + 1e-4;
+  const auto ball_sites = [&](double spacing) {
+    std::vector<Eigen::Vector3d> sites = lattice_sites(spacing, r_max, free_r, half_x);
+    if (sites.size() < ball_r.size())
+      throw InputError(s.where("charge.ball_load_kg") + ": charge.ball_load_kg: " + std::to_string(ball_r.size()) +
+                       " balls do not fit in the loose initial packing (" + std::to_string(sites.size()) + " sites" +
+                       (spacing > base_spacing ? ", spread " + fmt(spacing / base_spacing) + " x for the premixed coal" : std::string()) +
+                       "); allowed: a smaller load" + (spacing > base_spacing ? " or charge.coal.placement = \"stacked\"" : ""));
+    return sites;
+  };
+
+  const bool coal = s.coal.present && s.coal.fill_fraction > 0;
+  const bool premixed = coal && s.coal.placement == CoalPlacement::Premixed;
+  const double rc = s.coal.radius_m;
+  const double mc = sphere_mass(rc, s.coal.density_kg_m3);
+  rep.bed = static_bed_at_fill(s, s.coal.present ? s.coal.fill_fraction : 0.0);
+  long n_coal = 0;
+  std::vector<Eigen::Vector3d> csites;
+  if (coal) {
+    rep.coal_bulk_m3 = rep.bed.coal_bulk_m3 * slice_share;
+    rep.coal_target_kg = rep.coal_bulk_m3 * (1 - s.coal.bed_porosity) * s.coal.density_kg_m3;
+    n_coal = std::lround(rep.coal_target_kg / mc);
+    csites = lattice_sites(2 * rc * 1.01 + 1e-4, rc, free_r, half_x);
+  }
+
+  // Premixed: the smallest spread of the ball lattice (in steps of 2 %) whose gaps hold all the coal. Each trial
+  // places the balls from a copy of the generator, so the charge depends on the seed alone.
+  double spacing = base_spacing;
+  if (premixed) {
+    constexpr double kMaxSpread = 2.0;
+    for (double f = 1.0;; f += 0.02) {
+      if (f > kMaxSpread)
+        throw InputError(s.where("charge.coal.placement") + ": charge.coal.placement: premixed: " + std::to_string(n_coal) +
+                         " coal particles do not fit among the balls even with their lattice spread " + fmt(kMaxSpread) +
+                         " x; allowed: \"stacked\", a lower fill level or a smaller coal radius");
+      const std::vector<Eigen::Vector3d> sites = ball_sites(f * base_spacing);
+      Rng trial = rng;
+      Charge scratch;
+      PlacedGrid g(f * base_spacing);
+      double t = -s.mill.radius_m;
+      const double z_top = place_balls(s, ball_r, sites, f * base_spacing, trial, scratch, g, t);
+      if (static_cast<long>(coal_gaps_below(csites, rc, z_top, g).size()) >= n_coal) {
+        spacing = f * base_spacing;
+        break;
+      }
+    }
+  }
+
+  const std::vector<Eigen::Vector3d> sites = ball_sites(spacing);
   PlacedGrid grid(spacing);
   double top = -s.mill.radius_m;
-  for (size_t i = 0; i < ball_r.size(); ++i) {
-    const double r = ball_r[i];
-    // Small random shift inside the site's clearance, so the packing is not a perfect crystal.
-    const double play = 0.5 * spacing - r - 1e-5;
-    Eigen::Vector3d p = sites[i];
-    for (int d = 0; d < 3; ++d) p[d] += play > 0 ? rng.uniform(-play, play) / std::sqrt(3.0) : 0.0;
-    ch.particles.push_back({p, r, sphere_mass(r, s.balls.density_kg_m3), Species::Ball, Eigen::Vector3d::Zero()});
-    grid.add(p, r);
-    top = std::max(top, p.z() + r);
-    rep.ball_mass_kg += ch.particles.back().mass_kg;
-    rep.ball_diameter_mean_m += 2 * r;
+  const double z_ball_top = place_balls(s, ball_r, sites, spacing, rng, ch, grid, top);
+  for (const Particle& p : ch.particles) {
+    rep.ball_mass_kg += p.mass_kg;
+    rep.ball_diameter_mean_m += 2 * p.radius_m;
   }
   rep.balls = static_cast<int>(ball_r.size());
   rep.ball_diameter_mean_m /= rep.balls;
   rep.ball_bulk_m3 = s.balls.bulk_volume_m3() * slice_share;
+  rep.ball_spread = spacing / base_spacing;
 
   // Coal (only when the scene has a [charge.coal] section).
-  rep.bed = static_bed_at_fill(s, s.coal.present ? s.coal.fill_fraction : 0.0);
-  if (s.coal.present && s.coal.fill_fraction > 0) {
-    const double rc = s.coal.radius_m;
-    const double mc = sphere_mass(rc, s.coal.density_kg_m3);
-    rep.coal_bulk_m3 = rep.bed.coal_bulk_m3 * slice_share;
-    rep.coal_target_kg = rep.coal_bulk_m3 * (1 - s.coal.bed_porosity) * s.coal.density_kg_m3;
-    const long n = std::lround(rep.coal_target_kg / mc);
-    const double cspacing = 2 * rc * 1.01 + 1e-4;
-    std::vector<Eigen::Vector3d> csites = lattice_sites(cspacing, rc, free_r, half_x);
-    // Coal is stacked on the balls (the paper's Eq. (1) model): sites from the balls' top layer upward
-    // first; only when those run out (a mill filled towards its axis), the free sites among the balls.
-    const double z_from = sites[ball_r.size() - 1].z() - 0.5 * spacing;
-    long placed = 0;
-    for (int pass = 0; pass < 2 && placed < n; ++pass)
-      for (const auto& p : csites) {
-        if (placed == n) break;
-        if ((pass == 0) != (p.z() >= z_from)) continue;
-        if (!grid.clear(p, rc + 1e-5)) continue;
-        ch.particles.push_back({p, rc, mc, Species::Coal, Eigen::Vector3d::Zero()});
-        grid.add(p, rc);
-        top = std::max(top, p.z() + rc);
-        ++placed;
-      }
-    if (placed < n)
-      throw InputError(s.where("charge.coal.fill_pct") + ": charge.coal.fill_pct: " + std::to_string(n) +
+  if (coal) {
+    std::vector<Eigen::Vector3d> coal_at;
+    if (premixed) {
+      // A random choice of n of the gaps among the balls (the rest stay empty), so the coal is mixed through
+      // the whole ball bed at any fill level, not filled into its lowest gaps; kept in bottom-up order.
+      std::vector<Eigen::Vector3d> gaps = coal_gaps_below(csites, rc, z_ball_top, grid);
+      std::vector<size_t> pick(gaps.size());
+      for (size_t i = 0; i < pick.size(); ++i) pick[i] = i;
+      for (long i = 0; i < n_coal; ++i) std::swap(pick[i], pick[i + rng.below(pick.size() - i)]);
+      pick.resize(n_coal);
+      std::sort(pick.begin(), pick.end());
+      for (const size_t i : pick) coal_at.push_back(gaps[i]);
+    } else {
+      // Stacked on the balls (the paper's Eq. (1) model): sites from the balls' top layer upward first; only when
+      // those run out (a mill filled towards its axis), the free sites among the balls.
+      const double z_from = sites[ball_r.size() - 1].z() - 0.5 * spacing;
+      for (int pass = 0; pass < 2 && static_cast<long>(coal_at.size()) < n_coal; ++pass)
+        for (const auto& p : csites) {
+          if (static_cast<long>(coal_at.size()) == n_coal) break;
+          if ((pass == 0) != (p.z() >= z_from)) continue;
+          if (!grid.clear(p, rc + 1e-5)) continue;
+          coal_at.push_back(p);
+          grid.add(p, rc);
+        }
+    }
+    const long placed = static_cast<long>(coal_at.size());
+    if (placed < n_coal)
+      throw InputError(s.where("charge.coal.fill_pct") + ": charge.coal.fill_pct: " + std::to_string(n_coal) +
                        " coal particles do not fit in the loose initial packing (" + std::to_string(placed) +
                        " placed); allowed: a lower fill level or larger coal radius");
+    for (const auto& p : coal_at) {
+      ch.particles.push_back({p, rc, mc, Species::Coal, Eigen::Vector3d::Zero()});
+      top = std::max(top, p.z() + rc);
+    }
     rep.coal = static_cast<int>(placed);
     rep.coal_mass_kg = placed * mc;
   }

@@ -33,6 +33,7 @@ struct ChargeReport {
   double coal_bulk_m3 = 0;          ///< bulk volume of the slice's coal. m^3
   double ball_diameter_mean_m = 0;  ///< number-mean ball diameter. m
   double initial_top_z_m = 0;       ///< highest particle top of the loose initial packing. m
+  double ball_spread = 1;           ///< ball lattice spacing over the closest loose one (> 1: spread for premixed coal). 1
   StaticBed bed;                    ///< static bed of the full mill at the scene's fill level
 };
 
@@ -57,7 +58,9 @@ struct Charge {
 
 /// Builds the slice's particles: ball count from the load x slice / length, sizes sampled with the
 /// scene's seed, coal count from Eq. (1), then a loose non-overlapping packing (FCC lattice sites filled
-/// from the bottom, balls first, coal on top) inside the shell, clear of lifters and end walls.
+/// from the bottom, balls first) inside the shell, clear of lifters and end walls. The coal goes on top of
+/// the balls (charge.coal.placement = stacked), or into the gaps of a ball lattice spread just enough to hold
+/// it all (premixed).
 /// Same scene and seed -> the same list. Throws InputError when the charge does not fit.
 Charge build_charge(const Scene& scene);
 

@@ -17,6 +17,10 @@ void print_charge_report(std::ostream& os, const Scene& s, const ChargeReport& r
     std::snprintf(buf, sizeof buf, "  coal: %d particles of r = %.4f m, mass %.2f kg (target %.2f kg), bulk volume %.4f m^3\n", r.coal,
                   s.coal.radius_m, r.coal_mass_kg, r.coal_target_kg, r.coal_bulk_m3);
     os << buf;
+    if (s.coal.placement == CoalPlacement::Premixed) {
+      std::snprintf(buf, sizeof buf, "  premixed: the coal in the gaps of the ball lattice, spread %.2f x\n", r.ball_spread);
+      os << buf;
+    }
   } else {
     os << "  coal: none (the scene has no [charge.coal] section)\n";
   }

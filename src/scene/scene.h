@@ -78,6 +78,7 @@ struct CoalSpec {
   double radius_m = 0.01;         ///< coal particle radius. m
   double density_kg_m3 = 1300.0;  ///< coal particle density. kg/m^3
   double bed_porosity = 0.40;     ///< void fraction of the coal bed. 1
+  CoalPlacement placement = CoalPlacement::Stacked;  ///< initial packing: on top of the balls, or among them
 };
 
 /// Contact coefficients of one pair type. The defaults follow common ball-mill DEM practice (Cleary 1998:

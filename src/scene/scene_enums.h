@@ -36,6 +36,8 @@ enum class VtkEncoding : std::uint8_t { Binary, Ascii };
 enum class SnapshotColor : std::uint8_t { Species, Speed };
 /// outputs.tracker_contacts: which contacts hold a riding ball (it has not detached) and which end a flight
 enum class TrackerContacts : std::uint8_t { CoalHolds, All, BallsWalls };
+/// charge.coal.placement: coal stacked on the balls (the paper's Eq. (1) bed) or mixed among them (in the ball voids)
+enum class CoalPlacement : std::uint8_t { Stacked, Premixed };
 
 /// The names of an enum's values, in enum order (specialised below for each enumerated key).
 template <class E>
@@ -59,6 +61,7 @@ MILLSIM_ENUM_NAMES(DemKernel, "auto", "scalar");
 MILLSIM_ENUM_NAMES(VtkEncoding, "binary", "ascii");
 MILLSIM_ENUM_NAMES(SnapshotColor, "species", "speed");
 MILLSIM_ENUM_NAMES(TrackerContacts, "coal_holds", "all", "balls_walls");
+MILLSIM_ENUM_NAMES(CoalPlacement, "stacked", "premixed");
 #undef MILLSIM_ENUM_NAMES
 
 /// An enum whose value names are in EnumNames<E>.

@@ -376,6 +376,11 @@ std::vector<SceneKey> build_keys() {
           .limits("<= mill.radius_m / 4"));
   add(number(K, "density_kg_m3", 1300.0, "kg/m^3", positive(), "coal particle density", MILLSIM_FIELD(coal.density_kg_m3)).when(has_coal));
   add(number(K, "bed_porosity", 0.40, "1", between(0, 0.9), "void fraction of the coal bed", MILLSIM_FIELD(coal.bed_porosity)).when(has_coal));
+  add(choice(K, "placement", CoalPlacement::Stacked,
+             "initial packing: stacked = coal on top of the balls (the paper's Eq. (1) bed); premixed = coal in a random "
+             "choice of the gaps among the balls, through the whole ball bed (their loose lattice spread only if its gaps cannot hold it)",
+             MILLSIM_FIELD(coal.placement))
+          .when(has_coal));
 
   // [contact.<pair>]
   for (int i = 0; i < kPairTypeCount; ++i) {

@@ -100,3 +100,65 @@ TEST_SUITE("charge") {
     CHECK(build_charge(s).report.coal == 0);
   }
 }
+
+TEST_SUITE("charge") {
+  TEST_CASE("premixed coal: the paper's 15 % in the gaps of a spread ball lattice, masses within 1 %, no overlap") {
+    const std::vector<std::string> set = {"run.slice_length_m=0.1"};
+    const Scene stacked = load_scene(MILLSIM_SCENES_DIR "/paper/fill15.toml", set);
+    std::vector<std::string> pm = set;
+    pm.push_back("charge.coal.placement=\"premixed\"");
+    const Scene mixed = load_scene(MILLSIM_SCENES_DIR "/paper/fill15.toml", pm);
+    const Charge a = build_charge(stacked), b = build_charge(mixed);
+    CHECK(a.report.ball_spread == 1.0);
+    CHECK(b.report.ball_spread >= 1.0);
+    CHECK(b.report.ball_spread < 2.0);
+    CHECK(b.report.balls == a.report.balls);
+    CHECK(b.report.coal == a.report.coal);
+    CHECK(std::abs(b.report.coal_mass_kg / b.report.coal_target_kg - 1) < 0.01);
+    check_charge(mixed, b);
+    // Where the coal is: stacked, nearly all of it above the highest ball centre but a layer; premixed, nearly
+    // all of it below the highest ball.
+    const auto coal_below_top_ball = [](const Charge& c) {
+      double z_top = -1e9;
+      for (const auto& p : c.particles)
+        if (p.species == Species::Ball) z_top = std::max(z_top, p.position_m.z());
+      int below = 0, n = 0;
+      for (const auto& p : c.particles)
+        if (p.species == Species::Coal) {
+          ++n;
+          below += p.position_m.z() < z_top;
+        }
+      return static_cast<double>(below) / n;
+    };
+    CHECK(coal_below_top_ball(a) < 0.05);
+    CHECK(coal_below_top_ball(b) > 0.95);
+    // Same seed, same premixed charge.
+    const Charge b2 = build_charge(mixed);
+    REQUIRE(b2.particles.size() == b.particles.size());
+    bool same = true;
+    for (size_t i = 0; i < b.particles.size(); ++i) same = same && b.particles[i].position_m == b2.particles[i].position_m;
+    CHECK(same);
+  }
+}
+
+TEST_SUITE("charge") {
+  TEST_CASE("premixed coal is mixed through the ball bed at any fill level; a fill that needs a spread lattice gets one") {
+    const auto mean_z = [](const Charge& c, Species sp) {
+      double z = 0;
+      int n = 0;
+      for (const auto& p : c.particles)
+        if (p.species == sp) z += p.position_m.z(), ++n;
+      return z / n;
+    };
+    for (const std::string fill : {"5", "15", "25"}) {
+      CAPTURE(fill);
+      const Scene s = load_scene(MILLSIM_SCENES_DIR "/paper/fill15.toml",
+                                 {"run.slice_length_m=0.09", std::string("charge.coal.fill_pct=") + fill, "charge.coal.placement=\"premixed\""});
+      const Charge c = build_charge(s);
+      MESSAGE("fill ", fill, " %: spread ", c.report.ball_spread, ", mean z balls ", mean_z(c, Species::Ball), " coal ", mean_z(c, Species::Coal));
+      CHECK(std::abs(mean_z(c, Species::Coal) - mean_z(c, Species::Ball)) < 0.05);
+      check_charge(s, c);
+      if (fill == "25") CHECK(c.report.ball_spread > 1.0);  // the loose lattice's gaps hold ~20 % fill of this coal
+    }
+  }
+}
