@@ -140,6 +140,78 @@ std::vector<Eigen::Vector3d> coal_gaps_below(const std::vector<Eigen::Vector3d>&
   return gaps;
 }
 
+/// What the ball and coal steps of one slice's packing share.
+struct Packing {
+  const Scene& s;
+  std::vector<double> ball_r;             ///< ball radii, in placing order. m
+  double r_max = 0;                       ///< largest ball radius the scene allows. m
+  double base_spacing = 0;                ///< the closest loose ball lattice's nearest-neighbour distance. m
+  double free_r = 0;                      ///< radius of the free circle (free_radius). m
+  double half_x = 0;                      ///< half the slice less a clearance. m
+  long n_coal = 0;                        ///< coal particles of the slice
+  std::vector<Eigen::Vector3d> csites;    ///< coal lattice sites, bottom up. m
+};
+
+/// The ball lattice's sites at `spacing`; throws InputError when the balls do not fit.
+std::vector<Eigen::Vector3d> ball_sites(const Packing& k, double spacing) {
+  std::vector<Eigen::Vector3d> sites = lattice_sites(spacing, k.r_max, k.free_r, k.half_x);
+  if (sites.size() < k.ball_r.size()) {
+    const bool spread = spacing > k.base_spacing;
+    throw InputError(k.s.where("charge.ball_load_kg") + ": charge.ball_load_kg: " + std::to_string(k.ball_r.size()) +
+                     " balls do not fit in the loose initial packing (" + std::to_string(sites.size()) + " sites" +
+                     (spread ? ", spread " + fmt(spacing / k.base_spacing) + " x for the premixed coal" : std::string()) +
+                     "); allowed: a smaller load" + (spread ? " or charge.coal.placement = \"stacked\"" : ""));
+  }
+  return sites;
+}
+
+/// Premixed: the smallest spread of the ball lattice (in steps of 2 %) whose gaps hold all the coal, as its
+/// spacing. Each trial places the balls from a copy of the generator, so the charge depends on the seed alone.
+double premixed_spacing(const Packing& k, const Rng& rng) {
+  constexpr double kMaxSpread = 2.0;
+  for (double f = 1.0; f <= kMaxSpread; f += 0.02) {
+    const double spacing = f * k.base_spacing;
+    Rng trial = rng;
+    Charge scratch;
+    PlacedGrid grid(spacing);
+    double top = 0;
+    const double z_top = place_balls(k.s, k.ball_r, ball_sites(k, spacing), spacing, trial, scratch, grid, top);
+    if (static_cast<long>(coal_gaps_below(k.csites, k.s.coal.radius_m, z_top, grid).size()) >= k.n_coal) return spacing;
+  }
+  throw InputError(k.s.where("charge.coal.placement") + ": charge.coal.placement: premixed: " + std::to_string(k.n_coal) +
+                   " coal particles do not fit among the balls even with their lattice spread " + fmt(kMaxSpread) +
+                   " x; allowed: \"stacked\", a lower fill level or a smaller coal radius");
+}
+
+/// Premixed coal: a random choice of n of the gaps among the balls (the rest stay empty), so the coal is mixed
+/// through the whole ball bed at any fill level, not filled into its lowest gaps; kept in bottom-up order.
+std::vector<Eigen::Vector3d> premixed_coal(const std::vector<Eigen::Vector3d>& gaps, long n, Rng& rng) {
+  std::vector<size_t> pick(gaps.size());
+  for (size_t i = 0; i < pick.size(); ++i) pick[i] = i;
+  n = std::min<long>(n, static_cast<long>(pick.size()));
+  for (long i = 0; i < n; ++i) std::swap(pick[i], pick[i + rng.below(pick.size() - i)]);
+  pick.resize(n);
+  std::sort(pick.begin(), pick.end());
+  std::vector<Eigen::Vector3d> at;
+  for (const size_t i : pick) at.push_back(gaps[i]);
+  return at;
+}
+
+/// Stacked coal (the paper's Eq. (1) model): sites from z_from (the balls' top layer) upward first; only when
+/// those run out (a mill filled towards its axis), the free sites among the balls.
+std::vector<Eigen::Vector3d> stacked_coal(const std::vector<Eigen::Vector3d>& csites, long n, double rc, double z_from, PlacedGrid& grid) {
+  std::vector<Eigen::Vector3d> at;
+  for (int pass = 0; pass < 2 && static_cast<long>(at.size()) < n; ++pass)
+    for (const auto& p : csites) {
+      if (static_cast<long>(at.size()) == n) break;
+      if ((pass == 0) != (p.z() >= z_from)) continue;
+      if (!grid.clear(p, rc + 1e-5)) continue;
+      at.push_back(p);
+      grid.add(p, rc);
+    }
+  return at;
+}
+
 }  // namespace
 
 Charge build_charge(const Scene& s) {
@@ -147,106 +219,53 @@ Charge build_charge(const Scene& s) {
   ChargeReport& rep = ch.report;
   Rng rng(s.run.seed);
   const double slice_share = s.run.slice_length_m / s.mill.length_m;
-  const double half_x = 0.5 * s.run.slice_length_m - 1e-3;
-  const double free_r = free_radius(s.mill);
+  Packing k{s};
+  k.half_x = 0.5 * s.run.slice_length_m - 1e-3;
+  k.free_r = free_radius(s.mill);
 
   // Balls.
   rep.ball_target_kg = s.balls.load_kg * slice_share;
-  std::vector<double> ball_r = sample_ball_radii(s.balls, rep.ball_target_kg, rng);
-  if (ball_r.empty())
+  k.ball_r = sample_ball_radii(s.balls, rep.ball_target_kg, rng);
+  if (k.ball_r.empty())
     throw InputError(s.where("charge.ball_load_kg") + ": charge.ball_load_kg: the slice holds no ball (" + fmt(rep.ball_target_kg) +
                      " kg); allowed: a load or slice that gives at least one ball");
-  const double r_max = 0.5 * s.balls.largest_diameter_m();
-  const double base_spacing = 2 * r_max * 1.01 + 1e-4;
-  const auto ball_sites = [&](double spacing) {
-    std::vector<Eigen::Vector3d> sites = lattice_sites(spacing, r_max, free_r, half_x);
-    if (sites.size() < ball_r.size())
-      throw InputError(s.where("charge.ball_load_kg") + ": charge.ball_load_kg: " + std::to_string(ball_r.size()) +
-                       " balls do not fit in the loose initial packing (" + std::to_string(sites.size()) + " sites" +
-                       (spacing > base_spacing ? ", spread " + fmt(spacing / base_spacing) + " x for the premixed coal" : std::string()) +
-                       "); allowed: a smaller load" + (spacing > base_spacing ? " or charge.coal.placement = \"stacked\"" : ""));
-    return sites;
-  };
+  k.r_max = 0.5 * s.balls.largest_diameter_m();
+  k.base_spacing = 2 * k.r_max * 1.01 + 1e-4;
 
   const bool coal = s.coal.present && s.coal.fill_fraction > 0;
   const bool premixed = coal && s.coal.placement == CoalPlacement::Premixed;
   const double rc = s.coal.radius_m;
   const double mc = sphere_mass(rc, s.coal.density_kg_m3);
   rep.bed = static_bed_at_fill(s, s.coal.present ? s.coal.fill_fraction : 0.0);
-  long n_coal = 0;
-  std::vector<Eigen::Vector3d> csites;
   if (coal) {
     rep.coal_bulk_m3 = rep.bed.coal_bulk_m3 * slice_share;
     rep.coal_target_kg = rep.coal_bulk_m3 * (1 - s.coal.bed_porosity) * s.coal.density_kg_m3;
-    n_coal = std::lround(rep.coal_target_kg / mc);
-    csites = lattice_sites(2 * rc * 1.01 + 1e-4, rc, free_r, half_x);
+    k.n_coal = std::lround(rep.coal_target_kg / mc);
+    k.csites = lattice_sites(2 * rc * 1.01 + 1e-4, rc, k.free_r, k.half_x);
   }
 
-  // Premixed: the smallest spread of the ball lattice (in steps of 2 %) whose gaps hold all the coal. Each trial
-  // places the balls from a copy of the generator, so the charge depends on the seed alone.
-  double spacing = base_spacing;
-  if (premixed) {
-    constexpr double kMaxSpread = 2.0;
-    for (double f = 1.0;; f += 0.02) {
-      if (f > kMaxSpread)
-        throw InputError(s.where("charge.coal.placement") + ": charge.coal.placement: premixed: " + std::to_string(n_coal) +
-                         " coal particles do not fit among the balls even with their lattice spread " + fmt(kMaxSpread) +
-                         " x; allowed: \"stacked\", a lower fill level or a smaller coal radius");
-      const std::vector<Eigen::Vector3d> sites = ball_sites(f * base_spacing);
-      Rng trial = rng;
-      Charge scratch;
-      PlacedGrid g(f * base_spacing);
-      double t = -s.mill.radius_m;
-      const double z_top = place_balls(s, ball_r, sites, f * base_spacing, trial, scratch, g, t);
-      if (static_cast<long>(coal_gaps_below(csites, rc, z_top, g).size()) >= n_coal) {
-        spacing = f * base_spacing;
-        break;
-      }
-    }
-  }
-
-  const std::vector<Eigen::Vector3d> sites = ball_sites(spacing);
+  const double spacing = premixed ? premixed_spacing(k, rng) : k.base_spacing;
+  const std::vector<Eigen::Vector3d> sites = ball_sites(k, spacing);
   PlacedGrid grid(spacing);
   double top = -s.mill.radius_m;
-  const double z_ball_top = place_balls(s, ball_r, sites, spacing, rng, ch, grid, top);
+  const double z_ball_top = place_balls(s, k.ball_r, sites, spacing, rng, ch, grid, top);
   for (const Particle& p : ch.particles) {
     rep.ball_mass_kg += p.mass_kg;
     rep.ball_diameter_mean_m += 2 * p.radius_m;
   }
-  rep.balls = static_cast<int>(ball_r.size());
+  rep.balls = static_cast<int>(k.ball_r.size());
   rep.ball_diameter_mean_m /= rep.balls;
   rep.ball_bulk_m3 = s.balls.bulk_volume_m3() * slice_share;
-  rep.ball_spread = spacing / base_spacing;
+  rep.ball_spread = spacing / k.base_spacing;
 
   // Coal (only when the scene has a [charge.coal] section).
   if (coal) {
-    std::vector<Eigen::Vector3d> coal_at;
-    if (premixed) {
-      // A random choice of n of the gaps among the balls (the rest stay empty), so the coal is mixed through
-      // the whole ball bed at any fill level, not filled into its lowest gaps; kept in bottom-up order.
-      std::vector<Eigen::Vector3d> gaps = coal_gaps_below(csites, rc, z_ball_top, grid);
-      std::vector<size_t> pick(gaps.size());
-      for (size_t i = 0; i < pick.size(); ++i) pick[i] = i;
-      for (long i = 0; i < n_coal; ++i) std::swap(pick[i], pick[i + rng.below(pick.size() - i)]);
-      pick.resize(n_coal);
-      std::sort(pick.begin(), pick.end());
-      for (const size_t i : pick) coal_at.push_back(gaps[i]);
-    } else {
-      // Stacked on the balls (the paper's Eq. (1) model): sites from the balls' top layer upward first; only when
-      // those run out (a mill filled towards its axis), the free sites among the balls.
-      const double z_from = sites[ball_r.size() - 1].z() - 0.5 * spacing;
-      for (int pass = 0; pass < 2 && static_cast<long>(coal_at.size()) < n_coal; ++pass)
-        for (const auto& p : csites) {
-          if (static_cast<long>(coal_at.size()) == n_coal) break;
-          if ((pass == 0) != (p.z() >= z_from)) continue;
-          if (!grid.clear(p, rc + 1e-5)) continue;
-          coal_at.push_back(p);
-          grid.add(p, rc);
-        }
-    }
+    const std::vector<Eigen::Vector3d> coal_at =
+        premixed ? premixed_coal(coal_gaps_below(k.csites, rc, z_ball_top, grid), k.n_coal, rng)
+                 : stacked_coal(k.csites, k.n_coal, rc, sites[k.ball_r.size() - 1].z() - 0.5 * spacing, grid);
     const long placed = static_cast<long>(coal_at.size());
-    if (placed < n_coal)
-      throw InputError(s.where("charge.coal.fill_pct") + ": charge.coal.fill_pct: " + std::to_string(n_coal) +
+    if (placed < k.n_coal)
+      throw InputError(s.where("charge.coal.fill_pct") + ": charge.coal.fill_pct: " + std::to_string(k.n_coal) +
                        " coal particles do not fit in the loose initial packing (" + std::to_string(placed) +
                        " placed); allowed: a lower fill level or larger coal radius");
     for (const auto& p : coal_at) {
