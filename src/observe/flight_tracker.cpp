@@ -83,86 +83,97 @@ bool FlightTracker::ball_covered(const Frame& f, int i) {
   return false;
 }
 
+bool FlightTracker::flight_ends(BallState& b, const Frame& f, int i, bool touch_all, bool ends) const {
+  const Eigen::Vector3d& x = f.position_m[i];
+  const Eigen::Vector3d& v = f.velocity_m_s[i];
+  b.f.apex_z_m = std::max(b.f.apex_z_m, x.z());
+  // The paper's D: the peak of |v_z| at the end of the flight, i.e. while falling (the first-contact
+  // frame included). A ball that meets something on its way up never falls: not a flight to D.
+  if (v.z() < 0 && std::abs(v.z()) >= b.peak_vz) {
+    b.peak_vz = std::abs(v.z());
+    b.f.t_D_s = f.time_s;
+    b.f.D_m = x;
+    b.f.vD_m_s = v;
+  }
+  // Coal that does not end a flight still ends it once the ball has fallen and no longer falls: it came to
+  // rest in a coal bed without meeting a ball.
+  return ends || (touch_all && b.peak_vz >= 0 && v.z() >= 0);
+}
+
+void FlightTracker::land(BallState& b, const Frame& f, int i) {
+  const double R = s_.shell_radius_m;
+  b.flying = false;
+  Flight& fl = b.f;
+  fl.first_contact_m = f.position_m[i];
+  fl.first_contact_wall = wall_touch_[i] != 0;
+  fl.flight_time_s = fl.t_D_s - fl.t_detach_s;
+  if (b.peak_vz < 0 || f.time_s - fl.t_detach_s < min_flight_) return;
+  const Eigen::Vector2d d(fl.D_m.y(), fl.D_m.z());
+  fl.B_m = d.norm() > 0 ? Eigen::Vector2d(R * d / d.norm()) : Eigen::Vector2d(0, -R);
+  fl.theta_B_deg = shell_theta_deg(fl.B_m.x(), fl.B_m.y());
+  fl.drop_height_m = fl.apex_z_m - fl.D_m.z();
+  fl.impact_speed_m_s = fl.vD_m_s.norm();
+  fl.impact_energy_J = 0.5 * fl.mass_kg * fl.vD_m_s.squaredNorm();
+  fl.lands_below_axis = fl.D_m.z() < 0;
+  flights_.push_back(fl);
+}
+
+bool FlightTracker::rides(const Frame& f, int i) const {
+  const Eigen::Vector3d& x = f.position_m[i];
+  // The outer-ball layer: whether a ball lies outboard is asked at detachment only.
+  if (s_.layer == TrackerLayer::OuterBall) return shell_lifting_half(x.y(), x.z());
+  // Near the shell: touching it, or the surface within one diameter of it (|x| + r >= R - 2 r).
+  // The angle is computed only for those (this runs for every ball at every step).
+  const double R = s_.shell_radius_m;
+  const double rho_min = std::max(0.0, R - 3 * f.props->radius_m[i]);
+  const bool near_shell = wall_touch_[i] || x.y() * x.y() + x.z() * x.z() >= rho_min * rho_min;
+  return near_shell && shell_lifting_half(x.y(), x.z());
+}
+
+void FlightTracker::start_flight(BallState& b, const Frame& f, int i) {
+  const Eigen::Vector3d& x = f.position_m[i];
+  const Eigen::Vector3d& v = f.velocity_m_s[i];
+  b.flying = true;
+  b.peak_vz = v.z() < 0 ? std::abs(v.z()) : -1.0;  // -1: not falling yet
+  Flight& fl = b.f;
+  fl = Flight{};
+  fl.particle = i;
+  fl.radius_m = f.props->radius_m[i];
+  fl.mass_kg = f.props->mass_kg[i];
+  fl.t_detach_s = f.time_s;
+  fl.detach_m = x;
+  fl.detach_v_m_s = v;
+  fl.detach_theta_deg = shell_theta_deg(x.y(), x.z());
+  fl.apex_z_m = x.z();
+  fl.t_D_s = f.time_s;
+  fl.D_m = x;
+  fl.vD_m_s = v;
+}
+
 void FlightTracker::observe(const Frame& f) {
-  const auto& P = *f.props;
-  const int n = P.balls;  // balls come first; coal is not tracked
+  const int n = f.props->balls;  // balls come first; coal is not tracked
   if (int(state_.size()) < n) state_.resize(n);
   wall_touch_.assign(n, 0);
   for (const auto& w : f.wall_contacts)
     if (w.wall == WallKind::Shell && w.particle < n) wall_touch_[w.particle] = 1;
-  const double R = s_.shell_radius_m;
 
   for (int i = 0; i < n; ++i) {
     BallState& b = state_[i];
-    const Eigen::Vector3d& x = f.position_m[i];
-    const Eigen::Vector3d& v = f.velocity_m_s[i];
     // Touching anything, or only a ball or the drum (coal left out: ~1/100 of a ball's mass). `held`: a riding
     // ball has not detached; `ends`: a flight ends.
     const bool touch_all = f.contacts[i] > 0;
     const bool touch_bw = f.ball_wall_contacts.empty() ? touch_all : f.ball_wall_contacts[i] > 0;
     const bool held = s_.coal_holds ? touch_all : touch_bw, ends = s_.coal_ends_flight ? touch_all : touch_bw;
     if (b.flying) {
-      b.f.apex_z_m = std::max(b.f.apex_z_m, x.z());
-      // The paper's D: the peak of |v_z| at the end of the flight, i.e. while falling (the first-contact
-      // frame included). A ball that meets something on its way up never falls: not a flight to D.
-      if (v.z() < 0 && std::abs(v.z()) >= b.peak_vz) {
-        b.peak_vz = std::abs(v.z());
-        b.f.t_D_s = f.time_s;
-        b.f.D_m = x;
-        b.f.vD_m_s = v;
-      }
-      // Coal that does not end a flight still ends it once the ball has fallen and no longer falls: it came to
-      // rest in a coal bed without meeting a ball.
-      if (!ends && !(touch_all && b.peak_vz >= 0 && v.z() >= 0)) continue;
-      b.flying = false;
-      Flight& fl = b.f;
-      fl.first_contact_m = x;
-      fl.first_contact_wall = wall_touch_[i] != 0;
-      fl.flight_time_s = fl.t_D_s - fl.t_detach_s;
-      if (b.peak_vz >= 0 && f.time_s - fl.t_detach_s >= min_flight_) {
-        const Eigen::Vector2d d(fl.D_m.y(), fl.D_m.z());
-        fl.B_m = d.norm() > 0 ? Eigen::Vector2d(R * d / d.norm()) : Eigen::Vector2d(0, -R);
-        fl.theta_B_deg = shell_theta_deg(fl.B_m.x(), fl.B_m.y());
-        fl.drop_height_m = fl.apex_z_m - fl.D_m.z();
-        fl.impact_speed_m_s = fl.vD_m_s.norm();
-        fl.impact_energy_J = 0.5 * fl.mass_kg * fl.vD_m_s.squaredNorm();
-        fl.lands_below_axis = fl.D_m.z() < 0;
-        flights_.push_back(fl);
-      }
-      // fall through: the ball touches something again; decide whether it rides the shell
-    }
-    if (held && s_.layer == TrackerLayer::OuterBall) {
-      b.riding = shell_lifting_half(x.y(), x.z());  // whether a ball lies outboard is asked at detachment only
-      continue;
+      if (!flight_ends(b, f, i, touch_all, ends)) continue;
+      land(b, f, i);  // then on: the ball touches something again; does it ride the shell?
     }
     if (held) {
-      // Near the shell: touching it, or the surface within one diameter of it (|x| + r >= R - 2 r).
-      // The angle is computed only for those (this runs for every ball at every step).
-      const double r = P.radius_m[i];
-      const double rho_min = std::max(0.0, R - 3 * r);
-      const bool near_shell = wall_touch_[i] || x.y() * x.y() + x.z() * x.z() >= rho_min * rho_min;
-      b.riding = near_shell && shell_lifting_half(x.y(), x.z());
-      continue;
-    }
-    if (b.riding) {
+      b.riding = rides(f, i);
+    } else if (b.riding) {
       // Detachment: an outermost-layer ball touches nothing (its v_y is constant from here on).
       b.riding = false;
-      if (s_.layer == TrackerLayer::OuterBall && ball_covered(f, i)) continue;
-      b.flying = true;
-      b.peak_vz = v.z() < 0 ? std::abs(v.z()) : -1.0;  // -1: not falling yet
-      Flight& fl = b.f;
-      fl = Flight{};
-      fl.particle = i;
-      fl.radius_m = P.radius_m[i];
-      fl.mass_kg = P.mass_kg[i];
-      fl.t_detach_s = f.time_s;
-      fl.detach_m = x;
-      fl.detach_v_m_s = v;
-      fl.detach_theta_deg = shell_theta_deg(x.y(), x.z());
-      fl.apex_z_m = x.z();
-      fl.t_D_s = f.time_s;
-      fl.D_m = x;
-      fl.vD_m_s = v;
+      if (s_.layer != TrackerLayer::OuterBall || !ball_covered(f, i)) start_flight(b, f, i);
     }
   }
 }

@@ -96,6 +96,14 @@ class FlightTracker {
     Flight f;             // the flight being recorded
     double peak_vz = -1;  // largest |v_z| while falling so far in this flight (-1: not falling yet)
   };
+  /// A flying ball's frame: D follows the peak of |v_z| while it falls; returns false while the flight goes on.
+  bool flight_ends(BallState& b, const Frame& f, int i, bool touch_all, bool ends) const;
+  /// Closes ball i's flight at this frame and keeps it when it is one (long enough, fell to D).
+  void land(BallState& b, const Frame& f, int i);
+  /// Whether a ball that touches what holds it rides the outermost layer.
+  bool rides(const Frame& f, int i) const;
+  /// Starts ball i's flight at this frame (it has just detached).
+  static void start_flight(BallState& b, const Frame& f, int i);
   FlightTrackerSettings s_;
   double min_flight_ = 0;
   std::vector<BallState> state_;
