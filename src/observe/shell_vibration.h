@@ -20,6 +20,7 @@
 
 #include "observe/angular_histogram.h"
 #include "observe/observer.h"
+#include "observe/shell_impact_map.h"
 #include "observe/shell_load.h"
 #include "observe/shell_modes.h"
 #include "util/band_filter.h"
