@@ -173,6 +173,14 @@ const std::vector<MeasureSpec>& measurement_catalogue() {
       {"theta_peak_sensor_deg", K::Number, "deg", "peak of the sensors' vibration map"},
       {"theta_peak_sensor_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
       {"theta_peak_sensor_se_deg", K::Number, "deg", "standard error of theta_peak_sensor_deg from block peaks"},
+      // ShellVibration (docs/vibration.md).
+      {"vibration_modes", K::Count, "count", "shell modes below the ceiling in the elastic shell model"},
+      {"vibration_sample_rate_hz", K::Number, "Hz", "sample rate of the shell model and its accelerometers"},
+      {"vibration_rms_m_s2", K::Number, "m/s^2", "RMS radial acceleration of the shell accelerometers over the window"},
+      {"vibration_band_rms_m_s2", K::Number, "m/s^2", "the same after the band-pass"},
+      {"theta_peak_vibration_deg", K::Number, "deg", "angle of the accelerometers' largest band-passed RMS (the paper's maximum-vibration point)"},
+      {"theta_peak_vibration_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
+      {"theta_peak_vibration_se_deg", K::Number, "deg", "standard error of theta_peak_vibration_deg from block peaks"},
       // CollisionSpectrum (docs/collision_spectrum.md).
       {"collision_impacts", K::Count, "count", "impacts (contact onsets approaching at >= collision_min_speed_m_s) of all pair types in the window"},
       {"collision_impacts_by_pair", K::Counts, "count", "the same per pair type (ball_wall, coal_wall: shell and lifters; *_end: end walls)"},

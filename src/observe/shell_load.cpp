@@ -10,11 +10,11 @@ namespace {
 constexpr double kTwoPi = 2 * std::numbers::pi;
 }
 
-ShellLoad::ShellLoad(const ShellModes& modes, ShellLoadModel model, double slice_length_m, double slice_centre_m)
+ShellLoad::ShellLoad(const ShellModes& modes, VibrationLoad model, double slice_length_m, double slice_centre_m)
     : modes_(modes), slice_length_m_(slice_length_m) {
   const int mm = modes.max_m(), nn = modes.max_n();
   const double L = modes.structure().length_m;
-  if (model == ShellLoadModel::Uniform) {
+  if (model == VibrationLoad::Uniform) {
     std::vector<double> a(mm + 1, 0.0);
     for (int m = 1; m <= mm; ++m) a[m] = L * (1 - std::cos(m * std::numbers::pi)) / (m * std::numbers::pi * slice_length_m);
     axial_.push_back(a);

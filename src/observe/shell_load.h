@@ -17,15 +17,14 @@
 #include <vector>
 
 #include "observe/shell_modes.h"
+#include "scene/scene_enums.h"
 
 namespace millsim {
-
-enum class ShellLoadModel { Slice, Uniform };
 
 class ShellLoad {
  public:
   /// `slice_length_m`: the simulated slice; `slice_centre_m`: its centre's distance from a head (Slice model).
-  ShellLoad(const ShellModes& modes, ShellLoadModel model, double slice_length_m, double slice_centre_m);
+  ShellLoad(const ShellModes& modes, VibrationLoad model, double slice_length_m, double slice_centre_m);
 
   /// Adds a radial impulse (outward on the shell, N s) at slice position x (m, from the slice's centre) and shell
   /// angle phi (rad, any value: taken modulo 2 pi).

@@ -23,6 +23,33 @@ double sample_rate(const ShellVibrationSettings& s) { return s.sample_rate_hz > 
 
 }  // namespace
 
+ShellVibrationSettings shell_vibration_settings(const Scene& sc) {
+  ShellVibrationSettings s;
+  const ShellSpec& h = sc.mill.shell;
+  const VibrationSpec& v = sc.outputs.vibration;
+  s.shell.radius_m = sc.mill.radius_m + 0.5 * h.thickness_m;
+  s.shell.length_m = sc.mill.length_m;
+  s.shell.thickness_m = h.thickness_m;
+  s.shell.modulus_Pa = h.modulus_Pa;
+  s.shell.poisson = h.poisson;
+  s.shell.density_kg_m3 = h.density_kg_m3;
+  s.shell.added_mass_kg_m2 = h.liner_mass_kg_m2;
+  s.shell.damping_ratio = h.damping_ratio;
+  s.shell.ceiling_hz = v.ceiling_hz;
+  s.load = v.load;
+  s.slice_centre_m = v.slice_at * sc.mill.length_m;
+  s.sample_rate_hz = v.sample_rate_hz;
+  s.sensors = v.sensors;
+  s.band_low_hz = v.band_low_hz;
+  s.band_high_hz = v.band_high_hz;
+  s.bin_deg = v.bin_deg;
+  s.smoothing_sigma_deg = v.smoothing_sigma_deg;
+  s.block_s = v.block_s;
+  s.signal_s = v.signal_s;
+  s.psd_segment = v.psd_segment;
+  return s;
+}
+
 int ShellVibration::steps_per_sample(const ShellVibrationSettings& s, double dt_s) {
   return std::max(1, static_cast<int>(std::lround(1.0 / (sample_rate(s) * dt_s))));
 }

@@ -32,7 +32,7 @@ namespace millsim {
 /// The sensors and their processing.
 struct ShellVibrationSettings {
   ShellStructure shell;                          ///< the shell's structure and the modes kept
-  ShellLoadModel load = ShellLoadModel::Slice;   ///< where along the mill the slice's load acts
+  VibrationLoad load = VibrationLoad::Slice;   ///< where along the mill the slice's load acts
   double slice_centre_m = -1;                    ///< the slice's centre from a head (< 0: mid-length). m
   double sample_rate_hz = 0;                     ///< samples per second (0: 2.5 x the ceiling). Hz
   int sensors = 8;                               ///< accelerometers equally spaced round the shell
@@ -44,6 +44,10 @@ struct ShellVibrationSettings {
   double signal_s = 1.0;                         ///< length of the signal written to shell_vibration.csv. s
   int psd_segment = 4096;                        ///< samples per Welch segment of the spectra
 };
+
+/// The settings of a scene's [mill.shell] and [outputs.vibration]: the shell's mid-surface radius is the mill's
+/// inner radius plus half the wall (the liner counted as mass only), its length the mill's.
+ShellVibrationSettings shell_vibration_settings(const Scene& scene);
 
 class ShellVibration final : public Observer {
  public:

@@ -12,6 +12,7 @@
 #include "observe/settled_bed_writer.h"
 #include "observe/shell_impact_map.h"
 #include "observe/shell_sensor.h"
+#include "observe/shell_vibration.h"
 #include "observe/tracker.h"
 #include "run/run_checkpoint.h"
 #include "util/error.h"
@@ -41,6 +42,7 @@ RunPlan::RunPlan(const Scene& s, const RunOptions& opt)
       ctx_{s, geometry, engine->info(), opt.out_dir, flights_ ? &flights_->tracker : nullptr} {
   check_run_bounds(scene, engine->info().dt_s, engine->frame().time_s, engine->info().dt_rule);
   if (scene.outputs.shell_sensor) ShellSensor::check_step(ShellSensorSettings{}, engine->info().dt_s);
+  if (scene.outputs.vibration.enabled) ShellVibration::check_step(shell_vibration_settings(scene), engine->info().dt_s);
   add_observers();
   check_checkpoints();
 }
@@ -64,6 +66,7 @@ void RunPlan::add_observers() {
   if (scene.outputs.profile) add(std::make_unique<ChargeProfile>());
   if (scene.outputs.shell_impacts) add(std::make_unique<ShellImpactMap>());
   if (scene.outputs.shell_sensor) add(std::make_unique<ShellSensor>());
+  if (scene.outputs.vibration.enabled) add(std::make_unique<ShellVibration>(shell_vibration_settings(scene)));
   if (scene.outputs.collision_spectrum) add(std::make_unique<CollisionSpectrum>());
   for (Observer* o : options.extra_observers) observers_.push_back(o);
 }

@@ -201,6 +201,22 @@ void check_run(const Scene& s, const Checker& c) {
   c.at_most("run.spinup_s", r.spinup_s, r.startup_s, "run.startup_s", " (statistics start after the spin-up; set run.spinup_s too, e.g. both 0)");
 }
 
+/// The shell model and its sensors (outputs.vibration): what one key alone cannot say.
+void check_vibration(const Scene& s, const Checker& c) {
+  const VibrationSpec& v = s.outputs.vibration;
+  if (!v.enabled) return;
+  c.at_most("mill.shell.thickness_m", s.mill.shell.thickness_m, 0.1 * s.mill.radius_m, "mill.radius_m / 10", " (a thin shell)");
+  if (!(v.band_low_hz < v.band_high_hz))
+    c.fail("outputs.vibration.band_low_hz", Checker::num(v.band_low_hz) + " Hz is not below band_high_hz = " + Checker::num(v.band_high_hz) +
+                                                " Hz; allowed: band_low_hz < band_high_hz");
+  c.at_most("outputs.vibration.band_high_hz", v.band_high_hz, v.ceiling_hz, "outputs.vibration.ceiling_hz", " (no mode above the ceiling)");
+  const double bins = 360.0 / v.bin_deg;
+  if (std::abs(bins - std::round(bins)) > 1e-9)
+    c.fail("outputs.vibration.bin_deg", Checker::num(v.bin_deg) + " deg does not divide 360; allowed: 360 / bin_deg a whole number");
+  if (v.psd_segment & (v.psd_segment - 1))
+    c.fail("outputs.vibration.psd_segment", std::to_string(v.psd_segment) + " samples; allowed: a power of two (16 ... 1048576)");
+}
+
 /// The DEM's stiffness keys: each is read by one stiffness rule only, so one given for another rule would be
 /// ignored without a word.
 void check_dem_stiffness(const Scene& s, const Checker& c) {
@@ -252,6 +268,7 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
   check_balls(s, c);
   check_bed_below_axis(s, c);
   check_run(s, c);
+  check_vibration(s, c);
   check_dem_stiffness(s, c);
   check_size(s, c);
 }

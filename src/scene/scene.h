@@ -35,6 +35,17 @@ struct LinerSpec {
   double lifter_width_m = 0.0;   ///< tangential width of a bar. m
 };
 
+/// The shell's structure for the vibration model (outputs.vibration; observe/shell_modes.h). Defaults for a
+/// 3.5 m tube mill: docs/vibration.md.
+struct ShellSpec {
+  double thickness_m = 0.035;        ///< steel wall thickness h. m
+  double modulus_Pa = 2.06e11;       ///< Young's modulus of the shell steel. Pa
+  double poisson = 0.3;              ///< Poisson's ratio. 1
+  double density_kg_m3 = 7850.0;     ///< density of the shell steel. kg/m^3
+  double liner_mass_kg_m2 = 470.0;   ///< liner and lifters per area of shell, carried as mass only. kg/m^2
+  double damping_ratio = 0.02;       ///< modal damping ratio of every mode. 1
+};
+
 struct MillSpec {
   double radius_m = 1.75;          ///< inner shell radius R. m
   double length_m = 6.0;           ///< full mill length L (the slice stands for part of it). m
@@ -42,6 +53,7 @@ struct MillSpec {
   int shell_staves = 72;           ///< flat staves approximating the cylinder (inner faces at radius R)
   double stave_thickness_m = 0.1;  ///< radial thickness of a stave. m
   LinerSpec liner;
+  ShellSpec shell;
 
   /// Critical speed sqrt(g/R). rad/s
   double critical_speed_rad_s(double gravity_m_s2) const;
@@ -218,6 +230,23 @@ struct SnapshotSpec {
   bool caption = true;            ///< caption line with scene, fill, engine and time
 };
 
+/// The elastic shell and its accelerometers (observe/shell_vibration.h; no [outputs.vibration] section: none).
+struct VibrationSpec {
+  bool enabled = false;                    ///< false: no [outputs.vibration] section, no shell model
+  double ceiling_hz = 1000.0;              ///< highest shell mode kept. Hz
+  double sample_rate_hz = 0.0;             ///< samples per second of the model and sensors (0: 2.5 x ceiling). Hz
+  int sensors = 8;                         ///< accelerometers equally spaced round the shell
+  VibrationLoad load = VibrationLoad::Slice;  ///< where along the mill the slice's load acts
+  double slice_at = 0.5;                   ///< the slice's centre (and the sensors') as a fraction of the mill length from a head. 1
+  double band_low_hz = 100.0;              ///< band-pass lower corner. Hz
+  double band_high_hz = 800.0;             ///< band-pass upper corner. Hz
+  double bin_deg = 1.0;                    ///< angular bin of the RMS map. deg
+  double smoothing_sigma_deg = 3.0;        ///< Gaussian smoothing of the map. deg
+  double block_s = 0.5;                    ///< block length of the peak's standard error. s
+  double signal_s = 1.0;                   ///< signal written to shell_vibration.csv from the window's start. s
+  int psd_segment = 4096;                  ///< samples per Welch segment of the spectra (a power of two)
+};
+
 struct OutputSpec {
   double timeseries_every_s = 0.01;     ///< interval of timeseries.csv rows and torque-balance checks. s
   bool settled_bed = false;             ///< write DIR/settled_bed.msf at the end of settling (for run.bed)
@@ -241,6 +270,7 @@ struct OutputSpec {
   /// Slowest normal approach counted as an impact: about g x contact_time_s, the speed of resting-contact chatter. m/s
   double collision_min_speed_m_s = 0.01;
   SnapshotSpec snapshots;
+  VibrationSpec vibration;
 };
 
 /// The complete, validated scene. Build with load_scene(); never modified afterwards.

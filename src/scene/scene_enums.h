@@ -38,6 +38,8 @@ enum class SnapshotColor : std::uint8_t { Species, Speed };
 enum class TrackerContacts : std::uint8_t { CoalHolds, All, BallsWalls };
 /// charge.coal.placement: coal stacked on the balls (the paper's Eq. (1) bed) or mixed among them (in the ball voids)
 enum class CoalPlacement : std::uint8_t { Stacked, Premixed };
+/// outputs.vibration.load: where along the mill the slice's shell load acts (observe/shell_load.h)
+enum class VibrationLoad : std::uint8_t { Slice, Uniform };
 
 /// The names of an enum's values, in enum order (specialised below for each enumerated key).
 template <class E>
@@ -62,6 +64,7 @@ MILLSIM_ENUM_NAMES(VtkEncoding, "binary", "ascii");
 MILLSIM_ENUM_NAMES(SnapshotColor, "species", "speed");
 MILLSIM_ENUM_NAMES(TrackerContacts, "coal_holds", "all", "balls_walls");
 MILLSIM_ENUM_NAMES(CoalPlacement, "stacked", "premixed");
+MILLSIM_ENUM_NAMES(VibrationLoad, "slice", "uniform");
 #undef MILLSIM_ENUM_NAMES
 
 /// An enum whose value names are in EnumNames<E>.

@@ -240,6 +240,7 @@ bool uniform_balls(const Scene& s) { return !s.balls.use_classes; }
 bool ball_classes(const Scene& s) { return s.balls.use_classes; }
 bool has_coal(const Scene& s) { return s.coal.present; }
 bool has_snapshots(const Scene& s) { return s.outputs.snapshots.enabled; }
+bool has_vibration(const Scene& s) { return s.outputs.vibration.enabled; }
 bool dem(const Scene& s) { return s.engine.kind == EngineKind::Dem; }
 bool dem_hertz(const Scene& s) { return dem(s) && s.engine.dem.contact_law == DemContactLaw::HertzMindlin; }
 /// The DEM takes its stiffness from [materials]: stiffness = "modulus", or the Hertz-Mindlin law.
@@ -329,6 +330,20 @@ std::vector<SceneKey> build_keys() {
   add(integer(M, "shell_staves", 72, "staves", between(8, kMaxStaves), "flat staves approximating the cylinder (inner faces at radius R)",
               MILLSIM_FIELD(mill.shell_staves)));
   add(number(M, "stave_thickness_m", 0.1, "m", positive(), "radial thickness of a stave", MILLSIM_FIELD(mill.stave_thickness_m)));
+
+  // [mill.shell]
+  const std::string H = "mill.shell";
+  add(number(H, "thickness_m", 0.035, "m", positive(), "steel wall thickness of the shell (the vibration model's)", MILLSIM_FIELD(mill.shell.thickness_m))
+          .when(has_vibration)
+          .limits("<= mill.radius_m / 10; used with [outputs.vibration]"));
+  add(number(H, "modulus_Pa", 2.06e11, "Pa", positive(), "Young's modulus of the shell steel", MILLSIM_FIELD(mill.shell.modulus_Pa)).when(has_vibration));
+  add(number(H, "poisson", 0.3, "1", between(0, 0.49), "Poisson's ratio of the shell steel", MILLSIM_FIELD(mill.shell.poisson)).when(has_vibration));
+  add(number(H, "density_kg_m3", 7850.0, "kg/m^3", positive(), "density of the shell steel", MILLSIM_FIELD(mill.shell.density_kg_m3)).when(has_vibration));
+  add(number(H, "liner_mass_kg_m2", 470.0, "kg/m^2", at_least(0), "liner and lifters per area of shell, carried as mass only",
+             MILLSIM_FIELD(mill.shell.liner_mass_kg_m2))
+          .when(has_vibration));
+  add(number(H, "damping_ratio", 0.02, "1", between(0, 0.99), "modal damping ratio of every shell mode", MILLSIM_FIELD(mill.shell.damping_ratio))
+          .when(has_vibration));
 
   // [mill.liner]
   const std::string L = "mill.liner";
@@ -551,6 +566,48 @@ std::vector<SceneKey> build_keys() {
           .note("all particles")
           .when(has_snapshots));
   add(boolean(S, "caption", true, "caption line with scene, fill, engine and time", MILLSIM_FIELD(outputs.snapshots.caption)).when(has_snapshots));
+
+  // [outputs.vibration]
+  const std::string V = "outputs.vibration";
+  add(boolean(V, "enabled", true, "the elastic shell model and its accelerometers (docs/vibration.md)", MILLSIM_FIELD(outputs.vibration.enabled))
+          .presence()
+          .note("when the section is given"));
+  add(number(V, "ceiling_hz", 1000.0, "Hz", positive(), "highest shell mode kept", MILLSIM_FIELD(outputs.vibration.ceiling_hz))
+          .when(has_vibration)
+          .limits("the sample interval (a whole number of engine steps) <= 1 / (2 ceiling)"));
+  add(number(V, "sample_rate_hz", 0.0, "Hz", at_least(0), "samples per second of the shell model and its sensors",
+             MILLSIM_FIELD(outputs.vibration.sample_rate_hz))
+          .note("2.5 x ceiling_hz")
+          .when(has_vibration));
+  add(integer(V, "sensors", 8, "count", between(1, 360), "accelerometers equally spaced round the shell", MILLSIM_FIELD(outputs.vibration.sensors))
+          .when(has_vibration));
+  add(choice(V, "load", VibrationLoad::Slice,
+             "slice: the slice's contacts load the shell where they are, the slice at slice_at; uniform: the slice's load stands for "
+             "every slice, in phase along the whole mill (an upper bound)",
+             MILLSIM_FIELD(outputs.vibration.load))
+          .when(has_vibration));
+  add(number(V, "slice_at", 0.5, "1", between(0, 1), "the slice's centre, and the sensors', as a fraction of the mill length from a head",
+             MILLSIM_FIELD(outputs.vibration.slice_at))
+          .when(has_vibration));
+  add(number(V, "band_low_hz", 100.0, "Hz", positive(), "band-pass lower corner of the sensors", MILLSIM_FIELD(outputs.vibration.band_low_hz))
+          .when(has_vibration)
+          .limits("< band_high_hz"));
+  add(number(V, "band_high_hz", 800.0, "Hz", positive(), "band-pass upper corner of the sensors", MILLSIM_FIELD(outputs.vibration.band_high_hz))
+          .when(has_vibration)
+          .limits("<= ceiling_hz"));
+  add(number(V, "bin_deg", 1.0, "deg", between(0.1, 30), "angular bin of the RMS map", MILLSIM_FIELD(outputs.vibration.bin_deg))
+          .when(has_vibration)
+          .limits("divides 360"));
+  add(number(V, "smoothing_sigma_deg", 3.0, "deg", at_least(0), "Gaussian smoothing of the RMS map", MILLSIM_FIELD(outputs.vibration.smoothing_sigma_deg))
+          .when(has_vibration));
+  add(number(V, "block_s", 0.5, "s", positive(), "block length of the peak angle's standard error", MILLSIM_FIELD(outputs.vibration.block_s))
+          .when(has_vibration));
+  add(number(V, "signal_s", 1.0, "s", at_least(0), "signal written to shell_vibration.csv from the window's start", MILLSIM_FIELD(outputs.vibration.signal_s))
+          .when(has_vibration));
+  add(integer(V, "psd_segment", 4096, "samples", between(16, 1 << 20), "samples per Welch segment of the spectra",
+              MILLSIM_FIELD(outputs.vibration.psd_segment))
+          .when(has_vibration)
+          .limits("a power of two"));
   return keys;
 }
 
@@ -561,6 +618,7 @@ std::vector<SceneSection> build_sections() {
       {"", "the scene's title and its base scenes", {}},
       {"run", "times, seed, gravity, health checks and the bounds on the work of a run", {}},
       {"mill", "the drum: size, speed and shell facets", {}},
+      {"mill.shell", "the shell's steel wall, for the vibration model", {}},
       {"mill.liner", "rectangular lifter bars on the shell", {}},
       {"charge", "the steel ball load", {}},
       {"charge.coal", "coal particles (no section: no coal)", [](Scene& s) { s.coal.present = true; }},
@@ -580,6 +638,7 @@ std::vector<SceneSection> build_sections() {
   v.push_back({"engine.dem", "settings of the spring-dashpot DEM engine", {}});
   v.push_back({"outputs", "what a run writes besides summary.json", {}});
   v.push_back({"outputs.snapshots", "PNG snapshots during the run (no section: no renderer)", [](Scene& s) { s.outputs.snapshots.enabled = true; }});
+  v.push_back({"outputs.vibration", "the elastic shell and its accelerometers (no section: none)", [](Scene& s) { s.outputs.vibration.enabled = true; }});
   return v;
 }
 
