@@ -37,6 +37,7 @@ WallContact push(double theta_deg, double J, double R) {
 Scene vibration_scene(double ceiling_hz, double window_from) {
   return load_scene(std::string(MILLSIM_SCENES_DIR) + "/paper/fill0.toml",
                     {"outputs.vibration.ceiling_hz=" + std::to_string(ceiling_hz), "outputs.vibration.band_low_hz=20",
+                     "outputs.vibration.sample_rate_hz=" + std::to_string(4 * ceiling_hz),
                      "outputs.vibration.band_high_hz=" + std::to_string(0.8 * ceiling_hz), "run.spinup_s=0",
                      "run.startup_s=" + std::to_string(window_from), "run.duration_s=" + std::to_string(window_from + 2)});
 }
@@ -84,7 +85,7 @@ TEST_SUITE("vibration") {
   }
 
   TEST_CASE("the response to a load history does not depend on the engine's step below the ceiling") {
-    const Scene s = vibration_scene(300, 0.5);
+    const Scene s = vibration_scene(250, 0.5);  // 1000 samples a second: 10 steps of 1e-4 s, 20 of 5e-5 s
     const double R = s.mill.radius_m;
     // A force at 320 deg that varies at 40 Hz and 170 Hz, and one at 20 deg at 90 Hz: impulses f(t) dt.
     const auto load = [&](double dt) {
@@ -151,7 +152,7 @@ TEST_SUITE("vibration") {
   TEST_CASE("a lab-mill run with the shell model writes its files and a peak angle") {
     const std::string dir = millsim::test::temp_dir("vibration");
     const Scene s = load_scene(std::string(MILLSIM_SCENES_DIR) + "/lab/lab_mill.toml",
-                               {"run.duration_s=1.0", "run.startup_s=0.5", "mill.shell.thickness_m=0.008", "mill.shell.liner_mass_kg_m2=60",
+                               {"engine.kind=\"dem\"", "run.duration_s=1.0", "run.startup_s=0.5", "mill.shell.thickness_m=0.008", "mill.shell.liner_mass_kg_m2=60",
                                 "outputs.vibration.ceiling_hz=2000", "outputs.vibration.band_high_hz=1500"});
     RunOptions ro;
     ro.out_dir = dir;
