@@ -65,6 +65,17 @@ StudyCase study_case(const SweepRun& j, const std::string& dir) {
 
 namespace {
 
+/// Throws InputError unless `path` is a regular file one of whose first three lines starts with `column`
+/// (a CSV's header line: a table gnuplot reads by its column names).
+void require_csv(const std::string& path, const std::string& what, const std::string& column) {
+  require_regular_file(path, what);
+  std::ifstream in(path);
+  std::string line;
+  for (int k = 0; k < 3 && std::getline(in, line); ++k)
+    if (line.rfind(column + ",", 0) == 0) return;
+  throw InputError(path + ": no header line starting with '" + column + ",' (" + what + " is cut or not millsim's)");
+}
+
 /// Why a run is no data point ("" when it finished).
 std::string unfinished_reason(const SweepRun& j) {
   const Measurements& m = *j.summary;
@@ -77,11 +88,22 @@ std::string unfinished_reason(const SweepRun& j) {
 
 }  // namespace
 
+void check_study_files(const std::string& dir, const Scene& scene, const Measurements&) {
+  if (scene.outputs.tracker) {
+    const std::string flights = join_path(dir, "flights.csv");
+    require_csv(flights, "its flights.csv", "particle");
+    read_flights_csv(flights);  // the report reads every row
+    require_csv(join_path(dir, "ball_C.csv"), "its ball_C.csv", "t_s");
+  }
+  if (scene.outputs.collision_spectrum) require_csv(join_path(dir, "collision_spectrum.csv"), "its collision_spectrum.csv", "pair_type");
+}
+
 int run_study(const StudyRequest& q, const RunLauncher& launch) {
   if (q.fidelity != "default" && q.fidelity != "full" && q.fidelity != "resolved")
     throw InputError("--fidelity: '" + q.fidelity + "' is not allowed; allowed: default, full, resolved");
   SweepOptions so = q.sweep;
   so.jobs = std::min<int>(so.jobs, int(q.scene_paths.size()));
+  so.kept_files = check_study_files;
   // Load and validate every scene with its overrides before anything is written.
   std::vector<SweepRun> list = plan_study(q, so.jobs);
   make_output_dir(q.dir);
@@ -104,6 +126,11 @@ int run_study(const StudyRequest& q, const RunLauncher& launch) {
   StudySettings st;
   for (const auto& j : list) {
     const std::string why = unfinished_reason(j);
+    if (why.empty() && q.report_only) try {  // the stored files the report reads, before anything is written
+        check_study_files(j.out_dir, j.scene, *j.summary);
+      } catch (const InputError& e) {
+        throw InputError(j.out_dir + ": study run " + j.name + ": " + e.what() + "; run the study without --report-only to run it again");
+      }
     if (why.empty()) cases.push_back(study_case(j, q.dir));
     else st.excluded.push_back(j.name + " (runs/" + j.name + "): " + why);
   }

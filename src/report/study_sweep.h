@@ -47,6 +47,11 @@ std::vector<SweepRun> plan_study(const StudyRequest& q, int jobs);
 /// A finished run read back as a study case (its summary, theory, ball C's flight, theta_B's batch means).
 StudyCase study_case(const SweepRun& run, const std::string& dir);
 
+/// The files of a finished study run its report reads, checked before the run is kept (SweepOptions::
+/// kept_files) and before --report-only writes anything: flights.csv and ball_C.csv (outputs.tracker),
+/// collision_spectrum.csv (outputs.collision_spectrum), each a regular file with its header line.
+void check_study_files(const std::string& dir, const Scene& scene, const Measurements& summary);
+
 /// Runs the study (or, with report_only, reads the stored runs), writes its report and prints the verdict.
 /// Returns the exit status: 0, kExitRun when a run did not finish, kExitInterrupted when interrupted.
 int run_study(const StudyRequest& q, const RunLauncher& launch = child_process_launcher());

@@ -1,9 +1,6 @@
 #include "run/run_reuse.h"
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <nlohmann/json.hpp>
 
 #include "io/checkpoint_file.h"
 #include "util/error.h"
@@ -12,41 +9,49 @@
 namespace millsim {
 namespace {
 
-bool read_json(const std::string& path, nlohmann::json& out) {
-  std::ifstream in(path);
-  if (!in) return false;
+/// What a checkpoint in `dir` is worth: Resume when it is of `scene`, else Start with the reason.
+ReuseDecision checkpoint_decision(const std::string& ck, const Scene& scene) {
+  ReuseDecision d;
   try {
-    out = nlohmann::json::parse(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
-    return out.is_object();
-  } catch (const nlohmann::json::exception&) {
-    return false;
+    require_regular_file(ck, "its checkpoint.msc", std::uintmax_t(1) << 40);
+    const Checkpoint c = read_checkpoint(ck);
+    const auto it = c.header.find("scene_toml");
+    if (it == c.header.end() || !it->is_string()) {
+      d.why = "its checkpoint names no scene";
+    } else if (same_sweep_scene(it->get<std::string>(), scene)) {
+      d.reuse = RunReuse::Resume;
+      d.why = "stopped before, checkpoint found";
+    } else {
+      d.why = "its checkpoint is of another scene";
+    }
+  } catch (const InputError& e) {
+    d.why = std::string("its checkpoint is unreadable: ") + e.what();
+  } catch (const std::exception& e) {
+    d.why = std::string("its checkpoint cannot be read: ") + e.what();
   }
+  return d;
 }
 
 }  // namespace
 
-RunReuse run_reuse(const std::string& dir, const std::string& resolved_toml, std::string* why) {
-  const auto say = [&](RunReuse r, const char* w) {
-    if (why) *why = w;
-    return r;
-  };
-  nlohmann::json summary, manifest;
-  const bool has_summary = read_json(join_path(dir, "summary.json"), summary), has_manifest = read_json(join_path(dir, "manifest.json"), manifest);
-  const bool same_scene = has_manifest && manifest.value("resolved_scene_toml", std::string()) == resolved_toml;
-  if (has_summary && same_scene && summary.value("partial", true) == false) return say(RunReuse::Keep, "finished before");
+ReuseDecision decide_run_reuse(const std::string& dir, const Scene& scene, const KeptFilesCheck& files) {
+  std::error_code ec;
+  if (!std::filesystem::exists(dir, ec)) return {RunReuse::Start, "new", std::nullopt};
+  KeptRun kept = check_kept_run(dir, scene, files);
+  if (kept.summary) return {RunReuse::Keep, "finished before", std::move(kept.summary)};
   const std::string ck = join_path(dir, kCheckpointName);
-  if (std::filesystem::exists(ck)) {
-    try {
-      const Checkpoint c = read_checkpoint(ck);
-      if (c.header.value("scene_toml", std::string()) == resolved_toml) return say(RunReuse::Resume, "stopped before, checkpoint found");
-      return say(RunReuse::Start, "its checkpoint is of another scene");
-    } catch (const InputError&) {
-      return say(RunReuse::Start, "its checkpoint is unreadable");
-    }
-  }
-  if (has_summary && !same_scene) return say(RunReuse::Start, "it holds another scene");
-  if (has_summary) return say(RunReuse::Start, "it stopped without a checkpoint");
-  return say(RunReuse::Start, "new");
+  if (std::filesystem::symlink_status(ck, ec).type() != std::filesystem::file_type::not_found) return checkpoint_decision(ck, scene);
+  return {RunReuse::Start, kept.why, std::nullopt};
+}
+
+void relocate_checkpoint(const std::string& dir, const Scene& scene) {
+  const std::string ck = join_path(dir, kCheckpointName);
+  Checkpoint c = read_checkpoint(ck);
+  const auto it = c.header.find("scene_toml");
+  if (it == c.header.end() || !it->is_string() || it->get<std::string>() == scene.resolved_toml) return;
+  if (!same_sweep_scene(it->get<std::string>(), scene)) throw InputError(ck + ": written for another scene");
+  c.header["scene_toml"] = scene.resolved_toml;
+  write_checkpoint(ck, c);
 }
 
 const char* run_reuse_name(RunReuse r) { return r == RunReuse::Keep ? "keep" : r == RunReuse::Resume ? "resume" : "start"; }

@@ -1,10 +1,13 @@
 #include "run/shared_bed.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "io/frame_file.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
@@ -40,12 +43,47 @@ std::string shared_bed_key(const Scene& scene) {
   return h.hex();
 }
 
-SharedBed shared_bed(const Scene& scene, const std::string& beds_dir) {
+namespace {
+
+bool finite(const std::vector<Eigen::Vector3d>& v) {
+  return std::all_of(v.begin(), v.end(), [](const Eigen::Vector3d& x) { return x.allFinite(); });
+}
+
+}  // namespace
+
+std::string shared_bed_damage(const std::string& path, const Scene& scene) {
+  try {
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (!std::filesystem::exists(st)) return "missing";
+    if (!std::filesystem::is_regular_file(st)) return "not a regular file";
+    const StoredFrame f = read_frame_binary(path);
+    if (f.scene_toml != bed_scene(scene).resolved_toml) return "settled from another scene";
+    // A settled bed ends settling: t = 0 within a step (the frame of a turning charge is no bed to share).
+    if (!(std::abs(f.frame.time_s) < 1e-2)) return "not at the end of settling (t = " + std::to_string(f.frame.time_s) + " s)";
+    if (f.frame.size() == 0) return "no particles";
+    if (!finite(f.frame.position_m) || !finite(f.frame.velocity_m_s) || !finite(f.frame.omega_rad_s)) return "a position, velocity or spin is not finite";
+    return "";
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("unreadable: ") + e.what();
+  }
+}
+
+SharedBed shared_bed(const Scene& scene, const std::string& beds_dir, bool fresh) {
   const Scene b = bed_scene(scene);
   const std::string dir = join_path(beds_dir, shared_bed_key(scene));
   SharedBed out;
   out.path = std::filesystem::absolute(join_path(dir, "settled_bed.msf")).string();
-  if (std::filesystem::exists(out.path)) return out;
+  std::error_code ec;
+  const bool there = std::filesystem::exists(std::filesystem::symlink_status(out.path, ec));
+  if (there) {
+    out.why = fresh ? "--restart" : shared_bed_damage(out.path, scene);
+    if (out.why.empty()) return out;
+    if (!fresh) out.why = "the bed there was damaged: " + out.why;
+  }
+  std::filesystem::remove_all(dir, ec);  // no file of a damaged or earlier bed passes for the new one's
   RunOptions o;
   o.out_dir = dir;
   o.command_line = "shared bed of " + scene.source_path;

@@ -26,10 +26,17 @@ struct SharedBed {
   std::string path;   ///< the settled_bed.msf to pass as run.bed
   bool made = false;  ///< false: it was there already (this or an earlier invocation)
   double wall_s = 0;  ///< wall time of the settling when made. s
+  std::string why;    ///< when made over a bed that was there: why ("--restart", or what was wrong with it)
 };
 
-/// The bed of `scene` under beds_dir, settled now if it is not there yet. Throws RunError when the settling
-/// fails its health checks, and InputError for a scene the DEM engine refuses.
-SharedBed shared_bed(const Scene& scene, const std::string& beds_dir);
+/// What is wrong with the bed file `path` as the bed of `scene` ("" when nothing): it must be a regular
+/// file, a frame the settling of bed_scene(scene) wrote (the same resolved scene), at the end of settling,
+/// every position, velocity and spin finite. Never throws.
+std::string shared_bed_damage(const std::string& path, const Scene& scene);
+
+/// The bed of `scene` under beds_dir, settled now if it is not there yet, or is damaged (shared_bed_damage:
+/// its folder is cleared and the bed settled again), or when `fresh` (--restart). Throws RunError when the
+/// settling fails its health checks, and InputError for a scene the DEM engine refuses.
+SharedBed shared_bed(const Scene& scene, const std::string& beds_dir, bool fresh = false);
 
 }  // namespace millsim

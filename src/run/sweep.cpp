@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "io/checkpoint_file.h"
@@ -85,17 +86,21 @@ std::vector<size_t> sweep_launch_order(const std::vector<SweepRun>& runs) {
   return order;
 }
 
-bool use_shared_bed(SweepRun& run, const std::string& beds_dir, bool quiet) {
+bool use_shared_bed(SweepRun& run, const std::string& beds_dir, bool quiet, bool fresh) {
   if (!run.scene.run.bed.empty() || !(run.scene.run.settle_s > 0)) return false;
-  const SharedBed bed = shared_bed(run.scene, beds_dir);
-  if (bed.made && !quiet) std::cerr << "  settled a shared bed in " << format_number("%.3g", bed.wall_s) << " s: " << bed.path << std::endl;
+  const SharedBed bed = shared_bed(run.scene, beds_dir, fresh);
+  if (bed.made && !quiet)
+    std::cerr << "  settled a shared bed in " << format_number("%.3g", bed.wall_s) << " s" << (bed.why.empty() ? "" : " (" + bed.why + ")") << ": " << bed.path
+              << std::endl;
   run.sets.push_back("run.bed=" + bed.path);
   run.scene = load_scene(run.scene_path, run.sets);
   return true;
 }
 
 void SweepProgress::started(const SweepRun& j, const std::string& why) {
-  std::cerr << "  run " << j.name << (j.reuse == RunReuse::Resume ? " (resumed: " + why + ")" : "") << " ..." << std::endl;
+  // A run started over says why its folder was not kept ("new" and an empty why say nothing).
+  const std::string note = j.reuse == RunReuse::Resume ? " (resumed: " + why + ")" : why.empty() || why == "new" ? "" : " (started over: " + why + ")";
+  std::cerr << "  run " << j.name << note << " ..." << std::endl;
 }
 
 void SweepProgress::kept(const SweepRun& j, const std::string& why) { std::cerr << "  " << j.name << ": kept (" << why << ", " << j.out_dir << ")" << std::endl; }
@@ -108,11 +113,31 @@ void SweepProgress::ended(const SweepRun& j, bool, const std::string& log) {
 
 namespace {
 
-/// What an earlier invocation left in a run's directory is worth (`why`: a few words for the progress line).
-RunReuse decide_reuse(const SweepRun& j, const SweepOptions& o, std::string& why) {
+/// The key of `scene`'s shared bed ("" for a scene the bed scene cannot be made of: shared_bed refuses it).
+std::string shared_bed_key_or_empty(const Scene& scene) {
+  try {
+    return shared_bed_key(scene);
+  } catch (const InputError&) {
+    return "";
+  }
+}
+
+/// What an earlier invocation left in a run's directory is worth (`why`: a few words for the progress line);
+/// a kept run's summary is read into j.summary. A checkpoint to resume that was written before its sweep
+/// folder moved is given the shared bed where it now lies (or, when it cannot be, the run starts over).
+RunReuse decide_reuse(SweepRun& j, const SweepOptions& o, std::string& why) {
   why = o.restart ? "--restart" : "";
   if (o.restart || !o.reuse) return RunReuse::Start;
-  return run_reuse(j.out_dir, j.scene.resolved_toml, &why);
+  ReuseDecision d = decide_run_reuse(j.out_dir, j.scene, o.kept_files);
+  why = d.why;
+  if (d.reuse == RunReuse::Keep) j.summary = std::move(d.summary);
+  if (d.reuse == RunReuse::Resume) try {
+      relocate_checkpoint(j.out_dir, j.scene);
+    } catch (const std::exception& e) {
+      why = std::string("its checkpoint cannot be resumed here: ") + e.what();
+      return RunReuse::Start;
+    }
+  return d.reuse;
 }
 
 /// The progress lines of the runs, one at a time (none when quiet).
@@ -135,11 +160,12 @@ class SweepLog {
 /// Decides and launches one run; returns false when the sweep must stop after it.
 bool sweep_one(SweepRun& j, const SweepOptions& o, const RunLauncher& launch, SweepLog& log) {
   std::string why;
+  j.summary.reset();  // nothing of an earlier sweep over these runs passes for this one's
+  j.launched = false;
   j.reuse = decide_reuse(j, o, why);
   if (j.reuse == RunReuse::Keep) {
     j.status = 0;
     j.wall_s = 0;
-    j.summary = read_summary(join_path(j.out_dir, "summary.json"));
     log.say([&](SweepProgress& p) { p.kept(j, why); });
     return true;
   }
@@ -161,19 +187,33 @@ bool sweep_one(SweepRun& j, const SweepOptions& o, const RunLauncher& launch, Sw
 }  // namespace
 
 bool run_sweep(std::vector<SweepRun>& runs, const SweepOptions& o, const RunLauncher& launch) {
-  if (!o.beds_dir.empty())
-    for (auto& j : runs) use_shared_bed(j, o.beds_dir, o.quiet);
+  if (!o.beds_dir.empty()) {
+    std::set<std::string> settled;  // with --restart each bed is settled again once, not once per run
+    for (auto& j : runs) {
+      const bool shares = j.scene.run.bed.empty() && j.scene.run.settle_s > 0;
+      const bool fresh = o.restart && shares && settled.insert(shared_bed_key_or_empty(j.scene)).second;
+      use_shared_bed(j, o.beds_dir, o.quiet, fresh);
+    }
+  }
   const std::vector<size_t> order = sweep_launch_order(runs);
   std::atomic<size_t> next{0};
   std::atomic<bool> stopped{false};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;  // the first exception of a run, thrown once every worker has ended
   SweepLog log(o);
   auto worker = [&]() {
-    for (size_t i; !stopped && (i = next++) < runs.size();)
-      if (!sweep_one(runs[order[i]], o, launch, log)) stopped = true;
+    for (size_t i; !stopped && (i = next++) < runs.size();) try {
+        if (!sweep_one(runs[order[i]], o, launch, log)) stopped = true;
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        stopped = true;
+      }
   };
   std::vector<std::thread> pool;
   for (int k = 0; k < std::max(1, std::min<int>(o.jobs, int(runs.size()))); ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   return !stopped;
 }
 
@@ -181,8 +221,14 @@ void read_sweep_summaries(std::vector<SweepRun>& runs, const std::string& what) 
   for (auto& j : runs) {
     if (j.summary) continue;
     const std::string sp = join_path(j.out_dir, "summary.json");
-    if (!std::ifstream(sp))
+    std::error_code ec;
+    if (!std::filesystem::exists(std::filesystem::symlink_status(sp, ec))) {
+      if (!j.launched)
+        throw InputError(j.out_dir + ": " + what + " run " + j.name + " has no summary.json: it has not been run (or its folder was cleared); " +
+                         "run the command without --report-only to run it");
       throw RunError(what + " run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " + j.out_dir + ".log)");
+    }
+    require_regular_file(sp, sp + ": " + what + " run " + j.name + "'s summary.json", std::uintmax_t(64) << 20);
     j.summary = read_summary(sp);
   }
 }

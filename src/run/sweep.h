@@ -73,7 +73,8 @@ RunLauncher child_process_launcher(ProcessFn process = launch_process, std::stri
 /// out_dir, resuming from its checkpoint when told; the summary comes back with it.
 RunLauncher in_process_launcher(RunOptions base = {});
 
-/// What a sweep says on stderr as its runs go (one call at a time). The default lines: "  run NAME ...",
+/// What a sweep says on stderr as its runs go (one call at a time). The default lines: "  run NAME ..."
+/// ("  run NAME (started over: WHY) ..." when its folder held something not kept, "(resumed: WHY)"),
 /// "  NAME: kept (WHY, DIR)", "  NAME finished in N s" (with the exit status and log when not 0); a command
 /// may say it its own way.
 class SweepProgress {
@@ -95,7 +96,8 @@ struct SweepOptions {
   bool restart = false;    ///< start every run over (default: keep finished runs, resume checkpointed ones)
   bool reuse = true;       ///< false: every run starts into out_dir as it is (nothing kept, resumed or cleared)
   bool stop_on_failure = false;  ///< a run that ends with a status other than 0 stops the runs not yet started
-  std::string beds_dir;    ///< shared beds kept here ("": every run settles its own charge)
+  std::string beds_dir;    ///< shared beds kept here ("": every run settles its own charge); settled again with restart
+  KeptFilesCheck kept_files;  ///< the files the command's report reads, checked before a finished run is kept (may be empty)
   std::shared_ptr<SweepProgress> progress;  ///< the progress lines (null: the default ones; none when quiet)
 };
 
@@ -103,19 +105,22 @@ struct SweepOptions {
 /// so the others' cores idle less at the end).
 std::vector<size_t> sweep_launch_order(const std::vector<SweepRun>& runs);
 
-/// Gives `run` the shared bed of its scene under beds_dir (settled now if it is not there; a line on
-/// stderr unless quiet): run.bed appended to its sets and its scene reloaded. Nothing changes for a scene
-/// with its own run.bed or no settling. Returns whether it changed.
-bool use_shared_bed(SweepRun& run, const std::string& beds_dir, bool quiet);
+/// Gives `run` the shared bed of its scene under beds_dir (settled now if it is not there or damaged, and
+/// settled again when `fresh`; a line on stderr unless quiet): run.bed appended to its sets and its scene
+/// reloaded. Nothing changes for a scene with its own run.bed or no settling. Returns whether it changed.
+bool use_shared_bed(SweepRun& run, const std::string& beds_dir, bool quiet, bool fresh = false);
 
 /// Runs the sweep: shared beds first (when beds_dir is set), then each run's reuse decided and the rest
 /// launched, o.jobs at a time in sweep_launch_order; fills status, wall_s, reuse, launched (and summary for a
 /// kept run, or when the launcher gives it). Returns false when a run was interrupted (or failed, with stop_on_failure): the
-/// runs not yet started are then not started, and the caller should stop.
+/// runs not yet started are then not started, and the caller should stop. An exception of a run (its
+/// launcher's) stops the runs not yet started and is thrown here, once the runs under way have ended.
 bool run_sweep(std::vector<SweepRun>& runs, const SweepOptions& o, const RunLauncher& launch);
 
 /// Reads every run's summary.json not already read. A missing one is a RunError naming `what` run, its
-/// exit status and its log; an entry of an unexpected type is bad input naming the file and the entry.
+/// exit status and its log; for a run not launched (--report-only) it is missing input (InputError) naming
+/// the run's folder and that the run must be run; an entry of an unexpected type, or a summary.json that
+/// is no regular file, is bad input naming the file.
 void read_sweep_summaries(std::vector<SweepRun>& runs, const std::string& what);
 
 /// The line a command prints when its sweep was interrupted: "PROGRAM: interrupted; the stopped runs left

@@ -279,15 +279,20 @@ TEST_SUITE("sweep") {
 
   TEST_CASE("shared beds: one key per mill, charge and settling whatever the engine; a scene with its own bed or no settling keeps its sets") {
     const std::string d = temp_dir("sweep_beds");
-    SweepRun bullet = lab_run(d, "bullet", {"engine.kind=bullet", "run.settle_s=0.3"}), dem = lab_run(d, "dem", {"engine.kind=dem", "run.settle_s=0.3"});
-    const SweepRun seeded = lab_run(d, "seed", {"run.seed=3", "run.settle_s=0.3"});
+    SweepRun bullet = lab_run(d, "bullet", {"engine.kind=bullet", "run.settle_s=0.02"}), dem = lab_run(d, "dem", {"engine.kind=dem", "run.settle_s=0.02"});
+    const SweepRun seeded = lab_run(d, "seed", {"run.seed=3", "run.settle_s=0.02"});
     CHECK(shared_bed_key(bullet.scene) == shared_bed_key(dem.scene));
     CHECK(shared_bed_key(bullet.scene) != shared_bed_key(seeded.scene));
     // A bed already in beds_dir is used as it is (nothing settled): both engines get the same run.bed.
     const std::string bed = d + "/beds/" + shared_bed_key(bullet.scene) + "/settled_bed.msf";
-    fs::create_directories(fs::path(bed).parent_path());
-    std::ofstream(bed) << "stand-in";
+    REQUIRE(shared_bed(bullet.scene, d + "/beds").made);
+    const auto settled_at = fs::last_write_time(bed);
+    // The bed is sound; a stand-in is no bed (settled again: the hostile tests of truncated, NaN, directory beds).
+    CHECK(shared_bed_damage(bed, bullet.scene).empty());
+    std::ofstream(d + "/stand-in.msf") << "stand-in";
+    CHECK_FALSE(shared_bed_damage(d + "/stand-in.msf", bullet.scene).empty());
     REQUIRE(use_shared_bed(bullet, d + "/beds", true));
+    CHECK(fs::last_write_time(bed) == settled_at);
     REQUIRE(use_shared_bed(dem, d + "/beds", true));
     CHECK(bullet.sets.back() == "run.bed=" + fs::absolute(bed).string());
     CHECK(bullet.sets.back() == dem.sets.back());
