@@ -98,8 +98,9 @@ bool use_shared_bed(SweepRun& run, const std::string& beds_dir, bool quiet, bool
 }
 
 void SweepProgress::started(const SweepRun& j, const std::string& why) {
-  // A run started over says why its folder was not kept ("new" and an empty why say nothing).
-  const std::string note = j.reuse == RunReuse::Resume ? " (resumed: " + why + ")" : why.empty() || why == "new" ? "" : " (started over: " + why + ")";
+  // A run started over says why its folder was not kept (nothing for a new one, or all of them with --restart).
+  const bool plain = why.empty() || why == "new" || why == "--restart";
+  const std::string note = j.reuse == RunReuse::Resume ? " (resumed: " + why + ")" : plain ? "" : " (started over: " + why + ")";
   std::cerr << "  run " << j.name << note << " ..." << std::endl;
 }
 
