@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "run/interrupt.h"
 #include "util/error.h"
 #include "util/exit_guard.h"
 
@@ -36,6 +37,15 @@ const std::vector<Command>& commands() {
 
 namespace {
 
+/// The commands that stop cleanly when told to (SIGINT, SIGTERM, SIGHUP at any stage: their children
+/// stopped and waited for, exit 128 + the signal, how to continue); `run` and `analyse` install the handler
+/// themselves. Every other command dies of the signal, once its children have (util/process_launcher.h).
+bool stops_cleanly(const char* name) {
+  for (const char* c : {"study", "calibrate", "liners", "convergence", "crosscheck", "stability"})
+    if (!std::strcmp(name, c)) return true;
+  return false;
+}
+
 void print_usage() {
   std::cout << "millsim " MILLSIM_VERSION
                " - DEM simulator of the charge in a tumbling ball mill\n\n"
@@ -44,7 +54,8 @@ void print_usage() {
   std::cout << "\nUnits are SI; angles are in degrees, theta measured on the shell from the bottom point C\n"
                "in the direction of the shell's rotation (docs/frame.md).\n"
                "Exit status: 0 ok, 2 bad input, 3 numerical trouble in a run, 70 internal error (a bug: please report it),\n"
-               "130 interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM).\n";
+               "130 interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM), 129 hung up (SIGHUP); a signal reaches every\n"
+               "process millsim started.\n";
 }
 
 }  // namespace
@@ -62,7 +73,8 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[1], c.name) != 0) continue;
     std::string prog = std::string("millsim ") + c.name;
     argv[1] = prog.data();
-    return millsim::run_guarded([&] { return c.run(argc - 1, argv + 1); }, std::cerr);
+    if (stops_cleanly(c.name)) millsim::install_interrupt_handler();
+    return millsim::run_guarded([&] { return c.run(argc - 1, argv + 1); }, std::cerr, prog);
   }
   std::cerr << "millsim: error: unknown command '" << argv[1] << "'; allowed:";
   for (const auto& c : millsim::app::commands()) std::cerr << " " << c.name;

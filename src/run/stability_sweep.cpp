@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "engine/engine.h"
+#include "run/interrupt.h"
 #include "run/stability.h"
 #include "util/error.h"
 #include "util/output.h"
@@ -36,6 +38,8 @@ int run_stability_sweep(const std::vector<std::string>& cases, const std::vector
   for (const auto& n : cases)
     for (EngineKind e : engines) {
       const StabilityResult s = run_stability_case(n, e, lab, quick);
+      // Stopped by a signal (SIGINT, SIGTERM, SIGHUP): the case that was running says nothing; no table.
+      if (interrupt_requested()) throw RunError("stability case " + n + " (" + engine_kind_name(e) + "); stability.csv not written");
       csv << s.name << "," << s.engine << "," << quoted(s.expected) << "," << quoted(s.observed) << "," << (s.pass ? 1 : 0) << "," << s.wall_s << "\n";
       std::printf("%-20s %-7s %-4s %s\n", s.name.c_str(), s.engine.c_str(), s.pass ? "pass" : "FAIL", s.observed.c_str());
       std::fflush(stdout);

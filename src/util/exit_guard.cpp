@@ -4,6 +4,7 @@
 #include <new>
 #include <ostream>
 
+#include "run/interrupt.h"
 #include "util/error.h"
 
 namespace millsim {
@@ -13,15 +14,21 @@ void internal(std::ostream& err, const std::string& what) {
   err << "millsim: internal error: " << what << "; this is a bug in millsim, please report it with the command line and the input files" << std::endl;
 }
 
-}  // namespace
+/// How the same command goes on from where a stop left it.
+const char* kContinue = "run the same command again to go on (a sweep keeps its finished runs and resumes a stopped one from its checkpoint)";
 
-int run_guarded(const std::function<int()>& body, std::ostream& err) {
+int guarded(const std::function<int()>& body, std::ostream& err, const std::string& program) {
   try {
     return body();
   } catch (const InputError& e) {
     err << "millsim: error: " << e.what() << std::endl;
     return kExitInput;
   } catch (const RunError& e) {
+    if (interrupt_requested()) {
+      // What a stop made fail (a child it ended, the run it interrupted) is the stop, not a failure.
+      err << program << ": interrupted (" << interrupt_signal_name() << ") during: " << e.what() << "\n  " << kContinue << std::endl;
+      return interrupted_exit_status();
+    }
     err << "millsim: run failed: " << e.what() << std::endl;
     return kExitRun;
   } catch (const std::filesystem::filesystem_error& e) {
@@ -39,6 +46,19 @@ int run_guarded(const std::function<int()>& body, std::ostream& err) {
     internal(err, "an exception of unknown type");
     return kExitInternal;
   }
+}
+
+}  // namespace
+
+int run_guarded(const std::function<int()>& body, std::ostream& err, const std::string& program) {
+  const int status = guarded(body, err, program);
+  if (!interrupt_requested() || status == interrupted_exit_status()) return status;
+  if (status == kExitOk || status == kExitRun) {
+    err << program << ": interrupted (" << interrupt_signal_name() << ")\n  " << kContinue << std::endl;
+    return interrupted_exit_status();
+  }
+  if (status == kExitInterrupted || status == kExitTerminated || status == 128 + 1) return interrupted_exit_status();  // 128 + SIGHUP
+  return status;
 }
 
 }  // namespace millsim

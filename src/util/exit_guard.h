@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <iosfwd>
+#include <string>
 
 namespace millsim {
 
@@ -12,6 +13,10 @@ namespace millsim {
 ///   InputError -> 2 ("millsim: error: ..."), RunError -> 3 ("millsim: run failed: ..."),
 ///   std::filesystem::filesystem_error -> 2 (the path and the system's reason: always a file the user named),
 ///   anything else (std::bad_alloc, json, logic errors, non-std) -> 70 ("millsim: internal error: ...; please report it").
-int run_guarded(const std::function<int()>& body, std::ostream& err);
+/// A process that was asked to stop (SIGINT, SIGTERM, SIGHUP: run/interrupt.h) exits 128 + the signal
+/// whenever it ends as a stop would (status 0, 3, 129, 130 or 143, or a RunError: a child or a run the
+/// signal stopped), saying so with how to continue ("PROGRAM: interrupted (SIGTERM) ...; the same command
+/// continues"), never "run failed"; bad input (2), a bug (70) and other statuses stay as they are.
+int run_guarded(const std::function<int()>& body, std::ostream& err, const std::string& program = "millsim");
 
 }  // namespace millsim

@@ -1,7 +1,14 @@
 // ProcessLauncher: runs a program in a child process and waits for it. The one way millsim starts a child
 // (a sweep's `millsim run`, a bench row, the LIGGGHTS peer, gnuplot, ffmpeg): the program is exec'd directly
 // (no shell, so no argument needs quoting), its output goes to a log file, into a string, or where this
-// process's goes.
+// process's goes; its input is /dev/null.
+//
+// No child outlives this process, or goes on when it is told to stop: every child is in the one process
+// group of this process's children (util/child_group.h), to which SIGINT, SIGTERM and SIGHUP received here
+// are passed on (run/interrupt.h; where this process has not installed the handler, its default action is
+// taken once its children have ended); a child is sent SIGTERM when the thread that started it ends
+// (this process exits, aborts or is killed, even by SIGKILL); and it is always reaped, on every path out
+// of launch_process (an exception tells it to stop and waits for it).
 #pragma once
 
 #include <functional>
@@ -18,8 +25,9 @@ struct ProcessSpec {
   std::string log_path;           ///< stdout and stderr into this file ("": stdout captured or inherited, stderr inherited)
   bool append_log = false;        ///< add to log_path instead of replacing it
   bool capture = false;           ///< stdout into ProcessResult::output (without log_path)
-  /// While waiting, this process ignores SIGINT and SIGQUIT (as std::system does): a Ctrl-C reaches the
-  /// child, which stops with a checkpoint, and the caller sees its exit status instead of dying first.
+  /// A child that stops cleanly on a signal (a sweep's `millsim run`): not started once this process has
+  /// been asked to stop, reported then as stopped by that signal. (Every child gets the signals this
+  /// process receives, and the caller sees its exit status: see above.)
   bool shield_interrupts = false;
 };
 
@@ -28,11 +36,13 @@ struct ProcessResult {
   int exit_status = -1;  ///< the exit status (-1: killed by a signal)
   int term_signal = 0;   ///< the signal that killed it (0: it exited)
   std::string output;    ///< its stdout when captured
-  /// The child was interrupted: it exited 130 or 143 (millsim's Ctrl-C and SIGTERM), or SIGINT or SIGTERM killed it.
+  /// The child was interrupted: it exited 130, 143 or 129 (millsim's Ctrl-C, SIGTERM and SIGHUP), or SIGINT,
+  /// SIGTERM or SIGHUP killed it (or it was not started after one: shield_interrupts).
   bool interrupted() const;
 };
 
-/// Starts spec.argv and waits for it. Throws RunError when it cannot be started.
+/// Starts spec.argv and waits for it. Throws RunError when it cannot be started (not found, not
+/// executable, its log or working directory refused), with no child left.
 ProcessResult launch_process(const ProcessSpec& spec);
 
 /// A process launcher: launch_process, or a stand-in (tests).
