@@ -31,7 +31,7 @@ int report_run(const std::string& scene_name, const RunOutcome& outcome, const s
     return kExitRun;
   }
   if (outcome.interrupted) {
-    err << "millsim run: interrupted (" << (interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT") << "); outputs written and marked partial"
+    err << "millsim run: interrupted (" << interrupt_signal_name() << "); outputs written and marked partial"
         << std::endl;
     if (!outcome.checkpoint.empty()) err << "  continue with: millsim run --resume " << out_dir << std::endl;
     return interrupted_exit_status();

@@ -43,7 +43,7 @@ void put_ending(const RunOutcome& out, const LiveRun& run, double last_time_s, M
   j.put_flag("interrupted", out.interrupted);
   if (out.stopped) j.put_number("stopped_at_s", last_time_s);
   j.put_count("resumed", std::int64_t(run.resumed().size()));
-  if (out.interrupted) j.put_text("signal", interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT");
+  if (out.interrupted) j.put_text("signal", interrupt_signal_name());
   j.put_flag("failed", out.failed);
   if (out.failed) j.put_text("failure", out.failure);
 }

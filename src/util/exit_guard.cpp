@@ -53,7 +53,14 @@ int guarded(const std::function<int()>& body, std::ostream& err, const std::stri
 int run_guarded(const std::function<int()>& body, std::ostream& err, const std::string& program) {
   const int status = guarded(body, err, program);
   if (!interrupt_requested() || status == interrupted_exit_status()) return status;
-  if (status == kExitOk || status == kExitRun) {
+  if (status == kExitOk) {
+    // It came as the work ended (a figure, a report): what the command makes is written, but for what a
+    // child it stopped was drawing.
+    err << program << ": interrupted (" << interrupt_signal_name() << ") as it ended: its outputs are written (a figure or animation drawn "
+        << "then may be missing)" << std::endl;
+    return interrupted_exit_status();
+  }
+  if (status == kExitRun) {
     err << program << ": interrupted (" << interrupt_signal_name() << ")\n  " << kContinue << std::endl;
     return interrupted_exit_status();
   }
