@@ -71,16 +71,23 @@ API
     field reads as 1.0/0.0/NaN), str otherwise (e.g. ``wall``/``charge``,
     units). ``.columns`` (header order), ``.comments`` (``#`` lines of older
     files, without the ``#``; empty for this millsim's), ``.path``, ``.rows``. A
-    row whose field count differs from the header's is refused.
+    row whose field count differs from the header's, the header line repeated
+    in the body, and a last line without its end (a cut file) are refused.
 ``load_run(dir) -> Run``
     A run folder, read lazily: ``.summary``, ``.manifest``, ``.frames`` (list),
     ``.frame_paths``, ``.tables`` (a mapping CSV stem -> CsvTable, e.g.
     ``run.tables["timeseries"]``), ``.csv(name)``; each file is read on first use.
 
 Every failure to read a file millsim wrote raises ``MillsimFormatError`` (a
-``ValueError``) whose message starts with the file's path and says what is wrong
-and what is allowed, in millsim's own words; a missing file raises
-``FileNotFoundError``.
+``ValueError``) whose message starts with the file's path (and line, for a CSV)
+and says what is wrong and what is allowed, in millsim's own words; a missing file
+raises ``FileNotFoundError``. One rule for what every reader accepts: a regular
+file (a directory, FIFO or device is refused, never waited on) whose name is not
+a writer's temporary one (``NAME.tmp.<pid>``, ``NAME.tmp.png``), and then only
+what millsim writes: a CSV whose every line ends (a file cut mid-field or mid-row
+is refused), with one header line (a second one in the body is refused), and a
+summary whose counts (unit ``count``: ``particles``, ``flights``, ...) are JSON
+integers.
 """
 
 from __future__ import annotations
@@ -89,6 +96,8 @@ import csv
 import json
 import math
 import os
+import re
+import stat
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
@@ -123,6 +132,13 @@ FRAME_MAGIC = b"MSFRAME1"
 FRAME_BYTES_PER_PARTICLE = 11 * 8 + 1
 _FRAME_ALLOWED = "a .msf file written by millsim run"
 _INT64_MAX = 2**63 - 1
+#: The name of a file a writer has not finished (millsim writes NAME.tmp.<pid>, and a figure through
+#: NAME.tmp.png, then renames it): never read as the file it will become.
+_TEMPORARY_NAME = re.compile(r"\.tmp\.[^/]*$")
+#: summary_format 1 had no units: its entries that are counts (the catalogue's, src/observe/measurement_catalogue.cpp).
+_LEGACY_COUNTS = frozenset({"particles", "balls", "coal", "flights", "flights_landing", "flights_midair", "flights_total",
+                            "power_blocks", "theta_peak_blocks", "steps", "seed", "threads", "escaped", "frames_written",
+                            "shell_impacts", "charge_impacts", "profile_samples", "ball_C"})
 
 
 class MillsimFormatError(ValueError):
@@ -180,13 +196,32 @@ def _is_integer(v: Any) -> bool:
     return isinstance(v, int) and not isinstance(v, bool)
 
 
-def _load_json_file(path: Path, allowed: str) -> Any:
+def _read_file(path: Path, allowed: str) -> bytes:
+    """The bytes of a file millsim wrote, by the one rule every reader here follows: a regular file (not a
+    directory, FIFO or device: nothing that could block or never end), whose name is not a writer's
+    temporary one (``NAME.tmp.<pid>``). A missing file raises FileNotFoundError."""
+    if _TEMPORARY_NAME.search(path.name):
+        raise MillsimFormatError(path, f"a temporary file (a writer that did not finish, or is still writing); allowed: {allowed}")
     try:
-        raw = path.read_bytes()
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:
         raise
     except OSError as e:
         raise MillsimFormatError(path, f"cannot be read ({e.strerror}); allowed: {allowed}") from e
+    mode = os.fstat(fd).st_mode
+    if not stat.S_ISREG(mode):
+        os.close(fd)
+        kind = "a directory" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode) else "not a regular file"
+        raise MillsimFormatError(path, f"cannot be read ({kind}); allowed: {allowed}")
+    with os.fdopen(fd, "rb") as f:
+        try:
+            return f.read()
+        except OSError as e:
+            raise MillsimFormatError(path, f"cannot be read ({e.strerror}); allowed: {allowed}") from e
+
+
+def _load_json_file(path: Path, allowed: str) -> Any:
+    raw = _read_file(path, allowed)
     try:
         return _parse_json(raw.decode("utf-8"))
     except (UnicodeDecodeError, ValueError) as e:
@@ -280,14 +315,9 @@ def _header_string(path: Path, h: dict, key: str) -> str:
 def read_frame(path: PathLike) -> Frame:
     """Reads one .msf frame; raises MillsimFormatError naming the file on a bad or truncated one."""
     p = Path(path)
-    if not p.is_file():
-        if not p.exists():
-            raise FileNotFoundError(f"{p}: cannot open frame file (no such file); allowed: {_FRAME_ALLOWED}")
-        raise MillsimFormatError(p, f"cannot open frame file (not a regular file); allowed: {_FRAME_ALLOWED}")
-    try:
-        buf = p.read_bytes()
-    except OSError as e:
-        raise MillsimFormatError(p, f"cannot open frame file ({e.strerror}); allowed: {_FRAME_ALLOWED}") from e
+    if not p.exists():
+        raise FileNotFoundError(f"{p}: cannot open frame file (no such file); allowed: {_FRAME_ALLOWED}")
+    buf = _read_file(p, _FRAME_ALLOWED)
     size = len(buf)
     if size < 8 or buf[:8] != FRAME_MAGIC:
         raise MillsimFormatError(p, f"not a millsim frame file (bad magic); allowed: {_FRAME_ALLOWED}")
@@ -433,8 +463,8 @@ _VTK_TYPES = {"Float64": "f8", "Float32": "f4", "Int64": "i8", "Int32": "i4", "U
 def read_vtp(path: PathLike) -> dict[str, np.ndarray]:
     """A VTK XML PolyData file millsim wrote (ascii arrays, or appended raw ones): "Section/Name" -> array."""
     p = Path(path)
-    data = p.read_bytes()
     allowed = "a .vtp file written by millsim run"
+    data = _read_file(p, allowed)
     cut = data.find(b"<AppendedData")
     try:
         root = ET.fromstring(data if cut < 0 else data[:cut] + b"</VTKFile>")
@@ -540,6 +570,14 @@ def _numeric_value(path: Path, key: str, v: Any) -> Any:
     return None
 
 
+def _check_count(path: Path, key: str, v: Any) -> None:
+    """A count (unit "count": particles, flights, steps, ...) is a JSON integer, as millsim reads it."""
+    if not _is_integer(v):
+        raise _wrong_type(path, key, v, "an integer (a count)")
+    if not -_INT64_MAX <= v <= _INT64_MAX:
+        raise MillsimFormatError(path, f"{key}: {v} is out of range; allowed: {-_INT64_MAX} to {_INT64_MAX}")
+
+
 def _derive_legacy_errors(s: Summary) -> None:
     """summary_format 1 kept the errors beside the values (as Measurements::derive_legacy_errors reads them)."""
     def number(name: str) -> float:
@@ -592,6 +630,8 @@ def read_summary(dir_or_file: PathLike) -> Summary:
         for key, v in doc.items():
             if key == "summary_format":
                 continue
+            if key in _LEGACY_COUNTS:
+                _check_count(path, key, v)
             value = _numeric_value(path, key, v)
             if value is not None:
                 s.measurements[key] = Measurement(key, value, None)
@@ -611,6 +651,8 @@ def read_summary(dir_or_file: PathLike) -> Summary:
         unit = m.get("unit")
         if unit is not None and not isinstance(unit, str):
             raise _wrong_type(path, f"{where}.unit", unit, "a string")
+        if unit == "count":
+            _check_count(path, key, doc[key])
         se = m.get("se")
         if se is not None and not _is_number(se):
             raise _wrong_type(path, f"{where}.se", se, "a number or null")
@@ -668,12 +710,16 @@ def _column_array(values: list[str]) -> np.ndarray:
 def read_csv(path: PathLike) -> CsvTable:
     """A CSV millsim wrote: the first line that is not a '#' comment (older files) is the header."""
     p = Path(path)
+    allowed = "a CSV written by millsim"
     try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise
-    except (OSError, UnicodeDecodeError) as e:
-        raise MillsimFormatError(p, f"cannot be read ({e}); allowed: a CSV written by millsim") from e
+        text = _read_file(p, allowed).decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise MillsimFormatError(p, f"cannot be read ({e}); allowed: {allowed}") from e
+    if text and not text.endswith("\n"):
+        # millsim ends every line it writes: a last line without its end was cut (mid-field or mid-row).
+        raise MillsimFormatError(
+            p, "the last line has no end of line: the file was cut short; allowed: a CSV millsim wrote whole",
+            text.count("\n") + 1)
     comments: list[str] = []
     lines: list[tuple[int, str]] = []
     for no, line in enumerate(text.splitlines(), start=1):
@@ -696,6 +742,9 @@ def read_csv(path: PathLike) -> CsvTable:
     for (no, _), row in zip(lines[1:], rows[1:]):
         if len(row) != len(header):
             raise MillsimFormatError(p, f"{len(row)} fields; allowed: {len(header)} (one per header column)", no)
+        if [f.strip() for f in row] == header:
+            raise MillsimFormatError(
+                p, f"the header line again (two files joined, or two writers); allowed: one header line ({lines[0][0]}), then rows", no)
     body = rows[1:]
     data = {name: _column_array([r[i] for r in body]) for i, name in enumerate(header)}
     return CsvTable(p, header, data, comments)

@@ -163,6 +163,44 @@ class MillsimRunOutputs(unittest.TestCase):
             self.assertIn(str(path), str(cm.exception))
             self.assertIn(what, str(cm.exception))
 
+    def test_summary_counts_are_integers(self) -> None:
+        # A count (unit "count") that is not a JSON integer is refused, naming the file and the entry, as the
+        # C++ reader does; in summary_format 1 (no units) too.
+        raw = json.loads((self.run_dir / "summary.json").read_text())
+        for value, got in [(290.5, "got a number"), ("290", "got a string"), (None, "got null"), (2**63, "out of range")]:
+            doc = dict(raw, particles=value)
+            path = self.tmp / "count.json"
+            path.write_text(json.dumps(doc))
+            with self.assertRaises(mio.MillsimFormatError) as cm:
+                mio.read_summary(path)
+            self.assertTrue(str(cm.exception).startswith(f"{path}: particles: "), str(cm.exception))
+            self.assertIn(got, str(cm.exception))
+        legacy = {k: v for k, v in raw.items() if k not in ("measurements", "summary_format")}
+        legacy["flights"] = 12.5
+        path = self.tmp / "count_v1.json"
+        path.write_text(json.dumps(legacy))
+        with self.assertRaises(mio.MillsimFormatError) as cm:
+            mio.read_summary(path)
+        self.assertIn("flights: wrong type: got a number", str(cm.exception))
+
+    def test_only_regular_finished_files_are_read(self) -> None:
+        # A directory or a FIFO where a file is expected is refused at once (never waited on), and a writer's
+        # temporary file is not read as the file it will become.
+        d = self.tmp / "odd"
+        d.mkdir(exist_ok=True)
+        (d / "summary.json").mkdir(exist_ok=True)
+        fifo = d / "timeseries.csv"
+        if not fifo.exists():
+            os.mkfifo(fifo)
+        tmp = d / f"flights.csv.tmp.{os.getpid()}"
+        shutil.copy(self.run_dir / "flights.csv", tmp)
+        for read, path, what in [(mio.read_summary, d, "(a directory)"), (mio.read_csv, fifo, "(a FIFO)"),
+                                 (mio.read_csv, tmp, "a temporary file")]:
+            with self.assertRaises(mio.MillsimFormatError) as cm:
+                read(path)
+            self.assertIn(what, str(cm.exception))
+            self.assertIn(str(d), str(cm.exception))
+
     def test_manifest(self) -> None:
         raw = json.loads((self.run_dir / "manifest.json").read_text())
         m = self.out.manifest
@@ -387,6 +425,17 @@ class MillsimRunOutputs(unittest.TestCase):
     def test_csv_refused(self) -> None:
         for name, text, what in [("short.csv", "a,b\n1,2\n3\n", ":3: 1 fields; allowed: 2"),
                                  ("empty.csv", "# only\n", "no header"), ("dup.csv", "a,a\n1,2\n", "repeated column")]:
+            path = self.tmp / name
+            path.write_text(text)
+            with self.assertRaises(mio.MillsimFormatError) as cm:
+                mio.read_csv(path)
+            self.assertIn(what, str(cm.exception))
+            self.assertTrue(str(cm.exception).startswith(str(path)))
+        # A file cut mid-field keeps its field count (4.2 of 4.25): the missing end of line tells it.
+        # A header line repeated in the body (two files joined, two writers) would make every column text.
+        for name, text, what in [("cut_field.csv", "x_m,y_m\n1.5,2.25\n3.5,4.2", ":3: the last line has no end of line"),
+                                 ("cut_row.csv", "x_m,y_m\n1.5,2.25\n3.5", ":3: the last line has no end of line"),
+                                 ("header_again.csv", "t_s,power_W\n0,1.5\nt_s,power_W\n1,2.5\n", ":3: the header line again")]:
             path = self.tmp / name
             path.write_text(text)
             with self.assertRaises(mio.MillsimFormatError) as cm:
