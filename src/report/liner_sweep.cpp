@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "report/study_report.h"
+#include "run/interrupt.h"
 #include "util/error.h"
 #include "util/output.h"
 
@@ -38,7 +39,7 @@ int run_liner_sweep(const LinerSweepRequest& q, const RunLauncher& launch) {
               << " in parallel -> " << q.dir << std::endl;
   if (!q.report_only && !run_sweep(runs, q.sweep, launch)) {
     std::cerr << "millsim liners: interrupted; the stopped runs left checkpoints: the same command resumes them" << std::endl;
-    return kExitInterrupted;
+    return interrupted_exit_status();
   }
   read_sweep_summaries(runs, "liner");
   std::vector<LinerResult> results;

@@ -26,7 +26,7 @@ struct LinerSweepRequest {
 std::vector<SweepRun> plan_liner_sweep(const LinerSweepRequest& q);
 
 /// Runs the liners (or reads the stored runs), judges them, writes the report and prints the liners that
-/// meet all four statements. Returns 0, kExitRun when a run failed, kExitInterrupted when interrupted.
+/// meet all four statements. Returns 0, kExitRun when a run failed, 128 + the signal when interrupted.
 int run_liner_sweep(const LinerSweepRequest& q, const RunLauncher& launch = child_process_launcher());
 
 }  // namespace millsim

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "observe/flights_csv.h"
+#include "run/interrupt.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
 #include "util/output.h"
@@ -117,7 +118,7 @@ int run_study(const StudyRequest& q, const RunLauncher& launch) {
   } else if (!run_sweep(list, so, launch)) {
     // Each fill level's runs started from its settled bed (unless --own-beds), kept in DIR/beds.
     std::cerr << sweep_interrupted_message("millsim study") << std::endl;
-    return kExitInterrupted;
+    return interrupted_exit_status();
   }
   // The summaries are read back (with --report-only, whatever the folder holds); a run that did not
   // finish is no data point: named, and left out of everything below.

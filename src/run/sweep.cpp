@@ -55,7 +55,7 @@ RunLauncher child_process_launcher(ProcessFn process, std::string executable) {
     }
     p.log_path = j.out_dir + ".log";
     p.append_log = j.reuse == RunReuse::Resume;
-    p.shield_interrupts = true;
+    p.not_after_stop = true;
     const ProcessResult r = process(p);
     LaunchResult out;
     out.status = r.exit_status;

@@ -65,8 +65,8 @@ struct LaunchResult {
 using RunLauncher = std::function<LaunchResult(const SweepRun& run)>;
 
 /// `millsim run` of this program in a child process, its output in out_dir + ".log" (appended to when
-/// resumed), SIGINT shielded while it runs so that a Ctrl-C stops the child with a checkpoint. `process`
-/// starts it (a stand-in in tests).
+/// resumed); a stop signal reaches it through the launcher's process group, so it stops with a checkpoint, and
+/// it is not started once this process has been asked to stop. `process` starts it (a stand-in in tests).
 RunLauncher child_process_launcher(ProcessFn process = launch_process, std::string executable = "");
 
 /// The runner in this process (run_scene) with `base`'s options (progress line, command line), into

@@ -25,9 +25,8 @@ void run_gnuplot(const std::string& dir, const std::string& png_name, const std:
   // name first so that a failed plot never leaves a figure that looks whole.
   write_file_atomic(join_path(dir, stem + ".gp"), "if (!exists(\"outfile\")) outfile = '" + png_name + "'\n" + script);
   const std::string log = stem + ".gp.log";
-  // In the figure's folder, its messages into the log. The launcher leaves this process's signal handling
-  // alone (std::system ignores SIGINT while it waits: a Ctrl-C that came while a run drew its figures would
-  // be lost, and a sweep that should stop would start its next run).
+  // In the figure's folder, its messages into the log. gnuplot is a child of the launcher's process group: a
+  // stop signal reaches it and it does not outlive this process (util/process_launcher.h).
   ProcessSpec gp;
   gp.argv = {"gnuplot", "-e", "outfile='" + tmp_png + "'", stem + ".gp"};
   gp.cwd = dir;

@@ -149,7 +149,7 @@ ProcessResult launch_process(const ProcessSpec& spec) {
   // A sweep's run is not started once this process has been asked to stop: it is as if the signal had
   // stopped it (a run has nothing to lose then). A figure or a tool still runs (an interrupted run draws its
   // partial figures).
-  if (spec.shield_interrupts && interrupt_requested()) {
+  if (spec.not_after_stop && interrupt_requested()) {
     out.term_signal = interrupt_signal();
     return out;
   }

@@ -28,7 +28,7 @@ struct ProcessSpec {
   /// A child that stops cleanly on a signal (a sweep's `millsim run`): not started once this process has
   /// been asked to stop, reported then as stopped by that signal. (Every child gets the signals this
   /// process receives, and the caller sees its exit status: see above.)
-  bool shield_interrupts = false;
+  bool not_after_stop = false;
 };
 
 /// How the child ended.
@@ -37,7 +37,7 @@ struct ProcessResult {
   int term_signal = 0;   ///< the signal that killed it (0: it exited)
   std::string output;    ///< its stdout when captured
   /// The child was interrupted: it exited 130, 143 or 129 (millsim's Ctrl-C, SIGTERM and SIGHUP), or SIGINT,
-  /// SIGTERM or SIGHUP killed it (or it was not started after one: shield_interrupts).
+  /// SIGTERM or SIGHUP killed it (or it was not started after one: not_after_stop).
   bool interrupted() const;
 };
 

@@ -326,7 +326,7 @@ TEST_SUITE("sweep") {
                                                    "run.duration_s=0.6"});
     CHECK(seen[0].log_path == r.out_dir + ".log");
     CHECK_FALSE(seen[0].append_log);
-    CHECK(seen[0].shield_interrupts);
+    CHECK(seen[0].not_after_stop);
     CHECK(started.status == 0);
     CHECK_FALSE(started.interrupted);
     r.reuse = RunReuse::Resume;
@@ -358,7 +358,7 @@ TEST_SUITE("sweep") {
     CHECK(slurp(d + "/x.log") == "out\nerr\nagain\n");
     ProcessSpec killed;
     killed.argv = {"sh", "-c", "kill -TERM $$"};
-    killed.shield_interrupts = true;
+    killed.not_after_stop = true;
     const ProcessResult k = launch_process(killed);
     CHECK(k.exit_status == -1);
     CHECK(k.term_signal == SIGTERM);
