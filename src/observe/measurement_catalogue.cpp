@@ -30,7 +30,7 @@ const std::vector<MeasureSpec>& measurement_catalogue() {
       {"wall_s", K::Number, "s", "wall-clock time of the stepping loop (summed over the segments of a resumed run)"},
       {"wall_s_per_simulated_s", K::Number, "1", "wall seconds per simulated second"},
       {"particle_steps_per_s", K::Number, "1/s", "particles times steps per wall second"},
-      {"bond_power_kW", K::Number, "kW", "Bond's empirical power of the full mill (Rowland & Kjos form)"},
+      {"bond_power_kW", K::Number, "kW", "Bond's empirical power of the full mill (Rowland & Kjos form); null at or above critical speed, where the formula does not hold"},
       {"fraction_of_critical_speed", K::Number, "1", "drum speed as a fraction of the critical speed"},
       {"seed", K::Count, "count", "random seed of the charge builder"},
       {"partial", K::Flag, "", "the run ended early (interrupted or stopped by a health check)"},

@@ -11,12 +11,13 @@ namespace {
 /// The summary lines: scene, engine, counts and dt; simulated and wall time; power; escaped and overlap.
 void print_summary(const std::string& scene_name, const Measurements& j, const std::string& out_dir, std::ostream& out) {
   const auto num = [&](const char* name) { return format_significant(j.number(name), 3); };
+  // Bond's formula holds below critical speed; above it the summary holds null (theory/empirical_power.h).
+  const std::string bond = j.number("fraction_of_critical_speed") >= 1 ? "none, its formula holds below critical speed" : num("bond_power_kW") + " kW";
   out << "millsim run: " << scene_name << " (" << j.text("engine") << ", " << j.count("balls") << " balls, " << j.count("coal")
       << " coal, dt = " << num("dt_s") << " s)\n"
       << "  simulated " << num("simulated_s") << " s in " << num("wall_s") << " s wall (" << num("wall_s_per_simulated_s")
       << " wall s per simulated s, " << num("particle_steps_per_s") << " particle-steps/s)\n"
-      << "  power " << num("power_W_per_m") << " W/m, " << num("power_kW_full_mill") << " kW for the full mill (Bond: " << num("bond_power_kW")
-      << " kW); torque balance error " << num("torque_balance_rel_error") << "\n"
+      << "  power " << num("power_W_per_m") << " W/m, " << num("power_kW_full_mill") << " kW for the full mill (Bond: " << bond << "); torque balance error " << num("torque_balance_rel_error") << "\n"
       << "  escaped " << j.count("escaped") << ", max overlap " << num("max_overlap_rel") << " of the radius; wrote " << out_dir << "\n";
 }
 

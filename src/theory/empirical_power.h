@@ -15,8 +15,13 @@ namespace millsim {
 /// D the mill diameter inside the liners (m; here 2R), Vp the fraction of the mill volume the ball bed
 /// fills, Cs the fraction of critical speed, Ss = 1.102 (B - 12.5 D) / 50.8 the ball-size factor for
 /// D > 3.3 m (B the largest ball, mm; 0 for smaller mills). Multiplied by the ball load in tonnes.
-/// This is the wet overflow-mill value; Rowland's dry-grinding factor 1.08 is not applied. kW
+/// This is the wet overflow-mill value; Rowland's dry-grinding factor 1.08 is not applied. The formula is a
+/// fit to mills turning below critical speed: at or above it (its last factor turns negative from 1.23 x
+/// critical: -7.9 kW at 1.5 x, -1e12 kW at 5 x for the lab mill) and wherever it gives no positive power,
+/// it is NaN (null in summary.json), with the reason from bond_power_out_of_range. kW
 double bond_power_kW(const Scene& scene);
+/// Why bond_power_kW is NaN for this scene ("" when the formula applies).
+std::string bond_power_out_of_range(const Scene& scene);
 
 /// Hogg & Fuerstenau's torque-arm model (R. Hogg, D. W. Fuerstenau, "Power relations for tumbling
 /// mills", Trans. SME-AIME 252 (1972) 418-423): the charge is a rigid segment whose centre of mass sits
