@@ -22,6 +22,13 @@ class RunError : public std::runtime_error {
   explicit RunError(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// A file millsim could not write (a full disk, a folder removed under it): exit status 3 like a RunError,
+/// but not a failure of the run. The message names the file and the reason ("No space left on device").
+class OutputError : public RunError {
+ public:
+  explicit OutputError(const std::string& what) : RunError(what) {}
+};
+
 /// Exit statuses of the millsim program.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInput = 2;

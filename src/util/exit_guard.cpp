@@ -21,6 +21,9 @@ int run_guarded(const std::function<int()>& body, std::ostream& err) {
   } catch (const InputError& e) {
     err << "millsim: error: " << e.what() << std::endl;
     return kExitInput;
+  } catch (const OutputError& e) {
+    err << "millsim: cannot write: " << e.what() << std::endl;
+    return kExitRun;
   } catch (const RunError& e) {
     err << "millsim: run failed: " << e.what() << std::endl;
     return kExitRun;

@@ -1,9 +1,14 @@
-// Output files: every file is written under a temporary name and renamed when complete, so an
-// interrupted run never leaves a half file that looks whole.
+// Output files: every file is written under a temporary name (NAME.tmp.<pid>) and renamed when complete,
+// so an interrupted run never leaves a half file that looks whole. The temporary files a process has open
+// are removed by that process on every exit path it has (commit, destruction while unwinding, std::exit);
+// what a kill -9 leaves is swept by the next run into the folder (sweep_stale_temporaries).
 #pragma once
 
 #include <fstream>
 #include <string>
+#include <sys/types.h>
+
+#include "util/error.h"
 
 namespace millsim {
 
@@ -13,8 +18,8 @@ class AtomicFile {
   explicit AtomicFile(std::string path);
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
-  AtomicFile(AtomicFile&&) = default;
-  AtomicFile& operator=(AtomicFile&&) = default;
+  AtomicFile(AtomicFile&&) noexcept;
+  AtomicFile& operator=(AtomicFile&&) noexcept;
   ~AtomicFile();  ///< removes the temporary file if not committed
 
   std::ofstream& stream() { return out_; }
@@ -23,17 +28,29 @@ class AtomicFile {
     out_ << v;
     return *this;
   }
-  /// Flushes, closes and renames to the final path. Throws RunError on an I/O failure.
+  /// Flushes, closes and renames to the final path. Throws OutputError with the reason on an I/O failure.
   void commit();
   const std::string& path() const { return path_; }
-  /// Everything written so far (the stream is flushed first), for checkpoints. Throws RunError on an I/O failure.
+  /// Everything written so far (the stream is flushed first), for checkpoints. Throws OutputError on an I/O failure.
   std::string text_so_far();
 
  private:
+  void discard();
   std::string path_, tmp_;
   std::ofstream out_;
   bool committed_ = false;
 };
+
+/// The temporary name of `path` for this process: path.tmp.<pid>.
+std::string temporary_name(const std::string& path);
+/// The pid of a temporary file name (NAME.tmp.<digits>, NAME not empty), 0 for any other name.
+pid_t temporary_file_pid(const std::string& file_name);
+/// A temporary file this process is writing, removed at std::exit if still there (unregister when done).
+void register_temporary(const std::string& tmp_path);
+void unregister_temporary(const std::string& tmp_path);
+/// Removes every temporary file of dead processes in `dir` and its direct subfolders (frames/): only names
+/// NAME.tmp.<pid> whose pid is not alive. Returns how many were removed.
+int sweep_stale_temporaries(const std::string& dir);
 
 /// Creates the directory (and parents); throws InputError naming the option when it cannot.
 void make_output_dir(const std::string& dir, const std::string& option = "--out");

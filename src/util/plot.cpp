@@ -20,7 +20,7 @@ std::string gnuplot_png_terminal(int w, int h) {
 void run_gnuplot(const std::string& dir, const std::string& png_name, const std::string& script) {
   if (!gnuplot_available()) throw RunError("gnuplot not found: install the Debian package gnuplot-nox to make " + png_name);
   const std::string stem = fs::path(png_name).stem().string();
-  const std::string tmp_png = png_name + ".tmp.png";
+  const std::string tmp_png = temporary_name(png_name);  // fig.png.tmp.<pid>: unique to this process, swept if left
   // The kept script makes the figure by itself (`gnuplot fig.gp`); millsim points it at a temporary
   // name first so that a failed plot never leaves a figure that looks whole.
   write_file_atomic(join_path(dir, stem + ".gp"), "if (!exists(\"outfile\")) outfile = '" + png_name + "'\n" + script);
@@ -40,7 +40,11 @@ void run_gnuplot(const std::string& dir, const std::string& png_name, const std:
   }
   fs::remove(join_path(dir, log), ec);
   fs::rename(join_path(dir, tmp_png), join_path(dir, png_name), ec);
-  if (ec) throw RunError("cannot rename plot to " + png_name + ": " + ec.message());
+  if (ec) {
+    std::error_code ec2;
+    fs::remove(join_path(dir, tmp_png), ec2);
+    throw OutputError("cannot rename plot to " + png_name + ": " + ec.message());
+  }
 }
 
 }  // namespace millsim
