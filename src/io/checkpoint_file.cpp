@@ -2,9 +2,8 @@
 
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 
+#include "io/input_file.h"
 #include "util/error.h"
 #include "util/hash.h"
 #include "util/output.h"
@@ -33,9 +32,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
 
 Checkpoint read_checkpoint(const std::string& path) {
   const std::string allowed = "; allowed: a checkpoint.msc written by millsim run (outputs.checkpoint_every_s, the end of settling, Ctrl-C or SIGTERM)";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read the checkpoint (no such file?)" + allowed);
-  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string all = read_input_file(path, kMaxBinaryFileBytes, allowed.substr(11));
   const std::size_t m = std::char_traits<char>::length(kMagic);
   if (all.compare(0, m, kMagic) != 0) throw InputError(path + ": not a millsim checkpoint (bad first line)" + allowed);
   std::size_t pos = m;

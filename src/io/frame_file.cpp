@@ -6,7 +6,9 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "io/input_file.h"
 #include "io/json_input.h"
 #include "util/error.h"
 #include "util/output.h"
@@ -61,15 +63,16 @@ namespace {
 /// What a frame file may be, for the messages.
 const std::string kAllowed = "a .msf file written by millsim run";
 
-/// Opens the frame file at path; its size in bytes into file_bytes.
-std::ifstream open_frame(const std::string& path, std::uintmax_t& file_bytes) {
-  std::error_code ec;
-  const bool regular = fs::is_regular_file(path, ec);
-  file_bytes = regular ? fs::file_size(path, ec) : 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!regular || ec || !in)
-    throw InputError(path + ": cannot open frame file" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: " + kAllowed);
-  return in;
+/// The frame file at path, read by the reader rule (io/input_file.h); its size in bytes into file_bytes.
+std::istringstream open_frame(const std::string& path, std::uintmax_t& file_bytes) {
+  std::string bytes;
+  try {
+    bytes = read_input_file(path, kMaxBinaryFileBytes, kAllowed);
+  } catch (const InputError& e) {
+    throw InputError(std::string("cannot open frame file ") + e.what());
+  }
+  file_bytes = bytes.size();
+  return std::istringstream(std::move(bytes), std::ios::binary);
 }
 
 /// The magic, the header length and the JSON header of the file, parsed; its length into hlen.
@@ -168,7 +171,7 @@ void read_species(std::istream& in, const std::string& path, std::uint64_t speci
 
 StoredFrame read_frame_binary(const std::string& path) {
   std::uintmax_t file_bytes = 0;
-  std::ifstream in = open_frame(path, file_bytes);
+  std::istringstream in = open_frame(path, file_bytes);
   std::uint64_t hlen = 0;
   const nlohmann::json h = read_header(in, path, file_bytes, hlen);
   const JsonField head(h, path + ": header");

@@ -1,10 +1,9 @@
 #include "io/json_input.h"
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 
+#include "io/input_file.h"
 #include "util/error.h"
 
 namespace millsim {
@@ -35,13 +34,9 @@ const char* type_name(const nlohmann::json& j) {
 }  // namespace
 
 nlohmann::json read_json_file(const std::string& path, const std::string& allowed) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path + ": cannot be read" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: " + allowed);
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path + ": cannot be read; allowed: " + allowed);
+  const std::string text = read_input_file(path, kMaxJsonFileBytes, allowed);
   try {
-    return nlohmann::json::parse(f);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + "); allowed: " + allowed);
   }

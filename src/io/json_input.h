@@ -9,7 +9,8 @@
 
 namespace millsim {
 
-/// Parses a JSON file. Throws InputError "path: cannot be read" or "path: not valid JSON (...)", with
+/// Parses a JSON file read by the reader rule (io/input_file.h: a regular file, not NAME.tmp.<pid>, at most
+/// kMaxJsonFileBytes). Throws InputError "path: ..." (the rule) or "path: not valid JSON (...)", with
 /// `allowed` ("the --out directory of millsim calibrate") as the allowed input.
 nlohmann::json read_json_file(const std::string& path, const std::string& allowed);
 
