@@ -44,10 +44,14 @@ void apply_settled_bed(const Scene& s, Charge& ch) {
     throw InputError(where + ": " + e.what());
   }
   const Frame& f = bed.frame;
-  // A settled bed ends settling (t = 0 within a step); a later frame is a turning charge to continue.
-  const bool turning = f.time_s >= 1e-2;
-  if (!std::isfinite(f.time_s) || f.time_s <= -1e-2)
+  // What the frame says, against its own step (dt_s): the settled bed is the frame that reached t = 0 within
+  // half a step (observe/settled_bed_writer.h); before it a frame of settling, after it one of a turning charge.
+  if (!(f.dt_s > 0 && std::isfinite(f.dt_s)))
+    throw InputError(where + ": its header gives no time step (dt_s) to tell a settled bed from a turning charge" + allowed);
+  const double half_step = 0.5 * f.dt_s * (1 + 1e-9);
+  if (!std::isfinite(f.time_s) || f.time_s < -half_step)
     throw InputError(where + ": its frame is at t = " + std::to_string(f.time_s) + " s, during settling (t < 0)" + allowed);
+  const bool turning = f.time_s > half_step;
   if (turning && !(f.time_s < s.run.duration_s))
     throw InputError(where + ": its frame is at t = " + std::to_string(f.time_s) + " s, not before this run's end (run.duration_s = " +
                      std::to_string(s.run.duration_s) + " s)" + allowed + ", with run.duration_s after its time");

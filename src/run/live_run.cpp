@@ -5,11 +5,14 @@
 #include "run/interrupt.h"
 #include "run/run_checkpoint.h"
 #include "util/error.h"
+#include "util/output.h"
 #include "util/progress.h"
 
 namespace millsim {
 
 LiveRun::LiveRun(RunPlan& plan) : plan_(plan), engine_(*plan.engine), started_(utc_now()) {
+  // One writer per output folder, which sweeps the temporary files of dead processes first.
+  if (!plan_.options.out_dir.empty()) lock_.emplace(plan_.options.out_dir);
   begin_or_resume();
   // Checkpoints at the multiples of the interval, not at the start: nothing to save yet.
   const double every = plan_.scene.outputs.checkpoint_every_s, t0 = engine_.frame().time_s;
@@ -29,9 +32,9 @@ void LiveRun::begin_or_resume() {
   engine_.restore_state(r);
   for (Observer* o : plan_.observers()) o->resume(plan_.context(), engine_.frame(), r);
   if (!r.at_end()) r.fail("(end)", "records left over after the last observer");
-  wall_before_ = c.header.value("wall_s", 0.0);
-  started_ = c.header.value("started_utc", started_);
-  resumed_ = c.header.value("resumed", nlohmann::json::array());
+  wall_before_ = plan_.resume_info().wall_s;
+  started_ = plan_.resume_info().started_utc;
+  resumed_ = plan_.resume_info().resumed;
   resumed_.push_back({{"from_time_s", engine_.frame().time_s}, {"from_step", engine_.frame().step}, {"utc", utc_now()}});
 }
 
@@ -58,6 +61,8 @@ void LiveRun::advance(RunOutcome& out) {
       bar.update(engine_.frame().time_s);
       checkpoint_if_due(t_prev);
     }
+  } catch (const OutputError&) {
+    throw;  // a file that cannot be written ends the command (exit 3, the reason named), not as a health stop
   } catch (const RunError& e) {
     out.failed = out.partial = true;
     out.failure = e.what();

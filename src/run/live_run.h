@@ -6,17 +6,20 @@
 
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "observe/sim_clock.h"
 #include "run/run_options.h"
 #include "run/run_plan.h"
+#include "util/out_lock.h"
 
 namespace millsim {
 
 class LiveRun {
  public:
-  /// Begins every observer on the engine's first frame, or restores the engine and observers from
+  /// Locks options.out_dir (util/out_lock.h: a second run into it is refused; stale temporary files are
+  /// swept), then begins every observer on the engine's first frame, or restores the engine and observers from
   /// plan.resume_from() (the wall time, start time and earlier resumptions carry on).
   explicit LiveRun(RunPlan& plan);
 
@@ -40,6 +43,7 @@ class LiveRun {
   void checkpoint_if_due(double t_prev_s);
   void write_checkpoint_now(const char* reason);
 
+  std::optional<OutDirLock> lock_;  ///< held while the run writes into options.out_dir
   RunPlan& plan_;
   Engine& engine_;
   double wall_before_ = 0;  ///< wall time of earlier invocations. s

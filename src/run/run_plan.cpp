@@ -1,5 +1,6 @@
 #include "run/run_plan.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "observe/charge_motion.h"
@@ -24,6 +25,15 @@ std::unique_ptr<Engine> build_engine(const Scene& scene, const Charge& charge, c
   return opt.engine_factory ? opt.engine_factory(scene, charge) : make_engine(scene, charge);
 }
 
+/// The run's charge: the scene's; for a resumed run without its run.bed, which the checkpoint's state
+/// replaces (the bed may have gone, or be a relative path from another working directory).
+Charge build_run_charge(const Scene& scene, const RunOptions& opt) {
+  if (opt.resume.empty() || scene.run.bed.empty()) return build_charge(scene);
+  Scene without_bed = scene;
+  without_bed.run.bed.clear();
+  return build_charge(without_bed);
+}
+
 std::unique_ptr<FlightFeed> build_flights(const Scene& scene) {
   if (!scene.outputs.tracker && !scene.outputs.shell_impacts) return nullptr;
   return std::make_unique<FlightFeed>(flight_tracker_settings(scene));
@@ -34,15 +44,16 @@ std::unique_ptr<FlightFeed> build_flights(const Scene& scene) {
 RunPlan::RunPlan(const Scene& s, const RunOptions& opt)
     : scene(s),
       options(opt),
-      charge(build_charge(s)),
+      charge(build_run_charge(s, opt)),
       engine(build_engine(s, charge, opt)),
       geometry(make_drum_geometry(s)),
       flights_(build_flights(s)),
       ctx_{s, geometry, engine->info(), opt.out_dir, flights_ ? &flights_->tracker : nullptr} {
-  check_run_bounds(scene, engine->info().dt_s, engine->frame().time_s, engine->info().dt_rule);
   if (scene.outputs.shell_sensor) ShellSensor::check_step(ShellSensorSettings{}, engine->info().dt_s);
   add_observers();
   check_checkpoints();
+  // From the checkpoint's time for a resumed run (its charge was built without the bed's start time).
+  check_run_bounds(scene, engine->info().dt_s, resume_from_ ? resume_info_.time_s : engine->frame().time_s, engine->info().dt_rule);
 }
 
 void RunPlan::add_observers() {
@@ -84,7 +95,16 @@ void RunPlan::check_checkpoints() {
   for (const Observer* o : observers_)
     if (!o->checkpointable()) throw InputError(options.resume + ": an observer of this run cannot resume a checkpoint");
   resume_from_ = read_checkpoint(options.resume);
-  check_checkpoint_fits(*resume_from_, options.resume, scene, ctx_.engine.name, int(observers_.size()));
+  resume_info_ = checkpoint_info(*resume_from_, options.resume);
+  check_checkpoint_fits(resume_info_, options.resume, scene, ctx_.engine.name, int(observers_.size()));
+}
+
+std::vector<OutputInterval> output_intervals(const Scene& s) {
+  const auto& o = s.outputs;
+  return {{"outputs.timeseries_every_s", o.timeseries_every_s, true},
+          {"outputs.checkpoint_every_s", o.checkpoint_every_s, o.checkpoint_every_s != 0},
+          {"outputs.frames_every_s", o.frames_every_s, o.frames_every_s != 0},
+          {"outputs.snapshots.every_s", o.snapshots.every_s, o.snapshots.enabled}};
 }
 
 void check_run_bounds(const Scene& scene, double dt, double t0, const std::string& dt_rule) {
@@ -102,16 +122,16 @@ void check_run_bounds(const Scene& scene, double dt, double t0, const std::strin
          "settling and rotation (" + num(scene.run.duration_s - t0) + " s) at a step of " + num(dt) + " s (" + dt_rule + ") are " + num(steps) +
              " steps; allowed: at most run.max_steps = " + num(scene.run.max_steps) +
              " (a shorter run, a longer step, or raise run.max_steps if you mean it)");
-  // Output clocks advance by their interval once per output: an interval below the step would emit at
-  // every step and, far below it, stop advancing (t + every == t). An interval the scene sets must not be
-  // below the step; a default one (timeseries 0.01 s) stands with a longer explicit step (a row per step).
-  const auto interval = [&](const char* key, double every) {
-    if (every < dt && (scene.key_locations.count(key) || every < 0.1 * dt))
-      fail(key, num(every) + " s is below the time step of the run (" + num(dt) + " s); allowed: an interval >= " + num(dt) + " s");
-  };
-  interval("outputs.timeseries_every_s", scene.outputs.timeseries_every_s);
-  if (scene.outputs.frames_every_s > 0) interval("outputs.frames_every_s", scene.outputs.frames_every_s);
-  if (scene.outputs.snapshots.enabled) interval("outputs.snapshots.every_s", scene.outputs.snapshots.every_s);
+  // One clock rule for every output interval (observe/sim_clock.h): a clock advances by its interval once per
+  // output, so an interval below the step would emit at every step and, far below it, never advance
+  // (t + every == t: a loop before the first step that no signal ends). Every interval the run uses
+  // (*_every_s; 0 = none where the key allows it) must not be below the step; a default one (timeseries
+  // 0.01 s) stands with a longer explicit step (a row per step) but not with one 10 x longer.
+  for (const OutputInterval& o : output_intervals(scene)) {
+    if (!o.used) continue;
+    if (!std::isfinite(o.every_s) || (o.every_s < dt && (scene.key_locations.count(o.key) || o.every_s < 0.1 * dt)))
+      fail(o.key, num(o.every_s) + " s is below the time step of the run (" + num(dt) + " s); allowed: " + kIntervalRule + ", here >= " + num(dt) + " s");
+  }
 }
 
 }  // namespace millsim

@@ -15,6 +15,7 @@
 #include "io/checkpoint_file.h"
 #include "observe/flight_feed.h"
 #include "observe/observer.h"
+#include "run/run_checkpoint.h"
 #include "run/run_options.h"
 #include "scene/scene.h"
 
@@ -23,7 +24,8 @@ namespace millsim {
 class RunPlan {
  public:
   /// Builds the charge, engine and observers of `scene` and checks the run: its bounds (check_run_bounds),
-  /// the shell sensor's step, that checkpoints can be written when asked, and that options.resume fits.
+  /// the shell sensor's step, that checkpoints can be written when asked, and that options.resume fits. A
+  /// resumed run's charge is built without run.bed: the checkpoint's state replaces it, and the bed may have gone.
   /// Throws InputError, before anything is written, for whatever it refuses.
   RunPlan(const Scene& scene, const RunOptions& options);
   RunPlan(const RunPlan&) = delete;
@@ -46,6 +48,8 @@ class RunPlan {
   const std::string& checkpoint_path() const { return checkpoint_path_; }
   /// The checkpoint to continue from (options.resume), matched to this run; empty for a run from the start.
   const std::optional<Checkpoint>& resume_from() const { return resume_from_; }
+  /// What resume_from()'s header says, typed (set with it).
+  const CheckpointInfo& resume_info() const { return resume_info_; }
 
  private:
   void add_observers();
@@ -58,10 +62,22 @@ class RunPlan {
   bool can_checkpoint_ = false;
   std::string checkpoint_path_;
   std::optional<Checkpoint> resume_from_;
+  CheckpointInfo resume_info_;
 };
 
+/// An output interval of the scene (outputs.*_every_s), for the one clock rule of check_run_bounds.
+struct OutputInterval {
+  const char* key;      ///< its dotted key
+  double every_s = 0;   ///< its value. s
+  bool used = false;    ///< whether this run has that output
+};
+/// Every output interval of the scene: timeseries, checkpoints, frames, snapshots.
+std::vector<OutputInterval> output_intervals(const Scene& scene);
+/// The rule, as the keys' allowed text states it.
+inline constexpr const char* kIntervalRule = "an interval >= the run's time step (engine.dt_s or the engine's automatic step)";
+
 /// Refuses, before a run starts, what would make it endless: more than run.max_steps steps from t0 to
-/// run.duration_s at the step dt (made by `dt_rule`), or an output interval set below dt. Throws InputError
+/// run.duration_s at the step dt (made by `dt_rule`), or an output interval (output_intervals) below dt: set below it, or 10 x below it by default. Throws InputError
 /// naming the key and where it was set.
 void check_run_bounds(const Scene& scene, double dt, double t0, const std::string& dt_rule);
 

@@ -506,14 +506,17 @@ std::vector<SceneKey> build_keys() {
   // [outputs]
   const std::string O = "outputs";
   add(number(O, "timeseries_every_s", 0.01, "s", positive(), "interval of timeseries.csv rows and torque-balance checks",
-             MILLSIM_FIELD(outputs.timeseries_every_s)));
+             MILLSIM_FIELD(outputs.timeseries_every_s))
+          .limits(">= the run's time step (engine.dt_s or the engine's automatic step)"));
   add(boolean(O, "settled_bed", false, "write settled_bed.msf, the charge at the end of settling, for other runs to start from (run.bed)",
               MILLSIM_FIELD(outputs.settled_bed)));
   add(number(O, "checkpoint_every_s", 0.0, "s", at_least(0),
              "interval of the restart file checkpoint.msc (also written at the end of settling); 0 = only on Ctrl-C/SIGTERM (millsim run --resume DIR continues)",
-             MILLSIM_FIELD(outputs.checkpoint_every_s)));
+             MILLSIM_FIELD(outputs.checkpoint_every_s))
+          .limits("0, or >= the run's time step (engine.dt_s or the engine's automatic step)"));
   add(number(O, "frames_every_s", 0.0, "s", at_least(0), "interval of particle frames (.msf + VTK)", MILLSIM_FIELD(outputs.frames_every_s))
-          .note("none"));
+          .note("none")
+          .limits("0, or >= the run's time step (engine.dt_s or the engine's automatic step)"));
   add(boolean(O, "vtk", true, "also write ParaView files for every particle frame: particles and drum (.vtp), frames.pvd (docs/paraview.md)",
               MILLSIM_FIELD(outputs.vtk)));
   add(choice(O, "vtk_encoding", VtkEncoding::Binary, "VTK arrays as raw bytes (2.9 x smaller than ascii, 4-7 x faster to write) or as text",
@@ -543,7 +546,9 @@ std::vector<SceneKey> build_keys() {
   add(boolean(S, "enabled", true, "render PNG snapshots during the run", MILLSIM_FIELD(outputs.snapshots.enabled))
           .presence()
           .note("when the section is given"));
-  add(number(S, "every_s", 0.1, "s", positive(), "simulated time between snapshots", MILLSIM_FIELD(outputs.snapshots.every_s)).when(has_snapshots));
+  add(number(S, "every_s", 0.1, "s", positive(), "simulated time between snapshots", MILLSIM_FIELD(outputs.snapshots.every_s))
+          .when(has_snapshots)
+          .limits(">= the run's time step (engine.dt_s or the engine's automatic step)"));
   add(integer(S, "width_px", 1280, "px", between(16, 8192), "image width", MILLSIM_FIELD(outputs.snapshots.width_px)).when(has_snapshots));
   add(integer(S, "height_px", 720, "px", between(16, 8192), "image height", MILLSIM_FIELD(outputs.snapshots.height_px)).when(has_snapshots));
   add(choice(S, "color", SnapshotColor::Species, "particle colouring", MILLSIM_FIELD(outputs.snapshots.color)).when(has_snapshots));
