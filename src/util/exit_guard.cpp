@@ -23,6 +23,9 @@ int guarded(const std::function<int()>& body, std::ostream& err, const std::stri
   } catch (const InputError& e) {
     err << "millsim: error: " << e.what() << std::endl;
     return kExitInput;
+  } catch (const OutputError& e) {
+    err << "millsim: cannot write: " << e.what() << std::endl;
+    return kExitRun;
   } catch (const RunError& e) {
     if (interrupt_requested()) {
       // What a stop made fail (a child it ended, the run it interrupted) is the stop, not a failure.
