@@ -282,7 +282,8 @@ TEST_SUITE("hostile") {
     int k = 0;
     for (const std::string how : {"exit", "abort", "kill"}) {
       CAPTURE(how);
-      const std::string pidfile = dir + "/child" + std::to_string(k++) + ".pid";
+      const std::string pidfile = dir + "/child" + std::to_string(k) + ".pid";
+      const std::string go = dir + "/go" + std::to_string(k++);  // the test has seen the child alive: the parent may end
       // The parent: this test forked, a launcher in a second thread running `sleep`, the first thread ending it.
       const pid_t parent = fork();
       REQUIRE(parent >= 0);
@@ -296,6 +297,7 @@ TEST_SUITE("hostile") {
           }
         }).detach();
         wait_for([&] { return !slurp(pidfile).empty(); }, 10);
+        wait_for([&] { return fs::exists(go); }, 10);
         if (how == "exit") std::_Exit(kExitInput);
         if (how == "abort") {
           std::signal(SIGABRT, SIG_DFL);  // not the test framework's report of a crash
@@ -308,6 +310,7 @@ TEST_SUITE("hostile") {
       const pid_t child = std::atoi(slurp(pidfile).c_str());
       REQUIRE(wait_for([&] { return alive(child); }, 5));
       if (how == "kill") kill(parent, SIGKILL);
+      std::ofstream(go) << "go\n";
       CHECK(wait_status(parent, 10) != -1);
       CHECK(wait_for([&] { return !alive(child); }, 5));
       kill_left(parent, {child});
