@@ -187,6 +187,9 @@ TEST_SUITE("scene") {
       } else if (auto* str = std::get_if<std::string>(&v); str && !k.choices.empty()) {
         *str = k.choices.back();
       }
+      // Keys whose neighbour values must keep a rule of their own: a bin that divides 360, a power of two.
+      if (k.dotted() == "outputs.vibration.bin_deg") v = 2.0;
+      if (k.dotted() == "outputs.vibration.psd_segment") v = std::int64_t(8192);
       std::vector<std::string> sets;
       if (k.section == "charge.coal") sets.push_back("charge.coal.fill_pct=5");
       if (k.section == "mill.liner")
