@@ -4,9 +4,15 @@
 #include <cstdio>
 #include <numbers>
 
+#include <iostream>
+#include <sstream>
+
+#include "scene/automatic_values.h"
 #include "scene/shell_angle.h"
+#include "theory/theory.h"
 #include "util/error.h"
 #include "util/format.h"
+#include "util/plot.h"
 
 namespace millsim {
 namespace {
@@ -21,15 +27,65 @@ std::string num(double v) {
 
 double sample_rate(const ShellVibrationSettings& s) { return s.sample_rate_hz > 0 ? s.sample_rate_hz : 2.5 * s.shell.ceiling_hz; }
 
+/// A vertical line at angle `deg` (skipped when not finite) in the map panel, with its label in the key.
+void mark(std::ostringstream& g, int& n, double deg, const char* colour, const char* dash, const std::string& label) {
+  if (!std::isfinite(deg)) return;
+  ++n;
+  g << ", " << format_number("%.3f", wrap_deg(deg)) << ",t with lines lw 2 dt " << dash << " lc rgb '" << colour << "' title '" << label
+    << "'";
+}
+
 }  // namespace
+
+void plot_shell_vibration(const std::string& dir, const ShellVibrationSettings& s, const ShellFigureMarks& m) {
+  if (!gnuplot_available()) {
+    std::cerr << "millsim: shell_vibration.png skipped: gnuplot not found (install the Debian package gnuplot-nox)\n";
+    return;
+  }
+  std::ostringstream g;
+  g << gnuplot_png_terminal(1000, 1050) << "set output outfile\nset datafile separator ','\nset termoption noenhanced\n"
+    << "set multiplot layout 3,1 title 'Shell vibration: " << s.sensors << " accelerometers turning with the shell, band " << s.band_low_hz
+    << "-" << s.band_high_hz << " Hz'\nset grid\nset key outside right top vertical\nset lmargin 12\nset rmargin 34\n"
+    // 1: sensor 0's signal over the first signal_s of the window.
+    << "set xlabel 't (s)'\nset ylabel 'radial acceleration (m/s²)'\nset title 'sensor 0 (on the material line at C at t = 0)'\n"
+    << "plot 'shell_vibration.csv' using 't_s':'a_0_m_s2' with lines lw 1 lc rgb '#aaaaaa' title 'raw', "
+    << "'' using 't_s':'y_0_m_s2' with lines lw 1 lc rgb '#1f77b4' title 'band-passed'\n"
+    // 2: the sensors' mean spectrum, the band shaded.
+    << "set xlabel 'frequency (Hz)'\nset ylabel 'PSD ((m/s²)²/Hz)'\nset logscale y\nset format y '%.0e'\nset title 'spectrum, mean of the sensors (Welch)'\n"
+    << "set xrange [0:" << s.shell.ceiling_hz << "]\nset object 1 rect from " << s.band_low_hz << ", graph 0 to " << s.band_high_hz
+    << ", graph 1 fc rgb '#e8f0ff' fs solid noborder behind\n"
+    << "plot 'shell_vibration_psd.csv' using 'f_hz':'psd_mean_m2_s4_hz' with lines lw 1.5 lc rgb '#1f77b4' title 'radial acceleration'\n"
+    << "unset object 1\nunset logscale y\nset format y '%g'\nset autoscale x\n"
+    // 3: the RMS map by the fixed-frame angle and the other readings of the run.
+    << "set xlabel 'θ from C in the rotation direction (°, fixed frame)'\nset ylabel 'band RMS (m/s²)'\nset xrange [0:360]\n"
+    << "set xtics 30\nset title 'band-passed RMS by the sensor angle'\n";
+  // The vertical marks are parametric lines (x = const, y = t) up to the map's maximum: plot the map first
+  // once to learn it (stats), then draw.
+  g << "stats 'shell_vibration_map.csv' using 'rms_m_s2' nooutput\nset parametric\nset trange [0:STATS_max * 1.05]\n"
+    << "set yrange [0:STATS_max * 1.05]\n"
+    << "plot 'shell_vibration_map.csv' using 'theta_deg':'rms_m_s2' with points pt 7 ps 0.4 lc rgb '#aaaaaa' title 'by bin', "
+    << "'' using 'theta_deg':'rms_smoothed_m_s2' with lines lw 2 lc rgb '#1f77b4' title 'smoothed'";
+  int n = 0;
+  mark(g, n, m.vibration_peak_deg, "#d62728", "1", "vibration peak " + format_number("%.1f", m.vibration_peak_deg) + "°");
+  mark(g, n, m.theory_deg, "#000000", "2", "theory θ " + format_number("%.1f", m.theory_deg) + "°");
+  mark(g, n, m.theta_b_deg, "#2ca02c", "3", "θ_B (median) " + format_number("%.1f", m.theta_b_deg) + "°");
+  mark(g, n, m.shell_impact_peak_deg, "#ff7f0e", "4", "shell-impact peak " + format_number("%.1f", m.shell_impact_peak_deg) + "°");
+  g << "\nunset multiplot\n";
+  try {
+    run_gnuplot(dir, "shell_vibration.png", g.str());
+  } catch (const RunError& e) {
+    std::cerr << "millsim: shell_vibration.png skipped: " << e.what() << "\n";
+  }
+}
 
 ShellVibrationSettings shell_vibration_settings(const Scene& sc) {
   ShellVibrationSettings s;
   const ShellSpec& h = sc.mill.shell;
   const VibrationSpec& v = sc.outputs.vibration;
-  s.shell.radius_m = sc.mill.radius_m + 0.5 * h.thickness_m;
+  const double thickness = shell_thickness_m(sc);  // m
+  s.shell.radius_m = sc.mill.radius_m + 0.5 * thickness;
   s.shell.length_m = sc.mill.length_m;
-  s.shell.thickness_m = h.thickness_m;
+  s.shell.thickness_m = thickness;
   s.shell.modulus_Pa = h.modulus_Pa;
   s.shell.poisson = h.poisson;
   s.shell.density_kg_m3 = h.density_kg_m3;
@@ -158,7 +214,7 @@ void ShellVibration::sample(const Frame& f) {
 
 ShellPeak ShellVibration::peak() const { return shell_peak(energy_, blocks_, s_.smoothing_sigma_deg); }
 
-void ShellVibration::finish(Measurements& j, bool) {
+void ShellVibration::finish(Measurements& j, bool partial) {
   const ShellPeak p = peak();
   const double sensor_time = window_s_ * s_.sensors;
   j.put_count("vibration_modes", static_cast<long long>(modes_->modes().size()));
@@ -188,15 +244,24 @@ void ShellVibration::finish(Measurements& j, bool) {
   AtomicFile psd(join_path(dir_, "shell_vibration_psd.csv"));
   psd << "f_hz";
   for (int k = 0; k < s_.sensors; ++k) psd << ",psd_" << k << "_m2_s4_hz";
-  psd << "\n";
+  psd << ",psd_mean_m2_s4_hz\n";
   std::vector<std::vector<double>> spectra;
   for (const WelchPsd& w : psd_) spectra.push_back(w.psd());
   for (int b = 0; !spectra.empty() && b < static_cast<int>(spectra[0].size()); ++b) {
     psd << format_number("%.3f", psd_[0].frequency_hz(b));
-    for (const auto& sp : spectra) psd << "," << format_number("%.6g", sp[size_t(b)]);
-    psd << "\n";
+    double mean = 0;
+    for (const auto& sp : spectra) psd << "," << format_number("%.6g", sp[size_t(b)]), mean += sp[size_t(b)];
+    psd << "," << format_number("%.6g", mean / double(spectra.size())) << "\n";
   }
   psd.commit();
+  // The figure, for a run that finished with spectra to draw (a partial run's figure would look whole).
+  if (partial || spectra.empty() || spectra[0].empty() || !(window_s_ > 0)) return;
+  ShellFigureMarks marks;
+  marks.vibration_peak_deg = p.peak.found ? p.peak.theta_deg : NAN;
+  marks.theory_deg = theory_at_fill(*scene_, scene_->coal.present ? scene_->coal.fill_fraction : 0.0, CosAlphaRounding::Exact).theta_deg;
+  marks.theta_b_deg = j.number("theta_B_median_deg");
+  marks.shell_impact_peak_deg = j.number("theta_peak_shell_deg");
+  plot_shell_vibration(dir_, s_, marks);
 }
 
 void ShellVibration::save(StateWriter& w) const {

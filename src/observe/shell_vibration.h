@@ -15,7 +15,9 @@
 // Files: shell_vibration.csv (signal), shell_vibration_psd.csv (spectra), shell_vibration_map.csv (RMS by angle).
 #pragma once
 
+#include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "observe/angular_histogram.h"
@@ -48,6 +50,19 @@ struct ShellVibrationSettings {
 /// The settings of a scene's [mill.shell] and [outputs.vibration]: the shell's mid-surface radius is the mill's
 /// inner radius plus half the wall (the liner counted as mass only), its length the mill's.
 ShellVibrationSettings shell_vibration_settings(const Scene& scene);
+
+/// The angles shell_vibration.png marks on its map (NaN: not marked). deg, from C in the rotation direction
+struct ShellFigureMarks {
+  double vibration_peak_deg = NAN;     ///< theta_peak_vibration_deg. deg
+  double theory_deg = NAN;             ///< the theory's theta at the scene's fill level. deg
+  double theta_b_deg = NAN;            ///< the tracker's median theta_B. deg
+  double shell_impact_peak_deg = NAN;  ///< the shell impact-energy map's peak. deg
+};
+
+/// shell_vibration.png in `dir` from the run's shell_vibration{,_psd,_map}.csv (its script shell_vibration.gp
+/// beside it): sensor 0's signal, the sensors' mean spectrum with the band shaded, and the RMS map with the
+/// marks. Without gnuplot, or when it fails, a note on stderr: the run's other outputs do not depend on it.
+void plot_shell_vibration(const std::string& dir, const ShellVibrationSettings& s, const ShellFigureMarks& marks);
 
 class ShellVibration final : public Observer {
  public:
