@@ -37,4 +37,6 @@ double liggghts_skin_m(const Scene& s, double r_min_m) {
 
 bool dem_vector_kernel(const DemSettings& d, bool cpu_has_avx2) { return d.kernel == DemKernel::Auto && cpu_has_avx2; }
 
+double shell_thickness_m(const Scene& s) { return s.mill.shell.thickness_m > 0 ? s.mill.shell.thickness_m : 0.01 * 2 * s.mill.radius_m; }
+
 }  // namespace millsim

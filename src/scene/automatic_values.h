@@ -57,6 +57,10 @@ double dem_skin_m(const DemSettings& dem, double r_min_m, double r_max_m);
 /// ball sizes). m
 double liggghts_skin_m(const Scene& scene, double r_min_m);
 
+/// mill.shell.thickness_m = 0 (the vibration model's wall, docs/vibration.md): 1 % of the mill's diameter, the
+/// wall of welded tube mills (35 mm for the paper's 3.5 m mill, 5 mm for a 0.5 m lab mill). m
+double shell_thickness_m(const Scene& scene);
+
 /// engine.dem.kernel = "auto": the vector kernels (four contacts at a time) where the CPU has AVX2
 /// (cpu_has_avx2: dem_detail::pair_kernel_available()); "scalar", or no AVX2: one contact at a time. The
 /// result is the same bit for bit.

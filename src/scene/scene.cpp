@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "scene/automatic_values.h"
 #include "scene/scene_schema.h"
 #include "scene/scene_size.h"
 #include "scene/static_bed.h"
@@ -205,7 +206,7 @@ void check_run(const Scene& s, const Checker& c) {
 void check_vibration(const Scene& s, const Checker& c) {
   const VibrationSpec& v = s.outputs.vibration;
   if (!v.enabled) return;
-  c.at_most("mill.shell.thickness_m", s.mill.shell.thickness_m, 0.1 * s.mill.radius_m, "mill.radius_m / 10", " (a thin shell)");
+  c.at_most("mill.shell.thickness_m", shell_thickness_m(s), 0.1 * s.mill.radius_m, "mill.radius_m / 10", " (a thin shell)");
   if (!(v.band_low_hz < v.band_high_hz))
     c.fail("outputs.vibration.band_low_hz", Checker::num(v.band_low_hz) + " Hz is not below band_high_hz = " + Checker::num(v.band_high_hz) +
                                                 " Hz; allowed: band_low_hz < band_high_hz");

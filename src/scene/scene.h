@@ -38,7 +38,7 @@ struct LinerSpec {
 /// The shell's structure for the vibration model (outputs.vibration; observe/shell_modes.h). Defaults for a
 /// 3.5 m tube mill: docs/vibration.md.
 struct ShellSpec {
-  double thickness_m = 0.035;        ///< steel wall thickness h. m
+  double thickness_m = 0.0;          ///< steel wall thickness h (0 = automatic: shell_thickness_m). m
   double modulus_Pa = 2.06e11;       ///< Young's modulus of the shell steel. Pa
   double poisson = 0.3;              ///< Poisson's ratio. 1
   double density_kg_m3 = 7850.0;     ///< density of the shell steel. kg/m^3

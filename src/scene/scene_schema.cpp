@@ -333,9 +333,10 @@ std::vector<SceneKey> build_keys() {
 
   // [mill.shell]
   const std::string H = "mill.shell";
-  add(number(H, "thickness_m", 0.035, "m", positive(), "steel wall thickness of the shell (the vibration model's)", MILLSIM_FIELD(mill.shell.thickness_m))
+  add(number(H, "thickness_m", 0.0, "m", at_least(0), "steel wall thickness of the shell (the vibration model's)", MILLSIM_FIELD(mill.shell.thickness_m))
           .when(has_vibration)
-          .limits("<= mill.radius_m / 10; used with [outputs.vibration]"));
+          .limits("<= mill.radius_m / 10; used with [outputs.vibration]")
+          .note("automatic: shell_thickness_m (1 % of the diameter: 0.035 m for the paper's mill), src/scene/automatic_values.h"));
   add(number(H, "modulus_Pa", 2.06e11, "Pa", positive(), "Young's modulus of the shell steel", MILLSIM_FIELD(mill.shell.modulus_Pa)).when(has_vibration));
   add(number(H, "poisson", 0.3, "1", between(0, 0.49), "Poisson's ratio of the shell steel", MILLSIM_FIELD(mill.shell.poisson)).when(has_vibration));
   add(number(H, "density_kg_m3", 7850.0, "kg/m^3", positive(), "density of the shell steel", MILLSIM_FIELD(mill.shell.density_kg_m3)).when(has_vibration));
