@@ -37,6 +37,8 @@ const CalibrationRun* find_run(const std::vector<CalibrationRun>& runs, const st
 struct RobustnessRow {
   std::string variant, reading;
   double fill, value, se, base_value, est, lo, hi;  // %, reading unit, reading unit, reading unit, %, %, %
+  double base_se;                                  // the baseline value's standard error. reading unit
+  bool stand_in;                                   // the baseline run stands in (the variant does not change this fill)
 };
 
 /// Everything the calibration's outputs are written from, computed once.
@@ -73,11 +75,18 @@ CalibrationTables compute_calibration(const std::vector<CalibrationRun>& runs, c
       for (const auto& n : calibration_readings()) {
         const Reading rd = read_reading(r->summary, n), bd = read_reading(b->summary, n);
         const FillEstimate e = estimate_fill(T.fit.at(n), rd.value, rd.se);
-        T.rob.push_back({v.name, n, b->fill_pct, rd.value, rd.se, bd.value, e.fill_pct, e.lo_pct, e.hi_pct});
+        T.rob.push_back({v.name, n, b->fill_pct, rd.value, rd.se, bd.value, e.fill_pct, e.lo_pct, e.hi_pct, bd.se, r == b});
       }
     }
   }
   return T;
+}
+
+/// True when some baseline run gives `reading` a value.
+bool any_measured(const CalibrationTables& T, const std::string& reading) {
+  for (const auto* r : T.base)
+    if (std::isfinite(read_reading(r->summary, reading).value)) return true;
+  return false;
 }
 
 /// calibration.json: what `millsim estimate` reads (the lines, the points and the typical errors).
@@ -128,10 +137,10 @@ void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) 
   }
   if (!rob.empty()) {
     AtomicFile t(join_path(dir, "robustness.csv"));
-    t << "variant,fill_pct,reading,unit,value,se,baseline_value,shift,fill_estimated_pct,fill_error_pct,fill_lo_pct,fill_hi_pct\n";
+    t << "variant,fill_pct,reading,unit,value,se,baseline_value,baseline_se,shift,fill_estimated_pct,fill_error_pct,fill_lo_pct,fill_hi_pct\n";
     for (const auto& r : rob)
       t << r.variant << "," << fmt("%g", r.fill) << "," << r.reading << "," << reading_unit(r.reading) << "," << fmt("%.3f", r.value) << ","
-        << fmt("%.3f", r.se) << "," << fmt("%.3f", r.base_value) << "," << fmt("%.3f", r.value - r.base_value) << "," << fmt("%.2f", r.est) << ","
+        << fmt("%.3f", r.se) << "," << fmt("%.3f", r.base_value) << "," << fmt("%.3f", r.base_se) << "," << fmt("%.3f", r.value - r.base_value) << "," << fmt("%.2f", r.est) << ","
         << fmt("%.2f", r.est - r.fill) << "," << fmt("%.2f", r.lo) << "," << fmt("%.2f", r.hi) << "\n";
     t.commit();
   }
@@ -164,37 +173,44 @@ void plot_calibration(const std::string& dir, const CalibrationTables& T, const 
     std::ostringstream gp;
     gp << head << "set title 'Calibration: angle of maximum vibration against fill level (" << st.engine << ")'\n"
        << "set xlabel 'fill level (%)'\nset ylabel 'θ from C in the rotation direction (°)'\nset offsets 1, 1, 0, 0\n";
-    const char* colors[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c"};
+    // calibration.csv: fill, theory, then each reading's value and standard error (columns 3 + 2 k, 4 + 2 k).
+    const char* colors[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c", "#8c564b"};
+    auto column = [&](const std::string& n) { return 3 + 2 * int(std::find(names.begin(), names.end(), n) - names.begin()); };
     gp << "plot 'calibration.csv' skip 1 using 1:2 with linespoints lw 2 lc rgb 'black' title 'theory (paper, Sect. 2)'";
-    for (int k = 0; k < 4; ++k) {
-      const std::string& n = names[size_t(k)];
-      const int c = 3 + 2 * k;
-      gp << ", '' skip 1 using 1:" << c << ":" << c + 1 << " with yerrorbars pt 7 lc rgb '" << colors[k] << "' title '" << n << "'";
-      if (fit.at(n).ok) gp << ", " << fit.at(n).a << " + " << fit.at(n).b << "*x with lines dt 2 lc rgb '" << colors[k] << "' notitle";
+    int k = 0;
+    for (const auto& n : names) {
+      if (n == "power") continue;
+      const char* colour = colors[k++ % 5];
+      if (!any_measured(T, n)) continue;  // a reading no run gives (the shell model off, or Bullet's step) is no series
+      const int c = column(n);
+      gp << ", '' skip 1 using 1:" << c << ":" << c + 1 << " with yerrorbars pt 7 lc rgb '" << colour << "' title '" << n << "'";
+      if (fit.at(n).ok) gp << ", " << fit.at(n).a << " + " << fit.at(n).b << "*x with lines dt 2 lc rgb '" << colour << "' notitle";
     }
     gp << "\n";
     run_gnuplot(dir, "calibration.png", gp.str());
     std::ostringstream pp;
     pp << head << "set title 'Calibration: drive power against fill level (" << st.engine << ")'\nset xlabel 'fill level (%)'\n"
-       << "set ylabel 'power of the full mill (kW)'\nset offsets 1, 1, 0, 0\nplot 'calibration.csv' skip 1 using 1:11:12 with yerrorbars pt 7 lc rgb "
-          "'#9467bd' title 'power'";
+       << "set ylabel 'power of the full mill (kW)'\nset offsets 1, 1, 0, 0\nplot 'calibration.csv' skip 1 using 1:" << column("power") << ":"
+       << column("power") + 1 << " with yerrorbars pt 7 lc rgb '#9467bd' title 'power'";
     if (fit.at("power").ok) pp << ", " << fit.at("power").a << " + " << fit.at("power").b << "*x with lines dt 2 lc rgb '#9467bd' notitle";
     pp << "\n";
     run_gnuplot(dir, "calibration_power.png", pp.str());
     if (!rob.empty()) {
       std::ostringstream rp;
-      rp << gnuplot_png_terminal(1500, 520)
+      std::vector<std::string> panels = {"theta_B", "shell_peak", "power"};
+      if (any_measured(T, "vibration_peak")) panels.insert(panels.begin() + 2, "vibration_peak");
+      rp << gnuplot_png_terminal(500 * int(panels.size()), 520)
          << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside bottom center "
             "horizontal\n"
-         << "set multiplot layout 1,3 title 'Robustness: fill level estimated with the baseline calibration, minus the true fill'\n"
+         << "set multiplot layout 1," << panels.size() << " title 'Robustness: fill level estimated with the baseline calibration, minus the true fill'\n"
          << "set xlabel 'true fill level (%)'\nset ylabel 'estimate - true (% fill)'\nset offsets 1, 1, 1, 1\n";
-      for (const char* n : {"theta_B", "shell_peak", "power"}) {
+      for (const std::string& n : panels) {
         rp << "set title '" << n << "'\nplot ";
         int k = 0;
         for (const auto& v : variants) {
           if (v.name == "baseline") continue;
           rp << (k ? ", " : "") << "'robustness.csv' skip 1 using 2:((strcol(1) eq '" << v.name << "' && strcol(3) eq '" << n
-             << "') ? $10 : 1/0) with points pt " << 5 + 2 * k << " ps 1.5 title '" << v.name << "'";
+             << "') ? $11 : 1/0) with points pt " << 5 + 2 * k << " ps 1.5 title '" << v.name << "'";
           ++k;
         }
         rp << ", 0 with lines lc rgb 'black' notitle\n";
@@ -212,20 +228,31 @@ void robustness_markdown(std::ostream& md, const CalibrationTables& T, const std
   md << "\n## Robustness: fill estimated with the baseline calibration\n\n";
   for (const auto& v : variants)
     if (v.name != "baseline") md << "- `" << v.name << "`: " << v.description << "\n";
-  md << "\n| variant | reading | mean shift | mean fill error % | largest |fill error| % |\n|---|---|---|---|---|\n";
+  // The shift of a reading from the baseline's at the same fill, averaged over the fill levels the variant
+  // changes, with its standard error from both runs' errors: the variant affects the reading when the mean
+  // shift lies more than 2 standard errors from 0 (Part II's claim for the angle: the ball load and wet coal
+  // do not).
+  md << "\n| variant | reading | mean shift ± se | affected at 2 se | mean fill error % | largest |fill error| % |\n|---|---|---|---|---|---|\n";
   for (const auto& v : variants) {
     if (v.name == "baseline") continue;
     for (const auto& n : names) {
-      double s = 0, e = 0, m = 0;
-      int k = 0;
-      for (const auto& r : rob)
-        if (r.variant == v.name && r.reading == n && std::isfinite(r.est))
-          s += r.value - r.base_value, e += r.est - r.fill, m = std::max(m, std::abs(r.est - r.fill)), ++k;
-      md << "| " << v.name << " | " << n << " | " << fmt("%.2f", k ? s / k : NAN) << " " << reading_unit(n) << " | " << fmt("%.1f", k ? e / k : NAN)
-         << " | " << fmt("%.1f", k ? m : NAN) << " |\n";
-      if (n == "theta_B" || n == "shell_peak" || n == "power")
-        verdict.push_back(v.name + ", " + n + ": mean fill error " + fmt("%.1f", k ? e / k : NAN) + " %, largest " + fmt("%.1f", k ? m : NAN) +
-                          " %");
+      double s = 0, var = 0, e = 0, m = 0;
+      int k = 0, ks = 0;
+      bool all_se = true;
+      for (const auto& r : rob) {
+        if (r.variant != v.name || r.reading != n) continue;
+        if (!r.stand_in && std::isfinite(r.value) && std::isfinite(r.base_value))
+          s += r.value - r.base_value, var += r.se * r.se + r.base_se * r.base_se, all_se = all_se && std::isfinite(r.se + r.base_se), ++ks;
+        if (std::isfinite(r.est)) e += r.est - r.fill, m = std::max(m, std::abs(r.est - r.fill)), ++k;
+      }
+      const double shift = ks ? s / ks : NAN, shift_se = ks && all_se ? std::sqrt(var) / ks : NAN;
+      const std::string affected = !std::isfinite(shift_se) ? "n/a" : std::abs(shift) > 2 * shift_se ? "yes" : "no";
+      md << "| " << v.name << " | " << n << " | " << fmt("%.2f", shift) << " ± " << fmt("%.2f", shift_se) << " " << reading_unit(n) << " | "
+         << affected << " | " << fmt("%.1f", k ? e / k : NAN) << " | " << fmt("%.1f", k ? m : NAN) << " |\n";
+      if (n == "theta_B" || n == "shell_peak" || n == "vibration_peak" || n == "power")
+        verdict.push_back(v.name + ", " + n + ": shift " + fmt("%.2f", shift) + " +- " + fmt("%.2f", shift_se) + " " + reading_unit(n) +
+                          (affected == "n/a" ? "" : affected == "yes" ? " (affected at 2 se)" : " (not affected at 2 se)") + "; mean fill error " +
+                          fmt("%.1f", k ? e / k : NAN) + " %, largest " + fmt("%.1f", k ? m : NAN) + " %");
     }
   }
 }

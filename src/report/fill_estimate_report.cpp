@@ -42,7 +42,7 @@ void CalibrationFile::print_heading(std::ostream& out) const {
 std::string CalibrationFile::estimate_line(const std::string& reading, double value, std::optional<double> se) const {
   const auto& all = calibration_readings();
   if (std::find(all.begin(), all.end(), reading) == all.end())
-    throw InputError("--reading: '" + reading + "' is not allowed; allowed: theta_B, charge_peak, shell_peak, sensor_peak, power");
+    throw InputError("--reading: '" + reading + "' is not allowed; allowed: " + calibration_readings_text());
   Reading rd;
   rd.value = value;
   if (!std::isfinite(rd.value)) throw InputError("--theta: not a finite number; allowed: an angle in deg (or a power in kW)");
@@ -60,7 +60,9 @@ void CalibrationFile::print_run_estimates(const std::string& run_dir, std::ostre
   const Measurements s = read_summary(join_path(run_dir, "summary.json"));
   out << "run: " << run_dir << " (scene " << s.text("scene", "?") << ")\n";
   std::vector<std::pair<std::string, LinearFit>> fits;
-  for (const auto& name : calibration_readings()) fits.emplace_back(name, fit(name));
+  // A calibration made before a reading existed has no line for it: that reading is left out.
+  for (const auto& name : calibration_readings())
+    if (readings().has(name)) fits.emplace_back(name, fit(name));
   for (const auto& [name, f] : fits) {
     const Reading rd = read_reading(s, name);
     out << "  " << line(name, rd, estimate_fill(f, rd.value, rd.se)) << "\n";

@@ -8,8 +8,14 @@
 
 namespace millsim {
 const std::vector<std::string>& calibration_readings() {
-  static const std::vector<std::string> r = {"theta_B", "charge_peak", "shell_peak", "sensor_peak", "power"};
+  static const std::vector<std::string> r = {"theta_B", "charge_peak", "shell_peak", "sensor_peak", "vibration_peak", "power"};
   return r;
+}
+
+std::string calibration_readings_text() {
+  std::string t;
+  for (const auto& r : calibration_readings()) t += (t.empty() ? "" : ", ") + r;
+  return t;
 }
 
 const char* reading_unit(const std::string& r) { return r == "power" ? "kW" : "deg"; }
@@ -19,6 +25,7 @@ Reading read_reading(const Measurements& s, const std::string& r) {
                                                                   {"charge_peak", "theta_peak_charge_deg"},
                                                                   {"shell_peak", "theta_peak_shell_deg"},
                                                                   {"sensor_peak", "theta_peak_sensor_deg"},
+                                                                  {"vibration_peak", "theta_peak_vibration_deg"},
                                                                   {"power", "power_kW_full_mill"}};
   Reading out;
   const auto it = kMeasurement.find(r);

@@ -24,9 +24,13 @@ struct Reading {
 ///   theta_B      median shell angle B of the tracked flights' impacts on the charge (paper, Sect. 2)
 ///   charge_peak  peak of the impact-energy map at B (ShellImpactMap, the paper's construction)
 ///   shell_peak   peak of the direct shell impact-energy map (ShellImpactMap)
-///   sensor_peak  peak of the synthetic shell accelerometers (ShellSensor, Part II's method)
+///   sensor_peak  peak of the synthetic shell sensors (ShellSensor: the high-passed force within reach of a point)
+///   vibration_peak  peak of the elastic shell's band RMS by angle (ShellVibration, Part II's method; DEM runs:
+///                Bullet's step is too coarse for the shell's modes)
 ///   power        drive power of the full mill (PowerMeter), kW
 const std::vector<std::string>& calibration_readings();
+/// The readings as a comma-separated list (for "allowed: ..." messages).
+std::string calibration_readings_text();
 /// "deg" or "kW".
 const char* reading_unit(const std::string& reading);
 /// The reading from a run's measurements, with the standard error the run published with it.

@@ -24,7 +24,7 @@ json line_json(double a, double b, double var_a, double var_b) {
 }
 
 /// Lines worked by hand: theta_B = 340 - 2 fill (through (5 %, 330) and (15 %, 310)); shell_peak = 380 -
-/// 2 fill; sensor_peak with a slope within 2 se of 0; charge_peak without a line; power = 500 + 4 fill kW.
+/// 2 fill; vibration_peak with a slope within 2 se of 0; charge_peak without a line; power = 500 + 4 fill kW.
 json calibration_json() {
   json j;
   j["scene"] = "paper";
@@ -32,7 +32,7 @@ json calibration_json() {
   j["fills_pct"] = {0, 5, 10, 15};
   j["readings"]["theta_B"] = {{"unit", "deg"}, {"fit", line_json(340, -2, 0, 0)}, {"typical_se", 1.0}};
   j["readings"]["shell_peak"] = {{"unit", "deg"}, {"fit", line_json(380, -2, 0, 0)}, {"typical_se", 1.0}};
-  j["readings"]["sensor_peak"] = {{"unit", "deg"}, {"fit", line_json(340, -2, 0, 4)}, {"typical_se", 2.0}};
+  j["readings"]["vibration_peak"] = {{"unit", "deg"}, {"fit", line_json(340, -2, 0, 4)}, {"typical_se", 2.0}};
   j["readings"]["charge_peak"] = {{"unit", "deg"},
                                   {"fit", {{"ok", false}, {"n", 1}, {"a", nullptr}, {"b", nullptr}, {"var_a", nullptr},
                                            {"var_b", nullptr}, {"cov_ab", nullptr}, {"chi2", nullptr}, {"scale", nullptr}}},
@@ -80,8 +80,8 @@ TEST_CASE("CalibrationFile: an unresolved slope and a reading without a line say
   const std::string dir = calibration_dir("unresolved", calibration_json().dump());
   const CalibrationFile c(dir);
   // |b| = 2 is not more than 2 sqrt(var_b) = 4; sd = sqrt(fill^2 var_b) / |b| = 10 %.
-  CHECK(c.estimate_line("sensor_peak", 320, 0.0) ==
-        "sensor_peak = 320.00 deg (se 0.00): fill 10.0 %, 95 % interval [-9.6, 29.6] % (the calibration's slope is within 2 standard "
+  CHECK(c.estimate_line("vibration_peak", 320, 0.0) ==
+        "vibration_peak = 320.00 deg (se 0.00): fill 10.0 %, 95 % interval [-9.6, 29.6] % (the calibration's slope is within 2 standard "
         "errors of 0: this reading does not resolve the fill)");
   CHECK(c.estimate_line("charge_peak", 320, 1.0) ==
         "charge_peak = 320.00 deg (se 1.00): no estimate (the calibration has no line for this reading, or the value is missing)");
@@ -92,7 +92,7 @@ TEST_CASE("CalibrationFile: refusals name the option and what is allowed" * doct
   const std::string dir = calibration_dir("refusals", calibration_json().dump());
   const CalibrationFile c(dir);
   CHECK_THROWS_WITH_AS(c.estimate_line("theta", 320, 1.0),
-                       "--reading: 'theta' is not allowed; allowed: theta_B, charge_peak, shell_peak, sensor_peak, power", InputError);
+                       "--reading: 'theta' is not allowed; allowed: theta_B, charge_peak, shell_peak, sensor_peak, vibration_peak, power", InputError);
   CHECK_THROWS_WITH_AS(c.estimate_line("theta_B", NAN, 1.0), doctest::Contains("--theta: not a finite number"), InputError);
   CHECK_THROWS_WITH_AS(c.estimate_line("theta_B", 320, -1.0), doctest::Contains("--se: must be a finite value >= 0"), InputError);
   // The power has no typical se (null): without --se there is none to use.
@@ -142,7 +142,15 @@ TEST_CASE("CalibrationFile: the estimates of every reading of a run's summary.js
                          "  theta_B = 320.00 deg (se 2.00): fill 10.0 %, 95 % interval [8.0, 12.0] %\n"
                          "  charge_peak = n/a deg (se n/a)" + no +
                          "  shell_peak = n/a deg (se n/a)" + no +
-                         "  sensor_peak = n/a deg (se n/a)" + no +
+                         "  vibration_peak = n/a deg (se n/a)" + no +
                          "  power = 540.00 kW (se 4.00): fill 10.0 %, 95 % interval [8.0, 12.0] %\n");
+  // A calibration made before a reading existed (no vibration_peak line): that reading is left out, the others read.
+  json old = calibration_json();
+  old["readings"].erase("vibration_peak");
+  const std::string old_dir = calibration_dir("run_estimates_old", old.dump());
+  const std::string out_old = millsim::test::printed_by([&](std::ostream& os) { CalibrationFile(old_dir).print_run_estimates(run, os); });
+  CHECK(out_old.find("vibration_peak") == std::string::npos);
+  CHECK(out_old.find("  power = 540.00 kW") != std::string::npos);
+  std::filesystem::remove_all(old_dir);
   std::filesystem::remove_all(dir);
 }

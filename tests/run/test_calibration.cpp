@@ -75,6 +75,7 @@ TEST_SUITE("calibration") {
     CHECK(m.samples("theta_B_median_deg") == 166);
     CHECK(read_reading(m, "shell_peak").value == 364.0);
     CHECK(std::isnan(read_reading(m, "sensor_peak").value));
+    CHECK(std::isnan(read_reading(m, "vibration_peak").value));  // a run without the elastic shell
     CHECK(read_reading(m, "power").se == doctest::Approx(1000.0 * 550.0 / 91666.7));
   }
 
