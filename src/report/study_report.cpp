@@ -181,6 +181,40 @@ bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& c
   return have_landings;
 }
 
+/// Table 5 and Fig. 13: the three angles of the maximum-vibration point against fill, beside the theory's:
+/// the tracker's theta_B, the shell impact-energy map's peak and the elastic shell's vibration peak (its
+/// accelerometers' band RMS by angle, docs/vibration.md). Only when some run simulated the shell
+/// (outputs.vibration). Returns whether table5_vibration.csv was written.
+bool write_vibration_outputs(const std::string& dir, const std::vector<StudyCase>& cases) {
+  bool any = false;
+  for (const auto& c : cases) any = any || std::isfinite(c.summary.number("theta_peak_vibration_deg"));
+  if (!any) return false;
+  AtomicFile t(join_path(dir, "table5_vibration.csv"));
+  t << "fill_pct,theta_theory_deg,theta_B_median_deg,theta_B_se_deg,theta_peak_shell_deg,theta_peak_shell_se_deg,theta_peak_vibration_deg,"
+       "theta_peak_vibration_se_deg,theta_peak_vibration_width_deg,vibration_band_rms_m_s2\n";
+  for (const auto& c : cases) {
+    const auto& s = c.summary;
+    t << fmt("%g", c.fill_pct) << "," << fmt("%.2f", shell_theta_unwrapped_deg(c.theory.theta_deg));
+    for (const char* k : {"theta_B_median_deg", "theta_peak_shell_deg", "theta_peak_vibration_deg"})
+      t << "," << fmt("%.2f", study_number(c, k)) << "," << fmt("%.2f", s.se(k));
+    t << "," << fmt("%.1f", s.number("theta_peak_vibration_width_deg")) << "," << fmt("%.4g", s.number("vibration_band_rms_m_s2")) << "\n";
+  }
+  t.commit();
+  if (!gnuplot_available()) return true;
+  std::ostringstream g;
+  g << gnuplot_png_terminal() << "set output outfile\nset datafile separator ','\nset grid\nset key below\nset xrange [-0.6:*]\n"
+    << "set xlabel 'fill level (%, Eq. 1)'\nset title 'The maximum-vibration point: theory, theta_B, shell impacts and the shell vibration (Fig. 13)'\n"
+    << "set ylabel 'θ (°, from C in the rotation direction)'\nset offsets 0,1,1,1\n"
+    << "plot 'table5_vibration.csv' using 'fill_pct':'theta_theory_deg' with linespoints lw 2 pt 6 lc rgb 'black' title 'theory', "
+    << "'' using 'fill_pct':'theta_B_median_deg':'theta_B_se_deg' with yerrorlines lw 2 pt 7 lc rgb '#2ca02c' title 'θ_B (median ± se)', "
+    << "'' using 'fill_pct':'theta_peak_shell_deg':'theta_peak_shell_se_deg' with yerrorlines lw 2 pt 5 lc rgb '#ff7f0e' title "
+       "'shell-impact peak (± se)', "
+    << "'' using 'fill_pct':'theta_peak_vibration_deg':'theta_peak_vibration_se_deg' with yerrorlines lw 2 pt 9 lc rgb '#d62728' title "
+       "'shell-vibration peak (± se)'\n";
+  run_gnuplot(dir, "fig13_vibration.png", g.str());
+  return true;
+}
+
 /// Fig. 12: the collision spectra of the fill levels, one panel per pair type with a curve per fill level
 /// (impacts per second of the slice per bin, against the normal impact energy). Panels only for pair types
 /// that some run has impacts of. Returns whether it was drawn (runs without collision_spectrum.csv: not).
@@ -370,9 +404,10 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
                          " (the landings are not spread over the window; see report.md).");
     }
   }
-  // The other two slopes the resolved study quotes: the shell-impact peak (the vibration maximum the paper's
-  // sensor would see; outputs.shell_impacts) and the power.
+  // The other slopes the resolved study quotes: the shell-impact peak (outputs.shell_impacts), the elastic
+  // shell's vibration peak (the paper's measurand, outputs.vibration; a run without it has no point) and the power.
   for (const auto& [key, what, unit] : {std::tuple<const char*, const char*, const char*>{"theta_peak_shell_deg", "the shell-impact peak", "deg"},
+                                        {"theta_peak_vibration_deg", "the shell-vibration peak (elastic shell, band RMS)", "deg"},
                                         {"power_kW_full_mill", "the full-mill power", "kW"}}) {
     const LinearFit f = fill_fit(cases, key);
     if (cases.size() < 2 || !f.ok) continue;
@@ -453,6 +488,10 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
                          "![Fig. 11](fig11_theta_compare.png)\n"
                        : "Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?).\n");
   if (std::ifstream(join_path(dir, "fig5_charge_motion.png"))) md << "\n![Fig. 5](fig5_charge_motion.png)\n";
+  if (std::ifstream(join_path(dir, "table5_vibration.csv")))
+    md << "\n`table5_vibration.csv`: the three angles of the maximum-vibration point with their standard errors: theta_B, the "
+          "shell-impact peak and the elastic shell's vibration peak (docs/vibration.md), beside the theory.\n";
+  if (std::ifstream(join_path(dir, "fig13_vibration.png"))) md << "\n![Fig. 13](fig13_vibration.png)\n";
   if (std::ifstream(join_path(dir, "fig12_collision_spectra.png")))
     md << "\n![Fig. 12](fig12_collision_spectra.png)\n\nFig. 12: collision spectra (docs/collision_spectrum.md): the impacts per second of each "
           "pair type and fill level, binned by normal impact energy; each run's `collision_spectrum.csv` holds the numbers and its "
@@ -544,6 +583,7 @@ std::vector<std::string> write_study_report(const std::string& dir, std::vector<
   write_table4_dem(dir, cases);
   const bool have_landings = write_study_figures(dir, cases);
   write_fig12_spectra(dir, cases);
+  write_vibration_outputs(dir, cases);
   const std::vector<std::string> verdicts = study_verdicts(cases);
   write_study_markdown(dir, cases, st, verdicts, have_landings);
   return verdicts;
