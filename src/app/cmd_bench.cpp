@@ -23,6 +23,7 @@ int cmd_bench(int argc, char** argv) {
       cxxopts::value<std::string>()->default_value("1"))("liggghts",
                                                             "also run every case through LIGGGHTS on 1 and 2 MPI ranks (needs liggghts, mpirun)")(
       "busy", "run every row with a competing process keeping one core busy")(
+      "vibration", "also run every DEM variant with the shell's vibration model on ([outputs.vibration] defaults), for its cost")(
       "mixed", "start every row from its charge in a random index order (as a long run's charge becomes), not the builder's lattice order")("settle", "settling time before timing, s",
                                                                               cxxopts::value<double>()->default_value("0.5"))(
       "measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))(
@@ -46,6 +47,14 @@ int cmd_bench(int argc, char** argv) {
   for (const auto& v : parse_list(r["dem-threads"].as<std::string>())) {
     q.dem_variants.push_back({v});
     for (const auto& x : bench_dem_variant(v)) q.dem_variants.back().push_back(x);
+  }
+  if (r.count("vibration")) {
+    const auto plain = q.dem_variants;
+    for (auto v : plain) {
+      v[0] += ", shell vibration";
+      v.push_back("outputs.vibration.enabled=true");
+      q.dem_variants.push_back(v);
+    }
   }
   q.bullet_variants.clear();
   for (const auto& v : parse_list(r["bullet-threads"].as<std::string>())) q.bullet_variants.push_back(bench_bullet_variant(v));

@@ -164,10 +164,12 @@ Scene bench_case_scene(const BenchCase& c, const std::string& scene_path, const 
   for (const auto& x : {"engine.kind=" + engine, "run.settle_s=" + std::to_string(t.settle_s), std::string("run.spinup_s=0.2"),
                         std::string("run.startup_s=0.2"), "run.duration_s=" + std::to_string(0.3 + t.measure_s), std::string("run.on_health=\"warn\"")})
     sets.push_back(x);
-  for (const auto& e : extra) sets.push_back(e);
+  // The run's other observers off, unless an extra override turns one on again (--set outputs.shell_impacts=true
+  // has the engine list its wall contacts every step, as a study run does).
   for (const char* off : {"outputs.tracker=false", "outputs.profile=false", "outputs.shell_impacts=false", "outputs.shell_sensor=false",
                           "outputs.collision_spectrum=false"})
     sets.push_back(off);
+  for (const auto& e : extra) sets.push_back(e);
   return load_scene(scene_path, sets);
 }
 
@@ -218,6 +220,9 @@ nlohmann::json run_bench_row(const BenchCase& c, const Scene& scene, bool mixed)
   j["state_hash"] = out.state_hash;
   j["escaped"] = s.count("escaped");
   j["contacts_per_particle"] = timer.contacts_per_particle();
+  // The shell's vibration model (--vibration rows): an observer on top of the bench's health and power meters.
+  j["vibration"] = scene.outputs.vibration.enabled;
+  j["vibration_modes"] = scene.outputs.vibration.enabled ? s.count("vibration_modes") : 0;
   if (timer.dem) {
     const DemPhaseTimes& p = timer.phases;
     // Shares of the stretch's wall time; "observers": what the steps leave (the runner's observers).

@@ -50,8 +50,8 @@ struct BenchTiming {
 void check_bench_timing(const BenchTiming& t);
 
 /// The scene of a bench row: the case's scene (`scene_path`, resolved by the caller) and overrides, the
-/// bench's run settings (settle, spin up over 0.2 s, 0.1 s at full speed, then the timed stretch), `extra`,
-/// and the observers that write outputs off.
+/// bench's run settings (settle, spin up over 0.2 s, 0.1 s at full speed, then the timed stretch), the
+/// observers that write outputs off, then `extra` (which may turn one on again).
 Scene bench_case_scene(const BenchCase& c, const std::string& scene_path, const std::string& engine, const BenchTiming& t,
                        const std::vector<std::string>& extra);
 

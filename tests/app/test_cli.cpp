@@ -3,6 +3,7 @@
 
 #include "cli_helpers.h"
 #include "util/format.h"
+#include "report/report_helpers.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -245,6 +246,30 @@ TEST_CASE("bench: --bullet-threads gives one Bullet row per variant, the domains
   CHECK_FALSE(fs::exists(dir + "/bench.csv"));
 }
 
+TEST_CASE("bench --vibration: each DEM row has a twin with the shell model, the same state, and its cost beside it" * doctest::test_suite("cli")) {
+  const std::string dir = temp_dir("bench_vibration");
+  const Result r = run("bench --engine dem --cases scale-1k --dem-threads 1 --vibration --set outputs.shell_impacts=true --settle 0.2 --measure 0.02 --quiet --out " + dir);
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  const auto lines = millsim::test::lines_of(slurp(dir + "/bench.csv"));
+  REQUIRE(lines.size() == 3);
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> c;
+    std::istringstream rs(line);
+    for (std::string x; std::getline(rs, x, ',');) c.push_back(x);
+    return c;
+  };
+  const auto plain = cells(lines[1]), shell = cells(lines[2]);
+  REQUIRE(plain.size() == 27);
+  REQUIRE(shell.size() == 27);
+  CHECK(plain[26] == "0");
+  CHECK(shell[26] == "1");
+  CHECK(plain[16] == shell[16]);  // the shell model only observes: the charge ends in the same state
+  const std::string md = slurp(dir + "/bench.md");
+  CHECK(md.find("dem (float64, 1 thr, fixed, shell vibration)") != std::string::npos);
+  CHECK(md.find("- scale-1k, dem (1 thr): with the shell's vibration model (") != std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("bench: a DEM row carries its contacts per particle and where its time went, part by part" * doctest::test_suite("cli")) {
   const std::string dir = temp_dir("bench");
   const Result r = run("bench --engine dem --cases scale-1k --dem-threads 1 --settle 0.2 --measure 0.02 --quiet --out " + dir);
@@ -258,7 +283,8 @@ TEST_CASE("bench: a DEM row carries its contacts per particle and where its time
   std::vector<std::string> cells;
   std::istringstream rs(row);
   for (std::string c; std::getline(rs, c, ',');) cells.push_back(c);
-  REQUIRE(cells.size() == 26);
+  REQUIRE(cells.size() == 27);
+  CHECK(cells[26] == "0");  // no shell vibration model on this row
   const double contacts = std::stod(cells[17]), ns = std::stod(cells[18]);
   INFO(row);
   // A settled ball bed: each ball touches a few neighbours and walls; a contact-step costs some ns.
