@@ -27,11 +27,13 @@ namespace {
 const std::string kLab = MILLSIM_SCENES_DIR "/lab/lab_mill.toml";
 
 /// The lab mill, short, with every checkpointed observer switched on (frames, tracker, profile, shell
-/// impact map, shell sensor).
+/// impact map, shell sensor; on the DEM the elastic shell too: Bullet's step is too coarse for its modes).
 Scene lab(const std::string& engine, std::vector<std::string> extra = {}) {
   std::vector<std::string> sets = {"engine.kind=" + engine,   "run.settle_s=0.3",           "run.duration_s=1.5",
                                    "run.startup_s=0.5",        "outputs.frames_every_s=0.25", "outputs.vtk=true",
                                    "outputs.shell_impacts=true", "outputs.shell_sensor=true"};
+  if (engine == "dem")
+    for (const char* v : {"outputs.vibration.enabled=true", "mill.shell.thickness_m=0.008", "mill.shell.liner_mass_kg_m2=60"}) sets.push_back(v);
   sets.insert(sets.end(), extra.begin(), extra.end());
   return load_scene(kLab, sets);
 }
@@ -57,7 +59,7 @@ void check_same_files(const std::string& a, const std::string& b) {
     REQUIRE(fs::exists(fs::path(b) / rel));
     CHECK(slurp(e.path().string()) == slurp((fs::path(b) / rel).string()));
   }
-  CHECK(files >= 8);  // timeseries, flights, ball_C, profile, impacts, sensor files and frames
+  CHECK(files >= 8);  // timeseries, flights, ball_C, profile, impacts, sensor and vibration (DEM) files, frames
   CHECK(fs::exists(fs::path(b) / "frames" / "frames.pvd"));
 }
 
@@ -174,7 +176,7 @@ TEST_CASE("checkpoint: a resumed Bullet run stays within the sampling noise of t
 
 TEST_CASE("checkpoint: damaged, cut and foreign checkpoints are refused, naming the file" * doctest::test_suite("checkpoint")) {
   const std::string d = temp_dir("ck_bad");
-  const Scene s = lab("dem", {"run.duration_s=0.2", "run.startup_s=0.1", "run.spinup_s=0.1", "outputs.shell_sensor=false", "outputs.shell_impacts=false"});
+  const Scene s = lab("dem", {"run.duration_s=0.2", "run.startup_s=0.1", "run.spinup_s=0.1", "outputs.shell_sensor=false", "outputs.vibration.enabled=false", "outputs.shell_impacts=false"});
   const RunOutcome part = run_in(s, d, -0.1);
   REQUIRE(!part.checkpoint.empty());
   const std::string good = slurp(part.checkpoint);
@@ -201,8 +203,8 @@ TEST_CASE("checkpoint: damaged, cut and foreign checkpoints are refused, naming 
   write("hello");
   refused(s, "not a millsim checkpoint");
   write(good);
-  refused(lab("dem", {"run.duration_s=0.2", "run.startup_s=0.1", "run.spinup_s=0.1", "outputs.shell_sensor=false", "outputs.shell_impacts=false", "run.seed=12345"}), "another scene");
-  refused(lab("dem", {"run.duration_s=0.2", "run.startup_s=0.1", "run.spinup_s=0.1", "outputs.shell_sensor=false", "outputs.shell_impacts=false", "engine.kind=bullet"}), "another scene");
+  refused(lab("dem", {"run.duration_s=0.2", "run.startup_s=0.1", "run.spinup_s=0.1", "outputs.shell_sensor=false", "outputs.vibration.enabled=false", "outputs.shell_impacts=false", "run.seed=12345"}), "another scene");
+  refused(lab("dem", {"run.duration_s=0.2", "run.startup_s=0.1", "run.spinup_s=0.1", "outputs.shell_sensor=false", "outputs.vibration.enabled=false", "outputs.shell_impacts=false", "engine.kind=bullet"}), "another scene");
   // A record that does not fit: the observers' records of another run (same scene text is required, so
   // simulate it by cutting the state records short and fixing the checksum through the writer).
   Checkpoint c = read_checkpoint(part.checkpoint);
