@@ -20,7 +20,8 @@ What it reads (the formats are those of millsim's writers; see docs/python.md):
 - the ParaView files ``frames/frame_NNNNNN.vtp`` and ``frames/drum_NNNNNN.vtp``
   (src/io/vtk_writer.h): VTK XML PolyData, arrays ascii or appended raw;
 - every CSV millsim writes (timeseries.csv, flights.csv, ball_C.csv, profile.csv,
-  shell_impacts.csv, shell_sensor.csv, shell_sensor_map.csv, theory.csv,
+  shell_impacts.csv, shell_sensor.csv, shell_sensor_map.csv, shell_vibration.csv,
+  shell_vibration_psd.csv, shell_vibration_map.csv, theory.csv,
   theory_curve.csv, the study, calibration, convergence, crosscheck, stability
   and bench tables; their columns are listed in docs/outputs.md): a header line,
   then rows, a unit in every column name, flags as 1/0. millsim writes no comment

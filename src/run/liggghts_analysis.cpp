@@ -40,7 +40,7 @@ RunOutcome analyse_liggghts_case(const std::string& dir, const std::string& out_
   const nlohmann::json m = read_liggghts_manifest(dir);
   // The scene as exported (its name is the exported scene's; messages name the manifest it came from).
   const Scene scene = load_scene_text(m["resolved_scene_toml"].get<std::string>(), m["scene_name"].get<std::string>() + ".toml",
-                                      {"outputs.shell_sensor=false", "outputs.collision_spectrum=false"});
+                                      {"outputs.shell_sensor=false", "outputs.vibration.enabled=false", "outputs.collision_spectrum=false"});
   CaseFacts facts(m, liggghts_loop_time_s(join_path(dir, "log.liggghts")));
   RunOptions ro;
   ro.out_dir = out_dir;
