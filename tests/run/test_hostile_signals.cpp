@@ -111,6 +111,14 @@ void kill_left(pid_t pid, const std::vector<pid_t>& others) {
   waitpid(pid, nullptr, WNOHANG);
 }
 
+/// The end of a case that ran a command into `dir` with its output in dir + ".out": whatever is left of it
+/// killed and reaped, both removed.
+void clean_up(pid_t pid, const std::vector<pid_t>& others, const std::string& dir) {
+  kill_left(pid, others);
+  fs::remove_all(dir);
+  fs::remove(dir + ".out");
+}
+
 /// The zombie children of this process (ended, not reaped).
 std::vector<pid_t> zombies() {
   std::vector<pid_t> out;
@@ -200,9 +208,7 @@ TEST_SUITE("hostile") {
     CHECK(wait_status(study, 5) == 128 + SIGKILL);
     // The orphan is told to stop (SIGTERM): it writes its checkpoint and ends within seconds.
     CHECK(wait_for([&] { return !alive(child); }, 10));
-    kill_left(study, {child});
-    fs::remove_all(dir);
-    fs::remove(dir + ".out");
+    clean_up(study, {child}, dir);
   }
 
   TEST_CASE("signals: SIGTERM or SIGINT to convergence while it settles the shared bed exits 143 or 130 and says how to continue") {
@@ -224,9 +230,7 @@ TEST_SUITE("hostile") {
       CHECK(out.find("same command") != std::string::npos);
       CHECK(out.find("run failed") == std::string::npos);
       CHECK_FALSE(fs::exists(dir + "/runs/dem_default_0.000000/summary.json"));  // no run started
-      kill_left(conv, {});
-      fs::remove_all(dir);
-      fs::remove(dir + ".out");
+      clean_up(conv, {}, dir);
     }
   }
 
@@ -241,9 +245,7 @@ TEST_SUITE("hostile") {
     INFO(slurp(dir + ".out"));
     CHECK(status == 143);
     CHECK_FALSE(alive(child));
-    kill_left(bench, {child});
-    fs::remove_all(dir);
-    fs::remove(dir + ".out");
+    clean_up(bench, {child}, dir);
   }
 
   TEST_CASE("signals: a figure's gnuplot does not outlive SIGTERM or SIGKILL to its run") {
@@ -270,9 +272,7 @@ TEST_SUITE("hostile") {
       INFO(slurp(dir + ".out"));
       CHECK(status == 128 + sig);
       CHECK(wait_for([&] { return !alive(gp); }, 5));
-      kill_left(run, {gp});
-      fs::remove_all(dir);
-      fs::remove(dir + ".out");
+      clean_up(run, {gp}, dir);
     }
   }
 
