@@ -423,17 +423,11 @@ class MillsimRunOutputs(unittest.TestCase):
         self.assertEqual(list(th["cos_alpha_rounding"]), ["exact"] * 3)
 
     def test_csv_refused(self) -> None:
-        for name, text, what in [("short.csv", "a,b\n1,2\n3\n", ":3: 1 fields; allowed: 2"),
-                                 ("empty.csv", "# only\n", "no header"), ("dup.csv", "a,a\n1,2\n", "repeated column")]:
-            path = self.tmp / name
-            path.write_text(text)
-            with self.assertRaises(mio.MillsimFormatError) as cm:
-                mio.read_csv(path)
-            self.assertIn(what, str(cm.exception))
-            self.assertTrue(str(cm.exception).startswith(str(path)))
         # A file cut mid-field keeps its field count (4.2 of 4.25): the missing end of line tells it.
         # A header line repeated in the body (two files joined, two writers) would make every column text.
-        for name, text, what in [("cut_field.csv", "x_m,y_m\n1.5,2.25\n3.5,4.2", ":3: the last line has no end of line"),
+        for name, text, what in [("short.csv", "a,b\n1,2\n3\n", ":3: 1 fields; allowed: 2"),
+                                 ("empty.csv", "# only\n", "no header"), ("dup.csv", "a,a\n1,2\n", "repeated column"),
+                                 ("cut_field.csv", "x_m,y_m\n1.5,2.25\n3.5,4.2", ":3: the last line has no end of line"),
                                  ("cut_row.csv", "x_m,y_m\n1.5,2.25\n3.5", ":3: the last line has no end of line"),
                                  ("header_again.csv", "t_s,power_W\n0,1.5\nt_s,power_W\n1,2.5\n", ":3: the header line again")]:
             path = self.tmp / name
