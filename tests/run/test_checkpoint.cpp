@@ -13,6 +13,7 @@
 #include <string>
 
 #include "cli_helpers.h"
+#include "report/report_helpers.h"
 #include "io/checkpoint_file.h"
 #include "run/runner.h"
 #include "scene/scene_loader.h"
@@ -334,6 +335,11 @@ TEST_CASE("checkpoint: a study run again keeps its finished runs; another scene 
   const std::string report = slurp(d + "/report.md");
   CHECK(report.find("1 run(s) kept from an earlier invocation, 0 resumed") != std::string::npos);
   CHECK(report.find("study wall time") == std::string::npos);
+  // A DEM study simulates the shell: the vibration peak's table, beside theta_B and the shell-impact peak.
+  const std::string t5 = slurp(d + "/table5_vibration.csv");
+  CHECK(t5.rfind("fill_pct,theta_theory_deg,theta_B_median_deg,theta_B_se_deg,theta_peak_shell_deg,", 0) == 0);
+  CHECK(millsim::test::lines_of(t5).size() == 2);
+  CHECK(report.find("`table5_vibration.csv`") != std::string::npos);
   // Another scene (a changed --set) is not the run the folder holds: it starts over.
   const Result changed = run_shell(cmd + " --set run.seed=3 2>&1");
   CHECK(changed.output.find("kept") == std::string::npos);
