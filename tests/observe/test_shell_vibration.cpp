@@ -1,9 +1,11 @@
 // The shell vibration observer on hand-made load histories, its refusal of a coarse step, and a lab-mill run.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <tuple>
 
 #include "cli_helpers.h"
 #include "engine/drum_geometry.h"
@@ -122,6 +124,40 @@ TEST_SUITE("vibration") {
     INFO("peak ", m.number("theta_peak_vibration_deg"), " width ", m.number("theta_peak_vibration_width_deg"), " se ",
          m.number("theta_peak_vibration_se_deg"));
     CHECK(std::abs(m.number("theta_peak_vibration_deg") - 317.0) < 5.0);
+  }
+
+  TEST_CASE("the shell's spread: a point load's map is narrow over a low floor, narrower still as damping rises") {
+    // Random impacts at one fixed-frame angle, nothing else: the map is the shell's point spread. The paper's
+    // shell has ~500 modes below 500 Hz, a mode every ~1 Hz against a half-power bandwidth of zeta f (5 Hz at
+    // 250 Hz and 2 %): the modes overlap and add in phase only near the load. (Were they separate in frequency,
+    // the mean square would be sum_n A_n cos^2(n (phi - phi0)), a floor at half the peak's.) More damping,
+    // more overlap: a narrower peak over a lower floor. A wide map of a run is therefore the load's spread.
+    auto spread = [](double zeta) {
+      Scene s = vibration_scene(500, 0.5);
+      s.mill.shell.damping_ratio = zeta;
+      const double R = s.mill.radius_m, dt = 1e-4;
+      std::mt19937 rng(11);
+      std::uniform_real_distribution<double> u(0, 1);
+      ShellVibration v(shell_vibration_settings(s));
+      const Measurements m = feed(v, s, dt, 25000, [&](double, double) {
+        std::vector<WallContact> c;
+        if (u(rng) < 400 * dt) c.push_back(push(200.0, 20.0, R));
+        return c;
+      });
+      const auto d = v.energy().smoothed_density(3.0);
+      const double lo = *std::min_element(d.begin(), d.end()), hi = *std::max_element(d.begin(), d.end());
+      return std::tuple{m.number("theta_peak_vibration_deg"), m.number("theta_peak_vibration_width_deg"), std::sqrt(lo / hi)};
+    };
+    const auto [peak_light, width_light, floor_light] = spread(0.02);
+    const auto [peak_heavy, width_heavy, floor_heavy] = spread(0.3);
+    INFO("light: peak ", peak_light, " width ", width_light, " floor ", floor_light, "; heavy: peak ", peak_heavy, " width ", width_heavy,
+         " floor ", floor_heavy);
+    CHECK(std::abs(peak_light - 200.0) < 5.0);
+    CHECK(std::abs(peak_heavy - 200.0) < 5.0);
+    CHECK(width_light < 25.0);   // measured 15.2 deg
+    CHECK(floor_light < 0.3);    // measured 0.18 of the peak's RMS
+    CHECK(floor_heavy < floor_light);
+    CHECK(width_heavy < width_light);
   }
 
   TEST_CASE("a step or sample rate too coarse for the ceiling is refused before the run, naming both") {
