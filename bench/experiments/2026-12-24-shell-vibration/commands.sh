@@ -23,6 +23,13 @@ r F0-uni --set engine.dem.dt_fraction=0.2 --set 'outputs.vibration.load="uniform
 # The force sensor on the same charges (no shell model).
 r S0-dt2 --set engine.dem.dt_fraction=0.2 --set outputs.vibration.enabled=false --set outputs.shell_sensor=true
 r S0-dt1 --set engine.dem.dt_fraction=0.1 --set outputs.vibration.enabled=false --set outputs.shell_sensor=true
+# The contact stiffness: the DEM modulus x 4 and / 4 (balls and liner; a sample every step at / 4, the step being
+# longer than the 2100 Hz interval); and the calibration's 5 s window from 2 s on two seeds.
+r F0-E4 --set engine.dem.dt_fraction=0.2 --set materials.ball.youngs_modulus_Pa=2.84e8 --set materials.liner.youngs_modulus_Pa=2.84e8
+r F0-Eq --set engine.dem.dt_fraction=0.2 --set materials.ball.youngs_modulus_Pa=1.775e7 --set materials.liner.youngs_modulus_Pa=1.775e7 \
+  --set outputs.vibration.sample_rate_hz=3200
+r F0-s2 --set run.duration_s=7 --set run.startup_s=2 --set outputs.vibration.sample_rate_hz=0
+r F0-s2b --set run.duration_s=7 --set run.startup_s=2 --set outputs.vibration.sample_rate_hz=0 --set run.seed=2
 # The long pair: 90 s windows at both steps, shell model and force sensor together.
 r F0L-dt2 --set engine.dem.dt_fraction=0.2 --set run.duration_s=96 --set outputs.shell_sensor=true
 r F0L-dt1 --set engine.dem.dt_fraction=0.1 --set run.duration_s=96 --set outputs.shell_sensor=true

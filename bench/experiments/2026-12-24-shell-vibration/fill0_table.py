@@ -11,6 +11,10 @@ ROWS = [  # run, what differs from the default
     ("F0-b200-500", "band 200-500 Hz"), ("F0-b50-200", "band 50-200 Hz"),
     ("F0-uni", "load uniform along the mill (in phase)"),
     ("S0-dt2", "force sensor (outputs.shell_sensor), dt_fraction 0.2"), ("S0-dt1", "force sensor, dt_fraction 0.1"),
+    ("F0-E4", "DEM modulus x4 (balls and liner 2.84e8 Pa: contacts half as long)"),
+    ("F0-Eq", "DEM modulus / 4 (1.775e7 Pa: contacts twice as long; a sample every step, 3162 Hz)"),
+    ("F0-s2", "7 s run, statistics from 2 s (the calibration's window)"),
+    ("F0-s2b", "7 s run, statistics from 2 s, seed 2"),
     ("F0L-dt2", "96 s run (90 s window), shell model and force sensor, dt_fraction 0.2"),
     ("F0L-dt1", "96 s run (90 s window), shell model and force sensor, dt_fraction 0.1"),
 ]
