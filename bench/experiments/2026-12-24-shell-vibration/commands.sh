@@ -28,6 +28,8 @@ r S0-dt1 --set engine.dem.dt_fraction=0.1 --set outputs.vibration.enabled=false 
 r F0-E4 --set engine.dem.dt_fraction=0.2 --set materials.ball.youngs_modulus_Pa=2.84e8 --set materials.liner.youngs_modulus_Pa=2.84e8
 r F0-Eq --set engine.dem.dt_fraction=0.2 --set materials.ball.youngs_modulus_Pa=1.775e7 --set materials.liner.youngs_modulus_Pa=1.775e7 \
   --set outputs.vibration.sample_rate_hz=3200
+r F0-HM --set engine.dem.dt_fraction=0.2 --set 'engine.dem.contact_law="hertz_mindlin"' --set materials.ball.youngs_modulus_Pa=2.0e11 \
+  --set materials.liner.youngs_modulus_Pa=2.0e11 --set run.duration_s=12 --set run.startup_s=4 --set outputs.vibration.sample_rate_hz=0
 r F0-s2 --set run.duration_s=7 --set run.startup_s=2 --set outputs.vibration.sample_rate_hz=0
 r F0-s2b --set run.duration_s=7 --set run.startup_s=2 --set outputs.vibration.sample_rate_hz=0 --set run.seed=2
 # The long pair: 90 s windows at both steps, shell model and force sensor together.

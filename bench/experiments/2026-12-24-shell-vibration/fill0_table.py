@@ -13,6 +13,7 @@ ROWS = [  # run, what differs from the default
     ("S0-dt2", "force sensor (outputs.shell_sensor), dt_fraction 0.2"), ("S0-dt1", "force sensor, dt_fraction 0.1"),
     ("F0-E4", "DEM modulus x4 (balls and liner 2.84e8 Pa: contacts half as long)"),
     ("F0-Eq", "DEM modulus / 4 (1.775e7 Pa: contacts twice as long; a sample every step, 3162 Hz)"),
+    ("F0-HM", "Hertz-Mindlin with the steel modulus (2e11 Pa; contacts ~0.1 ms); 12 s run, statistics from 4 s"),
     ("F0-s2", "7 s run, statistics from 2 s (the calibration's window)"),
     ("F0-s2b", "7 s run, statistics from 2 s, seed 2"),
     ("F0L-dt2", "96 s run (90 s window), shell model and force sensor, dt_fraction 0.2"),
