@@ -9,6 +9,7 @@
 
 #include "engine/drum_geometry.h"
 #include "io/frame_file.h"
+#include "io/input_file.h"
 #include "render/frame_renderer.h"
 #include "render/image.h"
 #include "scene/scene_loader.h"
@@ -24,16 +25,12 @@ namespace {
 /// A scene of stored frames and the drum it builds.
 using SceneDrum = std::pair<Scene, DrumGeometry>;
 
-/// Refuses a file that is missing, the temporary (.tmp.<pid>) of an unfinished write, not a frame file, or
-/// named as one already in `stems`; adds its stem.
+/// Refuses a file the readers' rule refuses (io/input_file.h: missing, not a regular file, the temporary
+/// NAME.tmp.<pid> of an unfinished write), that is not a frame file, or named as one already in `stems`;
+/// adds its stem.
 void check_frame_file(const std::string& path, std::set<std::string>& stems) {
-  if (std::error_code ec; !fs::is_regular_file(path, ec))
-    throw InputError(path + ": no such frame file" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: .msf files written by millsim run");
-  if (const std::string fn = fs::path(path).filename().string();
-      fn.find(".tmp.") != std::string::npos && fn.find_first_not_of("0123456789", fn.rfind(".tmp.") + 5) == std::string::npos)
-    throw InputError(path + ": a temporary file (.tmp.<pid>) of an unfinished write; allowed: the complete .msf files of a run");
   char magic[8] = {0};
-  std::ifstream(path, std::ios::binary).read(magic, 8);
+  open_input_file(path, kMaxBinaryFileBytes, "the complete .msf frame files of a run of millsim").read(magic, 8);
   if (std::string_view(magic, 8) != "MSFRAME1")
     throw InputError(path + ": not a millsim frame file (bad magic); allowed: a .msf file written by millsim run");
   if (!stems.insert(fs::path(path).stem().string()).second)

@@ -71,4 +71,17 @@ std::string read_input_file(const std::string& path, std::uint64_t max_bytes, co
   return out;
 }
 
+std::ifstream open_input_file(const std::string& path, std::uint64_t max_bytes, const std::string& allowed) {
+  check_input_file(path, max_bytes, allowed);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot be read (" + std::strerror(errno) + "); allowed: " + allowed);
+  return in;
+}
+
+bool is_input_file(const std::string& path) {
+  if (temporary_file_pid(std::filesystem::path(path).filename().string()) > 0) return false;
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
 }  // namespace millsim

@@ -12,6 +12,7 @@
 #include "engine/dem/dem_walls.h"
 #include "engine/drum_geometry.h"
 #include "engine/dem/neighbor_list.h"
+#include "io/input_file.h"
 #include "liggghts/liggghts_case.h"
 #include "util/error.h"
 #include "util/output.h"
@@ -38,11 +39,8 @@ std::optional<long> whole_integer(const std::string& text) {
 }  // namespace
 
 LiggghtsDump read_liggghts_dump(const std::string& path) {
-  std::error_code ec;
-  const auto file_bytes = std::filesystem::file_size(path, ec);
-  std::ifstream f(path);
-  if (ec || !f)
-    throw InputError(path + ": cannot be read" + (ec ? " (" + ec.message() + ")" : std::string()) + "; allowed: a dump of millsim's LIGGGHTS case");
+  const std::uint64_t file_bytes = check_input_file(path, kMaxTableFileBytes, "a dump of millsim's LIGGGHTS case");
+  std::ifstream f = open_input_file(path, kMaxTableFileBytes, "a dump of millsim's LIGGGHTS case");
   LiggghtsDump d;
   std::string line;
   long n = -1, lineno = 0;
@@ -94,8 +92,7 @@ LiggghtsDump read_liggghts_dump(const std::string& path) {
 }
 
 std::map<long, double> read_liggghts_torque(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path + ": cannot be read (the LIGGGHTS run writes it: fix ave/time ... file torque.txt)");
+  std::ifstream f = open_input_file(path, kMaxTableFileBytes, "the torque file the LIGGGHTS run writes (fix ave/time ... file torque.txt)");
   std::map<long, double> m;
   std::string line;
   long lineno = 0;
@@ -116,8 +113,9 @@ std::map<long, double> read_liggghts_torque(const std::string& path) {
 }
 
 double liggghts_loop_time_s(const std::string& log_path) {
-  std::ifstream f(log_path);
   double total = 0;
+  if (!is_input_file(log_path)) return total;  // no log: no loop time to report
+  std::ifstream f = open_input_file(log_path, kMaxTableFileBytes, "the log.liggghts of the LIGGGHTS run");
   std::string line;
   while (std::getline(f, line))
     if (line.rfind("Loop time of ", 0) == 0) total += std::atof(line.c_str() + 13);

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/input_file.h"
 #include "util/error.h"
 #include "util/format.h"
 #include "util/output.h"
@@ -48,8 +49,7 @@ std::vector<std::string> split(const std::string& line) {
 }  // namespace
 
 std::vector<FlightRow> read_flights_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot be read; allowed: a flights.csv written by millsim run");
+  std::ifstream in = open_input_file(path, kMaxTableFileBytes, "a flights.csv written by millsim run");
   std::string header;
   if (!std::getline(in, header)) throw InputError(path + ": empty; allowed: a flights.csv written by millsim run");
   std::map<std::string, size_t> col;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "io/input_file.h"
 #include "scene/shell_angle.h"
 #include "util/stats.h"
 
@@ -32,7 +33,7 @@ BlockMedian theta_b_block_median(const std::vector<FlightRow>& rows, double t_fr
 }
 
 BlockMedian theta_b_block_median(const std::string& flights_csv, double t_from_s, double t_to_s, int blocks) {
-  if (!std::ifstream(flights_csv)) return {};
+  if (!is_input_file(flights_csv)) return {};
   return theta_b_block_median(read_flights_csv(flights_csv), t_from_s, t_to_s, blocks);
 }
 

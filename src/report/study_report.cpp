@@ -8,9 +8,11 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <tuple>
 
+#include "io/input_file.h"
 #include "observe/flights_csv.h"
 #include "report/theory_report.h"
 #include "scene/shell_angle.h"
@@ -221,7 +223,7 @@ bool write_vibration_outputs(const std::string& dir, const std::vector<StudyCase
 bool write_fig12_spectra(const std::string& dir, const std::vector<StudyCase>& cases) {
   std::vector<const StudyCase*> with;
   for (const auto& c : cases)
-    if (std::ifstream(join_path(dir, c.run_dir + "/collision_spectrum.csv"))) with.push_back(&c);
+    if (is_input_file(join_path(dir, c.run_dir + "/collision_spectrum.csv"))) with.push_back(&c);
   if (with.empty() || !gnuplot_available()) return false;
   std::vector<std::string> types;
   for (int t = 0; t < kPairTypeCount; ++t) {
@@ -487,12 +489,12 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
      << (have_landings ? "![Fig. 8](fig8_theta_sim.png)\n\n![Fig. 9](fig9_D_compare.png)\n\n![Fig. 10](fig10_B_compare.png)\n\n"
                          "![Fig. 11](fig11_theta_compare.png)\n"
                        : "Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?).\n");
-  if (std::ifstream(join_path(dir, "fig5_charge_motion.png"))) md << "\n![Fig. 5](fig5_charge_motion.png)\n";
-  if (std::ifstream(join_path(dir, "table5_vibration.csv")))
+  if (is_input_file(join_path(dir, "fig5_charge_motion.png"))) md << "\n![Fig. 5](fig5_charge_motion.png)\n";
+  if (is_input_file(join_path(dir, "table5_vibration.csv")))
     md << "\n`table5_vibration.csv`: the three angles of the maximum-vibration point with their standard errors: theta_B, the "
           "shell-impact peak and the elastic shell's vibration peak (docs/vibration.md), beside the theory.\n";
-  if (std::ifstream(join_path(dir, "fig13_vibration.png"))) md << "\n![Fig. 13](fig13_vibration.png)\n";
-  if (std::ifstream(join_path(dir, "fig12_collision_spectra.png")))
+  if (is_input_file(join_path(dir, "fig13_vibration.png"))) md << "\n![Fig. 13](fig13_vibration.png)\n";
+  if (is_input_file(join_path(dir, "fig12_collision_spectra.png")))
     md << "\n![Fig. 12](fig12_collision_spectra.png)\n\nFig. 12: collision spectra (docs/collision_spectrum.md): the impacts per second of each "
           "pair type and fill level, binned by normal impact energy; each run's `collision_spectrum.csv` holds the numbers and its "
           "summary.json the dissipated power (`dissipation_W`).\n";
@@ -508,7 +510,7 @@ std::optional<Flight> first_flight(const std::vector<FlightRow>& rows, int ball,
 }
 
 std::optional<Flight> read_first_flight(const std::string& path, int ball, double t_from) {
-  if (!std::ifstream(path)) return std::nullopt;
+  if (!is_input_file(path)) return std::nullopt;
   return first_flight(read_flights_csv(path), ball, t_from);
 }
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "io/input_file.h"
 #include "observe/flights_csv.h"
 #include "run/interrupt.h"
 #include "scene/scene_loader.h"
@@ -53,7 +54,7 @@ StudyCase study_case(const SweepRun& j, const std::string& dir) {
   // time up to one median flight before the end (a ball that leaves the shell later has no landing in the
   // run, and the last block would be short of landings by construction).
   const std::string flights_path = join_path(dir, c.run_dir + "/flights.csv");
-  const bool have_flights = bool(std::ifstream(flights_path));
+  const bool have_flights = is_input_file(flights_path);
   const std::vector<FlightRow> flights = have_flights ? read_flights_csv(flights_path) : std::vector<FlightRow>{};
   c.ball_c_flight = first_flight(flights, int(c.summary.count("ball_C", -1)), j.scene.run.startup_s);
   const double flight_s = c.summary.has("flight_time_median_s") ? c.summary.number("flight_time_median_s") : 0.0;
@@ -72,12 +73,11 @@ namespace {
 /// Throws InputError unless `path` is a regular file one of whose first three lines starts with `column`
 /// (a CSV's header line: a table gnuplot reads by its column names).
 void require_csv(const std::string& path, const std::string& what, const std::string& column) {
-  require_regular_file(path, what);
-  std::ifstream in(path);
+  std::ifstream in = open_input_file(path, kMaxTableFileBytes, "the " + what + " table of a run of millsim");
   std::string line;
   for (int k = 0; k < 3 && std::getline(in, line); ++k)
     if (line.rfind(column + ",", 0) == 0) return;
-  throw InputError(path + ": no header line starting with '" + column + ",' (" + what + " is cut or not millsim's)");
+  throw InputError(path + ": no header line starting with '" + column + ",' (the " + what + " is cut or not millsim's)");
 }
 
 /// Why a run is no data point ("" when it finished).
@@ -95,11 +95,11 @@ std::string unfinished_reason(const SweepRun& j) {
 void check_study_files(const std::string& dir, const Scene& scene, const Measurements&) {
   if (scene.outputs.tracker) {
     const std::string flights = join_path(dir, "flights.csv");
-    require_csv(flights, "its flights.csv", "particle");
+    require_csv(flights, "flights.csv", "particle");
     read_flights_csv(flights);  // the report reads every row
-    require_csv(join_path(dir, "ball_C.csv"), "its ball_C.csv", "t_s");
+    require_csv(join_path(dir, "ball_C.csv"), "ball_C.csv", "t_s");
   }
-  if (scene.outputs.collision_spectrum) require_csv(join_path(dir, "collision_spectrum.csv"), "its collision_spectrum.csv", "pair_type");
+  if (scene.outputs.collision_spectrum) require_csv(join_path(dir, "collision_spectrum.csv"), "collision_spectrum.csv", "pair_type");
 }
 
 int run_study(const StudyRequest& q, const RunLauncher& launch) {

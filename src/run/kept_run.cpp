@@ -4,6 +4,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "io/input_file.h"
 #include "io/json_input.h"
 #include "run/shared_bed.h"
 #include "util/error.h"
@@ -13,9 +14,6 @@ namespace fs = std::filesystem;
 
 namespace millsim {
 namespace {
-
-/// The JSON files of a run folder are small (a summary is some 20 kB); a bound keeps a huge file unread.
-constexpr std::uintmax_t kMaxJsonBytes = std::uintmax_t(64) << 20;
 
 /// Whether `bed` (a run.bed value) names the shared bed `key` wherever its folder lies: .../KEY/settled_bed.msf.
 bool names_shared_bed(const std::string& bed, const std::string& key) {
@@ -48,8 +46,9 @@ std::string bed_of(const std::string& text) {
 /// The summary of a finished run of `scene` in `dir`, or an InputError saying what is wrong.
 Measurements finished_summary(const std::string& dir, const Scene& scene) {
   const std::string mp = join_path(dir, "manifest.json"), sp = join_path(dir, "summary.json");
-  require_regular_file(sp, "its summary.json", kMaxJsonBytes);
-  require_regular_file(mp, "its manifest.json", kMaxJsonBytes);
+  // The reader rule (io/input_file.h) before anything is parsed: a directory or FIFO in a file's place is damage.
+  check_input_file(sp, kMaxJsonFileBytes, "the summary.json of a run of millsim");
+  check_input_file(mp, kMaxJsonFileBytes, "the manifest.json of a run of millsim");
   const nlohmann::json manifest = read_json_file(mp, "a manifest.json written by millsim run");
   const JsonField scene_text = JsonField(manifest, mp).at("resolved_scene_toml");
   if (!same_sweep_scene(scene_text.string(), scene)) throw InputError("it holds another scene");
@@ -62,16 +61,6 @@ Measurements finished_summary(const std::string& dir, const Scene& scene) {
 }
 
 }  // namespace
-
-void require_regular_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (!fs::exists(st)) throw InputError(what + " is missing (" + path + ")");
-  if (!fs::is_regular_file(st)) throw InputError(what + " is not a regular file (" + path + ")");
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec || size > max_bytes)
-    throw InputError(what + " is " + (ec ? "unreadable" : "larger than " + std::to_string(max_bytes >> 20) + " MiB") + " (" + path + ")");
-}
 
 bool same_sweep_scene(const std::string& stored_toml, const Scene& scene) {
   if (stored_toml == scene.resolved_toml) return true;

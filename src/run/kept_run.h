@@ -1,7 +1,8 @@
 // KeptRun: the one check that a run folder an earlier invocation of a sweep left is what it claims, before
 // the sweep keeps it (run/run_reuse.h): its manifest.json holds this scene, its summary.json is a finished
 // run's with every entry of the right type, and the files the command's report reads are readable. Every
-// file must be a regular file of a bounded size (a directory or a FIFO in its place is damage, never read).
+// file is checked by the readers' one rule (io/input_file.h: a regular file of a bounded size, not a
+// writer's temporary; a directory or a FIFO in its place is damage, never read).
 // The check never throws: anything wrong is a reason to start the run over, in a few words that name the file.
 //
 // The scene is compared where the sweep folder is left out: a run.bed that is the sweep's shared bed of
@@ -34,9 +35,5 @@ KeptRun check_kept_run(const std::string& dir, const Scene& scene, const KeptFil
 /// Whether `stored_toml` (a manifest's or checkpoint's resolved scene) is `scene`'s resolved text, its
 /// run.bed compared as the shared bed of the scene wherever its sweep folder lies.
 bool same_sweep_scene(const std::string& stored_toml, const Scene& scene);
-
-/// Throws InputError naming `path` unless it is a regular file of at most `max_bytes` ("what" names it
-/// in the message: "its summary.json").
-void require_regular_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes = std::uintmax_t(1) << 30);
 
 }  // namespace millsim

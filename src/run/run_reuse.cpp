@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "io/checkpoint_file.h"
+#include "io/input_file.h"
 #include "util/error.h"
 #include "util/output.h"
 
@@ -13,7 +14,7 @@ namespace {
 ReuseDecision checkpoint_decision(const std::string& ck, const Scene& scene) {
   ReuseDecision d;
   try {
-    require_regular_file(ck, "its checkpoint.msc", std::uintmax_t(1) << 40);
+    check_input_file(ck, kMaxBinaryFileBytes, "a checkpoint.msc written by millsim run");
     const Checkpoint c = read_checkpoint(ck);
     const auto it = c.header.find("scene_toml");
     if (it == c.header.end() || !it->is_string()) {

@@ -53,11 +53,7 @@ bool finite(const std::vector<Eigen::Vector3d>& v) {
 
 std::string shared_bed_damage(const std::string& path, const Scene& scene) {
   try {
-    std::error_code ec;
-    const auto st = std::filesystem::status(path, ec);
-    if (!std::filesystem::exists(st)) return "missing";
-    if (!std::filesystem::is_regular_file(st)) return "not a regular file";
-    const StoredFrame f = read_frame_binary(path);
+    const StoredFrame f = read_frame_binary(path);  // the readers' rule (io/input_file.h) first: a directory or FIFO is damage
     if (f.scene_toml != bed_scene(scene).resolved_toml) return "settled from another scene";
     // A settled bed ends settling: t = 0 within a step (the frame of a turning charge is no bed to share).
     if (!(std::abs(f.frame.time_s) < 1e-2)) return "not at the end of settling (t = " + std::to_string(f.frame.time_s) + " s)";

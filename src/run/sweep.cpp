@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "io/checkpoint_file.h"
+#include "io/input_file.h"
 #include "run/shared_bed.h"
 #include "scene/scene_loader.h"
 #include "scene/scene_size.h"
@@ -229,7 +230,7 @@ void read_sweep_summaries(std::vector<SweepRun>& runs, const std::string& what) 
                          "run the command without --report-only to run it");
       throw RunError(what + " run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " + j.out_dir + ".log)");
     }
-    require_regular_file(sp, sp + ": " + what + " run " + j.name + "'s summary.json", std::uintmax_t(64) << 20);
+    check_input_file(sp, kMaxJsonFileBytes, "the summary.json of " + what + " run " + j.name);
     j.summary = read_summary(sp);
   }
 }

@@ -136,14 +136,14 @@ TEST_SUITE("hostile") {
            save_json(d + "/manifest.json", j);
          },
          "resolved_scene_toml"},
-        {"summary_dir", replace_by_dir("summary.json"), "summary.json is not a regular file"},
-        {"manifest_dir", replace_by_dir("manifest.json"), "manifest.json is not a regular file"},
+        {"summary_dir", replace_by_dir("summary.json"), "summary.json: is a directory, not a regular file"},
+        {"manifest_dir", replace_by_dir("manifest.json"), "manifest.json: is a directory, not a regular file"},
         {"checkpoint_dir",
          [&](const std::string& d) {
            summary_entry("partial", true)(d);
            fs::create_directories(d + "/" + kCheckpointName);
          },
-         "checkpoint.msc is not a regular file"},
+         "checkpoint.msc: is a directory, not a regular file"},
         {"checkpoint_scene_number",
          [&](const std::string& d) {
            summary_entry("partial", true)(d);
@@ -187,7 +187,7 @@ TEST_SUITE("hostile") {
     o.progress = rec;
     REQUIRE(run_sweep(runs, o, finish));
     CHECK(runs[0].reuse == RunReuse::Start);
-    CHECK(rec->why["fifo"].find("not a regular file") != std::string::npos);
+    CHECK(rec->why["fifo"].find("summary.json: is a FIFO (named pipe), not a regular file") != std::string::npos);
     fs::remove_all(dir);
   }
 
@@ -321,7 +321,7 @@ TEST_SUITE("hostile") {
         run_study(q);
         FAIL("a study without ball_C.csv was written up");
       } catch (const InputError& e) {
-        CHECK(std::string(e.what()).find("ball_C.csv is missing") != std::string::npos);
+        CHECK(std::string(e.what()).find("ball_C.csv: cannot be read (No such file or directory)") != std::string::npos);
       }
     }
     fs::remove_all(dir);

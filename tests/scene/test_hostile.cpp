@@ -393,7 +393,7 @@ TEST_SUITE("hostile") {
         {"render: a good frame, then a bad one: nothing written", "render {D}/frames/good.msf {D}/frames/nostep.msf --out {D}/out", 2,
          "header: step: missing"},
         {"render: an unfinished .tmp.<pid> frame", "render {D}/frames/good.msf.tmp.1234 --out {D}/out", 2,
-         "a temporary file (.tmp.<pid>) of an unfinished write"},
+         "is a temporary file (NAME.tmp.<pid>"},
         {"render: snapshots every 1e-300 s", "run " + kLab + " --set outputs.snapshots.every_s=1e-300 --out {D}/out", 2,
          "outputs.snapshots.every_s: 1e-300 s is below"},
 #endif
