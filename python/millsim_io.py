@@ -133,8 +133,9 @@ FRAME_MAGIC = b"MSFRAME1"
 FRAME_BYTES_PER_PARTICLE = 11 * 8 + 1
 _FRAME_ALLOWED = "a .msf file written by millsim run"
 _INT64_MAX = 2**63 - 1
-#: The name of a file a writer has not finished (millsim writes NAME.tmp.<pid>, and a figure through
-#: NAME.tmp.png, then renames it): never read as the file it will become.
+#: The name of a file a writer has not finished (millsim writes NAME.millsim.tmp.<pid>, an older millsim
+#: NAME.tmp.<pid> and its figures NAME.tmp.png, then renames it): any NAME.tmp.* is never read as the file
+#: it will become.
 _TEMPORARY_NAME = re.compile(r"\.tmp\.[^/]*$")
 #: summary_format 1 had no units: its entries that are counts (the catalogue's, src/observe/measurement_catalogue.cpp).
 _LEGACY_COUNTS = frozenset({"particles", "balls", "coal", "flights", "flights_landing", "flights_midair", "flights_total",

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <string_view>
 
 #include "util/error.h"
 
@@ -46,7 +47,7 @@ bool alive(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
 
 }  // namespace
 
-std::string temporary_name(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
+std::string temporary_name(const std::string& path) { return path + ".millsim.tmp." + std::to_string(::getpid()); }
 
 pid_t temporary_file_pid(const std::string& name) {
   const size_t at = name.rfind(".tmp.");
@@ -57,6 +58,13 @@ pid_t temporary_file_pid(const std::string& name) {
     pid = pid * 10 + (name[i] - '0');
   }
   return pid;
+}
+
+pid_t millsim_temporary_pid(const std::string& name) {
+  const pid_t pid = temporary_file_pid(name);
+  static constexpr std::string_view kMark = ".millsim";
+  const size_t at = name.rfind(".tmp.");
+  return pid > 0 && at > kMark.size() && std::string_view(name).substr(at - kMark.size(), kMark.size()) == kMark ? pid : 0;
 }
 
 void register_temporary(const std::string& tmp_path) {
@@ -83,7 +91,7 @@ int sweep_stale_temporaries(const std::string& dir) {
         if (subdirs) subdirs->push_back(it->path());
         continue;
       }
-      const pid_t pid = temporary_file_pid(it->path().filename().string());
+      const pid_t pid = millsim_temporary_pid(it->path().filename().string());
       if (pid > 0 && pid != ::getpid() && !alive(pid) && it->is_regular_file(e2) && fs::remove(it->path(), e2)) ++removed;
     }
   };

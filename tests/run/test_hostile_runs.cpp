@@ -264,27 +264,31 @@ TEST_SUITE("hostile") {
     fs::remove_all(D);
   }
 
-  TEST_CASE("runfiles: temporary files of dead processes are swept at the start of a run and of a resume; others are kept") {
+  TEST_CASE("runfiles: millsim's temporary files of dead processes are swept at the start of a run and of a resume; others are kept") {
     const std::string D = temp_dir("rf_stale_tmp");
     fs::create_directories(D + "/frames");
     const std::string dead = std::to_string(dead_pid()), alive = std::to_string(::getpid());
-    for (const std::string& f : std::vector<std::string>{"/timeseries.csv.tmp." + dead, "/frames/frame_000001.msf.tmp." + dead, "/notes.tmp." + alive, "/keep.tmp.txt"})
+    // Another program's temporary of a dead pid (an --out of /tmp holds them) is not millsim's to remove.
+    for (const std::string& f : std::vector<std::string>{"/timeseries.csv.millsim.tmp." + dead, "/frames/frame_000001.msf.millsim.tmp." + dead,
+                                                         "/notes.millsim.tmp." + alive, "/keep.tmp.txt", "/other.csv.tmp." + dead, "/frames/x.millsim.tmp." + dead + "a"})
       std::ofstream(D + f) << "x";
     RunOptions o;
     o.out_dir = D;
     o.stop_at_s = 0.01;
     const Scene s = short_scene({"outputs.frames_every_s=0.01"});
     REQUIRE(run_scene(s, o).stopped);
-    CHECK(!fs::exists(D + "/timeseries.csv.tmp." + dead));
-    CHECK(!fs::exists(D + "/frames/frame_000001.msf.tmp." + dead));
-    CHECK(fs::exists(D + "/notes.tmp." + alive));
+    CHECK(!fs::exists(D + "/timeseries.csv.millsim.tmp." + dead));
+    CHECK(!fs::exists(D + "/frames/frame_000001.msf.millsim.tmp." + dead));
+    CHECK(fs::exists(D + "/notes.millsim.tmp." + alive));
     CHECK(fs::exists(D + "/keep.tmp.txt"));
-    std::ofstream(D + "/profile.csv.tmp." + dead) << "x";
+    CHECK(fs::exists(D + "/other.csv.tmp." + dead));
+    CHECK(fs::exists(D + "/frames/x.millsim.tmp." + dead + "a"));
+    std::ofstream(D + "/profile.csv.millsim.tmp." + dead) << "x";
     RunOptions ro;
     ro.out_dir = D;
     ro.resume = D + "/checkpoint.msc";
     CHECK(!run_scene(s, ro).partial);
-    CHECK(!fs::exists(D + "/profile.csv.tmp." + dead));
+    CHECK(!fs::exists(D + "/profile.csv.millsim.tmp." + dead));
     fs::remove_all(D);
   }
 
