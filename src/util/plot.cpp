@@ -1,6 +1,10 @@
 #include "util/plot.h"
 
+#include <sys/statvfs.h>
+
 #include <filesystem>
+#include <fstream>
+#include <string_view>
 
 #include "util/error.h"
 #include "util/output.h"
@@ -9,6 +13,31 @@
 namespace fs = std::filesystem;
 
 namespace millsim {
+
+namespace {
+
+/// Whether `path` is a whole PNG: its signature first and its IEND chunk last. gnuplot can exit 0 with
+/// a picture cut short when the disk fills (cairo's write error is not its exit status).
+bool png_complete(const std::string& path) {
+  static constexpr std::string_view kSignature("\x89PNG\r\n\x1a\n", 8), kEnd("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  std::ifstream f(path, std::ios::binary);
+  char head[8] = {0}, tail[12] = {0};
+  if (!f.read(head, 8) || std::string_view(head, 8) != kSignature) return false;
+  f.seekg(-12, std::ios::end);
+  return f.read(tail, 12) && std::string_view(tail, 12) == kEnd;
+}
+
+/// Why a picture in `dir` came out cut short, for the message: its filesystem's free space (a full disk
+/// is the usual cause; gnuplot's own write error does not reach its exit status).
+std::string cut_reason(const std::string& dir) {
+  struct statvfs v {};
+  if (::statvfs(dir.c_str(), &v) != 0) return "the picture is cut short";
+  if (v.f_bavail == 0) return "the picture is cut short: No space left on device";
+  return "the picture is cut short (" + std::to_string((unsigned long long)v.f_bavail * v.f_frsize / 1024) +
+         " kB left on its filesystem: No space left on device for it?)";
+}
+
+}  // namespace
 
 bool gnuplot_available() { return !find_on_path("gnuplot").empty(); }
 
@@ -20,7 +49,7 @@ std::string gnuplot_png_terminal(int w, int h) {
 void run_gnuplot(const std::string& dir, const std::string& png_name, const std::string& script) {
   if (!gnuplot_available()) throw RunError("gnuplot not found: install the Debian package gnuplot-nox to make " + png_name);
   const std::string stem = fs::path(png_name).stem().string();
-  const std::string tmp_png = temporary_name(png_name);  // fig.png.tmp.<pid>: unique to this process, swept if left
+  const std::string tmp_png = temporary_name(png_name);  // fig.png.millsim.tmp.<pid>: unique to this process, swept if left
   // The kept script makes the figure by itself (`gnuplot fig.gp`); millsim points it at a temporary
   // name first so that a failed plot never leaves a figure that looks whole.
   write_file_atomic(join_path(dir, stem + ".gp"), "if (!exists(\"outfile\")) outfile = '" + png_name + "'\n" + script);
@@ -36,6 +65,11 @@ void run_gnuplot(const std::string& dir, const std::string& png_name, const std:
   if (rc != 0 || !fs::exists(join_path(dir, tmp_png), ec)) {
     fs::remove(join_path(dir, tmp_png), ec);  // gnuplot may leave half a picture
     throw RunError("gnuplot failed making " + join_path(dir, png_name) + " (see " + join_path(dir, log) + ")");
+  }
+  if (!png_complete(join_path(dir, tmp_png))) {
+    fs::remove(join_path(dir, tmp_png), ec);
+    if (fs::file_size(join_path(dir, log), ec) == 0) fs::remove(join_path(dir, log), ec);  // no message of gnuplot's to keep
+    throw OutputError(join_path(dir, png_name) + ": gnuplot ended without error but " + cut_reason(dir));
   }
   fs::remove(join_path(dir, log), ec);
   fs::rename(join_path(dir, tmp_png), join_path(dir, png_name), ec);

@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -242,6 +243,50 @@ TEST_SUITE("hostile") {
     CHECK(!has(r, "run failed"));
     CHECK(temporaries(D).empty());
     ::umount(D.c_str());
+    fs::remove_all(D);
+  }
+
+  TEST_CASE("runfiles: a full disk under render and study --report-only names the reason; no picture is left cut short, no temporary") {
+    const std::string D = temp_dir("rf_full_disk_report"), full = D + "/full";
+    fs::create_directories(full);
+    if (::geteuid() != 0 || ::mount("tmpfs", full.c_str(), "tmpfs", 0, "size=60k") != 0) {
+      MESSAGE("not root or no tmpfs: the full-disk rows are skipped");
+      return;
+    }
+    ::umount(full.c_str());
+    // What a picture must be: a PNG's signature first and its IEND chunk last (gnuplot can exit 0 with one
+    // cut short on a full disk).
+    const auto whole_png = [](const std::string& path) {
+      const std::string b = slurp(path);
+      return b.size() > 20 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0 && b.compare(b.size() - 8, 8, "IEND\xae\x42\x60\x82") == 0;
+    };
+    Result r = run("run " + kLab + kShort + " --set outputs.frames_every_s=0.01 --out " + D + "/r");
+    REQUIRE(r.status == 0);
+    SUBCASE("render") {
+      REQUIRE(::mount("tmpfs", full.c_str(), "tmpfs", 0, "size=60k") == 0);
+      r = run("render " + D + "/r/frames/frame_000001.msf --out " + full + "/p");
+    }
+    SUBCASE("study --report-only") {
+      r = run("study " + kLab + kShort + " --out " + D + "/st");
+      REQUIRE(r.status == 0);
+      // A disk that holds the study's runs and shared bed with 120 kB to spare: too little for its report.
+      REQUIRE(::mount("tmpfs", full.c_str(), "tmpfs", 0, "size=64m") == 0);
+      fs::copy(D + "/st/runs", full + "/runs", fs::copy_options::recursive);
+      fs::copy(D + "/st/beds", full + "/beds", fs::copy_options::recursive);
+      struct statvfs v {};
+      REQUIRE(::statvfs(full.c_str(), &v) == 0);
+      const unsigned long long used_kb = (unsigned long long)(v.f_blocks - v.f_bfree) * v.f_frsize / 1024;
+      REQUIRE(::mount("tmpfs", full.c_str(), "tmpfs", MS_REMOUNT, ("size=" + std::to_string(used_kb + 120) + "k").c_str()) == 0);
+      r = run("study " + kLab + kShort + " --out " + full + " --report-only");
+    }
+    INFO(r.output);
+    CHECK(r.status == 3);
+    CHECK(has(r, "No space left on device"));
+    CHECK(!has(r, "run failed"));
+    CHECK(temporaries(full).empty());
+    for (const auto& e : fs::recursive_directory_iterator(full))
+      if (e.path().extension() == ".png") CHECK_MESSAGE(whole_png(e.path().string()), e.path().string() << " is cut short");
+    ::umount(full.c_str());
     fs::remove_all(D);
   }
 
