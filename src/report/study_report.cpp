@@ -358,17 +358,20 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
     sim_falls = sim_falls && study_number(cases[i], "theta_B_median_deg") < study_number(cases[i - 1], "theta_B_median_deg");
   }
   std::ostringstream per_fill;
+  bool unmeasured = false;  // a fill level without a theta_B (no landing): no verdict on it, never "does NOT hold"
   for (const auto& c : cases) {
     const double sim = study_number(c, "theta_B_median_deg");
-    const bool b = std::isfinite(sim) && sim < shell_theta_unwrapped_deg(c.theory.theta_deg);
-    below = below && b;
-    per_fill << " " << fmt("%g", c.fill_pct) << " %: " << fmt("%.1f", sim) << " vs " << fmt("%.1f", c.theory.theta_deg) << " deg"
-             << (b ? "" : " (not below)") << ";";
+    const bool b = sim < shell_theta_unwrapped_deg(c.theory.theta_deg);
+    unmeasured = unmeasured || !std::isfinite(sim);
+    below = below && (b || !std::isfinite(sim));
+    per_fill << (per_fill.tellp() > 0 ? "; " : "") << fmt("%g", c.fill_pct) << " %: "
+             << (std::isfinite(sim) ? fmt("%.1f", sim) + " vs " + fmt("%.1f", c.theory.theta_deg) + " deg" + (b ? "" : " (not below)")
+                                    : std::string("no theta_B (no landing)"));
   }
   const char* const one = "not judged (one fill level)";
   verdicts.push_back(std::string("Theory: theta falls as the fill level rises: ") + (cases.size() < 2 ? one : theory_falls ? "holds" : "does NOT hold") + ".");
   verdicts.push_back(std::string("Simulation: the median theta_B falls as the fill level rises: ") +
-                     (cases.size() < 2 ? one : sim_falls ? "holds" : "does NOT hold") + ".");
+                     (cases.size() < 2 ? one : unmeasured ? "not judged (a fill level has no theta_B)" : sim_falls ? "holds" : "does NOT hold") + ".");
   {
     // The trend with its error: weighted least-squares slope of theta_B against fill (weights 1/se^2),
     // beside the theory's slope over the same fills. The slope's error includes lack of fit (scaled by
@@ -416,8 +419,8 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
     verdicts.push_back(std::string("Simulation: ") + what + " against fill, weighted linear fit: " + slope_with_errors(f) + " " + unit +
                        " per % fill (" + trend_at_2se(f) + " at 2 standard errors with lack of fit).");
   }
-  verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") + (below ? "holds" : "does NOT hold") + " (" +
-                     per_fill.str().substr(1) + ")");
+  verdicts.push_back(std::string("Simulation: theta_B lies below the theory at every fill level: ") +
+                     (!below ? "does NOT hold" : unmeasured ? "not judged" : "holds") + " (" + per_fill.str() + ")");
 
   return verdicts;
 }
@@ -471,8 +474,11 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
     md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("balls") << " | " << s.count("coal") << " | " << fmt("%.3g", s.number("dt_s")) << " | "
        << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | " << fmt("%.1f", study_number(c, "theta_B_median_deg")) << " ("
        << fmt("%.1f", s.number("theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg)
-       << " | " << fmt("%.0f", s.number("power_kW_full_mill")) << " | " << fmt("%.0f", bond_power_kW(c.scene)) << " |\n";
+       << " | " << fmt("%.0f", s.number("power_kW_full_mill")) << " | " << bond_power_cell(c.scene, "%.0f") << " |\n";
   }
+  std::set<std::string> no_bond;  // why a Bond cell says none, once per reason
+  for (const auto& c : cases)
+    if (const std::string why = bond_power_out_of_range(c.scene); !why.empty() && no_bond.insert(why).second) md << "\nBond kW none: " << why << ".\n";
   md << "\n## What the paper says, point by point\n\n" << paper_claims_markdown(paper_claims(cases));
   md << "\n## What resolving the trend takes\n\n" << resolution_plan_markdown(plan_resolution(cases), st.jobs);
   md << block_table_markdown(cases);

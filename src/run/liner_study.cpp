@@ -131,12 +131,17 @@ std::vector<std::string> write_liner_report(const std::string& dir, const std::v
     md << "| " << r.variant.what << " | " << m.text("regime") << " | " << f("%.1f", m.number("detach_theta_median_deg")) << " ± "
        << f("%.1f", m.se("detach_theta_median_deg")) << " (" << f("%.1f", r.theory_detach_deg) << ") | "
        << (r.ball_c ? f("%.1f", r.ball_c->detach_theta_deg) : std::string("no flight")) << " | " << f("%.0f", m.number("power_kW_full_mill")) << " ± "
-       << f("%.0f", m.se("power_kW_full_mill")) << " (" << f("%.0f", r.bond_kW) << ", " << f("%.0f", r.hogg_kW) << ") | "
+       << f("%.0f", m.se("power_kW_full_mill")) << " (" << bond_power_cell(r.scene, "%.0f") << ", " << f("%.0f", r.hogg_kW) << ") | "
        << f("%.0f", m.number("shoulder_deg")) << " / " << f("%.0f", m.number("toe_deg")) << " | " << f("%.1f", m.number("theta_B_median_deg")) << " ± "
        << f("%.1f", m.se("theta_B_median_deg")) << " (" << f("%.1f", r.theory_theta_deg) << ") | " << f("%.1f", m.number("theta_peak_shell_deg")) << " | "
        << (r.cataracting ? "C" : "-") << (r.detachment_near ? "D" : "-") << (r.ball_c_rides ? "B" : "-") << (r.power_industrial ? "P" : "-") << " |\n";
   }
   md << "\nmeets: C cataracting, D detachment near the theory, B ball C rides the wall to it, P power of the industrial order.\n\n";
+  for (const auto& r : results)  // the variants share the mill's speed and load: one reason at most
+    if (const std::string why = bond_power_out_of_range(r.scene); !why.empty()) {
+      md << "Bond none: " << why << "; so no liner meets P, which is judged against Bond's power.\n\n";
+      break;
+    }
   if (best.empty())
     md << "**No liner of the table meets all four statements.**\n";
   else {

@@ -36,6 +36,8 @@ double bond_power_kW(const Scene& s) {
   return bond_kw_per_t(s) * s.balls.load_kg / 1000.0;
 }
 
+std::string bond_power_cell(const Scene& s, const char* format) { return format_number(format, bond_power_kW(s), "none"); }
+
 double hogg_fuerstenau_power_kW(const Scene& s, double charge_kg, double bed_area_fraction, double repose_deg) {
   const double R = s.mill.radius_m;
   const double area = bed_area_fraction * std::numbers::pi * R * R;

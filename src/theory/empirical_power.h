@@ -22,6 +22,10 @@ namespace millsim {
 double bond_power_kW(const Scene& scene);
 /// Why bond_power_kW is NaN for this scene ("" when the formula applies).
 std::string bond_power_out_of_range(const Scene& scene);
+/// Bond's power as a report's table cell: the number through a printf `format` ("%.0f"), or "none" where
+/// the formula does not apply (the report states bond_power_out_of_range beside the table; a CSV writes
+/// NaN as its other missing values).
+std::string bond_power_cell(const Scene& scene, const char* format);
 
 /// Hogg & Fuerstenau's torque-arm model (R. Hogg, D. W. Fuerstenau, "Power relations for tumbling
 /// mills", Trans. SME-AIME 252 (1972) 418-423): the charge is a rigid segment whose centre of mass sits

@@ -326,4 +326,19 @@ TEST_SUITE("hostile") {
     }
     fs::remove_all(dir);
   }
+
+  TEST_CASE("hostile study: what is not there is said so: Bond above critical speed is none with the reason; no landing is no verdict") {
+    const std::string dir = temp_dir("hostile_study_missing_values");
+    StudyRequest q = short_study({kLab}, dir);
+    q.sets.push_back("mill.speed_frac_critical=1.5");
+    REQUIRE(run_study(q, stopping_launcher("")) == 0);  // the runs in this process
+    const std::string md = slurp(dir + "/report.md");
+    INFO(md);
+    CHECK(md.find("| none |") != std::string::npos);  // the Bond kW cell
+    CHECK(md.find("Bond kW none: Bond's formula holds below critical speed") != std::string::npos);
+    // 0.02 s of turning: no flight lands, so there is no theta_B to put below the theory or not.
+    CHECK(md.find("theta_B lies below the theory at every fill level: not judged (0 %: no theta_B (no landing))") != std::string::npos);
+    CHECK(md.find("(not below)") == std::string::npos);
+    fs::remove_all(dir);
+  }
 }
