@@ -3,7 +3,11 @@
 // find_on_path finds what a shell would run. (Exit status, capture, logs and signals: tests/run/test_sweep.cpp.)
 #include <doctest/doctest.h>
 
+#include <sys/mount.h>
+#include <unistd.h>
+
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "cli_helpers.h"
@@ -57,5 +61,34 @@ TEST_CASE("plot: gnuplot draws in the figure's folder and leaves the picture, it
   CHECK_THROWS_AS(run_gnuplot(dir, "bad.png", "this is not gnuplot\n"), RunError);
   CHECK(fs::exists(dir + "/bad.gp.log"));
   CHECK_FALSE(fs::exists(dir + "/bad.png"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("plot: a picture gnuplot cuts short on a full disk (its exit status 0) is removed and reported, never kept" * doctest::test_suite("sweep")) {
+  if (!gnuplot_available()) {
+    MESSAGE("gnuplot not on PATH: skipped");
+    return;
+  }
+  const std::string dir = millsim::test::temp_dir("launcher_plot_full");
+  fs::create_directories(dir);
+  if (::geteuid() != 0 || ::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=64k") != 0) {
+    MESSAGE("not root or no tmpfs: skipped");
+    fs::remove_all(dir);
+    return;
+  }
+  // A filler leaves 12 kB: room for the script, not for a 1000 x 900 picture of noise (some 100 kB).
+  std::ofstream(dir + "/filler", std::ios::binary) << std::string(52 * 1024, 'x');
+  const std::string script = gnuplot_png_terminal(1000, 900) + "set output outfile\nset samples 2000\nplot '+' using 1:(rand(0)) with points notitle\n";
+  try {
+    run_gnuplot(dir, "noise.png", script);
+    FAIL("a picture on a full disk was kept: " << fs::file_size(dir + "/noise.png") << " bytes");
+  } catch (const OutputError& e) {
+    CHECK(std::string(e.what()).find("cut short") != std::string::npos);
+  } catch (const RunError& e) {
+    MESSAGE("gnuplot itself failed here (its exit status): " << e.what());  // the other path, also no picture
+  }
+  CHECK_FALSE(fs::exists(dir + "/noise.png"));
+  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+  ::umount(dir.c_str());
   fs::remove_all(dir);
 }
