@@ -234,6 +234,30 @@ TEST_SUITE("hostile") {
     }
   }
 
+  TEST_CASE("signals: SIGTERM to a study while it settles its shared bed exits 143 and leaves no temporary file; the same command then runs") {
+    const std::string dir = temp_dir("sig_study_bed");
+    const std::string cmd = std::string(MILLSIM_BINARY) + " study " + kLab + " --engine dem --jobs 1 --quiet --out " + dir +
+                            " --set run.startup_s=0 --set run.spinup_s=0 --set run.duration_s=0.02";
+    // A settling of 60 simulated seconds: the signal comes while the study itself settles the bed.
+    const pid_t study = start_shell(cmd + " --set run.settle_s=60", dir + ".out");
+    REQUIRE(wait_for([&] { return fs::exists(dir + "/beds"); }, 20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));  // the bed's timeseries.csv is being written
+    kill(study, SIGTERM);
+    const int status = wait_status(study, 15);
+    INFO(slurp(dir + ".out"));
+    CHECK(status == 143);
+    std::vector<std::string> left;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.path().filename().string().find(".tmp.") != std::string::npos) left.push_back(e.path().string());
+    CHECK_MESSAGE(left.empty(), "left: " << (left.empty() ? std::string() : left.front()));
+    // The same command with a short settling: the study runs to its end, and no temporary is left either.
+    const pid_t again = start_shell(cmd + " --set run.settle_s=0.02", dir + ".out2");
+    CHECK(wait_status(again, 120) == 0);
+    for (const auto& e : fs::recursive_directory_iterator(dir)) CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+    fs::remove(dir + ".out2");
+    clean_up(study, {}, dir);
+  }
+
   TEST_CASE("signals: SIGTERM to bench stops its row's child with it") {
     const std::string dir = temp_dir("sig_bench");
     const pid_t bench = start_shell(std::string(MILLSIM_BINARY) + " bench --engine dem --cases scale-1k --settle 300 --quiet --out " + dir, dir + ".out");
