@@ -231,6 +231,22 @@ TEST_SUITE("hostile") {
     fs::remove_all(fs::path(two).parent_path());
   }
 
+  TEST_CASE("hostile study (CLI): a run's health stop is reported as that, left out of the report (exit 3), never as a failed figure; so under --report-only") {
+    const std::string dir = temp_dir("hostile_study_health");
+    const std::string cmd = "study " + kLab + " --jobs 1 --out " + dir + kShortArgs + " --set run.duration_s=0.05 --set run.max_overlap_rel=0.001";
+    for (const std::string& extra : {std::string(), std::string(" --report-only")}) {
+      const Result r = run(cmd + extra);
+      INFO(extra << ": " << r.output);
+      CHECK(r.status == 3);
+      CHECK(r.output.find("stopped by a health check") != std::string::npos);
+      CHECK(r.output.find("run.max_overlap_rel") != std::string::npos);
+      CHECK(r.output.find("gnuplot failed") == std::string::npos);
+      CHECK(r.output.find("did not finish") != std::string::npos);
+    }
+    CHECK(slurp(dir + "/report.md").find("stopped by a health check") != std::string::npos);
+    fs::remove_all(dir);
+  }
+
   TEST_CASE("hostile study: a moved study folder keeps its finished run and resumes its checkpoint, the resumed run finding its bed") {
     const std::string d1 = temp_dir("hostile_moved_a"), d2 = temp_dir("hostile_moved_b");
     const std::string two = d1 + "_scenes/lab_two.toml";
