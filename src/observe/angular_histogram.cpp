@@ -103,4 +103,16 @@ void AngularHistogram::restore(StateReader& r) {
   if (!(bin_deg_ > 0) || std::abs(double(sum_.size()) * bin_deg_ - 360.0) > 1e-6) r.fail("histogram.sums", "bins do not cover 360 degrees");
 }
 
+void save_histograms(StateWriter& w, const char* key, const std::vector<AngularHistogram>& hs) {
+  w.put(key, std::uint64_t(hs.size()));
+  for (const AngularHistogram& h : hs) h.save(w);
+}
+
+void restore_histograms(StateReader& r, const char* key, double bin_deg, std::vector<AngularHistogram>& hs) {
+  const auto n = r.value<std::uint64_t>(key);
+  if (n > 1000000) r.fail(key, "implausible block count");
+  hs.assign(size_t(n), AngularHistogram(bin_deg));
+  for (AngularHistogram& h : hs) h.restore(r);
+}
+
 }  // namespace millsim

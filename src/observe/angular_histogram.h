@@ -48,6 +48,12 @@ class AngularHistogram {
   std::vector<double> sum_;
 };
 
+/// Checkpoint records of a list of histograms (an observer's time blocks): the count under `key`, then each.
+void save_histograms(StateWriter& w, const char* key, const std::vector<AngularHistogram>& hs);
+/// Reads what save_histograms wrote into `hs`, each of bin_deg; a count above a million fails the reader
+/// (a damaged checkpoint, never an allocation of its size).
+void restore_histograms(StateReader& r, const char* key, double bin_deg, std::vector<AngularHistogram>& hs);
+
 /// Wraps an angle into [0, 360). deg
 double wrap_deg(double theta_deg);
 

@@ -170,10 +170,7 @@ void ShellImpactMap::save(StateWriter& w) const {
   for (const AngularHistogram* h : {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_, &block_energy_,
                                     &block_charge_})
     h->save(w);
-  for (const auto* blocks : {&blocks_energy_, &blocks_charge_}) {
-    w.put("impacts.blocks", std::uint64_t(blocks->size()));
-    for (const AngularHistogram& h : *blocks) h.save(w);
-  }
+  for (const auto* blocks : {&blocks_energy_, &blocks_charge_}) save_histograms(w, "impacts.blocks", *blocks);
   for (double v : {block_t0_, window_s_, last_t_}) w.put("impacts.time_s", v);
   w.put("impacts.impacts", impacts_);
   w.put("impacts.charge_impacts", charge_impacts_);
@@ -190,12 +187,7 @@ void ShellImpactMap::resume(const RunContext& ctx, const Frame& f, StateReader& 
   for (AngularHistogram* h : {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_, &block_energy_,
                               &block_charge_})
     h->restore(r);
-  for (auto* blocks : {&blocks_energy_, &blocks_charge_}) {
-    const auto n = r.value<std::uint64_t>("impacts.blocks");
-    if (n > 1000000) r.fail("impacts.blocks", "implausible block count");
-    blocks->assign(size_t(n), AngularHistogram(s_.bin_deg));
-    for (AngularHistogram& h : *blocks) h.restore(r);
-  }
+  for (auto* blocks : {&blocks_energy_, &blocks_charge_}) restore_histograms(r, "impacts.blocks", s_.bin_deg, *blocks);
   for (double* v : {&block_t0_, &window_s_, &last_t_}) r.get("impacts.time_s", *v);
   r.get("impacts.impacts", impacts_);
   r.get("impacts.charge_impacts", charge_impacts_);

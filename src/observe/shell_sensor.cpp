@@ -114,8 +114,7 @@ void ShellSensor::save(StateWriter& w) const {
   w.put("sensor.started", started_);
   energy_.save(w);
   block_.save(w);
-  w.put("sensor.blocks", std::uint64_t(blocks_.size()));
-  for (const AngularHistogram& h : blocks_) h.save(w);
+  save_histograms(w, "sensor.blocks", blocks_);
   w.put("sensor.block_t0_s", block_t0_);
   w.put("sensor.window_s", window_s_);
   save_open_file(w, "sensor.shell_sensor_csv", csv_);
@@ -130,10 +129,7 @@ void ShellSensor::resume(const RunContext& ctx, const Frame& f, StateReader& r) 
   r.get("sensor.started", started_);
   energy_.restore(r);
   block_.restore(r);
-  const auto nb = r.value<std::uint64_t>("sensor.blocks");
-  if (nb > 1000000) r.fail("sensor.blocks", "implausible block count");
-  blocks_.assign(size_t(nb), AngularHistogram(s_.bin_deg));
-  for (AngularHistogram& h : blocks_) h.restore(r);
+  restore_histograms(r, "sensor.blocks", s_.bin_deg, blocks_);
   r.get("sensor.block_t0_s", block_t0_);
   r.get("sensor.window_s", window_s_);
   resume_open_file(r, "sensor.shell_sensor_csv", csv_);

@@ -275,8 +275,7 @@ void ShellVibration::save(StateWriter& w) const {
   for (size_t k = 0; k < psd_.size(); ++k) w.put(("vibration.psd" + std::to_string(k)).c_str(), psd_[k].state());
   energy_.save(w);
   block_.save(w);
-  w.put("vibration.blocks", std::uint64_t(blocks_.size()));
-  for (const AngularHistogram& h : blocks_) h.save(w);
+  save_histograms(w, "vibration.blocks", blocks_);
   w.put("vibration.scalars", std::vector<double>{block_t0_, window_s_, signal_t0_, sum_raw2_, sum_band2_});
   save_open_file(w, "vibration.shell_vibration_csv", csv_);
 }
@@ -308,10 +307,7 @@ void ShellVibration::resume(const RunContext& ctx, const Frame& f, StateReader& 
   }
   energy_.restore(r);
   block_.restore(r);
-  const auto nb = r.value<std::uint64_t>("vibration.blocks");
-  if (nb > 1000000) r.fail("vibration.blocks", "implausible block count");
-  blocks_.assign(size_t(nb), AngularHistogram(s_.bin_deg));
-  for (AngularHistogram& h : blocks_) h.restore(r);
+  restore_histograms(r, "vibration.blocks", s_.bin_deg, blocks_);
   r.get("vibration.scalars", v, 5);
   block_t0_ = v[0], window_s_ = v[1], signal_t0_ = v[2], sum_raw2_ = v[3], sum_band2_ = v[4];
   resume_open_file(r, "vibration.shell_vibration_csv", csv_);
