@@ -45,9 +45,7 @@ std::vector<CalibrationPlanItem> plan_calibration(const CalibrationRequest& q, c
     if (v.name == "coal_wet" && fill == 0) return;  // no coal: the baseline run stands in
     std::vector<std::string> sets = {"outputs.tracker=true", "outputs.profile=true", "outputs.shell_impacts=true", "outputs.shell_sensor=true",
                                      "engine.kind=" + q.engine};
-    // The DEM runs also simulate the shell's vibration, the reading vibration_peak (docs/vibration.md); Bullet's step
-    // is too coarse for the shell's modes and would be refused.
-    if (q.engine == "dem") sets.push_back("outputs.vibration.enabled=true");
+    for (const auto& s : sweep_vibration_sets(q.engine)) sets.push_back(s);  // the DEM's runs: the elastic shell
     if (fill > 0 || written_coal) sets.push_back("charge.coal.fill_pct=" + num_text(fill));
     if (fill > 0 && q.coal_radius_m > 0) sets.push_back("charge.coal.radius_m=" + num_text(q.coal_radius_m));
     sets.insert(sets.end(), q.sets.begin(), q.sets.end());

@@ -23,9 +23,7 @@ std::vector<SweepRun> plan_study(const StudyRequest& q, int jobs) {
     // drum angle.
     std::vector<std::string> sets = {"outputs.tracker=true",           "outputs.profile=true",     "outputs.shell_impacts=true",
                                      "outputs.collision_spectrum=true", "outputs.frames_every_s=1.0", "outputs.vtk=false"};
-    // The DEM runs also simulate the shell's vibration (docs/vibration.md); Bullet's step (1-2 ms) is too coarse
-    // for the shell's modes below 1 kHz and would be refused. A --set outputs.vibration.enabled=false turns it off.
-    if (q.engine == "dem") sets.push_back("outputs.vibration.enabled=true");
+    for (const auto& v : sweep_vibration_sets(q.engine)) sets.push_back(v);  // the DEM's runs: the elastic shell
     sets.insert(sets.end(), q.sets.begin(), q.sets.end());
     sets.push_back("engine.kind=" + q.engine);
     for (const auto& t : sweep_thread_sets(q.engine, jobs)) sets.push_back(t);

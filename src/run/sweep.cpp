@@ -21,6 +21,11 @@
 
 namespace millsim {
 
+std::vector<std::string> sweep_vibration_sets(const std::string& engine) {
+  if (engine == "dem") return {"outputs.vibration.enabled=true"};
+  return {};
+}
+
 std::vector<std::string> sweep_thread_sets(const std::string& engine, int jobs) {
   if (jobs <= 1 || (engine != "dem" && engine != "bullet")) return {};
   return {"engine." + engine + ".threads=" + std::to_string(std::max(1u, std::thread::hardware_concurrency() / unsigned(jobs)))};

@@ -41,6 +41,12 @@ struct SweepRun {
 /// jobs (at least 1); none for one job. engine: "bullet" or "dem".
 std::vector<std::string> sweep_thread_sets(const std::string& engine, int jobs);
 
+/// The overrides every run of a sweep measuring the shell gets for `engine`: the DEM's runs simulate the
+/// shell's vibration (docs/vibration.md; the reading vibration_peak); Bullet's step (1-2 ms) is too coarse
+/// for the shell's modes below 1 kHz and would be refused, so its runs get none. A later --set
+/// outputs.vibration.enabled=false turns it off.
+std::vector<std::string> sweep_vibration_sets(const std::string& engine);
+
 /// `scene_path` loaded with `sets` (an InputError names the bad override) into a run named `name` writing
 /// into out_dir, with the default cost (sweep_cost).
 SweepRun make_sweep_run(const std::string& name, const std::string& scene_path, const std::vector<std::string>& sets, const std::string& out_dir);
