@@ -48,6 +48,13 @@ class Observer {
   /// measurement_catalogue.h).
   /// `partial` is true when the run ended early (interrupted or stopped by a health check).
   virtual void finish(Measurements& summary, bool partial) = 0;
+  /// Called once every observer's finish() has run, with the summary they all published: for an output
+  /// that shows another observer's measurement (the vibration figure marks the tracker's theta_B), so that
+  /// it does not depend on the order the observers were added in. Default: nothing.
+  virtual void after_finish(const Measurements& summary, bool partial) {
+    (void)summary;
+    (void)partial;
+  }
 
   /// Checkpoints (run/runner.h). An observer that can be checkpointed writes in save() everything begin()
   /// and observe() have accumulated, the text of the files it writes as it goes included; when a run

@@ -254,8 +254,12 @@ void ShellVibration::finish(Measurements& j, bool partial) {
     psd << "," << format_number("%.6g", mean / double(spectra.size())) << "\n";
   }
   psd.commit();
+}
+
+void ShellVibration::after_finish(const Measurements& j, bool partial) {
   // The figure, for a run that finished with spectra to draw (a partial run's figure would look whole).
-  if (partial || spectra.empty() || spectra[0].empty() || !(window_s_ > 0)) return;
+  if (dir_.empty() || partial || psd_.empty() || psd_[0].psd().empty() || !(window_s_ > 0)) return;
+  const ShellPeak p = peak();
   ShellFigureMarks marks;
   marks.vibration_peak_deg = p.peak.found ? p.peak.theta_deg : NAN;
   marks.theory_deg = theory_at_fill(*scene_, scene_->coal.present ? scene_->coal.fill_fraction : 0.0, CosAlphaRounding::Exact).theta_deg;

@@ -78,6 +78,9 @@ class ShellVibration final : public Observer {
   void observe(const Frame& f) override;
   FrameParts reads(const Frame&) const override { return FrameParts::balls; }
   void finish(Measurements& summary, bool partial) override;
+  /// Draws shell_vibration.png (a finished run with spectra), marking the tracker's theta_B and the impact
+  /// map's peak from the summary.
+  void after_finish(const Measurements& summary, bool partial) override;
   bool checkpointable() const override { return true; }
   void save(StateWriter& w) const override;
   void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;

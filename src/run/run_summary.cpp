@@ -55,6 +55,7 @@ void summarise_run(const RunPlan& plan, const LiveRun& run, RunOutcome& out) {
   put_run_facts(plan, run.wall_s(), j);
   put_ending(out, run, plan.engine->frame().time_s, j);
   for (Observer* o : plan.observers()) o->finish(j, out.partial);
+  for (Observer* o : plan.observers()) o->after_finish(j, out.partial);
   out.state_hash = state_hash(plan.engine->frame());
   j.put_text("state_hash", out.state_hash);
 }

@@ -203,3 +203,37 @@ TEST_SUITE("vibration") {
     for (const char* f : {"shell_vibration.csv", "shell_vibration_psd.csv", "shell_vibration_map.csv"}) CHECK(fs::exists(fs::path(dir) / f));
   }
 }
+
+namespace {
+
+/// An observer added after the shell's (RunOptions::extra_observers come last) that publishes the angles the
+/// vibration figure marks, as the tracker and the impact map do.
+struct LateAngles final : Observer {
+  void observe(const Frame&) override {}
+  FrameParts reads(const Frame&) const override { return FrameParts::totals; }
+  void finish(Measurements& j, bool) override {
+    j.put_number("theta_B_median_deg", 123.4);
+    j.put_number("theta_peak_shell_deg", 234.5);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the vibration figure marks theta_B and the impact peak whatever the observers' order" * doctest::test_suite("vibration")) {
+  const std::string dir = millsim::test::temp_dir("vibration_marks");
+  const Scene s = load_scene(std::string(MILLSIM_SCENES_DIR) + "/lab/lab_mill.toml",
+                             {"engine.kind=\"dem\"", "run.spinup_s=0", "run.duration_s=1.0", "run.startup_s=0.2",
+                              "outputs.tracker=false", "outputs.shell_impacts=false", "outputs.vibration.enabled=true", "outputs.vibration.psd_segment=1024",
+                              "outputs.vibration.ceiling_hz=2000", "outputs.vibration.band_high_hz=1500"});
+  LateAngles late;
+  RunOptions ro;
+  ro.out_dir = dir;
+  ro.extra_observers = {&late};
+  const RunOutcome out = run_scene(s, ro);
+  REQUIRE_FALSE(out.partial);
+  REQUIRE(fs::exists(fs::path(dir) / "shell_vibration.gp"));
+  const std::string gp = millsim::test::slurp(dir + "/shell_vibration.gp");
+  CHECK(gp.find("θ_B (median) 123.4°") != std::string::npos);
+  CHECK(gp.find("shell-impact peak 234.5°") != std::string::npos);
+  fs::remove_all(dir);
+}
