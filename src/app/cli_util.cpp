@@ -13,6 +13,7 @@
 #include "util/format.h"
 #include "util/output.h"
 #include "util/progress.h"
+#include "util/suggest.h"
 
 namespace fs = std::filesystem;
 
@@ -22,6 +23,18 @@ bool parse_command(cxxopts::Options& opts, int argc, char** argv, cxxopts::Parse
   opts.add_options()("h,help", "print this help");
   try {
     r = opts.parse(argc, argv);
+  } catch (const cxxopts::exceptions::no_such_option& e) {
+    // "Option 'NAME' does not exist" (typographic quotes): the nearest long option, for a slip like --engin.
+    const std::string what = e.what(), open = "\u2018", close = "\u2019";
+    const size_t a = what.find(open), b = what.find(close, a == std::string::npos ? 0 : a);
+    const std::string name = a != std::string::npos && b != std::string::npos ? what.substr(a + open.size(), b - a - open.size()) : "";
+    std::vector<std::string> names;
+    for (const auto& g : opts.groups())
+      for (const auto& o : opts.group_help(g).options)
+        for (const auto& l : o.l)
+          if (l.size() > 1 && l != "scene") names.push_back(l);  // SCENE is positional, never --scene
+    throw InputError(opts.program() + ": " + what + (name.size() > 1 ? did_you_mean(name, names, "--") : std::string()) + " (see " + opts.program() +
+                     " --help)");
   } catch (const cxxopts::exceptions::exception& e) {
     throw InputError(opts.program() + ": " + e.what() + " (see " + opts.program() + " --help)");
   }

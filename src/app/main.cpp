@@ -1,11 +1,13 @@
 // millsim: a DEM simulator of the charge of a tumbling ball mill. See README.md.
 #include <cstring>
+#include <vector>
 #include <iostream>
 
 #include "app/commands.h"
 #include "run/interrupt.h"
 #include "util/error.h"
 #include "util/exit_guard.h"
+#include "util/suggest.h"
 
 namespace millsim::app {
 
@@ -76,7 +78,9 @@ int main(int argc, char** argv) {
     if (stops_cleanly(c.name)) millsim::install_interrupt_handler();
     return millsim::run_guarded([&] { return c.run(argc - 1, argv + 1); }, std::cerr, prog);
   }
-  std::cerr << "millsim: error: unknown command '" << argv[1] << "'; allowed:";
+  std::vector<std::string> names;
+  for (const auto& c : millsim::app::commands()) names.push_back(c.name);
+  std::cerr << "millsim: error: unknown command '" << argv[1] << "'" << millsim::did_you_mean(argv[1], names) << "; allowed:";
   for (const auto& c : millsim::app::commands()) std::cerr << " " << c.name;
   std::cerr << " (see millsim --help)" << std::endl;
   return millsim::kExitInput;

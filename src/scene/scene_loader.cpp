@@ -13,6 +13,7 @@
 #include "scene/scene_schema.h"
 #include "scene/toml_guard.h"
 #include "util/error.h"
+#include "util/suggest.h"
 
 namespace fs = std::filesystem;
 
@@ -289,7 +290,8 @@ class Reader {
       std::string list;
       for (const auto& a : known_) list += (list.empty() ? "" : ", ") + a;
       fail_at(location(v.source()), dotted(std::string(k.str()).c_str()),
-              "unknown key; allowed in [" + (path_.empty() ? std::string("top level") : path_) + "]: " + list);
+              "unknown key" + did_you_mean(std::string(k.str()), std::vector<std::string>(known_.begin(), known_.end())) + "; allowed in [" +
+                  (path_.empty() ? std::string("top level") : path_) + "]: " + list);
     }
   }
 

@@ -385,6 +385,11 @@ TEST_SUITE("hostile") {
         {"unknown command", "frobnicate", 2, "unknown command 'frobnicate'"},
         {"run without SCENE", "run --out {D}/out", 2, "no SCENE given"},
         {"unknown option", "check " + kLab + " --frobnicate", 2, "frobnicate"},
+        // A slip gets the nearest name (util/suggest.h).
+        {"misspelt command", "stduy", 2, "unknown command 'stduy' (did you mean 'study'?)"},
+        {"misspelt option", "run " + kLab + " --engin dem --out {D}/out", 2, "(did you mean '--engine'?)"},
+        {"misspelt scene key", "run " + kLab + " --set mill.speed_frac_critcal=0.7 --out {D}/out", 2, "unknown key (did you mean 'speed_frac_critical'?)"},
+        {"misspelt section", "run " + kLab + " --set outptus.tracker=true --out {D}/out", 2, "(did you mean 'outputs'?)"},
 #ifdef MILLSIM_HAVE_RENDER
         {"render: frame without particles", "render {D}/frames/noparticles.msf --out {D}/out", 2, "header: particles: missing"},
         {"render: frame with absurd count", "render {D}/frames/particles_huge.msf --out {D}/out", 2,
