@@ -43,6 +43,8 @@ bool parse_command(cxxopts::Options& opts, int argc, char** argv, cxxopts::Parse
   return false;
 }
 
+std::string text_arg(const cxxopts::ParseResult& r, const std::string& name) { return r.count(name) ? r[name].as<std::string>() : std::string(); }
+
 void add_scene_option(cxxopts::Options& opts, const std::string& help) {
   opts.add_options()("scene", help, cxxopts::value<std::string>());
   opts.parse_positional({"scene"});
@@ -62,7 +64,9 @@ std::vector<std::string> set_args(const cxxopts::ParseResult& r) {
 }
 
 void add_engine_option(cxxopts::Options& opts, const std::string& help, const std::string& default_value) {
-  opts.add_options()("engine", help, cxxopts::value<std::string>()->default_value(default_value));
+  auto v = cxxopts::value<std::string>();
+  if (!default_value.empty()) v->default_value(default_value);  // none: read with text_arg, the help says what stands in
+  opts.add_options()("engine", help, v);
 }
 
 void add_out_option(cxxopts::Options& opts, const std::string& help, const std::string& default_dir) {

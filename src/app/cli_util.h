@@ -25,6 +25,10 @@ bool parse_command(cxxopts::Options& opts, int argc, char** argv, cxxopts::Parse
 
 // ---- The scene options. Each add_* declares the option; the matching reader checks and returns it.
 
+/// A text option's value, "" when it was not given. Text options that may be left out are declared without
+/// a default value, so the help shows no empty '(default: "")'.
+std::string text_arg(const cxxopts::ParseResult& r, const std::string& name);
+
 /// SCENE, the command's one positional argument (option name "scene").
 void add_scene_option(cxxopts::Options& opts, const std::string& help = "scene file");
 /// The SCENE given, resolved by resolve_scene_path; refused when missing (`example` is a scene file the

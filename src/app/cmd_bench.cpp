@@ -27,7 +27,7 @@ int cmd_bench(int argc, char** argv) {
       "mixed", "start every row from its charge in a random index order (as a long run's charge becomes), not the builder's lattice order")("settle", "settling time before timing, s",
                                                                               cxxopts::value<double>()->default_value("0.5"))(
       "measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))(
-      "child", "internal: run one case and print JSON", cxxopts::value<std::string>()->default_value(""));
+      "child", "internal: run one case and print JSON", cxxopts::value<std::string>());
   add_set_option(opts, "extra scene override for every case (repeatable)");
   add_out_option(opts, "output directory", "out/bench");
   add_quiet_option(opts);
@@ -37,7 +37,7 @@ int cmd_bench(int argc, char** argv) {
   q.timing = {r["settle"].as<double>(), r["measure"].as<double>(), r.count("mixed") > 0};
   q.extra = set_args(r);
   q.resolve = resolve_scene_path;
-  if (const std::string child = r["child"].as<std::string>(); !child.empty()) {
+  if (const std::string child = text_arg(r, "child"); !child.empty()) {
     std::cout << run_bench_child(child, q.timing, q.extra, q.resolve).dump() << std::endl;
     return 0;
   }

@@ -17,7 +17,7 @@ int cmd_calibrate(int argc, char** argv) {
                         "the sweep with a 30 t and a 45 t ball load and a wet coal (robustness.csv, robustness.png).");
   add_scene_option(opts, "scene file of the mill and ball load (its coal, if any, sets the coal's properties)");
   opts.add_options()("fill", "fill levels of the calibration, % (comma-separated)", cxxopts::value<std::string>()->default_value("0,5,10,15"))(
-      "holdout", "fill levels to estimate back, % (comma-separated; not used in the fit)", cxxopts::value<std::string>()->default_value(""))(
+      "holdout", "fill levels to estimate back, % (comma-separated; not used in the fit)", cxxopts::value<std::string>())(
       "robustness", "also run the sweep with 30 t and 45 t of balls and a wet coal");
   add_engine_option(opts, "engine: bullet or dem", "bullet");
   opts.add_options()("coal-radius", "coal sphere radius, m (0 = the scene's; default 0.02 as the study's default fidelity)",
@@ -39,7 +39,7 @@ int cmd_calibrate(int argc, char** argv) {
   NumberListRule fill_rule{0, 40, "fill levels in percent, 0 to 40", false, "is not allowed"};
   q.fills = parse_number_list(r["fill"].as<std::string>(), "--fill", fill_rule);
   fill_rule.allow_empty = true;
-  q.holdout = parse_number_list(r["holdout"].as<std::string>(), "--holdout", fill_rule);
+  q.holdout = parse_number_list(text_arg(r, "holdout"), "--holdout", fill_rule);
   q.robustness = r.count("robustness") > 0;
   q.coal_radius_m = r["coal-radius"].as<double>();
   q.sweep = sweep_args(r, q.dir, jobs_arg(r));

@@ -19,7 +19,7 @@ int cmd_convergence(int argc, char** argv) {
   add_set_option(opts, "override a scene key in every run, section.key=value (repeatable)");
   opts.add_options()("quick", "two values per knob and a coarser reference (for tests)")(
       "reference-engine", "judge every engine against this engine's reference run (bullet or dem; default: each its own)",
-      cxxopts::value<std::string>()->default_value(""))(
+      cxxopts::value<std::string>())(
       "restart", "run every setting from the start (by default a run DIR/runs holds for the same scene is kept if finished, resumed if it left a checkpoint)");
   add_out_option(opts);
   add_quiet_option(opts);
@@ -30,7 +30,7 @@ int cmd_convergence(int argc, char** argv) {
   q.scene_path = scene_arg(r, "millsim convergence", "scenes/lab/lab_mill.toml");
   q.dir = out_arg(r, "millsim convergence");
   q.engines = parse_engine_list(r["engine"].as<std::string>());
-  q.reference_engine = r["reference-engine"].as<std::string>();
+  q.reference_engine = text_arg(r, "reference-engine");
   if (!q.reference_engine.empty()) parse_engine(q.reference_engine, "--reference-engine");
   q.duration_s = r["duration"].as<double>();
   q.quick = r.count("quick") > 0;

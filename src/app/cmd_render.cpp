@@ -30,16 +30,16 @@ int cmd_render(int argc, char** argv) {
                         "cross-section seen along the mill axis (y to the right, z up), as the snapshots of a run.");
   opts.add_options()("frames", "frame files (.msf)", cxxopts::value<std::vector<std::string> >());
   add_out_option(opts);
-  opts.add_options()("width", "picture width. px", cxxopts::value<int>()->default_value("1280"))("height", "picture height. px",
+  opts.add_options()("width", "picture width, px", cxxopts::value<int>()->default_value("1280"))("height", "picture height, px",
                                                                                                  cxxopts::value<int>()->default_value("720"))(
       "color", "particle colours: species (steel grey, coal black) or speed (colour scale to sqrt((omega R)^2 + 2 g R))",
-      cxxopts::value<std::string>()->default_value("species"))("slab", "draw only particles with |x| < M/2 (0 = all). m",
+      cxxopts::value<std::string>()->default_value("species"))("slab", "draw only particles with |x| < M/2, m (0 = all)",
                                                                cxxopts::value<double>()->default_value("0"))(
       "no-caption", "no caption line (scene title, fill level, engine, simulated time)")(
       "animation",
       "also make DIR/NAME (.gif or .mp4) from the pictures in the order given, with ffmpeg or ImageMagick "
       "when installed (skipped with a note otherwise)",
-      cxxopts::value<std::string>()->default_value(""))("fps", "pictures per second of the animation", cxxopts::value<double>()->default_value("10"))(
+      cxxopts::value<std::string>())("fps", "pictures per second of the animation", cxxopts::value<double>()->default_value("10"))(
       "bench",
       "time the renderer on a synthetic frame of N spheres in the paper mill (5 draws, 5 PNG writes); "
       "--out, if given, keeps the picture",
@@ -67,7 +67,7 @@ int cmd_render(int argc, char** argv) {
   }
   if (!r.count("frames")) throw InputError("millsim render: no FRAMEFILE given; allowed: .msf files from a run's frames/ folder");
   job.out_dir = out_arg(r, "millsim render");
-  job.animation = r["animation"].as<std::string>();
+  job.animation = text_arg(r, "animation");
   job.fps = r["fps"].as<double>();
   job.files = r["frames"].as<std::vector<std::string> >();
   render::render_frame_pictures(job, std::cout);

@@ -36,7 +36,7 @@ Scene scene_to_run(const cxxopts::ParseResult& r, RunOptions& ro) {
   const std::string path = scene_arg(r, "millsim run");
   ro.out_dir = out_arg(r, "millsim run");
   std::vector<std::string> sets = set_args(r);
-  const std::string engine = r["engine"].as<std::string>();
+  const std::string engine = text_arg(r, "engine");
   if (!engine.empty()) sets.push_back(std::string("engine.kind=") + engine_kind_name(parse_engine(engine)));
   return load_scene(path, sets);
 }

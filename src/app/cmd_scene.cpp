@@ -28,13 +28,13 @@ int cmd_charge(int argc, char** argv) {
   cxxopts::Options opts(argv[0], "Build the charge of one slice (balls, coal, loose packing) and report what was built.");
   add_scene_options(opts);
   opts.add_options()("out", "also write DIR/particles.csv (id,species (0 ball, 1 coal),x_m,y_m,z_m,radius_m,mass_kg); none by default",
-                     cxxopts::value<std::string>()->default_value(""));
+                     cxxopts::value<std::string>());
   cxxopts::ParseResult r;
   if (!parse_command(opts, argc, argv, r)) return 0;
   const Scene scene = load_scene(scene_arg(r, argv[0]), set_args(r));
   const Charge charge = build_charge(scene);
   print_charge_report(std::cout, scene, charge.report);
-  const std::string dir = r["out"].as<std::string>();
+  const std::string dir = text_arg(r, "out");
   if (!dir.empty()) {
     make_output_dir(dir);
     write_particles_csv(join_path(dir, "particles.csv"), charge.particles);

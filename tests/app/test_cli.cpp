@@ -32,6 +32,23 @@ TEST_SUITE("cli") {
     CHECK(t.output.find("(default: 0,5,10,15)") != std::string::npos);
   }
 
+  TEST_CASE("every command's --help is clean: no empty or doubled default, units after a comma, not a stray '. px'") {
+    for (const char* c : {"theory", "charge", "check", "keys", "run", "bench", "render", "study", "liners", "stability", "crosscheck", "convergence",
+                          "calibrate", "export", "analyse", "estimate"}) {
+      const Result h = run(std::string(c) + " --help");
+      CAPTURE(c);
+      CHECK(h.status == 0);
+      // The help as one line, wrapping folded, so a default broken over two lines is seen whole.
+      std::string flat;
+      for (char ch : h.output) flat += (ch == '\n') ? ' ' : ch;
+      flat = std::regex_replace(flat, std::regex(" +"), " ");
+      INFO(flat);
+      CHECK(flat.find("(default: \"\")") == std::string::npos);
+      CHECK_FALSE(std::regex_search(flat, std::regex("\\(default:[^)]*\\) \\(default:")));
+      CHECK_FALSE(std::regex_search(flat, std::regex("\\. (px|m|s|deg)\\b")));
+    }
+  }
+
   TEST_CASE("theory writes the table and the figure") {
     const std::string dir = temp_dir("theory");
     Result r = run("theory " MILLSIM_SCENES_DIR "/paper/mill.toml --fill 0,5,10,15 --rounding paper --out " + dir);
