@@ -2,6 +2,7 @@
 
 #include <csignal>
 
+#include "run/run_summary.h"
 #include "util/error.h"
 #include "util/format.h"
 
@@ -13,8 +14,7 @@ void print_summary(const std::string& scene_name, const Measurements& j, const s
   const auto num = [&](const char* name) { return format_significant(j.number(name), 3); };
   // Bond's formula holds below critical speed; above it the summary holds null (theory/empirical_power.h).
   const std::string bond = j.number("fraction_of_critical_speed") >= 1 ? "none, its formula holds below critical speed" : num("bond_power_kW") + " kW";
-  out << "millsim run: " << scene_name << " (" << j.text("engine") << ", " << j.count("balls") << " balls, " << j.count("coal")
-      << " coal, dt = " << num("dt_s") << " s)\n"
+  out << run_header_line(scene_name, j.text("engine"), j.count("balls"), j.count("coal"), j.number("dt_s")) << "\n"
       << "  simulated " << num("simulated_s") << " s in " << num("wall_s") << " s wall (" << num("wall_s_per_simulated_s")
       << " wall s per simulated s, " << num("particle_steps_per_s") << " particle-steps/s)\n"
       << "  power " << num("power_W_per_m") << " W/m, " << num("power_kW_full_mill") << " kW for the full mill (Bond: " << bond << "); torque balance error " << num("torque_balance_rel_error") << "\n"

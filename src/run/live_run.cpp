@@ -1,9 +1,11 @@
 #include "run/live_run.h"
 
 #include <filesystem>
+#include <iostream>
 
 #include "run/interrupt.h"
 #include "run/run_checkpoint.h"
+#include "run/run_summary.h"
 #include "util/error.h"
 #include "util/output.h"
 #include "util/progress.h"
@@ -42,6 +44,12 @@ double LiveRun::wall_s() const { return wall_before_ + std::chrono::duration<dou
 
 void LiveRun::advance(RunOutcome& out) {
   const double t_end = plan_.scene.run.duration_s, dt = plan_.context().engine.dt_s;
+  // On a terminal, what runs before the bar starts (the report repeats it first on stdout at the end).
+  if (plan_.options.progress) {
+    const Frame& f = engine_.frame();
+    const long long balls = f.props ? f.props->balls : 0;
+    std::cerr << run_header_line(plan_.scene.name, plan_.context().engine.name, balls, (long long)f.size() - balls, dt) << std::endl;
+  }
   ProgressBar bar(engine_.frame().time_s, t_end, plan_.options.progress);
   try {
     while (engine_.frame().time_s < t_end - 0.5 * dt) {

@@ -5,6 +5,7 @@
 
 #include "run/interrupt.h"
 #include "theory/empirical_power.h"
+#include "util/format.h"
 #include "util/hash.h"
 
 namespace millsim {
@@ -58,6 +59,11 @@ void summarise_run(const RunPlan& plan, const LiveRun& run, RunOutcome& out) {
   for (Observer* o : plan.observers()) o->after_finish(j, out.partial);
   out.state_hash = state_hash(plan.engine->frame());
   j.put_text("state_hash", out.state_hash);
+}
+
+std::string run_header_line(const std::string& scene_name, const std::string& engine, long long balls, long long coal, double dt_s) {
+  return "millsim run: " + scene_name + " (" + engine + ", " + std::to_string(balls) + " balls, " + std::to_string(coal) + " coal, dt = " +
+         format_significant(dt_s, 3) + " s)";
 }
 
 std::string state_hash(const Frame& f) {

@@ -49,6 +49,24 @@ TEST_SUITE("cli") {
     }
   }
 
+  TEST_CASE("run on a terminal: the header line (engine, particles, dt) comes before the progress bar") {
+    if (run_shell("command -v script").status != 0) {
+      MESSAGE("no script(1) for a terminal: skipped");
+      return;
+    }
+    const std::string dir = temp_dir("cli_header");
+    const Result r = run_shell("script -qec '" + std::string(MILLSIM_BINARY) + " run " + std::string(MILLSIM_SCENES_DIR) +
+                               "/lab/lab_mill.toml --engine dem --set run.settle_s=0.05 --set run.duration_s=2 --set run.startup_s=0 "
+                               "--set run.spinup_s=0 --out " + dir + "' /dev/null");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    const size_t header = r.output.find("millsim run: lab_mill (dem, 289 balls, 0 coal, dt = "), bar = r.output.find("[");
+    REQUIRE(header != std::string::npos);
+    REQUIRE(bar != std::string::npos);
+    CHECK(header < bar);
+    fs::remove_all(dir);
+  }
+
   TEST_CASE("theory writes the table and the figure") {
     const std::string dir = temp_dir("theory");
     Result r = run("theory " MILLSIM_SCENES_DIR "/paper/mill.toml --fill 0,5,10,15 --rounding paper --out " + dir);
