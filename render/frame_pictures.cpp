@@ -55,31 +55,32 @@ std::vector<const SceneDrum*> scenes_of(const std::vector<std::string>& files, s
   return scene_of;
 }
 
-/// Refuses (InputError naming the option) an animation name that is not a bare .gif or .mp4 file name, or
-/// an fps outside (0, 100]. Nothing to check without an animation.
-void check_animation(const std::string& animation, double fps) {
+/// Refuses (InputError naming the option) an animation name that is not a bare .gif or .mp4 file name, an
+/// fps outside (0, 100], or fewer than two frames to animate. Nothing to check without an animation.
+void check_animation(const std::string& animation, double fps, size_t frames) {
   if (animation.empty()) return;
+  if (frames < 2) throw InputError("--animation: " + std::to_string(frames) + " frame file given; allowed: at least 2 frames to animate");
   const std::string ext = fs::path(animation).extension().string();
   if (ext != ".gif" && ext != ".mp4") throw InputError("--animation: '" + animation + "': allowed: a file name ending in .gif or .mp4");
   if (animation.find('/') != std::string::npos) throw InputError("--animation: '" + animation + "': allowed: a file name (it goes into --out)");
   if (!(fps > 0 && fps <= 100)) throw InputError("--fps: allowed: 0 < fps <= 100");
 }
 
-/// Makes the animation of the pictures `written`; RunError when it was not written.
+/// Makes the animation of the pictures `written`; ToolError (exit 5) when it was not written.
 void animate(const FramePictures& job, const std::vector<std::string>& written, std::ostream& out) {
   const std::string path = join_path(job.out_dir, job.animation);
   const AnimationResult a = make_animation(written, path, job.fps);
   if (a.written)
     out << "wrote " << path << " (" << a.tool << ", " << written.size() << " pictures)\n";
-  else  // the pictures stay (each is complete); the animation asked for is not there, so the command failed
-    throw RunError("--animation: " + path + " was not written: " + a.note + " (the " + std::to_string(written.size()) + " pictures are in " +
-                   job.out_dir + ")");
+  else  // the pictures stay (each is complete); the animation asked for is not there: its tool failed or is missing
+    throw ToolError("--animation: " + path + " was not written: " + a.note + " (the " + std::to_string(written.size()) + " pictures are in " +
+                    job.out_dir + ")");
 }
 
 }  // namespace
 
 void render_frame_pictures(const FramePictures& job, std::ostream& out) {
-  check_animation(job.animation, job.fps);
+  check_animation(job.animation, job.fps, job.files.size());
   std::set<std::string> stems;
   for (const auto& path : job.files) check_frame_file(path, stems);
   std::map<std::string, SceneDrum> scenes;

@@ -3,6 +3,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+
+#include <unistd.h>
 
 #include "util/error.h"
 #include "util/process_launcher.h"
@@ -14,15 +17,32 @@ namespace {
 
 bool have(const char* tool) { return !find_on_path(tool).empty(); }
 
-/// Runs a tool (util/process_launcher.h) and returns its exit status (-1: killed by a signal, or it could not
-/// start; `why` then says so).
-int run_tool(const ProcessSpec& spec, std::string& why) {
+/// The last lines of a tool's log (at most `max_chars`), folded onto one line; "" when it said nothing.
+std::string log_tail(const std::string& path, size_t max_chars = 600) {
+  std::ifstream f(path, std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  while (!all.empty() && (all.back() == '\n' || all.back() == '\r' || all.back() == ' ')) all.pop_back();
+  if (all.size() > max_chars) all = "..." + all.substr(all.size() - max_chars);
+  for (char& c : all)
+    if (c == '\n' || c == '\r') c = ' ';
+  return all;
+}
+
+/// Runs a tool (util/process_launcher.h) with its stdout and stderr in `log`; "" when it exited 0, else how
+/// it ended and what it said ("ffmpeg exited with status 1: <its messages>").
+std::string run_tool(ProcessSpec spec, const std::string& log) {
+  spec.log_path = log;
+  const std::string tool = spec.argv.empty() ? std::string("the tool") : spec.argv[0];
+  std::string ended;
   try {
-    return launch_process(spec).exit_status;
+    const ProcessResult p = launch_process(spec);
+    if (p.exit_status == 0) return "";
+    ended = p.term_signal ? tool + " was killed by signal " + std::to_string(p.term_signal) : tool + " exited with status " + std::to_string(p.exit_status);
   } catch (const RunError& e) {
-    why = std::string(": ") + e.what();
-    return -1;
+    return tool + " could not start: " + e.what();
   }
+  const std::string said = log_tail(log);
+  return ended + (said.empty() ? ", saying nothing" : ": " + said);
 }
 
 std::string quote(const std::string& s) {
@@ -41,6 +61,7 @@ AnimationResult make_animation(const std::vector<std::string>& pngs, const std::
   }
   const std::string ext = fs::path(out_path).extension().string();
   const std::string tmp = out_path + ".tmp" + ext;
+  const std::string log = out_path + ".log.millsim.tmp." + std::to_string(::getpid());  // the tool's messages, for the note
   if (have("ffmpeg")) {
     // The concat demuxer takes the pictures in the given order whatever their names.
     const std::string list = out_path + ".frames.txt";
@@ -53,12 +74,12 @@ AnimationResult make_animation(const std::vector<std::string>& pngs, const std::
     if (ext == ".mp4") ff.argv.insert(ff.argv.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
     ff.argv.push_back(tmp);
     r.tool = "ffmpeg";
-    std::string why;
-    const int rc = run_tool(ff, why);
+    const std::string why = run_tool(ff, log);
     std::error_code ec;
     fs::remove(list, ec);
-    if (rc != 0 || !fs::exists(tmp)) {
-      r.note = "animation failed: ffmpeg returned " + std::to_string(rc) + why;
+    fs::remove(log, ec);
+    if (!why.empty() || !fs::exists(tmp)) {
+      r.note = why.empty() ? "ffmpeg exited 0 but wrote no " + tmp : why;
       fs::remove(tmp, ec);
       return r;
     }
@@ -67,13 +88,12 @@ AnimationResult make_animation(const std::vector<std::string>& pngs, const std::
     cv.argv = {"convert", "-delay", std::to_string(int(100.0 / fps + 0.5)), "-loop", "0"};
     cv.argv.insert(cv.argv.end(), pngs.begin(), pngs.end());
     cv.argv.push_back(tmp);
-    cv.log_path = "/dev/null";
     r.tool = "convert";
-    std::string why;
-    const int rc = run_tool(cv, why);
+    const std::string why = run_tool(cv, log);
     std::error_code ec;
-    if (rc != 0 || !fs::exists(tmp)) {
-      r.note = "animation failed: convert returned " + std::to_string(rc) + why;
+    fs::remove(log, ec);
+    if (!why.empty() || !fs::exists(tmp)) {
+      r.note = why.empty() ? "convert exited 0 but wrote no " + tmp : why;
       fs::remove(tmp, ec);
       return r;
     }

@@ -11,7 +11,7 @@ namespace millsim {
 struct AnimationResult {
   bool written = false;  ///< the file exists (written under a temporary name, then renamed)
   std::string tool;      ///< "ffmpeg" or "convert" when written
-  std::string note;      ///< why it was skipped or failed
+  std::string note;      ///< why it was skipped or failed (a failed tool: how it ended and what it said)
 };
 
 /// Makes `out_path` (.gif or .mp4; .mp4 needs ffmpeg) from `pngs` in the given order at `fps` pictures per

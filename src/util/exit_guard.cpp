@@ -26,6 +26,13 @@ int guarded(const std::function<int()>& body, std::ostream& err, const std::stri
   } catch (const OutputError& e) {
     err << "millsim: cannot write: " << e.what() << std::endl;
     return kExitRun;
+  } catch (const ToolError& e) {
+    if (interrupt_requested()) {
+      err << program << ": interrupted (" << interrupt_signal_name() << ") during: " << e.what() << "\n  " << kContinue << std::endl;
+      return interrupted_exit_status();
+    }
+    err << "millsim: tool failed: " << e.what() << std::endl;
+    return kExitTool;
   } catch (const RunError& e) {
     if (interrupt_requested()) {
       // What a stop made fail (a child it ended, the run it interrupted) is the stop, not a failure.

@@ -47,7 +47,7 @@ std::string gnuplot_png_terminal(int w, int h) {
 }
 
 void run_gnuplot(const std::string& dir, const std::string& png_name, const std::string& script) {
-  if (!gnuplot_available()) throw RunError("gnuplot not found: install the Debian package gnuplot-nox to make " + png_name);
+  if (!gnuplot_available()) throw ToolError("gnuplot not found: install the Debian package gnuplot-nox to make " + png_name);
   const std::string stem = fs::path(png_name).stem().string();
   const std::string tmp_png = temporary_name(png_name);  // fig.png.millsim.tmp.<pid>: unique to this process, swept if left
   // The kept script makes the figure by itself (`gnuplot fig.gp`); millsim points it at a temporary
@@ -64,7 +64,7 @@ void run_gnuplot(const std::string& dir, const std::string& png_name, const std:
   std::error_code ec;
   if (rc != 0 || !fs::exists(join_path(dir, tmp_png), ec)) {
     fs::remove(join_path(dir, tmp_png), ec);  // gnuplot may leave half a picture
-    throw RunError("gnuplot failed making " + join_path(dir, png_name) + " (see " + join_path(dir, log) + ")");
+    throw ToolError("gnuplot failed making " + join_path(dir, png_name) + " (see " + join_path(dir, log) + ")");
   }
   if (!png_complete(join_path(dir, tmp_png))) {
     fs::remove(join_path(dir, tmp_png), ec);

@@ -123,7 +123,7 @@ TEST_SUITE("cli") {
     CHECK_FALSE(fs::exists(dir));
   }
 
-  TEST_CASE("render --animation exits non-zero when the animation cannot be made (no encoder on the PATH)") {
+  TEST_CASE("render --animation exits 5 (a tool's failure) when the animation cannot be made: no encoder on the PATH, or one that fails") {
     const std::string dir = temp_dir("anim");
     Result r = run("run " MILLSIM_SCENES_DIR
                    "/lab/lab_mill.toml --set run.settle_s=0.2 --set run.duration_s=0.1 --set run.startup_s=0.1 "
@@ -132,11 +132,28 @@ TEST_SUITE("cli") {
     REQUIRE(r.status == 0);
     const std::string frame = dir + "/run/frames/frame_000001.msf";
     REQUIRE(fs::exists(frame));
-    Result a = run_shell("PATH=/nonexistent " + std::string(MILLSIM_BINARY) + " render " + frame + " --animation a.mp4 --out " + dir + "/pics");
+    const std::string frames = frame + " " + dir + "/run/frames/frame_000002.msf";
+    Result one = run("render " + frame + " --animation a.mp4 --out " + dir + "/pics1");
+    CHECK(one.status == 2);  // one frame is no animation: refused before anything is drawn
+    CHECK(one.output.find("at least 2 frames") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir + "/pics1"));
+    Result a = run_shell("PATH=/nonexistent " + std::string(MILLSIM_BINARY) + " render " + frames + " --animation a.mp4 --out " + dir + "/pics");
     INFO(a.output);
-    CHECK(a.status == 3);
-    CHECK(a.output.find("--animation") != std::string::npos);
+    CHECK(a.status == 5);
+    CHECK(a.output.find("millsim: tool failed: --animation") != std::string::npos);
+    CHECK(a.output.find("install the Debian package ffmpeg") != std::string::npos);
     CHECK_FALSE(fs::exists(dir + "/pics/a.mp4"));
+    // An encoder that fails: its name, how it ended and its own message, never a raw wait status.
+    fs::create_directories(dir + "/bin");
+    std::ofstream(dir + "/bin/ffmpeg") << "#!/bin/sh\necho 'Unknown encoder libx264' >&2\nexit 1\n";
+    fs::permissions(dir + "/bin/ffmpeg", fs::perms::owner_all);
+    Result f = run_shell("PATH=" + dir + "/bin:/usr/bin:/bin " + std::string(MILLSIM_BINARY) + " render " + frames + " --animation b.mp4 --out " + dir +
+                         "/pics2");
+    INFO(f.output);
+    CHECK(f.status == 5);
+    CHECK(f.output.find("ffmpeg exited with status 1: Unknown encoder libx264") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir + "/pics2/b.mp4"));
+    for (const auto& e : fs::directory_iterator(dir + "/pics2")) CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
     fs::remove_all(dir);
   }
 }

@@ -58,7 +58,7 @@ TEST_CASE("plot: gnuplot draws in the figure's folder and leaves the picture, it
   CHECK_FALSE(fs::exists(dir + "/line.gp.log"));
   CHECK_FALSE(fs::exists(dir + "/line.png.tmp.png"));
   // A script gnuplot refuses: the error names the log, which is kept, and no picture is left.
-  CHECK_THROWS_AS(run_gnuplot(dir, "bad.png", "this is not gnuplot\n"), RunError);
+  CHECK_THROWS_AS(run_gnuplot(dir, "bad.png", "this is not gnuplot\n"), ToolError);
   CHECK(fs::exists(dir + "/bad.gp.log"));
   CHECK_FALSE(fs::exists(dir + "/bad.png"));
   fs::remove_all(dir);
