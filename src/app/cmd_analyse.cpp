@@ -36,7 +36,9 @@ int cmd_analyse(int argc, char** argv) {
   std::cout << "millsim analyse liggghts: " << j.count("steps") << " dumps of " << j.count("particles") << " particles; power "
             << format_significant(j.number("power_kW_full_mill")) << " kW for the full mill, torque balance error "
             << format_significant(j.number("torque_balance_rel_error")) << "; LIGGGHTS ran " << format_significant(j.number("liggghts_wall_s"))
-            << " s on " << j.count("liggghts_ranks", 1) << " ranks; wrote " << out_dir << "\n";
+            << " s on " << j.count("liggghts_ranks", 1) << " ranks"
+            << (j.text("liggghts_ranks_from") == "log.liggghts" ? std::string() : " (the export's --np: its log has no loop line)") << "; wrote " << out_dir
+            << "\n";
   if (out.failed) std::cerr << "millsim analyse liggghts: stopped: " << out.failure << "\n";
   if (out.interrupted) {
     std::cerr << "millsim analyse liggghts: interrupted; outputs written and marked partial" << std::endl;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <regex>
 #include <sstream>
 
 #include "engine/dem/dem_walls.h"
@@ -112,14 +113,21 @@ std::map<long, double> read_liggghts_torque(const std::string& path) {
   return m;
 }
 
-double liggghts_loop_time_s(const std::string& log_path) {
-  double total = 0;
-  if (!is_input_file(log_path)) return total;  // no log: no loop time to report
+LiggghtsLog read_liggghts_log(const std::string& log_path) {
+  LiggghtsLog out;
+  if (!is_input_file(log_path)) return out;  // no log: nothing it says
   std::ifstream f = open_input_file(log_path, kMaxTableFileBytes, "the log.liggghts of the LIGGGHTS run");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("Loop time of ", 0) == 0) total += std::atof(line.c_str() + 13);
-  return total;
+  // "Loop time of 12.3 on 2 procs for 19950 steps with 2976 atoms"
+  const std::regex loop(R"(^Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps with ([0-9]+) atoms)");
+  for (std::string line; std::getline(f, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, loop)) continue;
+    out.loop_s += std::strtod(m[1].str().c_str(), nullptr);
+    out.ranks = int(std::strtol(m[2].str().c_str(), nullptr, 10));
+    out.steps += std::strtol(m[3].str().c_str(), nullptr, 10);
+    out.atoms = std::strtol(m[4].str().c_str(), nullptr, 10);
+  }
+  return out;
 }
 
 struct LiggghtsReplay::Impl {

@@ -29,8 +29,15 @@ LiggghtsDump read_liggghts_dump(const std::string& path);
 /// The torque file of fix ave/time (step value): step -> torque. N m. Throws InputError naming the line
 /// that is not "step torque".
 std::map<long, double> read_liggghts_torque(const std::string& path);
-/// Total "Loop time" of a LIGGGHTS log (wall s; 0 when the log is missing or has none).
-double liggghts_loop_time_s(const std::string& log_path);
+/// What a LIGGGHTS log says of its runs: its "Loop time of T on P procs for N steps with A atoms" lines.
+struct LiggghtsLog {
+  double loop_s = 0;    ///< the loop times summed. wall s
+  long steps = 0;       ///< the steps summed
+  long atoms = 0;       ///< the atoms of the last loop
+  int ranks = 0;        ///< the MPI ranks ("procs") of the last loop; 0: no loop line (no log, or a run cut short)
+};
+/// Reads the log (the readers' rule, io/input_file.h); a missing log is an empty LiggghtsLog.
+LiggghtsLog read_liggghts_log(const std::string& log_path);
 
 class LiggghtsReplay final : public Engine {
  public:

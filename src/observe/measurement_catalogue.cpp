@@ -205,7 +205,8 @@ const std::vector<MeasureSpec>& measurement_catalogue() {
       // millsim analyse liggghts: the LIGGGHTS run's own facts.
       {"liggghts_dt_s", K::Number, "s", "LIGGGHTS time step"},
       {"liggghts_steps", K::Count, "count", "LIGGGHTS steps"},
-      {"liggghts_ranks", K::Count, "count", "LIGGGHTS MPI ranks"},
+      {"liggghts_ranks", K::Count, "count", "LIGGGHTS MPI ranks the run used (its log's 'on P procs')"},
+      {"liggghts_ranks_from", K::Text, "", "where liggghts_ranks comes from: log.liggghts, or the export's --np when the log says nothing"},
       {"liggghts_wall_s", K::Number, "s", "LIGGGHTS loop time"},
       {"liggghts_wall_s_per_simulated_s", K::Number, "1", "LIGGGHTS wall seconds per simulated second"},
       {"liggghts_particle_steps_per_s", K::Number, "1/s", "LIGGGHTS particles times steps per wall second"},

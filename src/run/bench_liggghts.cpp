@@ -13,6 +13,7 @@
 #include "charge/charge.h"
 #include "engine/engine.h"
 #include "liggghts/liggghts_case.h"
+#include "liggghts/liggghts_replay.h"
 #include "util/process_launcher.h"
 #include "util/error.h"
 
@@ -58,20 +59,11 @@ nlohmann::json run_liggghts_case(const std::string& case_name, const Scene& scen
   rusage ru{};
   getrusage(RUSAGE_CHILDREN, &ru);
 
-  // "Loop time of 12.3 on 2 procs for 19950 steps with 2976 atoms"
-  std::ifstream log(dir + "/case/log.liggghts");
-  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps with ([0-9]+) atoms)");
-  double loop_s = 0;
-  long steps = 0, atoms = 0;
-  for (std::string line; std::getline(log, line);) {
-    std::smatch m;
-    if (std::regex_search(line, m, loop)) {
-      loop_s += std::stod(m[1]);
-      steps += std::stol(m[3]);
-      atoms = std::stol(m[4]);
-    }
-  }
+  const LiggghtsLog lg = read_liggghts_log(dir + "/case/log.liggghts");
+  const double loop_s = lg.loop_s;
+  const long steps = lg.steps, atoms = lg.atoms;
   if (steps == 0 || !(loop_s > 0)) throw RunError("bench: no 'Loop time' line in " + dir + "/case/log.liggghts");
+  if (lg.ranks != ranks) throw RunError("bench: LIGGGHTS ran on " + std::to_string(lg.ranks) + " ranks, not the " + std::to_string(ranks) + " asked for (" + dir + "/case/log.liggghts)");
 
   nlohmann::json j;
   j["case"] = case_name;

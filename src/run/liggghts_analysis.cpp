@@ -15,23 +15,25 @@ namespace {
 /// Adds the LIGGGHTS run's own facts to the summary.
 class CaseFacts final : public Observer {
  public:
-  CaseFacts(nlohmann::json manifest, double loop_s) : m_(std::move(manifest)), loop_s_(loop_s) {}
+  CaseFacts(nlohmann::json manifest, LiggghtsLog log) : m_(std::move(manifest)), log_(log) {}
   void observe(const Frame&) override {}
   void finish(Measurements& j, bool) override {
     // read_liggghts_manifest has checked these fields' types.
     const double dt = m_["dt_s"].get<double>(), steps = m_["total_steps"].get<double>();
     j.put_number("liggghts_dt_s", dt);
     j.put_count("liggghts_steps", m_["total_steps"].get<std::int64_t>());
-    j.put_count("liggghts_ranks", m_.value("ranks", 1));
-    j.put_number("liggghts_wall_s", loop_s_);
+    // The ranks LIGGGHTS ran on, as its log says; the export's --np only when the log says nothing.
+    j.put_count("liggghts_ranks", log_.ranks > 0 ? log_.ranks : m_.value("ranks", 1));
+    j.put_text("liggghts_ranks_from", log_.ranks > 0 ? "log.liggghts" : "the export's --np (no loop line in log.liggghts)");
+    j.put_number("liggghts_wall_s", log_.loop_s);
     const double sim = steps * dt;
-    j.put_number("liggghts_wall_s_per_simulated_s", sim > 0 ? loop_s_ / sim : 0.0);
-    j.put_number("liggghts_particle_steps_per_s", loop_s_ > 0 ? steps * m_["particles"].get<double>() / loop_s_ : 0.0);
+    j.put_number("liggghts_wall_s_per_simulated_s", sim > 0 ? log_.loop_s / sim : 0.0);
+    j.put_number("liggghts_particle_steps_per_s", log_.loop_s > 0 ? steps * m_["particles"].get<double>() / log_.loop_s : 0.0);
   }
 
  private:
   nlohmann::json m_;
-  double loop_s_;  // LIGGGHTS's loop time. wall s
+  LiggghtsLog log_;  // what LIGGGHTS's log says: loop time (wall s) and ranks
 };
 
 }  // namespace
@@ -41,7 +43,7 @@ RunOutcome analyse_liggghts_case(const std::string& dir, const std::string& out_
   // The scene as exported (its name is the exported scene's; messages name the manifest it came from).
   const Scene scene = load_scene_text(m["resolved_scene_toml"].get<std::string>(), m["scene_name"].get<std::string>() + ".toml",
                                       {"outputs.shell_sensor=false", "outputs.vibration.enabled=false", "outputs.collision_spectrum=false"});
-  CaseFacts facts(m, liggghts_loop_time_s(join_path(dir, "log.liggghts")));
+  CaseFacts facts(m, read_liggghts_log(join_path(dir, "log.liggghts")));
   RunOptions ro;
   ro.out_dir = out_dir;
   ro.command_line = "millsim analyse liggghts " + dir;

@@ -74,7 +74,7 @@ TEST_SUITE("liggghts") {
     const std::string dir = temp_dir("liggghts_case"), out = temp_dir("liggghts_out"), dem = temp_dir("liggghts_dem");
     // Refusals first: nothing is written.
     CHECK(run("export vtk " + kLab + " --out " + dir).status == 2);
-    Result e = run("export liggghts " + kLab + kShort + " --out " + dir);
+    Result e = run("export liggghts " + kLab + kShort + " --np 1 --out " + dir);  // run below on 2 ranks all the same
     INFO(e.output);
     REQUIRE(e.status == 0);
     for (const char* f : {"in.mill", "particles.data", "run.sh", "millsim_case.json", "meshes/shell.stl", "meshes/liner.stl", "meshes/end_walls.stl"})
@@ -105,7 +105,8 @@ TEST_SUITE("liggghts") {
     const Measurements j = read_summary((fs::path(out) / "summary.json").string());
     CHECK(j.text("engine") == "liggghts");
     CHECK(j.count("particles") == 289);
-    CHECK(j.count("liggghts_ranks") == 2);
+    CHECK(j.count("liggghts_ranks") == 2);  // the ranks of its log ("on 2 procs"), not the export's --np (1)
+    CHECK(j.text("liggghts_ranks_from") == "log.liggghts");
     CHECK(j.number("liggghts_wall_s") > 0);
     CHECK(j.count("escaped") == 0);
     CHECK(j.number("torque_balance_rel_error") < 0.05);  // the interval-mean torque against the frames' dL/dt
