@@ -26,21 +26,16 @@ int guarded(const std::function<int()>& body, std::ostream& err, const std::stri
   } catch (const OutputError& e) {
     err << "millsim: cannot write: " << e.what() << std::endl;
     return kExitRun;
-  } catch (const ToolError& e) {
-    if (interrupt_requested()) {
-      err << program << ": interrupted (" << interrupt_signal_name() << ") during: " << e.what() << "\n  " << kContinue << std::endl;
-      return interrupted_exit_status();
-    }
-    err << "millsim: tool failed: " << e.what() << std::endl;
-    return kExitTool;
   } catch (const RunError& e) {
     if (interrupt_requested()) {
       // What a stop made fail (a child it ended, the run it interrupted) is the stop, not a failure.
       err << program << ": interrupted (" << interrupt_signal_name() << ") during: " << e.what() << "\n  " << kContinue << std::endl;
       return interrupted_exit_status();
     }
-    err << "millsim: run failed: " << e.what() << std::endl;
-    return kExitRun;
+    // An external tool's failure (ToolError) is not the run's: a status of its own.
+    const bool tool = dynamic_cast<const ToolError*>(&e) != nullptr;
+    err << (tool ? "millsim: tool failed: " : "millsim: run failed: ") << e.what() << std::endl;
+    return tool ? kExitTool : kExitRun;
   } catch (const std::filesystem::filesystem_error& e) {
     const std::string p = e.path1().empty() ? std::string("<no path>") : e.path1().string();
     err << "millsim: error: " << p << ": " << e.code().message() << " (" << e.what() << "); allowed: a path that exists and can be read or written"

@@ -84,6 +84,9 @@ TEST_SUITE("hostile") {
     CHECK(run_guarded([] { return 0; }, err) == 0);
     CHECK(run_guarded([]() -> int { throw InputError("x.toml:3: mill.radius_m: bad"); }, err) == 2);
     CHECK(run_guarded([]() -> int { throw RunError("blew up"); }, err) == 3);
+    CHECK(run_guarded([]() -> int { throw OutputError("a.csv: No space left on device"); }, err) == 3);
+    CHECK(run_guarded([]() -> int { throw ToolError("ffmpeg exited with status 1"); }, err) == 5);
+    CHECK(err.str().find("millsim: tool failed: ffmpeg exited with status 1") != std::string::npos);
     CHECK(run_guarded([]() -> int { throw fs::filesystem_error("open", fs::path("/a/b"), std::make_error_code(std::errc::filename_too_long)); },
                       err) == 2);
     CHECK(err.str().find("/a/b: File name too long") != std::string::npos);
