@@ -12,6 +12,7 @@
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
+#include "util/format.h"
 #include "util/output.h"
 
 #ifdef MILLSIM_HAVE_RENDER
@@ -82,6 +83,13 @@ int cmd_run(int argc, char** argv) {
     ro.stop_at_s = r["stop-at"].as<double>();
     if (!std::isfinite(ro.stop_at_s)) throw InputError("millsim run: --stop-at: not a finite time; allowed: a simulated time in s");
   }
+  // At or above critical speed the outermost balls are held to the shell all the way round: a run its user
+  // may not have meant, and one Bond's formula gives no power for (theory/empirical_power.h). Said before it runs.
+  if (const double cs = scene.speed_fraction_critical(); cs >= 1)
+    std::cerr << "millsim run: warning: the drum turns at " << format_significant(cs, 3)
+              << " of critical speed: the outermost balls ride the shell all the way round (no detachment, no landing point B), and "
+                 "Bond's empirical power is not given (null in summary.json)"
+              << std::endl;
   install_interrupt_handler();
   return report_run(scene.name, run_scene(scene, ro), ro.out_dir, std::cout, std::cerr);
 }

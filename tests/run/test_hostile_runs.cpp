@@ -348,5 +348,15 @@ TEST_SUITE("hostile") {
     const double ok = bond_power_kW(load_scene(kLab, {"mill.speed_frac_critical=0.75"}));
     CHECK(ok > 0);
     CHECK(std::isfinite(ok));
+    // The run says so before it runs, and its report gives no Bond power (never silent, never negative).
+    const std::string D = temp_dir("rf_supercritical");
+    const Result r = run("run " + kLab + kShort + " --set mill.speed_frac_critical=1.5 --out " + D);
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK(has(r, "warning: the drum turns at 1.50 of critical speed"));
+    CHECK(has(r, "Bond: none"));
+    const Result sub = run("run " + kLab + kShort + " --set mill.speed_frac_critical=0.75 --out " + D + "/b");
+    CHECK(!has(sub, "critical speed:"));
+    fs::remove_all(D);
   }
 }
