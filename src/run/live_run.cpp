@@ -5,6 +5,7 @@
 
 #include "run/interrupt.h"
 #include "run/run_checkpoint.h"
+#include "run/run_files.h"
 #include "run/run_summary.h"
 #include "util/error.h"
 #include "util/output.h"
@@ -15,6 +16,11 @@ namespace millsim {
 LiveRun::LiveRun(RunPlan& plan) : plan_(plan), engine_(*plan.engine), started_(utc_now()) {
   // One writer per output folder, which sweeps the temporary files of dead processes first.
   if (!plan_.options.out_dir.empty()) lock_.emplace(plan_.options.out_dir);
+  // A fresh run clears what an earlier run left in its folder (run/run_files.h); a resumed one takes it up.
+  if (!plan_.options.out_dir.empty() && !plan_.resume_from()) {
+    const std::string line = cleared_run_line(plan_.options.out_dir, clear_earlier_run(plan_.options.out_dir));
+    if (!line.empty()) std::cerr << "millsim run: " << line << std::endl;
+  }
   begin_or_resume();
   // Checkpoints at the multiples of the interval, not at the start: nothing to save yet.
   const double every = plan_.scene.outputs.checkpoint_every_s, t0 = engine_.frame().time_s;

@@ -19,7 +19,7 @@ namespace millsim {
 class LiveRun {
  public:
   /// Locks options.out_dir (util/out_lock.h: a second run into it is refused; stale temporary files are
-  /// swept), then begins every observer on the engine's first frame, or restores the engine and observers from
+  /// swept); a fresh run then clears an earlier run's files from it (run/run_files.h); then begins every observer on the engine's first frame, or restores the engine and observers from
   /// plan.resume_from() (the wall time, start time and earlier resumptions carry on).
   explicit LiveRun(RunPlan& plan);
 
