@@ -57,7 +57,7 @@ void write_fig5(const std::string& dir, const std::vector<StudyCase>& cases, con
     const StudyCase& c = cases[k];
     render::RenderOptions o;
     o.caption = "fill " + format_number("%g", c.fill_pct) + " % | " + engine + " | t = " + format_number("%.2f", sf.frame.time_s) + " s | θ_B " +
-                format_number("%.1f", c.summary.number("theta_B_median_deg"), "-") + "° (theory " + format_number("%.1f", c.theory.theta_deg) + "°)";
+                theta_text(c.summary.number("theta_B_median_deg"), 1, "-") + "° (theory " + theta_text(c.theory.theta_deg) + "°)";
     o.species_key = true;
     o.scale_bar_m = render::nice_scale_bar_m(c.scene.mill.radius_m);
     o.rotation_arrow = true;

@@ -156,7 +156,11 @@ void ShellImpactMap::finish(Measurements& j, bool) {
   if (c.peak.found) gp << "set arrow from " << c.peak.theta_deg << ", graph 0 to " << c.peak.theta_deg << ", graph 1 nohead dt 2 lc rgb '#d62728'\n";
   gp << "plot 'shell_impacts.csv' skip 1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'direct shell impacts (fixed frame)', "
      << "'' skip 1 using 1:13 with lines lw 2 lc rgb '#d62728' title 'charge impacts at B (paper construction)', "
-     << "'' skip 1 using 1:9 with lines lc rgb '#7f7f7f' title 'direct, rotating frame'\n";
+     << "'' skip 1 using 1:9 with lines lc rgb '#7f7f7f' title 'direct, rotating frame'";
+  // The dashed peak lines in the key (keyentry: a key line without data).
+  if (d.peak.found) gp << ", keyentry with lines dt 2 lc rgb '#1f77b4' title 'peak of the direct impacts, " << theta_text(d.peak.theta_deg) << "°'";
+  if (c.peak.found) gp << ", keyentry with lines dt 2 lc rgb '#d62728' title 'peak of the charge impacts, " << theta_text(c.peak.theta_deg) << "°'";
+  gp << "\n";
   run_gnuplot(dir_, "shell_impacts.png", gp.str());
 }
 

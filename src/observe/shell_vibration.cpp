@@ -66,10 +66,10 @@ void plot_shell_vibration(const std::string& dir, const ShellVibrationSettings& 
     << "plot 'shell_vibration_map.csv' using 'theta_deg':'rms_m_s2' with points pt 7 ps 0.4 lc rgb '#aaaaaa' title 'by bin', "
     << "'' using 'theta_deg':'rms_smoothed_m_s2' with lines lw 2 lc rgb '#1f77b4' title 'smoothed'";
   int n = 0;
-  mark(g, n, m.vibration_peak_deg, "#d62728", "1", "vibration peak " + format_number("%.1f", m.vibration_peak_deg) + "°");
-  mark(g, n, m.theory_deg, "#000000", "2", "theory θ " + format_number("%.1f", m.theory_deg) + "°");
-  mark(g, n, m.theta_b_deg, "#2ca02c", "3", "θ_B (median) " + format_number("%.1f", m.theta_b_deg) + "°");
-  mark(g, n, m.shell_impact_peak_deg, "#ff7f0e", "4", "shell-impact peak " + format_number("%.1f", m.shell_impact_peak_deg) + "°");
+  mark(g, n, m.vibration_peak_deg, "#d62728", "1", "vibration peak " + theta_text(m.vibration_peak_deg) + "°");
+  mark(g, n, m.theory_deg, "#000000", "2", "theory θ " + theta_text(m.theory_deg) + "°");
+  mark(g, n, m.theta_b_deg, "#2ca02c", "3", "θ_B (median) " + theta_text(m.theta_b_deg) + "°");
+  mark(g, n, m.shell_impact_peak_deg, "#ff7f0e", "4", "shell-impact peak " + theta_text(m.shell_impact_peak_deg) + "°");
   g << "\nunset multiplot\n";
   try {
     run_gnuplot(dir, "shell_vibration.png", g.str());

@@ -9,12 +9,19 @@
 #include "run/calibration.h"
 #include "util/format.h"
 #include "util/output.h"
+#include "scene/shell_angle.h"
 #include "util/plot.h"
 
 namespace millsim {
 namespace {
 
 std::string fmt(const char* f, double v) { return format_number(f, v, "n/a"); }
+
+/// A reading's value as the tables print it: an angle in [0, 360) (theta_text; the fits take it on the branch
+/// [90, 450)), the power as it is.
+std::string value_text(const std::string& reading, double v, int decimals) {
+  return std::string(reading_unit(reading)) == "deg" ? theta_text(v, decimals, "n/a") : fmt(("%." + std::to_string(decimals) + "f").c_str(), v);
+}
 
 /// Baseline (non-holdout) runs sorted by fill.
 std::vector<const CalibrationRun*> runs_of(const std::vector<CalibrationRun>& runs, const std::string& variant, bool holdout) {
@@ -126,10 +133,10 @@ void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) 
     for (const auto& n : names) t << "," << n << "_" << reading_unit(n) << "," << n << "_se_" << reading_unit(n);
     t << ",flights_landing,shell_impacts,run_dir\n";
     for (const auto* r : base) {
-      t << fmt("%g", r->fill_pct) << "," << fmt("%.3f", r->theory_theta_deg);
+      t << fmt("%g", r->fill_pct) << "," << theta_text(r->theory_theta_deg, 3, "n/a");
       for (const auto& n : names) {
         const Reading rd = read_reading(r->summary, n);
-        t << "," << fmt("%.3f", rd.value) << "," << fmt("%.3f", rd.se);
+        t << "," << value_text(n, rd.value, 3) << "," << fmt("%.3f", rd.se);
       }
       t << "," << r->summary.count("flights_landing") << "," << r->summary.count("shell_impacts") << "," << r->run_dir << "\n";
     }
@@ -139,8 +146,8 @@ void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) 
     AtomicFile t(join_path(dir, "robustness.csv"));
     t << "variant,fill_pct,reading,unit,value,se,baseline_value,baseline_se,shift,fill_estimated_pct,fill_error_pct,fill_lo_pct,fill_hi_pct\n";
     for (const auto& r : rob)
-      t << r.variant << "," << fmt("%g", r.fill) << "," << r.reading << "," << reading_unit(r.reading) << "," << fmt("%.3f", r.value) << ","
-        << fmt("%.3f", r.se) << "," << fmt("%.3f", r.base_value) << "," << fmt("%.3f", r.base_se) << "," << fmt("%.3f", r.value - r.base_value) << "," << fmt("%.2f", r.est) << ","
+      t << r.variant << "," << fmt("%g", r.fill) << "," << r.reading << "," << reading_unit(r.reading) << "," << value_text(r.reading, r.value, 3) << ","
+        << fmt("%.3f", r.se) << "," << value_text(r.reading, r.base_value, 3) << "," << fmt("%.3f", r.base_se) << "," << fmt("%.3f", r.value - r.base_value) << "," << fmt("%.2f", r.est) << ","
         << fmt("%.2f", r.est - r.fill) << "," << fmt("%.2f", r.lo) << "," << fmt("%.2f", r.hi) << "\n";
     t.commit();
   }
@@ -151,7 +158,7 @@ void write_calibration_csvs(const std::string& dir, const CalibrationTables& T) 
       for (const auto& n : names) {
         const Reading rd = read_reading(r->summary, n);
         const FillEstimate e = estimate_fill(fit.at(n), rd.value, rd.se);
-        t << fmt("%g", r->fill_pct) << "," << n << "," << reading_unit(n) << "," << fmt("%.3f", rd.value) << "," << fmt("%.3f", rd.se) << ","
+        t << fmt("%g", r->fill_pct) << "," << n << "," << reading_unit(n) << "," << value_text(n, rd.value, 3) << "," << fmt("%.3f", rd.se) << ","
           << fmt("%.2f", e.fill_pct) << "," << fmt("%.2f", e.sd_pct) << "," << fmt("%.2f", e.lo_pct) << "," << fmt("%.2f", e.hi_pct) << ","
           << (!e.ok ? "n/a" : r->fill_pct >= e.lo_pct && r->fill_pct <= e.hi_pct ? "1" : "0") << "\n";
       }
@@ -170,20 +177,28 @@ void plot_calibration(const std::string& dir, const CalibrationTables& T, const 
     const std::string head =
         gnuplot_png_terminal(1000, 650) +
         "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside right\n";
+    // The angle axis on the branch [90, 450) that the readings and lines are fitted on, its ticks read as the
+    // tables print them (calibration.csv: in [0, 360), taken back to the branch by u()).
+    std::vector<double> span;
+    for (const auto* r : base) {
+      span.push_back(shell_theta_unwrapped_deg(r->theory_theta_deg));
+      for (const auto& n : names)
+        if (n != "power") span.push_back(read_reading(r->summary, n).value);
+    }
     std::ostringstream gp;
-    gp << head << "set title 'Calibration: angle of maximum vibration against fill level (" << st.engine << ")'\n"
+    gp << head << gnuplot_theta_axis(span) << "set title 'Calibration: angle of maximum vibration against fill level (" << st.engine << ")'\n"
        << "set xlabel 'fill level (%)'\nset ylabel 'θ from C in the rotation direction (°)'\nset offsets 1, 1, 0, 0\n";
     // calibration.csv: fill, theory, then each reading's value and standard error (columns 3 + 2 k, 4 + 2 k).
     const char* colors[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c", "#8c564b"};
     auto column = [&](const std::string& n) { return 3 + 2 * int(std::find(names.begin(), names.end(), n) - names.begin()); };
-    gp << "plot 'calibration.csv' skip 1 using 1:2 with linespoints lw 2 lc rgb 'black' title 'theory (paper, Sect. 2)'";
+    gp << "plot 'calibration.csv' skip 1 using 1:(u($2)) with linespoints lw 2 lc rgb 'black' title 'theory (paper, Sect. 2)'";
     int k = 0;
     for (const auto& n : names) {
       if (n == "power") continue;
       const char* colour = colors[k++ % 5];
       if (!any_measured(T, n)) continue;  // a reading no run gives (the shell model off, or Bullet's step) is no series
       const int c = column(n);
-      gp << ", '' skip 1 using 1:" << c << ":" << c + 1 << " with yerrorbars pt 7 lc rgb '" << colour << "' title '" << n << "'";
+      gp << ", '' skip 1 using 1:(u($" << c << ")):" << c + 1 << " with yerrorbars pt 7 lc rgb '" << colour << "' title '" << n << "'";
       if (fit.at(n).ok) gp << ", " << fit.at(n).a << " + " << fit.at(n).b << "*x with lines dt 2 lc rgb '" << colour << "' notitle";
     }
     gp << "\n";
@@ -279,10 +294,10 @@ std::vector<std::string> write_calibration_markdown(const std::string& dir, cons
   for (size_t k = 0; k < names.size(); ++k) md << "---|";
   md << "\n";
   for (const auto* r : base) {
-    md << "| " << fmt("%g", r->fill_pct) << " | " << fmt("%.1f", r->theory_theta_deg) << " |";
+    md << "| " << fmt("%g", r->fill_pct) << " | " << theta_text(r->theory_theta_deg, 1, "n/a") << " |";
     for (const auto& n : names) {
       const Reading rd = read_reading(r->summary, n);
-      md << " " << fmt(n == "power" ? "%.4g" : "%.1f", rd.value) << " ± " << fmt(n == "power" ? "%.2g" : "%.1f", rd.se) << " |";
+      md << " " << (n == "power" ? fmt("%.4g", rd.value) : theta_text(rd.value, 1, "n/a")) << " ± " << fmt(n == "power" ? "%.2g" : "%.1f", rd.se) << " |";
     }
     md << "\n";
   }
@@ -296,7 +311,7 @@ std::vector<std::string> write_calibration_markdown(const std::string& dir, cons
       verdict.push_back(n + ": no calibration line (fewer than two fill levels with a value and a standard error; peaks need >= 3 blocks of 0.5 s)");
       continue;
     }
-    md << "| " << n << " | " << fmt("%.3f", f.b) << " ± " << fmt("%.3f", std::sqrt(f.var_b)) << " | " << fmt("%.2f", f.a) << " | "
+    md << "| " << n << " | " << fmt("%.3f", f.b) << " ± " << fmt("%.3f", std::sqrt(f.var_b)) << " | " << value_text(n, f.a, 2) << " | "
        << fmt("%.2f", f.scale) << " | " << fmt("%.2f", typical_se.at(n)) << " | ±" << fmt("%.1f", res) << " % |\n";
     const bool resolved = std::abs(f.b) > 2 * std::sqrt(f.var_b);
     verdict.push_back(n + ": " + fmt("%.3f", f.b) + " +- " + fmt("%.3f", std::sqrt(f.var_b)) + " " + reading_unit(n) + " per % fill, " +

@@ -16,7 +16,9 @@ std::string fmt(const char* f, double v) { return format_number(f, v, "n/a"); }
 
 /// "theta_B = 250.00 deg (se 1.20): fill 10.3 %, 95 % interval [8.1, 12.5] %", or why there is no estimate.
 std::string line(const std::string& reading, const Reading& rd, const FillEstimate& e) {
-  std::string s = reading + " = " + fmt("%.2f", rd.value) + " " + reading_unit(reading) + " (se " + fmt("%.2f", rd.se) + "): ";
+  // An angle printed in [0, 360) as every table prints it (the estimate takes it on the calibration's branch).
+  const std::string value = std::string(reading_unit(reading)) == "deg" ? theta_text(rd.value, 2, "n/a") : fmt("%.2f", rd.value);
+  std::string s = reading + " = " + value + " " + reading_unit(reading) + " (se " + fmt("%.2f", rd.se) + "): ";
   if (!e.ok) return s + "no estimate (the calibration has no line for this reading, or the value is missing)";
   s += "fill " + fmt("%.1f", e.fill_pct) + " %, 95 % interval [" + fmt("%.1f", e.lo_pct) + ", " + fmt("%.1f", e.hi_pct) + "] %";
   if (!e.resolved) s += " (the calibration's slope is within 2 standard errors of 0: this reading does not resolve the fill)";

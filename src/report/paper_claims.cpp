@@ -151,8 +151,10 @@ std::string paper_claims_markdown(const std::vector<PaperClaim>& claims) {
   md << "| the paper says | fill | simulated ± SE | theory | unit | verdict | judged by |\n|---|---|---|---|---|---|---|\n";
   for (const auto& c : claims) {
     const char* f = c.unit == "m" || c.unit == "m/s" || c.unit == "1" || c.unit == "fraction of balls" ? "%.3f" : c.unit == "s" ? "%.3f" : "%.2f";
-    md << "| " << cell(c.claim) << " | " << c.where << " | " << fmt(f, c.simulated) << (std::isfinite(c.se) ? " ± " + fmt(f, c.se) : std::string()) << " | "
-       << (std::isfinite(c.theory) ? fmt(f, c.theory) : std::string("-")) << " | " << c.unit << " | " << c.verdict << " | " << cell(c.note) << " |\n";
+    // An angle (unit deg: theta_B, the detachment) printed in [0, 360) as every table prints it; its SE as it is.
+    const auto value = [&](double v) { return c.unit == "deg" ? theta_text(v, 2) : fmt(f, v); };
+    md << "| " << cell(c.claim) << " | " << c.where << " | " << value(c.simulated) << (std::isfinite(c.se) ? " ± " + fmt(f, c.se) : std::string()) << " | "
+       << (std::isfinite(c.theory) ? value(c.theory) : std::string("-")) << " | " << c.unit << " | " << c.verdict << " | " << cell(c.note) << " |\n";
   }
   md << "\nA verdict is \"holds\" or \"does not hold\" only when the difference from the theory (or from the tolerance) is clear at two "
         "standard errors; otherwise \"not resolved\".\n";

@@ -106,8 +106,8 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
     const auto& s = c.summary;
     t << fmt("%g", c.fill_pct) << "," << fmt("%.4f", s.pair("D_median_m", 0)) << "," << fmt("%.4f", s.pair("D_median_m", 1)) << ","
       << fmt("%.4f", s.pair("D_iqr_m", 0)) << "," << fmt("%.4f", s.pair("D_iqr_m", 1)) << "," << fmt("%.4f", s.pair("B_median_m", 0)) << ","
-      << fmt("%.4f", s.pair("B_median_m", 1)) << "," << fmt("%.2f", study_number(c, "theta_B_median_deg")) << ","
-      << fmt("%.2f", s.number("theta_B_iqr_deg")) << "," << fmt("%.2f", shell_theta_unwrapped_deg(c.theory.theta_deg)) << "," << fmt("%.4f", c.theory.D.x())
+      << fmt("%.4f", s.pair("B_median_m", 1)) << "," << theta_text(s.number("theta_B_median_deg"), 2) << ","
+      << fmt("%.2f", s.number("theta_B_iqr_deg")) << "," << theta_text(c.theory.theta_deg, 2) << "," << fmt("%.4f", c.theory.D.x())
       << "," << fmt("%.4f", c.theory.D.y()) << "," << fmt("%.4f", c.theory.B.x()) << "," << fmt("%.4f", c.theory.B.y()) << "," << landing(s) << ","
       << fmt("%.3f", s.number("impact_speed_median_m_s")) << "," << fmt("%.2f", s.se("theta_B_median_deg"));
     // Standard errors of the medians: D's from its IQR and the landing flights; B's from theta_B's (B lies
@@ -120,62 +120,87 @@ void write_table4_dem(const std::string& dir, const std::vector<StudyCase>& case
   t.commit();
 }
 
+/// Fewest landing flights a fill level's theta_B is drawn from before the figures mark it as resting on few.
+constexpr long kFewLandings = 30;
+
 /// Figs. 6-11 (gnuplot, when present). Returns whether any run has landing flights (Figs. 8-11 need them).
-/// Columns by name (table4_dem.csv, ball_C.csv); keys below the plots, off the data; the fill axis from 0.
+/// Columns by name (table4_dem.csv, ball_C.csv); keys below the plots, off the data; the fill axis ends at the
+/// data; the angle axes read as the tables print (theta in [0, 360), gnuplot_theta_axis); a point resting on
+/// fewer than kFewLandings landing flights is ringed and named in the key.
 bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& cases) {
-  const std::string head = gnuplot_png_terminal() +
-                           "set output outfile\nset datafile separator ','\nset grid\nset key below\nset xrange [-0.6:*]\n"
-                           "set xlabel 'fill level (%, Eq. 1)'\n";
+  std::vector<double> fills;
+  for (const auto& c : cases) fills.push_back(c.fill_pct);
+  const std::string head = gnuplot_png_terminal() + "set output outfile\nset datafile separator ','\nset grid\nset key below\n" +
+                           gnuplot_x_range(fills, 0.8) + "set xlabel 'fill level (%, Eq. 1)'\n";
   run_gnuplot(dir, "fig6_ballC_position.png", ball_c_script(cases, "y_m", "z_m", "y", "z", "position (m)", "Ball C: position (Fig. 6)"));
   run_gnuplot(dir, "fig7_ballC_velocity.png", ball_c_script(cases, "vy_m_s", "vz_m_s", "v_y", "v_z", "velocity (m/s)", "Ball C: velocity (Fig. 7)"));
   // Figs. 8-11 need at least one run with landing flights (a run too short for any has none).
-  bool have_landings = false;
-  for (const auto& c : cases) have_landings = have_landings || std::isfinite(c.summary.number("theta_B_median_deg"));
+  bool have_landings = false, few = false;
+  std::vector<double> theta_span;  // what the angle axes must show, on the branch [90, 450): medians +- IQR/2, theory
+  for (const auto& c : cases) {
+    const double th = study_number(c, "theta_B_median_deg"), iqr = c.summary.number("theta_B_iqr_deg");
+    have_landings = have_landings || std::isfinite(th);
+    few = few || (std::isfinite(th) && landing(c.summary) < kFewLandings);
+    theta_span.insert(theta_span.end(), {th - iqr / 2, th + iqr / 2, shell_theta_unwrapped_deg(c.theory.theta_deg)});
+  }
+  // A column as the figure plots it: an angle taken to the branch by u() (gnuplot_theta_axis), others as stored.
+  const auto col = [](const char* name, bool angle) {
+    return angle ? std::string("(u(column('") + name + "')))" : std::string("'") + name + "'";
+  };
   // An IQR bar: the median +- half the IQR of table4_dem.csv's columns.
-  const auto iqr_bars = [](const char* median, const char* iqr) {
-    return std::string("'fill_pct':'") + median + "':(column('" + median + "')-column('" + iqr + "')/2):(column('" + median + "')+column('" + iqr +
-           "')/2)";
+  const auto iqr_bars = [&](const char* median, const char* iqr, bool angle) {
+    const std::string m = angle ? std::string("u(column('") + median + "'))" : std::string("column('") + median + "')";
+    return "'fill_pct':" + col(median, angle) + ":(" + m + "-column('" + iqr + "')/2):(" + m + "+column('" + iqr + "')/2)";
   };
   // A standard-error bar, drawn 0.25 % to the right of the IQR bar so that both show: the sampling error of
   // the median, from which a reader judges a trend (the IQR is the spread of single flights).
-  const auto se_bars = [](const char* median, const char* se, const char* title) {
-    return std::string(", '' using (column('fill_pct')+0.25):'") + median + "':'" + se + "' with yerrorbars lw 2 pt 1 lc rgb 'black' title '" + title + "'";
+  const auto se_bars = [&](const char* median, const char* se, const char* title, bool angle) {
+    return ", '' using (column('fill_pct')+0.25):" + col(median, angle) + ":'" + se + "' with yerrorbars lw 2 pt 1 lc rgb 'black' title '" + title + "'";
   };
+  // The ring round a point drawn from few landing flights (table4_dem.csv's flights column).
+  const auto few_ring = [&](const char* median, bool angle) {
+    if (!few) return std::string();
+    const std::string m = angle ? std::string("u(column('") + median + "'))" : std::string("column('") + median + "')";
+    return ", '' using 'fill_pct':(column('flights') < " + std::to_string(kFewLandings) + " ? " + m +
+           " : 1/0) with points pt 6 ps 3 lw 2 lc rgb '#d62728' title 'from fewer than " + std::to_string(kFewLandings) + " landing flights'";
+  };
+  const std::string theta_axis = gnuplot_theta_axis(theta_span);
   if (have_landings) {
     run_gnuplot(dir, "fig8_theta_sim.png",
-                head +
+                head + theta_axis +
                     "set title 'Simulation: angular position θ_B of the maximum-vibration point (median; IQR and standard-error bars)'\n"
-                    "set ylabel 'θ_B (°, from C in the rotation direction)'\nset offsets 0,1,1,1\n"
+                    "set ylabel 'θ_B (°, from C in the rotation direction)'\n"
                     "plot 'table4_dem.csv' using " +
-                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg") + " with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'" +
-                    se_bars("theta_B_median_deg", "theta_B_se_deg", "standard error of the median") + "\n");
+                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg", true) + " with yerrorlines lw 2 pt 7 lc rgb '#1f77b4' title 'simulation (median, IQR)'" +
+                    se_bars("theta_B_median_deg", "theta_B_se_deg", "standard error of the median", true) + few_ring("theta_B_median_deg", true) + "\n");
+    // Figs. 9 and 10: y in blue, z in red; theory dashed and hollow, simulation solid and filled (no pale colours on white).
     run_gnuplot(dir, "fig9_D_compare.png",
                 head +
                     "set title 'Collision point D: theory and simulation (Fig. 9)'\nset ylabel 'coordinate (m)'\n"
-                    "set offsets 0,1,0.1,0.1\nplot 'table4_dem.csv' using 'fill_pct':'D_y_theory_m' with linespoints lw 2 pt 6 title 'D_y theory', "
+                    "set offsets 0,0,0.1,0.1\nplot 'table4_dem.csv' using 'fill_pct':'D_y_theory_m' with linespoints lw 2 dt 2 pt 6 lc rgb '#1f77b4' title 'D_y theory', "
                     "'' using " +
-                    iqr_bars("D_y_median_m", "D_y_iqr_m") +
-                    " with yerrorlines lw 2 pt 7 title 'D_y simulation (median, IQR)'" + se_bars("D_y_median_m", "D_y_se_m", "D_y standard error") +
-                    ", '' using 'fill_pct':'D_z_theory_m' with linespoints lw 2 pt 4 title 'D_z theory', '' using " +
-                    iqr_bars("D_z_median_m", "D_z_iqr_m") + " with yerrorlines lw 2 pt 5 title 'D_z simulation (median, IQR)'" +
-                    se_bars("D_z_median_m", "D_z_se_m", "D_z standard error") + "\n");
+                    iqr_bars("D_y_median_m", "D_y_iqr_m", false) + " with yerrorlines lw 2 pt 7 lc rgb '#1f77b4' title 'D_y simulation (median, IQR)'" +
+                    se_bars("D_y_median_m", "D_y_se_m", "D_y standard error", false) +
+                    ", '' using 'fill_pct':'D_z_theory_m' with linespoints lw 2 dt 2 pt 4 lc rgb '#d62728' title 'D_z theory', '' using " +
+                    iqr_bars("D_z_median_m", "D_z_iqr_m", false) + " with yerrorlines lw 2 pt 5 lc rgb '#d62728' title 'D_z simulation (median, IQR)'" +
+                    se_bars("D_z_median_m", "D_z_se_m", "D_z standard error", false) + few_ring("D_y_median_m", false) + "\n");
     run_gnuplot(dir, "fig10_B_compare.png",
                 head +
                     "set title 'Maximum-vibration point B: theory and simulation (Fig. 10)'\nset ylabel 'coordinate (m)'\n"
-                    "set offsets 0,1,0.1,0.1\nplot 'table4_dem.csv' using 'fill_pct':'B_y_theory_m' with linespoints lw 2 pt 6 title 'B_y theory', "
-                    "'' using 'fill_pct':'B_y_median_m' with linespoints lw 2 pt 7 title 'B_y simulation (median)'" +
-                    se_bars("B_y_median_m", "B_y_se_m", "B_y standard error") +
-                    ", '' using 'fill_pct':'B_z_theory_m' with linespoints lw 2 pt 4 title 'B_z theory', "
-                    "'' using 'fill_pct':'B_z_median_m' with linespoints lw 2 pt 5 title 'B_z simulation (median)'" +
-                    se_bars("B_z_median_m", "B_z_se_m", "B_z standard error") + "\n");
+                    "set offsets 0,0,0.1,0.1\nplot 'table4_dem.csv' using 'fill_pct':'B_y_theory_m' with linespoints lw 2 dt 2 pt 6 lc rgb '#1f77b4' title 'B_y theory', "
+                    "'' using 'fill_pct':'B_y_median_m' with linespoints lw 2 pt 7 lc rgb '#1f77b4' title 'B_y simulation (median)'" +
+                    se_bars("B_y_median_m", "B_y_se_m", "B_y standard error", false) +
+                    ", '' using 'fill_pct':'B_z_theory_m' with linespoints lw 2 dt 2 pt 4 lc rgb '#d62728' title 'B_z theory', "
+                    "'' using 'fill_pct':'B_z_median_m' with linespoints lw 2 pt 5 lc rgb '#d62728' title 'B_z simulation (median)'" +
+                    se_bars("B_z_median_m", "B_z_se_m", "B_z standard error", false) + few_ring("B_y_median_m", false) + "\n");
     run_gnuplot(dir, "fig11_theta_compare.png",
-                head +
+                head + theta_axis +
                     "set title 'θ_B of the maximum-vibration point B: theory and simulation (Fig. 11)'\n"
-                    "set ylabel 'θ_B (°, from C in the rotation direction)'\nset offsets 0,1,1,1\n"
-                    "plot 'table4_dem.csv' using 'fill_pct':'theta_B_theory_deg' with linespoints lw 2 pt 6 title 'theory (exact cos α)', "
-                    "'' using " +
-                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg") + " with yerrorlines lw 2 pt 7 title 'simulation (median, IQR)'" +
-                    se_bars("theta_B_median_deg", "theta_B_se_deg", "standard error of the median") + "\n");
+                    "set ylabel 'θ_B (°, from C in the rotation direction)'\n"
+                    "plot 'table4_dem.csv' using 'fill_pct':" + col("theta_B_theory_deg", true) +
+                    " with linespoints lw 2 pt 6 lc rgb 'black' title 'theory (exact cos α)', '' using " +
+                    iqr_bars("theta_B_median_deg", "theta_B_iqr_deg", true) + " with yerrorlines lw 2 pt 7 lc rgb '#1f77b4' title 'simulation (median, IQR)'" +
+                    se_bars("theta_B_median_deg", "theta_B_se_deg", "standard error of the median", true) + few_ring("theta_B_median_deg", true) + "\n");
   } else {
     std::cerr << "millsim study: Figs. 8-11 not drawn: no run has a flight that landed below the axis (runs too short?)\n";
   }
@@ -196,22 +221,29 @@ bool write_vibration_outputs(const std::string& dir, const std::vector<StudyCase
        "theta_peak_vibration_se_deg,theta_peak_vibration_width_deg,vibration_band_rms_m_s2\n";
   for (const auto& c : cases) {
     const auto& s = c.summary;
-    t << fmt("%g", c.fill_pct) << "," << fmt("%.2f", shell_theta_unwrapped_deg(c.theory.theta_deg));
-    for (const char* k : {"theta_B_median_deg", "theta_peak_shell_deg", "theta_peak_vibration_deg"})
-      t << "," << fmt("%.2f", study_number(c, k)) << "," << fmt("%.2f", s.se(k));
+    t << fmt("%g", c.fill_pct) << "," << theta_text(c.theory.theta_deg, 2);
+    for (const char* k : {"theta_B_median_deg", "theta_peak_shell_deg", "theta_peak_vibration_deg"}) t << "," << theta_text(s.number(k), 2) << "," << fmt("%.2f", s.se(k));
     t << "," << fmt("%.1f", s.number("theta_peak_vibration_width_deg")) << "," << fmt("%.4g", s.number("vibration_band_rms_m_s2")) << "\n";
   }
   t.commit();
   if (!gnuplot_available()) return true;
+  std::vector<double> fills, span;  // the angle axis: every angle drawn, on the branch [90, 450), with its error
+  for (const auto& c : cases) {
+    fills.push_back(c.fill_pct);
+    span.push_back(shell_theta_unwrapped_deg(c.theory.theta_deg));
+    for (const char* k : {"theta_B_median_deg", "theta_peak_shell_deg", "theta_peak_vibration_deg"})
+      span.insert(span.end(), {study_number(c, k) - c.summary.se(k), study_number(c, k) + c.summary.se(k)});
+  }
   std::ostringstream g;
-  g << gnuplot_png_terminal() << "set output outfile\nset datafile separator ','\nset grid\nset key below\nset xrange [-0.6:*]\n"
-    << "set xlabel 'fill level (%, Eq. 1)'\nset title 'The maximum-vibration point: theory, theta_B, shell impacts and the shell vibration (Fig. 13)'\n"
-    << "set ylabel 'θ (°, from C in the rotation direction)'\nset offsets 0,1,1,1\n"
-    << "plot 'table5_vibration.csv' using 'fill_pct':'theta_theory_deg' with linespoints lw 2 pt 6 lc rgb 'black' title 'theory', "
-    << "'' using 'fill_pct':'theta_B_median_deg':'theta_B_se_deg' with yerrorlines lw 2 pt 7 lc rgb '#2ca02c' title 'θ_B (median ± se)', "
-    << "'' using 'fill_pct':'theta_peak_shell_deg':'theta_peak_shell_se_deg' with yerrorlines lw 2 pt 5 lc rgb '#ff7f0e' title "
+  g << gnuplot_png_terminal() << "set output outfile\nset datafile separator ','\nset grid\nset key below\n" << gnuplot_x_range(fills, 0.8)
+    << gnuplot_theta_axis(span) << "set xlabel 'fill level (%, Eq. 1)'\n"
+    << "set title 'The maximum-vibration point: theory, theta_B, shell impacts and the shell vibration (Fig. 13)'\n"
+    << "set ylabel 'θ (°, from C in the rotation direction)'\n"
+    << "plot 'table5_vibration.csv' using 'fill_pct':(u(column('theta_theory_deg'))) with linespoints lw 2 pt 6 lc rgb 'black' title 'theory', "
+    << "'' using 'fill_pct':(u(column('theta_B_median_deg'))):'theta_B_se_deg' with yerrorlines lw 2 pt 7 lc rgb '#2ca02c' title 'θ_B (median ± se)', "
+    << "'' using 'fill_pct':(u(column('theta_peak_shell_deg'))):'theta_peak_shell_se_deg' with yerrorlines lw 2 pt 5 lc rgb '#ff7f0e' title "
        "'shell-impact peak (± se)', "
-    << "'' using 'fill_pct':'theta_peak_vibration_deg':'theta_peak_vibration_se_deg' with yerrorlines lw 2 pt 9 lc rgb '#d62728' title "
+    << "'' using 'fill_pct':(u(column('theta_peak_vibration_deg'))):'theta_peak_vibration_se_deg' with yerrorlines lw 2 pt 9 lc rgb '#d62728' title "
        "'shell-vibration peak (± se)'\n";
   run_gnuplot(dir, "fig13_vibration.png", g.str());
   return true;
@@ -241,7 +273,7 @@ bool write_fig12_spectra(const std::string& dir, const std::vector<StudyCase>& c
   const int cols = types.size() > 4 ? 3 : 2, rows = int((types.size() + size_t(cols) - 1) / size_t(cols));
   std::ostringstream g;
   g << gnuplot_png_terminal(500 * cols, 400 * rows) << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\n"
-    << "set logscale xy\nset format x '1e%L'\nset format y '1e%L'\nset key top right\n"
+    << "set logscale xy\nset format x '1e%L'\nset format y '1e%L'\nset key below horizontal\n"
     << "set multiplot layout " << rows << "," << cols
     << " title 'Collision spectra (Fig. 12): impacts per s of the slice per bin (10 per decade) against 1/2 m* v_n^2'\n"
     << "set xlabel 'normal impact energy (J)'\nset ylabel 'impacts per s per bin'\n";
@@ -277,9 +309,9 @@ std::string block_table_markdown(const std::vector<StudyCase>& cases) {
     const BlockMedian& b = c.theta_b_blocks;
     std::string meds;
     for (size_t k = 0; k < b.medians.size(); ++k)
-      meds += (k ? ", " : "") + fmt("%.1f", b.medians[k]) + " (" + std::to_string(b.counts[k]) + ")";
-    md << "| " << fmt("%g", c.fill_pct) << " | " << fmt("%.1f", study_number(c, "theta_B_median_deg")) << " ± " << fmt("%.1f", c.summary.se("theta_B_median_deg"))
-       << " | " << (meds.empty() ? "-" : meds) << " | " << (b.ok ? fmt("%.1f", b.mean) + " ± " + fmt("%.1f", b.se) : std::string("not enough landings per block"))
+      meds += (k ? ", " : "") + theta_text(b.medians[k]) + " (" + std::to_string(b.counts[k]) + ")";
+    md << "| " << fmt("%g", c.fill_pct) << " | " << theta_text(c.summary.number("theta_B_median_deg")) << " ± " << fmt("%.1f", c.summary.se("theta_B_median_deg"))
+       << " | " << (meds.empty() ? "-" : meds) << " | " << (b.ok ? theta_text(b.mean) + " ± " + fmt("%.1f", b.se) : std::string("not enough landings per block"))
        << " |\n";
   }
   const LinearFit fb = theta_b_block_fit(cases);
@@ -291,12 +323,11 @@ std::string block_table_markdown(const std::vector<StudyCase>& cases) {
   return md.str();
 }
 
-/// "0.22 ± 0.01" (a fraction), "331.5 ± 0.4" (an angle on the branch [90, 450), wrapped to [0, 360)), "-" for none.
+/// "0.22 ± 0.01" (a fraction), "331.5 ± 0.4" (an angle, printed in [0, 360)), "-" for none.
 std::string class_cell(const LandingClassStats& c) {
   if (c.count == 0) return fmt("%.2f", c.fraction) + "; -";
-  const double med = shell_theta_wrapped_deg(c.median_deg), mode = shell_theta_wrapped_deg(c.mode_deg);
-  return fmt("%.2f", c.fraction) + " ± " + fmt("%.2f", c.fraction_se) + "; " + fmt("%.1f", med) + " ± " + fmt("%.1f", c.median_se_deg) + "; " +
-         fmt("%.1f", mode);
+  return fmt("%.2f", c.fraction) + " ± " + fmt("%.2f", c.fraction_se) + "; " + theta_text(c.median_deg) + " ± " + fmt("%.1f", c.median_se_deg) + "; " +
+         theta_text(c.mode_deg);
 }
 
 /// B decomposed: each fill level's landings by class, the detachment distribution, and the outer-ball layer
@@ -313,11 +344,10 @@ std::string landing_classes_markdown(const std::vector<StudyCase>& cases) {
      << "| fill % | landings | all: median deg | toe side | past C | rising side | detachment median (quartiles) deg |\n|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases) {
     const LandingSplit& L = c.landings;
-    const auto wrap = shell_theta_wrapped_deg;
-    md << "| " << fmt("%g", c.fill_pct) << " | " << L.landings << " | " << fmt("%.1f", c.summary.number("theta_B_median_deg")) << " | "
+    md << "| " << fmt("%g", c.fill_pct) << " | " << L.landings << " | " << theta_text(c.summary.number("theta_B_median_deg")) << " | "
        << class_cell(L.classes[size_t(LandingClass::Toe)]) << " | " << class_cell(L.classes[size_t(LandingClass::PastC)]) << " | "
-       << class_cell(L.classes[size_t(LandingClass::Rising)]) << " | " << fmt("%.1f", wrap(L.detach_median_deg)) << " (" << fmt("%.1f", wrap(L.detach_q1_deg))
-       << "-" << fmt("%.1f", wrap(L.detach_q3_deg)) << ") |\n";
+       << class_cell(L.classes[size_t(LandingClass::Rising)]) << " | " << theta_text(L.detach_median_deg) << " (" << theta_text(L.detach_q1_deg) << "-"
+       << theta_text(L.detach_q3_deg) << ") |\n";
   }
   const LinearFit toe = theta_b_toe_fit(cases), all = theta_b_fit(cases);
   if (cases.size() >= 2 && toe.ok && all.ok)
@@ -334,16 +364,16 @@ std::string landing_classes_markdown(const std::vector<StudyCase>& cases) {
   for (const auto& c : cases) {
     const Measurements& s = c.summary;
     const LandingClassStats& t = c.landings.classes[size_t(LandingClass::Toe)];
-    md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("flights") << " (" << landing(s) << ") | " << fmt("%.1f", s.number("theta_B_median_deg")) << " ± "
-       << fmt("%.1f", s.se("theta_B_median_deg")) << "; " << fmt("%.1f", t.count ? t.median_deg : NAN) << " | ";
+    md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("flights") << " (" << landing(s) << ") | " << theta_text(s.number("theta_B_median_deg")) << " ± "
+       << fmt("%.1f", s.se("theta_B_median_deg")) << "; " << theta_text(t.count ? t.median_deg : NAN) << " | ";
     if (!s.has("outer_flights")) {
       md << "- | - | - |\n";
       continue;
     }
-    md << s.count("outer_flights") << " (" << s.count("outer_flights_landing") << ") | " << fmt("%.1f", s.number("outer_theta_B_median_deg")) << " ± "
-       << fmt("%.1f", s.se("outer_theta_B_median_deg")) << "; " << fmt("%.1f", s.number("outer_theta_B_toe_median_deg")) << " | "
-       << fmt("%.1f", s.number("outer_detach_theta_median_deg")) << " (" << fmt("%.1f", s.number("outer_detach_theta_q1_deg")) << "-"
-       << fmt("%.1f", s.number("outer_detach_theta_q3_deg")) << ") |\n";
+    md << s.count("outer_flights") << " (" << s.count("outer_flights_landing") << ") | " << theta_text(s.number("outer_theta_B_median_deg")) << " ± "
+       << fmt("%.1f", s.se("outer_theta_B_median_deg")) << "; " << theta_text(s.number("outer_theta_B_toe_median_deg")) << " | "
+       << theta_text(s.number("outer_detach_theta_median_deg")) << " (" << theta_text(s.number("outer_detach_theta_q1_deg")) << "-"
+       << theta_text(s.number("outer_detach_theta_q3_deg")) << ") |\n";
   }
   return md.str();
 }
@@ -365,7 +395,7 @@ std::vector<std::string> study_verdicts(const std::vector<StudyCase>& cases) {
     unmeasured = unmeasured || !std::isfinite(sim);
     below = below && (b || !std::isfinite(sim));
     per_fill << (per_fill.tellp() > 0 ? "; " : "") << fmt("%g", c.fill_pct) << " %: "
-             << (std::isfinite(sim) ? fmt("%.1f", sim) + " vs " + fmt("%.1f", c.theory.theta_deg) + " deg" + (b ? "" : " (not below)")
+             << (std::isfinite(sim) ? theta_text(sim) + " vs " + theta_text(c.theory.theta_deg) + " deg" + (b ? "" : " (not below)")
                                     : std::string("no theta_B (no landing)"));
   }
   const char* const one = "not judged (one fill level)";
@@ -445,7 +475,8 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
   md << "# millsim study: the fill level and the maximum-vibration point\n\n"
      << excluded_markdown(st)
      << "Reproduction of Huang, Jia & Zhong (2010), *New Method to Measure the Fill Level of the Ball Mill I*. "
-     << "theta is measured on the shell from the bottom point C in the direction of the shell's rotation (docs/frame.md).\n\n"
+     << "theta is measured on the shell from the bottom point C in the direction of the shell's rotation and printed in [0, 360) "
+        "everywhere (1.4 is 1.4 deg past C, beside 342.6 before it); the fits take the angles on one continuous branch (docs/frame.md).\n\n"
      << "## Findings\n\n";
   for (const auto& v : verdicts) md << "- " << v << "\n";
   md << "\n## Settings\n\n"
@@ -472,8 +503,8 @@ void write_study_markdown(const std::string& dir, const std::vector<StudyCase>& 
   for (const auto& c : cases) {
     const auto& s = c.summary;
     md << "| " << fmt("%g", c.fill_pct) << " | " << s.count("balls") << " | " << s.count("coal") << " | " << fmt("%.3g", s.number("dt_s")) << " | "
-       << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | " << fmt("%.1f", study_number(c, "theta_B_median_deg")) << " ("
-       << fmt("%.1f", s.number("theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << fmt("%.1f", c.theory.theta_deg)
+       << fmt("%.0f", c.wall_s) << " | " << s.count("flights") << " (" << landing(s) << ") | " << theta_text(s.number("theta_B_median_deg")) << " ("
+       << fmt("%.1f", s.number("theta_B_iqr_deg")) << "; " << fmt("%.1f", s.se("theta_B_median_deg")) << ") | " << theta_text(c.theory.theta_deg)
        << " | " << fmt("%.0f", s.number("power_kW_full_mill")) << " | " << bond_power_cell(c.scene, "%.0f") << " |\n";
   }
   std::set<std::string> no_bond;  // why a Bond cell says none, once per reason

@@ -94,6 +94,7 @@ std::vector<std::string> write_liner_report(const std::string& dir, const std::v
          "shoulder_deg,toe_deg,power_kW,power_se_kW,bond_kW,hogg_fuerstenau_kW,theta_B_median_deg,theta_B_se_deg,theory_theta_deg,"
          "theta_peak_shell_deg,theta_peak_shell_se_deg,cataracting,detachment_near_theory,ball_C_rides,power_industrial,meets_all,wall_s\n";
   std::ostringstream dat;
+  std::vector<double> theta_span;  // what the theta_B panel must show, on the branch [90, 450)
   int k = 0;
   for (const auto& r : results) {
     const Measurements& m = r.summary;
@@ -106,13 +107,17 @@ std::vector<std::string> write_liner_report(const std::string& dir, const std::v
         << f("%.2f", m.se("detach_theta_median_deg")) << "," << f("%.2f", m.number("detach_theta_iqr_deg")) << "," << f("%.2f", r.theory_detach_deg)
         << "," << f("%.3f", m.number("detach_speed_median_m_s")) << "," << f("%.2f", c_detach) << "," << f("%.1f", m.number("shoulder_deg")) << ","
         << f("%.1f", m.number("toe_deg")) << "," << f("%.1f", m.number("power_kW_full_mill")) << "," << f("%.1f", m.se("power_kW_full_mill")) << ","
-        << f("%.1f", r.bond_kW) << "," << f("%.1f", r.hogg_kW) << "," << f("%.2f", m.number("theta_B_median_deg")) << ","
-        << f("%.2f", m.se("theta_B_median_deg")) << "," << f("%.2f", r.theory_theta_deg) << "," << f("%.2f", m.number("theta_peak_shell_deg")) << ","
+        << f("%.1f", r.bond_kW) << "," << f("%.1f", r.hogg_kW) << "," << theta_text(m.number("theta_B_median_deg"), 2) << ","
+        << f("%.2f", m.se("theta_B_median_deg")) << "," << theta_text(r.theory_theta_deg, 2) << "," << theta_text(m.number("theta_peak_shell_deg"), 2) << ","
         << f("%.2f", m.se("theta_peak_shell_deg")) << "," << tf(r.cataracting) << "," << tf(r.detachment_near) << "," << tf(r.ball_c_rides) << ","
         << tf(r.power_industrial) << "," << tf(r.meets_all()) << "," << f("%.1f", r.wall_s) << "\n";
     dat << k++ << " \"" << r.variant.name << "\" " << f("%.3f", m.number("detach_theta_median_deg")) << " " << f("%.3f", m.se("detach_theta_median_deg"))
-        << " " << f("%.3f", m.number("theta_B_median_deg")) << " " << f("%.3f", m.se("theta_B_median_deg")) << " " << f("%.3f", r.theory_detach_deg) << " "
-        << f("%.3f", r.theory_theta_deg) << "\n";
+        << " " << f("%.3f", shell_theta_unwrapped_deg(m.number("theta_B_median_deg"))) << " " << f("%.3f", m.se("theta_B_median_deg")) << " "
+        << f("%.3f", r.theory_detach_deg) << " " << f("%.3f", shell_theta_unwrapped_deg(r.theory_theta_deg)) << "\n";
+    // liners.dat's angles of B on the branch [90, 450), so that liners either side of C plot in one piece
+    theta_span.insert(theta_span.end(), {shell_theta_unwrapped_deg(m.number("theta_B_median_deg")) - m.se("theta_B_median_deg"),
+                                         shell_theta_unwrapped_deg(m.number("theta_B_median_deg")) + m.se("theta_B_median_deg"),
+                                         shell_theta_unwrapped_deg(r.theory_theta_deg)});
   }
   csv.commit();
 
@@ -132,8 +137,8 @@ std::vector<std::string> write_liner_report(const std::string& dir, const std::v
        << f("%.1f", m.se("detach_theta_median_deg")) << " (" << f("%.1f", r.theory_detach_deg) << ") | "
        << (r.ball_c ? f("%.1f", r.ball_c->detach_theta_deg) : std::string("no flight")) << " | " << f("%.0f", m.number("power_kW_full_mill")) << " ± "
        << f("%.0f", m.se("power_kW_full_mill")) << " (" << bond_power_cell(r.scene, "%.0f") << ", " << f("%.0f", r.hogg_kW) << ") | "
-       << f("%.0f", m.number("shoulder_deg")) << " / " << f("%.0f", m.number("toe_deg")) << " | " << f("%.1f", m.number("theta_B_median_deg")) << " ± "
-       << f("%.1f", m.se("theta_B_median_deg")) << " (" << f("%.1f", r.theory_theta_deg) << ") | " << f("%.1f", m.number("theta_peak_shell_deg")) << " | "
+       << f("%.0f", m.number("shoulder_deg")) << " / " << f("%.0f", m.number("toe_deg")) << " | " << theta_text(m.number("theta_B_median_deg")) << " ± "
+       << f("%.1f", m.se("theta_B_median_deg")) << " (" << theta_text(r.theory_theta_deg) << ") | " << theta_text(m.number("theta_peak_shell_deg")) << " | "
        << (r.cataracting ? "C" : "-") << (r.detachment_near ? "D" : "-") << (r.ball_c_rides ? "B" : "-") << (r.power_industrial ? "P" : "-") << " |\n";
   }
   md << "\nmeets: C cataracting, D detachment near the theory, B ball C rides the wall to it, P power of the industrial order.\n\n";
@@ -158,7 +163,7 @@ std::vector<std::string> write_liner_report(const std::string& dir, const std::v
        << "set xtics rotate by -35 font ',9' noenhanced\nset xrange [-0.5:" << results.size() - 0.5 << "]\n"
        << "set ylabel 'detachment angle, deg'\nplot 'liners.dat' using 1:3:4:xtic(2) with yerrorbars pt 7 title 'median detachment (SE)', "
           "'' using 1:7 with linespoints dt 2 title 'theory (Davis)'\n"
-       << "set ylabel 'theta of B, deg'\nplot 'liners.dat' using 1:5:6:xtic(2) with yerrorbars pt 7 title 'median theta_B (SE)', "
+       << gnuplot_theta_axis(theta_span) << "set ylabel 'theta of B, deg'\nplot 'liners.dat' using 1:5:6:xtic(2) with yerrorbars pt 7 title 'median theta_B (SE)', "
           "'' using 1:8 with linespoints dt 2 title 'theory'\nunset multiplot\n";
     run_gnuplot(dir, "liners.png", gp.str());
   }

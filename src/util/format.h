@@ -51,6 +51,17 @@ inline double wrap_rounded_deg(double deg, int decimals) {
   return r + 0.0;  // no negative zero
 }
 
+/// A shell angle as every report, table and figure label prints it: wrapped to [0, 360) after rounding to
+/// `decimals` places (361.4 and 1.4 both print "1.4": 1.4 deg past the bottom point C in the direction of
+/// rotation); `not_finite` for NaN. The analyses that fit or compare angles keep them on one continuous branch
+/// inside (scene/shell_angle.h); only the printing is wrapped. deg
+inline std::string theta_text(double deg, int decimals = 1, const char* not_finite = "nan") {
+  if (!std::isfinite(deg)) return not_finite;
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, wrap_rounded_deg(deg, decimals));
+  return b;
+}
+
 /// The number as JSON, or null when it is NaN or infinite.
 inline nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 

@@ -2,6 +2,8 @@
 
 #include <sys/statvfs.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string_view>
@@ -44,6 +46,32 @@ bool gnuplot_available() { return !find_on_path("gnuplot").empty(); }
 std::string gnuplot_png_terminal(int w, int h) {
   // UTF-8 text: labels carry θ, α and ° as they are (the scripts millsim writes are UTF-8).
   return "set encoding utf8\nset terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) + " font 'Sans,11'\n";
+}
+
+std::string gnuplot_theta_axis(const std::vector<double>& v, double pad) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double x : v)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  std::string out = "u(x) = (x < 90 ? x + 360 : x)\n";
+  if (!(lo <= hi)) return out;
+  lo -= pad, hi += pad;
+  const double span = hi - lo;
+  const int step = span <= 16 ? 2 : span <= 40 ? 5 : span <= 90 ? 10 : span <= 180 ? 20 : 30;
+  out += "set yrange [" + std::to_string(lo) + ":" + std::to_string(hi) + "]\nset ytics (";
+  bool first = true;
+  for (long t = long(std::ceil(lo / step)) * step; t <= hi; t += step) {
+    out += std::string(first ? "" : ", ") + "'" + std::to_string(((t % 360) + 360) % 360) + "' " + std::to_string(t);
+    first = false;
+  }
+  return out + ")\n";
+}
+
+std::string gnuplot_x_range(const std::vector<double>& v, double pad) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double x : v)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (!(lo <= hi)) return "";
+  return "set xrange [" + std::to_string(lo - pad) + ":" + std::to_string(hi + pad) + "]\n";
 }
 
 void run_gnuplot(const std::string& dir, const std::string& png_name, const std::string& script) {

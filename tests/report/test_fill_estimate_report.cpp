@@ -68,8 +68,10 @@ TEST_CASE("CalibrationFile: heading and the estimate between two calibration poi
   CHECK(c.estimate_line("theta_B", 320, 2.0) == "theta_B = 320.00 deg (se 2.00): fill 10.0 %, 95 % interval [8.0, 12.0] %");
   // No se given: the calibration's typical one (1 deg, sd 0.5 %).
   CHECK(c.estimate_line("theta_B", 320, std::nullopt) == "theta_B = 320.00 deg (se 1.00): fill 10.0 %, 95 % interval [9.0, 11.0] %");
-  // An angle below 90 deg is taken a turn on: 10 deg reads as 370 deg, (370 - 380) / -2 = 5 %.
-  CHECK(c.estimate_line("shell_peak", 10, 0.0) == "shell_peak = 370.00 deg (se 0.00): fill 5.0 %, 95 % interval [5.0, 5.0] %");
+  // An angle below 90 deg is taken a turn on: 10 deg is estimated as 370 deg, (370 - 380) / -2 = 5 %, and
+  // printed as given, in [0, 360) like every angle (so is 370 given as such).
+  CHECK(c.estimate_line("shell_peak", 10, 0.0) == "shell_peak = 10.00 deg (se 0.00): fill 5.0 %, 95 % interval [5.0, 5.0] %");
+  CHECK(c.estimate_line("shell_peak", 370, 0.0) == "shell_peak = 10.00 deg (se 0.00): fill 5.0 %, 95 % interval [5.0, 5.0] %");
   // The power is never wrapped: 60 kW is (60 - 500) / 4 = -110 %.
   CHECK(c.estimate_line("power", 540, 0.0) == "power = 540.00 kW (se 0.00): fill 10.0 %, 95 % interval [10.0, 10.0] %");
   CHECK(c.estimate_line("power", 60, 0.0).find("fill -110.0 %") != std::string::npos);
