@@ -164,12 +164,13 @@ void push_quad(std::vector<float>& v, const Eigen::Vector3d (&p)[4], double x, R
   }
 }
 
-// A wall box (a lifter) seen along the axis: the rectangle of its four long edges at the drum angle, at
-// the box's front face (nearest the viewer).
-void push_box(std::vector<float>& v, const DrumBox& b, double phi, Rgb c) {
-  const Eigen::Vector3d ctr = DrumGeometry::box_center(b, phi);
-  const Eigen::Matrix3d rot = DrumGeometry::box_rotation(b, phi);
-  const Eigen::Vector3d t = rot.col(1) * b.half_tangential_m, r = rot.col(2) * b.half_radial_m;
+// A lifter seen along the axis: the rectangle of its four long edges at the drum angle, at the box's front
+// face (nearest the viewer), drawn at least 2 min_half_m across each way with its base kept on the shell (a
+// 1.9 cm bar of a 3.5 m mill is 3 px in a study panel: a speck under the stave ring).
+void push_lifter(std::vector<float>& v, const DrumBox& b, double phi, double min_half_m, Rgb c) {
+  const double a = b.angle_rad + phi, outer = b.center_radius_m + b.half_radial_m;
+  const double ht = std::max(b.half_tangential_m, min_half_m), hr = std::max(b.half_radial_m, min_half_m);
+  const Eigen::Vector3d ctr = (outer - hr) * radial_dir(a), t = ht * tangential_dir(a), r = hr * radial_dir(a);
   const Eigen::Vector3d p[4] = {ctr - t - r, ctr + t - r, ctr + t + r, ctr - t + r};
   push_quad(v, p, b.half_axial_m, c);
 }
@@ -194,8 +195,10 @@ double depth_range_m(const Frame& f, const DrumGeometry& geom) {
   return 1.05 * depth_m + 1e-6;
 }
 
-// Walls: the back end wall (a disc behind everything), then the staves, then the lifters in front.
-std::vector<float> wall_vertices(const DrumGeometry& geom, double phi, double depth_m) {
+// Walls: the back end wall (a disc behind everything), then the staves, then the lifters in front, at least
+// kMinLifterPx across.
+constexpr double kMinLifterPx = 10;
+std::vector<float> wall_vertices(const DrumGeometry& geom, double phi, double depth_m, double px_per_m) {
   std::vector<float> walls;
   const int disc_segments = 4 * std::max<int>(int(geom.staves.size()), 32);
   const double disc_r = geom.shell_corner_radius_m() + 0.5 * geom.stave_thickness_m;
@@ -205,7 +208,7 @@ std::vector<float> wall_vertices(const DrumGeometry& geom, double phi, double de
     push_quad(walls, p, -0.99 * depth_m, palette::kInterior);
   }
   for (const DrumBox& b : geom.staves) push_stave(walls, b, phi, int(geom.staves.size()), palette::kStave);
-  for (const DrumBox& b : geom.lifters) push_box(walls, b, phi, palette::kLifter);
+  for (const DrumBox& b : geom.lifters) push_lifter(walls, b, phi, 0.5 * kMinLifterPx / px_per_m, palette::kLifter);
   return walls;
 }
 
@@ -327,7 +330,7 @@ Image FrameRenderer::render(const Frame& f, const DrumGeometry& geom, const Rend
   const double v_max = speed_top_m_s(f, opt);
   std::vector<float> points, quads;
   sphere_vertices(f, opt, v_max, L.px_per_m, gl_->max_point_px, points, quads);
-  draw(L, depth_m, wall_vertices(geom, f.drum_angle_rad, depth_m), points, quads);
+  draw(L, depth_m, wall_vertices(geom, f.drum_angle_rad, depth_m, L.px_per_m), points, quads);
   Image im = read_back(context_->rgba(), width_, height_);
   // Annotations: caption, colour bar, species key, scale bar, rotation arrow (as the options ask).
   draw_annotations(im, L, opt, v_max);
