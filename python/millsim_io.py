@@ -240,6 +240,16 @@ def _in_dir(path: PathLike, name: str) -> Path:
 # Frames
 
 
+def _dataframe(columns: Mapping[str, Any], what: str) -> Any:
+    """A pandas.DataFrame of the columns; pandas is imported here only (the module needs numpy alone)."""
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError(f"{what}.to_dataframe() needs pandas, which is not installed "
+                          "(Debian: apt-get install python3-pandas); the columns themselves need only numpy") from e
+    return pandas.DataFrame(dict(columns))
+
+
 @dataclass
 class Frame:
     """One particle frame (.msf). Arrays are in the file's particle order (= ids)."""
@@ -291,6 +301,10 @@ class Frame:
             "radius_m": self.radius,
             "mass_kg": self.mass,
         }
+
+    def to_dataframe(self) -> Any:
+        """The particles as a pandas.DataFrame, one row each (columns()); ImportError naming pandas without it."""
+        return _dataframe(self.columns(), "Frame")
 
 
 def _header_number(path: Path, h: dict, key: str, required: bool, null_ok: bool) -> float:
@@ -556,6 +570,10 @@ class Summary(dict):
                 cols["samples"].append(m.samples)
         return cols
 
+    def to_dataframe(self) -> Any:
+        """table() as a pandas.DataFrame; ImportError naming pandas without it."""
+        return _dataframe(self.table(), "Summary")
+
 
 def _numeric_value(path: Path, key: str, v: Any) -> Any:
     """A numeric summary value, or None when `v` is not one (text, flag, counts)."""
@@ -693,6 +711,11 @@ class CsvTable(dict):
     def rows(self) -> int:
         """Rows (len() of the table is its number of columns, as for any dict)."""
         return int(next(iter(self.values())).shape[0]) if self.columns else 0
+
+    def to_dataframe(self) -> Any:
+        """The table as a pandas.DataFrame, columns in header order (flights.csv: one row a flight);
+        ImportError naming pandas without it."""
+        return _dataframe({c: self[c] for c in self.columns}, "CsvTable")
 
 
 def _column_array(values: list[str]) -> np.ndarray:

@@ -444,6 +444,54 @@ class MillsimRunOutputs(unittest.TestCase):
         self.assertEqual(list(t["q"]), ["a, b", "yes"])
         self.assertEqual(t.comments, ["c1"])
 
+    def test_to_dataframe(self) -> None:
+        flights, frame, summary = self.out.tables["flights"], self.out.frames[0], self.out.summary
+        try:
+            import pandas  # noqa: F401
+        except ImportError:
+            # Without pandas each to_dataframe() says what to install; the columns need numpy only.
+            for obj in (flights, frame, summary):
+                with self.assertRaisesRegex(ImportError, r"to_dataframe\(\) needs pandas.*python3-pandas"):
+                    obj.to_dataframe()
+            return
+        df = flights.to_dataframe()
+        self.assertEqual(list(df.columns), flights.columns)
+        self.assertEqual(len(df), flights.rows)
+        np.testing.assert_array_equal(df["theta_B_deg"].to_numpy(), flights["theta_B_deg"])
+        self.assertEqual(len(frame.to_dataframe()), frame.particles)
+        self.assertEqual(len(summary.to_dataframe()), len(summary.table()["name"]))
+
+    def test_to_dataframe_without_pandas(self) -> None:
+        # pandas hidden (None in sys.modules makes its import fail): the message names it, whatever is installed.
+        saved = sys.modules.get("pandas", "absent")
+        sys.modules["pandas"] = None  # type: ignore[assignment]
+        try:
+            with self.assertRaisesRegex(ImportError, r"CsvTable.to_dataframe\(\) needs pandas"):
+                self.out.tables["timeseries"].to_dataframe()
+        finally:
+            if saved == "absent":
+                del sys.modules["pandas"]
+            else:
+                sys.modules["pandas"] = saved
+
+    def test_readme_python_example(self) -> None:
+        # The README's Python block, run as it stands from a folder with python/ and the out/lab it reads
+        # (a short lab run here: the block does not depend on how long the run was).
+        readme = (REPO / "README.md").read_text()
+        blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
+        self.assertEqual(len(blocks), 1, "the README has one Python example")
+        m = re.search(r"load_run\(\"([^\"]+)\"\)", blocks[0])
+        self.assertIsNotNone(m, "the example loads a run folder")
+        work = self.tmp / "readme"
+        (work / m.group(1)).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copytree(self.run_dir, work / m.group(1))
+        (work / "python").symlink_to(REPO / "python")
+        p = subprocess.run([sys.executable, "-c", blocks[0]], cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           text=True, timeout=120, env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"})
+        self.assertEqual(p.returncode, 0, p.stdout)
+        self.assertRegex(p.stdout, r"theta_B \d+\.\d+ \+- \d+\.\d+ deg from \d+ landings")
+        self.assertRegex(p.stdout, r"median detachment angle theta_G \d+\.\d+ deg over \d+ flights")
+
     def test_pandas_accepts_the_structures(self) -> None:
         try:
             import pandas as pd
