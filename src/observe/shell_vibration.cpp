@@ -254,14 +254,15 @@ void ShellVibration::finish(Measurements& j, bool partial) {
     psd << "," << format_number("%.6g", mean / double(spectra.size())) << "\n";
   }
   psd.commit();
+  have_spectra_ = !spectra.empty() && !spectra[0].empty();
 }
 
 void ShellVibration::after_finish(const Measurements& j, bool partial) {
   // The figure, for a run that finished with spectra to draw (a partial run's figure would look whole).
-  if (dir_.empty() || partial || psd_.empty() || psd_[0].psd().empty() || !(window_s_ > 0)) return;
-  const ShellPeak p = peak();
+  // The peak and the spectra as finish() computed and wrote them (the summary's, have_spectra_).
+  if (dir_.empty() || partial || !have_spectra_ || !(window_s_ > 0)) return;
   ShellFigureMarks marks;
-  marks.vibration_peak_deg = p.peak.found ? p.peak.theta_deg : NAN;
+  marks.vibration_peak_deg = j.number("theta_peak_vibration_deg");
   marks.theory_deg = theory_at_fill(*scene_, scene_->coal.present ? scene_->coal.fill_fraction : 0.0, CosAlphaRounding::Exact).theta_deg;
   marks.theta_b_deg = j.number("theta_B_median_deg");
   marks.shell_impact_peak_deg = j.number("theta_peak_shell_deg");

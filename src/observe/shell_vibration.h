@@ -109,6 +109,7 @@ class ShellVibration final : public Observer {
   std::vector<AngularHistogram> blocks_;
   double block_t0_ = NAN, window_s_ = 0, signal_t0_ = NAN;
   double sum_raw2_ = 0, sum_band2_ = 0;          // over the window, all sensors: sums of a^2 dt and y^2 dt
+  bool have_spectra_ = false;                    // finish() wrote shell_vibration_psd.csv with spectra in it
   std::unique_ptr<AtomicFile> csv_;
 };
 

@@ -51,10 +51,8 @@ nlohmann::json run_liggghts_case(const std::string& case_name, const Scene& scen
   run.log_path = dir + "/stdout.txt";
   const ProcessResult st = launch_process(run);
   if (st.exit_status != 0) {
-    std::ifstream f(dir + "/stdout.txt");
-    std::string tail((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (tail.size() > 2000) tail = tail.substr(tail.size() - 2000);
-    throw RunError("bench: LIGGGHTS on " + std::to_string(ranks) + " ranks failed (exit " + std::to_string(st.exit_status) + "): " + tail);
+    throw RunError("bench: LIGGGHTS on " + std::to_string(ranks) + " ranks failed (exit " + std::to_string(st.exit_status) +
+                   "): " + log_tail(dir + "/stdout.txt", 2000, false));
   }
   rusage ru{};
   getrusage(RUSAGE_CHILDREN, &ru);

@@ -3,7 +3,6 @@
 #include <filesystem>
 
 #include "io/checkpoint_file.h"
-#include "io/input_file.h"
 #include "util/error.h"
 #include "util/output.h"
 
@@ -14,8 +13,7 @@ namespace {
 ReuseDecision checkpoint_decision(const std::string& ck, const Scene& scene) {
   ReuseDecision d;
   try {
-    check_input_file(ck, kMaxBinaryFileBytes, "a checkpoint.msc written by millsim run");
-    const Checkpoint c = read_checkpoint(ck);
+    const Checkpoint c = read_checkpoint(ck);  // the reader rule (io/input_file.h) is its own
     const auto it = c.header.find("scene_toml");
     if (it == c.header.end() || !it->is_string()) {
       d.why = "its checkpoint names no scene";

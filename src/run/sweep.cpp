@@ -11,7 +11,6 @@
 #include <thread>
 
 #include "io/checkpoint_file.h"
-#include "io/input_file.h"
 #include "run/shared_bed.h"
 #include "scene/scene_loader.h"
 #include "scene/scene_size.h"
@@ -235,8 +234,7 @@ void read_sweep_summaries(std::vector<SweepRun>& runs, const std::string& what) 
                          "run the command without --report-only to run it");
       throw RunError(what + " run " + j.name + " wrote no summary.json (exit status " + std::to_string(j.status) + "; see " + j.out_dir + ".log)");
     }
-    check_input_file(sp, kMaxJsonFileBytes, "the summary.json of " + what + " run " + j.name);
-    j.summary = read_summary(sp);
+    j.summary = read_summary(sp);  // the reader rule (io/input_file.h) is its own
   }
 }
 

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 
 #include <unistd.h>
 
@@ -16,17 +15,6 @@ namespace millsim {
 namespace {
 
 bool have(const char* tool) { return !find_on_path(tool).empty(); }
-
-/// The last lines of a tool's log (at most `max_chars`), folded onto one line; "" when it said nothing.
-std::string log_tail(const std::string& path, size_t max_chars = 600) {
-  std::ifstream f(path, std::ios::binary);
-  std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  while (!all.empty() && (all.back() == '\n' || all.back() == '\r' || all.back() == ' ')) all.pop_back();
-  if (all.size() > max_chars) all = "..." + all.substr(all.size() - max_chars);
-  for (char& c : all)
-    if (c == '\n' || c == '\r') c = ' ';
-  return all;
-}
 
 /// Runs a tool (util/process_launcher.h) with its stdout and stderr in `log`; "" when it exited 0, else how
 /// it ended and what it said ("ffmpeg exited with status 1: <its messages>").
@@ -41,7 +29,7 @@ std::string run_tool(ProcessSpec spec, const std::string& log) {
   } catch (const RunError& e) {
     return tool + " could not start: " + e.what();
   }
-  const std::string said = log_tail(log);
+  const std::string said = log_tail(log, 600, true);
   return ended + (said.empty() ? ", saying nothing" : ": " + said);
 }
 
@@ -62,45 +50,39 @@ AnimationResult make_animation(const std::vector<std::string>& pngs, const std::
   const std::string ext = fs::path(out_path).extension().string();
   const std::string tmp = out_path + ".tmp" + ext;
   const std::string log = out_path + ".log.millsim.tmp." + std::to_string(::getpid());  // the tool's messages, for the note
+  // The tool's command: ffmpeg for either format, ImageMagick's convert for a GIF without it.
+  ProcessSpec spec;
+  std::string list;  // ffmpeg's list of the pictures, removed after it
   if (have("ffmpeg")) {
     // The concat demuxer takes the pictures in the given order whatever their names.
-    const std::string list = out_path + ".frames.txt";
+    list = out_path + ".frames.txt";
     std::ofstream l(list);
     for (const auto& p : pngs) l << "file " << quote(fs::absolute(p).string()) << "\nduration " << 1.0 / fps << "\n";
     l << "file " << quote(fs::absolute(pngs.back()).string()) << "\n";
     l.close();
-    ProcessSpec ff;
-    ff.argv = {"ffmpeg", "-y", "-loglevel", "error", "-f", "concat", "-safe", "0", "-i", list};
-    if (ext == ".mp4") ff.argv.insert(ff.argv.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
-    ff.argv.push_back(tmp);
+    spec.argv = {"ffmpeg", "-y", "-loglevel", "error", "-f", "concat", "-safe", "0", "-i", list};
+    if (ext == ".mp4") spec.argv.insert(spec.argv.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
     r.tool = "ffmpeg";
-    const std::string why = run_tool(ff, log);
-    std::error_code ec;
-    fs::remove(list, ec);
-    fs::remove(log, ec);
-    if (!why.empty() || !fs::exists(tmp)) {
-      r.note = why.empty() ? "ffmpeg exited 0 but wrote no " + tmp : why;
-      fs::remove(tmp, ec);
-      return r;
-    }
   } else if (ext == ".gif" && have("convert")) {
-    ProcessSpec cv;
-    cv.argv = {"convert", "-delay", std::to_string(int(100.0 / fps + 0.5)), "-loop", "0"};
-    cv.argv.insert(cv.argv.end(), pngs.begin(), pngs.end());
-    cv.argv.push_back(tmp);
+    spec.argv = {"convert", "-delay", std::to_string(int(100.0 / fps + 0.5)), "-loop", "0"};
+    spec.argv.insert(spec.argv.end(), pngs.begin(), pngs.end());
     r.tool = "convert";
-    const std::string why = run_tool(cv, log);
-    std::error_code ec;
-    fs::remove(log, ec);
-    if (!why.empty() || !fs::exists(tmp)) {
-      r.note = why.empty() ? "convert exited 0 but wrote no " + tmp : why;
-      fs::remove(tmp, ec);
-      return r;
-    }
   } else {
     r.note = "animation skipped: no ffmpeg" + std::string(ext == ".gif" ? " or ImageMagick convert" : "") +
              " found (install the Debian package ffmpeg" + (ext == ".gif" ? " or imagemagick" : "") + ")";
     return r;
+  }
+  spec.argv.push_back(tmp);
+  const std::string why = run_tool(spec, log);
+  {
+    std::error_code ec;
+    if (!list.empty()) fs::remove(list, ec);
+    fs::remove(log, ec);
+    if (!why.empty() || !fs::exists(tmp)) {
+      r.note = why.empty() ? r.tool + " exited 0 but wrote no " + tmp : why;
+      fs::remove(tmp, ec);
+      return r;
+    }
   }
   std::error_code ec;
   fs::rename(tmp, out_path, ec);

@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 
@@ -135,6 +137,17 @@ std::string find_on_path(const std::string& program) {
     if (std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0) return p.string();
   }
   return "";
+}
+
+std::string log_tail(const std::string& path, size_t max_chars, bool one_line) {
+  std::ifstream f(path, std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  while (!all.empty() && (all.back() == '\n' || all.back() == '\r' || all.back() == ' ')) all.pop_back();
+  if (all.size() > max_chars) all = "..." + all.substr(all.size() - max_chars);
+  if (one_line)
+    for (char& c : all)
+      if (c == '\n' || c == '\r') c = ' ';
+  return all;
 }
 
 std::string self_executable() {

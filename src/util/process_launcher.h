@@ -52,6 +52,11 @@ using ProcessFn = std::function<ProcessResult(const ProcessSpec&)>;
 /// there is none.
 std::string find_on_path(const std::string& program);
 
+/// The end of a launched process's log (ProcessSpec::log_path): its last `max_chars` characters ("..." before
+/// them when cut), trailing blank lines dropped, on one line when `one_line`; "" when it said nothing or the log
+/// cannot be read. For the message of a tool that failed.
+std::string log_tail(const std::string& path, size_t max_chars, bool one_line);
+
 /// The path of this program (/proc/self/exe), to start it again as a child. Throws RunError when unknown.
 std::string self_executable();
 
