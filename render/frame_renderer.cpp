@@ -165,12 +165,14 @@ void push_quad(std::vector<float>& v, const Eigen::Vector3d (&p)[4], double x, R
 }
 
 // A lifter seen along the axis: the rectangle of its four long edges at the drum angle, at the box's front
-// face (nearest the viewer), drawn at least 2 min_half_m across each way with its base kept on the shell (a
-// 1.9 cm bar of a 3.5 m mill is 3 px in a study panel: a speck under the stave ring).
-void push_lifter(std::vector<float>& v, const DrumBox& b, double phi, double min_half_m, Rgb c) {
+// face (nearest the viewer). Its part inside the shell (from shell_r_m, the staves' inner face, in to its
+// face) is drawn at least 2 min_half_m deep, and the bar at least 2 min_half_m wide (a 1.9 cm bar of a 3.5 m
+// mill is 3 px in a study panel: a speck under the stave ring); the part in the stave stays as it is.
+void push_lifter(std::vector<float>& v, const DrumBox& b, double phi, double shell_r_m, double min_half_m, Rgb c) {
   const double a = b.angle_rad + phi, outer = b.center_radius_m + b.half_radial_m;
-  const double ht = std::max(b.half_tangential_m, min_half_m), hr = std::max(b.half_radial_m, min_half_m);
-  const Eigen::Vector3d ctr = (outer - hr) * radial_dir(a), t = ht * tangential_dir(a), r = hr * radial_dir(a);
+  const double inner = std::min(b.inner_radius_m(), shell_r_m - 2 * min_half_m);
+  const double ht = std::max(b.half_tangential_m, min_half_m), hr = 0.5 * (outer - inner);
+  const Eigen::Vector3d ctr = 0.5 * (outer + inner) * radial_dir(a), t = ht * tangential_dir(a), r = hr * radial_dir(a);
   const Eigen::Vector3d p[4] = {ctr - t - r, ctr + t - r, ctr + t + r, ctr - t + r};
   push_quad(v, p, b.half_axial_m, c);
 }
@@ -208,7 +210,9 @@ std::vector<float> wall_vertices(const DrumGeometry& geom, double phi, double de
     push_quad(walls, p, -0.99 * depth_m, palette::kInterior);
   }
   for (const DrumBox& b : geom.staves) push_stave(walls, b, phi, int(geom.staves.size()), palette::kStave);
-  for (const DrumBox& b : geom.lifters) push_lifter(walls, b, phi, 0.5 * kMinLifterPx / px_per_m, palette::kLifter);
+  const double shell_r = geom.staves.empty() ? 0.0 : geom.staves.front().inner_radius_m();
+  for (const DrumBox& b : geom.lifters)
+    push_lifter(walls, b, phi, geom.staves.empty() ? b.center_radius_m + b.half_radial_m : shell_r, 0.5 * kMinLifterPx / px_per_m, palette::kLifter);
   return walls;
 }
 

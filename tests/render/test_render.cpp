@@ -136,6 +136,30 @@ TEST_SUITE("render") {
     CHECK(pixel_at(im, L, l0_wrong.y(), l0_wrong.z()) == palette::kInterior);
   }
 
+  TEST_CASE("a lifter thinner than the picture's pixels is drawn 10 px across, its base on the shell") {
+    // The paper's 1.9 cm bars in a 3.5 m mill are 3 px in a study panel (issue 38: invisible specks): here bars
+    // of 2 x 4 mm in the 0.2 m drum, about 1 and 2 px at 320 x 240.
+    Scene scene = tiny_scene();
+    scene.mill.liner = {4, 0.002, 0.004};
+    const DrumGeometry geom = make_drum_geometry(scene);
+    const Frame f = make_frame({}, kPhi);
+    const RenderOptions opt;
+    const Image im = renderer().render(f, geom, opt);
+    const ViewLayout L = make_view_layout(geom, 320, 240, opt);
+    REQUIRE(0.002 * L.px_per_m < 2);
+    const double px = 1 / L.px_per_m, a = std::numbers::pi / 4 + kPhi;  // bar 0 at pi/4 at drum angle 0
+    // From the shell's inner face inwards along the bar's centre line: lifter for ~10 px, then the interior.
+    const auto at = [&](double depth_px, double side_px) {
+      const Eigen::Vector3d p = (0.2 - depth_px * px) * radial_dir(a) + side_px * px * tangential_dir(a);
+      return pixel_at(im, L, p.y(), p.z());
+    };
+    CHECK(at(1.5, 0) == palette::kLifter);
+    CHECK(at(8, 0) == palette::kLifter);
+    CHECK(at(8, 3.5) == palette::kLifter);  // 10 px wide as well
+    CHECK(at(14, 0) == palette::kInterior);
+    CHECK(at(5, 9) == palette::kInterior);
+  }
+
   TEST_CASE("the same frame renders to the same bytes twice, and to the same PNG bytes") {
     const DrumGeometry geom = make_drum_geometry(tiny_scene());
     const Frame f = make_frame(test_spheres(), kPhi);
