@@ -24,10 +24,11 @@ using namespace millsim::test;
 namespace {
 
 /// A study case from a committed run of the default study, its theta_B set to `theta_B_deg`.
-StudyCase stored_case(const std::string& fill, double theta_B_deg) {
+StudyCase stored_case(const std::string& fill, double theta_B_deg, long landings = -1) {
   const std::string bench = MILLSIM_SCENES_DIR "/../bench/amd-epyc-2vcpu/study-default-bullet/runs/" + fill + "/summary.json";
   nlohmann::json j = read_json_file(bench, "a run's summary");
   j["theta_B_median_deg"] = theta_B_deg;
+  if (landings >= 0) j["flights_landing"] = landings;
   StudyCase c;
   c.scene = load_scene(MILLSIM_SCENES_DIR "/paper/" + fill + ".toml");
   c.run_dir = "runs/" + fill;
@@ -82,7 +83,7 @@ TEST_CASE("gnuplot_theta_axis: the range of the values on the branch, ticks labe
 
 TEST_CASE("study report: a theta_B past C prints 1.4 in report.md and the tables, never 361.4" * doctest::test_suite("report")) {
   const std::string dir = temp_dir("study_angles");
-  std::vector<StudyCase> cases{stored_case("fill0", 342.6), stored_case("fill15", 1.4)};
+  std::vector<StudyCase> cases{stored_case("fill0", 342.6), stored_case("fill15", 1.4, 12)};
   for (const auto& c : cases) {
     fs::create_directories(dir + "/" + c.run_dir);
     std::ofstream(dir + "/" + c.run_dir + "/ball_C.csv") << "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,contacts,theta_deg\n0,0,0,-1.7,0,0,0,1,0\n1,0,0,-1.7,0,0,0,1,0\n";
@@ -112,6 +113,10 @@ TEST_CASE("study report: a theta_B past C prints 1.4 in report.md and the tables
     CHECK(gp.find("'0' 360") != std::string::npos);
     CHECK(gp.find("set xrange [-0.800000:15.800000]") != std::string::npos);
     CHECK(fs::file_size(dir + "/fig8_theta_sim.png") > 1000);
+    // The 15 % point rests on 12 landing flights: ringed and named in the key; the 0 % one (323) is not.
+    CHECK(gp.find("column('flights') < 30") != std::string::npos);
+    CHECK(gp.find("from fewer than 30 landing flights") != std::string::npos);
+    CHECK(column(dir + "/table4_dem.csv", "flights").back() == "12");
   }
   fs::remove_all(dir);
 }
