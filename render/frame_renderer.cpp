@@ -210,9 +210,11 @@ std::vector<float> wall_vertices(const DrumGeometry& geom, double phi, double de
     push_quad(walls, p, -0.99 * depth_m, palette::kInterior);
   }
   for (const DrumBox& b : geom.staves) push_stave(walls, b, phi, int(geom.staves.size()), palette::kStave);
-  const double shell_r = geom.staves.empty() ? 0.0 : geom.staves.front().inner_radius_m();
-  for (const DrumBox& b : geom.lifters)
-    push_lifter(walls, b, phi, geom.staves.empty() ? b.center_radius_m + b.half_radial_m : shell_r, 0.5 * kMinLifterPx / px_per_m, palette::kLifter);
+  for (const DrumBox& b : geom.lifters) {
+    // Where the bar comes out of the shell: the staves' inner face (a drum without staves: the bar's outer face).
+    const double shell_r = geom.staves.empty() ? b.center_radius_m + b.half_radial_m : geom.staves.front().inner_radius_m();
+    push_lifter(walls, b, phi, shell_r, 0.5 * kMinLifterPx / px_per_m, palette::kLifter);
+  }
   return walls;
 }
 

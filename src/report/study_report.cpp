@@ -143,13 +143,15 @@ bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& c
     few = few || (std::isfinite(th) && landing(c.summary) < kFewLandings);
     theta_span.insert(theta_span.end(), {th - iqr / 2, th + iqr / 2, shell_theta_unwrapped_deg(c.theory.theta_deg)});
   }
-  // A column as the figure plots it: an angle taken to the branch by u() (gnuplot_theta_axis), others as stored.
-  const auto col = [](const char* name, bool angle) {
-    return angle ? std::string("(u(column('") + name + "')))" : std::string("'") + name + "'";
+  // A column's value as the figure plots it, a gnuplot expression: an angle taken to the branch by u()
+  // (gnuplot_theta_axis), others as stored; col() the same as a using-column.
+  const auto value = [](const char* name, bool angle) {
+    return angle ? std::string("u(column('") + name + "'))" : std::string("column('") + name + "')";
   };
+  const auto col = [&](const char* name, bool angle) { return angle ? "(" + value(name, angle) + ")" : "'" + std::string(name) + "'"; };
   // An IQR bar: the median +- half the IQR of table4_dem.csv's columns.
   const auto iqr_bars = [&](const char* median, const char* iqr, bool angle) {
-    const std::string m = angle ? std::string("u(column('") + median + "'))" : std::string("column('") + median + "')";
+    const std::string m = value(median, angle);
     return "'fill_pct':" + col(median, angle) + ":(" + m + "-column('" + iqr + "')/2):(" + m + "+column('" + iqr + "')/2)";
   };
   // A standard-error bar, drawn 0.25 % to the right of the IQR bar so that both show: the sampling error of
@@ -160,8 +162,7 @@ bool write_study_figures(const std::string& dir, const std::vector<StudyCase>& c
   // The ring round a point drawn from few landing flights (table4_dem.csv's flights column).
   const auto few_ring = [&](const char* median, bool angle) {
     if (!few) return std::string();
-    const std::string m = angle ? std::string("u(column('") + median + "'))" : std::string("column('") + median + "')";
-    return ", '' using 'fill_pct':(column('flights') < " + std::to_string(kFewLandings) + " ? " + m +
+    return ", '' using 'fill_pct':(column('flights') < " + std::to_string(kFewLandings) + " ? " + value(median, angle) +
            " : 1/0) with points pt 6 ps 3 lw 2 lc rgb '#d62728' title 'from fewer than " + std::to_string(kFewLandings) + " landing flights'";
   };
   const std::string theta_axis = gnuplot_theta_axis(theta_span);

@@ -111,13 +111,12 @@ std::vector<std::string> write_liner_report(const std::string& dir, const std::v
         << f("%.2f", m.se("theta_B_median_deg")) << "," << theta_text(r.theory_theta_deg, 2) << "," << theta_text(m.number("theta_peak_shell_deg"), 2) << ","
         << f("%.2f", m.se("theta_peak_shell_deg")) << "," << tf(r.cataracting) << "," << tf(r.detachment_near) << "," << tf(r.ball_c_rides) << ","
         << tf(r.power_industrial) << "," << tf(r.meets_all()) << "," << f("%.1f", r.wall_s) << "\n";
-    dat << k++ << " \"" << r.variant.name << "\" " << f("%.3f", m.number("detach_theta_median_deg")) << " " << f("%.3f", m.se("detach_theta_median_deg"))
-        << " " << f("%.3f", shell_theta_unwrapped_deg(m.number("theta_B_median_deg"))) << " " << f("%.3f", m.se("theta_B_median_deg")) << " "
-        << f("%.3f", r.theory_detach_deg) << " " << f("%.3f", shell_theta_unwrapped_deg(r.theory_theta_deg)) << "\n";
     // liners.dat's angles of B on the branch [90, 450), so that liners either side of C plot in one piece
-    theta_span.insert(theta_span.end(), {shell_theta_unwrapped_deg(m.number("theta_B_median_deg")) - m.se("theta_B_median_deg"),
-                                         shell_theta_unwrapped_deg(m.number("theta_B_median_deg")) + m.se("theta_B_median_deg"),
-                                         shell_theta_unwrapped_deg(r.theory_theta_deg)});
+    const double th = shell_theta_unwrapped_deg(m.number("theta_B_median_deg")), th_se = m.se("theta_B_median_deg");
+    const double th_theory = shell_theta_unwrapped_deg(r.theory_theta_deg);
+    dat << k++ << " \"" << r.variant.name << "\" " << f("%.3f", m.number("detach_theta_median_deg")) << " " << f("%.3f", m.se("detach_theta_median_deg"))
+        << " " << f("%.3f", th) << " " << f("%.3f", th_se) << " " << f("%.3f", r.theory_detach_deg) << " " << f("%.3f", th_theory) << "\n";
+    theta_span.insert(theta_span.end(), {th - th_se, th + th_se, th_theory});
   }
   csv.commit();
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string_view>
+#include <utility>
 
 #include "util/error.h"
 #include "util/output.h"
@@ -48,10 +49,20 @@ std::string gnuplot_png_terminal(int w, int h) {
   return "set encoding utf8\nset terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) + " font 'Sans,11'\n";
 }
 
-std::string gnuplot_theta_axis(const std::vector<double>& v, double pad) {
+namespace {
+
+/// The smallest and largest finite value (lo > hi when there is none).
+std::pair<double, double> finite_span(const std::vector<double>& v) {
   double lo = INFINITY, hi = -INFINITY;
   for (double x : v)
     if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  return {lo, hi};
+}
+
+}  // namespace
+
+std::string gnuplot_theta_axis(const std::vector<double>& v, double pad) {
+  auto [lo, hi] = finite_span(v);
   std::string out = "u(x) = (x < 90 ? x + 360 : x)\n";
   if (!(lo <= hi)) return out;
   lo -= pad, hi += pad;
@@ -67,9 +78,7 @@ std::string gnuplot_theta_axis(const std::vector<double>& v, double pad) {
 }
 
 std::string gnuplot_x_range(const std::vector<double>& v, double pad) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (double x : v)
-    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  const auto [lo, hi] = finite_span(v);
   if (!(lo <= hi)) return "";
   return "set xrange [" + std::to_string(lo - pad) + ":" + std::to_string(hi + pad) + "]\n";
 }
