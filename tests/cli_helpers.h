@@ -48,6 +48,18 @@ inline std::string marked_block(const std::string& text, const std::string& name
   return ok ? text.substr(start + 1, e - start - 1) : std::string();
 }
 
+/// Whether the command's output holds `s`.
+inline bool has(const Result& r, const std::string& s) { return r.output.find(s) != std::string::npos; }
+
+/// The lab mill's scene (scenes/lab/lab_mill.toml): the tests' small real mill.
+inline const std::string kLabScene = MILLSIM_SCENES_DIR "/lab/lab_mill.toml";
+
+/// `millsim run` options for a very short, quiet DEM run: settle 0.02 s, then turn `duration_s` at full speed
+/// (no start-up window, no spin-up).
+inline std::string short_dem_run_args(const std::string& duration_s) {
+  return " --engine dem --set run.settle_s=0.02 --set run.startup_s=0 --set run.spinup_s=0 --set run.duration_s=" + duration_s + " --quiet";
+}
+
 /// Runs the millsim binary with the arguments.
 inline Result run(const std::string& args) { return run_shell(std::string(MILLSIM_BINARY) + " " + args); }
 

@@ -33,10 +33,9 @@ using namespace millsim::test;
 
 namespace {
 
-const std::string kLab = MILLSIM_SCENES_DIR "/lab/lab_mill.toml";
+const std::string& kLab = kLabScene;
 /// A very short DEM run of the lab mill (settle 0.02 s, turn 0.02 s at full speed).
-const std::string kShort =
-    " --engine dem --set run.settle_s=0.02 --set run.startup_s=0 --set run.spinup_s=0 --set run.duration_s=0.02 --quiet";
+const std::string kShort = short_dem_run_args("0.02");
 const std::vector<std::string> kShortSets = {"engine.kind=dem", "run.settle_s=0.02", "run.startup_s=0", "run.spinup_s=0", "run.duration_s=0.02"};
 
 Scene short_scene(std::vector<std::string> extra = {}) {
@@ -44,8 +43,6 @@ Scene short_scene(std::vector<std::string> extra = {}) {
   sets.insert(sets.end(), extra.begin(), extra.end());
   return load_scene(kLab, sets);
 }
-
-bool has(const Result& r, const std::string& s) { return r.output.find(s) != std::string::npos; }
 
 /// A run stopped at t = 0.01 s into dir, leaving its checkpoint.
 void stopped_run(const std::string& dir, const std::string& extra = "") {

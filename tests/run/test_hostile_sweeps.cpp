@@ -28,7 +28,7 @@ using namespace millsim::test;
 
 namespace {
 
-const std::string kLab = MILLSIM_SCENES_DIR "/lab/lab_mill.toml";
+const std::string& kLab = kLabScene;
 const std::vector<std::string> kShort = {"run.settle_s=0.02", "run.startup_s=0", "run.spinup_s=0", "run.duration_s=0.02"};
 const std::string kShortArgs = " --engine dem --set run.settle_s=0.02 --set run.startup_s=0 --set run.spinup_s=0 --set run.duration_s=0.02";
 

@@ -18,9 +18,8 @@ using namespace millsim::test;
 
 namespace {
 
-const std::string kLab = MILLSIM_SCENES_DIR "/lab/lab_mill.toml";
-const std::string kShort =
-    " --engine dem --set run.settle_s=0.02 --set run.startup_s=0 --set run.spinup_s=0 --set run.duration_s=0.03 --quiet";
+const std::string& kLab = kLabScene;
+const std::string kShort = short_dem_run_args("0.03");
 /// Every output a run can write, each on.
 const std::string kEveryOutput =
     " --set outputs.frames_every_s=0.01 --set outputs.vtk=true --set outputs.tracker=true --set outputs.tracker_outer_layer=true"
@@ -39,8 +38,6 @@ std::vector<std::string> files_under(const std::string& dir) {
   std::sort(out.begin(), out.end());
   return out;
 }
-
-bool has(const Result& r, const std::string& s) { return r.output.find(s) != std::string::npos; }
 
 }  // namespace
 
