@@ -6,12 +6,27 @@ What it reads (the formats are those of millsim's writers; see docs/python.md):
   ``MSFRAME1``, a little-endian uint64 header length, a JSON header, then per
   particle, array by array: position (3 x f64, m), velocity (3 x f64, m/s),
   angular velocity (3 x f64, rad/s), radius (f64, m), mass (f64, kg), species
-  (u8: 0 ball, 1 coal). A file is refused exactly where ``millsim render``
-  refuses it: bad magic, a header length that does not fit, a header that is not
-  a JSON object or lacks ``particles``/``step``/``time_s``/``drum_angle_rad``, a
-  particle count that does not match the bytes that follow (truncated or padded),
-  a non-finite position, velocity or angular velocity, a radius outside
-  (0, 1000) m, a mass that is not finite and > 0, a species byte other than 0 or 1;
+  (u8: 0 ball, 1 coal); then the optional per-particle arrays the header's
+  ``arrays`` lists (a JSON list of names, each at most once, in this order):
+  ``contacts`` (u16: the particle's touching neighbours and walls, its
+  coordination number), ``contact_force_N`` (f64: the magnitude of the vector sum
+  of the contact forces on it, gravity excluded), ``normal_force_N`` (f64: the
+  sum over its contacts of the normal force magnitudes), ``pressure_Pa`` (f64:
+  its mean stress p = -tr(sigma)/3, sigma = (1/V) sum_c l_c (x) F_c, Love-Weber:
+  l_c the centre-to-contact-point vector, F_c the contact force on it, V the
+  sphere's volume; compression positive). Without ``arrays`` (files written
+  before them: ``"format": "millsim frame 1"``) there are none; a file that lists
+  them says ``"millsim frame 2"``. Every engine run writes ``contacts``, and all
+  four with the scene key ``outputs.particle_forces = true``. A file is refused
+  exactly where ``millsim render`` refuses it: bad magic, a header length that
+  does not fit, a header that is not a JSON object or lacks
+  ``particles``/``step``/``time_s``/``drum_angle_rad``, an ``arrays`` that is not
+  a list of the names above, each at most once and in order, a particle count
+  that does not match the bytes that follow (89 a particle, 2 more for
+  ``contacts`` and 8 for each f64 array listed: truncated or padded), a
+  non-finite position, velocity or angular velocity, a radius outside
+  (0, 1000) m, a mass that is not finite and > 0, a species byte other than 0 or
+  1, a contact force, normal force or pressure that is not finite and >= 0;
 - ``summary.json`` in both layouts (docs/summary.md): ``summary_format`` 2 with
   its ``measurements`` block ``{name: {unit, se, samples}}``, and format 1 (no
   block), whose standard errors are derived from the fields beside the values as
@@ -39,8 +54,13 @@ API
     rad/s, ``radius`` (n,) m, ``mass`` (n,) kg, ``species`` (n,) uint8 (0 ball,
     1 coal) and ``ids`` (n,) int64. The file stores no ids: a particle's id is
     its index in the file, the same index as ``particle`` in flights.csv and
-    ``ball_C`` in summary.json, and the same in every frame of a run.
-    ``Frame.columns()`` gives one row per particle for ``pandas.DataFrame``.
+    ``ball_C`` in summary.json, and the same in every frame of a run. The
+    optional arrays, None where the file has none: ``contacts`` (n,) uint16,
+    ``contact_force`` (n,) N, ``normal_force`` (n,) N, ``pressure`` (n,) Pa, and
+    ``mean_normal_force`` (n,) N (normal_force / contacts, NaN where a particle
+    touches nothing). ``Frame.columns()`` gives one row per particle for
+    ``pandas.DataFrame`` (with ``contacts``, ``contact_force_N``,
+    ``normal_force_N``, ``pressure_Pa`` where the file has them).
 ``iter_frames(path_or_dir) -> Iterator[Frame]``, ``read_frames(path_or_dir) -> list[Frame]``
     One file, a ``frames/`` directory, or a run directory (its ``frames/``), in
     file-name order (= time order). A directory without frames gives none.
@@ -48,7 +68,9 @@ API
     The ``.msf`` files those would read.
 ``stack_frames(frames) -> dict``
     Frames of one run as arrays over time: ``time_s`` (T,), ``step``,
-    ``drum_angle_rad``, ``positions`` (T, n, 3), ``velocities``, ``omega``.
+    ``drum_angle_rad``, ``positions`` (T, n, 3), ``velocities``, ``omega``, and
+    ``contacts`` (T, n), ``contact_force``, ``normal_force``, ``pressure`` each
+    where every frame has it.
 ``read_vtp(path) -> dict``
     A ``.vtp`` file millsim wrote: ``"Section/Name"`` -> numpy array, e.g.
     ``"Points/position_m"`` (n, 3) m, ``"PointData/id"`` (n,), ``"PointData/omega_rad_s"``
@@ -131,6 +153,15 @@ PathLike = Union[str, "os.PathLike[str]"]
 FRAME_MAGIC = b"MSFRAME1"
 #: Bytes of one particle in a frame file: 11 doubles and one species byte.
 FRAME_BYTES_PER_PARTICLE = 11 * 8 + 1
+#: The optional per-particle arrays a frame's header may list under "arrays", in their one allowed order:
+#: name in the file -> (Frame attribute, dtype, unit).
+FRAME_ARRAYS: dict[str, tuple[str, str, str]] = {
+    "contacts": ("contacts", "<u2", ""),
+    "contact_force_N": ("contact_force", "<f8", "N"),
+    "normal_force_N": ("normal_force", "<f8", "N"),
+    "pressure_Pa": ("pressure", "<f8", "Pa"),
+}
+_FRAME_ARRAYS_ALLOWED = f"a list of names from {', '.join(FRAME_ARRAYS)}, each at most once, in that order"
 _FRAME_ALLOWED = "a .msf file written by millsim run"
 _INT64_MAX = 2**63 - 1
 #: The name of a file a writer has not finished (millsim writes NAME.millsim.tmp.<pid>, an older millsim
@@ -271,6 +302,11 @@ class Frame:
     mass: np.ndarray  # (n,) kg
     species: np.ndarray  # (n,) uint8: 0 ball, 1 coal
     header: dict = field(repr=False, default_factory=dict)
+    # The optional arrays (the header's "arrays"; None where the file has none):
+    contacts: Optional[np.ndarray] = None  # (n,) uint16: touching neighbours and walls (coordination number)
+    contact_force: Optional[np.ndarray] = None  # (n,) N: |vector sum of the contact forces| (gravity excluded)
+    normal_force: Optional[np.ndarray] = None  # (n,) N: sum over the contacts of |normal force|
+    pressure: Optional[np.ndarray] = None  # (n,) Pa: mean stress -tr(sigma)/3 (Love-Weber), compression positive
 
     @property
     def particles(self) -> int:
@@ -289,10 +325,20 @@ class Frame:
         """Boolean mask of the balls (species 0)."""
         return self.species == 0
 
+    @property
+    def mean_normal_force(self) -> Optional[np.ndarray]:
+        """(n,) N: the mean normal force of a contact, normal_force / contacts (NaN where a particle touches
+        nothing); None when the file lacks either array."""
+        if self.normal_force is None or self.contacts is None:
+            return None
+        c = self.contacts.astype(np.float64)
+        return np.divide(self.normal_force, c, out=np.full(c.shape, math.nan), where=c > 0)
+
     def columns(self) -> dict[str, np.ndarray]:
-        """One row per particle, for pandas.DataFrame(frame.columns())."""
+        """One row per particle, for pandas.DataFrame(frame.columns()); the optional arrays (contacts,
+        contact_force_N, normal_force_N, pressure_Pa) where the file has them."""
         p, v, w = self.positions, self.velocities, self.omega
-        return {
+        cols = {
             "id": self.ids,
             "species": self.species,
             "x_m": p[:, 0], "y_m": p[:, 1], "z_m": p[:, 2],
@@ -301,6 +347,11 @@ class Frame:
             "radius_m": self.radius,
             "mass_kg": self.mass,
         }
+        for name, (attr, _, _) in FRAME_ARRAYS.items():
+            a = getattr(self, attr)
+            if a is not None:
+                cols[name] = a
+        return cols
 
     def to_dataframe(self) -> Any:
         """The particles as a pandas.DataFrame, one row each (columns()); ImportError naming pandas without it."""
@@ -326,6 +377,30 @@ def _header_string(path: Path, h: dict, key: str) -> str:
     if not isinstance(v, str):
         raise _wrong_type(path, f"header: {key}", v, "a string")
     return v
+
+
+def _frame_arrays(path: Path, h: dict) -> list[str]:
+    """The optional arrays the header lists (its "arrays": none when absent), checked: known names, each at
+    most once, in FRAME_ARRAYS's order."""
+    if "arrays" not in h:
+        return []
+    names = h["arrays"]
+    if not isinstance(names, list):
+        raise _wrong_type(path, "header: arrays", names, _FRAME_ARRAYS_ALLOWED)
+    order = list(FRAME_ARRAYS)
+    for i, name in enumerate(names):
+        if not isinstance(name, str):
+            raise MillsimFormatError(
+                path, f"header: arrays: wrong type: got a list holding {_type_name(name)} (item {i}); "
+                      f"allowed: {_FRAME_ARRAYS_ALLOWED}")
+        if name not in FRAME_ARRAYS:
+            raise MillsimFormatError(path, f"header: arrays: unknown array '{name}'; allowed: {_FRAME_ARRAYS_ALLOWED}")
+        if name in names[:i]:
+            raise MillsimFormatError(path, f"header: arrays: '{name}' listed twice; allowed: {_FRAME_ARRAYS_ALLOWED}")
+        if i and order.index(name) < order.index(names[i - 1]):
+            raise MillsimFormatError(
+                path, f"header: arrays: '{name}' after '{names[i - 1]}' (out of order); allowed: {_FRAME_ARRAYS_ALLOWED}")
+    return names
 
 
 def read_frame(path: PathLike) -> Frame:
@@ -359,10 +434,12 @@ def read_frame(path: PathLike) -> Frame:
     if not 0 <= n <= (1 << 40):
         what = "negative" if n < 0 else "out of range"
         raise MillsimFormatError(p, f"header: particles: {n} is {what}; allowed: 0 to {1 << 40}")
+    arrays = _frame_arrays(p, h)
+    per_particle = FRAME_BYTES_PER_PARTICLE + sum(np.dtype(FRAME_ARRAYS[a][1]).itemsize for a in arrays)
     data_bytes = size - 16 - hlen
-    if n * FRAME_BYTES_PER_PARTICLE != data_bytes:
+    if n * per_particle != data_bytes:
         raise MillsimFormatError(
-            p, f"header: particles: {n} particles need {n * FRAME_BYTES_PER_PARTICLE} bytes of data, the file holds "
+            p, f"header: particles: {n} particles need {n * per_particle} bytes of data, the file holds "
                f"{data_bytes}; allowed: {_FRAME_ALLOWED}")
     if "step" not in h:
         raise _missing(p, "header: step")
@@ -411,6 +488,24 @@ def read_frame(path: PathLike) -> Frame:
         raise MillsimFormatError(
             p, f"byte {start + 88 * n + i}: particle {i}: bad species {int(species[i])}; allowed: 0 (ball) or 1 (coal)")
 
+    # The optional arrays, after the species bytes in the order listed: contacts (any uint16), the forces and
+    # the pressure finite and >= 0.
+    optional: dict[str, np.ndarray] = {}
+    at = 89 * n
+    for name in arrays:
+        attr, dtype, unit = FRAME_ARRAYS[name]
+        dt = np.dtype(dtype)
+        a = np.frombuffer(buf, dtype=dt, count=n, offset=start + at)
+        a = a.astype(np.uint16) if dt.kind == "u" else a.astype(np.float64)
+        if dt.kind == "f":
+            bad = ~(np.isfinite(a) & (a >= 0))
+            if bad.any():
+                i = int(np.argmax(bad))
+                raise MillsimFormatError(
+                    p, f"byte {start + at + 8 * i}: particle {i}: {name} {a[i]:f} {unit}; allowed: a finite {name} >= 0 {unit}")
+        optional[attr] = a
+        at += dt.itemsize * n
+
     return Frame(
         path=p,
         step=int(step),
@@ -429,6 +524,7 @@ def read_frame(path: PathLike) -> Frame:
         mass=mass,
         species=species,
         header=h,
+        **optional,
     )
 
 
@@ -456,14 +552,15 @@ def read_frames(path_or_dir: PathLike) -> list[Frame]:
 
 
 def stack_frames(frames: list[Frame]) -> dict[str, np.ndarray]:
-    """Frames of one run as arrays over time (T frames of n particles each)."""
+    """Frames of one run as arrays over time (T frames of n particles each); the optional arrays (contacts,
+    contact_force, normal_force, pressure) where every frame has them."""
     if not frames:
         raise ValueError("stack_frames: no frames")
     n = frames[0].particles
     for f in frames:
         if f.particles != n:
             raise MillsimFormatError(f.path, f"{f.particles} particles; allowed: {n}, as in {frames[0].path}")
-    return {
+    out = {
         "time_s": np.array([f.time_s for f in frames]),
         "step": np.array([f.step for f in frames], dtype=np.int64),
         "drum_angle_rad": np.array([f.drum_angle_rad for f in frames]),
@@ -471,6 +568,11 @@ def stack_frames(frames: list[Frame]) -> dict[str, np.ndarray]:
         "velocities": np.stack([f.velocities for f in frames]),
         "omega": np.stack([f.omega for f in frames]),
     }
+    # The optional arrays (T, n), each where every frame has it.
+    for attr, _, _ in FRAME_ARRAYS.values():
+        if all(getattr(f, attr) is not None for f in frames):
+            out[attr] = np.stack([getattr(f, attr) for f in frames])
+    return out
 
 
 _VTK_TYPES = {"Float64": "f8", "Float32": "f4", "Int64": "i8", "Int32": "i4", "UInt8": "u1", "UInt64": "u8", "UInt32": "u4"}

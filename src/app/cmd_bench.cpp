@@ -24,6 +24,7 @@ int cmd_bench(int argc, char** argv) {
                                                             "also run every case through LIGGGHTS on 1 and 2 MPI ranks (needs liggghts, mpirun)")(
       "busy", "run every row with a competing process keeping one core busy")(
       "vibration", "also run every DEM variant with the shell's vibration model on ([outputs.vibration] defaults), for its cost")(
+      "particle-fields", "also run every DEM and Bullet variant with the particle fields on (outputs.particle_forces), for their cost")(
       "mixed", "start every row from its charge in a random index order (as a long run's charge becomes), not the builder's lattice order")("settle", "settling time before timing, s",
                                                                               cxxopts::value<double>()->default_value("0.5"))(
       "measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))(
@@ -58,6 +59,18 @@ int cmd_bench(int argc, char** argv) {
   }
   q.bullet_variants.clear();
   for (const auto& v : parse_list(r["bullet-threads"].as<std::string>())) q.bullet_variants.push_back(bench_bullet_variant(v));
+  if (r.count("particle-fields")) {
+    // The fields are measured every step; a bench row writes no frames (no output directory), so this is the
+    // engines' cost alone.
+    for (auto* variants : {&q.dem_variants, &q.bullet_variants}) {
+      const auto plain = *variants;
+      for (auto v : plain) {
+        v[0] += v[0].empty() ? "particle fields" : ", particle fields";
+        v.insert(v.end(), {"outputs.particle_forces=true", "outputs.frames_every_s=0.05"});
+        variants->push_back(v);
+      }
+    }
+  }
   q.liggghts = r.count("liggghts") > 0;
   q.busy = r.count("busy") > 0;
   q.dir = out_arg(r, "millsim bench");

@@ -109,6 +109,13 @@ struct Frame {
   /// The same, counting only balls and walls: contacts with coal left out (a coal sphere is ~1/100 of a
   /// ball's mass, so a ball that touches only coal still flies; the tracker uses this).
   std::vector<std::uint16_t> ball_wall_contacts;
+  /// Contact fields of each particle, of the step's last force evaluation, filled only when the scene asks
+  /// (outputs.particle_forces; empty otherwise). docs/particle_fields.md
+  std::vector<double> contact_force_N;  ///< |sum of the contact forces on the particle| (walls included, gravity not). N
+  std::vector<double> normal_force_N;   ///< sum over its contacts of the normal force's magnitude. N
+  /// Mean stress of the particle, p = -tr(sigma)/3 with sigma = (1/V) sum_c l_c (x) F_c (Love-Weber: l_c from the
+  /// centre to contact c, F_c the force of c on the particle, V the sphere's volume); compression > 0. Pa
+  std::vector<double> pressure_Pa;
 
   /// x component of the torque the charge exerts on the drum during the step, from the contact
   /// impulses (normal and friction) about the mill axis. Positive opposes the drum's rotation, so the

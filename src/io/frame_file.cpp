@@ -1,5 +1,7 @@
 #include "io/frame_file.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -27,12 +29,31 @@ bool get(std::istream& in, T& v) {
   return static_cast<bool>(in.read(reinterpret_cast<char*>(&v), sizeof(T)));
 }
 
+/// The optional per-particle arrays after the species bytes, in this order where present: the contact count
+/// (u16), then the particle fields (f64 each).
+constexpr std::array<const char*, 4> kArrayNames = {"contacts", "contact_force_N", "normal_force_N", "pressure_Pa"};
+std::vector<double> Frame::* const kFieldArrays[3] = {&Frame::contact_force_N, &Frame::normal_force_N, &Frame::pressure_Pa};
+
+/// Bytes per particle of array a of kArrayNames.
+std::uint64_t array_bytes(std::size_t a) { return a == 0 ? sizeof(std::uint16_t) : sizeof(double); }
+
+/// Which of kArrayNames the frame carries: the contact count where the engine counted, the fields where the
+/// scene asked.
+std::vector<std::size_t> frame_arrays(const Frame& f) {
+  std::vector<std::size_t> a;
+  if (f.contacts.size() == f.size() && f.size() > 0) a.push_back(0);
+  for (std::size_t k = 0; k < 3; ++k)
+    if ((f.*kFieldArrays[k]).size() == f.size() && f.size() > 0) a.push_back(k + 1);
+  return a;
+}
+
 }  // namespace
 
 void write_frame_binary(const std::string& path, const Frame& f, const std::string& engine, const std::string& scene_name,
                         const std::string& scene_toml) {
   nlohmann::json h;
-  h["format"] = "millsim frame 1";
+  const std::vector<std::size_t> arrays = frame_arrays(f);
+  h["format"] = arrays.empty() ? "millsim frame 1" : "millsim frame 2";
   h["step"] = f.step;
   h["time_s"] = f.time_s;
   h["dt_s"] = f.dt_s;
@@ -43,6 +64,11 @@ void write_frame_binary(const std::string& path, const Frame& f, const std::stri
   h["engine"] = engine;
   h["scene"] = scene_name;
   h["scene_toml"] = scene_toml;
+  if (!arrays.empty()) {
+    nlohmann::json names = nlohmann::json::array();
+    for (std::size_t a : arrays) names.push_back(kArrayNames[a]);
+    h["arrays"] = names;
+  }
   const std::string header = h.dump();
   AtomicFile file(path);
   std::ostream& o = file.stream();
@@ -55,6 +81,12 @@ void write_frame_binary(const std::string& path, const Frame& f, const std::stri
   o.write(reinterpret_cast<const char*>(P.radius_m.data()), std::streamsize(P.size() * sizeof(double)));
   o.write(reinterpret_cast<const char*>(P.mass_kg.data()), std::streamsize(P.size() * sizeof(double)));
   for (Species s : P.species) put(o, static_cast<std::uint8_t>(s));
+  for (std::size_t a : arrays) {
+    if (a == 0)
+      o.write(reinterpret_cast<const char*>(f.contacts.data()), std::streamsize(f.size() * sizeof(std::uint16_t)));
+    else
+      o.write(reinterpret_cast<const char*>((f.*kFieldArrays[a - 1]).data()), std::streamsize(f.size() * sizeof(double)));
+  }
   file.commit();
 }
 
@@ -93,10 +125,31 @@ nlohmann::json read_header(std::istream& in, const std::string& path, std::uintm
   }
 }
 
+/// The header's optional arrays (indices into kArrayNames), each named at most once and in kArrayNames' order.
+std::vector<std::size_t> header_arrays(const JsonField& head) {
+  std::vector<std::size_t> a;
+  if (!head.has("arrays")) return a;
+  const JsonField names = head.at("arrays");
+  std::string allowed = "a list of names from ";
+  for (const char* n : kArrayNames) allowed += std::string(n) + ", ";
+  allowed += "each at most once, in that order";
+  for (const auto& e : names.array()) {
+    if (!e.is_string()) names.fail("a member is not a string", allowed);
+    const std::string name = e.get<std::string>();
+    const auto it = std::find(kArrayNames.begin(), kArrayNames.end(), name);
+    if (it == kArrayNames.end()) names.fail("unknown array '" + name + "'", allowed);
+    const std::size_t k = std::size_t(it - kArrayNames.begin());
+    if (!a.empty() && k <= a.back()) names.fail("'" + name + "' twice or out of order", allowed);
+    a.push_back(k);
+  }
+  return a;
+}
+
 /// The header's particle count, which must match the data_bytes that follow it: 11 doubles and one species
-/// byte each.
-std::uint64_t particle_count(const JsonField& head, std::uint64_t data_bytes) {
-  constexpr std::uint64_t kBytesPerParticle = 11 * sizeof(double) + 1;
+/// byte each, and the listed arrays.
+std::uint64_t particle_count(const JsonField& head, const std::vector<std::size_t>& arrays, std::uint64_t data_bytes) {
+  std::uint64_t kBytesPerParticle = 11 * sizeof(double) + 1;
+  for (std::size_t a : arrays) kBytesPerParticle += array_bytes(a);
   const std::uint64_t n = head.at("particles").count(std::uint64_t(1) << 40);
   if (n * kBytesPerParticle != data_bytes)
     head.at("particles")
@@ -167,6 +220,29 @@ void read_species(std::istream& in, const std::string& path, std::uint64_t speci
   }
 }
 
+/// The optional arrays listed in the header, from byte `at` of the file on: the contact counts and the
+/// particle fields (refused where one is negative or not finite).
+void read_optional_arrays(std::istream& in, const std::string& path, const std::vector<std::size_t>& arrays, std::uint64_t n, std::uint64_t at,
+                          Frame& f) {
+  for (std::size_t a : arrays) {
+    bool ok = true;
+    if (a == 0) {
+      f.contacts.resize(n);
+      ok = bool(in.read(reinterpret_cast<char*>(f.contacts.data()), std::streamsize(n * sizeof(std::uint16_t))));
+    } else {
+      std::vector<double>& v = f.*kFieldArrays[a - 1];
+      v.resize(n);
+      ok = bool(in.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(double))));
+      for (std::uint64_t i = 0; ok && i < n; ++i)
+        if (!(v[i] >= 0 && std::isfinite(v[i])))
+          throw InputError(path + ": byte " + std::to_string(at + 8 * i) + ": particle " + std::to_string(i) + ": " + kArrayNames[a] + " " +
+                           std::to_string(v[i]) + "; allowed: a finite value >= 0");
+    }
+    if (!ok) throw InputError(path + ": truncated frame data; allowed: " + kAllowed);
+    at += n * array_bytes(a);
+  }
+}
+
 }  // namespace
 
 StoredFrame read_frame_binary(const std::string& path) {
@@ -178,7 +254,8 @@ StoredFrame read_frame_binary(const std::string& path) {
   head.object();
   StoredFrame s;
   Frame& f = s.frame;
-  const std::uint64_t n = particle_count(head, file_bytes - 16 - hlen);
+  const std::vector<std::size_t> arrays = header_arrays(head);
+  const std::uint64_t n = particle_count(head, arrays, file_bytes - 16 - hlen);
   read_header_fields(head, s);
   // The particles: the arrays, their checks, the species.
   auto props = std::make_shared<ParticleProps>();
@@ -189,6 +266,7 @@ StoredFrame read_frame_binary(const std::string& path) {
   read_species(in, path, mass_at + 8 * n, *props);
   f.props = props;
   f.contacts.assign(n, 0);
+  read_optional_arrays(in, path, arrays, n, mass_at + 9 * n, f);
   return s;
 }
 

@@ -3,7 +3,10 @@
 //    Layout (little-endian): 8 bytes "MSFRAME1"; uint64 n = length of a JSON header; the header (step,
 //    time_s, drum_angle_rad, drum_speed_rad_s, particles, engine, scene_toml: the resolved scene); then
 //    for every particle, as arrays in this order: position (3 x f64, m), velocity (3 x f64, m/s),
-//    angular velocity (3 x f64, rad/s), radius (f64, m), mass (f64, kg), species (u8: 0 ball, 1 coal).
+//    angular velocity (3 x f64, rad/s), radius (f64, m), mass (f64, kg), species (u8: 0 ball, 1 coal); then
+//    the arrays the header lists under "arrays" (format "millsim frame 2"; absent in format 1), in this order
+//    where present: contacts (u16: touching neighbours and walls), contact_force_N, normal_force_N,
+//    pressure_Pa (f64 each: Frame's particle fields, outputs.particle_forces; docs/particle_fields.md).
 // The ParaView files beside them are io/vtk_writer.h's.
 #pragma once
 

@@ -164,7 +164,8 @@ void write_particles_vtp(const std::string& path, const Frame& f, VtkEncoding en
   PolyData d;
   d.comment = "millsim particles: t = " + number_text(f.time_s) + " s, drum angle " + number_text(f.drum_angle_rad) +
               " rad (from t = 0, in the direction of rotation), step " + std::to_string(f.step) +
-              "; id = the particle's index (as in the .msf frame and particles.csv); species: 0 = ball, 1 = coal; SI units as the names say";
+              "; id = the particle's index (as in the .msf frame and particles.csv); species: 0 = ball, 1 = coal; contacts: touching "
+              "neighbours and walls; SI units as the names say";
   d.field = time_fields(f.time_s, f.drum_angle_rad);
   Array id = Array::of("id", Array::I32), species = Array::of("species", Array::I32), radius = Array::of("radius_m", Array::F32),
         speed = Array::of("speed_m_s", Array::F32), velocity = Array::of("velocity_m_s", Array::F32, 3),
@@ -190,6 +191,20 @@ void write_particles_vtp(const std::string& path, const Frame& f, VtkEncoding en
     d.offsets.i32[i] = std::int32_t(i + 1);
   }
   d.point = {std::move(id), std::move(species), std::move(radius), std::move(speed), std::move(velocity), std::move(omega)};
+  // The contact count where the engine counted, and the particle fields where the scene asked (outputs.particle_forces).
+  if (f.contacts.size() == n && n > 0) {
+    Array a = Array::of("contacts", Array::I32);
+    a.i32.assign(f.contacts.begin(), f.contacts.end());
+    d.point.push_back(std::move(a));
+  }
+  const std::pair<const char*, const std::vector<double>*> fields[] = {
+      {"contact_force_N", &f.contact_force_N}, {"normal_force_N", &f.normal_force_N}, {"pressure_Pa", &f.pressure_Pa}};
+  for (const auto& [name, values] : fields) {
+    if (values->size() != n || n == 0) continue;
+    Array a = Array::of(name, Array::F32);
+    a.f32.assign(values->begin(), values->end());
+    d.point.push_back(std::move(a));
+  }
   d.point_attributes = "Scalars=\"species\" Vectors=\"velocity_m_s\"";
   d.cell_kind = "Verts";
   write_polydata(path, d, enc);

@@ -202,6 +202,13 @@ void check_run(const Scene& s, const Checker& c) {
   c.at_most("run.spinup_s", r.spinup_s, r.startup_s, "run.startup_s", " (statistics start after the spin-up; set run.spinup_s too, e.g. both 0)");
 }
 
+/// Outputs that are written into others: the particle fields live in the frames.
+void check_outputs(const Scene& s, const Checker& c) {
+  if (s.outputs.particle_forces && !(s.outputs.frames_every_s > 0))
+    c.fail("outputs.particle_forces", "true with outputs.frames_every_s = 0: the fields are written into the particle frames; allowed: "
+                                      "false, or true with outputs.frames_every_s > 0");
+}
+
 /// The shell model and its sensors (outputs.vibration): what one key alone cannot say.
 void check_vibration(const Scene& s, const Checker& c) {
   const VibrationSpec& v = s.outputs.vibration;
@@ -270,6 +277,7 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
   check_bed_below_axis(s, c);
   check_run(s, c);
   check_vibration(s, c);
+  check_outputs(s, c);
   check_dem_stiffness(s, c);
   check_size(s, c);
 }

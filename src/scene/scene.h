@@ -254,6 +254,9 @@ struct OutputSpec {
   double checkpoint_every_s = 0;
   double frames_every_s = 0.0;          ///< particle frames (.msf + VTK) interval; 0 = none. s
   bool vtk = true;                      ///< also write ParaView files (particles, drum .vtp; frames.pvd) for every frame
+  /// The engines also measure each particle's contact force, normal-force sum and mean stress, written into the
+  /// frames (.msf, VTK) beside the contact count (Frame::contact_force_N; docs/particle_fields.md)
+  bool particle_forces = false;
   VtkEncoding vtk_encoding = VtkEncoding::Binary;  ///< "binary" (appended raw arrays) or "ascii" (text)
   bool tracker = false;                 ///< outermost-ball tracker (flights.csv, ball_C.csv)
   /// Which contacts hold a riding ball and which end a flight: coal_holds (a ball touching coal has not

@@ -535,6 +535,10 @@ std::vector<SceneKey> build_keys() {
           .limits("0, or >= the run's time step (engine.dt_s or the engine's automatic step)"));
   add(boolean(O, "vtk", true, "also write ParaView files for every particle frame: particles and drum (.vtp), frames.pvd (docs/paraview.md)",
               MILLSIM_FIELD(outputs.vtk)));
+  add(boolean(O, "particle_forces", false,
+              "the engines measure each particle's contact force, normal-force sum and mean stress, written into every particle frame "
+              "(.msf, VTK) beside its contact count; needs frames_every_s > 0 (docs/particle_fields.md)",
+              MILLSIM_FIELD(outputs.particle_forces)));
   add(choice(O, "vtk_encoding", VtkEncoding::Binary, "VTK arrays as raw bytes (2.9 x smaller than ascii, 4-7 x faster to write) or as text",
              MILLSIM_FIELD(outputs.vtk_encoding)));
   add(boolean(O, "tracker", false, "outermost-ball tracker (flights.csv, ball_C.csv)", MILLSIM_FIELD(outputs.tracker)));

@@ -1,8 +1,9 @@
-"""python/millsim_io.py on the outputs of a real (short) millsim run.
+"""python/millsim_io.py on the outputs of a real (short) millsim run, and on frame files built here.
 
 Usage: python3 tests/python/test_millsim_io.py [--millsim PATH] [unittest options]
 The millsim binary is --millsim PATH, else $MILLSIM_BINARY, else build/millsim. Exits 77 (ctest's
-SKIP_RETURN_CODE) when numpy cannot be imported by this interpreter.
+SKIP_RETURN_CODE) when numpy cannot be imported by this interpreter. `... test_millsim_io.py SyntheticFrames`
+runs only the tests that need no millsim (frame files built byte by byte).
 """
 
 from __future__ import annotations
@@ -35,14 +36,19 @@ MILLSIM = os.environ.get("MILLSIM_BINARY", str(REPO / "build" / "millsim"))
 
 # A short run of the lab mill (~290 balls, Bullet) with every observer that writes a file: 0.2 s of
 # settling and 1 s of rotation, 0.7 s of it in the statistics window (~50 flights), a frame every
-# 0.05 s. About 5 s of wall time.
+# 0.05 s, each with the particles' contact forces and pressures (outputs.particle_forces). About 5 s of wall
+# time.
 SETTLE_S, STARTUP_S, DURATION_S = 0.2, 0.3, 1.0
 FRAMES_EVERY_S, TIMESERIES_EVERY_S = 0.05, 0.01
 SETS = [
     f"run.settle_s={SETTLE_S}", f"run.startup_s={STARTUP_S}", "run.spinup_s=0.1", f"run.duration_s={DURATION_S}",
     f"outputs.frames_every_s={FRAMES_EVERY_S}", f"outputs.timeseries_every_s={TIMESERIES_EVERY_S}", "outputs.vtk=true",
     "outputs.tracker=true", "outputs.profile=true", "outputs.shell_impacts=true", "outputs.shell_sensor=true",
+    "outputs.particle_forces=true",
 ]
+
+#: The optional per-particle arrays of a frame file, in their one allowed order (outputs.particle_forces writes all).
+ARRAY_NAMES = ["contacts", "contact_force_N", "normal_force_N", "pressure_Pa"]
 
 
 def run_millsim(args: list[str], what: str) -> None:
@@ -294,6 +300,15 @@ class MillsimRunOutputs(unittest.TestCase):
         hlen = struct.unpack_from("<Q", good, 8)[0]
         n = self.out.summary["particles"]
         data = 16 + hlen
+        # Where the optional arrays the header lists start (after the species bytes, in the order listed).
+        listed = json.loads(good[16:data]).get("arrays", [])
+        self.assertLessEqual(set(ARRAY_NAMES[1:]), set(listed), "outputs.particle_forces: the frame's arrays")
+        array_at, end = {}, data + 89 * n
+        for name in listed:
+            array_at[name] = end
+            end += (2 if name == "contacts" else 8) * n
+        self.assertEqual(end, len(good))
+        force_at, normal_at, pressure_at = (array_at[a] for a in ARRAY_NAMES[1:])
 
         def patched(offset: int, raw: bytes) -> bytes:
             return good[:offset] + raw + good[offset + len(raw):]
@@ -311,7 +326,32 @@ class MillsimRunOutputs(unittest.TestCase):
             "radius": (patched(data + 72 * n + 8 * 2, struct.pack("<d", -0.01)), "particle 2: radius"),
             "mass": (patched(data + 80 * n, struct.pack("<d", math.inf)), "particle 0: mass"),
             "species": (patched(data + 88 * n + 3, b"\x07"), "particle 3: bad species 7"),
+            # The optional arrays after the species bytes (the run lists all four: outputs.particle_forces).
+            "contact_force": (patched(force_at + 8 * 4, struct.pack("<d", -1.0)),
+                              f"byte {force_at + 8 * 4}: particle 4: contact_force_N -1.000000 N"),
+            "normal_force": (patched(normal_at + 8 * 5, struct.pack("<d", math.nan)),
+                             f"byte {normal_at + 8 * 5}: particle 5: normal_force_N nan N"),
+            "pressure": (patched(pressure_at + 8 * 6, struct.pack("<d", -math.inf)),
+                         f"byte {pressure_at + 8 * 6}: particle 6: pressure_Pa -inf Pa"),
+            "truncated_array": (good[:-8], f"{n} particles need {end - data} bytes of data, the file holds {end - data - 8}"),
         }
+        # The header's list of arrays, edited in place (the same length): a name it does not know, two out of order.
+        header = good[16:16 + hlen]
+        at = header.find(b'"pressure_Pa"')
+        self.assertGreater(at, 0, header)
+        cases["arrays_unknown"] = (patched(16 + at, b'"pressure_XX"'), "header: arrays: unknown array 'pressure_XX'")
+        pair = header.find(b'"normal_force_N","pressure_Pa"')
+        if pair > 0:
+            cases["arrays_order"] = (patched(16 + pair, b'"pressure_Pa","normal_force_N"'),
+                                     "header: arrays: 'normal_force_N' after 'pressure_Pa' (out of order)")
+        # Where the two readers' words for the optional arrays differ (the C++ one names no unit and says "twice or
+        # out of order" for both), the part both say: the place, the particle, the array.
+        shared = {name: what for name, what in [
+            ("contact_force", f"byte {force_at + 8 * 4}: particle 4: contact_force_N -1.000000"),
+            ("normal_force", f"byte {normal_at + 8 * 5}: particle 5: normal_force_N "),
+            ("pressure", f"byte {pressure_at + 8 * 6}: particle 6: pressure_Pa -inf"),
+            ("arrays_unknown", "header: arrays: unknown array 'pressure_XX'; allowed: "),
+            ("arrays_order", "header: arrays: 'normal_force_N' ")]}
         # millsim's own reader (millsim render reads every frame before it draws) refuses the same files.
         good_path = self.tmp / "good.msf"
         good_path.write_bytes(good)
@@ -329,12 +369,64 @@ class MillsimRunOutputs(unittest.TestCase):
                 self.assertNotEqual(r.returncode, 0, f"millsim render read {name}.msf")
                 self.assertIn(str(path), r.stdout, name)
                 # The same words, but for the JSON parsers' and the species byte's value (named by Python only).
-                if name not in ("header_json", "species"):
+                if name in shared:
+                    self.assertIn(f"error: {path}: {shared[name]}", r.stdout, name)
+                elif name not in ("header_json", "species"):
                     self.assertIn(f"error: {cm.exception}\n", r.stdout, name)
         with self.assertRaises(FileNotFoundError):
             mio.read_frame(self.tmp / "none.msf")
         # The good file, copied, still reads.
         np.testing.assert_array_equal(mio.read_frame(good_path).positions, self.out.frames[0].positions)
+
+    def test_frame_particle_forces(self) -> None:
+        # outputs.particle_forces: every frame has the four arrays; a particle that touches nothing carries no
+        # force; a ball bed's contacts carry about its weight (and those of the balls above it).
+        s, m = self.out.summary, self.out.manifest
+        try:
+            g = scene_number(m["resolved_scene_toml"], "run", "gravity_m_s2")
+        except KeyError:
+            g = 9.81
+        n = s["particles"]
+        frames = self.out.frames
+        for f in frames:
+            self.assertEqual(f.header.get("arrays"), ARRAY_NAMES,
+                             f"{f.path}: every frame of an engine run has contacts, and outputs.particle_forces adds the rest")
+            self.assertEqual(f.header.get("format"), "millsim frame 2", f.path)
+            raw = f.path.read_bytes()
+            self.assertEqual(len(raw), 16 + struct.unpack_from("<Q", raw, 8)[0] + n * (89 + 2 + 3 * 8), f.path)
+            self.assertEqual((f.contacts.dtype, f.contacts.shape), (np.uint16, (n,)), f.path)
+            idle = f.contacts == 0
+            for attr in ("contact_force", "normal_force", "pressure"):
+                a = getattr(f, attr)
+                self.assertEqual((a.dtype, a.shape), (np.float64, (n,)), f"{f.path}: {attr}")
+                self.assertTrue(np.all(np.isfinite(a) & (a >= 0)), f"{f.path}: {attr}")
+                self.assertTrue(np.all(a[idle] == 0), f"{f.path}: {attr} of a particle without contacts: {a[idle].max()}")
+            cols = f.columns()
+            for name in ARRAY_NAMES:
+                self.assertIn(name, cols)
+        self.assertGreater(int(sum(int(f.contacts.sum()) for f in frames)), 0)
+        # Love-Weber on a sphere: every lever lies along its contact's normal, of length r less (part of) the
+        # overlap, so 3 V p = sum_c |l_c| F_n,c lies between (1 - the run's largest overlap / r) and 1 times r x
+        # the normal-force sum (tangential forces have no part in the trace).
+        overlap = s["max_overlap_rel"]
+        for f in frames:
+            rfn = f.radius * f.normal_force
+            lever = 4 * np.pi * f.radius**3 * f.pressure
+            self.assertTrue(np.all(lever <= rfn * (1 + 1e-9)), f"{f.path}: pressure above r x the normal forces / 3V")
+            self.assertTrue(np.all(lever >= rfn * (1 - overlap) * (1 - 1e-9)), f"{f.path}: pressure below the levers' bound")
+        last = frames[-1]
+        self.assertGreater(int(last.contacts.sum()), 0, last.path)
+        balls = last.balls
+        weight = float(np.mean(last.mass[balls])) * g
+        ratio = float(np.mean(last.normal_force[balls])) / weight
+        self.assertTrue(0.3 < ratio < 30, f"{last.path}: the balls' mean normal force is {ratio:.3g} ball weights")
+        touching = last.contacts > 0
+        mean = last.mean_normal_force
+        self.assertTrue(np.all(np.isnan(mean[~touching])))
+        np.testing.assert_allclose(mean[touching], last.normal_force[touching] / last.contacts[touching], rtol=1e-15)
+        st = mio.stack_frames(frames)
+        for attr in ("contacts", "contact_force", "normal_force", "pressure"):
+            self.assertEqual(st[attr].shape, (len(frames), n), attr)
 
     def render(self, frame: Path) -> subprocess.CompletedProcess | None:
         """millsim render on one frame (a 16 x 16 picture), or None when this millsim has no renderer."""
@@ -501,6 +593,247 @@ class MillsimRunOutputs(unittest.TestCase):
         self.assertEqual(len(df), self.out.tables["timeseries"].rows)
         self.assertEqual(len(pd.DataFrame(self.out.frames[0].columns())), self.out.summary["particles"])
         self.assertGreater(len(pd.DataFrame(self.out.summary.table())), 10)
+
+
+# --- Frame files built here: the optional per-particle arrays of the header's "arrays" ---
+
+
+def frame_values(n: int, seed: int = 1) -> dict[str, np.ndarray]:
+    """Particles of a plausible frame, and values of the four optional arrays (every third touching nothing)."""
+    rng = np.random.default_rng(seed)
+    radius = rng.uniform(0.01, 0.015, n)
+    contacts = rng.integers(1, 12, n).astype(np.uint16)
+    contacts[::3] = 0
+    touching = contacts > 0
+    normal = np.where(touching, rng.uniform(0.1, 50.0, n), 0.0)
+    return {
+        "positions": rng.uniform(-0.1, 0.1, (n, 3)), "velocities": rng.normal(0, 1, (n, 3)),
+        "omega": rng.normal(0, 10, (n, 3)), "radius": radius, "mass": 7800 * 4 / 3 * np.pi * radius**3,
+        "species": (np.arange(n) % 2).astype(np.uint8),
+        "contacts": contacts, "contact_force_N": np.where(touching, 0.5 * normal, 0.0), "normal_force_N": normal,
+        "pressure_Pa": normal * radius / (4 * np.pi * radius**3),
+    }
+
+
+def msf_bytes(v: dict[str, np.ndarray], arrays: object = None, header: dict | None = None,
+              data: list[str] | None = None, drop: tuple[str, ...] = ()) -> bytes:
+    """A .msf file of the particles `v`: the header lists `arrays` (no key when None; `header` adds keys, `drop`
+    removes them), and the data holds the arrays `data` (default: the listed ones) after the species bytes, in
+    that order."""
+    n = len(v["radius"])
+    h = {"format": "millsim frame 1" if arrays is None else "millsim frame 2", "step": 40, "time_s": 0.25,
+         "dt_s": 1e-4, "drum_angle_rad": 0.5, "drum_speed_rad_s": 4.0, "drum_torque_Nm": 2.5, "particles": n,
+         "engine": "dem", "scene": "synthetic", "scene_toml": "[mill]\n"}
+    if arrays is not None:
+        h["arrays"] = arrays
+    h.update(header or {})
+    for key in drop:
+        del h[key]
+    text = json.dumps(h).encode()
+    out = [b"MSFRAME1", struct.pack("<Q", len(text)), text]
+    for key in ("positions", "velocities", "omega", "radius", "mass"):
+        out.append(np.ascontiguousarray(v[key], dtype="<f8").tobytes())
+    out.append(v["species"].astype(np.uint8).tobytes())
+    for name in (arrays if data is None else data) or []:
+        out.append(np.ascontiguousarray(v[name], dtype="<u2" if name == "contacts" else "<f8").tobytes())
+    return b"".join(out)
+
+
+class SyntheticFrames(unittest.TestCase):
+    """read_frame on frame files built byte by byte (no millsim needed)."""
+
+    tmp: Path
+
+    @classmethod
+    def setUpClass(cls) -> None:
+        cls.tmp = Path(tempfile.mkdtemp(prefix="millsim_pyio_msf_"))
+
+    @classmethod
+    def tearDownClass(cls) -> None:
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def write(self, name: str, raw: bytes) -> Path:
+        path = self.tmp / f"{name}.msf"
+        path.write_bytes(raw)
+        return path
+
+    def refused(self, name: str, raw: bytes, *what: str) -> str:
+        """read_frame refuses the file, with a message that starts with its path and holds every `what`."""
+        path = self.write(name, raw)
+        with self.assertRaises(mio.MillsimFormatError, msg=name) as cm:
+            mio.read_frame(path)
+        msg = str(cm.exception)
+        self.assertTrue(msg.startswith(f"{path}: "), msg)
+        self.assertIn("; allowed: ", msg, name)
+        for w in what:
+            self.assertIn(w, msg, name)
+        return msg
+
+    def test_all_four_arrays_read_back_exactly(self) -> None:
+        v = frame_values(7)
+        f = mio.read_frame(self.write("all", msf_bytes(v, ARRAY_NAMES)))
+        self.assertEqual(f.particles, 7)
+        self.assertEqual(f.header["format"], "millsim frame 2")
+        self.assertEqual(f.header["arrays"], ARRAY_NAMES)
+        for key in ("positions", "velocities", "omega", "radius", "mass", "species"):
+            np.testing.assert_array_equal(getattr(f, key), v[key], key)
+        self.assertEqual(f.contacts.dtype, np.uint16)
+        np.testing.assert_array_equal(f.contacts, v["contacts"])
+        for attr, name in (("contact_force", "contact_force_N"), ("normal_force", "normal_force_N"), ("pressure", "pressure_Pa")):
+            a = getattr(f, attr)
+            self.assertEqual((a.dtype, a.shape), (np.float64, (7,)), attr)
+            np.testing.assert_array_equal(a, v[name], attr)
+        # The mean normal force of a contact: NaN for a particle that touches nothing.
+        touching = v["contacts"] > 0
+        mean = f.mean_normal_force
+        self.assertTrue(np.all(np.isnan(mean[~touching])))
+        np.testing.assert_array_equal(mean[touching], v["normal_force_N"][touching] / v["contacts"][touching])
+        # Any uint16 is a contact count.
+        v["contacts"][1] = 65535
+        np.testing.assert_array_equal(mio.read_frame(self.write("many", msf_bytes(v, ARRAY_NAMES))).contacts, v["contacts"])
+
+    def test_some_arrays(self) -> None:
+        # A subset, in the allowed order, leaves the others None; an empty list is no arrays.
+        v = frame_values(4)
+        f = mio.read_frame(self.write("some", msf_bytes(v, ["contacts", "pressure_Pa"])))
+        np.testing.assert_array_equal(f.contacts, v["contacts"])
+        np.testing.assert_array_equal(f.pressure, v["pressure_Pa"])
+        self.assertIsNone(f.contact_force)
+        self.assertIsNone(f.normal_force)
+        self.assertIsNone(f.mean_normal_force)
+        f = mio.read_frame(self.write("forces", msf_bytes(v, ["normal_force_N"])))
+        self.assertIsNone(f.contacts)
+        self.assertIsNone(f.mean_normal_force)
+        np.testing.assert_array_equal(f.normal_force, v["normal_force_N"])
+        f = mio.read_frame(self.write("empty_list", msf_bytes(v, [])))
+        self.assertIsNone(f.contacts)
+        np.testing.assert_array_equal(f.positions, v["positions"])
+        f = mio.read_frame(self.write("none_0", msf_bytes(frame_values(0), ARRAY_NAMES)))
+        self.assertEqual((f.particles, f.contacts.shape, f.pressure.shape), (0, (0,), (0,)))
+
+    def test_format_1_without_arrays(self) -> None:
+        # A file written before the arrays (format 1, no "arrays") reads as it did; so does one without "format".
+        v = frame_values(5)
+        for name, raw in (("format1", msf_bytes(v)), ("no_format", msf_bytes(v, drop=("format",)))):
+            f = mio.read_frame(self.write(name, raw))
+            self.assertEqual(len(raw), 16 + struct.unpack_from("<Q", raw, 8)[0] + 89 * 5, name)
+            for attr in ("contacts", "contact_force", "normal_force", "pressure", "mean_normal_force"):
+                self.assertIsNone(getattr(f, attr), f"{name}: {attr}")
+            np.testing.assert_array_equal(f.positions, v["positions"])
+            np.testing.assert_array_equal(f.species, v["species"])
+            self.assertEqual(list(f.columns())[-1], "mass_kg")
+            self.assertFalse(set(ARRAY_NAMES) & set(f.columns()), name)
+            self.assertEqual(f.header.get("format"), "millsim frame 1" if name == "format1" else None)
+        # Nor does format 2 demand its arrays: the header's "arrays" says what follows.
+        f = mio.read_frame(self.write("format2_none", msf_bytes(v, header={"format": "millsim frame 2"})))
+        self.assertIsNone(f.contacts)
+
+    def test_arrays_refused(self) -> None:
+        n = 6
+        v = frame_values(n)
+        allowed = "allowed: a list of names from contacts, contact_force_N, normal_force_N, pressure_Pa, each at most once, in that order"
+        self.refused("arrays_string", msf_bytes(v, "contacts", data=[]), "header: arrays: wrong type: got a string", allowed)
+        self.refused("arrays_object", msf_bytes(v, {"contacts": 1}, data=[]), "header: arrays: wrong type: got an object")
+        self.refused("arrays_number", msf_bytes(v, ["contacts", 2], data=["contacts"]),
+                     "header: arrays: wrong type: got a list holding an integer (item 1)", allowed)
+        self.refused("arrays_null", msf_bytes(v, None, header={"arrays": None}), "header: arrays: wrong type: got null")
+        msg = self.refused("unknown", msf_bytes(v, ["contacts", "forces_N"], data=["contacts", "normal_force_N"]),
+                           "header: arrays: unknown array 'forces_N'", allowed)
+        for name in ARRAY_NAMES:
+            self.assertIn(name, msg)
+        self.refused("twice", msf_bytes(v, ["contacts", "normal_force_N", "normal_force_N"]),
+                     "header: arrays: 'normal_force_N' listed twice", allowed)
+        self.refused("order", msf_bytes(v, ["contacts", "pressure_Pa", "normal_force_N"]),
+                     "header: arrays: 'normal_force_N' after 'pressure_Pa' (out of order)", allowed)
+        self.refused("order_first", msf_bytes(v, ["normal_force_N", "contacts"]),
+                     "header: arrays: 'contacts' after 'normal_force_N' (out of order)")
+
+    def test_byte_count_counts_the_arrays(self) -> None:
+        # n x (89 + 2 for contacts + 8 for each f64 array listed), in today's words.
+        n = 6
+        v = frame_values(n)
+        need = n * (89 + 2 + 3 * 8)
+        msg = self.refused("missing_array", msf_bytes(v, ARRAY_NAMES, data=ARRAY_NAMES[:3]),
+                           f"header: particles: {n} particles need {need} bytes of data, the file holds {need - 8 * n}; "
+                           "allowed: a .msf file written by millsim run")
+        self.assertNotIn("contacts", msg)
+        self.refused("unlisted_array", msf_bytes(v, ARRAY_NAMES[:2], data=ARRAY_NAMES),
+                     f"{n} particles need {n * (89 + 2 + 8)} bytes of data, the file holds {need};")
+        self.refused("no_key_but_data", msf_bytes(v, data=["contacts"]),
+                     f"{n} particles need {n * 89} bytes of data, the file holds {n * 91};")
+        good = msf_bytes(v, ARRAY_NAMES)
+        self.refused("truncated", good[:-1], f"{n} particles need {need} bytes of data, the file holds {need - 1};")
+        self.refused("padded", good + b"\0\0", f"{n} particles need {need} bytes of data, the file holds {need + 2};")
+        self.refused("contacts_only_short", msf_bytes(v, ["contacts"])[:-2],
+                     f"{n} particles need {n * 91} bytes of data, the file holds {n * 91 - 2};")
+
+    def test_bad_values_refused(self) -> None:
+        # A force or pressure that is not finite and >= 0, by particle and byte offset (as the radius check).
+        n = 6
+        base = frame_values(n)
+        data_at = len(msf_bytes(base, ARRAY_NAMES)) - n * (89 + 2 + 24)
+        offsets = {"contact_force_N": 89 * n + 2 * n, "normal_force_N": 89 * n + 10 * n, "pressure_Pa": 89 * n + 18 * n}
+        for name, i, value, shown, unit in [("contact_force_N", 4, -1.5, "-1.500000", "N"), ("normal_force_N", 2, math.nan, "nan", "N"),
+                                            ("normal_force_N", 5, -0.0 - 1e-300, "-0.000000", "N"),
+                                            ("pressure_Pa", 0, math.inf, "inf", "Pa"), ("pressure_Pa", 3, -2.0e5, "-200000.000000", "Pa")]:
+            v = {k: a.copy() for k, a in base.items()}
+            v[name][i] = value
+            self.refused(f"bad_{name}_{i}", msf_bytes(v, ARRAY_NAMES),
+                         f": byte {data_at + offsets[name] + 8 * i}: particle {i}: {name} {shown} {unit}; "
+                         f"allowed: a finite {name} >= 0 {unit}")
+        # Also when fewer arrays come before it, and at its own offset.
+        v = {k: a.copy() for k, a in base.items()}
+        v["pressure_Pa"][1] = -3.0
+        raw = msf_bytes(v, ["pressure_Pa"])
+        self.refused("bad_pressure_alone", raw, f": byte {len(raw) - 8 * n + 8}: particle 1: pressure_Pa -3.000000 Pa")
+        # Exactly 0 is a value (a particle that touches nothing), and so are contacts of any count.
+        v = {k: a.copy() for k, a in base.items()}
+        v["contact_force_N"][:] = 0.0
+        v["contacts"][:] = 65535
+        f = mio.read_frame(self.write("zeros", msf_bytes(v, ARRAY_NAMES)))
+        np.testing.assert_array_equal(f.contact_force, np.zeros(n))
+
+    def test_columns_and_dataframe(self) -> None:
+        v = frame_values(5)
+        f = mio.read_frame(self.write("cols", msf_bytes(v, ARRAY_NAMES)))
+        cols = f.columns()
+        self.assertEqual(list(cols)[-5:], ["mass_kg"] + ARRAY_NAMES)
+        for name in ARRAY_NAMES:
+            np.testing.assert_array_equal(cols[name], v[name], name)
+        self.assertEqual({len(c) for c in cols.values()}, {5})
+        part = mio.read_frame(self.write("cols_part", msf_bytes(v, ["contacts", "normal_force_N"]))).columns()
+        self.assertEqual(list(part)[-3:], ["mass_kg", "contacts", "normal_force_N"])
+        try:
+            import pandas  # noqa: F401
+        except ImportError:
+            with self.assertRaisesRegex(ImportError, r"Frame.to_dataframe\(\) needs pandas"):
+                f.to_dataframe()
+            return
+        df = f.to_dataframe()
+        self.assertEqual(list(df.columns), list(cols))
+        self.assertEqual(len(df), 5)
+        for name in ARRAY_NAMES:
+            np.testing.assert_array_equal(df[name].to_numpy(), v[name], name)
+
+    def test_stack_frames(self) -> None:
+        a, b = frame_values(4, seed=1), frame_values(4, seed=2)
+        fa = mio.read_frame(self.write("st_a", msf_bytes(a, ARRAY_NAMES)))
+        fb = mio.read_frame(self.write("st_b", msf_bytes(b, ARRAY_NAMES)))
+        st = mio.stack_frames([fa, fb])
+        for attr, name in (("contacts", "contacts"), ("contact_force", "contact_force_N"), ("normal_force", "normal_force_N"),
+                           ("pressure", "pressure_Pa")):
+            self.assertEqual(st[attr].shape, (2, 4), attr)
+            np.testing.assert_array_equal(st[attr], np.stack([a[name], b[name]]), attr)
+        self.assertEqual(st["contacts"].dtype, np.uint16)
+        # An array that some frame lacks is not stacked; the rest still are.
+        fc = mio.read_frame(self.write("st_c", msf_bytes(b, ["contacts"])))
+        st = mio.stack_frames([fa, fc])
+        self.assertEqual(st["contacts"].shape, (2, 4))
+        for attr in ("contact_force", "normal_force", "pressure"):
+            self.assertNotIn(attr, st)
+        old = mio.read_frame(self.write("st_old", msf_bytes(b)))
+        self.assertEqual(set(mio.stack_frames([fa, old])),
+                         {"time_s", "step", "drum_angle_rad", "positions", "velocities", "omega"})
 
 
 def main() -> None:

@@ -198,6 +198,8 @@ TEST_SUITE("scene") {
       if (k.dotted() == "engine.dem.contact_time_s") sets.push_back("engine.dem.stiffness=contact_time");
       if (k.dotted() == "engine.dem.stiffness_N_m") sets.push_back("engine.dem.stiffness=constant");
       if (k.dotted() == "engine.dem.stiffness") sets.push_back("engine.dem.stiffness_N_m=1e6");
+      // The particle fields are written into the frames.
+      if (k.dotted() == "outputs.particle_forces") sets.push_back("outputs.frames_every_s=0.1");
       sets.push_back(k.dotted() + "=" + format_value(v));
       Scene s;
       try {

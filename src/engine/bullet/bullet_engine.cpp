@@ -164,6 +164,11 @@ struct BulletEngine::Impl {
   bool collect = false;
   std::vector<TouchKey> touching_prev, touching_now;
   std::vector<Eigen::Vector3d> v_before, w_before;  // m/s, rad/s
+  // The particle fields (outputs.particle_forces; docs/particle_fields.md): each particle's sum of contact
+  // forces and of -l.F (3 V x its mean stress), from the manifolds' impulses. N, N m
+  bool fields = false;
+  std::vector<Eigen::Vector3d> contact_force_sum;
+  std::vector<double> lever_fn;
 
   Impl(const Scene& s, const Charge& c);
   ~Impl();
@@ -183,6 +188,10 @@ struct BulletEngine::Impl {
   void sort_manifolds();
   void read_state();
   void read_contacts();
+  /// Adds contact point pt of particles pa, pb (-1: the drum) to the particle fields: impulse J on A (N s), overlap (m).
+  void add_fields(int pa, int pb, const Eigen::Vector3d& J_on_a, double normal_impulse_Ns, double overlap_m);
+  /// The particle fields from the sums add_fields made.
+  void finish_fields();
   /// The frame's totals, once for all observers (they summed the frame each, three times a step).
   void sum_totals() {
     frame.totals_valid = false;
@@ -235,6 +244,12 @@ BulletEngine::Impl::Impl(const Scene& s, const Charge& c) : scene(s), geo(make_d
   start_frame_clock(frame, s, c);
   frame.dt_s = dt;
   collect = s.outputs.collision_spectrum;
+  // Nothing has touched before the first step (the frame of t = start counts no contacts).
+  frame.contacts.assign(c.particles.size(), 0);
+  frame.ball_wall_contacts.assign(c.particles.size(), 0);
+  fields = s.outputs.particle_forces;
+  if (fields)
+    for (auto* a : {&frame.contact_force_N, &frame.normal_force_N, &frame.pressure_Pa}) a->assign(c.particles.size(), 0.0);
   frame.collisions.recorded = collect;
   frame.collisions.dissipation_split = false;  // the solver's impulses are not split into dissipation per contact
   read_state();
@@ -535,6 +550,11 @@ void BulletEngine::Impl::read_contacts() {
     frame.collisions.impacts.clear();
     touching_now.clear();
   }
+  if (fields) {
+    contact_force_sum.assign(n, Eigen::Vector3d::Zero());
+    lever_fn.assign(n, 0.0);
+    frame.normal_force_N.assign(n, 0.0);
+  }
   double torque_impulse = 0;  // x component of sum r x J on the drum. N m s
   const auto& radius = frame.props->radius_m;
   const auto& species = frame.props->species;
@@ -566,13 +586,15 @@ void BulletEngine::Impl::read_contacts() {
         }
         frame.overlaps.add(pair_type_of(a, b, pa, pb), overlap / rmin);
       }
-      if (pa >= 0 && pb >= 0) continue;
-      // A particle-drum contact. Bullet applies +J along normalWorldOnB (B towards A) to body A and -J to B,
-      // and the friction impulses along the lateral directions likewise.
+      // Bullet applies +J along normalWorldOnB (B towards A) to body A and -J to B, and the friction impulses
+      // along the lateral directions likewise.
       const Eigen::Vector3d nB = to_eigen(pt.m_normalWorldOnB);
       const Eigen::Vector3d jn = nB * double(pt.getAppliedImpulse());
       const Eigen::Vector3d jt = to_eigen(pt.m_lateralFrictionDir1) * double(pt.m_appliedImpulseLateral1) +
                                  to_eigen(pt.m_lateralFrictionDir2) * double(pt.m_appliedImpulseLateral2);
+      if (fields) add_fields(pa, pb, jn + jt, double(pt.getAppliedImpulse()), std::max(0.0, overlap));
+      if (pa >= 0 && pb >= 0) continue;
+      // A particle-drum contact.
       const bool particle_is_a = pa >= 0;
       const double sign = particle_is_a ? 1.0 : -1.0;  // impulse on the particle = sign * (jn + jt)
       const Eigen::Vector3d wall_point = to_eigen(particle_is_a ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA());
@@ -590,6 +612,7 @@ void BulletEngine::Impl::read_contacts() {
     }
   }
   frame.drum_torque_Nm = torque_impulse / dt;
+  if (fields) finish_fields();
   if (collect) {
     // Impacts in particle order (the manifolds' order changes as they are sorted and released).
     std::stable_sort(frame.collisions.impacts.begin(), frame.collisions.impacts.end(),
@@ -597,6 +620,33 @@ void BulletEngine::Impl::read_contacts() {
     std::sort(touching_now.begin(), touching_now.end());
     touching_now.erase(std::unique(touching_now.begin(), touching_now.end()), touching_now.end());
     touching_prev.swap(touching_now);
+  }
+}
+
+void BulletEngine::Impl::add_fields(int pa, int pb, const Eigen::Vector3d& J_on_a, double normal_impulse_Ns, double overlap_m) {
+  // The lever of a sphere to its contact point lies along the normal: r - overlap/2 for two particles (the
+  // point in the middle of the overlap, as in the DEM), r - overlap against the drum (the point on the wall). Only
+  // the normal impulse has a moment about the centre, so -l.F = lever x the normal force on either side.
+  const auto& radius = frame.props->radius_m;
+  const double half = pa >= 0 && pb >= 0 ? 0.5 : 1.0;
+  const double normal_N = std::abs(normal_impulse_Ns) / dt;
+  for (const int p : {pa, pb}) {
+    if (p < 0) continue;
+    contact_force_sum[size_t(p)] += (p == pa ? 1.0 : -1.0) * J_on_a / dt;
+    frame.normal_force_N[size_t(p)] += normal_N;
+    lever_fn[size_t(p)] += (radius[size_t(p)] - half * overlap_m) * normal_impulse_Ns / dt;
+  }
+}
+
+void BulletEngine::Impl::finish_fields() {
+  const auto& radius = frame.props->radius_m;
+  const size_t n = radius.size();
+  frame.contact_force_N.resize(n);
+  frame.pressure_Pa.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    frame.contact_force_N[i] = contact_force_sum[i].norm();
+    // p = sum(-l.F) / (3 V), V = 4/3 pi r^3.
+    frame.pressure_Pa[i] = lever_fn[i] / (4 * std::numbers::pi * radius[i] * radius[i] * radius[i]);
   }
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <numbers>
 #if defined(__x86_64__)
 #include <cpuid.h>
 #endif
@@ -98,6 +99,15 @@ template <class Row>
   overlaps.add(PairType(species[i] + species[j]), rel);  // BallBall, BallCoal, CoalCoal = 0, 1, 2
 }
 
+[[gnu::always_inline]] inline void DemEngine::Impl::add_pair_field(RowSum& r, std::int32_t k, double fn, double li, double lj) {
+  // The force on the owner is fn along n (from the partner to the owner); its lever is -li n, so -l.F = li fn (and
+  // lj fn for the partner, on which -F acts at +lj n).
+  const double a = std::abs(fn);
+  r.normal_N += a;
+  r.lever_fn_Nm += li * fn;
+  pair_field[size_t(pairs.incident_position(k))] = dem_detail::PairFieldRecord{a, lj * fn};
+}
+
 [[gnu::always_inline]] inline void DemEngine::Impl::drop_pair(std::int32_t k) {
   touching[k] = 0;
   out[size_t(pairs.incident_position(k))].touching = 0;
@@ -124,6 +134,10 @@ template <class Row>
   c.overlap_m = hit.overlap_m;
   ++r.contacts;
   ++r.heavy;
+  if (fields) {
+    r.normal_N += std::abs(normal);
+    r.lever_fn_Nm -= (p - x[i]).dot(force);
+  }
   keep_deeper(r, hit.overlap_m * inv_radius[i], hit.overlap_m);
   out.overlaps.add(PairType(wall_type(i, c.wall)), hit.overlap_m * inv_radius[i]);
 }
@@ -216,6 +230,7 @@ DemEngine::Impl::RowSum DemEngine::Impl::pair_row(int i, double spring_dt, RowCo
     }
     const Vec nxt = kin.n.cross(cf.tangential);
     add_pair(r, i, k, cf.force, cf.rolling - li * nxt, -lj * nxt - cf.rolling, kin.overlap_m, overlaps);
+    if (fields) add_pair_field(r, k, cf.force.dot(kin.n), li, lj);
   }
   return r;
 }
@@ -273,6 +288,7 @@ void DemEngine::Impl::store_own(int i, const RowSum& r) {
   wall_torque_x[i] = r.drum_torque_x;
   overlap_rel[i] = r.overlap_rel;
   overlap_m[i] = r.overlap_m;
+  if (fields) own_normal[i] = r.normal_N, own_lever_fn[i] = r.lever_fn_Nm;
 }
 
 namespace {
@@ -393,14 +409,20 @@ template <class Kernel>
 [[gnu::always_inline]] inline void DemEngine::Impl::sum_block(int i0, int i1, int c, int cw, dem_detail::OwnerScratch& s,
                                                               dem_detail::ThreadOutput& out) {
   const dem_detail::ContactBatch &b = s.pair, &bw = s.wall;
-  const std::int32_t *entry = s.entry.data(), *owner = s.owner.data();
+  const std::int32_t *entry = s.entry.data(), *owner = s.owner.data(), *partner = pairs.partners();
   s.rows.assign(size_t(i1 - i0), RowSum{});
   RowSum* rows = s.rows.data() - i0;
   for (int q = 0; q < c; ++q) {
     const int k = entry[q], i = owner[q];
     slot[k].spring = get3(b, dem_detail::kSx, q);
-    add_pair(rows[i], i, k, get3(b, dem_detail::kFx, q), get3(b, dem_detail::kTix, q), get3(b, dem_detail::kTjx, q), b[dem_detail::kOverlap][q],
-             out.overlaps);
+    const Vec f = get3(b, dem_detail::kFx, q);
+    const double overlap = b[dem_detail::kOverlap][q];
+    add_pair(rows[i], i, k, f, get3(b, dem_detail::kTix, q), get3(b, dem_detail::kTjx, q), overlap, out.overlaps);
+    if (fields) {
+      // pair_row's normal and levers from the same inputs, so that both kernels give the same bits.
+      const Vec n = get3(b, dem_detail::kDx, q) / std::sqrt(b[dem_detail::kD2][q]);
+      add_pair_field(rows[i], k, f.dot(n), radius[i] - 0.5 * overlap, radius[partner[k]] - 0.5 * overlap);
+    }
   }
   for (int q = 0; q < cw; ++q) {
     const int k = s.wall_entry[size_t(q)], i = s.wall_owner[size_t(q)];
@@ -455,6 +477,7 @@ void DemEngine::Impl::partner_pass(int j, bool initial) {
     count += o.touching;
     heavy += o.owner_is_ball & o.touching;
   }
+  if (fields) partner_fields(j, f);
   f += mass[j] * gravity;
   force[j] = f;
   torque[j] = t;
@@ -464,6 +487,16 @@ void DemEngine::Impl::partner_pass(int j, bool initial) {
     v[j] += h * inv_mass[j] * f;
     w[j] += h * inv_inertia[j] * t;
   }
+}
+
+void DemEngine::Impl::partner_fields(int j, const Vec& contact_force) {
+  double normal = own_normal[j], lever_fn = own_lever_fn[j];
+  for (std::int32_t m = pairs.incident_begin(j); m < pairs.incident_end(j); ++m)
+    if (out[size_t(m)].touching) normal += pair_field[size_t(m)].normal_N, lever_fn += pair_field[size_t(m)].lever_fn_Nm;
+  contact_force_N[j] = contact_force.norm();
+  normal_force_N[j] = normal;
+  // p = sum(-l.F) / (3 V), V = 4/3 pi r^3.
+  pressure_Pa[j] = lever_fn / (4 * std::numbers::pi * radius[j] * radius[j] * radius[j]);
 }
 
 DemEngine::Impl::EngineBlock DemEngine::Impl::engine_block(int b) const {
@@ -503,6 +536,13 @@ void DemEngine::Impl::copy_frame_block(int b) {
     frame.contacts[c] = contacts[i];
     frame.ball_wall_contacts[c] = ball_wall_contacts[i];
   }
+  if (fields)
+    for (int c = c0; c < c1; ++c) {
+      const int i = at[c];
+      frame.contact_force_N[c] = contact_force_N[i];
+      frame.normal_force_N[c] = normal_force_N[i];
+      frame.pressure_Pa[c] = pressure_Pa[i];
+    }
 }
 
 void DemEngine::Impl::drum_torque_and_deepest_overlap(bool initial) {

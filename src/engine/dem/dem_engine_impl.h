@@ -63,6 +63,14 @@ struct RowSum {
   int contacts = 0, heavy = 0;                    // contacts; of them with balls and walls
   double overlap_rel = 0, overlap_m = 0;          // deepest overlap: of the smaller radius, 1; and m
   double drum_torque_x = 0;                       // x torque of its wall contacts on the drum. N m
+  // With the particle fields (outputs.particle_forces) only:
+  double normal_N = 0;     // sum of its contacts' normal force magnitudes. N
+  double lever_fn_Nm = 0;  // sum of -l.F over its contacts (l: centre to contact point; 3 V x the mean stress). N m
+};
+/// What the owner pass leaves for the partner's particle fields, beside PairOut (outputs.particle_forces only).
+struct PairFieldRecord {
+  double normal_N;     ///< normal force magnitude. N
+  double lever_fn_Nm;  ///< -l.F of the partner's side: its lever times the normal force. N m
 };
 /// What a thread's owner pass leaves for the frame: its touching wall contacts, its range in order, as the
 /// owner pass evaluates them (a pass of its own over every listed wall cost time of its own: docs/benchmark.md,
@@ -127,6 +135,12 @@ struct DemEngine::Impl {
   std::vector<Vec> own_force, own_torque;
   std::vector<std::uint16_t> own_contacts, own_ball_wall;
   std::vector<double> wall_torque_x, overlap_rel, overlap_m;
+  // The particle fields (outputs.particle_forces; docs/particle_fields.md): the owner pass's sums, each pair's
+  // record for its partner (by incidence place, as out), and each particle's fields after the partner pass.
+  bool fields = false;
+  std::vector<double> own_normal, own_lever_fn;                 // N, N m
+  std::vector<dem_detail::PairFieldRecord> pair_field;               // by place in the partners' incidence rows
+  std::vector<double> contact_force_N, normal_force_N, pressure_Pa;  // as the frame's. N, N, Pa
 
   // Pairs: list, and per entry the carried state, touching flag and the owner pass's output.
   NeighborList pairs;
@@ -214,12 +228,18 @@ struct DemEngine::Impl {
   void gather_block_pairs(int c, dem_detail::OwnerScratch& s);
   void gather_block_walls(int cw, dem_detail::OwnerScratch& s);
   void sum_block(int i0, int i1, int c, int cw, dem_detail::OwnerScratch& s, dem_detail::ThreadOutput& out);
+  /// Particle j's fields after the partner pass (outputs.particle_forces): its own sums, its partners' records and
+  /// the sum of its contact forces. N
+  void partner_fields(int j, const Vec& contact_force);
   /// Stores particle i's owner-pass sums.
   void store_own(int i, const RowSum& r);
   /// A touching pair k of owner i, evaluated: its results into the pair's slot and into i's sums r.
   /// torque_i, torque_j: on the owner and on the partner; its depth into `overlaps`. N, N m, m
   void add_pair(RowSum& r, int i, std::int32_t k, const Vec& force, const Vec& torque_i, const Vec& torque_j, double overlap_m,
                 OverlapHistogram& overlaps);
+  /// The particle fields of touching pair k of owner i (fn: normal force, li, lj: the levers of owner and partner): into
+  /// i's sums r and the partner's record. N, m
+  void add_pair_field(RowSum& r, std::int32_t k, double fn, double li, double lj);
   /// Listed pair k stopped touching: its flags cleared (entry and partner record) and its spring lost.
   void drop_pair(std::int32_t k);
   /// A touching wall contact k of particle i, evaluated: its results into the entry and into i's sums r

@@ -107,6 +107,11 @@ DemEngine::Impl::Impl(const Scene& s, const Charge& c)
   vector_kernel = dem_vector_kernel(d, dem_detail::pair_kernel_available());
   hertz = table.law[0].force_law == DemForceLaw::HertzMindlin;
   owner_scratch.resize(size_t(std::max(threads, 1)));
+  fields = s.outputs.particle_forces;
+  if (fields) {
+    for (auto* a : {&own_normal, &own_lever_fn, &contact_force_N, &normal_force_N, &pressure_Pa}) a->assign(n, 0.0);
+    for (auto* a : {&frame.contact_force_N, &frame.normal_force_N, &frame.pressure_Pa}) a->assign(n, 0.0);
+  }
   collect = s.outputs.collision_spectrum;
   frame.collisions.recorded = collect;
   // Under Hertz-Mindlin the tangential spring's stiffness changes with the overlap, so its energy is no
@@ -189,6 +194,7 @@ void DemEngine::Impl::build_lists(const std::vector<std::int32_t>* prev_row) {
     std::vector<PairSlot> s2(m);
     std::vector<std::uint8_t> t2(m);
     out.resize(size_t(m));
+    if (fields) pair_field.resize(size_t(m));
 #pragma omp parallel for num_threads(team) schedule(static, 64) if (team > 1)
     for (int i = 0; i < n; ++i) {
       // No pair has touched yet at this build's entries: the owner pass sets each touching one's record.
@@ -345,6 +351,7 @@ void DemEngine::restore_state(StateReader& r) {
   r.get("dem.wall_touching", m.wall_touching, (long long)m.wall_list.size());
   r.get("dem.drum_torque_prev_Nm", m.drum_torque_prev);
   m.out.assign(m.pairs.size(), dem_detail::PairOut{});
+  if (m.fields) m.pair_field.assign(m.pairs.size(), dem_detail::PairFieldRecord{});
   m.update_work_split();
   m.size_work_slots();
   m.walls.set_angle(m.frame.drum_angle_rad);
