@@ -31,21 +31,21 @@ constexpr const char* kPhases[] = {"drift", "rebuild", "owner", "partner", "gath
 /// A row's contacts per particle, ns per contact-step (wall time over steps x contacts, each pair counted at
 /// both particles) and, for a DEM row, its phase shares, joined by sep; empty cells where the row has none
 /// (LIGGGHTS rows).
-/// The --vibration rows' cost: each such row's wall time over its twin's without the shell model (same case,
-/// engine, threads, policy and load), "" when no row has the model.
-std::string shell_vibration_cost_markdown(const std::vector<nlohmann::json>& rows) {
+/// The cost of an option a row ran with (its JSON flag `flag`: --vibration, --particle-fields): each such row's wall
+/// time over its twin's without it (same case, engine, threads, policy and load); "" when no row has it.
+std::string option_cost_markdown(const std::vector<nlohmann::json>& rows, const char* flag, const std::string& with, const std::string& heading) {
   std::ostringstream md;
+  const char* other = std::string(flag) == "vibration" ? "particle_fields" : "vibration";  // the twin has the other option as the row has it
   for (const auto& j : rows) {
-    if (!j.value("vibration", false)) continue;
+    if (!j.value(flag, false)) continue;
     for (const auto& p : rows)
-      if (!p.value("vibration", false) && p["case"] == j["case"] && p["engine"] == j["engine"] && p["threads"] == j["threads"] &&
-          p["thread_policy"] == j["thread_policy"] && p["load"] == j["load"])
-        md << "- " << j["case"].get<std::string>() << ", " << j["engine"].get<std::string>() << " (" << j["threads"].get<int>()
-           << " thr): with the shell's vibration model (" << j.value("vibration_modes", 0) << " modes) "
-           << format_number("%.3f", j["wall_s_per_sim_s"].get<double>() / p["wall_s_per_sim_s"].get<double>()) << "x the wall time without\n";
+      if (!p.value(flag, false) && p.value(other, false) == j.value(other, false) && p["case"] == j["case"] && p["engine"] == j["engine"] && p["threads"] == j["threads"] && p["thread_policy"] == j["thread_policy"] &&
+          p["load"] == j["load"])
+        md << "- " << j["case"].get<std::string>() << ", " << j["engine"].get<std::string>() << " (" << j["threads"].get<int>() << " thr): " << with
+           << " " << format_number("%.3f", j["wall_s_per_sim_s"].get<double>() / p["wall_s_per_sim_s"].get<double>()) << "x the wall time without\n";
   }
   const std::string lines = md.str();
-  return lines.empty() ? "" : "\nShell vibration (`--vibration`, [outputs.vibration] defaults: 8 sensors, 1 kHz ceiling), one invocation:\n\n" + lines;
+  return lines.empty() ? "" : "\n" + heading + ", one invocation:\n\n" + lines;
 }
 
 std::string contact_cost_cells(const nlohmann::json& j, const std::string& sep) {
@@ -80,13 +80,16 @@ std::string bench_markdown(const std::vector<nlohmann::json>& rows) {
                          (j["engine"] == "liggghts" ? " ranks" : " thr");
     if (j["thread_policy"] != "-") engine += ", " + j["thread_policy"].get<std::string>();
     if (j.value("vibration", false)) engine += ", shell vibration";
+    if (j.value("particle_fields", false)) engine += ", particle fields";
     engine += ")";
     md << "| " << j["case"].get<std::string>() << " | " << engine << " | " << j["load"].get<std::string>() << " | " << j["particles"].get<size_t>()
        << " | " << format_number("%.3g", j["dt_s"].get<double>()) << " | " << format_number("%.2f", j["wall_s_per_sim_s"].get<double>()) << " | "
        << format_number("%.3g", j["particle_steps_per_s"].get<double>()) << " | " << format_number("%.0f", j["peak_rss_MB"].get<double>()) << " | "
        << (j["engine"] == "liggghts" ? "" : peer(j, 1)) << " | " << (j["engine"] == "liggghts" ? "" : peer(j, 2)) << " |\n";
   }
-  md << shell_vibration_cost_markdown(rows);
+  md << option_cost_markdown(rows, "vibration", "with the shell's vibration model",
+                             "Shell vibration (`--vibration`, [outputs.vibration] defaults: 8 sensors, 1 kHz ceiling)");
+  md << option_cost_markdown(rows, "particle_fields", "with the particle fields", "Particle fields (`--particle-fields`, outputs.particle_forces)");
   md << "\nx LIGGGHTS: the LIGGGHTS row's wall s per simulated s over this row's (> 1: faster than the peer), same case and load. "
         "LIGGGHTS is timed over its whole run (settling included, from its Loop time line), the engines over the last "
         "stretch at full speed.\n";
@@ -116,7 +119,7 @@ std::string bench_csv(const std::vector<nlohmann::json>& rows) {
   csv << "case,engine,precision,threads,thread_policy,load,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,"
          "peak_rss_MB,state_hash,contacts_per_particle,ns_per_contact_step";
   for (const char* phase : kPhases) csv << ",share_" << phase;
-  csv << ",vibration\n";
+  csv << ",vibration,particle_fields\n";
   for (const auto& j : rows) {
     char line[512];
     std::snprintf(line, sizeof line, "%s,%s,%s,%d,%s,%s,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s", j["case"].get<std::string>().c_str(),
@@ -125,7 +128,8 @@ std::string bench_csv(const std::vector<nlohmann::json>& rows) {
                   j["balls"].get<int>(), j["coal"].get<int>(), j["dt_s"].get<double>(), j["steps"].get<long>(), j["wall_s"].get<double>(),
                   j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(), j["particle_steps_per_s"].get<double>(),
                   j["peak_rss_MB"].get<double>(), j["state_hash"].get<std::string>().c_str());
-    csv << line << "," << contact_cost_cells(j, ",") << "," << (j.value("vibration", false) ? 1 : 0) << "\n";
+    csv << line << "," << contact_cost_cells(j, ",") << "," << (j.value("vibration", false) ? 1 : 0) << "," << (j.value("particle_fields", false) ? 1 : 0)
+        << "\n";
   }
   return csv.str();
 }

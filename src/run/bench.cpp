@@ -223,6 +223,7 @@ nlohmann::json run_bench_row(const BenchCase& c, const Scene& scene, bool mixed)
   // The shell's vibration model (--vibration rows): an observer on top of the bench's health and power meters.
   j["vibration"] = scene.outputs.vibration.enabled;
   j["vibration_modes"] = scene.outputs.vibration.enabled ? s.count("vibration_modes") : 0;
+  j["particle_fields"] = scene.outputs.particle_forces;
   if (timer.dem) {
     const DemPhaseTimes& p = timer.phases;
     // Shares of the stretch's wall time; "observers": what the steps leave (the runner's observers).

@@ -298,27 +298,52 @@ TEST_CASE("bench: --bullet-threads gives one Bullet row per variant, the domains
   CHECK_FALSE(fs::exists(dir + "/bench.csv"));
 }
 
+/// The comma-separated cells of a CSV line (no quoting: bench.csv has none).
+static std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> c;
+  std::istringstream rs(line);
+  for (std::string x; std::getline(rs, x, ',');) c.push_back(x);
+  return c;
+}
+
 TEST_CASE("bench --vibration: each DEM row has a twin with the shell model, the same state, and its cost beside it" * doctest::test_suite("cli")) {
   const std::string dir = temp_dir("bench_vibration");
   const Result r = run("bench --engine dem --cases scale-1k --dem-threads 1 --vibration --set outputs.shell_impacts=true --settle 0.2 --measure 0.02 --quiet --out " + dir);
   REQUIRE_MESSAGE(r.status == 0, r.output);
   const auto lines = millsim::test::lines_of(slurp(dir + "/bench.csv"));
   REQUIRE(lines.size() == 3);
-  auto cells = [](const std::string& line) {
-    std::vector<std::string> c;
-    std::istringstream rs(line);
-    for (std::string x; std::getline(rs, x, ',');) c.push_back(x);
-    return c;
-  };
-  const auto plain = cells(lines[1]), shell = cells(lines[2]);
-  REQUIRE(plain.size() == 27);
-  REQUIRE(shell.size() == 27);
+  const auto plain = csv_cells(lines[1]), shell = csv_cells(lines[2]);
+  REQUIRE(plain.size() == 28);
+  REQUIRE(shell.size() == 28);
   CHECK(plain[26] == "0");
   CHECK(shell[26] == "1");
   CHECK(plain[16] == shell[16]);  // the shell model only observes: the charge ends in the same state
   const std::string md = slurp(dir + "/bench.md");
   CHECK(md.find("dem (float64, 1 thr, fixed, shell vibration)") != std::string::npos);
-  CHECK(md.find("- scale-1k, dem (1 thr): with the shell's vibration model (") != std::string::npos);
+  CHECK(md.find("- scale-1k, dem (1 thr): with the shell's vibration model ") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("bench --particle-fields: each DEM and Bullet row has a twin with the fields, the same state, and its cost beside it" *
+          doctest::test_suite("cli")) {
+  const std::string dir = temp_dir("bench_fields");
+  const Result r = run("bench --engine bullet,dem --cases scale-1k --dem-threads 1 --particle-fields --settle 0.2 --measure 0.02 --quiet --out " + dir);
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  const auto lines = millsim::test::lines_of(slurp(dir + "/bench.csv"));
+  REQUIRE(lines.size() == 5);
+  // Rows: bullet, bullet with the fields, dem, dem with the fields (the engines in the plan's order).
+  for (int row : {1, 3}) {
+    const auto plain = csv_cells(lines[size_t(row)]), fields = csv_cells(lines[size_t(row + 1)]);
+    REQUIRE(plain.size() == 28);
+    REQUIRE(fields.size() == 28);
+    CHECK(plain[27] == "0");
+    CHECK(fields[27] == "1");
+    CHECK(plain[16] == fields[16]);  // the fields change no trajectory
+  }
+  const std::string md = slurp(dir + "/bench.md");
+  CHECK(md.find("dem (float64, 1 thr, fixed, particle fields)") != std::string::npos);
+  CHECK(md.find("- scale-1k, dem (1 thr): with the particle fields ") != std::string::npos);
+  CHECK(md.find("- scale-1k, bullet (1 thr): with the particle fields ") != std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -335,8 +360,9 @@ TEST_CASE("bench: a DEM row carries its contacts per particle and where its time
   std::vector<std::string> cells;
   std::istringstream rs(row);
   for (std::string c; std::getline(rs, c, ',');) cells.push_back(c);
-  REQUIRE(cells.size() == 27);
+  REQUIRE(cells.size() == 28);
   CHECK(cells[26] == "0");  // no shell vibration model on this row
+  CHECK(cells[27] == "0");  // nor particle fields
   const double contacts = std::stod(cells[17]), ns = std::stod(cells[18]);
   INFO(row);
   // A settled ball bed: each ball touches a few neighbours and walls; a contact-step costs some ns.
