@@ -7,6 +7,7 @@
 #include "observe/measurement_catalogue.h"
 #include "report/charge_report.h"
 #include "report/particles_csv.h"
+#include "charge/psd_csv.h"
 #include "report/scene_keys_text.h"
 #include "scene/scene_loader.h"
 #include "scene/scene_schema.h"
@@ -27,7 +28,7 @@ void add_scene_options(cxxopts::Options& opts) {
 int cmd_charge(int argc, char** argv) {
   cxxopts::Options opts(argv[0], "Build the charge of one slice (balls, coal, loose packing) and report what was built.");
   add_scene_options(opts);
-  opts.add_options()("out", "also write DIR/particles.csv (id,species (0 ball, 1 coal),x_m,y_m,z_m,radius_m,mass_kg); none by default",
+  opts.add_options()("out", "also write DIR/particles.csv (id,species (0 ball, 1 coal),x_m,y_m,z_m,radius_m,mass_kg) and DIR/psd.csv (the size classes); none by default",
                      cxxopts::value<std::string>());
   cxxopts::ParseResult r;
   if (!parse_command(opts, argc, argv, r)) return 0;
@@ -38,7 +39,8 @@ int cmd_charge(int argc, char** argv) {
   if (!dir.empty()) {
     make_output_dir(dir);
     write_particles_csv(join_path(dir, "particles.csv"), charge.particles);
-    std::cout << "wrote " << join_path(dir, "particles.csv") << "\n";
+    write_psd_csv(join_path(dir, "psd.csv"), charge.report);
+    std::cout << "wrote " << join_path(dir, "particles.csv") << " and " << join_path(dir, "psd.csv") << "\n";
   }
   return 0;
 }

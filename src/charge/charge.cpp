@@ -15,9 +15,47 @@ namespace {
 
 double sphere_mass(double r, double rho) { return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
-/// Ball radii of the slice: sampled until the mass is closest to the target.
-std::vector<double> sample_ball_radii(const BallSpec& b, double target_kg, Rng& rng) {
+/// Radii from the size classes of a table, each class's mass met as closely as whole particles meet it
+/// (drawn until one more would overshoot its share more than stopping short), then mixed so that the packing
+/// is not sorted by size; each class's target into `report`.
+std::vector<double> sample_table_radii(const SizeTable& table, double density_kg_m3, double target_kg, Rng& rng,
+                                       std::vector<SizeClassReport>& report) {
   std::vector<double> radii;
+  for (const SizeClass& c : size_classes(table)) {
+    SizeClassReport r{c.diameter_lo_m, c.diameter_hi_m, c.mass_fraction, target_kg * c.mass_fraction, 0, 0};
+    for (;;) {
+      const double d = class_diameter_m(c, rng.uniform(0.0, 1.0));
+      const double m = sphere_mass(0.5 * d, density_kg_m3);
+      if (r.built_kg + m - r.target_kg > r.target_kg - r.built_kg) break;
+      radii.push_back(0.5 * d);
+      r.built_kg += m;
+      ++r.count;
+    }
+    report.push_back(r);
+  }
+  for (size_t i = radii.size(); i > 1; --i) std::swap(radii[i - 1], radii[rng.below(i)]);
+  return radii;
+}
+
+/// What the classes got: the particles of `species` in each class [lo, hi] (a particle on a shared end in the
+/// first class that holds it).
+void count_classes(const std::vector<Particle>& particles, Species species, std::vector<SizeClassReport>& report) {
+  for (auto& r : report) r.built_kg = 0, r.count = 0;
+  for (const Particle& p : particles) {
+    if (p.species != species) continue;
+    for (auto& r : report)
+      if (2 * p.radius_m >= r.diameter_lo_m * (1 - 1e-12) && 2 * p.radius_m <= r.diameter_hi_m * (1 + 1e-12)) {
+        r.built_kg += p.mass_kg;
+        ++r.count;
+        break;
+      }
+  }
+}
+
+/// Ball radii of the slice: sampled until the mass is closest to the target; the classes into `report`.
+std::vector<double> sample_ball_radii(const BallSpec& b, double target_kg, Rng& rng, std::vector<SizeClassReport>& report) {
+  std::vector<double> radii;
+  if (!b.size_table.empty()) return sample_table_radii(b.size_table, b.density_kg_m3, target_kg, rng, report);
   if (b.use_classes) {
     // Discrete classes: the count of each class follows its mass fraction exactly.
     double total_fraction = 0;
@@ -29,6 +67,8 @@ std::vector<double> sample_ball_radii(const BallSpec& b, double target_kg, Rng& 
     }
     // Mix the classes so the packing is not sorted by size.
     for (size_t i = radii.size(); i > 1; --i) std::swap(radii[i - 1], radii[rng.below(i)]);
+    for (const auto& c : b.classes)
+      report.push_back({c.diameter_m, c.diameter_m, c.mass_fraction / total_fraction, target_kg * c.mass_fraction / total_fraction, 0, 0});
     return radii;
   }
   // Uniform by number in [d_min, d_max]: draw until adding the next ball would overshoot more than stopping.
@@ -40,6 +80,7 @@ std::vector<double> sample_ball_radii(const BallSpec& b, double target_kg, Rng& 
     radii.push_back(r);
     mass += m;
   }
+  report.push_back({b.diameter_min_m, b.diameter_max_m, 1.0, target_kg, 0, 0});
   return radii;
 }
 
@@ -149,6 +190,8 @@ struct Packing {
   double free_r = 0;                      ///< radius of the free circle (free_radius). m
   double half_x = 0;                      ///< half the slice less a clearance. m
   long n_coal = 0;                        ///< coal particles of the slice
+  std::vector<double> coal_r;             ///< their radii, in placing order. m
+  double rc_max = 0;                      ///< the largest coal radius (the coal lattice's). m
   std::vector<Eigen::Vector3d> csites;    ///< coal lattice sites, bottom up. m
 };
 
@@ -176,7 +219,7 @@ double premixed_spacing(const Packing& k, const Rng& rng) {
     PlacedGrid grid(spacing);
     double top = 0;
     const double z_top = place_balls(k.s, k.ball_r, ball_sites(k, spacing), spacing, trial, scratch, grid, top);
-    if (static_cast<long>(coal_gaps_below(k.csites, k.s.coal.radius_m, z_top, grid).size()) >= k.n_coal) return spacing;
+    if (static_cast<long>(coal_gaps_below(k.csites, k.rc_max, z_top, grid).size()) >= k.n_coal) return spacing;
   }
   throw InputError(k.s.where("charge.coal.placement") + ": charge.coal.placement: premixed: " + std::to_string(k.n_coal) +
                    " coal particles do not fit among the balls even with their lattice spread " + fmt(kMaxSpread) +
@@ -212,6 +255,26 @@ std::vector<Eigen::Vector3d> stacked_coal(const std::vector<Eigen::Vector3d>& cs
   return at;
 }
 
+/// Coal radii of one size class (in their drawn, mixed order), and the class's largest radius (the lattice's). m
+struct CoalGroup {
+  double r_max = 0;
+  std::vector<double> radii;
+};
+
+/// The coal radii by class, the coarsest class first (one group for one size).
+std::vector<CoalGroup> coal_groups(const std::vector<double>& radii, const std::vector<SizeClassReport>& classes) {
+  std::vector<CoalGroup> g(classes.size());
+  for (size_t c = 0; c < classes.size(); ++c) g[c].r_max = 0.5 * classes[c].diameter_hi_m;
+  for (const double r : radii)
+    for (size_t c = 0; c < classes.size(); ++c)
+      if (2 * r >= classes[c].diameter_lo_m * (1 - 1e-12) && 2 * r <= classes[c].diameter_hi_m * (1 + 1e-12)) {
+        g[c].radii.push_back(r);
+        break;
+      }
+  std::reverse(g.begin(), g.end());
+  return g;
+}
+
 }  // namespace
 
 Charge build_charge(const Scene& s) {
@@ -225,7 +288,7 @@ Charge build_charge(const Scene& s) {
 
   // Balls.
   rep.ball_target_kg = s.balls.load_kg * slice_share;
-  k.ball_r = sample_ball_radii(s.balls, rep.ball_target_kg, rng);
+  k.ball_r = sample_ball_radii(s.balls, rep.ball_target_kg, rng, rep.ball_classes);
   if (k.ball_r.empty())
     throw InputError(s.where("charge.ball_load_kg") + ": charge.ball_load_kg: the slice holds no ball (" + fmt(rep.ball_target_kg) +
                      " kg); allowed: a load or slice that gives at least one ball");
@@ -234,14 +297,20 @@ Charge build_charge(const Scene& s) {
 
   const bool coal = s.coal.present && s.coal.fill_fraction > 0;
   const bool premixed = coal && s.coal.placement == CoalPlacement::Premixed;
-  const double rc = s.coal.radius_m;
-  const double mc = sphere_mass(rc, s.coal.density_kg_m3);
   rep.bed = static_bed_at_fill(s, s.coal.present ? s.coal.fill_fraction : 0.0);
   if (coal) {
     rep.coal_bulk_m3 = rep.bed.coal_bulk_m3 * slice_share;
     rep.coal_target_kg = rep.coal_bulk_m3 * (1 - s.coal.bed_porosity) * s.coal.density_kg_m3;
-    k.n_coal = std::lround(rep.coal_target_kg / mc);
-    k.csites = lattice_sites(2 * rc * 1.01 + 1e-4, rc, k.free_r, k.half_x);
+    if (const SizeTable t = s.coal.sizes(); !t.empty()) {
+      k.coal_r = sample_table_radii(t, s.coal.density_kg_m3, rep.coal_target_kg, rng, rep.coal_classes);
+    } else {
+      const double rc = s.coal.radius_m;
+      k.coal_r.assign(size_t(std::lround(rep.coal_target_kg / sphere_mass(rc, s.coal.density_kg_m3))), rc);
+      rep.coal_classes.push_back({2 * rc, 2 * rc, 1.0, rep.coal_target_kg, 0, 0});
+    }
+    k.n_coal = long(k.coal_r.size());
+    k.rc_max = 0.5 * s.coal.largest_diameter_m();
+    k.csites = lattice_sites(2 * k.rc_max * 1.01 + 1e-4, k.rc_max, k.free_r, k.half_x);
   }
 
   const double spacing = premixed ? premixed_spacing(k, rng) : k.base_spacing;
@@ -260,23 +329,40 @@ Charge build_charge(const Scene& s) {
 
   // Coal (only when the scene has a [charge.coal] section).
   if (coal) {
-    const std::vector<Eigen::Vector3d> coal_at =
-        premixed ? premixed_coal(coal_gaps_below(k.csites, rc, z_ball_top, grid), k.n_coal, rng)
-                 : stacked_coal(k.csites, k.n_coal, rc, sites[k.ball_r.size() - 1].z() - 0.5 * spacing, grid);
-    const long placed = static_cast<long>(coal_at.size());
+    // Class by class from the coarsest, each on a lattice of its own size (one lattice for one size): a
+    // lattice of the largest sphere's holds too little of a wide distribution's mass.
+    long placed = 0;
+    const double z_from = sites[k.ball_r.size() - 1].z() - 0.5 * spacing;
+    for (const CoalGroup& g : coal_groups(k.coal_r, rep.coal_classes)) {
+      const std::vector<Eigen::Vector3d> lattice =
+          g.r_max == k.rc_max ? k.csites : lattice_sites(2 * g.r_max * 1.01 + 1e-4, g.r_max, k.free_r, k.half_x);
+      const long n = long(g.radii.size());
+      std::vector<Eigen::Vector3d> coal_at;
+      if (premixed) {
+        coal_at = premixed_coal(coal_gaps_below(lattice, g.r_max, z_ball_top, grid), n, rng);
+        for (size_t i = 0; i < coal_at.size(); ++i) grid.add(coal_at[i], g.radii[i]);
+      } else {
+        coal_at = stacked_coal(lattice, n, g.r_max, z_from, grid);
+      }
+      for (size_t i = 0; i < coal_at.size(); ++i) {
+        const double rc = g.radii[i], mc = sphere_mass(rc, s.coal.density_kg_m3);
+        ch.particles.push_back({coal_at[i], rc, mc, Species::Coal, Eigen::Vector3d::Zero()});
+        top = std::max(top, coal_at[i].z() + rc);
+        rep.coal_mass_kg += mc;
+      }
+      placed += long(coal_at.size());
+    }
     if (placed < k.n_coal)
       throw InputError(s.where("charge.coal.fill_pct") + ": charge.coal.fill_pct: " + std::to_string(k.n_coal) +
                        " coal particles do not fit in the loose initial packing (" + std::to_string(placed) +
                        " placed); allowed: a lower fill level or larger coal radius");
-    for (const auto& p : coal_at) {
-      ch.particles.push_back({p, rc, mc, Species::Coal, Eigen::Vector3d::Zero()});
-      top = std::max(top, p.z() + rc);
-    }
     rep.coal = static_cast<int>(placed);
-    rep.coal_mass_kg = placed * mc;
   }
   rep.initial_top_z_m = top;
   if (!s.run.bed.empty()) apply_settled_bed(s, ch);
+  // The classes of the particles the charge holds (a settled bed's own, when it starts from one).
+  count_classes(ch.particles, Species::Ball, rep.ball_classes);
+  count_classes(ch.particles, Species::Coal, rep.coal_classes);
   return ch;
 }
 

@@ -21,6 +21,16 @@ struct Particle {
   Eigen::Vector3d omega_rad_s = Eigen::Vector3d::Zero();  ///< initial angular velocity (0, or a settled bed's). rad/s
 };
 
+/// One size class of the built charge: its target and what it got (psd.csv; docs/size_distributions.md).
+struct SizeClassReport {
+  double diameter_lo_m = 0;   ///< smallest diameter of the class. m
+  double diameter_hi_m = 0;   ///< largest (= lo for a single size). m
+  double target_fraction = 0; ///< the scene's share of the species' mass. 1
+  double target_kg = 0;       ///< that share of the slice's target mass. kg
+  double built_kg = 0;        ///< mass of the built particles of the class. kg
+  long count = 0;             ///< built particles of the class
+};
+
 /// What the builder made, for reports.
 struct ChargeReport {
   int balls = 0;                    ///< number of steel balls in the slice
@@ -35,6 +45,8 @@ struct ChargeReport {
   double initial_top_z_m = 0;       ///< highest particle top of the loose initial packing. m
   double ball_spread = 1;           ///< ball lattice spacing over the closest loose one (> 1: spread for premixed coal). 1
   StaticBed bed;                    ///< static bed of the full mill at the scene's fill level
+  std::vector<SizeClassReport> ball_classes;  ///< the balls' size classes (one for a uniform range)
+  std::vector<SizeClassReport> coal_classes;  ///< the coal's (one for a single radius; none without coal)
 };
 
 /// Where a charge that continues a turning one (run.bed = a frame at t > 0) starts.

@@ -21,6 +21,8 @@ const std::vector<MeasureSpec>& measurement_catalogue() {
       {"balls", K::Count, "count", "balls in the slice"},
       {"coal", K::Count, "count", "coal particles in the slice"},
       {"particles", K::Count, "count", "all particles in the slice"},
+      {"ball_d50_m", K::Number, "m", "mass-median diameter of the slice's balls (half their mass in smaller balls; psd.csv has the classes)"},
+      {"coal_d50_m", K::Number, "m", "mass-median diameter of the slice's coal (with coal only)"},
       {"slice_length_m", K::Number, "m", "axial length of the simulated slice"},
       {"dt_s", K::Number, "s", "time step"},
       {"dt_rule", K::Text, "", "how the time step was chosen"},

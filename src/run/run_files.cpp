@@ -16,8 +16,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // The tables and records a run writes at the top of its folder.
-constexpr std::array<const char*, 16> kTopFiles = {
-    "summary.json",      "manifest.json",          kCheckpointName,         "settled_bed.msf",
+constexpr std::array<const char*, 17> kTopFiles = {
+    "summary.json",      "manifest.json",          kCheckpointName,         "settled_bed.msf",         "psd.csv",
     "timeseries.csv",    "flights.csv",            "flights_outer_layer.csv", "ball_C.csv",
     "profile.csv",       "shell_impacts.csv",      "collision_spectrum.csv",  "shell_sensor.csv",
     "shell_sensor_map.csv", "shell_vibration.csv", "shell_vibration_map.csv", "shell_vibration_psd.csv"};

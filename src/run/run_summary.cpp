@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <csignal>
 
+#include "charge/psd_csv.h"
 #include "run/interrupt.h"
 #include "theory/empirical_power.h"
 #include "util/format.h"
@@ -24,6 +25,8 @@ void put_run_facts(const RunPlan& plan, double wall, Measurements& j) {
   j.put_count("balls", plan.charge.report.balls);
   j.put_count("coal", plan.charge.report.coal);
   j.put_count("particles", std::int64_t(plan.charge.particles.size()));
+  j.put_number("ball_d50_m", built_d50_m(plan.charge, Species::Ball));
+  if (plan.charge.report.coal > 0) j.put_number("coal_d50_m", built_d50_m(plan.charge, Species::Coal));
   j.put_number("slice_length_m", scene.run.slice_length_m);
   j.put_number("dt_s", dt);
   j.put_text("dt_rule", e.dt_rule);

@@ -1,5 +1,6 @@
 #include "run/runner.h"
 
+#include "charge/psd_csv.h"
 #include "run/live_run.h"
 #include "run/run_manifest.h"
 #include "util/output.h"
@@ -19,6 +20,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   summarise_run(plan, run, out);
   if (!opt.out_dir.empty()) {
     write_file_atomic(join_path(opt.out_dir, "manifest.json"), run_manifest(plan, run).dump(2) + "\n");
+    write_psd_csv(join_path(opt.out_dir, "psd.csv"), plan.charge.report);
     write_file_atomic(join_path(opt.out_dir, "summary.json"), out.summary.to_json().dump(2) + "\n");
   }
   return out;

@@ -17,6 +17,7 @@ double MillSpec::critical_speed_rad_s(double g) const { return std::sqrt(g / rad
 double MillSpec::volume_m3() const { return std::numbers::pi * radius_m * radius_m * length_m; }
 
 double BallSpec::largest_diameter_m() const {
+  if (!size_table.empty()) return size_table.back().diameter_m;
   if (!use_classes) return diameter_max_m;
   double d = 0;
   for (const auto& c : classes) d = std::max(d, c.diameter_m);
@@ -24,6 +25,7 @@ double BallSpec::largest_diameter_m() const {
 }
 
 double BallSpec::smallest_diameter_m() const {
+  if (!size_table.empty()) return size_table.front().diameter_m;
   if (!use_classes) return diameter_min_m;
   double d = classes.empty() ? 0.0 : classes.front().diameter_m;
   for (const auto& c : classes) d = std::min(d, c.diameter_m);
@@ -31,6 +33,31 @@ double BallSpec::smallest_diameter_m() const {
 }
 
 double BallSpec::bulk_volume_m3() const { return load_kg / (density_kg_m3 * (1.0 - bed_porosity)); }
+
+SizeTable CoalSpec::sizes() const {
+  if (!size_table.empty()) return size_table;
+  const RosinRammlerSpec& r = rosin_rammler;
+  if (r.given) return rosin_rammler_table(r.d63_m, r.n, r.diameter_min_m, r.diameter_max_m, r.classes);
+  return {};
+}
+
+double CoalSpec::smallest_diameter_m() const {
+  const SizeTable t = sizes();
+  return t.empty() ? 2 * radius_m : t.front().diameter_m;
+}
+
+double CoalSpec::largest_diameter_m() const {
+  const SizeTable t = sizes();
+  return t.empty() ? 2 * radius_m : t.back().diameter_m;
+}
+
+double CoalSpec::particles_per_kg() const {
+  const SizeTable t = sizes();
+  if (t.empty()) return 1 / (density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * radius_m * radius_m * radius_m);
+  double per_kg = 0;
+  for (const SizeClass& c : size_classes(t)) per_kg += c.mass_fraction * class_particles_per_kg(c, density_kg_m3);
+  return per_kg;
+}
 
 double Scene::speed_fraction_critical() const { return mill.speed_rad_s / mill.critical_speed_rad_s(run.gravity_m_s2); }
 double Scene::drum_speed_at(double t) const {
@@ -140,6 +167,11 @@ void check_liner(const Scene& s, const Checker& c) {
                " m covers more than 80 % of the shell; allowed: width <= " + Checker::num(0.8 * circumference / m.liner.lifters) + " m");
 }
 
+/// The key that sets the coal's sizes, for the messages.
+std::string coal_size_key(const Scene& s) {
+  return !s.coal.size_table.empty() ? "charge.coal.size_table" : s.coal.rosin_rammler.given ? "charge.coal.rosin_rammler" : "charge.coal.radius_m";
+}
+
 void check_balls(const Scene& s, const Checker& c) {
   const auto& b = s.balls;
   const auto& m = s.mill;
@@ -161,12 +193,47 @@ void check_balls(const Scene& s, const Checker& c) {
                                              " m); allowed: a maximum diameter >= the minimum, " + Checker::num(b.diameter_min_m) + " m");
   }
   if (b.largest_diameter_m() > 0.25 * m.radius_m)
-    c.fail(b.use_classes ? "charge.ball_classes" : "charge.ball_diameter_max_m",
+    c.fail(!b.size_table.empty() ? "charge.ball_size_table" : b.use_classes ? "charge.ball_classes" : "charge.ball_diameter_max_m",
            "a ball of " + Checker::num(b.largest_diameter_m()) + " m is too large for a mill of radius " + Checker::num(m.radius_m) +
                " m; allowed: diameter <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
-  if (s.coal.present && s.coal.radius_m > 0.25 * m.radius_m)
-    c.fail("charge.coal.radius_m", "coal of radius " + Checker::num(s.coal.radius_m) + " m is too large for a mill of radius " +
-                                       Checker::num(m.radius_m) + " m; allowed: radius <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
+  if (s.coal.present && s.coal.largest_diameter_m() > 0.5 * m.radius_m)
+    c.fail(coal_size_key(s), "coal of radius " + Checker::num(0.5 * s.coal.largest_diameter_m()) + " m is too large for a mill of radius " +
+                                 Checker::num(m.radius_m) + " m; allowed: radius <= R/4 = " + Checker::num(0.25 * m.radius_m) + " m");
+}
+
+/// A size table (key: its dotted name): two points or more, diameters finite, > 0 and strictly ascending,
+/// fractions non-decreasing from 0 at the first point to 1 at the last.
+void check_size_table(const SizeTable& t, const std::string& key, const Checker& c) {
+  const std::string allowed = "; allowed: [[diameter_m, cumulative mass fraction], ...], two points or more, diameters > 0 and ascending, "
+                              "fractions non-decreasing from 0 at the first to 1 at the last";
+  if (t.size() < 2) c.fail(key, std::to_string(t.size()) + " point(s)" + allowed);
+  for (size_t i = 0; i < t.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    const double d = t[i].diameter_m, f = t[i].cum_mass_fraction;
+    if (!(d > 0) || !std::isfinite(d)) c.fail(k, "diameter " + Checker::num(d) + " m" + allowed);
+    if (!(f >= 0 && f <= 1)) c.fail(k, "fraction " + Checker::num(f) + allowed);
+    if (i > 0 && !(d > t[i - 1].diameter_m)) c.fail(k, "diameter " + Checker::num(d) + " m is not above the point before's" + allowed);
+    if (i > 0 && !(f >= t[i - 1].cum_mass_fraction)) c.fail(k, "fraction " + Checker::num(f) + " is below the point before's" + allowed);
+  }
+  if (t.front().cum_mass_fraction != 0) c.fail(key + "[0]", "fraction " + Checker::num(t.front().cum_mass_fraction) + allowed);
+  if (t.back().cum_mass_fraction != 1) c.fail(key + "[" + std::to_string(t.size() - 1) + "]", "fraction " + Checker::num(t.back().cum_mass_fraction) + allowed);
+}
+
+/// The coal's and the balls' size distributions.
+void check_size_distributions(const Scene& s, const Checker& c) {
+  if (!s.balls.size_table.empty()) check_size_table(s.balls.size_table, "charge.ball_size_table", c);
+  if (!s.coal.present) return;
+  if (!s.coal.size_table.empty()) check_size_table(s.coal.size_table, "charge.coal.size_table", c);
+  const RosinRammlerSpec& r = s.coal.rosin_rammler;
+  if (!r.given) return;
+  const std::string k = "charge.coal.rosin_rammler";
+  if (!(r.d63_m > 0) || !std::isfinite(r.d63_m)) c.fail(k + ".d63_m", Checker::num(r.d63_m) + " m; allowed: a finite value > 0 m");
+  if (!(r.n >= 0.3 && r.n <= 10)) c.fail(k + ".n", Checker::num(r.n) + "; allowed: 0.3 <= n <= 10");
+  if (!(r.diameter_min_m > 0) || !std::isfinite(r.diameter_min_m))
+    c.fail(k + ".diameter_min_m", Checker::num(r.diameter_min_m) + " m; allowed: a finite value > 0 m");
+  if (!(r.diameter_max_m > r.diameter_min_m) || !std::isfinite(r.diameter_max_m))
+    c.fail(k + ".diameter_max_m", Checker::num(r.diameter_max_m) + " m; allowed: a finite diameter above diameter_min_m = " + Checker::num(r.diameter_min_m) + " m");
+  if (!(r.classes >= 1 && r.classes <= 64)) c.fail(k + ".classes", std::to_string(r.classes) + "; allowed: 1 to 64");
 }
 
 /// The static bed must stay below the mill axis (the theory and the charge builder assume it).
@@ -191,7 +258,7 @@ void check_run(const Scene& s, const Checker& c) {
   const auto& e = s.engine;
   c.at_most("engine.bullet.shell_segments", e.bullet.shell_segments, std::max(1, s.mill.shell_staves), "mill.shell_staves");
   c.at_most("engine.dem.skin_m", e.dem.skin_m, 0.5 * s.mill.radius_m, "mill.radius_m / 2");
-  const double d_max = std::max(s.balls.largest_diameter_m(), s.coal.present ? 2 * s.coal.radius_m : 0.0);
+  const double d_max = std::max(s.balls.largest_diameter_m(), s.coal.present ? s.coal.largest_diameter_m() : 0.0);
   if (r.slice_length_m < 1.5 * d_max)
     c.fail("run.slice_length_m", Checker::num(r.slice_length_m) + " m is too thin for the largest particle (" + Checker::num(d_max) +
                                      " m); allowed: >= 1.5 x its diameter = " + Checker::num(1.5 * d_max) + " m");
@@ -250,9 +317,10 @@ void check_size(const Scene& s, const Checker& c) {
   const SceneSize size = estimate_scene_size(s);
   if (!(size.particles() <= r.max_particles)) {
     const bool coal_most = size.coal > size.balls;
-    c.fail(coal_most             ? "charge.coal.radius_m"
-           : s.balls.use_classes ? "charge.ball_classes"
-                                 : "charge.ball_diameter_min_m",
+    c.fail(coal_most                        ? coal_size_key(s)
+           : !s.balls.size_table.empty()    ? "charge.ball_size_table"
+           : s.balls.use_classes            ? "charge.ball_classes"
+                                            : "charge.ball_diameter_min_m",
            "the scene implies about " + Checker::num(size.particles()) + " particles (" + Checker::num(size.balls) + " balls, " +
                Checker::num(size.coal) + " coal) and about " + Checker::num(size.memory_bytes(s.engine.kind) / 1e9) + " GB of memory with the " +
                engine_kind_name(s.engine.kind) + " engine; allowed: at most run.max_particles = " + Checker::num(r.max_particles) +
@@ -273,6 +341,7 @@ void validate_scene(const Scene& s, const KeyLocator& where) {
   // rad/s, so a bad g must not be blamed on the mill speed), then the checks that relate keys.
   check_key_ranges(s, c);
   check_liner(s, c);
+  check_size_distributions(s, c);
   check_balls(s, c);
   check_bed_below_axis(s, c);
   check_run(s, c);

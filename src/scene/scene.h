@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "scene/scene_enums.h"
+#include "scene/size_distribution.h"
 
 namespace millsim {
 
@@ -75,6 +76,9 @@ struct BallSpec {
   double diameter_min_m = 0.04;    ///< smallest diameter of the uniform distribution. m
   double diameter_max_m = 0.06;    ///< largest diameter of the uniform distribution. m
   std::vector<BallClass> classes;  ///< discrete classes when use_classes
+  /// A cumulative size table (charge.ball_size_table); when not empty it gives the sizes (neither the range nor
+  /// classes are then given). docs/size_distributions.md
+  SizeTable size_table;
 
   /// Largest ball diameter of the distribution. m
   double largest_diameter_m() const;
@@ -84,13 +88,34 @@ struct BallSpec {
   double bulk_volume_m3() const;
 };
 
+/// The Rosin-Rammler law of a coal feed, F(d) = 1 - exp(-(d / d63)^n), cut to [diameter_min_m, diameter_max_m]
+/// (charge.coal.rosin_rammler). docs/size_distributions.md
+struct RosinRammlerSpec {
+  bool given = false;         ///< the scene gives it
+  double d63_m = 0;           ///< characteristic diameter: 63.2 % of the mass finer. m
+  double n = 0;               ///< uniformity exponent (larger: narrower). 1
+  double diameter_min_m = 0;  ///< smallest diameter of the cut law. m
+  double diameter_max_m = 0;  ///< largest. m
+  int classes = 8;            ///< size classes of equal diameter ratio it is built in
+};
+
 struct CoalSpec {
   bool present = false;           ///< false: no [charge.coal] section, no coal particles
   double fill_fraction = 0.0;     ///< fill level per the paper's Eq. (1): V_coal / (V_mill - V_ball). 1
-  double radius_m = 0.01;         ///< coal particle radius. m
+  double radius_m = 0.01;         ///< coal particle radius (one size: no size_table, no rosin_rammler). m
   double density_kg_m3 = 1300.0;  ///< coal particle density. kg/m^3
   double bed_porosity = 0.40;     ///< void fraction of the coal bed. 1
   CoalPlacement placement = CoalPlacement::Stacked;  ///< initial packing: on top of the balls, or among them
+  SizeTable size_table;           ///< a cumulative size table (charge.coal.size_table), instead of radius_m
+  RosinRammlerSpec rosin_rammler;  ///< or the Rosin-Rammler law, instead of radius_m
+
+  /// The coal's sizes as a table: size_table, or rosin_rammler's, or empty for the one radius_m.
+  SizeTable sizes() const;
+  /// Smallest and largest coal diameter. m
+  double smallest_diameter_m() const;
+  double largest_diameter_m() const;
+  /// Coal particles per kilogram of the distribution (1 / the mean particle mass). 1/kg
+  double particles_per_kg() const;
 };
 
 /// Contact coefficients of one pair type. The defaults follow common ball-mill DEM practice (Cleary 1998:

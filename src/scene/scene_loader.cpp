@@ -50,6 +50,11 @@ const std::vector<std::vector<std::string>>& alternatives() {
       if (!k.alternative_to.empty()) g.push_back({k.alternative_to.substr(k.alternative_to.rfind('.') + 1), k.key});
     g.push_back({"ball_classes", "ball_diameter_min_m"});
     g.push_back({"ball_classes", "ball_diameter_max_m"});
+    // The size distributions: each replaces the ways of saying sizes it stands for (docs/size_distributions.md).
+    for (const char* other : {"ball_diameter_min_m", "ball_diameter_max_m", "ball_classes"}) g.push_back({"ball_size_table", other});
+    g.push_back({"size_table", "radius_m"});
+    g.push_back({"rosin_rammler", "radius_m"});
+    g.push_back({"size_table", "rosin_rammler"});
     return g;
   }();
   return groups;
@@ -376,6 +381,56 @@ void read_ball_classes(Reader& charge, Scene& s, Context& ctx) {
   }
 }
 
+/// A cumulative size table [[diameter_m, cumulative mass fraction], ...] of the table's key `name` (dotted:
+/// `dotted`), when given; refused next to any of `others` (the keys it stands for). Its values are checked
+/// by validate_scene.
+std::optional<SizeTable> read_size_table(Reader& r, const char* name, const std::string& dotted, std::initializer_list<const char*> others) {
+  const toml::array* list = r.array(name);
+  if (!list) return std::nullopt;
+  for (const char* o : others)
+    if (r.has(o)) fail_at(r.where(name), dotted, std::string("given together with ") + o + "; allowed: one way of giving the sizes");
+  const std::string shape = "allowed: [diameter_m, cumulative mass fraction], two numbers";
+  SizeTable t;
+  for (size_t i = 0; i < list->size(); ++i) {
+    const toml::node& n = *list->get(i);
+    const std::string k = dotted + "[" + std::to_string(i) + "]";
+    const toml::array* pair = n.as_array();
+    if (!pair || pair->size() != 2) fail_at(location(n.source()), k, "not a pair of numbers; " + shape);
+    double v[2];
+    for (size_t j = 0; j < 2; ++j) {
+      const toml::node& e = *pair->get(j);
+      if (auto d = e.value_exact<double>())
+        v[j] = *d;
+      else if (auto q = e.value_exact<int64_t>())
+        v[j] = double(*q);
+      else
+        fail_at(location(e.source()), k, "not a pair of numbers; " + shape);
+    }
+    t.push_back(SizePoint{v[0], v[1]});
+  }
+  r.locate(name, dotted);
+  return t;
+}
+
+/// charge.coal.rosin_rammler = {d63_m, n, diameter_min_m, diameter_max_m, classes = 8}: replaces radius_m.
+void read_rosin_rammler(Reader& coal, Scene& s, Context& ctx) {
+  if (!coal.has("rosin_rammler")) return;
+  const std::string k = "charge.coal.rosin_rammler";
+  Reader rr = coal.table("rosin_rammler");
+  for (const char* o : {"radius_m", "size_table"})
+    if (coal.has(o)) fail_at(coal.where("rosin_rammler"), k, std::string("given together with ") + o + "; allowed: one way of giving the sizes");
+  RosinRammlerSpec& r = s.coal.rosin_rammler;
+  r.given = true;
+  const auto d63 = rr.number("d63_m", "a number (m)"), n = rr.number("n", "a number (1)");
+  const auto lo = rr.number("diameter_min_m", "a number (m)"), hi = rr.number("diameter_max_m", "a number (m)");
+  const auto classes = rr.integer("classes");
+  if (!d63 || !n || !lo || !hi) fail_at(coal.where("rosin_rammler"), k, "needs d63_m, n, diameter_min_m and diameter_max_m (classes is optional, 8)");
+  rr.finish();
+  r.d63_m = *d63, r.n = *n, r.diameter_min_m = *lo, r.diameter_max_m = *hi;
+  if (classes) r.classes = *classes;
+  (void)ctx;
+}
+
 /// run.seed: any integer >= 0 of 64 bits.
 std::optional<KeyValue> read_seed(Reader& r, const SceneKey& k) {
   const auto seed = r.integer64(k.key.c_str());
@@ -404,6 +459,8 @@ std::optional<KeyValue> read_value(Reader& r, const SceneKey& k) {
       if (auto s = r.string(name, k.expected(), k.choices, k.allowed())) return KeyValue(*s);
       return std::nullopt;
     case KeyType::BallClasses:
+    case KeyType::SizeTable:
+    case KeyType::RosinRammler:
     case KeyType::Include:
       break;
   }
@@ -414,6 +471,16 @@ std::optional<KeyValue> read_value(Reader& r, const SceneKey& k) {
 /// refused next to it and located under that key's name.
 void read_key(Reader& r, const SceneKey& k, Scene& s, Context& ctx) {
   if (k.type == KeyType::BallClasses) return read_ball_classes(r, s, ctx);
+  if (k.type == KeyType::RosinRammler) return read_rosin_rammler(r, s, ctx);
+  if (k.type == KeyType::SizeTable) {
+    if (k.section == "charge") {
+      if (auto t = read_size_table(r, "ball_size_table", "charge.ball_size_table", {"ball_diameter_min_m", "ball_diameter_max_m", "ball_classes"}))
+        s.balls.size_table = *t;
+    } else if (auto t = read_size_table(r, "size_table", "charge.coal.size_table", {"radius_m"})) {
+      s.coal.size_table = *t;
+    }
+    return;
+  }
   if (k.type == KeyType::Include) return;  // resolved by load_tree before the keys are read
   const char* name = k.key.c_str();
   if (!k.alternative_to.empty()) {

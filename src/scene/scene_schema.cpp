@@ -36,7 +36,10 @@ const char* key_type_name(KeyType t) {
     case KeyType::Text:
       return "string";
     case KeyType::BallClasses:
+    case KeyType::SizeTable:
       return "list";
+    case KeyType::RosinRammler:
+      return "table";
     case KeyType::Include:
       return "string or list";
   }
@@ -115,6 +118,10 @@ std::string SceneKey::allowed() const {
       return "a string";
     case KeyType::BallClasses:
       return "one or more {diameter_m, mass_fraction}, fractions summing to 1";
+    case KeyType::SizeTable:
+      return "[[diameter_m, cumulative mass fraction], ...]: two points or more, diameters ascending, fractions from 0 to 1";
+    case KeyType::RosinRammler:
+      return "{d63_m, n, diameter_min_m, diameter_max_m, classes = 8}: d63_m > 0, 0.3 <= n <= 10, 0 < diameter_min_m < diameter_max_m, 1 to 64 classes";
     case KeyType::Include:
       return "a file name or a list of them, relative to the including file";
   }
@@ -135,7 +142,10 @@ std::string SceneKey::expected() const {
     case KeyType::Text:
       return "a string";
     case KeyType::BallClasses:
+    case KeyType::SizeTable:
       return "a list";
+    case KeyType::RosinRammler:
+      return "a table";
     case KeyType::Include:
       return "a file name string or a list of them";
   }
@@ -236,8 +246,12 @@ Def choice(std::string section, std::string key, E def, std::string meaning, Get
 }
 
 bool has_lifters(const Scene& s) { return s.mill.liner.lifters > 0; }
-bool uniform_balls(const Scene& s) { return !s.balls.use_classes; }
+bool uniform_balls(const Scene& s) { return !s.balls.use_classes && s.balls.size_table.empty(); }
 bool ball_classes(const Scene& s) { return s.balls.use_classes; }
+bool ball_table(const Scene& s) { return !s.balls.size_table.empty(); }
+bool coal_one_size(const Scene& s) { return s.coal.present && s.coal.size_table.empty() && !s.coal.rosin_rammler.given; }
+bool coal_table(const Scene& s) { return s.coal.present && !s.coal.size_table.empty(); }
+bool coal_rosin_rammler(const Scene& s) { return s.coal.present && s.coal.rosin_rammler.given; }
 bool has_coal(const Scene& s) { return s.coal.present; }
 bool has_snapshots(const Scene& s) { return s.outputs.snapshots.enabled; }
 bool has_vibration(const Scene& s) { return s.outputs.vibration.enabled; }
@@ -377,6 +391,13 @@ std::vector<SceneKey> build_keys() {
           .note("none: uniform")
           .when(ball_classes)
           .limits("diameters <= mill.radius_m / 4"));
+  add(entry(C, "ball_size_table", KeyType::SizeTable, "", std::string(), {},
+            "the ball sizes as a cumulative table [[diameter_m, mass fraction finer], ...] (a make-up charge, a sieve analysis), "
+            "instead of ball_diameter_min_m/max_m or ball_classes; docs/size_distributions.md",
+            nullptr, nullptr)
+          .note("none: uniform")
+          .when(ball_table)
+          .limits("diameters <= mill.radius_m / 4"));
 
   // [charge.coal]
   const std::string K = "charge.coal";
@@ -387,9 +408,23 @@ std::vector<SceneKey> build_keys() {
           .required()
           .when(has_coal)
           .limits("a static bed below the mill axis"));
-  add(number(K, "radius_m", 0.01, "m", positive(), "coal particle radius", MILLSIM_FIELD(coal.radius_m))
-          .when(has_coal)
+  add(number(K, "radius_m", 0.01, "m", positive(), "coal particle radius (one size)", MILLSIM_FIELD(coal.radius_m))
+          .when(coal_one_size)
           .limits("<= mill.radius_m / 4"));
+  add(entry(K, "size_table", KeyType::SizeTable, "", std::string(), {},
+            "the coal sizes as a cumulative table [[diameter_m, mass fraction finer], ...] (a sieve analysis), instead of radius_m; "
+            "docs/size_distributions.md",
+            nullptr, nullptr)
+          .note("none: one radius")
+          .when(coal_table)
+          .limits("diameters <= mill.radius_m / 2"));
+  add(entry(K, "rosin_rammler", KeyType::RosinRammler, "", std::string(), {},
+            "the coal sizes by Rosin-Rammler, mass finer than d = 1 - exp(-(d/d63)^n), cut to [diameter_min_m, diameter_max_m] in "
+            "classes of equal diameter ratio, instead of radius_m; docs/size_distributions.md",
+            nullptr, nullptr)
+          .note("none: one radius")
+          .when(coal_rosin_rammler)
+          .limits("diameter_max_m <= mill.radius_m / 2"));
   add(number(K, "density_kg_m3", 1300.0, "kg/m^3", positive(), "coal particle density", MILLSIM_FIELD(coal.density_kg_m3)).when(has_coal));
   add(number(K, "bed_porosity", 0.40, "1", between(0, 0.9), "void fraction of the coal bed", MILLSIM_FIELD(coal.bed_porosity)).when(has_coal));
   add(choice(K, "placement", CoalPlacement::Stacked,
@@ -690,7 +725,7 @@ std::string scene_keys_markdown() {
     std::string def;
     if (k.required)
       def = "required";
-    else if (k.type == KeyType::BallClasses || k.type == KeyType::Include)
+    else if (k.type == KeyType::BallClasses || k.type == KeyType::SizeTable || k.type == KeyType::RosinRammler || k.type == KeyType::Include)
       def = k.def_note;
     else {
       def.append("`").append(format_value(k.def)).append("`");  // (not "`" + ...: GCC 12's -Wrestrict false positive)
@@ -720,6 +755,16 @@ std::string resolved_scene_keys(const Scene& s) {
         value += std::string(i ? ", " : "") + "{diameter_m = " + exact_number(s.balls.classes[i].diameter_m) +
                  ", mass_fraction = " + exact_number(s.balls.classes[i].mass_fraction) + "}";
       value += "]";
+    } else if (k.type == KeyType::SizeTable) {
+      const SizeTable& t = k.section == "charge" ? s.balls.size_table : s.coal.size_table;
+      value = "[";
+      for (size_t i = 0; i < t.size(); ++i)
+        value += std::string(i ? ", " : "") + "[" + exact_number(t[i].diameter_m) + ", " + exact_number(t[i].cum_mass_fraction) + "]";
+      value += "]";
+    } else if (k.type == KeyType::RosinRammler) {
+      const RosinRammlerSpec& r = s.coal.rosin_rammler;
+      value = "{d63_m = " + exact_number(r.d63_m) + ", n = " + exact_number(r.n) + ", diameter_min_m = " + exact_number(r.diameter_min_m) +
+              ", diameter_max_m = " + exact_number(r.diameter_max_m) + ", classes = " + std::to_string(r.classes) + "}";
     } else {
       const KeyValue v = k.get(s);
       if (const auto* d = std::get_if<double>(&v))

@@ -25,6 +25,8 @@ enum class KeyType : std::uint8_t {
   Choice,       ///< one of a list of strings
   Text,         ///< any string
   BallClasses,  ///< the list of {diameter_m, mass_fraction} tables (read and checked by their own code)
+  SizeTable,    ///< a list of [diameter_m, cumulative mass fraction] pairs (read and checked by their own code)
+  RosinRammler, ///< the table {d63_m, n, diameter_min_m, diameter_max_m, classes} (read and checked by its own code)
   Include,      ///< include = "file" or a list of files (resolved before the keys are read)
 };
 const char* key_type_name(KeyType t);

@@ -32,7 +32,9 @@ SceneSize estimate_scene_size(const Scene& s) {
   const double slice_share = s.run.slice_length_m / s.mill.length_m;
   const double ball_kg = s.balls.load_kg * slice_share;
   const auto& b = s.balls;
-  if (b.use_classes) {
+  if (!b.size_table.empty()) {
+    for (const SizeClass& c : size_classes(b.size_table)) z.balls += ball_kg * c.mass_fraction * class_particles_per_kg(c, b.density_kg_m3);
+  } else if (b.use_classes) {
     double total = 0;
     for (const auto& c : b.classes) total += c.mass_fraction;
     for (const auto& c : b.classes)
@@ -49,8 +51,13 @@ SceneSize estimate_scene_size(const Scene& s) {
   if (s.coal.present && s.coal.fill_fraction > 0) {
     const StaticBed bed = static_bed_at_fill(s, s.coal.fill_fraction);
     const double coal_kg = bed.coal_bulk_m3 * slice_share * (1 - s.coal.bed_porosity) * s.coal.density_kg_m3;
-    z.coal = coal_kg / sphere_mass(s.coal.radius_m, s.coal.density_kg_m3);
-    z.lattice_sites += lattice_scan_count(s.coal.radius_m, free_r, half_x);
+    z.coal = coal_kg * s.coal.particles_per_kg();
+    // The builder scans a lattice per size class (one for one size).
+    const SizeTable t = s.coal.sizes();
+    if (t.empty())
+      z.lattice_sites += lattice_scan_count(s.coal.radius_m, free_r, half_x);
+    else
+      for (const SizeClass& c : size_classes(t)) z.lattice_sites += lattice_scan_count(0.5 * c.diameter_hi_m, free_r, half_x);
   }
   return z;
 }

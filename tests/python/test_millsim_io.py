@@ -76,7 +76,10 @@ def scene_number(toml_text: str, section: str, key: str) -> float:
 # Columns without a unit: counts, indices, codes, flags (1/0), fractions and text (docs/outputs.md); every
 # other column name ends in its unit.
 UNITLESS_COLUMNS = {"particle", "contacts", "impacts", "impacts_rot", "charge_impacts", "solid_fraction", "first_contact",
-                    "lands_below_axis", "in_window", "cos_alpha", "cos_alpha_rounding"}
+                    "lands_below_axis", "in_window", "cos_alpha", "cos_alpha_rounding",
+                    # psd.csv: codes, counts and mass fractions (1)
+                    "species", "class", "count", "target_mass_fraction", "built_mass_fraction", "cum_target_fraction",
+                    "cum_built_fraction"}
 UNIT_SUFFIXES = ("_s", "_m", "_deg", "_J", "_N", "_Nm", "_Ns", "_W", "_kg", "_rel", "_pct", "_N2", "_W_per_deg_m", "_N_per_deg_m")
 
 

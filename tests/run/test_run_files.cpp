@@ -74,8 +74,8 @@ TEST_CASE("a fresh run into an earlier run's folder clears its files, keeps the 
   CHECK(has(b, D + ": cleared " + std::to_string(written.size()) + " files of an earlier run"));
   for (const std::string& f : files_under(D)) {
     if (f == "notes.txt" || f == "frames/mine.txt") continue;
-    // What is left is the second run's: its summary, manifest, timeseries and picture.
-    CHECK_MESSAGE((f == "summary.json" || f == "manifest.json" || f.rfind("timeseries", 0) == 0), f << " of the first run was left");
+    // What is left is the second run's: its summary, manifest, size classes, timeseries and picture.
+    CHECK_MESSAGE((f == "summary.json" || f == "manifest.json" || f == "psd.csv" || f.rfind("timeseries", 0) == 0), f << " of the first run was left");
   }
   CHECK(fs::exists(D + "/notes.txt"));
   CHECK(fs::exists(D + "/frames/mine.txt"));

@@ -166,7 +166,9 @@ ChargeFacts charge_facts(const Scene& s, const Charge& c) {
     f.min_radius = std::min(f.min_radius, p.radius_m);
   }
   const double r_ball = 0.25 * (s.balls.smallest_diameter_m() + s.balls.largest_diameter_m());
-  const std::array<double, kSpeciesCount> nominal_r = {r_ball, s.coal.radius_m};
+  // The coal's: the radius of its mean particle mass.
+  const double r_coal = std::cbrt(3 / (4 * std::numbers::pi * s.coal.density_kg_m3 * s.coal.particles_per_kg()));
+  const std::array<double, kSpeciesCount> nominal_r = {r_ball, r_coal};
   const std::array<double, kSpeciesCount> density = {s.balls.density_kg_m3, s.coal.density_kg_m3};
   for (int k = 0; k < kSpeciesCount; ++k) {
     SpeciesFacts& f = sp[size_t(k)];
