@@ -30,6 +30,10 @@ foreach(suite ${MILLSIM_FAST_SUITES})
   add_test(NAME ${suite} COMMAND millsim_tests --test-suite=${suite} --no-version)
   set_tests_properties(${suite} PROPERTIES LABELS "unit" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
+# The main job is most of the default run's time. On a fresh clone ctest has no timings and ran the suites in number
+# order, the main job alone at the end; with the highest COST, -j2 starts it first and the other suites run beside it
+# (677 s for the default run so on this 2-core machine, 704 s in number order: within the machine's drift).
+set_tests_properties(mainjob PROPERTIES COST 10000)
 # Under the sanitizers, leaks inside third-party libraries that millsim cannot free are suppressed (the
 # file says which and why); UBSan stops at the first finding so that a test fails on it.
 if(MILLSIM_SANITIZE)
