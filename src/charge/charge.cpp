@@ -22,33 +22,35 @@ std::vector<double> sample_table_radii(const SizeTable& table, double density_kg
                                        std::vector<SizeClassReport>& report) {
   std::vector<double> radii;
   for (const SizeClass& c : size_classes(table)) {
-    SizeClassReport r{c.diameter_lo_m, c.diameter_hi_m, c.mass_fraction, target_kg * c.mass_fraction, 0, 0};
+    const double target = target_kg * c.mass_fraction;
+    double built = 0;
     for (;;) {
       const double d = class_diameter_m(c, rng.uniform(0.0, 1.0));
       const double m = sphere_mass(0.5 * d, density_kg_m3);
-      if (r.built_kg + m - r.target_kg > r.target_kg - r.built_kg) break;
+      if (built + m - target > target - built) break;
       radii.push_back(0.5 * d);
-      r.built_kg += m;
-      ++r.count;
+      built += m;
     }
-    report.push_back(r);
+    report.push_back({c.diameter_lo_m, c.diameter_hi_m, c.mass_fraction, target, 0, 0});  // what it got: count_classes
   }
   for (size_t i = radii.size(); i > 1; --i) std::swap(radii[i - 1], radii[rng.below(i)]);
   return radii;
 }
 
-/// What the classes got: the particles of `species` in each class [lo, hi] (a particle on a shared end in the
-/// first class that holds it).
+/// The class [lo, hi] of a particle of radius r: the first that holds it (a particle on a shared end in the
+/// lower); -1 for none.
+int class_index(double r, const std::vector<SizeClassReport>& classes) {
+  for (size_t c = 0; c < classes.size(); ++c)
+    if (2 * r >= classes[c].diameter_lo_m * (1 - 1e-12) && 2 * r <= classes[c].diameter_hi_m * (1 + 1e-12)) return int(c);
+  return -1;
+}
+
+/// What the classes got: the particles of `species` in each class.
 void count_classes(const std::vector<Particle>& particles, Species species, std::vector<SizeClassReport>& report) {
   for (auto& r : report) r.built_kg = 0, r.count = 0;
   for (const Particle& p : particles) {
     if (p.species != species) continue;
-    for (auto& r : report)
-      if (2 * p.radius_m >= r.diameter_lo_m * (1 - 1e-12) && 2 * p.radius_m <= r.diameter_hi_m * (1 + 1e-12)) {
-        r.built_kg += p.mass_kg;
-        ++r.count;
-        break;
-      }
+    if (const int c = class_index(p.radius_m, report); c >= 0) report[size_t(c)].built_kg += p.mass_kg, ++report[size_t(c)].count;
   }
 }
 
@@ -266,11 +268,7 @@ std::vector<CoalGroup> coal_groups(const std::vector<double>& radii, const std::
   std::vector<CoalGroup> g(classes.size());
   for (size_t c = 0; c < classes.size(); ++c) g[c].r_max = 0.5 * classes[c].diameter_hi_m;
   for (const double r : radii)
-    for (size_t c = 0; c < classes.size(); ++c)
-      if (2 * r >= classes[c].diameter_lo_m * (1 - 1e-12) && 2 * r <= classes[c].diameter_hi_m * (1 + 1e-12)) {
-        g[c].radii.push_back(r);
-        break;
-      }
+    if (const int c = class_index(r, classes); c >= 0) g[size_t(c)].radii.push_back(r);
   std::reverse(g.begin(), g.end());
   return g;
 }

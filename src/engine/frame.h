@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <numbers>
 #include <vector>
 
 #include "engine/overlap_histogram.h"
@@ -143,6 +144,20 @@ struct Frame {
 
   std::size_t size() const { return position_m.size(); }
 };
+
+/// One of a frame's particle fields (outputs.particle_forces) by its name in the .msf and VTK files; in that order.
+struct ParticleField {
+  const char* name;
+  std::vector<double> Frame::*values;
+};
+inline constexpr ParticleField kParticleFields[3] = {
+    {"contact_force_N", &Frame::contact_force_N}, {"normal_force_N", &Frame::normal_force_N}, {"pressure_Pa", &Frame::pressure_Pa}};
+
+/// Frame::pressure_Pa of a sphere of radius r from the sum over its contacts of -l.F (N m): p = sum / (3 V),
+/// V = 4/3 pi r^3. Pa
+inline double mean_stress_Pa(double minus_l_dot_F_Nm, double radius_m) {
+  return minus_l_dot_F_Nm / (4 * std::numbers::pi * radius_m * radius_m * radius_m);
+}
 
 /// Whether the frame's entries of `particle` (a charge index) are of its step.
 inline bool particle_current(const Frame& f, int particle) {

@@ -30,9 +30,8 @@ bool get(std::istream& in, T& v) {
 }
 
 /// The optional per-particle arrays after the species bytes, in this order where present: the contact count
-/// (u16), then the particle fields (f64 each).
-constexpr std::array<const char*, 4> kArrayNames = {"contacts", "contact_force_N", "normal_force_N", "pressure_Pa"};
-std::vector<double> Frame::* const kFieldArrays[3] = {&Frame::contact_force_N, &Frame::normal_force_N, &Frame::pressure_Pa};
+/// (u16), then the particle fields (f64 each; kParticleFields[a - 1] is array a).
+constexpr std::array<const char*, 4> kArrayNames = {"contacts", kParticleFields[0].name, kParticleFields[1].name, kParticleFields[2].name};
 
 /// Bytes per particle of array a of kArrayNames.
 std::uint64_t array_bytes(std::size_t a) { return a == 0 ? sizeof(std::uint16_t) : sizeof(double); }
@@ -43,7 +42,7 @@ std::vector<std::size_t> frame_arrays(const Frame& f) {
   std::vector<std::size_t> a;
   if (f.contacts.size() == f.size() && f.size() > 0) a.push_back(0);
   for (std::size_t k = 0; k < 3; ++k)
-    if ((f.*kFieldArrays[k]).size() == f.size() && f.size() > 0) a.push_back(k + 1);
+    if ((f.*kParticleFields[k].values).size() == f.size() && f.size() > 0) a.push_back(k + 1);
   return a;
 }
 
@@ -85,7 +84,7 @@ void write_frame_binary(const std::string& path, const Frame& f, const std::stri
     if (a == 0)
       o.write(reinterpret_cast<const char*>(f.contacts.data()), std::streamsize(f.size() * sizeof(std::uint16_t)));
     else
-      o.write(reinterpret_cast<const char*>((f.*kFieldArrays[a - 1]).data()), std::streamsize(f.size() * sizeof(double)));
+      o.write(reinterpret_cast<const char*>((f.*kParticleFields[a - 1].values).data()), std::streamsize(f.size() * sizeof(double)));
   }
   file.commit();
 }
@@ -230,7 +229,7 @@ void read_optional_arrays(std::istream& in, const std::string& path, const std::
       f.contacts.resize(n);
       ok = bool(in.read(reinterpret_cast<char*>(f.contacts.data()), std::streamsize(n * sizeof(std::uint16_t))));
     } else {
-      std::vector<double>& v = f.*kFieldArrays[a - 1];
+      std::vector<double>& v = f.*kParticleFields[a - 1].values;
       v.resize(n);
       ok = bool(in.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(double))));
       for (std::uint64_t i = 0; ok && i < n; ++i)

@@ -197,12 +197,11 @@ void write_particles_vtp(const std::string& path, const Frame& f, VtkEncoding en
     a.i32.assign(f.contacts.begin(), f.contacts.end());
     d.point.push_back(std::move(a));
   }
-  const std::pair<const char*, const std::vector<double>*> fields[] = {
-      {"contact_force_N", &f.contact_force_N}, {"normal_force_N", &f.normal_force_N}, {"pressure_Pa", &f.pressure_Pa}};
-  for (const auto& [name, values] : fields) {
-    if (values->size() != n || n == 0) continue;
-    Array a = Array::of(name, Array::F32);
-    a.f32.assign(values->begin(), values->end());
+  for (const ParticleField& field : kParticleFields) {
+    const std::vector<double>& values = f.*field.values;
+    if (values.size() != n || n == 0) continue;
+    Array a = Array::of(field.name, Array::F32);
+    a.f32.assign(values.begin(), values.end());
     d.point.push_back(std::move(a));
   }
   d.point_attributes = "Scalars=\"species\" Vectors=\"velocity_m_s\"";

@@ -54,9 +54,7 @@ double CoalSpec::largest_diameter_m() const {
 double CoalSpec::particles_per_kg() const {
   const SizeTable t = sizes();
   if (t.empty()) return 1 / (density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * radius_m * radius_m * radius_m);
-  double per_kg = 0;
-  for (const SizeClass& c : size_classes(t)) per_kg += c.mass_fraction * class_particles_per_kg(c, density_kg_m3);
-  return per_kg;
+  return table_particles_per_kg(t, density_kg_m3);
 }
 
 double Scene::speed_fraction_critical() const { return mill.speed_rad_s / mill.critical_speed_rad_s(run.gravity_m_s2); }

@@ -381,14 +381,20 @@ void read_ball_classes(Reader& charge, Scene& s, Context& ctx) {
   }
 }
 
+/// Refuses key `name` (dotted: `dotted`) of a size distribution given beside any of `others`, the keys it
+/// stands for.
+void refuse_beside(Reader& r, const char* name, const std::string& dotted, std::initializer_list<const char*> others) {
+  for (const char* o : others)
+    if (r.has(o)) fail_at(r.where(name), dotted, std::string("given together with ") + o + "; allowed: one way of giving the sizes");
+}
+
 /// A cumulative size table [[diameter_m, cumulative mass fraction], ...] of the table's key `name` (dotted:
 /// `dotted`), when given; refused next to any of `others` (the keys it stands for). Its values are checked
 /// by validate_scene.
 std::optional<SizeTable> read_size_table(Reader& r, const char* name, const std::string& dotted, std::initializer_list<const char*> others) {
   const toml::array* list = r.array(name);
   if (!list) return std::nullopt;
-  for (const char* o : others)
-    if (r.has(o)) fail_at(r.where(name), dotted, std::string("given together with ") + o + "; allowed: one way of giving the sizes");
+  refuse_beside(r, name, dotted, others);
   const std::string shape = "allowed: [diameter_m, cumulative mass fraction], two numbers";
   SizeTable t;
   for (size_t i = 0; i < list->size(); ++i) {
@@ -413,12 +419,11 @@ std::optional<SizeTable> read_size_table(Reader& r, const char* name, const std:
 }
 
 /// charge.coal.rosin_rammler = {d63_m, n, diameter_min_m, diameter_max_m, classes = 8}: replaces radius_m.
-void read_rosin_rammler(Reader& coal, Scene& s, Context& ctx) {
+void read_rosin_rammler(Reader& coal, Scene& s) {
   if (!coal.has("rosin_rammler")) return;
   const std::string k = "charge.coal.rosin_rammler";
   Reader rr = coal.table("rosin_rammler");
-  for (const char* o : {"radius_m", "size_table"})
-    if (coal.has(o)) fail_at(coal.where("rosin_rammler"), k, std::string("given together with ") + o + "; allowed: one way of giving the sizes");
+  refuse_beside(coal, "rosin_rammler", k, {"radius_m", "size_table"});
   RosinRammlerSpec& r = s.coal.rosin_rammler;
   r.given = true;
   const auto d63 = rr.number("d63_m", "a number (m)"), n = rr.number("n", "a number (1)");
@@ -428,7 +433,6 @@ void read_rosin_rammler(Reader& coal, Scene& s, Context& ctx) {
   rr.finish();
   r.d63_m = *d63, r.n = *n, r.diameter_min_m = *lo, r.diameter_max_m = *hi;
   if (classes) r.classes = *classes;
-  (void)ctx;
 }
 
 /// run.seed: any integer >= 0 of 64 bits.
@@ -471,7 +475,7 @@ std::optional<KeyValue> read_value(Reader& r, const SceneKey& k) {
 /// refused next to it and located under that key's name.
 void read_key(Reader& r, const SceneKey& k, Scene& s, Context& ctx) {
   if (k.type == KeyType::BallClasses) return read_ball_classes(r, s, ctx);
-  if (k.type == KeyType::RosinRammler) return read_rosin_rammler(r, s, ctx);
+  if (k.type == KeyType::RosinRammler) return read_rosin_rammler(r, s);
   if (k.type == KeyType::SizeTable) {
     if (k.section == "charge") {
       if (auto t = read_size_table(r, "ball_size_table", "charge.ball_size_table", {"ball_diameter_min_m", "ball_diameter_max_m", "ball_classes"}))

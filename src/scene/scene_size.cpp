@@ -33,7 +33,7 @@ SceneSize estimate_scene_size(const Scene& s) {
   const double ball_kg = s.balls.load_kg * slice_share;
   const auto& b = s.balls;
   if (!b.size_table.empty()) {
-    for (const SizeClass& c : size_classes(b.size_table)) z.balls += ball_kg * c.mass_fraction * class_particles_per_kg(c, b.density_kg_m3);
+    z.balls = ball_kg * table_particles_per_kg(b.size_table, b.density_kg_m3);
   } else if (b.use_classes) {
     double total = 0;
     for (const auto& c : b.classes) total += c.mass_fraction;

@@ -42,6 +42,12 @@ double class_particles_per_kg(const SizeClass& c, double density_kg_m3) {
   return k * 0.5 * (1 / (lo * lo) - 1 / (hi * hi)) / (hi - lo);
 }
 
+double table_particles_per_kg(const SizeTable& t, double density_kg_m3) {
+  double per_kg = 0;
+  for (const SizeClass& c : size_classes(t)) per_kg += c.mass_fraction * class_particles_per_kg(c, density_kg_m3);
+  return per_kg;
+}
+
 double table_diameter_at_m(const SizeTable& t, double f) {
   for (size_t i = 1; i < t.size(); ++i)
     if (t[i].cum_mass_fraction >= f) {

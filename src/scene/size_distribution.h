@@ -38,6 +38,8 @@ double class_diameter_m(const SizeClass& c, double u);
 
 /// Particles per kilogram of class c at density rho (exact for its d^-3 number density). 1/kg
 double class_particles_per_kg(const SizeClass& c, double density_kg_m3);
+/// Particles per kilogram of the whole table at density rho (1 / its mean particle mass). 1/kg
+double table_particles_per_kg(const SizeTable& t, double density_kg_m3);
 
 /// The diameter at cumulative mass fraction f (0 < f < 1) by the table's straight lines: f = 0.5 is the
 /// mass median d50. m

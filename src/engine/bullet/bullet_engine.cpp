@@ -645,8 +645,7 @@ void BulletEngine::Impl::finish_fields() {
   frame.pressure_Pa.resize(n);
   for (size_t i = 0; i < n; ++i) {
     frame.contact_force_N[i] = contact_force_sum[i].norm();
-    // p = sum(-l.F) / (3 V), V = 4/3 pi r^3.
-    frame.pressure_Pa[i] = lever_fn[i] / (4 * std::numbers::pi * radius[i] * radius[i] * radius[i]);
+    frame.pressure_Pa[i] = mean_stress_Pa(lever_fn[i], radius[i]);
   }
 }
 

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <numbers>
 #if defined(__x86_64__)
 #include <cpuid.h>
 #endif
@@ -495,8 +494,7 @@ void DemEngine::Impl::partner_fields(int j, const Vec& contact_force) {
     if (out[size_t(m)].touching) normal += pair_field[size_t(m)].normal_N, lever_fn += pair_field[size_t(m)].lever_fn_Nm;
   contact_force_N[j] = contact_force.norm();
   normal_force_N[j] = normal;
-  // p = sum(-l.F) / (3 V), V = 4/3 pi r^3.
-  pressure_Pa[j] = lever_fn / (4 * std::numbers::pi * radius[j] * radius[j] * radius[j]);
+  pressure_Pa[j] = mean_stress_Pa(lever_fn, radius[j]);
 }
 
 DemEngine::Impl::EngineBlock DemEngine::Impl::engine_block(int b) const {
