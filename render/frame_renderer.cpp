@@ -210,6 +210,15 @@ std::vector<float> wall_vertices(const DrumGeometry& geom, double phi, double de
     push_quad(walls, p, -0.99 * depth_m, palette::kInterior);
   }
   for (const DrumBox& b : geom.staves) push_stave(walls, b, phi, int(geom.staves.size()), palette::kStave);
+  // A mesh liner: its section at x = 0, each segment filled out to the disc's rim; its relief (lifters, wave
+  // crests: more than 1 mm inside R) in the lifters' colour.
+  const Eigen::Matrix3d turn = drum_rotation(phi);
+  for (const Eigen::Vector4d& seg : geom.mesh_section()) {
+    const Eigen::Vector3d u = turn * Eigen::Vector3d(0, seg[0], seg[1]), v = turn * Eigen::Vector3d(0, seg[2], seg[3]);
+    const bool relief = 0.5 * (u.norm() + v.norm()) < geom.radius_m - 1e-3;
+    const Eigen::Vector3d p[4] = {u, v, disc_r * v.normalized(), disc_r * u.normalized()};
+    push_quad(walls, p, geom.half_length_m, relief ? palette::kLifter : palette::kStave);
+  }
   for (const DrumBox& b : geom.lifters) {
     // Where the bar comes out of the shell: the staves' inner face (a drum without staves: the bar's outer face).
     const double shell_r = geom.staves.empty() ? b.center_radius_m + b.half_radial_m : geom.staves.front().inner_radius_m();

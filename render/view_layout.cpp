@@ -8,7 +8,7 @@
 namespace millsim::render {
 
 double drum_outer_radius_m(const DrumGeometry& g) {
-  double r = g.radius_m;
+  double r = std::max(g.radius_m, g.shell_corner_radius_m());
   // A box's far corners are at (centre + half radial) out and half tangential aside.
   for (const auto* boxes : {&g.staves, &g.lifters})
     for (const DrumBox& b : *boxes) r = std::max(r, std::hypot(b.center_radius_m + b.half_radial_m, b.half_tangential_m));

@@ -19,7 +19,7 @@ endif()
 add_dependencies(millsim_tests millsim)
 
 # Fast suites (default run).
-set(MILLSIM_FAST_SUITES scene theory charge cli bullet tracker impacts calibration dem health observers stability crosscheck convergence liggghts hostile checkpoint vtk liners spectrum sweep mainjob report vibration fields)
+set(MILLSIM_FAST_SUITES scene theory charge cli bullet tracker impacts calibration dem health observers stability crosscheck convergence liggghts hostile checkpoint vtk liners spectrum sweep mainjob report vibration fields stl liner_mesh mesh_liner)
 if(MILLSIM_HAVE_RENDER)
   list(APPEND MILLSIM_FAST_SUITES render)
 endif()

@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "charge/settled_bed.h"
+#include "engine/liner_mesh.h"
 #include "util/error.h"
 #include "util/random.h"
 
@@ -152,7 +153,20 @@ std::string fmt(double v) {
 
 }  // namespace
 
-double free_radius(const MillSpec& mill) { return mill.radius_m - (mill.liner.lifters > 0 ? mill.liner.lifter_height_m : 0.0) - 1e-3; }
+/// The radius within which the builder places particles: 1 mm inside the liner's innermost point.
+double free_radius(const MillSpec& mill) {
+  const auto& L = mill.liner;
+  switch (L.kind) {
+    case LinerKind::Bars:
+      return mill.radius_m - (L.lifters > 0 ? L.lifter_height_m : 0.0) - 1e-3;
+    case LinerKind::Wave:
+      return mill.radius_m - L.wave_amplitude_m - 1e-3;
+    case LinerKind::Stl:
+      if (!L.mesh) throw std::logic_error("free_radius: an stl liner without its mesh (the scene loader reads it)");
+      return L.mesh->min_radius_m - 1e-3;
+  }
+  return mill.radius_m;
+}
 
 namespace {
 

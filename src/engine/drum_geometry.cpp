@@ -2,10 +2,37 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+
+#include "engine/liner_mesh.h"
+#include "engine/liner_profile.h"
 
 namespace millsim {
 
-double DrumGeometry::shell_corner_radius_m() const { return staves.empty() ? radius_m : radius_m / std::cos(std::numbers::pi / staves.size()); }
+double DrumGeometry::shell_corner_radius_m() const {
+  if (mesh) return mesh->max_radius_m;
+  return staves.empty() ? radius_m : radius_m / std::cos(std::numbers::pi / staves.size());
+}
+
+std::vector<Eigen::Vector4d> DrumGeometry::mesh_section() const {
+  std::vector<Eigen::Vector4d> out;
+  if (!mesh) return out;
+  for (const auto& t : mesh->triangles) {
+    // The points where the triangle's edges cross x = 0 (an edge in the plane gives its ends).
+    Eigen::Vector2d cut[3];
+    int n = 0;
+    for (int k = 0; k < 3 && n < 3; ++k) {
+      const Eigen::Vector3d& p = mesh->vertices[size_t(t[size_t(k)])];
+      const Eigen::Vector3d& q = mesh->vertices[size_t(t[size_t((k + 1) % 3)])];
+      if ((p.x() <= 0) != (q.x() <= 0)) {
+        const double s = p.x() / (p.x() - q.x());
+        cut[n++] = {p.y() + s * (q.y() - p.y()), p.z() + s * (q.z() - p.z())};
+      }
+    }
+    if (n == 2) out.emplace_back(cut[0].x(), cut[0].y(), cut[1].x(), cut[1].y());
+  }
+  return out;
+}
 
 Eigen::Matrix3d DrumGeometry::box_rotation(const DrumBox& b, double phi) {
   const double a = b.angle_rad + phi;
@@ -23,12 +50,27 @@ DrumGeometry make_drum_geometry(const Scene& s) {
   g.radius_m = s.mill.radius_m;
   g.half_length_m = 0.5 * s.run.slice_length_m;
   g.stave_thickness_m = s.mill.stave_thickness_m;
+  // Walls reach a little past the end walls so that no corner of the slice is open.
+  const double half_axial = g.half_length_m + 0.5 * s.mill.stave_thickness_m;
+  const auto& L = s.mill.liner;
+  if (L.kind == LinerKind::Stl) {
+    g.mesh = L.mesh;
+    if (!g.mesh) throw std::logic_error("make_drum_geometry: an stl liner without its mesh (the scene loader reads it)");
+    return g;
+  }
+  if (L.kind == LinerKind::Wave) {
+    LinerMeshLimits lim;
+    lim.half_length_m = g.half_length_m;
+    lim.max_radius_m = kLinerRadiusAllowance * s.mill.radius_m;
+    g.mesh = std::make_shared<const LinerMesh>(
+        make_liner_mesh(extrude_profile(wave_profile(s.mill.radius_m, L.wave_count, L.wave_amplitude_m, L.wave_segments), half_axial), lim,
+                        "the wave liner"));
+    return g;
+  }
   const int n = s.mill.shell_staves;
   const double R = s.mill.radius_m;
   // Staves extend 2 % past the polygon's corners so that neighbours overlap and leave no seam.
   const double half_w = 1.02 * R * std::tan(std::numbers::pi / n);
-  // Walls reach a little past the end walls so that no corner of the slice is open.
-  const double half_axial = g.half_length_m + 0.5 * s.mill.stave_thickness_m;
   for (int i = 0; i < n; ++i) {
     DrumBox b;
     b.kind = DrumBox::Stave;
@@ -39,7 +81,6 @@ DrumGeometry make_drum_geometry(const Scene& s) {
     b.half_axial_m = half_axial;
     g.staves.push_back(b);
   }
-  const auto& L = s.mill.liner;
   for (int k = 0; k < L.lifters; ++k) {
     DrumBox b;
     b.kind = DrumBox::Lifter;

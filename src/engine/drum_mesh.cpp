@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "engine/liner_mesh.h"
 #include "util/output.h"
 
 namespace millsim {
@@ -26,6 +27,7 @@ DrumMesh make_drum_mesh(const DrumGeometry& g, int segments) {
   auto face = [](std::vector<Triangle>& out, const Eigen::Vector3d& c, const Eigen::Vector3d& u, double hu, const Eigen::Vector3d& v, double hv,
                  const Eigen::Vector3d& in) { quad(out, c - hu * u - hv * v, c + hu * u - hv * v, c + hu * u + hv * v, c - hu * u + hv * v, in); };
   const Eigen::Vector3d ax = Eigen::Vector3d::UnitX();
+  if (g.mesh) m.shell = g.mesh->soup();  // a mesh liner is the whole inner surface, lifters included
   for (const auto& b : g.staves) {
     const Eigen::Vector3d r = radial_dir(b.angle_rad), t = tangential_dir(b.angle_rad);
     face(m.shell, r * b.inner_radius_m(), ax, b.half_axial_m, t, b.half_tangential_m, -r);

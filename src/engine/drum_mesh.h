@@ -1,7 +1,7 @@
 // DrumMesh: the drum of a scene as triangle meshes (for codes that take STL walls, such as LIGGGHTS, and for
 // the drum files of the VTK output, io/vtk_writer.h):
 // the inner faces of the shell staves, the three exposed faces of every lifter bar (both sides and the
-// top), and the two end walls as polygons of the shell's outer corner radius. Triangles are wound so
+// top) — or, for a mesh liner (wave or STL), its triangles as the shell — and the two end walls as polygons of the shell's outer corner radius. Triangles are wound so
 // that their normals point into the drum, at drum angle 0, in the mill frame of scene.h (m).
 #pragma once
 
@@ -19,7 +19,7 @@ struct Triangle {
 };
 
 struct DrumMesh {
-  std::vector<Triangle> shell;      ///< stave inner faces
+  std::vector<Triangle> shell;      ///< stave inner faces, or a mesh liner's triangles
   std::vector<Triangle> lifters;    ///< lifter side and top faces
   std::vector<Triangle> end_walls;  ///< the walls x = -l/2 and x = +l/2
 };

@@ -156,7 +156,8 @@ void check_key_ranges(const Scene& s, const Checker& c) {
 
 void check_liner(const Scene& s, const Checker& c) {
   const auto& m = s.mill;
-  if (m.liner.lifters <= 0) return;
+  if (m.liner.kind == LinerKind::Wave) c.at_most("mill.liner.wave_amplitude_m", m.liner.wave_amplitude_m, 0.25 * m.radius_m, "mill.radius_m / 4");
+  if (m.liner.kind != LinerKind::Bars || m.liner.lifters <= 0) return;
   c.at_most("mill.liner.lifter_height_m", m.liner.lifter_height_m, 0.25 * m.radius_m, "mill.radius_m / 4");
   const double circumference = 2 * std::numbers::pi * m.radius_m;
   if (m.liner.lifters * m.liner.lifter_width_m > 0.8 * circumference)

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,11 +30,23 @@ inline constexpr int kSpeciesCount = 2;
 /// Wall kinds of the drum.
 enum class WallKind : std::uint8_t { Shell = 0, EndWall = 1 };
 
-/// Liner: rectangular lifter bars on the shell. lifters == 0 is a bare (faceted) shell.
+struct LinerMesh;
+
+/// Liner (docs/liners.md): rectangular lifter bars on the faceted shell (lifters == 0 is a bare faceted shell), a
+/// wave liner, or a triangle mesh from an STL file; the wave and STL liners are meshes (engine/liner_mesh.h) that
+/// replace the staves.
 struct LinerSpec {
-  int lifters = 0;               ///< number of lifter bars, equally spaced round the shell
+  LinerKind kind = LinerKind::Bars;
+  int lifters = 0;               ///< number of lifter bars, equally spaced round the shell (kind bars)
   double lifter_height_m = 0.0;  ///< radial height of a bar above the shell surface. m
   double lifter_width_m = 0.0;   ///< tangential width of a bar. m
+  int wave_count = 0;              ///< waves round the shell (kind wave)
+  double wave_amplitude_m = 0.0;   ///< crest height above the troughs, which touch the shell radius R. m
+  int wave_segments = 16;          ///< flat facets per wave
+  std::string stl_file;            ///< the STL file (kind stl); an absolute path once loaded
+  double stl_unit_m = 1.0;         ///< metres per STL unit (0.001 for a file in mm). m
+  /// kind stl: the file's mesh, read and checked once when the scene is loaded (shared by the scene's copies).
+  std::shared_ptr<const LinerMesh> mesh;
 };
 
 /// The shell's structure for the vibration model (outputs.vibration; observe/shell_modes.h). Defaults for a
@@ -337,6 +350,9 @@ struct Scene {
 inline constexpr double kMaxMillRadius_m = 100.0;  ///< the largest tumbling mills are ~6 m in radius
 inline constexpr int kMaxStaves = 3600;            ///< 0.1 deg per stave
 inline constexpr int kMaxLifters = 720;
+/// A mesh liner's vertices may lie up to this many times mill.radius_m from the axis (a faceted shell's corners lie
+/// outside its faces' radius: 2 % for 16 facets); farther, the file is in another unit or off the axis.
+inline constexpr double kLinerRadiusAllowance = 1.02;
 inline constexpr double kLatticeSitesPerParticle = 25;  ///< lattice sites the builder may scan per run.max_particles
 
 /// A scene with the documented defaults of every section and no coal (for tests and code-built scenes):

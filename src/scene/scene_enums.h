@@ -40,6 +40,8 @@ enum class TrackerContacts : std::uint8_t { CoalHolds, All, BallsWalls };
 enum class CoalPlacement : std::uint8_t { Stacked, Premixed };
 /// outputs.vibration.load: where along the mill the slice's shell load acts (observe/shell_load.h)
 enum class VibrationLoad : std::uint8_t { Slice, Uniform };
+/// mill.liner.kind: lifter bars on faceted staves, a wave liner, or a triangle mesh from an STL file
+enum class LinerKind : std::uint8_t { Bars, Wave, Stl };
 
 /// The names of an enum's values, in enum order (specialised below for each enumerated key).
 template <class E>
@@ -65,6 +67,7 @@ MILLSIM_ENUM_NAMES(SnapshotColor, "species", "speed");
 MILLSIM_ENUM_NAMES(TrackerContacts, "coal_holds", "all", "balls_walls");
 MILLSIM_ENUM_NAMES(CoalPlacement, "stacked", "premixed");
 MILLSIM_ENUM_NAMES(VibrationLoad, "slice", "uniform");
+MILLSIM_ENUM_NAMES(LinerKind, "bars", "wave", "stl");
 #undef MILLSIM_ENUM_NAMES
 
 /// An enum whose value names are in EnumNames<E>.

@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "engine/liner_mesh.h"
+#include "io/stl_file.h"
 #include "scene/scene_schema.h"
 #include "scene/toml_guard.h"
 #include "util/error.h"
@@ -521,21 +523,60 @@ Scene read_scene(const toml::table& root, Context& ctx) {
   return s;
 }
 
-Scene finish_scene(toml::table&& merged, const std::string& name, const std::string& source_path, const std::vector<std::string>& overrides) {
+/// A liner file name as an absolute path: a relative one is taken from the folder of the file that gives it, from
+/// the current folder when --set gives it, and from base_dir when the scene came as text.
+std::string resolve_liner_file(const toml::table& merged, const std::string& file, const std::string& base_dir) {
+  fs::path p(file);
+  if (p.is_relative()) {
+    const toml::node* n = merged.at_path("mill.liner.stl_file").node();
+    const auto& src = n ? n->source().path : nullptr;
+    const std::string origin = src ? *src : std::string();
+    if (origin.rfind("--set", 0) == 0) {
+      p = fs::current_path() / p;
+    } else if (!base_dir.empty()) {
+      p = fs::path(base_dir) / p;
+    } else if (!origin.empty()) {
+      p = fs::path(origin).parent_path() / p;
+    }
+  }
+  return fs::absolute(p).lexically_normal().string();
+}
+
+/// mill.liner.kind = "stl": the file read and checked once, here (a bad mesh is bad input, refused before any run).
+/// The absolute name replaces the given one in the scene and in its resolved text.
+void load_liner_mesh(Scene& s, toml::table& merged, const std::string& base_dir, const std::string& where) {
+  auto& L = s.mill.liner;
+  if (L.stl_file.empty()) fail_at(where, "mill.liner.stl_file", "missing; allowed: an STL file name (kind = \"stl\" needs one)");
+  L.stl_file = resolve_liner_file(merged, L.stl_file, base_dir);
+  if (auto* liner = merged.at_path("mill.liner").as_table()) liner->insert_or_assign("stl_file", L.stl_file);
+  LinerMeshLimits lim;
+  lim.half_length_m = 0.5 * s.run.slice_length_m;
+  lim.max_radius_m = kLinerRadiusAllowance * s.mill.radius_m;
+  try {
+    L.mesh = std::make_shared<const LinerMesh>(make_liner_mesh(read_stl(L.stl_file, L.stl_unit_m, lim.max_triangles), lim, L.stl_file));
+  } catch (const InputError& e) {
+    fail_at(where, "mill.liner.stl_file", e.what());
+  }
+}
+
+Scene finish_scene(toml::table&& merged, const std::string& name, const std::string& source_path, const std::vector<std::string>& overrides,
+                   const std::string& base_dir) {
   for (const auto& kv : overrides) apply_override(merged, kv);
   Context ctx;
   ctx.top_name = name;
   Scene s = read_scene(merged, ctx);
   s.name = fs::path(name).stem().string();
   s.source_path = source_path;
+  auto where = [&](const std::string& key) {
+    auto it = ctx.located.find(key);
+    return it != ctx.located.end() ? it->second : name + " (default value)";
+  };
+  validate_scene(s, where);
+  if (s.mill.liner.kind == LinerKind::Stl) load_liner_mesh(s, merged, base_dir, where("mill.liner.stl_file"));
   std::ostringstream o;
   o << toml::toml_formatter(merged, toml::toml_formatter::default_flags | toml::format_flags::relaxed_float_precision);
   s.resolved_toml = o.str();
   s.key_locations = ctx.located;
-  validate_scene(s, [&](const std::string& key) {
-    auto it = ctx.located.find(key);
-    return it != ctx.located.end() ? it->second : name + " (default value)";
-  });
   return s;
 }
 
@@ -544,13 +585,13 @@ Scene finish_scene(toml::table&& merged, const std::string& name, const std::str
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::vector<std::string> stack;
   toml::table merged = load_file_tree(path, stack, "");
-  return finish_scene(std::move(merged), path, path, overrides);
+  return finish_scene(std::move(merged), path, path, overrides, "");
 }
 
 Scene load_scene_text(const std::string& text, const std::string& name, const std::vector<std::string>& overrides, const std::string& base_dir) {
   std::vector<std::string> stack;
   toml::table merged = load_tree(text, name, base_dir, stack);
-  return finish_scene(std::move(merged), name, "", overrides);
+  return finish_scene(std::move(merged), name, "", overrides, base_dir);
 }
 
 }  // namespace millsim

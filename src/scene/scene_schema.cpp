@@ -245,7 +245,10 @@ Def choice(std::string section, std::string key, E def, std::string meaning, Get
   return d;
 }
 
-bool has_lifters(const Scene& s) { return s.mill.liner.lifters > 0; }
+bool bars_liner(const Scene& s) { return s.mill.liner.kind == LinerKind::Bars; }
+bool has_lifters(const Scene& s) { return bars_liner(s) && s.mill.liner.lifters > 0; }
+bool wave_liner(const Scene& s) { return s.mill.liner.kind == LinerKind::Wave; }
+bool stl_liner(const Scene& s) { return s.mill.liner.kind == LinerKind::Stl; }
 bool uniform_balls(const Scene& s) { return !s.balls.use_classes && s.balls.size_table.empty(); }
 bool ball_classes(const Scene& s) { return s.balls.use_classes; }
 bool ball_table(const Scene& s) { return !s.balls.size_table.empty(); }
@@ -362,8 +365,13 @@ std::vector<SceneKey> build_keys() {
 
   // [mill.liner]
   const std::string L = "mill.liner";
+  add(choice(L, "kind", LinerKind::Bars,
+             "the liner: lifter bars on the faceted shell (bars), a wave liner (wave), or a triangle mesh from an STL file (stl); wave and stl replace "
+             "the staves (docs/liners.md)",
+             MILLSIM_FIELD(mill.liner.kind)));
   add(integer(L, "lifters", 0, "bars", between(0, kMaxLifters), "rectangular lifter bars equally spaced round the shell",
               MILLSIM_FIELD(mill.liner.lifters))
+          .when(bars_liner)
           .note("bare faceted shell"));
   add(number(L, "lifter_height_m", 0.0, "m", at_least(1e-4), "radial height of a bar above the shell surface",
              MILLSIM_FIELD(mill.liner.lifter_height_m))
@@ -372,6 +380,25 @@ std::vector<SceneKey> build_keys() {
   add(number(L, "lifter_width_m", 0.0, "m", positive(), "tangential width of a bar", MILLSIM_FIELD(mill.liner.lifter_width_m))
           .when(has_lifters)
           .limits("lifters x width <= 80 % of the shell circumference; used when lifters > 0"));
+  add(integer(L, "wave_count", 0, "waves", between(1, kMaxLifters), "waves round the shell of the wave liner", MILLSIM_FIELD(mill.liner.wave_count))
+          .when(wave_liner)
+          .limits("used when kind = \"wave\""));
+  add(number(L, "wave_amplitude_m", 0.0, "m", at_least(1e-4),
+             "crest height of the wave liner above its troughs (troughs on the shell radius R; the profile R - A (1 - cos(n a)) / 2)",
+             MILLSIM_FIELD(mill.liner.wave_amplitude_m))
+          .when(wave_liner)
+          .limits("<= mill.radius_m / 4; used when kind = \"wave\""));
+  add(integer(L, "wave_segments", 16, "facets", between(4, 64), "flat facets per wave of the wave liner", MILLSIM_FIELD(mill.liner.wave_segments))
+          .when(wave_liner));
+  add(entry(L, "stl_file", KeyType::Text, "", std::string(), {},
+            "the liner as an STL file (ASCII or binary): the drum's inner surface with its lifters, drum axis on x, normals (vertex order) into the "
+            "drum; a relative name is taken from the folder of the scene file that gives it, or the current folder for --set",
+            MILLSIM_FIELD(mill.liner.stl_file))
+          .when(stl_liner)
+          .limits("a closed, consistently wound mesh inside the shell radius (engine/liner_mesh.h); used when kind = \"stl\""));
+  add(number(L, "stl_unit_m", 1.0, "m", positive(), "metres per unit of the STL file (0.001 for a file in millimetres)",
+             MILLSIM_FIELD(mill.liner.stl_unit_m))
+          .when(stl_liner));
 
   // [charge]
   const std::string C = "charge";

@@ -33,7 +33,7 @@ Scene tiny_scene() {
   s.mill.radius_m = 0.2;
   s.mill.shell_staves = 24;
   s.mill.stave_thickness_m = 0.02;
-  s.mill.liner = {4, 0.03, 0.03};
+  s.mill.liner.lifters = 4, s.mill.liner.lifter_height_m = 0.03, s.mill.liner.lifter_width_m = 0.03;
   s.run.slice_length_m = 0.1;
   return s;
 }
@@ -140,7 +140,7 @@ TEST_SUITE("render") {
     // The paper's 1.9 cm bars in a 3.5 m mill are 3 px in a study panel (issue 38: invisible specks): here bars
     // of 2 x 4 mm in the 0.2 m drum, about 1 and 2 px at 320 x 240.
     Scene scene = tiny_scene();
-    scene.mill.liner = {4, 0.002, 0.004};
+    scene.mill.liner.lifters = 4, scene.mill.liner.lifter_height_m = 0.002, scene.mill.liner.lifter_width_m = 0.004;
     const DrumGeometry geom = make_drum_geometry(scene);
     const Frame f = make_frame({}, kPhi);
     const RenderOptions opt;

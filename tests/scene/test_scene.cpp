@@ -190,10 +190,13 @@ TEST_SUITE("scene") {
       // Keys whose neighbour values must keep a rule of their own: a bin that divides 360, a power of two.
       if (k.dotted() == "outputs.vibration.bin_deg") v = 2.0;
       if (k.dotted() == "outputs.vibration.psd_segment") v = std::int64_t(8192);
+      // A mesh liner needs its own keys: the wave liner (the STL liner needs a file: tests/engine/test_mesh_liner.cpp).
+      if (k.dotted() == "mill.liner.kind") v = std::string("wave");
       std::vector<std::string> sets;
       if (k.section == "charge.coal") sets.push_back("charge.coal.fill_pct=5");
       if (k.section == "mill.liner")
-        sets.insert(sets.end(), {"mill.liner.lifters=12", "mill.liner.lifter_height_m=0.1", "mill.liner.lifter_width_m=0.1"});
+        sets.insert(sets.end(), {"mill.liner.lifters=12", "mill.liner.lifter_height_m=0.1", "mill.liner.lifter_width_m=0.1", "mill.liner.wave_count=8",
+                                 "mill.liner.wave_amplitude_m=0.05"});
       // The DEM's stiffness keys are read by one stiffness rule each (the rule's own values: "constant" needs a stiffness).
       if (k.dotted() == "engine.dem.contact_time_s") sets.push_back("engine.dem.stiffness=contact_time");
       if (k.dotted() == "engine.dem.stiffness_N_m") sets.push_back("engine.dem.stiffness=constant");

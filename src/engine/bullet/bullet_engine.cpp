@@ -18,6 +18,7 @@
 #include <omp.h>
 
 #include "engine/bullet/bullet_library_globals.h"
+#include "engine/bullet/bullet_liner_mesh.h"
 #include "engine/bullet/domain_solver.h"
 #include "engine/drum_geometry.h"
 #include "engine/bullet/grid_broadphase.h"
@@ -64,7 +65,9 @@ btScalar combined_spinning(const btCollisionObject*, const btCollisionObject*) {
 // which made e too large by up to erp (deeper ones go to split impulse, which adds no speed). The push
 // is kept (a deep bed needs it to stay up) and the contact's restitution is lowered by the same amount,
 // e' = e - erp p / (v dt), so that it separates at e v. The settings are the engine's (its MaterialTable).
-bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, int, const btCollisionObjectWrapper* w1, int, int) {
+bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int part0, int index0, const btCollisionObjectWrapper* w1, int part1,
+                      int index1) {
+  adjust_mesh_contact(cp, w0, part0, index0, w1, part1, index1);  // a mesh liner's seams (bullet_liner_mesh.h)
   const auto& t = *static_cast<const MaterialTable*>(w0->getCollisionObject()->getUserPointer());
   const btRigidBody* a = btRigidBody::upcast(w0->getCollisionObject());
   const btRigidBody* b = btRigidBody::upcast(w1->getCollisionObject());
@@ -157,6 +160,7 @@ struct BulletEngine::Impl {
   std::vector<int> world_order;                                                // particle indices in the order the bodies were created
   std::vector<std::pair<std::uint64_t, btPersistentManifold*>> manifold_keys;  // sort_manifolds' scratch
   std::vector<std::unique_ptr<btRigidBody>> drum;                              // shell segments, then the two end walls
+  std::vector<BulletMeshPart> mesh_parts;                                      // a mesh liner's segments (their user index 3)
   DrumMotionState drum_state;                                                  // shared by all drum bodies
   Frame frame;
   // Collision statistics (outputs.collision_spectrum): the contact points touching at the last step, sorted,
@@ -424,6 +428,14 @@ void BulletEngine::Impl::build_drum(double phi0) {
   };
   for (auto* cs : compounds)
     if (cs->getNumChildShapes() > 0) add_kinematic(cs, kShellIndex, btTransform::getIdentity());  // an empty compound has no AABB
+  if (geo.mesh) {
+    // A mesh liner: its segments are bodies of their own, each a triangle-mesh shape (bullet_liner_mesh.h).
+    mesh_parts = make_bullet_mesh_parts(*geo.mesh, std::max(1, scene.engine.bullet.shell_segments));
+    for (size_t k = 0; k < mesh_parts.size(); ++k) {
+      add_kinematic(mesh_parts[k].shape.get(), kShellIndex, btTransform::getIdentity());
+      drum.back()->setUserIndex3(int(k));
+    }
+  }
 
   // End walls: boxes covering the disc at x = +-l/2 (separate kinematic bodies, not children of the
   // shell compounds). They turn with the drum; frictionless unless the scene says otherwise.
@@ -652,7 +664,12 @@ void BulletEngine::Impl::finish_fields() {
 void BulletEngine::Impl::note_touch(const btPersistentManifold& man, const btManifoldPoint& pt, int pa, int pb) {
   const btCollisionObject* a = man.getBody0();
   const btCollisionObject* b = man.getBody1();
-  TouchKey key{a->getWorldArrayIndex(), b->getWorldArrayIndex(), pt.m_index0, pt.m_index1};
+  // A mesh part's contacts name a triangle; the wall is its facet (a ball crossing a face's seam is no new touch).
+  const auto part = [&](const btCollisionObject* o, int index) {
+    const int seg = o->getUserIndex3();
+    return seg >= 0 && index >= 0 && size_t(index) < mesh_parts[size_t(seg)].facet_of.size() ? mesh_parts[size_t(seg)].facet_of[size_t(index)] : index;
+  };
+  TouchKey key{a->getWorldArrayIndex(), b->getWorldArrayIndex(), part(a, pt.m_index0), part(b, pt.m_index1)};
   if (key.a > key.b) key = TouchKey{key.b, key.a, key.part_b, key.part_a};
   touching_now.push_back(key);
   if (std::binary_search(touching_prev.begin(), touching_prev.end(), key)) return;

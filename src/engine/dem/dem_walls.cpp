@@ -17,6 +17,11 @@ DemWalls::DemWalls(const DrumGeometry& g, double max_reach) : half_length_(g.hal
   };
   for (const auto& d : g.staves) add(d);
   for (const auto& d : g.lifters) add(d);
+  if (g.mesh) {
+    mesh_ = DemMeshWalls(g.mesh, max_reach);
+    min_inner_ = std::min(min_inner_, mesh_.min_radius_m());
+    max_radius_ = std::max(max_radius_, mesh_.max_radius_m());
+  }
 
   // Angle bins: a point within s = max_reach of a box lies within atan((w + s) / (r_in - s)) of the box's
   // centre direction (w its tangential half width, r_in its inner face's distance from the axis).
@@ -49,6 +54,7 @@ DemWalls::DemWalls(const DrumGeometry& g, double max_reach) : half_length_(g.hal
 void DemWalls::set_angle(double phi) {
   cos_ = std::cos(phi);
   sin_ = std::sin(phi);
+  mesh_.set_angle(cos_, sin_);
 }
 
 int DemWalls::bin_of(double yd, double zd) const {
@@ -93,10 +99,11 @@ bool DemWalls::touch_box(const Box& b, const Eigen::Vector3d& x, double r, WallH
 }
 
 bool DemWalls::touch(int w, const Eigen::Vector3d& x, double r, WallHit& hit) const {
-  const int nb = int(box_.size());
+  const int nb = int(box_.size()), ns = shell_walls();
   if (w < nb) return touch_box(box_[w], x, r, hit);
+  if (w < ns) return mesh_.touch(w - nb, x, r, hit);
   // End walls: the plane x = -l/2 (normal +x) and x = +l/2 (normal -x).
-  const double side = w == nb ? -1.0 : 1.0;
+  const double side = w == ns ? -1.0 : 1.0;
   const double gap = half_length_ - side * x.x();
   if (gap >= r) return false;
   hit.point = {side * half_length_, x.y(), x.z()};

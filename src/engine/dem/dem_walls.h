@@ -1,5 +1,6 @@
 // DemWalls: the drum as the DEM engine sees it. The staves and lifter bars of DrumGeometry are boxes
-// turning with the drum (exact sphere-box contacts), the end walls are the planes x = -l/2 and x = +l/2.
+// turning with the drum (exact sphere-box contacts), or a mesh liner's facets (dem_mesh_walls.h); the end walls
+// are the planes x = -l/2 and x = +l/2.
 // Angle bins fixed in the drum name the boxes a particle at a given shell angle can reach, and
 // WallList keeps, per particle, the walls within its radius + skin (a Verlet list for walls).
 #pragma once
@@ -9,27 +10,22 @@
 #include <vector>
 
 #include "engine/dem/compressed_rows.h"
+#include "engine/dem/dem_mesh_walls.h"
+#include "engine/dem/wall_hit.h"
 
 #include "engine/drum_geometry.h"
 
 namespace millsim {
-
-/// Where a sphere meets a wall.
-struct WallHit {
-  Eigen::Vector3d point;   ///< closest point of the wall to the sphere centre, mill frame. m
-  Eigen::Vector3d normal;  ///< unit normal from the wall towards the sphere centre
-  double overlap_m = 0;    ///< radius minus the centre's distance from the wall (> 0 touching). m
-};
 
 class DemWalls {
  public:
   /// The walls of `geometry`; max_reach_m is the largest particle radius plus the skin (sizes the bins). m
   DemWalls(const DrumGeometry& geometry, double max_reach_m);
 
-  /// Number of walls: boxes (staves, then lifters), then the end walls x = -l/2 and x = +l/2.
-  int size() const { return int(box_.size()) + 2; }
-  /// Shell (staves and lifters) or end wall.
-  WallKind kind(int w) const { return w < int(box_.size()) ? WallKind::Shell : WallKind::EndWall; }
+  /// Number of walls: boxes (staves, then lifters), a mesh liner's facets, then the end walls x = -l/2 and x = +l/2.
+  int size() const { return shell_walls() + 2; }
+  /// Shell (staves, lifters, mesh facets) or end wall.
+  WallKind kind(int w) const { return w < shell_walls() ? WallKind::Shell : WallKind::EndWall; }
   /// Turns the walls to drum angle phi (rad, positive in the direction of rotation).
   void set_angle(double phi_rad);
   /// Contact of wall w with a sphere of radius r centred at x (m): true and the hit when they overlap.
@@ -47,11 +43,13 @@ class DemWalls {
     double hx, ht, hr;      // half extents: axial, tangential, radial. m
   };
   bool touch_box(const Box& b, const Eigen::Vector3d& x, double r, WallHit& hit) const;
+  int shell_walls() const { return int(box_.size()) + mesh_.size(); }
   int bin_of(double y_drum, double z_drum) const;
 
   std::vector<Box> box_;
+  DemMeshWalls mesh_;
   double half_length_ = 0;
-  double min_inner_ = 0;  // smallest distance of a box's inner face from the axis. m
+  double min_inner_ = 0;  // smallest distance of a box's inner face or the mesh from the axis. m
   double max_radius_ = 0;
   double cos_ = 1, sin_ = 0;
   int bins_ = 1;
@@ -83,17 +81,19 @@ class WallList {
 template <class F>
 void DemWalls::near(const Eigen::Vector3d& x, double reach, F&& f) const {
   WallHit h;
-  const double rho_min = min_inner_ - reach;  // closer to the axis no box is within reach
+  const double rho_min = min_inner_ - reach;  // closer to the axis no box or facet is within reach
   if (rho_min <= 0 || x.y() * x.y() + x.z() * x.z() > rho_min * rho_min) {
     // Drum-frame position; the angle bin names the boxes within reach of this shell angle.
     const double yd = cos_ * x.y() - sin_ * x.z(), zd = sin_ * x.y() + cos_ * x.z();
     const int b = bin_of(yd, zd);
     for (std::int32_t m = bin_start_[b]; m < bin_start_[b + 1]; ++m)
       if (touch_box(box_[bin_box_[m]], x, reach, h)) f(bin_box_[m]);
+    const int nb = int(box_.size());
+    mesh_.near(x, reach, [&](int facet) { f(nb + facet); });
   }
-  const int nb = int(box_.size());
-  if (x.x() + half_length_ < reach) f(nb);
-  if (half_length_ - x.x() < reach) f(nb + 1);
+  const int ns = shell_walls();
+  if (x.x() + half_length_ < reach) f(ns);
+  if (half_length_ - x.x() < reach) f(ns + 1);
 }
 
 }  // namespace millsim
