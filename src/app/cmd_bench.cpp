@@ -25,6 +25,7 @@ int cmd_bench(int argc, char** argv) {
       "busy", "run every row with a competing process keeping one core busy")(
       "vibration", "also run every DEM variant with the shell's vibration model on ([outputs.vibration] defaults), for its cost")(
       "particle-fields", "also run every DEM and Bullet variant with the particle fields on (outputs.particle_forces), for their cost")(
+      "stl-liner", "also run every DEM and Bullet variant with the case's liner read as a triangle mesh (its STL, written to DIR/liners), for its cost")(
       "mixed", "start every row from its charge in a random index order (as a long run's charge becomes), not the builder's lattice order")("settle", "settling time before timing, s",
                                                                               cxxopts::value<double>()->default_value("0.5"))(
       "measure", "simulated rotation time that is timed, s", cxxopts::value<double>()->default_value("0.2"))(
@@ -73,6 +74,7 @@ int cmd_bench(int argc, char** argv) {
   }
   q.liggghts = r.count("liggghts") > 0;
   q.busy = r.count("busy") > 0;
+  q.stl_liner = r.count("stl-liner") > 0;
   q.dir = out_arg(r, "millsim bench");
   q.quiet = quiet(r);
   return run_bench(q);

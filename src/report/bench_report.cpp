@@ -1,11 +1,15 @@
 #include "report/bench_report.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <thread>
 
+#include "engine/drum_geometry.h"
+#include "engine/liner_profile.h"
+#include "io/stl_file.h"
 #include "run/bench_liggghts.h"
 #include "util/error.h"
 #include "util/format.h"
@@ -31,16 +35,24 @@ constexpr const char* kPhases[] = {"drift", "rebuild", "owner", "partner", "gath
 /// A row's contacts per particle, ns per contact-step (wall time over steps x contacts, each pair counted at
 /// both particles) and, for a DEM row, its phase shares, joined by sep; empty cells where the row has none
 /// (LIGGGHTS rows).
+/// The options a bench row may run with, as its JSON flags.
+constexpr const char* kOptionFlags[] = {"vibration", "particle_fields", "stl_liner"};
+
 /// The cost of an option a row ran with (its JSON flag `flag`: --vibration, --particle-fields): each such row's wall
 /// time over its twin's without it (same case, engine, threads, policy and load); "" when no row has it.
 std::string option_cost_markdown(const std::vector<nlohmann::json>& rows, const char* flag, const std::string& with, const std::string& heading) {
   std::ostringstream md;
-  const char* other = std::string(flag) == "vibration" ? "particle_fields" : "vibration";  // the twin has the other option as the row has it
+  // The twin has every other option as the row has it.
+  const auto same_options = [&](const nlohmann::json& a, const nlohmann::json& b) {
+    for (const char* o : kOptionFlags)
+      if (std::string(o) != flag && a.value(o, false) != b.value(o, false)) return false;
+    return true;
+  };
   for (const auto& j : rows) {
     if (!j.value(flag, false)) continue;
     for (const auto& p : rows)
-      if (!p.value(flag, false) && p.value(other, false) == j.value(other, false) && p["case"] == j["case"] && p["engine"] == j["engine"] && p["threads"] == j["threads"] && p["thread_policy"] == j["thread_policy"] &&
-          p["load"] == j["load"])
+      if (!p.value(flag, false) && same_options(p, j) && p["case"] == j["case"] && p["engine"] == j["engine"] && p["threads"] == j["threads"] &&
+          p["thread_policy"] == j["thread_policy"] && p["load"] == j["load"])
         md << "- " << j["case"].get<std::string>() << ", " << j["engine"].get<std::string>() << " (" << j["threads"].get<int>() << " thr): " << with
            << " " << format_number("%.3f", j["wall_s_per_sim_s"].get<double>() / p["wall_s_per_sim_s"].get<double>()) << "x the wall time without\n";
   }
@@ -90,6 +102,8 @@ std::string bench_markdown(const std::vector<nlohmann::json>& rows) {
   md << option_cost_markdown(rows, "vibration", "with the shell's vibration model",
                              "Shell vibration (`--vibration`, [outputs.vibration] defaults: 8 sensors, 1 kHz ceiling)");
   md << option_cost_markdown(rows, "particle_fields", "with the particle fields", "Particle fields (`--particle-fields`, outputs.particle_forces)");
+  md << option_cost_markdown(rows, "stl_liner", "with the liner as a mesh",
+                             "The liner as a triangle mesh (`--stl-liner`: the case's bars exported as STL, mill.liner.kind = \"stl\")");
   md << "\nx LIGGGHTS: the LIGGGHTS row's wall s per simulated s over this row's (> 1: faster than the peer), same case and load. "
         "LIGGGHTS is timed over its whole run (settling included, from its Loop time line), the engines over the last "
         "stretch at full speed.\n";
@@ -119,7 +133,7 @@ std::string bench_csv(const std::vector<nlohmann::json>& rows) {
   csv << "case,engine,precision,threads,thread_policy,load,particles,balls,coal,dt_s,steps,wall_s,cpu_s,wall_s_per_sim_s,particle_steps_per_s,"
          "peak_rss_MB,state_hash,contacts_per_particle,ns_per_contact_step";
   for (const char* phase : kPhases) csv << ",share_" << phase;
-  csv << ",vibration,particle_fields\n";
+  csv << ",vibration,particle_fields,stl_liner\n";
   for (const auto& j : rows) {
     char line[512];
     std::snprintf(line, sizeof line, "%s,%s,%s,%d,%s,%s,%zu,%d,%d,%.6g,%ld,%.3f,%.3f,%.3f,%.4g,%.1f,%s", j["case"].get<std::string>().c_str(),
@@ -128,10 +142,15 @@ std::string bench_csv(const std::vector<nlohmann::json>& rows) {
                   j["balls"].get<int>(), j["coal"].get<int>(), j["dt_s"].get<double>(), j["steps"].get<long>(), j["wall_s"].get<double>(),
                   j["cpu_s"].get<double>(), j["wall_s_per_sim_s"].get<double>(), j["particle_steps_per_s"].get<double>(),
                   j["peak_rss_MB"].get<double>(), j["state_hash"].get<std::string>().c_str());
-    csv << line << "," << contact_cost_cells(j, ",") << "," << (j.value("vibration", false) ? 1 : 0) << "," << (j.value("particle_fields", false) ? 1 : 0)
-        << "\n";
+    csv << line << "," << contact_cost_cells(j, ",");
+    for (const char* o : kOptionFlags) csv << "," << (j.value(o, false) ? 1 : 0);
+    csv << "\n";
   }
   return csv.str();
+}
+
+std::string bench_liner_path(const std::string& dir, const std::string& case_name) {
+  return std::filesystem::absolute(join_path(join_path(dir, "liners"), case_name + ".stl")).string();
 }
 
 std::vector<BenchRow> plan_bench(const BenchRequest& q) {
@@ -148,6 +167,17 @@ std::vector<BenchRow> plan_bench(const BenchRequest& q) {
       }
       for (const auto& v : q.dem_variants) plan.push_back({c, e, v[0], std::vector<std::string>(v.begin() + 1, v.end())});
     }
+    if (q.stl_liner) {
+      // Every engine row again with the case's liner read from its STL (written by run_bench before the rows run).
+      const size_t n = plan.size();
+      for (size_t k = 0; k < n; ++k) {
+        if (plan[k].case_name != c || plan[k].engine == "liggghts") continue;
+        BenchRow row = plan[k];
+        row.variant += row.variant.empty() ? "STL liner" : ", STL liner";
+        row.sets.insert(row.sets.end(), {"mill.liner.kind=stl", "mill.liner.stl_file=\"" + bench_liner_path(q.dir, c) + "\""});
+        plan.push_back(row);
+      }
+    }
     if (q.liggghts)
       for (int ranks : {1, 2}) plan.push_back({c, "liggghts", std::to_string(ranks), {}});
   }
@@ -158,6 +188,17 @@ int run_bench(const BenchRequest& q, const ProcessFn& process) {
   check_bench_timing(q.timing);
   if (q.liggghts && !liggghts_available()) throw InputError("--liggghts: liggghts or mpirun is not on the PATH (Debian: liggghts, openmpi-bin)");
   const std::vector<BenchRow> plan = plan_bench(q);
+  if (q.stl_liner) {
+    // Each case's liner as the STL its --stl-liner rows read (millsim export liner's mesh).
+    make_output_dir(q.dir);
+    for (const auto& c : q.cases)
+      for (const auto& bc : bench_cases())
+        if (bc.name == c) {
+          const Scene s = bench_case_scene(bc, q.resolve(bc.scene), "dem", q.timing, q.extra);
+          make_output_dir(join_path(q.dir, "liners"));
+          write_stl_binary(bench_liner_path(q.dir, c), c + " liner", liner_triangles(make_drum_geometry(s)));
+        }
+  }
   // Every row's scene is loaded and validated before the first child runs.
   for (const auto& row : plan)
     for (const auto& bc : bench_cases())

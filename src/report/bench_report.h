@@ -20,6 +20,7 @@ struct BenchRequest {
   std::vector<std::vector<std::string>> bullet_variants = {{""}};  ///< per Bullet variant: its name ("" the default), then its overrides
   bool liggghts = false;                              ///< also every case through LIGGGHTS on 1 and 2 ranks
   bool busy = false;                                  ///< every row with a competing process on one core
+  bool stl_liner = false;                             ///< every engine row again with the case's liner as a mesh (its STL)
   BenchTiming timing;                                 ///< settle, measure, mixed order
   std::vector<std::string> extra;                     ///< --set overrides for every case
   std::string dir;                                    ///< output directory
@@ -27,7 +28,10 @@ struct BenchRequest {
   ScenePathResolver resolve;                          ///< finds a case's scene file
 };
 
-/// The rows of a bench: every case on every engine (each DEM variant), then its LIGGGHTS rows.
+/// DIR/liners/CASE.stl, absolute: the STL of a case's liner that its --stl-liner rows read.
+std::string bench_liner_path(const std::string& dir, const std::string& case_name);
+
+/// The rows of a bench: every case on every engine (each DEM variant), its --stl-liner twins, then its LIGGGHTS rows.
 std::vector<BenchRow> plan_bench(const BenchRequest& q);
 
 /// bench.csv's text.

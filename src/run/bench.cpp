@@ -224,6 +224,7 @@ nlohmann::json run_bench_row(const BenchCase& c, const Scene& scene, bool mixed)
   j["vibration"] = scene.outputs.vibration.enabled;
   j["vibration_modes"] = scene.outputs.vibration.enabled ? s.count("vibration_modes") : 0;
   j["particle_fields"] = scene.outputs.particle_forces;
+  j["stl_liner"] = scene.mill.liner.kind == LinerKind::Stl;
   if (timer.dem) {
     const DemPhaseTimes& p = timer.phases;
     // Shares of the stretch's wall time; "observers": what the steps leave (the runner's observers).

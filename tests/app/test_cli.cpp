@@ -313,8 +313,8 @@ TEST_CASE("bench --vibration: each DEM row has a twin with the shell model, the 
   const auto lines = millsim::test::lines_of(slurp(dir + "/bench.csv"));
   REQUIRE(lines.size() == 3);
   const auto plain = csv_cells(lines[1]), shell = csv_cells(lines[2]);
-  REQUIRE(plain.size() == 28);
-  REQUIRE(shell.size() == 28);
+  REQUIRE(plain.size() == 29);
+  REQUIRE(shell.size() == 29);
   CHECK(plain[26] == "0");
   CHECK(shell[26] == "1");
   CHECK(plain[16] == shell[16]);  // the shell model only observes: the charge ends in the same state
@@ -334,8 +334,8 @@ TEST_CASE("bench --particle-fields: each DEM and Bullet row has a twin with the 
   // Rows: bullet, bullet with the fields, dem, dem with the fields (the engines in the plan's order).
   for (int row : {1, 3}) {
     const auto plain = csv_cells(lines[size_t(row)]), fields = csv_cells(lines[size_t(row + 1)]);
-    REQUIRE(plain.size() == 28);
-    REQUIRE(fields.size() == 28);
+    REQUIRE(plain.size() == 29);
+    REQUIRE(fields.size() == 29);
     CHECK(plain[27] == "0");
     CHECK(fields[27] == "1");
     CHECK(plain[16] == fields[16]);  // the fields change no trajectory
@@ -344,6 +344,25 @@ TEST_CASE("bench --particle-fields: each DEM and Bullet row has a twin with the 
   CHECK(md.find("dem (float64, 1 thr, fixed, particle fields)") != std::string::npos);
   CHECK(md.find("- scale-1k, dem (1 thr): with the particle fields ") != std::string::npos);
   CHECK(md.find("- scale-1k, bullet (1 thr): with the particle fields ") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("bench --stl-liner: each row has a twin on the case's liner read from its STL, and its cost beside it" * doctest::test_suite("cli")) {
+  const std::string dir = temp_dir("bench_stl_liner");
+  const Result r = run("bench --engine bullet,dem --cases scale-1k --dem-threads 1 --stl-liner --settle 0.2 --measure 0.02 --quiet --out " + dir);
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  CHECK(fs::file_size(dir + "/liners/scale-1k.stl") > 84);
+  const auto lines = millsim::test::lines_of(slurp(dir + "/bench.csv"));
+  REQUIRE(lines.size() == 5);
+  // Rows: bullet, dem, then their twins on the STL liner.
+  for (int row : {1, 2, 3, 4}) {
+    const auto cells = csv_cells(lines[size_t(row)]);
+    REQUIRE(cells.size() == 29);
+    CHECK(cells[28] == (row >= 3 ? "1" : "0"));
+  }
+  const std::string md = slurp(dir + "/bench.md");
+  CHECK(md.find("- scale-1k, dem (1 thr): with the liner as a mesh ") != std::string::npos);
+  CHECK(md.find("- scale-1k, bullet (1 thr): with the liner as a mesh ") != std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -360,9 +379,10 @@ TEST_CASE("bench: a DEM row carries its contacts per particle and where its time
   std::vector<std::string> cells;
   std::istringstream rs(row);
   for (std::string c; std::getline(rs, c, ',');) cells.push_back(c);
-  REQUIRE(cells.size() == 28);
+  REQUIRE(cells.size() == 29);
   CHECK(cells[26] == "0");  // no shell vibration model on this row
   CHECK(cells[27] == "0");  // nor particle fields
+  CHECK(cells[28] == "0");  // nor the STL liner
   const double contacts = std::stod(cells[17]), ns = std::stod(cells[18]);
   INFO(row);
   // A settled ball bed: each ball touches a few neighbours and walls; a contact-step costs some ns.
