@@ -11,7 +11,7 @@ int cmd_liners(int argc, char** argv) {
   cxxopts::Options opts(argv[0],
                         "Liner study: run the paper's 0 % mill (default scenes/paper/fill0.toml) with each liner and wall contact of\n"
                         "the table (bare faceted shell at wall friction 0.5, 0.8, 1.0 with and without rolling resistance; 36 and 72\n"
-                        "shallow bars; the 24 bars of 6 x 8 cm) and judge each against the paper's statements about its charge\n"
+                        "shallow bars; the 24 bars of 6 x 8 cm; three wave liners) and judge each against the paper's statements about its charge\n"
                         "(cataracting, detachment at the theory's angle, ball C riding the wall, industrial power).\n"
                         "Writes DIR/liners.csv, liners.md, liners.png and DIR/runs/<liner>/.");
   opts.add_options()("scene", "the 0 % scene", cxxopts::value<std::string>()->default_value(scenes_dir() + "/paper/fill0.toml"));

@@ -69,6 +69,19 @@ std::vector<LinerVariant> liner_variants() {
     x.sets = {"mill.liner.lifters=" + std::to_string(b.n), "mill.liner.lifter_height_m=" + f("%g", b.h), "mill.liner.lifter_width_m=" + f("%g", b.w)};
     v.push_back(x);
   }
+  // Wave liners, the usual liner of industrial tube mills: n waves of crest height A (troughs on the shell radius),
+  // from a mild wave about as high as the chosen bars to one of 6 cm.
+  struct Wave {
+    int n;
+    double a;  // m
+  };
+  for (const Wave w : {Wave{36, 0.02}, Wave{36, 0.04}, Wave{24, 0.06}}) {
+    LinerVariant x;
+    x.name = "wave" + std::to_string(w.n) + "_" + f("%g", w.a * 100) + "cm";
+    x.what = std::to_string(w.n) + " waves of " + f("%g", w.a * 100) + " cm crest height (wave liner)";
+    x.sets = {"mill.liner.kind=wave", "mill.liner.wave_count=" + std::to_string(w.n), "mill.liner.wave_amplitude_m=" + f("%g", w.a)};
+    v.push_back(x);
+  }
   return v;
 }
 
@@ -89,7 +102,7 @@ void judge_liner(LinerResult& r) {
 
 std::vector<std::string> write_liner_report(const std::string& dir, const std::vector<LinerResult>& results, const std::string& engine) {
   AtomicFile csv(join_path(dir, "liners.csv"));
-  csv << "liner,lifters,lifter_height_m,lifter_width_m,ball_wall_friction,rolling_friction_m,regime,cataracting_ball_fraction,"
+  csv << "liner,kind,lifters,lifter_height_m,lifter_width_m,wave_count,wave_amplitude_m,ball_wall_friction,rolling_friction_m,regime,cataracting_ball_fraction,"
          "detach_theta_median_deg,detach_theta_se_deg,detach_theta_iqr_deg,theory_detach_deg,detach_speed_median_m_s,ball_C_detach_deg,"
          "shoulder_deg,toe_deg,power_kW,power_se_kW,bond_kW,hogg_fuerstenau_kW,theta_B_median_deg,theta_B_se_deg,theory_theta_deg,"
          "theta_peak_shell_deg,theta_peak_shell_se_deg,cataracting,detachment_near_theory,ball_C_rides,power_industrial,meets_all,wall_s\n";
@@ -100,7 +113,9 @@ std::vector<std::string> write_liner_report(const std::string& dir, const std::v
     const Measurements& m = r.summary;
     const auto& L = r.scene.mill.liner;
     const double c_detach = r.ball_c ? r.ball_c->detach_theta_deg : NAN;
-    csv << r.variant.name << "," << L.lifters << "," << f("%g", L.lifter_height_m) << "," << f("%g", L.lifter_width_m) << ","
+    const bool bars = L.kind == LinerKind::Bars, wave = L.kind == LinerKind::Wave;
+    csv << r.variant.name << "," << enum_name(L.kind) << "," << (bars ? L.lifters : 0) << "," << f("%g", bars ? L.lifter_height_m : 0.0) << ","
+        << f("%g", bars ? L.lifter_width_m : 0.0) << "," << (wave ? L.wave_count : 0) << "," << f("%g", wave ? L.wave_amplitude_m : 0.0) << ","
         << f("%g", r.scene.contact[PairType::BallWall].friction) << ","
         << f("%g", r.scene.contact[PairType::BallWall].rolling_friction_m) << "," << m.text("regime") << ","
         << f("%.3f", m.number("cataracting_ball_fraction")) << "," << f("%.2f", m.number("detach_theta_median_deg")) << ","

@@ -3,7 +3,8 @@
 // cataract, (2) their detachment agrees with the theory's (Davis: cos alpha = omega^2 R / g), (3) ball C
 // "clings to the wall" up to its detachment, and (4) the mill draws a power of the industrial order (Bond).
 // The study runs the 0 % scene over a table of liners (a bare faceted shell at three wall frictions, with
-// and without rolling resistance; shallow bars; the 24 x 6 x 8 cm bars the paper scenes used so far) and
+// and without rolling resistance; shallow bars; the 24 x 6 x 8 cm bars the paper scenes used so far; three wave
+// liners) and
 // judges each against those four statements only: never against the theta trend it then produces.
 #pragma once
 

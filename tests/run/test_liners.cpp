@@ -2,8 +2,11 @@
 // about the charge (and nothing about theta), with the stated bounds.
 #include <doctest/doctest.h>
 
+#include "engine/drum_geometry.h"
+
 #include <set>
 
+#include "engine/drum_geometry.h"
 #include "run/liner_study.h"
 #include "scene/scene_loader.h"
 
@@ -28,7 +31,7 @@ LinerResult result(const std::string& regime, double detach_deg, double power_kW
 }
 }  // namespace
 
-TEST_CASE("liners: the table holds the bare shell at three frictions with and without rolling, shallow bars and the old bars" * doctest::test_suite("liners")) {
+TEST_CASE("liners: the table holds the bare shell at three frictions with and without rolling, shallow bars, the old bars and wave liners" * doctest::test_suite("liners")) {
   const auto v = liner_variants();
   std::set<std::string> names;
   for (const auto& x : v) {
@@ -38,12 +41,17 @@ TEST_CASE("liners: the table holds the bare shell at three frictions with and wi
   CHECK(names.size() == v.size());
   for (const char* n : {"bare_mu0.5", "bare_mu0.8", "bare_mu1.0", "bare_mu0.5_roll", "bare_mu0.8_roll", "bare_mu1.0_roll", "bars24_6x8cm"})
     CHECK(names.count(n) == 1);
-  int shallow = 0;
+  int shallow = 0, waves = 0;
   for (const auto& x : v) {
     const Scene s = load_scene(kFill0, x.sets);
-    if (s.mill.liner.lifters >= 36 && s.mill.liner.lifter_height_m <= 0.04) ++shallow;
+    if (s.mill.liner.kind == LinerKind::Bars && s.mill.liner.lifters >= 36 && s.mill.liner.lifter_height_m <= 0.04) ++shallow;
+    if (s.mill.liner.kind == LinerKind::Wave) {
+      ++waves;
+      CHECK(make_drum_geometry(s).mesh);  // a wave liner is a mesh
+    }
   }
   CHECK(shallow >= 4);
+  CHECK(waves == 3);
 }
 
 TEST_CASE("liners: judged by the paper's statements about the charge, with the stated bounds" * doctest::test_suite("liners")) {
