@@ -45,6 +45,7 @@ struct LinerSpec {
   int wave_segments = 16;          ///< flat facets per wave
   std::string stl_file;            ///< the STL file (kind stl); an absolute path once loaded
   double stl_unit_m = 1.0;         ///< metres per STL unit (0.001 for a file in mm). m
+  std::string stl_checksum;        ///< FNV-1a 64 of the STL file's bytes, hex; set at load, checked when the scene gives it
   /// kind stl: the file's mesh, read and checked once when the scene is loaded (shared by the scene's copies).
   std::shared_ptr<const LinerMesh> mesh;
 };

@@ -11,10 +11,12 @@
 #include <sstream>
 
 #include "engine/liner_mesh.h"
+#include "io/input_file.h"
 #include "io/stl_file.h"
 #include "scene/scene_schema.h"
 #include "scene/toml_guard.h"
 #include "util/error.h"
+#include "util/hash.h"
 #include "util/suggest.h"
 
 namespace fs = std::filesystem;
@@ -557,6 +559,16 @@ void load_liner_mesh(Scene& s, toml::table& merged, const std::string& base_dir,
   } catch (const InputError& e) {
     fail_at(where, "mill.liner.stl_file", e.what());
   }
+  // The file's checksum: checked against the scene's when it gives one, and recorded in the resolved text.
+  Fnv1a h;
+  const std::string bytes = read_input_file(L.stl_file, std::uint64_t(200) * lim.max_triangles + 4096, "an STL file");
+  h.add(bytes.data(), bytes.size());
+  if (!L.stl_checksum.empty() && L.stl_checksum != h.hex())
+    fail_at(where, "mill.liner.stl_checksum",
+            "'" + L.stl_checksum + "' is not the checksum of " + L.stl_file + " (" + h.hex() +
+                "): the file changed since the scene recorded it; allowed: the file's checksum, or no stl_checksum");
+  L.stl_checksum = h.hex();
+  if (auto* liner = merged.at_path("mill.liner").as_table()) liner->insert_or_assign("stl_checksum", L.stl_checksum);
 }
 
 Scene finish_scene(toml::table&& merged, const std::string& name, const std::string& source_path, const std::vector<std::string>& overrides,

@@ -399,6 +399,12 @@ std::vector<SceneKey> build_keys() {
   add(number(L, "stl_unit_m", 1.0, "m", positive(), "metres per unit of the STL file (0.001 for a file in millimetres)",
              MILLSIM_FIELD(mill.liner.stl_unit_m))
           .when(stl_liner));
+  add(entry(L, "stl_checksum", KeyType::Text, "", std::string(), {},
+            "FNV-1a 64 checksum of the STL file's bytes (16 hex digits): a file with another is refused; a run's resolved scene records it, so a "
+            "resumed run or a kept study run does not continue on a changed liner",
+            MILLSIM_FIELD(mill.liner.stl_checksum))
+          .when(stl_liner)
+          .note("not checked"));
 
   // [charge]
   const std::string C = "charge";

@@ -248,6 +248,13 @@ TEST_SUITE("mesh_liner") {
     CHECK(worst < 1e-6);
     // The charge is built the same (the free radius is the bars' top in both).
     CHECK(build_charge(mesh).particles.size() == build_charge(bars).particles.size());
+    // The resolved scene records the file's checksum; a changed file is then refused.
+    CHECK(mesh.mill.liner.stl_checksum.size() == 16);
+    CHECK(mesh.resolved_toml.find(mesh.mill.liner.stl_checksum) != std::string::npos);
+    CHECK_NOTHROW(load_scene_text(mesh.resolved_toml, "resolved.toml"));
+    CHECK_THROWS_WITH_AS(load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
+                                    {"mill.liner.kind=stl", "mill.liner.stl_file=\"" + stl + "\"", "mill.liner.stl_checksum=\"0123456789abcdef\""}),
+                         doctest::Contains("the file changed since the scene recorded it"), InputError);
     // A mesh that does not fit the mill is refused at load, naming the key and the file.
     try {
       load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {"mill.liner.kind=stl", "mill.liner.stl_file=\"" + stl + "\"", "mill.diameter_m=0.4"});
