@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "engine/liner_mesh.h"
+#include "scene/shell_angle.h"
 
 namespace millsim {
 namespace {
@@ -13,10 +14,7 @@ namespace {
 Eigen::Vector2d yz(const Eigen::Vector3d& v) { return {v.y(), v.z()}; }
 
 /// Shell angle (from C, in the direction of rotation) of a point (y, z), in [0, 2 pi).
-double shell_angle(const Eigen::Vector2d& p) {
-  const double a = std::atan2(-p.x(), -p.y());
-  return a < 0 ? a + 2 * std::numbers::pi : a;
-}
+double shell_angle(const Eigen::Vector2d& p) { return shell_theta_deg(p.x(), p.y()) * std::numbers::pi / 180; }
 
 }  // namespace
 

@@ -583,12 +583,14 @@ Scene finish_scene(toml::table&& merged, const std::string& name, const std::str
     auto it = ctx.located.find(key);
     return it != ctx.located.end() ? it->second : name + " (default value)";
   };
+  s.key_locations = ctx.located;
   validate_scene(s, where);
+  // The liner file after the scene's own checks (its limits need a valid mill), before the resolved text (which
+  // records the file's absolute name and checksum).
   if (s.mill.liner.kind == LinerKind::Stl) load_liner_mesh(s, merged, base_dir, where("mill.liner.stl_file"));
   std::ostringstream o;
   o << toml::toml_formatter(merged, toml::toml_formatter::default_flags | toml::format_flags::relaxed_float_precision);
   s.resolved_toml = o.str();
-  s.key_locations = ctx.located;
   return s;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "scene/shell_angle.h"
+
 namespace millsim {
 
 std::vector<BulletMeshPart> make_bullet_mesh_parts(const LinerMesh& m, int segments) {
@@ -14,9 +16,7 @@ std::vector<BulletMeshPart> make_bullet_mesh_parts(const LinerMesh& m, int segme
     const auto& v = m.triangles[t];
     const Eigen::Vector3d a = m.vertices[size_t(v[0])], b = m.vertices[size_t(v[1])], c = m.vertices[size_t(v[2])];
     const Eigen::Vector3d g = (a + b + c) / 3;
-    double angle = std::atan2(-g.y(), -g.z());  // shell angle of the centroid
-    if (angle < 0) angle += 2 * std::numbers::pi;
-    const int s = std::clamp(int(angle / (2 * std::numbers::pi) * segments), 0, segments - 1);
+    const int s = std::clamp(int(shell_theta_deg(g.y(), g.z()) / 360 * segments), 0, segments - 1);  // by the centroid's shell angle
     auto bt = [](const Eigen::Vector3d& x) { return btVector3(btScalar(x.x()), btScalar(x.y()), btScalar(x.z())); };
     parts[size_t(s)].triangles->addTriangle(bt(a), bt(b), bt(c), false);  // no welding: the mesh is welded already
     parts[size_t(s)].facet_of.push_back(m.facet_of[t]);
