@@ -102,7 +102,7 @@ TEST_SUITE("mesh_liner") {
   TEST_CASE("DEM facets: the same contacts as the boxes they stand for, at any drum angle") {
     // Random spheres near the lab mill's shell and bars: the facets' summed push (overlap x normal) equals the
     // boxes', contact for contact, except within a radius of a polygon corner (there the boxes, which overlap past
-    // the corners, give a second face contact that the mesh does not: docs/liners.md).
+    // the corners, give a second face contact that the mesh does not: docs/mesh_liners.md).
     const Scene s = load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml", {});
     const DrumGeometry g = make_drum_geometry(s);
     const DrumGeometry m = mesh_twin(g);
