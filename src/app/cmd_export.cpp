@@ -35,10 +35,7 @@ int export_liner(int argc, char** argv) {
   const Scene scene = load_scene(path, set_args(r));
   const DrumGeometry g = make_drum_geometry(scene);
   const std::vector<Triangle> tris = liner_triangles(g);
-  LinerMeshLimits lim;
-  lim.half_length_m = g.half_length_m;
-  lim.max_radius_m = kLinerRadiusAllowance * scene.mill.radius_m;
-  const LinerMesh mesh = make_liner_mesh(tris, lim, "the liner of " + path);  // what the reader will ask of it, checked before writing
+  const LinerMesh mesh = make_liner_mesh(tris, liner_mesh_limits(scene), "the liner of " + path);  // what the reader will ask of it, checked before writing
   write_stl_binary(out, scene.name + " liner", tris);
   std::cout << "millsim export liner: " << tris.size() << " triangles, " << mesh.facets << " facets, radius " << mesh.min_radius_m << " to "
             << mesh.max_radius_m << " m, x " << mesh.x_min_m << " to " << mesh.x_max_m << " m; wrote " << out << "\n";

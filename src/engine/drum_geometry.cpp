@@ -59,11 +59,9 @@ DrumGeometry make_drum_geometry(const Scene& s) {
     return g;
   }
   if (L.kind == LinerKind::Wave) {
-    LinerMeshLimits lim;
-    lim.half_length_m = g.half_length_m;
-    lim.max_radius_m = kLinerRadiusAllowance * s.mill.radius_m;
     g.mesh = std::make_shared<const LinerMesh>(
-        make_liner_mesh(extrude_profile(wave_profile(s.mill.radius_m, L.wave_count, L.wave_amplitude_m, L.wave_segments), half_axial), lim,
+        make_liner_mesh(extrude_profile(wave_profile(s.mill.radius_m, L.wave_count, L.wave_amplitude_m, L.wave_segments), half_axial),
+                        liner_mesh_limits(s),
                         "the wave liner"));
     return g;
   }

@@ -134,6 +134,13 @@ std::vector<Triangle> LinerMesh::soup() const {
   return out;
 }
 
+LinerMeshLimits liner_mesh_limits(const Scene& scene) {
+  LinerMeshLimits lim;
+  lim.half_length_m = 0.5 * scene.run.slice_length_m;
+  lim.max_radius_m = kLinerRadiusAllowance * scene.mill.radius_m;
+  return lim;
+}
+
 LinerMesh make_liner_mesh(const std::vector<Triangle>& soup, const LinerMeshLimits& limits, const std::string& source) {
   auto at = [&](std::size_t t) { return source + ": triangle " + std::to_string(t + 1) + ": "; };
   // Indices are int32: a third of its range is the hard limit, whatever max_triangles says.

@@ -61,4 +61,8 @@ struct LinerMesh {
 /// throws InputError "SOURCE: triangle N: what is wrong; allowed: ...".
 LinerMesh make_liner_mesh(const std::vector<Triangle>& soup, const LinerMeshLimits& limits, const std::string& source);
 
+/// What a liner mesh of `scene` must meet: reach both end walls (+-slice/2) and no vertex beyond
+/// kLinerRadiusAllowance R. The one rule for the scene loader (STL files), the wave liner and `millsim export liner`.
+LinerMeshLimits liner_mesh_limits(const Scene& scene);
+
 }  // namespace millsim

@@ -15,6 +15,7 @@
 
 #include "io/input_file.h"
 #include "util/error.h"
+#include "util/hash.h"
 #include "util/output.h"
 
 namespace millsim {
@@ -224,7 +225,7 @@ class AsciiReader {
 
 }  // namespace
 
-std::vector<Triangle> read_stl(const std::string& path, double unit_m, std::size_t max_triangles) {
+std::vector<Triangle> read_stl(const std::string& path, double unit_m, std::size_t max_triangles, std::string* checksum_hex) {
   if (!(unit_m > 0) || !std::isfinite(unit_m))
     throw InputError(path + ": unit " + num(unit_m) + " m per file unit; allowed: a finite length > 0 (1 for metres, 0.001 for millimetres)");
   const std::string allowed = allowed_text(max_triangles);
@@ -246,6 +247,11 @@ std::vector<Triangle> read_stl(const std::string& path, double unit_m, std::size
       max_triangles >= (kMaxBinaryFileBytes - kBinaryHeaderBytes) / per ? kMaxBinaryFileBytes : kBinaryHeaderBytes + per * max_triangles;
   const std::string bytes = read_input_file(path, max_bytes, allowed);
   if (bytes.empty()) throw InputError(path + ": is empty; allowed: " + allowed);
+  if (checksum_hex) {
+    Fnv1a h;
+    h.add(bytes.data(), bytes.size());
+    *checksum_hex = h.hex();
+  }
 
   if (bytes.size() >= kBinaryHeaderBytes && binary_form(bytes.size(), le32(reinterpret_cast<const unsigned char*>(bytes.data()) + 80)))
     return read_binary(path, bytes, unit_m, max_triangles);

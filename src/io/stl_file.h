@@ -16,8 +16,9 @@ namespace millsim {
 /// apart by their content, not the first word alone (binary files often begin with "solid" too).
 /// Throws InputError naming the file and, where it applies, the line (ASCII) or triangle (1-based): a file
 /// that cannot be read, is empty, truncated, malformed, has a non-finite coordinate, holds no triangle or more
-/// than max_triangles.
-std::vector<Triangle> read_stl(const std::string& path, double unit_m, std::size_t max_triangles);
+/// than max_triangles. When checksum_hex is given, it receives the FNV-1a 64 of the file's bytes (16 hex digits),
+/// taken from the same single read (mill.liner.stl_checksum).
+std::vector<Triangle> read_stl(const std::string& path, double unit_m, std::size_t max_triangles, std::string* checksum_hex = nullptr);
 
 /// Writes a binary STL (80-byte header naming `name`); throws OutputError on an I/O failure. Coordinates in m,
 /// as float (the format's); facet normals from the vertex order.

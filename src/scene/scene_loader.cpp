@@ -551,23 +551,19 @@ void load_liner_mesh(Scene& s, toml::table& merged, const std::string& base_dir,
   if (L.stl_file.empty()) fail_at(where, "mill.liner.stl_file", "missing; allowed: an STL file name (kind = \"stl\" needs one)");
   L.stl_file = resolve_liner_file(merged, L.stl_file, base_dir);
   if (auto* liner = merged.at_path("mill.liner").as_table()) liner->insert_or_assign("stl_file", L.stl_file);
-  LinerMeshLimits lim;
-  lim.half_length_m = 0.5 * s.run.slice_length_m;
-  lim.max_radius_m = kLinerRadiusAllowance * s.mill.radius_m;
+  std::string checksum;  // of the bytes read_stl read: the file is read once
   try {
-    L.mesh = std::make_shared<const LinerMesh>(make_liner_mesh(read_stl(L.stl_file, L.stl_unit_m, lim.max_triangles), lim, L.stl_file));
+    L.mesh = std::make_shared<const LinerMesh>(
+        make_liner_mesh(read_stl(L.stl_file, L.stl_unit_m, LinerMeshLimits{}.max_triangles, &checksum), liner_mesh_limits(s), L.stl_file));
   } catch (const InputError& e) {
     fail_at(where, "mill.liner.stl_file", e.what());
   }
   // The file's checksum: checked against the scene's when it gives one, and recorded in the resolved text.
-  Fnv1a h;
-  const std::string bytes = read_input_file(L.stl_file, std::uint64_t(200) * lim.max_triangles + 4096, "an STL file");
-  h.add(bytes.data(), bytes.size());
-  if (!L.stl_checksum.empty() && L.stl_checksum != h.hex())
+  if (!L.stl_checksum.empty() && L.stl_checksum != checksum)
     fail_at(where, "mill.liner.stl_checksum",
-            "'" + L.stl_checksum + "' is not the checksum of " + L.stl_file + " (" + h.hex() +
+            "'" + L.stl_checksum + "' is not the checksum of " + L.stl_file + " (" + checksum +
                 "): the file changed since the scene recorded it; allowed: the file's checksum, or no stl_checksum");
-  L.stl_checksum = h.hex();
+  L.stl_checksum = checksum;
   if (auto* liner = merged.at_path("mill.liner").as_table()) liner->insert_or_assign("stl_checksum", L.stl_checksum);
 }
 

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "run/runner.h"
 #include "scene/scene_loader.h"
 #include "util/error.h"
+#include "util/hash.h"
 
 namespace millsim {
 namespace {
@@ -250,6 +253,14 @@ TEST_SUITE("mesh_liner") {
     CHECK(build_charge(mesh).particles.size() == build_charge(bars).particles.size());
     // The resolved scene records the file's checksum; a changed file is then refused.
     CHECK(mesh.mill.liner.stl_checksum.size() == 16);
+    {  // it is the FNV-1a 64 of the file's bytes, read here independently of the loader
+      std::ifstream in(stl, std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      REQUIRE(!bytes.empty());
+      Fnv1a h;
+      h.add(bytes.data(), bytes.size());
+      CHECK(mesh.mill.liner.stl_checksum == h.hex());
+    }
     CHECK(mesh.resolved_toml.find(mesh.mill.liner.stl_checksum) != std::string::npos);
     CHECK_NOTHROW(load_scene_text(mesh.resolved_toml, "resolved.toml"));
     CHECK_THROWS_WITH_AS(load_scene(MILLSIM_SCENES_DIR "/lab/lab_mill.toml",
