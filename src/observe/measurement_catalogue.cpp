@@ -160,11 +160,13 @@ const std::vector<MeasureSpec>& measurement_catalogue() {
        "time the impact maps were gathered over (the statistics window); their densities are per second of it"},
       {"theta_peak_shell_deg", K::Number, "deg", "peak of the direct shell impact-energy map"},
       {"theta_peak_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
+      {"theta_peak_width_se_deg", K::Number, "deg", "jackknife standard error of that width over the blocks (each left out in turn)"},
       {"theta_peak_shell_se_deg", K::Number, "deg", "standard error of theta_peak_shell_deg from block peaks"},
       {"theta_peak_blocks", K::Count, "count", "blocks the impact peaks' standard errors rest on"},
       {"charge_impacts", K::Count, "count", "tracked flights that loaded the shell at B"},
       {"theta_peak_charge_deg", K::Number, "deg", "peak of the impact-energy map at B (the paper's construction)"},
       {"theta_peak_charge_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
+      {"theta_peak_charge_width_se_deg", K::Number, "deg", "jackknife standard error of that width over the blocks (each left out in turn)"},
       {"theta_peak_charge_se_deg", K::Number, "deg", "standard error of theta_peak_charge_deg from block peaks"},
       {"theta_peak_load_deg", K::Number, "deg", "peak of the shell's normal load (impulse) map"},
       // ShellSensor.
@@ -174,6 +176,7 @@ const std::vector<MeasureSpec>& measurement_catalogue() {
       {"shell_sensor_smoothing_sigma_deg", K::Number, "deg", "Gaussian smoothing of the sensors' vibration map"},
       {"theta_peak_sensor_deg", K::Number, "deg", "peak of the sensors' vibration map"},
       {"theta_peak_sensor_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
+      {"theta_peak_sensor_width_se_deg", K::Number, "deg", "jackknife standard error of that width over the blocks (each left out in turn)"},
       {"theta_peak_sensor_se_deg", K::Number, "deg", "standard error of theta_peak_sensor_deg from block peaks"},
       // ShellVibration (docs/vibration.md).
       {"vibration_modes", K::Count, "count", "shell modes below the ceiling in the elastic shell model"},
@@ -182,6 +185,7 @@ const std::vector<MeasureSpec>& measurement_catalogue() {
       {"vibration_band_rms_m_s2", K::Number, "m/s^2", "the same after the band-pass"},
       {"theta_peak_vibration_deg", K::Number, "deg", "angle of the accelerometers' largest band-passed RMS (the paper's maximum-vibration point)"},
       {"theta_peak_vibration_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
+      {"theta_peak_vibration_width_se_deg", K::Number, "deg", "jackknife standard error of that width over the blocks (each left out in turn)"},
       {"theta_peak_vibration_se_deg", K::Number, "deg", "standard error of theta_peak_vibration_deg from block peaks"},
       // CollisionSpectrum (docs/collision_spectrum.md).
       {"collision_impacts", K::Count, "count", "impacts (contact onsets approaching at >= collision_min_speed_m_s) of all pair types in the window"},

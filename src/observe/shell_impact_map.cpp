@@ -18,6 +18,29 @@ double angle_diff(double a, double b) { return wrap_deg(a - b + 180.0) - 180.0; 
 
 }  // namespace
 
+/// Jackknife standard error of the FWHM of the blocks' summed map: sqrt((n-1)/n sum_k (w_k - mean w)^2), w_k the
+/// width with block k left out. NaN for fewer than 3 blocks or when a leave-one-out map has no peak.
+static double jackknife_width_se(const std::vector<AngularHistogram>& blocks, double sigma) {
+  const size_t n = blocks.size();
+  if (n < 3) return NAN;
+  std::vector<double> w;
+  w.reserve(n);
+  for (size_t k = 0; k < n; ++k) {
+    AngularHistogram rest(blocks[k].bin_deg());
+    for (size_t j = 0; j < n; ++j)
+      if (j != k) rest.add(blocks[j]);
+    const AngularPeak p = find_angular_peak(rest.smoothed_density(sigma), rest.bin_deg());
+    if (!p.found) return NAN;
+    w.push_back(p.width_deg);
+  }
+  double mean = 0;
+  for (double x : w) mean += x;
+  mean /= double(n);
+  double ss = 0;
+  for (double x : w) ss += (x - mean) * (x - mean);
+  return std::sqrt(double(n - 1) / double(n) * ss);
+}
+
 ShellPeak shell_peak(const AngularHistogram& whole, const std::vector<AngularHistogram>& blocks, double sigma) {
   ShellPeak r;
   r.peak = find_angular_peak(whole.smoothed_density(sigma), whole.bin_deg());
@@ -31,6 +54,7 @@ ShellPeak shell_peak(const AngularHistogram& whole, const std::vector<AngularHis
   }
   r.blocks = int(offsets.size());
   if (r.blocks >= 3) r.se_deg = block_mean_se(offsets);
+  r.width_se_deg = jackknife_width_se(blocks, sigma);
   return r;
 }
 
@@ -116,12 +140,14 @@ void ShellImpactMap::finish(Measurements& j, bool) {
   j.put_number("shell_impact_smoothing_sigma_deg", s_.smoothing_sigma_deg);
   j.put_number("shell_impact_window_s", window_s_);
   j.put_number("theta_peak_shell_deg", d.peak.found ? d.peak.theta_deg : NAN, d.se_deg, d.blocks);
-  j.put_number("theta_peak_width_deg", d.peak.found ? d.peak.width_deg : NAN);
+  j.put_number("theta_peak_width_deg", d.peak.found ? d.peak.width_deg : NAN, d.width_se_deg, d.blocks);
+  j.put_number("theta_peak_width_se_deg", d.peak.found ? d.width_se_deg : NAN);
   j.put_number("theta_peak_shell_se_deg", d.se_deg);
   j.put_count("theta_peak_blocks", d.blocks);
   j.put_count("charge_impacts", std::int64_t(charge_impacts_));
   j.put_number("theta_peak_charge_deg", c.peak.found ? c.peak.theta_deg : NAN, c.se_deg, c.blocks);
-  j.put_number("theta_peak_charge_width_deg", c.peak.found ? c.peak.width_deg : NAN);
+  j.put_number("theta_peak_charge_width_deg", c.peak.found ? c.peak.width_deg : NAN, c.width_se_deg, c.blocks);
+  j.put_number("theta_peak_charge_width_se_deg", c.peak.found ? c.width_se_deg : NAN);
   j.put_number("theta_peak_charge_se_deg", c.se_deg);
   j.put_number("theta_peak_load_deg", load.peak.found ? load.peak.theta_deg : NAN);
   if (dir_.empty()) return;

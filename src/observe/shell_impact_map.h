@@ -37,6 +37,11 @@ struct ShellPeak {
   AngularPeak peak;     ///< of the whole window
   double se_deg = NAN;  ///< standard error of the peak angle from the block peaks (NaN: < 3 blocks). deg
   int blocks = 0;       ///< blocks with a peak
+  /// Jackknife standard error of peak.width_deg over the blocks: the width of the map with each block left out
+  /// in turn (NaN: < 3 blocks, or a leave-one-out map without a peak). A block's own width is no estimate of
+  /// the whole window's (a shorter window's map is noisier, its half-maximum crossings nearer), hence the
+  /// jackknife. deg
+  double width_se_deg = NAN;
 };
 
 /// The peak of an accumulated map and the spread of its block peaks round it.

@@ -87,7 +87,8 @@ void ShellSensor::finish(Measurements& j, bool) {
   j.put_number("shell_sensor_highpass_hz", s_.highpass_hz);
   j.put_number("shell_sensor_smoothing_sigma_deg", s_.smoothing_sigma_deg);
   j.put_number("theta_peak_sensor_deg", p.peak.found ? p.peak.theta_deg : NAN, p.se_deg, p.blocks);
-  j.put_number("theta_peak_sensor_width_deg", p.peak.found ? p.peak.width_deg : NAN);
+  j.put_number("theta_peak_sensor_width_deg", p.peak.found ? p.peak.width_deg : NAN, p.width_se_deg);
+  j.put_number("theta_peak_sensor_width_se_deg", p.peak.found ? p.width_se_deg : NAN);
   j.put_number("theta_peak_sensor_se_deg", p.se_deg);
   if (dir_.empty()) return;
   csv_->commit();

@@ -222,7 +222,8 @@ void ShellVibration::finish(Measurements& j, bool partial) {
   j.put_number("vibration_rms_m_s2", sensor_time > 0 ? std::sqrt(sum_raw2_ / sensor_time) : NAN);
   j.put_number("vibration_band_rms_m_s2", sensor_time > 0 ? std::sqrt(sum_band2_ / sensor_time) : NAN);
   j.put_number("theta_peak_vibration_deg", p.peak.found ? p.peak.theta_deg : NAN, p.se_deg, p.blocks);
-  j.put_number("theta_peak_vibration_width_deg", p.peak.found ? p.peak.width_deg : NAN);
+  j.put_number("theta_peak_vibration_width_deg", p.peak.found ? p.peak.width_deg : NAN, p.width_se_deg, p.blocks);
+  j.put_number("theta_peak_vibration_width_se_deg", p.peak.found ? p.width_se_deg : NAN);
   j.put_number("theta_peak_vibration_se_deg", p.se_deg);
   if (dir_.empty()) return;
   csv_->commit();

@@ -150,6 +150,42 @@ TEST_SUITE("impacts") {
     CHECK_THROWS(AngularHistogram(7.0));
   }
 
+  TEST_CASE("a map's width carries a jackknife standard error that matches the spread of independent windows") {
+    // Blocks of impacts at Gaussian angles (sigma 8 deg: FWHM 18.8 deg before smoothing) over a flat floor: the
+    // width of each of 120 independent windows scatters with a standard deviation; the jackknife error of one
+    // window must estimate it (within 30 %, the jackknife's own scatter being averaged over the 120).
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> g(0.0, 8.0);
+    std::uniform_real_distribution<double> u(0.0, 360.0);
+    const int windows = 120, blocks = 20, per_block = 60;
+    std::vector<double> widths, ses;
+    for (int w = 0; w < windows; ++w) {
+      std::vector<AngularHistogram> bl(blocks, AngularHistogram(1.0));
+      AngularHistogram whole(1.0);
+      for (auto& b : bl) {
+        for (int k = 0; k < per_block; ++k) b.add(330.0 + g(rng), 1.0);
+        for (int k = 0; k < per_block / 6; ++k) b.add(u(rng), 1.0);
+        whole.add(b);
+      }
+      const ShellPeak p = shell_peak(whole, bl, 3.0);
+      REQUIRE(p.peak.found);
+      REQUIRE(std::isfinite(p.width_se_deg));
+      widths.push_back(p.peak.width_deg);
+      ses.push_back(p.width_se_deg);
+    }
+    double mw = 0, ms = 0;
+    for (int w = 0; w < windows; ++w) mw += widths[size_t(w)] / windows, ms += ses[size_t(w)] / windows;
+    double var = 0;
+    for (double x : widths) var += (x - mw) * (x - mw) / (windows - 1);
+    const double sd = std::sqrt(var);
+    INFO("mean width " << mw << " deg, its scatter " << sd << " deg, mean jackknife error " << ms << " deg");
+    CHECK(mw == doctest::Approx(2 * std::sqrt(2 * std::log(2.0)) * std::sqrt(64.0 + 9.0)).epsilon(0.1));
+    CHECK(ms > 0.7 * sd);
+    CHECK(ms < 1.3 * sd);
+    // Fewer than 3 blocks: no error.
+    CHECK(std::isnan(shell_peak(AngularHistogram(1.0), std::vector<AngularHistogram>(2, AngularHistogram(1.0)), 3.0).width_se_deg));
+  }
+
   TEST_CASE("shell impact map: a synthetic impact stream of known angle gives that angle within 0.5 deg") {
     ImpactStream st;
     ShellImpactMap map;
