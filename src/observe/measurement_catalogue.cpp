@@ -187,6 +187,11 @@ const std::vector<MeasureSpec>& measurement_catalogue() {
       {"theta_peak_vibration_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
       {"theta_peak_vibration_width_se_deg", K::Number, "deg", "jackknife standard error of that width over the blocks (each left out in turn)"},
       {"theta_peak_vibration_se_deg", K::Number, "deg", "standard error of theta_peak_vibration_deg from block peaks"},
+      {"theta_peak_vibration4_deg", K::Number, "deg",
+       "angle of the accelerometers' largest band-passed fourth moment (weights the shell's transients above the bed's steady level)"},
+      {"theta_peak_vibration4_se_deg", K::Number, "deg", "standard error of theta_peak_vibration4_deg from block peaks"},
+      {"theta_peak_vibration4_width_deg", K::Number, "deg", "full width at half maximum of that peak"},
+      {"theta_peak_vibration4_width_se_deg", K::Number, "deg", "jackknife standard error of that width over the blocks (each left out in turn)"},
       // CollisionSpectrum (docs/collision_spectrum.md).
       {"collision_impacts", K::Count, "count", "impacts (contact onsets approaching at >= collision_min_speed_m_s) of all pair types in the window"},
       {"collision_impacts_by_pair", K::Counts, "count", "the same per pair type (ball_wall, coal_wall: shell and lifters; *_end: end walls)"},

@@ -145,7 +145,7 @@ void ShellVibration::begin(const RunContext& ctx, const Frame&) {
   const double rate = 1 / sample_dt_s_;
   filters_.assign(size_t(s_.sensors), BandFilter(s_.band_low_hz, s_.band_high_hz, rate));
   psd_.assign(size_t(s_.sensors), WelchPsd(s_.psd_segment, rate));
-  energy_ = block_ = AngularHistogram(s_.bin_deg);
+  energy_ = block_ = moment4_ = block4_ = AngularHistogram(s_.bin_deg);
   force_.assign(modes_->modes().size(), 0.0);
   if (!dir_.empty()) {
     // The first signal_s of the statistics window, every sample: t_s, then per sensor k its fixed-frame angle
@@ -185,6 +185,8 @@ void ShellVibration::sample(const Frame& f) {
   if (window && f.time_s - block_t0_ >= s_.block_s - 0.5 * sample_dt_s_) {
     blocks_.push_back(block_);
     block_.clear();
+    blocks4_.push_back(block4_);
+    block4_.clear();
     block_t0_ += s_.block_s;
   }
   const bool write = csv_ && window && f.time_s - signal_t0_ <= s_.signal_s;
@@ -199,6 +201,8 @@ void ShellVibration::sample(const Frame& f) {
     const double th = wrap_deg(360.0 * k / s_.sensors + drum_deg);
     energy_.add(th, y * y * sample_dt_s_);
     block_.add(th, y * y * sample_dt_s_);
+    moment4_.add(th, y * y * y * y * sample_dt_s_);
+    block4_.add(th, y * y * y * y * sample_dt_s_);
     psd_[size_t(k)].add(a);
     sum_raw2_ += a * a * sample_dt_s_;
     sum_band2_ += y * y * sample_dt_s_;
@@ -213,6 +217,7 @@ void ShellVibration::sample(const Frame& f) {
 }
 
 ShellPeak ShellVibration::peak() const { return shell_peak(energy_, blocks_, s_.smoothing_sigma_deg); }
+ShellPeak ShellVibration::peak4() const { return shell_peak(moment4_, blocks4_, s_.smoothing_sigma_deg); }
 
 void ShellVibration::finish(Measurements& j, bool partial) {
   const ShellPeak p = peak();
@@ -225,19 +230,27 @@ void ShellVibration::finish(Measurements& j, bool partial) {
   j.put_number("theta_peak_vibration_width_deg", p.peak.found ? p.peak.width_deg : NAN, p.width_se_deg, p.blocks);
   j.put_number("theta_peak_vibration_width_se_deg", p.peak.found ? p.width_se_deg : NAN);
   j.put_number("theta_peak_vibration_se_deg", p.se_deg);
+  const ShellPeak q = peak4();
+  j.put_number("theta_peak_vibration4_deg", q.peak.found ? q.peak.theta_deg : NAN, q.se_deg, q.blocks);
+  j.put_number("theta_peak_vibration4_se_deg", q.se_deg);
+  j.put_number("theta_peak_vibration4_width_deg", q.peak.found ? q.peak.width_deg : NAN, q.width_se_deg, q.blocks);
+  j.put_number("theta_peak_vibration4_width_se_deg", q.peak.found ? q.width_se_deg : NAN);
   if (dir_.empty()) return;
   csv_->commit();
   // The band-passed RMS acceleration by the sensors' fixed-frame angle, raw and smoothed (sigma
   // smoothing_sigma_deg); each bin's time is the sensors' time in it (they sweep every angle equally).
   const double per_bin_time = sensor_time * s_.bin_deg / 360.0;
+  // The fourth moment as its fourth root ((m/s^2): the same scale as the RMS for a steady signal, larger where
+  // the signal is impulsive).
   const auto sm = energy_.smoothed_density(s_.smoothing_sigma_deg);
+  const auto sm4 = moment4_.smoothed_density(s_.smoothing_sigma_deg);
+  auto root = [&](double sum, double r) { return per_bin_time > 0 ? std::pow(std::max(0.0, sum) / per_bin_time, 1.0 / r) : 0.0; };
   AtomicFile map(join_path(dir_, "shell_vibration_map.csv"));
-  map << "theta_deg,rms_m_s2,rms_smoothed_m_s2\n";
+  map << "theta_deg,rms_m_s2,rms_smoothed_m_s2,m4_root_m_s2,m4_root_smoothed_m_s2\n";
   for (int i = 0; i < energy_.bins(); ++i) {
-    char buf[128];
-    const double e = energy_.sums()[size_t(i)], es = sm[size_t(i)] * s_.bin_deg;
-    std::snprintf(buf, sizeof buf, "%.2f,%.6g,%.6g\n", energy_.center_deg(i), per_bin_time > 0 ? std::sqrt(e / per_bin_time) : 0.0,
-                  per_bin_time > 0 ? std::sqrt(std::max(0.0, es) / per_bin_time) : 0.0);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.2f,%.6g,%.6g,%.6g,%.6g\n", energy_.center_deg(i), root(energy_.sums()[size_t(i)], 2),
+                  root(sm[size_t(i)] * s_.bin_deg, 2), root(moment4_.sums()[size_t(i)], 4), root(sm4[size_t(i)] * s_.bin_deg, 4));
     map << buf;
   }
   map.commit();
@@ -282,6 +295,9 @@ void ShellVibration::save(StateWriter& w) const {
   energy_.save(w);
   block_.save(w);
   save_histograms(w, "vibration.blocks", blocks_);
+  moment4_.save(w);
+  block4_.save(w);
+  save_histograms(w, "vibration.blocks4", blocks4_);
   w.put("vibration.scalars", std::vector<double>{block_t0_, window_s_, signal_t0_, sum_raw2_, sum_band2_});
   save_open_file(w, "vibration.shell_vibration_csv", csv_);
 }
@@ -314,6 +330,9 @@ void ShellVibration::resume(const RunContext& ctx, const Frame& f, StateReader& 
   energy_.restore(r);
   block_.restore(r);
   restore_histograms(r, "vibration.blocks", s_.bin_deg, blocks_);
+  moment4_.restore(r);
+  block4_.restore(r);
+  restore_histograms(r, "vibration.blocks4", s_.bin_deg, blocks4_);
   r.get("vibration.scalars", v, 5);
   block_t0_ = v[0], window_s_ = v[1], signal_t0_ = v[2], sum_raw2_ = v[3], sum_band2_ = v[4];
   resume_open_file(r, "vibration.shell_vibration_csv", csv_);

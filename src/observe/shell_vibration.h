@@ -88,6 +88,11 @@ class ShellVibration final : public Observer {
   /// The band-passed mean-square acceleration by the sensors' fixed-frame angle: sums of y^2 dt. (m/s^2)^2 s
   const AngularHistogram& energy() const { return energy_; }
   ShellPeak peak() const;
+  /// The band-passed fourth moment by angle, sums of y^4 dt ((m/s^2)^4 s): it weights the shell's transients (an
+  /// impact's ring) above the steady in-band level of a bed's rolling contacts, as a kurtosis does. Its peak
+  /// is theta_peak_vibration4_deg (docs/vibration.md, "The peak's width").
+  const AngularHistogram& fourth_moment() const { return moment4_; }
+  ShellPeak peak4() const;
   const ShellModes& modes() const { return *modes_; }
 
  private:
@@ -107,6 +112,8 @@ class ShellVibration final : public Observer {
   std::vector<WelchPsd> psd_;
   AngularHistogram energy_, block_;
   std::vector<AngularHistogram> blocks_;
+  AngularHistogram moment4_, block4_;             // the same for y^4 dt
+  std::vector<AngularHistogram> blocks4_;
   double block_t0_ = NAN, window_s_ = 0, signal_t0_ = NAN;
   double sum_raw2_ = 0, sum_band2_ = 0;          // over the window, all sensors: sums of a^2 dt and y^2 dt
   bool have_spectra_ = false;                    // finish() wrote shell_vibration_psd.csv with spectra in it

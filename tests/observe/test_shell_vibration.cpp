@@ -160,6 +160,33 @@ TEST_SUITE("vibration") {
     CHECK(width_heavy < width_light);
   }
 
+  TEST_CASE("the fourth-moment map finds rare strong impacts under a wide steady load the mean square spreads over") {
+    // A bed's chatter: four weak impulses every step anywhere in 240-360 deg (fixed frame); the toe: 20 impulses
+    // a second, 12 times as strong, at 330 deg. The chatter carries most of the mean square, so the RMS map is wide; the
+    // fourth moment weights the strong transients and peaks narrowly at the toe.
+    Scene s = vibration_scene(500, 0.5);
+    const double R = s.mill.radius_m, dt = 1e-4;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    ShellVibration v(shell_vibration_settings(s));
+    const Measurements m = feed(v, s, dt, 25000, [&](double, double) {
+      std::vector<WallContact> c;
+      for (int k = 0; k < 4; ++k) c.push_back(push(240.0 + 120.0 * u(rng), 10.0, R));
+      if (u(rng) < 20 * dt) c.push_back(push(330.0, 120.0, R));
+      return c;
+    });
+    const double w2 = m.number("theta_peak_vibration_width_deg"), w4 = m.number("theta_peak_vibration4_width_deg");
+    const double p4 = m.number("theta_peak_vibration4_deg");
+    INFO("mean square: width " << w2 << " deg; fourth moment: peak " << p4 << " deg, width " << w4 << " +- "
+                               << m.number("theta_peak_vibration4_width_se_deg") << " deg");
+    REQUIRE(std::isfinite(p4));
+    CHECK(std::abs(p4 - 330.0) < 5.0);
+    CHECK(w2 > 30.0);        // measured 40.8 deg
+    CHECK(w4 < 0.5 * w2);    // measured 12.9 +- 4.6 deg
+    CHECK(std::isfinite(m.number("theta_peak_vibration4_width_se_deg")));
+    CHECK(std::isfinite(m.number("theta_peak_vibration4_se_deg")));
+  }
+
   TEST_CASE("a step or sample rate too coarse for the ceiling is refused before the run, naming both") {
     ShellVibrationSettings s;
     s.shell.ceiling_hz = 1000;
