@@ -220,7 +220,8 @@ bool write_vibration_outputs(const std::string& dir, const std::vector<StudyCase
   AtomicFile t(join_path(dir, "table5_vibration.csv"));
   t << "fill_pct,theta_theory_deg,theta_B_median_deg,theta_B_se_deg,theta_peak_shell_deg,theta_peak_shell_se_deg,theta_peak_vibration_deg,"
        "theta_peak_vibration_se_deg,theta_peak_vibration_width_deg,theta_peak_vibration_width_se_deg,theta_peak_width_deg,"
-       "theta_peak_width_se_deg,vibration_band_rms_m_s2\n";
+       "theta_peak_width_se_deg,vibration_band_rms_m_s2,theta_peak_vibration4_deg,theta_peak_vibration4_se_deg,theta_peak_vibration4_width_deg,"
+       "theta_peak_vibration4_width_se_deg\n";
   for (const auto& c : cases) {
     const auto& s = c.summary;
     t << fmt("%g", c.fill_pct) << "," << theta_text(c.theory.theta_deg, 2);
@@ -228,7 +229,11 @@ bool write_vibration_outputs(const std::string& dir, const std::vector<StudyCase
     // The two maps' widths with their jackknife errors: the vibration peak against the impact peak it is compared with.
     for (const char* k : {"theta_peak_vibration_width_deg", "theta_peak_vibration_width_se_deg", "theta_peak_width_deg", "theta_peak_width_se_deg"})
       t << "," << fmt("%.1f", s.number(k));
-    t << "," << fmt("%.4g", s.number("vibration_band_rms_m_s2")) << "\n";
+    t << "," << fmt("%.4g", s.number("vibration_band_rms_m_s2"));
+    // The fourth-moment map's peak (docs/vibration.md, "The peak's width"), after the columns of earlier tables.
+    t << "," << theta_text(s.number("theta_peak_vibration4_deg"), 2) << "," << fmt("%.2f", s.se("theta_peak_vibration4_deg"));
+    for (const char* k : {"theta_peak_vibration4_width_deg", "theta_peak_vibration4_width_se_deg"}) t << "," << fmt("%.1f", s.number(k));
+    t << "\n";
   }
   t.commit();
   if (!gnuplot_available()) return true;

@@ -4,6 +4,8 @@
 // sampling noise; damaged, foreign and mismatched checkpoints are refused with the file named.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -339,6 +341,12 @@ TEST_CASE("checkpoint: a study run again keeps its finished runs; another scene 
   const std::string t5 = slurp(d + "/table5_vibration.csv");
   CHECK(t5.rfind("fill_pct,theta_theory_deg,theta_B_median_deg,theta_B_se_deg,theta_peak_shell_deg,", 0) == 0);
   CHECK(millsim::test::lines_of(t5).size() == 2);
+  {  // both maps' widths with their errors and the fourth-moment peak: a value under every column
+    const auto rows = millsim::test::lines_of(t5);
+    CHECK(rows[0].find("theta_peak_vibration_width_se_deg,theta_peak_width_deg,theta_peak_width_se_deg") != std::string::npos);
+    CHECK(rows[0].find("theta_peak_vibration4_width_se_deg") != std::string::npos);
+    CHECK(std::count(rows[0].begin(), rows[0].end(), ',') == std::count(rows[1].begin(), rows[1].end(), ','));
+  }
   CHECK(report.find("`table5_vibration.csv`") != std::string::npos);
   // Another scene (a changed --set) is not the run the folder holds: it starts over.
   const Result changed = run_shell(cmd + " --set run.seed=3 2>&1");
