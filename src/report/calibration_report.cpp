@@ -213,6 +213,7 @@ void plot_calibration(const std::string& dir, const CalibrationTables& T, const 
     if (!rob.empty()) {
       std::ostringstream rp;
       std::vector<std::string> panels = {"theta_B", "shell_peak", "power"};
+      if (any_measured(T, "vibration4_peak")) panels.insert(panels.begin() + 2, "vibration4_peak");
       if (any_measured(T, "vibration_peak")) panels.insert(panels.begin() + 2, "vibration_peak");
       rp << gnuplot_png_terminal(500 * int(panels.size()), 520)
          << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque outside bottom center "
@@ -264,7 +265,7 @@ void robustness_markdown(std::ostream& md, const CalibrationTables& T, const std
       const std::string affected = !std::isfinite(shift_se) ? "n/a" : std::abs(shift) > 2 * shift_se ? "yes" : "no";
       md << "| " << v.name << " | " << n << " | " << fmt("%.2f", shift) << " ± " << fmt("%.2f", shift_se) << " " << reading_unit(n) << " | "
          << affected << " | " << fmt("%.1f", k ? e / k : NAN) << " | " << fmt("%.1f", k ? m : NAN) << " |\n";
-      if (n == "theta_B" || n == "shell_peak" || n == "vibration_peak" || n == "power")
+      if (n == "theta_B" || n == "shell_peak" || n == "vibration_peak" || n == "vibration4_peak" || n == "power")
         verdict.push_back(v.name + ", " + n + ": shift " + fmt("%.2f", shift) + " +- " + fmt("%.2f", shift_se) + " " + reading_unit(n) +
                           (affected == "n/a" ? "" : affected == "yes" ? " (affected at 2 se)" : " (not affected at 2 se)") + "; mean fill error " +
                           fmt("%.1f", k ? e / k : NAN) + " %, largest " + fmt("%.1f", k ? m : NAN) + " %");

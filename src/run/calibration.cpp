@@ -8,7 +8,7 @@
 
 namespace millsim {
 const std::vector<std::string>& calibration_readings() {
-  static const std::vector<std::string> r = {"theta_B", "charge_peak", "shell_peak", "sensor_peak", "vibration_peak", "power"};
+  static const std::vector<std::string> r = {"theta_B", "charge_peak", "shell_peak", "sensor_peak", "vibration_peak", "vibration4_peak", "power"};
   return r;
 }
 
@@ -26,6 +26,7 @@ Reading read_reading(const Measurements& s, const std::string& r) {
                                                                   {"shell_peak", "theta_peak_shell_deg"},
                                                                   {"sensor_peak", "theta_peak_sensor_deg"},
                                                                   {"vibration_peak", "theta_peak_vibration_deg"},
+                                                                  {"vibration4_peak", "theta_peak_vibration4_deg"},
                                                                   {"power", "power_kW_full_mill"}};
   Reading out;
   const auto it = kMeasurement.find(r);

@@ -27,6 +27,8 @@ struct Reading {
 ///   sensor_peak  peak of the synthetic shell sensors (ShellSensor: the high-passed force within reach of a point)
 ///   vibration_peak  peak of the elastic shell's band RMS by angle (ShellVibration, Part II's method; DEM runs:
 ///                Bullet's step is too coarse for the shell's modes)
+///   vibration4_peak  peak of the same accelerometers' band-passed fourth moment by angle (weights the toe's
+///                impacts above the bed's steady chatter; docs/vibration.md, "The peak's width"; DEM runs)
 ///   power        drive power of the full mill (PowerMeter), kW
 const std::vector<std::string>& calibration_readings();
 /// The readings as a comma-separated list (for "allowed: ..." messages).

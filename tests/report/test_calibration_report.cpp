@@ -78,12 +78,14 @@ TEST_CASE("calibration report: verdict, tables and calibration.json from hand-ma
       "shell_peak" + none,
       "sensor_peak" + none,
       "vibration_peak" + none,
+      "vibration4_peak" + none,
       "power: 4.000 +- 0.141 kW per % fill, resolved at 2 se; one run reads the fill to +-1.0 % (95 %)",
       "held-out 5 %, theta_B: estimated 5.0 % [3.8, 6.2]",
       "held-out 5 %, charge_peak: estimated n/a % [n/a, n/a] (no estimate: no calibration line)",
       "held-out 5 %, shell_peak: estimated n/a % [n/a, n/a] (no estimate: no calibration line)",
       "held-out 5 %, sensor_peak: estimated n/a % [n/a, n/a] (no estimate: no calibration line)",
       "held-out 5 %, vibration_peak: estimated n/a % [n/a, n/a] (no estimate: no calibration line)",
+      "held-out 5 %, vibration4_peak: estimated n/a % [n/a, n/a] (no estimate: no calibration line)",
       "held-out 5 %, power: estimated 5.0 % [3.8, 6.2]",
       // Fill errors -1.5, -1.5, 0 (theta) and +1.5, +1.5, 0 (power): means -1.0 and 1.0, largest 1.5. The shifts over
       // the two fills the variant ran (not 20 %, where the baseline stands in): theta +3 with se sqrt(2 + 2) / 2 = 1.00
@@ -91,6 +93,7 @@ TEST_CASE("calibration report: verdict, tables and calibration.json from hand-ma
       "ball_load_30t, theta_B: shift 3.00 +- 1.00 deg (affected at 2 se); mean fill error -1.0 %, largest 1.5 %",
       "ball_load_30t, shell_peak: shift n/a +- n/a deg; mean fill error n/a %, largest n/a %",
       "ball_load_30t, vibration_peak: shift n/a +- n/a deg; mean fill error n/a %, largest n/a %",
+      "ball_load_30t, vibration4_peak: shift n/a +- n/a deg; mean fill error n/a %, largest n/a %",
       "ball_load_30t, power: shift 6.00 +- 2.00 kW (affected at 2 se); mean fill error 1.0 %, largest 1.5 %"};
   CHECK(verdict == expected);
 
@@ -98,27 +101,27 @@ TEST_CASE("calibration report: verdict, tables and calibration.json from hand-ma
   REQUIRE(cal.size() == 4);  // the baseline's fitted runs, by fill; not the held-out one
   CHECK(cal[0] ==
         "fill_pct,theta_B_theory_deg,theta_B_deg,theta_B_se_deg,charge_peak_deg,charge_peak_se_deg,shell_peak_deg,shell_peak_se_deg,"
-        "sensor_peak_deg,sensor_peak_se_deg,vibration_peak_deg,vibration_peak_se_deg,power_kW,power_se_kW,flights_landing,shell_impacts,run_dir");
-  CHECK(cal[1] == "0,331.000,340.000,1.000,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,500.000,2.000,0,0,runs/baseline_0");
+        "sensor_peak_deg,sensor_peak_se_deg,vibration_peak_deg,vibration_peak_se_deg,vibration4_peak_deg,vibration4_peak_se_deg,power_kW,power_se_kW,flights_landing,shell_impacts,run_dir");
+  CHECK(cal[1] == "0,331.000,340.000,1.000,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,500.000,2.000,0,0,runs/baseline_0");
   CHECK(cal[3].rfind("20,331.000,300.000,", 0) == 0);
 
   const auto held = lines_of(millsim::test::slurp(dir + "/holdout.csv"));
-  REQUIRE(held.size() == 7);
+  REQUIRE(held.size() == 8);
   CHECK(held[1] == "5,theta_B,deg,330.000,1.000,5.00,0.60,3.82,6.18,1");
-  CHECK(held[6] == "5,power,kW,520.000,2.000,5.00,0.60,3.82,6.18,1");
+  CHECK(held[7] == "5,power,kW,520.000,2.000,5.00,0.60,3.82,6.18,1");
   // A reading without a calibration line has no estimate: its within_interval is n/a, not 0.
   CHECK(held[2].rfind("5,charge_peak,", 0) == 0);
   CHECK(held[2].substr(held[2].size() - 4) == ",n/a");
 
   const auto rob = lines_of(millsim::test::slurp(dir + "/robustness.csv"));
-  REQUIRE(rob.size() == 1 + 3 * 6);  // every baseline fill x every reading
+  REQUIRE(rob.size() == 1 + 3 * 7);  // every baseline fill x every reading
   // Estimate -1.5 % with sd sqrt(se^2 + var_a + 2.25 var_b + 2 (-1.5) cov_ab) / 2 = sqrt(1.99458) / 2 = 0.706 %.
   CHECK(rob[1] == "ball_load_30t,0,theta_B,deg,343.000,1.000,340.000,1.000,3.000,-1.50,-1.50,-2.88,-0.12");
-  CHECK(rob[13].rfind("ball_load_30t,20,theta_B,deg,300.000,1.000,300.000,1.000,0.000,20.00,0.00,", 0) == 0);
+  CHECK(rob[15].rfind("ball_load_30t,20,theta_B,deg,300.000,1.000,300.000,1.000,0.000,20.00,0.00,", 0) == 0);
 
   const std::string md = millsim::test::slurp(dir + "/report.md");
   CHECK(md.rfind("# Fill-level calibration: paper\n\nEngine dem, coal r = 0.008 m, 6 runs, 2 in parallel, 120 s wall.", 0) == 0);
-  CHECK(md.find("| 10 | 331.0 | 320.0 ± 1.0 | n/a ± n/a | n/a ± n/a | n/a ± n/a | n/a ± n/a | 540 ± 2 |\n") != std::string::npos);
+  CHECK(md.find("| 10 | 331.0 | 320.0 ± 1.0 | n/a ± n/a | n/a ± n/a | n/a ± n/a | n/a ± n/a | n/a ± n/a | 540 ± 2 |\n") != std::string::npos);
   CHECK(md.find("- `ball_load_30t`: 30 t of balls\n") != std::string::npos);
   CHECK(!std::filesystem::exists(dir + "/calibration.png"));
 

@@ -94,7 +94,7 @@ TEST_CASE("CalibrationFile: refusals name the option and what is allowed" * doct
   const std::string dir = calibration_dir("refusals", calibration_json().dump());
   const CalibrationFile c(dir);
   CHECK_THROWS_WITH_AS(c.estimate_line("theta", 320, 1.0),
-                       "--reading: 'theta' is not allowed; allowed: theta_B, charge_peak, shell_peak, sensor_peak, vibration_peak, power", InputError);
+                       "--reading: 'theta' is not allowed; allowed: theta_B, charge_peak, shell_peak, sensor_peak, vibration_peak, vibration4_peak, power", InputError);
   CHECK_THROWS_WITH_AS(c.estimate_line("theta_B", NAN, 1.0), doctest::Contains("--theta: not a finite number"), InputError);
   CHECK_THROWS_WITH_AS(c.estimate_line("theta_B", 320, -1.0), doctest::Contains("--se: must be a finite value >= 0"), InputError);
   // The power has no typical se (null): without --se there is none to use.
