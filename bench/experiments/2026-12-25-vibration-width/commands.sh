@@ -18,3 +18,6 @@ r S-soft-z20 $SOFT --set outputs.vibration.signal_s=24 --set mill.shell.damping_
 r V-default --set outputs.vibration.sample_rate_hz=2100 --set outputs.shell_sensor=true
 r V-soft $SOFT --set outputs.shell_sensor=true
 for n in S-default S-z20 S-soft S-soft-z20; do /usr/bin/python3 maps.py "$n" > "$n.maps.txt"; done
+# Part II's claims on both vibration readings (the RMS peak and the fourth moment's): the calibration of
+# 2026-12-24 again, with the reading vibration4_peak (cal/: report.md, the tables, figures and each run's summary).
+$MILLSIM calibrate $SC/mill.toml --engine dem --fill 0,5,10,15 --robustness --set run.duration_s=7 --set run.startup_s=2 --quiet --out cal
