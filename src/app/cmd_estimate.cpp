@@ -7,6 +7,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "report/fill_estimate_report.h"
+#include "run/calibration.h"
 #include "util/error.h"
 
 namespace millsim::app {
@@ -20,7 +21,7 @@ int cmd_estimate(int argc, char** argv) {
   opts.add_options()("calibration", "calibration directory (with calibration.json)", cxxopts::value<std::string>())(
       "theta", "the measured angle of maximum vibration, deg (or, with --reading power, the power in kW)", cxxopts::value<double>())(
       "se", "standard error of the measured value (deg or kW)", cxxopts::value<double>())(
-      "reading", "which calibration line: theta_B, charge_peak, shell_peak, sensor_peak, vibration_peak, vibration4_peak, power",
+      "reading", "which calibration line: " + calibration_readings_text(),
       cxxopts::value<std::string>()->default_value("theta_B"))("run", "a run directory: estimate from every reading of its summary.json",
                                                                cxxopts::value<std::string>());
   cxxopts::ParseResult r;

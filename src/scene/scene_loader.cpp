@@ -551,10 +551,10 @@ void load_liner_mesh(Scene& s, toml::table& merged, const std::string& base_dir,
   if (L.stl_file.empty()) fail_at(where, "mill.liner.stl_file", "missing; allowed: an STL file name (kind = \"stl\" needs one)");
   L.stl_file = resolve_liner_file(merged, L.stl_file, base_dir);
   if (auto* liner = merged.at_path("mill.liner").as_table()) liner->insert_or_assign("stl_file", L.stl_file);
+  const LinerMeshLimits lim = liner_mesh_limits(s);
   std::string checksum;  // of the bytes read_stl read: the file is read once
   try {
-    L.mesh = std::make_shared<const LinerMesh>(
-        make_liner_mesh(read_stl(L.stl_file, L.stl_unit_m, LinerMeshLimits{}.max_triangles, &checksum), liner_mesh_limits(s), L.stl_file));
+    L.mesh = std::make_shared<const LinerMesh>(make_liner_mesh(read_stl(L.stl_file, L.stl_unit_m, lim.max_triangles, &checksum), lim, L.stl_file));
   } catch (const InputError& e) {
     fail_at(where, "mill.liner.stl_file", e.what());
   }
