@@ -8,62 +8,15 @@
 #include "util/format.h"
 #include "util/output.h"
 #include "util/plot.h"
-#include "util/stats.h"
 
 namespace millsim {
-namespace {
-
-/// Signed difference a - b wrapped into [-180, 180). deg
-double angle_diff(double a, double b) { return wrap_deg(a - b + 180.0) - 180.0; }
-
-}  // namespace
-
-/// Jackknife standard error of the FWHM of the blocks' summed map: sqrt((n-1)/n sum_k (w_k - mean w)^2), w_k the
-/// width with block k left out. NaN for fewer than 3 blocks or when a leave-one-out map has no peak.
-static double jackknife_width_se(const std::vector<AngularHistogram>& blocks, double sigma) {
-  const size_t n = blocks.size();
-  if (n < 3) return NAN;
-  std::vector<double> w;
-  w.reserve(n);
-  for (size_t k = 0; k < n; ++k) {
-    AngularHistogram rest(blocks[k].bin_deg());
-    for (size_t j = 0; j < n; ++j)
-      if (j != k) rest.add(blocks[j]);
-    const AngularPeak p = find_angular_peak(rest.smoothed_density(sigma), rest.bin_deg());
-    if (!p.found) return NAN;
-    w.push_back(p.width_deg);
-  }
-  double mean = 0;
-  for (double x : w) mean += x;
-  mean /= double(n);
-  double ss = 0;
-  for (double x : w) ss += (x - mean) * (x - mean);
-  return std::sqrt(double(n - 1) / double(n) * ss);
-}
-
-ShellPeak shell_peak(const AngularHistogram& whole, const std::vector<AngularHistogram>& blocks, double sigma) {
-  ShellPeak r;
-  r.peak = find_angular_peak(whole.smoothed_density(sigma), whole.bin_deg());
-  if (!r.peak.found) return r;
-  // The blocks' peaks as offsets from the whole window's (wrapped, so a peak near C is not torn apart);
-  // their mean's standard error is the peak's.
-  std::vector<double> offsets;
-  for (const auto& b : blocks) {
-    const AngularPeak p = find_angular_peak(b.smoothed_density(sigma), b.bin_deg());
-    if (p.found) offsets.push_back(angle_diff(p.theta_deg, r.peak.theta_deg));
-  }
-  r.blocks = int(offsets.size());
-  if (r.blocks >= 3) r.se_deg = block_mean_se(offsets);
-  r.width_se_deg = jackknife_width_se(blocks, sigma);
-  return r;
-}
 
 void ShellImpactMap::begin(const RunContext& ctx, const Frame& initial) {
   scene_ = &ctx.scene;
   dir_ = ctx.out_dir;
-  for (AngularHistogram* h :
-       {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_, &block_energy_, &block_charge_})
-    *h = AngularHistogram(s_.bin_deg);
+  for (AngularHistogram* h : {&count_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_}) *h = AngularHistogram(s_.bin_deg);
+  energy_ = charge_energy_ = BlockedHistogram(s_.bin_deg);
+  clock_ = BlockClock{s_.block_s};
   flights_ = run_or_own_flights(ctx, own_flights_);
   prev_v_ = initial.velocity_m_s;
   prev_touch_.assign(initial.size(), 0);
@@ -73,13 +26,6 @@ void ShellImpactMap::begin(const RunContext& ctx, const Frame& initial) {
   have_prev_ = true;
 }
 
-void ShellImpactMap::close_block() {
-  blocks_energy_.push_back(block_energy_);
-  blocks_charge_.push_back(block_charge_);
-  block_energy_.clear();
-  block_charge_.clear();
-}
-
 void ShellImpactMap::observe(const Frame& f) {
   if (own_flights_) own_flights_->observe(f);
   std::fill(touch_.begin(), touch_.end(), 0);
@@ -87,11 +33,7 @@ void ShellImpactMap::observe(const Frame& f) {
   const double w = f.drum_speed_rad_s;                      // rad/s; the drum's vector is (-w, 0, 0)
   const double drum_deg = f.drum_angle_rad * 180.0 / M_PI;  // deg
   if (window) {
-    if (!std::isfinite(block_t0_)) block_t0_ = f.time_s - f.dt_s;
-    if (f.time_s - block_t0_ >= s_.block_s - 0.5 * f.dt_s) {
-      close_block();
-      block_t0_ += s_.block_s;
-    }
+    if (clock_.step(f.time_s, f.dt_s)) energy_.close_block(), charge_energy_.close_block();
     window_s_ += f.dt_s;
   }
   const auto& mass = f.props->mass_kg;
@@ -112,7 +54,7 @@ void ShellImpactMap::observe(const Frame& f) {
     if (!(vn >= s_.min_approach_m_s)) continue;
     const double e = 0.5 * mass[i] * vn * vn;  // J
     ++impacts_;
-    count_.add(th, 1), energy_.add(th, e), block_energy_.add(th, e);
+    count_.add(th, 1), energy_.add(th, e);
     count_rot_.add(th_rot, 1), energy_rot_.add(th_rot, e);
   }
   // Flights that ended on the charge below the axis, attributed to B (the paper's construction).
@@ -121,21 +63,21 @@ void ShellImpactMap::observe(const Frame& f) {
     const Flight& x = fl[flights_seen_];
     if (!x.lands_below_axis || x.first_contact_wall || !in_statistics_window(*scene_, x.t_D_s)) continue;
     ++charge_impacts_;
-    charge_count_.add(x.theta_B_deg, 1), charge_energy_.add(x.theta_B_deg, x.impact_energy_J), block_charge_.add(x.theta_B_deg, x.impact_energy_J);
+    charge_count_.add(x.theta_B_deg, 1), charge_energy_.add(x.theta_B_deg, x.impact_energy_J);
   }
   std::swap(prev_touch_, touch_);
   prev_v_ = f.velocity_m_s;
   last_t_ = f.time_s;
 }
 
-ShellPeak ShellImpactMap::direct_peak() const { return shell_peak(energy_, blocks_energy_, s_.smoothing_sigma_deg); }
-ShellPeak ShellImpactMap::charge_peak() const { return shell_peak(charge_energy_, blocks_charge_, s_.smoothing_sigma_deg); }
+ShellPeak ShellImpactMap::direct_peak() const { return energy_.peak(s_.smoothing_sigma_deg); }
+ShellPeak ShellImpactMap::charge_peak() const { return charge_energy_.peak(s_.smoothing_sigma_deg); }
 
 void ShellImpactMap::finish(Measurements& j, bool) {
   const ShellPeak d = direct_peak(), c = charge_peak();
   const ShellPeak load{find_angular_peak(impulse_.smoothed_density(s_.smoothing_sigma_deg), s_.bin_deg), NAN, 0};
   j.put_count("shell_impacts", std::int64_t(impacts_));
-  j.put_number("shell_impact_energy_J", energy_.total(), NAN, std::int64_t(impacts_));
+  j.put_number("shell_impact_energy_J", energy_.whole.total(), NAN, std::int64_t(impacts_));
   j.put_number("shell_impact_min_approach_m_s", s_.min_approach_m_s);
   j.put_number("shell_impact_smoothing_sigma_deg", s_.smoothing_sigma_deg);
   j.put_number("shell_impact_window_s", window_s_);
@@ -155,7 +97,7 @@ void ShellImpactMap::finish(Measurements& j, bool) {
   // Densities per second of the window and per metre of mill length.
   const double norm = window_s_ > 0 ? 1.0 / (window_s_ * scene_->run.slice_length_m) : 0.0;
   const double sg = s_.smoothing_sigma_deg;
-  const auto ed = energy_.smoothed_density(sg), cd = charge_energy_.smoothed_density(sg), er = energy_rot_.smoothed_density(sg),
+  const auto ed = energy_.whole.smoothed_density(sg), cd = charge_energy_.whole.smoothed_density(sg), er = energy_rot_.smoothed_density(sg),
              ld = impulse_.smoothed_density(sg);
   // theta: shell angle from C in the rotation direction; *_rot: the shell's rotating frame (theta - drum
   // angle); densities smoothed (shell_impact_smoothing_sigma_deg), per s of the window (shell_impact_window_s)
@@ -164,16 +106,16 @@ void ShellImpactMap::finish(Measurements& j, bool) {
   csv << "theta_deg,impacts,impact_energy_J,impact_energy_density_W_per_deg_m,normal_impulse_Ns,load_density_N_per_deg_m,impacts_rot,"
          "impact_energy_rot_J,impact_energy_density_rot_W_per_deg_m,normal_impulse_rot_Ns,charge_impacts,charge_impact_energy_J,"
          "charge_energy_density_W_per_deg_m\n";
-  for (int i = 0; i < energy_.bins(); ++i) {
+  for (int i = 0; i < energy_.whole.bins(); ++i) {
     char buf[512];
     const size_t k = size_t(i);
-    std::snprintf(buf, sizeof buf, "%.2f,%.0f,%.6g,%.6g,%.6g,%.6g,%.0f,%.6g,%.6g,%.6g,%.0f,%.6g,%.6g\n", energy_.center_deg(i), count_.sums()[k],
-                  energy_.sums()[k], ed[k] * norm, impulse_.sums()[k], ld[k] * norm, count_rot_.sums()[k], energy_rot_.sums()[k], er[k] * norm,
-                  impulse_rot_.sums()[k], charge_count_.sums()[k], charge_energy_.sums()[k], cd[k] * norm);
+    std::snprintf(buf, sizeof buf, "%.2f,%.0f,%.6g,%.6g,%.6g,%.6g,%.0f,%.6g,%.6g,%.6g,%.0f,%.6g,%.6g\n", energy_.whole.center_deg(i), count_.sums()[k],
+                  energy_.whole.sums()[k], ed[k] * norm, impulse_.sums()[k], ld[k] * norm, count_rot_.sums()[k], energy_rot_.sums()[k], er[k] * norm,
+                  impulse_rot_.sums()[k], charge_count_.sums()[k], charge_energy_.whole.sums()[k], cd[k] * norm);
     csv << buf;
   }
   csv.commit();
-  if (!gnuplot_available() || !(energy_.total() > 0 || charge_energy_.total() > 0)) return;
+  if (!gnuplot_available() || !(energy_.whole.total() > 0 || charge_energy_.whole.total() > 0)) return;
   std::ostringstream gp;
   gp << gnuplot_png_terminal() << "set output outfile\nset termoption noenhanced\nset datafile separator ','\nset grid\nset key box opaque top left\n"
      << "set title 'Shell impact map, " << scene_->name << " (θ from the bottom, in the rotation direction)'\n"
@@ -197,11 +139,13 @@ void ShellImpactMap::save(StateWriter& w) const {
   w.put("impacts.prev_v_m_s", prev_v_);
   w.put("impacts.prev_touch", prev_touch_);
   w.put("impacts.have_prev", have_prev_);
-  for (const AngularHistogram* h : {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_, &block_energy_,
-                                    &block_charge_})
+  // The records in the order of the checkpoints written before the maps were BlockedHistograms (so those resume):
+  // the ten histograms, the two maps' closed blocks, then the times.
+  for (const AngularHistogram* h : {&count_, &energy_.whole, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_.whole,
+                                    &energy_.current, &charge_energy_.current})
     h->save(w);
-  for (const auto* blocks : {&blocks_energy_, &blocks_charge_}) save_histograms(w, "impacts.blocks", *blocks);
-  for (double v : {block_t0_, window_s_, last_t_}) w.put("impacts.time_s", v);
+  for (const auto* blocks : {&energy_.closed, &charge_energy_.closed}) save_histograms(w, "impacts.blocks", *blocks);
+  for (double v : {clock_.start_s, window_s_, last_t_}) w.put("impacts.time_s", v);
   w.put("impacts.impacts", impacts_);
   w.put("impacts.charge_impacts", charge_impacts_);
 }
@@ -214,11 +158,11 @@ void ShellImpactMap::resume(const RunContext& ctx, const Frame& f, StateReader& 
   r.get("impacts.prev_v_m_s", prev_v_, (long long)f.size());
   r.get("impacts.prev_touch", prev_touch_, (long long)f.size());
   r.get("impacts.have_prev", have_prev_);
-  for (AngularHistogram* h : {&count_, &energy_, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_, &block_energy_,
-                              &block_charge_})
+  for (AngularHistogram* h : {&count_, &energy_.whole, &impulse_, &count_rot_, &energy_rot_, &impulse_rot_, &charge_count_, &charge_energy_.whole,
+                              &energy_.current, &charge_energy_.current})
     h->restore(r);
-  for (auto* blocks : {&blocks_energy_, &blocks_charge_}) restore_histograms(r, "impacts.blocks", s_.bin_deg, *blocks);
-  for (double* v : {&block_t0_, &window_s_, &last_t_}) r.get("impacts.time_s", *v);
+  for (auto* blocks : {&energy_.closed, &charge_energy_.closed}) restore_histograms(r, "impacts.blocks", s_.bin_deg, *blocks);
+  for (double* v : {&clock_.start_s, &window_s_, &last_t_}) r.get("impacts.time_s", *v);
   r.get("impacts.impacts", impacts_);
   r.get("impacts.charge_impacts", charge_impacts_);
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "observe/angular_histogram.h"
+#include "observe/blocked_histogram.h"
 #include "observe/flight_tracker.h"
 #include "observe/observer.h"
 
@@ -32,21 +33,6 @@ struct ShellImpactSettings {
   double block_s = 0.5;              ///< block length for the standard error of the peak angle. s
 };
 
-/// A peak with its spread over blocks.
-struct ShellPeak {
-  AngularPeak peak;     ///< of the whole window
-  double se_deg = NAN;  ///< standard error of the peak angle from the block peaks (NaN: < 3 blocks). deg
-  int blocks = 0;       ///< blocks with a peak
-  /// Jackknife standard error of peak.width_deg over the blocks: the width of the map with each block left out
-  /// in turn (NaN: < 3 blocks, or a leave-one-out map without a peak). A block's own width is no estimate of
-  /// the whole window's (a shorter window's map is noisier, its half-maximum crossings nearer), hence the
-  /// jackknife. deg
-  double width_se_deg = NAN;
-};
-
-/// The peak of an accumulated map and the spread of its block peaks round it.
-ShellPeak shell_peak(const AngularHistogram& whole, const std::vector<AngularHistogram>& blocks, double sigma_deg);
-
 class ShellImpactMap final : public Observer {
  public:
   explicit ShellImpactMap(ShellImpactSettings s = {}) : s_(s) {}
@@ -58,16 +44,14 @@ class ShellImpactMap final : public Observer {
   void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;
 
   /// Direct impacts, fixed frame: impact energy per bin. J
-  const AngularHistogram& impact_energy() const { return energy_; }
+  const AngularHistogram& impact_energy() const { return energy_.whole; }
   /// Charge impacts attributed to B (the paper's construction): impact energy per bin. J
-  const AngularHistogram& charge_energy() const { return charge_energy_; }
+  const AngularHistogram& charge_energy() const { return charge_energy_.whole; }
   ShellPeak direct_peak() const;
   ShellPeak charge_peak() const;
   long impacts() const { return impacts_; }
 
  private:
-  void close_block();
-
   ShellImpactSettings s_;
   const Scene* scene_ = nullptr;
   std::string dir_;
@@ -77,16 +61,15 @@ class ShellImpactMap final : public Observer {
   std::vector<Eigen::Vector3d> prev_v_;   // particle velocities of the previous frame. m/s
   std::vector<char> prev_touch_, touch_;  // particle touched the shell in the previous / this frame
   bool have_prev_ = false;
-  // Fixed frame.
-  AngularHistogram count_{1}, energy_{1}, impulse_{1};
+  // Fixed frame; the impact energy with its time blocks, for the peak's errors.
+  AngularHistogram count_{1}, impulse_{1};
+  BlockedHistogram energy_{1};
   // Rotating (shell) frame.
   AngularHistogram count_rot_{1}, energy_rot_{1}, impulse_rot_{1};
   // The paper's construction.
-  AngularHistogram charge_count_{1}, charge_energy_{1};
-  // Blocks of the impact energy, for the spread.
-  AngularHistogram block_energy_{1}, block_charge_{1};
-  std::vector<AngularHistogram> blocks_energy_, blocks_charge_;
-  double block_t0_ = NAN;
+  AngularHistogram charge_count_{1};
+  BlockedHistogram charge_energy_{1};
+  BlockClock clock_;
   double window_s_ = 0;  // statistics window covered. s
   long impacts_ = 0, charge_impacts_ = 0;
   double last_t_ = 0;

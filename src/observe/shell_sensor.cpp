@@ -20,7 +20,8 @@ void ShellSensor::begin(const RunContext& ctx, const Frame&) {
   check_step(s_, ctx.engine.dt_s);
   scene_ = &ctx.scene;
   dir_ = ctx.out_dir;
-  energy_ = block_ = AngularHistogram(s_.bin_deg);
+  energy_ = BlockedHistogram(s_.bin_deg);
+  clock_ = BlockClock{s_.block_s};
   force_.assign(size_t(s_.sensors), 0.0);
   prev_force_ = y_ = force_;
   if (!dir_.empty()) {
@@ -64,21 +65,15 @@ void ShellSensor::observe(const Frame& f) {
     *csv_ << buf;
   }
   if (!in_statistics_window(*scene_, f.time_s)) return;
-  if (!std::isfinite(block_t0_)) block_t0_ = f.time_s - f.dt_s;
-  if (f.time_s - block_t0_ >= s_.block_s - 0.5 * f.dt_s) {
-    blocks_.push_back(block_);
-    block_.clear();
-    block_t0_ += s_.block_s;
-  }
+  if (clock_.step(f.time_s, f.dt_s)) energy_.close_block();
   window_s_ += f.dt_s;
   for (int k = 0; k < n; ++k) {
     const double th = wrap_deg(k * spacing + drum_deg), e = y_[size_t(k)] * y_[size_t(k)] * f.dt_s;
     energy_.add(th, e);
-    block_.add(th, e);
   }
 }
 
-ShellPeak ShellSensor::peak() const { return shell_peak(energy_, blocks_, s_.smoothing_sigma_deg); }
+ShellPeak ShellSensor::peak() const { return energy_.peak(s_.smoothing_sigma_deg); }
 
 void ShellSensor::finish(Measurements& j, bool) {
   const ShellPeak p = peak();
@@ -94,14 +89,14 @@ void ShellSensor::finish(Measurements& j, bool) {
   csv_->commit();
   // Mean-square vibration per sensor pass: the sensors spend n dt / 360 * bin of every step in a bin.
   const double sg = s_.smoothing_sigma_deg, per_bin_time = window_s_ * s_.sensors * s_.bin_deg / 360.0;
-  const auto sm = energy_.smoothed_density(sg);
+  const auto sm = energy_.whole.smoothed_density(sg);
   AtomicFile map(join_path(dir_, "shell_sensor_map.csv"));
   // The mean square of the high-passed signal by the sensors' fixed-frame angle; smoothed with
   // shell_sensor_smoothing_sigma_deg (summary.json).
   map << "theta_deg,vibration_ms_N2,vibration_ms_smoothed_N2\n";
-  for (int i = 0; i < energy_.bins(); ++i) {
+  for (int i = 0; i < energy_.whole.bins(); ++i) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%.2f,%.6g,%.6g\n", energy_.center_deg(i), per_bin_time > 0 ? energy_.sums()[size_t(i)] / per_bin_time : 0.0,
+    std::snprintf(buf, sizeof buf, "%.2f,%.6g,%.6g\n", energy_.whole.center_deg(i), per_bin_time > 0 ? energy_.whole.sums()[size_t(i)] / per_bin_time : 0.0,
                   per_bin_time > 0 ? sm[size_t(i)] * s_.bin_deg / per_bin_time : 0.0);
     map << buf;
   }
@@ -113,10 +108,8 @@ void ShellSensor::save(StateWriter& w) const {
   w.put("sensor.prev_force_N", prev_force_);
   w.put("sensor.filtered_N", y_);
   w.put("sensor.started", started_);
-  energy_.save(w);
-  block_.save(w);
-  save_histograms(w, "sensor.blocks", blocks_);
-  w.put("sensor.block_t0_s", block_t0_);
+  energy_.save(w, "sensor.blocks");
+  w.put("sensor.block_t0_s", clock_.start_s);
   w.put("sensor.window_s", window_s_);
   save_open_file(w, "sensor.shell_sensor_csv", csv_);
 }
@@ -128,10 +121,8 @@ void ShellSensor::resume(const RunContext& ctx, const Frame& f, StateReader& r) 
   r.get("sensor.prev_force_N", prev_force_, n);
   r.get("sensor.filtered_N", y_, n);
   r.get("sensor.started", started_);
-  energy_.restore(r);
-  block_.restore(r);
-  restore_histograms(r, "sensor.blocks", s_.bin_deg, blocks_);
-  r.get("sensor.block_t0_s", block_t0_);
+  energy_.restore(r, "sensor.blocks");
+  r.get("sensor.block_t0_s", clock_.start_s);
   r.get("sensor.window_s", window_s_);
   resume_open_file(r, "sensor.shell_sensor_csv", csv_);
 }

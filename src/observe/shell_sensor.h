@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "observe/angular_histogram.h"
+#include "observe/blocked_histogram.h"
 #include "observe/observer.h"
-#include "observe/shell_impact_map.h"
 #include "util/output.h"
 
 namespace millsim {
@@ -52,7 +52,7 @@ class ShellSensor final : public Observer {
   void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;
 
   /// Vibration energy sum y^2 dt by the sensors' fixed-frame angle. N^2 s
-  const AngularHistogram& vibration() const { return energy_; }
+  const AngularHistogram& vibration() const { return energy_.whole; }
   ShellPeak peak() const;
 
  private:
@@ -62,9 +62,9 @@ class ShellSensor final : public Observer {
   std::unique_ptr<AtomicFile> csv_;
   std::vector<double> force_, prev_force_, y_;  // per sensor: raw force this and last step, filtered. N
   bool started_ = false;
-  AngularHistogram energy_{1}, block_{1};
-  std::vector<AngularHistogram> blocks_;
-  double block_t0_ = NAN, window_s_ = 0;
+  BlockedHistogram energy_{1};
+  BlockClock clock_;
+  double window_s_ = 0;  // statistics window covered. s
 };
 
 }  // namespace millsim

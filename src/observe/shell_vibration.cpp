@@ -145,7 +145,8 @@ void ShellVibration::begin(const RunContext& ctx, const Frame&) {
   const double rate = 1 / sample_dt_s_;
   filters_.assign(size_t(s_.sensors), BandFilter(s_.band_low_hz, s_.band_high_hz, rate));
   psd_.assign(size_t(s_.sensors), WelchPsd(s_.psd_segment, rate));
-  energy_ = block_ = moment4_ = block4_ = AngularHistogram(s_.bin_deg);
+  energy_ = moment4_ = BlockedHistogram(s_.bin_deg);
+  clock_ = BlockClock{s_.block_s};
   force_.assign(modes_->modes().size(), 0.0);
   if (!dir_.empty()) {
     // The first signal_s of the statistics window, every sample: t_s, then per sensor k its fixed-frame angle
@@ -181,14 +182,8 @@ void ShellVibration::sample(const Frame& f) {
   response_->step(force_);
   const auto& acc = response_->acceleration_m_s2();
   const bool window = in_statistics_window(*scene_, f.time_s);
-  if (window && !std::isfinite(block_t0_)) block_t0_ = f.time_s - sample_dt_s_, signal_t0_ = block_t0_;
-  if (window && f.time_s - block_t0_ >= s_.block_s - 0.5 * sample_dt_s_) {
-    blocks_.push_back(block_);
-    block_.clear();
-    blocks4_.push_back(block4_);
-    block4_.clear();
-    block_t0_ += s_.block_s;
-  }
+  if (window && !std::isfinite(clock_.start_s)) signal_t0_ = f.time_s - sample_dt_s_;
+  if (window && clock_.step(f.time_s, sample_dt_s_)) energy_.close_block(), moment4_.close_block();
   const bool write = csv_ && window && f.time_s - signal_t0_ <= s_.signal_s;
   if (write) *csv_ << format_number("%.6f", f.time_s);
   const double drum_deg = f.drum_angle_rad * kDeg;
@@ -200,9 +195,7 @@ void ShellVibration::sample(const Frame& f) {
     if (!window) continue;
     const double th = wrap_deg(360.0 * k / s_.sensors + drum_deg);
     energy_.add(th, y * y * sample_dt_s_);
-    block_.add(th, y * y * sample_dt_s_);
     moment4_.add(th, y * y * y * y * sample_dt_s_);
-    block4_.add(th, y * y * y * y * sample_dt_s_);
     psd_[size_t(k)].add(a);
     sum_raw2_ += a * a * sample_dt_s_;
     sum_band2_ += y * y * sample_dt_s_;
@@ -216,10 +209,10 @@ void ShellVibration::sample(const Frame& f) {
   if (window) window_s_ += sample_dt_s_;
 }
 
-ShellPeak ShellVibration::peak() const { return shell_peak(energy_, blocks_, s_.smoothing_sigma_deg); }
-ShellPeak ShellVibration::peak4() const { return shell_peak(moment4_, blocks4_, s_.smoothing_sigma_deg); }
+ShellPeak ShellVibration::peak() const { return energy_.peak(s_.smoothing_sigma_deg); }
+ShellPeak ShellVibration::peak4() const { return moment4_.peak(s_.smoothing_sigma_deg); }
 
-void ShellVibration::finish(Measurements& j, bool partial) {
+void ShellVibration::finish(Measurements& j, bool) {
   const ShellPeak p = peak();
   const double sensor_time = window_s_ * s_.sensors;
   j.put_count("vibration_modes", static_cast<long long>(modes_->modes().size()));
@@ -242,15 +235,15 @@ void ShellVibration::finish(Measurements& j, bool partial) {
   const double per_bin_time = sensor_time * s_.bin_deg / 360.0;
   // The fourth moment as its fourth root ((m/s^2): the same scale as the RMS for a steady signal, larger where
   // the signal is impulsive).
-  const auto sm = energy_.smoothed_density(s_.smoothing_sigma_deg);
-  const auto sm4 = moment4_.smoothed_density(s_.smoothing_sigma_deg);
+  const auto sm = energy_.whole.smoothed_density(s_.smoothing_sigma_deg);
+  const auto sm4 = moment4_.whole.smoothed_density(s_.smoothing_sigma_deg);
   auto root = [&](double sum, double r) { return per_bin_time > 0 ? std::pow(std::max(0.0, sum) / per_bin_time, 1.0 / r) : 0.0; };
   AtomicFile map(join_path(dir_, "shell_vibration_map.csv"));
   map << "theta_deg,rms_m_s2,rms_smoothed_m_s2,m4_root_m_s2,m4_root_smoothed_m_s2\n";
-  for (int i = 0; i < energy_.bins(); ++i) {
+  for (int i = 0; i < energy_.whole.bins(); ++i) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%.2f,%.6g,%.6g,%.6g,%.6g\n", energy_.center_deg(i), root(energy_.sums()[size_t(i)], 2),
-                  root(sm[size_t(i)] * s_.bin_deg, 2), root(moment4_.sums()[size_t(i)], 4), root(sm4[size_t(i)] * s_.bin_deg, 4));
+    std::snprintf(buf, sizeof buf, "%.2f,%.6g,%.6g,%.6g,%.6g\n", energy_.whole.center_deg(i), root(energy_.whole.sums()[size_t(i)], 2),
+                  root(sm[size_t(i)] * s_.bin_deg, 2), root(moment4_.whole.sums()[size_t(i)], 4), root(sm4[size_t(i)] * s_.bin_deg, 4));
     map << buf;
   }
   map.commit();
@@ -292,13 +285,9 @@ void ShellVibration::save(StateWriter& w) const {
     for (double v : b.state()) filt.push_back(v);
   w.put("vibration.filters", filt);
   for (size_t k = 0; k < psd_.size(); ++k) w.put(("vibration.psd" + std::to_string(k)).c_str(), psd_[k].state());
-  energy_.save(w);
-  block_.save(w);
-  save_histograms(w, "vibration.blocks", blocks_);
-  moment4_.save(w);
-  block4_.save(w);
-  save_histograms(w, "vibration.blocks4", blocks4_);
-  w.put("vibration.scalars", std::vector<double>{block_t0_, window_s_, signal_t0_, sum_raw2_, sum_band2_});
+  energy_.save(w, "vibration.blocks");
+  moment4_.save(w, "vibration.blocks4");
+  w.put("vibration.scalars", std::vector<double>{clock_.start_s, window_s_, signal_t0_, sum_raw2_, sum_band2_});
   save_open_file(w, "vibration.shell_vibration_csv", csv_);
 }
 
@@ -327,14 +316,10 @@ void ShellVibration::resume(const RunContext& ctx, const Frame& f, StateReader& 
       r.fail("vibration.psd", e.what());
     }
   }
-  energy_.restore(r);
-  block_.restore(r);
-  restore_histograms(r, "vibration.blocks", s_.bin_deg, blocks_);
-  moment4_.restore(r);
-  block4_.restore(r);
-  restore_histograms(r, "vibration.blocks4", s_.bin_deg, blocks4_);
+  energy_.restore(r, "vibration.blocks");
+  moment4_.restore(r, "vibration.blocks4");
   r.get("vibration.scalars", v, 5);
-  block_t0_ = v[0], window_s_ = v[1], signal_t0_ = v[2], sum_raw2_ = v[3], sum_band2_ = v[4];
+  clock_.start_s = v[0], window_s_ = v[1], signal_t0_ = v[2], sum_raw2_ = v[3], sum_band2_ = v[4];
   resume_open_file(r, "vibration.shell_vibration_csv", csv_);
 }
 

@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "observe/angular_histogram.h"
+#include "observe/blocked_histogram.h"
 #include "observe/observer.h"
-#include "observe/shell_impact_map.h"
 #include "observe/shell_load.h"
 #include "observe/shell_modes.h"
 #include "util/band_filter.h"
@@ -86,12 +86,12 @@ class ShellVibration final : public Observer {
   void resume(const RunContext& ctx, const Frame& f, StateReader& r) override;
 
   /// The band-passed mean-square acceleration by the sensors' fixed-frame angle: sums of y^2 dt. (m/s^2)^2 s
-  const AngularHistogram& energy() const { return energy_; }
+  const AngularHistogram& energy() const { return energy_.whole; }
   ShellPeak peak() const;
   /// The band-passed fourth moment by angle, sums of y^4 dt ((m/s^2)^4 s): it weights the shell's transients (an
   /// impact's ring) above the steady in-band level of a bed's rolling contacts, as a kurtosis does. Its peak
   /// is theta_peak_vibration4_deg (docs/vibration.md, "The peak's width").
-  const AngularHistogram& fourth_moment() const { return moment4_; }
+  const AngularHistogram& fourth_moment() const { return moment4_.whole; }
   ShellPeak peak4() const;
   const ShellModes& modes() const { return *modes_; }
 
@@ -110,11 +110,10 @@ class ShellVibration final : public Observer {
   std::vector<std::vector<double>> sensor_shape_;  // per sensor: each mode's shape at the sensor
   std::vector<BandFilter> filters_;
   std::vector<WelchPsd> psd_;
-  AngularHistogram energy_, block_;
-  std::vector<AngularHistogram> blocks_;
-  AngularHistogram moment4_, block4_;             // the same for y^4 dt
-  std::vector<AngularHistogram> blocks4_;
-  double block_t0_ = NAN, window_s_ = 0, signal_t0_ = NAN;
+  BlockedHistogram energy_;                      // y^2 dt by angle. (m/s^2)^2 s
+  BlockedHistogram moment4_;                     // y^4 dt by angle. (m/s^2)^4 s
+  BlockClock clock_;
+  double window_s_ = 0, signal_t0_ = NAN;        // statistics window covered; start of the written signal. s
   double sum_raw2_ = 0, sum_band2_ = 0;          // over the window, all sensors: sums of a^2 dt and y^2 dt
   bool have_spectra_ = false;                    // finish() wrote shell_vibration_psd.csv with spectra in it
   std::unique_ptr<AtomicFile> csv_;
