@@ -36,12 +36,15 @@ struct ParticleProps {
 struct WallContact {
   std::int32_t particle = -1;                      ///< particle index
   WallKind wall = WallKind::Shell;                 ///< shell (staves and lifters) or end wall
+  std::uint8_t padding_[3] = {};                   ///< zero: checkpoints copy the struct's bytes (same state, same bytes)
   Eigen::Vector3d point_m{0, 0, 0};                ///< contact point on the wall, mill frame. m
   Eigen::Vector3d normal{0, 0, 0};                 ///< unit normal from the wall towards the particle
   double normal_impulse_Ns = 0;                    ///< normal impulse on the particle over the step (>= 0). N s
   Eigen::Vector3d tangential_impulse_Ns{0, 0, 0};  ///< friction impulse on the particle over the step. N s
   double overlap_m = 0;                            ///< penetration depth (> 0 when overlapping). m
 };
+// The members' sizes add up to the struct's: no implicit padding, whose bytes a checkpoint would copy unset.
+static_assert(sizeof(WallContact) == 4 + 1 + 3 + 3 * 24 + 2 * 8, "WallContact has implicit padding");
 
 /// An impact: a contact that was not touching at the previous step and touches now, while its two sides
 /// approach each other (docs/collision_spectrum.md).

@@ -25,6 +25,7 @@ namespace millsim {
 
 struct Flight {
   int particle = -1;
+  std::int32_t padding0_ = 0;  ///< zero: checkpoints copy the struct's bytes (same state, same bytes)
   double radius_m = 0, mass_kg = 0;
   double t_detach_s = 0;                     ///< time of the first contact-free frame. s
   Eigen::Vector3d detach_m{0, 0, 0};         ///< detachment point (the ball's centre). m
@@ -41,12 +42,15 @@ struct Flight {
   /// paper's impacts are. A flight that ends above the axis met another ball of the cataracting stream in
   /// the air; it says where the ball left the shell but nothing about where the charge is struck.
   bool lands_below_axis = false;
+  std::uint8_t padding1_[6] = {};  ///< zero, as padding0_
   double apex_z_m = 0;          ///< highest point of the flight. m
   double flight_time_s = 0;     ///< t_D - t_detach. s
   double drop_height_m = 0;     ///< apex_z - D_z. m
   double impact_speed_m_s = 0;  ///< |v| at D. m/s
   double impact_energy_J = 0;   ///< 1/2 m |v|^2 at D. J
 };
+// The members' sizes add up to the struct's: no implicit padding, whose bytes a checkpoint would copy unset.
+static_assert(sizeof(Flight) == 2 * 4 + 11 * 8 + 5 * 24 + 16 + 2 + 6, "Flight has implicit padding");
 
 /// Which balls form the outermost layer whose flights are tracked.
 enum class TrackerLayer {

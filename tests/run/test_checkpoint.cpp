@@ -129,6 +129,27 @@ TEST_CASE("checkpoint: a DEM run stopped and resumed ends bit for bit as the uni
   fs::remove_all(b);
 }
 
+TEST_CASE("checkpoint: the same run stopped at the same time writes the same state bytes, both engines" * doctest::test_suite("checkpoint")) {
+  // A struct's padding (a WallContact's after its wall kind, a Flight's after its bools) once carried whatever
+  // the memory held, so two identical runs wrote checkpoints that differed in ~1 000 bytes.
+  for (const char* engine : {"dem", "bullet"}) {
+    INFO("engine " << engine);
+    const Scene s = lab(engine);
+    const std::string a = temp_dir(std::string("ck_same_a_") + engine), b = temp_dir(std::string("ck_same_b_") + engine);
+    const RunOutcome ra = run_in(s, a, 0.8), rb = run_in(s, b, 0.8);
+    REQUIRE(ra.stopped);
+    REQUIRE(rb.stopped);
+    CHECK(ra.state_hash == rb.state_hash);
+    const Checkpoint ca = read_checkpoint(ra.checkpoint), cb = read_checkpoint(rb.checkpoint);
+    CHECK(ca.state.size() == cb.state.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < std::min(ca.state.size(), cb.state.size()); ++i) differ += ca.state[i] != cb.state[i];
+    CHECK(differ == 0);
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+}
+
 TEST_CASE("checkpoint: interval and end-of-settling checkpoints resume to the same end" * doctest::test_suite("checkpoint")) {
   const std::string a = temp_dir("ck_every");
   const Scene s = lab("dem", {"outputs.checkpoint_every_s=0.5"});
