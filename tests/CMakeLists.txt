@@ -19,7 +19,7 @@ endif()
 add_dependencies(millsim_tests millsim)
 
 # Fast suites (default run).
-set(MILLSIM_FAST_SUITES scene theory charge cli bullet tracker impacts calibration dem health observers stability crosscheck convergence liggghts hostile checkpoint vtk liners spectrum sweep mainjob report vibration fields stl liner_mesh mesh_liner)
+set(MILLSIM_FAST_SUITES scene theory charge cli bullet tracker impacts calibration dem health observers stability crosscheck convergence liggghts hostile checkpoint vtk liners spectrum sweep report vibration fields stl liner_mesh mesh_liner)
 if(MILLSIM_HAVE_RENDER)
   list(APPEND MILLSIM_FAST_SUITES render)
 endif()
@@ -30,10 +30,6 @@ foreach(suite ${MILLSIM_FAST_SUITES})
   add_test(NAME ${suite} COMMAND millsim_tests --test-suite=${suite} --no-version)
   set_tests_properties(${suite} PROPERTIES LABELS "unit" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
-# The main job is most of the default run's time. On a fresh clone ctest has no timings and ran the suites in number
-# order, the main job alone at the end; with the highest COST, -j2 starts it first and the other suites run beside it
-# (677 s for the default run so on this 2-core machine, 704 s in number order: within the machine's drift).
-set_tests_properties(mainjob PROPERTIES COST 10000)
 # Under the sanitizers, leaks inside third-party libraries that millsim cannot free are suppressed (the
 # file says which and why); UBSan stops at the first finding so that a test fails on it.
 if(MILLSIM_SANITIZE)
@@ -44,6 +40,12 @@ foreach(suite ${MILLSIM_VALIDATION_SUITES})
   add_test(NAME ${suite} COMMAND millsim_tests --test-suite=${suite} --no-version)
   set_tests_properties(${suite} PROPERTIES LABELS "validation" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
+# mainjob (ctest -L mainjob; .ci/run runs it after the README's tests, as it does bullet-system): the README's main
+# job as written there, failing on a non-zero exit or a run that stopped early. It takes ~450 s of both cores alone,
+# more than the rest of the default run together, so it is not in that run: with it the default run took 627-857 s
+# on 2026-12-25, above the ~10 minutes the default run aims for. Labelled validation too: a long run.
+add_test(NAME mainjob COMMAND millsim_tests --test-suite=mainjob --no-version)
+set_tests_properties(mainjob PROPERTIES LABELS "mainjob;validation" TIMEOUT 3600 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # python_io: python/millsim_io.py read on a real run's output (tests/python/test_millsim_io.py). The
 # interpreter is the first python3 that imports numpy (PATH's, then Debian's /usr/bin/python3, where
