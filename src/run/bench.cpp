@@ -206,7 +206,8 @@ nlohmann::json run_bench_row(const BenchCase& c, const Scene& scene, bool mixed)
   j["threads"] = s.count("threads");
   j["thread_policy"] = scene.engine.kind == EngineKind::Dem ? std::string(enum_name(scene.engine.dem.thread_policy)) : std::string("-");
   if (scene.engine.kind == EngineKind::Bullet && scene.engine.bullet.solver_domains > 1)
-    j["thread_policy"] = std::to_string(scene.engine.bullet.solver_domains) + " domains, " + std::string(enum_name(scene.engine.bullet.thread_policy));
+    // No comma: the value is a cell of bench.csv, which quotes nothing.
+    j["thread_policy"] = std::to_string(scene.engine.bullet.solver_domains) + " domains " + std::string(enum_name(scene.engine.bullet.thread_policy));
   j["particles"] = s.count("particles");
   j["balls"] = s.count("balls");
   j["coal"] = s.count("coal");

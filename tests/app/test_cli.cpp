@@ -283,6 +283,14 @@ TEST_CASE("run: a health failure stops the run with exit 3, naming step, particl
   fs::remove_all(dir);
 }
 
+/// The comma-separated cells of a CSV line (no quoting: bench.csv has none).
+static std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> c;
+  std::istringstream rs(line);
+  for (std::string x; std::getline(rs, x, ',');) c.push_back(x);
+  return c;
+}
+
 TEST_CASE("bench: --bullet-threads gives one Bullet row per variant, the domains named; a bad variant is refused" * doctest::test_suite("cli")) {
   const std::string dir = temp_dir("bench_bullet");
   const Result r = run("bench --engine bullet --cases scale-1k --bullet-threads 1,2 --settle 0.2 --measure 0.02 --quiet --out " + dir);
@@ -290,20 +298,19 @@ TEST_CASE("bench: --bullet-threads gives one Bullet row per variant, the domains
   const std::string md = slurp(dir + "/bench.md");
   INFO(md);
   CHECK(md.find(" thr) | ") != std::string::npos);                   // the default row
-  CHECK(md.find(" thr, 2 domains, fixed) | ") != std::string::npos);  // the two-domain row
+  CHECK(md.find(" thr, 2 domains fixed) | ") != std::string::npos);  // the two-domain row
+  // Every row has the header's cells: the two-domain row's policy once held a comma and shifted its row by one.
+  const auto lines = millsim::test::lines_of(slurp(dir + "/bench.csv"));
+  REQUIRE(lines.size() == 3);
+  const size_t cells = csv_cells(lines[0]).size();
+  CHECK(csv_cells(lines[1]).size() == cells);
+  CHECK(csv_cells(lines[2]).size() == cells);
+  CHECK(csv_cells(lines[2])[4] == "2 domains fixed");
   fs::remove_all(dir);
   const Result bad = run("bench --engine bullet --cases scale-1k --bullet-threads 0 --quiet --out " + dir);
   CHECK(bad.status == 2);
   CHECK(bad.output.find("--bullet-threads: '0' is not allowed") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/bench.csv"));
-}
-
-/// The comma-separated cells of a CSV line (no quoting: bench.csv has none).
-static std::vector<std::string> csv_cells(const std::string& line) {
-  std::vector<std::string> c;
-  std::istringstream rs(line);
-  for (std::string x; std::getline(rs, x, ',');) c.push_back(x);
-  return c;
 }
 
 TEST_CASE("bench --vibration: each DEM row has a twin with the shell model, the same state, and its cost beside it" * doctest::test_suite("cli")) {
